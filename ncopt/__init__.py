@@ -1,0 +1,43 @@
+"""ncopt: every solution of the fundamental problem of dynamics with Coulomb friction.
+
+At an instant of sliding motion with k bilateral or unilateral contacts, the
+accelerations and contact reactions solve a linear complementarity problem that can
+have no solution, one, or several (Painleve's paradoxes).  ncopt finds every
+solution and proves the list complete, certifies the principal-minor criterion,
+classifies the singularity and finds the loads that break uniqueness.
+
+Nothing heavy is imported here: CasADi, cvxpy, flint and matplotlib load on first use.
+
+References
+----------
+A. P. Ivanov, "Singularities in the dynamics of systems with non-ideal constraints",
+J. Appl. Math. Mech. 67 (2003).
+"""
+
+from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
+from .lcp import LCP, DefiningMapping
+from .results import Solution, Solutions, Status
+from .scene import Contact, ContactProblem, Parameters, Scene, load_scene
+from .solvers import available_methods, solve
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "LCP",
+    "DefiningMapping",
+    "Scene",
+    "Contact",
+    "Parameters",
+    "ContactProblem",
+    "load_scene",
+    "solve",
+    "available_methods",
+    "Solution",
+    "Solutions",
+    "Status",
+    "NcoptError",
+    "ProblemError",
+    "SceneError",
+    "SolverError",
+    "SolverNotFoundError",
+]

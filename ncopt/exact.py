@@ -1,0 +1,130 @@
+"""Exact rational arithmetic for the decisions a float could get wrong.
+
+A float is a rational number, so a float matrix *is* an exact rational matrix; this
+module turns it into one (python-flint ``fmpq_mat``) and decides signs, ranks and
+solutions of principal subsystems exactly.  It is used only where floating point
+cannot be trusted: near-singular bases, components of a basic solution within
+rounding distance of zero, and certificate checks.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+__all__ = [
+    "fmpq_of",
+    "ExactMatrix",
+    "to_fraction",
+    "fractions_to_float",
+    "exact_vector",
+    "complementary_solution",
+]
+
+
+def fmpq_of(x):
+    """The exact rational value of a float, int, Fraction or fmpq."""
+    import flint
+
+    if isinstance(x, flint.fmpq):
+        return x
+    if isinstance(x, Fraction):
+        return flint.fmpq(x.numerator, x.denominator)
+    if isinstance(x, int | np.integer):
+        return flint.fmpq(int(x))
+    f = Fraction(float(x))
+    return flint.fmpq(f.numerator, f.denominator)
+
+
+def to_fraction(x) -> Fraction:
+    """fmpq (or anything :func:`fmpq_of` accepts) as a :class:`fractions.Fraction`."""
+    v = fmpq_of(x)
+    return Fraction(int(v.p), int(v.q))
+
+
+def fractions_to_float(values) -> np.ndarray:
+    """Round exact rationals to the nearest floats."""
+    return np.array([float(v) for v in values], dtype=np.float64)
+
+
+class ExactMatrix:
+    """The exact rational value of a real matrix, with exact principal-subsystem work.
+
+    Parameters
+    ----------
+    a : array_like of float, or nested lists of rationals
+        Read entry by entry with :func:`fmpq_of`; no rounding happens.
+    """
+
+    __slots__ = ("entries", "shape")
+
+    def __init__(self, a):
+        rows = a.tolist() if isinstance(a, np.ndarray) else [list(r) for r in a]
+        self.entries = [[fmpq_of(v) for v in row] for row in rows]
+        self.shape = (len(self.entries), len(self.entries[0]) if self.entries else 0)
+
+    @classmethod
+    def from_fmpq_mat(cls, m) -> ExactMatrix:
+        """Wrap a flint fmpq_mat without copying through floats."""
+        self = cls.__new__(cls)
+        self.entries = [[m[i, j] for j in range(m.ncols())] for i in range(m.nrows())]
+        self.shape = (m.nrows(), m.ncols())
+        return self
+
+    def sub(self, rows, cols):
+        """The submatrix ``a[rows][:, cols]`` as an fmpq_mat."""
+        import flint
+
+        rows, cols = list(rows), list(cols)
+        e = self.entries
+        return flint.fmpq_mat(len(rows), len(cols), [e[i][j] for i in rows for j in cols])
+
+    def column(self, j: int, rows=None):
+        import flint
+
+        rows = range(self.shape[0]) if rows is None else list(rows)
+        return flint.fmpq_mat(len(rows), 1, [self.entries[i][j] for i in rows])
+
+    def minor(self, index_set) -> object:
+        """Exact principal minor det a[index_set, index_set] (1 for the empty set)."""
+        import flint
+
+        idx = list(index_set)
+        if not idx:
+            return flint.fmpq(1)
+        return self.sub(idx, idx).det()
+
+
+def exact_vector(v):
+    """A 1-D array of floats (or rationals) as a list of fmpq."""
+    return [fmpq_of(x) for x in (v.tolist() if isinstance(v, np.ndarray) else v)]
+
+
+def complementary_solution(m: ExactMatrix, q: list, support) -> tuple[list, list] | None:
+    """Exact basic solution of ``w = M z + q`` with z supported on ``support``.
+
+    Returns ``(z, w)`` as lists of fmpq when ``M[support, support]`` is nonsingular
+    (signs are *not* checked), or None when that principal submatrix is singular.
+    """
+    import flint
+
+    k = m.shape[0]
+    a = sorted(support)
+    z = [flint.fmpq(0)] * k
+    if a:
+        maa = m.sub(a, a)
+        if maa.det() == 0:
+            return None
+        rhs = flint.fmpq_mat(len(a), 1, [-q[i] for i in a])
+        za = maa.solve(rhs)
+        for t, i in enumerate(a):
+            z[i] = za[t, 0]
+    w = []
+    e = m.entries
+    for i in range(k):
+        s = q[i]
+        for j in a:
+            s += e[i][j] * z[j]
+        w.append(s)
+    return z, w

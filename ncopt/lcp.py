@@ -1,0 +1,289 @@
+"""The linear complementarity problem and the paper's defining mapping.
+
+``LCP(M, q)`` is the standard problem
+
+    find z, w in R^k with  w = M z + q,  z >= 0,  w >= 0,  z . w = 0,
+
+and ``DefiningMapping(A1, A2, B)`` is the paper's system (2.3)
+
+    A1 x - A2 y = B,  x >= 0,  y >= 0,  x . y = 0,
+
+which becomes an LCP with ``w = x``, ``z = y``, ``M = A* = A1^-1 A2`` and
+``q = B* = A1^-1 B`` (the paper's (3.2)).  Both are frozen, validated data: the
+arrays are read-only copies, checked once, here.
+
+References
+----------
+A. P. Ivanov, "Singularities in the dynamics of systems with non-ideal constraints",
+J. Appl. Math. Mech. (PMM) 67 (2003): equations (2.3), (3.2), Proposition 1.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _validate as iv
+from .errors import ProblemError
+
+__all__ = ["LCP", "DefiningMapping", "complementarity_residual"]
+
+
+def complementarity_residual(z: np.ndarray, w: np.ndarray, equation_error: float,
+                             scale: float) -> float:
+    """The worst violation, relative to ``scale``, of z >= 0, w >= 0, min(z, w) = 0
+    and of the linear equation (given as its largest absolute error).
+
+    The complementarity part uses the natural map ``min(z_i, w_i)``, which is zero
+    exactly at complementary pairs and has the units of z and w (unlike z_i w_i).
+    """
+    z = np.asarray(z, dtype=float)
+    w = np.asarray(w, dtype=float)
+    worst = max(
+        float(np.max(np.maximum(-z, 0.0), initial=0.0)),
+        float(np.max(np.maximum(-w, 0.0), initial=0.0)),
+        float(np.max(np.abs(np.minimum(z, w)), initial=0.0)),
+        float(equation_error),
+    )
+    return worst / max(scale, 1.0)
+
+
+@dataclass(frozen=True, eq=False)
+class LCP:
+    """The linear complementarity problem ``w = M z + q, z, w >= 0, z.w = 0``.
+
+    Parameters
+    ----------
+    M : (k, k) array_like
+        Real matrix; finite entries.
+    q : (k,) array_like
+        Real vector; finite entries.
+    name : str, optional
+        A label shown in reports.
+
+    Notes
+    -----
+    Floats are exact rationals: every sign ncopt decides about this problem is the
+    sign for the rational numbers stored here (see :mod:`ncopt.exact`).  An LCP made
+    by :meth:`DefiningMapping.lcp` also carries the exact value of ``A1^-1 A2`` and
+    ``A1^-1 B``, so decisions are exact for the mapping, not for its rounded inverse.
+
+    Examples
+    --------
+    >>> import ncopt
+    >>> lcp = ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0])
+    >>> ncopt.solve(lcp).count
+    1
+    """
+
+    M: np.ndarray
+    q: np.ndarray
+    name: str = ""
+    _exact: tuple | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        M = iv.square_matrix("M", self.M)
+        q = iv.real_vector("q", self.q)
+        if q.shape[0] != M.shape[0]:
+            raise ProblemError(f"q must have {M.shape[0]} entries to match M {M.shape}, "
+                               f"got {q.shape[0]}")
+        if not isinstance(self.name, str):
+            raise ProblemError(f"name must be a string, got {type(self.name).__name__}")
+        object.__setattr__(self, "M", M)
+        object.__setattr__(self, "q", q)
+
+    @property
+    def k(self) -> int:
+        """Number of complementary pairs."""
+        return self.M.shape[0]
+
+    @functools.cached_property
+    def exact(self):
+        """``(ExactMatrix M, list q)``: the exact rational data (computed once)."""
+        from .exact import ExactMatrix, exact_vector
+
+        if self._exact is not None:
+            return self._exact() if callable(self._exact) else self._exact
+        return ExactMatrix(self.M), exact_vector(self.q)
+
+    def with_q(self, q) -> LCP:
+        """The same matrix with another load vector (exact data is not carried over)."""
+        return LCP(self.M, q, self.name)
+
+    def residual(self, z, w=None) -> float:
+        """Relative residual of a candidate solution (0 for an exact solution).
+
+        ``w`` defaults to ``M z + q``; when given, ``|w - (M z + q)|`` counts too.
+        The scale is ``max(1, |q|_inf, |M|_inf |z|_inf)``.
+        """
+        z = iv.real_vector("z", z, self.k)
+        mzq = self.M @ z + self.q
+        w = mzq if w is None else iv.real_vector("w", w, self.k)
+        scale = max(float(np.max(np.abs(self.q))),
+                    float(np.max(np.abs(self.M).sum(axis=1))) * float(np.max(np.abs(z))))
+        return complementarity_residual(z, w, float(np.max(np.abs(w - mzq))), scale)
+
+    def is_solution(self, z, tol: float = 1e-9) -> bool:
+        """True when ``z`` solves the problem within relative tolerance ``tol``."""
+        return self.residual(z) <= tol
+
+    @classmethod
+    def from_siconos(cls, path) -> LCP:
+        """Read a Siconos LCP data file (dense or sparse-block storage).
+
+        The dense format stores M column by column, one column per line; see
+        :mod:`ncopt.siconos` for both formats.  Frictional-contact files (``FC2D_*``)
+        are read by :func:`ncopt.siconos.read_fc2d`.
+        """
+        from .siconos import read_lcp
+
+        return read_lcp(path)
+
+
+@dataclass(frozen=True, eq=False)
+class DefiningMapping:
+    """The paper's system (2.3): ``A1 x - A2 y = B`` with x, y >= 0 complementary.
+
+    Parameters
+    ----------
+    A1, A2 : (k, k) array_like
+        Coefficients of the complementary variables x and y.
+    B : (k,) array_like
+        Right-hand side (the paper's ``Q + Theta`` reduced to contact space).
+    pairs : tuple of str, optional
+        What each pair means, e.g. ``"unilateral"`` (x = gap acceleration,
+        y = normal reaction) or ``"bilateral"`` (N = x - y, |N| = x + y).
+
+    Notes
+    -----
+    With ``A* = A1^-1 A2`` and ``B* = A1^-1 B`` the system is the LCP
+    ``x = A* y + B*`` (the paper's (3.2)); Proposition 1: a unique solution for
+    every B iff A* is a P-matrix.
+    """
+
+    A1: np.ndarray
+    A2: np.ndarray
+    B: np.ndarray
+    pairs: tuple[str, ...] | None = None
+
+    def __post_init__(self):
+        A1 = iv.square_matrix("A1", self.A1)
+        k = A1.shape[0]
+        A2 = iv.square_matrix("A2", self.A2)
+        if A2.shape != A1.shape:
+            raise ProblemError(f"A2 must have the shape of A1 {A1.shape}, got {A2.shape}")
+        B = iv.real_vector("B", self.B)
+        if B.shape[0] != k:
+            raise ProblemError(f"B must have {k} entries to match A1 {A1.shape}, got {B.shape[0]}")
+        if self.pairs is not None:
+            pairs = tuple(self.pairs)
+            if len(pairs) != k or not all(isinstance(p, str) for p in pairs):
+                raise ProblemError(f"pairs must be {k} strings, got {self.pairs!r}")
+            object.__setattr__(self, "pairs", pairs)
+        object.__setattr__(self, "A1", A1)
+        object.__setattr__(self, "A2", A2)
+        object.__setattr__(self, "B", B)
+
+    @property
+    def k(self) -> int:
+        return self.A1.shape[0]
+
+    def residual(self, x, y) -> float:
+        """Relative residual of a candidate ``(x, y)`` (0 for an exact solution)."""
+        x = iv.real_vector("x", x, self.k)
+        y = iv.real_vector("y", y, self.k)
+        err = float(np.max(np.abs(self.A1 @ x - self.A2 @ y - self.B)))
+        scale = max(float(np.max(np.abs(self.B))),
+                    float(np.max(np.abs(np.hstack([self.A1, self.A2])).sum(axis=1)))
+                    * max(float(np.max(np.abs(x))), float(np.max(np.abs(y)))))
+        return complementarity_residual(y, x, err, scale)
+
+    def lcp(self) -> LCP:
+        """The LCP ``x = A* y + B*`` with ``A* = A1^-1 A2``, ``B* = A1^-1 B`` (paper (3.2)).
+
+        Raises
+        ------
+        ProblemError
+            If A1 is singular (decided exactly).  :func:`ncopt.solve` still solves such
+            a mapping, by pivoting to another complementary basis.
+        """
+        return self.pivoted_lcp(())
+
+    def pivoted_lcp(self, swapped) -> LCP:
+        """The LCP in the basis where the pairs in ``swapped`` exchange roles.
+
+        For a swap set S, the basic variables are ``u_j = x_j`` (j not in S) and
+        ``u_j = y_j`` (j in S), the nonbasic ones ``v`` the others, and
+        ``u = Bs^-1 Ns v + Bs^-1 B`` with ``Bs`` the columns of A1 (j not in S) and of
+        -A2 (j in S), ``Ns`` those of A2 and -A1.  ``swapped=()`` gives (3.2).
+        """
+        s = np.zeros(self.k, dtype=bool)
+        s[list(swapped)] = True
+        basic = np.where(s, -self.A2, self.A1)
+        nonbasic = np.where(s, -self.A1, self.A2)
+        if not _nonsingular(basic):
+            what = "A1" if not s.any() else f"the basis with pairs {sorted(swapped)} swapped"
+            raise ProblemError(f"{what} is singular, so the defining mapping has no LCP form "
+                               "in that basis")
+        M = np.linalg.solve(basic, nonbasic)
+        q = np.linalg.solve(basic, self.B)
+        exact = functools.partial(_exact_pivoted, self, tuple(int(i) for i in np.flatnonzero(s)))
+        return LCP(M, q, _exact=exact)
+
+    def nonsingular_swap(self) -> tuple[int, ...]:
+        """A swap set whose complementary basis is nonsingular, trying () first.
+
+        Raises ProblemError when every complementary basis is singular.
+        """
+        k = self.k
+        for size in range(k + 1):
+            for swap in itertools.combinations(range(k), size):
+                s = np.zeros(k, dtype=bool)
+                s[list(swap)] = True
+                if _nonsingular(np.where(s, -self.A2, self.A1)):
+                    return swap
+        raise ProblemError("every complementary basis of the defining mapping (A1, A2) is "
+                           "singular: the problem is degenerate for every load")
+
+    def unswap(self, swapped, z: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Map a solution (z = v, w = u) of :meth:`pivoted_lcp` back to ``(x, y)``."""
+        s = np.zeros(self.k, dtype=bool)
+        s[list(swapped)] = True
+        return np.where(s, z, w), np.where(s, w, z)
+
+
+def _nonsingular(a: np.ndarray) -> bool:
+    """Exact nonsingularity test: float LU when clearly conditioned, else fmpq det."""
+    try:
+        cond = np.linalg.cond(a)
+    except np.linalg.LinAlgError:
+        cond = np.inf
+    if np.isfinite(cond) and cond < 1e10:
+        return True
+    from .exact import ExactMatrix
+
+    n = a.shape[0]
+    return ExactMatrix(a).sub(range(n), range(n)).det() != 0
+
+
+def _exact_pivoted(dm: DefiningMapping, swapped: tuple[int, ...]):
+    """Exact ``(Bs^-1 Ns, Bs^-1 B)`` for :meth:`DefiningMapping.pivoted_lcp`."""
+    import flint
+
+    from .exact import ExactMatrix
+
+    k = dm.k
+    e1, e2 = ExactMatrix(dm.A1).entries, ExactMatrix(dm.A2).entries
+    sw = set(swapped)
+    basic = flint.fmpq_mat(k, k, [(-e2[i][j] if j in sw else e1[i][j])
+                                  for i in range(k) for j in range(k)])
+    nonbasic = flint.fmpq_mat(k, k, [(-e1[i][j] if j in sw else e2[i][j])
+                                     for i in range(k) for j in range(k)])
+    binv = basic.inv()
+    m = binv * nonbasic
+    qv = binv * ExactMatrix(dm.B.reshape(-1, 1)).sub(range(k), [0])
+    return ExactMatrix.from_fmpq_mat(m), [qv[i, 0] for i in range(k)]
+

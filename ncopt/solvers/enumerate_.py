@@ -1,0 +1,470 @@
+"""Exact enumeration of every solution: the complementary cones that contain q.
+
+For a support set a of z, the basic solution is ``z_a = -M_aa^-1 q_a``, ``z = 0``
+elsewhere, and it solves the LCP iff ``z_a >= 0`` and ``w = M z + q >= 0``.  Its
+index is ``sign det M_aa``.  All ``2^k`` index sets are visited along the tree in
+which a set's parent is the set without its largest element; a child is one
+*principal pivot* away from its parent, so each node costs O(k r) (r columns still to
+pivot on) instead of the O(|a|^3) of solving its basis from scratch.  The tree is
+walked level by level, children with the same last index batched into one numpy
+array, and split when a level would exceed a memory budget.
+
+Numerical honesty
+-----------------
+Every float decision carries an error estimate that grows with the tableau's element
+growth (a principal pivot tableau contains ``M_aa^-1``, so growth also bounds the
+condition number).  A sign within that estimate, or a pivot too small to divide by,
+is decided again in exact rational arithmetic (python-flint); a principal submatrix
+that is exactly singular is analysed as a polyhedron with an exact rational LP
+(sympy), which tells a single point from a continuum.  So a count is never silently
+wrong: it is exact for the rational numbers the float input denotes.
+
+References
+----------
+Ivanov (2003), section 1 (the 2^k matrices of the defining mapping) and
+Proposition 1; K. G. Murty, *Linear Complementarity, Linear and Nonlinear
+Programming* (1988), ch. 3 (complementary cones, principal pivoting).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..lcp import LCP
+from ._backend import BackendResult, FoundSolution, Status
+
+__all__ = ["enumerate_", "brute_force_exact"]
+
+_EPS = np.finfo(float).eps
+#: A float decision must clear its error estimate by this factor to be trusted.
+_SAFETY = 1e4
+#: Above this condition number a basis solved from scratch is redone exactly.
+_COND_EXACT = 1e12
+
+
+@dataclass
+class _Batch:
+    """Nodes sharing the same largest index ``last`` (-1 for the root).
+
+    ``F[l, :, b]`` is column ``last + 1 + l`` of node b's principal pivot tableau (the
+    columns still to pivot on) and ``Q[:, b]`` its transformed load ``q~`` -- the
+    basic solution: ``z_a = q~_a``, ``w_i = q~_i`` off ``a``.  The node index is the
+    last, contiguous axis, so every operation is vectorised across nodes.
+    """
+
+    last: int
+    F: np.ndarray  # (r, k, B)
+    Q: np.ndarray  # (k, B)
+    mag: np.ndarray  # (B,) largest |entry| of the tableau
+    growth: np.ndarray  # (B,) element growth along the pivot path (>= 1)
+    sign: np.ndarray  # (B,) sign of det M_aa
+    sets: np.ndarray  # (B,) bit masks of the index sets
+
+    def __len__(self) -> int:
+        return self.Q.shape[1]
+
+    def take(self, rows) -> _Batch:
+        return _Batch(self.last, self.F[:, :, rows], self.Q[:, rows], self.mag[rows],
+                      self.growth[rows],
+                      self.sign[rows], self.sets[rows])
+
+
+def _members(mask: int, k: int) -> list[int]:
+    return [i for i in range(k) if (mask >> i) & 1]
+
+
+class _Enumerator:
+    def __init__(self, lcp: LCP, budget: int, time_limit: float | None):
+        self.lcp = lcp
+        self.M = np.asarray(lcp.M)
+        self.q = np.asarray(lcp.q)
+        self.k = lcp.k
+        self.budget = budget
+        self.deadline = None if time_limit is None else time.perf_counter() + time_limit
+        self.mag0 = max(float(np.max(np.abs(self.M))), float(np.max(np.abs(self.q))), 1e-300)
+        self.float_solutions: list[tuple[int, int]] = []  # (mask, index)
+        self.exact_solutions: dict[tuple, tuple[int, int, list]] = {}  # z -> (mask, index, w)
+        self.singular: list[int] = []
+        self.continuum = False
+        self.stopped = False
+        self.stats = {"nodes": 0, "exact_checks": 0, "direct_bases": 0, "singular_bases": 0,
+                      "float_corrections": 0}
+
+    # -- error model -----------------------------------------------------------------
+    def _tolerance(self, mag: np.ndarray, growth: np.ndarray) -> np.ndarray:
+        return _SAFETY * _EPS * self.k * mag * growth
+
+    # -- the walk --------------------------------------------------------------------
+    def run(self) -> None:
+        k = self.k
+        root = _Batch(-1, self.M.T[:, :, None].copy(), self.q[:, None].copy(),
+                      np.array([self.mag0]),
+                      np.ones(1), np.ones(1, np.int8), np.zeros(1, np.int64))
+        if k > 62:
+            raise ValueError("enumeration supports at most 62 pairs")
+        self._descend([root])
+
+    def _descend(self, frontier: list[_Batch]) -> None:
+        for batch in frontier:
+            self._evaluate(batch)
+        if self.stopped:
+            return
+        for part in self._split(frontier):
+            if self._out_of_time():
+                return
+            children = self._expand(part)
+            if children:
+                self._descend(children)
+            if self.stopped:
+                return
+
+    def _out_of_time(self) -> bool:
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            self.stopped = True
+        return self.stopped
+
+    def _split(self, frontier: list[_Batch]):
+        """Parts of the frontier whose children fit in the memory budget."""
+        k = self.k
+        part, size = [], 0
+        for batch in frontier:
+            r = k - 1 - batch.last
+            per_node = k * (r * (r + 1) // 2 + r)  # floats in all children of one node
+            if per_node == 0:
+                continue
+            start = 0
+            n = len(batch)
+            while start < n:
+                room = max(1, (self.budget - size) // per_node)
+                stop = min(n, start + room)
+                part.append(batch.take(slice(start, stop)) if (start, stop) != (0, n) else batch)
+                size += (stop - start) * per_node
+                start = stop
+                if size >= self.budget:
+                    yield part
+                    part, size = [], 0
+        if part:
+            yield part
+
+    def _evaluate(self, batch: _Batch) -> None:
+        """Decide, for every node, whether its basic solution is feasible."""
+        self.stats["nodes"] += len(batch)
+        qt = batch.Q
+        low = qt.min(axis=0)
+        tol = self._tolerance(batch.mag, batch.growth)
+        feasible = low > tol
+        undecided = np.abs(low) <= tol
+        for b in np.flatnonzero(feasible):
+            self.float_solutions.append((int(batch.sets[b]), int(batch.sign[b])))
+        for b in np.flatnonzero(undecided):
+            self._decide_exactly(int(batch.sets[b]))
+
+    def _expand(self, part: list[_Batch]) -> list[_Batch]:
+        """One principal pivot per (node, next index): the next level, grouped by index.
+
+        Pivoting the tableau T on its entry (p, p):
+        ``T' = T - (T[:, p] + e_p) T[p, :] / T[p, p]``, so row p becomes
+        ``-T[p, :] / T[p, p]``, and q~ is updated by the same formula.  Children with
+        the same new last index are written straight into one preallocated array.
+        """
+        k = self.k
+        plans = []  # (batch, c, p, rows-or-None)
+        counts: dict[int, int] = {}
+        direct: list[int] = []
+        for batch in part:
+            r = batch.F.shape[0]
+            if r == 0:
+                continue
+            tol = self._tolerance(batch.mag, batch.growth)
+            cs = np.arange(r)
+            pivots = batch.F[cs, batch.last + 1 + cs, :]  # (r, B)
+            ok = np.abs(pivots) > tol[None, :]
+            for c in range(r):
+                p = batch.last + 1 + c
+                good = ok[c]
+                n_good = int(good.sum())
+                if n_good < len(batch):
+                    direct.extend(int(m) | (1 << p) for m in batch.sets[~good])
+                if n_good:
+                    plans.append((batch, c, p, None if n_good == len(batch) else good))
+                    counts[p] = counts.get(p, 0) + n_good
+        out = {p: _Batch(p, np.empty((k - 1 - p, k, n)), np.empty((k, n)), np.empty(n),
+                         np.empty(n), np.empty(n, np.int8), np.empty(n, np.int64))
+               for p, n in counts.items()}
+        filled = dict.fromkeys(counts, 0)
+        for batch, c, p, rows in plans:
+            src = batch if rows is None else batch.take(rows)
+            F = src.F
+            n = len(src)
+            dst = out[p]
+            at = slice(filled[p], filled[p] + n)
+            filled[p] += n
+            piv = F[c, p]
+            col = F[c].copy()
+            col[p] += 1.0
+            row = F[c + 1:, p] / piv
+            rowq = src.Q[p] / piv
+            block = dst.F[:, :, at]
+            np.multiply(row[:, None, :], col[None, :, :], out=block)
+            np.subtract(F[c + 1:], block, out=block)
+            qnew = dst.Q[:, at]
+            np.multiply(rowq[None, :], col, out=qnew)
+            np.subtract(src.Q, qnew, out=qnew)
+            # Element growth along the path: the size of this update (|col| |row|) and
+            # of the new load.  Every entry is the pivot row or column of some later
+            # step, where it is measured, so the whole tableau need not be scanned.
+            a = np.maximum(col.max(axis=0), -col.min(axis=0))
+            b = np.abs(rowq)
+            if row.shape[0]:
+                b = np.maximum(b, np.maximum(row.max(axis=0), -row.min(axis=0)))
+            mag = np.maximum(src.mag, a * b)
+            dst.mag[at] = mag
+            dst.growth[at] = np.maximum(src.growth, mag / self.mag0)
+            dst.sign[at] = src.sign * np.sign(piv).astype(np.int8)
+            dst.sets[at] = src.sets | np.int64(1 << p)
+        result = [out[p] for p in sorted(out)]
+        if direct:
+            result.extend(self._direct(direct))
+        return result
+
+    # -- bases solved from scratch ----------------------------------------------------
+    def _direct(self, masks: list[int]) -> list[_Batch]:
+        """Tableaux of nodes that cannot be reached by a trustworthy pivot."""
+        k, M, q = self.k, self.M, self.q
+        out: list[_Batch] = []
+        for mask in masks:
+            self.stats["direct_bases"] += 1
+            a = _members(mask, k)
+            last = a[-1]
+            F = list(range(last + 1, k))
+            rhs_cols = np.concatenate([M[:, F], q[:, None]], axis=1)
+            Maa = M[np.ix_(a, a)]
+            cond = np.linalg.cond(Maa) if np.all(np.isfinite(Maa)) else np.inf
+            if np.isfinite(cond) and cond < _COND_EXACT:
+                X = np.linalg.solve(Maa, rhs_cols[a])
+                T = rhs_cols - M[:, a] @ X
+                T[a] = -X
+                sign = int(np.sign(np.linalg.det(Maa)))
+                growth = max(1.0, cond)
+            else:
+                exact = self._exact_tableau(a, F)
+                if exact is None:
+                    self._singular(mask)
+                    out.extend(self._direct([mask | (1 << p) for p in F]) if F else [])
+                    continue
+                T, sign = exact
+                growth = 1.0
+            mag = float(np.max(np.abs(T)))
+            out.append(_Batch(last, T[:, :-1].T[:, :, None].copy(), T[:, -1:].copy(),
+                              np.array([mag]), np.array([growth]),
+                              np.array([sign], np.int8), np.array([mask], np.int64)))
+        return out
+
+    def _exact_tableau(self, a: list[int], F: list[int]):
+        """Exact pivot tableau columns F and q~ for support a, or None if M_aa is singular."""
+        import flint
+
+        em, eq = self.lcp.exact
+        Maa = em.sub(a, a)
+        det = Maa.det()
+        if det == 0:
+            return None
+        k = self.k
+        rhs_full = flint.fmpq_mat(k, len(F) + 1,
+                                  [v for i in range(k) for v in
+                                   ([em.entries[i][j] for j in F] + [eq[i]])])
+        X = Maa.solve(flint.fmpq_mat(len(a), len(F) + 1,
+                                     [rhs_full[i, j] for i in a for j in range(len(F) + 1)]))
+        Mka = em.sub(range(k), a)
+        T = rhs_full - Mka * X
+        for t, i in enumerate(a):
+            for j in range(len(F) + 1):
+                T[i, j] = -X[t, j]
+        Tf = np.array([[float(T[i, j]) for j in range(len(F) + 1)] for i in range(k)])
+        return Tf, (1 if det > 0 else -1)
+
+    # -- exact decisions -------------------------------------------------------------
+    def _decide_exactly(self, mask: int) -> None:
+        from ..exact import complementary_solution
+
+        self.stats["exact_checks"] += 1
+        em, eq = self.lcp.exact
+        a = _members(mask, self.k)
+        res = complementary_solution(em, eq, a)
+        if res is None:
+            self._singular(mask)
+            return
+        z, w = res
+        if all(v >= 0 for v in z) and all(v >= 0 for v in w):
+            self._record_exact(mask, z, w, sign=1 if em.minor(a) > 0 else -1)
+
+    def _record_exact(self, mask: int, z: list, w: list, sign: int) -> None:
+        key = tuple(z)
+        if key not in self.exact_solutions:
+            self.exact_solutions[key] = (mask, sign, w)
+
+    def _singular(self, mask: int) -> None:
+        """M_aa is exactly singular: the solutions with that pattern form a polyhedron."""
+        if mask in self.singular:
+            return
+        self.singular.append(mask)
+        self.stats["singular_bases"] += 1
+        piece = singular_piece(self.lcp, _members(mask, self.k))
+        if piece == "continuum":
+            self.continuum = True
+        elif piece is not None:
+            z, w = piece
+            self._record_exact(mask, z, w, sign=0)
+
+    # -- the answer ------------------------------------------------------------------
+    def result(self) -> BackendResult:
+        from ..exact import complementary_solution
+
+        em, eq = self.lcp.exact
+        found: list[FoundSolution] = []
+        degenerate = bool(self.singular)
+        # Float-decided solutions are strictly complementary, hence distinct from each
+        # other and from the exact ones; they are recomputed exactly for the report, and
+        # the exact verdict wins should the float one have been wrong.
+        for mask, sign in self.float_solutions:
+            res = complementary_solution(em, eq, _members(mask, self.k))
+            if res is None or not (all(v >= 0 for v in res[0]) and all(v >= 0 for v in res[1])):
+                self.stats["float_corrections"] += 1  # pragma: no cover - error model failed
+                continue
+            found.append(_found(res[0], sign, degenerate=False))
+        for z, (_mask, sign, w) in self.exact_solutions.items():
+            deg = any(zi == 0 and wi == 0 for zi, wi in zip(z, w, strict=True))
+            degenerate |= deg
+            found.append(_found(list(z), sign, degenerate=deg))
+        found.sort(key=lambda s: tuple(s.z))
+        if self.stopped:
+            status = Status.LIMIT_REACHED
+        elif self.continuum:
+            status = Status.CONTINUUM
+        else:
+            status = Status.SOLVED if found else Status.NO_SOLUTION
+        info = dict(self.stats)
+        info["singular_sets"] = tuple(tuple(_members(m, self.k)) for m in self.singular)
+        return BackendResult(status=status, solutions=tuple(found), complete=not self.stopped,
+                             degenerate=degenerate or self.continuum, continuum=self.continuum,
+                             info=info)
+
+
+def _found(z_exact: list, sign: int, degenerate: bool) -> FoundSolution:
+    from ..exact import to_fraction
+
+    fz = tuple(to_fraction(v) for v in z_exact)
+    return FoundSolution(z=np.array([float(v) for v in fz]), exact_z=fz, index=sign,
+                         degenerate=degenerate)
+
+
+def singular_piece(lcp: LCP, a: list[int]):
+    """The solutions whose z is supported in ``a`` and whose w vanishes on ``a``.
+
+    That set, ``P_a = {u >= 0 : M_aa u + q_a = 0, M_{~a,a} u + q_{~a} >= 0}``, is a
+    polyhedron; for singular ``M_aa`` it may be empty, one point, or infinite.  Decided
+    with an exact rational simplex (:mod:`ncopt.exact_lp`) by minimising and maximising
+    every coordinate: None (empty), ``(z, w)`` (one point, as fmpq lists) or
+    ``"continuum"``.
+    """
+    import flint
+
+    from ..exact_lp import minimize
+
+    em, eq = lcp.exact
+    k = lcp.k
+    rest = [i for i in range(k) if i not in a]
+    n, ns = len(a), len(rest)
+    zero = flint.fmpq(0)
+    # variables (u, s): M_aa u = -q_a;  M_ra u - s = -q_r;  u, s >= 0
+    A = [[em.entries[i][j] for j in a] + [zero] * ns for i in a]
+    A += [[em.entries[i][j] for j in a] + [flint.fmpq(-1) if t == r else zero for t in range(ns)]
+          for r, i in enumerate(rest)]
+    b = [-eq[i] for i in a] + [-eq[i] for i in rest]
+    first = minimize([zero] * (n + ns), A, b)
+    if first.status == "infeasible":
+        return None
+    point = []
+    for t in range(n):
+        c = [zero] * (n + ns)
+        c[t] = flint.fmpq(1)
+        lo = minimize(c, A, b)
+        c[t] = flint.fmpq(-1)
+        hi = minimize(c, A, b)
+        if hi.status == "unbounded" or lo.value != -hi.value:
+            return "continuum"
+        point.append(lo.value)
+    z = [zero] * k
+    for t, i in enumerate(a):
+        z[i] = point[t]
+    w = []
+    for i in range(k):
+        acc = eq[i]
+        for j in a:
+            acc += em.entries[i][j] * z[j]
+        w.append(acc)
+    return z, w
+
+
+def enumerate_(lcp: LCP, *, time_limit: float | None = None,
+               memory_budget: int = 1 << 22) -> BackendResult:
+    """Every solution of ``w = M z + q``, with a proof that none was missed.
+
+    Parameters
+    ----------
+    lcp : LCP
+        The problem.
+    time_limit : float, optional
+        Seconds; when reached the result has status ``LIMIT_REACHED`` and
+        ``complete=False``.
+    memory_budget : int, optional
+        Largest number of floats held for one tree level before it is split
+        (default 4 Mi floats, 32 MiB).
+
+    Returns
+    -------
+    BackendResult
+        ``complete=True`` unless stopped by the time limit; ``continuum=True`` when
+        some singular principal submatrix carries infinitely many solutions.
+
+    Notes
+    -----
+    Cost O(2^k k r) floating-point work (r the columns left to pivot on), plus exact
+    work for borderline and singular bases only.
+    """
+    e = _Enumerator(lcp, budget=int(memory_budget), time_limit=time_limit)
+    e.run()
+    return e.result()
+
+
+def brute_force_exact(lcp: LCP) -> tuple[set[tuple], bool]:
+    """Reference enumeration in exact arithmetic, basis by basis (for tests; O(2^k k^3)).
+
+    Returns the set of distinct solutions z (tuples of Fraction) and whether a
+    continuum exists.
+    """
+    import itertools
+
+    from ..exact import complementary_solution, to_fraction
+
+    em, eq = lcp.exact
+    sols: set[tuple] = set()
+    continuum = False
+    for size in range(lcp.k + 1):
+        for a in itertools.combinations(range(lcp.k), size):
+            res = complementary_solution(em, eq, list(a))
+            if res is None:
+                piece = singular_piece(lcp, list(a))
+                if piece == "continuum":
+                    continuum = True
+                elif piece is not None:
+                    sols.add(tuple(to_fraction(v) for v in piece[0]))
+                continue
+            z, w = res
+            if all(v >= 0 for v in z) and all(v >= 0 for v in w):
+                sols.add(tuple(to_fraction(v) for v in z))
+    return sols, continuum
+

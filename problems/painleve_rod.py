@@ -1,0 +1,47 @@
+"""Painleve's rod on a rough floor: one unilateral contact with Coulomb friction.
+
+A rod of half-length l, mass m and radius of gyration k makes the angle theta with
+the floor; its lower end, at (x - l cos theta, y - l sin theta), touches the floor
+(gap g = y - l sin theta) and slides.  Gravity g acts downwards; theta turns at
+thetadot.  ``leading=True``: the contact end slides away from the centre of mass
+(the end leads the motion; the paradox-prone direction), ``False``: towards it.
+
+For the uniform rod (k^2 = l^2 / 3) and the leading end the normal acceleration
+coefficient is 1 + 3 cos(theta) (cos(theta) - mu sin(theta)): the paradox needs
+mu > (1 + 3 cos^2 theta) / (3 sin theta cos theta), whose least value 4/3 is reached
+at tan(theta) = 2.
+"""
+
+import math
+
+import casadi as ca
+
+import ncopt
+
+
+def scene(leading=True):
+    if not isinstance(leading, bool):
+        raise ncopt.SceneError(f"leading must be True or False, got {leading!r}")
+    P = ncopt.Parameters(
+        {"l": 1.0, "k": 1.0 / math.sqrt(3.0), "theta": 0.8, "mu": 0.5, "thetadot": 0.0,
+         "g": 9.81, "m": 1.0},
+        positive=("l", "k", "m"), nonnegative=("mu", "g"),
+        loads=("g",),
+        descriptions={"l": "half-length", "k": "radius of gyration",
+                      "theta": "angle with the floor", "mu": "friction coefficient",
+                      "thetadot": "angular velocity", "g": "gravity", "m": "mass"})
+    l, k, theta, thetadot, m = P["l"], P["k"], P["theta"], P["thetadot"], P["m"]
+    x, y, th = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("angle")
+    xd, yd, thd = ca.SX.sym("xdot"), ca.SX.sym("ydot"), ca.SX.sym("angledot")
+    q, qd = ca.vertcat(x, y, th), ca.vertcat(xd, yd, thd)
+    T = 0.5 * m * (xd**2 + yd**2) + 0.5 * m * k**2 * thd**2
+    floor = ncopt.Contact("floor", gap=y - l * ca.sin(th), kind="unilateral", mu=P["mu"],
+                          tangent=x - l * ca.cos(th))
+    # The end sits at -l cos(theta) from the centre: sliding to -x moves it away.
+    slip = -1.0 if leading else 1.0
+    state = {"q": [0, l * ca.sin(theta), theta],
+             "qdot": [slip - l * ca.sin(theta) * thetadot, l * ca.cos(theta) * thetadot, thetadot]}
+    return ncopt.Scene.from_mechanics(
+        name="painleve_rod", parameters=P, coordinates=q, velocities=qd, kinetic_energy=T,
+        forces=ca.vertcat(0, -m * P["g"], 0), contacts=[floor], state=state,
+        options={"leading": leading}, description=__doc__.splitlines()[0])

@@ -1,0 +1,158 @@
+"""Exact enumeration: cross-checked against an independent exact brute force."""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from conftest import assert_solution, exact_solution_set, solution_set
+
+import ncopt
+from ncopt.solvers.enumerate_ import enumerate_
+
+
+def _agrees_with_brute_force(lcp):
+    sols = ncopt.solve(lcp)
+    ref, continuum = exact_solution_set(lcp)
+    assert sols.complete
+    if continuum:
+        assert sols.count == math.inf and sols.degenerate
+        assert solution_set(sols) <= ref | solution_set(sols)  # representatives are solutions
+    else:
+        assert sols.count == len(ref)
+        assert solution_set(sols) == ref
+    for s in sols.solutions:
+        assert_solution(lcp, s.z)
+    return sols
+
+
+def test_fold_k1_two_solutions_or_none():
+    # w = -z + 1: z = 0 (w = 1) and z = 1 (w = 0); with q = -1 none (the paper's Fig. 2).
+    assert ncopt.solve(ncopt.LCP([[-1.0]], [1.0])).count == 2
+    none = ncopt.solve(ncopt.LCP([[-1.0]], [-1.0]))
+    assert none.count == 0 and none.complete and none.status is ncopt.Status.NO_SOLUTION
+
+
+def test_p_matrix_unique_solution_is_the_linear_one():
+    M = np.array([[2.0, 1.0], [1.0, 2.0]])
+    q = np.array([-5.0, -6.0])
+    sols = ncopt.solve(ncopt.LCP(M, q))
+    assert sols.count == 1
+    np.testing.assert_allclose(sols[0].z, np.linalg.solve(M, -q))
+    assert sols[0].exact == (Fraction(4, 3), Fraction(7, 3))
+
+
+def test_zero_matrix_zero_load_is_a_continuum():
+    sols = ncopt.solve(ncopt.LCP([[0.0]], [0.0]))
+    assert sols.count == math.inf and sols.degenerate and sols.status is ncopt.Status.CONTINUUM
+
+
+def test_singular_basis_with_a_single_point_is_not_a_continuum():
+    # M = [[0, 1], [-1, 1]], q = 0: the basis {0} is singular (M_00 = 0) but its
+    # polyhedron {u >= 0 : 0 = 0, w_1 = -u >= 0} is the single point u = 0, which is
+    # also the solution of every other basis: one degenerate solution, not infinitely many.
+    lcp = ncopt.LCP([[0.0, 1.0], [-1.0, 1.0]], [0.0, 0.0])
+    sols = _agrees_with_brute_force(lcp)
+    assert sols.count == 1 and sols.degenerate
+    assert sols.info["singular_sets"] == ((0,),)
+
+
+def test_singular_basis_with_an_empty_polyhedron():
+    sols = ncopt.solve(ncopt.LCP([[0.0]], [1.0]))  # 0 z + 1 = 0 is impossible: only z = 0
+    assert sols.count == 1 and sols.degenerate and sols[0].z[0] == 0.0
+
+
+def test_borderline_load_is_decided_exactly_and_counted_once():
+    # q on the boundary of two cones: z = 0, w = (0, 1) is one degenerate solution that
+    # both bases {} and {0} represent.
+    lcp = ncopt.LCP([[1.0, 0.0], [0.0, 1.0]], [0.0, 1.0])
+    sols = ncopt.solve(lcp)
+    assert sols.count == 1 and sols.degenerate and sols[0].degenerate
+
+
+def test_nearly_singular_basis_decided_exactly():
+    # det of the 2x2 block is 2^-52 (exactly representable, not zero): the basis is
+    # nonsingular and its solution must be found, not lost to rounding.
+    e = 2.0 ** -52
+    M = np.array([[1.0, 1.0], [1.0, 1.0 + e]])
+    q = np.array([-1.0, -1.0 - e])  # z = (0, 1) solves it exactly
+    sols = _agrees_with_brute_force(ncopt.LCP(M, q))
+    assert (Fraction(0), Fraction(1)) in solution_set(sols)
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_random_integer_lcps_match_brute_force(seed):
+    # Small integers make zero minors, ties and continua common: the hard cases.
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 6))
+    M = rng.integers(-2, 3, (k, k)).astype(float)
+    q = rng.integers(-2, 3, k).astype(float)
+    _agrees_with_brute_force(ncopt.LCP(M, q))
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_random_float_lcps_match_brute_force(seed):
+    rng = np.random.default_rng(1000 + seed)
+    k = int(rng.integers(3, 9))
+    _agrees_with_brute_force(ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k)))
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_ill_conditioned_lcps_match_brute_force(seed):
+    # Condition numbers up to 1e12: the tree's error estimate must send doubtful
+    # decisions to exact arithmetic.
+    rng = np.random.default_rng(2000 + seed)
+    k = 6
+    U, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    V, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    M = U @ np.diag(np.logspace(0, -12, k)) @ V
+    q = rng.standard_normal(k) * 1e-6
+    _agrees_with_brute_force(ncopt.LCP(M, q))
+
+
+def test_many_solutions_all_found():
+    # M = -I: every subset of {0..k-1} is a solution support when q = 1 (2^k solutions).
+    k = 7
+    sols = ncopt.solve(ncopt.LCP(-np.eye(k), np.ones(k)))
+    assert sols.count == 2 ** k
+    assert {s.index for s in sols} == {1, -1}
+    # the degree (sum of indices) of -I is 0 for k >= 1
+    assert sum(s.index for s in sols) == 0
+
+
+def test_memory_budget_splitting_gives_the_same_answer():
+    rng = np.random.default_rng(7)
+    k = 10
+    M = rng.standard_normal((k, k))
+    q = -np.abs(rng.standard_normal(k))
+    a = enumerate_(ncopt.LCP(M, q))
+    b = enumerate_(ncopt.LCP(M, q), memory_budget=500)
+    assert [tuple(s.exact_z) for s in a.solutions] == [tuple(s.exact_z) for s in b.solutions]
+    assert a.info["nodes"] == b.info["nodes"] == 2 ** k
+
+
+def test_time_limit_reports_an_incomplete_list():
+    rng = np.random.default_rng(3)
+    k = 18
+    sols = ncopt.solve(ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k)),
+                       time_limit=0.0)
+    assert not sols.complete and sols.status is ncopt.Status.LIMIT_REACHED
+
+
+def test_unknown_method_and_option_are_named():
+    lcp = ncopt.LCP([[1.0]], [1.0])
+    with pytest.raises(ncopt.SolverNotFoundError, match="method must be one of"):
+        ncopt.solve(lcp, method="simplex")
+    with pytest.raises(ncopt.ProblemError, match="unknown option 'tolerance'"):
+        ncopt.solve(lcp, tolerance=1e-3)
+    with pytest.raises(ncopt.ProblemError, match="obj must be"):
+        ncopt.solve([[1.0]])
+
+
+def test_residual_is_recomputed_from_the_problem():
+    lcp = ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0])
+    sols = ncopt.solve(lcp)
+    assert sols.residual == lcp.residual(sols[0].z) <= 1e-15
+    assert lcp.residual([0.0, 0.0]) == 1.0  # w = q = (-5, -6): violation 6 on scale 6

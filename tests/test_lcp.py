@@ -1,0 +1,98 @@
+"""LCP and DefiningMapping: frozen, validated data; the (2.3) -> (3.2) reduction."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import assert_solution
+
+import ncopt
+
+
+@pytest.mark.parametrize("M, q, message", [
+    ([[1.0, np.nan], [0.0, 1.0]], [1.0, 1.0], r"M has a NaN entry at index \(0, 1\)"),
+    ([[1.0, 0.0], [0.0, np.inf]], [1.0, 1.0], r"M has an infinite entry"),
+    ([[1.0, 0.0], [0.0, 1.0]], [1.0, -np.inf], r"q has an infinite entry at index 1"),
+    ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], [1.0, 1.0], r"M must be square"),
+    ([1.0, 2.0], [1.0], r"M must be a 2-D matrix"),
+    ([[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0, 1.0], r"q must have 2 entries"),
+    ([["a", "b"], ["c", "d"]], [1.0, 1.0], r"M must be an array of real numbers"),
+    (np.zeros((0, 0)), [], r"M must have at least one row"),
+    ([[1 + 1j]], [1.0], r"M must be real"),
+])
+def test_invalid_lcp_data_names_the_argument(M, q, message):
+    with pytest.raises(ncopt.ProblemError, match=message):
+        ncopt.LCP(M, q)
+
+
+def test_lcp_is_frozen_and_copies_its_input():
+    M = np.array([[1.0, 2.0], [3.0, 4.0]])
+    lcp = ncopt.LCP(M, [1.0, 1.0])
+    M[0, 0] = 99.0
+    assert lcp.M[0, 0] == 1.0
+    with pytest.raises(ValueError):
+        lcp.M[0, 0] = 5.0
+    with pytest.raises(AttributeError):
+        lcp.q = np.zeros(2)
+
+
+def test_defining_mapping_validation_names_the_argument():
+    with pytest.raises(ncopt.ProblemError, match="A2 must have the shape of A1"):
+        ncopt.DefiningMapping(np.eye(2), np.eye(3), [0, 0])
+    with pytest.raises(ncopt.ProblemError, match="B must have 2 entries"):
+        ncopt.DefiningMapping(np.eye(2), np.eye(2), [0, 0, 0])
+    with pytest.raises(ncopt.ProblemError, match="A1 has a NaN"):
+        ncopt.DefiningMapping([[np.nan]], [[1.0]], [0])
+
+
+def test_mapping_to_lcp_is_A1_inverse_times_A2():
+    rng = np.random.default_rng(1)
+    A1, A2, B = rng.standard_normal((3, 3)), rng.standard_normal((3, 3)), rng.standard_normal(3)
+    lcp = ncopt.DefiningMapping(A1, A2, B).lcp()
+    np.testing.assert_allclose(A1 @ lcp.M, A2, atol=1e-12)
+    np.testing.assert_allclose(A1 @ lcp.q, B, atol=1e-12)
+
+
+def test_mapping_solutions_satisfy_the_mapping():
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        A1, A2, B = rng.standard_normal((3, 3)), rng.standard_normal((3, 3)), rng.standard_normal(3)
+        dm = ncopt.DefiningMapping(A1, A2, B)
+        sols = ncopt.solve(dm)
+        direct = ncopt.solve(dm.lcp())
+        assert sols.count == direct.count
+        for s in sols:
+            np.testing.assert_allclose(A1 @ s.x - A2 @ s.y, B, atol=1e-10)
+            assert min(s.x.min(), s.y.min()) >= 0 and abs(s.x @ s.y) <= 1e-10
+            assert s.residual <= 1e-12
+
+
+def test_singular_A1_is_an_error_for_lcp_but_solved_by_pivoting():
+    # A1 singular: no (3.2) form, yet x - y = 1, x + y = t has the solutions of a
+    # pivoted basis.  A1 = [[1, 0], [0, 0]], A2 = -I: x1 + y1 = B1, y2 = B2.
+    A1 = np.array([[1.0, 0.0], [0.0, 0.0]])
+    A2 = -np.eye(2)
+    dm = ncopt.DefiningMapping(A1, A2, [1.0, 2.0])
+    with pytest.raises(ncopt.ProblemError, match="A1 is singular"):
+        dm.lcp()
+    sols = ncopt.solve(dm)
+    # y2 = 2 (so x2 = 0), and x1 + y1 = 1 with x1 y1 = 0: (1, 0) or (0, 1)
+    assert sols.count == 2
+    got = sorted((tuple(s.x), tuple(s.y)) for s in sols)
+    assert got == [((0.0, 0.0), (1.0, 2.0)), ((1.0, 0.0), (0.0, 2.0))]
+
+
+def test_every_basis_singular_is_reported():
+    dm = ncopt.DefiningMapping(np.zeros((1, 1)), np.zeros((1, 1)), [1.0])
+    with pytest.raises(ncopt.ProblemError, match="every complementary basis"):
+        ncopt.solve(dm)
+
+
+def test_lcp_residual_and_is_solution():
+    lcp = ncopt.LCP([[-1.0]], [1.0])
+    assert lcp.is_solution([1.0]) and lcp.is_solution([0.0])
+    assert not lcp.is_solution([0.5])  # z = w = 0.5: not complementary
+    assert math.isclose(lcp.residual([0.5]), 0.5)
+    assert_solution(lcp, [1.0])
