@@ -212,6 +212,7 @@ class Scene:
     coordinate_names: tuple[str, ...] | None
     _function: object = field(repr=False)
     _contact_space_function: object = field(repr=False)
+    _load_function: object = field(default=None, repr=False)
     options: dict = field(default_factory=dict)
     description: str = ""
 
@@ -323,8 +324,9 @@ class Scene:
         coord_names = tuple(q[i].name() for i in range(n))
         return cls(name=name, parameter_set=parameters, contact_names=names,
                    kinds=tuple(c.kind for c in contacts), coordinate_names=coord_names,
-                   _function=fn, _contact_space_function=cs_fn, options=dict(options or {}),
-                   description=description)
+                   _function=fn, _contact_space_function=cs_fn,
+                   _load_function=_load_function(name, parameters, cvec),
+                   options=dict(options or {}), description=description)
 
     @classmethod
     def from_contact_space(cls, *, name: str, parameters: Parameters, G, H, c,
@@ -355,6 +357,7 @@ class Scene:
         fn = ca.Function(f"{name}_contact_space", [parameters.vector()], mats)
         return cls(name=name, parameter_set=parameters, contact_names=names, kinds=tuple(kinds),
                    coordinate_names=None, _function=None, _contact_space_function=fn,
+                   _load_function=_load_function(name, parameters, mats[2]),
                    options=dict(options or {}), description=description)
 
     # -- evaluation -------------------------------------------------------------------
@@ -374,11 +377,15 @@ class Scene:
         """
         full = self.parameter_set.validate(params)
         pv = np.array([full[n] for n in self.parameter_set.names], dtype=float)
+        loads = {}
+        if self._load_function is not None:
+            dc = np.array(self._load_function(pv), dtype=float)
+            loads = {n: dc[:, i].copy() for i, n in enumerate(self.parameter_set.loads)}
         if self._function is None:
             G, H, c = (np.array(m, dtype=float) for m in self._contact_space_function(pv))
             return ContactProblem.from_matrices(
                 G, H, c.reshape(-1), self.kinds, contact_names=self.contact_names,
-                scene=self.name, parameters=full)
+                scene=self.name, parameters=full, load_directions=loads)
         out = [np.array(m, dtype=float) for m in self._function(pv)]
         C, h, Q, J, Jd_qd, Tt, v, g, gdot, mu, q_at, qd_at = out
         return ContactProblem.from_mechanics_values(
@@ -386,11 +393,25 @@ class Scene:
             kinds=self.kinds, coordinate_names=self.coordinate_names, C=C, h=h.reshape(-1),
             Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt, slip=v.reshape(-1),
             gap=g.reshape(-1), gap_rate=gdot.reshape(-1), mu=mu.reshape(-1),
-            q=q_at.reshape(-1), qdot=qd_at.reshape(-1))
+            q=q_at.reshape(-1), qdot=qd_at.reshape(-1), load_directions=loads)
 
     def contact_space_function(self):
         """The CasADi Function ``p -> (G, H, c)`` (for batched evaluation with ``.map``)."""
         return self._contact_space_function
+
+
+def _load_function(name: str, parameters: Parameters, cvec):
+    """p -> dc/d(loads): the load parameters must enter c affinely (forces, moments)."""
+    import casadi as ca
+
+    if not parameters.loads:
+        return None
+    loads = ca.vertcat(*[parameters[n] for n in parameters.loads])
+    dc = ca.jacobian(cvec, loads)
+    if ca.depends_on(dc, loads):
+        raise SceneError(f"the load parameters {', '.join(parameters.loads)} must enter the "
+                         "contact-space term c affinely (as applied forces do)")
+    return ca.Function(f"{name}_load_directions", [parameters.vector()], [dc])
 
 
 def _state_column(state: Mapping, key: str, n: int, parameters: Parameters):
@@ -428,6 +449,8 @@ class ContactProblem:
     mechanics : dict or None
         ``C, h, Q, J, Jdot_qdot, T, D, q, qdot`` at the instant (None for contact-space
         scenes).
+    load_directions : dict of str to ndarray
+        ``dc / d(load parameter)`` for the scene's load parameters (c is affine in them).
     """
 
     G: np.ndarray
@@ -439,6 +462,7 @@ class ContactProblem:
     parameters: Mapping[str, float] = field(default_factory=dict)
     coordinate_names: tuple[str, ...] | None = None
     mechanics: Mapping[str, np.ndarray] | None = field(default=None, repr=False)
+    load_directions: Mapping[str, np.ndarray] = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
         G = iv.square_matrix("G", self.G)
@@ -451,8 +475,11 @@ class ContactProblem:
         names = tuple(self.contact_names)
         if len(names) != k:
             raise ProblemError(f"contact_names must have {k} entries, got {len(names)}")
+        loads = types.MappingProxyType({
+            str(n): iv.real_vector(f"load direction {n!r}", d, k)
+            for n, d in dict(self.load_directions).items()})
         for attr, val in (("G", G), ("H", H), ("c", c), ("kinds", kinds),
-                          ("contact_names", names),
+                          ("contact_names", names), ("load_directions", loads),
                           ("parameters", types.MappingProxyType(dict(self.parameters)))):
             object.__setattr__(self, attr, val)
         _check_redundancy(G, names, self.mechanics)
@@ -473,18 +500,19 @@ class ContactProblem:
     # -- construction -----------------------------------------------------------------
     @classmethod
     def from_matrices(cls, G, H, c, kinds, *, contact_names=None, scene: str = "",
-                      parameters: Mapping | None = None) -> ContactProblem:
+                      parameters: Mapping | None = None,
+                      load_directions: Mapping | None = None) -> ContactProblem:
         """A problem given in contact space (no generalized coordinates)."""
         kinds = (kinds,) * np.shape(G)[0] if isinstance(kinds, str) else tuple(kinds)
         names = tuple(contact_names) if contact_names is not None else tuple(
             f"contact{j + 1}" for j in range(len(kinds)))
         return cls(G=G, H=H, c=c, kinds=kinds, contact_names=names, scene=scene,
-                   parameters=parameters or {})
+                   parameters=parameters or {}, load_directions=load_directions or {})
 
     @classmethod
     def from_mechanics_values(cls, *, scene, parameters, contact_names, kinds,
                               coordinate_names, C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate,
-                              mu, q, qdot) -> ContactProblem:
+                              mu, q, qdot, load_directions=None) -> ContactProblem:
         """Reduce Lagrange's equations at one instant to contact space (see module doc)."""
         n = len(coordinate_names)
         C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
@@ -529,7 +557,7 @@ class ContactProblem:
                 ("D", D), ("q", q), ("qdot", qdot), ("slip", slip), ("mu", mu))})
         return cls(G=G, H=H, c=c, kinds=tuple(kinds), contact_names=tuple(contact_names),
                    scene=scene, parameters=parameters, coordinate_names=tuple(coordinate_names),
-                   mechanics=mech)
+                   mechanics=mech, load_directions=load_directions or {})
 
     # -- the defining mapping ---------------------------------------------------------
     @functools.cached_property
@@ -575,6 +603,33 @@ class ContactProblem:
     def lcp(self):
         """The LCP ``x = A* y + B*`` of the paper's (3.2)."""
         return self.mapping().lcp()
+
+    def reduced_load(self, c) -> np.ndarray:
+        """The mapping's right-hand side B for a contact-space term ``c`` (linear in c)."""
+        c = iv.real_vector("c", c, self.k)
+        E, R = list(self.eliminated), list(self.pair_contacts)
+        if not E:
+            return c[R]
+        return c[R] - self.G[np.ix_(R, E)] @ np.linalg.solve(self.G[np.ix_(E, E)], c[E])
+
+    def load_family(self, vary: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+        """The LCP loads ``q(t) = q0 + D t`` of (3.2) as the load parameters ``vary`` change.
+
+        Returns ``(q0, D)`` with ``q0 = self.lcp().q`` and one column of D per name in
+        ``vary`` (``dB*/dt = A1^-1 dB/dt``); the other parameters stay at this problem's
+        values.
+        """
+        vary = (vary,) if isinstance(vary, str) else tuple(vary)
+        for name in vary:
+            if name not in self.load_directions:
+                known = ", ".join(self.load_directions) or "none"
+                raise ProblemError(f"vary names {name!r}, which is not a load parameter of "
+                                   f"this problem (load parameters: {known})")
+        lcp = self.lcp()
+        A1 = self.mapping().A1
+        D = np.column_stack([np.linalg.solve(A1, self.reduced_load(self.load_directions[n]))
+                             for n in vary]) if vary else np.zeros((lcp.k, 0))
+        return lcp.q, D
 
     # -- back to physics --------------------------------------------------------------
     def physical(self, x, y) -> dict:

@@ -311,3 +311,16 @@ def test_scene_parameters_are_the_defaults():
     assert set(scene.parameters) == {"l", "k", "phi", "mu1", "mu2", "X", "Y", "M"}
     prob = scene.problem(mu1=0.7)
     assert prob.parameters["mu1"] == 0.7 and prob.parameters["l"] == scene.parameters["l"]
+
+
+def test_load_family_is_the_derivative_of_the_lcp_load():
+    scene = ncopt.load_scene(KLEIN, contacts=("unilateral", "bilateral"))
+    base = dict(phi=0.7, mu1=0.4, mu2=0.3, Y=-0.5, M=0.2)
+    prob = scene.problem(**base)
+    q0, D = prob.load_family(("Y", "M"))
+    np.testing.assert_allclose(q0, prob.lcp().q)
+    for j, name in enumerate(("Y", "M")):
+        moved = scene.problem(**{**base, name: base[name] + 1.0}).lcp().q
+        np.testing.assert_allclose(D[:, j], moved - q0, atol=1e-12)
+    with pytest.raises(ncopt.ProblemError, match="'mu1', which is not a load parameter"):
+        prob.load_family(("mu1",))
