@@ -32,6 +32,7 @@ matrices -- is validated and never executed.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import importlib.util
 import inspect
@@ -215,6 +216,9 @@ class Scene:
     _load_function: object = field(default=None, repr=False)
     options: dict = field(default_factory=dict)
     description: str = ""
+    #: ``(path, options)`` when loaded by :func:`load_scene`, so that worker processes
+    #: can load the same scene again (CasADi symbols do not pickle).
+    source: tuple | None = None
 
     @property
     def parameters(self) -> dict[str, float]:
@@ -750,5 +754,5 @@ def load_scene(path, **options) -> Scene:
     if not isinstance(scene, Scene):
         raise SceneError(f"scene() in {str(path)!r} must return an ncopt.Scene, "
                          f"got {type(scene).__name__}")
-    return scene
+    return dataclasses.replace(scene, source=(str(p.resolve()), dict(options)))
 

@@ -1,0 +1,625 @@
+"""Parameter studies: certify, classify or solve a scene over a grid of parameters.
+
+``sweep(scene, grid={"mu1": ..., "mu2": ...}, what="classify")`` returns an
+:class:`xarray.Dataset` with one dimension per grid parameter.  The work is split into
+chunks of grid points (flattened in C order); each chunk is evaluated in one go:
+
+1. the scene's contact-space matrices G, H, c at every point of the chunk, from one
+   batched CasADi call (``Function.map``).  Parameters that enter G, H, c affinely
+   (friction coefficients enter H linearly, loads enter c linearly) are not even
+   mapped: the value and the Jacobian are evaluated once per combination of the other
+   parameters and the grid is filled in with numpy;
+2. the defining mapping (2.3) and A* = A1^-1 A2, B* = A1^-1 B, batched in numpy;
+3. the decision (principal minors, singularity case, solution count) in floating
+   point with a relative margin; a point whose decision lies within the margin, whose
+   A1 is nearly singular or whose structure differs (a friction coefficient exactly 0
+   on a bilateral contact) is recomputed exactly by the per-point API
+   (``ncopt.certify``, ``ncopt.classify``, ``ncopt.solve`` on ``scene.problem(...)``).
+
+So every value in the dataset is what the per-point API returns for that point.
+
+Finished chunks can be written to a checkpoint directory, atomically; a killed sweep
+resumes without recomputing them and returns an identical dataset.  Chunks can run on
+any :class:`concurrent.futures.Executor`, including Dask's
+(``dask.distributed.Client(...).get_executor()``): workers load the scene again from its
+file (scenes are trusted code; CasADi symbols do not pickle).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import functools
+import hashlib
+import itertools
+import json
+import math
+import os
+import tempfile
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import _validate as iv
+from .errors import NcoptError, ProblemError, SceneError
+
+__all__ = ["sweep", "WHAT"]
+
+WHAT = ("certify", "classify", "solve")
+#: Decisions closer to zero than this (relative to their Hadamard scale) are redone exactly.
+_MARGIN = 1e-8
+#: A1 whose Hadamard ratio |det| / prod(column norms) is below this is treated per point.
+_A1_RATIO = 1e-4
+_BATCH_SOLVE_MAX_K = 4  # batched enumeration of 2^k bases for what="solve"
+_BATCH_MINORS_MAX_K = 8
+
+
+# -- the specification ------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Spec:
+    scene_name: str
+    source: tuple | None
+    names: tuple[str, ...]
+    values: tuple[tuple[float, ...], ...]
+    fixed: tuple[tuple[str, float], ...]
+    what: str
+    chunk_size: int
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(len(v) for v in self.values)
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.shape)
+
+    @property
+    def chunks(self) -> int:
+        return -(-self.size // self.chunk_size)
+
+    def key(self) -> str:
+        """Identity of the sweep: what must match for a checkpoint to be reused."""
+        from . import __version__
+
+        doc = {"version": __version__, "scene": self.scene_name,
+               "options": None if self.source is None else _canonical(self.source[1]),
+               "names": self.names, "values": [[float(v).hex() for v in vs] for vs in self.values],
+               "fixed": [[n, float(v).hex()] for n, v in self.fixed], "what": self.what,
+               "chunk_size": self.chunk_size}
+        return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()
+
+    def describe(self) -> str:
+        return (f"scene {self.scene_name}, what={self.what}, grid "
+                + ", ".join(f"{n}[{len(v)}]" for n, v in zip(self.names, self.values, strict=True)))
+
+    def points(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Parameter values at flat grid indices [start, stop), C order."""
+        idx = np.unravel_index(np.arange(start, stop), self.shape)
+        return {n: np.asarray(v, dtype=float)[i]
+                for n, v, i in zip(self.names, self.values, idx, strict=True)}
+
+
+def _canonical(x):
+    if isinstance(x, Mapping):
+        return {str(k): _canonical(v) for k, v in sorted(x.items())}
+    if isinstance(x, list | tuple):
+        return [_canonical(v) for v in x]
+    if isinstance(x, float):
+        return float(x).hex()
+    return x
+
+
+# -- batched contact space -------------------------------------------------------------
+class _ContactSpace:
+    """G, H, c at many parameter points: CasADi ``map`` plus the affine shortcut."""
+
+    def __init__(self, scene, grid_names: tuple[str, ...]):
+        import casadi as ca
+
+        self.scene = scene
+        self.k = scene.k
+        names = scene.parameter_set.names
+        p = ca.SX.sym("p", len(names))
+        G, H, c = scene.contact_space_function()(p)
+        out = ca.vertcat(ca.vec(G), ca.vec(H), ca.vec(c))
+        grid_idx = [names.index(n) for n in grid_names]
+        affine = [i for i in grid_idx if not ca.depends_on(ca.jacobian(out, p[i]), p[i])]
+        if affine:
+            pa = ca.vertcat(*[p[i] for i in affine])
+            if ca.depends_on(ca.jacobian(out, pa), pa):
+                affine = []
+        self.affine = affine
+        self.other = [i for i in grid_idx if i not in affine]
+        pa = ca.vertcat(*[p[i] for i in affine]) if affine else ca.SX(0, 1)
+        self.fn = ca.Function("contact_space_affine", [p], [out, ca.jacobian(out, pa)])
+        self.n_out = out.numel()
+
+    def evaluate(self, P: np.ndarray):
+        """``P``: (n_params, N) parameter vectors -> G (N,k,k), H (N,k,k), c (N,k)."""
+        k, N = self.k, P.shape[1]
+        base = P.copy()
+        base[self.affine] = 0.0
+        if self.other:
+            uniq, inverse = np.unique(base[self.other].T, axis=0, return_inverse=True)
+            inverse = inverse.reshape(-1)
+            first = np.zeros(len(uniq), dtype=int)
+            first[inverse[::-1]] = np.arange(N)[::-1]
+            at = base[:, first]
+        else:
+            inverse = np.zeros(N, dtype=int)
+            at = base[:, :1]
+        m = at.shape[1]
+        fn = self.fn.map(m) if m > 1 else self.fn
+        out0, jac = fn(at)
+        out0 = np.array(out0, dtype=float).reshape(self.n_out, m)
+        na = len(self.affine)
+        out = out0[:, inverse]
+        if na:
+            # map() concatenates the (n_out x na) Jacobians horizontally
+            jac = np.array(jac, dtype=float).reshape(self.n_out, m, na)
+            out = out + np.einsum("lpa,ap->lp", jac[:, inverse, :], P[self.affine])
+        kk = k * k
+        # CasADi's vec() stacks columns: entry m of vec(G) is G[m % k, m // k].
+        G = out[:kk].reshape(k, k, N).transpose(2, 1, 0)
+        H = out[kk:2 * kk].reshape(k, k, N).transpose(2, 1, 0)
+        c = out[2 * kk:].T
+        return G, H, c
+
+
+# -- batched mapping and decisions -----------------------------------------------------
+def _hadamard_ratio(A: np.ndarray) -> np.ndarray:
+    """|det A| / prod of column norms (1 for orthogonal columns, 0 for singular)."""
+    norms = np.linalg.norm(A, axis=1).prod(axis=-1)
+    det = np.abs(np.linalg.det(A))
+    return np.divide(det, norms, out=np.zeros_like(det), where=norms > 0)
+
+
+def _batched_lcps(kinds, G, H, c):
+    """(2.3) -> (3.2) for every point, grouped by which contacts are eliminated.
+
+    A bilateral contact whose friction column vanishes is eliminated (a Schur
+    complement), as :class:`~ncopt.ContactProblem` does.  Yields
+    ``(points, M, q, doubtful)`` per group; M has shape (n, k', k') with k' the number of
+    complementary pairs (possibly 0).
+    """
+    bil = np.array([kd == "bilateral" for kd in kinds])
+    eliminated = (np.abs(H).max(axis=1) == 0) & bil[None, :]
+    patterns, inverse = np.unique(eliminated, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    for g, pattern in enumerate(patterns):
+        pts = np.flatnonzero(inverse == g)
+        E, R = np.flatnonzero(pattern), np.flatnonzero(~pattern)
+        Gg, Hg, cg = G[pts], H[pts], c[pts]
+        doubtful = np.zeros(len(pts), dtype=bool)
+        if len(E):
+            GEE = Gg[:, E][:, :, E]
+            doubtful |= _hadamard_ratio(GEE) <= _A1_RATIO
+            GEE = np.where(doubtful[:, None, None], np.eye(len(E)), GEE)
+            GRE = Gg[:, R][:, :, E]
+            rhs = np.concatenate([Gg[:, E][:, :, R], Hg[:, E][:, :, R], cg[:, E][:, :, None]],
+                                 axis=2)
+            S = np.linalg.solve(GEE, rhs)
+            nR = len(R)
+            Gr = Gg[:, R][:, :, R] - GRE @ S[:, :, :nR]
+            Hr = Hg[:, R][:, :, R] - GRE @ S[:, :, nR:2 * nR]
+            cr = cg[:, R] - (GRE @ S[:, :, 2 * nR:])[:, :, 0]
+        else:
+            Gr, Hr, cr = Gg, Hg, cg
+        kr = len(R)
+        if kr == 0:
+            yield pts, np.zeros((len(pts), 0, 0)), np.zeros((len(pts), 0)), doubtful
+            continue
+        bil_r = bil[R]
+        GH = Gr + Hr
+        eye = np.broadcast_to(np.eye(kr), GH.shape)
+        A1 = np.where(bil_r[None, None, :], -GH, eye)
+        A2 = np.where(bil_r[None, None, :], Hr - Gr, GH)
+        doubtful |= _hadamard_ratio(A1) <= _A1_RATIO
+        A1s = np.where(doubtful[:, None, None], np.eye(kr), A1)
+        M = np.linalg.solve(A1s, A2)
+        q = np.linalg.solve(A1s, cr[:, :, None])[:, :, 0]
+        yield pts, M, q, doubtful
+
+
+def _subsets(k: int):
+    return [a for s in range(1, k + 1) for a in itertools.combinations(range(k), s)]
+
+
+def _minor_signs(M: np.ndarray):
+    """Signs of every principal minor, batched; 0 where within the margin (doubtful)."""
+    out = {}
+    for a in _subsets(M.shape[1]):
+        sub = M[:, list(a)][:, :, list(a)]
+        det = np.linalg.det(sub)
+        scale = np.linalg.norm(sub, axis=2).prod(axis=1)
+        sign = np.sign(det).astype(np.int8)
+        sign[np.abs(det) <= _MARGIN * np.maximum(scale, 1e-300)] = 0
+        out[a] = sign
+    return out
+
+
+def _decide(what: str, M: np.ndarray, q: np.ndarray):
+    """Batched decision for one structure group; k' = 0 (no pairs) is always regular."""
+    n, k = q.shape
+    if k == 0:
+        return ({"is_p": np.ones(n)} if what == "certify" else
+                {"kind": np.full(n, "regular"), "case": np.full(n, "")} if what == "classify"
+                else {"count": np.ones(n), "complete": np.ones(n, dtype=bool)}), \
+            np.zeros(n, dtype=bool)
+    if what == "certify":
+        if k > _BATCH_MINORS_MAX_K:
+            return {"is_p": np.zeros(n)}, np.ones(n, dtype=bool)
+        return _decide_certify(M)
+    if what == "classify":
+        return _decide_classify(M)
+    return _decide_solve(M, q)
+
+
+def _decide_certify(M):
+    signs = _minor_signs(M)
+    stack = np.stack(list(signs.values()))
+    doubtful = (stack == 0).any(axis=0) & ~(stack < 0).any(axis=0)
+    is_p = np.where((stack > 0).all(axis=0), 1.0, 0.0)
+    return {"is_p": is_p}, doubtful
+
+
+def _decide_classify(M):
+    k = M.shape[1]
+    n = M.shape[0]
+    kind = np.full(n, "", dtype="<U11")
+    case = np.full(n, "", dtype="<U1")
+    if k == 1:
+        a = M[:, 0, 0]
+        kind[:] = np.where(a > 0, "regular", "fold")  # the paper's k = 1: A1 A2 < 0 folds
+        return {"kind": kind, "case": case}, np.abs(a) <= _MARGIN
+    if k == 2:
+        from .singularity import classify_k2_batch
+
+        kind, case, doubtful = classify_k2_batch(M, margin=_MARGIN)
+        return {"kind": kind, "case": case}, doubtful
+    return {"kind": kind, "case": case}, np.ones(n, dtype=bool)
+
+
+def _decide_solve(M, q):
+    """Count the feasible complementary bases of small LCPs, batched."""
+    n, k = q.shape
+    count = np.zeros(n)
+    doubtful = np.zeros(n, dtype=bool)
+    if k > _BATCH_SOLVE_MAX_K:
+        return {"count": count, "complete": np.ones(n, bool)}, np.ones(n, dtype=bool)
+    scale = 1.0 + np.abs(q).max(axis=1)
+    low = q.min(axis=1)  # the empty support: z = 0, w = q
+    count += low > _MARGIN * scale
+    doubtful |= np.abs(low) <= _MARGIN * scale
+    for a in _subsets(k):
+        a = list(a)
+        Maa = M[:, a][:, :, a]
+        ratio = _hadamard_ratio(np.swapaxes(Maa, 1, 2))
+        bad = ratio <= _A1_RATIO
+        doubtful |= bad
+        Msafe = np.where(bad[:, None, None], np.eye(len(a)), Maa)
+        za = np.linalg.solve(Msafe, -q[:, a][:, :, None])[:, :, 0]
+        z = np.zeros_like(q)
+        z[:, a] = za
+        w = np.einsum("nij,nj->ni", M, z) + q
+        w[:, a] = 0.0
+        zs = 1.0 + np.abs(z).max(axis=1) * np.abs(M).max(axis=(1, 2)) + np.abs(q).max(axis=1)
+        lo = np.minimum(za.min(axis=1), np.delete(w, a, axis=1).min(axis=1, initial=np.inf))
+        count += (lo > _MARGIN * zs) & ~bad
+        doubtful |= (np.abs(lo) <= _MARGIN * zs) & ~bad
+    return {"count": count, "complete": np.ones(n, dtype=bool)}, doubtful
+
+
+# -- one chunk -----------------------------------------------------------------------
+@functools.lru_cache(maxsize=8)
+def _scene_from_source(path: str, options_json: str):
+    from .scene import load_scene
+
+    return load_scene(path, **json.loads(options_json))
+
+
+def _resolve_scene(spec: _Spec, scene=None):
+    if scene is not None:
+        return scene
+    if spec.source is None:  # pragma: no cover - guarded in sweep()
+        raise NcoptError("the scene has no source file to load in a worker")
+    return _scene_from_source(spec.source[0], json.dumps(spec.source[1], sort_keys=True))
+
+
+def _empty(what: str, n: int) -> dict[str, np.ndarray]:
+    if what == "certify":
+        return {"is_p": np.full(n, np.nan)}
+    if what == "classify":
+        return {"kind": np.full(n, "", dtype="<U11"), "case": np.full(n, "", dtype="<U1")}
+    return {"count": np.full(n, np.nan), "complete": np.zeros(n, dtype=bool)}
+
+
+def _per_point(scene, what: str, params: dict) -> dict:
+    """The per-point API: the reference every batched value must equal."""
+    try:
+        prob = scene.problem(**params)
+    except SceneError:
+        return {"is_p": np.nan} if what == "certify" else (
+            {"kind": "invalid", "case": ""} if what == "classify"
+            else {"count": np.nan, "complete": False})
+    if what == "certify":
+        from .certify import certify
+
+        if not prob.pair_contacts:
+            return {"is_p": 1.0}
+        v = certify(prob).is_p
+        return {"is_p": np.nan if v is None else float(v)}
+    if what == "classify":
+        from .singularity import classify
+
+        s = classify(prob)
+        return {"kind": s.kind, "case": s.case or ""}
+    from .solvers import solve
+
+    sols = solve(prob)
+    return {"count": float(sols.count), "complete": bool(sols.complete)}
+
+
+def _run_chunk(spec: _Spec, start: int, stop: int, scene=None) -> dict[str, np.ndarray]:
+    """Evaluate grid points [start, stop): batched, with exact per-point fallbacks."""
+    scene = _resolve_scene(spec, scene)
+    pts = spec.points(start, stop)
+    n = stop - start
+    names = scene.parameter_set.names
+    fixed = dict(spec.fixed)
+    defaults = scene.parameter_set.defaults
+    P = np.empty((len(names), n))
+    for i, name in enumerate(names):
+        P[i] = pts[name] if name in pts else fixed.get(name, defaults[name])
+    out = _empty(spec.what, n)
+    cs = _ContactSpace(scene, spec.names)
+    G, H, c = cs.evaluate(P)
+    valid = _valid_points(scene, spec, P, cs)
+    doubtful = np.zeros(n, dtype=bool)
+    for pts_g, M, q, doubt_g in _batched_lcps(scene.kinds, G, H, c):
+        vals, d2 = _decide(spec.what, M, q)
+        doubtful[pts_g] = doubt_g | d2
+        for key, v in vals.items():
+            out[key][pts_g] = v
+    redo = np.flatnonzero(doubtful & valid)
+    for i in redo:
+        params = {name: float(P[j, i]) for j, name in enumerate(names)}
+        for key, v in _per_point(scene, spec.what, params).items():
+            out[key][i] = v
+    invalid = np.flatnonzero(~valid)
+    for key, v in _empty(spec.what, len(invalid)).items():
+        out[key][invalid] = v
+    if spec.what == "classify":
+        out["kind"][invalid] = "invalid"
+    out["_redone"] = np.array([len(redo)])
+    return out
+
+
+def _valid_points(scene, spec: _Spec, P: np.ndarray, cs: _ContactSpace) -> np.ndarray:
+    """Points where scene.problem() would succeed: domains per value, mechanics checked
+    once per combination of the parameters that do not enter G, H, c affinely."""
+    names = scene.parameter_set.names
+    ps = scene.parameter_set
+    valid = np.ones(P.shape[1], dtype=bool)
+    for i, name in enumerate(names):
+        if name in ps.positive:
+            valid &= P[i] > 0
+        if name in ps.nonnegative:
+            valid &= P[i] >= 0
+    key_rows = [names.index(n) for n in spec.names] if spec.names else []
+    # Mechanics validity (mass matrix, closed contacts, slip, redundancy) can change
+    # with any parameter; check each distinct combination of the non-affine grid values,
+    # probing the affine ones (friction, loads) at the first and last point.
+    rows = [r for r in key_rows if r not in cs.affine]
+    if rows:
+        uniq, inverse = np.unique(P[rows].T, axis=0, return_inverse=True)
+        inverse = inverse.reshape(-1)
+    else:
+        uniq, inverse = np.zeros((1, 0)), np.zeros(P.shape[1], dtype=int)
+    for u in range(len(uniq)):
+        members = np.flatnonzero((inverse == u) & valid)
+        if members.size == 0:
+            continue
+        probe = [members[0], members[-1]]
+        for i in probe:
+            try:
+                scene.problem(**{name: float(P[j, i]) for j, name in enumerate(names)})
+            except SceneError:
+                valid[members] = False
+                break
+    return valid
+
+
+# -- checkpoints -----------------------------------------------------------------------
+class _Checkpoint:
+    """A directory of finished chunks: ``manifest.json`` and ``chunk-NNNNNN.npz``."""
+
+    def __init__(self, path, spec: _Spec):
+        self.dir = Path(path)
+        self.spec = spec
+        self.dir.mkdir(parents=True, exist_ok=True)
+        manifest = self.dir / "manifest.json"
+        key = spec.key()
+        if manifest.exists():
+            try:
+                found = json.loads(manifest.read_text())
+            except (OSError, ValueError) as exc:
+                raise NcoptError(f"checkpoint {str(self.dir)!r} has an unreadable manifest: "
+                                 f"{exc}") from None
+            if found.get("key") != key:
+                raise NcoptError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
+                                 f"({found.get('description', 'unknown')}); this sweep is "
+                                 f"{spec.describe()}: use another checkpoint path")
+        else:
+            _atomic_write(manifest, json.dumps({"key": key, "description": spec.describe(),
+                                                "chunks": spec.chunks}).encode())
+
+    def _file(self, i: int) -> Path:
+        return self.dir / f"chunk-{i:06d}.npz"
+
+    def load(self, i: int):
+        f = self._file(i)
+        if not f.exists():
+            return None
+        with np.load(f, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+
+    def save(self, i: int, result: dict) -> None:
+        fd, tmp = tempfile.mkstemp(dir=self.dir, prefix=f".chunk-{i:06d}-", suffix=".npz")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **result)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, self._file(i))
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-")
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+# -- the public function ---------------------------------------------------------------
+def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certify", *,
+          executor: concurrent.futures.Executor | None = None, checkpoint=None,
+          chunk_size: int | None = None, progress: bool | None = None):
+    """Evaluate a scene over a grid of parameter values.
+
+    Parameters
+    ----------
+    scene : Scene or str or Path
+        A scene (from :func:`ncopt.load_scene`) or the path of a scene file.
+    grid : mapping of str to 1-D array_like
+        The parameters to vary and their values; one dataset dimension each.
+    fixed : mapping of str to float, optional
+        Values of other parameters (the rest take their defaults).
+    what : {"certify", "classify", "solve"}
+        ``"certify"``: variable ``is_p`` (1.0, 0.0, or NaN where undecidable or the
+        scene is invalid); ``"classify"``: ``kind`` and ``case`` (the paper's letter,
+        "" if none); ``"solve"``: ``count`` (inf for a continuum) and ``complete``.
+    executor : concurrent.futures.Executor, optional
+        Runs the chunks (e.g. a ProcessPoolExecutor, or Dask's
+        ``Client(...).get_executor()``).  The scene must then come from a file.
+    checkpoint : str or Path, optional
+        Directory where finished chunks are written atomically; an interrupted sweep
+        resumes from it.  A checkpoint of a different sweep is refused.
+    chunk_size : int, optional
+        Grid points per chunk (default: 250 000 for certify/classify, 20 000 for solve).
+    progress : bool, optional
+        Show a tqdm progress bar (default: for sweeps of more than one chunk).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions and coordinates: the grid parameters.  Attributes record the scene,
+        its options, the fixed values and how many points needed the exact per-point path.
+
+    Examples
+    --------
+    >>> import numpy as np, ncopt
+    >>> ds = ncopt.sweep("problems/painleve_klein.py",
+    ...                  grid={"mu1": np.linspace(0, 4, 5), "mu2": np.linspace(0, 4, 5)})
+    >>> ds.is_p.dims
+    ('mu1', 'mu2')
+    """
+    import xarray as xr
+
+    from .scene import Scene, load_scene
+
+    if isinstance(scene, str | os.PathLike):
+        scene = load_scene(scene)
+    if not isinstance(scene, Scene):
+        raise ProblemError("scene must be an ncopt.Scene or a scene file, "
+                           f"got {type(scene).__name__}")
+    if what not in WHAT:
+        raise ProblemError(f"what must be one of {', '.join(map(repr, WHAT))}, got {what!r}")
+    if not isinstance(grid, Mapping) or not grid:
+        raise ProblemError("grid must be a non-empty mapping of parameter names to values")
+    known = scene.parameter_set.names
+    names, values = [], []
+    for name, vals in grid.items():
+        if name not in known:
+            raise SceneError(f"grid names unknown parameter {name!r}; this scene's parameters "
+                             f"are {', '.join(known)}")
+        arr = iv.real_vector(f"grid[{name!r}]", np.atleast_1d(np.asarray(vals, dtype=float)))
+        if arr.size == 0:
+            raise ProblemError(f"grid[{name!r}] must have at least one value")
+        names.append(name)
+        values.append(tuple(float(v) for v in arr))
+    fixed = dict(fixed or {})
+    for name in fixed:
+        if name in grid:
+            raise ProblemError(f"fixed names {name!r}, which is also in grid")
+    full_fixed = scene.parameter_set.validate(fixed)
+    fixed_items = tuple((n, full_fixed[n]) for n in known if n not in grid)
+    if chunk_size is None:
+        chunk_size = 250_000 if what != "solve" else 20_000
+    chunk_size = int(iv.finite_scalar("chunk_size", chunk_size, check=lambda v: v >= 1,
+                                      requirement=">= 1"))
+    if executor is not None and scene.source is None:
+        raise ProblemError("executor needs a scene loaded from a file (ncopt.load_scene), so "
+                           "that workers can load it again")
+    spec = _Spec(scene.name, scene.source, tuple(names), tuple(values), fixed_items, what,
+                 chunk_size)
+    ckpt = _Checkpoint(checkpoint, spec) if checkpoint is not None else None
+
+    results: dict[int, dict] = {}
+    todo = []
+    for i in range(spec.chunks):
+        done = ckpt.load(i) if ckpt else None
+        if done is not None:
+            results[i] = done
+        else:
+            todo.append(i)
+    show = progress if progress is not None else spec.chunks > 1
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=spec.chunks, initial=spec.chunks - len(todo), disable=not show,
+               desc=f"sweep {scene.name} ({what})", unit="chunk")
+
+    def finish(i, res):
+        results[i] = res
+        if ckpt:
+            ckpt.save(i, res)
+        bar.update(1)
+
+    def bounds(i):
+        return i * chunk_size, min(spec.size, (i + 1) * chunk_size)
+
+    try:
+        if executor is None:
+            for i in todo:
+                finish(i, _run_chunk(spec, *bounds(i), scene=scene))
+        else:
+            futures = {executor.submit(_run_chunk, spec, *bounds(i)): i for i in todo}
+            for fut in concurrent.futures.as_completed(futures):
+                finish(futures[fut], fut.result())
+    finally:
+        bar.close()
+
+    merged = {key: np.concatenate([results[i][key] for i in range(spec.chunks)])
+              for key in results[0] if not key.startswith("_")}
+    redone = int(sum(int(results[i]["_redone"][0]) for i in range(spec.chunks)))
+    coords = {n: np.asarray(v) for n, v in zip(names, values, strict=True)}
+    data = {key: (tuple(names), arr.reshape(spec.shape)) for key, arr in merged.items()}
+    attrs = {"scene": scene.name, "what": what,
+             "options": json.dumps(_jsonable(scene.options)),
+             "fixed": json.dumps(dict(fixed_items)),
+             "exact_points": redone}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _jsonable(x):
+    if isinstance(x, Mapping):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    return x
