@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ProblemError
 from ..lcp import LCP
 from ._backend import BackendResult, FoundSolution, Status
 
@@ -103,8 +104,9 @@ class _Enumerator:
         root = _Batch(-1, self.M.T[:, :, None].copy(), self.q[:, None].copy(),
                       np.array([self.mag0]),
                       np.ones(1), np.ones(1, np.int8), np.zeros(1, np.int64))
-        if k > 62:
-            raise ValueError("enumeration supports at most 62 pairs")
+        if k > 62:  # index sets are int64 bit masks (and 2^63 bases are out of reach anyway)
+            raise ProblemError(f"enumeration needs k <= 62 pairs, got k = {k}; "
+                               "use method='milp' for larger problems")
         self._descend([root])
 
     def _descend(self, frontier: list[_Batch]) -> None:
