@@ -14,6 +14,7 @@ A. P. Ivanov, "Singularities in the dynamics of systems with non-ideal constrain
 J. Appl. Math. Mech. 67 (2003).
 """
 
+from .certify import Certificate, Method, Witness, WitnessSolution, certify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp import LCP, DefiningMapping
 from .results import Solution, Solutions, Status
@@ -32,6 +33,11 @@ __all__ = [
     "load_scene",
     "solve",
     "available_methods",
+    "certify",
+    "Certificate",
+    "Witness",
+    "WitnessSolution",
+    "Method",
     "Solution",
     "Solutions",
     "Status",

@@ -164,9 +164,87 @@ def _cmd_solve(args) -> int:
     return 0
 
 
+# -- ncopt certify -----------------------------------------------------------------------
+def _args_certify(p: argparse.ArgumentParser) -> None:
+    _add_scene_arguments(p)
+    p.add_argument("--method", "-m", default="auto",
+                   choices=["auto", "exhaustive", "symmetric_pd", "diagonal_lmi"],
+                   help="how to decide (default auto: small minors, M + M^T, then the "
+                        "exhaustive test or the diagonal LMI)")
+    p.add_argument("--max-exhaustive-k", type=int, default=28, metavar="K",
+                   help="largest k for the exhaustive O(2^k) test under --method auto "
+                        "(default 28)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                   help="stop the exhaustive test after this long (verdict: undecided)")
+    p.add_argument("--no-verify", action="store_true",
+                   help="skip the independent exact re-check of the certificate")
+
+
+def _exact_text(v) -> str:
+    s = str(v)
+    return f"{float(v):.6g}" + (f" (exact {s})" if len(s) <= 40 and s != f"{float(v):g}" else "")
+
+
+def _cmd_certify(args) -> int:
+    from .certify import certify
+
+    target, meta = _load_target(args)
+    cert = certify(target, method=args.method, max_exhaustive_k=args.max_exhaustive_k,
+                   time_limit=args.time_limit)
+    verified = None if args.no_verify else cert.verify()
+    if args.json:
+        out = dict(meta)
+        out.update(cert.as_dict())
+        out["verified"] = verified
+        print(json.dumps(_jsonable(out), indent=2))
+        return 0
+    print(_header(meta))
+    what = "M" if "file" in meta else "A*"
+    names = list(cert.pair_names) if cert.pair_names else [f"pair {i + 1}" for i in
+                                                          range(cert.k)]
+    if cert.is_p is True:
+        print(f"{what} is a P-matrix: a unique solution for every load (Proposition 1)")
+    elif cert.is_p is False:
+        print("NOT uniquely solvable: for some loads there are several solutions or none")
+    else:
+        print("undecided")
+    print(f"  method {cert.method.value}: {cert.reason}")
+    w = cert.witness
+    if w is not None:
+        def vec(v, labels):
+            return "  ".join(f"{n} = {_fmt(float(x))}" for n, x in zip(labels, v, strict=True))
+
+        if w.index_set:
+            where = ", ".join(names[i] for i in w.index_set)
+            minimal = "  (minimal: every smaller principal minor is positive)" if w.minimal else ""
+            print(f"  failing minor      det {what}[{where}] = {_exact_text(w.minor)}{minimal}")
+            print(f"  sign-reversing x   {vec(w.vector, names)}   (x_i ({what} x)_i <= 0)")
+        else:
+            print(f"  null vector of A1  {vec(w.vector, names)}")
+        if w.load is not None:
+            print(f"  witness load q     {vec(w.load, names)}")
+        if w.rhs is not None:
+            print(f"  right-hand side B  {vec(w.rhs, names)}   (A1 x - A2 y = B)")
+        for i, s in enumerate(w.solutions, 1):
+            print(f"  solution {i}         z: {vec(s.z, names)};  w: {vec(s.w, names)}")
+        notes = []
+        if w.degenerate:
+            notes.append("degenerate: the load lies on a cone boundary (a zero minor forces it)")
+        if not w.load_is_exact:
+            notes.append("the printed floats round the exact rational load, which --json gives")
+        for n in notes:
+            print(f"  ({n})")
+    if verified is not None:
+        print(f"verified independently in exact arithmetic: {'yes' if verified else 'NO'}")
+    print(f"time {cert.time:.3g} s")
+    return 0 if verified is not False else 1
+
+
 #: name -> (add-arguments function, command function, one-line help)
 COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "solve": (_args_solve, _cmd_solve, "list every solution (accelerations, reactions)"),
+    "certify": (_args_certify, _cmd_certify,
+                "Proposition 1 with proof: is A* a P-matrix (unique solution for every load)?"),
 }
 
 

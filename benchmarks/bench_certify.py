@@ -1,0 +1,93 @@
+"""Certification speed: the recursive Schur-complement test against all minors by LAPACK.
+
+The baseline computes every one of the 2^k - 1 principal minors with batched
+``numpy.linalg.det`` (index sets of one size stacked, chunked) -- the obvious
+vectorised test, O(2^k k^3).  ncopt's exhaustive certificate (Tsatsomeros-Li
+recursion, one rank-1 update per node, O(2^k), every sign decided rigorously) runs
+on the same P-matrices in the same process; the script prints the time ratio at
+k = 20 (issue #3: at most 1/5, target 1/50) and the wall time at k = 30 (required:
+under a minute).
+
+The P-matrices are ``M = D + K + E``: a positive diagonal D, a dense skew-symmetric K
+with entries as large as D's and a small dense E, so the symmetric part is positive
+definite (hence M is P) while M is far from diagonal.  ``method="exhaustive"`` makes
+certify run the exhaustive test rather than the cheaper sufficient certificates.
+
+Run:  python benchmarks/bench_certify.py [--k 20] [--k-large 30] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+
+def p_matrix(k: int, rng: np.random.Generator) -> np.ndarray:
+    K = rng.standard_normal((k, k))
+    K = K - K.T
+    E = rng.standard_normal((k, k))
+    return np.diag(rng.uniform(1.0, 3.0, k)) + 0.5 * K + 0.05 * E
+
+
+def baseline_all_minors(M: np.ndarray, chunk: int = 1 << 16) -> bool:
+    """Every principal minor with batched LAPACK determinants; True iff all > 0."""
+    k = M.shape[0]
+    masks = np.arange(1, 1 << k, dtype=np.int64)
+    bits = ((masks[:, None] >> np.arange(k)) & 1).astype(bool)
+    size = bits.sum(axis=1)
+    positive = True
+    for s in range(1, k + 1):
+        idx_all = np.nonzero(bits[size == s])[1].reshape(-1, s)
+        for start in range(0, len(idx_all), chunk):
+            idx = idx_all[start:start + chunk]
+            det = np.linalg.det(M[idx[:, :, None], idx[:, None, :]])
+            positive &= bool((det > 0).all())
+    return positive
+
+
+def main() -> None:
+    import ncopt
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--k", type=int, default=20)
+    ap.add_argument("--k-large", type=int, default=30)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    ncopt.certify(ncopt.LCP(p_matrix(4, rng), np.zeros(4)), method="exhaustive")  # imports
+
+    print(f"P-matrices M = D + K + E, k = {args.k}: {args.repeats} instances, "
+          f"2^{args.k} - 1 = {2 ** args.k - 1} principal minors each")
+    print(f"{'instance':>8} {'baseline s':>11} {'certify s':>10} {'ratio':>8}  verdicts")
+    ratios = []
+    for r in range(args.repeats):
+        M = p_matrix(args.k, rng)
+        lcp = ncopt.LCP(M, np.zeros(args.k))
+        t0 = time.perf_counter()
+        base = baseline_all_minors(M)
+        t_base = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        cert = ncopt.certify(lcp, method="exhaustive")
+        t_cert = time.perf_counter() - t0
+        assert cert.method is ncopt.Method.EXHAUSTIVE, cert.method
+        ratios.append(t_cert / t_base)
+        print(f"{r:>8} {t_base:>11.3f} {t_cert:>10.4f} {ratios[-1]:>8.4f}  "
+              f"baseline {base}, certify {cert.is_p} ({cert.info['nodes']} nodes, "
+              f"{cert.info['doubtful']} doubtful)")
+    gm = float(np.exp(np.mean(np.log(ratios))))
+    print(f"k = {args.k}: time ratio certify / all-minors baseline (geometric mean) "
+          f"{gm:.4f} = 1/{1 / gm:.0f}  (required <= 1/5, target <= 1/50)")
+
+    M = p_matrix(args.k_large, rng)
+    t0 = time.perf_counter()
+    cert = ncopt.certify(ncopt.LCP(M, np.zeros(args.k_large)), method="exhaustive")
+    t_large = time.perf_counter() - t0
+    print(f"k = {args.k_large}: certify (exhaustive) {t_large:.1f} s for "
+          f"{cert.info['nodes']} nodes, is_p = {cert.is_p} (required: under 60 s)")
+
+
+if __name__ == "__main__":
+    main()
