@@ -14,11 +14,19 @@ A. P. Ivanov, "Singularities in the dynamics of systems with non-ideal constrain
 J. Appl. Math. Mech. 67 (2003).
 """
 
+from .adversary import (
+    AdversarialLoad,
+    AdversarialLoads,
+    LoadFamily,
+    NoSolutionCertificate,
+    adversarial_loads,
+)
 from .certify import Certificate, Method, Witness, WitnessSolution, certify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp import LCP, DefiningMapping
 from .results import Solution, Solutions, Status
 from .scene import Contact, ContactProblem, Parameters, Scene, load_scene
+from .singularity import Sector, Singularity, classify
 from .solvers import available_methods, solve
 
 __version__ = "0.1.0"
@@ -41,6 +49,14 @@ __all__ = [
     "Solution",
     "Solutions",
     "Status",
+    "classify",
+    "Singularity",
+    "Sector",
+    "adversarial_loads",
+    "AdversarialLoads",
+    "AdversarialLoad",
+    "LoadFamily",
+    "NoSolutionCertificate",
     "NcoptError",
     "ProblemError",
     "SceneError",

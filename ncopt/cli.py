@@ -164,6 +164,168 @@ def _cmd_solve(args) -> int:
     return 0
 
 
+# -- ncopt classify / ncopt adversary ----------------------------------------------------
+def _add_plot_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--plot", metavar="PATH",
+                   help="write the load-plane picture (the paper's Fig. 2 or 3; k = 1 or 2) "
+                        "to PATH (.png, .pdf, .svg)")
+
+
+def _write_plot(path: str, target, **kw) -> None:
+    from .errors import NcoptError
+    from .plot import load_plane
+
+    try:
+        fig = load_plane(target, **kw)
+    except ImportError as exc:  # pragma: no cover - depends on the installation
+        raise NcoptError(f"--plot needs matplotlib (pip install 'ncopt[plot]'): {exc}") from None
+    try:
+        fig.savefig(path, dpi=120)
+    except (OSError, ValueError) as exc:
+        raise NcoptError(f"--plot: cannot write {path!r}: {exc}") from None
+
+
+def _loadvec(v) -> list[float]:
+    return [float(x) for x in v]
+
+
+def _pair_names(target) -> list[str]:
+    if hasattr(target, "pair_contacts"):
+        return [target.contact_names[j] for j in target.pair_contacts]
+    return [f"pair {i + 1}" for i in range(target.k)]
+
+
+def _args_classify(p: argparse.ArgumentParser) -> None:
+    _add_scene_arguments(p)
+    p.add_argument("--max-k", type=int, default=4, metavar="K",
+                   help="largest k (>= 3) for which the count spectrum is computed (default 4)")
+    _add_plot_argument(p)
+
+
+def _cmd_classify(args) -> int:
+    from .singularity import classify
+
+    target, meta = _load_target(args)
+    sing = classify(target, max_k=args.max_k)
+    if args.json:
+        out = dict(meta)
+        out.update({
+            "kind": sing.kind, "case": sing.case,
+            "counts": None if sing.counts is None else list(sing.counts),
+            "degree": sing.degree, "k": sing.k, "reason": sing.reason, "space": sing.space,
+            "matrix": None if sing.matrix is None else
+            [[float(v) for v in row] for row in sing.matrix],
+            "minors": {",".join(str(i + 1) for i in a): float(v) for a, v in sing.minors.items()},
+            "witnesses": {str(c): _loadvec(q) for c, q in sing.witnesses.items()},
+            "continuum_load": None if sing.continuum_load is None else
+            _loadvec(sing.continuum_load),
+            "sectors": [{"start": s.start, "end": s.end, "count": s.count,
+                         "load": _loadvec(s.load), "cones": [list(a) for a in s.cones]}
+                        for s in sing.sectors],
+        })
+        print(json.dumps(_jsonable(out), indent=2))
+    else:
+        print(_header(meta))
+        print(sing.summary())
+        if sing.k:
+            print(f"pairs: {', '.join(_pair_names(target))}")
+        if sing.k == 2 and sing.matrix is not None:
+            (a11, a12), (a21, a22) = ((float(v) for v in row) for row in sing.matrix)
+            print(f"a11* = {_fmt(a11)}, a22* = {_fmt(a22)}, "
+                  f"det A* = {_fmt(float(sing.minors[(0, 1)]))}, "
+                  f"a12* = {_fmt(a12)}, a21* = {_fmt(a21)}")
+        for s in sing.sectors:
+            where = s.start if s.start == s.end else f"{s.start} -> {s.end}"
+            print(f"  {where:24s} {s.count} solution{'s' if s.count != 1 else ''}")
+        if sing.k > 2 or not sing.sectors:
+            for c, q in sing.witnesses.items():
+                print(f"  {c} solutions, e.g. at q = ({', '.join(_fmt(float(v)) for v in q)})")
+        if sing.continuum_load is not None:
+            q = ", ".join(_fmt(float(v)) for v in sing.continuum_load)
+            print(f"infinitely many solutions at q = ({q})")
+    if args.plot:
+        _write_plot(args.plot, target)
+        if not args.json:
+            print(f"wrote {args.plot}")
+    return 0
+
+
+def _args_adversary(p: argparse.ArgumentParser) -> None:
+    _add_scene_arguments(p)
+    p.add_argument("--vary", metavar="NAMES",
+                   help="only these load parameters change, comma-separated (e.g. Y,M); the "
+                        "others stay at their values (default: every load of the LCP)")
+    _add_plot_argument(p)
+
+
+def _load_dict(a, labels: dict) -> dict:
+    return {"q": a.q.tolist(), "count": None if a.count == math.inf else a.count,
+            "margin": a.margin, "t": None if a.t is None else a.t.tolist(),
+            "loads": None if a.loads is None else dict(a.loads),
+            "solutions": [s.as_dict(labels) for s in a.solutions.solutions]}
+
+
+def _cmd_adversary(args) -> int:
+    from .adversary import adversarial_loads
+
+    target, meta = _load_target(args)
+    vary = None if not args.vary else tuple(v.strip() for v in args.vary.split(",") if v.strip())
+    adv = adversarial_loads(target, vary=vary)
+    labels = {key: _pair_names(target) for key in ("z", "w")} \
+        if hasattr(target, "pair_contacts") else {}
+    if args.json:
+        out = dict(meta)
+        out.update({
+            "vary": None if vary is None else list(vary), "space": adv.space,
+            "counts": None if adv.counts is None else list(adv.counts),
+            "multiple": None if adv.multiple is None else _load_dict(adv.multiple, labels),
+            "no_solution": None,
+            "notes": list(adv.notes),
+        })
+        if adv.no_solution is not None:
+            ns = _load_dict(adv.no_solution, labels)
+            cert = adv.no_solution.certificate
+            ns["certificate"] = {
+                "verified": cert.verify(),
+                "cones": [{"support": [i + 1 for i in e.support], "kind": e.kind,
+                           "facet": None if e.facet is None else e.facet + 1,
+                           "value": float(e.value), "y": _loadvec(e.y)}
+                          for e in cert.evidence]}
+            out["no_solution"] = ns
+        print(json.dumps(_jsonable(out), indent=2))
+    else:
+        print(_header(meta))
+        fam = "every load" if vary is None else f"loads varying {', '.join(vary)}"
+        counts = "not decided" if adv.counts is None else ", ".join(map(str, adv.counts))
+        print(f"solution counts over {fam}: {{{counts}}}")
+        for a, title in ((adv.multiple, "most solutions"), (adv.no_solution, "no solution")):
+            if a is None:
+                print(f"{title}: no such load")
+                continue
+            q = ", ".join(_fmt(v) for v in a.q)
+            print(f"{title}: {a.count} at the unit load q = ({q}), margin {a.margin:.4g}")
+            if a.loads:
+                print("  load parameters: "
+                      + ", ".join(f"{n} = {_fmt(v)}" for n, v in a.loads.items()))
+            if a.certificate is not None:
+                ok = "verified" if a.certificate.verify() else "FAILED"
+                print(f"  certificate of non-existence ({len(a.certificate.evidence)} cones): "
+                      f"{ok}")
+            for i, s in enumerate(a.solutions.solutions, 1):
+                z = ", ".join(_fmt(v) for v in s.z)
+                print(f"  solution {i}: z = ({z}), index {s.index}")
+        for note in adv.notes:
+            print(f"note: {note}")
+    if args.plot:
+        marks = {name: a.q for name, a in (("most", adv.multiple), ("none", adv.no_solution))
+                 if a is not None}
+        _write_plot(args.plot, target, vary=vary if vary and len(vary) == 1 else None,
+                    marks=marks)
+        if not args.json:
+            print(f"wrote {args.plot}")
+    return 0
+
+
 # -- ncopt certify -----------------------------------------------------------------------
 def _args_certify(p: argparse.ArgumentParser) -> None:
     _add_scene_arguments(p)
@@ -243,6 +405,10 @@ def _cmd_certify(args) -> int:
 #: name -> (add-arguments function, command function, one-line help)
 COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "solve": (_args_solve, _cmd_solve, "list every solution (accelerations, reactions)"),
+    "classify": (_args_classify, _cmd_classify,
+                 "the singularity: fold, cusp, double fold (cases a-h), exact solution counts"),
+    "adversary": (_args_adversary, _cmd_adversary,
+                  "the loads with the most solutions and with none, deepest in their regions"),
     "certify": (_args_certify, _cmd_certify,
                 "Proposition 1 with proof: is A* a P-matrix (unique solution for every load)?"),
 }

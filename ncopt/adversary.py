@@ -1,0 +1,780 @@
+"""Adversarial loads: the load with the most solutions and a load with none, deepest inside.
+
+Which loads break the dynamics, and how badly?  The loads with c solutions are the
+points lying in exactly c complementary cones (the paper's (3.2)); their regions are
+unions of cells of the facet arrangement (see :mod:`ncopt.singularity`), which is
+enumerated exactly first, so *whether* a multiple-solution or a no-solution load
+exists is decided exactly.  Then the worst case, the unit load deepest inside its
+region, is optimised:
+
+* ``multiple``: over the cells with the largest count c and their sets S of cones,
+  maximise r such that the ball of radius r around the unit load q lies in every cone
+  of S, i.e. ``n . q >= r |n|`` for every oriented facet normal n of those cones -- a
+  second-order cone program (cvxpy + Clarabel, ``|q| <= 1``).  Every load in that ball
+  has at least c solutions.
+* ``no_solution``: maximise r such that, for every complementary cone, *one* chosen
+  facet (or, for a singular cone, a hyperplane containing its span) is violated by at
+  least r: a mixed-integer LP with one binary per candidate facet (cvxpy + HiGHS;
+  ``|q|_inf <= 1``, so ``|n . q| <= sqrt(p)`` and the big-M ``sqrt(p) + 1`` is exact),
+  then re-optimised in the Euclidean norm with the chosen facets fixed (an SOCP).
+  Every load in that ball has no solution.
+
+The answers are then checked exactly: the load is solved by exact enumeration
+(``.solutions``) and, for ``no_solution``, a Farkas certificate is built -- for every
+complementary cone a vector y with ``y^T B_a >= 0`` and ``y . q < 0`` -- which
+:meth:`NoSolutionCertificate.verify` re-checks from the problem's data in plain
+rational arithmetic.  Should an optimiser fail, the exact interior point of a cell of
+the right count is used instead, so an existing load is never missed.
+
+Load families
+-------------
+``vary=("Y", "M")`` (a ContactProblem) restricts the loads to
+``q(t) = q0 + D t`` of :meth:`ContactProblem.load_family`: only the named load
+parameters change, the others stay at the problem's values.  When ``q0`` lies in the
+span of D (loads entering linearly, as applied forces do, with no other fixed term)
+the family is a linear subspace V and loads are unit vectors of V; otherwise the
+family is homogenised, ``V = span(q0, D)`` with a positive ``q0`` coefficient s, and
+a unit q of V stands for the family member ``q / s = q0 + D t`` (counts are invariant
+under positive scaling).  Margins are distances within V, in the norm of the LCP's
+load space (B* of (3.2)).
+
+References
+----------
+Ivanov (2003), section 2 ((2.9)-(2.11): Painleve's Y = 0 restriction), section 3.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import types
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from .errors import ProblemError, SolverError
+
+__all__ = ["adversarial_loads", "AdversarialLoads", "AdversarialLoad", "LoadFamily",
+           "NoSolutionCertificate", "ConeEvidence"]
+
+#: ``q0`` counts as inside span(D) below this relative least-squares residual.
+_LINEAR_TOL = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class LoadFamily:
+    """The affine load family ``q(t) = q0 + D t`` (in the LCP's load space).
+
+    Parameters
+    ----------
+    q0 : (k,) array_like
+    D : (k, p) array_like
+    names : tuple of str, optional
+        What each column of D is (load parameters of a scene).
+    """
+
+    q0: np.ndarray
+    D: np.ndarray
+    names: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        from . import _validate as iv
+
+        q0 = iv.real_vector("family q0", self.q0)
+        D = np.asarray(self.D, dtype=float)
+        if D.ndim == 1:
+            D = D.reshape(-1, 1)
+        D = iv.real_matrix("family D", D, (q0.shape[0], None))
+        names = tuple(self.names)
+        if names and len(names) != D.shape[1]:
+            raise ProblemError(f"family names must be {D.shape[1]} strings (one per column of "
+                               f"D), got {names!r}")
+        object.__setattr__(self, "q0", q0)
+        object.__setattr__(self, "D", D)
+        object.__setattr__(self, "names", names)
+
+
+@dataclass(frozen=True)
+class ConeEvidence:
+    """Why the load lies outside one complementary cone: ``y^T B_a >= 0``, ``y . q < 0``.
+
+    ``kind`` is ``"facet"`` (y is row ``facet`` of ``B_a^-1``: the load's coefficient
+    ``value`` on that generator is negative), ``"span"`` (B_a is singular and y is
+    orthogonal to its span) or ``"farkas"`` (singular, y from an exact LP).
+    """
+
+    support: tuple[int, ...]
+    kind: str
+    y: tuple[Fraction, ...]
+    value: Fraction
+    facet: int | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class NoSolutionCertificate:
+    """A checkable proof that the load ``load`` has no solution.
+
+    One :class:`ConeEvidence` per complementary cone (all 2^k supports): by Farkas'
+    lemma a y with ``y^T B_a >= 0`` and ``y . q < 0`` shows that ``q = B_a lam`` has no
+    ``lam >= 0``, and the solutions are exactly such representations (3.2).
+    """
+
+    load: tuple[Fraction, ...]
+    evidence: tuple[ConeEvidence, ...]
+    space: str
+    problem: object = field(repr=False, default=None)
+
+    def verify(self) -> bool:
+        """Re-check every cone from the problem's own data, in plain rational arithmetic."""
+        P, N = _plain_generators(self.problem, self.space)
+        k = len(P)
+        if len(self.load) != k:
+            return False
+        supports = {e.support for e in self.evidence}
+        if len(supports) != len(self.evidence) or len(supports) != 1 << k:
+            return False
+        q = [Fraction(v) for v in self.load]
+        for e in self.evidence:
+            if len(e.y) != k or any(not 0 <= i < k for i in e.support):
+                return False
+            y = [Fraction(v) for v in e.y]
+            for j in range(k):
+                col = [-N[i][j] for i in range(k)] if j in e.support else \
+                    [P[i][j] for i in range(k)]
+                if sum(a * b for a, b in zip(y, col, strict=True)) < 0:
+                    return False
+            if not sum(a * b for a, b in zip(y, q, strict=True)) < 0:
+                return False
+        return True
+
+
+def _plain_generators(problem, space):
+    """``(P, N)`` as Fractions: cone(a) has columns P e_i (i not in a), -N e_i (i in a)."""
+    from .exact import ExactMatrix, to_fraction
+    from .lcp import LCP, DefiningMapping
+
+    if isinstance(problem, LCP):
+        em = problem.exact[0]
+    else:
+        dm = problem if isinstance(problem, DefiningMapping) else problem.mapping()
+        if space == "B":
+            P = [[to_fraction(v) for v in row] for row in ExactMatrix(dm.A1).entries]
+            N = [[to_fraction(v) for v in row] for row in ExactMatrix(dm.A2).entries]
+            return P, N
+        em = dm.lcp().exact[0]
+    k = em.shape[0]
+    N = [[to_fraction(v) for v in row] for row in em.entries]
+    P = [[Fraction(int(i == j)) for j in range(k)] for i in range(k)]
+    return P, N
+
+
+@dataclass(frozen=True, eq=False)
+class AdversarialLoad:
+    """One adversarial load.
+
+    Attributes
+    ----------
+    kind : {"multiple", "no_solution"}
+    q : ndarray
+        The load, unit Euclidean norm, in the LCP's load space (B* of (3.2); B when A1
+        is singular).  Its float value is the rounding of ``exact``.
+    exact : tuple of Fraction
+        The exact load that was solved and certified (in the family when one is given).
+    count : int or float
+        Its number of solutions, by exact enumeration (``math.inf`` for a continuum).
+    margin : float
+        Radius of the ball around q (within the load family) on which every load has at
+        least ``count`` solutions (``multiple``) or none (``no_solution``).
+    solutions : Solutions
+        :func:`ncopt.solve` of the load (exact enumeration).
+    t : ndarray or None
+        Family coordinates: q is a positive multiple of ``q0 + D t``.
+    loads : dict or None
+        The load parameter values of that family member (a ContactProblem with ``vary``).
+    certificate : NoSolutionCertificate or None
+        For ``no_solution``: the proof of non-existence.
+    """
+
+    kind: str
+    q: np.ndarray
+    exact: tuple
+    count: int | float
+    margin: float
+    solutions: object = field(repr=False)
+    t: np.ndarray | None = None
+    loads: Mapping | None = None
+    certificate: NoSolutionCertificate | None = field(default=None, repr=False)
+
+    def verify(self) -> bool:
+        """Re-solve the exact load by enumeration and re-check the certificate."""
+        from .solvers import solve
+
+        sols = solve(self.solutions.problem)
+        if sols.count != self.count or not sols.complete:
+            return False
+        if abs(float(np.linalg.norm(self.q)) - 1.0) > 1e-9 or not self.margin > 0:
+            return False
+        if self.kind == "no_solution":
+            return self.certificate is not None and self.certificate.verify() and self.count == 0
+        return self.count >= 2
+
+
+@dataclass(frozen=True, eq=False)
+class AdversarialLoads:
+    """What :func:`adversarial_loads` found.
+
+    Attributes
+    ----------
+    multiple : AdversarialLoad or None
+        The load with the most solutions, deepest inside its region; None when no load
+        of the family has two or more (e.g. a P-matrix, Proposition 1).
+    no_solution : AdversarialLoad or None
+        A unit load with no solution, deepest; None when every load has one.
+    counts : tuple of int or None
+        The exact count spectrum over the family's generic loads.
+    family : LoadFamily or None
+    space : str
+        ``"q"`` (the LCP's load, B* of (3.2)) or ``"B"`` (A1 singular).
+    notes : tuple of str
+        What was approximated or could not be decided.
+    """
+
+    multiple: AdversarialLoad | None
+    no_solution: AdversarialLoad | None
+    counts: tuple | None
+    family: LoadFamily | None = None
+    space: str = "q"
+    notes: tuple[str, ...] = ()
+
+    def verify(self) -> bool:
+        return all(x is None or x.verify() for x in (self.multiple, self.no_solution))
+
+
+# -- the family ----------------------------------------------------------------------------
+@dataclass
+class _Family:
+    family: LoadFamily
+    W: list  # k x p exact rational basis of V, scaled to integer columns (row-major)
+    Wf: np.ndarray  # k x p orthonormal float basis of V
+    affine: bool  # V = span(q0, D) with a positive q0 coefficient
+    Dind: list  # indices of the independent columns of D used
+    t0: np.ndarray | None  # linear family: q0 = D t0
+    base: dict | None  # load parameter values of the problem
+
+
+def _resolve_family(cs, obj, vary) -> _Family | None:
+    from .exact import fmpq_of
+
+    if vary is None:
+        return None
+    base = None
+    if isinstance(vary, LoadFamily):
+        fam = vary
+    else:
+        names = (vary,) if isinstance(vary, str) else tuple(vary)
+        if not all(isinstance(n, str) for n in names):
+            raise ProblemError(f"vary must be load parameter names or a LoadFamily, got {vary!r}")
+        if not (hasattr(obj, "load_family") and hasattr(obj, "load_directions")):
+            raise ProblemError("vary names load parameters, which only a ContactProblem has; "
+                               "for an LCP or DefiningMapping pass a LoadFamily(q0, D)")
+        if not names:
+            raise ProblemError("vary must name at least one load parameter")
+        if cs.space == "q":
+            q0, D = obj.load_family(names)
+        else:  # A1 singular: the family in the B-plane of (2.3)
+            for n in names:
+                if n not in obj.load_directions:
+                    known = ", ".join(obj.load_directions) or "none"
+                    raise ProblemError(f"vary names {n!r}, which is not a load parameter of "
+                                       f"this problem (load parameters: {known})")
+            q0 = obj.mapping().B
+            D = np.column_stack([obj.reduced_load(obj.load_directions[n]) for n in names])
+        fam = LoadFamily(q0, D, names)
+        base = {n: float(obj.parameters[n]) for n in names}
+    k = cs.k
+    if fam.q0.shape[0] != k:
+        raise ProblemError(f"family q0 must have {k} entries for this problem, "
+                           f"got {fam.q0.shape[0]}")
+    # independent columns of D, exactly
+    cols: list[int] = []
+    for j in range(fam.D.shape[1]):
+        if _exact_rank(fam.D[:, cols + [j]]) > len(cols):
+            cols.append(j)
+    D = fam.D[:, cols]
+    t0 = None
+    scale = max(float(np.max(np.abs(fam.q0), initial=0.0)), float(np.max(np.abs(D), initial=0)))
+    if cols:
+        t0, *_ = np.linalg.lstsq(D, fam.q0, rcond=None)
+        linear = float(np.max(np.abs(D @ t0 - fam.q0))) <= _LINEAR_TOL * max(scale, 1e-300)
+    else:
+        linear = not np.any(fam.q0)
+    if linear and not cols:
+        raise ProblemError("vary: the load family is the single load 0, which is not generic")
+    basis = D if linear else np.column_stack([fam.q0, D])
+    if not linear and _exact_rank(basis) < basis.shape[1]:  # pragma: no cover - by linear test
+        raise ProblemError("vary: q0 lies in the span of the load directions")
+    W = [[0] * basis.shape[1] for _ in range(k)]
+    from .singularity import _ints
+
+    for c in range(basis.shape[1]):
+        col = _ints([fmpq_of(v) for v in basis[:, c]])
+        for i in range(k):
+            W[i][c] = col[i]
+    Wf, _ = np.linalg.qr(basis)
+    if not linear:  # keep the q0 direction first and positive (the s > 0 side)
+        if Wf[:, 0] @ fam.q0 < 0:
+            Wf[:, 0] = -Wf[:, 0]
+    return _Family(fam, W, Wf, not linear, cols, None if not linear else t0, base)
+
+
+def _exact_rank(A: np.ndarray) -> int:
+    import flint
+
+    from .exact import fmpq_of
+
+    if A.size == 0:
+        return 0
+    return int(flint.fmpq_mat(A.shape[0], A.shape[1],
+                              [fmpq_of(v) for v in A.reshape(-1)]).rank())
+
+
+# -- float geometry of the arrangement -------------------------------------------------------
+def _unit(n) -> np.ndarray:
+    m = max(abs(v) for v in n)
+    v = np.array([float(Fraction(x, m)) for x in n])
+    return v / np.linalg.norm(v)
+
+
+class _Geometry:
+    """Facet normals as float rows in family coordinates u (q = Wf u), distance-normalised."""
+
+    def __init__(self, cs, arr, fam: _Family | None):
+        self.k = cs.k
+        self.Wf = np.eye(cs.k) if fam is None else fam.Wf
+        self.p = self.Wf.shape[1]
+        self.rows = {}
+        for h, n in enumerate(arr.normals):
+            if h in arr.zero:
+                continue
+            r = self.Wf.T @ _unit(n)
+            nr = np.linalg.norm(r)
+            if nr > 0:
+                self.rows[h] = r / nr
+        # s > 0 for a homogenised affine family: the q0 coordinate of q
+        self.s_row = None
+        if fam is not None and fam.affine:
+            B = np.column_stack([fam.family.q0, fam.family.D[:, fam.Dind]])
+            e = np.linalg.pinv(B)[0] @ self.Wf  # s as a function of u
+            self.s_row = e / np.linalg.norm(e)
+
+    def facet_rows(self, arr, mask) -> list[np.ndarray]:
+        return [o * self.rows[h] for h, o in arr.facets[mask] if h in self.rows]
+
+
+def _socp(A_ge: np.ndarray, p: int) -> np.ndarray | None:
+    """max r s.t. A_ge u >= r, |u|_2 <= 1 (cvxpy + Clarabel); the maximiser u or None."""
+    import cvxpy as cp
+
+    u, r = cp.Variable(p), cp.Variable()
+    prob = cp.Problem(cp.Maximize(r), [A_ge @ u >= r, cp.norm(u, 2) <= 1])
+    try:
+        prob.solve(solver=cp.CLARABEL)
+    except cp.SolverError:
+        return None
+    if prob.status not in ("optimal", "optimal_inaccurate") or u.value is None or \
+            r.value is None or r.value <= 0:
+        return None
+    return np.asarray(u.value, dtype=float)
+
+
+def _milp_outside(groups: list[np.ndarray], extra: np.ndarray | None, p: int):
+    """max r: for every group one row c with c u <= -r; extra rows g u >= r; |u|_inf <= 1.
+
+    Returns (u, chosen rows per group) or None.  The rows have unit norm, so
+    ``|c u| <= |u|_2 <= sqrt(p)`` and ``sqrt(p) + 1`` is a valid big-M.
+    """
+    import cvxpy as cp
+
+    C = np.vstack(groups)
+    big = math.sqrt(p) + 1.0
+    u, r = cp.Variable(p), cp.Variable()
+    b = cp.Variable(C.shape[0], boolean=True)
+    cons = [C @ u + r <= big * (1 - b), r >= 0, r <= 1, u <= 1, u >= -1]
+    start = 0
+    for g in groups:
+        cons.append(cp.sum(b[start:start + len(g)]) >= 1)
+        start += len(g)
+    if extra is not None:
+        cons.append(extra @ u >= r)
+    prob = cp.Problem(cp.Maximize(r), cons)
+    _silence_highs_banner()
+    try:
+        prob.solve(solver=cp.HIGHS)
+    except cp.SolverError:
+        return None
+    if prob.status not in ("optimal", "optimal_inaccurate") or u.value is None or \
+            r.value is None or r.value <= 0:
+        return None
+    uv = np.asarray(u.value, dtype=float)
+    chosen = [g[int(np.argmin(g @ uv))] for g in groups]
+    return uv, chosen
+
+
+@functools.cache
+def _silence_highs_banner() -> None:
+    """highspy prints a copyright banner to file descriptor 1 when the first ``Highs``
+    object of a process is made (cvxpy makes one per solve); that would corrupt
+    ``ncopt adversary --json``.  Make the first one here with fd 1 pointed at devnull."""
+    import os
+    import sys
+
+    import highspy
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
+# -- the search ----------------------------------------------------------------------------
+def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4) -> AdversarialLoads:
+    """The load with the most solutions and a load with none, each deepest in its region.
+
+    Parameters
+    ----------
+    obj : LCP, DefiningMapping or ContactProblem
+    vary : sequence of str or LoadFamily, optional
+        Restrict the loads to a family: names of load parameters of a ContactProblem
+        (``("Y", "M")``; the others stay at the problem's values, see
+        :meth:`ContactProblem.load_family`), or an explicit ``LoadFamily(q0, D)``.
+        Default: every load q of the LCP.
+    family : same as vary
+        Alias of ``vary`` (the name in DESIGN.md); give one of them.
+    max_dim : int, optional
+        Largest dimension of the load family (k for all loads) whose cell arrangement
+        is enumerated; larger non-P problems raise ProblemError rather than run for
+        hours (k = 5 has up to 80 facet hyperplanes).
+
+    Returns
+    -------
+    AdversarialLoads
+        ``multiple`` and ``no_solution`` (None when no such load exists, e.g. for a
+        P-matrix), the exact count spectrum ``counts`` over the family, ``notes``.
+
+    Notes
+    -----
+    Existence is decided exactly from the cell enumeration of :mod:`ncopt.singularity`
+    (k <= 4 in practice); the deepest load is found with an SOCP (``multiple``) or a
+    MILP followed by an SOCP (``no_solution``), see the module docstring.  Every
+    returned load is solved by exact enumeration and the no-solution load carries a
+    Farkas certificate.
+
+    Examples
+    --------
+    >>> import ncopt
+    >>> adv = ncopt.adversarial_loads(ncopt.LCP([[-1.0]], [0.0]))   # a fold
+    >>> adv.multiple.count, adv.multiple.q.tolist(), adv.no_solution.q.tolist()
+    (2, [1.0], [-1.0])
+
+    References
+    ----------
+    Ivanov (2003), section 3 and Figs 2-3; section 2, (2.9)-(2.11).
+    """
+    from .singularity import _arrangement, _ConeSystem, _Unsupported
+
+    if vary is not None and family is not None:
+        raise ProblemError("give the load family as vary or as family, not both")
+    if isinstance(max_dim, bool) or not isinstance(max_dim, int) or max_dim < 1:
+        raise ProblemError(f"max_dim must be a positive integer, got {max_dim!r}")
+    vary = family if vary is None else vary
+    try:
+        cs = _ConeSystem(obj)
+    except ProblemError as exc:
+        if "frictionless and bilateral" in str(exc):
+            return AdversarialLoads(None, None, (1,), notes=(
+                "no contact carries a complementary pair: one solution for every load",))
+        raise
+    fam = _resolve_family(cs, obj, vary)
+    notes: list[str] = []
+    dim = cs.k if fam is None else len(fam.W[0])
+    if dim > max_dim:
+        if fam is None and cs.space == "q" and cs.k <= 16 and \
+                all(v > 0 for v in cs.minors().values()):
+            return AdversarialLoads(None, None, (1,), None, cs.space,
+                                    ("A* is a P-matrix: one solution for every load",))
+        raise ProblemError(f"the load family has dimension {dim} > max_dim = {max_dim}; the "
+                           "cell enumeration grows like (k 2^(k-1))^dim -- restrict the loads "
+                           "with vary= or raise max_dim")
+    try:
+        arr = _arrangement(cs, None if fam is None else fam.W,
+                           affine=fam is not None and fam.affine)
+    except _Unsupported as exc:
+        return AdversarialLoads(None, None, None, None if fam is None else fam.family,
+                                cs.space, (str(exc),))
+    counts = tuple(sorted({c.count for c in arr.cells}))
+    geo = _Geometry(cs, arr, fam)
+    finite = [c for c in arr.cells if c.count != math.inf]
+    top = max((c.count for c in finite), default=0)
+    multiple = None
+    if top >= 2:
+        multiple = _multiple(cs, arr, geo, fam, [c for c in finite if c.count == top], notes)
+    no_solution = None
+    if any(c.count == 0 for c in arr.cells):
+        no_solution = _outside(cs, arr, geo, fam, [c for c in arr.cells if c.count == 0], notes)
+    return AdversarialLoads(multiple, no_solution, counts,
+                            None if fam is None else fam.family, cs.space, tuple(notes))
+
+
+def _exact_in_family(cs, fam: _Family | None, qf: np.ndarray) -> tuple[Fraction, ...]:
+    """An exact rational load of the family (V) next to the float unit load qf."""
+    from .exact import to_fraction
+
+    if fam is None:
+        return tuple(to_fraction(v) for v in qf)
+    Wi = np.array([[float(v) for v in row] for row in fam.W])
+    scale = np.max(np.abs(Wi), axis=0)
+    v, *_ = np.linalg.lstsq(Wi / scale, qf, rcond=None)
+    v = [to_fraction(x) / to_fraction(s) for x, s in zip(v, scale, strict=True)]
+    return tuple(sum((fam.W[i][c] * v[c] for c in range(len(v))), Fraction(0))
+                 for i in range(cs.k))
+
+
+def _normalised(exact: tuple[Fraction, ...]) -> tuple[np.ndarray, tuple[Fraction, ...]]:
+    """(unit float load, exact load) -- the exact load rescaled to norm 1 up to rounding."""
+    from .exact import to_fraction
+
+    m = max(abs(v) for v in exact)
+    f = np.array([float(v / m) for v in exact])
+    s = to_fraction(1.0 / float(np.linalg.norm(f))) / m
+    ex = tuple(v * s for v in exact)
+    return np.array([float(v) for v in ex]), ex
+
+
+def _family_coordinates(fam: _Family | None, q: np.ndarray):
+    if fam is None:
+        return None, None
+    F = fam.family
+    D = F.D[:, fam.Dind]
+    if fam.affine:
+        coef, *_ = np.linalg.lstsq(np.column_stack([F.q0, D]), q, rcond=None)
+        tind = coef[1:] / coef[0]
+    else:
+        coef, *_ = np.linalg.lstsq(D, q, rcond=None)
+        tind = coef - fam.t0
+    t = np.zeros(F.D.shape[1])
+    t[fam.Dind] = tind
+    loads = None
+    if fam.base is not None and F.names:
+        loads = types.MappingProxyType({n: fam.base[n] + float(t[i])
+                                        for i, n in enumerate(F.names)})
+    return t, loads
+
+
+def _multiple(cs, arr, geo: _Geometry, fam, cells, notes) -> AdversarialLoad | None:
+    groups = {}
+    for c in cells:
+        groups.setdefault(c.cones, c)
+    best = None
+    for cones, cell in groups.items():
+        rows = [r for m in cones for r in geo.facet_rows(arr, m)]
+        if geo.s_row is not None:
+            rows.append(geo.s_row)
+        A = np.vstack(rows) if rows else np.zeros((0, geo.p))
+        u = _socp(A, geo.p) if rows else geo.Wf.T @ _unit(cell.point)
+        if u is None:
+            continue
+        r = float(np.min(A @ u)) / max(np.linalg.norm(u), 1e-300) if rows else 1.0
+        if best is None or r > best[0]:
+            best = (r, u, cell)
+    top = cells[0].count
+    if best is not None:
+        qf = geo.Wf @ best[1]
+        load = _finish_multiple(cs, arr, geo, fam, qf / np.linalg.norm(qf), top)
+        if load is not None:
+            return load
+    notes.append("multiple: the margin optimisation failed; an exact cell point is reported")
+    for cell in cells:
+        load = _finish_multiple(cs, arr, geo, fam, None, top,
+                                exact=tuple(map(Fraction, cell.point)))
+        if load is not None:
+            return load
+    raise SolverError(  # pragma: no cover - a cell point is strictly inside its cones
+        f"no exact load with {top} solutions could be confirmed, although the cell "
+        "enumeration found one")
+
+
+def _finish_multiple(cs, arr, geo, fam, qf, top, exact=None) -> AdversarialLoad | None:
+    exact = _exact_in_family(cs, fam, qf) if exact is None else exact
+    q, exact = _normalised(exact)
+    sols = cs.solve_at(q, exact=exact)
+    if sols.count != top or not sols.complete:
+        return None
+    masks = _closed_cones(cs, exact)
+    u = geo.Wf.T @ q
+    rows = [r for m in masks for r in geo.facet_rows(arr, m)]
+    if geo.s_row is not None:
+        rows.append(geo.s_row)
+    margin = float(np.min(np.vstack(rows) @ u)) if rows else 1.0
+    if not margin > 0:
+        return None
+    t, loads = _family_coordinates(fam, q)
+    return AdversarialLoad("multiple", q, exact, sols.count, margin, sols, t, loads)
+
+
+def _closed_cones(cs, exact) -> list[int]:
+    """Masks of the nonsingular complementary cones that contain the exact load."""
+    import flint
+
+    from .exact import fmpq_of
+
+    qv = flint.fmpq_mat(cs.k, 1, [fmpq_of(v) for v in exact])
+    out = []
+    for mask in range(1 << cs.k):
+        det, _, _, inv = cs.basis(mask)
+        if det:
+            lam = inv * qv
+            if all(lam[i, 0] >= 0 for i in range(cs.k)):
+                out.append(mask)
+    return out
+
+
+def _candidates(cs, arr, geo) -> list[np.ndarray]:
+    """Per complementary cone, the unit rows c (in u) with ``c . u <= -r`` proving q outside."""
+    groups = []
+    for mask in range(1 << cs.k):
+        det, _, kernel, _ = cs.basis(mask)
+        if det:
+            rows = geo.facet_rows(arr, mask)
+        else:
+            rows = []
+            for y in kernel:
+                r = geo.Wf.T @ _unit(y)
+                if np.linalg.norm(r) > 1e-12:
+                    r = r / np.linalg.norm(r)
+                    rows.extend([r, -r])
+        groups.append(np.vstack(rows) if rows else np.zeros((0, geo.p)))
+    return groups
+
+
+def _outside(cs, arr, geo: _Geometry, fam, cells, notes) -> AdversarialLoad | None:
+    groups = _candidates(cs, arr, geo)
+    extra = None if geo.s_row is None else geo.s_row[None, :]
+    found = _milp_outside(groups, extra, geo.p) if all(len(g) for g in groups) else None
+    if found is not None:
+        u0, chosen = found
+        A = -np.vstack(chosen)
+        if extra is not None:
+            A = np.vstack([A, extra])
+        u = _socp(A, geo.p)
+        for cand in (u, u0):
+            if cand is None:
+                continue
+            qf = geo.Wf @ cand
+            load = _finish_outside(cs, geo, fam, groups, qf / np.linalg.norm(qf))
+            if load is not None:
+                return load
+    notes.append("no_solution: the margin optimisation failed; an exact cell point is reported")
+    for cell in cells:
+        load = _finish_outside(cs, geo, fam, groups, None, exact=tuple(map(Fraction, cell.point)))
+        if load is not None:
+            return load
+    raise SolverError(  # pragma: no cover - a zero cell always has a certificate
+        "no exact load without solutions could be certified, although the cell enumeration "
+        "found one")
+
+
+def _finish_outside(cs, geo, fam, groups, qf, exact=None) -> AdversarialLoad | None:
+    exact = _exact_in_family(cs, fam, qf) if exact is None else exact
+    q, exact = _normalised(exact)
+    sols = cs.solve_at(q, exact=exact)
+    if sols.count != 0 or not sols.complete:
+        return None
+    cert = _certificate(cs, exact)
+    if cert is None or not cert.verify():
+        return None
+    u = geo.Wf.T @ q
+    margin = min((float(-np.min(g @ u)) if len(g) else -math.inf) for g in groups)
+    if geo.s_row is not None:
+        margin = min(margin, float(geo.s_row @ u))
+    if not margin > 0:  # on a boundary within rounding: let the caller try another point
+        return None
+    t, loads = _family_coordinates(fam, q)
+    return AdversarialLoad("no_solution", q, exact, 0, margin, sols, t, loads, cert)
+
+
+def _certificate(cs, exact) -> NoSolutionCertificate | None:
+    """For every cone a Farkas vector: a negative barycentric coordinate's row of B_a^-1,
+    a normal of a singular cone's span, or the solution of an exact LP."""
+    import flint
+
+    from .exact import fmpq_of, to_fraction
+
+    k = cs.k
+    qv = flint.fmpq_mat(k, 1, [fmpq_of(v) for v in exact])
+    q = [Fraction(v) for v in exact]
+    evidence = []
+    for mask in range(1 << k):
+        support = cs.members(mask)
+        det, _, kernel, inv = cs.basis(mask)
+        if det:
+            lam = inv * qv
+            best = None
+            for i in range(k):
+                if lam[i, 0] < 0:
+                    row = [to_fraction(inv[i, j]) for j in range(k)]
+                    depth = float(lam[i, 0]) / math.sqrt(sum(float(v) ** 2 for v in row))
+                    if best is None or depth < best[0]:
+                        best = (depth, i, row, to_fraction(lam[i, 0]))
+            if best is None:
+                return None
+            evidence.append(ConeEvidence(support, "facet", tuple(best[2]), best[3], best[1]))
+            continue
+        ev = None
+        for y in kernel:
+            val = sum(Fraction(a) * b for a, b in zip(y, q, strict=True))
+            if val != 0:
+                yy = tuple(Fraction(a if val < 0 else -a) for a in y)
+                ev = ConeEvidence(support, "span", yy, -abs(val))
+                break
+        if ev is None:
+            ev = _farkas(cs, mask, q)
+            if ev is None:
+                return None
+        evidence.append(ev)
+    return NoSolutionCertificate(tuple(exact), tuple(evidence), cs.space, cs.obj)
+
+
+def _farkas(cs, mask, q) -> ConeEvidence | None:
+    """y with ``y^T B_a >= 0`` and ``y . q = -1`` by the exact simplex (None: q in the cone)."""
+    import flint
+
+    from .exact import to_fraction
+    from .exact_lp import minimize
+
+    k = cs.k
+    cols = cs.columns(mask)
+    z = flint.fmpq(0)
+    # variables y+ (k), y- (k), s (k):  B^T (y+ - y-) - s = 0,  q.(y+ - y-) = -1
+    A = []
+    for j in range(k):
+        row = [flint.fmpq(cols[j][i]) for i in range(k)] + \
+              [flint.fmpq(-cols[j][i]) for i in range(k)] + \
+              [flint.fmpq(-1) if t == j else z for t in range(k)]
+        A.append(row)
+    qq = [flint.fmpq(v.numerator, v.denominator) for v in q]
+    A.append(qq + [-v for v in qq] + [z] * k)
+    b = [z] * k + [flint.fmpq(-1)]
+    res = minimize([z] * (3 * k), A, b)
+    if res.status != "optimal":
+        return None
+    y = tuple(to_fraction(res.x[i] - res.x[k + i]) for i in range(k))
+    return ConeEvidence(cs.members(mask), "farkas", y, Fraction(-1))
+

@@ -1,0 +1,198 @@
+"""Pictures: the load plane of the paper's Figs 2 and 3.
+
+Each public function draws one kind of picture and returns the matplotlib Figure;
+matplotlib is imported inside the functions (``pip install ncopt[plot]``), and no
+global pyplot state is touched (figures are made with ``matplotlib.figure.Figure``,
+so they can be saved with ``fig.savefig`` from any backend).
+
+* :func:`load_plane` -- for k = 1 the graph of the defining mapping (Fig. 2); for
+  k = 2 the images ``S*(L_j)`` of the quadrants of the z-plane, the rays e1', e2',
+  s1, s2 and the number of solutions in every sector of the B*-plane (Fig. 3).
+
+References
+----------
+Ivanov (2003), section 3, (3.2), Figs 2 and 3.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .errors import ProblemError
+
+__all__ = ["load_plane"]
+
+#: Images of the quadrants, by support a of z (paper: L1 z > 0, L2 z1 < 0 < z2, ...).
+_QUADRANT = {(): "S*(L1)", (0,): "S*(L2)", (0, 1): "S*(L3)", (1,): "S*(L4)"}
+_COLOURS = {(): "tab:blue", (0,): "tab:orange", (0, 1): "tab:green", (1,): "tab:purple"}
+
+
+def load_plane(obj, *, ax=None, vary=None, marks=None, radius: float = 1.0):
+    """The load-plane picture of a k = 1 or k = 2 problem (the paper's Fig. 2 or 3).
+
+    Parameters
+    ----------
+    obj : LCP, DefiningMapping or ContactProblem
+        With one or two complementary pairs.
+    ax : matplotlib Axes, optional
+        Draw into these axes; by default a new Figure is made.
+    vary : sequence of str, optional
+        k = 2, a ContactProblem: draw the load family ``q0 + D t`` of these load
+        parameters when it is a line (e.g. ``("M",)`` at Y = 0, Painleve's (2.11)).
+    marks : mapping of str to array_like, optional
+        Loads to mark, e.g. ``{"multiple": adv.multiple.q}``.
+    radius : float, optional
+        Length of the drawn rays.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    Loads are the LCP's q (B* of (3.2)); when A1 is singular, the B of (2.3).  Counts
+    are exact (:func:`ncopt.classify`); every sector is labelled, narrow wedges too.
+
+    Examples
+    --------
+    >>> import ncopt
+    >>> from ncopt.plot import load_plane
+    >>> fig = load_plane(ncopt.LCP([[1.0, 2.0], [2.0, 1.0]], [0.0, 0.0]))   # a cusp, case b
+    >>> fig.axes[0].get_title()
+    'cusp (case b): solution counts {1, 3}'
+    """
+    from .singularity import _ConeSystem, classify
+
+    sing = classify(obj)
+    if sing.k not in (1, 2):
+        raise ProblemError(f"load_plane draws problems with k = 1 or 2 complementary pairs "
+                           f"(the paper's Figs 2 and 3); obj has k = {sing.k}")
+    fig, ax = _figure(ax)
+    cs = _ConeSystem(obj)
+    if sing.k == 1:
+        _draw_fig2(ax, cs, sing, radius)
+    else:
+        _draw_fig3(ax, sing, radius)
+        if vary is not None:
+            _draw_family(ax, obj, vary, radius)
+    for label, q in (marks or {}).items():
+        q = np.asarray(q, dtype=float).reshape(-1)
+        xy = (0.0, q[0]) if sing.k == 1 else (q[0], q[1])  # k = 1: a load is on the B axis
+        ax.plot(*xy, "k*", ms=10)
+        ax.annotate(label, xy, textcoords="offset points", xytext=(6, 4))
+    ax.set_title(_title(sing))
+    return fig
+
+
+def _figure(ax):
+    if ax is not None:
+        return ax.figure, ax
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(5.5, 5.5), layout="constrained")
+    return fig, fig.add_subplot()
+
+
+def _title(sing) -> str:
+    kind = sing.kind.replace("_", " ")
+    case = f" (case {sing.case})" if sing.case else ""
+    counts = "?" if sing.counts is None else ", ".join(map(str, sing.counts))
+    return f"{kind}{case}: solution counts {{{counts}}}"
+
+
+def _unit(v) -> np.ndarray:
+    """A direction given exactly (ints or Fractions, possibly huge) as a unit float vector."""
+    m = max(abs(Fraction(x)) for x in v)
+    a = np.array([float(Fraction(x) / m) for x in v])
+    return a / np.linalg.norm(a)
+
+
+def _draw_fig3(ax, sing, R: float) -> None:
+    """Fig. 3: quadrant images, rays and the count in every sector."""
+    from matplotlib.patches import Polygon
+
+    rays = {name: _unit(v) for name, v in sing.rays.items()}
+    pre = "e" if sing.space == "q" else "A1 e"
+    x_names = [f"{pre}1'" if sing.space == "q" else "A1 e1",
+               f"{pre}2'" if sing.space == "q" else "A1 e2"]
+    for support, label in _QUADRANT.items():
+        gens = [("s" + str(i + 1)) if i in support else x_names[i] for i in range(2)]
+        if not all(g in rays for g in gens):
+            continue
+        u, v = rays[gens[0]], rays[gens[1]]
+        if abs(u[0] * v[1] - u[1] * v[0]) < 1e-12:  # a singular cone: a ray or a line
+            ax.plot([0, R * u[0]], [0, R * u[1]], color=_COLOURS[support], lw=4, alpha=0.4)
+            continue
+        # the cone is the short arc from u to v (or v to u); fill it as a polygon
+        a0, a1 = math.atan2(u[1], u[0]), math.atan2(v[1], v[0])
+        span = (a1 - a0) % (2 * math.pi)
+        if span > math.pi:
+            a0, span = a1, 2 * math.pi - span
+        t = np.linspace(a0, a0 + span, 40)
+        pts = np.vstack([[0, 0], np.column_stack([0.9 * R * np.cos(t), 0.9 * R * np.sin(t)])])
+        ax.add_patch(Polygon(pts, closed=True, color=_COLOURS[support], alpha=0.18, lw=0,
+                             label=label))
+    for name, v in rays.items():
+        style = dict(color="k", lw=1.3) if name.startswith(("e", "A1")) else \
+            dict(color="tab:red", lw=1.8)
+        ax.annotate("", xy=(R * v[0], R * v[1]), xytext=(0, 0),
+                    arrowprops=dict(arrowstyle="->", **style))
+        ax.annotate(name, (1.07 * R * v[0], 1.07 * R * v[1]), ha="center", va="center",
+                    color=style["color"], fontsize=11)
+    for s in sing.sectors:
+        span = (s.end_angle - s.start_angle) % (2 * math.pi) or 2 * math.pi
+        a = s.start_angle + span / 2
+        ax.text(0.62 * R * math.cos(a), 0.62 * R * math.sin(a), str(s.count), ha="center",
+                va="center", fontsize=13, fontweight="bold",
+                bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec="0.6"))
+    ax.axhline(0, color="0.8", lw=0.8, zorder=0)
+    ax.axvline(0, color="0.8", lw=0.8, zorder=0)
+    ax.set_xlim(-1.25 * R, 1.25 * R)
+    ax.set_ylim(-1.25 * R, 1.25 * R)
+    ax.set_aspect("equal")
+    b = "B*" if sing.space == "q" else "B"
+    ax.set_xlabel(f"{b}_1")
+    ax.set_ylabel(f"{b}_2")
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.8)
+
+
+def _draw_fig2(ax, cs, sing, R: float) -> None:
+    """Fig. 2: the graph z -> A1 z (z > 0), A2 z (z < 0) and the counts on each side."""
+    p = float(cs.ox[0][0])
+    n = -float(cs.oy[0][0])  # the slope for z < 0 is A2 (M in LCP form)
+    scale = max(abs(p), abs(n), 1e-300)
+    z = np.array([0.0, R])
+    ax.plot(z, p / scale * z, color="k", lw=2, label="z > 0 (x = z, y = 0)")
+    ax.plot(-z, -n / scale * z, color="tab:red", lw=2, label="z < 0 (x = 0, y = -z)")
+    ax.axhline(0, color="0.7", lw=0.8)
+    ax.axvline(0, color="0.7", lw=0.8)
+    b = "B*" if sing.space == "q" else "B"
+    for s in sing.sectors:
+        y = 0.5 * R if s.load[0] > 0 else -0.5 * R
+        ax.text(1.05 * R, y, f"{b} {'> 0' if s.load[0] > 0 else '< 0'}: {s.count}",
+                ha="left", va="center", fontsize=11,
+                bbox=dict(boxstyle="round", fc="white", ec="0.6"))
+    ax.set_xlim(-1.1 * R, 1.6 * R)
+    ax.set_ylim(-1.1 * R, 1.1 * R)
+    ax.set_xlabel("z")
+    ax.set_ylabel(f"{b} = S(z)")
+    ax.legend(loc="upper left", fontsize=8)
+
+
+def _draw_family(ax, obj, vary, R: float) -> None:
+    """The load family q0 + D t when it is a line (one varying load parameter)."""
+    if not hasattr(obj, "load_family"):
+        raise ProblemError("vary names load parameters, which only a ContactProblem has")
+    q0, D = obj.load_family(vary)
+    if D.shape[1] != 1 or not np.any(D):
+        return
+    d = D[:, 0] / np.linalg.norm(D[:, 0])
+    scale = max(float(np.linalg.norm(q0)), 1e-300)
+    q0n = q0 / scale if np.any(q0) else q0
+    t = np.linspace(-2 * R, 2 * R, 2)
+    ax.plot(q0n[0] + t * d[0], q0n[1] + t * d[1], "--", color="tab:brown", lw=1.5,
+            label=f"family: vary {', '.join(vary)}")
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.8)

@@ -1,0 +1,91 @@
+"""Load-plane pictures (the paper's Figs 2 and 3): what is drawn, not how it looks."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import PROBLEMS
+from test_singularity import CASES
+
+import ncopt
+from ncopt.cli import main
+
+pytest.importorskip("matplotlib")
+
+from ncopt.plot import load_plane  # noqa: E402
+
+KLEIN = PROBLEMS / "painleve_klein.py"
+
+
+def lcp(M):
+    return ncopt.LCP(M, [0.0] * len(M))
+
+
+def texts(ax) -> list[str]:
+    return [t.get_text() for t in ax.texts]
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_fig3_every_sector_labelled_with_its_count(case):
+    M, kind, counts, _ = CASES[case]
+    fig = load_plane(lcp(M))
+    ax = fig.axes[0]
+    sing = ncopt.classify(lcp(M))
+    labels = [t for t in texts(ax) if t.isdigit()]
+    assert sorted(labels) == sorted(str(s.count) for s in sing.sectors)
+    assert {"e1'", "e2'", "s1", "s2"} <= set(texts(ax))  # the rays
+    assert f"(case {case})" in ax.get_title() and kind.replace("_", " ") in ax.get_title()
+    quadrants = {p.get_label() for p in ax.patches}
+    assert quadrants == {"S*(L1)", "S*(L2)", "S*(L3)", "S*(L4)"}  # images of the quadrants
+
+
+def test_fig3_narrow_wedge_gets_its_label():
+    fig = load_plane(lcp([[1.0, 1.0 + 1e-9], [1.0 + 1e-9, 1.0]]))
+    assert "3" in texts(fig.axes[0])
+
+
+def test_fig2_k1_fold_graph_and_counts():
+    fig = load_plane(lcp([[-1.0]]))
+    ax = fig.axes[0]
+    assert "B* > 0: 2" in texts(ax) and "B* < 0: 0" in texts(ax)
+    assert len(ax.lines) >= 2 and ax.get_title().startswith("fold")
+
+
+def test_family_line_and_marks(tmp_path):
+    prob = ncopt.load_scene(KLEIN).problem(mu1=3.5, mu2=0.2, Y=0.0)
+    adv = ncopt.adversarial_loads(prob, vary=("M",))
+    fig = load_plane(prob, vary=("M",), marks={"most": adv.multiple.q})
+    ax = fig.axes[0]
+    assert any(line.get_label() == "family: vary M" for line in ax.lines)
+    assert "most" in texts(ax)
+    path = tmp_path / "fig3.png"
+    fig.savefig(path)
+    assert path.stat().st_size > 1000
+
+
+def test_degenerate_problem_is_drawn():
+    fig = load_plane(lcp([[0.0, 1.0], [1.0, 1.0]]))
+    assert fig.axes[0].get_title().startswith("degenerate")
+
+
+def test_k3_is_refused_with_reason():
+    with pytest.raises(ncopt.ProblemError, match="k = 1 or 2"):
+        load_plane(lcp([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]))
+
+
+def test_into_given_axes():
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    ax = fig.add_subplot()
+    assert load_plane(lcp(CASES["d"][0]), ax=ax) is fig
+
+
+def test_cli_plot_option_writes_the_picture(tmp_path, capsys):
+    path = tmp_path / "pk.png"
+    assert main(["classify", str(KLEIN), "--set", "mu1=1.8", "--set", "mu2=1.9",
+                 "--plot", str(path)]) == 0
+    assert path.stat().st_size > 1000 and f"wrote {path}" in capsys.readouterr().out
+    path2 = tmp_path / "adv.svg"
+    assert main(["adversary", str(KLEIN), "--set", "mu1=3.5", "--set", "mu2=0.2", "--set", "Y=0",
+                 "--vary", "M", "--plot", str(path2), "--json"]) == 0
+    assert path2.stat().st_size > 1000
