@@ -21,7 +21,8 @@ from .adversary import (
     NoSolutionCertificate,
     adversarial_loads,
 )
-from .certify import Certificate, Method, Witness, WitnessSolution, certify
+from .certify import Certificate, Witness, WitnessSolution, certify
+from .certify import Method as CertificateMethod
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp import LCP, DefiningMapping
 from .results import Solution, Solutions, Status
@@ -45,7 +46,7 @@ __all__ = [
     "Certificate",
     "Witness",
     "WitnessSolution",
-    "Method",
+    "CertificateMethod",
     "Solution",
     "Solutions",
     "Status",

@@ -16,6 +16,7 @@ import argparse
 import ast
 import json
 import math
+import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -444,6 +445,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("ncopt: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `ncopt solve ... | head`: the reader left, not an error
+        sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -19,6 +19,7 @@ import pytest
 from conftest import PROBLEMS, SICONOS
 
 import ncopt
+from ncopt import CertificateMethod as Method
 from ncopt.cli import main
 
 KLEIN = PROBLEMS / "painleve_klein.py"
@@ -136,7 +137,7 @@ def test_tiny_3x3_minor_deep_in_the_tree_is_decided_by_balls(rng):
         assert (d > 0) == (sign > 0) and abs(d) < 2.0 ** -48
         M, perm = _embed(N, 9, rng)
         cert = ncopt.certify(lcp_of(M), method="exhaustive")
-        assert cert.method is ncopt.Method.EXHAUSTIVE
+        assert cert.method is Method.EXHAUSTIVE
         assert cert.is_p is (sign > 0) is brute_is_p(M)
         assert cert.info["doubtful"] > 0  # the float test could not decide: balls did
         if sign < 0:
@@ -149,7 +150,7 @@ def test_tiny_3x3_minor_deep_in_the_tree_is_decided_by_balls(rng):
 def test_exactly_zero_minor_deep_in_the_tree_is_decided_in_rationals(rng):
     M, perm = _embed(np.array(SINGULAR_3X3), 9, rng)
     cert = ncopt.certify(lcp_of(M), method="exhaustive")
-    assert cert.is_p is False and cert.method is ncopt.Method.EXHAUSTIVE
+    assert cert.is_p is False and cert.method is Method.EXHAUSTIVE
     assert cert.info["exact_decided"] > 0  # the balls contained zero: fmpq decided
     block = tuple(sorted(int(np.flatnonzero(perm == i)[0]) for i in range(3)))
     assert cert.witness.index_set == block and cert.witness.minor == 0
@@ -157,9 +158,9 @@ def test_exactly_zero_minor_deep_in_the_tree_is_decided_in_rationals(rng):
 
 
 @pytest.mark.parametrize("M, index_set, method", [
-    ([[1.0, 2.0], [1.0, 2.0]], (0, 1), ncopt.Method.SMALL_MINORS),
-    ([[0.0, 1.0], [1.0, 1.0]], (0,), ncopt.Method.SMALL_MINORS),
-    (SINGULAR_3X3, (0, 1, 2), ncopt.Method.EXHAUSTIVE),  # found by the tree
+    ([[1.0, 2.0], [1.0, 2.0]], (0, 1), Method.SMALL_MINORS),
+    ([[0.0, 1.0], [1.0, 1.0]], (0,), Method.SMALL_MINORS),
+    (SINGULAR_3X3, (0, 1, 2), Method.EXHAUSTIVE),  # found by the tree
 ])
 def test_exactly_zero_minor_means_not_p(M, index_set, method):
     M = np.array(M)
@@ -195,7 +196,7 @@ def test_exhaustive_certifies_dense_p_matrices_and_verify_rechecks_exactly(rng):
     for k in (10, 14):
         M = random_matrix(rng, k, "skew")
         cert = ncopt.certify(lcp_of(M), method="exhaustive")
-        assert cert.is_p is True and cert.method is ncopt.Method.EXHAUSTIVE
+        assert cert.is_p is True and cert.method is Method.EXHAUSTIVE
         assert cert.info["nodes"] == 2 ** k - 1  # every principal minor was decided
         assert cert.verify()
         # an exact P-matrix recheck fails for a tampered matrix
@@ -258,7 +259,7 @@ def test_witness_solutions_are_exact_solutions_of_the_float_load():
     M = np.array([[1.0, 2.0], [3.0, 1.0]])
     cert = ncopt.certify(lcp_of(M))
     w = cert.witness
-    assert cert.method is ncopt.Method.SMALL_MINORS and w.index_set == (0, 1)
+    assert cert.method is Method.SMALL_MINORS and w.index_set == (0, 1)
     assert w.minor == -5 and w.load_is_exact
     q = [Fraction(v) for v in w.load]
     assert list(w.exact_load) == q
@@ -289,7 +290,7 @@ def _tamper(cert):
     yield dataclasses.replace(cert, witness=dataclasses.replace(w, degenerate=not w.degenerate))
     yield dataclasses.replace(cert, witness=dataclasses.replace(w, index_set=(0, 0)))
     yield dataclasses.replace(cert, witness=None)
-    yield dataclasses.replace(cert, method=ncopt.Method.SYMMETRIC_PD)
+    yield dataclasses.replace(cert, method=Method.SYMMETRIC_PD)
     yield dataclasses.replace(cert, problem=lcp_of(np.eye(cert.k)))
 
 
@@ -312,11 +313,11 @@ def test_verify_rejects_tampered_certificates(M):
 
 def test_verify_rejects_tampered_p_certificates():
     sym = ncopt.certify(lcp_of([[2.0, 1.0], [-1.0, 2.0]]))
-    assert sym.method is ncopt.Method.SYMMETRIC_PD and sym.verify()
+    assert sym.method is Method.SYMMETRIC_PD and sym.verify()
     assert not dataclasses.replace(sym, problem=lcp_of([[2.0, 3.0], [-3.0, -2.0]])).verify()
     assert not dataclasses.replace(sym, is_p=False).verify()
     ex = ncopt.certify(lcp_of([[1.0, 2.0], [-1.0, 1.0]]), method="exhaustive")
-    assert ex.method is ncopt.Method.EXHAUSTIVE and ex.verify()
+    assert ex.method is Method.EXHAUSTIVE and ex.verify()
     # the matrix [[1, 3], [1, 1]] is not P: an exhaustive "True" for it must not verify
     forged = ncopt.certify(lcp_of([[1.0, 3.0], [1.0, 1.0]]))
     assert not dataclasses.replace(ex, problem=forged.problem, matrix=forged.matrix).verify()
@@ -326,11 +327,11 @@ def test_verify_rejects_tampered_p_certificates():
 def test_symmetric_pd_certificate_is_exact():
     M = np.array([[1.0, 5.0], [-5.0, 1.0]])  # skew part large, symmetric part I
     cert = ncopt.certify(lcp_of(M))
-    assert cert.is_p is True and cert.method is ncopt.Method.SYMMETRIC_PD and cert.verify()
+    assert cert.is_p is True and cert.method is Method.SYMMETRIC_PD and cert.verify()
     # symmetric part PSD but singular: not enough, the exhaustive test decides
     M = np.array([[1.0, 2.0], [0.0, 1.0]])  # M + M^T = [[2, 2], [2, 2]]
     cert = ncopt.certify(lcp_of(M))
-    assert cert.is_p is True and cert.method is ncopt.Method.EXHAUSTIVE
+    assert cert.is_p is True and cert.method is Method.EXHAUSTIVE
     assert ncopt.certify(lcp_of(M), method="symmetric_pd").is_p is None
 
 
@@ -346,7 +347,7 @@ def test_diagonal_lmi_certificate_scales_beyond_the_exhaustive_test(rng):
     M = _diagonally_stable(k, rng)
     assert np.linalg.eigvalsh(M + M.T)[0] < 0
     cert = ncopt.certify(lcp_of(M), max_exhaustive_k=10)
-    assert cert.is_p is True and cert.method is ncopt.Method.DIAGONAL_LMI
+    assert cert.is_p is True and cert.method is Method.DIAGONAL_LMI
     assert all(d > 0 for d in cert.diagonal) and cert.verify()
     # tampering with D breaks it
     bad = dataclasses.replace(cert, diagonal=(Fraction(1),) * k)
@@ -360,7 +361,7 @@ def test_too_large_without_a_certificate_is_undecided():
     M = np.eye(40) * 2.0
     M[:4, :4] = np.eye(4) + 2 * np.roll(np.eye(4), 1, axis=1)
     cert = ncopt.certify(lcp_of(M), max_exhaustive_k=10)
-    assert cert.is_p is None and cert.method is ncopt.Method.NONE
+    assert cert.is_p is None and cert.method is Method.NONE
     assert "max_exhaustive_k = 10" in cert.reason and cert.verify()
     forced = ncopt.certify(lcp_of(M), method="exhaustive")
     assert forced.is_p is False and forced.witness.index_set == (0, 1, 2, 3)
@@ -370,9 +371,9 @@ def test_too_large_without_a_certificate_is_undecided():
 def test_auto_above_k_20_tries_the_exhaustive_test_then_the_lmi(rng):
     M = _diagonally_stable(26, rng)  # P, M + M^T indefinite
     cert = ncopt.certify(lcp_of(M))
-    assert cert.is_p is True and cert.method in (ncopt.Method.EXHAUSTIVE,
-                                                 ncopt.Method.DIAGONAL_LMI)
-    if cert.method is ncopt.Method.DIAGONAL_LMI:
+    assert cert.is_p is True and cert.method in (Method.EXHAUSTIVE,
+                                                 Method.DIAGONAL_LMI)
+    if cert.method is Method.DIAGONAL_LMI:
         assert cert.verify()
     # not P: the short exhaustive attempt exits early, the LMI is never solved
     M = np.eye(24) * 2.0 + 0.05 * rng.standard_normal((24, 24))
@@ -441,7 +442,7 @@ def test_singular_A1_is_not_uniquely_solvable():
     A1 = np.array([[1.0, 1.0], [1.0, 1.0]])
     dm = ncopt.DefiningMapping(A1, np.eye(2), [0.0, 0.0])
     cert = ncopt.certify(dm)
-    assert cert.is_p is False and cert.method is ncopt.Method.SINGULAR_A1
+    assert cert.is_p is False and cert.method is Method.SINGULAR_A1
     assert "A1 is singular" in cert.reason and cert.matrix is None
     w = cert.witness
     assert w.index_set == () and w.minor == 0 and w.load is None and w.load_is_exact
@@ -475,7 +476,7 @@ def test_contact_problem_witness_names_the_contacts():
 
 def test_contact_problem_without_pairs_and_with_an_eliminated_contact():
     trivial = ncopt.certify(_klein(("bilateral", "bilateral"), mu1=0.0, mu2=0.0))
-    assert trivial.is_p is True and trivial.method is ncopt.Method.NO_PAIRS and trivial.verify()
+    assert trivial.is_p is True and trivial.method is Method.NO_PAIRS and trivial.verify()
     one = ncopt.certify(_klein(("bilateral", "unilateral"), mu1=0.0, mu2=0.4))
     assert one.pair_names == ("lower",) and one.k == 1 and one.verify()
 
