@@ -29,6 +29,7 @@ from .results import Solution, Solutions, Status
 from .scene import Contact, ContactProblem, Parameters, Scene, load_scene
 from .singularity import Sector, Singularity, classify
 from .solvers import available_methods, solve
+from .sweep import sweep
 
 __version__ = "0.1.0"
 
@@ -41,6 +42,7 @@ __all__ = [
     "ContactProblem",
     "load_scene",
     "solve",
+    "sweep",
     "available_methods",
     "certify",
     "Certificate",

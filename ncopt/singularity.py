@@ -76,7 +76,7 @@ import numpy as np
 
 from .errors import ProblemError, SolverError
 
-__all__ = ["classify", "Singularity", "Sector", "KINDS", "CASES"]
+__all__ = ["classify", "classify_k2_batch", "Singularity", "Sector", "KINDS", "CASES"]
 
 KINDS = ("regular", "fold", "cusp", "double_fold", "degenerate", "singular")
 #: The k = 2 cases of section 3 and the singularity each one is (see the module docstring).
@@ -648,6 +648,49 @@ def _case_k2(M) -> str | None:
         return "e"
     off = b if a < 0 else c  # Remark 1: a22 < 0 < a11 interchanges a12 and a21
     return "c" if off < 0 else "d"
+
+
+def classify_k2_batch(M: np.ndarray, *, margin: float = 1e-8):
+    """Kind and case for many 2 x 2 matrices at once (the sign rules of :func:`_case_k2`).
+
+    Parameters
+    ----------
+    M : (n, 2, 2) ndarray
+        Matrices A* in floating point.
+    margin : float
+        A sign is trusted only when the quantity exceeds ``margin`` times its scale
+        (the largest entry for entries, ``|a11 a22| + |a12 a21|`` for the determinant).
+
+    Returns
+    -------
+    kind : (n,) str array
+    case : (n,) str array ("" for regular)
+    doubtful : (n,) bool array
+        Points whose signs are within the margin (zero minors, i.e. degenerate
+        problems, among them): decide those with :func:`classify`, exactly.
+    """
+    a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
+    det = a * d - b * c
+    scale = np.abs(M).max(axis=(1, 2))
+    tol = margin * np.maximum(scale, np.finfo(float).tiny)
+    doubtful = (np.abs(a) <= tol) | (np.abs(d) <= tol) \
+        | (np.abs(det) <= margin * (np.abs(a * d) + np.abs(b * c)))
+    both_pos, both_neg = (a > 0) & (d > 0), (a < 0) & (d < 0)
+    mixed = ~both_pos & ~both_neg
+    # Remark 1: with a22 < 0 < a11 the roles of a12 and a21 are interchanged
+    off = np.where(mixed & (a > 0), c, b)
+    case = np.full(a.shape, "", dtype="<U1")
+    case[both_pos & (det < 0)] = np.where(b < 0, "a", "b")[both_pos & (det < 0)]
+    case[both_neg & (det > 0)] = "f"
+    case[both_neg & (det < 0)] = np.where(b < 0, "g", "h")[both_neg & (det < 0)]
+    case[mixed & (det < 0)] = "e"
+    case[mixed & (det > 0)] = np.where(off < 0, "c", "d")[mixed & (det > 0)]
+    uses_off = np.isin(case, ["a", "b", "c", "d", "g", "h"])
+    doubtful |= uses_off & (np.abs(off) <= tol)
+    kind = np.full(case.shape, "regular", dtype="<U11")
+    for letter, what in CASES.items():
+        kind[case == letter] = what
+    return kind, case, doubtful
 
 
 # -- the result ----------------------------------------------------------------------------

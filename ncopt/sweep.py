@@ -49,8 +49,9 @@ __all__ = ["sweep", "WHAT"]
 WHAT = ("certify", "classify", "solve")
 #: Decisions closer to zero than this (relative to their Hadamard scale) are redone exactly.
 _MARGIN = 1e-8
-#: A1 whose Hadamard ratio |det| / prod(column norms) is below this is treated per point.
-_A1_RATIO = 1e-4
+#: A1 whose Hadamard ratio |det| / prod(column norms) is below this is treated per point
+#: (above it the rounding error of A* = A1^-1 A2 stays far below _MARGIN).
+_A1_RATIO = 1e-6
 _BATCH_SOLVE_MAX_K = 4  # batched enumeration of 2^k bases for what="solve"
 _BATCH_MINORS_MAX_K = 8
 
@@ -170,8 +171,11 @@ class _ContactSpace:
 # -- batched mapping and decisions -----------------------------------------------------
 def _hadamard_ratio(A: np.ndarray) -> np.ndarray:
     """|det A| / prod of column norms (1 for orthogonal columns, 0 for singular)."""
-    norms = np.linalg.norm(A, axis=1).prod(axis=-1)
-    det = np.abs(np.linalg.det(A))
+    norms = np.sqrt((A * A).sum(axis=1)).prod(axis=-1)
+    if A.shape[1] == 2:
+        det = np.abs(A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0])
+    else:
+        det = np.abs(np.linalg.det(A))
     return np.divide(det, norms, out=np.zeros_like(det), where=norms > 0)
 
 
@@ -185,10 +189,10 @@ def _batched_lcps(kinds, G, H, c):
     """
     bil = np.array([kd == "bilateral" for kd in kinds])
     eliminated = (np.abs(H).max(axis=1) == 0) & bil[None, :]
-    patterns, inverse = np.unique(eliminated, axis=0, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    for g, pattern in enumerate(patterns):
-        pts = np.flatnonzero(inverse == g)
+    code = eliminated.astype(np.int64) @ (np.int64(1) << np.arange(len(kinds), dtype=np.int64))
+    for pattern_code in np.unique(code):
+        pts = np.flatnonzero(code == pattern_code)
+        pattern = eliminated[pts[0]]
         E, R = np.flatnonzero(pattern), np.flatnonzero(~pattern)
         Gg, Hg, cg = G[pts], H[pts], c[pts]
         doubtful = np.zeros(len(pts), dtype=bool)
@@ -217,9 +221,24 @@ def _batched_lcps(kinds, G, H, c):
         A2 = np.where(bil_r[None, None, :], Hr - Gr, GH)
         doubtful |= _hadamard_ratio(A1) <= _A1_RATIO
         A1s = np.where(doubtful[:, None, None], np.eye(kr), A1)
-        M = np.linalg.solve(A1s, A2)
-        q = np.linalg.solve(A1s, cr[:, :, None])[:, :, 0]
+        A1inv = _inverse(A1s)
+        M = A1inv @ A2
+        q = np.einsum("nij,nj->ni", A1inv, cr)
         yield pts, M, q, doubtful
+
+
+def _inverse(A: np.ndarray) -> np.ndarray:
+    """Batched inverse; closed forms for 1 x 1 and 2 x 2 (the common sweeps) are faster."""
+    k = A.shape[1]
+    if k == 1:
+        return 1.0 / A
+    if k == 2:
+        det = A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0]
+        inv = np.empty_like(A)
+        inv[:, 0, 0], inv[:, 1, 1] = A[:, 1, 1] / det, A[:, 0, 0] / det
+        inv[:, 0, 1], inv[:, 1, 0] = -A[:, 0, 1] / det, -A[:, 1, 0] / det
+        return inv
+    return np.linalg.inv(A)
 
 
 def _subsets(k: int):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import concurrent.futures
+import importlib
 import json
 import subprocess
 import sys
@@ -75,8 +76,7 @@ def test_checkpoint_resume_gives_the_identical_dataset(tmp_path, monkeypatch):
     grid = {"mu1": np.linspace(0, 3, 20), "mu2": np.linspace(0, 3, 15)}
     full = sweep(scene, grid=grid, what="solve", chunk_size=40)
     ckpt = tmp_path / "ckpt"
-    import ncopt.sweep as sw
-
+    sw = importlib.import_module("ncopt.sweep")  # the module (ncopt.sweep is the function)
     real = sw._run_chunk
     calls = {"n": 0}
 
@@ -177,3 +177,50 @@ def test_executor_needs_a_scene_from_a_file():
     ds = sweep(scene, grid={"c": [-1.0, 1.0]}, what="solve")  # in-process works
     assert ds["count"].values.tolist() == [1.0, 1.0]
     assert json.loads(ds.attrs["fixed"]) == {}
+
+
+@pytest.mark.parametrize("contacts", [("bilateral", "bilateral"), ("unilateral", "unilateral"),
+                                      ("unilateral", "bilateral"), ("bilateral", "unilateral")])
+def test_certify_and_classify_sweeps_equal_the_per_point_api(contacts):
+    scene = ncopt.load_scene(KLEIN, contacts=contacts)
+    # The grid contains mu = 0 (an eliminated contact for bilateral guides), exact
+    # boundaries of (2.9) and (2.12)-(2.14) are crossed between grid points.
+    grid = {"mu1": np.linspace(0, 4, 17), "mu2": np.linspace(0, 4, 13)}
+    fixed = {"phi": 0.7, "k": 0.6}
+    cert = sweep(scene, grid=grid, fixed=fixed, what="certify")
+    cls = sweep(scene, grid=grid, fixed=fixed, what="classify")
+    for i, m1 in enumerate(grid["mu1"]):
+        for j, m2 in enumerate(grid["mu2"]):
+            prob = scene.problem(mu1=m1, mu2=m2, **fixed)
+            assert cert.is_p.values[i, j] == float(ncopt.certify(prob).is_p)
+            s = ncopt.classify(prob)
+            assert (cls.kind.values[i, j], cls.case.values[i, j]) == (s.kind, s.case or "")
+    assert (cert.is_p == 1).any() and (cert.is_p == 0).any()
+
+
+def test_classical_rod_classification_regions():
+    # Section 3's example: outside mu1 + mu2 < 2 cot(phi) the wedges |mu2 - mu1| >
+    # 2 cot(phi) are folds (case e) and the strip between them a cusp (case d).
+    phi = 0.6
+    alpha = 2 / np.tan(phi)
+    mu = np.linspace(0.05, 6, 60)
+    ds = sweep(ncopt.load_scene(KLEIN), grid={"mu1": mu, "mu2": mu}, fixed={"phi": phi},
+               what="classify")
+    m1, m2 = np.meshgrid(mu, mu, indexing="ij")
+    far = (np.abs(m1 + m2 - alpha) > 1e-6) & (np.abs(np.abs(m1 - m2) - alpha) > 1e-6)
+    expected = np.where(m1 + m2 < alpha, "",
+                        np.where(np.abs(m2 - m1) > alpha, "e", "d"))
+    assert (ds.case.values[far] == expected[far]).all()
+    assert {"", "d", "e"} == set(np.unique(ds.case.values))
+
+
+def test_exact_boundary_points_are_decided_exactly():
+    # mu1 + mu2 = 2 cot(phi) exactly on the grid (in floating point): not P there.
+    scene = ncopt.load_scene(KLEIN)
+    phi = float(np.arctan(2.0))  # 2 cot(phi) = 1
+    ds = sweep(scene, grid={"mu1": [0.25, 0.5, 0.75], "mu2": [0.25, 0.5, 0.75]},
+               fixed={"phi": phi}, what="certify")
+    for i, m1 in enumerate([0.25, 0.5, 0.75]):
+        for j, m2 in enumerate([0.25, 0.5, 0.75]):
+            expected = ncopt.certify(scene.problem(mu1=m1, mu2=m2, phi=phi)).is_p
+            assert ds.is_p.values[i, j] == float(expected)
