@@ -403,6 +403,135 @@ def _cmd_certify(args) -> int:
     return 0 if verified is not False else 1
 
 
+# -- ncopt sweep / ncopt analyze ----------------------------------------------------------
+def _parse_grid(items: list[str] | None) -> dict:
+    """``name=lo:hi:n`` (n evenly spaced values) or ``name=v1,v2,...``."""
+    import numpy as np
+
+    from .errors import ProblemError
+
+    grid = {}
+    for item in items or []:
+        name, sep, spec = item.partition("=")
+        name = name.strip()
+        if not sep or not name.isidentifier() or not spec:
+            raise ProblemError(f"--grid must look like name=lo:hi:n or name=v1,v2,..., "
+                               f"got {item!r}")
+        try:
+            if ":" in spec:
+                lo, hi, n = spec.split(":")
+                values = np.linspace(float(lo), float(hi), int(n))
+                if int(n) < 1:
+                    raise ValueError("n must be at least 1")
+            else:
+                values = np.array([float(v) for v in spec.split(",")])
+        except ValueError as exc:
+            raise ProblemError(f"--grid {name}: cannot read {spec!r} ({exc})") from None
+        grid[name] = values
+    return grid
+
+
+def _args_sweep(p: argparse.ArgumentParser) -> None:
+    _add_scene_arguments(p)
+    p.add_argument("--grid", "-g", action="append", required=True, metavar="NAME=LO:HI:N",
+                   help="a parameter to vary: N values from LO to HI, or NAME=V1,V2,... "
+                        "(repeatable; one dimension each)")
+    p.add_argument("--what", "-w", default="classify", choices=["certify", "classify", "solve"],
+                   help="what to compute at every point (default classify)")
+    p.add_argument("--out", required=True, metavar="FILE.nc", help="netCDF file to write")
+    p.add_argument("--checkpoint", metavar="DIR",
+                   help="write finished chunks here; rerunning resumes from them")
+    p.add_argument("--workers", type=int, default=0, metavar="N",
+                   help="run chunks in N worker processes (default: in this process)")
+    p.add_argument("--plot", metavar="PATH", help="also draw the region map (1 or 2 parameters)")
+
+
+def _cmd_sweep(args) -> int:
+    import concurrent.futures
+
+    from .scene import load_scene
+    from .sweep import sweep
+
+    if args.json:
+        from .errors import ProblemError
+
+        raise ProblemError("--json does not apply to sweep, which writes netCDF (--out)")
+    scene = load_scene(args.scene, **_parse_assignments(args.option, "--option", literal=True))
+    fixed = _parse_assignments(args.set, "--set", literal=False)
+    grid = _parse_grid(args.grid)
+    pool = concurrent.futures.ProcessPoolExecutor(args.workers) if args.workers > 0 else None
+    try:
+        ds = sweep(scene, grid=grid, fixed=fixed, what=args.what, executor=pool,
+                   checkpoint=args.checkpoint)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    try:
+        ds.to_netcdf(args.out)
+    except (OSError, ValueError) as exc:
+        from .errors import NcoptError
+
+        raise NcoptError(f"--out: cannot write {args.out!r}: {exc}") from None
+    var = {"certify": "is_p", "classify": "kind", "solve": "count"}[args.what]
+    values, counts = _value_counts(ds[var].values)
+    print(f"{scene.name}: {args.what} over " + " x ".join(f"{n}[{len(v)}]" for n, v in
+                                                          grid.items())
+          + f"; {ds.attrs['exact_points']} points decided by the exact per-point path")
+    for v, c in zip(values, counts, strict=True):
+        print(f"  {var} = {v}: {c} points")
+    print(f"wrote {args.out}")
+    if args.plot:
+        from .plot import region_map
+
+        region_map(ds).savefig(args.plot, dpi=110)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _value_counts(values):
+    import numpy as np
+
+    flat = values.reshape(-1)
+    uniq, counts = np.unique(flat.astype(str) if flat.dtype.kind in "fU" else flat,
+                             return_counts=True)
+    return uniq.tolist(), counts.tolist()
+
+
+def _args_analyze(p: argparse.ArgumentParser) -> None:
+    _add_scene_arguments(p)
+    p.add_argument("--grid", "-g", action="append", metavar="NAME=LO:HI:N",
+                   help="also map the regions over one or two parameters (repeatable)")
+    p.add_argument("--out", metavar="DIR", help="write report.json and the figures here")
+    p.add_argument("--vary", metavar="NAMES",
+                   help="load parameters for the worst-load search, comma-separated "
+                        "(default: the scene's load parameters)")
+
+
+def _cmd_analyze(args) -> int:
+    from .analyze import analyze, format_report
+    from .scene import load_scene
+
+    target, meta = _load_target(args)
+    scene = None
+    grid = _parse_grid(args.grid)
+    if grid:
+        if "file" in meta:
+            from .errors import ProblemError
+
+            raise ProblemError("--grid needs a scene module, not an LCP data file")
+        scene = load_scene(args.scene, **_parse_assignments(args.option, "--option",
+                                                            literal=True))
+    vary = "loads" if not args.vary else tuple(v.strip() for v in args.vary.split(","))
+    report = analyze(target, scene=scene, grid=grid, out=args.out, vary=vary)
+    if args.json:
+        from .analyze import _jsonable as plain
+
+        print(json.dumps(plain({**meta, **report}), indent=2))
+    else:
+        print(format_report(report, header=_header(meta)))
+    return 0
+
+
 #: name -> (add-arguments function, command function, one-line help)
 COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "solve": (_args_solve, _cmd_solve, "list every solution (accelerations, reactions)"),
@@ -412,6 +541,9 @@ COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
                   "the loads with the most solutions and with none, deepest in their regions"),
     "certify": (_args_certify, _cmd_certify,
                 "Proposition 1 with proof: is A* a P-matrix (unique solution for every load)?"),
+    "analyze": (_args_analyze, _cmd_analyze,
+                "the whole report: solutions, certificate, singularity, worst loads, region map"),
+    "sweep": (_args_sweep, _cmd_sweep, "certify, classify or solve over a grid (netCDF out)"),
 }
 
 

@@ -1,4 +1,4 @@
-"""Pictures: the load plane of the paper's Figs 2 and 3.
+"""Pictures: the load plane of the paper's Figs 2 and 3, and region maps like Fig. 1.
 
 Each public function draws one kind of picture and returns the matplotlib Figure;
 matplotlib is imported inside the functions (``pip install ncopt[plot]``), and no
@@ -8,6 +8,8 @@ so they can be saved with ``fig.savefig`` from any backend).
 * :func:`load_plane` -- for k = 1 the graph of the defining mapping (Fig. 2); for
   k = 2 the images ``S*(L_j)`` of the quadrants of the z-plane, the rays e1', e2',
   s1, s2 and the number of solutions in every sector of the B*-plane (Fig. 3).
+* :func:`region_map` -- a variable of a :func:`ncopt.sweep` dataset over one or two
+  parameters (``is_p``, ``kind``, ``case`` or ``count``), as the regions of Fig. 1b-c.
 
 References
 ----------
@@ -23,7 +25,7 @@ import numpy as np
 
 from .errors import ProblemError
 
-__all__ = ["load_plane"]
+__all__ = ["load_plane", "region_map"]
 
 #: Images of the quadrants, by support a of z (paper: L1 z > 0, L2 z1 < 0 < z2, ...).
 _QUADRANT = {(): "S*(L1)", (0,): "S*(L2)", (0, 1): "S*(L3)", (1,): "S*(L4)"}
@@ -196,3 +198,106 @@ def _draw_family(ax, obj, vary, R: float) -> None:
     ax.plot(q0n[0] + t * d[0], q0n[1] + t * d[1], "--", color="tab:brown", lw=1.5,
             label=f"family: vary {', '.join(vary)}")
     ax.legend(loc="lower left", fontsize=8, framealpha=0.8)
+
+
+# -- region maps (Fig. 1) --------------------------------------------------------------
+_REGION_LABELS = {
+    "is_p": {1.0: "unique solution (P)", 0.0: "paradox (not P)"},
+}
+_PALETTE = ["#d9d9d9", "#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860",
+            "#da8bc3", "#8c8c8c", "#ccb974", "#64b5cd"]
+
+
+def region_map(ds, variable: str | None = None, *, ax=None, title: str | None = None,
+               curves=None):
+    """Regions of a sweep: one colour per value of a variable (the paper's Fig. 1).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A result of :func:`ncopt.sweep` over one or two parameters.
+    variable : str, optional
+        ``"is_p"``, ``"kind"``, ``"case"`` or ``"count"``; by default the first of those
+        the dataset has (``"case"`` is combined with ``"kind"``).
+    ax : matplotlib Axes, optional
+    title : str, optional
+    curves : sequence of (x, y, label), optional
+        Lines to draw on top, e.g. closed-form boundaries to compare with.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np, ncopt
+    >>> from ncopt.plot import region_map
+    >>> ds = ncopt.sweep("problems/painleve_klein.py", what="classify",
+    ...                  grid={"mu1": np.linspace(0, 6, 40), "mu2": np.linspace(0, 6, 40)})
+    >>> fig = region_map(ds)
+    """
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
+
+    if variable is None:
+        variable = next((v for v in ("kind", "is_p", "count") if v in ds), None)
+        if variable is None:
+            raise ProblemError("ds has none of the variables is_p, kind, case, count")
+    if variable not in ds:
+        raise ProblemError(f"variable {variable!r} is not in the dataset "
+                           f"(it has {', '.join(map(str, ds.data_vars))})")
+    da = ds[variable]
+    if da.ndim not in (1, 2):
+        raise ProblemError(f"region_map draws sweeps over 1 or 2 parameters; {variable!r} "
+                           f"has dimensions {da.dims}")
+    values = da.values
+    if variable == "kind" and "case" in ds:
+        values = np.char.add(values.astype(str),
+                             np.where(ds["case"].values != "",
+                                      np.char.add(" (case ", np.char.add(
+                                          ds["case"].values.astype(str), ")")), ""))
+    labels = _REGION_LABELS.get(variable, {})
+    flat = values.reshape(-1)
+    if flat.dtype.kind == "f":
+        finite = np.unique(flat[~np.isnan(flat)])
+        if variable == "is_p":  # the regular region first, in the neutral colour
+            finite = finite[::-1]
+        cats = [*finite.tolist(), *(["undecided / invalid"] if np.isnan(flat).any() else [])]
+        index = np.full(flat.shape, len(finite), dtype=int)
+        for i, v in enumerate(finite):
+            index[flat == v] = i
+        names = [labels.get(v, ("infinitely many" if v == math.inf else f"{v:g} solutions")
+                            if variable == "count" else f"{v:g}") for v in finite]
+        if len(cats) > len(finite):
+            names.append("undecided / invalid")
+    else:
+        cats = sorted(set(flat.tolist()), key=lambda s: (s != "regular", s))
+        index = np.array([cats.index(v) for v in flat.tolist()], dtype=int)
+        names = [c.replace("_", " ") for c in cats]
+    index = index.reshape(values.shape)
+    n = len(names)
+    colours = [_PALETTE[i % len(_PALETTE)] for i in range(n)]
+    if variable == "is_p":
+        colours = ["#e6e6e6", "#e3907f", "#8c8c8c"][:n]
+    cmap = ListedColormap(colours)
+    norm = BoundaryNorm(np.arange(-0.5, n + 0.5), n)
+    fig, ax = _figure(ax)
+    dims = da.dims
+    if da.ndim == 2:
+        x, y = ds[dims[0]].values, ds[dims[1]].values
+        ax.pcolormesh(x, y, index.T, cmap=cmap, norm=norm, shading="nearest")
+        ax.set_xlabel(dims[0])
+        ax.set_ylabel(dims[1])
+    else:
+        x = ds[dims[0]].values
+        ax.scatter(x, index, c=index, cmap=cmap, norm=norm, s=12)
+        ax.set_yticks(range(n), names)
+        ax.set_xlabel(dims[0])
+    for cx, cy, label in curves or ():
+        ax.plot(cx, cy, "k--", lw=1.2, label=label)
+    handles = [Patch(color=colours[i], label=names[i]) for i in range(n)]
+    if curves:
+        handles += ax.get_legend_handles_labels()[0]
+    ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.85)
+    ax.set_title(title or f"{ds.attrs.get('scene', '')}: {variable}")
+    return fig

@@ -1,0 +1,95 @@
+"""ncopt analyze (the main job) and ncopt sweep on the command line."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+from conftest import PROBLEMS, SICONOS
+
+import ncopt
+from ncopt.analyze import analyze
+from ncopt.cli import main
+
+KLEIN = str(PROBLEMS / "painleve_klein.py")
+ROD = str(PROBLEMS / "painleve_rod.py")
+
+
+def test_analyze_regular_problem_leaves_out_the_worst_load_search(tmp_path):
+    prob = ncopt.load_scene(KLEIN).problem()
+    rep = analyze(prob, out=tmp_path)
+    assert rep["certificate"]["is_p"] is True and rep["certificate"]["verified"]
+    assert rep["singularity"]["kind"] == "regular"
+    assert "skipped" in rep["adversarial"]
+    assert rep["solve"]["count"] == 1 and rep["solve"]["complete"]
+    assert (tmp_path / "report.json").exists() and (tmp_path / "load_plane.png").exists()
+    saved = json.loads((tmp_path / "report.json").read_text())
+    assert saved["solve"]["solutions"][0]["reactions"].keys() == {"upper", "lower"}
+
+
+def test_analyze_cusp_finds_a_three_solution_load_that_checks_out():
+    scene = ncopt.load_scene(KLEIN)
+    prob = scene.problem(mu1=1.8, mu2=1.9)
+    rep = analyze(prob)
+    assert rep["singularity"]["kind"] == "cusp" and rep["singularity"]["case"] == "d"
+    multi = rep["adversarial"]["multiple"]
+    assert multi["count"] == 3 and set(rep["adversarial"]["vary"]) == {"Y", "M"}
+    # independent check: solve the scene at the reported load parameters
+    again = ncopt.solve(scene.problem(mu1=1.8, mu2=1.9, **multi["loads"]))
+    assert again.count == 3
+    assert rep["adversarial"]["no_solution"] is None  # a cusp has no empty region
+
+
+def test_analyze_one_contact_has_no_k2_picture_but_a_fold_picture(tmp_path):
+    prob = ncopt.load_scene(ROD).problem(mu=1.5, theta=1.1)
+    rep = analyze(prob, out=tmp_path)
+    assert rep["singularity"]["kind"] == "fold"
+    # the rod's only load parameter is g: the no-solution load is gravity itself
+    assert rep["adversarial"]["no_solution"]["certificate_verified"] is True
+    assert rep["figures"] == [str(tmp_path / "load_plane.png")]
+
+
+def test_analyze_with_a_grid_writes_the_region_map(tmp_path):
+    scene = ncopt.load_scene(KLEIN)
+    grid = {"mu1": np.linspace(0.05, 6, 25), "mu2": np.linspace(0.05, 6, 25)}
+    rep = analyze(scene.problem(), scene=scene, grid=grid, out=tmp_path)
+    regions = rep["sweep"]["regions"]
+    assert set(regions) == {"regular", "cusp d", "fold e"}
+    with xr.open_dataset(tmp_path / "sweep.nc") as ds:
+        assert ds.kind.shape == (25, 25)
+    assert str(tmp_path / "regions.png") in rep["figures"]
+
+
+def test_cli_analyze_text_and_json(capsys, tmp_path):
+    assert main(["analyze", KLEIN, "--set", "mu1=3.5", "--set", "mu2=0.2", "--grid",
+                 "mu1=0.1:6:9", "--grid", "mu2=0.1:6:9", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "fold, case e" in out and "no solution:" in out and "certificate of non-existence " \
+        "verified" in out and "region map (classify)" in out
+    assert main(["analyze", str(SICONOS / "lcp_CPS_3.dat"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["solve"]["count"] == 3 and data["certificate"]["is_p"] is False
+
+
+def test_cli_sweep_writes_netcdf(capsys, tmp_path):
+    out = tmp_path / "s.nc"
+    assert main(["sweep", ROD, "--grid", "theta=0.2:1.4:7", "--grid", "mu=0,1,2,3",
+                 "--what", "certify", "--out", str(out), "--plot", str(tmp_path / "s.png")]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.is_p.dims == ("theta", "mu") and ds.is_p.shape == (7, 4)
+        assert set(np.unique(ds.is_p.values)) == {0.0, 1.0}
+    assert (tmp_path / "s.png").exists()
+    assert "is_p = 0.0" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["sweep", KLEIN, "--grid", "mu1=0:1", "--out", "x.nc"], "--grid mu1: cannot read"),
+    (["sweep", KLEIN, "--grid", "nu=0:1:3", "--out", "x.nc"], "unknown parameter 'nu'"),
+    (["analyze", str(SICONOS / "lcp_CPS_1.dat"), "--grid", "a=0:1:2"], "needs a scene module"),
+])
+def test_cli_sweep_and_analyze_errors(capsys, argv, fragment):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and "Traceback" not in err

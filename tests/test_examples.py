@@ -1,0 +1,49 @@
+"""The example scripts run and write their figures; region maps label what they show."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import PROBLEMS, ROOT
+
+import ncopt
+from ncopt.plot import region_map
+
+EXAMPLES = ["fig1b_no_paradox_regions", "fig1c_classical_regions", "rod_paradox_wedge",
+            "adversarial_loads_study"]
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_example_writes_its_figure(tmp_path, name):
+    out = tmp_path / f"{name}.png"
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / f"{name}.py"), "--n", "24",
+                        "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert out.stat().st_size > 10_000 and f"wrote {out}" in r.stdout
+
+
+def test_rod_example_finds_the_minimum_near_four_thirds(tmp_path):
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "rod_paradox_wedge.py"),
+                        "--n", "120", "--out", str(tmp_path / "r.png")],
+                       capture_output=True, text=True, timeout=300)
+    first = float(r.stdout.split("smallest paradoxical mu on the grid: ")[1].split()[0])
+    assert 4 / 3 <= first <= 4 / 3 + 4 / 119  # within one grid step above 4/3
+    assert "trailing end paradox-free everywhere: True" in r.stdout
+
+
+def test_region_map_has_one_legend_entry_per_region():
+    mu = np.linspace(0.05, 6, 30)
+    ds = ncopt.sweep(PROBLEMS / "painleve_klein.py", grid={"mu1": mu, "mu2": mu},
+                     what="classify")
+    fig = region_map(ds)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels == ["regular", "cusp (case d)", "fold (case e)"]
+    cert = ncopt.sweep(PROBLEMS / "painleve_klein.py", grid={"mu1": mu}, what="certify")
+    fig = region_map(cert)  # one parameter: a strip
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels == ["unique solution (P)", "paradox (not P)"]
+    with pytest.raises(ncopt.ProblemError, match="variable 'count' is not in the dataset"):
+        region_map(ds, "count")
