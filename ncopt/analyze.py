@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._json import plain
 from .errors import NcoptError, ProblemError
 
 __all__ = ["analyze", "format_report"]
@@ -150,7 +151,7 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads",
     report["time"] = time.perf_counter() - t0
     if outdir is not None:
         path = outdir / "report.json"
-        path.write_text(json.dumps(_jsonable(report), indent=2))
+        path.write_text(json.dumps(plain(report), indent=2))
         report["report"] = str(path)
     return report
 
@@ -221,18 +222,6 @@ def _sweep_section(target, scene, grid, fixed, outdir, report, draw: bool) -> di
         fig.savefig(png, dpi=110)
         report["figures"].append(str(png))
     return section
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return str(x)
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
 
 
 def _fmt(v) -> str:

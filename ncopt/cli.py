@@ -21,6 +21,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from ._json import plain
+
 __all__ = ["main"]
 
 
@@ -90,20 +92,8 @@ def _load_target(args):
                          "(give a .py scene or a .dat LCP file)")
     scene = load_scene(path, **options)
     prob = scene.problem(**params)
-    return prob, {"scene": scene.name, "options": _jsonable(scene.options),
+    return prob, {"scene": scene.name, "options": plain(scene.options),
                   "parameters": dict(prob.parameters)}
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return str(x)
-    if hasattr(x, "tolist"):
-        return x.tolist()
-    return x
 
 
 def _fmt(v: float) -> str:
@@ -142,7 +132,7 @@ def _cmd_solve(args) -> int:
             "degenerate": sols.degenerate, "residual": sols.residual, "time": sols.time,
             "solutions": [s.as_dict(labels) for s in sols.solutions],
         })
-        print(json.dumps(_jsonable(out), indent=2))
+        print(json.dumps(plain(out), indent=2))
         return 0
     print(_header(meta))
     print(sols.summary())
@@ -224,7 +214,7 @@ def _cmd_classify(args) -> int:
                          "load": _loadvec(s.load), "cones": [list(a) for a in s.cones]}
                         for s in sing.sectors],
         })
-        print(json.dumps(_jsonable(out), indent=2))
+        print(json.dumps(plain(out), indent=2))
     else:
         print(_header(meta))
         print(sing.summary())
@@ -293,7 +283,7 @@ def _cmd_adversary(args) -> int:
                            "value": float(e.value), "y": _loadvec(e.y)}
                           for e in cert.evidence]}
             out["no_solution"] = ns
-        print(json.dumps(_jsonable(out), indent=2))
+        print(json.dumps(plain(out), indent=2))
     else:
         print(_header(meta))
         fam = "every load" if vary is None else f"loads varying {', '.join(vary)}"
@@ -359,7 +349,7 @@ def _cmd_certify(args) -> int:
         out = dict(meta)
         out.update(cert.as_dict())
         out["verified"] = verified
-        print(json.dumps(_jsonable(out), indent=2))
+        print(json.dumps(plain(out), indent=2))
         return 0
     print(_header(meta))
     what = "M" if "file" in meta else "A*"
@@ -524,8 +514,6 @@ def _cmd_analyze(args) -> int:
     vary = "loads" if not args.vary else tuple(v.strip() for v in args.vary.split(","))
     report = analyze(target, scene=scene, grid=grid, out=args.out, vary=vary)
     if args.json:
-        from .analyze import _jsonable as plain
-
         print(json.dumps(plain({**meta, **report}), indent=2))
     else:
         print(format_report(report, header=_header(meta)))

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _validate as iv
+from ._json import plain
 from .errors import NcoptError, ProblemError, SceneError
 
 __all__ = ["sweep", "WHAT"]
@@ -630,15 +631,8 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
     coords = {n: np.asarray(v) for n, v in zip(names, values, strict=True)}
     data = {key: (tuple(names), arr.reshape(spec.shape)) for key, arr in merged.items()}
     attrs = {"scene": scene.name, "what": what,
-             "options": json.dumps(_jsonable(scene.options)),
+             "options": json.dumps(plain(scene.options)),
              "fixed": json.dumps(dict(fixed_items)),
              "exact_points": redone}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
-
-def _jsonable(x):
-    if isinstance(x, Mapping):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    return x
