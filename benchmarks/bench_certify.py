@@ -72,7 +72,7 @@ def main() -> None:
         t0 = time.perf_counter()
         cert = ncopt.certify(lcp, method="exhaustive")
         t_cert = time.perf_counter() - t0
-        assert cert.method is ncopt.Method.EXHAUSTIVE, cert.method
+        assert cert.method is ncopt.CertificateMethod.EXHAUSTIVE, cert.method
         ratios.append(t_cert / t_base)
         print(f"{r:>8} {t_base:>11.3f} {t_cert:>10.4f} {ratios[-1]:>8.4f}  "
               f"baseline {base}, certify {cert.is_p} ({cert.info['nodes']} nodes, "
