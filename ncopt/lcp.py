@@ -110,8 +110,17 @@ class LCP:
         return ExactMatrix(self.M), exact_vector(self.q)
 
     def with_q(self, q) -> LCP:
-        """The same matrix with another load vector (exact data is not carried over)."""
-        return LCP(self.M, q, self.name)
+        """The same matrix with another load vector.
+
+        The exact matrix (e.g. the exact ``A1^-1 A2`` of a mapping) is kept; the new q
+        is taken at its exact float value.
+        """
+        new = LCP(self.M, q, self.name)
+        if self._exact is None:
+            return new
+        from .exact import exact_vector
+
+        return LCP(new.M, new.q, self.name, _exact=(self.exact[0], exact_vector(new.q)))
 
     def residual(self, z, w=None) -> float:
         """Relative residual of a candidate solution (0 for an exact solution).

@@ -96,3 +96,16 @@ def test_lcp_residual_and_is_solution():
     assert not lcp.is_solution([0.5])  # z = w = 0.5: not complementary
     assert math.isclose(lcp.residual([0.5]), 0.5)
     assert_solution(lcp, [1.0])
+
+
+def test_with_q_keeps_the_exact_matrix_of_a_mapping():
+    from fractions import Fraction
+
+    # A* = A1^-1 A2 = 1/3 is not a float: the mapping's LCP carries it exactly.
+    dm = ncopt.DefiningMapping([[3.0]], [[1.0]], [1.0])
+    lcp = dm.lcp().with_q([-1.0])
+    em, eq = lcp.exact
+    assert (em.entries[0][0].p, em.entries[0][0].q, eq[0]) == (1, 3, -1)
+    assert ncopt.solve(lcp)[0].exact == (Fraction(3),)  # z = 3 exactly, not 3 +- ulp
+    plain = ncopt.LCP([[2.0]], [1.0]).with_q([-4.0])
+    assert ncopt.solve(plain)[0].exact == (Fraction(2),)
