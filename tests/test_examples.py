@@ -47,3 +47,15 @@ def test_region_map_has_one_legend_entry_per_region():
     assert labels == ["unique solution (P)", "paradox (not P)"]
     with pytest.raises(ncopt.ProblemError, match="variable 'count' is not in the dataset"):
         region_map(ds, "count")
+
+
+def test_readme_scene_snippet_is_a_working_scene(tmp_path):
+    text = (ROOT / "README.md").read_text()
+    block = text.split("## Writing a scene", 1)[1].split("```python", 1)[1].split("```", 1)[0]
+    path = tmp_path / "particle.py"
+    path.write_text(block)
+    sols = ncopt.solve(ncopt.load_scene(path).problem(mu=0.5, F=-2.0))
+    # N = 2 balances F; friction -mu N decelerates the sliding mass
+    assert sols.count == 1
+    np.testing.assert_allclose(sols[0].reactions, [2.0])
+    np.testing.assert_allclose(sols[0].accelerations, [-1.0, 0.0])
