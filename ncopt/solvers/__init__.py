@@ -23,6 +23,13 @@ __all__ = ["SOLVERS", "solve", "available_methods", "Status", "BackendResult", "
 SOLVERS: dict[str, tuple[str, str, str]] = {
     "enumerate": ("ncopt.solvers.enumerate_", "enumerate_",
                   "every complementary basis along a principal-pivot tree; exact, complete"),
+    "milp": ("ncopt.solvers.milp_", "milp_",
+             "homogenised mixed-integer program, certified branch and bound; complete"),
+    "mpcc": ("ncopt.solvers.mpcc_", "mpcc_",
+             "complementarity-constrained NLP (CasADi/IPOPT), Scholtes homotopy, "
+             "multistart, exact polish; never complete"),
+    "lemke": ("ncopt.solvers.lemke_", "lemke_",
+              "Lemke's complementary pivoting, lexicographic; one solution, exact polish"),
 }
 
 

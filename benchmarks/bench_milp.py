@@ -1,0 +1,124 @@
+"""Complete search at k = 28 and k = 40: ncopt's MILP against the plain cvxpy formulation.
+
+Problems: contact-like LCPs from random mechanics (:func:`ncopt.bench.multibody_problem`):
+a system with n = k + 4 generalized coordinates, an SPD mass matrix C (condition number
+100), k unilateral sliding contacts with random unit normals J and tangents T, friction
+coefficients uniform in [0, mu_max] and random slip directions, so that
+
+    M = J C^-1 J^T - J C^-1 T^T diag(mu_j s_j),   q = J C^-1 Q
+
+(the contact-space matrix with its friction part; the paper's (1.4) for k contacts).
+
+Baseline ("plain"): the homogenised program written in cvxpy and solved by HiGHS,
+
+    max t  s.t.  w = M z + t q,  sum(z) + sum(w) + t = 1,  z <= b,  w <= 1 - b,
+                 z, w, t >= 0,  b binary,
+
+re-solved with one more no-good cut ``sum_{b_i=1} (1 - b_i) + sum_{b_i=0} b_i >= 1`` per
+pattern found, until infeasible.  ncopt: ``ncopt.solve(lcp, method="milp")`` -- the same
+program, solved by its own branch and bound (complementarity branching, LP relaxations
+warm-started in one HiGHS instance, pruning only with checked Farkas certificates,
+exact decision of every leaf).  Both run in this process, on the same problems; the
+script prints both times, the ratio (issue #5: at most 1/2 at k = 28) and the k = 40
+times (target: within 10 s), and checks that both found the same number of solutions.
+
+Run:  python benchmarks/bench_milp.py [--k 28] [--k40 40] [--instances 3] [--seed 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+
+def plain_cvxpy(M: np.ndarray, q: np.ndarray, time_limit: float = 600.0):
+    """The baseline: homogenised MILP in cvxpy + HiGHS, restarted with no-good cuts.
+
+    Returns ``(number of patterns with t > 1e-9, number of MILP solves, finished)``.
+    """
+    import cvxpy as cp
+
+    k = len(q)
+    z = cp.Variable(k, nonneg=True)
+    w = cp.Variable(k, nonneg=True)
+    t = cp.Variable(nonneg=True)
+    b = cp.Variable(k, boolean=True)
+    cons = [w == M @ z + t * q, cp.sum(z) + cp.sum(w) + t == 1, z <= b, w <= 1 - b]
+    found, solves = 0, 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < time_limit:
+        prob = cp.Problem(cp.Maximize(t), cons)
+        prob.solve(solver=cp.HIGHS)
+        solves += 1
+        if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+            return found, solves, True
+        pattern = np.round(b.value).astype(bool)
+        if float(t.value) > 1e-9:
+            found += 1
+        ones = np.flatnonzero(pattern)
+        zeros = np.flatnonzero(~pattern)
+        cut = 0
+        if ones.size:
+            cut = cut + cp.sum(1 - b[ones])
+        if zeros.size:
+            cut = cut + cp.sum(b[zeros])
+        cons.append(cut >= 1)
+    return found, solves, False
+
+
+def contact_lcp(k: int, seed: int, mu_max: float):
+    import ncopt.bench
+
+    return ncopt.bench.multibody_problem(k=k, cond=1e2, mu_max=mu_max, seed=seed).lcp()
+
+
+def main() -> None:
+    import ncopt
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--k", type=int, default=28)
+    ap.add_argument("--k40", type=int, default=40)
+    ap.add_argument("--instances", type=int, default=3)
+    ap.add_argument("--mu-max", type=float, default=1.0)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+
+    print(f"contact-like LCPs from random mechanics, mu in [0, {args.mu_max}]")
+    print(f"k = {args.k}: ncopt milp vs plain cvxpy/HiGHS homogenised MILP with no-good cuts")
+    print(f"{'seed':>4} {'solutions':>9} {'plain s':>9} {'(solves)':>8} {'ncopt s':>8} "
+          f"{'nodes':>7} {'ratio':>7}")
+    ratios = []
+    for i in range(args.instances):
+        seed = args.seed + i
+        lcp = contact_lcp(args.k, seed, args.mu_max)
+        t0 = time.perf_counter()
+        n_plain, solves, finished = plain_cvxpy(lcp.M, lcp.q)
+        t_plain = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        res = ncopt.solve(lcp, method="milp")
+        t_ours = time.perf_counter() - t0
+        ratios.append(t_ours / t_plain)
+        note = "" if finished and res.complete and n_plain == res.count else \
+            f"  (plain finished={finished}, found {n_plain}; ncopt complete={res.complete})"
+        print(f"{seed:>4} {res.count:>9} {t_plain:>9.2f} {solves:>8} {t_ours:>8.2f} "
+              f"{res.info['nodes']:>7} {ratios[-1]:>7.3f}{note}")
+    gm = float(np.exp(np.mean(np.log(ratios))))
+    print(f"time ratio ncopt / plain at k = {args.k} (geometric mean): {gm:.3f}  "
+          f"(required <= 0.5)")
+    print(f"k = {args.k40}: ncopt milp, time to a proven-complete list (target <= 10 s)")
+    times = []
+    for i in range(args.instances):
+        seed = args.seed + i
+        lcp = contact_lcp(args.k40, seed, args.mu_max)
+        t0 = time.perf_counter()
+        res = ncopt.solve(lcp, method="milp")
+        times.append(time.perf_counter() - t0)
+        print(f"  seed {seed}: {res.count} solution(s), complete={res.complete}, "
+              f"{res.info['nodes']} nodes, {times[-1]:.2f} s")
+    print(f"k = {args.k40}: median {float(np.median(times)):.2f} s, max {max(times):.2f} s")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,107 @@
+"""method="lemke": Lemke's complementary pivoting with lexicographic anti-cycling."""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from conftest import SICONOS, assert_solution, solution_set
+
+import ncopt
+from ncopt.solvers import lemke_ as lemke_module
+
+
+def test_p_matrix_solution_is_exact_and_not_claimed_complete():
+    sols = ncopt.solve(ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0]), method="lemke")
+    assert sols.status is ncopt.Status.SOLVED and sols.count == 1 and not sols.complete
+    assert sols[0].exact == (Fraction(4, 3), Fraction(7, 3))
+    assert sols.info["verified"] and not sols.info["inaccurate"]
+
+
+def test_nonnegative_load_gives_zero_without_pivoting():
+    sols = ncopt.solve(ncopt.LCP([[1.0, -3.0], [2.0, 1.0]], [1.0, 0.0]), method="lemke")
+    assert sols.count == 1 and sols[0].exact == (0, 0) and sols.info["pivots"] == 0
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_random_lcps_solution_is_one_of_the_exact_ones(seed):
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 8))
+    if seed % 2:
+        M = rng.integers(-2, 3, (k, k)).astype(float)
+        q = rng.integers(-2, 3, k).astype(float)
+    else:
+        A = rng.standard_normal((k, k))
+        M = A @ A.T + 0.1 * np.eye(k) + 0.3 * rng.standard_normal((k, k))
+        q = rng.standard_normal(k)
+    lcp = ncopt.LCP(M, q)
+    sols = ncopt.solve(lcp, method="lemke")
+    ref = ncopt.solve(lcp)
+    assert sols.status in (ncopt.Status.SOLVED, ncopt.Status.CONTINUUM, ncopt.Status.FAILED)
+    assert not sols.complete
+    if sols.status is ncopt.Status.FAILED:
+        assert sols.info["termination"] == "ray" and "secondary ray" in sols.info["message"]
+        return
+    assert sols.info["verified"]
+    assert_solution(lcp, sols[0].z)
+    if ref.count != math.inf:
+        assert solution_set(sols) <= solution_set(ref)
+
+
+def test_positive_semidefinite_matrix_always_solved():
+    # M = A A^T is copositive-plus; q chosen so that a solution exists (q = -M x + s):
+    # Lemke's method then cannot end on a ray.
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        k = 6
+        A = rng.standard_normal((k, 3))
+        M = A @ A.T
+        x = np.abs(rng.standard_normal(k)) * (rng.random(k) < 0.5)
+        q = -M @ x + np.where(x > 0, 0.0, np.abs(rng.standard_normal(k)))
+        sols = ncopt.solve(ncopt.LCP(M, q), method="lemke")
+        assert sols.status in (ncopt.Status.SOLVED, ncopt.Status.CONTINUUM)
+        assert_solution(ncopt.LCP(M, q), sols[0].z)
+
+
+def test_degenerate_problems_terminate_lexicographically():
+    # Ties in every ratio test: q = -1 everywhere, integer matrices with repeated
+    # entries.  With the lexicographic rule no basis repeats, so the method stops (a
+    # solution or a ray) long before the pivot limit.
+    cases = [np.array([[1.0, 2.0, 0.0], [0.0, 1.0, 2.0], [2.0, 0.0, 1.0]]),
+             np.ones((4, 4)) + np.eye(4), np.array([[0.0, 1.0], [1.0, 0.0]])]
+    rng = np.random.default_rng(9)
+    cases += [rng.integers(0, 2, (5, 5)).astype(float) for _ in range(10)]
+    for M in cases:
+        k = M.shape[0]
+        sols = ncopt.solve(ncopt.LCP(M, -np.ones(k)), method="lemke", max_pivots=200)
+        assert sols.info["termination"] in ("solution", "ray"), sols.info
+        if sols.count:
+            assert_solution(ncopt.LCP(M, -np.ones(k)), sols[0].z)
+
+
+def test_secondary_ray_is_a_failure_with_a_message():
+    sols = ncopt.solve(ncopt.LCP([[-1.0]], [-1.0]), method="lemke")  # no solution at all
+    assert sols.status is ncopt.Status.FAILED and sols.count == 0 and not sols.complete
+    assert "secondary ray" in sols.info["message"]
+
+
+def test_unverified_basis_is_reported_as_inaccurate(monkeypatch):
+    monkeypatch.setattr(lemke_module, "polish", lambda lcp, z: None)
+    sols = ncopt.solve(ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0]), method="lemke")
+    assert sols.info["inaccurate"] and not sols.info["verified"]
+    assert sols[0].exact is None and sols.degenerate
+
+
+def test_pivot_limit_and_options():
+    lcp = ncopt.LCP.from_siconos(SICONOS / "lcp_mmc.dat")
+    sols = ncopt.solve(lcp, method="lemke")
+    assert sols.count == 1 and sols.info["verified"]
+    assert_solution(lcp, sols[0].z)
+    short = ncopt.solve(lcp, method="lemke", max_pivots=2)
+    assert short.status is ncopt.Status.LIMIT_REACHED and short.count == 0
+    with pytest.raises(ncopt.ProblemError, match="pivot_tol"):
+        ncopt.solve(lcp, method="lemke", pivot_tol=0.5)
+    with pytest.raises(ncopt.ProblemError, match="max_pivots"):
+        ncopt.solve(lcp, method="lemke", max_pivots=0)

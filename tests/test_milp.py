@@ -1,0 +1,275 @@
+"""method="milp": the homogenised mixed-integer program, cross-checked against enumeration."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from fractions import Fraction
+
+import flint
+import numpy as np
+import pytest
+from conftest import SICONOS, assert_solution, exact_solution_set, solution_set
+from test_siconos import COUNTS
+
+import ncopt
+from ncopt.bench import multibody_problem
+from ncopt.solvers import milp_ as milp_module
+
+
+def _agrees_with_brute_force(lcp, **options):
+    sols = ncopt.solve(lcp, method="milp", **options)
+    ref, continuum = exact_solution_set(lcp)
+    assert sols.complete, sols.info
+    if continuum:
+        assert sols.count == math.inf and sols.degenerate
+        assert sols.status is ncopt.Status.CONTINUUM
+    else:
+        assert sols.count == len(ref), (sols.count, len(ref), sols.info)
+        assert solution_set(sols) == ref
+    for s in sols.solutions:
+        assert_solution(lcp, s.z)
+    return sols
+
+
+def test_fold_k1_two_solutions_and_none():
+    sols = ncopt.solve(ncopt.LCP([[-1.0]], [1.0]), method="milp")
+    assert (sols.count, sols.complete) == (2, True)
+    assert sorted(s.exact for s in sols) == [(Fraction(0),), (Fraction(1),)]
+    none = ncopt.solve(ncopt.LCP([[-1.0]], [-1.0]), method="milp")
+    assert none.count == 0 and none.complete and none.status is ncopt.Status.NO_SOLUTION
+
+
+@pytest.mark.parametrize("engine", ["bnb", "highs"])
+@pytest.mark.parametrize("seed", range(60))
+def test_random_integer_lcps_match_brute_force(seed, engine):
+    # Small integers: zero minors, ties, degenerate solutions and continua.
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 6))
+    M = rng.integers(-2, 3, (k, k)).astype(float)
+    q = rng.integers(-2, 3, k).astype(float)
+    _agrees_with_brute_force(ncopt.LCP(M, q), engine=engine)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_random_float_lcps_match_brute_force(seed):
+    rng = np.random.default_rng(1000 + seed)
+    k = int(rng.integers(3, 9))
+    _agrees_with_brute_force(ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k)))
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_ill_conditioned_lcps_match_brute_force(seed):
+    rng = np.random.default_rng(2000 + seed)
+    k = 6
+    U, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    V, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    M = U @ np.diag(np.logspace(0, -12, k)) @ V
+    _agrees_with_brute_force(ncopt.LCP(M, rng.standard_normal(k) * 1e-6))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_badly_scaled_lcps_match_enumeration(seed):
+    # Row and column scales from 1e-8 to 1e8: equilibration makes them harmless.
+    rng = np.random.default_rng(3000 + seed)
+    k = 7
+    D1 = np.diag(10.0 ** rng.uniform(-8, 8, k))
+    D2 = np.diag(10.0 ** rng.uniform(-8, 8, k))
+    M = D1 @ (rng.standard_normal((k, k)) + 0.5 * np.eye(k)) @ D2
+    lcp = ncopt.LCP(M, D1 @ rng.standard_normal(k))
+    ref = ncopt.solve(lcp)
+    for eq in (True, False):
+        sols = ncopt.solve(lcp, method="milp", equilibrate=eq)
+        assert sols.complete and solution_set(sols) == solution_set(ref)
+
+
+@pytest.mark.parametrize("name", sorted(COUNTS))
+def test_siconos_counts(name):
+    k, count, _ = COUNTS[name]
+    lcp = ncopt.LCP.from_siconos(SICONOS / name)
+    sols = ncopt.solve(lcp, method="milp")
+    assert sols.complete and (lcp.k, sols.count) == (k, count)
+    if count != math.inf:
+        assert solution_set(sols) == solution_set(ncopt.solve(lcp))
+
+
+@pytest.mark.parametrize("name", sorted(set(COUNTS) - {"lcp_enum_fails.dat"}))
+def test_siconos_counts_highs_engine(name):
+    # lcp_enum_fails has hundreds of ray patterns: one MIP solve each (about a minute).
+    k, count, _ = COUNTS[name]
+    sols = ncopt.solve(ncopt.LCP.from_siconos(SICONOS / name), method="milp", engine="highs")
+    assert sols.complete and sols.count == count and sols.info["certified"] is False
+
+
+def test_siconos_mmc_k26_one_solution():
+    # 2^26 bases for enumeration (about 20 s); the branch and bound needs ~75 nodes.
+    lcp = ncopt.LCP.from_siconos(SICONOS / "lcp_mmc.dat")
+    sols = ncopt.solve(lcp, method="milp")
+    assert (lcp.k, sols.count, sols.complete) == (26, 1, True)
+    assert_solution(lcp, sols[0].z)
+    assert sols.info["nodes"] < 1000
+
+
+@pytest.mark.slow
+def test_siconos_tobenna_k40_continuum_proven_complete():
+    # k = 40, a polymatrix-game LCP: 2^40 bases are out of reach of enumeration.  The
+    # search proves the list complete: 15 strictly complementary (isolated) equilibria
+    # and a continuum of solutions through a degenerate one.
+    lcp = ncopt.LCP.from_siconos(SICONOS / "lcp_tobenna.dat")
+    sols = ncopt.solve(lcp, method="milp")
+    assert lcp.k == 40 and sols.complete and sols.status is ncopt.Status.CONTINUUM
+    assert sols.count == math.inf and sols.degenerate
+    assert sum(not s.degenerate for s in sols) == 15
+    em, eq = lcp.exact
+    for s in sols:
+        z = [flint.fmpq(v.numerator, v.denominator) for v in s.exact]
+        w = [eq[i] + sum((em.entries[i][j] * z[j] for j in range(40)), flint.fmpq(0))
+             for i in range(40)]
+        assert all(v >= 0 for v in z) and all(v >= 0 for v in w)
+        assert all(z[i] * w[i] == 0 for i in range(40))
+    # The continuum, checked independently: a degenerate solution with one pair
+    # z_d = w_d = 0 and a direction d (d_d = 1, (M d)_P = 0) along which z + eps d solves.
+    seg = 0
+    for s in sols:
+        z = [flint.fmpq(v.numerator, v.denominator) for v in s.exact]
+        w = [eq[i] + sum((em.entries[i][j] * z[j] for j in range(40)), flint.fmpq(0))
+             for i in range(40)]
+        P = [i for i in range(40) if z[i] > 0]
+        D = [i for i in range(40) if z[i] == 0 and w[i] == 0]
+        if len(D) != 1 or em.sub(P, P).det() == 0:
+            continue
+        dP = em.sub(P, P).solve(em.sub(P, D))
+        d = [flint.fmpq(0)] * 40
+        d[D[0]] = flint.fmpq(1)
+        for t, i in enumerate(P):
+            d[i] = -dP[t, 0]
+        for eps in (flint.fmpq(1, 10 ** 6), flint.fmpq(1, 10 ** 3)):
+            z2 = [z[i] + eps * d[i] for i in range(40)]
+            w2 = [eq[i] + sum((em.entries[i][j] * z2[j] for j in range(40)), flint.fmpq(0))
+                  for i in range(40)]
+            assert all(v >= 0 for v in z2) and all(v >= 0 for v in w2)
+            assert all(z2[i] * w2[i] == 0 for i in range(40))
+        seg += 1
+    assert seg >= 1
+
+
+def test_contact_lcp_k40_beyond_enumeration():
+    # A contact-like LCP with k = 40 (benchmarks/bench_milp.py): proven complete in
+    # seconds, while enumeration's 2^40 bases do not fit a time limit.
+    lcp = multibody_problem(k=40, cond=1e2, mu_max=1.0, seed=0).lcp()
+    sols = ncopt.solve(lcp, method="milp", time_limit=120)
+    assert sols.complete and sols.count == 1 and sols.info["uncertified_infeasible"] == 0
+    assert_solution(lcp, sols[0].z)
+    enum = ncopt.solve(lcp, time_limit=1.0)
+    assert not enum.complete
+
+
+def test_contact_problem_from_a_scene_matches_enumeration():
+    scene = ncopt.load_scene("problems/painleve_klein.py", contacts=("unilateral", "unilateral"))
+    for mu1, mu2 in [(0.3, 0.2), (2.0, 1.5), (5.0, 0.1)]:
+        prob = scene.problem(mu1=mu1, mu2=mu2)
+        a, b = ncopt.solve(prob), ncopt.solve(prob, method="milp")
+        assert b.complete and a.count == b.count
+        ra = np.array(sorted(tuple(s.reactions) for s in a))
+        rb = np.array(sorted(tuple(s.reactions) for s in b))
+        np.testing.assert_allclose(ra, rb, rtol=1e-12, atol=1e-12)
+
+
+def test_degenerate_solution_is_counted_once():
+    # q on a cone boundary: z = 0, w = (0, 1); patterns {} and {0} carry the same point.
+    sols = ncopt.solve(ncopt.LCP([[1.0, 0.0], [0.0, 1.0]], [0.0, 1.0]), method="milp")
+    assert sols.count == 1 and sols.degenerate and sols[0].degenerate and sols.complete
+
+
+def test_isolated_degenerate_solution_settles_its_patterns():
+    # q = 0, M = I: z = 0 is the only solution, and every one of the 2^8 patterns passes
+    # through it; proving it isolated (LCP(I, 0) has only the trivial solution) prunes
+    # them all at once -- the solution-level no-good cut.
+    k = 8
+    sols = ncopt.solve(ncopt.LCP(np.eye(k), np.zeros(k)), method="milp")
+    assert sols.count == 1 and sols.complete and sols.degenerate
+    assert sols.info["pruned_isolated"] > 0 and sols.info["nodes"] < 2 ** k
+
+
+def test_degenerate_point_on_a_continuum_is_not_taken_for_isolated():
+    # w = (z2, z1) + (0, 0)... M = [[0, 1], [0, 0]], q = 0: z = (s, 0) solves for every
+    # s >= 0 (w = (0, 0)); the point z = 0 is degenerate and *not* isolated.
+    sols = ncopt.solve(ncopt.LCP([[0.0, 1.0], [0.0, 0.0]], [0.0, 0.0]), method="milp")
+    assert sols.status is ncopt.Status.CONTINUUM and sols.complete
+
+
+def test_a_pattern_reached_only_at_t0_is_a_ray_not_a_solution():
+    # w = 0 z - 1: no solution; the homogeneous w = 0 z has the ray z = 1 (pattern {0},
+    # reached only at t = 0).  The MIP engine meets it and reports it as a ray.
+    lcp = ncopt.LCP([[0.0]], [-1.0])
+    mip = ncopt.solve(lcp, method="milp", engine="highs")
+    assert mip.count == 0 and mip.complete and mip.status is ncopt.Status.NO_SOLUTION
+    assert mip.info["rays"] == 1 and mip.info["ray_patterns"] == ((0,),)
+    bnb = ncopt.solve(lcp, method="milp")
+    assert bnb.count == 0 and bnb.complete and bnb.status is ncopt.Status.NO_SOLUTION
+
+
+def test_unbounded_pattern_is_a_continuum():
+    # w1 = z1 - z2 ... M = [[1, -1], [-1, 1]], q = (0, 0): z = (s, s) for all s >= 0, a
+    # pattern reached at t > 0 and at t = 0.
+    for engine in ("bnb", "highs"):
+        sols = ncopt.solve(ncopt.LCP([[1.0, -1.0], [-1.0, 1.0]], [0.0, 0.0]), method="milp",
+                           engine=engine)
+        assert sols.status is ncopt.Status.CONTINUUM and sols.count == math.inf
+
+
+def test_uncertified_lp_verdicts_are_not_trusted(monkeypatch):
+    # If no infeasibility certificate checks, the search branches down to leaves and
+    # decides them exactly: slower, never wrong.
+    monkeypatch.setattr(milp_module._NodeLP, "_certified", lambda self: 0.0)
+    rng = np.random.default_rng(11)
+    for _ in range(5):
+        k = 5
+        lcp = ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k))
+        sols = _agrees_with_brute_force(lcp)
+        assert sols.info["pruned_certified"] == 0
+
+
+def test_farkas_certificates_prune_and_hold_exactly():
+    # Every pruning of a contact-like problem is certified to a radius of at least 1e10.
+    lcp = multibody_problem(k=16, mu_max=1.5, seed=3).lcp()
+    sols = ncopt.solve(lcp, method="milp")
+    assert sols.complete and sols.info["pruned_certified"] > 0
+    assert sols.info["certified_radius"] >= 1e10
+    assert sols.count == ncopt.solve(lcp).count
+
+
+def test_limits_report_an_incomplete_list():
+    lcp = multibody_problem(k=30, seed=1).lcp()
+    for opts in ({"time_limit": 0.0}, {"max_nodes": 5}):
+        sols = ncopt.solve(lcp, method="milp", **opts)
+        assert not sols.complete and sols.status is ncopt.Status.LIMIT_REACHED
+        assert "stopped" in sols.info and "missed solution has t <=" in sols.info["completeness"]
+
+
+def test_options_are_checked():
+    lcp = ncopt.LCP([[1.0]], [1.0])
+    with pytest.raises(ncopt.ProblemError, match="engine must be one of"):
+        ncopt.solve(lcp, method="milp", engine="cplex")
+    with pytest.raises(ncopt.ProblemError, match="feasibility_tol"):
+        ncopt.solve(lcp, method="milp", feasibility_tol=1.0)
+    with pytest.raises(ncopt.ProblemError, match="max_nodes"):
+        ncopt.solve(lcp, method="milp", max_nodes=0)
+    with pytest.raises(ncopt.ProblemError, match="unknown option"):
+        ncopt.solve(lcp, method="milp", tolerance=1e-3)
+
+
+def test_highs_banner_does_not_reach_stdout():
+    # HiGHS prints a banner to the C-level stdout on its first instance; it must not
+    # end up in `ncopt solve --json`.
+    code = ("from ncopt.solvers._highs import new_highs; new_highs(); new_highs(); "
+            "print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.stdout == "ok\n"
+    proc = subprocess.run([sys.executable, "-m", "ncopt.cli", "solve",
+                           str(SICONOS / "lcp_CPS_3.dat"), "--method", "milp", "--json"],
+                          capture_output=True, text=True)
+    data = json.loads(proc.stdout)
+    assert data["count"] == 3 and data["complete"] is True
