@@ -520,6 +520,41 @@ def _cmd_analyze(args) -> int:
     return 0
 
 
+# -- ncopt bench -------------------------------------------------------------------------
+def _args_bench(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quick", action="store_true",
+                   help="a subset of scenes and settings (well under a minute)")
+    p.add_argument("--out", metavar="DIR", required=True,
+                   help="write results.csv and the work-precision plots (*.png) here")
+    p.add_argument("--time-limit", type=float, default=20.0, metavar="SECONDS",
+                   help="time limit of every single solve (default 20)")
+
+
+def _cmd_bench(args) -> int:
+    from . import bench
+    from .errors import ProblemError
+
+    if not args.time_limit > 0:
+        raise ProblemError(f"--time-limit must be positive, got {args.time_limit}")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ProblemError(f"--out {str(out)!r} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    rows = bench.run(quick=args.quick, time_limit=args.time_limit)
+    bench.write_csv(rows, out / "results.csv")
+    bench.plot_work_precision(rows, out / "work_precision.png")
+    bench.plot_work_precision(rows, out / "work_precision_sets.png", measure="set_error")
+    print(f"{'family':9s} {'method':9s} {'setting':20s} {'median s':>9s} {'worst err':>9s} "
+          f"{'missed':>6s} {'spur.':>5s} {'flagged':>7s} {'unflagged wrong':>15s}")
+    for s in bench.summarize(rows):
+        print(f"{s['family']:9s} {s['method']:9s} {s['setting']:20s} {s['time']:9.3g} "
+              f"{s['error']:9.2g} {s['missed']:6d} {s['spurious']:5d} "
+              f"{s['flagged']:3d}/{s['runs']:<3d} {s['unflagged_wrong']:15d}")
+    print(f"wrote {out / 'results.csv'}, {out / 'work_precision.png'}, "
+          f"{out / 'work_precision_sets.png'}")
+    return 0
+
+
 #: name -> (add-arguments function, command function, one-line help)
 COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "solve": (_args_solve, _cmd_solve, "list every solution (accelerations, reactions)"),
@@ -532,6 +567,8 @@ COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "analyze": (_args_analyze, _cmd_analyze,
                 "the whole report: solutions, certificate, singularity, worst loads, region map"),
     "sweep": (_args_sweep, _cmd_sweep, "certify, classify or solve over a grid (netCDF out)"),
+    "bench": (_args_bench, _cmd_bench,
+              "error against run time for every method on ordinary, stiff, extreme scenes"),
 }
 
 
