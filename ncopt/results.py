@@ -93,7 +93,10 @@ class Solutions:
         True only when the method proves no solution was missed.
     degenerate : bool
         A singular principal submatrix was met, or a solution has a pair with
-        ``z_i = w_i = 0``: the count-parity and degree facts need not hold.
+        ``z_i = w_i = 0``: the count-parity and degree facts need not hold.  Which
+        singular bases are "met" depends on the method: enumeration visits every
+        basis, the MILP only those its search reaches, so the flag can differ between
+        methods while counts and solutions agree.
     time : float
         Wall-clock seconds spent by the method.
     info : dict

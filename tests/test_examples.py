@@ -13,7 +13,7 @@ import ncopt
 from ncopt.plot import region_map
 
 EXAMPLES = ["fig1b_no_paradox_regions", "fig1c_classical_regions", "rod_paradox_wedge",
-            "adversarial_loads_study"]
+            "adversarial_loads_study", "work_precision_study"]
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
@@ -23,6 +23,8 @@ def test_example_writes_its_figure(tmp_path, name):
                         "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 10_000 and f"wrote {out}" in r.stdout
+    if name == "work_precision_study":
+        assert "unflagged wrong answers: 0" in r.stdout
 
 
 def test_rod_example_finds_the_minimum_near_four_thirds(tmp_path):

@@ -1,0 +1,40 @@
+"""Error against run time for every method, on ordinary, stiff and extreme scenes.
+
+A scripted version of ``ncopt bench``: every method (exact enumeration, the MILP with
+both engines, the MPCC homotopy, Lemke) over its accuracy settings on scenes built from
+mechanics; the reference is exact enumeration.  The figure plots, per family, the worst
+distance of a returned solution to the exact solution set against the median run time
+(hollow markers: the raw float points before the exact polish).  The table says, per
+method, how many solutions were missed or spurious and whether the method flagged it.
+
+Run:  python examples/work_precision_study.py [--full] [--out PATH]
+"""
+
+import argparse
+
+from _common import FIGURES
+
+from ncopt import bench
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=FIGURES / "work_precision.png")
+    ap.add_argument("--full", action="store_true", help="every scene and setting (~30 s)")
+    ap.add_argument("--n", type=int, default=0, help=argparse.SUPPRESS)  # for the test runner
+    args = ap.parse_args()
+    rows = bench.run(quick=not args.full)
+    bench.plot_work_precision(rows, args.out)
+    print(f"{'family':9s} {'method':9s} {'setting':20s} {'median s':>9s} {'worst err':>9s} "
+          f"{'missed':>6s} {'spurious':>8s} {'flagged':>7s}")
+    for s in bench.summarize(rows):
+        print(f"{s['family']:9s} {s['method']:9s} {s['setting']:20s} {s['time']:9.3g} "
+              f"{s['error']:9.2g} {s['missed']:6d} {s['spurious']:8d} "
+              f"{s['flagged']:3d}/{s['runs']:<3d}")
+    wrong = sum(s["unflagged_wrong"] for s in bench.summarize(rows))
+    print(f"unflagged wrong answers: {wrong}")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
