@@ -292,6 +292,8 @@ def format_report(report: dict, header: str = "") -> str:
         total = sum(sw["regions"].values())
         for name, n in sw["regions"].items():
             lines.append(f"  {name or 'regular'}: {100 * n / total:.1f}% of the grid")
+        if "file" in sw:
+            lines.append(f"sweep data: {sw['file']}")
     for f in report["figures"]:
         lines.append(f"figure: {f}")
     for note in report.get("notes", ()):
