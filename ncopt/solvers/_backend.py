@@ -36,6 +36,18 @@ class Status(Enum):
     #: The method failed numerically (e.g. a ray termination or a non-converged solve).
     FAILED = "failed"
 
+    @classmethod
+    def of(cls, found: bool, *, stopped: bool = False, failed: bool = False,
+           continuum: bool = False) -> Status:
+        """The status of a search, in order of precedence: stopped, failed, continuum."""
+        if stopped:
+            return cls.LIMIT_REACHED
+        if failed:
+            return cls.FAILED
+        if continuum:
+            return cls.CONTINUUM
+        return cls.SOLVED if found else cls.NO_SOLUTION
+
 
 @dataclass(frozen=True)
 class FoundSolution:

@@ -342,12 +342,7 @@ class _Enumerator:
             degenerate |= deg
             found.append(_found(list(z), sign, degenerate=deg))
         found.sort(key=lambda s: tuple(s.z))
-        if self.stopped:
-            status = Status.LIMIT_REACHED
-        elif self.continuum:
-            status = Status.CONTINUUM
-        else:
-            status = Status.SOLVED if found else Status.NO_SOLUTION
+        status = Status.of(bool(found), stopped=self.stopped, continuum=self.continuum)
         info = dict(self.stats)
         info["singular_sets"] = tuple(tuple(_members(m, self.k)) for m in self.singular)
         return BackendResult(status=status, solutions=tuple(found), complete=not self.stopped,

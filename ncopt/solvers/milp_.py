@@ -265,14 +265,8 @@ class _Recorder:
         found = [found_solution(p) for p in self.solutions.values()]
         found.sort(key=lambda s: tuple(s.z))
         stopped = search.stopped is not None
-        if stopped:
-            status = Status.LIMIT_REACHED
-        elif search.failed:
-            status = Status.FAILED
-        elif self.continuum:
-            status = Status.CONTINUUM
-        else:
-            status = Status.SOLVED if found else Status.NO_SOLUTION
+        status = Status.of(bool(found), stopped=stopped, failed=bool(search.failed),
+                           continuum=bool(self.continuum))
         complete = not stopped and not search.failed
         degenerate = self.continuum or self.singular or any(s.degenerate for s in found)
         info = dict(search.stats)
