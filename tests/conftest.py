@@ -45,3 +45,33 @@ def principal_minors(M: np.ndarray) -> dict[tuple, float]:
 @pytest.fixture
 def rng():
     return np.random.default_rng(20031)
+
+
+# -- seeded random problem families, shared by every method's cross-checks ----------------
+def random_integer_lcp(seed: int, max_k: int = 5):
+    """Small integer entries in [-2, 2]: zero minors, ties, degenerate solutions, continua."""
+    import ncopt
+
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, max_k + 1))
+    return ncopt.LCP(rng.integers(-2, 3, (k, k)).astype(float),
+                     rng.integers(-2, 3, k).astype(float))
+
+
+def random_float_lcp(seed: int, k_range=(3, 8)):
+    """Dense standard-normal M and q (generic: nondegenerate with probability 1)."""
+    import ncopt
+
+    rng = np.random.default_rng(1000 + seed)
+    k = int(rng.integers(k_range[0], k_range[1] + 1))
+    return ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k))
+
+
+def ill_conditioned_lcp(seed: int, k: int = 6):
+    """M = U diag(1 .. 1e-12) V with random orthogonal U, V: condition number 1e12."""
+    import ncopt
+
+    rng = np.random.default_rng(2000 + seed)
+    U, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    V, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    return ncopt.LCP(U @ np.diag(np.logspace(0, -12, k)) @ V, rng.standard_normal(k) * 1e-6)

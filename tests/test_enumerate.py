@@ -7,7 +7,14 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from conftest import assert_solution, exact_solution_set, solution_set
+from conftest import (
+    assert_solution,
+    exact_solution_set,
+    ill_conditioned_lcp,
+    random_float_lcp,
+    random_integer_lcp,
+    solution_set,
+)
 
 import ncopt
 from ncopt.solvers.enumerate_ import enumerate_
@@ -85,31 +92,19 @@ def test_nearly_singular_basis_decided_exactly():
 @pytest.mark.parametrize("seed", range(60))
 def test_random_integer_lcps_match_brute_force(seed):
     # Small integers make zero minors, ties and continua common: the hard cases.
-    rng = np.random.default_rng(seed)
-    k = int(rng.integers(1, 6))
-    M = rng.integers(-2, 3, (k, k)).astype(float)
-    q = rng.integers(-2, 3, k).astype(float)
-    _agrees_with_brute_force(ncopt.LCP(M, q))
+    _agrees_with_brute_force(random_integer_lcp(seed))
 
 
 @pytest.mark.parametrize("seed", range(20))
 def test_random_float_lcps_match_brute_force(seed):
-    rng = np.random.default_rng(1000 + seed)
-    k = int(rng.integers(3, 9))
-    _agrees_with_brute_force(ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k)))
+    _agrees_with_brute_force(random_float_lcp(seed))
 
 
 @pytest.mark.parametrize("seed", range(10))
 def test_ill_conditioned_lcps_match_brute_force(seed):
     # Condition numbers up to 1e12: the tree's error estimate must send doubtful
     # decisions to exact arithmetic.
-    rng = np.random.default_rng(2000 + seed)
-    k = 6
-    U, _ = np.linalg.qr(rng.standard_normal((k, k)))
-    V, _ = np.linalg.qr(rng.standard_normal((k, k)))
-    M = U @ np.diag(np.logspace(0, -12, k)) @ V
-    q = rng.standard_normal(k) * 1e-6
-    _agrees_with_brute_force(ncopt.LCP(M, q))
+    _agrees_with_brute_force(ill_conditioned_lcp(seed))
 
 
 def test_many_solutions_all_found():

@@ -11,7 +11,15 @@ from fractions import Fraction
 import flint
 import numpy as np
 import pytest
-from conftest import SICONOS, assert_solution, exact_solution_set, solution_set
+from conftest import (
+    SICONOS,
+    assert_solution,
+    exact_solution_set,
+    ill_conditioned_lcp,
+    random_float_lcp,
+    random_integer_lcp,
+    solution_set,
+)
 from test_siconos import COUNTS
 
 import ncopt
@@ -46,28 +54,17 @@ def test_fold_k1_two_solutions_and_none():
 @pytest.mark.parametrize("seed", range(60))
 def test_random_integer_lcps_match_brute_force(seed, engine):
     # Small integers: zero minors, ties, degenerate solutions and continua.
-    rng = np.random.default_rng(seed)
-    k = int(rng.integers(1, 6))
-    M = rng.integers(-2, 3, (k, k)).astype(float)
-    q = rng.integers(-2, 3, k).astype(float)
-    _agrees_with_brute_force(ncopt.LCP(M, q), engine=engine)
+    _agrees_with_brute_force(random_integer_lcp(seed), engine=engine)
 
 
 @pytest.mark.parametrize("seed", range(20))
 def test_random_float_lcps_match_brute_force(seed):
-    rng = np.random.default_rng(1000 + seed)
-    k = int(rng.integers(3, 9))
-    _agrees_with_brute_force(ncopt.LCP(rng.standard_normal((k, k)), rng.standard_normal(k)))
+    _agrees_with_brute_force(random_float_lcp(seed))
 
 
 @pytest.mark.parametrize("seed", range(8))
 def test_ill_conditioned_lcps_match_brute_force(seed):
-    rng = np.random.default_rng(2000 + seed)
-    k = 6
-    U, _ = np.linalg.qr(rng.standard_normal((k, k)))
-    V, _ = np.linalg.qr(rng.standard_normal((k, k)))
-    M = U @ np.diag(np.logspace(0, -12, k)) @ V
-    _agrees_with_brute_force(ncopt.LCP(M, rng.standard_normal(k) * 1e-6))
+    _agrees_with_brute_force(ill_conditioned_lcp(seed))
 
 
 @pytest.mark.parametrize("seed", range(6))
