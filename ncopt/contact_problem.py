@@ -52,7 +52,7 @@ KINDS = ("bilateral", "unilateral")
 MODES = ("open", "stick", "slip", "sliding")
 
 #: Relative size below which a gap, gap rate or slip velocity counts as zero.
-_ZERO = 1e-9
+ZERO_SLIP = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,9 +185,9 @@ class ContactProblem:
     @functools.cached_property
     def _physical_maps(self):
         """Exact affine maps from (x, y) of (2.3) to the physical quantities."""
-        from .sticking import _build_maps
+        from .sticking import build_maps
 
-        return _build_maps(self)
+        return build_maps(self)
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -247,12 +247,12 @@ class ContactProblem:
         gap, gap_rate, mu, q, qdot = (arrays[x] for x in ("gap", "gap_rate", "mu", "q", "qdot"))
         lscale = max(1.0, float(np.max(np.abs(q))))
         vscale = max(1.0, float(np.max(np.abs(qdot))))
-        stuck = np.abs(slip) <= _ZERO * vscale
+        stuck = np.abs(slip) <= ZERO_SLIP * vscale
         for j, name in enumerate(contact_names):
-            if abs(gap[j]) > _ZERO * lscale:
+            if abs(gap[j]) > ZERO_SLIP * lscale:
                 raise SceneError(f"contact {name!r} is not closed at the given state "
                                  f"(gap {gap[j]:.3g}); ncopt treats active contacts only")
-            if abs(gap_rate[j]) > _ZERO * vscale:
+            if abs(gap_rate[j]) > ZERO_SLIP * vscale:
                 raise SceneError(f"contact {name!r} is opening or closing at the given state "
                                  f"(gap rate {gap_rate[j]:.3g}); sustained contact needs 0")
             if mu[j] < 0:

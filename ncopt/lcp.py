@@ -327,7 +327,7 @@ class DefiningMapping:
         basic = np.where(s, -self.A2, self.A1)
         nonbasic = np.where(s, -self.A1, self.A2)
         what = "A1" if not s.any() else f"the basis with pairs {sorted(swapped)} swapped"
-        if not _nonsingular(basic):
+        if not nonsingular(basic):
             raise ProblemError(f"{what} is singular, so the defining mapping has no LCP form "
                                "in that basis")
         exact = _PivotedExact(self, tuple(int(i) for i in np.flatnonzero(s)))
@@ -356,7 +356,7 @@ class DefiningMapping:
             for swap in itertools.combinations(range(k), size):
                 s = np.zeros(k, dtype=bool)
                 s[list(swap)] = True
-                if _nonsingular(np.where(s, -self.A2, self.A1)):
+                if nonsingular(np.where(s, -self.A2, self.A1)):
                     return swap
         raise ProblemError("every complementary basis of the defining mapping (A1, A2) is "
                            "singular: the problem is degenerate for every load")
@@ -394,7 +394,7 @@ def _scaled_solve(basic: np.ndarray, nonbasic: np.ndarray, B: np.ndarray):
     return X[:, :-1], X[:, -1]
 
 
-def _nonsingular(a: np.ndarray) -> bool:
+def nonsingular(a: np.ndarray) -> bool:
     """Exact nonsingularity test: float SVD (rows scaled by powers of two) when clearly
     conditioned, else fmpq det."""
     try:

@@ -90,9 +90,9 @@ class ProblemView:
         """A1 of (2.3) is exactly singular (decided in rational arithmetic)."""
         if self.mapping is None:
             return False
-        from .lcp import _nonsingular
+        from .lcp import nonsingular
 
-        return not _nonsingular(self.mapping.A1)
+        return not nonsingular(self.mapping.A1)
 
     # -- derived forms (cached) ---------------------------------------------------------
     @functools.cached_property

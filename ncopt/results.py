@@ -70,7 +70,7 @@ class Deferred:
         return "Deferred(computed)" if self._fn is None else "Deferred(pending)"
 
 
-class _LazyField:
+class LazyField:
     """Data descriptor of a frozen dataclass field whose value may be a :class:`Deferred`
     (resolved, and stored, on first read)."""
 
@@ -166,7 +166,7 @@ class Solution:
     z: np.ndarray
     w: np.ndarray
     index: int | None = None
-    exact: tuple | None = _LazyField("exact")
+    exact: tuple | None = LazyField("exact")
     degenerate: bool = False
     x: np.ndarray | None = None
     y: np.ndarray | None = None
@@ -174,7 +174,7 @@ class Solution:
     gap_accelerations: np.ndarray | None = None
     accelerations: np.ndarray | None = None
     residual: float = 0.0
-    exact_w: tuple | None = _LazyField("exact_w")
+    exact_w: tuple | None = LazyField("exact_w")
     pattern: tuple[int, ...] | None = None
     continuum: bool = False
     out_of_range: bool = False

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _validate as iv
-from .contact_problem import _ZERO, KINDS
+from .contact_problem import KINDS, ZERO_SLIP
 from .errors import SceneError
 
 __all__ = ["FrameContact", "scene_from_urdf"]
@@ -74,13 +74,13 @@ class FrameContact:
     mu: float = 0.5
 
     def __post_init__(self):
-        from .scene import _check_unit
+        from .scene import check_unit_normal
 
         if not isinstance(self.frame, str) or not self.frame:
             raise SceneError(f"FrameContact frame must be a non-empty string, got {self.frame!r}")
         what = f"contact {self.frame!r}"
         n = iv.real_vector(f"{what}: normal", self.normal, 3, error=SceneError)
-        _check_unit(self.frame, n)
+        check_unit_normal(self.frame, n)
         if self.kind not in KINDS:
             raise SceneError(f"{what}: kind must be 'bilateral' or 'unilateral', "
                              f"got {self.kind!r}")
@@ -209,14 +209,14 @@ def _contact_rows(pin, model, data, q, v, contacts):
         n = np.array(c.normal) / np.linalg.norm(c.normal)
         vp = J @ v
         rate = float(n @ vp)
-        if abs(rate) > _ZERO * vscale:
+        if abs(rate) > ZERO_SLIP * vscale:
             how = "separating from" if rate > 0 else "moving into"
             raise SceneError(f"contact {c.frame!r}: the frame is {how} its surface at the given "
                              f"state (normal velocity n . dp/dt = {rate:.6g}); ncopt treats "
                              "sustained contacts only, so the normal velocity must be 0")
         vt = vp - n * rate
         slip = float(np.linalg.norm(vt))
-        if not slip > _ZERO * vscale:
+        if not slip > ZERO_SLIP * vscale:
             if c.mu != 0:
                 raise SceneError(
                     f"contact {c.frame!r}: the frame does not slip at the given state (slip "
@@ -238,7 +238,7 @@ def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
     """The scene of a robot at one instant (see :meth:`ncopt.Scene.from_urdf`)."""
     import casadi as ca
 
-    from .scene import Parameters, Scene, _Geometry
+    from .scene import ContactGeometry, Parameters, Scene
 
     floating_base = iv.flag("floating_base", floating_base, error=SceneError)
     contacts = list(contacts) if isinstance(contacts, Sequence) else contacts
@@ -297,7 +297,7 @@ def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
              "q": [float(x) for x in q], "v": [float(x) for x in v],
              "floating_base": floating_base, "torques": {j: t for j, t in tau.items()},
              "gravity": gravity, "name": name, "description": description}
-    geometry = _Geometry(dimensions=(3,) * k, origin_given=(False,) * k)
+    geometry = ContactGeometry(dimensions=(3,) * k, origin_given=(False,) * k)
     scene_name = name or model.name
     if not description:
         description = (f"robot {model.name!r} from {path.name} ({model.nv} degrees of freedom), "

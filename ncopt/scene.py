@@ -203,7 +203,7 @@ class Contact:
             raise SceneError(f"contact {self.name!r}: normal must have {point.numel()} entries "
                              f"like the point, got {normal.numel()}")
         if normal.is_constant():
-            _check_unit(self.name, _constant_values(normal))
+            check_unit_normal(self.name, _constant_values(normal))
         origin = None
         if self.origin is not None:
             origin = _column(self.origin, f"contact {self.name!r}: origin")
@@ -297,7 +297,7 @@ def _constant_values(expr) -> np.ndarray:
 _UNIT_TOL = 1e-9
 
 
-def _check_unit(contact: str, n: np.ndarray, where: str = "") -> None:
+def check_unit_normal(contact: str, n: np.ndarray, where: str = "") -> None:
     """A surface normal must be a unit vector: its scale would scale the friction."""
     length = float(np.linalg.norm(n))
     if not np.all(np.isfinite(n)):
@@ -466,7 +466,7 @@ class Scene:
         outs = [C, h, Q, J, Jd_qd, Tt, ca.vertcat(*slips), g, gdot,
                 ca.vertcat(*mus), q_at, qd_at, Td_qd]
         outs = ca.substitute(outs, [q, qd], [q_at, qd_at])
-        geometry = _Geometry.of(name, contacts, raw_normals, parameters)
+        geometry = ContactGeometry.of(name, contacts, raw_normals, parameters)
         return cls._assemble(name=name, parameters=parameters, outs=outs, contact_names=names,
                              kinds=tuple(c.kind for c in contacts),
                              coordinate_names=tuple(q[i].name() for i in range(n)),
@@ -659,7 +659,7 @@ def _point_contact(c: Contact, q, qd, instant, allowed, parameters: Parameters):
     if not n_raw.is_constant():
         at_defaults = ca.Function("normal", [parameters.vector()], [n_raw])
         values = parameters.defaults
-        _check_unit(c.name, np.array(at_defaults([values[k] for k in parameters.names]),
+        check_unit_normal(c.name, np.array(at_defaults([values[k] for k in parameters.names]),
                                      dtype=float).reshape(-1), " at the default parameters")
     n = n_raw / ca.norm_2(n_raw)  # removes the rounding of a unit normal's length
     if c.origin is None:
@@ -683,7 +683,7 @@ def _point_contact(c: Contact, q, qd, instant, allowed, parameters: Parameters):
 
 
 @dataclass(frozen=True)
-class _Geometry:
+class ContactGeometry:
     """What the point form of the contacts needs checked at each parameter point."""
 
     dimensions: tuple[int | None, ...]
@@ -693,7 +693,7 @@ class _Geometry:
     symbolic: tuple[int, ...] = ()
 
     @classmethod
-    def of(cls, name, contacts, raw_normals, parameters: Parameters) -> _Geometry | None:
+    def of(cls, name, contacts, raw_normals, parameters: Parameters) -> ContactGeometry | None:
         import casadi as ca
 
         if all(c.point is None for c in contacts):
@@ -708,23 +708,23 @@ class _Geometry:
 
     def check(self, names, pv, out, parameters) -> list:
         """Refuse what the point form cannot model here; return ``out`` ready for reduction."""
-        from .contact_problem import _ZERO
+        from .contact_problem import ZERO_SLIP
 
         _, _, _, _, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
         if self.normals is not None:
             for j, n in zip(self.symbolic, self.normals.call([pv]), strict=True):
-                _check_unit(names[j], np.array(n, dtype=float).reshape(-1),
+                check_unit_normal(names[j], np.array(n, dtype=float).reshape(-1),
                             f" at {dict(parameters)}")
         lscale = max(1.0, float(np.max(np.abs(q_at), initial=0.0)))
         vscale = max(1.0, float(np.max(np.abs(qd_at), initial=0.0)))
         Tt = Tt.copy()
         for j, name in enumerate(names):
-            if self.origin_given[j] and abs(g[j, 0]) > _ZERO * lscale:
+            if self.origin_given[j] and abs(g[j, 0]) > ZERO_SLIP * lscale:
                 raise SceneError(f"contact {name!r}: the contact point is not on its surface at "
                                  f"the given state: n.(p - origin) = {g[j, 0]:.6g} (the origin "
                                  "must be a point of the surface; leave it out to put the "
                                  "surface through the point)")
-            if self.dimensions[j] == 3 and not abs(v[j, 0]) > _ZERO * vscale:
+            if self.dimensions[j] == 3 and not abs(v[j, 0]) > ZERO_SLIP * vscale:
                 if mu[j, 0] != 0:
                     raise SceneError(
                         f"contact {name!r} does not slip at the given state (slip speed "

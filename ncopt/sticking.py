@@ -82,7 +82,7 @@ def maps_of(prob) -> _Maps:
     return prob._physical_maps
 
 
-def _build_maps(prob) -> _Maps:
+def build_maps(prob) -> _Maps:
     import flint
 
     from .exact import ExactMatrix, fmpq_of
@@ -236,7 +236,7 @@ def _contact_patterns(prob):
     return out
 
 
-def _mode_patterns(prob):
+def mode_patterns(prob):
     """Every combination of modes as a global x-zero set of the pairs."""
     per_contact = _contact_patterns(prob)
     for combo in itertools.product(*[m for _, m in per_contact]):
@@ -402,7 +402,7 @@ def physical_solutions(prob, B=None, *, ranges: bool = True) -> PhysicalSet:
     ``ranges=False`` only counts (``unique`` is then not computed for a continuum).
     """
     poly = _Polyhedra(prob, B, full=ranges)
-    pieces = [pc for alpha in _mode_patterns(prob) if (pc := poly.piece(alpha)) is not None]
+    pieces = [pc for alpha in mode_patterns(prob) if (pc := poly.piece(alpha)) is not None]
     return _collect(poly, pieces)
 
 
@@ -483,7 +483,7 @@ def by_physics(view, raw, solutions, info: dict):
     if lcp_continuum and raw.complete and not reported_pieces:
         # A continuum the method did not describe: find its pieces by visiting the modes.
         fallback = True
-        extra = [pc for alpha in _mode_patterns(prob) if (pc := poly.piece(alpha)) is not None]
+        extra = [pc for alpha in mode_patterns(prob) if (pc := poly.piece(alpha)) is not None]
         pieces += extra
         for pc in extra:
             key = _key(_evaluate(poly.maps, pc.vertex))

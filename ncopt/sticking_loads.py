@@ -64,7 +64,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .sticking import _mode_patterns, maps_of, physical_solutions
+from .sticking import maps_of, mode_patterns, physical_solutions
 
 __all__ = ["PhysicalCertificate", "PhysicalSpectrum", "physical_certificate",
            "physical_spectrum", "load_space"]
@@ -198,7 +198,7 @@ def _systems(prob, V) -> list[_ModeSystem]:
     normal = {j: p for p, (j, role) in enumerate(roles) if role == "normal"}
     tplus = {p: normal[j] for p, (j, role) in enumerate(roles) if role == "t+"}
     out = []
-    for alpha in _mode_patterns(prob):
+    for alpha in mode_patterns(prob):
         # an open sticking contact: only its kappa pair has x = 0
         open_t = [p for p, n in tplus.items() if p + 1 in alpha and p not in alpha
                   and n not in alpha]

@@ -47,7 +47,7 @@ import numpy as np
 
 from . import _validate as iv
 from ._json import plain
-from .contact_problem import _ZERO as _ZERO_SLIP
+from .contact_problem import ZERO_SLIP as _ZERO_SLIP
 from .contact_space import defining_mappings, hadamard_ratio, reduce_mechanics
 from .errors import NcoptError, ProblemError, SceneError
 

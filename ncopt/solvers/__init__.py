@@ -216,9 +216,9 @@ def _point(lcp, f: FoundSolution) -> tuple:
     z: floats only.
     """
     from ..exact import fractions_to_float, out_of_float_range
-    from ..results import Deferred, _LazyField
+    from ..results import Deferred, LazyField
 
-    pending = _LazyField.pending(f, "exact_z")
+    pending = LazyField.pending(f, "exact_z")
     if pending is not None:
         z = np.asarray(f.z, dtype=float)
         if f.w is not None:
@@ -229,7 +229,7 @@ def _point(lcp, f: FoundSolution) -> tuple:
             if f.pattern is not None:
                 w[list(f.pattern)] = 0.0
             w += 0.0
-        ew = _LazyField.pending(f, "exact_w") or Deferred(lambda: _exact_w(lcp, f.exact_z))
+        ew = LazyField.pending(f, "exact_w") or Deferred(lambda: _exact_w(lcp, f.exact_z))
         return z, w, pending, ew, False, lcp._residual_of(z, w)
     if f.exact_z is None:
         z = np.asarray(f.z, dtype=float) + 0.0

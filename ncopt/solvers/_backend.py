@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..results import Deferred, Status, _LazyField
+from ..results import Deferred, LazyField, Status
 
 __all__ = ["Status", "FoundSolution", "BackendResult", "Deferred"]
 
@@ -42,12 +42,12 @@ class FoundSolution:
     """
 
     z: np.ndarray
-    exact_z: tuple | None = _LazyField("exact_z")
+    exact_z: tuple | None = LazyField("exact_z")
     index: int | None = None
     degenerate: bool = False
     pattern: tuple[int, ...] | None = None
     piece: str = "point"
-    exact_w: tuple | None = _LazyField("exact_w")
+    exact_w: tuple | None = LazyField("exact_w")
     w: np.ndarray | None = None
 
 

@@ -44,7 +44,7 @@ from fractions import Fraction
 import numpy as np
 
 from ..exact import exact_w
-from ..results import Deferred, _LazyField
+from ..results import Deferred, LazyField
 from ._backend import FoundSolution
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
@@ -70,8 +70,8 @@ class Piece:
     """
 
     kind: str
-    z: tuple | None = _LazyField("z")
-    w: tuple | None = _LazyField("w")
+    z: tuple | None = LazyField("z")
+    w: tuple | None = LazyField("w")
     index: int = 0
     pattern: tuple[int, ...] | None = None
     floats: tuple | None = None
@@ -497,7 +497,7 @@ def found_solution(piece: Piece, degenerate: bool | None = None) -> FoundSolutio
     when the piece was verified in floats)."""
     from ..exact import fractions_to_float, to_fraction
 
-    if piece.floats is not None and _LazyField.pending(piece, "z") is not None:
+    if piece.floats is not None and LazyField.pending(piece, "z") is not None:
         zf, wf = piece.floats
         return FoundSolution(
             z=zf, exact_z=Deferred(lambda: tuple(to_fraction(v) for v in piece.z)),
