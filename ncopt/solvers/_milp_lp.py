@@ -26,6 +26,19 @@ basis B, in order of cost:
 A verdict none of these confirms is not trusted: the caller branches further.  The
 float solver's tolerances never enter a proof.
 
+Cut rows
+--------
+The LP may carry m more rows ``c_r^T z <= beta_r``, each a pair of floats proven valid
+for every solution of the exact data (:mod:`._milp_quad`).  They are written like the
+LCP rows, ``(-c_r)^T z + s_r = beta_r`` with a slack ``s_r >= 0`` that is never fixed,
+so the system is ``E x = q`` with ``E = [-M_ext, I]``, ``M_ext = [M; -C]``,
+``q_ext = [q; beta]`` (exact floats in the cut rows), and every certificate above works
+on it unchanged: a Farkas vector's cut entries are the multipliers of valid
+inequalities, ``>= 0`` like those of a free w column.  Any solution in the node would
+satisfy every row, so an empty extended polytope still proves the node empty.  The
+radius certificate uses the vertex bound of the LCP rows alone, so it is accepted only
+for a y that puts nothing on the cuts.
+
 References
 ----------
 S. M. Rump, "Verification methods: rigorous results using floating-point arithmetic",
@@ -76,16 +89,10 @@ class NodeLP:
         self.E = np.hstack([-M, np.eye(k)])
         self.absE = np.abs(self.E)
         self.dE = np.hstack([data.data_error(np.abs(M)), np.zeros((k, k))])
-        self.M = M
-        self.absM = np.abs(M)
-        self.colsum = self.absM.sum(axis=0)
-        self.dM = None if data.exact_float else self.dE[:, :k]
-        self.q = q.copy()
-        self.dq = data.data_error(np.abs(q))
-        # gamma_n = n u / (1 - n u) <= n eps for the k-term dot products, doubled for the
-        # rounding of the bounds themselves; eta_k: underflow in a k-term dot product.
-        self.gamma = 2.0 * (k + 4) * _EPS
-        self.eta = 4.0 * (k + 2) * _ETA
+        self.m = 0  # cut rows after the k LCP rows
+        self._set_rows(M, q.copy(), None if data.exact_float else self.dE[:, :k],
+                       data.data_error(np.abs(q)))
+        self._exact_cuts = None
         self.log2_bound = data.log2_vertex_bound()
         h = new_highs()
         h.setOptionValue("presolve", "off")
@@ -104,8 +111,57 @@ class NodeLP:
             nz = np.flatnonzero(M[i])
             h.addRow(-q[i], self.inf, len(nz), nz.astype(np.int32), M[i, nz])
         self.h = h
-        self.free = np.ones(2 * k, dtype=bool)  # z columns, then w (rows)
+        self.free = np.ones(2 * k, dtype=bool)  # z columns, then w (rows), then cut slacks
         self.proofs = dict.fromkeys(CERTIFICATES, 0)
+
+    def _set_rows(self, M, q, dM, dq) -> None:
+        """The (extended) row data the certificates read: ``M_ext``, ``q_ext``, errors."""
+        self.M = M
+        self.absM = np.abs(M)
+        self.colsum = self.absM.sum(axis=0)
+        self.dM = dM
+        self.q = q
+        self.dq = dq
+        # gamma_n = n u / (1 - n u) <= n eps for the n-term dot products over the rows,
+        # doubled for the rounding of the bounds themselves; eta: underflow in them.
+        n = M.shape[0]
+        self.gamma = 2.0 * (n + 4) * _EPS
+        self.eta = 4.0 * (n + 2) * _ETA
+
+    # -- cut rows ---------------------------------------------------------------------
+    def add_cut(self, c: np.ndarray, beta: float) -> None:
+        """Add the row ``c^T z <= beta`` (floats; valid for every solution -- the caller's
+        proof, :meth:`._milp_quad.Quadratic.cut`)."""
+        k = self.k
+        row = -np.asarray(c, dtype=float) + 0.0
+        nz = np.flatnonzero(row)
+        self.h.addRow(-float(beta), self.inf, len(nz), nz.astype(np.int32), row[nz])
+        dM = None if self.dM is None else np.vstack([self.dM, np.zeros((1, k))])
+        self._set_rows(np.vstack([self.M, row[None, :]]), np.append(self.q, float(beta)),
+                       dM, np.append(self.dq, 0.0))
+        self.m += 1
+        self.free = np.append(self.free, True)
+        self._exact_cuts = None
+
+    def delete_cuts(self, which: np.ndarray) -> None:
+        """Remove the cut rows ``which`` (0-based among the cuts)."""
+        which = np.unique(np.asarray(which, dtype=np.int64))
+        if not which.size:
+            return
+        k = self.k
+        rows = (which + k).astype(np.int32)
+        self.h.deleteRows(len(rows), rows)
+        keep = np.ones(k + self.m, dtype=bool)
+        keep[rows] = False
+        self._set_rows(self.M[keep], self.q[keep],
+                       None if self.dM is None else self.dM[keep], self.dq[keep])
+        self.free = np.concatenate([self.free[:k], self.free[k:][keep]])
+        self.m -= len(rows)
+        self._exact_cuts = None
+
+    def cut_duals(self) -> np.ndarray:
+        """The row duals of the cuts at the last optimal solve (activity measure)."""
+        return np.asarray(self.h.getSolution().row_dual, dtype=float)[self.k:]
 
     # -- solving ----------------------------------------------------------------------
     def basis(self):
@@ -113,7 +169,15 @@ class NodeLP:
         return self.h.getBasis()
 
     def warm_start(self, basis) -> None:
-        """Start the next solve from ``basis`` (a parent's: a few dual pivots away)."""
+        """Start the next solve from ``basis`` (a parent's: a few dual pivots away).  Rows
+        added since are given basic slacks (still a basis); after a deletion of rows a
+        stored basis no longer fits and is skipped."""
+        n_rows = self.k + self.m
+        have = len(basis.row_status)
+        if have > n_rows:
+            return
+        if have < n_rows:
+            basis.row_status = list(basis.row_status) + [self._kbasic] * (n_rows - have)
         self.h.setBasis(basis)
 
     def solve(self, b: np.ndarray):
@@ -122,16 +186,16 @@ class NodeLP:
         from ._highs import set_time_limit, status_kind
 
         k = self.k
-        cols = np.ones(2 * k, dtype=bool)
+        cols = np.ones(2 * k + self.m, dtype=bool)
         cols[:k][b == 0] = False
-        cols[k:][b == 1] = False
+        cols[k:2 * k][b == 1] = False
         changed = np.flatnonzero(cols != self.free)
         if changed.size:
             zc = changed[changed < k]
             if zc.size:
                 self.h.changeColsBounds(zc.size, zc.astype(np.int32), np.zeros(zc.size),
                                         np.where(cols[zc], self.inf, 0.0))
-            rc = changed[changed >= k] - k
+            rc = changed[(changed >= k) & (changed < 2 * k)] - k
             if rc.size:
                 self.h.changeRowsBounds(rc.size, rc.astype(np.int32), -self.q[rc],
                                         np.where(cols[k + rc], self.inf, -self.q[rc]))
@@ -154,7 +218,7 @@ class NodeLP:
         if kind == "optimal":
             sol = self.h.getSolution()
             z = np.asarray(sol.col_value, dtype=float)
-            w = np.asarray(sol.row_value, dtype=float)[:k] + self.q
+            w = np.asarray(sol.row_value, dtype=float)[:k] + self.q[:k]
             return "optimal", np.concatenate([z, w])
         if kind == "infeasible":
             proof = self._certify()
@@ -171,7 +235,8 @@ class NodeLP:
         except Exception:  # pragma: no cover - older highspy
             has_ray = False
         y = np.asarray(y, dtype=float) if has_ray else None
-        if y is None or y.shape != (self.k,) or not np.all(np.isfinite(y)) or not y.any():
+        if (y is None or y.shape != (self.k + self.m,) or not np.all(np.isfinite(y))
+                or not y.any()):
             # HiGHS saw the infeasibility without a ray (e.g. an empty fixed row)
             return self._farkas_lp()
         y = y / float(np.abs(y).max())  # exact scaling by a float is harmless: any y > 0
@@ -184,7 +249,7 @@ class NodeLP:
         clean = np.where(np.abs(y) <= 1e-11, 0.0, y)
         for s in signs:
             for cand in (clean, y):
-                if self._log2_radius(s * cand) > self.log2_bound:
+                if self._radius_proves(s * cand):
                     return "radius"
         if basic is not None:
             for s in signs:
@@ -211,13 +276,14 @@ class NodeLP:
         from ..exact import fmpq_of
         from ._highs import new_highs, set_time_limit, status_kind
 
-        k, M = self.k, self.data.M
+        k, M = self.k, self.M
+        n = k + self.m  # y over the LCP rows and the cut rows
         self.deadline.check()
         h = new_highs()
         h.setOptionValue("presolve", "off")
         lower = np.where(self.free[k:], 0.0, -1.0)
-        h.addVars(k, lower, np.ones(k))
-        h.changeColsCost(k, np.arange(k, dtype=np.int32), self.q)
+        h.addVars(n, lower, np.ones(n))
+        h.changeColsCost(n, np.arange(n, dtype=np.int32), self.q)
         rows = np.flatnonzero(self.free[:k])
         for j in rows:
             nz = np.flatnonzero(M[:, j])
@@ -237,10 +303,10 @@ class NodeLP:
         active_rows = [int(rows[r]) for r, st in enumerate(basis.row_status) if st != kb]
         if len(basic_cols) != len(active_rows):
             return None
-        Mx, _ = self.data.exact()
+        Mx, _ = self._exact_rows()
         yv = [fmpq_of(float(v)) for v in y]  # non-basic y at a bound: -1, 0 or 1
         basic = set(basic_cols)
-        for i in range(k):
+        for i in range(n):
             if i not in basic:
                 yv[i] = fmpq_of(float(np.round(y[i])))
         if basic_cols:
@@ -248,7 +314,7 @@ class NodeLP:
             A = flint.fmpq_mat(len(active_rows), len(basic_cols),
                                [Mx[i][j] for j in active_rows for i in basic_cols])
             rhs = flint.fmpq_mat(len(active_rows), 1, [
-                -sum((Mx[i][j] * yv[i] for i in range(k) if i not in basic), flint.fmpq(0))
+                -sum((Mx[i][j] * yv[i] for i in range(n) if i not in basic), flint.fmpq(0))
                 for j in active_rows])
             try:
                 sol = A.solve(rhs)
@@ -266,7 +332,7 @@ class NodeLP:
         kb = self._kbasic
         basic = np.array([st == kb for st in basis.col_status]
                          + [st == kb for st in basis.row_status])
-        return basic if basic.sum() == self.k else None
+        return basic if basic.sum() == self.k + self.m else None
 
     def _targets(self, y: np.ndarray, basic: np.ndarray):
         """``(t, Z, W)``: the basic ``E_j^T y`` (z columns Z first, then the w columns
@@ -314,6 +380,12 @@ class NodeLP:
                 return False
             if not np.all(np.isfinite(X)):
                 return False
+            # Newton steps on the basis system ``A y_R = t_Z + M[W, Z]^T y_W``: HiGHS's ray
+            # is accurate to its tolerances, and an enclosure around a y with a 1e-10
+            # residual cannot prove a reduced cost of 1e-10 (cut rows make such ties)
+            for _ in range(2):
+                y[rmask] += X @ (t[:Z.size] + MZ.T @ y)
+            absy = np.abs(y)
             aX = np.abs(X)
             aA = np.abs(A)
             nX = float(aX.sum(axis=1).max())
@@ -350,16 +422,65 @@ class NodeLP:
             qy += float(self.dq @ (absy + reach))
         return qy < 0.0
 
+    def set_solution_bound(self, radius: float) -> None:
+        """Every solution has ``|z|_2 <= radius`` (scaled; proven by the caller,
+        :meth:`._milp_quad.Quadratic.ball_radius`): radius certificates may then beat the
+        bound on every component of a solution's x (z, w and the cut slacks) instead of
+        the Cramer-Hadamard vertex bound."""
+        self.z_radius = float(radius)
+
+    def _log2_solution_bound(self) -> float:
+        """log2 of a bound on every component of ``x = (z, w, s)`` at a solution
+        (``|z_j| <= r``, ``|w_i| <= |q_i| + |M_i| r``, ``|s_r| <= |beta_r| + |c_r| r``,
+        with the data errors), or inf without a proven radius."""
+        r = getattr(self, "z_radius", None)
+        if r is None:
+            return math.inf
+        rows = np.sqrt((self.M ** 2).sum(axis=1)) * (1.0 + 2.0 * (self.k + 2) * _EPS)
+        b = np.abs(self.q) + self.dq + rows * r
+        if self.dM is not None:
+            b = b + np.sqrt((self.dM ** 2).sum(axis=1)) * r
+        top = max(r, float(b.max()) if b.size else 0.0) * (1.0 + 4.0 * (self.k + 4) * _EPS)
+        return math.log2(top) if top > 0.0 else -math.inf
+
+    def _radius_proves(self, y: np.ndarray) -> bool:
+        """Does y prove the node holds no solution by a radius (see the module, step 2)?
+        Against the vertex bound when y puts nothing on the cut rows, else (or also)
+        against the proven bound on a solution's components."""
+        lr = self._log2_radius(y)
+        if lr > self._log2_solution_bound():
+            return True
+        return not y[self.k:].any() and lr > self.log2_bound
+
     def _log2_radius(self, y: np.ndarray) -> float:
         """log2 of the radius R to which y proves the node empty (no point with
         ``max x < R``); -inf when it proves nothing.  Logarithms: R may exceed the
-        float range, and an overflow must not read as "any radius"."""
-        cols = np.flatnonzero(self.free)
-        absy = np.abs(y)
-        c = self.E[:, cols].T @ y
-        err = self.gamma * (self.absE[:, cols].T @ absy) + self.dE[:, cols].T @ absy + self.eta
-        qy = (float(self.q @ y) + self.gamma * float(np.abs(self.q) @ absy)
-              + float(self.dq @ absy) + self.eta)
+        float range, and an overflow must not read as "any radius".
+
+        x = (z, w, s) over the extended rows: ``c_j = -(M_ext^T y)_j`` on a z column,
+        ``c_i = y_i`` (exact) on a w or cut-slack column."""
+        k = self.k
+        n = y.shape[0]
+        if n == k:
+            cols = np.flatnonzero(self.free[:2 * k])
+            absy = np.abs(y)
+            c = self.E[:, cols].T @ y
+            err = (self.gamma * (self.absE[:, cols].T @ absy) + self.dE[:, cols].T @ absy
+                   + self.eta)
+            q, dq = self.q[:k], self.dq[:k]
+        else:
+            zc = np.flatnonzero(self.free[:k])
+            wc = np.flatnonzero(self.free[k:])
+            absy = np.abs(y)
+            cz = -(self.M[:, zc].T @ y)
+            ez = self.gamma * (self.absM[:, zc].T @ absy) + self.eta
+            if self.dM is not None:
+                ez = ez + self.dM[:, zc].T @ absy
+            c = np.concatenate([cz, y[wc]])
+            err = np.concatenate([ez, np.zeros(wc.size)])
+            q, dq = self.q, self.dq
+        qy = (float(q @ y) + self.gamma * float(np.abs(q) @ absy)
+              + float(dq @ absy) + self.eta)
         if not qy < 0.0:
             return -math.inf
         total = float(np.maximum(err - c, 0.0).sum())
@@ -381,11 +502,12 @@ class NodeLP:
         t, Z, W = tc
         tz = dict(zip(Z.tolist(), t[:Z.size].tolist(), strict=True))
         tw = dict(zip(W.tolist(), t[Z.size:].tolist(), strict=True))
-        Mx, _ = self.data.exact()
-        yv = [flint.fmpq(0)] * k
+        Mx, _ = self._exact_rows()
+        n = k + self.m
+        yv = [flint.fmpq(0)] * n
         for i, v in tw.items():
             yv[i] = fmpq_of(v)  # a basic w_i column is e_i: y_i = t_i
-        rest = [i for i in range(k) if i not in tw]
+        rest = [i for i in range(n) if i not in tw]
         zb = sorted(tz)
         if len(rest) != len(zb):
             return False
@@ -415,7 +537,7 @@ class NodeLP:
         fr = [Fraction(float(v)).limit_denominator(1 << 20) for v in y[nz]]
         if any(abs(float(f) - float(v)) > 1e-9 for f, v in zip(fr, y[nz], strict=True)):
             return False
-        yv = [flint.fmpq(0)] * self.k
+        yv = [flint.fmpq(0)] * (self.k + self.m)
         for i, f in zip(nz.tolist(), fr, strict=True):
             yv[i] = flint.fmpq(f.numerator, f.denominator)
         return self.is_farkas(yv)
@@ -428,13 +550,48 @@ class NodeLP:
         """
         import flint
 
-        k = self.k
+        k, m = self.k, self.m
+        if len(yv) != k + m:
+            return False
         Mt, qm = self.data.exact_matrices()
-        yc = flint.fmpq_mat(k, 1, yv)
-        if not (qm.transpose() * yc)[0, 0] < 0:
+        yc = flint.fmpq_mat(k, 1, yv[:k])
+        qy = (qm.transpose() * yc)[0, 0]
+        my = Mt * yc
+        if m:
+            Ct, qc = self._exact_cut_matrices()  # M_ext^T on the cut rows, and beta
+            yc2 = flint.fmpq_mat(m, 1, yv[k:])
+            qy += (qc.transpose() * yc2)[0, 0]
+            my += Ct * yc2
+        if not qy < 0:
             return False
         free = self.free
-        if any(free[k + i] and yv[i] < 0 for i in range(k)):
+        if any(free[k + i] and yv[i] < 0 for i in range(k + m)):
             return False
-        my = Mt * yc
         return all(not free[j] or my[j, 0] <= 0 for j in range(k))
+
+    def _exact_cut_matrices(self):
+        """The cut rows exactly (they are floats): ``(M_ext^T` cut block, beta)`` as
+        flint matrices (k x m and m x 1)."""
+        import flint
+
+        from ..exact import fmpq_of
+
+        if self._exact_cuts is None or self._exact_cuts[0] != self.m:
+            k, m = self.k, self.m
+            C = self.M[k:]
+            Ct = flint.fmpq_mat(k, m, [fmpq_of(float(C[r, j])) for j in range(k)
+                                       for r in range(m)])
+            qc = flint.fmpq_mat(m, 1, [fmpq_of(float(v)) for v in self.q[k:]])
+            self._exact_cuts = (m, Ct, qc)
+        return self._exact_cuts[1], self._exact_cuts[2]
+
+    def _exact_rows(self):
+        """``(rows, rhs)``: the exact extended data ``M_ext`` (lists of fmpq), ``q_ext``."""
+        from ..exact import fmpq_of
+
+        Mx, qx = self.data.exact()
+        if not self.m:
+            return Mx, qx
+        C = self.M[self.k:]
+        rows = list(Mx) + [[fmpq_of(float(v)) for v in r] for r in C]
+        return rows, list(qx) + [fmpq_of(float(v)) for v in self.q[self.k:]]

@@ -103,11 +103,16 @@ from ._milp_lp import CERTIFICATES, NodeLP
 __all__ = ["milp_", "ENGINES"]
 
 ENGINES = ("bnb", "highs")
+#: ``cuts=``: when the branch and bound uses the quadratic inequality (:mod:`._milp_quad`)
+CUTS = ("auto", "on", "off")
+#: ``cuts="auto"`` starts the quadratic after this many nodes: below it the search is
+#: over before the quadratic (an eigenvalue optimisation, about k^3 per step) would pay
+AUTO_CUT_NODES = 1500
 
 
 def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
           feasibility_tol: float = 1e-9, equilibrate: bool = True,
-          max_nodes: int = 10_000_000) -> BackendResult:
+          max_nodes: int = 10_000_000, cuts: str = "auto") -> BackendResult:
     """Every solution of ``w = M z + q`` from the homogenised mixed-integer program.
 
     Parameters
@@ -132,6 +137,11 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
     max_nodes : int, optional
         Limit on branch-and-bound nodes (``"bnb"``) or no-good iterations
         (``"highs"``).
+    cuts : {"auto", "on", "off"}, optional
+        ``engine="bnb"`` only: prune with the convex quadratic inequality every solution
+        satisfies (:mod:`._milp_quad`; its positive definiteness and each cut proven for
+        the exact data): ``"on"`` from the root, ``"auto"`` (default) once the search
+        has taken :data:`AUTO_CUT_NODES` nodes, ``"off"`` never.
 
     Returns
     -------
@@ -153,11 +163,13 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
     tol = iv.bounded_number("feasibility_tol", feasibility_tol, 1e-12, 1e-3)
     equilibrate = iv.flag("equilibrate", equilibrate)
     max_nodes = iv.integer("max_nodes", max_nodes, minimum=1)
+    cuts = iv.choice("cuts", cuts, CUTS)
     deadline = Deadline(iv.time_limit(time_limit))
     rec = _Recorder(lcp, deadline)
     data = prepare(lcp, equilibrate)
     search = (_BranchAndBound if engine == "bnb" else _HighsMip)(data, rec, tol, deadline,
                                                                  max_nodes)
+    search.cuts = cuts
     try:
         search.run()
     except TimeLimitReached:
@@ -301,9 +313,13 @@ class _BranchAndBound(_Search):
         super().__init__(*args)
         self.stack: list[tuple[np.ndarray, float, object]] = []
         self.stats = {"nodes": 0, "leaves": 0, "pruned_certified": 0, "pruned_isolated": 0,
-                      "uncertified_infeasible": 0, "undecided_lps": 0}
+                      "uncertified_infeasible": 0, "undecided_lps": 0, "pruned_quadratic": 0,
+                      "quadratic_tests": 0, "cuts_added": 0, "quadratic": "not used"}
         self.lp: NodeLP | None = None
         self.current_t = 0.0
+        self.quad = None
+        self.quad_tried = False
+        self.max_pool = max(8, self.k)
 
     def stop(self, why: str) -> None:
         self.stopped = why
@@ -355,6 +371,55 @@ class _BranchAndBound(_Search):
             if f.exact_z is not None:
                 self.rec.record(tuple(i for i, v in enumerate(f.exact_z) if v > 0))
 
+    def _start_quadratic(self) -> None:
+        """Find and prove (Q) (:mod:`._milp_quad`); on failure the search goes on without."""
+        import time
+
+        from ._milp_quad import find_quadratic, verify_quadratic
+
+        self.quad_tried = True
+        t0 = time.perf_counter()
+        left = self.deadline.remaining()
+        budget = self.deadline.within(None if left is None else 0.3 * left)
+        G, R, lam = find_quadratic(self.data.M, budget)
+        quad = verify_quadratic(self.data, G, R) if lam > 0.0 else None
+        self.stats["quadratic_seconds"] = round(time.perf_counter() - t0, 3)
+        if quad is None:
+            self.stats["quadratic"] = "not found" if not lam > 0.0 else "not proven"
+            return
+        self.quad = quad
+        if self.lp is not None:
+            self.lp.set_solution_bound(quad.ball_radius())
+        self.stats["quadratic"] = "proven"
+        self.stats["quadratic_mu"] = quad.mu
+
+    def _quadratic_prune(self, b: np.ndarray) -> tuple[bool, object]:
+        """Test the node against (Q); ``(True, None)``: pruned (a checked Farkas
+        certificate of the LP with the tangent cut), else ``(False, x)`` with the LP
+        point to branch on (None: keep the old one)."""
+        lp, stats = self.lp, self.stats
+        stats["quadratic_tests"] += 1
+        got = self.quad.node_minimum(self.data.M, self.data.q, b)
+        if got is None or got[1] is None:
+            return False, None
+        val, zq = got
+        if not val > 0.0:
+            return False, None
+        c, beta = self.quad.cut(zq)
+        # an exact power-of-two scaling keeps the row valid and near 1 (conditioning)
+        e = -int(np.frexp(float(np.abs(c).max()))[1]) if np.any(c) else 0
+        c, beta = np.ldexp(c, e), float(np.ldexp(beta, e))
+        if lp.m >= self.max_pool:
+            lp.delete_cuts(np.arange(lp.m - self.max_pool // 2))
+        lp.add_cut(c, beta)
+        stats["cuts_added"] += 1
+        status, x = lp.solve(b)
+        if status == "infeasible" and x is not None:
+            stats["pruned_quadratic"] += 1
+            stats["pruned_certified"] += 1
+            return True, None
+        return False, (x if status == "optimal" else None)
+
     def run(self) -> None:
         k = self.k
         self._seed_with_lemke()
@@ -401,6 +466,16 @@ class _BranchAndBound(_Search):
                 stats["leaves"] += 1
                 self.rec.record(_support(b), raw=unscale(z))
                 continue
+            if (not self.quad_tried and self.cuts != "off"
+                    and (self.cuts == "on" or stats["nodes"] >= AUTO_CUT_NODES)):
+                self._start_quadratic()
+            if self.quad is not None:
+                pruned, x2 = self._quadratic_prune(b)
+                if pruned:
+                    continue
+                if x2 is not None:
+                    x = x2
+                    z, w = x[:k], x[k:2 * k]
             fz, fw = z[free], w[free]
             if float(np.max(np.minimum(fz, fw))) <= comp_tol * (1.0 + float(x.max())):
                 guess = b.copy()
