@@ -393,32 +393,38 @@ class _BranchAndBound(_Search):
         self.stats["quadratic"] = "proven"
         self.stats["quadratic_mu"] = quad.mu
 
-    def _quadratic_prune(self, b: np.ndarray) -> tuple[bool, object]:
-        """Test the node against (Q); ``(True, None)``: pruned (a checked Farkas
-        certificate of the LP with the tangent cut), else ``(False, x)`` with the LP
-        point to branch on (None: keep the old one)."""
+    def _node_with_quadratic(self, b: np.ndarray):
+        """The node decided with (Q) first (:mod:`._milp_quad`).
+
+        The minimum of f over the node's polytope (floats, a proposal) says what to do:
+        positive, or the polytope looks empty -- the LP with the tangent cut at the
+        minimiser must be infeasible, and its checked certificate prunes; otherwise the
+        minimiser itself is the point to branch on (the hardest point of the node for
+        (Q): both children exclude it) and no LP is solved.  Returns ``(status, x)``
+        like :meth:`NodeLP.solve`, with ``("point", x)`` for the minimiser; None when
+        the float solve failed (the caller solves the LP).
+        """
         lp, stats = self.lp, self.stats
         stats["quadratic_tests"] += 1
         got = self.quad.node_minimum(self.data.M, self.data.q, b)
-        if got is None or got[1] is None:
-            return False, None
+        if got is None:
+            return None
         val, zq = got
-        if not val > 0.0:
-            return False, None
-        c, beta = self.quad.cut(zq)
-        # an exact power-of-two scaling keeps the row valid and near 1 (conditioning)
-        e = -int(np.frexp(float(np.abs(c).max()))[1]) if np.any(c) else 0
-        c, beta = np.ldexp(c, e), float(np.ldexp(beta, e))
-        if lp.m >= self.max_pool:
-            lp.delete_cuts(np.arange(lp.m - self.max_pool // 2))
-        lp.add_cut(c, beta)
-        stats["cuts_added"] += 1
+        if zq is not None and not val > 0.0:
+            return "point", np.concatenate([zq, self.data.M @ zq + self.data.q])
+        if zq is not None:
+            c, beta = self.quad.cut(zq)
+            # an exact power-of-two scaling keeps the row valid and near 1 (conditioning)
+            e = -int(np.frexp(float(np.abs(c).max()))[1]) if np.any(c) else 0
+            c, beta = np.ldexp(c, e), float(np.ldexp(beta, e))
+            if lp.m >= self.max_pool:
+                lp.delete_cuts(np.arange(lp.m - self.max_pool // 2))
+            lp.add_cut(c, beta)
+            stats["cuts_added"] += 1
         status, x = lp.solve(b)
-        if status == "infeasible" and x is not None:
+        if status == "infeasible" and x is not None and zq is not None:
             stats["pruned_quadratic"] += 1
-            stats["pruned_certified"] += 1
-            return True, None
-        return False, (x if status == "optimal" else None)
+        return status, x
 
     def run(self) -> None:
         k = self.k
@@ -442,14 +448,20 @@ class _BranchAndBound(_Search):
                 stats["pruned_isolated"] += 1
                 continue
             stats["nodes"] += 1
+            if (not self.quad_tried and self.cuts != "off"
+                    and (self.cuts == "on" or stats["nodes"] >= AUTO_CUT_NODES)):
+                self._start_quadratic()
             if basis is not None:
                 lp.warm_start(basis)
-            status, x = lp.solve(b)  # may raise TimeLimitReached: the node stays stacked
+            got = self._node_with_quadratic(b) if (self.quad is not None
+                                                   and free.any()) else None
+            # may raise TimeLimitReached: the node stays stacked
+            status, x = got if got is not None else lp.solve(b)
             self.stack.pop()
             if status == "infeasible" and x is not None:
                 stats["pruned_certified"] += 1
                 continue
-            if status != "optimal":
+            if status not in ("optimal", "point"):
                 # An LP verdict that no certificate confirms is not trusted: branch on
                 # (or decide) -- slower, never wrong.
                 stats["uncertified_infeasible" if status == "infeasible" else
@@ -466,17 +478,7 @@ class _BranchAndBound(_Search):
                 stats["leaves"] += 1
                 self.rec.record(_support(b), raw=unscale(z))
                 continue
-            if (not self.quad_tried and self.cuts != "off"
-                    and (self.cuts == "on" or stats["nodes"] >= AUTO_CUT_NODES)):
-                self._start_quadratic()
-            if self.quad is not None:
-                pruned, x2 = self._quadratic_prune(b)
-                if pruned:
-                    continue
-                if x2 is not None:
-                    x = x2
-                    z, w = x[:k], x[k:2 * k]
-            fz, fw = z[free], w[free]
+            fz, fw = np.maximum(z[free], 0.0), np.maximum(w[free], 0.0)
             if float(np.max(np.minimum(fz, fw))) <= comp_tol * (1.0 + float(x.max())):
                 guess = b.copy()
                 guess[free] = np.where(fz > fw, 1, 0)
@@ -489,12 +491,15 @@ class _BranchAndBound(_Search):
                         continue
             allowed = free if prefer is None else prefer
             idx = np.flatnonzero(allowed)
-            score = z[idx] * w[idx]
+            zi, wi = np.maximum(z[idx], 0.0), np.maximum(w[idx], 0.0)
+            score = zi * wi
             if score.max() > 0:
                 j = int(idx[np.argmax(score)])
             else:
-                j = int(idx[np.argmax(z[idx] + w[idx])])
-            self._push_children(b, j, 1 if z[j] >= w[j] else 0, t, lp.basis())
+                j = int(idx[np.argmax(zi + wi)])
+            # after a minimiser of (Q) the solver's basis is some other node's
+            self._push_children(b, j, 1 if z[j] >= w[j] else 0, t,
+                                lp.basis() if status == "optimal" else None)
 
     def report(self) -> dict:
         out = dict(self.stats)
