@@ -362,3 +362,275 @@ def test_highs_time_limit_is_per_solve_not_per_instance():
     h.clearSolver()
     h.run()
     assert h.getModelStatus() == highspy.HighsModelStatus.kTimeLimit
+
+
+# -- the quadratic inequality (Q) and its cuts (ncopt/solvers/_milp_quad.py) ---------------
+# Contact-like problems where the search finds a proven ellipsoid and the list has several
+# solutions (k, mu_max, seed), found by a scan; every claim below is re-derived exactly.
+QUAD_CASES = [(6, 1.0, 7), (8, 1.5, 7), (10, 1.5, 6), (10, 1.5, 10)]
+
+
+def _quad_of(lcp):
+    from ncopt.solvers._milp_data import prepare
+    from ncopt.solvers._milp_quad import find_quadratic, verify_quadratic
+
+    data = prepare(lcp, equilibrate=False)  # scaled data = the LCP's own (exact floats)
+    G, R, lam = find_quadratic(data.M)
+    return data, G, R, lam, verify_quadratic(data, G, R)
+
+
+def _fq(v):
+    return flint.fmpq(Fraction(float(v)).numerator, Fraction(float(v)).denominator)
+
+
+def _exact_A(lcp, G, R):
+    """A = sym(G M) - R and g = G q in rational arithmetic."""
+    k = lcp.k
+    Mx = [[_fq(v) for v in row] for row in np.asarray(lcp.M)]
+    qx = [_fq(v) for v in np.asarray(lcp.q)]
+    Gx = [[_fq(v) for v in row] for row in G]
+    GM = [[sum((Gx[i][l] * Mx[l][j] for l in range(k)), flint.fmpq(0)) for j in range(k)]
+          for i in range(k)]
+    A = [[(GM[i][j] + GM[j][i]) / 2 - _fq(R[i, j]) for j in range(k)] for i in range(k)]
+    g = [sum((Gx[i][l] * qx[l] for l in range(k)), flint.fmpq(0)) for i in range(k)]
+    return A, g
+
+
+def _exact_solutions(lcp):
+    ref, continuum = exact_solution_set(lcp)
+    assert not continuum
+    return [[flint.fmpq(v.numerator, v.denominator) for v in z] for z in ref]
+
+
+@pytest.mark.parametrize("case", QUAD_CASES)
+def test_quadratic_mu_bounds_the_exact_smallest_eigenvalue(case):
+    # mu is claimed to be <= lambda_min(A_exact): then A_exact - mu I is positive
+    # semidefinite, which Sylvester's criterion on A_exact - (mu/2) I checks exactly.
+    k, mu_max, seed = case
+    lcp = multibody_problem(k=k, mu_max=mu_max, seed=seed).lcp()
+    data, G, R, lam, quad = _quad_of(lcp)
+    assert quad is not None and 0 < quad.mu <= lam
+    A, _ = _exact_A(lcp, G, R)
+    half = _fq(quad.mu) / 2
+    S = flint.fmpq_mat(k, k, [A[i][j] - (half if i == j else 0) for i in range(k)
+                              for j in range(k)])
+    for n in range(1, k + 1):
+        assert S.sub(list(range(n)), list(range(n))).det() > 0 if hasattr(S, "sub") else \
+            flint.fmpq_mat(n, n, [S[i, j] for i in range(n) for j in range(n)]).det() > 0
+
+
+def test_quadratic_refuses_tampered_certificates():
+    lcp = multibody_problem(k=8, mu_max=1.5, seed=7).lcp()
+    data, G, R, lam, quad = _quad_of(lcp)
+    from ncopt.solvers._milp_quad import verify_quadratic
+
+    assert quad is not None
+    bad_G = G.copy()
+    bad_G[0, 1] = abs(bad_G[0, 1]) + 1e-3  # z_0 w_1 >= 0 needs G_01 <= 0
+    assert verify_quadratic(data, bad_G, R) is None
+    bad_R = R.copy()
+    bad_R[2, 3] = bad_R[3, 2] = -1e-3  # z_2 z_3 >= 0 needs R_23 >= 0
+    assert verify_quadratic(data, G, bad_R) is None
+    asym = R.copy()
+    asym[1, 2] += 1e-3
+    assert verify_quadratic(data, G, asym) is None
+    # G = I, R = 0: A = sym(M) is indefinite for this problem
+    assert np.linalg.eigvalsh(0.5 * (data.M + data.M.T))[0] < 0
+    assert verify_quadratic(data, np.eye(8), np.zeros((8, 8))) is None
+    # A positive definite, but its smallest eigenvalue far below the rounding error of
+    # the check: not proven (and proven once it is above it, with mu <= it)
+    from ncopt.solvers._milp_data import prepare
+
+    for small, provable in ((1e-20, False), (1e-3, True)):
+        d2 = prepare(ncopt.LCP([[1.0, 0.5], [0.5, 0.25 + small]], [1.0, 1.0]), False)
+        got = verify_quadratic(d2, np.eye(2), np.zeros((2, 2)))
+        assert (got is not None) is provable
+        if provable:
+            assert 0 < got.mu <= np.linalg.eigvalsh(d2.M)[0]
+
+
+@pytest.mark.parametrize("case", QUAD_CASES)
+def test_every_solution_is_in_the_ellipsoid_and_satisfies_every_cut(case):
+    # f(z) = z^T A z + g^T z <= 0 and |z| <= ball_radius at every exact solution, and
+    # every cut (c, beta) at points near, on and far from the solutions holds exactly.
+    k, mu_max, seed = case
+    lcp = multibody_problem(k=k, mu_max=mu_max, seed=seed).lcp()
+    data, G, R, lam, quad = _quad_of(lcp)
+    A, g = _exact_A(lcp, G, R)
+    sols = _exact_solutions(lcp)
+    assert len(sols) >= 2
+    rng = np.random.default_rng(seed)
+    points = [np.array([float(v) for v in z]) for z in sols]
+    points += [p + 1e-9 * rng.standard_normal(k) for p in points]
+    points += [np.abs(rng.standard_normal(k)) * 10.0 ** e for e in (-3, 0, 2)]
+    radius2 = _fq(quad.ball_radius()) ** 2
+    for z in sols:
+        f = sum((z[i] * A[i][j] * z[j] for i in range(k) for j in range(k)), flint.fmpq(0))
+        f += sum((g[i] * z[i] for i in range(k)), flint.fmpq(0))
+        assert f <= 0
+        assert sum((v * v for v in z), flint.fmpq(0)) <= radius2
+        for p in points:
+            c, beta = quad.cut(p)
+            lhs = sum((_fq(c[i]) * z[i] for i in range(k)), flint.fmpq(0))
+            assert lhs <= _fq(beta)
+    # ... and the tests would see an invalid cut: at a solution z0 the cut's gap is
+    # beta - c^T z0 = -f(z0) (plus a rounding-sized slack), so a beta below c^T z0
+    # cuts the solution off
+    z0 = points[0]
+    c, beta = quad.cut(z0)
+    lhs = float(c @ z0)
+    assert abs((beta - lhs) + quad.value(z0)) < 1e-9 * (1 + abs(beta))
+    bad = lhs - 1e-12 * (1 + abs(lhs))
+    assert sum((_fq(c[i]) * sols[0][i] for i in range(k)), flint.fmpq(0)) > _fq(bad)
+
+
+@pytest.mark.parametrize("case", QUAD_CASES + [(10, 1.5, 0), (10, 1.5, 2)])
+def test_search_with_the_quadratic_matches_brute_force(case):
+    # cuts="on": the quadratic from the root (found or not: seeds 0 and 2 at k = 10 have
+    # none and the search goes on without); the same exact list, complete.
+    k, mu_max, seed = case
+    lcp = multibody_problem(k=k, mu_max=mu_max, seed=seed).lcp()
+    sols = _agrees_with_brute_force(lcp, cuts="on")
+    assert sols.info["uncertified_infeasible"] == 0
+    expect = "proven" if case in QUAD_CASES else ("not found", "not proven")
+    assert sols.info["quadratic"] in expect
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_quadratic_on_random_lcps_matches_brute_force(seed):
+    # random and integer data: (Q) rarely exists; when it does, the answers must agree
+    for lcp in (random_float_lcp(seed), random_integer_lcp(seed), ill_conditioned_lcp(seed)):
+        _agrees_with_brute_force(lcp, cuts="on")
+
+
+def test_an_invalid_cut_would_be_caught(monkeypatch):
+    # The search trusts each cut's validity; a cut that cuts off a true solution loses
+    # it, and the comparison with brute force sees that -- the cut proofs carry weight.
+    from ncopt.solvers import _milp_quad
+
+    lcp = multibody_problem(k=10, mu_max=1.5, seed=6).lcp()
+    ref, _ = exact_solution_set(lcp)
+    real = _milp_quad.Quadratic.cut
+
+    def shallow(self, z0):
+        c, beta = real(self, z0)
+        return c, beta - 1.0 * (1.0 + abs(beta))  # far too deep: not valid
+
+    monkeypatch.setattr(_milp_quad.Quadratic, "cut", shallow)
+    sols = ncopt.solve(lcp, method="milp", cuts="on")
+    assert sols.info["cuts_added"] > 0 and sols.count < len(ref)
+
+
+def test_cut_rows_enter_the_farkas_certificates_exactly():
+    # A node LP with a cut row: the infeasibility it proves needs the cut (without it
+    # the node's polytope is nonempty), and the exact Farkas vector carries a positive
+    # multiplier on the cut row; dropping that multiplier breaks the certificate.
+    from ncopt.solvers._milp_lp import NodeLP
+
+    lcp = multibody_problem(k=10, mu_max=1.5, seed=6).lcp()
+    data, G, R, lam, quad = _quad_of(lcp)
+    lp = NodeLP(data, 1e-9)
+    rng = np.random.default_rng(1)
+    shown = 0
+    for _ in range(300):
+        b = rng.choice([-1, 0, 1], size=10, p=[0.6, 0.2, 0.2]).astype(np.int8)
+        if lp.m:
+            lp.delete_cuts(np.arange(lp.m))
+        if lp.solve(b)[0] != "optimal":
+            continue
+        val, zq = quad.node_minimum(data.M, data.q, b)
+        if zq is None or not val > 1e-6:
+            continue
+        lp.add_cut(*quad.cut(zq))
+        status, proof = lp.solve(b)
+        if status != "infeasible" or proof is None:
+            continue
+        basic = lp._basic()
+        _, _, y = lp.h.getDualRay()
+        y = np.asarray(y)
+        for s in (1.0, -1.0):
+            tc = lp._targets(s * y / np.abs(y).max(), basic)
+            if tc is None:
+                continue
+            t, Z, W = tc
+            # the exact basis solution, checked with and without its cut multiplier
+            assert lp._exact_basis(s * y / np.abs(y).max(), basic)
+            yv = _exact_basis_vector(lp, s * y / np.abs(y).max(), basic)
+            assert lp.is_farkas(yv) and yv[-1] > 0
+            yv[-1] = flint.fmpq(0)
+            assert not lp.is_farkas(yv)
+            shown += 1
+        if shown >= 3:
+            break
+    assert shown >= 3
+
+
+def _exact_basis_vector(lp, y, basic):
+    """The exact y* of NodeLP._exact_basis, returned (for the test above)."""
+    captured = {}
+    real = lp.is_farkas
+
+    def grab(yv):
+        captured["y"] = list(yv)
+        return real(yv)
+
+    lp.is_farkas = grab
+    try:
+        lp._exact_basis(y, basic)
+    finally:
+        lp.is_farkas = real
+    return captured["y"]
+
+
+def test_no_certificate_accepted_for_a_node_holding_a_solution_with_cuts():
+    # Nodes whose patterns contain a true solution: with cut rows and the proven bound
+    # on solutions, no candidate y (HiGHS's rays of other nodes, random, perturbed) may
+    # pass any check.
+    from ncopt.solvers._milp_lp import NodeLP
+
+    lcp = multibody_problem(k=8, mu_max=1.5, seed=7).lcp()
+    data, G, R, lam, quad = _quad_of(lcp)
+    lp = NodeLP(data, 1e-9)
+    lp.set_solution_bound(quad.ball_radius())
+    sols = _exact_solutions(lcp)
+    rng = np.random.default_rng(2)
+    for _ in range(6):
+        lp.add_cut(*quad.cut(np.abs(rng.standard_normal(8))))
+    rays = []
+    for _ in range(200):
+        b = rng.choice([-1, 0, 1], size=8).astype(np.int8)
+        if lp.solve(b)[0] == "infeasible":
+            rays.append(np.asarray(lp.h.getDualRay()[2], dtype=float))
+    assert rays
+    checked = 0
+    for z in sols:
+        zf = np.array([float(v) for v in z])
+        wf = data.M @ zf + data.q
+        for _ in range(10):
+            # a node consistent with z: fix some z_j = 0 where z_j = 0, w_i = 0 where w_i = 0
+            b = np.full(8, -1, dtype=np.int8)
+            pick = rng.random(8) < 0.5
+            b[pick & (zf == 0)] = 0
+            b[pick & (zf > 0) & (np.abs(wf) < 1e-12)] = 1
+            if lp.solve(b)[0] != "optimal":
+                continue
+            basic = lp._basic()
+            for y in rays + list(rng.standard_normal((4, 8 + lp.m))):
+                for cand in (y, -y, y * (1 + 1e-12)):
+                    assert not (basic is not None and lp._interval(cand, basic))
+                    assert not lp._radius_proves(cand)
+                    assert not (basic is not None and lp._exact_basis(cand, basic))
+                    assert not lp._rational(cand)
+                    checked += 1
+    assert checked > 100
+
+
+@pytest.mark.slow
+def test_contact_lcp_k60_proven_complete_with_the_quadratic():
+    # k = 60 (benchmarks/bench_milp.py, seed 1): out of reach without (Q) in a minute;
+    # with it, every prune certified and the list proven complete.
+    lcp = multibody_problem(k=60, cond=1e2, mu_max=1.0, seed=1).lcp()
+    sols = ncopt.solve(lcp, method="milp", time_limit=300)
+    assert sols.complete and sols.count == 1 and sols.info["uncertified_infeasible"] == 0
+    assert sols.info["quadratic"] == "proven" and sols.info["pruned_quadratic"] > 0
+    assert_solution(lcp, sols[0].z)
