@@ -634,3 +634,43 @@ def test_contact_lcp_k60_proven_complete_with_the_quadratic():
     assert sols.complete and sols.count == 1 and sols.info["uncertified_infeasible"] == 0
     assert sols.info["quadratic"] == "proven" and sols.info["pruned_quadratic"] > 0
     assert_solution(lcp, sols[0].z)
+
+
+def test_minimiser_multipliers_prove_nodes_empty_exactly():
+    # A node whose minimum of f is positive: the QP's KKT multipliers with 1 on the
+    # tangent cut at the minimiser are a Farkas vector of the node LP (derivation in
+    # _milp_quad.Quadratic.node_minimum).  prove_empty accepts them, and HiGHS agrees
+    # the node LP is infeasible; without the cut multiplier, or with the multipliers
+    # negated, it is refused.  Nodes holding a solution are never proven empty this way.
+    from ncopt.solvers._milp_lp import NodeLP
+
+    lcp = multibody_problem(k=10, mu_max=1.5, seed=6).lcp()
+    data, G, R, lam, quad = _quad_of(lcp)
+    lp = NodeLP(data, 1e-9)
+    lp.set_solution_bound(quad.ball_radius())
+    sols = [np.array([float(v) for v in z]) for z in _exact_solutions(lcp)]
+    rng = np.random.default_rng(3)
+    proven = 0
+    for _ in range(400):
+        b = rng.choice([-1, 0, 1], size=10, p=[0.6, 0.2, 0.2]).astype(np.int8)
+        val, zq, mult = quad.node_minimum(data.M, data.q, b, multipliers=True)
+        if zq is None or not val > 1e-6:
+            continue
+        holds = any(np.all(z[b == 0] == 0) and np.all(np.abs((data.M @ z + data.q)[b == 1])
+                                                       < 1e-12) for z in sols)
+        lp.add_cut(*quad.cut(zq))
+        y = np.zeros(lp.k + lp.m)
+        y[:lp.k] = mult
+        y[-1] = 1.0
+        ok = lp.prove_empty(b, y)
+        assert not (ok and holds)
+        if ok:
+            proven += 1
+            # an independent verdict: HiGHS finds the node LP with the cut infeasible
+            assert lp.solve(b)[0] == "infeasible"
+            y0 = y.copy()
+            y0[-1] = 0.0
+            assert not lp.prove_empty(b, y0)
+            assert not lp.prove_empty(b, -y)
+        lp.delete_cuts(np.arange(lp.m))
+    assert proven >= 5

@@ -186,20 +186,7 @@ class NodeLP:
         from ._highs import set_time_limit, status_kind
 
         k = self.k
-        cols = np.ones(2 * k + self.m, dtype=bool)
-        cols[:k][b == 0] = False
-        cols[k:2 * k][b == 1] = False
-        changed = np.flatnonzero(cols != self.free)
-        if changed.size:
-            zc = changed[changed < k]
-            if zc.size:
-                self.h.changeColsBounds(zc.size, zc.astype(np.int32), np.zeros(zc.size),
-                                        np.where(cols[zc], self.inf, 0.0))
-            rc = changed[(changed >= k) & (changed < 2 * k)] - k
-            if rc.size:
-                self.h.changeRowsBounds(rc.size, rc.astype(np.int32), -self.q[rc],
-                                        np.where(cols[k + rc], self.inf, -self.q[rc]))
-            self.free = cols
+        self._set_node(b)
         left = self.deadline.remaining()
         if left is not None:
             if left <= 0.0:
@@ -226,6 +213,38 @@ class NodeLP:
                 self.proofs[proof] += 1
             return "infeasible", proof
         return "unknown", None
+
+    def _set_node(self, b: np.ndarray) -> None:
+        """The node's fixings as column and row bounds (and :attr:`free`)."""
+        k = self.k
+        cols = np.ones(2 * k + self.m, dtype=bool)
+        cols[:k][b == 0] = False
+        cols[k:2 * k][b == 1] = False
+        changed = np.flatnonzero(cols != self.free)
+        if changed.size:
+            zc = changed[changed < k]
+            if zc.size:
+                self.h.changeColsBounds(zc.size, zc.astype(np.int32), np.zeros(zc.size),
+                                        np.where(cols[zc], self.inf, 0.0))
+            rc = changed[(changed >= k) & (changed < 2 * k)] - k
+            if rc.size:
+                self.h.changeRowsBounds(rc.size, rc.astype(np.int32), -self.q[rc],
+                                        np.where(cols[k + rc], self.inf, -self.q[rc]))
+            self.free = cols
+
+    def prove_empty(self, b: np.ndarray, y: np.ndarray) -> bool:
+        """Does the candidate Farkas vector y (over the LCP rows and the cut rows, e.g.
+        from :meth:`._milp_quad.Quadratic.node_minimum`'s multipliers) prove node b
+        empty, without an LP solve?  Checked like HiGHS's rays: exact signs within the
+        rounding bounds, or a radius beyond every solution (:meth:`_radius_proves`)."""
+        self._set_node(b)
+        y = np.asarray(y, dtype=float)
+        if y.shape != (self.k + self.m,) or not np.all(np.isfinite(y)) or not y.any():
+            return False
+        if self._radius_proves(y / float(np.abs(y).max())):
+            self.proofs["radius"] += 1
+            return True
+        return False
 
     # -- certificates -----------------------------------------------------------------
     def _certify(self) -> str | None:

@@ -260,16 +260,24 @@ class Quadratic:
         return c, bound
 
 
-    def node_minimum(self, M: np.ndarray, q: np.ndarray, b: np.ndarray):
+    def node_minimum(self, M: np.ndarray, q: np.ndarray, b: np.ndarray,
+                     multipliers: bool = False):
         """``(min f, z*)`` over the node polytope ``{z >= 0, w = M z + q >= 0}`` with
         ``z_j = 0`` where ``b_j = 0`` and ``w_i = 0`` where ``b_i = 1`` (floats; a
         proposal), or None when the float solve fails.  ``(inf, None)``: the polytope
-        looked empty.
+        looked empty.  With ``multipliers=True`` a third entry: the KKT multipliers
+        lambda of the rows ``w = M z + q`` at z* (None with z*).
 
         With S the columns not fixed, ``A_SS = L L^T`` and centre ``c`` (the minimiser
         of f on the subspace), ``z_S = c + L^-T u`` turns min f into the least-distance
         problem ``min |u|^2 - rho`` over ``G u >= h``, solved by NNLS on
-        ``[G^T; h^T] lam ~ e``: a nonzero residual r gives ``u = -r[:-1] / r[-1]``.
+        ``[G^T; h^T] lam ~ e``: a nonzero residual r gives ``u = -r[:-1] / r[-1]``
+        (Lawson and Hanson, 23.4), with multipliers ``2 lam / -r[-1]`` of ``G u >= h``
+        for ``min |u|^2``.  Since ``grad f = 2 L u`` and ``G = D K L^-T`` (K the rows
+        ``z_S >= 0``, ``w_ineq >= 0``, ``+-w_eq >= 0`` in z; D their scaling), the
+        multipliers in z are ``D mu``: ``grad f(z*)_S = nu + M_S^T lambda`` with
+        ``nu, lambda_ineq >= 0`` -- exactly the Farkas vector ``(lambda, 1)`` of the
+        node LP with the tangent cut at z* (:meth:`._milp_lp.NodeLP.prove_empty`).
         """
         from scipy.optimize import nnls
 
@@ -279,8 +287,8 @@ class Quadratic:
         if not S.size:
             w = q
             if np.all(w[b == 1] == 0.0) and np.all(w >= 0.0):
-                return 0.0, z
-            return math.inf, None
+                return (0.0, z, None) if multipliers else (0.0, z)
+            return (math.inf, None, None) if multipliers else (math.inf, None)
         with single_threaded_blas():
             AS = self.A[np.ix_(S, S)]
             gS = self.g[S]
@@ -310,10 +318,17 @@ class Quadratic:
                 return None
             r = E @ lam - e
         if not (rn > 1e-12 and r[-1] < -1e-12):
-            return math.inf, None
+            return (math.inf, None, None) if multipliers else (math.inf, None)
         u = -r[:-1] / r[-1]
         z[S] = np.maximum(c + Zi @ u, 0.0)
-        return float(u @ u) - rho, z
+        if not multipliers:
+            return float(u @ u) - rho, z
+        dmu = (2.0 / -float(r[-1])) * lam / scale
+        n_s, n_i, n_e = S.size, ineq.size, eq.size
+        rows = np.zeros(k)
+        rows[ineq] = dmu[n_s:n_s + n_i]
+        rows[eq] = dmu[n_s + n_i:n_s + n_i + n_e] - dmu[n_s + n_i + n_e:]
+        return float(u @ u) - rho, z, rows
 
 def _abs_product_bound(absG: np.ndarray, absM: np.ndarray, gamma: float) -> np.ndarray:
     # fl(|G| |M|) is a nonnegative sum: (1 + gamma) bounds its own rounding

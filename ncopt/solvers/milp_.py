@@ -89,6 +89,7 @@ simplex method", Math. Prog. Comp. 10 (2018) (HiGHS).
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -314,7 +315,8 @@ class _BranchAndBound(_Search):
         self.stack: list[tuple[np.ndarray, float, object]] = []
         self.stats = {"nodes": 0, "leaves": 0, "pruned_certified": 0, "pruned_isolated": 0,
                       "uncertified_infeasible": 0, "undecided_lps": 0, "pruned_quadratic": 0,
-                      "quadratic_tests": 0, "cuts_added": 0, "quadratic": "not used"}
+                      "quadratic_tests": 0, "cuts_added": 0, "pruned_by_multipliers": 0,
+                      "quadratic": "not used"}
         self.lp: NodeLP | None = None
         self.current_t = 0.0
         self.quad = None
@@ -406,10 +408,10 @@ class _BranchAndBound(_Search):
         """
         lp, stats = self.lp, self.stats
         stats["quadratic_tests"] += 1
-        got = self.quad.node_minimum(self.data.M, self.data.q, b)
+        got = self.quad.node_minimum(self.data.M, self.data.q, b, multipliers=True)
         if got is None:
             return None
-        val, zq = got
+        val, zq, lam = got
         if zq is not None and not val > 0.0:
             return "point", np.concatenate([zq, self.data.M @ zq + self.data.q])
         if zq is not None:
@@ -421,6 +423,16 @@ class _BranchAndBound(_Search):
                 lp.delete_cuts(np.arange(lp.m - self.max_pool // 2))
             lp.add_cut(c, beta)
             stats["cuts_added"] += 1
+            if lam is not None:
+                # the minimiser's KKT multipliers with 1 on the new cut are a Farkas
+                # vector of the node LP: checked, it prunes without the LP
+                y = np.zeros(lp.k + lp.m)
+                y[:lp.k] = lam
+                y[-1] = math.ldexp(1.0, -e)  # the row was scaled by 2^e
+                if lp.prove_empty(b, y):
+                    stats["pruned_quadratic"] += 1
+                    stats["pruned_by_multipliers"] += 1
+                    return "infeasible", "radius"
         status, x = lp.solve(b)
         if status == "infeasible" and x is not None and zq is not None:
             stats["pruned_quadratic"] += 1
