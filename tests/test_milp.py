@@ -53,21 +53,8 @@ def test_fold_k1_two_solutions_and_none():
     assert none.count == 0 and none.complete and none.status is ncopt.Status.NO_SOLUTION
 
 
-@pytest.mark.parametrize("engine", ["bnb", "highs"])
-@pytest.mark.parametrize("seed", range(60))
-def test_random_integer_lcps_match_brute_force(seed, engine):
-    # Small integers: zero minors, ties, degenerate solutions and continua.
-    _agrees_with_brute_force(random_integer_lcp(seed), engine=engine)
-
-
-@pytest.mark.parametrize("seed", range(20))
-def test_random_float_lcps_match_brute_force(seed):
-    _agrees_with_brute_force(random_float_lcp(seed))
-
-
-@pytest.mark.parametrize("seed", range(8))
-def test_ill_conditioned_lcps_match_brute_force(seed):
-    _agrees_with_brute_force(ill_conditioned_lcp(seed))
+# The seeded brute-force families (integer, float, ill-conditioned; both engines) are
+# tests/test_contract.py's, run for every method: not repeated here.
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -264,6 +251,7 @@ def test_options_are_checked():
         ncopt.solve(lcp, method="milp", tolerance=1e-3)
 
 
+@pytest.mark.slow
 def test_highs_banner_does_not_reach_stdout():
     # HiGHS prints a banner to the C-level stdout on its first instance; it must not
     # end up in `ncopt solve --json`.

@@ -48,6 +48,12 @@ enforce).  What makes it fast:
   no ray, a Farkas LP of the node's own, decided exactly.  An LP verdict that none of
   these confirms is not trusted: the node is branched further, down to exactly
   decided leaves;
+* on long searches (``cuts``) a convex quadratic inequality every solution satisfies,
+  proven for the exact data (:mod:`._milp_quad`): each node first minimises it over its
+  polytope; a positive minimum gives a proven tangent cut, and the minimiser's KKT
+  multipliers with 1 on that cut are a Farkas vector of the node LP, checked like a
+  ray (radius above the proven bound on every solution) -- no LP solve; otherwise the
+  node is branched on the minimiser;
 * a degenerate solution z that is proven isolated (:func:`is_isolated`) settles every
   node all of whose patterns pass through z: the solution-level no-good cut
   ``sum_{P} (1 - b_i) + sum_{N} b_i >= 1``, applied as a pruning rule;
@@ -333,8 +339,9 @@ class _BranchAndBound(_Search):
             return ("exhaustive branch and bound: every pattern decided exactly at a leaf, "
                     "or passing through a solution proven isolated, or in a node proven "
                     "empty for the exact data (a Farkas certificate checked by a verified "
-                    "inclusion, a radius above the Cramer-Hadamard bound on every vertex, "
-                    "or in rational arithmetic)")
+                    "inclusion, a radius above the Cramer-Hadamard bound on every vertex "
+                    "or above the proven bound on every solution, or in rational "
+                    "arithmetic)")
         return (f"stopped ({self.stopped}); a missed solution has t <= "
                 f"{self.missed_t:.3g} in the normalised, scaled variables")
 
