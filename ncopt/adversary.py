@@ -575,7 +575,7 @@ def _milp_outside(groups: list[np.ndarray], extra: np.ndarray | None, p: int):
     """
     import cvxpy as cp
 
-    from .solvers._highs import new_highs
+    from ._highs import new_highs
 
     C = np.vstack(groups)
     big = math.sqrt(p) + 1.0

@@ -232,7 +232,7 @@ def pattern_milp(P: np.ndarray, N: np.ndarray, Wf: np.ndarray, m: int, *,
     """
     import highspy
 
-    from .solvers._highs import new_highs, status_kind
+    from ._highs import new_highs, status_kind
 
     k, p = Wf.shape
     nf = len(fixed)

@@ -77,7 +77,7 @@ class NodeLP:
     def __init__(self, data: MilpData, tol: float, deadline: Deadline | None = None):
         import highspy
 
-        from ._highs import new_highs
+        from .._highs import new_highs
 
         k = data.k
         self.k = k
@@ -183,7 +183,7 @@ class NodeLP:
     def solve(self, b: np.ndarray):
         """``("optimal", x)``, ``("infeasible", proof)`` with proof one of
         :data:`CERTIFICATES` or None (not proven), or ``("unknown", None)``."""
-        from ._highs import set_time_limit, status_kind
+        from .._highs import set_time_limit, status_kind
 
         k = self.k
         self._set_node(b)
@@ -292,8 +292,8 @@ class NodeLP:
         import flint
         import highspy
 
+        from .._highs import new_highs, set_time_limit, status_kind
         from ..exact import fmpq_of
-        from ._highs import new_highs, set_time_limit, status_kind
 
         k, M = self.k, self.M
         n = k + self.m  # y over the LCP rows and the cut rows

@@ -547,7 +547,7 @@ class _HighsMip(_Search):
     def run(self) -> None:
         import highspy
 
-        from ._highs import new_highs, set_time_limit, status_kind
+        from .._highs import new_highs, set_time_limit, status_kind
 
         k = self.k
         A = np.hstack([self.data.M, self.data.q[:, None]])
