@@ -69,6 +69,16 @@ class Deferred:
     def __repr__(self) -> str:
         return "Deferred(computed)" if self._fn is None else "Deferred(pending)"
 
+    def __reduce__(self):
+        # a pickled result carries the value (computed now), not the closure
+        return _computed, (self.get(),)
+
+
+def _computed(value) -> Deferred:
+    d = Deferred(None)
+    d._value = value
+    return d
+
 
 class LazyField:
     """Data descriptor of a frozen dataclass field whose value may be a :class:`Deferred`
@@ -133,14 +143,18 @@ class Solution:
     reactions : ndarray or None
         Normal reactions N_j for every contact of a ContactProblem, in the scene's
         contact order (signed for bilateral contacts; eliminated frictionless
-        contacts included).
+        contacts included).  The physical fields (reactions, tangential reactions,
+        gap accelerations, accelerations, modes) are computed exactly from the exact
+        solution and rounded once, on first access when the exact solution is itself
+        deferred.
     gap_accelerations : ndarray or None
         Second derivatives of the gaps, ``gdd = G N + H |N| + c``.
     accelerations : ndarray or None
         Generalized accelerations ``qdd`` (None for scenes given in contact space).
     residual : float
         Relative residual recomputed from the problem (0 for an exact solution; for
-        an out-of-range solution it is computed on the exact values).
+        an out-of-range solution it is computed on the exact values; with deferred
+        physics, on the physics computed in floats from x and y).
     exact_w : tuple of Fraction or None
         The exact ``w = M z + q`` (``x`` of (2.3)), alongside ``exact``.
     pattern : tuple of int or None
@@ -170,16 +184,17 @@ class Solution:
     degenerate: bool = False
     x: np.ndarray | None = None
     y: np.ndarray | None = None
-    reactions: np.ndarray | None = None
-    gap_accelerations: np.ndarray | None = None
-    accelerations: np.ndarray | None = None
+    # the physics of a float-verified solution is computed exactly on first read
+    reactions: np.ndarray | None = LazyField("reactions")
+    gap_accelerations: np.ndarray | None = LazyField("gap_accelerations")
+    accelerations: np.ndarray | None = LazyField("accelerations")
     residual: float = 0.0
     exact_w: tuple | None = LazyField("exact_w")
     pattern: tuple[int, ...] | None = None
     continuum: bool = False
     out_of_range: bool = False
-    tangential_reactions: np.ndarray | None = None
-    modes: dict | None = None
+    tangential_reactions: np.ndarray | None = LazyField("tangential_reactions")
+    modes: dict | None = LazyField("modes")
 
     def as_dict(self, names: dict | None = None) -> dict:
         """Strict-JSON view (see :mod:`ncopt._json`).

@@ -136,6 +136,44 @@ def test_deferred_values_are_computed_once_on_first_access():
         s.exact = None  # still frozen
 
 
+def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
+    # Lemke on a contact problem verifies its pattern in floats: the exact solution and
+    # the exact physics are deferred (k = 40 took 0.13 s of exact physics per solve),
+    # and on first read they equal the eager exact computation from the exact solution.
+    from ncopt.bench import multibody_problem
+    from ncopt.results import LazyField
+
+    prob = multibody_problem(k=12, seed=0)
+    sol = ncopt.solve(prob, method="lemke")[0]
+    for key in ("reactions", "accelerations", "gap_accelerations", "modes"):
+        assert LazyField.pending(sol, key) is not None, key
+    eager = prob.physical(sol.x, sol.y, exact=(sol.exact_w, sol.exact))
+    for key in ("reactions", "accelerations", "gap_accelerations"):
+        assert np.array_equal(getattr(sol, key), eager[key]), key
+    assert sol.modes == eager["modes"]
+    assert prob.residual(sol.reactions, sol.gap_accelerations, sol.accelerations,
+                         sol.tangential_reactions) <= 1e-12
+
+
+def test_results_with_deferred_values_pickle_with_the_values():
+    import pickle
+
+    from ncopt.bench import multibody_problem
+
+    # a Solutions of an LCP, a Solution of a contact problem (its Solutions holds the
+    # problem, whose read-only mappings do not pickle)
+    prob = multibody_problem(k=12, seed=1)
+    sols = ncopt.solve(prob.lcp(), method="lemke")
+    back = pickle.loads(pickle.dumps(sols))
+    assert back[0].exact == sols[0].exact and back[0].exact_w == sols[0].exact_w
+    assert np.array_equal(back[0].z, sols[0].z) and back.count == sols.count
+    sol = ncopt.solve(prob, method="lemke")[0]
+    again = pickle.loads(pickle.dumps(sol))
+    assert again.exact == sol.exact and np.array_equal(again.accelerations,
+                                                       sol.accelerations)
+    assert again.modes == sol.modes
+
+
 def test_mapping_with_singular_a1_reports_exact_values_in_its_own_pairs():
     # A1 singular: solved in a pivoted basis, yet exact x, y are the mapping's.
     # x1 + y1 = 1 (x1 y1 = 0) and y2 = 2: (x, y) = ((1, 0), (0, 2)) or ((0, 0), (1, 2)).

@@ -281,16 +281,25 @@ def _mapping_solution(view, Solution):
         residual = lcp_residual if out else dm.residual(x, y)
         extra = {}
         if problem is not None:
-            # physics exactly, from the exact solution (so an exact zero is 0.0)
+            # physics exactly, from the exact solution (so an exact zero is 0.0); when
+            # the exact solution is itself deferred (a float-verified pattern) so is
+            # the exact physics, and the residual is that of the float physics
             exact = None
-            if ey is not None:
-                exact = tuple(v.get() if isinstance(v, Deferred) else v for v in (ex, ey))
-            extra = problem.physical(x, y, exact=exact)
+            deferred = ey is not None and any(isinstance(v, Deferred) for v in (ex, ey))
+            if deferred:
+                floats = problem.physical(x, y)
+                phys = Deferred(lambda: problem.physical(x, y, exact=(ex.get() if isinstance(
+                    ex, Deferred) else ex, ey.get() if isinstance(ey, Deferred) else ey)))
+                extra = {key: Deferred(lambda key=key: phys.get()[key]) for key in floats}
+            else:
+                if ey is not None:
+                    exact = tuple(v.get() if isinstance(v, Deferred) else v for v in (ex, ey))
+                floats = extra = problem.physical(x, y, exact=exact)
             if not out:
-                residual = max(residual, problem.residual(extra["reactions"],
-                                                          extra["gap_accelerations"],
-                                                          extra["accelerations"],
-                                                          extra["tangential_reactions"]))
+                residual = max(residual, problem.residual(floats["reactions"],
+                                                          floats["gap_accelerations"],
+                                                          floats["accelerations"],
+                                                          floats["tangential_reactions"]))
         return Solution(z=y, w=x, index=f.index, exact=ey, degenerate=f.degenerate, x=x, y=y,
                         residual=residual, exact_w=ex, pattern=_swap_pattern(f.pattern, swap),
                         continuum=f.piece == "continuum", out_of_range=out, **extra)
