@@ -59,13 +59,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import types
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
 
+from ._frozen import FrozenMapping
 from .cones import CountBounds, integer_direction
 from .errors import ProblemError, SolverError
 
@@ -1167,7 +1167,7 @@ def _family_coordinates(fam: _Family | None, q: np.ndarray):
     t[fam.Dind] = tind
     loads = None
     if fam.base is not None and F.names:
-        loads = types.MappingProxyType({n: fam.base[n] + float(t[i])
+        loads = FrozenMapping({n: fam.base[n] + float(t[i])
                                         for i, n in enumerate(F.names)})
     return t, loads
 

@@ -33,7 +33,6 @@ Made by :meth:`ncopt.Scene.problem`, :meth:`ContactProblem.from_mechanics_values
 from __future__ import annotations
 
 import functools
-import types
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -41,6 +40,7 @@ from fractions import Fraction
 import numpy as np
 
 from . import _validate as iv
+from ._frozen import FrozenMapping
 from .contact_space import defining_mappings, reduce_mechanics
 from .errors import ProblemError, SceneError
 from .lcp import DefiningMapping, complementarity_residual
@@ -129,17 +129,17 @@ class ContactProblem:
             for key in ("c_T", "mu"):
                 tangential[key] = iv.real_vector(f"tangential[{key!r}]", t.get(key), s)
             if "loads" in t:
-                tangential["loads"] = types.MappingProxyType({
+                tangential["loads"] = FrozenMapping({
                     str(n): iv.real_vector(f"tangential load direction {n!r}", d, s)
                     for n, d in dict(t["loads"]).items()})
-            tangential = types.MappingProxyType(tangential)
-        loads = types.MappingProxyType({
+            tangential = FrozenMapping(tangential)
+        loads = FrozenMapping({
             str(n): iv.real_vector(f"load direction {n!r}", d, k)
             for n, d in dict(self.load_directions).items()})
         for attr, val in (("G", G), ("H", H), ("c", c), ("kinds", kinds),
                           ("contact_names", names), ("load_directions", loads),
                           ("sticking", sticking), ("tangential", tangential),
-                          ("parameters", types.MappingProxyType(dict(self.parameters)))):
+                          ("parameters", FrozenMapping(dict(self.parameters)))):
             object.__setattr__(self, attr, val)
         _check_redundancy(G, names, self.mechanics)
 
@@ -288,7 +288,7 @@ class ContactProblem:
                           "mu": mu[list(sticking)]}
             if load_forces:
                 tangential["loads"] = {name: d[k:] for name, d in dcf.items()}
-        mech = types.MappingProxyType({
+        mech = FrozenMapping({
             name: iv.readonly(np.array(value, dtype=float)) for name, value in (
                 ("C", C), ("h", h), ("Q", Q), ("J", J), ("Jdot_qdot", Jdqd), ("T", T),
                 ("Tdot_qdot", Tdqd), ("D", D), ("q", q), ("qdot", qdot), ("slip", slip),

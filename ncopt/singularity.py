@@ -63,13 +63,13 @@ from __future__ import annotations
 
 import functools
 import math
-import types
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
 
+from ._frozen import FrozenMapping
 from .cones import (
     ArrangementTooLarge,
     ArrangementUnsupported,
@@ -589,9 +589,9 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     continuum = _continuum_load(cs) if degenerate else None
     rays = _rays(cs) if k == 2 else {}
     return Singularity(kind=kind, case=case, counts=counts, degree=degree, k=k, reason=reason,
-                       minors=types.MappingProxyType(minors),
-                       witnesses=types.MappingProxyType(witnesses), continuum_load=continuum,
-                       sectors=sectors, rays=types.MappingProxyType(rays), space=cs.space,
+                       minors=FrozenMapping(minors),
+                       witnesses=FrozenMapping(witnesses), continuum_load=continuum,
+                       sectors=sectors, rays=FrozenMapping(rays), space=cs.space,
                        matrix=None if cs.M is None else
                        tuple(tuple(to_fraction(v) for v in row) for row in cs.M),
                        problem=obj, pair_names=view.pair_names, **bounds)

@@ -156,22 +156,44 @@ def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
 
 
 def test_results_with_deferred_values_pickle_with_the_values():
+    # Results cross process boundaries in user code (multiprocessing pools, Dask):
+    # deferred exact values are computed and pickled by value, and the problem's
+    # read-only mappings (parameters, mechanics) pickle too.
     import pickle
 
     from ncopt.bench import multibody_problem
 
-    # a Solutions of an LCP, a Solution of a contact problem (its Solutions holds the
-    # problem, whose read-only mappings do not pickle)
     prob = multibody_problem(k=12, seed=1)
-    sols = ncopt.solve(prob.lcp(), method="lemke")
-    back = pickle.loads(pickle.dumps(sols))
-    assert back[0].exact == sols[0].exact and back[0].exact_w == sols[0].exact_w
-    assert np.array_equal(back[0].z, sols[0].z) and back.count == sols.count
-    sol = ncopt.solve(prob, method="lemke")[0]
-    again = pickle.loads(pickle.dumps(sol))
-    assert again.exact == sol.exact and np.array_equal(again.accelerations,
-                                                       sol.accelerations)
-    assert again.modes == sol.modes
+    for obj in (prob.lcp(), prob):
+        sols = ncopt.solve(obj, method="lemke")
+        back = pickle.loads(pickle.dumps(sols))
+        assert back.count == sols.count and back.status is sols.status
+        assert back[0].exact == sols[0].exact and back[0].exact_w == sols[0].exact_w
+        assert np.array_equal(back[0].z, sols[0].z)
+    assert np.array_equal(back[0].accelerations, sols[0].accelerations)
+    assert back[0].modes == sols[0].modes
+    assert back.problem.parameters == prob.parameters
+    with pytest.raises(TypeError):
+        back.problem.parameters["seed"] = 2  # still read-only
+
+
+def test_every_result_of_a_scene_pickles():
+    import pickle
+
+    scene = ncopt.load_scene(PROBLEMS / "painleve_klein.py")
+    prob = scene.problem(mu1=2.0, mu2=2.0)
+    sols = ncopt.solve(prob)
+    cert = ncopt.certify(prob)
+    sing = ncopt.classify(prob)
+    worst = ncopt.adversarial_loads(prob)
+    for obj in (sols, cert, sing, worst):
+        back = pickle.loads(pickle.dumps(obj))
+        assert back.as_dict() == obj.as_dict(), type(obj).__name__
+    back = pickle.loads(pickle.dumps(prob))
+    assert back.parameters == prob.parameters and np.array_equal(back.lcp().M, prob.lcp().M)
+    again = ncopt.solve(back)
+    assert again.count == sols.count
+    assert sorted(x.exact for x in again) == sorted(x.exact for x in sols)
 
 
 def test_mapping_with_singular_a1_reports_exact_values_in_its_own_pairs():
