@@ -296,8 +296,11 @@ class Quadratic:
                 L = np.linalg.cholesky(AS)
             except np.linalg.LinAlgError:
                 return None
-            # numpy's LAPACK (its BLAS is single-threaded here; scipy's is not)
-            Zi = np.linalg.inv(L).T  # z_S = c + Zi u
+            # LAPACK's triangular inverse: a quarter of a general inverse's time
+            Li, info = _dtrtri(L)
+            if info != 0 or not np.all(np.isfinite(Li)):
+                return None
+            Zi = Li.T  # z_S = c + Zi u
             c = -(Zi @ (Zi.T @ gS)) / 2.0
             rho = -float(gS @ c) / 2.0
             MS = M[:, S]
@@ -329,6 +332,13 @@ class Quadratic:
         rows[ineq] = dmu[n_s:n_s + n_i]
         rows[eq] = dmu[n_s + n_i:n_s + n_i + n_e] - dmu[n_s + n_i + n_e:]
         return float(u @ u) - rho, z, rows
+
+def _dtrtri(L: np.ndarray):
+    """``(L^-1, info)`` of a lower triangular L (LAPACK dtrtri)."""
+    from scipy.linalg import lapack
+
+    return lapack.dtrtri(L, lower=1)
+
 
 def _abs_product_bound(absG: np.ndarray, absM: np.ndarray, gamma: float) -> np.ndarray:
     # fl(|G| |M|) is a nonnegative sum: (1 + gamma) bounds its own rounding
