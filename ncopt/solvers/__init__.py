@@ -284,17 +284,15 @@ def _mapping_solution(view, Solution):
             # physics exactly, from the exact solution (so an exact zero is 0.0); when
             # the exact solution is itself deferred (a float-verified pattern) so is
             # the exact physics, and the residual is that of the float physics
-            exact = None
-            deferred = ey is not None and any(isinstance(v, Deferred) for v in (ex, ey))
-            if deferred:
+            if ey is None:
+                floats = extra = problem.physical(x, y)
+            elif isinstance(ex, Deferred) or isinstance(ey, Deferred):
                 floats = problem.physical(x, y)
-                phys = Deferred(lambda: problem.physical(x, y, exact=(ex.get() if isinstance(
-                    ex, Deferred) else ex, ey.get() if isinstance(ey, Deferred) else ey)))
+                phys = Deferred(lambda: problem.physical(x, y, exact=tuple(
+                    v.get() if isinstance(v, Deferred) else v for v in (ex, ey))))
                 extra = {key: Deferred(lambda key=key: phys.get()[key]) for key in floats}
             else:
-                if ey is not None:
-                    exact = tuple(v.get() if isinstance(v, Deferred) else v for v in (ex, ey))
-                floats = extra = problem.physical(x, y, exact=exact)
+                floats = extra = problem.physical(x, y, exact=(ex, ey))
             if not out:
                 residual = max(residual, problem.residual(floats["reactions"],
                                                           floats["gap_accelerations"],
