@@ -10,13 +10,19 @@ equations that the contact problem needs (the paper's (1.1), (1.4)):
 * the applied forces ``Q = g Q_1(q) + sum_i tau_i e_i``: gravity along -z with the
   load parameter ``g`` times the generalized gravity of unit g, and optional joint
   torques ``tau_<joint>`` (load parameters too);
-* per contact frame f with the surface's unit normal n: the contact plane passes
-  through the frame's origin at the instant; the gap Jacobian is ``n^T J_f`` with
-  ``J_f`` the linear part of the frame Jacobian in the LOCAL_WORLD_ALIGNED frame
-  (``dp_f/dt = J_f v``), ``Jdot v`` is ``n . a_f`` with ``a_f`` the frame's classical
-  acceleration at zero joint acceleration, and friction opposes the slip velocity
-  ``v_t = J_f v - n (n . J_f v)``: ``-mu |N| v_t / |v_t|`` (the direction of the
-  instant, as in the paper; see :meth:`ncopt.Contact.at`).
+* per contact frame f with the surface's unit normal n: the gap Jacobian is
+  ``n^T J_f`` with ``J_f`` the linear part of the frame Jacobian in the
+  LOCAL_WORLD_ALIGNED frame (``dp_f/dt = J_f v``), ``Jdot v`` is ``n . a_f`` with
+  ``a_f`` the frame's classical acceleration at zero joint acceleration, and friction
+  opposes the slip velocity ``v_t`` of the touching material point:
+  ``-mu |N| v_t / |v_t|`` (the direction of the instant, as in the paper; see
+  :meth:`ncopt.Contact.at`).  A vertex (``radius = 0``) touches at the frame's origin
+  and ``v_t = J_f v - n (n . J_f v)``.  A sphere of radius r about the frame's origin
+  (a round foot) touches at ``p_f - r n``: the gap is ``n . p_f - r``, so its rows are
+  those of the centre (no centripetal term), and the material point there moves with
+  ``(J_f + r [n]x J_w) v``, ``J_w`` the angular part of the same Jacobian
+  (``omega x (-r n) = r n x omega``).  The plane passes through the touching point at
+  the instant.
 
 The robot's numbers become constants of the scene's CasADi functions; the parameters
 ``mu_<frame>``, ``g`` and ``tau_<joint>`` stay symbolic, and they enter the contact-space
@@ -54,27 +60,34 @@ class FrameContact:
     ----------
     frame : str
         Name of a frame of the robot model (a link, or a fixed joint such as a foot).
-        Its origin is the contact point; the plane passes through it at the instant.
+        With ``radius=0`` its origin is the contact point (a vertex); with ``radius > 0``
+        its origin is the centre of a spherical surface of that radius (a round foot),
+        which touches at ``origin - radius * normal``.  The plane passes through the
+        touching point at the instant.
     normal : 3 floats
         The plane's outward **unit** normal in world coordinates (default: a floor,
         ``(0, 0, 1)``).
     kind : {"unilateral", "bilateral"}
     mu : float
         Default of the friction parameter ``mu_<frame>`` (>= 0).
+    radius : float
+        0 (default), a vertex; ``r > 0``, a sphere of radius r about the frame's origin
+        (see :meth:`ncopt.Contact.at` for when to use which).
 
     Examples
     --------
-    >>> FrameContact("FL_FOOT", mu=0.7)
-    FrameContact(frame='FL_FOOT', normal=(0.0, 0.0, 1.0), kind='unilateral', mu=0.7)
+    >>> FrameContact("FL_FOOT", mu=0.7, radius=0.016)
+    FrameContact(frame='FL_FOOT', normal=(0.0, 0.0, 1.0), kind='unilateral', mu=0.7, radius=0.016)
     """
 
     frame: str
     normal: tuple = (0.0, 0.0, 1.0)
     kind: str = "unilateral"
     mu: float = 0.5
+    radius: float = 0.0
 
     def __post_init__(self):
-        from .scene import check_unit_normal
+        from .contact_geometry import check_unit_normal
 
         if not isinstance(self.frame, str) or not self.frame:
             raise SceneError(f"FrameContact frame must be a non-empty string, got {self.frame!r}")
@@ -86,8 +99,11 @@ class FrameContact:
                              f"got {self.kind!r}")
         mu = iv.finite_scalar(f"{what}: mu", self.mu, error=SceneError,
                               check=lambda x: x >= 0, requirement="non-negative")
+        radius = iv.finite_scalar(f"{what}: radius", self.radius, error=SceneError,
+                                  check=lambda x: x >= 0, requirement="non-negative")
         object.__setattr__(self, "normal", tuple(float(x) for x in n))
         object.__setattr__(self, "mu", mu)
+        object.__setattr__(self, "radius", radius)
 
 
 def _pinocchio():
@@ -197,24 +213,26 @@ def _contact_rows(pin, model, data, q, v, contacts):
     ids = [_frame_id(model, c.frame) for c in contacts]
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
-    Jp = [np.array(pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3])
-          for f in ids]
+    Js = [np.array(pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)) for f in ids]
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
     acc = [np.array(pin.getFrameClassicalAcceleration(
         model, data, f, pin.LOCAL_WORLD_ALIGNED).linear) for f in ids]
     vscale = max(1.0, float(np.max(np.abs(v), initial=0.0)))
     rows = []
-    for c, J, a in zip(contacts, Jp, acc, strict=True):
+    for c, J6, a in zip(contacts, Js, acc, strict=True):
         n = np.array(c.normal) / np.linalg.norm(c.normal)
-        vp = J @ v
-        rate = float(n @ vp)
+        J = J6[:3]
+        rate = float(n @ (J @ v))
+        # the touching material point: omega x (-r n) = r n x omega (rows of J6[3:])
+        Jm = J + c.radius * np.cross(n, J6[3:], axis=0) if c.radius > 0 else J
+        vp = Jm @ v
         if abs(rate) > ZERO_SLIP * vscale:
             how = "separating from" if rate > 0 else "moving into"
             raise SceneError(f"contact {c.frame!r}: the frame is {how} its surface at the given "
                              f"state (normal velocity n . dp/dt = {rate:.6g}); ncopt treats "
                              "sustained contacts only, so the normal velocity must be 0")
-        vt = vp - n * rate
+        vt = vp - n * float(n @ vp)
         slip = float(np.linalg.norm(vt))
         if not slip > ZERO_SLIP * vscale:
             if c.mu != 0:
@@ -226,7 +244,7 @@ def _contact_rows(pin, model, data, q, v, contacts):
             t_row = np.full(model.nv, np.nan)  # no direction: Scene.problem decides per mu
             slip = 0.0
         else:
-            t_row = (vt / slip) @ J
+            t_row = (vt / slip) @ Jm
         rows.append((n @ J, float(n @ a), t_row, slip, rate))
     return rows
 
@@ -238,7 +256,8 @@ def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
     """The scene of a robot at one instant (see :meth:`ncopt.Scene.from_urdf`)."""
     import casadi as ca
 
-    from .scene import ContactGeometry, Parameters, Scene
+    from .contact_geometry import ContactGeometry
+    from .scene import Parameters, Scene
 
     floating_base = iv.flag("floating_base", floating_base, error=SceneError)
     contacts = list(contacts) if isinstance(contacts, Sequence) else contacts
@@ -293,7 +312,7 @@ def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
             ca.SX(ca.DM(v))]
     plain = {"urdf": str(path.resolve()),
              "contacts": [{"frame": c.frame, "normal": list(c.normal), "kind": c.kind,
-                           "mu": c.mu} for c in contacts],
+                           "mu": c.mu, "radius": c.radius} for c in contacts],
              "q": [float(x) for x in q], "v": [float(x) for x in v],
              "floating_base": floating_base, "torques": {j: t for j, t in tau.items()},
              "gravity": gravity, "name": name, "description": description}

@@ -5,7 +5,9 @@ velocities qdot, the kinetic energy T(q, qdot), applied generalized forces Q, an
 contact its kind, a friction coefficient mu_j and its geometry -- preferably the body
 point p_j(q) that touches and the unit normal n_j of the fixed plane it touches
 (:meth:`Contact.at`: gap ``g_j = n_j . (p_j - origin_j)``, slip velocity the tangential
-part of dp_j/dt), or a gap g_j(q) and a tangential coordinate written by hand.  Friction
+part of dp_j/dt; for a rounded body, the centre of its circle or sphere, its radius and
+orientation, see :mod:`ncopt.contact_geometry`), or a gap g_j(q) and a tangential
+coordinate written by hand.  Friction
 opposes the slip of the instant: along the tangent with the slip's sign in the plane,
 ``-mu_j |N_j| v_t / |v_t|`` in space, so T's row j is the unit friction direction
 ``t_j^T dp_j/dq``.  Automatic differentiation gives the mass matrix and the velocity
@@ -42,6 +44,8 @@ from pathlib import Path
 import numpy as np
 
 from . import _validate as iv
+from ._symbolic import as_column, as_sx, check_symbols, constant_values
+from .contact_geometry import ContactGeometry, check_unit_normal, point_contact_terms, rounded_body
 from .contact_problem import KINDS, ContactProblem
 from .errors import SceneError
 
@@ -164,8 +168,8 @@ class Contact:
         The tangential (arc-length) coordinate of the contact point; its rate is the
         slip velocity v, and friction ``-mu |N| sign v`` acts along it.  Required when
         mu can be non-zero.
-    point, normal, origin
-        Set by :meth:`Contact.at` (the point form); None in the direct form.
+    point, normal, origin, radius, rotation
+        Set by :meth:`Contact.at` (the point form); None (radius 0) in the direct form.
     """
 
     name: str
@@ -176,6 +180,8 @@ class Contact:
     point: object = None
     normal: object = None
     origin: object = None
+    radius: object = 0.0
+    rotation: object = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
@@ -187,44 +193,52 @@ class Contact:
             if self.gap is None:
                 raise SceneError(f"contact {self.name!r}: give a gap (Contact(name, gap=...)) "
                                  "or a point and a normal (Contact.at(name, point=, normal=))")
-            if self.normal is not None or self.origin is not None:
-                raise SceneError(f"contact {self.name!r}: normal and origin belong to the "
-                                 "point form Contact.at(name, point=, normal=)")
+            if self.normal is not None or self.origin is not None \
+                    or self.rotation is not None or not _is_zero(self.radius):
+                raise SceneError(f"contact {self.name!r}: normal, origin, radius and rotation "
+                                 "belong to the point form Contact.at(name, point=, normal=)")
             return
         if self.gap is not None or self.tangent is not None:
             raise SceneError(f"contact {self.name!r}: give either a point and a normal or a "
                              "gap and a tangent, not both (the point form derives them)")
-        point = _column(self.point, f"contact {self.name!r}: point")
+        point = as_column(self.point, f"contact {self.name!r}: point")
         if point.numel() not in (2, 3):
             raise SceneError(f"contact {self.name!r}: point must have 2 (planar) or 3 entries, "
                              f"got {point.numel()}")
-        normal = _column(self.normal, f"contact {self.name!r}: normal")
+        normal = as_column(self.normal, f"contact {self.name!r}: normal")
         if normal.numel() != point.numel():
             raise SceneError(f"contact {self.name!r}: normal must have {point.numel()} entries "
                              f"like the point, got {normal.numel()}")
         if normal.is_constant():
-            check_unit_normal(self.name, _constant_values(normal))
+            check_unit_normal(self.name, constant_values(normal))
         origin = None
         if self.origin is not None:
-            origin = _column(self.origin, f"contact {self.name!r}: origin")
+            origin = as_column(self.origin, f"contact {self.name!r}: origin")
             if origin.numel() != point.numel():
                 raise SceneError(f"contact {self.name!r}: origin must have {point.numel()} "
                                  f"entries like the point, got {origin.numel()}")
+        radius, rotation = rounded_body(self.name, point.numel(), self.radius, self.rotation)
         object.__setattr__(self, "point", point)
         object.__setattr__(self, "normal", normal)
         object.__setattr__(self, "origin", origin)
+        object.__setattr__(self, "radius", radius)
+        object.__setattr__(self, "rotation", rotation)
 
     @classmethod
     def at(cls, name: str, *, point, normal, kind: str = "unilateral", mu=0.0,
-           origin=None) -> Contact:
-        """A body point touching a fixed plane: ncopt derives the gap and the slip.
+           origin=None, radius=0.0, rotation=None) -> Contact:
+        """A body touching a fixed plane -- at a corner, or with a rounded surface.
+
+        ncopt derives the gap, the slip velocity and where the reactions act.
 
         Parameters
         ----------
         name : str
         point : sequence or CasADi column of 2 or 3 expressions
-            World position p(q) of the body point that touches (x, y in a planar scene;
-            x, y, z in space), an expression of the coordinates and parameters.
+            A body-fixed point, its world position as an expression of the coordinates
+            and parameters (x, y in a planar scene; x, y, z in space): with
+            ``radius=0`` the vertex that touches; with ``radius > 0`` the centre of the
+            body's rounded surface (a disk's or a ball's centre, a wheel's axle).
         normal : sequence or CasADi column, like ``point``
             The surface's outward **unit** normal n: numbers, or expressions of the
             parameters (a plane whose tilt is a parameter).  Checked: a zero or
@@ -234,23 +248,52 @@ class Contact:
             Coulomb friction coefficient (>= 0).
         origin : sequence or CasADi column, optional
             A point of the surface (an expression of the parameters).  Default: the
-            contact point itself at the instant, so the contact is closed by
-            construction.  With an origin, a point that is not on its surface at the
-            instant is a SceneError.
+            touching point at the instant, so the contact is closed by construction.
+            With an origin, a body that is not on its surface at the instant is a
+            SceneError.
+        radius : float >= 0 or CasADi expression of the parameters
+            0 (default): ``point`` is a vertex.  ``r > 0``: near the contact the body's
+            surface is a circle (planar) or a sphere (in space) of radius r about
+            ``point``.  An expression is checked (finite, >= 0) at every parameter point.
+        rotation : CasADi expression, required when the body is rounded
+            The body's orientation: planar, its angle theta(q) (counter-clockwise, an
+            expression of the coordinates); in space, its 3 x 3 rotation matrix R(q),
+            body to world (a nested sequence or an SX matrix).  A matrix that is not a
+            rotation at the instant, or not one to first order in q, is a SceneError.
+            With ``radius=0`` it is validated and not used, so a scene may keep it when
+            its radius option is 0.
+
+        When to use which
+        -----------------
+        * **A corner** (``radius=0``): a vertex, an edge seen end-on, a knife edge, the
+          point of a rod.  The gap acceleration includes the centripetal acceleration
+          of that material point: a body turning about its corner lifts off.
+        * **A rounded body** (``radius``, ``rotation``): wheels, disks, balls, round feet.
+          **Do not give the material point of a rounded body as a vertex**: its
+          centripetal acceleration ``r omega^2`` would enter the gap, and a rolling disk
+          would get ``N = m (g cos a - r omega^2)`` instead of ``m g cos a`` (and "open"
+          at ``r omega^2 > g cos a``).
+        * **The direct form** ``Contact(name, gap=, tangent=)``: a gap easier written by
+          hand (a curved guide, a mechanism's constraint); you then normalise.
 
         Notes
         -----
-        The gap is ``g = n . (p(q) - origin)``, a distance because n is a unit vector.
-        Its second derivative gives the normal acceleration ``gdd = J qdd + Jdot qdot``
-        with ``J = n^T dp/dq``.  Friction opposes the slip velocity ``v_t``, the
-        tangential part of ``dp/dt`` at the instant (the paper's framework: the direction
-        is that of the instant, so the problem stays the system (2.3)):
+        Vertex: the gap is ``g = n . (p(q) - origin)``, a distance because n is a unit
+        vector, ``J = n^T dp/dq``, and ``gdd = J qdd + Jdot qdot``.  Rounded body (centre
+        c = ``point``): ``g = n . (c - origin) - r``, so ``gdd = n . c''``; the body
+        touches at ``c - r n``, its material point there has the velocity
+        ``v = c' + omega x (-r n)`` (planar: ``c' + r omega t``), and the reactions act
+        there (see :mod:`ncopt.contact_geometry`).  Friction opposes the slip velocity
+        ``v_t`` of the touching material point, the tangential part of ``dp/dt`` (resp.
+        v) at the instant (the paper's framework: the direction is that of the
+        instant, so the problem stays the system (2.3)):
 
         * planar (2 entries): friction acts along ``t = (n_y, -n_x)`` (n turned
           clockwise by 90 degrees; for a floor, ``n = (0, 1)``, ``t = (1, 0)``) with the
-          sign of the slip ``t . dp/dt``;
+          sign of the slip ``t . v``; a planar contact with friction and zero slip
+          (a rolling disk) sticks;
         * in space (3 entries): friction is ``-mu |N| v_t / |v_t|``, with
-          ``v_t = dp/dt - n (n . dp/dt)``.  A 3D contact that does not slip at the
+          ``v_t = v - n (n . v)``.  A 3D contact that does not slip at the
           instant would need the circular friction cone of a sticking contact, which is
           out of scope: :meth:`Scene.problem` refuses it with a SceneError.
 
@@ -263,75 +306,22 @@ class Contact:
         >>> c = Contact.at("floor", point=(x, y), normal=(0, 1), mu=0.5)
         >>> c.point.numel(), c.kind
         (2, 'unilateral')
+
+        A disk of radius 0.1 (centre (x, y), angle th) rolling on the floor:
+
+        >>> th = ca.SX.sym("th")
+        >>> d = Contact.at("floor", point=(x, y), normal=(0, 1), mu=0.5, radius=0.1,
+        ...                rotation=th)
+        >>> d.radius
+        0.1
         """
-        return cls(name=name, kind=kind, mu=mu, point=point, normal=normal, origin=origin)
+        return cls(name=name, kind=kind, mu=mu, point=point, normal=normal, origin=origin,
+                   radius=radius, rotation=rotation)
 
     @property
     def dimension(self) -> int | None:
         """2 or 3 for the point form (planar, spatial); None for the direct form."""
         return None if self.point is None else int(self.point.numel())
-
-
-def _column(value, what: str):
-    """A CasADi SX column from a sequence of numbers/expressions or an SX vector."""
-    import casadi as ca
-
-    if isinstance(value, list | tuple):
-        if not value:
-            raise SceneError(f"{what} must not be empty")
-        col = ca.vertcat(*[_sx(v, what) for v in value])
-    else:
-        col = _sx(value, what)
-    if col.numel() and 1 not in col.shape:
-        raise SceneError(f"{what} must be a vector, got shape {col.shape}")
-    return ca.reshape(col, col.numel(), 1)
-
-
-def _constant_values(expr) -> np.ndarray:
-    import casadi as ca
-
-    return np.array(ca.evalf(expr), dtype=float).reshape(-1)
-
-
-#: How far from 1 the length of a unit normal may be (rounding of cos/sin, decimals).
-_UNIT_TOL = 1e-9
-
-
-def check_unit_normal(contact: str, n: np.ndarray, where: str = "") -> None:
-    """A surface normal must be a unit vector: its scale would scale the friction."""
-    length = float(np.linalg.norm(n))
-    if not np.all(np.isfinite(n)):
-        raise SceneError(f"contact {contact!r}: the normal is not finite{where}: {n.tolist()}")
-    if length == 0.0:
-        raise SceneError(f"contact {contact!r}: the normal is zero{where}; give the surface's "
-                         "outward unit normal")
-    if abs(length - 1.0) > _UNIT_TOL:
-        raise SceneError(f"contact {contact!r}: the normal {n.tolist()} has length "
-                         f"{length:.12g}{where}, not 1; give the surface's outward unit normal "
-                         "(a longer normal would scale the gap, and with it the friction)")
-
-
-def _sx(value, what: str):
-    import casadi as ca
-
-    if isinstance(value, ca.SX):
-        return value
-    if isinstance(value, ca.MX):
-        raise SceneError(f"{what} must be a CasADi SX expression or a number, got MX")
-    try:
-        return ca.SX(value)
-    except (NotImplementedError, TypeError, RuntimeError):
-        raise SceneError(f"{what} must be a CasADi SX expression or a number, "
-                         f"got {type(value).__name__}") from None
-
-
-def _check_symbols(expr, allowed, what: str) -> None:
-    import casadi as ca
-
-    names = {s.name() for s in allowed}
-    extra = [s.name() for s in ca.symvar(expr) if s.name() not in names]
-    if extra:
-        raise SceneError(f"{what} depends on unknown symbols {sorted(set(extra))}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -399,8 +389,8 @@ class Scene:
         """
         import casadi as ca
 
-        q = _sx(coordinates, "coordinates")
-        qd = _sx(velocities, "velocities")
+        q = as_sx(coordinates, "coordinates")
+        qd = as_sx(velocities, "velocities")
         n = q.numel()
         if qd.numel() != n:
             raise SceneError(f"velocities must have {n} entries like coordinates, got {qd.numel()}")
@@ -413,40 +403,41 @@ class Scene:
         if len(set(names)) != len(names):
             raise SceneError(f"contact names must be distinct, got {names}")
         allowed = [q[i] for i in range(n)] + [qd[i] for i in range(n)] + list(parameters)
-        T = _sx(kinetic_energy, "kinetic_energy")
+        T = as_sx(kinetic_energy, "kinetic_energy")
         if T.numel() != 1:
             raise SceneError("kinetic_energy must be a scalar")
-        Q = _sx(forces, "forces")
+        Q = as_sx(forces, "forces")
         if Q.numel() != n:
             raise SceneError(f"forces must have {n} entries (one per coordinate), got {Q.numel()}")
-        _check_symbols(T, allowed, "kinetic_energy")
-        _check_symbols(Q, allowed, "forces")
+        check_symbols(T, allowed, "kinetic_energy")
+        check_symbols(Q, allowed, "forces")
 
         q_at = _state_column(state, "q", n, parameters)
         qd_at = _state_column(state, "qdot", n, parameters)
         instant = (ca.vertcat(q, qd), ca.vertcat(q_at, qd_at))
 
-        gaps, t_rows, slips, mus, raw_normals = [], [], [], [], []
+        gaps, t_rows, slips, mus, geometry_checks = [], [], [], [], []
         for c in contacts:
-            mu = _sx(c.mu, f"contact {c.name!r}: mu")
-            _check_symbols(mu, list(parameters), f"contact {c.name!r}: mu")
+            mu = as_sx(c.mu, f"contact {c.name!r}: mu")
+            check_symbols(mu, list(parameters), f"contact {c.name!r}: mu")
             if c.point is None:
-                g = _sx(c.gap, f"contact {c.name!r}: gap")
-                _check_symbols(g, allowed, f"contact {c.name!r}: gap")
+                g = as_sx(c.gap, f"contact {c.name!r}: gap")
+                check_symbols(g, allowed, f"contact {c.name!r}: gap")
                 if c.tangent is None:
                     if not (mu.is_constant() and float(mu) == 0.0):
                         raise SceneError(f"contact {c.name!r}: a tangent is needed when mu can "
                                          "be non-zero (friction acts along it)")
                     tan = ca.SX(0)
                 else:
-                    tan = _sx(c.tangent, f"contact {c.name!r}: tangent")
-                    _check_symbols(tan, allowed, f"contact {c.name!r}: tangent")
+                    tan = as_sx(c.tangent, f"contact {c.name!r}: tangent")
+                    check_symbols(tan, allowed, f"contact {c.name!r}: tangent")
                 t_row = ca.jacobian(tan, q)
                 slip = ca.mtimes(t_row, qd)
-                raw_normals.append(None)
+                geometry_checks.append([])
             else:
-                g, t_row, slip, n_raw = _point_contact(c, q, qd, instant, allowed, parameters)
-                raw_normals.append(n_raw)
+                g, t_row, slip, checks = point_contact_terms(c, q, qd, instant, allowed,
+                                                             parameters)
+                geometry_checks.append(checks)
             gaps.append(g)
             t_rows.append(t_row)
             slips.append(slip)
@@ -466,7 +457,7 @@ class Scene:
         outs = [C, h, Q, J, Jd_qd, Tt, ca.vertcat(*slips), g, gdot,
                 ca.vertcat(*mus), q_at, qd_at, Td_qd]
         outs = ca.substitute(outs, [q, qd], [q_at, qd_at])
-        geometry = ContactGeometry.of(name, contacts, raw_normals, parameters)
+        geometry = ContactGeometry.of(name, contacts, geometry_checks, parameters)
         return cls._assemble(name=name, parameters=parameters, outs=outs, contact_names=names,
                              kinds=tuple(c.kind for c in contacts),
                              coordinate_names=tuple(q[i].name() for i in range(n)),
@@ -515,8 +506,9 @@ class Scene:
             The URDF file (meshes are not read: only the kinematics and inertias).
         contacts : list of ncopt.FrameContact
             The frames that touch, each with its plane's outward unit normal, its kind
-            and the default of its friction parameter ``mu_<frame>``.  The plane passes
-            through the frame's origin at the instant.
+            and the default of its friction parameter ``mu_<frame>``; with a radius, a
+            sphere about the frame's origin (a round foot).  The plane passes through
+            the touching point at the instant.
         q, v : sequences of floats
             The instant, in Pinocchio's conventions: ``q`` has ``model.nq`` entries and
             ``v`` has ``model.nv``.  With a floating base, ``q`` starts with the base
@@ -584,10 +576,10 @@ class Scene:
                 raise SceneError(f"kinds must be 'bilateral' or 'unilateral', got {kind!r}")
         mats = []
         for label, value, shape in (("G", G, (k, k)), ("H", H, (k, k)), ("c", c, (k, 1))):
-            m = _sx(value, label)
+            m = as_sx(value, label)
             if m.shape != shape and not (shape[1] == 1 and m.shape == (1, k)):
                 raise SceneError(f"{label} must have shape {shape}, got {m.shape}")
-            _check_symbols(m, list(parameters), label)
+            check_symbols(m, list(parameters), label)
             mats.append(ca.reshape(m, shape[0], shape[1]))
         fn = ca.Function(f"{name}_contact_space", [parameters.vector()], mats)
         return cls(name=name, parameter_set=parameters, contact_names=names, kinds=tuple(kinds),
@@ -609,7 +601,8 @@ class Scene:
             Unknown parameter, non-finite or out-of-domain value, a mass matrix that is
             not symmetric positive definite, an open contact, zero slip with friction,
             redundant contacts; for point contacts also a normal that is not a unit
-            vector at these parameters, a point off its surface (explicit origin) and a
+            vector at these parameters, a negative radius or a rotation that is not one
+            (rounded bodies), a point off its surface (explicit origin) and a
             3D contact that does not slip while it has friction (sticking in 3D is out
             of scope).
         """
@@ -646,101 +639,8 @@ class Scene:
         return self._contact_space_function
 
 
-def _point_contact(c: Contact, q, qd, instant, allowed, parameters: Parameters):
-    """Gap, friction-direction row, slip and raw normal of a point contact (see Contact.at)."""
-    import casadi as ca
-
-    what = f"contact {c.name!r}"
-    p = c.point
-    _check_symbols(p, allowed, f"{what}: point")
-    n_raw = c.normal
-    _check_symbols(n_raw, list(parameters), f"{what}: normal (the surface is a fixed plane, so "
-                   "its normal may depend on the parameters only)")
-    if not n_raw.is_constant():
-        at_defaults = ca.Function("normal", [parameters.vector()], [n_raw])
-        values = parameters.defaults
-        check_unit_normal(c.name, np.array(at_defaults([values[k] for k in parameters.names]),
-                                     dtype=float).reshape(-1), " at the default parameters")
-    n = n_raw / ca.norm_2(n_raw)  # removes the rounding of a unit normal's length
-    if c.origin is None:
-        origin = ca.substitute(p, *instant)
-    else:
-        origin = c.origin
-        _check_symbols(origin, list(parameters), f"{what}: origin (a fixed point of the "
-                       "surface, so it may depend on the parameters only)")
-    gap = ca.dot(n, p - origin)
-    Jp = ca.jacobian(p, q)
-    if p.numel() == 2:
-        t_row = ca.mtimes(ca.vertcat(n[1], -n[0]).T, Jp)
-        slip = ca.mtimes(t_row, qd)
-    else:
-        vp = ca.mtimes(Jp, qd)
-        vt = vp - n * ca.dot(n, vp)
-        slip = ca.sqrt(ca.dot(vt, vt))
-        # 0/0 (NaN) when the point does not slip: no direction, never a silent zero
-        t_row = ca.mtimes(vt.T, Jp) / slip
-    return gap, t_row, slip, n_raw
-
-
-@dataclass(frozen=True)
-class ContactGeometry:
-    """What the point form of the contacts needs checked at each parameter point."""
-
-    dimensions: tuple[int | None, ...]
-    origin_given: tuple[bool, ...]
-    #: p -> the raw normals of the contacts whose normal depends on the parameters
-    normals: object = None
-    symbolic: tuple[int, ...] = ()
-
-    @classmethod
-    def of(cls, name, contacts, raw_normals, parameters: Parameters) -> ContactGeometry | None:
-        import casadi as ca
-
-        if all(c.point is None for c in contacts):
-            return None
-        symbolic = tuple(j for j, n in enumerate(raw_normals)
-                         if n is not None and not n.is_constant())
-        fn = ca.Function(f"{name}_normals", [parameters.vector()],
-                         [raw_normals[j] for j in symbolic]) if symbolic else None
-        return cls(dimensions=tuple(c.dimension for c in contacts),
-                   origin_given=tuple(c.origin is not None for c in contacts),
-                   normals=fn, symbolic=symbolic)
-
-    def check(self, names, pv, out, parameters) -> list:
-        """Refuse what the point form cannot model here; return ``out`` ready for reduction."""
-        from .contact_problem import ZERO_SLIP
-
-        _, _, _, _, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
-        if self.normals is not None:
-            for j, n in zip(self.symbolic, self.normals.call([pv]), strict=True):
-                check_unit_normal(names[j], np.array(n, dtype=float).reshape(-1),
-                            f" at {dict(parameters)}")
-        lscale = max(1.0, float(np.max(np.abs(q_at), initial=0.0)))
-        vscale = max(1.0, float(np.max(np.abs(qd_at), initial=0.0)))
-        Tt = Tt.copy()
-        for j, name in enumerate(names):
-            if self.origin_given[j] and abs(g[j, 0]) > ZERO_SLIP * lscale:
-                raise SceneError(f"contact {name!r}: the contact point is not on its surface at "
-                                 f"the given state: n.(p - origin) = {g[j, 0]:.6g} (the origin "
-                                 "must be a point of the surface; leave it out to put the "
-                                 "surface through the point)")
-            if self.dimensions[j] == 3 and not abs(v[j, 0]) > ZERO_SLIP * vscale:
-                if mu[j, 0] != 0:
-                    raise SceneError(
-                        f"contact {name!r} does not slip at the given state (slip speed "
-                        f"{v[j, 0]:.3g}) while mu = {mu[j, 0]:g}: sticking in 3D needs the "
-                        "circular friction cone, which ncopt does not model (sticking "
-                        "contacts are planar only); give the contact a sliding velocity")
-                Tt[j] = 0.0  # frictionless: the direction does not matter
-                v[j, 0] = 0.0
-        out[5] = Tt
-        if len(out) > 12:
-            # Tdot qdot serves sticking contacts only, which are planar; for a 3D contact the
-            # slip direction of the instant is not a fixed row (and is NaN at zero slip).
-            Td = out[12].copy()
-            Td[[j for j, d in enumerate(self.dimensions) if d == 3]] = 0.0
-            out[12] = Td
-        return out
+def _is_zero(radius) -> bool:
+    return isinstance(radius, int | float) and not isinstance(radius, bool) and radius == 0
 
 
 def _load_function(name: str, parameters: Parameters, cvec):
@@ -766,11 +666,11 @@ def _state_column(state: Mapping, key: str, n: int, parameters: Parameters):
         raise SceneError(f"state must be a mapping with keys 'q' and 'qdot'; {key!r} is missing")
     value = state[key]
     items = list(value) if isinstance(value, list | tuple) else None
-    col = ca.vertcat(*[_sx(v, f"state[{key!r}]") for v in items]) if items is not None \
-        else _sx(value, f"state[{key!r}]")
+    col = ca.vertcat(*[as_sx(v, f"state[{key!r}]") for v in items]) if items is not None \
+        else as_sx(value, f"state[{key!r}]")
     if col.numel() != n:
         raise SceneError(f"state[{key!r}] must have {n} entries, got {col.numel()}")
-    _check_symbols(col, list(parameters), f"state[{key!r}]")
+    check_symbols(col, list(parameters), f"state[{key!r}]")
     return col
 
 

@@ -25,7 +25,8 @@ MU = {"corner_a": 0.4, "corner_b": 0.7, "corner_c": 0.25}
 ANGLES = (0.3, -0.25, 0.4)  # yaw, pitch, roll
 
 
-def _rotation(ca, yaw, pitch, roll):
+def rotation(ca, yaw, pitch, roll):
+    """R = Rz(yaw) Ry(pitch) Rx(roll), body to world (ZYX Euler angles), in CasADi."""
     cz, sz, cy, sy, cx, sx = (ca.cos(yaw), ca.sin(yaw), ca.cos(pitch), ca.sin(pitch),
                               ca.cos(roll), ca.sin(roll))
     Rz = ca.vertcat(ca.horzcat(cz, -sz, 0), ca.horzcat(sz, cz, 0), ca.horzcat(0, 0, 1))
@@ -39,7 +40,7 @@ def _kinematics():
 
     q = ca.SX.sym("q", 6)  # link origin (x, y, z), yaw, pitch, roll
     qd = ca.SX.sym("qd", 6)
-    R = _rotation(ca, q[3], q[4], q[5])
+    R = rotation(ca, q[3], q[4], q[5])
     Rdot = ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3)
     W = ca.mtimes(R.T, Rdot)  # skew(omega_body)
     omega_body = ca.vertcat(W[2, 1], W[0, 2], W[1, 0])

@@ -1,0 +1,299 @@
+"""Contacts from geometry: a vertex or a rounded body on a fixed plane (:meth:`Contact.at`).
+
+A fixed plane with the outward unit normal n through a point ``origin``, and a body
+that touches it:
+
+* **a vertex** (``radius = 0``): the body point p(q) that touches.  Gap
+  ``g = n . (p - origin)``, slip velocity the tangential part of ``dp/dt``; its normal
+  acceleration ``n . p''`` contains the centripetal acceleration of that material
+  point, which is right for a corner (it leaves the plane when the body turns about it).
+* **a rounded body** (``radius = r > 0``): near the contact the body's surface is a
+  circle (planar) or a sphere (in space) of radius r about the body-fixed point c(q),
+  and the body's orientation is ``rotation`` (planar: its angle theta(q); in space:
+  R(q), body to world).  The gap is the distance of the surface from the plane,
+  ``g = n . (c - origin) - r``, so ``gdd = n . c''``: no centripetal term, the disk
+  rolls at every speed.  The body touches at ``c - r n``; the slip velocity is that of
+  the material point there, ``v = c' + omega x (-r n)``, and the reactions act there.
+
+In the plane ``omega x (-r n) = r omega t`` with ``t = (n_y, -n_x)`` and
+``omega = dtheta/dt``, so the slip is ``t . c' + r omega`` and the friction row is
+``t^T dc/dq + r dtheta/dq``.  In space ``omega = vee(R' R^T)`` (world axes), linear in
+qdot, and ``v = c' + r n x omega``.  The normal row ``n^T dc/dq`` is also the row of the
+material point's velocity along n (``n . (omega x n) = 0``), so the reactions' virtual
+work is that of forces at the touching point, as the paper's (1.1) needs.
+"""
+
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validate as iv
+from ._symbolic import as_column, as_sx, check_symbols, constant_values
+from .errors import SceneError
+
+__all__ = ["check_unit_normal", "check_rotation", "rounded_body", "point_contact_terms",
+           "ContactGeometry"]
+
+#: How far from 1 the length of a unit normal may be (rounding of cos/sin, decimals).
+UNIT_TOL = 1e-9
+#: How far from orthonormal (R^T R - I, and the symmetric part of dR/dq R^T) a rotation
+#: matrix may be: the rounding of products of cos and sin.
+ROTATION_TOL = 1e-9
+
+
+def check_unit_normal(contact: str, n: np.ndarray, where: str = "") -> None:
+    """A surface normal must be a unit vector: its scale would scale the friction."""
+    length = float(np.linalg.norm(n))
+    if not np.all(np.isfinite(n)):
+        raise SceneError(f"contact {contact!r}: the normal is not finite{where}: {n.tolist()}")
+    if length == 0.0:
+        raise SceneError(f"contact {contact!r}: the normal is zero{where}; give the surface's "
+                         "outward unit normal")
+    if abs(length - 1.0) > UNIT_TOL:
+        raise SceneError(f"contact {contact!r}: the normal {n.tolist()} has length "
+                         f"{length:.12g}{where}, not 1; give the surface's outward unit normal "
+                         "(a longer normal would scale the gap, and with it the friction)")
+
+
+def check_rotation(contact: str, R: np.ndarray, dR: np.ndarray | None = None,
+                   where: str = "") -> None:
+    """R must be a rotation (``R^T R = I``, ``det R = 1``); with ``dR`` (9 x n, the columns
+    ``vec(dR/dq_i)``), every ``dR/dq_i R^T`` must be skew, so that ``R' R^T`` is an angular
+    velocity for every qdot."""
+    R = np.asarray(R, dtype=float).reshape(3, 3)
+    if not np.all(np.isfinite(R)):
+        raise SceneError(f"contact {contact!r}: the rotation is not finite{where}")
+    err = float(np.abs(R.T @ R - np.eye(3)).max())
+    if err > ROTATION_TOL or np.linalg.det(R) < 0:
+        raise SceneError(f"contact {contact!r}: the rotation is not a rotation matrix{where} "
+                         f"(|R^T R - I| = {err:.3g}, det R = {np.linalg.det(R):.6g}); give the "
+                         "body's orientation, body to world, a 3 x 3 orthonormal matrix "
+                         "with det 1")
+    if dR is None:
+        return
+    dR = np.asarray(dR, dtype=float).reshape(9, -1)
+    for i in range(dR.shape[1]):
+        S = dR[:, i].reshape(3, 3, order="F") @ R.T
+        sym = float(np.abs(S + S.T).max())
+        if not np.isfinite(sym) or sym > ROTATION_TOL * max(1.0, float(np.abs(S).max())):
+            raise SceneError(f"contact {contact!r}: the rotation R(q) is not a rotation near "
+                             f"the instant{where}: dR/dq_{i} R^T is not skew (its symmetric "
+                             f"part is {sym:.3g}); R must stay orthonormal as q varies")
+
+
+def rounded_body(contact: str, dimension: int, radius, rotation):
+    """Validated ``(radius, rotation)`` of a point contact (see :meth:`Contact.at`).
+
+    ``radius``: a float >= 0, or an SX scalar (an expression of the parameters, checked
+    at every parameter point).  ``rotation``: None, or an SX scalar (the angle, planar)
+    or a 3 x 3 SX matrix (in space); required when the body is rounded.
+    """
+    import casadi as ca
+
+    what = f"contact {contact!r}"
+    if isinstance(radius, ca.SX | ca.MX):
+        r = as_sx(radius, f"{what}: radius")
+        if r.numel() != 1:
+            raise SceneError(f"{what}: radius must be a scalar, got shape {r.shape}")
+        if r.is_constant():
+            radius = float(constant_values(r)[0])
+        else:
+            radius = r
+    if not isinstance(radius, ca.SX):
+        if not isinstance(radius, numbers.Real | np.floating | np.integer) \
+                or isinstance(radius, bool):
+            raise SceneError(f"{what}: radius must be a finite number >= 0 or an expression "
+                             f"of the parameters, got {type(radius).__name__} {radius!r}")
+        radius = iv.finite_scalar(f"{what}: radius", radius, error=SceneError,
+                                  check=lambda x: x >= 0, requirement="non-negative")
+    if rotation is not None:
+        rotation = _rotation(contact, dimension, rotation)
+    rounded = isinstance(radius, ca.SX) or radius > 0
+    if rounded and rotation is None:
+        shape = "its angle theta(q)" if dimension == 2 else \
+            "its 3 x 3 rotation matrix R(q), body to world"
+        raise SceneError(f"{what}: a rounded body (radius > 0) needs its orientation: give "
+                         f"rotation={shape}, so that the slip is that of the material point "
+                         "that touches")
+    return radius, rotation
+
+
+def _rotation(contact: str, dimension: int, rotation):
+    import casadi as ca
+
+    what = f"contact {contact!r}"
+    if dimension == 2:
+        th = as_sx(rotation, f"{what}: rotation")
+        if th.numel() != 1:
+            raise SceneError(f"{what}: rotation of a planar body is its angle (a scalar "
+                             f"expression of the coordinates), got shape {th.shape}")
+        return th
+    if isinstance(rotation, list | tuple):
+        rows = [as_column(row, f"{what}: rotation") for row in rotation]
+        if len(rows) != 3 or any(r.numel() != 3 for r in rows):
+            raise SceneError(f"{what}: rotation must be a 3 x 3 matrix (body to world)")
+        R = ca.horzcat(*rows).T
+    else:
+        R = as_sx(np.asarray(rotation, dtype=float) if isinstance(rotation, np.ndarray)
+                  else rotation, f"{what}: rotation")
+    if R.shape != (3, 3):
+        raise SceneError(f"{what}: rotation must be a 3 x 3 matrix (body to world), got shape "
+                         f"{R.shape}")
+    if R.is_constant():
+        check_rotation(contact, constant_values(R).reshape(3, 3, order="F"))
+    return R
+
+
+def is_rounded(radius) -> bool:
+    import casadi as ca
+
+    return isinstance(radius, ca.SX) or radius > 0
+
+
+def point_contact_terms(c, q, qd, instant, allowed, parameters):
+    """Gap, friction-direction row, slip and the quantities to check of a point contact.
+
+    Returns ``(gap, t_row, slip, checks)``; ``checks`` is a list of ``(what, expr)``,
+    expressions of the parameters at the instant, for :class:`ContactGeometry`:
+    ``"normal"`` (a normal that depends on the parameters), ``"radius"`` (a radius that
+    does) and ``"rotation"`` (R and ``d vec(R)/dq``, a rounded body in space).
+    """
+    import casadi as ca
+
+    what = f"contact {c.name!r}"
+    p = c.point
+    check_symbols(p, allowed, f"{what}: point")
+    n_raw = c.normal
+    check_symbols(n_raw, list(parameters), f"{what}: normal (the surface is a fixed plane, "
+                  "so its normal may depend on the parameters only)")
+    checks = [] if n_raw.is_constant() else [("normal", n_raw)]
+    n = n_raw / ca.norm_2(n_raw)  # removes the rounding of a unit normal's length
+    r = c.radius
+    rounded = is_rounded(r)
+    if isinstance(r, ca.SX):
+        check_symbols(r, list(parameters), f"{what}: radius (a length, so it may depend on "
+                      "the parameters only)")
+        checks.append(("radius", r))
+    if c.rotation is not None:
+        q_params = [q[i] for i in range(q.numel())] + list(parameters)
+        check_symbols(c.rotation, q_params, f"{what}: rotation (the body's orientation, an "
+                      "expression of the coordinates and parameters)")
+    if c.origin is None:
+        # the plane through the touching point at the instant: closed by construction
+        gap = ca.dot(n, p - ca.substitute(p, *instant))
+    else:
+        check_symbols(c.origin, list(parameters), f"{what}: origin (a fixed point of the "
+                      "surface, so it may depend on the parameters only)")
+        gap = ca.dot(n, p - c.origin) - (r if rounded else 0)
+    Jp = ca.jacobian(p, q)
+    vp = ca.mtimes(Jp, qd)
+    planar = p.numel() == 2
+    t = ca.vertcat(n[1], -n[0]) if planar else None
+    if rounded:
+        if planar:
+            omega = ca.mtimes(ca.jacobian(c.rotation, q), qd)
+            vp = vp + r * omega * t  # omega x (-r n) = r omega t
+        else:
+            R = c.rotation
+            Rd = ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3)
+            W = ca.mtimes(Rd, R.T)  # [omega]x, world axes; its skew part (rounding)
+            omega = 0.5 * ca.vertcat(W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1])
+            vp = vp + r * ca.cross(n, omega)  # omega x (-r n)
+            checks.append(("rotation", ca.substitute(
+                ca.vertcat(ca.vec(R), ca.vec(ca.jacobian(ca.vec(R), q))), *instant)))
+        Jv = ca.jacobian(vp, qd)
+    else:
+        Jv = Jp
+    if planar:
+        t_row = ca.mtimes(t.T, Jv)
+        slip = ca.mtimes(t_row, qd)
+    else:
+        vt = vp - n * ca.dot(n, vp)
+        slip = ca.sqrt(ca.dot(vt, vt))
+        # 0/0 (NaN) when the point does not slip: no direction, never a silent zero
+        t_row = ca.mtimes(vt.T, Jv) / slip
+    return gap, t_row, slip, checks
+
+
+@dataclass(frozen=True)
+class ContactGeometry:
+    """What the point form of the contacts needs checked at each parameter point."""
+
+    dimensions: tuple[int | None, ...]
+    origin_given: tuple[bool, ...]
+    #: p -> the quantities of ``items``, at the instant
+    checks: object = None
+    #: ``(what, contact index)`` per output of ``checks`` (see :func:`point_contact_terms`)
+    items: tuple[tuple[str, int], ...] = ()
+
+    @classmethod
+    def of(cls, name, contacts, checks, parameters) -> ContactGeometry | None:
+        """The geometry of ``contacts`` (``checks``: per contact, from
+        :func:`point_contact_terms`); its quantities are checked at the defaults now."""
+        import casadi as ca
+
+        if all(c.point is None for c in contacts):
+            return None
+        items = tuple((w, j) for j, cj in enumerate(checks) for w, _ in cj)
+        exprs = [e for cj in checks for _, e in cj]
+        fn = ca.Function(f"{name}_geometry", [parameters.vector()], exprs) if exprs else None
+        geometry = cls(dimensions=tuple(c.dimension for c in contacts),
+                       origin_given=tuple(c.origin is not None for c in contacts),
+                       checks=fn, items=items)
+        defaults = parameters.defaults
+        geometry.check_values(tuple(c.name for c in contacts),
+                              np.array([defaults[k] for k in parameters.names], dtype=float),
+                              " at the default parameters")
+        return geometry
+
+    def check_values(self, names, pv, where: str) -> None:
+        """Normals of unit length, radii >= 0 and rotations orthonormal at ``pv``."""
+        if self.checks is None:
+            return
+        for (what, j), value in zip(self.items, self.checks.call([pv]), strict=True):
+            value = np.array(value, dtype=float).reshape(-1, order="F")
+            if what == "normal":
+                check_unit_normal(names[j], value, where)
+            elif what == "radius":
+                if not (np.isfinite(value[0]) and value[0] >= 0):
+                    raise SceneError(f"contact {names[j]!r}: the radius must be a finite "
+                                     f"number >= 0{where}, got {value[0]:g}")
+            else:
+                check_rotation(names[j], value[:9].reshape(3, 3, order="F"),
+                               value[9:].reshape(-1, 9).T, where)
+
+    def check(self, names, pv, out, parameters) -> list:
+        """Refuse what the point form cannot model here; return ``out`` ready for reduction."""
+        from .contact_problem import ZERO_SLIP
+
+        _, _, _, _, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
+        self.check_values(names, pv, f" at {dict(parameters)}")
+        lscale = max(1.0, float(np.max(np.abs(q_at), initial=0.0)))
+        vscale = max(1.0, float(np.max(np.abs(qd_at), initial=0.0)))
+        Tt = Tt.copy()
+        for j, name in enumerate(names):
+            if self.origin_given[j] and abs(g[j, 0]) > ZERO_SLIP * lscale:
+                raise SceneError(f"contact {name!r}: the contact point is not on its surface at "
+                                 f"the given state: n.(p - origin) = {g[j, 0]:.6g} (minus the "
+                                 "radius for a rounded body; the origin must be a point of the "
+                                 "surface; leave it out to put the surface through the point)")
+            if self.dimensions[j] == 3 and not abs(v[j, 0]) > ZERO_SLIP * vscale:
+                if mu[j, 0] != 0:
+                    raise SceneError(
+                        f"contact {name!r} does not slip at the given state (slip speed "
+                        f"{v[j, 0]:.3g}) while mu = {mu[j, 0]:g}: sticking in 3D needs the "
+                        "circular friction cone, which ncopt does not model (sticking "
+                        "contacts are planar only); give the contact a sliding velocity")
+                Tt[j] = 0.0  # frictionless: the direction does not matter
+                v[j, 0] = 0.0
+        out[5] = Tt
+        if len(out) > 12:
+            # Tdot qdot serves sticking contacts only, which are planar; for a 3D contact the
+            # slip direction of the instant is not a fixed row (and is NaN at zero slip).
+            Td = out[12].copy()
+            Td[[j for j, d in enumerate(self.dimensions) if d == 3]] = 0.0
+            out[12] = Td
+        return out
