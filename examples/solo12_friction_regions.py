@@ -13,8 +13,11 @@ gravity, which only move the load.  This script
    by all four feet below which the problem is paradox-free, for straight glides in
    ``--directions`` directions (no turning) and for turning on the spot.
 
+The feet are round (radius 16 mm, the contact at the bottom of each foot);
+``--foot-radius 0`` puts the contacts at the feet's centres, the model before issue 17.
+
 Run:  python examples/solo12_friction_regions.py OUTDIR [--n 81] [--directions 24]
-(needs ``pip install -e ".[robots,plot]"``)
+[--foot-radius R]  (needs ``pip install -e ".[robots,plot]"``)
 """
 
 import argparse
@@ -54,16 +57,22 @@ def main():
     ap.add_argument("outdir", type=Path, help="directory for solo12_regions.png")
     ap.add_argument("--n", type=int, default=81, help="grid points per friction axis")
     ap.add_argument("--directions", type=int, default=24, help="straight-glide directions")
+    ap.add_argument("--foot-radius", type=float, default=None,
+                    help="radius of the round feet in metres (default: the scene's, 0.016)")
     args = ap.parse_args()
     args.outdir.mkdir(parents=True, exist_ok=True)
+    feet = {} if args.foot_radius is None else {"foot_radius": args.foot_radius}
 
-    scene = ncopt.load_scene(SOLO)
+    scene = ncopt.load_scene(SOLO, **feet)
     mu = np.linspace(0.0, 4.0, args.n)
     ds = ncopt.sweep(scene, grid={"mu_FL_FOOT": mu, "mu_FR_FOOT": mu}, what="certify")
     glide = scene.options
+    r = glide["foot_radius"]
+    feet_text = f"round feet (radius {1000 * r:g} mm)" if r > 0 else \
+        "contacts at the feet's centres"
     fig = region_map(ds, "is_p", title=(
         f"Solo-12, base gliding at ({glide['vx']}, {glide['vy']}) m/s, turning at "
-        f"{glide['yaw_rate']} rad/s\nhind feet mu = 0.5"))
+        f"{glide['yaw_rate']} rad/s\n{feet_text}"))
     out = args.outdir / "solo12_regions.png"
     fig.savefig(out, dpi=110)
     isp = ds["is_p"].values == 1
@@ -81,7 +90,7 @@ def main():
     worst = (math.inf, None)
     for a in np.linspace(0.0, 2 * math.pi, args.directions, endpoint=False):
         s = ncopt.load_scene(SOLO, vx=round(math.cos(a), 12), vy=round(math.sin(a), 12),
-                             yaw_rate=0.0)
+                             yaw_rate=0.0, **feet)
         t = shared_threshold(s)
         print(f"  straight glide at {math.degrees(a):6.1f} deg: paradox-free for "
               + (f"mu < {t:.4f}" if t < math.inf else f"every mu up to {HI:g}"))
@@ -89,7 +98,7 @@ def main():
             worst = (t, a)
     print(f"every straight glide paradox-free for mu < {worst[0]:.4f} "
           f"(worst direction on the grid: {math.degrees(worst[1]):.1f} deg)")
-    spin = shared_threshold(ncopt.load_scene(SOLO, vx=0.0, vy=0.0, yaw_rate=1.0))
+    spin = shared_threshold(ncopt.load_scene(SOLO, vx=0.0, vy=0.0, yaw_rate=1.0, **feet))
     print(f"turning on the spot: paradox-free for mu < {spin:.4f}")
 
 

@@ -233,13 +233,117 @@ def test_solo12_stands_with_its_feet_on_one_floor_and_slides(solo):
     np.testing.assert_allclose(friction[:2], total_mass * a_com[:2], rtol=1e-9)
 
 
-def _solo_urdf():
+def _solo_module():
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("solo12_scene", SOLO)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    return mod._installed("robots/solo12.urdf")
+    return mod
+
+
+def _solo_urdf():
+    return _solo_module()._installed("robots/solo12.urdf")
+
+
+def test_solo12_foot_radius_is_measured_from_the_foot_mesh():
+    import pinocchio as pin
+
+    mod = _solo_module()
+    assert ncopt.scene.scene_options(SOLO)["foot_radius"] == mod.FOOT_RADIUS == 0.016
+    assert abs(mod.foot_radius_from_mesh() - mod.FOOT_RADIUS) < 1e-8  # float32 vertices
+    v = mod.foot_mesh_vertices()
+    np.testing.assert_allclose(v.max(axis=0) + v.min(axis=0), 0.0, atol=1e-9)  # centred
+    # in the standing pose the mesh's lowest vertex is within 1.1 mm of the sphere's
+    # bottom, r straight below the frame, and at most 0.2 mm deeper (the docstring's claim)
+    model = pin.buildModelFromUrdf(str(_solo_urdf()), pin.JointModelFreeFlyer())
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, ncopt.load_scene(SOLO).problem().mechanics["q"])
+    for f in FEET:
+        w = v @ data.oMf[model.getFrameId(f)].rotation.T
+        lowest = w[np.argmin(w[:, 2])]
+        assert np.linalg.norm(lowest - [0.0, 0.0, -mod.FOOT_RADIUS]) < 1.1e-3
+        assert -mod.FOOT_RADIUS - 2e-4 < lowest[2] < -mod.FOOT_RADIUS
+
+
+def test_solo12_round_feet_against_an_independent_pinocchio_construction(solo):
+    # Built here from Pinocchio directly: a frame added at the bottom of each foot, fixed
+    # to it (its material point), gives the friction rows u^T J_bottom; the gap rows
+    # and J'v are the centre's (n . p_centre - r is the gap of a sphere); h and the
+    # gravity from rnea.  G = J C^-1 J^T, H = -J C^-1 T^T diag(mu), c = J C^-1 (Q - h)
+    # + J'v.  The feet turn about the vertical only (omega along n), so the wheel-shaped
+    # mesh and the sphere have the same gap acceleration (problems/solo12.py).
+    import pinocchio as pin
+
+    r = _solo_module().FOOT_RADIUS
+    prob = solo.problem()
+    q, v, mu = prob.mechanics["q"], prob.mechanics["qdot"], prob.mechanics["mu"]
+    model = pin.buildModelFromUrdf(str(_solo_urdf()), pin.JointModelFreeFlyer())
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    for f in FEET:
+        fid = model.getFrameId(f)
+        frame = model.frames[fid]
+        down = pin.SE3(np.eye(3), data.oMf[fid].rotation.T @ np.array([0.0, 0.0, -r]))
+        model.addFrame(pin.Frame(f + "_BOTTOM", frame.parentJoint, fid,
+                                 frame.placement * down, pin.FrameType.OP_FRAME))
+    data = model.createData()
+    centre = [model.getFrameId(f) for f in FEET]
+    bottom = [model.getFrameId(f + "_BOTTOM") for f in FEET]
+    pin.computeJointJacobians(model, data, q)
+    pin.framesForwardKinematics(model, data, q)
+    heights = [data.oMf[b].translation[2] for b in bottom]
+    assert max(heights) - min(heights) < 1e-12
+    assert all(math.isclose(data.oMf[c].translation[2] - h, r, rel_tol=1e-12)
+               for c, h in zip(centre, heights, strict=True))
+    n = np.array([0.0, 0.0, 1.0])
+
+    def jac(f):
+        return pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)
+
+    J = np.array([n @ jac(c)[:3] for c in centre])
+    T = []
+    for b in bottom:
+        vb = jac(b)[:3] @ v
+        u = (vb - n * (n @ vb)) / np.linalg.norm(vb - n * (n @ vb))
+        T.append(u @ jac(b)[:3])
+    T = np.array(T)
+    omegas = [jac(c)[3:] @ v for c in centre]
+    np.testing.assert_allclose(np.array(omegas)[:, :2], 0.0, atol=1e-14)
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    jd = np.array([n @ pin.getFrameClassicalAcceleration(
+        model, data, c, pin.LOCAL_WORLD_ALIGNED).linear for c in centre])
+    C = pin.crba(model, data, q)
+    C = np.triu(C) + np.triu(C, 1).T
+    model.gravity.linear = np.zeros(3)
+    h = pin.rnea(model, data, q, v, np.zeros(model.nv))
+    model.gravity.linear = np.array([0.0, 0.0, -9.81])
+    Q = -pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv))
+    CiJ = np.linalg.solve(C, J.T)
+    np.testing.assert_allclose(prob.G, J @ CiJ, rtol=1e-10)
+    np.testing.assert_allclose(prob.H, -J @ np.linalg.solve(C, T.T) * mu, rtol=1e-10,
+                               atol=1e-10)
+    np.testing.assert_allclose(prob.c, CiJ.T @ (Q - h) + jd, rtol=1e-10)
+    # friction acts 16 mm lower than at the centres: H is not that of foot_radius=0
+    old = ncopt.load_scene(SOLO, foot_radius=0).problem()
+    np.testing.assert_allclose(old.G, prob.G, rtol=1e-14)
+    assert np.all(np.abs(np.diag(prob.H) - np.diag(old.H)) > 0.1 * np.abs(np.diag(old.H)))
+
+
+@pytest.mark.parametrize("foot_radius, threshold", [(None, 1.5538), (0.0, 1.8296)])
+def test_solo12_readme_threshold_for_one_mu(foot_radius, threshold):
+    # The README's figure (examples/solo12_friction_regions.py, 4 decimals) on both sides,
+    # round feet and the contacts at the centres (the figure before issue 17).  P needs
+    # every 1 x 1 minor G_jj + mu H1_jj > 0, so it is at most min_j G_jj / -H1_jj; the
+    # feet are nearly decoupled, so it is within half a percent of that bound.
+    scene = ncopt.load_scene(SOLO, **({} if foot_radius is None else
+                                      {"foot_radius": foot_radius}))
+    for mu, paradox_free in ((threshold - 1e-4, True), (threshold + 1e-4, False)):
+        cert = ncopt.certify(scene.problem(**{f"mu_{f}": mu for f in FEET}))
+        assert cert.is_p is paradox_free
+    p1 = scene.problem(**{f"mu_{f}": 1.0 for f in FEET})
+    bound = min(p1.G[j, j] / -p1.H[j, j] for j in range(4) if p1.H[j, j] < 0)
+    assert 0.995 * bound <= threshold <= bound + 5e-5  # the figure has 4 decimals
 
 
 def test_solo12_certificate_on_both_sides(solo):
