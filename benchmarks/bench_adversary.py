@@ -1,6 +1,6 @@
 """Worst loads beyond the cell enumeration: ncopt's search against random sampling.
 
-Problems: contact-like LCPs from random mechanics (:func:`ncopt.bench.multibody_problem`,
+Problems: contact-like LCPs from random mechanics (:func:`ncopt.studies.bench.multibody_problem`,
 ``mu_max`` 3 so that the matrices are far from P), k = 5, 10, 20 by default, and the
 zigzag scene (``problems/zigzag.py``, 4 apexes, mu = 5: the issue-12 case that used to
 run 15 minutes without an answer).
@@ -43,7 +43,7 @@ def sampling(lcp, budget: float, seed: int) -> tuple[int, int]:
 
 def main(argv=None) -> int:
     import ncopt
-    from ncopt.bench import multibody_problem
+    from ncopt.studies.bench import multibody_problem
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--k", type=int, nargs="+", default=[5, 10, 20])

@@ -2,7 +2,7 @@
 
 QuantEcon's ``quantecon.optimize.lcp_lemke`` (numba-compiled Lemke, floats only, no
 verification) is the reference.  Both run on the same 60 contact-like LCPs, k = 5..40
-(the contact-space matrices of random multibody systems, ``ncopt.bench.multibody_problem``,
+(the contact-space matrices of random multibody systems, ``ncopt.studies.bench.multibody_problem``,
 as plain float LCPs), in one process, after one warm-up call each (numba compiles on
 first use).  ncopt's time is the user's path -- ``ncopt.solve`` with everything it
 does: equilibration, compiled pivots, the rigorous float verification that makes the
@@ -24,7 +24,7 @@ import numpy as np
 
 def problems(n: int = 60, k_min: int = 5, k_max: int = 40):
     """The benchmark LCPs: ``(k, M, q)``, k spread evenly over [k_min, k_max]."""
-    from ncopt.bench import multibody_problem
+    from ncopt.studies.bench import multibody_problem
 
     out = []
     for i in range(n):

@@ -1,6 +1,6 @@
 """Complete search at k = 28 to 100: ncopt's MILP against the plain cvxpy formulation.
 
-Problems: contact-like LCPs from random mechanics (:func:`ncopt.bench.multibody_problem`):
+Problems: contact-like LCPs from random mechanics (:func:`ncopt.studies.bench.multibody_problem`):
 a system with n = k + 4 generalized coordinates, an SPD mass matrix C (condition number
 100), k unilateral sliding contacts with random unit normals J and tangents T, friction
 coefficients uniform in [0, mu_max] and random slip directions, so that
@@ -77,9 +77,9 @@ def plain_cvxpy(M: np.ndarray, q: np.ndarray, time_limit: float = 600.0):
 
 
 def contact_lcp(k: int, seed: int, mu_max: float):
-    import ncopt.bench
+    import ncopt.studies.bench
 
-    return ncopt.bench.multibody_problem(k=k, cond=1e2, mu_max=mu_max, seed=seed).lcp()
+    return ncopt.studies.bench.multibody_problem(k=k, cond=1e2, mu_max=mu_max, seed=seed).lcp()
 
 
 def main() -> None:

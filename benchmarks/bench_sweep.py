@@ -20,7 +20,7 @@ import numpy as np
 
 
 def closed_form(mu1: np.ndarray, mu2: np.ndarray, l: float, phi: float):
-    from ncopt.singularity import classify_k2_batch
+    from ncopt.analysis.singularities import classify_k2_batch
 
     h, b = l * np.sin(phi), l * np.cos(phi)
     m1, m2 = np.meshgrid(mu1, mu2, indexing="ij")

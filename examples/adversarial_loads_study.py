@@ -25,7 +25,7 @@ def main():
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    from ncopt.plot import region_colour
+    from ncopt.studies.plot import region_colour
 
     args = output_path("adversarial_loads_study.png", __doc__.splitlines()[0])
     scene = ncopt.load_scene(PROBLEMS / "painleve_klein.py")

@@ -18,7 +18,7 @@ import numpy as np
 from _common import PROBLEMS, output_path
 
 import ncopt
-from ncopt.plot import region_map
+from ncopt.studies.plot import region_map
 
 CASES = [(("bilateral", "bilateral"), "(2.9)"), (("unilateral", "unilateral"), "(2.12)"),
          (("unilateral", "bilateral"), "(2.13)"), (("bilateral", "unilateral"), "(2.14)")]
@@ -40,7 +40,7 @@ def main():
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    from ncopt.plot import region_colour
+    from ncopt.studies.plot import region_colour
 
     args = output_path("fig1b_no_paradox_regions.png", __doc__.splitlines()[0])
     l, phi = 1.0, 0.5

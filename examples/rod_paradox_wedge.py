@@ -15,7 +15,7 @@ import numpy as np
 from _common import PROBLEMS, output_path
 
 import ncopt
-from ncopt.plot import region_map
+from ncopt.studies.plot import region_map
 
 
 def main():

@@ -25,7 +25,7 @@ import numpy as np
 from _common import PROBLEMS
 
 import ncopt
-from ncopt.plot import region_map
+from ncopt.studies.plot import region_map
 
 FEET = ("FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT")
 SOLO = PROBLEMS / "solo12.py"

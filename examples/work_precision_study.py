@@ -14,7 +14,7 @@ import argparse
 
 from _common import figure_path, parser
 
-from ncopt import bench
+from ncopt.studies import bench
 
 
 def main():

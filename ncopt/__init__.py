@@ -14,26 +14,35 @@ A. P. Ivanov, "Singularities in the dynamics of systems with non-ideal constrain
 J. Appl. Math. Mech. 67 (2003).
 """
 
-from .adversary import (
+from .analysis.adversary import (
     AdversarialLoad,
     AdversarialLoads,
     LoadFamily,
     NoSolutionCertificate,
     adversarial_loads,
 )
-from .certify import Certificate, Witness, WitnessSolution, certify
-from .certify import Method as CertificateMethod
+from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
+from .analysis.certificates import Method as CertificateMethod
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
-from .lcp import LCP, DefiningMapping
-from .problem import ProblemView, as_problem
-from .results import Solution, Solutions, Status
-from .robots import FrameContact
-from .scene import Contact, ContactProblem, Parameters, Scene, load_scene
-from .singularity import Sector, Singularity, classify
+from .lcp.data import LCP, DefiningMapping
+from .lcp.view import ProblemView, as_problem
+from .solvers.results import Solution, Solutions, Status
+from .mechanics.urdf import FrameContact
+from .mechanics.scene import Contact, ContactProblem, Parameters, Scene, load_scene
+from .analysis.singularities import Sector, Singularity, classify
 from .solvers import MethodInfo, available_methods, method_info, solve
-from .sweep import sweep
+from .studies.sweeps import sweep
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    # ``ncopt.plot`` (figures, needs matplotlib) is loaded on first use, not by ``import ncopt``
+    if name == "plot":
+        import importlib
+
+        return importlib.import_module(".studies.plot", __name__)
+    raise AttributeError(f"module 'ncopt' has no attribute {name!r}")
 
 __all__ = [
     "LCP",

@@ -36,7 +36,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from ._json import dumps, plain
+from ._common.strict_json import dumps, plain
 
 __all__ = ["main"]
 
@@ -53,7 +53,7 @@ def _assignments(items: list[str] | None, flag: str, literal: bool) -> dict:
     """``name=value`` pairs, each name once.  ``literal``: values are Python literals
     (never executed; ``ast.literal_eval``), a bare word is a string and ``a,b`` a tuple
     of them; otherwise real numbers."""
-    from . import _validate as iv
+    from ._common import validate as iv
     from .errors import SceneError
 
     out: dict = {}
@@ -84,7 +84,7 @@ def _add_time_limit(p: argparse.ArgumentParser, what: str, default=None) -> None
 
 
 def _time_limit(args) -> float | None:
-    from . import _validate as iv
+    from ._common import validate as iv
 
     return iv.time_limit(args.time_limit, "--time-limit")
 
@@ -102,7 +102,7 @@ def _add_scene_arguments(p: argparse.ArgumentParser, *, parameters: bool = True)
 
 
 def _load_scene(args):
-    from .scene import load_scene
+    from .mechanics.scene import load_scene
 
     return load_scene(args.scene, **_assignments(args.option, "--option", literal=True))
 
@@ -111,7 +111,7 @@ def _load_target(args):
     """The view of what the command works on (a ContactProblem, or an LCP from a data
     file), and the fields that describe it in reports."""
     from .errors import ProblemError, SceneError
-    from .problem import as_problem
+    from .lcp.view import as_problem
 
     path = Path(args.scene)
     options = _assignments(args.option, "--option", literal=True)
@@ -120,11 +120,11 @@ def _load_target(args):
         if options or params:
             raise ProblemError("--option and --set apply to scene modules, not to LCP data files")
         if path.name.startswith("FC2D"):
-            from .siconos import read_fc2d
+            from .lcp.siconos import read_fc2d
 
             lcp = read_fc2d(path).lcp()
         else:
-            from .siconos import read_lcp
+            from .lcp.siconos import read_lcp
 
             lcp = read_lcp(path)
         return as_problem(lcp), {"file": str(path), "k": lcp.k}
@@ -229,7 +229,7 @@ def _args_describe(p: argparse.ArgumentParser) -> None:
 def _describe(args) -> dict:
     """Parameters (defaults, bounds, descriptions, loads), options and contacts."""
     from .errors import ProblemError
-    from .scene import scene_options
+    from .mechanics.scene import scene_options
 
     if Path(args.scene).suffix == ".dat":
         raise ProblemError("describe lists a scene module's parameters and options; an LCP "
@@ -338,7 +338,7 @@ def _add_plot_argument(p: argparse.ArgumentParser) -> None:
 
 
 def _write_load_plane(path: Path, view, **kw) -> None:
-    from .plot import load_plane
+    from .studies.plot import load_plane
 
     _save(load_plane(view, **kw), path)
 
@@ -352,7 +352,7 @@ def _args_classify(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_classify(args) -> int:
-    from .singularity import classify
+    from .analysis.singularities import classify
 
     plot = _plot_path(args.plot)
     view, meta = _load_target(args)
@@ -408,7 +408,7 @@ def _vary(text: str | None) -> tuple[str, ...] | None:
 
 
 def _cmd_adversary(args) -> int:
-    from .adversary import adversarial_loads
+    from .analysis.adversary import adversarial_loads
 
     plot = _plot_path(args.plot)
     vary = _vary(args.vary)
@@ -458,7 +458,7 @@ def _args_certify(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_certify(args) -> int:
-    from .certify import Witness, certify
+    from .analysis.certificates import Witness, certify
 
     view, meta = _load_target(args)
     cert = certify(view, method=args.method, max_exhaustive_k=args.max_exhaustive_k,
@@ -508,7 +508,7 @@ def _parse_grid(items: list[str] | None) -> dict:
     sizes checked before anything is allocated."""
     import numpy as np
 
-    from . import _validate as iv
+    from ._common import validate as iv
     from .errors import ProblemError
 
     grid = {}
@@ -576,9 +576,9 @@ def _netcdf_path(args) -> Path:
 def _cmd_sweep(args) -> int:
     import concurrent.futures
 
-    from . import _validate as iv
+    from ._common import validate as iv
     from .errors import NcoptError, ProblemError
-    from .sweep import sweep
+    from .studies.sweeps import sweep
 
     out = _netcdf_path(args)
     grid = _parse_grid(args.grid)
@@ -603,7 +603,7 @@ def _cmd_sweep(args) -> int:
     except (OSError, ValueError) as exc:
         raise NcoptError(f"--out: cannot write {args.out!r}: {exc}") from None
     if plot is not None:
-        from .plot import region_map
+        from .studies.plot import region_map
 
         _save(region_map(ds), plot)
     summary = _sweep_summary(ds, args.what)
@@ -663,7 +663,7 @@ def _args_analyze(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_analyze(args) -> int:
-    from .analyze import analyze, format_report
+    from .studies.report import analyze, format_report
     from .errors import ProblemError
 
     grid = _parse_grid(args.grid)
@@ -694,7 +694,7 @@ def _args_bench(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_bench(args) -> int:
-    from . import bench
+    from .studies import bench
 
     limit = _time_limit(args)
     out = _out_directory(args.out)

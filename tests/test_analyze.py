@@ -10,7 +10,7 @@ import xarray as xr
 from conftest import PROBLEMS, SICONOS
 
 import ncopt
-from ncopt.analyze import analyze, format_report
+from ncopt.studies.report import analyze, format_report
 from ncopt.cli import main
 
 KLEIN = str(PROBLEMS / "painleve_klein.py")
@@ -130,9 +130,9 @@ def test_analyze_hands_one_problem_view_to_every_stage(monkeypatch):
     import importlib
 
     seen = []
-    for module, name in (("ncopt.solvers", "solve"), ("ncopt.certify", "certify"),
-                         ("ncopt.singularity", "classify"),
-                         ("ncopt.adversary", "adversarial_loads")):
+    for module, name in (("ncopt.solvers", "solve"), ("ncopt.analysis.certificates", "certify"),
+                         ("ncopt.analysis.singularities", "classify"),
+                         ("ncopt.analysis.adversary", "adversarial_loads")):
         mod = importlib.import_module(module)
         real = getattr(mod, name)
 

@@ -12,7 +12,7 @@ import pytest
 from conftest import PROBLEMS, ROOT
 
 import ncopt
-from ncopt import bench
+from ncopt.studies import bench
 from ncopt.cli import main
 
 

@@ -219,7 +219,7 @@ def test_early_exit_on_the_first_non_positive_pivot():
 
 
 def test_non_minimal_failure_is_shrunk_to_a_minimal_set(rng):
-    from ncopt.certify.exhaustive import minimal_failing_set
+    from ncopt.analysis.certificates.exhaustive import minimal_failing_set
 
     M = np.eye(7) * 2.0
     M[:4, :4] = np.eye(4) + 2 * np.roll(np.eye(4), 1, axis=1)

@@ -19,8 +19,8 @@ from test_certify import brute_is_p, check_witness, exact_minor, lcp_of, random_
 
 import ncopt
 from ncopt import CertificateMethod as Method
-from ncopt.certify import BlockCertificate
-from ncopt.certify.decompose import block_triangular, is_block_triangular
+from ncopt.analysis.certificates import BlockCertificate
+from ncopt.analysis.certificates.decompose import block_triangular, is_block_triangular
 
 # A 3-contact "body" that is P but that no test short of the exhaustive one certifies:
 #   minors 1, 1, 1 (diagonal); 1, 21, 1 (pairs 01, 02, 12); det = 1 + 100 + 20 = 121;
@@ -380,7 +380,7 @@ def test_power_of_two_scalings_into_subnormal_and_near_overflow_give_the_same_ve
             assert w.minor == base.witness.minor * Fraction(c) ** len(w.index_set)
             # the load is still of unit norm (or a power of two near it) at any scale
             assert 0.70 <= float(np.linalg.norm(w.load)) <= 1.42
-            d = ncopt._json.plain(cert.as_dict())
+            d = ncopt._common.strict_json.plain(cert.as_dict())
             import json
 
             json.dumps(d, allow_nan=False)  # solutions ~1/c may be beyond floats: null

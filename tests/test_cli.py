@@ -161,7 +161,7 @@ def test_bad_input_exits_2_with_one_line(capsys, argv, fragment):
 
 
 def test_outputs_are_checked_before_anything_is_computed(tmp_path, capsys, monkeypatch):
-    sw = importlib.import_module("ncopt.sweep")
+    sw = importlib.import_module("ncopt.studies.sweeps")
 
     def never(*args, **kwargs):
         raise AssertionError("computed before the outputs were checked")

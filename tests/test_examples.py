@@ -11,7 +11,7 @@ import pytest
 from conftest import PROBLEMS, ROOT
 
 import ncopt
-from ncopt.plot import region_map
+from ncopt.studies.plot import region_map
 
 EXAMPLES = ["fig1b_no_paradox_regions", "fig1c_classical_regions", "rod_paradox_wedge",
             "adversarial_loads_study", "work_precision_study"]

@@ -292,7 +292,7 @@ def test_3d_scene_runs_through_every_method_and_analysis():
     assert ncopt.adversarial_loads(good).multiple is None
     ds = ncopt.sweep(scene, grid={"mu_corner_b": [0.9 * mu_b, 1.1 * mu_b]}, what="certify")
     assert ds["is_p"].values.tolist() == [1.0, 0.0]
-    from ncopt.analyze import analyze
+    from ncopt.studies.report import analyze
 
     report = analyze(bad, scene=scene)
     assert report["certificate"]["is_p"] is False and report["certificate"]["verified"]

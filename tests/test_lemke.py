@@ -185,7 +185,7 @@ def test_contact_problems_verified_on_the_mapping_without_exact_inverse(seed):
     # denominators).  Lemke verifies its final pattern on (2.3) itself, in floats with a
     # rigorous bound: the exact A* is not computed, yet the solution (computed exactly on
     # access) and its index agree with exact enumeration.
-    from ncopt.bench import multibody_problem
+    from ncopt.studies.bench import multibody_problem
 
     prob = multibody_problem(3 + seed % 5, seed=seed)
     sols = ncopt.solve(prob, method="lemke")

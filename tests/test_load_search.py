@@ -18,8 +18,13 @@ from test_adversary import ball_points, lcp
 from test_adversary import independent_count as brute_count
 
 import ncopt
-from ncopt.cones import ConeSystem
-from ncopt.load_search import ExactFamily, box_lcp, float_generators, pattern_milp
+from ncopt.analysis.cones import ConeSystem
+from ncopt.analysis.adversary.load_search import (
+    ExactFamily,
+    box_lcp,
+    float_generators,
+    pattern_milp,
+)
 
 ZIGZAG = PROBLEMS / "zigzag.py"
 
@@ -106,7 +111,7 @@ def test_sampled_no_solution_with_a_box_margin(monkeypatch, rng):
     # Farkas vector exists, yet the open wedge from e2' (90 deg) to s2 = (-1, -1) (225 deg)
     # has no solution.  Forced onto the large-k path, the margin comes from box proofs and
     # must not exceed the true distance to the wedge's sides.
-    import ncopt.adversary as adversary
+    import ncopt.analysis.adversary as adversary
 
     monkeypatch.setattr(adversary, "_SMALL_K", 0)
     M = np.array([[-1.0, 1.0], [1.0, 1.0]])

@@ -24,7 +24,7 @@ from conftest import (
 from test_siconos import COUNTS
 
 import ncopt
-from ncopt.bench import multibody_problem
+from ncopt.studies.bench import multibody_problem
 from ncopt.solvers._exactcheck import analyse_pattern
 from ncopt.solvers._milp_lp import NodeLP
 
@@ -255,7 +255,7 @@ def test_options_are_checked():
 def test_highs_banner_does_not_reach_stdout():
     # HiGHS prints a banner to the C-level stdout on its first instance; it must not
     # end up in `ncopt solve --json`.
-    code = ("from ncopt._highs import new_highs; new_highs(); new_highs(); "
+    code = ("from ncopt._common.highs import new_highs; new_highs(); new_highs(); "
             "print('ok')")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.stdout == "ok\n"
@@ -331,7 +331,7 @@ def test_highs_time_limit_is_per_solve_not_per_instance():
     # then branched blindly down to exactly decided leaves).
     import highspy
 
-    from ncopt._highs import new_highs, set_time_limit
+    from ncopt._common.highs import new_highs, set_time_limit
 
     h = new_highs()
     k = 30

@@ -11,7 +11,7 @@ from ncopt.cli import main
 
 pytest.importorskip("matplotlib")
 
-from ncopt.plot import load_plane  # noqa: E402
+from ncopt.studies.plot import load_plane  # noqa: E402
 
 KLEIN = PROBLEMS / "painleve_klein.py"
 
@@ -103,7 +103,7 @@ def _patch_colours(fig) -> dict:
 def test_region_colours_are_keyed_by_region_not_by_position():
     import numpy as np
 
-    from ncopt.plot import region_map
+    from ncopt.studies.plot import region_map
 
     scene = ncopt.load_scene(KLEIN)
     # phi = 0.6: 2 cot(phi) = 2.92.  The first map holds regular, cusp d and fold e; the
@@ -124,7 +124,7 @@ def test_region_colours_are_keyed_by_region_not_by_position():
 def test_region_map_explains_the_eliminated_contact_on_the_mu_0_axes():
     import numpy as np
 
-    from ncopt.plot import region_map, structure_lines
+    from ncopt.studies.plot import region_map, structure_lines
 
     mu = np.linspace(0, 6, 13)
     ds = ncopt.sweep(ncopt.load_scene(KLEIN), grid={"mu1": mu, "mu2": mu}, what="classify")
@@ -145,7 +145,7 @@ def test_region_map_explains_the_eliminated_contact_on_the_mu_0_axes():
 def test_region_map_title_names_the_fixed_parameters():
     import numpy as np
 
-    from ncopt.plot import region_map
+    from ncopt.studies.plot import region_map
 
     ds = ncopt.sweep(ncopt.load_scene(KLEIN), grid={"mu1": np.linspace(0.1, 4, 5)},
                      fixed={"phi": 0.7, "Y": -2.0}, what="certify")
@@ -158,7 +158,7 @@ def test_region_map_title_names_the_fixed_parameters():
 def test_count_regions_read_as_words():
     import numpy as np
 
-    from ncopt.plot import region_labels
+    from ncopt.studies.plot import region_labels
 
     ds = ncopt.sweep(ncopt.load_scene(PROBLEMS / "painleve_rod.py"),
                      grid={"mu": np.linspace(0, 3, 7)}, fixed={"theta": 1.1}, what="solve")

@@ -13,7 +13,7 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.results import Deferred
+from ncopt.solvers.results import Deferred
 
 
 def _strict(d) -> dict:
@@ -140,8 +140,8 @@ def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
     # Lemke on a contact problem verifies its pattern in floats: the exact solution and
     # the exact physics are deferred (k = 40 took 0.13 s of exact physics per solve),
     # and on first read they equal the eager exact computation from the exact solution.
-    from ncopt.bench import multibody_problem
-    from ncopt.results import LazyField
+    from ncopt.studies.bench import multibody_problem
+    from ncopt.solvers.results import LazyField
 
     prob = multibody_problem(k=12, seed=0)
     sol = ncopt.solve(prob, method="lemke")[0]
@@ -161,7 +161,7 @@ def test_results_with_deferred_values_pickle_with_the_values():
     # read-only mappings (parameters, mechanics) pickle too.
     import pickle
 
-    from ncopt.bench import multibody_problem
+    from ncopt.studies.bench import multibody_problem
 
     prob = multibody_problem(k=12, seed=1)
     for obj in (prob.lcp(), prob):

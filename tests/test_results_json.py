@@ -1,6 +1,6 @@
 """as_dict() and summary() of classify's and adversarial_loads' results (issue 10.2).
 
-The JSON convention of ncopt/_json.py: strict JSON (no NaN/Infinity), null for none,
+The JSON convention of ncopt/_common/strict_json.py: strict JSON (no NaN/Infinity), null for none,
 exact rationals as "p/q" strings in exact_* fields, 0-based indices beside contact
 names.  Every exact string is parsed back and compared with the result's own exact
 data, so a wrong index base, a lost name or a rounded rational fails.

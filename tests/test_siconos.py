@@ -14,7 +14,7 @@ import pytest
 from conftest import SICONOS, assert_solution, exact_solution_set
 
 import ncopt
-from ncopt.siconos import read_fc2d, read_lcp
+from ncopt.lcp.siconos import read_fc2d, read_lcp
 
 # file -> (k, count, degenerate)
 COUNTS = {

@@ -1,7 +1,7 @@
 """classify(): k = 1 folds, the k = 2 cases a-h of section 3, count spectra for k >= 3.
 
 Every expected count below is checked against the geometry of the complementary cones
-(derived in ncopt/singularity.py) and against exact enumeration at the witnesses; the
+(derived in ncopt/analysis/singularities.py) and against exact enumeration at the witnesses; the
 narrow-wedge tests have regions far too thin for random loads to hit.
 """
 
@@ -17,7 +17,7 @@ from conftest import PROBLEMS
 
 import ncopt
 from ncopt.cli import main
-from ncopt.cones import ConeSystem, arrangement
+from ncopt.analysis.cones import ConeSystem, arrangement
 
 KLEIN = PROBLEMS / "painleve_klein.py"
 
@@ -170,7 +170,7 @@ def test_case_table_covers_every_sign_pattern(rng):
         elif M[0, 0] > 0 and M[1, 1] > 0 and det > 0:
             assert s.kind == "regular" and s.counts == (1,)
         else:
-            assert ncopt.singularity.CASES[s.case] == s.kind
+            assert ncopt.analysis.singularities.CASES[s.case] == s.kind
             double = (0, 4) if M[0, 1] == M[1, 0] == 0 else (0, 2, 4)
             assert s.counts == {"fold": (0, 2), "cusp": (1, 3), "double_fold": double}[s.kind]
 

@@ -15,7 +15,7 @@ import pytest
 from conftest import solution_set
 
 import ncopt
-from ncopt import bench
+from ncopt.studies import bench
 
 HARD = [s for s in bench.scenes() if s.family in ("stiff", "extreme")]
 METHODS = bench.settings(quick=True)

@@ -15,7 +15,7 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.sticking import physical_solutions
+from ncopt.solvers.physical import physical_solutions
 
 BLOCK = PROBLEMS / "block_incline.py"
 ROD = PROBLEMS / "rod_at_rest.py"
@@ -441,7 +441,7 @@ def test_box_at_rest_is_not_unique_a_continuum_of_reactions(box):
 
 
 def test_sticking_sweeps_equal_the_per_point_api(rod):
-    from ncopt.sweep import sweep
+    from ncopt.studies.sweeps import sweep
 
     grid = {"theta": np.linspace(0.3, 1.4, 4), "mu": np.linspace(0.1, 2.0, 4)}
     for what in ("solve", "certify", "classify"):
@@ -600,7 +600,7 @@ def scene():
     prob = scene.problem(w=1.0)
     assert prob.sticking == (0,)
     assert prob.mechanics["Tdot_qdot"][0] != 0.0  # the centripetal term is there
-    from ncopt.sweep import sweep
+    from ncopt.studies.sweeps import sweep
 
     grid = {"w": [0.0, 1.0], "mu": [0.0, 5.0]}
     ds = sweep(scene, grid=grid, what="solve", progress=False)

@@ -15,7 +15,7 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.sweep import sweep
+from ncopt.studies.sweeps import sweep
 
 KLEIN = PROBLEMS / "painleve_klein.py"
 ROD = PROBLEMS / "painleve_rod.py"
@@ -77,7 +77,7 @@ def test_checkpoint_resume_gives_the_identical_dataset(tmp_path, monkeypatch):
     grid = {"mu1": np.linspace(0, 3, 20), "mu2": np.linspace(0, 3, 15)}
     full = sweep(scene, grid=grid, what="solve", chunk_size=40)
     ckpt = tmp_path / "ckpt"
-    sw = importlib.import_module("ncopt.sweep")  # the module (ncopt.sweep is the function)
+    sw = importlib.import_module("ncopt.studies.sweeps")  # the module (ncopt.sweep is the function)
     real = sw._run_chunk
     calls = {"n": 0}
 
@@ -120,7 +120,7 @@ def test_sweep_killed_with_sigkill_resumes_identically(tmp_path):
     ckpt = tmp_path / "ckpt"
     script = f"""
 import numpy as np, ncopt, sys
-from ncopt.sweep import sweep
+from ncopt import sweep
 ds = sweep(ncopt.load_scene({str(KLEIN)!r}, contacts=("unilateral", "unilateral")),
            grid={{"mu1": np.linspace(0, 3, 60), "mu2": np.linspace(0, 3, 50)}},
            what="solve", chunk_size=25, checkpoint={str(ckpt)!r}, progress=False)
@@ -239,7 +239,7 @@ def _ckpt_sweep(grid, ckpt, **kw):
 
 
 def _count_chunks(monkeypatch):
-    sw = importlib.import_module("ncopt.sweep")
+    sw = importlib.import_module("ncopt.studies.sweeps")
     real, calls = sw._run_chunk, {"n": 0}
 
     def counting(*args, **kwargs):
@@ -331,7 +331,7 @@ def test_deleted_manifest_then_another_sweep_does_not_reuse_chunks(tmp_path, mon
 def test_two_sweeps_racing_on_one_empty_directory_cannot_both_own_it(tmp_path):
     import threading
 
-    sw = importlib.import_module("ncopt.sweep")
+    sw = importlib.import_module("ncopt.studies.sweeps")
     scene = ncopt.load_scene(KLEIN)
     specs = [sw._resolve(scene, {"mu1": [0.1 * (j + 1)]}, None, "solve", None)[0]
              for j in range(8)]

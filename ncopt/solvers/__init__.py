@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate as iv
+from .._common import validate as iv
 from ..errors import ProblemError, SolverNotFoundError
 from ._backend import BackendResult, FoundSolution, Status
 
@@ -122,7 +122,7 @@ def solve(obj, method: str = "enumerate", **options):
     obj : LCP, DefiningMapping or ContactProblem
         An LCP ``w = M z + q``; the paper's system (2.3) ``A1 x - A2 y = B``; or a
         contact problem from a scene (``scene.problem(...)``); or a
-        :class:`~ncopt.problem.ProblemView` of one.
+        :class:`~ncopt.lcp.view.ProblemView` of one.
     method : str, optional
         A key of :data:`SOLVERS`; ``"enumerate"`` (the default) is exact and complete.
     **options
@@ -148,8 +148,8 @@ def solve(obj, method: str = "enumerate", **options):
     ----------
     Ivanov (2003), (2.3), (3.2) and Proposition 1.
     """
-    from ..problem import as_problem
-    from ..results import Solution, Solutions
+    from ..lcp.view import as_problem
+    from .results import Solution, Solutions
 
     fn = _backend(method)
     _check_options(method, fn, options)
@@ -176,7 +176,7 @@ def solve(obj, method: str = "enumerate", **options):
     status, degenerate, info, unique = raw.status, raw.degenerate, dict(raw.info), None
     if view.contact is not None and view.contact.sticking:
         # sticking contacts: solutions are identified and counted by their physics
-        from ..sticking import by_physics
+        from .physical import by_physics
 
         sols, status, degenerate, unique, info = by_physics(view, raw, sols, info)
     return Solutions(problem=view.source, lcp=lcp, method=method, status=status,
@@ -199,7 +199,7 @@ def _linear_problem(prob, method, Solution, Solutions):
 
 def _exact_w(lcp, exact_z) -> tuple:
     """The exact ``w = M z + q`` (Fractions) of an exact z."""
-    from ..exact import exact_w, to_fraction
+    from ..lcp.exact import exact_w, to_fraction
 
     em, eq = lcp.exact
     return tuple(map(to_fraction, exact_w(em, eq, exact_z)))
@@ -215,8 +215,8 @@ def _point(lcp, f: FoundSolution) -> tuple:
     pattern, where it vanishes exactly), and the exact values stay deferred; no exact
     z: floats only.
     """
-    from ..exact import fractions_to_float, out_of_float_range
-    from ..results import Deferred, LazyField
+    from ..lcp.exact import fractions_to_float, out_of_float_range
+    from .results import Deferred, LazyField
 
     pending = LazyField.pending(f, "exact_z")
     if pending is not None:
@@ -259,7 +259,7 @@ def _lcp_solution(lcp, f: FoundSolution, Solution):
 
 
 def _mapping_solution(view, Solution):
-    from ..results import Deferred
+    from .results import Deferred
 
     dm, problem, swap, lcp = view.mapping, view.contact, view.solving_basis, view.solving_lcp
     s = np.zeros(dm.k, dtype=bool)

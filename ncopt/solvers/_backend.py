@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..results import Deferred, LazyField, Status
+from .results import Deferred, LazyField, Status
 
 __all__ = ["Status", "FoundSolution", "BackendResult", "Deferred"]
 
@@ -27,7 +27,7 @@ class FoundSolution:
     ``z`` is the float solution: the correct rounding of ``exact_z`` when that is
     known (``inf``/0 where an exact entry leaves the float range).  ``exact_z`` the
     exact rational one (tuple of ``fractions.Fraction``) when the method decided it
-    exactly -- possibly a :class:`~ncopt.results.Deferred`, computed on first access,
+    exactly -- possibly a :class:`~ncopt.solvers.results.Deferred`, computed on first access,
     when the method verified the solution in floats (then ``z`` is finite, and
     ``pattern`` is strictly complementary: it determines the exact solution);
     ``exact_w`` likewise the exact ``w`` when the backend has it (else it is

@@ -22,7 +22,7 @@ Positive diagonal scaling ``M -> R M C``, ``q -> R q`` maps the solutions
 ``z -> C^-1 z``, ``w -> R w`` one to one and keeps every pattern: it changes the
 numbers a float method sees, never the answer.
 
-Every exact helper takes ``deadline`` (a :class:`ncopt._deadline.Deadline`), checked in
+Every exact helper takes ``deadline`` (a :class:`ncopt._common.deadline.Deadline`), checked in
 its loops; it raises ``TimeLimitReached`` for the method's top level to catch.
 
 References
@@ -43,8 +43,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..exact import exact_w
-from ..results import Deferred, LazyField
+from ..lcp.exact import exact_w
+from .results import Deferred, LazyField
 from ._backend import FoundSolution
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
@@ -89,7 +89,7 @@ def rounded_data(lcp) -> tuple[np.ndarray, np.ndarray, bool]:
     """
     if lcp.exact_in_floats:
         return np.asarray(lcp.M), np.asarray(lcp.q), True
-    from ..exact import fmpq_of, to_float
+    from ..lcp.exact import fmpq_of, to_float
 
     em, eq = lcp.exact
     M = np.array([[to_float(v) for v in row] for row in em.entries], dtype=float)
@@ -210,7 +210,7 @@ def exact_dot_values(E: np.ndarray, y: np.ndarray) -> np.ndarray:
     beyond 2^500 in size, or products that could underflow, fall back to rationals
     (a sum beyond the float range rounds to ``+-inf``).
     """
-    from ..exact import to_float
+    from ..lcp.exact import to_float
 
     E = np.asarray(E, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -236,7 +236,7 @@ def exact_dot_values(E: np.ndarray, y: np.ndarray) -> np.ndarray:
 # -- one pattern ------------------------------------------------------------------------------
 def _exact_point(lcp, a: list[int]):
     """Exact ``(z, w)`` of the nonsingular pattern a (fmpq tuples)."""
-    from ..exact import complementary_solution
+    from ..lcp.exact import complementary_solution
 
     em, eq = lcp.exact
     z, w = complementary_solution(em, eq, a)
@@ -249,7 +249,7 @@ def _exact_point_mapping(source, a: list[int]):
     exact ``Bs^-1 Ns`` (fmpq tuples)."""
     import flint
 
-    from ..exact import fmpq_of
+    from ..lcp.exact import fmpq_of
 
     Bs, Ns, B = source.system()
     k = B.shape[0]
@@ -323,7 +323,7 @@ def _exact_lp_point(em, eq, a: list[int], homogeneous: bool, deadline=None):
     ``sum u = 1`` added when ``homogeneous``), or None when that set is empty."""
     import flint
 
-    from ..exact_lp import minimize
+    from ..lcp.exact_lp import minimize
 
     k = len(eq)
     A, b = _pattern_system(em, eq, a)
@@ -365,13 +365,13 @@ def singular_piece(lcp, a, *, deadline=None):
     That set, ``P_a = {u >= 0 : M_aa u + q_a = 0, M_{~a,a} u + q_{~a} >= 0}``, is a
     polyhedron; for singular ``M_aa`` it may be empty, one point, or infinite.  An
     inconsistent ``M_aa u = -q_a`` (exact ranks) is empty at once; otherwise an exact
-    rational simplex (:mod:`ncopt.exact_lp`) minimises and maximises every
+    rational simplex (:mod:`ncopt.lcp.exact_lp`) minimises and maximises every
     coordinate.  Returns None (empty), ``(z, w)`` (one point, as fmpq lists) or
     ``"continuum"``.
     """
     import flint
 
-    from ..exact_lp import minimize
+    from ..lcp.exact_lp import minimize
 
     em, eq = lcp.exact
     a = [int(i) for i in a]
@@ -413,7 +413,7 @@ def analyse_pattern(lcp, support, *, deadline=None) -> Piece:
     :func:`singular_piece` tells empty, point or continuum, and an exact feasibility LP
     with ``sum d = 1`` looks for a ray.
     """
-    from ..exact import complementary_solution
+    from ..lcp.exact import complementary_solution
 
     a = sorted(int(i) for i in support)
     fast = verified_piece(lcp, a)
@@ -462,7 +462,7 @@ def is_isolated(lcp, z, w, *, deadline=None) -> bool | None:
     """
     import flint
 
-    from ..exact import ExactMatrix
+    from ..lcp.exact import ExactMatrix
 
     em, _ = lcp.exact
     P, _, D = pattern_sets(z, w)
@@ -495,7 +495,7 @@ def is_isolated(lcp, z, w, *, deadline=None) -> bool | None:
 def found_solution(piece: Piece, degenerate: bool | None = None) -> FoundSolution:
     """A :class:`FoundSolution` of a point or continuum piece (exact values deferred
     when the piece was verified in floats)."""
-    from ..exact import fractions_to_float, to_fraction
+    from ..lcp.exact import fractions_to_float, to_fraction
 
     if piece.floats is not None and LazyField.pending(piece, "z") is not None:
         zf, wf = piece.floats

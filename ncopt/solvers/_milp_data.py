@@ -148,7 +148,7 @@ def _ruiz_exponents(E: np.ndarray, nz: np.ndarray, iterations: int = 40):
 
 def prepare(lcp, equilibrate: bool = True) -> MilpData:
     """The scaled float data of ``lcp`` for the LP and MIP solvers (see the module)."""
-    from ..exact import fmpq_of
+    from ..lcp.exact import fmpq_of
 
     k = lcp.k
     if lcp.exact_in_floats:  # the floats are the exact data: no rationals needed

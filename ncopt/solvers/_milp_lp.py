@@ -54,7 +54,7 @@ import math
 
 import numpy as np
 
-from .._deadline import Deadline, TimeLimitReached
+from .._common.deadline import Deadline, TimeLimitReached
 from ._milp_data import _ETA, MilpData
 
 __all__ = ["NodeLP", "CERTIFICATES"]
@@ -77,7 +77,7 @@ class NodeLP:
     def __init__(self, data: MilpData, tol: float, deadline: Deadline | None = None):
         import highspy
 
-        from .._highs import new_highs
+        from .._common.highs import new_highs
 
         k = data.k
         self.k = k
@@ -183,7 +183,7 @@ class NodeLP:
     def solve(self, b: np.ndarray):
         """``("optimal", x)``, ``("infeasible", proof)`` with proof one of
         :data:`CERTIFICATES` or None (not proven), or ``("unknown", None)``."""
-        from .._highs import set_time_limit, status_kind
+        from .._common.highs import set_time_limit, status_kind
 
         k = self.k
         self._set_node(b)
@@ -292,8 +292,8 @@ class NodeLP:
         import flint
         import highspy
 
-        from .._highs import new_highs, set_time_limit, status_kind
-        from ..exact import fmpq_of
+        from .._common.highs import new_highs, set_time_limit, status_kind
+        from ..lcp.exact import fmpq_of
 
         k, M = self.k, self.M
         n = k + self.m  # y over the LCP rows and the cut rows
@@ -512,7 +512,7 @@ class NodeLP:
         """The exact y* of the basis (see the module, step 3), checked exactly."""
         import flint
 
-        from ..exact import fmpq_of
+        from ..lcp.exact import fmpq_of
 
         k = self.k
         tc = self._targets(y, basic)
@@ -593,7 +593,7 @@ class NodeLP:
         flint matrices (k x m and m x 1)."""
         import flint
 
-        from ..exact import fmpq_of
+        from ..lcp.exact import fmpq_of
 
         if self._exact_cuts is None or self._exact_cuts[0] != self.m:
             k, m = self.k, self.m
@@ -606,7 +606,7 @@ class NodeLP:
 
     def _exact_rows(self):
         """``(rows, rhs)``: the exact extended data ``M_ext`` (lists of fmpq), ``q_ext``."""
-        from ..exact import fmpq_of
+        from ..lcp.exact import fmpq_of
 
         Mx, qx = self.data.exact()
         if not self.m:

@@ -77,7 +77,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._deadline import Deadline
+from .._common.deadline import Deadline
 from ._milp_data import _ETA, MilpData
 
 __all__ = ["Quadratic", "find_quadratic", "verify_quadratic"]

@@ -37,18 +37,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate as iv
-from .._deadline import Deadline, TimeLimitReached
+from .._common import validate as iv
+from .._common.deadline import Deadline, TimeLimitReached
 from ..errors import ProblemError
-from ..lcp import LCP
+from ..lcp.data import LCP
 from ._backend import BackendResult, FoundSolution, Status
-from ._exactcheck import (
-    _exact_lp_point,
-    found_solution,
-    scaling,
-    singular_piece,
-    verified_piece,
-)
+from ._exactcheck import _exact_lp_point, found_solution, scaling, singular_piece, verified_piece
 
 __all__ = ["enumerate_", "brute_force_exact", "MAX_K"]
 
@@ -307,7 +301,7 @@ class _Enumerator:
         """
         import flint
 
-        from ..exact import to_float
+        from ..lcp.exact import to_float
 
         em, eq = self.lcp.exact
         Maa = em.sub(a, a)
@@ -340,7 +334,7 @@ class _Enumerator:
 
     # -- exact decisions -------------------------------------------------------------
     def _decide_exactly(self, mask: int) -> None:
-        from ..exact import complementary_solution
+        from ..lcp.exact import complementary_solution
 
         self.deadline.check()
         self.stats["exact_checks"] += 1
@@ -379,7 +373,7 @@ class _Enumerator:
 
     # -- the answer ------------------------------------------------------------------
     def result(self) -> BackendResult:
-        from ..exact import complementary_solution
+        from ..lcp.exact import complementary_solution
 
         found: list[FoundSolution] = []
         degenerate = bool(self.singular)
@@ -421,7 +415,7 @@ class _Enumerator:
 
 
 def _continuum_vertex(lcp, z: list, a: list[int]) -> FoundSolution:
-    from ..exact import exact_w
+    from ..lcp.exact import exact_w
     from ._exactcheck import Piece
 
     em, eq = lcp.exact
@@ -431,7 +425,7 @@ def _continuum_vertex(lcp, z: list, a: list[int]) -> FoundSolution:
 
 def _found(z_exact: list, w_exact: list, sign: int, degenerate: bool,
            pattern) -> FoundSolution:
-    from ..exact import fractions_to_float, to_fraction
+    from ..lcp.exact import fractions_to_float, to_fraction
 
     fz = tuple(to_fraction(v) for v in z_exact)
     return FoundSolution(z=fractions_to_float(fz), exact_z=fz, index=sign,
@@ -527,7 +521,7 @@ def brute_force_exact(lcp: LCP) -> tuple[set[tuple], bool]:
     """
     import itertools
 
-    from ..exact import complementary_solution, to_fraction
+    from ..lcp.exact import complementary_solution, to_fraction
 
     em, eq = lcp.exact
     sols: set[tuple] = set()

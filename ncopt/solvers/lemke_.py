@@ -33,9 +33,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate as iv
-from .._deadline import Deadline, TimeLimitReached
-from ..lcp import LCP
+from .._common import validate as iv
+from .._common.deadline import Deadline, TimeLimitReached
+from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
@@ -148,7 +148,7 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
 def _verified_solution(lcp, z, w, sign, pattern) -> FoundSolution:
     """A solution verified in floats: strictly complementary, so its pattern determines
     it; the exact values are computed on first access."""
-    from ..exact import complementary_solution, to_fraction
+    from ..lcp.exact import complementary_solution, to_fraction
 
     def exact():
         em, eq = lcp.exact

@@ -100,9 +100,9 @@ import math
 
 import numpy as np
 
-from .. import _validate as iv
-from .._deadline import Deadline, TimeLimitReached
-from ..lcp import LCP
+from .._common import validate as iv
+from .._common.deadline import Deadline, TimeLimitReached
+from ..lcp.data import LCP
 from ._backend import BackendResult, Status
 from ._exactcheck import analyse_pattern, found_solution, is_isolated, pattern_sets
 from ._milp_data import MilpData, prepare
@@ -555,7 +555,7 @@ class _HighsMip(_Search):
     def run(self) -> None:
         import highspy
 
-        from .._highs import new_highs, set_time_limit, status_kind
+        from .._common.highs import new_highs, set_time_limit, status_kind
 
         k = self.k
         A = np.hstack([self.data.M, self.data.q[:, None]])

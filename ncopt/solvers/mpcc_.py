@@ -32,10 +32,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate as iv
-from .._deadline import Deadline, TimeLimitReached
+from .._common import validate as iv
+from .._common.deadline import Deadline, TimeLimitReached
 from ..errors import ProblemError
-from ..lcp import LCP
+from ..lcp.data import LCP
 from ._backend import BackendResult, Status
 from ._exactcheck import found_solution, polish, scaling
 

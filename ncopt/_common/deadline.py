@@ -1,0 +1,63 @@
+"""Time limits that mean the same thing in every method.
+
+A :class:`Deadline` is made once from a validated ``time_limit`` and handed down to
+every loop, recursion and exact fallback of a method, which either polls
+:meth:`Deadline.expired` (and stops cleanly, reporting ``Status.LIMIT_REACHED``) or
+calls :meth:`Deadline.check`, which raises :class:`TimeLimitReached` for the method's
+top level to catch.  ``TimeLimitReached`` never escapes a public function.
+"""
+
+from __future__ import annotations
+
+import time
+
+__all__ = ["Deadline", "TimeLimitReached"]
+
+
+class TimeLimitReached(Exception):
+    """Internal: the deadline passed inside a deep computation (caught by the method)."""
+
+
+class Deadline:
+    """An absolute point in time (``time.perf_counter``), or none.
+
+    Parameters
+    ----------
+    time_limit : float or None
+        Seconds from now, already validated (:func:`ncopt._common.validate.time_limit`).
+    """
+
+    __slots__ = ("at", "time_limit")
+
+    def __init__(self, time_limit: float | None = None):
+        self.time_limit = time_limit
+        self.at = None if time_limit is None else time.perf_counter() + float(time_limit)
+
+    @classmethod
+    def none(cls) -> Deadline:
+        return cls(None)
+
+    def expired(self) -> bool:
+        return self.at is not None and time.perf_counter() >= self.at
+
+    def check(self) -> None:
+        """Raise :class:`TimeLimitReached` once the deadline has passed."""
+        if self.at is not None and time.perf_counter() >= self.at:
+            raise TimeLimitReached(self.time_limit)
+
+    def remaining(self) -> float | None:
+        """Seconds left (never negative), or None without a limit."""
+        return None if self.at is None else max(0.0, self.at - time.perf_counter())
+
+    def within(self, seconds: float | None) -> Deadline:
+        """The earlier of this deadline and ``seconds`` from now."""
+        d = Deadline(seconds)
+        if self.at is not None and (d.at is None or self.at < d.at):
+            d.at, d.time_limit = self.at, self.time_limit
+        return d
+
+    def __bool__(self) -> bool:  # "is there a limit?"
+        return self.at is not None
+
+    def __repr__(self) -> str:
+        return f"Deadline({self.time_limit!r})"

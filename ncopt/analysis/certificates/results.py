@@ -1,0 +1,404 @@
+"""What :func:`ncopt.certify` returns: the verdict and everything that re-checks it.
+
+Results are frozen data; :meth:`Certificate.verify` re-derives every claim from the
+stored problem (see :mod:`ncopt.analysis.certificates.verify`), and every result has ``as_dict()``
+(strict JSON, :mod:`ncopt._common.strict_json`) and a one-line ``summary()``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from fractions import Fraction
+
+import numpy as np
+
+from ..._common.strict_json import exact, exact_vector, finite_or_none, indexed, plain
+from ...errors import ProblemError
+from ...lcp.exact import fractions_to_float, rounded_or_none, rounded_vector
+
+__all__ = ["Method", "WitnessSolution", "Witness", "BlockCertificate", "Certificate"]
+
+
+class Method(Enum):
+    """How a verdict was reached (the value is what reports and JSON show)."""
+
+    EXHAUSTIVE = "exhaustive"
+    SMALL_MINORS = "small_minors"
+    SYMMETRIC_PD = "symmetric_pd"
+    H_MATRIX = "h_matrix"
+    DIAGONAL_LMI = "diagonal_lmi"
+    DECOMPOSED = "decomposed"
+    SINGULAR_A1 = "singular_a1"
+    NO_PAIRS = "no_pairs"
+    NONE = "none"
+
+
+# -- text and JSON pieces ---------------------------------------------------------------
+def number_text(v) -> str:
+    """A rational for one line of text: its float rounding (``.6g``), or beyond the
+    float range (above or below) its decimal order of magnitude."""
+    f = rounded_or_none(v)
+    if f is not None and (f != 0 or v == 0):
+        return f"{f:.6g}"
+    f = Fraction(v)
+    e = len(str(abs(f.numerator))) - len(str(f.denominator))
+    return f"{'-' if f < 0 else ''}~1e{e}"
+
+
+def where_text(index_set, contacts) -> str:
+    """A set of pairs as text: contact names when there are some, else 0-based indices."""
+    if contacts is not None:
+        return f"contacts {', '.join(contacts)}"
+    return f"pairs {list(index_set)}"
+
+
+def _indexed(index_set, contacts) -> dict:
+    names = None if contacts is None else dict(zip(index_set, contacts, strict=True))
+    return indexed(index_set, names)
+
+
+# -- witnesses ---------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class WitnessSolution:
+    """One exact solution of the witness load, in LCP form ``w = M z + q``.
+
+    For a defining mapping or a contact problem ``z = y`` and ``w = x`` of (2.3).
+    """
+
+    exact_z: tuple[Fraction, ...]
+    exact_w: tuple[Fraction, ...]
+
+    @property
+    def z(self) -> np.ndarray:
+        """Nearest floats of ``exact_z`` (+-inf beyond the float range)."""
+        return fractions_to_float(self.exact_z)
+
+    @property
+    def w(self) -> np.ndarray:
+        """Nearest floats of ``exact_w`` (+-inf beyond the float range)."""
+        return fractions_to_float(self.exact_w)
+
+    @property
+    def degenerate(self) -> bool:
+        """Some pair has ``z_i = w_i = 0`` (the load is on a cone boundary)."""
+        return any(a == 0 and b == 0 for a, b in zip(self.exact_z, self.exact_w, strict=True))
+
+    def as_dict(self) -> dict:
+        """Strict JSON (:mod:`ncopt._common.strict_json`): float roundings and exact ``"p/q"`` strings.
+
+        A value beyond the float range is ``null`` beside its exact string.
+        """
+        return {"z": rounded_vector(self.exact_z), "w": rounded_vector(self.exact_w),
+                "exact_z": exact_vector(self.exact_z), "exact_w": exact_vector(self.exact_w),
+                "degenerate": self.degenerate}
+
+    def summary(self) -> str:
+        """One line: ``z = (...); w = (...)``, flagged when degenerate."""
+        text = (f"z = ({', '.join(map(number_text, self.exact_z))}); "
+                f"w = ({', '.join(map(number_text, self.exact_w))})")
+        return text + (" (degenerate)" if self.degenerate else "")
+
+
+@dataclass(frozen=True, eq=False)
+class Witness:
+    """Evidence that the matrix is not P, checkable by anyone in exact arithmetic.
+
+    Attributes
+    ----------
+    index_set : tuple of int
+        Pairs (0-based, in pair order) whose principal minor is non-positive.  For a
+        singular A1 (``Method.SINGULAR_A1``) it is empty and ``minor`` is det A1 = 0.
+    minor : Fraction
+        The exact value of ``det M[index_set, index_set]`` (<= 0).
+    minimal : bool
+        Every proper principal submatrix of ``M[index_set, index_set]`` is P.
+    vector : tuple of Fraction
+        A sign-reversing vector x != 0, ``x_i (M x)_i <= 0`` for all i (Fiedler-Ptak):
+        the difference of the two solutions.  For a singular A1: a null vector of A1.
+    load : ndarray or None
+        The LCP load q of ``w = M z + q`` (for a mapping, ``B* = A1^-1 B`` of (3.2)),
+        scaled to unit Euclidean norm (for a mapping B has unit norm) -- or by the
+        power of two nearest to that when only then the floats stay exact; zero when a
+        zero minor leaves no other choice (M = [[0]]).  None for a singular A1.
+    exact_load : tuple of Fraction or None
+        The load the solutions solve exactly.
+    rhs, exact_rhs : ndarray / tuple of Fraction, or None
+        For a defining mapping or contact problem: the right-hand side B of (2.3),
+        ``A1 x - A2 y = B`` (the contact-space load), for which the solutions hold.
+    load_is_exact : bool
+        The float vector a user would pass back -- ``load`` for an LCP, ``rhs`` for a
+        mapping -- equals the exact one, so e.g.
+        ``ncopt.solve(ncopt.LCP(M, w.load))`` has at least two solutions.  When False
+        the nearest floats may not keep both solutions; use
+        :meth:`Certificate.witness_problem`.
+    solutions : tuple of WitnessSolution
+        At least two distinct exact solutions of that load.
+    degenerate : bool
+        Some solution has a pair with ``z_i = w_i = 0`` (forced by a zero minor).
+    contacts : tuple of str or None
+        For a ContactProblem: the names of the contacts in ``index_set``.
+    """
+
+    index_set: tuple[int, ...]
+    minor: Fraction
+    minimal: bool
+    vector: tuple[Fraction, ...]
+    load: np.ndarray | None
+    exact_load: tuple[Fraction, ...] | None
+    solutions: tuple[WitnessSolution, ...]
+    load_is_exact: bool
+    degenerate: bool
+    contacts: tuple[str, ...] | None = None
+    rhs: np.ndarray | None = None
+    exact_rhs: tuple[Fraction, ...] | None = None
+
+    def as_dict(self) -> dict:
+        """Strict JSON (:mod:`ncopt._common.strict_json`): the 0-based ``index_set`` beside its
+        ``contacts`` (null for a plain LCP or mapping), float roundings beside exact
+        ``"p/q"`` strings in the ``exact_*`` fields, ``null`` for what does not apply."""
+        return {
+            **_indexed(self.index_set, self.contacts),
+            "minor": rounded_or_none(self.minor), "exact_minor": exact(self.minor),
+            "minimal": self.minimal,
+            "vector": rounded_vector(self.vector), "exact_vector": exact_vector(self.vector),
+            "load": rounded_vector(self.load), "exact_load": exact_vector(self.exact_load),
+            "rhs": rounded_vector(self.rhs), "exact_rhs": exact_vector(self.exact_rhs),
+            "load_is_exact": self.load_is_exact, "degenerate": self.degenerate,
+            "solutions": [s.as_dict() for s in self.solutions],
+        }
+
+    def summary(self) -> str:
+        """One line: the failing minor (or the singular A1) and the witness load."""
+        n = len(self.solutions)
+        if not self.index_set:
+            head, load = "A1 is singular (det A1 = 0)", "the right-hand side B"
+        else:
+            head = (f"the principal minor on {where_text(self.index_set, self.contacts)} is "
+                    f"{number_text(self.minor)} <= 0" + (" (minimal)" if self.minimal else ""))
+            load = "a load"
+        tail = "; degenerate" if self.degenerate else ""
+        return f"{head}; {load} with {n} exact solution{'s' if n != 1 else ''}{tail}"
+
+
+# -- blocks of a decomposition -----------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class BlockCertificate:
+    """One diagonal block of the block-triangular form and how it was decided.
+
+    Attributes
+    ----------
+    index_set : tuple of int
+        The pairs of the block (0-based, ascending).  Blocks are listed in an order in
+        which the matrix is block upper triangular: ``M[b_j, b_i] = 0`` for j > i.
+    is_p : bool or None
+        The block's verdict (None: not decided, e.g. not reached before a failure).
+    method : Method
+        ``symmetric_pd``, ``h_matrix``, ``diagonal_lmi`` or ``exhaustive`` (``none``
+        when undecided).
+    diagonal : tuple of Fraction or None
+        The positive diagonal of an ``h_matrix`` or ``diagonal_lmi`` block, in the
+        order of ``index_set``.
+    contacts : tuple of str or None
+        For a ContactProblem: the block's contact names.
+    info : dict
+        The block's statistics (nodes of the exhaustive test, LMI status, ...).
+    """
+
+    index_set: tuple[int, ...]
+    is_p: bool | None
+    method: Method
+    diagonal: tuple[Fraction, ...] | None = None
+    contacts: tuple[str, ...] | None = None
+    info: dict = field(default_factory=dict, repr=False)
+
+    def as_dict(self) -> dict:
+        """Strict JSON (:mod:`ncopt._common.strict_json`), like :meth:`Certificate.as_dict`."""
+        return {**_indexed(self.index_set, self.contacts), "is_p": self.is_p,
+                "method": self.method.value, "diagonal": rounded_vector(self.diagonal),
+                "exact_diagonal": exact_vector(self.diagonal), "info": plain(self.info)}
+
+    def summary(self) -> str:
+        verdict = {True: "P", False: "NOT P", None: "undecided"}[self.is_p]
+        return (f"block {where_text(self.index_set, self.contacts)}: {verdict} "
+                f"(method {self.method.value})")
+
+
+# -- the certificate ---------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Certificate:
+    """The verdict of :func:`certify` and everything needed to re-check it.
+
+    Attributes
+    ----------
+    problem : LCP, DefiningMapping or ContactProblem
+        What was certified.
+    is_p : bool or None
+        True: every principal minor of the matrix is positive -- a unique solution
+        for every load (Proposition 1).  False: some minor is <= 0 (see ``witness``).
+        None: not decided (``reason`` says why).
+    method : Method
+    reason : str
+        One sentence saying what was shown, or why nothing was.
+    k : int
+        Number of complementary pairs.
+    matrix : tuple of tuple of Fraction, or None
+        The exact matrix decided (M, or A* = A1^-1 A2); None for a singular A1 and
+        for a problem without pairs.
+    witness : Witness or None
+        For ``is_p`` False.
+    diagonal : tuple of Fraction or None
+        The positive diagonal D of a ``diagonal_lmi`` certificate (``D M + M^T D``
+        positive definite) or of an ``h_matrix`` one (``M D`` strictly row
+        diagonally dominant).
+    pair_names : tuple of str or None
+        For a ContactProblem, the contact of each pair.
+    blocks : tuple of BlockCertificate or None
+        For ``method`` ``decomposed`` (and an undecided verdict reached through the
+        decomposition): the diagonal blocks of the block-triangular form, in order,
+        each with its own method.  None when the matrix was decided whole.
+    info : dict
+        Statistics (nodes visited, doubtful pivots decided in balls or exactly, ...).
+    time : float
+        Seconds spent by :func:`certify`.
+    """
+
+    problem: object
+    is_p: bool | None
+    method: Method
+    reason: str
+    k: int
+    matrix: tuple[tuple[Fraction, ...], ...] | None = field(default=None, repr=False)
+    witness: Witness | None = None
+    diagonal: tuple[Fraction, ...] | None = None
+    pair_names: tuple[str, ...] | None = None
+    blocks: tuple[BlockCertificate, ...] | None = field(default=None, repr=False)
+    info: dict = field(default_factory=dict, repr=False)
+    time: float = 0.0
+
+    @property
+    def M(self) -> np.ndarray | None:
+        """The certified matrix rounded to floats (None when there is none)."""
+        if self.matrix is None:
+            return None
+        return np.array([fractions_to_float(row) for row in self.matrix]).reshape(self.k, self.k)
+
+    def verify(self, *, exact_limit: int = 18) -> bool:
+        """Re-check the certificate from ``problem``, independently of how it was made.
+
+        The exact matrix is recomputed from the stored problem (A* by an exact
+        rational solve), then, by verdict:
+
+        * False: the witness minor is ``det M[a, a]`` exactly and <= 0, the vector is
+          non-zero and sign-reversing, every solution satisfies ``w = M z + q``,
+          ``z, w >= 0``, ``z . w = 0`` exactly (and ``A1 x - A2 y = B`` for a mapping),
+          there are at least two distinct ones, and the flags (``load_is_exact``,
+          ``degenerate``, contact names) are true.  For a singular A1: ``det A1 = 0``.
+        * True by ``symmetric_pd`` / ``diagonal_lmi``: the exact leading principal
+          minors of ``M + M^T`` / ``D M + M^T D`` are positive (and D > 0).
+        * True by ``h_matrix``: ``d > 0``, ``m_ii > 0`` and
+          ``m_ii d_i > sum_{j != i} |m_ij| d_j`` exactly.
+        * True by ``exhaustive``: for ``k <= exact_limit`` every principal minor is
+          re-decided in exact integer arithmetic (a fraction-free Schur-complement
+          tree, independent of the float code); above it the rigorous ball-arithmetic
+          test is re-run with the pairs in reverse order (exact where balls cannot
+          decide) -- exact arithmetic for all 2^k minors would take too long.
+        * ``decomposed`` (any verdict with ``blocks``): the blocks partition the pairs
+          and ``M[b_j, b_i] = 0`` exactly for every later block j, so every principal
+          minor is the product of the blocks' minors; then every block claimed P is
+          re-checked as above on its submatrix, and a witness lies in a block
+          claimed not P.
+        * None claims nothing beyond its blocks: True when the stored matrix is the
+          problem's.
+
+        Returns
+        -------
+        bool
+            False when anything fails to check (never raises on a tampered certificate).
+        """
+        from .verify import verify_certificate
+
+        try:
+            return verify_certificate(self, exact_limit)
+        except (ArithmeticError, ValueError, TypeError, IndexError, AttributeError,
+                KeyError, ProblemError):
+            return False
+
+    def witness_problem(self):
+        """The problem with the witness load: ``ncopt.solve`` on it finds >= 2 solutions.
+
+        An LCP with ``M`` and the load, or for a mapping ``DefiningMapping(A1, A2,
+        rhs)`` when ``load_is_exact``; otherwise the LCP form carrying the exact matrix
+        and load (so that exact decisions use them).  None when there is no witness.
+        """
+        from ...lcp.exact import ExactMatrix
+        from ...lcp.data import LCP, DefiningMapping
+        from ...lcp.view import as_problem
+
+        w = self.witness
+        if w is None:
+            return None
+        view = as_problem(self.problem)
+        if view.mapping is not None and w.load_is_exact:
+            return DefiningMapping(view.mapping.A1, view.mapping.A2, w.rhs,
+                                   pairs=view.mapping.pairs)
+        if view.a1_singular:
+            raise ProblemError("A1 is singular: the witness has no LCP form and its rhs is "
+                               "not exactly a float vector; use witness.exact_rhs")
+        if view.kind == "lcp" and w.load_is_exact:
+            return view.lcp.with_q(w.load)  # keeps the LCP's exact matrix, if any
+        scale = _power_of_two_scale(self.matrix)  # a finite float view of any exact M
+        em = ExactMatrix([[v * scale for v in row] for row in self.matrix])
+        eq = [v * scale for v in w.exact_load]
+        return LCP.exactly(np.array([fractions_to_float(r) for r in em.entries]),
+                           fractions_to_float(eq), exact_M=em, exact_q=eq)
+
+    def summary(self) -> str:
+        """One line: the verdict, in the problem's terms."""
+        from ...lcp.data import LCP
+
+        what = "M" if isinstance(self.problem, LCP) else "A*"
+        if self.is_p is True:
+            return (f"{what} is a P-matrix: a unique solution for every load "
+                    f"(method {self.method.value}, k = {self.k}, {self.time:.3g} s)")
+        if self.is_p is None:
+            return f"undecided (method {self.method.value}): {self.reason}"
+        w = self.witness
+        if self.method is Method.SINGULAR_A1:
+            return f"not uniquely solvable: {self.reason}"
+        return (f"{what} is NOT a P-matrix: the principal minor on "
+                f"{where_text(w.index_set, w.contacts)} is {number_text(w.minor)} <= 0 "
+                f"(method {self.method.value}, {self.time:.3g} s)")
+
+    def as_dict(self) -> dict:
+        """Strict JSON (:mod:`ncopt._common.strict_json`): the verdict, the method by value, the exact
+        matrix (``exact_matrix``, ``"p/q"`` strings) beside its float rounding, the
+        witness (:meth:`Witness.as_dict`), the positive diagonal (``exact_diagonal``)
+        and the blocks of a decomposition (:meth:`BlockCertificate.as_dict`), ``null``
+        for what does not apply; ``info`` made JSON-safe."""
+        return {
+            "is_p": self.is_p, "method": self.method.value, "reason": self.reason,
+            "summary": self.summary(),
+            "k": self.k, "pair_names": None if self.pair_names is None else list(
+                self.pair_names),
+            "matrix": None if self.matrix is None else [rounded_vector(r) for r in self.matrix],
+            "exact_matrix": None if self.matrix is None else [exact_vector(r)
+                                                              for r in self.matrix],
+            "witness": None if self.witness is None else self.witness.as_dict(),
+            "diagonal": rounded_vector(self.diagonal),
+            "exact_diagonal": exact_vector(self.diagonal),
+            "blocks": None if self.blocks is None else [b.as_dict() for b in self.blocks],
+            "info": plain(self.info), "time": finite_or_none(self.time),
+        }
+
+    def __repr__(self) -> str:
+        return f"<Certificate: {self.summary()}>"
+
+
+def _power_of_two_scale(rows) -> Fraction:
+    """1, or when some |entry| of rational rows is beyond the float range, the power of
+    two bringing the largest into [1, 2) (the LCP's solutions z do not change)."""
+    from ...lcp.exact import binary_exponent
+
+    top = max((binary_exponent(v) for row in rows for v in row if v != 0), default=0)
+    return Fraction(1) if top < 1000 else Fraction(2) ** -top

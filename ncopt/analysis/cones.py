@@ -1,0 +1,750 @@
+"""The complementary cones of (3.2) and the arrangement of their facets, exactly.
+
+The solutions of ``w = M z + q`` are the complementary cones that contain the load q
+(the paper's (3.2), Murty ch. 3): for a support set a,
+
+    cone(a) = { B_a lam : lam >= 0 },   column i of B_a = e_i (i not in a), -M e_i (i in a),
+
+``det B_a = (-1)^|a| det M_aa``, and a solution's index is ``sign det M_aa``.  The
+number of solutions is constant on the open cells of the central hyperplane
+arrangement formed by the facet hyperplanes of the nonsingular cones (spans of k - 1
+generators of one cone), so the *count spectrum* -- the set of counts that generic
+loads produce -- is the set of counts in those cells.
+
+* :class:`ConeSystem`: the 2^k cones with exact, integer-scaled generators; bases,
+  facet rows and indices computed on demand (a large k is fine as long as only a few
+  cones are asked for).
+* :func:`arrangement`: every open cell of the facet arrangement on a load family, with
+  an exact interior point and its count, by a recursion over the lines of the
+  arrangement (every cell of a pointed central arrangement has an extreme ray on such
+  a line, and the cells around a ray are the cells of a (p-1)-dimensional
+  arrangement).  Its cost grows like the number of cells, at most
+  ``2 sum_{i<p} C(n-1, i)`` for n hyperplanes in dimension p: :func:`cell_bound`
+  estimates it before anything is allocated, and a :class:`~ncopt._common.deadline.Deadline`
+  stops it cleanly.
+
+Used by :mod:`ncopt.analysis.singularities` (classify), :mod:`ncopt.analysis.adversary` and
+:mod:`ncopt.studies.plot`.
+
+References
+----------
+A. P. Ivanov, PMM 67 (2003), (2.3), (3.2).
+K. G. Murty, *Linear Complementarity, Linear and Nonlinear Programming* (1988), ch. 3.
+R. Stanley, "An introduction to hyperplane arrangements" (2007), Prop. 2.4 (the number
+of regions of n hyperplanes in general position bounds that of any arrangement).
+"""
+
+from __future__ import annotations
+
+import contextvars
+import functools
+import itertools
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from ..errors import ProblemError
+
+__all__ = ["CountBounds", "ConeSystem", "Arrangement", "Cell", "ArrangementUnsupported",
+           "ArrangementTooLarge",
+           "arrangement", "cell_bound", "integer_direction", "canonical", "primitive",
+           "dot", "sign", "angle_order", "sector_point"]
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class CountBounds:
+    """What is known about a count spectrum: exact, or bounded (results inherit this).
+
+    ``counts_exact`` defaults to "``counts`` is known", ``counts_lower`` to ``counts``
+    (or nothing) and ``count_upper`` to the largest count.
+    """
+
+    counts_exact: bool | None = field(default=None, repr=False)
+    counts_lower: tuple | None = field(default=None, repr=False)
+    count_upper: int | None = field(default=None, repr=False)
+    pair_names: tuple | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        counts = self.counts
+        if self.counts_exact is None:
+            object.__setattr__(self, "counts_exact", counts is not None)
+        if self.counts_lower is None:
+            object.__setattr__(self, "counts_lower",
+                               tuple(counts) if counts is not None else ())
+        if self.count_upper is None and counts:
+            object.__setattr__(self, "count_upper", max(counts))
+
+
+# -- exact integer vectors -----------------------------------------------------------------
+def integer_direction(values) -> tuple[int, ...]:
+    """A rational vector as the primitive integer vector with the same direction."""
+    fr = [v if isinstance(v, Fraction) else _fraction(v) for v in values]
+    den = math.lcm(*(f.denominator for f in fr)) if fr else 1
+    num = [int(f * den) for f in fr]
+    g = math.gcd(*num)
+    return tuple(n // g for n in num) if g > 1 else tuple(num)
+
+
+def _fraction(v) -> Fraction:
+    if isinstance(v, Fraction):
+        return v
+    if isinstance(v, int):
+        return Fraction(v)
+    if hasattr(v, "p") and hasattr(v, "q"):  # flint fmpq
+        return Fraction(int(v.p), int(v.q))
+    if type(v).__name__ == "fmpz":
+        return Fraction(int(v))
+    if hasattr(v, "numerator"):
+        return Fraction(v)
+    return Fraction(float(v))
+
+
+def canonical(v: tuple[int, ...]) -> tuple[tuple[int, ...], int]:
+    """(primitive vector with first non-zero entry positive, the sign that was removed)."""
+    g = math.gcd(*v)
+    if g > 1:
+        v = tuple(x // g for x in v)
+    first = next(x for x in v if x)
+    return (v, 1) if first > 0 else (tuple(-x for x in v), -1)
+
+
+def dot(a, b) -> int:
+    return sum(x * y for x, y in zip(a, b, strict=True))
+
+
+def sign(x) -> int:
+    return (x > 0) - (x < 0)
+
+
+# -- the complementary cones, exactly ------------------------------------------------------
+class ConeSystem:
+    """The 2^k complementary cones of (3.2) with exact (integer-scaled) generators.
+
+    ``space == "q"``: loads are the LCP's q (for a mapping, ``B* = A1^-1 B``) and the
+    generators are ``e_i`` and ``-M e_i``.  ``space == "B"``: A1 is singular, so (3.2)
+    does not exist; the cones are taken in the B-plane of (2.3) with generators
+    ``A1 e_i`` and ``-A2 e_i`` (the same counts, a linear image when A1 is invertible).
+    Generators are scaled by positive integers, which changes neither cones nor signs.
+    """
+
+    def __init__(self, problem):
+        from ..lcp.view import as_problem
+
+        view = as_problem(problem)
+        if view.no_pairs:
+            raise ProblemError("obj has no complementary pair (every contact is frictionless "
+                               "and bilateral): there are no complementary cones")
+        self.view = view
+        self.obj = view.source
+        self.dm = view.mapping
+        self.a1_singular = view.a1_singular
+        self.lcp = view.lcp  # None when A1 is singular: no (3.2) form
+        import flint
+
+        from ..lcp.exact import ExactMatrix
+
+        # exact entries are flint fmpq throughout
+        if self.lcp is not None:
+            self.space = "q"
+            em = self.lcp.exact[0]
+            k = em.shape[0]
+            self.M = [list(row) for row in em.entries]
+            P = [[flint.fmpq(int(i == j)) for j in range(k)] for i in range(k)]
+            N = self.M
+        else:
+            self.space = "B"
+            P = ExactMatrix(self.dm.A1).entries
+            N = ExactMatrix(self.dm.A2).entries
+            self.M = None
+            k = len(P)
+        self.k = k
+        # x-generators (i not in a) and y-generators (i in a), exact and integer-scaled
+        self.ox = [[P[i][j] for i in range(k)] for j in range(k)]
+        self.oy = [[-N[i][j] for i in range(k)] for j in range(k)]
+        self.gx = [integer_direction(c) if any(c) else (0,) * k for c in self.ox]
+        self.gy = [integer_direction(c) if any(c) else (0,) * k for c in self.oy]
+        self._cache: dict[int, tuple] = {}
+        self._minors: dict | None = None
+
+    def members(self, mask: int) -> tuple[int, ...]:
+        return tuple(i for i in range(self.k) if (mask >> i) & 1)
+
+    def columns(self, mask: int) -> list[tuple[int, ...]]:
+        """Integer-scaled generators of cone(mask) (positive multiples of B_a's columns)."""
+        return [self.gy[i] if (mask >> i) & 1 else self.gx[i] for i in range(self.k)]
+
+    def basis(self, mask: int):
+        """``(sign det B_a, oriented facet rows or None, left-kernel basis or None, B_a^-1)``.
+
+        Facet row i is the direction of row i of ``B_a^-1`` as a primitive integer vector:
+        ``row_i . q`` is positive on the side of the facet where cone(a) lies.
+        """
+        hit = self._cache.get(mask)
+        if hit is not None:
+            return hit
+        import flint
+
+        k = self.k
+        cols = [self.oy[i] if (mask >> i) & 1 else self.ox[i] for i in range(k)]
+        B = flint.fmpq_mat(k, k, [cols[j][i] for i in range(k) for j in range(k)])
+        det = B.det()
+        if det != 0:
+            inv = B.inv()
+            rows = tuple(integer_direction([inv[i, j] for j in range(k)]) for i in range(k))
+            out = (sign(det), rows, None, inv)
+        else:
+            icols = self.columns(mask)
+            Bi = flint.fmpz_mat(k, k, [icols[j][i] for i in range(k) for j in range(k)])
+            ker, nullity = Bi.transpose().nullspace()
+            kernel = tuple(integer_direction([ker[i, j] for i in range(k)])
+                           for j in range(int(nullity)))
+            out = (0, None, kernel, None)
+        self._cache[mask] = out
+        return out
+
+    def index(self, mask: int) -> int | None:
+        """``sign det M_aa = (-1)^|a| sign det B_a`` (space q); None in the B-plane."""
+        if self.space != "q":
+            return None
+        return (-1) ** bin(mask).count("1") * self.basis(mask)[0]
+
+    def generic_masks(self, sols) -> list[int] | None:
+        """The cones (masks: supports of z) of a complete, finite solution list when the
+        load is generic, else None.
+
+        Generic, decided exactly: every solution is nondegenerate (no pair with
+        ``z_i = w_i = 0``) and its basis is nonsingular.  Then the load lies in the
+        interior of exactly those cones and in no other closed cone (another one would
+        carry another, boundary or singular, solution), so nearby loads have the same
+        count.  The signs come from this system's exact bases, not from the method.
+        """
+        if not sols.complete or sols.count == math.inf:
+            return None
+        masks = []
+        for s in sols.solutions:
+            if s.degenerate:
+                return None
+            z = s.exact if s.exact is not None else s.z
+            mask = sum(1 << i for i, v in enumerate(z) if v > 0)
+            if self.basis(mask)[0] == 0:
+                return None
+            masks.append(mask)
+        return masks
+
+    def solve_generic(self, q, exact, *, time_limit=None, check_k: int = 10):
+        """``(solutions, masks)`` of an exact load by a complete method, with the masks of
+        :meth:`generic_masks` (None when the load is not generic or the method stopped).
+
+        For k <= ``check_k`` the count of a generic load is also counted directly -- the
+        cones whose interior holds it, from their exact bases -- and a method whose list
+        disagrees is replaced by the other complete method, or refused (SolverError):
+        no count rests on one backend alone.
+        """
+        from ..errors import SolverError
+
+        methods = ["enumerate", "milp"] if self.k <= 12 else ["milp", "enumerate"]
+        sols = self.solve_at(q, exact, method=methods[0], time_limit=time_limit)
+        masks = self.generic_masks(sols)
+        if masks is None or self.k > check_k:
+            return sols, masks
+        direct = self.generic_count(integer_direction(exact))[0]
+        if direct == len(masks):
+            return sols, masks
+        other = self.solve_at(q, exact, method=methods[1], time_limit=time_limit)
+        masks2 = self.generic_masks(other)
+        if masks2 is not None and len(masks2) == direct:
+            return other, masks2
+        raise SolverError(f"method {methods[0]!r} found {len(masks)} solutions at a generic "
+                          f"load that lies in {direct} complementary cones (exact count)")
+
+    def singular_masks(self) -> list[int]:
+        return [m for m in range(1 << self.k) if self.basis(m)[0] == 0]
+
+    def generic_count(self, q) -> tuple[int, int | None, tuple[int, ...]]:
+        """(count, index sum, masks) of the nonsingular cones whose interior holds q.
+
+        Exact for a q on no facet hyperplane and outside the spans of singular cones.
+        """
+        masks = []
+        for mask in range(1 << self.k):
+            det, rows, _, _ = self.basis(mask)
+            if det and all(dot(r, q) > 0 for r in rows):
+                masks.append(mask)
+        isum = None if self.space != "q" else sum(self.index(m) for m in masks)
+        return len(masks), isum, tuple(masks)
+
+    def distinct_solutions(self, q, masks) -> int:
+        """Number of distinct solutions ``(x, y)`` carried by the closed cones ``masks``
+        at load q, exactly (cones sharing a face where q lies give the same solution)."""
+        import flint
+
+        k = self.k
+        qv = flint.fmpq_mat(k, 1, [flint.fmpq(int(v)) for v in q])
+        seen = set()
+        for mask in masks:
+            lam = self.basis(mask)[3] * qv
+            seen.add(tuple((lam[i, 0], (mask >> i) & 1) if lam[i, 0] != 0 else (0, 0)
+                           for i in range(k)))
+        return len(seen)
+
+    def problem_at(self, q, exact=None):
+        """The object to hand to :func:`ncopt.solve` for load q (a float vector).
+
+        In space q the LCP keeps the exact matrix of the problem (``A1^-1 A2`` exactly
+        for a mapping) and, when given, the exact load ``exact`` (rationals) of which q
+        is the rounding, so the enumeration decides the same problem this module does.
+        """
+        from ..lcp.exact import exact_vector
+        from ..lcp.data import LCP, DefiningMapping
+
+        q = np.asarray(q, dtype=float)
+        if self.space == "q":
+            return LCP.exactly(self.lcp.M, q, exact_M=self.lcp.exact[0],
+                               exact_q=exact_vector(q) if exact is None else exact,
+                               name=self.lcp.name)
+        return DefiningMapping(self.dm.A1, self.dm.A2, q, pairs=self.dm.pairs)
+
+    def solve_at(self, q, exact=None, *, method: str = "enumerate", time_limit=None):
+        """:func:`ncopt.solve` of :meth:`problem_at` by a complete method."""
+        from ..solvers import solve
+
+        options = {} if time_limit is None else {"time_limit": time_limit}
+        return solve(self.problem_at(q, exact), method=method, **options)
+
+    def is_p(self) -> bool:
+        """Every principal minor of M is positive (space q; stops at the first that is not)."""
+        import flint
+
+        k = self.k
+        if self.space != "q":
+            return False
+        for size in range(1, k + 1):
+            for a in itertools.combinations(range(k), size):
+                if flint.fmpq_mat(size, size, [self.M[i][j] for i in a for j in a]).det() <= 0:
+                    return False
+        return True
+
+    def count_upper(self, degree: int | None = None) -> int:
+        """No generic load has more solutions than this (proven).
+
+        A generic load lies in the interior of ``n+`` cones of index +1 and ``n-`` of
+        index -1, at most ``N+`` and ``N-`` of them (the numbers of such cones); with
+        the degree d (nondegenerate problems) ``n+ - n- = d``, so the count
+        ``n+ + n-`` is at most ``min(2 N- + d, 2 N+ - d)``.
+        """
+        minors = self.minors()
+        if self.space == "q":  # index of cone(a) = sign det M_aa (the empty minor is 1)
+            n_plus = 1 + sum(1 for a, v in minors.items() if a and v > 0)
+            n_minus = sum(1 for a, v in minors.items() if a and v < 0)
+        else:
+            n_plus, n_minus = sum(1 for v in minors.values() if v != 0), 0
+        upper = n_plus + n_minus
+        if degree is not None:
+            upper = min(upper, 2 * n_minus + degree, 2 * n_plus - degree)
+        return upper
+
+    def minors(self) -> dict[tuple[int, ...], Fraction]:
+        """Principal minors ``det M_aa`` (space q), or ``det B_a`` by support (space B);
+        computed once."""
+        if self._minors is None:
+            self._minors = self._all_minors()
+        return self._minors
+
+    def _all_minors(self) -> dict[tuple[int, ...], Fraction]:
+        import flint
+
+        out = {}
+        k = self.k
+        for size in range(0 if self.space == "B" else 1, k + 1):
+            for a in itertools.combinations(range(k), size):
+                if self.space == "q":
+                    sub = flint.fmpq_mat(size, size, [self.M[i][j] for i in a for j in a])
+                else:
+                    cols = [self.oy[i] if i in a else self.ox[i] for i in range(k)]
+                    sub = flint.fmpq_mat(k, k, [cols[j][i] for i in range(k) for j in range(k)])
+                out[a] = _fraction(sub.det())
+        return out
+
+
+# -- open cells of a central arrangement ---------------------------------------------------
+def _kernel_vector(rows: tuple[tuple[int, ...], ...], m: int) -> tuple[int, ...]:
+    """The generalised cross product of m - 1 integer vectors in Z^m (0 if dependent)."""
+    import flint
+
+    if m == 2:
+        (a,) = rows
+        return (a[1], -a[0])
+    out = []
+    for j in range(m):
+        sub = flint.fmpz_mat(m - 1, m - 1, [r[c] for r in rows for c in range(m) if c != j])
+        out.append((-1) ** j * int(sub.det()))
+    return tuple(out)
+
+
+#: The deadline of the enumeration running in this context (the recursion below is
+#: cached on its arguments, so the deadline cannot be one of them).
+_DEADLINE: contextvars.ContextVar = contextvars.ContextVar("ncopt_cells_deadline",
+                                                           default=None)
+
+
+def _check_deadline() -> None:
+    d = _DEADLINE.get()
+    if d is not None:
+        d.check()
+
+
+def _cells(normals: list[tuple[int, ...]], m: int, bar=None) -> dict:
+    """Every open cell of the arrangement ``{x in R^m : n . x = 0}``, n in ``normals``.
+
+    The normals are non-zero integer vectors that span R^m.  Returns the sign vector of
+    each cell (one entry per normal, +-1) and an integer point inside it.  ``bar``
+    (a tqdm bar; top level only) advances once per line of the arrangement.
+    """
+    reps: dict[tuple[int, ...], int] = {}
+    which = []
+    for n in normals:
+        c, s = canonical(n)
+        which.append((reps.setdefault(c, len(reps)), s))
+    R = tuple(reps)
+    cells = _cells_of(R, m) if bar is None else _cells_uncached(R, m, bar)
+    return {tuple(s * sig[i] for i, s in which): pt for sig, pt in cells.items()}
+
+
+def _lines(R: tuple[tuple[int, ...], ...], m: int) -> set:
+    """The lines where m - 1 independent hyperplanes of R meet (canonical directions)."""
+    lines = set()
+    for t, combo in enumerate(itertools.combinations(R, m - 1)):
+        if t % 512 == 0:
+            _check_deadline()
+        r = _kernel_vector(combo, m)
+        if any(r):
+            lines.add(canonical(r)[0])
+    return lines
+
+
+def half_plane(v) -> int:
+    """0 for polar angles in [0, pi), 1 for [pi, 2 pi) (v a non-zero integer 2-vector)."""
+    return 0 if v[1] > 0 or (v[1] == 0 and v[0] > 0) else 1
+
+
+def angle_order(a, b) -> int:
+    """Exact comparison of polar angles in [0, 2 pi): half plane, then cross product."""
+    return (half_plane(a) - half_plane(b)) or -sign(a[0] * b[1] - a[1] * b[0])
+
+
+def sector_point(u, v, n: int) -> tuple[int, int]:
+    """An integer point strictly inside the open sector from ray u to ray v
+    (counter-clockwise), n being the number of rays around the origin."""
+    if n == 0:
+        return (1, 0)
+    if n == 1:  # the plane minus one ray
+        return (-u[0], -u[1])
+    cross = u[0] * v[1] - u[1] * v[0]
+    # balance the two directions (max-norm 1) so the point sits mid-sector
+    mu, mv = max(map(abs, u)), max(map(abs, v))
+    u, v = tuple(x * mv for x in u), tuple(x * mu for x in v)
+    if cross > 0:  # angle < pi
+        return (u[0] + v[0], u[1] + v[1])
+    if cross < 0:  # angle > pi
+        return (-(u[0] + v[0]), -(u[1] + v[1]))
+    return (-u[1], u[0])  # opposite rays: a half-plane
+
+
+def _cells_2d(R: tuple[tuple[int, int], ...]) -> dict:
+    """The sectors of distinct lines through 0 in the plane, by one exact angular sort.
+
+    Going round, each ray crossed flips the sign of exactly its own line, so the sign
+    vectors cost O(n) after the first (the general recursion would cost O(n^2)).
+    """
+    rays = {}
+    for t, (a, b) in enumerate(R):
+        d = primitive((b, -a))
+        rays[d] = t
+        rays[(-d[0], -d[1])] = t
+    order = sorted(rays, key=functools.cmp_to_key(angle_order))
+    n = len(order)
+    first = primitive(sector_point(order[0], order[1 % n], n))
+    sig = [sign(dot(r, first)) for r in R]
+    out = {tuple(sig): first}
+    for t in range(1, n):
+        sig[rays[order[t]]] *= -1
+        out[tuple(sig)] = primitive(sector_point(order[t], order[(t + 1) % n], n))
+    return out
+
+
+def _cells_uncached(R: tuple[tuple[int, ...], ...], m: int, bar=None) -> dict:
+    """:func:`_cells` for distinct canonical normals R.
+
+    Every cell C is a pointed cone, so it has an extreme ray r on a line where m - 1
+    independent hyperplanes meet.  Near r, the hyperplanes Z through r cut space like
+    an arrangement in the complement ``U = {x_j = 0}`` of the line (r_j != 0); a point
+    ``r + eps d`` with d in a cell of that arrangement and eps small enough that no
+    other hyperplane changes sign lies in C.  So the cells are found ray by ray.
+    """
+    import flint
+
+    if m == 1:
+        return {(1,): (1,), (-1,): (-1,)}
+    if len(R) == m:  # independent: the cells are the orthants of the dual basis
+        inv = flint.fmpq_mat(m, m, [v for r in R for v in r]).inv()
+        out = {}
+        for s in itertools.product((1, -1), repeat=m):
+            x = [sum((inv[i, j] * s[j] for j in range(m)), flint.fmpq(0)) for i in range(m)]
+            out[s] = integer_direction(x)
+        return out
+    if m == 2:
+        return _cells_2d(R)
+    lines = _lines(R, m)
+    if bar is not None:
+        bar.reset(total=len(lines))
+    out: dict = {}
+    for r in lines:
+        _check_deadline()
+        dots = [dot(n, r) for n in R]
+        Z = [i for i, d in enumerate(dots) if d == 0]
+        j = next(i for i, v in enumerate(r) if v)
+        local = _cells([R[i][:j] + R[i][j + 1:] for i in Z], m - 1)
+        for sigma in (1, -1):
+            base = [sigma * sign(d) for d in dots]
+            for lsig, d in local.items():
+                sig = list(base)
+                for t, i in enumerate(Z):
+                    sig[i] = lsig[t]
+                key = tuple(sig)
+                if key in out:
+                    continue
+                de = d[:j] + (0,) + d[j:]
+                # eps = en / ed: half the smallest |n.r| / |n.d| over the hyperplanes that
+                # d would push across (integers only: this loop is the hot spot)
+                en, ed = 1, 1
+                found = False
+                for i, dd in enumerate(dots):
+                    if dd:
+                        a, b = sigma * dd, dot(R[i], de)
+                        if a * b < 0:
+                            a, b = abs(a), abs(b)
+                            if not found or a * ed < en * b:
+                                en, ed, found = a, b, True
+                if found:
+                    ed *= 2
+                out[key] = primitive(tuple(ed * sigma * x + en * y
+                                           for x, y in zip(r, de, strict=True)))
+        if bar is not None:
+            bar.update()
+    return out
+
+
+#: local arrangements around lines repeat: cache them (an exception caches nothing)
+_cells_of = functools.lru_cache(maxsize=2048)(_cells_uncached)
+
+
+def cell_bound(n: int, p: int) -> int:
+    """At most this many open cells has a central arrangement of n hyperplanes in R^p.
+
+    ``2 sum_{i<p} C(n-1, i)``, attained in general position (Stanley, Prop. 2.4, for
+    the central arrangement: its cells are twice the regions of the affine one cut by
+    a generic hyperplane).
+    """
+    if n == 0:
+        return 1
+    return 2 * sum(math.comb(n - 1, i) for i in range(p))
+
+
+def primitive(v: tuple[int, ...]) -> tuple[int, ...]:
+    g = math.gcd(*v)
+    return tuple(x // g for x in v) if g > 1 else v
+
+
+def _rank(rows: list[tuple[int, ...]], m: int) -> int:
+    import flint
+
+    if not rows:
+        return 0
+    return int(flint.fmpz_mat(len(rows), m, [v for r in rows for v in r]).rank())
+
+
+def _independent_columns(rows: list[tuple[int, ...]], m: int) -> list[int]:
+    """Columns J of the normal matrix with rank(rows[:, J]) = rank(rows) (greedy)."""
+    J: list[int] = []
+    rank = 0
+    for c in range(m):
+        trial = J + [c]
+        r = _rank([tuple(row[t] for t in trial) for row in rows], len(trial))
+        if r > rank:
+            J, rank = trial, r
+    return J
+
+
+@dataclass(frozen=True)
+class Cell:
+    point: tuple[int, ...]  # an exact load inside the cell (positive multiples are too)
+    cones: tuple[int, ...]  # masks of the nonsingular (closed) cones that contain it
+    count: int
+    index_sum: int | None
+
+
+class ArrangementUnsupported(Exception):
+    """The count spectrum cannot be decided by this method (the reason is the message)."""
+
+
+@dataclass
+class Arrangement:
+    """Facet hyperplanes of the nonsingular cones, restricted to a load family."""
+
+    normals: list  # hyperplane normals in load space (primitive integer vectors)
+    facets: dict  # mask -> [(hyperplane id, orientation)] for nonsingular cones
+    zero: set  # hyperplanes that contain the whole family
+    cells: list  # of Cell
+
+
+class ArrangementTooLarge(ProblemError):
+    """The cell enumeration would exceed its cell budget or the machine's memory."""
+
+
+#: Bytes a cell costs while it is enumerated (sign tuple, point, dict slots, Cell), per
+#: hyperplane and per coordinate, plus a constant (measured with tracemalloc, rounded up).
+_CELL_BYTES = (16, 48, 400)
+
+
+def arrangement(cs: ConeSystem, W=None, affine: bool = False, *, deadline=None,
+                max_cells: int | None = None, progress: bool = False) -> Arrangement:
+    """Every open cell of the arrangement on the load family ``{W u}`` and its count.
+
+    ``W`` (k x p integer columns, None for all of R^k) spans the family; ``affine``:
+    its first column is the fixed load q0 and only cells with a positive q0-coefficient
+    (``u_0 > 0``) belong to the family ``q0 + D t`` (counts are invariant under q -> s q,
+    s > 0).  Counts are the numbers of nonsingular closed cones containing the cell's
+    point; when some facet contains the whole family (points of the family lie on cone
+    boundaries) they are the numbers of distinct solutions those cones carry (cones
+    sharing the face that holds the family give equal solutions), exactly.  Singular
+    cones are kept away from cell points by one extra hyperplane containing their span;
+    a family inside such a span raises :class:`ArrangementUnsupported`.
+
+    Before any cell is made, the number of cells is bounded by :func:`cell_bound`; more
+    than ``max_cells`` (None: no limit), or more memory than half of the machine's,
+    raises :class:`ArrangementTooLarge` with the estimate.  ``deadline`` (a
+    :class:`~ncopt._common.deadline.Deadline`) is polled throughout and raises
+    ``TimeLimitReached``; ``progress`` shows a tqdm bar over the lines of the
+    arrangement.
+    """
+    from .._common import validate as iv
+
+    k = cs.k
+    iv.affordable(f"the facets of the 2^{k} complementary cones",
+                  float(1 << k) * k * (k * 40 + 120), error=ArrangementTooLarge,
+                  hint="give a smaller load family or use the bounds of the sampling search")
+    hyper: dict[tuple[int, ...], int] = {}
+    facets: dict[int, list] = {}
+    guards: list[tuple[int, ...]] = []
+
+    def restrict(n):
+        if W is None:
+            return n
+        return tuple(dot(n, [W[i][c] for i in range(k)]) for c in range(len(W[0])))
+
+    for mask in range(1 << k):
+        if deadline is not None and mask % 64 == 0:
+            deadline.check()
+        det, rows, kernel, _ = cs.basis(mask)
+        if det:
+            lst = []
+            for row in rows:
+                c, s = canonical(row)
+                lst.append((hyper.setdefault(c, len(hyper)), s))
+            facets[mask] = lst
+        else:
+            y = next((v for v in kernel if any(restrict(v))), None)
+            if y is None:
+                raise ArrangementUnsupported(
+                    f"the load family lies in the span of the singular complementary cone "
+                    f"with support {list(cs.members(mask))}; its solution counts are not "
+                    "constant on cells of the facet arrangement")
+            guards.append(canonical(y)[0])
+    normals = list(hyper)
+    for g in guards:
+        if g not in hyper:
+            hyper[g] = len(hyper)
+            normals.append(g)
+    p = k if W is None else len(W[0])
+    restricted = [restrict(n) for n in normals]
+    zero = {h for h, v in enumerate(restricted) if not any(v)}
+    live = [h for h in range(len(normals)) if h not in zero]
+    rows = [restricted[h] for h in live]
+    if affine:
+        rows.append(tuple(int(c == 0) for c in range(p)))
+    J = _independent_columns(rows, p)
+    n_distinct = len({canonical(r)[0] for r in rows if any(r)})
+    bound = cell_bound(n_distinct, len(J))
+    what = (f"the cell enumeration ({n_distinct} distinct facet hyperplanes in dimension "
+            f"{len(J)}: up to {bound:,} cells)")
+    if max_cells is not None and bound > max_cells:
+        raise ArrangementTooLarge(f"{what} exceeds max_cells = {max_cells:,}")
+    a, b, c = _CELL_BYTES
+    iv.affordable(what, float(bound) * (a * len(rows) + b * p + c), error=ArrangementTooLarge)
+    if J:
+        sub = [tuple(r[c] for c in J) for r in rows]
+        keep = [t for t, r in enumerate(sub) if any(r)]
+        raw = _enumerate_cells([sub[t] for t in keep], len(J), deadline, progress)
+        cells_u = []
+        for sig, pt in raw.items():
+            full = [0] * len(rows)
+            for t, s in zip(keep, sig, strict=True):
+                full[t] = s
+            u = [0] * p
+            for c, v in zip(J, pt, strict=True):
+                u[c] = v
+            cells_u.append((tuple(full), tuple(u)))
+    else:  # nothing cuts the family: one cell
+        cells_u = [(tuple(1 for _ in rows), tuple(int(c == 0) for c in range(p)))]
+    boundary = any(h in zero for lst in facets.values() for h, _ in lst)
+    keep_u = [(sig, u) for sig, u in cells_u if not (affine and sig[-1] < 0)]
+    # which closed cones hold each cell: every facet sign agrees (vectorised over cells;
+    # hyperplanes containing the family have sign 0 and agree with every cone)
+    S = np.zeros((len(keep_u), len(normals)), dtype=np.int8)
+    if live and keep_u:
+        S[:, live] = np.array([sig[:len(live)] for sig, _ in keep_u], dtype=np.int8)
+    masks_of = list(facets)
+    member = np.ones((len(keep_u), len(masks_of)), dtype=bool)
+    for t, mask in enumerate(masks_of):
+        if deadline is not None and t % 64 == 0:
+            deadline.check()
+        lst = facets[mask]
+        if lst:
+            H = np.array([h for h, _ in lst])
+            O = np.array([o for _, o in lst], dtype=np.int8)
+            member[:, t] = np.all(S[:, H] * O >= 0, axis=1)
+    cells = []
+    for t, (_sig, u) in enumerate(keep_u):
+        if deadline is not None and t % 256 == 0:
+            deadline.check()
+        q = u if W is None else tuple(sum(W[i][c] * u[c] for c in range(p)) for i in range(k))
+        if not any(q):
+            continue
+        masks = tuple(masks_of[j] for j in np.flatnonzero(member[t]))
+        if boundary:  # the family lies on cone boundaries: merge equal solutions
+            count = cs.distinct_solutions(q, masks)
+            isum = None
+        else:
+            count = len(masks)
+            isum = None if cs.space != "q" else sum(cs.index(m) for m in masks)
+        cells.append(Cell(primitive(q), masks, count, isum))
+    return Arrangement(normals, facets, zero, cells)
+
+
+def _enumerate_cells(normals, m: int, deadline, progress: bool) -> dict:
+    """:func:`_cells` under ``deadline`` (for the cached recursion too), with a bar."""
+    token = _DEADLINE.set(deadline)
+    bar = None
+    try:
+        if progress:
+            from tqdm.auto import tqdm
+
+            bar = tqdm(total=0, desc="cells: lines of the arrangement", unit="line",
+                       leave=False)
+        return _cells(normals, m, bar)
+    finally:
+        _DEADLINE.reset(token)
+        if bar is not None:
+            bar.close()

@@ -1,0 +1,12 @@
+"""The linear complementarity layer: what every solver works on.
+
+* :mod:`~ncopt.lcp.data` -- :class:`LCP` (``w = M z + q``) and :class:`DefiningMapping` (the
+  paper's (2.3), ``A1 x - A2 y = B``), frozen and validated;
+* :mod:`~ncopt.lcp.exact`, :mod:`~ncopt.lcp.exact_lp` -- exact rational arithmetic and an exact
+  simplex method;
+* :mod:`~ncopt.lcp.siconos` -- strict readers of the Siconos test files;
+* :mod:`~ncopt.lcp.view` -- :func:`as_problem`, the one view every algorithm asks what it is
+  dealing with.
+
+This layer knows nothing of scenes or mechanics (:mod:`ncopt.mechanics` builds on it).
+"""

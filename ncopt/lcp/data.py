@@ -1,0 +1,456 @@
+"""The linear complementarity problem and the paper's defining mapping.
+
+``LCP(M, q)`` is the standard problem
+
+    find z, w in R^k with  w = M z + q,  z >= 0,  w >= 0,  z . w = 0,
+
+and ``DefiningMapping(A1, A2, B)`` is the paper's system (2.3)
+
+    A1 x - A2 y = B,  x >= 0,  y >= 0,  x . y = 0,
+
+which becomes an LCP with ``w = x``, ``z = y``, ``M = A* = A1^-1 A2`` and
+``q = B* = A1^-1 B`` (the paper's (3.2)).  Both are frozen, validated data: the
+arrays are read-only copies, checked once, here.
+
+References
+----------
+A. P. Ivanov, "Singularities in the dynamics of systems with non-ideal constraints",
+J. Appl. Math. Mech. (PMM) 67 (2003): equations (2.3), (3.2), Proposition 1.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._common import validate as iv
+from ..errors import ProblemError
+
+__all__ = ["LCP", "DefiningMapping", "complementarity_residual"]
+
+
+def complementarity_residual(z: np.ndarray, w: np.ndarray, equation_error: float,
+                             scale: float, floor: float = 1.0) -> float:
+    """The worst violation, relative to ``max(scale, floor)``, of z >= 0, w >= 0,
+    min(z, w) = 0 and of the linear equation (given as its largest absolute error).
+
+    The complementarity part uses the natural map ``min(z_i, w_i)``, which is zero
+    exactly at complementary pairs and has the units of z and w (unlike z_i w_i).
+    """
+    z = np.asarray(z, dtype=float)
+    w = np.asarray(w, dtype=float)
+    worst = max(
+        float(np.max(np.maximum(-z, 0.0), initial=0.0)),
+        float(np.max(np.maximum(-w, 0.0), initial=0.0)),
+        float(np.max(np.abs(np.minimum(z, w)), initial=0.0)),
+        float(equation_error),
+    )
+    return worst / max(scale, floor)
+
+
+def _down_scale(values) -> float:
+    """A power of two 2^-e <= 1 bringing the largest of ``values`` to at most 1."""
+    big = max((float(np.max(np.abs(v), initial=0.0)) for v in values), default=0.0)
+    return 1.0 if not big > 1.0 else math.ldexp(1.0, -math.frexp(big)[1])
+
+
+def _robust_residual(equation, z, w, data, variables) -> float:
+    """:func:`complementarity_residual` of ``(z, w)``, overflow-proof.
+
+    ``equation(sd, sv)`` returns ``(error, scale)`` for the data scaled by the power of
+    two ``sd`` and the variables by ``sv`` (both in units of ``sd sv``).  When the plain
+    float computation overflows (data or solutions near the float maximum), data and
+    variables are scaled down by powers of two -- the same relative measure, computed
+    in range.
+    """
+    with np.errstate(all="ignore"):
+        err, scale = equation(1.0, 1.0)
+        r = complementarity_residual(z, w, err, scale)
+        if math.isfinite(r):
+            return r
+        sd, sv = _down_scale(data), _down_scale(variables)
+        err, scale = equation(sd, sv)
+        s = sd * sv
+        return complementarity_residual(z * s, w * s, err, scale, floor=s)
+
+
+@dataclass(frozen=True, eq=False)
+class LCP:
+    """The linear complementarity problem ``w = M z + q, z, w >= 0, z.w = 0``.
+
+    Parameters
+    ----------
+    M : (k, k) array_like
+        Real matrix; finite entries.
+    q : (k,) array_like
+        Real vector; finite entries.
+    name : str, optional
+        A label shown in reports.
+
+    Notes
+    -----
+    Floats are exact rationals: every sign ncopt decides about this problem is the
+    sign for the rational numbers stored here (see :mod:`ncopt.lcp.exact`).  An LCP made
+    by :meth:`DefiningMapping.lcp` also carries the exact value of ``A1^-1 A2`` and
+    ``A1^-1 B``, so decisions are exact for the mapping, not for its rounded inverse.
+
+    Examples
+    --------
+    >>> import ncopt
+    >>> lcp = ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0])
+    >>> ncopt.solve(lcp).count
+    1
+    """
+
+    M: np.ndarray
+    q: np.ndarray
+    name: str = ""
+    _exact: tuple | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        M = iv.square_matrix("M", self.M)
+        q = iv.real_vector("q", self.q)
+        if q.shape[0] != M.shape[0]:
+            raise ProblemError(f"q must have {M.shape[0]} entries to match M {M.shape}, "
+                               f"got {q.shape[0]}")
+        if not isinstance(self.name, str):
+            raise ProblemError(f"name must be a string, got {type(self.name).__name__}")
+        if not M.flags.c_contiguous:  # compiled kernels read M row by row
+            M = iv.readonly(np.ascontiguousarray(M))
+        object.__setattr__(self, "M", M)
+        object.__setattr__(self, "q", q)
+
+    @property
+    def k(self) -> int:
+        """Number of complementary pairs."""
+        return self.M.shape[0]
+
+    @property
+    def exact_in_floats(self) -> bool:
+        """The float arrays ``M``, ``q`` are the exact data (no rational data beside
+        them): float methods may then decide signs on them with rigorous bounds."""
+        return self._exact is None
+
+    def _mapping_source(self):
+        """The :class:`_PivotedExact` of an LCP made by a defining mapping, else None."""
+        return self._exact if isinstance(self._exact, _PivotedExact) else None
+
+    @functools.cached_property
+    def exact(self):
+        """``(ExactMatrix M, list q)``: the exact rational data (computed once)."""
+        from .exact import ExactMatrix, exact_vector
+
+        if self._exact is not None:
+            return self._exact() if callable(self._exact) else self._exact
+        return ExactMatrix(self.M), exact_vector(self.q)
+
+    @classmethod
+    def exactly(cls, M, q, *, exact_M, exact_q, name: str = "") -> LCP:
+        """An LCP whose decisions use exact rational data next to its float view.
+
+        Parameters
+        ----------
+        M, q : array_like
+            The float view (what float methods see), e.g. the rational data rounded.
+        exact_M : ExactMatrix
+            The exact matrix (:class:`ncopt.lcp.exact.ExactMatrix`, fmpq entries).
+        exact_q : sequence of rationals
+            The exact load (fmpq, Fraction or int entries).
+
+        Every sign ncopt decides about the result is the sign for ``exact_M``,
+        ``exact_q``, not for their rounding (e.g. the exact ``A1^-1 A2`` of a mapping).
+        """
+        from .exact import ExactMatrix, exact_vector
+
+        if not isinstance(exact_M, ExactMatrix):
+            raise ProblemError(f"exact_M must be an ncopt.lcp.exact.ExactMatrix, "
+                               f"got {type(exact_M).__name__}")
+        new = cls(M, q, name)
+        if exact_M.shape != (new.k, new.k):
+            raise ProblemError(f"exact_M must have shape {(new.k, new.k)}, got {exact_M.shape}")
+        eq = exact_vector(exact_q)
+        if len(eq) != new.k:
+            raise ProblemError(f"exact_q must have {new.k} entries, got {len(eq)}")
+        return cls(new.M, new.q, name, _exact=(exact_M, eq))
+
+    def with_q(self, q) -> LCP:
+        """The same matrix with another load vector.
+
+        The exact matrix (e.g. the exact ``A1^-1 A2`` of a mapping) is kept; the new q
+        is taken at its exact float value.
+        """
+        new = LCP(self.M, q, self.name)
+        if self._exact is None:
+            return new
+        from .exact import exact_vector
+
+        return LCP(new.M, new.q, self.name, _exact=(self.exact[0], exact_vector(new.q)))
+
+    def residual(self, z, w=None) -> float:
+        """Relative residual of a candidate solution (0 for an exact solution).
+
+        ``w`` defaults to ``M z + q``; when given, ``|w - (M z + q)|`` counts too.
+        The scale is ``max(1, |q|_inf, |M|_inf |z|_inf)``.
+        """
+        z = iv.real_vector("z", z, self.k)
+        if w is None:
+            with np.errstate(all="ignore"):
+                w = self.M @ z + self.q
+        else:
+            w = iv.real_vector("w", w, self.k)
+        return self._residual_of(z, w)
+
+    def _residual_of(self, z: np.ndarray, w: np.ndarray) -> float:
+        """:meth:`residual` of finite float64 vectors, unchecked (for methods' results)."""
+        from ..solvers import _kernels
+
+        r = float(_kernels.pick(self.k).lcp_residual(self.M, self.q, z, w))
+        if math.isfinite(r):
+            return r
+        if not np.isfinite(w).all():
+            return math.inf  # w = M z + q itself overflows: no float residual exists
+
+        def equation(sd, sv):
+            Ms, zs = self.M * sd, z * sv
+            qs, ws = self.q * (sd * sv), w * (sd * sv)
+            err = float(np.max(np.abs(ws - (Ms @ zs + qs))))
+            return err, max(float(np.max(np.abs(qs))),
+                            float(np.max(np.abs(Ms).sum(axis=1))) * float(np.max(np.abs(zs))))
+
+        return _robust_residual(equation, z, w, (self.M, self.q), (z,))
+
+    def is_solution(self, z, tol: float = 1e-9) -> bool:
+        """True when ``z`` solves the problem within relative tolerance ``tol``."""
+        return self.residual(z) <= tol
+
+    @classmethod
+    def from_siconos(cls, path) -> LCP:
+        """Read a Siconos LCP data file (dense or sparse-block storage).
+
+        The dense format stores M column by column, one column per line; see
+        :mod:`ncopt.lcp.siconos` for both formats.  Frictional-contact files (``FC2D_*``)
+        are read by :func:`ncopt.lcp.siconos.read_fc2d`.
+        """
+        from .siconos import read_lcp
+
+        return read_lcp(path)
+
+
+@dataclass(frozen=True, eq=False)
+class DefiningMapping:
+    """The paper's system (2.3): ``A1 x - A2 y = B`` with x, y >= 0 complementary.
+
+    Parameters
+    ----------
+    A1, A2 : (k, k) array_like
+        Coefficients of the complementary variables x and y.
+    B : (k,) array_like
+        Right-hand side (the paper's ``Q + Theta`` reduced to contact space).
+    pairs : tuple of str, optional
+        What each pair means, e.g. ``"unilateral"`` (x = gap acceleration,
+        y = normal reaction) or ``"bilateral"`` (N = x - y, |N| = x + y).
+
+    Notes
+    -----
+    With ``A* = A1^-1 A2`` and ``B* = A1^-1 B`` the system is the LCP
+    ``x = A* y + B*`` (the paper's (3.2)); Proposition 1: a unique solution for
+    every B iff A* is a P-matrix.
+    """
+
+    A1: np.ndarray
+    A2: np.ndarray
+    B: np.ndarray
+    pairs: tuple[str, ...] | None = None
+
+    def __post_init__(self):
+        A1 = iv.square_matrix("A1", self.A1)
+        k = A1.shape[0]
+        A2 = iv.square_matrix("A2", self.A2)
+        if A2.shape != A1.shape:
+            raise ProblemError(f"A2 must have the shape of A1 {A1.shape}, got {A2.shape}")
+        B = iv.real_vector("B", self.B)
+        if B.shape[0] != k:
+            raise ProblemError(f"B must have {k} entries to match A1 {A1.shape}, got {B.shape[0]}")
+        if self.pairs is not None:
+            pairs = tuple(self.pairs)
+            if len(pairs) != k or not all(isinstance(p, str) for p in pairs):
+                raise ProblemError(f"pairs must be {k} strings, got {self.pairs!r}")
+            object.__setattr__(self, "pairs", pairs)
+        object.__setattr__(self, "A1", A1)
+        object.__setattr__(self, "A2", A2)
+        object.__setattr__(self, "B", B)
+
+    @property
+    def k(self) -> int:
+        return self.A1.shape[0]
+
+    def residual(self, x, y) -> float:
+        """Relative residual of a candidate ``(x, y)`` (0 for an exact solution)."""
+        x = iv.real_vector("x", x, self.k)
+        y = iv.real_vector("y", y, self.k)
+
+        def equation(sd, sv):
+            xs, ys = x * sv, y * sv
+            err = float(np.max(np.abs(self.A1 * sd @ xs - self.A2 * sd @ ys
+                                      - self.B * (sd * sv))))
+            return err, max(float(np.max(np.abs(self.B * (sd * sv)))),
+                            float(np.max(np.abs(np.hstack([self.A1, self.A2]) * sd).sum(axis=1)))
+                            * max(float(np.max(np.abs(xs))), float(np.max(np.abs(ys)))))
+
+        return _robust_residual(equation, y, x, (self.A1, self.A2, self.B), (x, y))
+
+    def lcp(self) -> LCP:
+        """The LCP ``x = A* y + B*`` with ``A* = A1^-1 A2``, ``B* = A1^-1 B`` (paper (3.2)).
+
+        Raises
+        ------
+        ProblemError
+            If A1 is singular (decided exactly).  :func:`ncopt.solve` still solves such
+            a mapping, by pivoting to another complementary basis.
+        """
+        return self.pivoted_lcp(())
+
+    def pivoted_lcp(self, swapped) -> LCP:
+        """The LCP in the basis where the pairs in ``swapped`` exchange roles.
+
+        For a swap set S, the basic variables are ``u_j = x_j`` (j not in S) and
+        ``u_j = y_j`` (j in S), the nonbasic ones ``v`` the others, and
+        ``u = Bs^-1 Ns v + Bs^-1 B`` with ``Bs`` the columns of A1 (j not in S) and of
+        -A2 (j in S), ``Ns`` those of A2 and -A1.  ``swapped=()`` gives (3.2).
+        """
+        s = np.zeros(self.k, dtype=bool)
+        s[list(swapped)] = True
+        basic = np.where(s, -self.A2, self.A1)
+        nonbasic = np.where(s, -self.A1, self.A2)
+        what = "A1" if not s.any() else f"the basis with pairs {sorted(swapped)} swapped"
+        if not nonsingular(basic):
+            raise ProblemError(f"{what} is singular, so the defining mapping has no LCP form "
+                               "in that basis")
+        exact = _PivotedExact(self, tuple(int(i) for i in np.flatnonzero(s)))
+        M, q = _scaled_solve(basic, nonbasic, self.B)
+        if not (np.isfinite(M).all() and np.isfinite(q).all()):
+            # the float solve failed at this scale: round the exact A*, B* instead
+            from .exact import fractions_to_float
+
+            em, eq = exact()
+            M = np.array([fractions_to_float(row) for row in em.entries])
+            q = fractions_to_float(eq)
+            if not (np.isfinite(M).all() and np.isfinite(q).all()):
+                raise ProblemError(f"{what}^-1 times the other coefficients has entries beyond "
+                                   "the float range (about 1.8e308): rescale the problem's "
+                                   "units (its solutions are exact, but an LCP needs float "
+                                   "data)")
+        return LCP(M, q, _exact=exact)
+
+    def nonsingular_swap(self) -> tuple[int, ...]:
+        """A swap set whose complementary basis is nonsingular, trying () first.
+
+        Raises ProblemError when every complementary basis is singular.
+        """
+        k = self.k
+        for size in range(k + 1):
+            for swap in itertools.combinations(range(k), size):
+                s = np.zeros(k, dtype=bool)
+                s[list(swap)] = True
+                if nonsingular(np.where(s, -self.A2, self.A1)):
+                    return swap
+        raise ProblemError("every complementary basis of the defining mapping (A1, A2) is "
+                           "singular: the problem is degenerate for every load")
+
+    def unswap(self, swapped, z: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Map a solution (z = v, w = u) of :meth:`pivoted_lcp` back to ``(x, y)``."""
+        s = np.zeros(self.k, dtype=bool)
+        s[list(swapped)] = True
+        return np.where(s, z, w), np.where(s, w, z)
+
+
+def _row_scaled(a: np.ndarray, *others: np.ndarray):
+    """Rows of ``[a | others]`` scaled by powers of two to a largest entry in [1/2, 1):
+    exact for subnormal rows and in the normal range, so singularity and the solutions
+    of ``a x = b`` do not change; keeps the float work away from overflow and underflow."""
+    full = np.hstack([a] + [o.reshape(a.shape[0], -1) for o in others])
+    big = np.max(np.abs(full), axis=1)
+    e = np.where(big > 0, -np.frexp(np.where(big > 0, big, 1.0))[1], 0)
+    return tuple(np.ldexp(x.reshape(a.shape[0], -1), e[:, None]).reshape(x.shape)
+                 for x in (a,) + others)
+
+
+def _scaled_solve(basic: np.ndarray, nonbasic: np.ndarray, B: np.ndarray):
+    """``basic^-1 nonbasic`` and ``basic^-1 B`` in floats, with rows and the basic
+    columns scaled by powers of two first (``x = D (R basic D)^-1 R b``)."""
+    with np.errstate(all="ignore"):
+        bs, ns, b = _row_scaled(basic, nonbasic, B)
+        cmax = np.max(np.abs(bs), axis=0)
+        d = np.where(cmax > 0, -np.frexp(np.where(cmax > 0, cmax, 1.0))[1], 0)
+        try:
+            X = np.linalg.solve(np.ldexp(bs, d[None, :]), np.column_stack([ns, b]))
+        except np.linalg.LinAlgError:
+            X = np.full((basic.shape[0], basic.shape[1] + 1), np.nan)
+        X = np.ldexp(X, d[:, None])
+    return X[:, :-1], X[:, -1]
+
+
+def nonsingular(a: np.ndarray) -> bool:
+    """Exact nonsingularity test: float SVD (rows scaled by powers of two) when clearly
+    conditioned, else fmpq det."""
+    try:
+        with np.errstate(all="ignore"):
+            cond = np.linalg.cond(_row_scaled(a)[0])
+    except np.linalg.LinAlgError:
+        cond = np.inf
+    if np.isfinite(cond) and cond < 1e10:
+        return True
+    from .exact import ExactMatrix
+
+    n = a.shape[0]
+    return ExactMatrix(a).sub(range(n), range(n)).det() != 0
+
+
+class _PivotedExact:
+    """The exact data of :meth:`DefiningMapping.pivoted_lcp`, computed on first use.
+
+    It remembers the mapping and the basis, so float methods can verify a pattern on
+    the system (2.3) itself -- float data, exact -- without the exact ``A1^-1 A2``.
+    """
+
+    __slots__ = ("mapping", "swapped", "basis_sign")
+
+    def __init__(self, mapping: DefiningMapping, swapped: tuple[int, ...]):
+        self.mapping = mapping
+        self.swapped = swapped
+        self.basis_sign = None  # sign det Bs, once a method has proven it
+
+    def __call__(self):
+        return _exact_pivoted(self.mapping, self.swapped)
+
+    def system(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Bs, Ns, B)``: ``Bs u - Ns v = B`` in the pivoted basis (floats, exact)."""
+        dm = self.mapping
+        s = np.zeros(dm.k, dtype=bool)
+        s[list(self.swapped)] = True
+        return (np.ascontiguousarray(np.where(s, -dm.A2, dm.A1)),
+                np.ascontiguousarray(np.where(s, -dm.A1, dm.A2)), np.ascontiguousarray(dm.B))
+
+
+def _exact_pivoted(dm: DefiningMapping, swapped: tuple[int, ...]):
+    """Exact ``(Bs^-1 Ns, Bs^-1 B)`` for :meth:`DefiningMapping.pivoted_lcp`."""
+    import flint
+
+    from .exact import ExactMatrix
+
+    k = dm.k
+    e1, e2 = ExactMatrix(dm.A1).entries, ExactMatrix(dm.A2).entries
+    sw = set(swapped)
+    basic = flint.fmpq_mat(k, k, [(-e2[i][j] if j in sw else e1[i][j])
+                                  for i in range(k) for j in range(k)])
+    nonbasic = flint.fmpq_mat(k, k, [(-e1[i][j] if j in sw else e2[i][j])
+                                     for i in range(k) for j in range(k)])
+    binv = basic.inv()
+    m = binv * nonbasic
+    qv = binv * ExactMatrix(dm.B.reshape(-1, 1)).sub(range(k), [0])
+    return ExactMatrix.from_fmpq_mat(m), [qv[i, 0] for i in range(k)]
+

@@ -1,0 +1,310 @@
+"""Robots from URDF files: the mechanics at an instant from Pinocchio.
+
+:meth:`ncopt.Scene.from_urdf` reads a robot model (a URDF file) with Pinocchio and
+evaluates, at the given configuration q and velocity v, every term of Lagrange's
+equations that the contact problem needs (the paper's (1.1), (1.4)):
+
+* the mass matrix ``C(q)`` (composite rigid-body algorithm, ``crba``, symmetrised);
+* the velocity-product terms ``h(q, v)`` (Coriolis and centrifugal: the nonlinear
+  effects with gravity switched off);
+* the applied forces ``Q = g Q_1(q) + sum_i tau_i e_i``: gravity along -z with the
+  load parameter ``g`` times the generalized gravity of unit g, and optional joint
+  torques ``tau_<joint>`` (load parameters too);
+* per contact frame f with the surface's unit normal n: the contact plane passes
+  through the frame's origin at the instant; the gap Jacobian is ``n^T J_f`` with
+  ``J_f`` the linear part of the frame Jacobian in the LOCAL_WORLD_ALIGNED frame
+  (``dp_f/dt = J_f v``), ``Jdot v`` is ``n . a_f`` with ``a_f`` the frame's classical
+  acceleration at zero joint acceleration, and friction opposes the slip velocity
+  ``v_t = J_f v - n (n . J_f v)``: ``-mu |N| v_t / |v_t|`` (the direction of the
+  instant, as in the paper; see :meth:`ncopt.Contact.at`).
+
+The robot's numbers become constants of the scene's CasADi functions; the parameters
+``mu_<frame>``, ``g`` and ``tau_<joint>`` stay symbolic, and they enter the contact-space
+matrices affinely, so sweeps over friction and loads take the fast path.
+
+Pinocchio is an optional dependency (``pip install -e ".[robots]"``): it is imported
+only when a URDF is read.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .._common import validate as iv
+from .contact_problem import KINDS, ZERO_SLIP
+from ..errors import SceneError
+
+__all__ = ["FrameContact", "scene_from_urdf"]
+
+#: The file that rebuilds a URDF scene from plain options (worker processes load it).
+_REBUILD = Path(__file__).with_name("_urdf_scene.py")
+
+
+@dataclass(frozen=True)
+class FrameContact:
+    """A robot frame touching a fixed plane, for :meth:`ncopt.Scene.from_urdf`.
+
+    Parameters
+    ----------
+    frame : str
+        Name of a frame of the robot model (a link, or a fixed joint such as a foot).
+        Its origin is the contact point; the plane passes through it at the instant.
+    normal : 3 floats
+        The plane's outward **unit** normal in world coordinates (default: a floor,
+        ``(0, 0, 1)``).
+    kind : {"unilateral", "bilateral"}
+    mu : float
+        Default of the friction parameter ``mu_<frame>`` (>= 0).
+
+    Examples
+    --------
+    >>> FrameContact("FL_FOOT", mu=0.7)
+    FrameContact(frame='FL_FOOT', normal=(0.0, 0.0, 1.0), kind='unilateral', mu=0.7)
+    """
+
+    frame: str
+    normal: tuple = (0.0, 0.0, 1.0)
+    kind: str = "unilateral"
+    mu: float = 0.5
+
+    def __post_init__(self):
+        from .scene import check_unit_normal
+
+        if not isinstance(self.frame, str) or not self.frame:
+            raise SceneError(f"FrameContact frame must be a non-empty string, got {self.frame!r}")
+        what = f"contact {self.frame!r}"
+        n = iv.real_vector(f"{what}: normal", self.normal, 3, error=SceneError)
+        check_unit_normal(self.frame, n)
+        if self.kind not in KINDS:
+            raise SceneError(f"{what}: kind must be 'bilateral' or 'unilateral', "
+                             f"got {self.kind!r}")
+        mu = iv.finite_scalar(f"{what}: mu", self.mu, error=SceneError,
+                              check=lambda x: x >= 0, requirement="non-negative")
+        object.__setattr__(self, "normal", tuple(float(x) for x in n))
+        object.__setattr__(self, "mu", mu)
+
+
+def _pinocchio():
+    try:
+        import pinocchio
+    except ImportError:
+        raise SceneError('Scene.from_urdf needs Pinocchio, which is not installed: run '
+                         'pip install -e ".[robots]" (the PyPI packages pin and '
+                         'example-robot-data)') from None
+    return pinocchio
+
+
+def _identifier(prefix: str, name: str) -> str:
+    return prefix + re.sub(r"\W", "_", name)
+
+
+def _velocity_names(pin, model) -> list[str]:
+    """One name per generalized velocity: the joint's name, with a suffix for multi-DOF joints."""
+    names = []
+    for j in range(1, model.njoints):
+        joint, jname = model.joints[j], model.names[j]
+        if joint.nv == 1:
+            names.append(jname)
+        elif joint.shortname() == "JointModelFreeFlyer":
+            names += [f"{jname}_{c}" for c in ("vx", "vy", "vz", "wx", "wy", "wz")]
+        else:
+            names += [f"{jname}_{i}" for i in range(joint.nv)]
+    return names
+
+
+def _load_model(pin, path: Path, floating_base: bool):
+    if not path.is_file():
+        raise SceneError(f"URDF file {str(path)!r} does not exist")
+    try:
+        if floating_base:
+            return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+        return pin.buildModelFromUrdf(str(path))
+    except (ValueError, RuntimeError) as exc:
+        raise SceneError(f"URDF file {str(path)!r} does not parse as a robot model: {exc}") \
+            from None
+
+
+def _configuration(pin, model, q, v, floating_base: bool):
+    q = iv.real_vector("q", q, model.nq, error=SceneError).copy()
+    v = iv.real_vector("v", v, model.nv, error=SceneError).copy()
+    if floating_base:
+        quat = q[3:7]
+        if abs(float(np.linalg.norm(quat)) - 1.0) > 1e-9:
+            raise SceneError(f"q[3:7] is the base orientation, a unit quaternion (x, y, z, w) "
+                             f"in Pinocchio's convention; got {quat.tolist()} of length "
+                             f"{np.linalg.norm(quat):.12g}")
+        q = pin.normalize(model, q)
+    return q, v
+
+
+def _mass_matrix(pin, model, data, q, coordinate_names) -> np.ndarray:
+    M = np.array(pin.crba(model, data, q), dtype=float)
+    M = np.triu(M) + np.triu(M, 1).T  # crba fills the upper triangle
+    eig, vecs = np.linalg.eigh(M)
+    top = max(float(eig[-1]), 0.0)
+    if not eig[0] > 1e3 * len(eig) * np.finfo(float).eps * top:
+        mode = vecs[:, 0]
+        free = [coordinate_names[i] for i in np.flatnonzero(np.abs(mode) > 1e-3)]
+        raise SceneError(f"the mass matrix of robot {model.name!r} is singular at q (smallest "
+                         f"eigenvalue {eig[0]:.3g}, largest {top:.3g}): the motion of "
+                         f"{', '.join(map(repr, free))} moves no mass; give the links on those "
+                         "joints a mass and inertia in the URDF")
+    return M
+
+
+def _frame_id(model, frame: str) -> int:
+    if not model.existFrame(frame):
+        names = [f.name for f in model.frames]
+        close = difflib.get_close_matches(frame, names, n=3)
+        hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+        raise SceneError(f"contact {frame!r}: robot {model.name!r} has no frame named "
+                         f"{frame!r}{hint}")
+    return int(model.getFrameId(frame))
+
+
+def _torque_defaults(model, torques) -> dict[str, float]:
+    if torques is None:
+        return {}
+    if isinstance(torques, Mapping):
+        items = dict(torques)
+    elif isinstance(torques, Sequence) and not isinstance(torques, str):
+        items = dict.fromkeys(torques, 0.0)
+    else:
+        raise SceneError("torques must be a mapping of joint names to default torques, or a "
+                         f"sequence of joint names; got {type(torques).__name__}")
+    out = {}
+    for joint, value in items.items():
+        if not isinstance(joint, str) or not model.existJointName(joint):
+            known = [model.names[j] for j in range(1, model.njoints)]
+            raise SceneError(f"torques names joint {joint!r}, which robot {model.name!r} does "
+                             f"not have; its joints: {', '.join(known)}")
+        if model.joints[model.getJointId(joint)].nv != 1:
+            raise SceneError(f"torques: joint {joint!r} has "
+                             f"{model.joints[model.getJointId(joint)].nv} degrees of freedom; "
+                             "only one-degree-of-freedom joints take a torque parameter")
+        out[joint] = iv.finite_scalar(f"torque on joint {joint!r}", value, error=SceneError)
+    return out
+
+
+def _contact_rows(pin, model, data, q, v, contacts):
+    """Per contact: gap Jacobian row, Jdot v, friction-direction row, slip and gap rate."""
+    ids = [_frame_id(model, c.frame) for c in contacts]
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    Jp = [np.array(pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3])
+          for f in ids]
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.updateFramePlacements(model, data)
+    acc = [np.array(pin.getFrameClassicalAcceleration(
+        model, data, f, pin.LOCAL_WORLD_ALIGNED).linear) for f in ids]
+    vscale = max(1.0, float(np.max(np.abs(v), initial=0.0)))
+    rows = []
+    for c, J, a in zip(contacts, Jp, acc, strict=True):
+        n = np.array(c.normal) / np.linalg.norm(c.normal)
+        vp = J @ v
+        rate = float(n @ vp)
+        if abs(rate) > ZERO_SLIP * vscale:
+            how = "separating from" if rate > 0 else "moving into"
+            raise SceneError(f"contact {c.frame!r}: the frame is {how} its surface at the given "
+                             f"state (normal velocity n . dp/dt = {rate:.6g}); ncopt treats "
+                             "sustained contacts only, so the normal velocity must be 0")
+        vt = vp - n * rate
+        slip = float(np.linalg.norm(vt))
+        if not slip > ZERO_SLIP * vscale:
+            if c.mu != 0:
+                raise SceneError(
+                    f"contact {c.frame!r}: the frame does not slip at the given state (slip "
+                    f"speed {slip:.3g}) while mu = {c.mu:g}: sticking in 3D needs the circular "
+                    "friction cone, which ncopt does not model (sticking contacts are planar "
+                    "only); give the frame a sliding velocity")
+            t_row = np.full(model.nv, np.nan)  # no direction: Scene.problem decides per mu
+            slip = 0.0
+        else:
+            t_row = (vt / slip) @ J
+        rows.append((n @ J, float(n @ a), t_row, slip, rate))
+    return rows
+
+
+def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
+                    floating_base: bool = True, torques=None, gravity: float = 9.81,
+                    name: str | None = None, description: str = "",
+                    options: Mapping | None = None):
+    """The scene of a robot at one instant (see :meth:`ncopt.Scene.from_urdf`)."""
+    import casadi as ca
+
+    from .scene import ContactGeometry, Parameters, Scene
+
+    floating_base = iv.flag("floating_base", floating_base, error=SceneError)
+    contacts = list(contacts) if isinstance(contacts, Sequence) else contacts
+    if not isinstance(contacts, list) or not contacts \
+            or not all(isinstance(c, FrameContact) for c in contacts):
+        raise SceneError("contacts must be a non-empty list of ncopt.FrameContact")
+    frames = [c.frame for c in contacts]
+    if len(set(frames)) != len(frames):
+        raise SceneError(f"contact frames must be distinct, got {frames}")
+    gravity = iv.finite_scalar("gravity", gravity, error=SceneError,
+                               check=lambda x: x >= 0, requirement="non-negative")
+    pin = _pinocchio()
+    path = Path(path)
+    model = _load_model(pin, path, floating_base)
+    data = model.createData()
+    q, v = _configuration(pin, model, q, v, floating_base)
+    coord_names = _velocity_names(pin, model)
+    M = _mass_matrix(pin, model, data, q, coord_names)
+    tau = _torque_defaults(model, torques)
+    model.gravity.linear = np.zeros(3)
+    h = np.array(pin.nonLinearEffects(model, data, q, v), dtype=float)
+    model.gravity.linear = np.array([0.0, 0.0, -1.0])
+    Q1 = -np.array(pin.computeGeneralizedGravity(model, data, q), dtype=float)
+    rows = _contact_rows(pin, model, data, q, v, contacts)
+
+    mu_names = [_identifier("mu_", f) for f in frames]
+    tau_names = {j: _identifier("tau_", j) for j in tau}
+    taken = mu_names + ["g"] + list(tau_names.values())
+    if len(set(taken)) != len(taken):
+        raise SceneError(f"the parameter names {taken} collide once frame and joint names are "
+                         "made identifiers; rename the frames or joints")
+    defaults = {m: c.mu for m, c in zip(mu_names, contacts, strict=True)}
+    defaults["g"] = gravity
+    defaults.update({tau_names[j]: t for j, t in tau.items()})
+    descriptions = {m: f"friction coefficient at frame {f!r}" for m, f in zip(mu_names, frames,
+                                                                            strict=True)}
+    descriptions["g"] = "gravity (along -z)"
+    descriptions.update({p: f"torque on joint {j!r}" for j, p in tau_names.items()})
+    P = Parameters(defaults, nonnegative=mu_names + ["g"], loads=["g", *tau_names.values()],
+                   descriptions=descriptions)
+
+    Q = ca.DM(Q1) * P["g"]
+    for joint, pname in tau_names.items():
+        e = np.zeros(model.nv)
+        e[model.joints[model.getJointId(joint)].idx_v] = 1.0
+        Q = Q + ca.DM(e) * P[pname]
+    J, jd, Tt, slip, rate = (np.array([r[i] for r in rows]) for i in range(5))
+    k = len(contacts)
+    outs = [ca.SX(ca.DM(M)), ca.SX(ca.DM(h)), ca.SX(Q), ca.SX(ca.DM(J)), ca.SX(ca.DM(jd)),
+            ca.SX(ca.DM(Tt)), ca.SX(ca.DM(slip)), ca.SX(ca.DM(np.zeros(k))),
+            ca.SX(ca.DM(rate)), ca.vertcat(*[P[m] for m in mu_names]), ca.SX(ca.DM(q)),
+            ca.SX(ca.DM(v))]
+    plain = {"urdf": str(path.resolve()),
+             "contacts": [{"frame": c.frame, "normal": list(c.normal), "kind": c.kind,
+                           "mu": c.mu} for c in contacts],
+             "q": [float(x) for x in q], "v": [float(x) for x in v],
+             "floating_base": floating_base, "torques": {j: t for j, t in tau.items()},
+             "gravity": gravity, "name": name, "description": description}
+    geometry = ContactGeometry(dimensions=(3,) * k, origin_given=(False,) * k)
+    scene_name = name or model.name
+    if not description:
+        description = (f"robot {model.name!r} from {path.name} ({model.nv} degrees of freedom), "
+                       f"contacts at {', '.join(frames)}")
+    return Scene._assemble(name=scene_name, parameters=P, outs=outs,
+                           contact_names=tuple(frames), kinds=tuple(c.kind for c in contacts),
+                           coordinate_names=tuple(coord_names), geometry=geometry,
+                           options=plain if options is None else options,
+                           description=description, source=(str(_REBUILD), plain))
+

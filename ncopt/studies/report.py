@@ -1,0 +1,297 @@
+"""One report for a scene: its solutions, the certificate, the singularity, the worst loads.
+
+:func:`analyze` runs, in order, what a user asks of a contact problem and leaves out
+what the problem does not need:
+
+1. every solution for the problem's own load (:func:`ncopt.solve`, exact enumeration);
+2. the principal-minor criterion with its certificate (:func:`ncopt.certify`, verified);
+3. the singularity (:func:`ncopt.classify`: kind, case a-h, exact counts, degree);
+4. unless the criterion holds, the worst loads (:func:`ncopt.adversarial_loads`) over
+   the scene's load parameters -- the loads a user can actually apply;
+5. with a grid, a region map (:func:`ncopt.sweep`: ``classify`` for k <= 2, else
+   ``certify``), written as netCDF and PNG;
+6. for k = 1 or 2, the load-plane picture of the paper's Figs 2-3 with the worst loads
+   marked (no such picture for k >= 3).
+
+The problem view (:func:`ncopt.as_problem`) is built once and handed to every stage,
+so the LCP form and the exact A* are computed once.  Every section of the report is
+the ``as_dict()`` of the stage's result (strict JSON, 0-based indices beside contact
+names); :func:`format_report` renders it with their ``summary()`` lines.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .._common import validate as iv
+from .._common.strict_json import dumps
+from ..errors import ProblemError
+
+__all__ = ["analyze", "format_report", "sweep_summary"]
+
+
+def _load_parameters(view) -> tuple[str, ...] | None:
+    """The scene's load parameters that move the LCP's load at all (None: every load)."""
+    prob = view.contact
+    if prob is None or not prob.load_directions:
+        return None
+    names = [name for name, d in prob.load_directions.items()
+             if np.any(prob.reduced_load(d) != 0)]
+    return tuple(names) or None
+
+
+def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None,
+            time_limit=None, progress: bool = False) -> dict:
+    """Analyse a contact problem (or an LCP) and return the report.
+
+    Parameters
+    ----------
+    target : ContactProblem, DefiningMapping, LCP or ProblemView
+    scene : Scene, optional
+        The scene ``target`` came from; needed for ``grid``.
+    grid : mapping of str to 1-D array_like, optional
+        Parameters to sweep for a region map (one or two).
+    out : str or Path, optional
+        Directory for ``report.json``, figures and the sweep's netCDF file.
+    vary : "loads", None or sequence of str
+        Load family for the worst-load search: the scene's load parameters (default),
+        every load of the LCP (None), or the named parameters.
+    fixed : mapping, optional
+        Parameter values for the sweep (default: the problem's own).
+    time_limit : float, optional
+        Seconds for the whole report; each stage is given what is left (a stage cut
+        short says so in its section: status ``limit_reached``, undecided verdicts,
+        count bounds).
+    progress : bool, optional
+        Show a progress bar over the stages (tqdm, on stderr).
+
+    Returns
+    -------
+    dict
+        Sections ``problem``, ``solve`` (:meth:`Solutions.as_dict`), ``certificate``
+        (:meth:`Certificate.as_dict` and ``verified``), ``singularity``
+        (:meth:`Singularity.as_dict`), ``adversarial`` (:meth:`AdversarialLoads.as_dict`
+        and ``vary``, or ``skipped`` with the reason), ``sweep`` and ``figures``.
+    """
+    from tqdm.auto import tqdm
+
+    from .._common.deadline import Deadline
+    from ..analysis.adversary import adversarial_loads
+    from ..analysis.certificates import certify
+    from ..lcp.view import as_problem
+    from ..analysis.singularities import classify
+    from ..solvers import solve
+
+    t0 = time.perf_counter()
+    view = as_problem(target)
+    deadline = Deadline(iv.time_limit(time_limit))
+    progress = iv.flag("progress", progress)
+    grid = dict(grid or {})
+    if grid and scene is None:
+        raise ProblemError("grid needs the scene the problem came from (scene=...)")
+    if grid and view.contact is None:
+        raise ProblemError("grid needs a contact problem from a scene, not an LCP")
+    if len(grid) > 2:
+        raise ProblemError(f"grid must name one or two parameters for a region map, "
+                           f"got {len(grid)}")
+    outdir = None if out is None else Path(out)
+    if outdir is not None:
+        outdir.mkdir(parents=True, exist_ok=True)
+    stages = ["solve", "certify", "classify", "worst loads"] + (["sweep"] if grid else []) \
+        + (["figures"] if outdir is not None else [])
+    bar = tqdm(total=len(stages), disable=not progress, desc="analyze", unit="stage")
+
+    def stage(name):
+        bar.set_postfix_str(name)
+
+    def done():
+        bar.update(1)
+
+    report: dict = {"problem": _problem_section(view), "figures": []}
+    try:
+        stage("solve")
+        sols = solve(view, time_limit=deadline.remaining())
+        labels = {} if view.contact is None else view.contact.labels()
+        report["solve"] = {**sols.as_dict(), "summary": sols.summary()}
+        for d, sol in zip(report["solve"]["solutions"], sols.solutions, strict=True):
+            d["summary"] = sol.summary(labels)
+        done()
+
+        stage("certify")
+        cert = certify(view, time_limit=deadline.remaining())
+        report["certificate"] = {**cert.as_dict(), "verified": cert.verify()}
+        done()
+
+        stage("classify")
+        sing = None
+        if view.no_pairs:
+            report["singularity"] = {"skipped": "no contact carries a complementary pair"}
+        else:
+            sing = classify(view, time_limit=deadline.remaining())
+            report["singularity"] = {**sing.as_dict(), "summary": sing.summary()}
+        done()
+
+        stage("worst loads")
+        adv = None
+        if cert.is_p is True:
+            report["adversarial"] = {"skipped": "the criterion holds: every load has exactly "
+                                                "one solution"}
+        else:
+            family = _load_parameters(view) if vary == "loads" else vary
+            try:
+                adv = adversarial_loads(view, vary=family, time_limit=deadline.remaining())
+                report["adversarial"] = {"vary": None if family is None else list(family),
+                                         **adv.as_dict(), "summary": adv.summary()}
+            except ProblemError as exc:  # e.g. a family this search cannot take
+                report["adversarial"] = {"skipped": str(exc)}
+        done()
+
+        draw = outdir is not None and _can_draw(report)
+        if grid:
+            stage("sweep")
+            report["sweep"] = _sweep_section(view, scene, grid, fixed, outdir, report, draw,
+                                             deadline)
+            done()
+        if outdir is not None:
+            stage("figures")
+            if draw and sing is not None and sing.k in (1, 2):
+                from .plot import load_plane
+
+                marks = {} if adv is None else {
+                    name: a.q for name, a in (("most solutions", adv.multiple),
+                                              ("no solution", adv.no_solution))
+                    if a is not None and a.q.shape[0] == sing.k}
+                path = outdir / "load_plane.png"
+                load_plane(view, marks=marks).savefig(path, dpi=110)
+                report["figures"].append(str(path))
+            done()
+    finally:
+        bar.close()
+    report["time"] = time.perf_counter() - t0
+    if outdir is not None:
+        path = outdir / "report.json"
+        report["report"] = str(path)
+        path.write_text(dumps(report, indent=2))
+    return report
+
+
+def _can_draw(report: dict) -> bool:
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:  # pragma: no cover - depends on the installation
+        report["notes"] = ["figures left out: matplotlib is not installed "
+                           "(pip install 'ncopt[plot]')"]
+        return False
+    return True
+
+
+def _problem_section(view) -> dict:
+    prob = view.contact
+    if prob is not None:
+        return {"scene": prob.scene, "parameters": dict(prob.parameters),
+                "contacts": list(prob.contact_names), "kinds": list(prob.kinds),
+                "pairs": list(view.pair_names),
+                "eliminated": [prob.contact_names[j] for j in prob.eliminated], "k": view.k}
+    return {"k": view.k, "name": getattr(view.source, "name", ""), "contacts": None}
+
+
+def _sweep_section(view, scene, grid, fixed, outdir, report, draw: bool, deadline) -> dict:
+    from .sweeps import sweep
+
+    what = "classify" if view.k <= 2 else "certify"
+    base = dict(view.contact.parameters) if fixed is None else dict(fixed)
+    for name in grid:
+        base.pop(name, None)
+    ds = sweep(scene, grid=grid, fixed=base, what=what, progress=False,
+               time_limit=deadline.remaining())
+    section = {"what": what, **sweep_summary(ds)}
+    if outdir is not None:
+        nc = outdir / "sweep.nc"
+        ds.to_netcdf(nc)
+        section["file"] = str(nc)
+    if draw:
+        from .plot import region_map
+
+        png = outdir / "regions.png"
+        region_map(ds, scene=scene).savefig(png, dpi=110)
+        report["figures"].append(str(png))
+    return section
+
+
+def sweep_summary(ds) -> dict:
+    """How many points of a sweep lie in each region (the labels of the region map),
+    the grid, and whether every chunk was computed.
+
+    Examples
+    --------
+    >>> import ncopt
+    >>> ds = ncopt.sweep("problems/painleve_klein.py", grid={"mu1": [0.1, 3.0]},
+    ...                  fixed={"mu2": 3.0})
+    >>> sweep_summary(ds)["regions"]
+    {'paradox (not P)': 2}
+    """
+    from .plot import region_labels
+
+    variable, labels, names = region_labels(ds)
+    counts = np.bincount(labels.reshape(-1), minlength=len(names))
+    return {"variable": variable,
+            "regions": {n: int(c) for n, c in zip(names, counts, strict=True)},
+            "grid": {n: [float(ds[n].min()), float(ds[n].max()), int(ds[n].size)]
+                     for n in ds[variable].dims},
+            "exact_points": int(ds.attrs["exact_points"]),
+            "complete": bool(ds.attrs.get("complete", 1)),
+            "fixed": json.loads(ds.attrs.get("fixed", "{}"))}
+
+
+def _num(v) -> str:
+    return "-" if v is None else (f"{v:.6g}" if v != 0 else "0")
+
+
+def format_report(report: dict, header: str = "") -> str:
+    """The report as text: the summary line of every section's result, laid out."""
+    lines = [header] if header else []
+    s = report["solve"]
+    lines.append(f"solutions for this load: {s['summary']}")
+    lines += [f"  {i}. {sol['summary']}" for i, sol in enumerate(s["solutions"], 1)]
+    c = report["certificate"]
+    lines.append(f"principal-minor criterion (Proposition 1): {c['summary']}")
+    lines.append(f"  {c['method']}: {c['reason']}; verified exactly: "
+                 f"{'yes' if c['verified'] else 'NO'}")
+    g = report["singularity"]
+    lines.append(f"singularity: not classified ({g['skipped']})" if "skipped" in g
+                 else f"singularity: {g['summary']}")
+    a = report["adversarial"]
+    if "skipped" in a:
+        lines.append(f"worst loads: not searched ({a['skipped']})")
+    else:
+        fam = "every load" if a["vary"] is None else "loads " + ", ".join(a["vary"])
+        head, *rest = a["summary"].splitlines()
+        lines.append(f"worst loads over {fam}: {head}")
+        lines += [f"  {line}" for line in rest]
+        cert = (a["no_solution"] or {}).get("certificate")
+        if cert is not None:
+            lines.append("  certificate of non-existence "
+                         + ("verified" if cert["verified"] else "FAILED") + " in exact arithmetic")
+        lines += [f"  note: {n}" for n in a["notes"]]
+    if "sweep" in report:
+        sw = report["sweep"]
+        grid = ", ".join(f"{n} in [{lo:g}, {hi:g}] ({n_} points)"
+                         for n, (lo, hi, n_) in sw["grid"].items())
+        lines.append(f"region map ({sw['what']}) over {grid}:")
+        total = sum(sw["regions"].values()) or 1
+        lines += [f"  {name}: {100 * n / total:.1f}% of the grid"
+                  for name, n in sw["regions"].items()]
+        if not sw["complete"]:
+            lines.append("  (time limit reached: part of the grid was not computed)")
+        if "file" in sw:
+            lines.append(f"sweep data: {sw['file']}")
+    lines += [f"figure: {f}" for f in report["figures"]]
+    lines += [f"note: {note}" for note in report.get("notes", ())]
+    if "report" in report:
+        lines.append(f"report: {report['report']}")
+    lines.append(f"time {report['time']:.3g} s")
+    return "\n".join(lines)
