@@ -25,6 +25,7 @@ import rigid_body as rb
 from conftest import PROBLEMS, ROOT
 
 import ncopt
+from ncopt.mechanics.scene import scene_options
 
 pytest.importorskip("pinocchio")
 
@@ -250,7 +251,7 @@ def test_solo12_foot_radius_is_measured_from_the_foot_mesh():
     import pinocchio as pin
 
     mod = _solo_module()
-    assert ncopt.scene.scene_options(SOLO)["foot_radius"] == mod.FOOT_RADIUS == 0.016
+    assert scene_options(SOLO)["foot_radius"] == mod.FOOT_RADIUS == 0.016
     assert abs(mod.foot_radius_from_mesh() - mod.FOOT_RADIUS) < 1e-8  # float32 vertices
     v = mod.foot_mesh_vertices()
     np.testing.assert_allclose(v.max(axis=0) + v.min(axis=0), 0.0, atol=1e-9)  # centred
