@@ -23,14 +23,14 @@ from .analysis.adversary import (
 )
 from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
 from .analysis.certificates import Method as CertificateMethod
+from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import ProblemView, as_problem
-from .solvers.results import Solution, Solutions, Status
-from .mechanics.urdf import FrameContact
 from .mechanics.scene import Contact, ContactProblem, Parameters, Scene, load_scene
-from .analysis.singularities import Sector, Singularity, classify
+from .mechanics.urdf import FrameContact
 from .solvers import MethodInfo, available_methods, method_info, solve
+from .solvers.results import Solution, Solutions, Status
 from .studies.sweeps import sweep
 
 __version__ = "0.1.0"

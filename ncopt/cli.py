@@ -663,8 +663,8 @@ def _args_analyze(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_analyze(args) -> int:
-    from .studies.report import analyze, format_report
     from .errors import ProblemError
+    from .studies.report import analyze, format_report
 
     grid = _parse_grid(args.grid)
     if len(grid) > 2:

@@ -10,8 +10,8 @@ import xarray as xr
 from conftest import PROBLEMS, SICONOS
 
 import ncopt
-from ncopt.studies.report import analyze, format_report
 from ncopt.cli import main
+from ncopt.studies.report import analyze, format_report
 
 KLEIN = str(PROBLEMS / "painleve_klein.py")
 ROD = str(PROBLEMS / "painleve_rod.py")

@@ -12,8 +12,8 @@ import pytest
 from conftest import PROBLEMS, ROOT
 
 import ncopt
-from ncopt.studies import bench
 from ncopt.cli import main
+from ncopt.studies import bench
 
 
 def _sols(points, count=None, status=ncopt.Status.SOLVED):

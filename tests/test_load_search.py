@@ -18,13 +18,13 @@ from test_adversary import ball_points, lcp
 from test_adversary import independent_count as brute_count
 
 import ncopt
-from ncopt.analysis.cones import ConeSystem
 from ncopt.analysis.adversary.load_search import (
     ExactFamily,
     box_lcp,
     float_generators,
     pattern_milp,
 )
+from ncopt.analysis.cones import ConeSystem
 
 ZIGZAG = PROBLEMS / "zigzag.py"
 

@@ -24,9 +24,9 @@ from conftest import (
 from test_siconos import COUNTS
 
 import ncopt
-from ncopt.studies.bench import multibody_problem
 from ncopt.solvers._exactcheck import analyse_pattern
 from ncopt.solvers._milp_lp import NodeLP
+from ncopt.studies.bench import multibody_problem
 
 
 def _agrees_with_brute_force(lcp, **options):

@@ -140,8 +140,8 @@ def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
     # Lemke on a contact problem verifies its pattern in floats: the exact solution and
     # the exact physics are deferred (k = 40 took 0.13 s of exact physics per solve),
     # and on first read they equal the eager exact computation from the exact solution.
-    from ncopt.studies.bench import multibody_problem
     from ncopt.solvers.results import LazyField
+    from ncopt.studies.bench import multibody_problem
 
     prob = multibody_problem(k=12, seed=0)
     sol = ncopt.solve(prob, method="lemke")[0]

@@ -16,8 +16,8 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.cli import main
 from ncopt.analysis.cones import ConeSystem, arrangement
+from ncopt.cli import main
 
 KLEIN = PROBLEMS / "painleve_klein.py"
 

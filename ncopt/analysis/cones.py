@@ -296,8 +296,8 @@ class ConeSystem:
         for a mapping) and, when given, the exact load ``exact`` (rationals) of which q
         is the rounding, so the enumeration decides the same problem this module does.
         """
-        from ..lcp.exact import exact_vector
         from ..lcp.data import LCP, DefiningMapping
+        from ..lcp.exact import exact_vector
 
         q = np.asarray(q, dtype=float)
         if self.space == "q":

@@ -70,6 +70,8 @@ from fractions import Fraction
 import numpy as np
 
 from .._common.frozen import FrozenMapping
+from ..errors import ProblemError, SolverError
+from ..lcp.exact import to_fraction
 from .cones import (
     ArrangementTooLarge,
     ArrangementUnsupported,
@@ -80,8 +82,6 @@ from .cones import (
     integer_direction,
     sector_point,
 )
-from ..errors import ProblemError, SolverError
-from ..lcp.exact import to_fraction
 
 __all__ = ["classify", "classify_k2_batch", "Singularity", "Sector", "KINDS", "CASES"]
 

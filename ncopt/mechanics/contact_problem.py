@@ -41,9 +41,9 @@ import numpy as np
 
 from .._common import validate as iv
 from .._common.frozen import FrozenMapping
-from .reduction import defining_mappings, reduce_mechanics
 from ..errors import ProblemError, SceneError
 from ..lcp.data import DefiningMapping, complementarity_residual
+from .reduction import defining_mappings, reduce_mechanics
 
 __all__ = ["ContactProblem", "KINDS", "MODES"]
 

@@ -43,8 +43,8 @@ from pathlib import Path
 import numpy as np
 
 from .._common import validate as iv
-from .contact_problem import KINDS, ZERO_SLIP
 from ..errors import SceneError
+from .contact_problem import KINDS, ZERO_SLIP
 
 __all__ = ["FrameContact", "scene_from_urdf"]
 

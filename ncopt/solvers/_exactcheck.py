@@ -44,8 +44,8 @@ from fractions import Fraction
 import numpy as np
 
 from ..lcp.exact import exact_w
-from .results import Deferred, LazyField
 from ._backend import FoundSolution
+from .results import Deferred, LazyField
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
            "singular_piece", "polish", "is_isolated", "rounded_data", "equilibrate",

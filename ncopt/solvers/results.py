@@ -264,7 +264,8 @@ _DEFAULT_MESSAGES = {
 
 
 def _jsonable(x):
-    """:func:`ncopt._common.strict_json.plain`, with anything JSON cannot hold written as its repr."""
+    """:func:`ncopt._common.strict_json.plain`, with anything JSON cannot hold written as its
+    repr."""
     from .._common.strict_json import plain
 
     x = plain(x)

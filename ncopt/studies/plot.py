@@ -67,8 +67,8 @@ def load_plane(obj, *, ax=None, vary=None, marks=None, radius: float = 1.0):
     'cusp (case b): solution counts {1, 3}'
     """
     from ..analysis.cones import ConeSystem
-    from ..lcp.view import as_problem
     from ..analysis.singularities import classify
+    from ..lcp.view import as_problem
 
     view = as_problem(obj)
     sing = classify(view)

@@ -82,8 +82,8 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
     from .._common.deadline import Deadline
     from ..analysis.adversary import adversarial_loads
     from ..analysis.certificates import certify
-    from ..lcp.view import as_problem
     from ..analysis.singularities import classify
+    from ..lcp.view import as_problem
     from ..solvers import solve
 
     t0 = time.perf_counter()

@@ -28,7 +28,8 @@ complementary cone a vector y with ``y^T B_a >= 0`` and ``y . q < 0`` -- which
 rational arithmetic.  Should an optimiser fail, the exact interior point of a cell of
 the right count is used instead, so an existing load is never missed.
 
-Any k (:mod:`ncopt.analysis.adversary.load_search`): exactly solved sampled loads, then mixed-integer
+Any k (:mod:`ncopt.analysis.adversary.load_search`): exactly solved sampled loads, then
+mixed-integer
 programs over complementary patterns sharing one load (one more cone next to the
 best load's, else any m = count + 1), each load polished by an SOCP inside its cones;
 no-solution loads from one Farkas vector for all cones (y >= 0, M^T y <= 0) or from
@@ -66,8 +67,8 @@ from fractions import Fraction
 import numpy as np
 
 from ..._common.frozen import FrozenMapping
-from ..cones import CountBounds, integer_direction
 from ...errors import ProblemError, SolverError
+from ..cones import CountBounds, integer_direction
 
 __all__ = ["adversarial_loads", "AdversarialLoads", "AdversarialLoad", "LoadFamily",
            "NoSolutionCertificate", "ConeEvidence"]
@@ -299,7 +300,8 @@ class AdversarialLoad:
     margin_proof: object = field(default=None, repr=False)
 
     def as_dict(self, names=None) -> dict:
-        """Strict JSON (:mod:`ncopt._common.strict_json`).  ``count`` is null (and ``continuum`` true)
+        """Strict JSON (:mod:`ncopt._common.strict_json`).  ``count`` is null (and ``continuum``
+        true)
         for infinitely many solutions; ``exact_q`` is the load that was solved."""
         from ..._common.strict_json import exact_vector, finite_or_none
 
@@ -408,7 +410,8 @@ class AdversarialLoads(CountBounds):
         return bool(self.counts_exact) or kind in self.absent
 
     def as_dict(self) -> dict:
-        """Strict JSON (:mod:`ncopt._common.strict_json`): both loads (null when none exists or none was
+        """Strict JSON (:mod:`ncopt._common.strict_json`): both loads (null when none exists or
+        none was
         found), the counts (null unless exact) with their bounds, family, notes."""
         names = self.pair_names
         return {
@@ -667,7 +670,8 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     Cells: existence is decided exactly from the cell enumeration of
     :mod:`ncopt.analysis.cones`; the deepest load is found with an SOCP (``multiple``) or a
     MILP followed by an SOCP (``no_solution``), see the module docstring.  MILP
-    search (:mod:`ncopt.analysis.adversary.load_search`): ``multiple`` from a mixed-integer program over
+    search (:mod:`ncopt.analysis.adversary.load_search`): ``multiple`` from a mixed-integer program
+    over
     m copies of the complementarity system sharing one load (m = 2, then more while
     loads with more solutions exist), polished by an SOCP inside the cones found;
     ``no_solution`` from one exact Farkas vector for every cone when M is not an
@@ -689,8 +693,8 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     """
     from ..._common import validate as iv
     from ..._common.deadline import Deadline, TimeLimitReached
-    from ..cones import ArrangementTooLarge, ArrangementUnsupported, ConeSystem, arrangement
     from ...lcp.view import as_problem
+    from ..cones import ArrangementTooLarge, ArrangementUnsupported, ConeSystem, arrangement
     from ..singularities import MAX_CELLS
 
     view = as_problem(obj)
@@ -789,7 +793,8 @@ def _from_cells(cs, arr, fam, notes, names) -> AdversarialLoads:
 
 
 class _MilpSearch:
-    """The mixed-integer load search of :mod:`ncopt.analysis.adversary.load_search`, verified exactly."""
+    """The mixed-integer load search of :mod:`ncopt.analysis.adversary.load_search`, verified
+    exactly."""
 
     def __init__(self, cs, fam, deadline, notes, *, samples: int, seed: int):
         from .load_search import ExactFamily, float_generators
@@ -1076,8 +1081,8 @@ class _MilpSearch:
     def certified_outside(self, q, exact, sols) -> AdversarialLoad | None:
         """A no-solution load with a margin proven by Farkas vectors (small k) or by the
         complete search over a box of loads around it."""
-        from .load_search import box_lcp
         from ...solvers import solve
+        from .load_search import box_lcp
 
         if self.cs.k <= _SMALL_K:
             return self.farkas_outside(q, exact, sols)

@@ -445,8 +445,8 @@ def box_lcp(cs, D: np.ndarray, q, rho: Fraction):
     """
     import flint
 
-    from ...lcp.exact import ExactMatrix, fmpq_of
     from ...lcp.data import LCP
+    from ...lcp.exact import ExactMatrix, fmpq_of
 
     k = cs.k
     p = D.shape[1]

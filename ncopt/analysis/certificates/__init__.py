@@ -22,7 +22,8 @@ The package is split by strategy:
   components of the nonzero pattern): M is P iff each diagonal block is;
 * :mod:`~ncopt.analysis.certificates.exhaustive` -- the recursive Schur-complement test;
 * :mod:`~ncopt.analysis.certificates.witness` -- loads with two exact solutions when M is not P;
-* :mod:`~ncopt.analysis.certificates.results`, :mod:`~ncopt.analysis.certificates.verify` -- the results and
+* :mod:`~ncopt.analysis.certificates.results`, :mod:`~ncopt.analysis.certificates.verify` -- the
+  results and
   their independent exact re-check.
 
 Methods (:class:`Method`)

@@ -776,8 +776,8 @@ class PhysicalNoSolution:
 def adversarial_sticking(prob, vary=None):
     """:func:`ncopt.adversarial_loads` for a problem with sticking contacts: the witness
     loads of the physical count spectrum, over every applied force."""
-    from ..adversary import AdversarialLoad, AdversarialLoads
     from ...errors import ProblemError
+    from ..adversary import AdversarialLoad, AdversarialLoads
 
     if vary is not None:
         raise ProblemError("adversarial loads of a problem with sticking contacts range over "

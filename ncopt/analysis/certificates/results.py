@@ -85,7 +85,8 @@ class WitnessSolution:
         return any(a == 0 and b == 0 for a, b in zip(self.exact_z, self.exact_w, strict=True))
 
     def as_dict(self) -> dict:
-        """Strict JSON (:mod:`ncopt._common.strict_json`): float roundings and exact ``"p/q"`` strings.
+        """Strict JSON (:mod:`ncopt._common.strict_json`): float roundings and exact ``"p/q"``
+        strings.
 
         A value beyond the float range is ``null`` beside its exact string.
         """
@@ -331,8 +332,8 @@ class Certificate:
         rhs)`` when ``load_is_exact``; otherwise the LCP form carrying the exact matrix
         and load (so that exact decisions use them).  None when there is no witness.
         """
-        from ...lcp.exact import ExactMatrix
         from ...lcp.data import LCP, DefiningMapping
+        from ...lcp.exact import ExactMatrix
         from ...lcp.view import as_problem
 
         w = self.witness
@@ -371,7 +372,8 @@ class Certificate:
                 f"(method {self.method.value}, {self.time:.3g} s)")
 
     def as_dict(self) -> dict:
-        """Strict JSON (:mod:`ncopt._common.strict_json`): the verdict, the method by value, the exact
+        """Strict JSON (:mod:`ncopt._common.strict_json`): the verdict, the method by value, the
+        exact
         matrix (``exact_matrix``, ``"p/q"`` strings) beside its float rounding, the
         witness (:meth:`Witness.as_dict`), the positive diagonal (``exact_diagonal``)
         and the blocks of a decomposition (:meth:`BlockCertificate.as_dict`), ``null``

@@ -47,9 +47,9 @@ import numpy as np
 
 from ..._common import validate as iv
 from ..._common.strict_json import plain
+from ...errors import NcoptError, ProblemError, SceneError
 from ...mechanics.contact_problem import ZERO_SLIP as _ZERO_SLIP
 from ...mechanics.reduction import defining_mappings, hadamard_ratio, reduce_mechanics
-from ...errors import NcoptError, ProblemError, SceneError
 
 __all__ = ["sweep", "WHAT"]
 
