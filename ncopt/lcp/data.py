@@ -206,9 +206,14 @@ class LCP:
 
     def _residual_of(self, z: np.ndarray, w: np.ndarray) -> float:
         """:meth:`residual` of finite float64 vectors, unchecked (for methods' results)."""
-        from ..solvers import _kernels
-
-        r = float(_kernels.pick(self.k).lcp_residual(self.M, self.q, z, w))
+        with np.errstate(all="ignore"):
+            err = float(np.max(np.abs(w - (self.M @ z + self.q)), initial=0.0))
+            worst = max(float(np.max(-z, initial=0.0)), float(np.max(-w, initial=0.0)),
+                        float(np.max(np.abs(np.minimum(z, w)), initial=0.0)), err)
+            scale = max(float(np.max(np.abs(self.q), initial=0.0)),
+                        float(np.max(np.abs(self.M).sum(axis=1), initial=0.0))
+                        * float(np.max(np.abs(z), initial=0.0)), 1.0)
+            r = worst / scale
         if math.isfinite(r):
             return r
         if not np.isfinite(w).all():
@@ -235,9 +240,10 @@ class LCP:
         :mod:`ncopt.lcp.siconos` for both formats.  Frictional-contact files (``FC2D_*``)
         are read by :func:`ncopt.lcp.siconos.read_fc2d`.
         """
-        from .siconos import read_lcp
+        from ._siconos_format import MAX_N, parse_lcp
 
-        return read_lcp(path)
+        M, q, name = parse_lcp(path, MAX_N)
+        return cls(M, q, name=name)
 
 
 @dataclass(frozen=True, eq=False)
