@@ -362,7 +362,7 @@ def _quad_of(lcp):
     from ncopt.solvers._milp_data import prepare
     from ncopt.solvers._milp_quad import find_quadratic, verify_quadratic
 
-    data = prepare(lcp, equilibrate=False)  # scaled data = the LCP's own (exact floats)
+    data = prepare(lcp, equilibrate=False)  # unscaled: the rounded exact data
     G, R, lam = find_quadratic(data.M)
     return data, G, R, lam, verify_quadratic(data, G, R)
 
@@ -372,10 +372,16 @@ def _fq(v):
 
 
 def _exact_A(lcp, G, R):
-    """A = sym(G M) - R and g = G q in rational arithmetic."""
+    """A = sym(G M) - R and g = G q in rational arithmetic, for the LCP's exact data
+    (``lcp.exact``: for a contact problem the exact A1^-1 A2 of its exact reduction, of
+    which ``lcp.M`` is only the float view).  At an exact solution z, with
+    w = M z + q >= 0 and z.w = 0, f(z) = z^T A z + g^T z = z^T G w - z^T R z
+    = sum_{i != j} G_ij z_i w_j - z^T R z <= 0 (G_ij <= 0 off the diagonal, R >= 0):
+    exactly, with the exact M and q only."""
     k = lcp.k
-    Mx = [[_fq(v) for v in row] for row in np.asarray(lcp.M)]
-    qx = [_fq(v) for v in np.asarray(lcp.q)]
+    em, eq = lcp.exact
+    Mx = [list(row) for row in em.entries]
+    qx = list(eq)
     Gx = [[_fq(v) for v in row] for row in G]
     GM = [[sum((Gx[i][l] * Mx[l][j] for l in range(k)), flint.fmpq(0)) for j in range(k)]
           for i in range(k)]

@@ -143,8 +143,6 @@ class ConeSystem:
         self.lcp = view.lcp  # None when A1 is singular: no (3.2) form
         import flint
 
-        from ..lcp.exact import ExactMatrix
-
         # exact entries are flint fmpq throughout
         if self.lcp is not None:
             self.space = "q"
@@ -155,8 +153,8 @@ class ConeSystem:
             N = self.M
         else:
             self.space = "B"
-            P = ExactMatrix(self.dm.A1).entries
-            N = ExactMatrix(self.dm.A2).entries
+            P = self.dm.exact.A1.entries  # exact coefficients, not their float view
+            N = self.dm.exact.A2.entries
             self.M = None
             k = len(P)
         self.k = k
@@ -296,7 +294,7 @@ class ConeSystem:
         for a mapping) and, when given, the exact load ``exact`` (rationals) of which q
         is the rounding, so the enumeration decides the same problem this module does.
         """
-        from ..lcp.data import LCP, DefiningMapping
+        from ..lcp.data import LCP
         from ..lcp.exact import exact_vector
 
         q = np.asarray(q, dtype=float)
@@ -304,7 +302,7 @@ class ConeSystem:
             return LCP.exactly(self.lcp.M, q, exact_M=self.lcp.exact[0],
                                exact_q=exact_vector(q) if exact is None else exact,
                                name=self.lcp.name)
-        return DefiningMapping(self.dm.A1, self.dm.A2, q, pairs=self.dm.pairs)
+        return self.dm.with_B(q)  # the exact coefficients kept
 
     def solve_at(self, q, exact=None, *, method: str = "enumerate", time_limit=None):
         """:func:`ncopt.solve` of :meth:`problem_at` by a complete method."""

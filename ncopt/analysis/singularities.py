@@ -493,7 +493,7 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     """
     from .._common import validate as iv
     from .._common.deadline import Deadline
-    from ..lcp.view import as_problem
+    from ..lcp.view import Criterion, as_problem
 
     view = as_problem(obj)
     max_k = iv.integer("max_k", max_k, minimum=1)
@@ -503,7 +503,7 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     progress = iv.flag("progress", progress)
     seed = iv.integer("seed", seed, minimum=0)
     deadline = Deadline(time_limit)
-    if view.contact is not None and view.contact.sticking:
+    if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: physical counts over the physical load space
         from .certificates.physical import classify_sticking
 

@@ -24,13 +24,23 @@ import functools
 import itertools
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from .._common import validate as iv
 from ..errors import ProblemError
+from ._bases import GivenExact, PivotedExact, nonsingular, scaled_solve
 
-__all__ = ["LCP", "DefiningMapping", "complementarity_residual"]
+__all__ = ["LCP", "DefiningMapping", "ExactMapping", "complementarity_residual"]
+
+
+class ExactMapping(NamedTuple):
+    """The exact data of a :class:`DefiningMapping`: ``A1 x - A2 y = B`` in rationals."""
+
+    A1: object  # ExactMatrix
+    A2: object  # ExactMatrix
+    B: list     # fmpq
 
 
 def complementarity_residual(z: np.ndarray, w: np.ndarray, equation_error: float,
@@ -136,8 +146,9 @@ class LCP:
         return self._exact is None
 
     def _mapping_source(self):
-        """The :class:`_PivotedExact` of an LCP made by a defining mapping, else None."""
-        return self._exact if isinstance(self._exact, _PivotedExact) else None
+        """The :class:`PivotedExact` of an LCP made by a defining mapping (methods verify
+        a pattern on (2.3) itself, without the exact ``A1^-1 A2``), else None."""
+        return self._exact if isinstance(self._exact, PivotedExact) else None
 
     @functools.cached_property
     def exact(self):
@@ -265,12 +276,18 @@ class DefiningMapping:
     With ``A* = A1^-1 A2`` and ``B* = A1^-1 B`` the system is the LCP
     ``x = A* y + B*`` (the paper's (3.2)); Proposition 1: a unique solution for
     every B iff A* is a P-matrix.
+
+    Floats are exact rationals, as for :class:`LCP`.  A mapping made by
+    :meth:`exactly` (a contact problem's, reduced exactly from its mechanics) carries
+    exact data beside its float view: every decision is then taken on :attr:`exact`.
     """
 
     A1: np.ndarray
     A2: np.ndarray
     B: np.ndarray
     pairs: tuple[str, ...] | None = None
+    #: None (the floats are the data), the exact triple, or a callable returning it
+    _exact: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         A1 = iv.square_matrix("A1", self.A1)
@@ -293,6 +310,104 @@ class DefiningMapping:
     @property
     def k(self) -> int:
         return self.A1.shape[0]
+
+    @classmethod
+    def exactly(cls, A1, A2, B, *, exact, pairs=None) -> DefiningMapping:
+        """A mapping whose decisions use exact rational data next to its float view.
+
+        Parameters
+        ----------
+        A1, A2, B : array_like
+            The float view (what float methods see).
+        exact : tuple or object
+            ``(exact_A1, exact_A2, exact_B)`` -- two :class:`ncopt.lcp.exact.ExactMatrix`
+            and a sequence of rationals -- or an object with a method
+            ``mapping_data(numbers)`` that returns ``(A1, A2, B)`` as arrays of a number
+            type of :mod:`ncopt.lcp.arithmetic` (exact rationals, rigorous balls), asked on
+            first use: a :class:`~ncopt.ContactProblem` is one (the exact reduction of its
+            mechanics, costly for large problems, and its cheap ball enclosure).
+        pairs : tuple of str, optional
+
+        Every sign ncopt decides about the result (and about its LCP forms) is the sign
+        for the exact data, not for their float view.
+        """
+        new = cls(A1, A2, B, pairs)
+        if isinstance(exact, tuple):
+            if len(exact) != 3:
+                raise ProblemError("exact must be a triple (exact_A1, exact_A2, exact_B), "
+                                   f"got {len(exact)} items")
+            exact = GivenExact(*exact)
+        elif not callable(getattr(exact, "mapping_data", None)):
+            raise ProblemError("exact must be a triple (exact_A1, exact_A2, exact_B) or an "
+                               f"object with mapping_data(numbers), got {type(exact).__name__}")
+        return cls(new.A1, new.A2, new.B, new.pairs, _exact=exact)
+
+    def data(self, numbers) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(A1, A2, B)`` as arrays of a number type (:mod:`ncopt.lcp.arithmetic`):
+        the float view for floats, else the exact data (or their enclosure)."""
+        from .arithmetic import FLOAT
+
+        if numbers is FLOAT:
+            return self.A1, self.A2, self.B
+        if self._exact is None:
+            return tuple(numbers.array(a) for a in (self.A1, self.A2, self.B))
+        A1, A2, B = self._exact.mapping_data(numbers)
+        if A1.shape != (self.k, self.k) or A2.shape != (self.k, self.k) \
+                or B.shape != (self.k,):
+            raise ProblemError(f"the exact data must have the shapes {(self.k, self.k)} and "
+                               f"({self.k},), got {A1.shape}, {A2.shape}, {B.shape}")
+        return A1, A2, B
+
+    @functools.cached_property
+    def exact(self) -> ExactMapping:
+        """The exact data ``(A1, A2, B)``: two :class:`ncopt.lcp.exact.ExactMatrix` and a
+        list of fmpq (the floats' exact values unless made by :meth:`exactly`)."""
+        from .arithmetic import EXACT
+        from .exact import ExactMatrix
+
+        A1, A2, B = self.data(EXACT)
+        return ExactMapping(ExactMatrix(A1), ExactMatrix(A2), list(B))
+
+    @property
+    def exact_in_floats(self) -> bool:
+        """The float arrays are the exact data (no exact data beside them)."""
+        return self._exact is None
+
+    def with_B(self, B) -> DefiningMapping:
+        """The same coefficients with another right-hand side ``B`` (floats or rationals).
+
+        Exact coefficients are kept; B is taken at its exact value (rationals are
+        rounded for the float view).
+        """
+        from .exact import exact_vector, fractions_to_float
+
+        eB = exact_vector(B)
+        Bf = fractions_to_float(eB)
+        if self._exact is None and all(isinstance(v, float | int) for v in np.ravel(B)):
+            return DefiningMapping(self.A1, self.A2, Bf, self.pairs)
+        e = self.exact
+        return DefiningMapping.exactly(self.A1, self.A2, Bf, exact=(e.A1, e.A2, eB),
+                                       pairs=self.pairs)
+
+    def basis_nonsingular(self, swapped=()) -> bool:
+        """The complementary basis with the pairs ``swapped`` exchanged (columns of A1,
+        of -A2 for swapped pairs) is nonsingular, decided for the exact data (by a ball
+        enclosure of its determinant, exactly when that cannot tell)."""
+        s = np.zeros(self.k, dtype=bool)
+        s[list(swapped)] = True
+        if self._exact is None:
+            return nonsingular(np.where(s, -self.A2, self.A1))
+        from .arithmetic import BALL, EXACT, Undecided
+
+        for numbers in (BALL, EXACT):
+            A1, A2, _ = self.data(numbers)
+            with numbers.context():
+                det = numbers.determinant(np.where(s[None, :], -A2, A1))
+            try:
+                return numbers.sign(det) != 0
+            except Undecided:
+                continue
+        raise AssertionError("exact arithmetic decides every sign")  # pragma: no cover
 
     def residual(self, x, y) -> float:
         """Relative residual of a candidate ``(x, y)`` (0 for an exact solution)."""
@@ -333,11 +448,11 @@ class DefiningMapping:
         basic = np.where(s, -self.A2, self.A1)
         nonbasic = np.where(s, -self.A1, self.A2)
         what = "A1" if not s.any() else f"the basis with pairs {sorted(swapped)} swapped"
-        if not nonsingular(basic):
+        if not self.basis_nonsingular(swapped):
             raise ProblemError(f"{what} is singular, so the defining mapping has no LCP form "
                                "in that basis")
-        exact = _PivotedExact(self, tuple(int(i) for i in np.flatnonzero(s)))
-        M, q = _scaled_solve(basic, nonbasic, self.B)
+        exact = PivotedExact(self, tuple(int(i) for i in np.flatnonzero(s)))
+        M, q = scaled_solve(basic, nonbasic, self.B)
         if not (np.isfinite(M).all() and np.isfinite(q).all()):
             # the float solve failed at this scale: round the exact A*, B* instead
             from .exact import fractions_to_float
@@ -360,9 +475,7 @@ class DefiningMapping:
         k = self.k
         for size in range(k + 1):
             for swap in itertools.combinations(range(k), size):
-                s = np.zeros(k, dtype=bool)
-                s[list(swap)] = True
-                if nonsingular(np.where(s, -self.A2, self.A1)):
+                if self.basis_nonsingular(swap):
                     return swap
         raise ProblemError("every complementary basis of the defining mapping (A1, A2) is "
                            "singular: the problem is degenerate for every load")
@@ -372,91 +485,3 @@ class DefiningMapping:
         s = np.zeros(self.k, dtype=bool)
         s[list(swapped)] = True
         return np.where(s, z, w), np.where(s, w, z)
-
-
-def _row_scaled(a: np.ndarray, *others: np.ndarray):
-    """Rows of ``[a | others]`` scaled by powers of two to a largest entry in [1/2, 1):
-    exact for subnormal rows and in the normal range, so singularity and the solutions
-    of ``a x = b`` do not change; keeps the float work away from overflow and underflow."""
-    full = np.hstack([a] + [o.reshape(a.shape[0], -1) for o in others])
-    big = np.max(np.abs(full), axis=1)
-    e = np.where(big > 0, -np.frexp(np.where(big > 0, big, 1.0))[1], 0)
-    return tuple(np.ldexp(x.reshape(a.shape[0], -1), e[:, None]).reshape(x.shape)
-                 for x in (a,) + others)
-
-
-def _scaled_solve(basic: np.ndarray, nonbasic: np.ndarray, B: np.ndarray):
-    """``basic^-1 nonbasic`` and ``basic^-1 B`` in floats, with rows and the basic
-    columns scaled by powers of two first (``x = D (R basic D)^-1 R b``)."""
-    with np.errstate(all="ignore"):
-        bs, ns, b = _row_scaled(basic, nonbasic, B)
-        cmax = np.max(np.abs(bs), axis=0)
-        d = np.where(cmax > 0, -np.frexp(np.where(cmax > 0, cmax, 1.0))[1], 0)
-        try:
-            X = np.linalg.solve(np.ldexp(bs, d[None, :]), np.column_stack([ns, b]))
-        except np.linalg.LinAlgError:
-            X = np.full((basic.shape[0], basic.shape[1] + 1), np.nan)
-        X = np.ldexp(X, d[:, None])
-    return X[:, :-1], X[:, -1]
-
-
-def nonsingular(a: np.ndarray) -> bool:
-    """Exact nonsingularity test: float SVD (rows scaled by powers of two) when clearly
-    conditioned, else fmpq det."""
-    try:
-        with np.errstate(all="ignore"):
-            cond = np.linalg.cond(_row_scaled(a)[0])
-    except np.linalg.LinAlgError:
-        cond = np.inf
-    if np.isfinite(cond) and cond < 1e10:
-        return True
-    from .exact import ExactMatrix
-
-    n = a.shape[0]
-    return ExactMatrix(a).sub(range(n), range(n)).det() != 0
-
-
-class _PivotedExact:
-    """The exact data of :meth:`DefiningMapping.pivoted_lcp`, computed on first use.
-
-    It remembers the mapping and the basis, so float methods can verify a pattern on
-    the system (2.3) itself -- float data, exact -- without the exact ``A1^-1 A2``.
-    """
-
-    __slots__ = ("mapping", "swapped", "basis_sign")
-
-    def __init__(self, mapping: DefiningMapping, swapped: tuple[int, ...]):
-        self.mapping = mapping
-        self.swapped = swapped
-        self.basis_sign = None  # sign det Bs, once a method has proven it
-
-    def __call__(self):
-        return _exact_pivoted(self.mapping, self.swapped)
-
-    def system(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(Bs, Ns, B)``: ``Bs u - Ns v = B`` in the pivoted basis (floats, exact)."""
-        dm = self.mapping
-        s = np.zeros(dm.k, dtype=bool)
-        s[list(self.swapped)] = True
-        return (np.ascontiguousarray(np.where(s, -dm.A2, dm.A1)),
-                np.ascontiguousarray(np.where(s, -dm.A1, dm.A2)), np.ascontiguousarray(dm.B))
-
-
-def _exact_pivoted(dm: DefiningMapping, swapped: tuple[int, ...]):
-    """Exact ``(Bs^-1 Ns, Bs^-1 B)`` for :meth:`DefiningMapping.pivoted_lcp`."""
-    import flint
-
-    from .exact import ExactMatrix
-
-    k = dm.k
-    e1, e2 = ExactMatrix(dm.A1).entries, ExactMatrix(dm.A2).entries
-    sw = set(swapped)
-    basic = flint.fmpq_mat(k, k, [(-e2[i][j] if j in sw else e1[i][j])
-                                  for i in range(k) for j in range(k)])
-    nonbasic = flint.fmpq_mat(k, k, [(-e1[i][j] if j in sw else e2[i][j])
-                                     for i in range(k) for j in range(k)])
-    binv = basic.inv()
-    m = binv * nonbasic
-    qv = binv * ExactMatrix(dm.B.reshape(-1, 1)).sub(range(k), [0])
-    return ExactMatrix.from_fmpq_mat(m), [qv[i, 0] for i in range(k)]
-

@@ -12,7 +12,22 @@ message, what it is dealing with:
   certify reports "not uniquely solvable" with a witness, classify works in the
   B-plane of (2.3));
 * ``view.lcp`` -- the LCP of (3.2), built and made exact once, cached;
-* ``view.pair_names`` -- the contact name of every complementary pair.
+* ``view.pair_names`` -- the contact name of every complementary pair;
+* ``view.criterion`` -- which uniqueness criterion applies (:class:`Criterion`): the
+  principal-minor criterion of Proposition 1, or "one solution for every applied force in
+  the load space";
+* ``view.load_space`` -- the loads B of (2.3) that applied forces produce (None: every B);
+* ``view.identify_by_physics`` -- solutions are identified and counted by their physical
+  values, not by (x, y) (a sticking contact's pairs are not physics one-to-one).
+
+The view protocol
+-----------------
+:func:`as_problem` knows the two problems of this layer, :class:`~ncopt.LCP` and
+:class:`~ncopt.DefiningMapping`.  Any other object is a problem when it has a method
+``problem_view()`` returning a :class:`ProblemView` of itself (``source`` the object);
+:class:`ncopt.ContactProblem` implements it, so this layer never imports the mechanics
+above it.  The view then carries the criterion, the load space and the physics map
+(:meth:`ProblemView.physics`) that the entry points ask for.
 
 The view is frozen; its derived forms are computed on first use and cached, so a
 report that solves, certifies, classifies and searches loads builds A* once.
@@ -26,10 +41,29 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass, field
+from enum import Enum
 
 from ..errors import ProblemError
 
-__all__ = ["ProblemView", "as_problem"]
+__all__ = ["Criterion", "ProblemView", "as_problem"]
+
+
+class Criterion(Enum):
+    """Which statement "the problem has exactly one solution for every load" means.
+
+    ``P_MATRIX``: Proposition 1 applies -- every load q of the LCP (3.2) is a load of the
+    problem and its solutions are the physical ones one-to-one, so uniqueness for every
+    load is "A* is a P-matrix" (all principal minors positive).
+
+    ``PHYSICAL``: for every applied force -- every load B of (2.3) in the problem's
+    :attr:`ProblemView.load_space` -- exactly one solution, counted by its physical value
+    (reactions and tangential reactions, hence accelerations).  This is the criterion of
+    problems whose LCP is never P and whose LCP loads are not all physical: sticking
+    contacts (:mod:`ncopt.analysis.certificates.physical`).
+    """
+
+    P_MATRIX = "p_matrix"
+    PHYSICAL = "physical"
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,13 +79,30 @@ class ProblemView:
     mapping : DefiningMapping or None
         The paper's (2.3) (for a contact problem, over its complementary pairs);
         None for a plain LCP and for a contact problem without pairs.
+    criterion : Criterion
+        The uniqueness criterion that applies (``P_MATRIX`` for an LCP or a mapping).
+    identify_by_physics : bool
+        Two solutions with one physical value are one solution: true when the pairs do
+        not describe the physics one-to-one (the free split of an open sticking contact's
+        tangential acceleration, static indeterminacy).
     """
 
     source: object
     kind: str
     contact: object = None
     mapping: object = None
+    criterion: Criterion = Criterion.P_MATRIX
+    identify_by_physics: bool = False
     _lcp: object = field(default=None, repr=False)
+    #: () -> LoadSpace or None, called once (the load space is exact work: on demand)
+    _load_space: object = field(default=None, repr=False)
+    #: numbers -> the physics map of (2.3) in that number type (None: no physics)
+    _physics: object = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if not isinstance(self.criterion, Criterion):
+            raise ProblemError(f"criterion must be an ncopt.lcp.view.Criterion, "
+                               f"got {self.criterion!r}")
 
     # -- what it is ---------------------------------------------------------------------
     @property
@@ -90,9 +141,28 @@ class ProblemView:
         """A1 of (2.3) is exactly singular (decided in rational arithmetic)."""
         if self.mapping is None:
             return False
-        from .data import nonsingular
+        return not self.mapping.basis_nonsingular(())
 
-        return not nonsingular(self.mapping.A1)
+    @functools.cached_property
+    def load_space(self):
+        """The loads B of (2.3) that applied forces produce, an exact basis
+        (:class:`ncopt.mechanics.loads.LoadSpace`: ``basis``, ``dimension``, ``forces``);
+        None when every load counts (an LCP, a mapping, a problem given in contact
+        space)."""
+        return None if self._load_space is None else self._load_space()
+
+    def physics(self, numbers=None):
+        """The map from a solution (x, y) of (2.3) to reactions, accelerations and modes
+        (:class:`ncopt.mechanics.physics.PhysicsMap`), in the number type ``numbers``
+        (:mod:`ncopt.lcp.arithmetic`; default exact rationals); None without physics (an LCP
+        or a mapping)."""
+        if self._physics is None:
+            return None
+        if numbers is None:
+            from .arithmetic import EXACT
+
+            numbers = EXACT
+        return self._physics(numbers)
 
     # -- derived forms (cached) ---------------------------------------------------------
     @functools.cached_property
@@ -136,10 +206,13 @@ class ProblemView:
 def as_problem(obj) -> ProblemView:
     """The one normaliser: an LCP, DefiningMapping, ContactProblem (or a view) as a view.
 
+    Objects other than an LCP or a mapping give their own view through the protocol of
+    the module notes: ``obj.problem_view()``.
+
     Raises
     ------
     ProblemError
-        ``obj`` is none of these.
+        ``obj`` is none of these, or its ``problem_view()`` returns no ProblemView.
 
     Examples
     --------
@@ -148,7 +221,6 @@ def as_problem(obj) -> ProblemView:
     >>> view.kind, view.k, view.no_pairs
     ('lcp', 1, False)
     """
-    from ..mechanics.contact_problem import ContactProblem
     from .data import LCP, DefiningMapping
 
     if isinstance(obj, ProblemView):
@@ -157,8 +229,13 @@ def as_problem(obj) -> ProblemView:
         return ProblemView(obj, "lcp", _lcp=obj)
     if isinstance(obj, DefiningMapping):
         return ProblemView(obj, "mapping", mapping=obj)
-    if isinstance(obj, ContactProblem):
-        mapping = obj.mapping() if obj.pair_contacts else None
-        return ProblemView(obj, "contact", contact=obj, mapping=mapping)
-    raise ProblemError("obj must be an LCP, a DefiningMapping or a ContactProblem, "
+    hook = getattr(type(obj), "problem_view", None)
+    if callable(hook):
+        view = obj.problem_view()
+        if not isinstance(view, ProblemView):
+            raise ProblemError(f"obj.problem_view() must return an ncopt.ProblemView, got "
+                               f"{type(view).__name__} (from {type(obj).__name__})")
+        return view
+    raise ProblemError("obj must be an LCP, a DefiningMapping or a ContactProblem (or "
+                       "implement problem_view(), see ncopt.lcp.view), "
                        f"got {type(obj).__name__}")

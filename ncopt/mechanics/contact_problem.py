@@ -26,23 +26,37 @@ stick.  The pairs of an open sticking contact (N = 0) do not fix the split of aT
 aT+ and aT-: the LCP has a continuum there while the physics is one point, so
 solutions are identified and counted by their physical values (:mod:`ncopt.solvers.physical`).
 
+Exact data
+----------
+The float arrays are what the scene evaluated; the problem's data are their exact
+values.  :meth:`ContactProblem.space` and :meth:`ContactProblem.mapping_data` reduce the
+mechanics again in exact rationals (``EXACT``) or rigorous balls (``BALL``,
+:mod:`ncopt.lcp.arithmetic`) with the same code (:mod:`ncopt.mechanics.reduction`), so the
+mapping (2.3) carries exact data beside its float view (:meth:`DefiningMapping.exactly`)
+and every decision of a method is taken for them; the one physics map
+(:mod:`ncopt.mechanics.physics`) then turns an exact solution into exact physics: a
+contact at rest has accelerations exactly 0.  Exact work is done on first use, and balls
+(cheap) decide before rationals where they can.
+
 Made by :meth:`ncopt.Scene.problem`, :meth:`ContactProblem.from_mechanics_values` or
-:meth:`ContactProblem.from_matrices`.
+:meth:`ContactProblem.from_matrices`; a problem is its own :class:`ncopt.ProblemView`
+through :meth:`ContactProblem.problem_view` (the protocol of :mod:`ncopt.lcp.view`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 import numpy as np
 
 from .._common import validate as iv
 from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, SceneError
-from ..lcp.data import DefiningMapping, complementarity_residual
+from ..lcp.arithmetic import BALL, EXACT, FLOAT, Numbers
+from ..lcp.data import DefiningMapping
 from .reduction import defining_mappings, reduce_mechanics
 
 __all__ = ["ContactProblem", "KINDS", "MODES"]
@@ -148,25 +162,122 @@ class ContactProblem:
         return len(self.kinds)
 
     # -- generalized contact space: normal rows, then the sticking contacts' tangent rows
+    def space(self, numbers: Numbers = FLOAT) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(W, Hx, cx)``: ``a = W r + Hx |N| + cx`` with ``r = (N, F_K)``, ``a = (gdd, aT_K)``
+        (the generalized contact space of :mod:`ncopt.mechanics.reduction`).
+
+        In floats (default) the values the scene evaluated; with ``numbers=EXACT`` the
+        exact reduction of the problem's data: of its mechanics at their exact values
+        (:meth:`mechanics_in`) when it has mechanics, else of G, H, c.
+        """
+        if numbers is FLOAT:
+            return self._float_space
+        return self._derived("space", numbers, self._space_in)
+
     @functools.cached_property
-    def _space(self):
-        """``(W, Hx, cx)``: ``a = W r + Hx |N| + cx`` with ``r = (N, F_K)``, ``a = (gdd, aT_K)``."""
+    def _float_space(self):
         if not self.sticking:
             return self.G, self.H, self.c
         t = self.tangential
         W = np.block([[self.G, t["W_TN"].T], [t["W_TN"], t["W_TT"]]])
         return W, np.vstack([self.H, t["H_T"]]), np.concatenate([self.c, t["c_T"]])
 
-    @functools.cached_property
-    def _group(self):
-        W, Hx, cx = self._space
-        mu = self.tangential["mu"][None] if self.sticking else None
-        (group,) = defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking, mu)
-        return group
+    def _derived(self, what: str, numbers: Numbers, build):
+        """``build(numbers)`` computed once per number type (a cache that is not pickled:
+        balls do not pickle, and everything here is recomputed from the fields)."""
+        cache = self.__dict__.setdefault("_cache", {})
+        key = (what, numbers)
+        if key not in cache:
+            with numbers.context():
+                cache[key] = build(numbers)
+        return cache[key]
+
+    def __getstate__(self):
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
+    def _space_in(self, nb: Numbers):
+        if self.mechanics is None:  # given in contact space: G, H, c are the data
+            return tuple(nb.array(a) for a in self._float_space)
+        m = self.mechanics_in(nb)
+        stuck = np.diag(self.mechanics["D"]) == 0
+        W, Hx, cx = reduce_mechanics(
+            m["C"][None], m["h"][None], m["J"][None], m["Jdot_qdot"][None], m["T"][None],
+            m["Tdot_qdot"][None], self.mechanics["slip"][None], stuck[None], m["Q"][None],
+            m["mu"][None], tangents=self.sticking, numbers=nb)
+        return W[0], Hx[0], cx[0]
+
+    def mapping_data(self, numbers: Numbers):
+        """``(A1, A2, B)`` of the defining mapping (2.3) in a number type: the reduction
+        of :meth:`space` in that type (the exact data of :meth:`mapping`)."""
+        if numbers is FLOAT:
+            return self.mapping().data(FLOAT)
+
+        def build(nb):
+            (g,) = self._groups(nb, self.eliminated)
+            return g.A1[0], g.A2[0], g.B[0]
+
+        return self._derived("mapping", numbers, build)
+
+    def mechanics_in(self, numbers: Numbers = FLOAT) -> dict:
+        """The mechanics at the instant in a number type: ``C, h, Q, J, Jdot_qdot, T,
+        Tdot_qdot, mu`` and ``d`` (``mu_j sign(v_j)`` of sliding contacts, 0 at sticking
+        or frictionless ones).  Exactly, the floats' values, with C made symmetric
+        (``(C + C^T) / 2``: a mass matrix is, its floats may miss by a rounding)."""
+        m = self.mechanics
+        if m is None:
+            raise ProblemError("this problem is given in contact space: it has no mechanics")
+        if numbers is FLOAT:
+            return {**{key: m[key] for key in ("C", "h", "Q", "J", "Jdot_qdot", "T",
+                                                "Tdot_qdot", "mu")}, "d": np.diag(m["D"])}
+        return self._derived("mechanics", numbers, self._mechanics_in)
+
+    def _mechanics_in(self, numbers: Numbers) -> dict:
+        m = self.mechanics
+        out = {key: numbers.array(m[key]) for key in ("h", "Q", "J", "Jdot_qdot", "T",
+                                                       "Tdot_qdot", "mu")}
+        C = numbers.array(m["C"])
+        out["C"] = (C + C.T) / 2
+        out["d"] = numbers.array(np.diag(m["D"]))
+        return out
 
     @functools.cached_property
     def eliminated(self) -> tuple[int, ...]:
-        return self._group.eliminated
+        """Frictionless bilateral contacts, eliminated from the complementarity problem:
+        bilateral, not sticking, and no contact row feels their friction (a column of H
+        that vanishes), decided on the exact data when floats could err."""
+        (g,) = self._groups(FLOAT, None)
+        E = g.eliminated
+        if self.mechanics is None:
+            return E  # the floats are the data
+        d = np.diag(self.mechanics["D"])
+        doubt = [j for j in range(self.k) if self.kinds[j] == "bilateral"
+                 and j not in self.sticking and d[j] != 0]
+        if not doubt:
+            return E  # d_j = 0 exactly: an exact zero column in every number type
+        exact_zero = {j for j in doubt if self._column_vanishes(j)}
+        return tuple(j for j in range(self.k) if (j in E and j not in doubt)
+                     or j in exact_zero)
+
+    def _column_vanishes(self, j: int) -> bool:
+        """Column j of the exact Hx is 0: a ball enclosure shows a nonzero entry, else
+        exact arithmetic decides."""
+        if any(not v.contains(0) for v in self.space(BALL)[1][:, j]):
+            return False
+        return bool(EXACT.is_zero(self.space(EXACT)[1][:, j]).all())
+
+    def _groups(self, nb: Numbers, eliminated):
+        W, Hx, cx = self.space(nb)
+        mu = nb.array(self.tangential["mu"])[None] if self.sticking else None
+        return tuple(defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
+                                       mu, numbers=nb, eliminated=eliminated))
+
+    @functools.cached_property
+    def _group(self):
+        (group,) = self._groups(FLOAT, self.eliminated)
+        return group
 
     @functools.cached_property
     def pair_contacts(self) -> tuple[int, ...]:
@@ -182,12 +293,42 @@ class ContactProblem:
         return tuple(self.contact_names[j] if role == "normal"
                      else f"{self.contact_names[j]}.{role}" for j, role in self.pair_roles)
 
-    @functools.cached_property
-    def _physical_maps(self):
-        """Exact affine maps from (x, y) of (2.3) to the physical quantities."""
-        from ..solvers.physical import build_maps
+    # -- the view protocol, physics and loads -------------------------------------------
+    def problem_view(self):
+        """This problem as an :class:`ncopt.ProblemView` (the protocol of
+        :mod:`ncopt.lcp.view`): its mapping, the criterion that applies -- physical with
+        sticking contacts, whose LCP is never P and whose pairs are not physics one to
+        one --, the load space and the physics map."""
+        return self._view
 
-        return build_maps(self)
+    @functools.cached_property
+    def _view(self):
+        from ..lcp.view import Criterion, ProblemView
+
+        sticking = bool(self.sticking)
+        return ProblemView(
+            self, "contact", contact=self, mapping=self._mapping,
+            criterion=Criterion.PHYSICAL if sticking else Criterion.P_MATRIX,
+            identify_by_physics=sticking, _load_space=self.load_space, _physics=self.physics)
+
+    def physics(self, numbers: Numbers = EXACT):
+        """The map from (x, y) of (2.3) to reactions, accelerations and modes in a number
+        type (:class:`ncopt.mechanics.physics.PhysicsMap`; built once per type)."""
+        from .physics import physics_map
+
+        return self._derived("physics", numbers, lambda nb: physics_map(self, nb))
+
+    def load_space(self):
+        """The loads B of (2.3) that applied forces produce, an exact basis
+        (:class:`ncopt.mechanics.loads.LoadSpace`); None for a problem given in contact
+        space (every load counts)."""
+        return None if self.mechanics is None else self._load_space
+
+    @functools.cached_property
+    def _load_space(self):
+        from .loads import load_space
+
+        return load_space(self)
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -325,7 +466,8 @@ class ContactProblem:
             return None
         pairs = tuple(self.kinds[j] if role == "normal" else f"friction {role[1]}"
                       for j, role in g.roles)
-        return DefiningMapping(g.A1[0], g.A2[0], g.B[0], pairs=pairs)
+        # the exact data: this problem's reduction in exact (or ball) arithmetic
+        return DefiningMapping.exactly(g.A1[0], g.A2[0], g.B[0], exact=self, pairs=pairs)
 
     def mapping(self) -> DefiningMapping:
         """The paper's system (2.3), ``A1 x - A2 y = B``, over the complementary pairs.
@@ -342,63 +484,26 @@ class ContactProblem:
         """The LCP ``x = A* y + B*`` of the paper's (3.2)."""
         return self.mapping().lcp()
 
-    def _reduced_rows(self, cx: np.ndarray) -> np.ndarray:
-        """The mapping's B for a generalized contact-space term ``cx`` (linear in cx)."""
-        k, E = self.k, list(self.eliminated)
-        s = len(self.sticking)
-        keep = [j for j in range(k) if j not in E] + list(range(k, k + s))
-        W = self._space[0]
-        red = cx[keep]
-        if E:
-            red = red - W[np.ix_(keep, E)] @ np.linalg.solve(W[np.ix_(E, E)], cx[E])
-        nR = len(keep) - s
-        B = np.zeros(len(self.pair_roles))
-        B[:nR] = red[:nR]
-        B[nR::2] = red[nR:]  # aT rows (t+); the t- rows carry no load
-        return B
-
     def reduced_load(self, c) -> np.ndarray:
         """The mapping's right-hand side B for a contact-space term ``c`` (linear in c).
 
         For a problem with sticking contacts, ``c`` may give the tangent rows too
         (k + s entries); with k entries they are taken as 0.
         """
-        s = len(self.sticking)
-        c = iv.real_vector("c", c)
-        if c.shape[0] not in (self.k, self.k + s):
-            raise ProblemError(f"c must have {self.k} entries" + (f" or {self.k + s}" if s else "")
-                               + f", got {c.shape[0]}")
-        if c.shape[0] == self.k and s:
-            c = np.concatenate([c, np.zeros(s)])
-        return self._reduced_rows(c)
+        from .loads import reduced_load
+
+        return reduced_load(self, c)
 
     def load_family(self, vary: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         """The LCP loads ``q(t) = q0 + D t`` of (3.2) as the load parameters ``vary`` change.
 
         Returns ``(q0, D)`` with ``q0 = self.lcp().q`` and one column of D per name in
         ``vary`` (``dB*/dt = A1^-1 dB/dt``); the other parameters stay at this problem's
-        values.
+        values (floats: a load family is searched in floats, its answers decided exactly).
         """
-        vary = (vary,) if isinstance(vary, str) else tuple(vary)
-        for name in vary:
-            if name not in self.load_directions:
-                known = ", ".join(self.load_directions) or "none"
-                raise ProblemError(f"vary names {name!r}, which is not a load parameter of "
-                                   f"this problem (load parameters: {known})")
-        if self.sticking and vary and "loads" not in self.tangential:
-            raise ProblemError("this problem has sticking contacts, and its scene gives the "
-                               "load directions of the normal rows only (pass load_forces "
-                               "to from_mechanics_values): the tangent rows are unknown")
-        lcp = self.lcp()
-        A1 = self.mapping().A1
-        cols = []
-        for n in vary:
-            d = self.load_directions[n]
-            if self.sticking:
-                d = np.concatenate([d, self.tangential["loads"][n]])
-            cols.append(np.linalg.solve(A1, self.reduced_load(d)))
-        D = np.column_stack(cols) if vary else np.zeros((lcp.k, 0))
-        return lcp.q, D
+        from .loads import load_family
+
+        return load_family(self, vary)
 
     # -- back to physics --------------------------------------------------------------
     def physical(self, x, y, *, exact=None) -> dict:
@@ -409,261 +514,27 @@ class ContactProblem:
         x, y : (P,) array_like
             A solution of the defining mapping (floats).
         exact : (x, y) of rational sequences, optional
-            The same solution in exact rational arithmetic.  The physical values are
-            then computed exactly from the problem's float data (exact rationals) and
-            rounded once, so an acceleration that is exactly zero is 0.0: with
-            mechanics, the contact modes of the solution fix a square linear system in
-            (qdd, N, F) -- Newton's equations, the kinematic constraints of closed and
-            sticking contacts, the friction law of slipping ones -- solved exactly;
-            degenerate or statically indeterminate solutions keep the mapping's exact
-            reactions and get qdd from Newton's equations, exactly.
+            The same solution in exact rational arithmetic, a solution of the exact
+            mapping (2.3) (:attr:`DefiningMapping.exact`, the exact reduction of the
+            mechanics).  The physics are then computed by the exact physics map and
+            rounded once, so an acceleration that is exactly zero is 0.0 (a contact at
+            rest), and a statically indeterminate solution keeps the reactions of this
+            vertex of the mapping.
 
         Returns
         -------
         dict
             ``reactions`` (N, every contact, eliminated ones included),
             ``tangential_reactions`` (F along each tangent: ``-mu sign(v) |N|`` when
-            sliding, the unknown F when sticking, 0 without friction),
-            ``gap_accelerations`` (gdd), ``accelerations`` (qdd, None without
+            sliding, the unknown F when sticking, 0 without friction; None without
+            mechanics), ``gap_accelerations`` (gdd), ``accelerations`` (qdd, None without
             mechanics) and ``modes`` (contact name -> "open", "stick", "slip" or
-            "sliding").
+            "sliding"); see :mod:`ncopt.mechanics.physics`.
         """
         if exact is not None:
-            return self._physical_exact(*exact)
-        N, F, absN = self._forces(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        gdd = np.zeros(self.k)
-        aT = np.zeros(len(self.sticking))
-        for p, (j, role) in enumerate(self.pair_roles):
-            if role == "normal" and self.kinds[j] == "unilateral":
-                gdd[j] = x[p]
-            elif role == "t+":
-                aT[self.sticking.index(j)] = x[p] - y[p + 1]
-        Ft = self._tangential_reactions(F, absN)
-        qdd = None
-        if self.mechanics is not None:
-            qdd = np.linalg.solve(self.mechanics["C"], self._newton_rhs(N, Ft))
-        return {"reactions": N + 0.0, "tangential_reactions": None if Ft is None else Ft + 0.0,
-                "gap_accelerations": gdd + 0.0, "accelerations": qdd,
-                "modes": self._modes(N, gdd, aT, F, absN)}
-
-    def _forces(self, x, y):
-        """N (every contact), F (sticking contacts) and |N| from (x, y); generic in the
-        number type (floats or exact rationals)."""
-        k = self.k
-        zero = x[0] * 0 if len(x) else 0.0
-        N = [zero] * k
-        absN = [zero] * k
-        lam = {}
-        for p, (j, role) in enumerate(self.pair_roles):
-            if role == "normal":
-                if self.kinds[j] == "unilateral":
-                    N[j], absN[j] = y[p], y[p]
-                else:
-                    N[j], absN[j] = x[p] - y[p], x[p] + y[p]
-            elif role == "t+":
-                lam[j] = y[p]
-        mu = self.tangential["mu"] if self.sticking else ()
-        F = [lam[j] - _same_type(mu[u], zero) * absN[j] for u, j in enumerate(self.sticking)]
-        if self.eliminated:
-            N, absN = self._eliminated_reactions(N, absN, F, zero)
-        if isinstance(zero, float):
-            return np.array(N, dtype=float), np.array(F, dtype=float), np.array(absN)
-        return N, F, absN
-
-    def _eliminated_reactions(self, N, absN, F, zero):
-        """N_E = -W_EE^-1 (W_E,rest r_rest + H_E |N| + c_E): the eliminated contacts."""
-        E = list(self.eliminated)
-        k, s = self.k, len(self.sticking)
-        W, Hx, cx = self._space
-        rest = [j for j in range(k) if j not in E]
-        cols = rest + list(range(k, k + s))
-        r_rest = [N[j] for j in rest] + list(F)
-        abs_rest = [absN[j] for j in rest]
-        if isinstance(zero, float):
-            rhs = (W[np.ix_(E, cols)] @ np.array(r_rest, dtype=float)
-                   + Hx[np.ix_(E, rest)] @ np.array(abs_rest, dtype=float) + cx[E])
-            NE = -np.linalg.solve(W[np.ix_(E, E)], rhs)
-        else:
-            import flint
-
-            from ..lcp.exact import ExactMatrix
-
-            WE = ExactMatrix(W[np.ix_(E, E)]).sub(range(len(E)), range(len(E)))
-            A = ExactMatrix(np.hstack([W[np.ix_(E, cols)], Hx[np.ix_(E, rest)],
-                                       cx[E][:, None]])).entries
-            vec = [_fmpq(v) for v in r_rest + abs_rest] + [flint.fmpq(1)]
-            rhs = flint.fmpq_mat(len(E), 1, [sum((a * v for a, v in zip(row, vec, strict=True)),
-                                                 flint.fmpq(0)) for row in A])
-            sol = WE.solve(rhs)
-            NE = [-sol[i, 0] for i in range(len(E))]
-        N, absN = list(N), list(absN)
-        for i, j in enumerate(E):
-            N[j] = NE[i]
-            absN[j] = abs(NE[i])
-        return N, absN
-
-    def _tangential_reactions(self, F, absN):
-        """F along every tangent: the unknown F of sticking contacts, -mu sign(v)|N| else
-        (None for a problem given in contact space, whose tangents are not known)."""
-        if self.mechanics is None:
-            return None
-        d = np.diag(self.mechanics["D"])
-        Ft = -d * np.asarray([float(v) for v in absN])
-        for u, j in enumerate(self.sticking):
-            Ft[j] = float(F[u])
-        return Ft
-
-    def _newton_rhs(self, N, Ft):
-        m = self.mechanics
-        return m["Q"] - m["h"] + m["J"].T @ N + m["T"].T @ Ft
-
-    def _modes(self, N, gdd, aT, F, absN) -> dict:
-        """Contact name -> mode; works for floats and exact rationals alike."""
-        modes = {}
-        for j, name in enumerate(self.contact_names):
-            if self.kinds[j] == "unilateral" and N[j] == 0:
-                modes[name] = "open"
-            elif j in self.sticking:
-                modes[name] = "stick" if aT[self.sticking.index(j)] == 0 else "slip"
-            else:
-                modes[name] = "sliding"
-        return modes
-
-    def _physical_exact(self, xe, ye) -> dict:
-        import flint
-
-        x = [_fmpq(v) for v in xe]
-        y = [_fmpq(v) for v in ye]
-        N, F, absN = self._forces(x, y)
-        zero = flint.fmpq(0)
-        gdd = [zero] * self.k
-        aT = [zero] * len(self.sticking)
-        for p, (j, role) in enumerate(self.pair_roles):
-            if role == "normal" and self.kinds[j] == "unilateral":
-                gdd[j] = x[p]
-            elif role == "t+":
-                aT[self.sticking.index(j)] = x[p] - y[p + 1]
-        modes = self._modes(N, gdd, aT, F, absN)
-        qdd = None
-        if self.mechanics is not None:
-            solved = self._pattern_solution(N, F, gdd, aT, absN, modes)
-            if solved is not None:
-                qdd, N, F, gdd = solved
-                absN = [abs(v) for v in N]
-            else:  # degenerate or indeterminate: the mapping's reactions, Newton exactly
-                qdd = self._newton_exact(N, F, absN)
-        Ft = self._tangential_exact(F, absN)
-        return {"reactions": _rounded(N),
-                "tangential_reactions": None if Ft is None else _rounded(Ft),
-                "gap_accelerations": _rounded(gdd),
-                "accelerations": None if qdd is None else _rounded(qdd), "modes": modes}
-
-    def _tangential_exact(self, F, absN):
-        if self.mechanics is None:
-            return None
-        d = np.diag(self.mechanics["D"])
-        Ft = [-_fmpq(d[j]) * absN[j] for j in range(self.k)]
-        for u, j in enumerate(self.sticking):
-            Ft[j] = F[u]
-        return Ft
-
-    @functools.cached_property
-    def _exact_mechanics(self):
-        from ..lcp.exact import ExactMatrix, exact_vector
-
-        m = self.mechanics
-        return {"C": ExactMatrix(m["C"]), "J": ExactMatrix(m["J"]), "T": ExactMatrix(m["T"]),
-                **{key: exact_vector(m[key]) for key in ("Q", "h", "Jdot_qdot", "Tdot_qdot")},
-                "d": exact_vector(np.diag(m["D"])), "mu": exact_vector(m["mu"])}
-
-    def _newton_exact(self, N, F, absN):
-        """qdd = C^-1 (Q - h + J^T N + T^T F_all), exactly."""
-        import flint
-
-        e = self._exact_mechanics
-        n = e["C"].shape[0]
-        Ft = self._tangential_exact(F, absN)
-        rhs = [e["Q"][i] - e["h"][i]
-               + sum((e["J"].entries[j][i] * N[j] + e["T"].entries[j][i] * Ft[j]
-                      for j in range(self.k)), flint.fmpq(0)) for i in range(n)]
-        sol = e["C"].sub(range(n), range(n)).solve(flint.fmpq_mat(n, 1, rhs))
-        return [sol[i, 0] for i in range(n)]
-
-    def _pattern_solution(self, N, F, gdd, aT, absN, modes):
-        """The exact solution of the mechanics in the solution's contact modes.
-
-        Unknowns (qdd, N, F_K); rows: Newton's equations, then per contact ``N_j = 0``
-        (open) or ``J_j qdd + Jdot_j qdot = 0`` (closed), then per sticking contact
-        ``T_j qdd + Tdot_j qdot = 0`` (stick), ``F_j = -+ mu_j |N_j|`` (slip) or
-        ``F_j = 0`` (open); a contact sticking at the edge of the cone keeps sticking.
-        Static indeterminacy (a singular system) keeps the mapping's value of the
-        reactions the equations do not fix (:func:`_indeterminate`).  None when a contact
-        is degenerate (N = gdd = 0, or a bilateral contact with friction and N = 0).
-        """
-        import flint
-
-        e = self._exact_mechanics
-        k, s = self.k, len(self.sticking)
-        n = e["C"].shape[0]
-        size = n + k + s
-        zero, one = flint.fmpq(0), flint.fmpq(1)
-        sigma = []
-        for j in range(k):
-            if self.kinds[j] == "unilateral":
-                if N[j] == 0 and gdd[j] == 0:
-                    return None
-                sigma.append(one)
-            else:
-                if N[j] == 0 and (e["d"][j] != 0 or j in self.sticking):
-                    return None
-                sigma.append(one if N[j] >= 0 else -one)
-        A = [[zero] * size for _ in range(size)]
-        b = [zero] * size
-        Ce, Je, Te = e["C"].entries, e["J"].entries, e["T"].entries
-        for i in range(n):
-            for t in range(n):
-                A[i][t] = Ce[i][t]
-            for j in range(k):
-                # C qdd - J^T N + T^T d |N| - T_K^T F = Q - h
-                A[i][n + j] = -Je[j][i] + (Te[j][i] * e["d"][j] * sigma[j]
-                                           if j not in self.sticking else zero)
-            for u, j in enumerate(self.sticking):
-                A[i][n + k + u] = -Te[j][i]
-            b[i] = e["Q"][i] - e["h"][i]
-        for j in range(k):
-            r = n + j
-            if modes[self.contact_names[j]] == "open":
-                A[r][n + j] = one
-            else:
-                for t in range(n):
-                    A[r][t] = Je[j][t]
-                b[r] = -e["Jdot_qdot"][j]
-        for u, j in enumerate(self.sticking):
-            r = n + k + u
-            mode = modes[self.contact_names[j]]
-            if mode == "stick":
-                for t in range(n):
-                    A[r][t] = Te[j][t]
-                b[r] = -e["Tdot_qdot"][j]
-            elif mode == "slip":
-                # F = -mu |N| sign(aT)
-                A[r][n + k + u] = one
-                A[r][n + j] = e["mu"][j] * sigma[j] * (one if aT[u] > 0 else -one)
-            else:
-                A[r][n + k + u] = one
-        M = flint.fmpq_mat(size, size, [v for row in A for v in row])
-        if M.det() != 0:
-            sol = M.solve(flint.fmpq_mat(size, 1, b))
-            u_ = [sol[i, 0] for i in range(size)]
-        else:
-            u_ = _indeterminate(A, b, n, list(N) + list(F))
-            if u_ is None:
-                return None
-        qdd, Nx, Fx = u_[:n], u_[n:n + k], u_[n + k:]
-        gddx = [zero if modes[self.contact_names[j]] != "open" or self.kinds[j] == "bilateral"
-                else sum((Je[j][t] * qdd[t] for t in range(n)), e["Jdot_qdot"][j])
-                for j in range(k)]
-        return qdd, Nx, Fx, gddx
+            return self.physics(EXACT).physical(*exact)
+        return self.physics(FLOAT).physical(np.asarray(x, dtype=float),
+                                            np.asarray(y, dtype=float))
 
     def residual(self, reactions, gap_accelerations, accelerations=None,
                  tangential_reactions=None) -> float:
@@ -671,45 +542,13 @@ class ContactProblem:
 
         With sticking contacts, ``tangential_reactions`` (F along each tangent) enter the
         contact space, and the friction law of each sticking contact is checked: the
-        cone ``|F| <= mu |N|`` and friction opposing the tangential acceleration.
+        cone ``|F| <= mu |N|`` and friction opposing the tangential acceleration (see
+        :func:`ncopt.mechanics.physics.residual`).
         """
-        N = np.asarray(reactions, dtype=float)
-        gdd = np.asarray(gap_accelerations, dtype=float)
-        K = list(self.sticking)
-        s = len(K)
-        if s and tangential_reactions is None:
-            raise ProblemError("this problem has sticking contacts: the residual needs the "
-                               "tangential reactions")
-        W, Hx, cx = self._space
-        FK = np.asarray(tangential_reactions, dtype=float)[K] if s else np.zeros(0)
-        r = np.concatenate([N, FK])
-        a = W @ r + Hx @ np.abs(N) + cx
-        err = float(np.max(np.abs(gdd - a[:self.k])))
-        scale = max(float(np.max(np.abs(cx))),
-                    float(np.max(np.abs(np.hstack([W, Hx])).sum(axis=1)))
-                    * float(np.max(np.abs(r))))
-        extra_z, extra_w = [], []
-        if s:
-            aT = a[self.k:]
-            bound = self.tangential["mu"] * np.abs(N[K])
-            # the friction pairs as a complementarity check: (aT+, mu|N| + F), (aT-, mu|N| - F)
-            extra_z += [np.maximum(aT, 0.0), np.maximum(-aT, 0.0)]
-            extra_w += [bound + FK, bound - FK]
-        if self.mechanics is not None and accelerations is not None:
-            m = self.mechanics
-            qdd = np.asarray(accelerations, dtype=float)
-            Ft = np.asarray(tangential_reactions, dtype=float) if tangential_reactions \
-                is not None else -np.diag(m["D"]) * np.abs(N)
-            rhs = self._newton_rhs(N, Ft)
-            err = max(err, float(np.max(np.abs(m["C"] @ qdd - rhs))),
-                      float(np.max(np.abs(m["J"] @ qdd + m["Jdot_qdot"] - gdd))))
-            scale = max(scale, float(np.max(np.abs(rhs))))
-        uni = [j for j in range(self.k) if self.kinds[j] == "unilateral"]
-        bil = [j for j in range(self.k) if self.kinds[j] == "bilateral"]
-        err = max(err, float(np.max(np.abs(gdd[bil]), initial=0.0)))
-        z = np.concatenate([N[uni]] + extra_z)
-        w = np.concatenate([gdd[uni]] + extra_w)
-        return complementarity_residual(z, w, err, scale)
+        from .physics import residual
+
+        return residual(self, reactions, gap_accelerations, accelerations,
+                        tangential_reactions)
 
     def labels(self) -> dict:
         """Names for the vectors of a solution (for printing and JSON)."""
@@ -721,72 +560,6 @@ class ContactProblem:
         if self.coordinate_names is not None:
             out["accelerations"] = list(self.coordinate_names)
         return out
-
-
-def _indeterminate(A, b, n, known):
-    """A solution of the singular system ``A u = b`` of :meth:`_pattern_solution`.
-
-    Static indeterminacy: some reactions are not fixed by the equations.  The
-    accelerations (the first n unknowns) and a maximal set of independent reactions
-    are solved for; the other reactions keep their values ``known`` (the mapping's exact
-    ones).  Rows are kept Newton's first, so that the dropped rows are duplicated
-    kinematic constraints.  None when that square system is still singular.
-    """
-    import flint
-
-    size = len(A)
-
-    def rank(rows, cols):
-        if not rows or not cols:
-            return 0
-        return flint.fmpq_mat(len(rows), len(cols), [A[i][j] for i in rows for j in cols]).rank()
-
-    cols = list(range(n))
-    for j in range(n, size):
-        if rank(list(range(size)), cols + [j]) > len(cols):
-            cols.append(j)
-    rows = []
-    for i in range(size):
-        if rank(rows + [i], cols) > len(rows):
-            rows.append(i)
-        if len(rows) == len(cols):
-            break
-    fixed = [j for j in range(size) if j not in cols]
-    Msub = flint.fmpq_mat(len(rows), len(cols), [A[i][j] for i in rows for j in cols])
-    if len(rows) != len(cols) or Msub.det() == 0:
-        return None
-    rhs = [b[i] - sum((A[i][j] * known[j - n] for j in fixed), flint.fmpq(0)) for i in rows]
-    sol = Msub.solve(flint.fmpq_mat(len(rows), 1, rhs))
-    u = [flint.fmpq(0)] * size
-    for t, j in enumerate(cols):
-        u[j] = sol[t, 0]
-    for j in fixed:
-        u[j] = known[j - n]
-    return u
-
-
-def _fmpq(v):
-    from ..lcp.exact import fmpq_of
-
-    return fmpq_of(v)
-
-
-def _same_type(value, like):
-    """``value`` (a float) in the number type of ``like`` (float or fmpq)."""
-    return float(value) if isinstance(like, float) else _fmpq(value)
-
-
-def _rounded(values) -> np.ndarray:
-    """Exact rationals rounded once to floats (0 stays 0.0, never -0.0; beyond the float
-    range: +-inf)."""
-    out = []
-    for v in values:
-        f = Fraction(int(v.p), int(v.q))
-        try:
-            out.append(float(f))
-        except OverflowError:
-            out.append(np.inf if f > 0 else -np.inf)
-    return np.array(out, dtype=float) + 0.0
 
 
 def _check_redundancy(G: np.ndarray, names: tuple[str, ...], mechanics) -> None:

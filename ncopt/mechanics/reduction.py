@@ -40,6 +40,15 @@ Complementary pairs (x, y), x, y >= 0, x.y = 0 (the paper's (1.5), (1.6), (2.2))
 Writing every row as ``A1 x - A2 y = B`` gives (2.3).  Sliding contacts keep the
 paper's formulation exactly; a problem pays two pairs per sticking contact only.
 
+Number types
+------------
+The same code runs in floats (numpy, batched: sweeps evaluate thousands of points at
+once) and exactly (``numbers=EXACT``, :mod:`ncopt.lcp.arithmetic`: a batch of one, the
+mechanics taken at their exact values), so the exact mapping of a
+:class:`~ncopt.ContactProblem` is the same construction as its float view, without
+rounding.  The only decision -- which bilateral contacts feel no friction and are
+eliminated -- goes through the number type's zero test.
+
 References
 ----------
 Ivanov (2003), (1.1)-(1.6), (2.2)-(2.5); F. Pfeiffer, C. Glocker, *Multibody Dynamics
@@ -51,6 +60,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..lcp.arithmetic import FLOAT, Numbers
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
            "pair_layout"]
@@ -66,7 +77,8 @@ def hadamard_ratio(A: np.ndarray) -> np.ndarray:
     return np.divide(det, norms, out=np.zeros_like(det), where=norms > 0)
 
 
-def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(), at=None):
+def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(), at=None,
+                     numbers: Numbers = FLOAT):
     """Contact space (W, H, c) at N points from the mechanics at m base points.
 
     Parameters
@@ -89,29 +101,32 @@ def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(),
     at : (N,) int, optional
         The base point of each point (default: point i uses base i).  The expensive
         part (``C^-1 Jf^T``) is computed once per base point.
+    numbers : Numbers, optional
+        The number type of C, h, J, Jdqd, T, Tdqd, Q and mu (default floats); slip and
+        stuck are floats and booleans in every type (the sign of a slip is a state).
 
     Returns
     -------
     W : (N, r, r), H : (N, r, k), c : (N, r)
         With r = k + len(tangents) (see the module notes).
     """
-    C = np.asarray(C, dtype=float)
+    C = numbers.array(C)
     m, k = C.shape[0], J.shape[1]
     tangents = list(tangents)
     Jf = np.concatenate([J, T[:, tangents]], axis=1) if tangents else J
-    X = np.linalg.solve(C, np.concatenate([np.swapaxes(Jf, 1, 2), np.swapaxes(T, 1, 2),
-                                           h[:, :, None]], axis=2))
+    X = numbers.solve(C, np.concatenate([np.swapaxes(Jf, 1, 2), np.swapaxes(T, 1, 2),
+                                         h[:, :, None]], axis=2))
     r = Jf.shape[1]
     CinvJf, CinvT, Cinvh = X[:, :, :r], X[:, :, r:r + k], X[:, :, r + k]
-    W = Jf @ CinvJf
-    W = 0.5 * (W + np.swapaxes(W, 1, 2))
-    E = -(Jf @ CinvT)
+    W = numbers.matmul(Jf, CinvJf)
+    W = (W + np.swapaxes(W, 1, 2)) / 2
+    E = -numbers.matmul(Jf, CinvT)
     bias = np.concatenate([Jdqd, Tdqd[:, tangents]], axis=1) if tangents else Jdqd
-    base = bias - np.einsum("mrn,mn->mr", Jf, Cinvh)
+    base = bias - _matvec(numbers, Jf, Cinvh)
     if at is None:
         at = np.arange(m)
     if m == 1:  # one base point (a single problem, or a sweep over loads and friction)
-        d = mu * np.where(stuck[0], 0.0, np.sign(slip[0]))
+        d = mu * numbers.array(np.where(stuck[0], 0.0, np.sign(slip[0])))
         H = E[0][None] * d[:, None, :]
         # c = Jf C^-1 (Q - h) + bias, as a short sum over coordinates: numpy's matmul
         # of a tall (N, n) by an (n, r) block is several times slower for small n
@@ -120,11 +135,18 @@ def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(),
         for i in range(Jt.shape[0]):
             c += Q[:, i, None] * Jt[i]
         return np.broadcast_to(W, (len(at),) + W.shape[1:]), H, c
-    d = mu * np.where(stuck[at], 0.0, np.sign(slip[at]))
+    d = mu * numbers.array(np.where(stuck[at], 0.0, np.sign(slip[at])))
     H = E[at] * d[:, None, :]
     # c = Jf C^-1 (Q - h) + bias; Jf C^-1 = (C^-1 Jf^T)^T since C is symmetric
-    c = np.einsum("mnr,mn->mr", CinvJf[at], Q) + base[at]
+    c = _matvec(numbers, np.swapaxes(CinvJf[at], 1, 2), Q) + base[at]
     return W[at], H, c
+
+
+def _matvec(numbers: Numbers, A, x):
+    """``A x`` batched (floats: the einsum the batched sweeps were tuned with)."""
+    if numbers is FLOAT:
+        return np.einsum("mrn,mn->mr", A, x)
+    return numbers.matmul(A, x[:, :, None])[:, :, 0]
 
 
 def pair_layout(kinds, eliminated, sticking):
@@ -160,7 +182,8 @@ class MappingGroup:
     doubtful: np.ndarray
 
 
-def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=None):
+def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=None,
+                      numbers: Numbers = FLOAT, eliminated=None):
     """The defining mapping (2.3) at every point, grouped by which contacts are eliminated.
 
     Parameters
@@ -178,6 +201,12 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
         Eliminated blocks whose Hadamard ratio is at most this are marked doubtful
         and replaced by the identity (for batched float work); None solves them as
         they are.
+    numbers : Numbers, optional
+        The number type of W, H, c and mu_sticking (default floats).
+    eliminated : sequence of int, optional
+        The contacts to eliminate at every point, decided by the caller (a problem's
+        float view follows the structure its exact data decide); default: decided per
+        point, as below.
 
     Yields
     ------
@@ -190,13 +219,18 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
     K = list(sticking)
     s = len(K)
     bil = np.array([kd == "bilateral" for kd in kinds])
-    may_eliminate = bil & ~np.isin(np.arange(k), K)
-    eliminated = np.broadcast_to(may_eliminate, H.shape[::2]).copy()
-    for i in range(H.shape[1]):  # a column of H that vanishes (faster than any(axis=1))
-        eliminated &= H[:, i, :] == 0
+    if eliminated is not None:
+        forced = np.zeros(k, dtype=bool)
+        forced[list(eliminated)] = True
+        eliminated = np.broadcast_to(forced, H.shape[::2]).copy()
+    else:
+        may_eliminate = bil & ~np.isin(np.arange(k), K)
+        eliminated = np.broadcast_to(may_eliminate, H.shape[::2]).copy()
+        for i in range(H.shape[1]):  # a column of H that vanishes (faster than any(axis=1))
+            eliminated &= numbers.is_zero(H[:, i, :])
     code = eliminated.astype(np.int64) @ (np.int64(1) << np.arange(k, dtype=np.int64))
     if mu_sticking is None:
-        mu_sticking = np.zeros((W.shape[0], s))
+        mu_sticking = numbers.zeros((W.shape[0], s))
     codes = np.unique(code)
     for pattern_code in codes:
         pts = np.flatnonzero(code == pattern_code) if len(codes) > 1 else np.arange(len(code))
@@ -214,23 +248,24 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
             GRE = Wg[:, rows][:, :, E]
             rhs = np.concatenate([Wg[:, E][:, :, rows], Hg[:, E][:, :, R],
                                   cg[:, E][:, :, None]], axis=2)
-            S = np.linalg.solve(GEE, rhs)
+            S = numbers.solve(GEE, rhs)
             nr, nR = len(rows), len(R)
-            Wr = Wg[:, rows][:, :, rows] - GRE @ S[:, :, :nr]
-            Hr = Hg[:, rows][:, :, R] - GRE @ S[:, :, nr:nr + nR]
-            cr = cg[:, rows] - (GRE @ S[:, :, nr + nR:])[:, :, 0]
+            Wr = Wg[:, rows][:, :, rows] - numbers.matmul(GRE, S[:, :, :nr])
+            Hr = Hg[:, rows][:, :, R] - numbers.matmul(GRE, S[:, :, nr:nr + nR])
+            cr = cg[:, rows] - numbers.matmul(GRE, S[:, :, nr + nR:])[:, :, 0]
         else:
             Wr, Hr, cr = Wg, Hg, cg  # nothing eliminated: rows are all of them, in order
         pair_contacts, roles = pair_layout(kinds, E, K)
         if not roles:
-            z = np.zeros((len(pts), 0, 0))
-            yield MappingGroup(pts, tuple(E), (), (), z, z, np.zeros((len(pts), 0)), doubtful)
+            z = numbers.zeros((len(pts), 0, 0))
+            yield MappingGroup(pts, tuple(E), (), (), z, z, numbers.zeros((len(pts), 0)),
+                               doubtful)
             continue
-        A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, mu_sticking[pts])
+        A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, mu_sticking[pts], numbers)
         yield MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
 
 
-def _assemble(kinds, R, K, Wr, Hr, cr, muK):
+def _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers):
     """Rows ``A1 x - A2 y = B`` of (2.3) from the reduced contact space (module notes).
 
     With N = x - y, |N| = x + y for a bilateral pair and N = |N| = y for a unilateral
@@ -239,10 +274,11 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK):
     """
     nR, s = len(R), len(K)
     bil = np.array([kinds[j] == "bilateral" for j in R], dtype=bool)
+    zero, one = numbers.zeros(()), numbers.eye(1)[0, 0]
     if s == 0:
         # sliding contacts only: the paper's formulation as printed
         GH = Wr + Hr
-        A1 = np.where(bil[None, None, :], -GH, np.eye(nR))
+        A1 = np.where(bil[None, None, :], -GH, numbers.eye(nR))
         A2 = np.where(bil[None, None, :], Hr - Wr, GH)
         return A1, A2, np.array(cr)
     P = nR + 2 * s
@@ -253,14 +289,14 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK):
     Habs = np.array(Hr)
     Habs[:, :, tK] -= Wf * muK[:, None, :]
     GH = Wn + Habs
-    acc_x = np.where(bil[None, None, :], GH, 0.0)           # on the normal x's
+    acc_x = np.where(bil[None, None, :], GH, zero)          # on the normal x's
     acc_y = np.where(bil[None, None, :], Habs - Wn, GH)    # on the normal y's
-    A1 = np.zeros((npt, P, P))
-    A2 = np.zeros((npt, P, P))
-    B = np.zeros((npt, P))
+    A1 = numbers.zeros((npt, P, P))
+    A2 = numbers.zeros((npt, P, P))
+    B = numbers.zeros((npt, P))
     t = np.arange(nR)
     A1[:, :nR, :nR] = -acc_x[:, :nR]
-    A1[:, t, t] += np.where(bil, 0.0, 1.0)
+    A1[:, t, t] += numbers.array(np.where(bil, 0.0, 1.0))
     A2[:, :nR, :nR] = acc_y[:, :nR]
     A2[:, :nR, nR::2] = Wf[:, :nR]                         # lambda columns
     B[:, :nR] = cr[:, :nR]
@@ -268,16 +304,16 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK):
         p = nR + 2 * u
         # aT+ - aT- = aT = (acceleration row of the tangent)
         A1[:, p, :nR] = -acc_x[:, nR + u]
-        A1[:, p, p] = 1.0
+        A1[:, p, p] = one
         A2[:, p, :nR] = acc_y[:, nR + u]
         A2[:, p, nR::2] = Wf[:, nR + u]
-        A2[:, p, p + 1] = 1.0
+        A2[:, p, p + 1] = one
         B[:, p] = cr[:, nR + u]
         # kappa + lambda - 2 mu |N| = 0, |N| = y (unilateral) or x + y (bilateral)
-        two_mu = 2.0 * muK[:, u]
-        A1[:, p + 1, p + 1] = 1.0
+        two_mu = 2 * muK[:, u]
+        A1[:, p + 1, p + 1] = one
         if bil[tn]:
             A1[:, p + 1, tn] = -two_mu
         A2[:, p + 1, tn] = two_mu
-        A2[:, p + 1, p] = -1.0
+        A2[:, p + 1, p] = -one
     return A1, A2, B

@@ -174,7 +174,7 @@ def solve(obj, method: str = "enumerate", **options):
     else:
         sols = tuple(to_solution(f) for f in raw.solutions)
     status, degenerate, info, unique = raw.status, raw.degenerate, dict(raw.info), None
-    if view.contact is not None and view.contact.sticking:
+    if view.identify_by_physics:
         # sticking contacts: solutions are identified and counted by their physics
         from .physical import by_physics
 

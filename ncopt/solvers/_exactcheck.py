@@ -251,7 +251,12 @@ def _exact_point_mapping(source, a: list[int]):
 
     from ..lcp.exact import fmpq_of
 
-    Bs, Ns, B = source.system()
+    if source.float_system:
+        Bs, Ns, B = source.system()
+    else:  # the mapping's exact data differ from its floats
+        from ..lcp.arithmetic import EXACT
+
+        Bs, Ns, B = source.system(EXACT)
     k = B.shape[0]
     inside = np.zeros(k, dtype=bool)
     inside[a] = True
@@ -275,8 +280,10 @@ def verified_piece(lcp, support) -> Piece | None:
     ``w = M z + q > 0`` off a gives a ``"point"`` piece -- strictly complementary, so
     the pattern determines it and its exact values are computed only when asked for;
     a proven negative entry gives ``"empty"`` (``M_aa`` is proven nonsingular, so
-    there is no ray either).  Degenerate, singular, ill-conditioned or out-of-range
-    patterns return None.
+    there is no ray either).  A mapping whose exact data are not its floats (a contact
+    problem's exact reduction) is verified the same way on ball enclosures of its exact
+    (2.3) (:meth:`ncopt.lcp._bases.PivotedExact.verify_on_balls`).  Degenerate,
+    singular, ill-conditioned or out-of-range patterns return None.
     """
     from . import _kernels
 
@@ -285,7 +292,13 @@ def verified_piece(lcp, support) -> Piece | None:
     inside = np.zeros(lcp.k, dtype=np.bool_)
     inside[a] = True
     source = lcp._mapping_source()
-    if source is not None:
+    if source is not None and not source.float_system:
+        # a mapping whose exact data differ from its floats (a contact problem's exact
+        # reduction): verified on ball enclosures of (2.3), no exact data needed
+        code, z, w, sign, floats_ok = source.verify_on_balls(inside)
+        if code == 1 and sign == 0:
+            code = 0  # verified, but the index is unknown: decide exactly
+    elif source is not None:
         # an LCP of a defining mapping: verified on (2.3) itself, no exact A* needed
         Bs, Ns, B = source.system()
         if source.basis_sign is None:

@@ -53,161 +53,27 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..mechanics.physics import QUANTITIES
 from .results import Status
 
-__all__ = ["QUANTITIES", "PhysicalSet", "physical_solutions", "by_physics", "modes_of"]
-
-#: The physical quantities of a solution, in the order they are compared.
-QUANTITIES = ("reactions", "tangential_reactions", "gap_accelerations", "accelerations")
+__all__ = ["QUANTITIES", "PhysicalSet", "physical_solutions", "by_physics", "modes_of",
+           "mode_patterns"]
 
 
-# -- the exact affine maps (x, y) -> physics -------------------------------------------
-@dataclass(frozen=True)
-class _Maps:
-    """Exact affine maps from (x, y) of (2.3) to every physical quantity.
+# -- the exact physics of a point (x, y) -----------------------------------------------
+def _maps(prob):
+    """The exact physics map (:mod:`ncopt.mechanics.physics`) of a contact problem."""
+    from ..lcp.arithmetic import EXACT
 
-    ``rows[name] = (L, l0)`` with L a list of rows over the 2P variables (x then y) and
-    l0 the constants (fmpq).  ``sign_sensitive`` lists eliminated contacts whose
-    friction makes the tangential reactions depend on the sign of their N (|N| is not
-    linear): their quantities are compared only where that sign does not change.
-    """
-
-    P: int
-    rows: dict
-    sign_sensitive: tuple[int, ...] = ()
+    return prob.physics(EXACT)
 
 
-def maps_of(prob) -> _Maps:
-    """The exact physical maps of a contact problem (computed once per problem)."""
-    return prob._physical_maps
-
-
-def build_maps(prob) -> _Maps:
-    import flint
-
-    from ..lcp.exact import ExactMatrix, fmpq_of
-
-    q = flint.fmpq
-    roles = prob.pair_roles
-    P = len(roles)
-    k = prob.k
-    zero_row = [q(0)] * (2 * P)
-
-    def unit(col, value=1):
-        r = list(zero_row)
-        r[col] = q(value)
-        return r
-
-    def add(a, b, f=1):
-        return [u + f * v for u, v in zip(a, b, strict=True)]
-
-    N = {j: None for j in range(k)}
-    A = {j: None for j in range(k)}
-    lam = {}
-    for p, (j, role) in enumerate(roles):
-        if role == "normal":
-            if prob.kinds[j] == "unilateral":
-                N[j] = unit(P + p)
-                A[j] = unit(P + p)
-            else:
-                N[j] = add(unit(p), unit(P + p), -1)
-                A[j] = add(unit(p), unit(P + p))
-        elif role == "t+":
-            lam[j] = unit(P + p)
-    N0 = {j: q(0) for j in range(k)}
-    F = {}
-    mu = prob.tangential["mu"] if prob.sticking else ()
-    for u, j in enumerate(prob.sticking):
-        F[j] = add(lam[j], A[j], -fmpq_of(mu[u]))
-    E = list(prob.eliminated)
-    sign_sensitive = ()
-    if E:
-        W, Hx, cx = prob._space
-        rest = [j for j in range(k) if j not in E]
-        cols = rest + list(range(k, k + len(prob.sticking)))
-        WEE = ExactMatrix(W[np.ix_(E, E)]).sub(range(len(E)), range(len(E)))
-        inv = WEE.inv()
-        WEr = ExactMatrix(W[np.ix_(E, cols)]).entries
-        HEr = ExactMatrix(Hx[np.ix_(E, rest)]).entries
-        cE = [fmpq_of(v) for v in cx[E]]
-        r_rest = [N[j] for j in rest] + [F[j] for j in prob.sticking]
-        # t = W_E,rest r_rest + H_E |N_rest| + c_E (affine), N_E = -W_EE^-1 t
-        t_rows, t0 = [], []
-        for i in range(len(E)):
-            row = list(zero_row)
-            for c_, vec in enumerate(r_rest):
-                row = add(row, vec, WEr[i][c_])
-            for c_, j in enumerate(rest):
-                row = add(row, A[j], HEr[i][c_])
-            t_rows.append(row)
-            t0.append(cE[i])
-        for a, j in enumerate(E):
-            row = list(zero_row)
-            const = q(0)
-            for b in range(len(E)):
-                row = add(row, t_rows[b], -inv[a, b])
-                const -= inv[a, b] * t0[b]
-            N[j], N0[j] = row, const
-        if prob.mechanics is not None:
-            d = np.diag(prob.mechanics["D"])
-            sign_sensitive = tuple(j for j in E if d[j] != 0)
-    rows = {"reactions": ([N[j] for j in range(k)], [N0[j] for j in range(k)])}
-    gdd = []
-    for j in range(k):
-        p = next((p for p, (jj, role) in enumerate(roles) if jj == j and role == "normal"), None)
-        gdd.append(unit(p) if p is not None and prob.kinds[j] == "unilateral" else list(zero_row))
-    rows["gap_accelerations"] = (gdd, [q(0)] * k)
-    if prob.mechanics is not None:
-        d = [fmpq_of(v) for v in np.diag(prob.mechanics["D"])]
-        Ft, Ft0 = [], []
-        for j in range(k):
-            if j in F:
-                Ft.append(F[j])
-                Ft0.append(q(0))
-            elif j in E:  # -d |N_E| with the sign of N_E held fixed (see sign_sensitive)
-                Ft.append(list(zero_row))
-                Ft0.append(q(0))
-            else:
-                Ft.append([-d[j] * v for v in A[j]])
-                Ft0.append(q(0))
-        rows["tangential_reactions"] = (Ft, Ft0)
-        m = prob.mechanics
-        n = m["C"].shape[0]
-        Cinv = ExactMatrix(m["C"]).sub(range(n), range(n)).inv()
-        Je, Te = ExactMatrix(m["J"]).entries, ExactMatrix(m["T"]).entries
-        Q0 = [fmpq_of(a) - fmpq_of(b) for a, b in zip(m["Q"], m["h"], strict=True)]
-        # generalized force f = Q - h + J^T N + T^T Ft, qdd = C^-1 f
-        f_rows, f0 = [], []
-        for i in range(n):
-            row = list(zero_row)
-            const = Q0[i]
-            for j in range(k):
-                row = add(row, N[j], Je[j][i])
-                const += Je[j][i] * N0[j]
-                row = add(row, Ft[j], Te[j][i])
-            f_rows.append(row)
-            f0.append(const)
-        qdd = []
-        qdd0 = []
-        for i in range(n):
-            row = list(zero_row)
-            const = q(0)
-            for t in range(n):
-                row = add(row, f_rows[t], Cinv[i, t])
-                const += Cinv[i, t] * f0[t]
-            qdd.append(row)
-            qdd0.append(const)
-        rows["accelerations"] = (qdd, qdd0)
-    return _Maps(P=P, rows=rows, sign_sensitive=sign_sensitive)
-
-
-def _evaluate(maps: _Maps, xy) -> dict:
-    """Every quantity at an exact point (x then y, fmpq)."""
-    out = {}
-    for name, (L, l0) in maps.rows.items():
-        out[name] = tuple(c + sum((a * v for a, v in zip(row, xy, strict=True) if a != 0), 0)
-                          for row, c in zip(L, l0, strict=True))
-    return out
+def _evaluate(maps, xy) -> dict:
+    """Every physical quantity's affine part at an exact point (x then y, fmpq), as
+    tuples (the |N| of a sign-sensitive eliminated contact is left out: it is a
+    function of that contact's N, which is compared; see :func:`_unique`)."""
+    values = maps.affine(maps.numbers.array(list(xy)))
+    return {name: tuple(values[name]) for name in QUANTITIES if name in values}
 
 
 def _key(values: dict) -> tuple:
@@ -271,15 +137,16 @@ class _Polyhedra:
     def __init__(self, prob, B=None, *, full=True):
         import flint
 
-        from ..lcp.exact import ExactMatrix, exact_vector
+        from ..lcp.exact import exact_vector
 
         self.prob = prob
         dm = prob.mapping()
         self.P = dm.k
-        self.A1 = ExactMatrix(dm.A1).entries
-        self.A2 = ExactMatrix(dm.A2).entries
-        self.B = exact_vector(dm.B if B is None else B)
-        self.maps = maps_of(prob)
+        exact = dm.exact  # the exact reduction of the mechanics, not its float view
+        self.A1 = exact.A1.entries
+        self.A2 = exact.A2.entries
+        self.B = list(exact.B) if B is None else exact_vector(B)
+        self.maps = _maps(prob)
         self.q = flint.fmpq
         self.full = full  # ranges of every quantity on a continuum (else only "continuum")
         self.cache = {}
@@ -353,6 +220,7 @@ class _Polyhedra:
         ranges = {}
         point = True
         key = [n for n in ("reactions", "tangential_reactions") if n in self.maps.rows]
+        names = [n for n in QUANTITIES if n in self.maps.rows]
         for name in key:
             rs = []
             for row, c0 in zip(*self.maps.rows[name], strict=True):
@@ -362,7 +230,8 @@ class _Polyhedra:
                 if not point and not self.full:
                     return _Piece(alpha, vertex, {}, False)
             ranges[name] = tuple(rs)
-        for name, (L, l0) in self.maps.rows.items():
+        for name in names:
+            L, l0 = self.maps.rows[name]
             if name in key:
                 continue
             ranges[name] = (tuple((v, v) for v in at_vertex[name]) if point else
@@ -420,7 +289,7 @@ def _unique(poly: _Polyhedra, pieces) -> dict:
     if not pieces or not poly.full:
         return {}
     out = {}
-    for name in poly.maps.rows:
+    for name in (n for n in QUANTITIES if n in poly.maps.rows):
         lo_hi = [pc.ranges[name] for pc in pieces]
         unique = True
         for i in range(len(lo_hi[0])):

@@ -232,13 +232,14 @@ def _excludes(y, q, P, N, x_columns, y_columns) -> bool:
 
 def _plain_generators(problem, space):
     """``(P, N)`` as Fractions: cone(a) has columns P e_i (i not in a), -N e_i (i in a)."""
-    from ...lcp.exact import ExactMatrix, to_fraction
+    from ...lcp.exact import to_fraction
     from ...lcp.view import as_problem
 
     view = as_problem(problem)
     if space == "B":
-        P = [[to_fraction(v) for v in row] for row in ExactMatrix(view.mapping.A1).entries]
-        N = [[to_fraction(v) for v in row] for row in ExactMatrix(view.mapping.A2).entries]
+        exact = view.mapping.exact  # the exact coefficients, not their float view
+        P = [[to_fraction(v) for v in row] for row in exact.A1.entries]
+        N = [[to_fraction(v) for v in row] for row in exact.A2.entries]
         return P, N
     em = view.require_lcp("the no-solution certificate").exact[0]
     k = em.shape[0]
@@ -693,7 +694,7 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     """
     from ..._common import validate as iv
     from ..._common.deadline import Deadline, TimeLimitReached
-    from ...lcp.view import as_problem
+    from ...lcp.view import Criterion, as_problem
     from ..cones import ArrangementTooLarge, ArrangementUnsupported, ConeSystem, arrangement
     from ..singularities import MAX_CELLS
 
@@ -710,7 +711,7 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     seed = iv.integer("seed", seed, minimum=0)
     deadline = Deadline(time_limit)
     vary = family if vary is None else vary
-    if view.contact is not None and view.contact.sticking:
+    if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: witness loads of the physical count spectrum
         from ..certificates.physical import adversarial_sticking
 

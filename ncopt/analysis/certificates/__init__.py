@@ -79,7 +79,7 @@ from dataclasses import dataclass, field
 
 from ..._common import validate as iv
 from ..._common.deadline import Deadline, TimeLimitReached
-from ...lcp.view import as_problem
+from ...lcp.view import Criterion, as_problem
 from .results import BlockCertificate, Certificate, Method, Witness, WitnessSolution
 
 __all__ = ["certify", "Certificate", "Witness", "WitnessSolution", "BlockCertificate",
@@ -299,7 +299,7 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
     if progress is not None:
         progress = iv.flag("progress", progress)
     view = as_problem(obj)
-    if view.contact is not None and view.contact.sticking:
+    if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: the LCP is never P; the criterion is the physical one
         from .physical import certify_sticking
 

@@ -19,9 +19,10 @@ Loads and modes
 Applied forces Q give the contact-space loads ``c = Jf C^-1 (Q - h) + bias``: the span of
 the columns of ``Jf = [J; T_K]`` and of the bias; mapped to (2.3) (Schur complement of
 the eliminated contacts, 0 on the kappa rows) they span the physical load space
-``B = V t``, t in R^d.  In one combination of contact modes (open, stick, slip forwards
-or backwards; closed or open; pushed or pulled -- :mod:`ncopt.solvers.physical`) the solution
-solves a square linear system; where that system is nonsingular its solution is
+``B = V t``, t in R^d (:mod:`ncopt.mechanics.loads`, the problem view's ``load_space``).
+In one combination of contact modes (open, stick, slip forwards or backwards; closed or
+open; pushed or pulled -- :mod:`ncopt.solvers.physical`) the solution solves a square
+linear system; where that system is nonsingular its solution is
 ``v = S t`` and it exists on the polyhedral cone ``S_i t >= 0`` (sign-constrained i).
 On each open cell of the arrangement of all these facet hyperplanes the number of
 physical solutions is constant: it is counted exactly at one rational point of every
@@ -64,112 +65,16 @@ from fractions import Fraction
 
 import numpy as np
 
-from ...solvers.physical import maps_of, mode_patterns, physical_solutions
+from ...lcp.arithmetic import EXACT
+from ...solvers.physical import mode_patterns, physical_solutions
 
 __all__ = ["PhysicalCertificate", "PhysicalSpectrum", "physical_certificate",
-           "physical_spectrum", "load_space"]
+           "physical_spectrum"]
 
 #: Largest load-space dimension whose cells are enumerated exactly.
 MAX_DIM = 3
 #: Loads sampled (exact mode visits) in search of a witness when d > MAX_DIM.
 _SAMPLES = 64
-
-
-# -- the physical load space ------------------------------------------------------------
-def load_space(prob) -> list[list]:
-    """An exact basis of the physical load space in the mapping's B: a P x d list of fmpq
-    rows (see the module notes)."""
-    return _load_space(prob)[0]
-
-
-@functools.lru_cache(maxsize=32)
-def _load_space(prob):
-    """``(V, provenance, columns)``: the basis, what each basis vector is (a column i of Jf
-    or the bias), and the exact columns of ``[Jf, bias]`` in contact space."""
-    import flint
-
-    from ...lcp.exact import ExactMatrix
-
-    m = prob.mechanics
-    k, K = prob.k, list(prob.sticking)
-    rows = k + len(K)
-    Jf = np.vstack([m["J"], m["T"][K]]) if K else np.array(m["J"])
-    bias = np.concatenate([m["Jdot_qdot"], m["Tdot_qdot"][K]])
-    cols = ExactMatrix(np.hstack([Jf, bias[:, None]])).entries
-    basis, provenance = [], []  # independent columns of [Jf, bias]
-    for j in range(len(cols[0])):
-        cand = basis + [[cols[i][j] for i in range(rows)]]
-        if flint.fmpq_mat(rows, len(cand), [c[i] for i in range(rows) for c in cand]).rank() \
-                == len(cand):
-            basis = cand
-            provenance.append(j)
-        if len(basis) == rows:
-            break
-    # c -> B: keep the rows that stay, Schur complement of the eliminated ones
-    E = list(prob.eliminated)
-    keep = [j for j in range(k) if j not in E] + list(range(k, rows))
-    W = prob._space[0]
-    if E:
-        WE = ExactMatrix(W[np.ix_(E, E)]).sub(range(len(E)), range(len(E))).inv()
-        WkE = ExactMatrix(W[np.ix_(keep, E)]).entries
-    nR = len(keep) - len(K)
-    P = len(prob.pair_roles)
-    out = [[flint.fmpq(0)] * len(basis) for _ in range(P)]
-    for b, vec in enumerate(basis):
-        red = [vec[i] for i in keep]
-        if E:
-            sol = [sum((WE[a, c] * vec[E[c]] for c in range(len(E))), flint.fmpq(0))
-                   for a in range(len(E))]
-            red = [red[r] - sum((WkE[r][a] * sol[a] for a in range(len(E))), flint.fmpq(0))
-                   for r in range(len(keep))]
-        for t in range(nR):
-            out[t][b] = red[t]
-        for u in range(len(K)):
-            out[nR + 2 * u][b] = red[nR + u]
-    return out, tuple(provenance), cols
-
-
-def _forces(prob, t):
-    """Applied generalized forces Q that produce the load ``V t`` (scaled by a positive
-    factor when the bias is a basis vector), exactly; None when no force does."""
-    import flint
-
-    from ...lcp.exact import ExactMatrix, exact_vector, to_fraction
-
-    V, provenance, cols = _load_space(prob)
-    m = prob.mechanics
-    n = m["C"].shape[0]
-    nb = len(cols[0]) - 1  # the last column of [Jf, bias] is the bias
-    t = [_fq(v) for v in t]
-    if nb in provenance:
-        tb = t[provenance.index(nb)]
-        if tb <= 0:
-            return None
-        t = [v / tb for v in t]
-    u = [flint.fmpq(0)] * n
-    for b, j in enumerate(provenance):
-        if j != nb:
-            u[j] += t[b]
-    if nb not in provenance and any(row[nb] != 0 for row in cols):
-        # the bias lies in the span of the chosen columns: bias = sum beta_b col_b
-        rows = len(cols)
-        A = [[cols[i][j] for j in provenance] for i in range(rows)]
-        pick = []
-        for i in range(rows):
-            trial = pick + [i]
-            if flint.fmpq_mat(len(trial), len(provenance),
-                              [A[r][c] for r in trial for c in range(len(provenance))]).rank() \
-                    == len(trial):
-                pick = trial
-        sq = flint.fmpq_mat(len(pick), len(provenance), [A[r][c] for r in pick
-                                                         for c in range(len(provenance))])
-        beta = sq.solve(flint.fmpq_mat(len(pick), 1, [cols[r][nb] for r in pick]))
-        for b, j in enumerate(provenance):
-            u[j] -= beta[b, 0]
-    C = ExactMatrix(m["C"]).entries
-    h = exact_vector(m["h"])
-    return tuple(to_fraction(h[i] + sum((C[i][j] * u[j] for j in range(n)), flint.fmpq(0)))
-                 for i in range(n))
 
 
 # -- the modes as square systems ----------------------------------------------------------
@@ -188,11 +93,9 @@ class _ModeSystem:
 def _systems(prob, V) -> list[_ModeSystem]:
     import flint
 
-    dm = prob.mapping()
-    from ...lcp.exact import ExactMatrix
-
-    A1, A2 = ExactMatrix(dm.A1).entries, ExactMatrix(dm.A2).entries
-    P = dm.k
+    exact = prob.mapping().exact  # the exact mapping, not its float view
+    A1, A2 = exact.A1.entries, exact.A2.entries
+    P = len(A1)
     d = len(V[0]) if V else 0
     roles = prob.pair_roles
     normal = {j: p for p, (j, role) in enumerate(roles) if role == "normal"}
@@ -231,7 +134,7 @@ def _systems(prob, V) -> list[_ModeSystem]:
 
 def _key_rows(prob, system: _ModeSystem):
     """The physical key (N, F of every contact) as rows over the system's variables."""
-    maps = maps_of(prob)
+    maps = prob.physics(EXACT)
     P = maps.P
     rows = []
     for name in ("reactions", "tangential_reactions"):
@@ -553,20 +456,12 @@ def _fq(v):
     return fmpq_of(v)
 
 
-def _load(V, t):
-    """B = V t, exactly (t: rationals of any kind)."""
-    import flint
-
-    t = [_fq(v) for v in t]
-    return [sum((row[i] * t[i] for i in range(len(t))), flint.fmpq(0)) for row in V]
-
-
 def _witness(prob, t, B, count) -> PhysicalWitness:
     from ...lcp.exact import to_fraction
     from ...solvers import solve
 
     exact = tuple(to_fraction(v) for v in B)
-    Q = _forces(prob, t)
+    Q = prob.load_space().forces(t)
     forces = sols = None
     if Q is not None:
         forces = np.array([float(v) for v in Q])
@@ -578,7 +473,7 @@ def _witness(prob, t, B, count) -> PhysicalWitness:
 @functools.lru_cache(maxsize=32)
 def _analysis(prob):
     """The load space basis and every mode's system (cached per problem)."""
-    V = load_space(prob)
+    V = prob.load_space().basis
     return V, _systems(prob, V)
 
 
@@ -601,7 +496,7 @@ def physical_spectrum(prob) -> PhysicalSpectrum:
     for t in cells:
         scale = max(abs(_fq(v)) for v in t) if t else 1
         t = tuple(_fq(v) / scale for v in t)  # the same ray, entries in [-1, 1]
-        B = _load(V, t)
+        B = prob.load_space().load(t)
         n = physical_solutions(prob, B, ranges=False).count
         counts.add(n)
         # witnesses: the deepest cell (largest margin) of no solution / of the most
@@ -671,7 +566,7 @@ def _face_witness(prob) -> PhysicalWitness | None:
             for sign in (1, -1):
                 t = _lp_point(minimize, ineq, [sign * v for v in row], d)
                 if t is not None:
-                    B = _load(V, t)
+                    B = prob.load_space().load(t)
                     n = physical_solutions(prob, B).count
                     if n != 1:
                         return _witness(prob, t, B, n)

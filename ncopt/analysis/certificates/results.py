@@ -332,7 +332,7 @@ class Certificate:
         rhs)`` when ``load_is_exact``; otherwise the LCP form carrying the exact matrix
         and load (so that exact decisions use them).  None when there is no witness.
         """
-        from ...lcp.data import LCP, DefiningMapping
+        from ...lcp.data import LCP
         from ...lcp.exact import ExactMatrix
         from ...lcp.view import as_problem
 
@@ -341,8 +341,7 @@ class Certificate:
             return None
         view = as_problem(self.problem)
         if view.mapping is not None and w.load_is_exact:
-            return DefiningMapping(view.mapping.A1, view.mapping.A2, w.rhs,
-                                   pairs=view.mapping.pairs)
+            return view.mapping.with_B(w.rhs)  # the exact coefficients kept
         if view.a1_singular:
             raise ProblemError("A1 is singular: the witness has no LCP form and its rhs is "
                                "not exactly a float vector; use witness.exact_rhs")

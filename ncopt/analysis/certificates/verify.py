@@ -25,8 +25,8 @@ __all__ = ["verify_certificate", "independent_matrix", "all_principal_minors_pos
 def independent_matrix(view) -> list[list[Fraction]]:
     """The problem's exact matrix, recomputed without the LCP form's cached A*."""
     if view.mapping is not None:
-        a1 = fmpq_matrix(fraction_rows(view.mapping.A1))
-        m = a1.solve(fmpq_matrix(fraction_rows(view.mapping.A2)))
+        a1 = fmpq_matrix(view.mapping.exact.A1.entries)
+        m = a1.solve(fmpq_matrix(view.mapping.exact.A2.entries))
         return fraction_rows([[m[i, j] for j in range(view.k)] for i in range(view.k)])
     return fraction_rows(view.lcp.exact[0].entries)
 
@@ -188,7 +188,8 @@ def _witness_holds(cert, view, M) -> bool:
         if w.rhs is not None or w.exact_rhs is not None:
             return False
         return not (w.load_is_exact and [Fraction(float(v)) for v in w.load] != q)
-    A1, A2 = fraction_rows(view.mapping.A1), fraction_rows(view.mapping.A2)
+    exact = view.mapping.exact
+    A1, A2 = fraction_rows(exact.A1.entries), fraction_rows(exact.A2.entries)
     B = list(w.exact_rhs)
     for s in w.solutions:  # A1 x - A2 y = B with x = w, y = z
         lhs = [a - b for a, b in zip(matvec(A1, list(s.exact_w)), matvec(A2, list(s.exact_z)),
@@ -200,7 +201,8 @@ def _witness_holds(cert, view, M) -> bool:
 
 def _singular_witness_holds(cert, view) -> bool:
     w = cert.witness
-    A1, A2 = fraction_rows(view.mapping.A1), fraction_rows(view.mapping.A2)
+    exact = view.mapping.exact
+    A1, A2 = fraction_rows(exact.A1.entries), fraction_rows(exact.A2.entries)
     k = view.k
     if w is None or principal_minor(A1, range(k)) != 0 or w.minor != 0:
         return False

@@ -256,7 +256,7 @@ def build_witness(view, rows, index_set, minimal: bool, deadline=None) -> Witnes
     q_a, sols_a = _two_solutions_on(rows, a, minor, deadline)
     q, sols = _extend(rows, a, q_a, sols_a)
     if view.mapping is not None:
-        A1 = fraction_rows(view.mapping.A1)
+        A1 = fraction_rows(view.mapping.exact.A1.entries)
         q, sols, rhs, exact_in_float = _round_mapping(rows, A1, q, sols)
     else:
         q, sols, exact_in_float = _round_lcp(rows, q, sols)
@@ -276,7 +276,7 @@ def build_witness(view, rows, index_set, minimal: bool, deadline=None) -> Witnes
 
 def singular_witness(view) -> Witness:
     """A1 singular: B = A1 v+ = A1 v- has the solutions (x, y) = (v+, 0) and (v-, 0)."""
-    A1 = fraction_rows(view.mapping.A1)
+    A1 = fraction_rows(view.mapping.exact.A1.entries)
     v = null_vector(A1)
     xp = [max(t, Fraction(0)) for t in v]
     xm = [max(-t, Fraction(0)) for t in v]

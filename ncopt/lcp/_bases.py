@@ -1,0 +1,175 @@
+"""Complementary bases of a defining mapping and its exact data (for :mod:`ncopt.lcp.data`).
+
+A basis swaps the roles of x and y on some pairs of (2.3); its LCP is
+``u = Bs^-1 Ns v + Bs^-1 B``.  :class:`PivotedExact` is the exact side of such an LCP:
+the exact ``Bs^-1 Ns`` on first use, and the system (2.3) itself, so that methods verify a
+pattern on it without that inverse -- in floats with a rigorous bound when the floats are
+the data, on ball enclosures (:data:`ncopt.lcp.arithmetic.BALL`) when the exact data are
+not floats (a contact problem's exact reduction).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ProblemError
+
+__all__ = ["GivenExact", "PivotedExact", "exact_pivoted", "nonsingular", "row_scaled",
+           "scaled_solve"]
+
+
+def row_scaled(a: np.ndarray, *others: np.ndarray):
+    """Rows of ``[a | others]`` scaled by powers of two to a largest entry in [1/2, 1):
+    exact for subnormal rows and in the normal range, so singularity and the solutions
+    of ``a x = b`` do not change; keeps the float work away from overflow and underflow."""
+    full = np.hstack([a] + [o.reshape(a.shape[0], -1) for o in others])
+    big = np.max(np.abs(full), axis=1)
+    e = np.where(big > 0, -np.frexp(np.where(big > 0, big, 1.0))[1], 0)
+    return tuple(np.ldexp(x.reshape(a.shape[0], -1), e[:, None]).reshape(x.shape)
+                 for x in (a,) + others)
+
+
+def scaled_solve(basic: np.ndarray, nonbasic: np.ndarray, B: np.ndarray):
+    """``basic^-1 nonbasic`` and ``basic^-1 B`` in floats, with rows and the basic
+    columns scaled by powers of two first (``x = D (R basic D)^-1 R b``)."""
+    with np.errstate(all="ignore"):
+        bs, ns, b = row_scaled(basic, nonbasic, B)
+        cmax = np.max(np.abs(bs), axis=0)
+        d = np.where(cmax > 0, -np.frexp(np.where(cmax > 0, cmax, 1.0))[1], 0)
+        try:
+            X = np.linalg.solve(np.ldexp(bs, d[None, :]), np.column_stack([ns, b]))
+        except np.linalg.LinAlgError:
+            X = np.full((basic.shape[0], basic.shape[1] + 1), np.nan)
+        X = np.ldexp(X, d[:, None])
+    return X[:, :-1], X[:, -1]
+
+
+def nonsingular(a: np.ndarray) -> bool:
+    """Exact nonsingularity test: float SVD (rows scaled by powers of two) when clearly
+    conditioned, else fmpq det."""
+    try:
+        with np.errstate(all="ignore"):
+            cond = np.linalg.cond(row_scaled(a)[0])
+    except np.linalg.LinAlgError:
+        cond = np.inf
+    if np.isfinite(cond) and cond < 1e10:
+        return True
+    from .exact import ExactMatrix
+
+    n = a.shape[0]
+    return ExactMatrix(a).sub(range(n), range(n)).det() != 0
+
+
+class GivenExact:
+    """Exact data given as values (:meth:`DefiningMapping.exactly`)."""
+
+    __slots__ = ("A1", "A2", "B")
+
+    def __init__(self, A1, A2, B):
+        from .exact import ExactMatrix, exact_vector
+
+        for label, m in (("exact_A1", A1), ("exact_A2", A2)):
+            if not isinstance(m, ExactMatrix):
+                raise ProblemError(f"{label} must be an ncopt.lcp.exact.ExactMatrix, "
+                                   f"got {type(m).__name__}")
+        self.A1, self.A2, self.B = A1, A2, exact_vector(B)
+
+    def mapping_data(self, numbers):
+        return (numbers.array(self.A1.entries), numbers.array(self.A2.entries),
+                numbers.array(self.B))
+
+    def __reduce__(self):
+        return GivenExact, (self.A1, self.A2, self.B)
+
+
+class PivotedExact:
+    """The exact data of :meth:`DefiningMapping.pivoted_lcp`, computed on first use.
+
+    It remembers the mapping and the basis, so float methods can verify a pattern on
+    the system (2.3) itself -- float data, exact -- without the exact ``A1^-1 A2``.
+    """
+
+    __slots__ = ("mapping", "swapped", "basis_sign")
+
+    def __init__(self, mapping, swapped: tuple[int, ...]):
+        self.mapping = mapping
+        self.swapped = swapped
+        self.basis_sign = None  # sign det Bs, once a method has proven it
+
+    def __call__(self):
+        return exact_pivoted(self.mapping, self.swapped)
+
+    def verify_on_balls(self, inside: np.ndarray):
+        """A pattern of this basis decided on ball enclosures of the exact (2.3).
+
+        The pattern's unknowns ``x = K^-1 B`` (``K`` the columns of Bs off the pattern
+        ``inside``, of -Ns on it) proven strictly positive gives code 1, an entry proven
+        negative -1 (K is proven nonsingular: no ray either), else 0.  Returns ``(code,
+        z, w, sign, floats_ok)`` like :func:`ncopt.solvers._kernels.verify_mapping`: the
+        index ``(-1)^|a| sign det K sign det Bs`` (0 unless both signs are proven), and
+        the floats of z and w, their correct rounding when ``floats_ok`` (both ends of
+        every ball round to the same float).
+        """
+        from .arithmetic import BALL, Undecided
+
+        Bs, Ns, B = self.system(BALL)
+        with BALL.context():  # arithmetic on balls rounds at the working precision
+            K = np.where(inside[None, :], -Ns, Bs)
+            try:
+                x = BALL.solve(K, B[:, None])[:, 0]
+            except ZeroDivisionError:  # not proven nonsingular
+                return 0, None, None, 0, False
+            if not all(v > 0 for v in x):
+                return (-1 if any(v < 0 for v in x) else 0), None, None, 0, False
+            try:
+                sign = (-1) ** int(inside.sum()) * BALL.sign(BALL.determinant(K)) \
+                    * BALL.sign(BALL.determinant(Bs))
+            except Undecided:
+                sign = 0
+            lo = np.array([float(v.lower()) for v in x])
+            hi = np.array([float(v.upper()) for v in x])
+        floats_ok = bool(np.array_equal(lo, hi) and np.isfinite(lo).all())
+        return (1, np.where(inside, lo, 0.0) + 0.0, np.where(inside, 0.0, lo) + 0.0, sign,
+                floats_ok)
+
+    @property
+    def float_system(self) -> bool:
+        """The float :meth:`system` is the exact system (the mapping's floats are its data);
+        else verify on ``system(BALL)`` or ``system(EXACT)``."""
+        return self.mapping.exact_in_floats
+
+    def system(self, numbers=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Bs, Ns, B)``: ``Bs u - Ns v = B`` in the pivoted basis -- floats (default;
+        the exact system when :attr:`float_system`), or the mapping's data in a number
+        type of :mod:`ncopt.lcp.arithmetic`."""
+        dm = self.mapping
+        s = np.zeros(dm.k, dtype=bool)
+        s[list(self.swapped)] = True
+        if numbers is None:
+            return (np.ascontiguousarray(np.where(s, -dm.A2, dm.A1)),
+                    np.ascontiguousarray(np.where(s, -dm.A1, dm.A2)),
+                    np.ascontiguousarray(dm.B))
+        A1, A2, B = dm.data(numbers)
+        with numbers.context():  # a ball's negation rounds at the working precision
+            return np.where(s[None, :], -A2, A1), np.where(s[None, :], -A1, A2), B
+
+
+def exact_pivoted(dm, swapped: tuple[int, ...]):
+    """Exact ``(Bs^-1 Ns, Bs^-1 B)`` for :meth:`DefiningMapping.pivoted_lcp`."""
+    import flint
+
+    from .exact import ExactMatrix
+
+    k = dm.k
+    ex = dm.exact
+    e1, e2 = ex.A1.entries, ex.A2.entries
+    sw = set(swapped)
+    basic = flint.fmpq_mat(k, k, [(-e2[i][j] if j in sw else e1[i][j])
+                                  for i in range(k) for j in range(k)])
+    nonbasic = flint.fmpq_mat(k, k, [(-e1[i][j] if j in sw else e2[i][j])
+                                     for i in range(k) for j in range(k)])
+    binv = basic.inv()
+    m = binv * nonbasic
+    qv = binv * flint.fmpq_mat(k, 1, list(ex.B))
+    return ExactMatrix.from_fmpq_mat(m), [qv[i, 0] for i in range(k)]
+

@@ -1,0 +1,282 @@
+"""Number types: one interface for floats, exact rationals and (later) balls.
+
+Algorithms that must run in more than one arithmetic -- the reduction of the mechanics
+to (2.3) (:mod:`ncopt.mechanics.reduction`), the physics map (:mod:`ncopt.mechanics.physics`)
+-- are written once against a :class:`Numbers`.  Their arrays are numpy arrays: float64
+for :data:`FLOAT`, object arrays of python-flint numbers for :data:`EXACT`, so ``+``,
+``-``, ``*``, ``@``, slicing and ``np.where`` mean the same in every type.  What numpy
+cannot do on object arrays goes through the type: :meth:`Numbers.solve` (linear
+systems) and :meth:`Numbers.sign`.
+
+``sign`` is the one place where such an algorithm decides anything (a reaction that is
+zero, a column that vanishes).  A rigorous ball type (python-flint ``arb``) fits this
+interface: its ``sign`` raises :class:`Undecided` for a ball that contains 0, and the
+caller reports "cannot decide" instead of guessing.
+
+Examples
+--------
+>>> import numpy as np
+>>> from ncopt.lcp.arithmetic import EXACT, FLOAT
+>>> A = [[2.0, 1.0], [1.0, 3.0]]
+>>> FLOAT.solve(FLOAT.array(A), FLOAT.array([[1.0], [0.0]])).ravel().tolist()
+[0.6, -0.2]
+>>> [str(v) for v in EXACT.solve(EXACT.array(A), EXACT.array([[1.0], [0.0]])).ravel()]
+['3/5', '-1/5']
+>>> EXACT.sign(EXACT.array([0.1])[0] - EXACT.array([1])[0] / 10)  # 0.1 is not 1/10
+1
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+import numpy as np
+
+from ..errors import NcoptError
+
+__all__ = ["Numbers", "FLOAT", "EXACT", "BALL", "Undecided"]
+
+
+class Undecided(NcoptError, ArithmeticError):
+    """A sign the number type cannot decide (a ball that contains 0)."""
+
+
+class Numbers:
+    """A number type for algorithms written once (see the module notes).
+
+    Attributes
+    ----------
+    name : str
+    exact : bool
+        Every value is exact (no rounding): signs are decided for the exact data.
+    """
+
+    name = ""
+    exact = False
+    dtype: object = object
+
+    def array(self, values) -> np.ndarray:
+        """``values`` (numbers, nested sequences or arrays of floats, ints, Fractions or
+        this type's numbers) as an array of this type."""
+        raise NotImplementedError
+
+    def zeros(self, shape) -> np.ndarray:
+        return self.array(np.zeros(shape))
+
+    def eye(self, n: int) -> np.ndarray:
+        return self.array(np.eye(n))
+
+    def solve(self, A, B) -> np.ndarray:
+        """``A^-1 B`` for square A (batched over leading axes, like ``np.linalg.solve``
+        with a matrix right-hand side); ZeroDivisionError (or numpy's LinAlgError) when
+        A is singular -- for balls, when it cannot be proven nonsingular."""
+        return self._batched(A, B, "solve")
+
+    def matmul(self, A, B) -> np.ndarray:
+        """``A @ B`` (batched over leading axes), with the type's own matrix product."""
+        return self._batched(A, B, "mul")
+
+    def determinant(self, A):
+        """``det A`` of one square matrix (for balls, an enclosure)."""
+        A = np.asarray(A, dtype=object)
+        with self.context():
+            if A.shape[0] == 0:
+                return self.array([1])[0]
+            return self._matrix()(A.tolist()).det()
+
+    def context(self):
+        """A context manager for arithmetic done with Python operators on this type's
+        numbers (balls: their working precision); a no-op for floats and rationals."""
+        return contextlib.nullcontext()
+
+    # -- object arrays through flint matrices (rationals, balls) --------------------------
+    _matrix = None  # flint.fmpq_mat or flint.arb_mat
+    _solve_options: dict = {}
+
+    def _batched(self, A, B, op):
+        A = np.asarray(A, dtype=object)
+        B = np.asarray(B, dtype=object)
+        n, m = A.shape[-2], B.shape[-1]
+        out = np.empty(np.broadcast_shapes(A.shape[:-2], B.shape[:-2]) + (n, m), dtype=object)
+        mat = self._matrix()
+        with self.context():
+            for idx in np.ndindex(*out.shape[:-2]):
+                a = A[idx] if A.ndim > 2 else A
+                b = B[idx] if B.ndim > 2 else B
+                x = mat(a.tolist()) if a.size else mat(a.shape[0], a.shape[1])
+                y = mat(b.tolist()) if b.size else mat(b.shape[0], b.shape[1])
+                r = x.solve(y, **self._solve_options) if op == "solve" else x * y
+                out[idx] = np.array(r.entries(), dtype=object).reshape(n, m) if n * m \
+                    else np.empty((n, m), dtype=object)
+        return out
+
+    def sign(self, v) -> int:
+        """-1, 0 or 1; :class:`Undecided` when this type cannot tell."""
+        raise NotImplementedError
+
+    def is_zero(self, a) -> np.ndarray:
+        """Elementwise ``sign(a) == 0`` (a boolean array; :class:`Undecided` propagates)."""
+        a = np.asarray(a)
+        return np.array([self.sign(v) == 0 for v in a.ravel()], dtype=bool).reshape(a.shape)
+
+    def to_float(self, v) -> float:
+        """The float nearest to ``v`` (``+-inf`` beyond the float range)."""
+        raise NotImplementedError
+
+    def floats(self, a) -> np.ndarray:
+        """An array of this type rounded to float64 (0 stays +0.0)."""
+        a = np.asarray(a)
+        out = np.array([self.to_float(v) for v in a.ravel()], dtype=float).reshape(a.shape)
+        return out + 0.0
+
+    def __repr__(self) -> str:
+        return f"<numbers {self.name}>"
+
+
+class _Floats(Numbers):
+    """IEEE double precision through numpy: the fast path (signs of the rounded values)."""
+
+    name = "float"
+    exact = False
+    dtype = float
+
+    def array(self, values) -> np.ndarray:
+        a = np.asarray(values)
+        if a.dtype == object:
+            return np.array([float(_to_float(v)) for v in a.ravel()], dtype=float).reshape(
+                a.shape)
+        return np.asarray(a, dtype=float)
+
+    def solve(self, A, B) -> np.ndarray:
+        return np.linalg.solve(A, B)
+
+    def matmul(self, A, B) -> np.ndarray:
+        return np.asarray(A) @ np.asarray(B)
+
+    def determinant(self, A):
+        return float(np.linalg.det(A))
+
+    def sign(self, v) -> int:
+        return int(np.sign(v))
+
+    def is_zero(self, a) -> np.ndarray:
+        return np.asarray(a) == 0
+
+    def to_float(self, v) -> float:
+        return float(v)
+
+    def floats(self, a) -> np.ndarray:
+        return np.asarray(a, dtype=float) + 0.0
+
+
+class _Rationals(Numbers):
+    """Exact rationals (python-flint ``fmpq``): a float is its exact binary value."""
+
+    name = "exact"
+    exact = True
+    dtype = object
+
+    def array(self, values) -> np.ndarray:
+        from .exact import fmpq_of
+
+        a = np.asarray(values, dtype=object)
+        out = np.empty(a.shape, dtype=object)
+        flat, src = out.reshape(-1), a.reshape(-1)
+        for i, v in enumerate(src):
+            flat[i] = fmpq_of(v)
+        return out
+
+    @staticmethod
+    def _matrix():
+        import flint
+
+        return flint.fmpq_mat
+
+    def sign(self, v) -> int:
+        return (v > 0) - (v < 0)
+
+    def is_zero(self, a) -> np.ndarray:
+        return np.asarray(np.asarray(a, dtype=object) == 0, dtype=bool)
+
+    def to_float(self, v) -> float:
+        return _to_float(v)
+
+
+class _Balls(Numbers):
+    """Rigorous enclosures (python-flint ``arb``: midpoint and radius) at a working
+    precision: arithmetic as fast as floats in C, every result a ball that contains the
+    exact value.  A float is an exact ball (radius 0).  ``sign`` raises
+    :class:`Undecided` for a ball that contains 0 but is not exactly 0."""
+
+    exact = False
+    dtype = object
+    #: preconditioned solves (Rump's method): enclosures near the data's own radii
+    _solve_options = {"algorithm": "precond"}
+
+    def __init__(self, prec: int = 128):
+        self.prec = int(prec)
+        self.name = f"ball{self.prec}"
+
+    def array(self, values) -> np.ndarray:
+        import flint
+
+        from .exact import fmpq_of
+
+        a = np.asarray(values, dtype=object)
+        out = np.empty(a.shape, dtype=object)
+        flat, src = out.reshape(-1), a.reshape(-1)
+        with self.context():
+            for i, v in enumerate(src):
+                flat[i] = v if isinstance(v, flint.arb) else (
+                    flint.arb(float(v)) if isinstance(v, float | np.floating)
+                    else flint.arb(fmpq_of(v)))
+        return out
+
+    @staticmethod
+    def _matrix():
+        import flint
+
+        return flint.arb_mat
+
+    def context(self):
+        import flint
+
+        return flint.ctx.workprec(self.prec)
+
+    def sign(self, v) -> int:
+        if v.is_zero():
+            return 0
+        if v > 0:
+            return 1
+        if v < 0:
+            return -1
+        raise Undecided(f"the sign of {v} is undecided at {self.prec} bits")
+
+    def is_zero(self, a) -> np.ndarray:
+        a = np.asarray(a)
+        return np.array([self.sign(v) == 0 for v in a.ravel()], dtype=bool).reshape(a.shape)
+
+    def to_float(self, v) -> float:
+        """The float nearest to the ball's midpoint (not a proven rounding of the exact
+        value)."""
+        return float(v.mid())
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, _Balls) and other.prec == self.prec
+
+    def __hash__(self) -> int:
+        return hash(("ball", self.prec))
+
+
+def _to_float(v) -> float:
+    from .exact import to_float
+
+    return to_float(v)
+
+
+#: IEEE doubles (numpy float64).
+FLOAT: Numbers = _Floats()
+#: Exact rationals (python-flint fmpq in numpy object arrays).
+EXACT: Numbers = _Rationals()
+#: Rigorous balls at 128 bits (python-flint arb in numpy object arrays).
+BALL: Numbers = _Balls(128)
