@@ -27,8 +27,7 @@ from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import ProblemView, as_problem
-from .mechanics.scene import Contact, ContactProblem, Parameters, Scene, load_scene
-from .mechanics.urdf import FrameContact
+from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
 from .solvers import MethodInfo, available_methods, method_info, solve
 from .solvers.results import Solution, Solutions, Status
 from .studies.sweeps import sweep

@@ -102,7 +102,7 @@ def _add_scene_arguments(p: argparse.ArgumentParser, *, parameters: bool = True)
 
 
 def _load_scene(args):
-    from .mechanics.scene import load_scene
+    from .mechanics.scene_files import load_scene
 
     return load_scene(args.scene, **_assignments(args.option, "--option", literal=True))
 
@@ -229,7 +229,7 @@ def _args_describe(p: argparse.ArgumentParser) -> None:
 def _describe(args) -> dict:
     """Parameters (defaults, bounds, descriptions, loads), options and contacts."""
     from .errors import ProblemError
-    from .mechanics.scene import scene_options
+    from .mechanics.scene_files import scene_options
 
     if Path(args.scene).suffix == ".dat":
         raise ProblemError("describe lists a scene module's parameters and options; an LCP "

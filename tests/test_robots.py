@@ -25,7 +25,7 @@ import rigid_body as rb
 from conftest import PROBLEMS, ROOT
 
 import ncopt
-from ncopt.mechanics.scene import scene_options
+from ncopt.mechanics import scene_options
 
 pytest.importorskip("pinocchio")
 

@@ -1,8 +1,9 @@
 """Robots from URDF files: the mechanics at an instant from Pinocchio.
 
-:meth:`ncopt.Scene.from_urdf` reads a robot model (a URDF file) with Pinocchio and
-evaluates, at the given configuration q and velocity v, every term of Lagrange's
-equations that the contact problem needs (the paper's (1.1), (1.4)):
+:meth:`ncopt.Scene.from_urdf` reads a robot model (a URDF file) with Pinocchio
+(:func:`robot_instant`) and evaluates, at the given configuration q and velocity v, every
+term of Lagrange's equations that the contact problem needs (the paper's (1.1), (1.4));
+the scene assembles them like any other:
 
 * the mass matrix ``C(q)`` (composite rigid-body algorithm, ``crba``, symmetrised);
 * the velocity-product terms ``h(q, v)`` (Coriolis and centrifugal: the nonlinear
@@ -45,8 +46,9 @@ import numpy as np
 from .._common import validate as iv
 from ..errors import SceneError
 from .contact_problem import KINDS, ZERO_SLIP
+from .parameters import Parameters
 
-__all__ = ["FrameContact", "scene_from_urdf"]
+__all__ = ["FrameContact", "RobotInstant", "robot_instant"]
 
 #: The file that rebuilds a URDF scene from plain options (worker processes load it).
 _REBUILD = Path(__file__).with_name("_urdf_scene.py")
@@ -249,15 +251,35 @@ def _contact_rows(pin, model, data, q, v, contacts):
     return rows
 
 
-def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
-                    floating_base: bool = True, torques=None, gravity: float = 9.81,
-                    name: str | None = None, description: str = "",
-                    options: Mapping | None = None):
-    """The scene of a robot at one instant (see :meth:`ncopt.Scene.from_urdf`)."""
+@dataclass(frozen=True, eq=False)
+class RobotInstant:
+    """A robot's mechanics at one instant, as :meth:`ncopt.Scene.from_urdf` assembles it.
+
+    ``outs`` follows the output contract of :meth:`ncopt.Scene.mechanics_function`
+    (``C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate, mu, q, qdot``): CasADi expressions of
+    the parameters (constants but for ``Q``, affine in ``g`` and the torques, and ``mu``).
+    """
+
+    name: str
+    parameters: object  # Parameters
+    outs: list
+    contact_names: tuple
+    kinds: tuple
+    coordinate_names: tuple
+    geometry: object
+    options: dict
+    description: str
+    source: tuple
+
+
+def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
+                  floating_base: bool = True, torques=None, gravity: float = 9.81,
+                  name: str | None = None, description: str = "",
+                  options: Mapping | None = None) -> RobotInstant:
+    """The mechanics of a robot at one instant (see :meth:`ncopt.Scene.from_urdf`)."""
     import casadi as ca
 
     from .geometry import ContactGeometry
-    from .scene import Parameters, Scene
 
     floating_base = iv.flag("floating_base", floating_base, error=SceneError)
     contacts = list(contacts) if isinstance(contacts, Sequence) else contacts
@@ -321,9 +343,9 @@ def scene_from_urdf(path, *, contacts: Sequence[FrameContact], q, v,
     if not description:
         description = (f"robot {model.name!r} from {path.name} ({model.nv} degrees of freedom), "
                        f"contacts at {', '.join(frames)}")
-    return Scene._assemble(name=scene_name, parameters=P, outs=outs,
-                           contact_names=tuple(frames), kinds=tuple(c.kind for c in contacts),
-                           coordinate_names=tuple(coord_names), geometry=geometry,
-                           options=plain if options is None else options,
-                           description=description, source=(str(_REBUILD), plain))
+    return RobotInstant(name=scene_name, parameters=P, outs=outs,
+                        contact_names=tuple(frames), kinds=tuple(c.kind for c in contacts),
+                        coordinate_names=tuple(coord_names), geometry=geometry,
+                        options=dict(plain if options is None else options),
+                        description=description, source=(str(_REBUILD), plain))
 

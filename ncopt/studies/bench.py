@@ -92,7 +92,7 @@ def multibody_problem(k: int = 8, n: int | None = None, cond: float = 1e2,
     ``load``.  This is the contact-space form ``M = J C^-1 J^T - J C^-1 T^T diag(mu s)``
     of the benchmark in ``benchmarks/bench_milp.py``.
     """
-    from ..mechanics.scene import ContactProblem
+    from ..mechanics.contact_problem import ContactProblem
 
     rng = np.random.default_rng(seed)
     n = k + 4 if n is None else n
@@ -289,7 +289,7 @@ def run(scene_list=None, setting_list=None, *, quick: bool = False, time_limit: 
     from tqdm.auto import tqdm
 
     from .._common import validate as iv
-    from ..mechanics.scene import load_scene
+    from ..mechanics.scene_files import load_scene
     from ..solvers import solve
 
     time_limit = iv.time_limit(time_limit)

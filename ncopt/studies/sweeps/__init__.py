@@ -136,8 +136,9 @@ def _canonical(x):
 
 
 def _fingerprint(scene) -> str:
-    """sha256 of the scene's source file (when it has one) and of its contact-space
-    function: a checkpoint made before the scene file was edited is not reused."""
+    """sha256 of the scene's source file (when it has one) and of its CasADi function
+    (the mechanics, or the contact space of a contact-space scene): a checkpoint made
+    before the scene file was edited is not reused."""
     h = hashlib.sha256()
     if scene.source is not None:
         path = Path(scene.source[0])
@@ -146,12 +147,13 @@ def _fingerprint(scene) -> str:
         except OSError as exc:
             raise SceneError(f"scene file {str(path)!r} cannot be read: {exc.strerror}") from None
     h.update(b"\0")
-    h.update(scene.contact_space_function().serialize().encode())
+    fn = scene.mechanics_function() or scene.contact_space_function()
+    h.update(fn.serialize().encode())
     return h.hexdigest()
 
 
 # -- batched contact space -------------------------------------------------------------
-#: Outputs of a mechanics scene's CasADi function (the contract kept by ncopt.mechanics.scene):
+#: Outputs of Scene.mechanics_function() (ncopt.mechanics.scene.MECHANICS_OUTPUTS):
 #: C, h, Q, J, Jdot_qdot, T, v, g, gdot, mu, q, qdot (and optionally Tdot_qdot).
 _MECH = ("C", "h", "Q", "J", "Jdot_qdot", "T", "v", "g", "gdot", "mu", "q", "qdot",
          "Tdot_qdot")
@@ -179,7 +181,7 @@ class _ContactSpace:
         p = ca.SX.sym("p", len(names))
         self.mechanics = scene.has_mechanics
         if self.mechanics:
-            outs = list(scene._function(p))  # noqa: SLF001 - the scene's output contract
+            outs = list(scene.mechanics_function()(p))
             self.labels = _MECH[:len(outs)]
             per_point = [outs[self.labels.index(n)] for n in _PER_POINT]
             fixed = [o for n, o in zip(self.labels, outs, strict=True) if n not in _PER_POINT]
@@ -410,7 +412,7 @@ def _decide_solve(M, q):
 # -- one chunk -----------------------------------------------------------------------
 @functools.lru_cache(maxsize=8)
 def _scene_from_source(path: str, options_json: str):
-    from ...mechanics.scene import load_scene
+    from ...mechanics.scene_files import load_scene
 
     return load_scene(path, **json.loads(options_json))
 
@@ -812,7 +814,8 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
 def _resolve(scene, grid, fixed, what, chunk_size) -> tuple[_Spec, object]:
     """Validate the arguments of :func:`sweep` (every one named in its message) and
     resolve them into the sweep's specification."""
-    from ...mechanics.scene import Scene, load_scene
+    from ...mechanics.scene import Scene
+    from ...mechanics.scene_files import load_scene
 
     if isinstance(scene, str | os.PathLike):
         scene = load_scene(scene)
