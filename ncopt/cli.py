@@ -303,8 +303,9 @@ def _args_solve(p: argparse.ArgumentParser) -> None:
     from .solvers import SOLVERS
 
     _add_scene_arguments(p)
-    p.add_argument("--method", "-m", default="enumerate", choices=sorted(SOLVERS),
-                   help="solution method (default: enumerate, exact and complete)")
+    p.add_argument("--method", "-m", default="auto", choices=["auto", *sorted(SOLVERS)],
+                   help="solution method (default: auto, a complete method chosen by the "
+                        "problem's structure and size)")
     _add_time_limit(p, "stop the method after this long (the list may then be partial)")
 
 
@@ -318,6 +319,8 @@ def _cmd_solve(args) -> int:
     labels = _labels(view)
     print(_header(meta))
     print(sols.summary())
+    if "auto" in sols.info:
+        print(f"method {sols.method} chosen by auto: {sols.info['auto']}")
     for i, s in enumerate(sols.solutions, 1):
         print(f"solution {i}: {s.summary(labels)}")
         for title, key in (("accelerations", "accelerations"),

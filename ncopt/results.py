@@ -288,6 +288,8 @@ class Solutions:
     lcp : LCP
         The LCP the method worked on.
     method : str
+        The method that ran (for ``method="auto"``, the one it chose; ``info["auto"]``
+        says why).
     status : Status
     solutions : tuple of Solution
         Distinct solutions, sorted by z.  For a continuum, representatives (one point
@@ -378,6 +380,7 @@ class Solutions:
         continuum = self.count == math.inf
         return {
             "method": self.method,
+            "auto": self.info.get("auto"),
             "status": self.status.value,
             "count": None if continuum else int(self.count),
             "continuum": continuum,
@@ -404,7 +407,8 @@ class Solutions:
         '1 solution (complete; method '
         """
         n = len(self.solutions)
-        tail = f"method {self.method}, {self.time:.3g} s"
+        chosen = " (auto)" if "auto" in self.info else ""
+        tail = f"method {self.method}{chosen}, {self.time:.3g} s"
         if self.status is Status.CONTINUUM:
             head = (f"infinitely many solutions (a continuum; {n} representative"
                     f"{'s' if n != 1 else ''}")

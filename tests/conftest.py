@@ -77,6 +77,20 @@ def ill_conditioned_lcp(seed: int, k: int = 6):
     return ncopt.LCP(U @ np.diag(np.logspace(0, -12, k)) @ V, rng.standard_normal(k) * 1e-6)
 
 
+def game_lcp(A, B, cost: int | None = None):
+    """The LCP of the bimatrix game with payoffs A (rows) and B (columns): costs
+    ``A' = c - A``, ``B' = c - B`` (c = ``cost``, default ``max + 1``: positive costs),
+    ``M = [[0, A'], [B'^T, 0]]``, ``q = -1``.  Its solutions ``z = (x', y')`` are the
+    Nash equilibria ``(x'/sum x', y'/sum y')``."""
+    import ncopt
+
+    A, B = np.asarray(A), np.asarray(B)
+    m, n = A.shape
+    c = int(max(A.max(), B.max())) + 1 if cost is None else cost
+    M = np.block([[np.zeros((m, m)), c - A], [(c - B).T, np.zeros((n, n))]]).astype(float)
+    return ncopt.LCP(M, -np.ones(m + n))
+
+
 # -- the one contract every registered method keeps ---------------------------------------
 def exact_check(lcp, z) -> bool:
     """Is the exact rational z a solution of the LCP's exact data?  (Independent of any
@@ -110,8 +124,8 @@ def check_method_contract(lcp, method: str, *, must_complete: bool = False, **op
 
     import ncopt
 
-    info = ncopt.method_info(method)
     sols = ncopt.solve(lcp, method=method, **options)
+    info = ncopt.method_info(sols.method)  # for method="auto": the method it chose
     ref, continuum = exact_solution_set(lcp)
     found = set()
     for s in sols.solutions:

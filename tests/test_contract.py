@@ -30,14 +30,17 @@ from hypothesis import strategies as st
 import ncopt
 
 METHODS = tuple(ncopt.available_methods())
-#: (method, options) run by the contract: every registered method, and the MILP's second
-#: engine (plain HiGHS MIP, which never claims completeness)
-VARIANTS = tuple((m, {}) for m in METHODS) + (("milp", {"engine": "highs"}),)
+#: (method, options) run by the contract: every registered method, the MILP's second
+#: engine (plain HiGHS MIP, which never claims completeness) and ``method="auto"`` (the
+#: default of solve: it chooses a complete method)
+VARIANTS = tuple((m, {}) for m in METHODS) + (("milp", {"engine": "highs"}), ("auto", {}))
 #: the NLP method is slow per problem (IPOPT multistart): fewer cases
 FEW = {"mpcc"}
 
 
 def _must_complete(method, options):
+    if method == "auto":
+        return True
     return ncopt.method_info(method).proves_complete and options.get("engine") != "highs"
 
 

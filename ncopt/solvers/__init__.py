@@ -21,7 +21,7 @@ from ..errors import ProblemError, SolverNotFoundError
 from ._backend import BackendResult, FoundSolution, Status
 
 __all__ = ["SOLVERS", "MethodInfo", "solve", "available_methods", "method_info", "Status",
-           "BackendResult", "FoundSolution"]
+           "BackendResult", "FoundSolution", "AUTO", "choose_method"]
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,34 @@ SOLVERS: dict[str, MethodInfo] = {info.name: info for info in (
 )}
 
 
+#: ``method="auto"`` (the default of :func:`solve`) chooses among the complete methods by
+#: structure and size, from crossovers measured by ``benchmarks/bench_games.py``
+#: (``--crossover``, the 2-core development machine, one run):
+#:
+#: * a bipartite LCP (``M_RR = 0``, ``M_CC = 0``: a bimatrix game) -> ``"enumerate"``,
+#:   whose vertex walk (:mod:`._bimatrix`) is the fastest complete method there at every
+#:   size measured (m = 4..15: 0.2-0.6 x lrsnash; the MILP 1.5-10 x slower than it);
+#: * otherwise ``"enumerate"`` (2^k bases) up to :data:`AUTO_ENUMERATE_MAX_K` pairs and
+#:   the MILP (a search that grows with the solutions, not 2^k) above: on contact-like
+#:   LCPs enumeration is faster up to k = 16 and the MILP from k = 18 on.
+AUTO = "auto"
+AUTO_ENUMERATE_MAX_K = 16
+
+
+def choose_method(lcp) -> tuple[str, str]:
+    """``(method, why)``: what ``method="auto"`` runs on ``lcp`` (see :data:`AUTO`)."""
+    from ._bimatrix import bipartition
+
+    if bipartition(lcp) is not None:
+        return "enumerate", ("bipartite LCP (a bimatrix game): enumeration by the vertices of "
+                             "its two polyhedra")
+    if lcp.k <= AUTO_ENUMERATE_MAX_K:
+        return "enumerate", f"k = {lcp.k} <= {AUTO_ENUMERATE_MAX_K}: every basis"
+    return "milp", f"k = {lcp.k} > {AUTO_ENUMERATE_MAX_K}: complete branch and bound"
+
+
 def available_methods() -> tuple[str, ...]:
+    """The registered backends (``method="auto"`` chooses among them)."""
     return tuple(SOLVERS)
 
 
@@ -106,15 +133,16 @@ def _keyword_options(fn) -> tuple[str, ...]:
     return tuple(n for n, p in params.items() if p.kind is inspect.Parameter.KEYWORD_ONLY)
 
 
-def _check_options(method: str, fn, options: dict) -> None:
+def _check_options(method: str, fn, options: dict, why: str | None = None) -> None:
     allowed = _keyword_options(fn)
+    chosen = "" if why is None else f" (chosen by method='auto': {why})"
     for key in options:
         if key not in allowed:
-            raise ProblemError(f"unknown option {key!r} for method {method!r}; "
+            raise ProblemError(f"unknown option {key!r} for method {method!r}{chosen}; "
                                f"it takes: {', '.join(allowed) or 'no options'}")
 
 
-def solve(obj, method: str = "enumerate", **options):
+def solve(obj, method: str = AUTO, **options):
     """Every solution of the fundamental problem (or of an LCP), by the chosen method.
 
     Parameters
@@ -124,7 +152,10 @@ def solve(obj, method: str = "enumerate", **options):
         contact problem from a scene (``scene.problem(...)``); or a
         :class:`~ncopt.problem.ProblemView` of one.
     method : str, optional
-        A key of :data:`SOLVERS`; ``"enumerate"`` (the default) is exact and complete.
+        A key of :data:`SOLVERS`, or ``"auto"`` (the default): a complete method chosen
+        by the problem's structure and size (:func:`choose_method`); the result's
+        ``method`` is the one that ran and ``info["auto"]`` says why.  An explicit
+        method means that method.
     **options
         Keyword options of the method (e.g. ``time_limit=`` seconds).
 
@@ -151,8 +182,12 @@ def solve(obj, method: str = "enumerate", **options):
     from ..problem import as_problem
     from ..results import Solution, Solutions
 
-    fn = _backend(method)
-    _check_options(method, fn, options)
+    auto = None
+    if method == AUTO:
+        fn = None
+    else:
+        fn = _backend(method)
+        _check_options(method, fn, options)
     if "time_limit" in options:
         options["time_limit"] = iv.time_limit(options["time_limit"])
 
@@ -161,19 +196,27 @@ def solve(obj, method: str = "enumerate", **options):
         lcp = view.source
         to_solution = None
     elif view.no_pairs:
-        return _linear_problem(view.contact, method, Solution, Solutions)
+        return _linear_problem(view.contact, "enumerate" if fn is None else method,
+                               Solution, Solutions)
     else:
         lcp = view.solving_lcp
         to_solution = _mapping_solution(view, Solution)
+    if fn is None:
+        method, auto = choose_method(lcp)
+        fn = _backend(method)
+        _check_options(method, fn, options, auto)
 
     t0 = time.perf_counter()
     raw: BackendResult = fn(lcp, **options)
     elapsed = time.perf_counter() - t0
+    found = _distinct(raw.solutions)
     if to_solution is None:
-        sols = tuple(_lcp_solution(lcp, f, Solution) for f in raw.solutions)
+        sols = tuple(_lcp_solution(lcp, f, Solution) for f in found)
     else:
-        sols = tuple(to_solution(f) for f in raw.solutions)
+        sols = tuple(to_solution(f) for f in found)
     status, degenerate, info, unique = raw.status, raw.degenerate, dict(raw.info), None
+    if auto is not None:
+        info["auto"] = auto
     if view.contact is not None and view.contact.sticking:
         # sticking contacts: solutions are identified and counted by their physics
         from ..sticking import by_physics
@@ -182,6 +225,26 @@ def solve(obj, method: str = "enumerate", **options):
     return Solutions(problem=view.source, lcp=lcp, method=method, status=status,
                      solutions=sols, complete=raw.complete, degenerate=degenerate,
                      time=elapsed, info=info, unique=unique)
+
+
+def _distinct(found) -> list[FoundSolution]:
+    """Each solution point once, whatever the backend: keyed by the exact z, or -- when
+    it is still deferred, i.e. the solution was verified strictly complementary, so its
+    pattern determines it -- by the pattern.  A vertex of a continuum wins over an equal
+    point."""
+    from ..results import LazyField
+
+    out: dict = {}
+    for f in found:
+        if LazyField.pending(f, "exact_z") is not None:
+            key = ("pattern", tuple(f.pattern))
+        elif f.exact_z is not None:
+            key = tuple(f.exact_z)
+        else:
+            key = ("float", tuple(np.asarray(f.z, dtype=float).tolist()))
+        if key not in out or (f.piece == "continuum" and out[key].piece != "continuum"):
+            out[key] = f
+    return list(out.values())
 
 
 def _linear_problem(prob, method, Solution, Solutions):

@@ -42,6 +42,7 @@ from .._deadline import Deadline, TimeLimitReached
 from ..errors import ProblemError
 from ..lcp import LCP
 from ._backend import BackendResult, FoundSolution, Status
+from ._bimatrix import Fallback, bipartition, solve_bipartite
 from ._exactcheck import (
     _exact_lp_point,
     found_solution,
@@ -404,14 +405,19 @@ class _Enumerator:
             deg = any(zi == 0 and wi == 0 for zi, wi in zip(z, w, strict=True))
             degenerate |= deg
             found.append(_found(list(z), w, sign, degenerate=deg, pattern=_members(mask, self.k)))
-        # a continuum's vertex represents the point solutions equal to it
-        vertices = {tuple(f.exact_z) for f in self.continua}
-        found = [f for f in found if tuple(f.exact_z) not in vertices]
+        # a continuum's vertex represents the point solutions equal to it, and one
+        # vertex reached from several singular patterns is listed once (every such
+        # pattern stays in info["continuum_patterns"])
+        continua: dict[tuple, FoundSolution] = {}
+        for f in self.continua:
+            continua.setdefault(tuple(f.exact_z), f)
+        found = [f for f in found if tuple(f.exact_z) not in continua]
         found.sort(key=lambda s: tuple(s.z))
-        found.extend(self.continua)
+        found.extend(sorted(continua.values(), key=lambda s: tuple(s.z)))
         status = Status.of(bool(found), stopped=self.stopped, continuum=self.continuum)
         info = dict(self.stats)
         info["singular_sets"] = tuple(tuple(_members(m, self.k)) for m in self.singular)
+        info["continuum_patterns"] = tuple(f.pattern for f in self.continua)
         if self.stopped:
             info["message"] = (f"time_limit reached after {self.stats['nodes']} of "
                                f"2^{self.k} bases; the list may be partial")
@@ -441,7 +447,7 @@ def _found(z_exact: list, w_exact: list, sign: int, degenerate: bool,
 
 def enumerate_(lcp: LCP, *, time_limit: float | None = None,
                memory_budget: int = 1 << 22, max_k: int = MAX_K,
-               progress: bool | None = None) -> BackendResult:
+               progress: bool | None = None, bipartite: bool = True) -> BackendResult:
     """Every solution of ``w = M z + q``, with a proof that none was missed.
 
     Parameters
@@ -461,6 +467,12 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     progress : bool, optional
         A progress bar (tqdm, on stderr) over the 2^k bases; None (default): shown when
         the enumeration will take more than about a second and stderr is a terminal.
+    bipartite : bool, optional
+        On a bipartite LCP (``M_RR = 0``, ``M_CC = 0``, e.g. a bimatrix game: most
+        principal submatrices singular) decide every pattern from the vertices of its
+        two polyhedra (:mod:`._bimatrix`; default True; ``info["structure"]`` says so)
+        instead of basis by basis.  Any size up to 62 pairs, since the cost follows the
+        vertices, not 2^k.
 
     Returns
     -------
@@ -477,13 +489,24 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     Notes
     -----
     Cost O(2^k k r) floating-point work (r the columns left to pivot on), plus exact
-    work for borderline and singular bases only.
+    work for borderline and singular bases only; on a bipartite LCP, about k^3 per
+    vertex of its two polyhedra.  The extreme solutions of a bipartite LCP are all
+    listed (an extreme solution on a continuum with ``piece="continuum"``); elsewhere
+    one exact vertex stands for each singular pattern carrying a continuum.
     """
     budget = iv.integer("memory_budget", memory_budget, minimum=1)
     max_k = iv.integer("max_k", max_k, minimum=1, maximum=_MASK_BITS)
     if progress is not None:
         progress = iv.flag("progress", progress)
     k = lcp.k
+    deadline = Deadline(time_limit)
+    split = bipartition(lcp) if iv.flag("bipartite", bipartite) else None
+    fallback = None
+    if split is not None:
+        try:
+            return solve_bipartite(lcp, split, deadline)
+        except Fallback as exc:  # pragma: no cover - an exact check caught the float walk
+            fallback = str(exc)
     if k > _MASK_BITS:
         raise ProblemError(f"enumeration needs k <= {_MASK_BITS} pairs, got k = {k}; use "
                            "method='milp' for larger problems")
@@ -492,7 +515,6 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
                            f"max_k = {max_k} pairs); use method='milp' (a complete search "
                            "that scales), pass time_limit= for a partial enumeration, or "
                            f"max_k={k} to enumerate anyway")
-    deadline = Deadline(time_limit)
     bar = _progress_bar(k, progress)
     e = _Enumerator(lcp, budget=budget, deadline=deadline, progress=bar)
     try:
@@ -502,7 +524,10 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     finally:
         if bar is not None:
             bar.close()
-    return e.result()
+    res = e.result()
+    if fallback is not None:
+        res.info["bipartite_fallback"] = fallback
+    return res
 
 
 #: Seconds per basis, roughly (k = 20 takes about a second on one core).
