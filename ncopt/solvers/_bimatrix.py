@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._deadline import TimeLimitReached
+from .._common.deadline import TimeLimitReached
 from ._backend import BackendResult, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, scaling, verified_piece
 
@@ -408,7 +408,7 @@ def _face_is_point(em, forced: int, coords, rows) -> bool:
 
 
 def _solution(lcp, lx: int, ly: int, R, C, walks, locals_, stats, deadline) -> FoundSolution:
-    from ..exact import exact_w, to_fraction
+    from ..lcp.exact import exact_w, to_fraction
     from ._exactcheck import Piece
 
     k = lcp.k
