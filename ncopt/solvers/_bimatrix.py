@@ -395,16 +395,45 @@ def _pattern_of(T: int, R, C) -> list[int]:
                   + [int(j) for j in C if (T >> int(j)) & 1])
 
 
-def _face_is_point(em, forced: int, coords, rows) -> bool:
-    """Do the constraints ``forced`` (unit rows of ``coords``, rows ``M[rows, coords]``)
-    have full rank ``len(coords)``, so that the face they cut out is a point?"""
+def _face_is_point(em, forced: int, labels: int, coords, rows) -> bool | None:
+    """Is the face ``{u in P : the constraints of forced are tight}`` of the polyhedron
+    P (coordinates ``coords``, rows ``M[rows, coords]``) only its vertex v with tight
+    set ``labels``?
+
+    Its directions at v are the d with ``d_i = 0`` on the forced coordinates,
+    ``M_j d = 0`` on the forced rows and ``>= 0`` on the other tight constraints of v.
+    Decided exactly: no direction when the equations have full rank; with a
+    one-dimensional kernel (kappa), a direction exists iff kappa or -kappa keeps every
+    other tight constraint nonnegative.  None: a larger kernel (the caller decides by
+    an exact LP)."""
+    import flint
+
     free = [int(c) for c in coords if not (forced >> int(c)) & 1]
     tight = [int(r) for r in rows if (forced >> int(r)) & 1]
     if not free:
         return True
-    if len(tight) < len(free):
-        return False
-    return em.sub(tight, free).rank() == len(free)
+    if tight:
+        num, _ = em.sub(tight, free).numer_denom()
+        basis, nullity = num.nullspace()
+    else:
+        basis, nullity = flint.fmpz_mat(len(free), len(free), [int(i == j) for i in range(
+            len(free)) for j in range(len(free))]), len(free)
+    if nullity == 0:
+        return True
+    if nullity > 1:
+        return None
+    kappa = [basis[t, 0] for t in range(len(free))]
+    signs = set()
+    for t, c in enumerate(free):
+        if (labels >> c) & 1:
+            signs.add((kappa[t] > 0) - (kappa[t] < 0))
+    for r in rows:
+        r = int(r)
+        if (labels >> r) & 1 and not (forced >> r) & 1:
+            g = sum((em.entries[r][c] * kappa[t] for t, c in enumerate(free) if kappa[t] != 0),
+                    flint.fmpq(0))
+            signs.add((g > 0) - (g < 0))
+    return 1 in signs and -1 in signs
 
 
 def _solution(lcp, lx: int, ly: int, R, C, walks, locals_, stats, deadline) -> FoundSolution:
@@ -437,11 +466,15 @@ def _solution(lcp, lx: int, ly: int, R, C, walks, locals_, stats, deadline) -> F
     index = 0 if index == 0 else (1 if index > 0 else -1)
     kind, pattern = "point", support
     # isolated iff F_{~Ly}(X) = {x} and G_{~Lx}(Y) = {y}
-    checks = ((full ^ ly, R, C, full ^ ly), (full ^ lx, C, R, lx))
-    for forced, coords, rows, T in checks:
+    checks = ((full ^ ly, lx, R, C, full ^ ly), (full ^ lx, ly, C, R, lx))
+    for forced, labels, coords, rows, T in checks:
         deadline.check()
-        if _face_is_point(em, forced, coords, rows):
+        point = _face_is_point(em, forced, labels, coords, rows)
+        if point:
             continue
+        if point is False:
+            kind, pattern = "continuum", _pattern_of(T, R, C)
+            break
         stats["isolation_lps"] += 1
         a = _pattern_of(T, R, C)
         got = analyse_pattern(lcp, a, deadline=deadline)
