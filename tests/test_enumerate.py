@@ -166,3 +166,40 @@ def test_progress_bar_on_request(capsys):
     assert "enumerate k=8" in capsys.readouterr().err
     ncopt.solve(lcp)  # small: no bar by default
     assert "enumerate" not in capsys.readouterr().err
+
+
+# -- repeated columns (issue 20): every set holding both is singular ----------------------
+def _repeated_columns_lcp(seed, copies=2):
+    rng = np.random.default_rng(9000 + seed)
+    k = int(rng.integers(3, 7))
+    M = rng.integers(-2, 3, (k, k)).astype(float)
+    cols = rng.choice(k, copies, replace=False)
+    for c in cols[1:]:
+        M[:, c] = M[:, cols[0]]
+    return ncopt.LCP(M, rng.integers(-2, 3, k).astype(float))
+
+
+@pytest.mark.parametrize("copies", [2, 3])
+@pytest.mark.parametrize("seed", range(25))
+def test_repeated_columns_against_the_exact_brute_force(seed, copies):
+    """Columns i, j of M equal: z_i, z_j enter only as z_i + z_j, so a set holding both
+    carries the solutions of the set without j that have w_j = 0 -- decided from that
+    set's tableau, not by an exact simplex per set.  The brute force decides all 2^k."""
+    from conftest import check_method_contract
+
+    lcp = _repeated_columns_lcp(seed, copies)
+    sols = check_method_contract(lcp, "enumerate", must_complete=True)
+    assert sols.degenerate  # singular principal submatrices are there
+    assert sols.info["singular_by_duplicates"] > 0 or sols.info["singular_bases"] > 0
+
+
+def test_a_repeated_column_decides_its_singular_sets_from_the_tree():
+    """k = 12, one repeated column: 2^10 sets hold both columns; every one is settled by
+    the float tableau of its set without j (clearly infeasible, or w_j clearly
+    nonzero), none by the exact simplex."""
+    rng = np.random.default_rng(5)
+    M = rng.standard_normal((12, 12))
+    M[:, 7] = M[:, 2]
+    sols = ncopt.solve(ncopt.LCP(M, rng.standard_normal(12)), method="enumerate")
+    assert sols.complete and sols.info["singular_by_duplicates"] == 2 ** 10
+    assert sols.info["singular_bases"] == 0 and sols.info["nodes"] == 2 ** 12

@@ -48,7 +48,8 @@ def test_battle_of_the_sexes_has_two_pure_and_one_mixed_equilibrium():
     det [[0, A'_11], [B'_11, 0]] = -2, det [[0, A'_22], [B'_22, 0]] = -2 and, on all four
     pairs, det M = det A' det B' = (-7)(-7) = 49."""
     sols = ncopt.solve(game_lcp([[2, 0], [0, 1]], [[1, 0], [0, 2]], cost=3))
-    assert sols.complete and sols.count == 3 and not sols.degenerate
+    assert sols.complete and sols.count == 3
+    assert sols.degenerate  # M_ii = 0: singular principal submatrices (no degree fact)
     assert exact_set(sols) == {(F(1, 2), 0, 1, 0), (0, 1, 0, F(1, 2)),
                                (F(2, 7), F(1, 7), F(1, 7), F(2, 7))}
     assert sorted(s.index for s in sols) == [-1, -1, 1]

@@ -528,7 +528,8 @@ def solve_bipartite(lcp, split, deadline) -> BackendResult:
         stopped = True
     found.sort(key=lambda s: tuple(np.asarray(s.z, dtype=float)))
     continuum = any(f.piece == "continuum" for f in found)
-    degenerate = continuum or any(f.degenerate or f.index == 0 for f in found)
+    # every 1 x 1 principal minor is 0: singular bases are there, whatever was met
+    degenerate = True
     if stopped:
         stats["message"] = ("time_limit reached during the vertex walk; the list may be "
                             "partial")

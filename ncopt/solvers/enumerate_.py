@@ -106,10 +106,17 @@ class _Enumerator:
         self.exact_solutions: dict[tuple, tuple[int, int, list]] = {}  # z -> (mask, index, w)
         self.continua: list[FoundSolution] = []
         self.singular: list[int] = []
+        self.singular_seen: set[int] = set()
+        #: pairs (i, j, bits) of equal columns of M: every set holding both is singular
+        self.duplicates = _duplicate_columns(lcp)
+        #: with exactly one such pair (i, j), the tree never builds a set holding both:
+        #: each is decided from the set without j, which the tree evaluates anyway
+        self.merge = self.duplicates[0][:2] if len(self.duplicates) == 1 else None
         self.continuum = False
         self.stopped = False
         self.stats = {"nodes": 0, "exact_checks": 0, "direct_bases": 0, "singular_bases": 0,
-                      "float_corrections": 0, "verified_in_floats": 0}
+                      "float_corrections": 0, "verified_in_floats": 0,
+                      "singular_by_duplicates": 0}
 
     # -- error model -----------------------------------------------------------------
     def _tolerance(self, mag: np.ndarray, growth: np.ndarray) -> np.ndarray:
@@ -188,6 +195,28 @@ class _Enumerator:
             self.float_solutions.append((int(batch.sets[b]), int(batch.sign[b])))
         for b in np.flatnonzero(~(feasible | infeasible)):
             self._decide_exactly(int(batch.sets[b]))
+        if self.merge is not None:
+            self._decide_merged(batch, tol)
+
+    def _decide_merged(self, batch: _Batch, tol: np.ndarray) -> None:
+        """The sets ``b + {j}`` of the nodes b holding i but not j (columns i, j of M
+        equal): pattern ``b + {j}`` carries the solutions of b with ``w_j = 0`` (z_i
+        split between i and j), so it is empty when b's basic solution is clearly
+        infeasible elsewhere or has w_j clearly nonzero; else decided exactly."""
+        i, j = self.merge
+        sets = batch.sets
+        rows = np.flatnonzero(((sets >> i) & 1 == 1) & ((sets >> j) & 1 == 0))
+        if not len(rows):
+            return
+        self._tick(len(rows))
+        Q = batch.Q[:, rows]
+        wj = Q[j].copy()
+        Q = np.delete(Q, j, axis=0)
+        t = tol[rows]
+        empty = (Q.min(axis=0, initial=np.inf) < -t) | (np.abs(wj) > t)
+        self.stats["singular_by_duplicates"] += int(empty.sum())
+        for b in rows[~empty]:
+            self._singular(int(sets[b]) | (1 << j))
 
     def _expand(self, part: list[_Batch]) -> list[_Batch]:
         """One principal pivot per (node, next index): the next level, grouped by index.
@@ -212,6 +241,19 @@ class _Enumerator:
             for c in range(r):
                 p = batch.last + 1 + c
                 good = ok[c]
+                if self.merge is not None and p == self.merge[1]:
+                    # a set with both equal columns: decided from its set without j
+                    good = good & ((batch.sets >> self.merge[0]) & 1 == 0)
+                    skip = (batch.sets >> self.merge[0]) & 1 == 1
+                    if skip.any():
+                        good_or_skip = good | skip
+                        if not good_or_skip.all():
+                            direct.extend(int(m) | (1 << p) for m in batch.sets[~good_or_skip])
+                        n_good = int(good.sum())
+                        if n_good:
+                            plans.append((batch, c, p, None if n_good == len(batch) else good))
+                            counts[p] = counts.get(p, 0) + n_good
+                        continue
                 n_good = int(good.sum())
                 if n_good < len(batch):
                     direct.extend(int(m) | (1 << p) for m in batch.sets[~good])
@@ -268,6 +310,12 @@ class _Enumerator:
             a = _members(mask, k)
             last = a[-1]
             F = list(range(last + 1, k))
+            if self._duplicate_pair(mask) is not None:
+                # two equal columns: singular, and so is every set below it
+                self._tick(1)
+                self._singular(mask)
+                out.extend(self._direct(self._children(mask, F)) if F else [])
+                continue
             rhs_cols = np.concatenate([M[:, F], q[:, None]], axis=1)
             Maa = M[np.ix_(a, a)]
             cond = np.linalg.cond(Maa) if np.all(np.isfinite(Maa)) else np.inf
@@ -283,7 +331,7 @@ class _Enumerator:
                 if exact is None:
                     self._tick(1)  # decided here, never evaluated as a batch
                     self._singular(mask)
-                    out.extend(self._direct([mask | (1 << p) for p in F]) if F else [])
+                    out.extend(self._direct(self._children(mask, F)) if F else [])
                     continue
                 T, sign = exact
                 growth = 1.0
@@ -356,11 +404,21 @@ class _Enumerator:
 
     def _singular(self, mask: int) -> None:
         """M_aa is exactly singular: the solutions with that pattern form a polyhedron."""
-        if mask in self.singular:
+        if mask in self.singular_seen:
             return
+        self.singular_seen.add(mask)
         self.singular.append(mask)
         self.stats["singular_bases"] += 1
         a = _members(mask, self.k)
+        pair = self._duplicate_pair(mask)
+        if pair is not None:
+            # Columns i and j of M are equal, so z_i, z_j enter only as z_i + z_j: the
+            # solutions with pattern a are those of a - {j} with w_j = 0 (z_i split).
+            # A nonsingular a - {j} carries at most one point; with w_j clearly nonzero
+            # or an entry clearly negative (the tree's error model), a carries nothing.
+            if self._merged_is_empty([i for i in a if i != pair[1]], pair[1]):
+                self.stats["singular_by_duplicates"] += 1
+                return
         piece = singular_piece(self.lcp, a, deadline=self.deadline)
         if piece == "continuum":
             # one exact vertex of the polyhedron, for physical post-processing
@@ -372,12 +430,45 @@ class _Enumerator:
             z, w = piece
             self._record_exact(mask, z, w, sign=0)
 
+    def _merged_is_empty(self, b: list[int], j: int) -> bool:
+        """Is the basic solution of the pattern b (floats, decided with the error
+        estimate of the tree) clearly infeasible or clearly ``w_j != 0``?  False when
+        floats cannot tell."""
+        M, q = self.M, self.q
+        Mbb = M[np.ix_(b, b)]
+        cond = np.linalg.cond(Mbb) if b else 1.0
+        if not (np.isfinite(cond) and cond < _COND_EXACT):
+            return False
+        u = np.linalg.solve(Mbb, -q[b]) if b else np.zeros(0)
+        w = M[:, b] @ u + q
+        w[b] = 0.0
+        mag = max(self.mag0, float(np.max(np.abs(u), initial=0.0)), float(np.max(np.abs(w))))
+        tol = self._tolerance(np.array([mag]), np.array([max(1.0, cond)]))[0]
+        return bool(np.any(u < -tol) or np.any(w < -tol) or abs(w[j]) > tol)
+
+    def _children(self, mask: int, F: list[int]) -> list[int]:
+        """The children of a node decided on its own (singular), without the set with
+        both equal columns, which is decided from this one (:meth:`_decide_merged`)."""
+        if self.merge is not None and (mask >> self.merge[0]) & 1:
+            i, j = self.merge
+            if not (mask >> j) & 1:
+                self._tick(1)
+                self._singular(mask | (1 << j))
+            F = [p for p in F if p != j]
+        return [mask | (1 << p) for p in F]
+
+    def _duplicate_pair(self, mask: int):
+        for i, j, bits in self.duplicates:
+            if mask & bits == bits:
+                return i, j
+        return None
+
     # -- the answer ------------------------------------------------------------------
     def result(self) -> BackendResult:
         from ..lcp.exact import complementary_solution
 
         found: list[FoundSolution] = []
-        degenerate = bool(self.singular)
+        degenerate = bool(self.singular) or self.stats["singular_by_duplicates"] > 0
         # Float-decided solutions are strictly complementary, hence distinct from each
         # other and from the exact ones; each is verified (in floats with a rigorous
         # bound, else exactly), and the exact verdict wins should the float one have
@@ -418,6 +509,23 @@ class _Enumerator:
         return BackendResult(status=status, solutions=tuple(found), complete=not self.stopped,
                              degenerate=degenerate or self.continuum, continuum=self.continuum,
                              info=info)
+
+
+def _duplicate_columns(lcp) -> list[tuple[int, int, int]]:
+    """``(i, j, 2^i + 2^j)`` for i < j with column j of M equal to column i (exactly)."""
+    if lcp.exact_in_floats:
+        cols = [tuple(c) for c in np.asarray(lcp.M).T.tolist()]
+    else:
+        em, _ = lcp.exact
+        cols = [tuple(row[j] for row in em.entries) for j in range(lcp.k)]
+    first: dict[tuple, int] = {}
+    out = []
+    for j, c in enumerate(cols):
+        if c in first:
+            out.append((first[c], j, (1 << first[c]) | (1 << j)))
+        else:
+            first[c] = j
+    return out
 
 
 def _continuum_vertex(lcp, z: list, a: list[int]) -> FoundSolution:
