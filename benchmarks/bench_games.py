@@ -167,7 +167,7 @@ def run_crossover(seed: int) -> None:
     for k in range(8, 23, 2):
         te, tm = [], []
         for i in range(3):
-            lcp = multibody_problem(k, seed + 31 * k + i, mu_max=1.0).lcp()
+            lcp = multibody_problem(k, seed=seed + 31 * k + i, mu_max=1.0).lcp()
             for meth, out in (("enumerate", te), ("milp", tm)):
                 t0 = time.perf_counter()
                 sols = ncopt.solve(lcp, method=meth)

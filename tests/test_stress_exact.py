@@ -220,11 +220,14 @@ def test_time_limit_holds_on_tobenna(method):
 def test_large_enumeration_refuses_without_a_bound():
     lcp = ncopt.LCP(np.eye(31), -np.ones(31))
     with pytest.raises(ncopt.ProblemError, match=r"method='milp'.*time_limit"):
-        ncopt.solve(lcp)
+        ncopt.solve(lcp, method="enumerate")
     # a time limit bounds it, and max_k lets it run: both are accepted
-    assert ncopt.solve(lcp, time_limit=0.0).status is ncopt.Status.LIMIT_REACHED
+    assert ncopt.solve(lcp, method="enumerate",
+                       time_limit=0.0).status is ncopt.Status.LIMIT_REACHED
     with pytest.raises(ncopt.ProblemError, match="max_k must be at most 62"):
-        ncopt.solve(lcp, max_k=100)
+        ncopt.solve(lcp, method="enumerate", max_k=100)
+    # the default (method="auto") runs the MILP at this size
+    assert ncopt.solve(lcp).method == "milp"
 
 
 @pytest.mark.parametrize("bad", ["a", 0, -1, 2.5, True])

@@ -607,7 +607,7 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     if split is not None:
         try:
             return solve_bipartite(lcp, split, deadline)
-        except Fallback as exc:  # pragma: no cover - an exact check caught the float walk
+        except Fallback as exc:  # no start vertex, or an exact check caught the float walk
             fallback = str(exc)
     if k > _MASK_BITS:
         raise ProblemError(f"enumeration needs k <= {_MASK_BITS} pairs, got k = {k}; use "
