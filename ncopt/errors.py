@@ -7,7 +7,8 @@ and says why.
 
 from __future__ import annotations
 
-__all__ = ["NcoptError", "ProblemError", "SceneError", "SolverNotFoundError", "SolverError"]
+__all__ = ["NcoptError", "ProblemError", "SceneError", "SolverNotFoundError", "SolverError",
+           "EvaluationError", "UndecidedError"]
 
 
 class NcoptError(Exception):
@@ -31,3 +32,33 @@ class SolverNotFoundError(NcoptError, LookupError):
 
 class SolverError(NcoptError, RuntimeError):
     """A backend failed in a way that is not a property of the problem."""
+
+
+class EvaluationError(NcoptError, ArithmeticError):
+    """An expression cannot be evaluated rigorously (:mod:`ncopt.rigorous`).
+
+    Either it is undefined at the given exact values (a division by zero, the square
+    root of a negative number, the logarithm of a non-positive one, ...) or it uses an
+    operation the rigorous evaluator does not interpret.  ``operation`` names the
+    operation, ``values`` holds its operands (exact rationals or balls) and
+    ``precision`` the working precision in bits (None for exact work).
+    """
+
+    def __init__(self, message: str, *, operation: str | None = None, values=(),
+                 precision: int | None = None):
+        super().__init__(message)
+        self.operation = operation
+        self.values = tuple(values)
+        self.precision = precision
+
+
+class UndecidedError(EvaluationError):
+    """A sign that decides a result is not decided by its enclosure.
+
+    A ball that contains zero (or the comparison point, or the edge of a function's
+    domain) cannot tell which branch, sign or case holds: the true value may be on
+    either side, or exactly on the edge.  Raising the working precision may decide it;
+    a mathematically exact zero that the expression graph does not show (such as
+    ``sin(x)**2 + cos(x)**2 - 1``) is never decided.  ``precision`` is the highest
+    precision tried.
+    """

@@ -1,0 +1,310 @@
+"""Exact and ball linear algebra, and the contact-space reduction on rigorous values.
+
+The values are those of :mod:`ncopt.rigorous`: exact rationals (``flint.fmpq``) and
+balls (``flint.arb``) that contain the true value.  Products and solves are generic over
+the two: a product of exact entries is exact; a solve with an exact matrix is exact
+(``fmpq_mat.solve``, or the exact inverse times the ball columns, so exact columns stay
+exact); a solve with a ball matrix is Arb's certified ``arb_mat.solve``, and a ball
+matrix that cannot be proven nonsingular at the working precision raises
+:class:`~ncopt.errors.UndecidedError`.
+
+The contact-space reduction (:mod:`ncopt.contact_space`, the paper's (1.4), (2.5)) is
+that of :func:`ncopt.contact_space.reduce_mechanics` on these values: with the
+sticking contacts K (zero slip and mu > 0; *exactly* zero here, where the float path
+allows a tolerance) and ``Jf = [J; T_K]``,
+
+    W = Jf C^-1 Jf^T,   H = -Jf C^-1 T^T D,   c = Jf C^-1 (Q - h) + (Jdot qdot, Tdot_K qdot),
+
+``D = diag(mu_j sign v_j)`` (0 for a sticking contact).  Every sign it takes (of a slip,
+of a friction coefficient) is decided exactly or on its ball, or raises
+UndecidedError.  :func:`evaluate_contact_space` evaluates a scene's mechanics Function
+(:func:`ncopt.rigorous.interpret`) and reduces it at rising precision.  It reduces the
+mechanics rather than evaluating the scene's contact-space Function, whose graph
+contains CasADi's symbolic ``solve`` (expanded with square roots, so never exact) and
+``sign`` (undecided at zero slip).
+
+For URDF scenes the data are Pinocchio's floats: exact from there (all fmpq).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import EvaluationError, ProblemError, UndecidedError
+from .rigorous import (
+    ACCURACY,
+    MAX_PREC,
+    START_PREC,
+    Evaluation,
+    all_exact,
+    interpret,
+    program,
+    refine,
+)
+from .rigorous_ops import decide_sign, exact_of_ball, exact_value, is_exact, working_precision
+
+__all__ = ["as_values", "matmul", "solve", "ContactSpace", "reduce_contact_space",
+           "evaluate_contact_space", "MECHANICS_OUTPUTS"]
+
+#: The outputs of a scene's mechanics Function, in order (Tdot_qdot may be absent).
+MECHANICS_OUTPUTS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "slip", "gap", "gap_rate", "mu",
+                     "q", "qdot", "Tdot_qdot")
+
+
+def as_values(a, what: str = "array", ndim: int | None = None) -> np.ndarray:
+    """An array of exact values and balls (floats taken exactly), as an object ndarray."""
+    arr = np.array(a, dtype=object)
+    if ndim is not None:
+        if ndim == 1 and arr.ndim == 2 and 1 in arr.shape:
+            arr = arr.reshape(-1)
+        if arr.ndim != ndim:
+            raise ProblemError(f"{what} must be {ndim}-dimensional, got shape {arr.shape}")
+    out = np.empty(arr.shape, dtype=object)
+    for idx, v in np.ndenumerate(arr):
+        out[idx] = exact_value(v, f"{what} entry {idx}")
+    return out
+
+
+def _normalized(a: np.ndarray) -> np.ndarray:
+    """Exact balls back to fmpq, ints (numpy's empty sums) to fmpq."""
+    from flint import fmpq
+
+    out = np.empty(a.shape, dtype=object)
+    for idx, v in np.ndenumerate(a):
+        if is_exact(v):
+            out[idx] = v if type(v) is fmpq else fmpq(v)
+        else:
+            out[idx] = exact_of_ball(v) if v.is_exact() else v
+    return out
+
+
+def matmul(A, B) -> np.ndarray:
+    """``A @ B`` for 2-D arrays of exact values and balls (exact where all terms are)."""
+    A, B = np.asarray(A, dtype=object), np.asarray(B, dtype=object)
+    if A.ndim != 2 or B.ndim != 2 or A.shape[1] != B.shape[0]:
+        raise ProblemError(f"matmul needs an (m, n) and an (n, p) array, got {A.shape} and "
+                           f"{B.shape}")
+    from flint import fmpq
+
+    if A.shape[1] == 0:
+        return np.full((A.shape[0], B.shape[1]), fmpq(0), dtype=object)
+    return _normalized(A @ B)
+
+
+def solve(A, B) -> np.ndarray:
+    """``X`` with ``A X = B``: exact for exact A and B, else an enclosure.
+
+    Parameters
+    ----------
+    A : (n, n) array of exact values and balls
+    B : (n, m) array
+
+    Raises
+    ------
+    EvaluationError
+        An exact A is singular.
+    UndecidedError
+        A ball matrix A is not proven nonsingular at the working precision.
+    """
+    from flint import arb_mat, fmpq, fmpq_mat
+
+    A, B = np.asarray(A, dtype=object), np.asarray(B, dtype=object)
+    n = A.shape[0]
+    if A.ndim != 2 or A.shape != (n, n) or B.ndim != 2 or B.shape[0] != n:
+        raise ProblemError(f"solve needs an (n, n) and an (n, m) array, got {A.shape} and "
+                           f"{B.shape}")
+    if n == 0 or B.shape[1] == 0:
+        return np.full((n, B.shape[1]), fmpq(0), dtype=object)
+    if all_exact(A):
+        Aq = fmpq_mat(n, n, [fmpq(v) for v in A.flat])
+        try:
+            if all_exact(B):
+                X = Aq.solve(fmpq_mat(n, B.shape[1], [fmpq(v) for v in B.flat]))
+                return np.array(X.tolist(), dtype=object).reshape(n, B.shape[1])
+            inv = np.array(Aq.inv().tolist(), dtype=object).reshape(n, n)
+        except ZeroDivisionError:
+            raise EvaluationError(f"the exact {n} x {n} matrix is singular", operation="solve",
+                                  values=tuple(A.flat)) from None
+        return matmul(inv, B)  # the exact inverse keeps the exact columns of B exact
+    import flint
+
+    try:
+        X = arb_mat(A.tolist()).solve(arb_mat(B.tolist()))
+    except ZeroDivisionError:
+        raise UndecidedError(f"the {n} x {n} ball matrix is not proven nonsingular at "
+                             f"{flint.ctx.prec} bits", operation="solve", values=tuple(A.flat),
+                             precision=flint.ctx.prec) from None
+    return _normalized(np.array(X.tolist(), dtype=object).reshape(n, B.shape[1]))
+
+
+@dataclass(frozen=True, eq=False)
+class ContactSpace:
+    """``a = W r + H |N| + c`` in exact values or enclosing balls (see the module notes).
+
+    Attributes
+    ----------
+    W : (r, r) object ndarray
+        Generalized Delassus matrix, r = k + len(sticking): the k normal rows (its
+        block ``W[:k, :k]`` is the problem's G), then the sticking contacts' tangent rows.
+    H : (r, k) object ndarray
+    c : (r,) object ndarray
+    D : (k,) object ndarray
+        ``mu_j sign v_j`` (0 for a sticking contact).
+    sticking : tuple of int
+        Contacts with exactly zero slip and mu > 0.
+    precision : int or None
+        The working precision (bits) of the pass that gave these values.
+    precisions : tuple of int
+        Every precision tried (:func:`evaluate_contact_space`).
+    mechanics : Evaluation or None
+        The scene's mechanics at that pass (:data:`MECHANICS_OUTPUTS`; their accuracy is
+        not enforced).
+    """
+
+    W: np.ndarray
+    H: np.ndarray
+    c: np.ndarray
+    D: np.ndarray
+    sticking: tuple[int, ...]
+    precision: int | None = None
+    precisions: tuple[int, ...] = ()
+    mechanics: Evaluation | None = None
+
+    @property
+    def k(self) -> int:
+        return self.H.shape[1]
+
+    @property
+    def G(self) -> np.ndarray:
+        """The normal block ``W[:k, :k]``."""
+        return self.W[:self.k, :self.k]
+
+    @property
+    def all_exact(self) -> bool:
+        return all_exact([self.W, self.H, self.c])
+
+
+def reduce_contact_space(C, h, Q, J, Jdot_qdot, T, slip, mu, Tdot_qdot=None) -> ContactSpace:
+    """Contact space from the mechanics at one instant, exactly or in balls.
+
+    Parameters
+    ----------
+    C : (n, n)
+        Mass matrix.
+    h, Q : (n,)
+        Velocity terms and applied forces.
+    J, T : (k, n)
+        Gap Jacobian and unit friction-direction rows.
+    Jdot_qdot, slip, mu : (k,)
+    Tdot_qdot : (k,), optional
+        Needed when a contact sticks (only its sticking rows are read).
+
+    Entries are exact values, balls, or floats (taken exactly).  Balls are computed at
+    the current working precision (:func:`ncopt.rigorous.working_precision`).
+
+    Raises
+    ------
+    UndecidedError
+        The sign of a slip, or whether a sticking contact's mu is zero, is not decided;
+        C (a ball matrix) is not proven nonsingular.
+    EvaluationError
+        An exact C is singular.
+    ProblemError
+        Shapes that do not match, a negative mu, a sticking contact without Tdot_qdot.
+    """
+    C = as_values(C, "C", 2)
+    n = C.shape[0]
+    if C.shape != (n, n):
+        raise ProblemError(f"C must be square, got shape {C.shape}")
+    J = as_values(J, "J", 2)
+    k = J.shape[0]
+    T = as_values(T, "T", 2)
+    for label, m in (("J", J), ("T", T)):
+        if m.shape != (k, n):
+            raise ProblemError(f"{label} must have shape {(k, n)}, got {m.shape}")
+    vec = {}
+    for label, v, size in (("h", h, n), ("Q", Q, n), ("Jdot_qdot", Jdot_qdot, k),
+                           ("slip", slip, k), ("mu", mu, k)):
+        vec[label] = as_values(v, label, 1)
+        if vec[label].shape != (size,):
+            raise ProblemError(f"{label} must have {size} entries, got {vec[label].shape}")
+    from flint import fmpq
+
+    D = np.empty(k, dtype=object)
+    sticking = []
+    for j in range(k):
+        muj = vec["mu"][j]
+        if is_exact(muj) and muj < 0:
+            raise ProblemError(f"mu of contact {j} must be non-negative, got {muj}")
+        s = decide_sign(vec["slip"][j], f"the slip of contact {j}")
+        if s == 0 and decide_sign(muj, f"the friction coefficient of sticking contact {j}"):
+            sticking.append(j)
+        D[j] = fmpq(0) if s == 0 else vec["mu"][j] * s
+    K = sticking
+    bias = vec["Jdot_qdot"]
+    if K:
+        if Tdot_qdot is None:
+            raise ProblemError(f"contacts {K} stick (zero slip, mu > 0): their tangent rows "
+                               "need Tdot_qdot")
+        Td = as_values(Tdot_qdot, "Tdot_qdot", 1)
+        if Td.shape != (k,):
+            raise ProblemError(f"Tdot_qdot must have {k} entries, got {Td.shape}")
+        bias = np.concatenate([bias, Td[K]])
+    Jf = np.vstack([J, T[K]]) if K else J
+    r = Jf.shape[0]
+    rhs = np.hstack([Jf.T, T.T, (vec["Q"] - vec["h"])[:, None]])
+    X = solve(C, _normalized(rhs))
+    W = matmul(Jf, X[:, :r])
+    H = matmul(-Jf, X[:, r:r + k]) * D[None, :]
+    c = matmul(Jf, X[:, r + k:])[:, 0] + bias
+    return ContactSpace(W=W, H=_normalized(H), c=_normalized(c), D=_normalized(D),
+                        sticking=tuple(K))
+
+
+def evaluate_contact_space(function, inputs, *, accuracy: int = ACCURACY,
+                           prec: int = START_PREC, max_prec: int = MAX_PREC,
+                           stable_zeros: bool = True) -> ContactSpace:
+    """A scene's contact space from its mechanics Function, exact or to ``accuracy``.
+
+    Parameters
+    ----------
+    function : casadi.Function
+        A mechanics Function with the outputs :data:`MECHANICS_OUTPUTS` (a scene made by
+        ``Scene.from_mechanics`` or ``Scene.from_urdf``; Tdot_qdot may be absent).
+    inputs
+        Its inputs (for a scene: the parameter vector, floats taken exactly).
+    accuracy, prec, max_prec, stable_zeros
+        As for :func:`ncopt.rigorous.evaluate`, asked of W, H and c: the mechanics and
+        the reduction are computed again at each precision until the reduction's
+        non-exact entries have ``accuracy`` bits.
+
+    Raises
+    ------
+    UndecidedError
+        A sign the reduction needs (a slip, a mu) or C's nonsingularity is not decided
+        even at ``max_prec``.
+    EvaluationError, ProblemError
+        As for :func:`ncopt.rigorous.interpret` and :func:`reduce_contact_space`.
+    """
+    prog = program(function)
+    names = [o[0] for o in prog.outputs]
+    if len(names) not in (12, 13):
+        raise ProblemError(f"function {prog.name!r} must have the 12 or 13 outputs "
+                           f"{', '.join(MECHANICS_OUTPUTS)}, got {len(names)}")
+
+    def compute(p):
+        mech = interpret(prog, inputs, prec=p)
+        C, h, Q, J, Jd, T, slip, _, _, mu = mech[:10]
+        with working_precision(p):
+            cs = reduce_contact_space(C, h, Q, J, Jd, T, slip, mu,
+                                      mech[12] if len(mech) > 12 else None)
+        return (cs.W, cs.H, cs.c), (cs, mech)
+
+    _, (cs, mech), tried = refine(compute, accuracy=accuracy, prec=prec, max_prec=max_prec,
+                                  stable_zeros=stable_zeros)
+    mechanics = Evaluation(names=MECHANICS_OUTPUTS[:len(mech)], values=mech,
+                           precision=tried[-1], precisions=tried, accuracy=accuracy)
+    return ContactSpace(W=cs.W, H=cs.H, c=cs.c, D=cs.D, sticking=cs.sticking,
+                        precision=tried[-1], precisions=tried, mechanics=mechanics)
