@@ -249,6 +249,8 @@ def _read_inputs(prog: Program, inputs) -> list[list]:
                            f"{len(inputs) if hasattr(inputs, '__len__') else inputs!r}")
     out = []
     for (name, (r, c), positions), value in zip(prog.inputs, inputs, strict=True):
+        if hasattr(value, "full"):  # a CasADi DM
+            value = value.full()
         a = np.array(value, dtype=object)
         if a.ndim <= 1 and a.size == r * c:
             a = a.reshape((r, c), order="F")  # CasADi's column-major order
@@ -349,7 +351,7 @@ def _raise_at_output(prog, output, where, k, exc, prec):
 
 # -- raising the precision ----------------------------------------------------------------
 def _radius(x):
-    return exact_of_ball(x.rad())
+    return x.rad()  # a ball too (an upper bound's exact value, huge exponents allowed)
 
 
 def refine(compute: Callable, *, accuracy: int = ACCURACY, prec: int = START_PREC,
@@ -411,7 +413,8 @@ def refine(compute: Callable, *, accuracy: int = ACCURACY, prec: int = START_PRE
             for key, x in missing.items():
                 if not x.contains(0):
                     now[key] = -1
-                elif key in last and _radius(x) * 2 ** ((p - tried[-2]) // 2) <= last[key]:
+                elif key in last and bool(_radius(x) * 2 ** ((p - tried[-2]) // 2)
+                                          <= last[key]):
                     now[key] = runs.get(key, 0) + 1
                 else:
                     now[key] = 0

@@ -121,7 +121,9 @@ def solve(A, B) -> np.ndarray:
         Aq = fmpq_mat(n, n, [fmpq(v) for v in A.flat])
         try:
             if all_exact(B):
-                X = Aq.solve(fmpq_mat(n, B.shape[1], [fmpq(v) for v in B.flat]))
+                # Dixon's p-adic lifting: 1.5-2x faster than fraction-free LU from n ~ 10
+                X = Aq.solve(fmpq_mat(n, B.shape[1], [fmpq(v) for v in B.flat]),
+                             algorithm="dixon" if n >= 8 else None)
                 return np.array(X.tolist(), dtype=object).reshape(n, B.shape[1])
             inv = np.array(Aq.inv().tolist(), dtype=object).reshape(n, n)
         except ZeroDivisionError:

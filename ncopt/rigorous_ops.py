@@ -27,8 +27,10 @@ def show(x, digits: int = 8) -> str:
     """A short text for an exact value or a ball (error messages)."""
     if hasattr(x, "rad"):
         return x.str(digits, radius=True)
+    from .exact import to_float
+
     text = str(x)
-    return text if len(text) <= 40 else f"{text[:18]}...{text[-18:]} (~{float(x):.8g})"
+    return text if len(text) <= 40 else f"{text[:18]}...{text[-18:]} (~{to_float(x):.8g})"
 
 
 @contextlib.contextmanager
@@ -44,10 +46,16 @@ def working_precision(prec: int):
         flint.ctx.prec = old
 
 
+@functools.cache
+def _types():
+    from flint import arb, fmpq
+
+    return fmpq, arb
+
+
 def exact_of_ball(x):
     """The fmpq value of a ball of radius 0 (its midpoint, a dyadic rational)."""
-    from flint import fmpq
-
+    fmpq = _types()[0]
     m, e = x.man_exp()
     m, e = int(m), int(e)
     return fmpq(m << e) if e >= 0 else fmpq(m, 1 << -e)
@@ -60,8 +68,7 @@ def exact_value(x, what: str = "value"):
     are exact; an arb of radius 0 is its exact midpoint.  NaN, infinities and anything
     else raise ProblemError naming ``what``.
     """
-    from flint import arb, fmpq
-
+    fmpq, arb = _types()
     if type(x) is fmpq:
         return x
     if isinstance(x, bool | np.bool_):
@@ -87,8 +94,6 @@ def is_exact(x) -> bool:
     return not hasattr(x, "rad")
 
 
-
-
 def decide_sign(x, what: str = "value") -> int:
     """-1, 0 or 1: the sign of an exact value or of a ball that excludes zero.
 
@@ -108,6 +113,11 @@ def decide_sign(x, what: str = "value") -> int:
 
 
 # -- the instruction set ----------------------------------------------------------------
+#: An exact integer power a**n is formed only up to this many bits (|n| * height of a);
+#: beyond, it is a ball (pow(2.0, 1e300) is a legal float graph).
+EXACT_BITS = 1 << 20
+
+
 def _undefined(op: str, operands, why: str) -> EvaluationError:
     return EvaluationError(f"{op}({', '.join(show(v) for v in operands)}) is undefined: {why}",
                            operation=op, values=operands)
@@ -144,7 +154,8 @@ def operations() -> dict[int, tuple[str, Callable]]:
         if r.is_finite():
             return norm(r)
         if all(type(v) is fmpq for v in operands):
-            raise _undefined(op, operands, "outside the function's domain")
+            raise _undefined(op, operands, "outside the function's domain (or beyond the "
+                             "exponent range of Arb)")
         raise UndecidedError(f"{op}({', '.join(show(v) for v in operands)}) is not finite at "
                              f"{flint.ctx.prec} bits (the ball reaches a pole or the edge of "
                              "the domain)", operation=op, values=operands,
@@ -199,7 +210,9 @@ def operations() -> dict[int, tuple[str, Callable]]:
                 return ONE  # C: pow(x, 0) = 1
             if n < 0 and sign(a, op, (a, b)) == 0:
                 raise _undefined(op, (a, b), "zero to a negative power")
-            return a ** n if type(a) is fmpq else norm(a ** n)
+            if type(a) is fmpq and (abs(a) == ONE or abs(n) * a.height_bits() <= EXACT_BITS):
+                return a ** n
+            return finite(ball(a) ** n, op, (a, b))  # the exact power would be too long
         if a == ONE:
             return ONE
         s = sign(a, op, (a, b))

@@ -213,6 +213,16 @@ def test_power_of_two_rescaling_is_exact(k):
     assert _frac(R.evaluate(f, scaled).values[0][0, 0]) == s * base
 
 
+def test_huge_integer_power_is_a_ball_or_an_error_never_a_hang():
+    """3**(2**40) would have 1.7e12 bits exactly: it is a ball; 2**1e300 is beyond Arb's
+    exponents: an EvaluationError, never an infinite ball passed on."""
+    got = _one(lambda a, b: a ** b, 3.0, 2.0 ** 40)
+    assert not R.is_exact(got) and got.rel_accuracy_bits() >= 53
+    assert _contains(got.log(), mp.mpf(2) ** 40 * mp.log(3))
+    with pytest.raises(EvaluationError, match="exponent range"):
+        _one(lambda a, b: a ** b, 2.0, 1e300)
+
+
 def test_inputs_one_ulp_apart_give_distinct_exact_results():
     """x**2 - 2 at x1 = fl(sqrt 2) = 1.41421356237309514547... (above sqrt 2) and at the float
     before it, x0 = 1.41421356237309492343... (below): both exact, each Fraction(x)**2 - 2,
@@ -341,11 +351,16 @@ def test_bad_inputs_are_problem_errors_naming_the_input():
 
 
 def test_matrix_inputs_and_sparse_outputs_are_placed_densely():
+    """A 2 x 2 input as a nested list, flat in column-major order or a DM; a diagonal
+    (sparse) output comes back dense with exact zeros."""
     A = ca.SX.sym("A", 2, 2)
     f = ca.Function("f", [A], [ca.diag(ca.diag(A)) * 3, A.T])
-    diag3, At = R.evaluate(f, [[[1.0, 2.0], [3.0, 4.0]]]).values
-    assert [[_frac(v) for v in row] for row in diag3] == [[3, 0], [0, 12]]
-    assert [[_frac(v) for v in row] for row in At] == [[1, 3], [2, 4]]
+    assert f.sparsity_out(0).nnz() == 2
+    for value in ([[1.0, 2.0], [3.0, 4.0]], [1.0, 3.0, 2.0, 4.0],
+                  ca.DM([[1.0, 2.0], [3.0, 4.0]])):
+        diag3, At = R.evaluate(f, [value]).values
+        assert [[_frac(v) for v in row] for row in diag3] == [[3, 0], [0, 12]]
+        assert [[_frac(v) for v in row] for row in At] == [[1, 3], [2, 4]]
 
 
 def test_midpoints_and_radii_enclose_in_floats():
