@@ -3,11 +3,11 @@
 For every scene of problems/ at its defaults, in one process and one run:
 
 * mechanics: the scene's mechanics Function in CasADi doubles (``f(p)``) against
-  :func:`ncopt.rigorous.evaluate` (exact rationals and Arb balls, precision raised
+  :func:`ncopt.mechanics.rigorous.evaluate` (exact rationals and Arb balls, precision raised
   until every ball has 53 bits of relative accuracy or is a stable zero);
 * reduction: the float contact space -- CasADi's symbolic ``G, H, c`` Function and the
   user's path ``Scene.problem()`` -- against
-  :func:`ncopt.rigorous_linalg.evaluate_contact_space` (mechanics, then the exact or
+  :func:`ncopt.mechanics.rigorous_reduction.evaluate_contact_space` (mechanics, then the exact or
   ball reduction, at rising precision until W, H, c are accurate).
 
 It prints the median time per call of each, the ratios rigorous / float, whether the
@@ -51,7 +51,7 @@ def per_call(fn, repeats: int) -> float:
 
 def main() -> None:
     import ncopt
-    from ncopt import rigorous, rigorous_linalg
+    from ncopt.mechanics import rigorous, rigorous_reduction
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=20)
@@ -82,10 +82,10 @@ def main() -> None:
         t_mech_r = per_call(lambda f=f, pv=pv: rigorous.evaluate(f, [pv]), args.repeats)
         t_cs = per_call(lambda g=cs_fn, pv=pv: g(pv), args.repeats)
         t_prob = per_call(lambda s=scene: s.problem(), args.repeats)
-        t_red_r = per_call(lambda f=f, pv=pv: rigorous_linalg.evaluate_contact_space(f, [pv]),
+        t_red_r = per_call(lambda f=f, pv=pv: rigorous_reduction.evaluate_contact_space(f, [pv]),
                            args.repeats)
 
-        cs = rigorous_linalg.evaluate_contact_space(f, [pv])
+        cs = rigorous_reduction.evaluate_contact_space(f, [pv])
         G = scene.problem().G
         m, r = rigorous.midpoints(cs.G), rigorous.radii(cs.G)
         ok = bool((np.abs(G - m) <= r + 1e-10 * max(1.0, np.abs(G).max())).all())

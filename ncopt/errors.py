@@ -35,7 +35,7 @@ class SolverError(NcoptError, RuntimeError):
 
 
 class EvaluationError(NcoptError, ArithmeticError):
-    """An expression cannot be evaluated rigorously (:mod:`ncopt.rigorous`).
+    """An expression cannot be evaluated rigorously (:mod:`ncopt.mechanics.rigorous`).
 
     Either it is undefined at the given exact values (a division by zero, the square
     root of a negative number, the logarithm of a non-positive one, ...) or it uses an

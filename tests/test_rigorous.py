@@ -1,4 +1,6 @@
-"""Rigorous evaluation of CasADi graphs (ncopt.rigorous): exact where rational, balls elsewhere.
+"""Rigorous evaluation of CasADi graphs: exact where rational, balls elsewhere.
+
+ncopt.mechanics.rigorous (the interpreter), ncopt.lcp.balls (the numbers, linear algebra).
 
 References are independent of flint: rational operations against Python's Fraction
 (and math.fmod / math.remainder / math.floor, which are exact on floats), transcendental
@@ -20,10 +22,12 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt import rigorous as R
-from ncopt import rigorous_linalg as RL
 from ncopt.errors import EvaluationError, ProblemError, UndecidedError
-from ncopt.rigorous_ops import exact_of_ball, operations
+from ncopt.lcp import balls as RL
+from ncopt.lcp.balls import exact_of_ball
+from ncopt.mechanics import rigorous as R
+from ncopt.mechanics import rigorous_reduction as RR
+from ncopt.mechanics.rigorous_ops import operations
 
 flint = pytest.importorskip("flint")
 mp = mpmath.mp
@@ -390,7 +394,7 @@ def test_exact_solve_and_matmul_satisfy_the_system_exactly():
 def test_ball_solve_encloses_the_solution():
     """A = [[sqrt 2, 1], [1, sqrt 3]], b = (1, 0): x = (sqrt 3, -1) / (sqrt 6 - 1)."""
     s2, s3 = _one(ca.sqrt, 2.0), _one(ca.sqrt, 3.0)
-    with R.working_precision(64):
+    with RL.working_precision(64):
         X = RL.solve(np.array([[s2, 1], [1, s3]], dtype=object), RL.as_values([[1], [0]]))
     d = mp.sqrt(6) - 1
     assert _contains(X[0, 0], mp.sqrt(3) / d) and _contains(X[1, 0], -1 / d)
@@ -435,9 +439,9 @@ def test_painleve_rod_threshold_decided_above_the_float_four_thirds():
     gap = (mp.mpf(k) ** 2 + mp.cos(th) ** 2) / (mp.sin(th) * mp.cos(th)) - mp.mpf(mu)
     assert mp.mpf("7.5e-17") < gap < mp.mpf("7.7e-17")
 
-    cs = RL.evaluate_contact_space(scene._function, [scene.parameter_vector(params)],
+    cs = RR.evaluate_contact_space(scene._function, [scene.parameter_vector(params)],
                                    accuracy=100)
-    with R.working_precision(cs.precision):
+    with RL.working_precision(cs.precision):
         coefficient = cs.G[0, 0] + cs.H[0, 0]
     assert R.decide_sign(coefficient) == 1
     scale = mp.sin(th) * mp.cos(th) / mp.mpf(k) ** 2

@@ -1,4 +1,6 @@
-"""Rigorous contact spaces of scenes (ncopt.rigorous_linalg) against the float path and exact forms.
+"""Rigorous contact spaces of scenes against the float path and exact forms.
+
+ncopt.mechanics.rigorous_reduction on the mechanics Functions of scenes:
 
 * every scene of problems/ at many random parameter values: the rigorous W, H, c (from
   the mechanics Function, reduced exactly or in balls) contain the float G, H, c (and
@@ -22,8 +24,8 @@ import rigid_body as rb
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt import rigorous as R
-from ncopt import rigorous_linalg as RL
+from ncopt.mechanics import rigorous as R
+from ncopt.mechanics import rigorous_reduction as RL
 
 pytest.importorskip("flint")
 DATA = PROBLEMS.parent / "tests" / "data" / "urdf"

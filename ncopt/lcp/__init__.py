@@ -4,6 +4,8 @@
   paper's (2.3), ``A1 x - A2 y = B``), frozen and validated;
 * :mod:`~ncopt.lcp.exact`, :mod:`~ncopt.lcp.exact_lp` -- exact rational arithmetic and an exact
   simplex method;
+* :mod:`~ncopt.lcp.balls` -- exact rationals and rigorous balls (Arb): decisions of signs,
+  float views, exact / ball linear algebra, precision raised until accurate;
 * :mod:`~ncopt.lcp.siconos` -- strict readers of the Siconos test files;
 * :mod:`~ncopt.lcp.view` -- :func:`as_problem`, the one view every algorithm asks what it is
   dealing with.

@@ -1,116 +1,22 @@
-"""The operations of :mod:`ncopt.rigorous` on exact rationals (fmpq) and balls (arb).
+"""The operations of :mod:`ncopt.mechanics.rigorous` on exact rationals and balls.
 
 One function per CasADi operation (``casadi.OP_*``), generic over the two kinds of
-numbers: exact operands give an exact result where the operation is rational (or the
-result happens to be rational, like ``sqrt(9/4)``), balls give balls that contain the
-true value, and a sign that decides the result is decided exactly or on the ball, or
-raises :class:`~ncopt.errors.UndecidedError`.  The rules are in :mod:`ncopt.rigorous`.
+numbers of :mod:`ncopt.lcp.balls`: exact operands give an exact result where the
+operation is rational (or the result happens to be rational, like ``sqrt(9/4)``), balls
+give balls that contain the true value, and a sign that decides the result is decided
+exactly or on the ball, or raises :class:`~ncopt.errors.UndecidedError`.  The rules are
+in :mod:`ncopt.mechanics.rigorous`.
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
-import math
 from collections.abc import Callable
-from fractions import Fraction
 
-import numpy as np
+from ..errors import EvaluationError, UndecidedError
+from ..lcp.balls import exact_of_ball, show
 
-from .errors import EvaluationError, ProblemError, UndecidedError
-
-__all__ = ["show", "working_precision", "exact_of_ball", "exact_value", "is_exact",
-           "decide_sign", "operations"]
-
-
-def show(x, digits: int = 8) -> str:
-    """A short text for an exact value or a ball (error messages)."""
-    if hasattr(x, "rad"):
-        return x.str(digits, radius=True)
-    from .exact import to_float
-
-    text = str(x)
-    return text if len(text) <= 40 else f"{text[:18]}...{text[-18:]} (~{to_float(x):.8g})"
-
-
-@contextlib.contextmanager
-def working_precision(prec: int):
-    """Set python-flint's working precision (bits) for ``arb`` inside the block."""
-    import flint
-
-    old = flint.ctx.prec
-    flint.ctx.prec = int(prec)
-    try:
-        yield
-    finally:
-        flint.ctx.prec = old
-
-
-@functools.cache
-def _types():
-    from flint import arb, fmpq
-
-    return fmpq, arb
-
-
-def exact_of_ball(x):
-    """The fmpq value of a ball of radius 0 (its midpoint, a dyadic rational)."""
-    fmpq = _types()[0]
-    m, e = x.man_exp()
-    m, e = int(m), int(e)
-    return fmpq(m << e) if e >= 0 else fmpq(m, 1 << -e)
-
-
-def exact_value(x, what: str = "value"):
-    """An input as an exact fmpq (or as a ball when it is an ``arb`` of nonzero radius).
-
-    Floats (numpy floats too) are their exact binary value; ints, Fractions and fmpq
-    are exact; an arb of radius 0 is its exact midpoint.  NaN, infinities and anything
-    else raise ProblemError naming ``what``.
-    """
-    fmpq, arb = _types()
-    if type(x) is fmpq:
-        return x
-    if isinstance(x, bool | np.bool_):
-        raise ProblemError(f"{what} must be a number, got the boolean {x!r}")
-    if isinstance(x, int | np.integer):
-        return fmpq(int(x))
-    if isinstance(x, Fraction):
-        return fmpq(x.numerator, x.denominator)
-    if isinstance(x, float | np.floating):
-        if not math.isfinite(x):
-            raise ProblemError(f"{what} must be finite, got {x!r}")
-        return fmpq(*float(x).as_integer_ratio())
-    if type(x) is arb:
-        if not x.is_finite():
-            raise ProblemError(f"{what} must be a finite ball, got {show(x)}")
-        return exact_of_ball(x) if x.is_exact() else x
-    raise ProblemError(f"{what} must be a real number (float, int, Fraction, fmpq or arb), "
-                       f"got {type(x).__name__}")
-
-
-def is_exact(x) -> bool:
-    """Is this value (as returned here) exact, an fmpq rather than a ball?"""
-    return not hasattr(x, "rad")
-
-
-def decide_sign(x, what: str = "value") -> int:
-    """-1, 0 or 1: the sign of an exact value or of a ball that excludes zero.
-
-    Raises UndecidedError for a ball that contains zero (its sign is not decided).
-    """
-    if is_exact(x):
-        return (x > 0) - (x < 0)
-    if x > 0:
-        return 1
-    if x < 0:
-        return -1
-    import flint
-
-    raise UndecidedError(f"the sign of {what} = {show(x)} is not decided at {flint.ctx.prec} "
-                         "bits (the ball contains zero)", operation="sign", values=(x,),
-                         precision=flint.ctx.prec)
-
+__all__ = ["operations", "EXACT_BITS"]
 
 # -- the instruction set ----------------------------------------------------------------
 #: An exact integer power a**n is formed only up to this many bits (|n| * height of a);

@@ -55,10 +55,15 @@ the accuracy has contained zero at three successive precisions while shrinking: 
 entries are reported as ``unresolved`` (their sign undecided), not guessed.
 
 For URDF scenes the data are Pinocchio's floats: exact from there.  Pinocchio computes
-the mass matrix, Jacobians and velocity terms in doubles and :mod:`ncopt.robots` makes
+the mass matrix, Jacobians and velocity terms in doubles and :mod:`ncopt.mechanics.urdf` makes
 them float constants of the scene's Function; this module takes each constant as its
 exact binary value, so the friction coefficients and loads (the symbolic parameters)
 enter exactly and the contact space of a URDF scene is exact (all fmpq).
+
+Modules: the numbers, their decisions, float views, generic linear algebra and
+:func:`~ncopt.lcp.balls.refine` are in :mod:`ncopt.lcp.balls`; the operations in
+:mod:`ncopt.mechanics.rigorous_ops`; the contact-space reduction on these values in
+:mod:`ncopt.mechanics.rigorous_reduction`.
 
 References
 ----------
@@ -70,82 +75,30 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import EvaluationError, ProblemError, UndecidedError
-from .rigorous_ops import (
+from ..errors import EvaluationError, ProblemError, UndecidedError
+from ..lcp.balls import (
+    ACCURACY,
+    MAX_PREC,
+    START_PREC,
+    all_exact,
     decide_sign,
-    exact_of_ball,
     exact_value,
     is_exact,
-    operations,
-    show,
+    midpoints,
+    radii,
+    refine,
     working_precision,
 )
+from .rigorous_ops import operations
 
-__all__ = ["exact_value", "is_exact", "all_exact", "midpoints", "radii", "working_precision",
-           "Program", "program", "interpret", "Evaluation", "refine", "evaluate",
-           "decide_sign", "show"]
-
-#: The first working precision (bits) and the default highest one.
-START_PREC = 64
-MAX_PREC = 1024
-#: Default relative accuracy (bits) asked of every non-exact entry: that of a double.
-ACCURACY = 53
-
-
-def all_exact(values) -> bool:
-    """Are all entries of a value, an array or a sequence of arrays exact?"""
-    if isinstance(values, np.ndarray):
-        return all(is_exact(v) for v in values.flat)
-    if isinstance(values, list | tuple):
-        return all(all_exact(v) for v in values)
-    return is_exact(values)
-
-
-def _float_interval(x) -> tuple[float, float]:
-    """(m, r): the nearest float m and a float r with the value in [m - r, m + r]."""
-    from flint import fmpq
-
-    from .exact import to_float
-
-    if is_exact(x):
-        m = to_float(x)
-        if not math.isfinite(m):
-            return m, math.inf
-        err = abs(x - fmpq(*m.as_integer_ratio()))
-        rad = err
-    else:
-        mid = exact_of_ball(x.mid())
-        m = to_float(mid)
-        if not math.isfinite(m):
-            return m, math.inf
-        rad = exact_of_ball(x.rad()) + abs(mid - fmpq(*m.as_integer_ratio()))
-    r = to_float(rad)
-    if math.isfinite(r) and fmpq(*r.as_integer_ratio()) < rad:
-        r = math.nextafter(r, math.inf)  # round the radius up, never down
-    return m, r
-
-
-def midpoints(values) -> np.ndarray:
-    """The nearest floats of the entries of an array (exact values or balls' midpoints)."""
-    a = np.asarray(values, dtype=object)
-    return np.array([_float_interval(v)[0] for v in a.flat], dtype=float).reshape(a.shape)
-
-
-def radii(values) -> np.ndarray:
-    """Float radii r with every entry in ``[m - r, m + r]``, m = :func:`midpoints`.
-
-    The radius covers the ball's radius and the rounding of its midpoint to a float,
-    rounded up: 0 for an exact value that is a float, a half-ulp at most for any other
-    exact value.
-    """
-    a = np.asarray(values, dtype=object)
-    return np.array([_float_interval(v)[1] for v in a.flat], dtype=float).reshape(a.shape)
-
+__all__ = ["Program", "program", "interpret", "Evaluation", "evaluate",
+           # the numbers' helpers, from ncopt.lcp.balls, for one import
+           "all_exact", "is_exact", "decide_sign", "midpoints", "radii", "refine"]
 
 
 # -- the interpreter --------------------------------------------------------------------
@@ -218,7 +171,7 @@ class Program:
                 supported = ", ".join(sorted(n for n, _ in ops.values()))
                 raise EvaluationError(
                     f"instruction {k} of {function.name()!r} is {names.get(op, op)}, which "
-                    f"ncopt.rigorous does not interpret (supported: {supported})",
+                    f"ncopt.mechanics.rigorous does not interpret (supported: {supported})",
                     operation=names.get(op, str(op)))
 
         def layout(sp, name):
@@ -347,81 +300,6 @@ def _raise_at_output(prog, output, where, k, exc, prec):
     raise cls(f"{prog.name!r} output {output!r} entry {tuple(int(i) for i in where)}: {exc} "
               f"(instruction {k})", operation=exc.operation, values=exc.values,
               precision=precision) from exc
-
-
-# -- raising the precision ----------------------------------------------------------------
-def _radius(x):
-    return x.rad()  # a ball too (an upper bound's exact value, huge exponents allowed)
-
-
-def refine(compute: Callable, *, accuracy: int = ACCURACY, prec: int = START_PREC,
-           max_prec: int = MAX_PREC, stable_zeros: bool = True):
-    """Run ``compute(p)`` at p = prec, 2 prec, 4 prec, ... <= max_prec until it is accurate.
-
-    Parameters
-    ----------
-    compute : callable
-        ``compute(p) -> (arrays, payload)``: a tuple of object arrays of exact values
-        and balls computed at working precision p, and anything else to hand back.
-        It may raise UndecidedError (retried at the next precision).
-    accuracy : int
-        Relative accuracy, in bits, that every non-exact entry must reach: radius
-        <= 2**-accuracy * |midpoint| (``arb.rel_accuracy_bits() >= accuracy``).
-    prec, max_prec : int
-        First and highest working precision, in bits.
-    stable_zeros : bool
-        Stop early when every entry that lacks the accuracy is a ball that has contained
-        zero at three successive precisions, shrinking each time by at least
-        2**(gain / 2) for a gain of ``gain`` bits: almost surely a zero that the
-        graph does not show (or a value below its radius).  False: go on to max_prec.
-
-    Returns
-    -------
-    arrays, payload, precisions
-        Those of the last pass, and every precision tried.
-
-    Raises
-    ------
-    UndecidedError
-        ``compute`` still raises it at ``max_prec``.
-    """
-    if not (isinstance(prec, int) and isinstance(max_prec, int) and 2 <= prec <= max_prec):
-        raise ProblemError(f"prec and max_prec must be integers with 2 <= prec <= max_prec, "
-                           f"got {prec!r} and {max_prec!r}")
-    if not isinstance(accuracy, int) or accuracy < 1:
-        raise ProblemError(f"accuracy must be a positive number of bits, got {accuracy!r}")
-    p, tried = prec, []
-    runs: dict = {}
-    last: dict = {}
-    while True:
-        tried.append(p)
-        try:
-            arrays, payload = compute(p)
-        except UndecidedError as exc:
-            if p >= max_prec:
-                raise UndecidedError(f"{exc} -- and at every precision from {prec} to "
-                                     f"{max_prec} bits", operation=exc.operation,
-                                     values=exc.values, precision=p) from exc
-            p = min(2 * p, max_prec)
-            continue
-        missing = {(i, idx): x for i, arr in enumerate(arrays) for idx, x in np.ndenumerate(arr)
-                   if not is_exact(x) and x.rel_accuracy_bits() < accuracy}
-        if not missing or p >= max_prec:
-            return arrays, payload, tuple(tried)
-        if stable_zeros:
-            now = {}
-            for key, x in missing.items():
-                if not x.contains(0):
-                    now[key] = -1
-                elif key in last and bool(_radius(x) * 2 ** ((p - tried[-2]) // 2)
-                                          <= last[key]):
-                    now[key] = runs.get(key, 0) + 1
-                else:
-                    now[key] = 0
-            if all(v >= 2 for v in now.values()):
-                return arrays, payload, tuple(tried)
-            runs, last = now, {key: _radius(x) for key, x in missing.items()}
-        p = min(2 * p, max_prec)
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,15 +1,10 @@
-"""Exact and ball linear algebra, and the contact-space reduction on rigorous values.
+"""The contact-space reduction on rigorous values: exact rationals or enclosing balls.
 
-The values are those of :mod:`ncopt.rigorous`: exact rationals (``flint.fmpq``) and
-balls (``flint.arb``) that contain the true value.  Products and solves are generic over
-the two: a product of exact entries is exact; a solve with an exact matrix is exact
-(``fmpq_mat.solve``, or the exact inverse times the ball columns, so exact columns stay
-exact); a solve with a ball matrix is Arb's certified ``arb_mat.solve``, and a ball
-matrix that cannot be proven nonsingular at the working precision raises
-:class:`~ncopt.errors.UndecidedError`.
-
-The contact-space reduction (:mod:`ncopt.contact_space`, the paper's (1.4), (2.5)) is
-that of :func:`ncopt.contact_space.reduce_mechanics` on these values: with the
+The values are those of :mod:`ncopt.lcp.balls` (exact ``fmpq``, or ``arb`` balls that
+contain the true value), its generic products and solves (a ball matrix not proven
+nonsingular raises :class:`~ncopt.errors.UndecidedError`).  The reduction
+(:mod:`ncopt.mechanics.reduction`, the paper's (1.4), (2.5)) is that of
+:func:`ncopt.mechanics.reduction.reduce_mechanics` on these values: with the
 sticking contacts K (zero slip and mu > 0; *exactly* zero here, where the float path
 allows a tolerance) and ``Jf = [J; T_K]``,
 
@@ -18,7 +13,7 @@ allows a tolerance) and ``Jf = [J; T_K]``,
 ``D = diag(mu_j sign v_j)`` (0 for a sticking contact).  Every sign it takes (of a slip,
 of a friction coefficient) is decided exactly or on its ball, or raises
 UndecidedError.  :func:`evaluate_contact_space` evaluates a scene's mechanics Function
-(:func:`ncopt.rigorous.interpret`) and reduces it at rising precision.  It reduces the
+(:func:`ncopt.mechanics.rigorous.interpret`) and reduces it at rising precision.  It reduces the
 mechanics rather than evaluating the scene's contact-space Function, whose graph
 contains CasADi's symbolic ``solve`` (expanded with square roots, so never exact) and
 ``sign`` (undecided at zero slip).
@@ -32,113 +27,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import EvaluationError, ProblemError, UndecidedError
-from .rigorous import (
+from ..errors import ProblemError
+from ..lcp.balls import (
     ACCURACY,
     MAX_PREC,
     START_PREC,
-    Evaluation,
     all_exact,
-    interpret,
-    program,
+    as_values,
+    decide_sign,
+    is_exact,
+    matmul,
+    normalize,
     refine,
+    solve,
+    working_precision,
 )
-from .rigorous_ops import decide_sign, exact_of_ball, exact_value, is_exact, working_precision
+from .rigorous import Evaluation, interpret, program
 
-__all__ = ["as_values", "matmul", "solve", "ContactSpace", "reduce_contact_space",
-           "evaluate_contact_space", "MECHANICS_OUTPUTS"]
+__all__ = ["ContactSpace", "reduce_contact_space", "evaluate_contact_space",
+           "MECHANICS_OUTPUTS"]
 
 #: The outputs of a scene's mechanics Function, in order (Tdot_qdot may be absent).
 MECHANICS_OUTPUTS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "slip", "gap", "gap_rate", "mu",
                      "q", "qdot", "Tdot_qdot")
-
-
-def as_values(a, what: str = "array", ndim: int | None = None) -> np.ndarray:
-    """An array of exact values and balls (floats taken exactly), as an object ndarray."""
-    arr = np.array(a, dtype=object)
-    if ndim is not None:
-        if ndim == 1 and arr.ndim == 2 and 1 in arr.shape:
-            arr = arr.reshape(-1)
-        if arr.ndim != ndim:
-            raise ProblemError(f"{what} must be {ndim}-dimensional, got shape {arr.shape}")
-    out = np.empty(arr.shape, dtype=object)
-    for idx, v in np.ndenumerate(arr):
-        out[idx] = exact_value(v, f"{what} entry {idx}")
-    return out
-
-
-def _normalized(a: np.ndarray) -> np.ndarray:
-    """Exact balls back to fmpq, ints (numpy's empty sums) to fmpq."""
-    from flint import fmpq
-
-    out = np.empty(a.shape, dtype=object)
-    for idx, v in np.ndenumerate(a):
-        if is_exact(v):
-            out[idx] = v if type(v) is fmpq else fmpq(v)
-        else:
-            out[idx] = exact_of_ball(v) if v.is_exact() else v
-    return out
-
-
-def matmul(A, B) -> np.ndarray:
-    """``A @ B`` for 2-D arrays of exact values and balls (exact where all terms are)."""
-    A, B = np.asarray(A, dtype=object), np.asarray(B, dtype=object)
-    if A.ndim != 2 or B.ndim != 2 or A.shape[1] != B.shape[0]:
-        raise ProblemError(f"matmul needs an (m, n) and an (n, p) array, got {A.shape} and "
-                           f"{B.shape}")
-    from flint import fmpq
-
-    if A.shape[1] == 0:
-        return np.full((A.shape[0], B.shape[1]), fmpq(0), dtype=object)
-    return _normalized(A @ B)
-
-
-def solve(A, B) -> np.ndarray:
-    """``X`` with ``A X = B``: exact for exact A and B, else an enclosure.
-
-    Parameters
-    ----------
-    A : (n, n) array of exact values and balls
-    B : (n, m) array
-
-    Raises
-    ------
-    EvaluationError
-        An exact A is singular.
-    UndecidedError
-        A ball matrix A is not proven nonsingular at the working precision.
-    """
-    from flint import arb_mat, fmpq, fmpq_mat
-
-    A, B = np.asarray(A, dtype=object), np.asarray(B, dtype=object)
-    n = A.shape[0]
-    if A.ndim != 2 or A.shape != (n, n) or B.ndim != 2 or B.shape[0] != n:
-        raise ProblemError(f"solve needs an (n, n) and an (n, m) array, got {A.shape} and "
-                           f"{B.shape}")
-    if n == 0 or B.shape[1] == 0:
-        return np.full((n, B.shape[1]), fmpq(0), dtype=object)
-    if all_exact(A):
-        Aq = fmpq_mat(n, n, [fmpq(v) for v in A.flat])
-        try:
-            if all_exact(B):
-                # Dixon's p-adic lifting: 1.5-2x faster than fraction-free LU from n ~ 10
-                X = Aq.solve(fmpq_mat(n, B.shape[1], [fmpq(v) for v in B.flat]),
-                             algorithm="dixon" if n >= 8 else None)
-                return np.array(X.tolist(), dtype=object).reshape(n, B.shape[1])
-            inv = np.array(Aq.inv().tolist(), dtype=object).reshape(n, n)
-        except ZeroDivisionError:
-            raise EvaluationError(f"the exact {n} x {n} matrix is singular", operation="solve",
-                                  values=tuple(A.flat)) from None
-        return matmul(inv, B)  # the exact inverse keeps the exact columns of B exact
-    import flint
-
-    try:
-        X = arb_mat(A.tolist()).solve(arb_mat(B.tolist()))
-    except ZeroDivisionError:
-        raise UndecidedError(f"the {n} x {n} ball matrix is not proven nonsingular at "
-                             f"{flint.ctx.prec} bits", operation="solve", values=tuple(A.flat),
-                             precision=flint.ctx.prec) from None
-    return _normalized(np.array(X.tolist(), dtype=object).reshape(n, B.shape[1]))
 
 
 @dataclass(frozen=True, eq=False)
@@ -204,7 +115,7 @@ def reduce_contact_space(C, h, Q, J, Jdot_qdot, T, slip, mu, Tdot_qdot=None) -> 
         Needed when a contact sticks (only its sticking rows are read).
 
     Entries are exact values, balls, or floats (taken exactly).  Balls are computed at
-    the current working precision (:func:`ncopt.rigorous.working_precision`).
+    the current working precision (:func:`ncopt.lcp.balls.working_precision`).
 
     Raises
     ------
@@ -257,11 +168,11 @@ def reduce_contact_space(C, h, Q, J, Jdot_qdot, T, slip, mu, Tdot_qdot=None) -> 
     Jf = np.vstack([J, T[K]]) if K else J
     r = Jf.shape[0]
     rhs = np.hstack([Jf.T, T.T, (vec["Q"] - vec["h"])[:, None]])
-    X = solve(C, _normalized(rhs))
+    X = solve(C, normalize(rhs))
     W = matmul(Jf, X[:, :r])
     H = matmul(-Jf, X[:, r:r + k]) * D[None, :]
     c = matmul(Jf, X[:, r + k:])[:, 0] + bias
-    return ContactSpace(W=W, H=_normalized(H), c=_normalized(c), D=_normalized(D),
+    return ContactSpace(W=W, H=normalize(H), c=normalize(c), D=normalize(D),
                         sticking=tuple(K))
 
 
@@ -278,7 +189,7 @@ def evaluate_contact_space(function, inputs, *, accuracy: int = ACCURACY,
     inputs
         Its inputs (for a scene: the parameter vector, floats taken exactly).
     accuracy, prec, max_prec, stable_zeros
-        As for :func:`ncopt.rigorous.evaluate`, asked of W, H and c: the mechanics and
+        As for :func:`ncopt.mechanics.rigorous.evaluate`, asked of W, H and c: the mechanics and
         the reduction are computed again at each precision until the reduction's
         non-exact entries have ``accuracy`` bits.
 
@@ -288,7 +199,7 @@ def evaluate_contact_space(function, inputs, *, accuracy: int = ACCURACY,
         A sign the reduction needs (a slip, a mu) or C's nonsingularity is not decided
         even at ``max_prec``.
     EvaluationError, ProblemError
-        As for :func:`ncopt.rigorous.interpret` and :func:`reduce_contact_space`.
+        As for :func:`ncopt.mechanics.rigorous.interpret` and :func:`reduce_contact_space`.
     """
     prog = program(function)
     names = [o[0] for o in prog.outputs]
