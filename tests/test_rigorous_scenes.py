@@ -194,6 +194,22 @@ def test_particle_with_a_fraction_normal_is_exact():
         / Fraction(3, 2)
 
 
+def test_contact_space_function_of_urdf_is_a_rounded_problem_so_the_mechanics_are_reduced():
+    """Why evaluate_contact_space reduces the mechanics: for the URDF box (constant C)
+    CasADi solved C X = J^T in doubles when the scene was built, so the contact-space
+    Function holds rounded constants; it evaluates to all fmpq, but not to the exact G of
+    Pinocchio's floats (they differ by ~1e-15)."""
+    pytest.importorskip("pinocchio")
+    scene = _urdf_box()
+    pv = scene.parameter_vector({})
+    via_function = R.evaluate(scene.contact_space_function(), [pv])
+    reduced = RL.evaluate_contact_space(scene._function, [pv])
+    assert via_function.all_exact and reduced.all_exact
+    diff = [abs(_frac(a) - _frac(b)) for a, b in zip(via_function["o0"].flat, reduced.G.flat,
+                                                      strict=True)]
+    assert 0 < max(diff) < Fraction(1, 10 ** 12)
+
+
 def test_contact_space_scene_is_exact():
     """Scene.from_contact_space with G = [[a, b], [b, a]], H = [[-mu a, 0], [0, -mu a]],
     c = (Y / a, Y b): every entry rational in the parameters, so exact at floats."""
@@ -209,6 +225,13 @@ def test_contact_space_scene_is_exact():
     assert _fracs(G) == [[A, B], [B, A]]
     assert _fracs(H) == [[-M * A, 0], [0, -M * A]]
     assert [_frac(v) for v in c.flat] == [Yv / A, Yv * B]
+
+
+def _urdf_box(names=("corner_a", "corner_b", "corner_c")):
+    q, v = rb.pinocchio_state(names)
+    return ncopt.Scene.from_urdf(
+        DATA / rb.URDF, contacts=[ncopt.FrameContact(n, normal=rb.NORMALS[n], mu=rb.MU[n])
+                                  for n in names], q=q, v=v)
 
 
 def _gauss_jordan(A, B):
@@ -234,10 +257,7 @@ def test_urdf_box_is_exact_from_pinocchios_floats():
     1), Q = g Q1 and D = mu sign(slip) in Fractions, and Gauss-Jordan in Fractions."""
     pytest.importorskip("pinocchio")
     names = ("corner_a", "corner_b", "corner_c")
-    q, v = rb.pinocchio_state(names)
-    scene = ncopt.Scene.from_urdf(
-        DATA / rb.URDF, contacts=[ncopt.FrameContact(n, normal=rb.NORMALS[n], mu=rb.MU[n])
-                                  for n in names], q=q, v=v)
+    scene = _urdf_box(names)
     params = {"mu_corner_a": 0.45, "mu_corner_b": 0.1, "mu_corner_c": 0.9, "g": 9.7}
     cs = _check_against_float(scene, params)
     assert cs.all_exact and cs.precisions == (64,)

@@ -13,10 +13,14 @@ allows a tolerance) and ``Jf = [J; T_K]``,
 ``D = diag(mu_j sign v_j)`` (0 for a sticking contact).  Every sign it takes (of a slip,
 of a friction coefficient) is decided exactly or on its ball, or raises
 UndecidedError.  :func:`evaluate_contact_space` evaluates a scene's mechanics Function
-(:func:`ncopt.mechanics.rigorous.interpret`) and reduces it at rising precision.  It reduces the
-mechanics rather than evaluating the scene's contact-space Function, whose graph
-contains CasADi's symbolic ``solve`` (expanded with square roots, so never exact) and
-``sign`` (undecided at zero slip).
+(:func:`ncopt.mechanics.rigorous.interpret`) and reduces it at rising precision.
+
+It reduces the mechanics rather than evaluating the scene's contact-space Function:
+that graph holds CasADi's symbolic ``solve`` (expanded with square roots, so never
+exact for a symbolic C) and ``sign`` (undecided at zero slip), and where C is constant
+(URDF scenes) CasADi already solved it in doubles when the scene was built, so its
+constants are rounded and an exact evaluation of it is the exact value of a slightly
+different problem.
 
 For URDF scenes the data are Pinocchio's floats: exact from there (all fmpq).
 """
