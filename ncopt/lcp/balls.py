@@ -217,10 +217,14 @@ def matmul(A, B) -> np.ndarray:
     if A.ndim != 2 or B.ndim != 2 or A.shape[1] != B.shape[0]:
         raise ProblemError(f"matmul needs an (m, n) and an (n, p) array, got {A.shape} and "
                            f"{B.shape}")
-    from flint import fmpq
+    from flint import fmpq, fmpq_mat
 
-    if A.shape[1] == 0:
-        return np.full((A.shape[0], B.shape[1]), fmpq(0), dtype=object)
+    (m, n), p = A.shape, B.shape[1]
+    if n == 0 or m == 0 or p == 0:
+        return np.full((m, p), fmpq(0), dtype=object)
+    if all_exact(A) and all_exact(B):  # flint's product (common denominators): fast
+        X = fmpq_mat(m, n, [fmpq(v) for v in A.flat]) * fmpq_mat(n, p, [fmpq(v) for v in B.flat])
+        return np.array(X.entries(), dtype=object).reshape(m, p)
     return normalize(A @ B)
 
 
