@@ -51,6 +51,15 @@ class EvaluationError(NcoptError, ArithmeticError):
         self.values = tuple(values)
         self.precision = precision
 
+    def __reduce__(self):
+        # flint's numbers do not pickle: across processes the operands travel as text
+        return (_rebuild, (type(self), str(self), self.operation,
+                           tuple(str(v) for v in self.values), self.precision))
+
+
+def _rebuild(cls, message, operation, values, precision):
+    return cls(message, operation=operation, values=values, precision=precision)
+
 
 class UndecidedError(EvaluationError):
     """A sign that decides a result is not decided by its enclosure.

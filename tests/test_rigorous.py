@@ -275,6 +275,18 @@ def test_undecided_sign_is_reported_at_every_precision(op):
     assert info.value.operation in (op, "constpow")
 
 
+def test_undecided_error_pickles_with_its_operands_as_text():
+    """Worker processes send errors back: flint's numbers do not pickle, their text does."""
+    import pickle
+
+    with pytest.raises(UndecidedError) as info:
+        R.evaluate(_fn(lambda x, y: ca.sign(_hidden_zero(x, y)), 2), [0.7, 0.7], max_prec=128)
+    back = pickle.loads(pickle.dumps(info.value))
+    assert type(back) is UndecidedError and str(back) == str(info.value)
+    assert back.operation == "sign" and back.precision == 128
+    assert back.values == tuple(str(v) for v in info.value.values)
+
+
 def test_continuous_operations_enclose_instead_of_deciding():
     """|z|, min(z, 0), max(z, 0) at a hidden zero z: balls containing 0, no error."""
     for build in (ca.fabs, lambda z: ca.fmin(z, 0), lambda z: ca.fmax(z, 0)):
