@@ -48,9 +48,15 @@ def _name(method, options):
     return method + "".join(f"-{v}" for v in options.values())
 
 
+#: auto runs a registered method (enumerate at these sizes): a third of the seeds
+THIRD = {"auto"}
+
+
 def _cases(family, n):
+    def seeds(m):
+        return max(2, n // 6) if m in FEW else max(2, n // 3) if m in THIRD else n
     return [pytest.param(m, o, s, id=f"{_name(m, o)}-{s}") for m, o in VARIANTS
-            for s in range(n if m not in FEW else max(2, n // 6))]
+            for s in range(seeds(m))]
 
 
 def _variants():

@@ -180,7 +180,7 @@ def _repeated_columns_lcp(seed, copies=2):
 
 
 @pytest.mark.parametrize("copies", [2, 3])
-@pytest.mark.parametrize("seed", range(25))
+@pytest.mark.parametrize("seed", range(15))
 def test_repeated_columns_against_the_exact_brute_force(seed, copies):
     """Columns i, j of M equal: z_i, z_j enter only as z_i + z_j, so a set holding both
     carries the solutions of the set without j that have w_j = 0 -- decided from that

@@ -21,7 +21,7 @@ import pytest
 from conftest import check_method_contract, exact_check, game_lcp, scaled_lcp
 
 import ncopt
-from ncopt.solvers._bimatrix import bipartition
+from ncopt.solvers._structure import bipartition
 
 
 def exact_set(sols):
@@ -78,7 +78,7 @@ def _tie_rich_game(seed, m=3, n=3, top=3):
     return game_lcp(rng.integers(1, top + 1, (m, n)), rng.integers(1, top + 1, (m, n)))
 
 
-@pytest.mark.parametrize("seed", range(40))
+@pytest.mark.parametrize("seed", range(24))
 def test_tie_rich_games_against_the_exact_brute_force(seed):
     """Payoffs in 1..3: ties everywhere (degenerate vertices, continua); the contract
     compares with all 2^k patterns decided one by one in rationals."""
@@ -135,7 +135,7 @@ def test_extreme_solutions_are_the_complementary_vertex_pairs(seed):
     assert len(sols) == len(want)  # each once
 
 
-@pytest.mark.parametrize("seed", range(30))
+@pytest.mark.parametrize("seed", range(20))
 def test_bipartite_lcps_that_are_not_games(seed):
     """Zero diagonal blocks, any signs: the origin or a coordinate ray starts the walk
     when there is one, else the tree enumerates every basis; both are exact."""

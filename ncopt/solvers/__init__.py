@@ -76,18 +76,19 @@ SOLVERS: dict[str, MethodInfo] = {info.name: info for info in (
 #: (``--crossover``, the 2-core development machine, one run):
 #:
 #: * a bipartite LCP (``M_RR = 0``, ``M_CC = 0``: a bimatrix game) -> ``"enumerate"``,
-#:   whose vertex walk (:mod:`._bimatrix`) is the fastest complete method there at every
-#:   size measured (m = 4..15: 0.2-0.6 x lrsnash; the MILP 1.5-10 x slower than it);
+#:   whose vertex walk (:mod:`._bimatrix`) costs about k^3 per vertex of the two
+#:   polyhedra, not 2^k (square games m = 4..15: 0.15-0.76 x lrsnash's wall time);
 #: * otherwise ``"enumerate"`` (2^k bases) up to :data:`AUTO_ENUMERATE_MAX_K` pairs and
 #:   the MILP (a search that grows with the solutions, not 2^k) above: on contact-like
-#:   LCPs enumeration is faster up to k = 16 and the MILP from k = 18 on.
+#:   LCPs (median of 3) enumeration is faster up to k = 16 (0.42 s vs 0.49 s) and the
+#:   MILP from k = 18 (0.35 s vs 0.86 s; k = 22: 1.3 s vs 8.5 s).
 AUTO = "auto"
 AUTO_ENUMERATE_MAX_K = 16
 
 
 def choose_method(lcp) -> tuple[str, str]:
     """``(method, why)``: what ``method="auto"`` runs on ``lcp`` (see :data:`AUTO`)."""
-    from ._bimatrix import bipartition
+    from ._structure import bipartition
 
     if bipartition(lcp) is not None:
         return "enumerate", ("bipartite LCP (a bimatrix game): enumeration by the vertices of "

@@ -51,11 +51,10 @@ import numpy as np
 from .._common.deadline import TimeLimitReached
 from ._backend import BackendResult, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, scaling, verified_piece
+from ._structure import MAX_LABELS, bipartition
 
 __all__ = ["bipartition", "solve_bipartite", "Fallback", "MAX_LABELS"]
 
-#: label sets are int64 bit masks
-MAX_LABELS = 62
 #: bases per call of the compiled walk between deadline checks
 _BUDGET = 20_000
 
@@ -63,37 +62,6 @@ _BUDGET = 20_000
 class Fallback(Exception):  # noqa: N818 - a signal, not an error
     """An exact check contradicted the float walk (or no start was found): enumerate
     every basis instead."""
-
-
-def bipartition(lcp):
-    """``(R, C)``: index arrays with ``M_RR = 0`` and ``M_CC = 0`` (exactly), both
-    nonempty, or None when the LCP has no such split (or its floats are not its exact
-    data, or k exceeds :data:`MAX_LABELS`)."""
-    if not lcp.exact_in_floats or lcp.k < 2 or lcp.k > MAX_LABELS:
-        return None
-    M = np.asarray(lcp.M)
-    nz = (M != 0) | (M.T != 0)
-    if nz.diagonal().any():
-        return None
-    k = lcp.k
-    colour = np.full(k, -1)
-    for root in range(k):
-        if colour[root] >= 0:
-            continue
-        colour[root] = 0
-        todo = [root]
-        while todo:
-            i = todo.pop()
-            for j in np.flatnonzero(nz[i]):
-                if colour[j] < 0:
-                    colour[j] = 1 - colour[i]
-                    todo.append(j)
-                elif colour[j] == colour[i]:
-                    return None
-    R, C = np.flatnonzero(colour == 0), np.flatnonzero(colour == 1)
-    if not len(R) or not len(C):
-        return None
-    return R, C
 
 
 # -- one polyhedron ---------------------------------------------------------------------------

@@ -49,7 +49,7 @@ from .results import Deferred, LazyField
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
            "singular_piece", "polish", "is_isolated", "rounded_data", "equilibrate",
-           "found_solution", "pattern_sets", "exact_dot_values"]
+           "found_solution", "pattern_sets", "exact_dot_values", "brute_force_exact"]
 
 #: Degenerate sets larger than this are not tested for isolation (2^|D| exact checks).
 ISOLATION_MAX_DEGENERATE = 10
@@ -557,3 +557,32 @@ def polish(lcp, z: np.ndarray, w: np.ndarray | None = None, *, guesses: int = 4,
         if piece.kind in ("point", "continuum"):
             return piece
     return None
+
+
+def brute_force_exact(lcp) -> tuple[set[tuple], bool]:
+    """Reference enumeration in exact arithmetic, basis by basis (for tests; O(2^k k^3)).
+
+    Returns the set of distinct solutions z (tuples of Fraction) and whether a
+    continuum exists.
+    """
+    import itertools
+
+    from ..lcp.exact import complementary_solution, to_fraction
+
+    em, eq = lcp.exact
+    sols: set[tuple] = set()
+    continuum = False
+    for size in range(lcp.k + 1):
+        for a in itertools.combinations(range(lcp.k), size):
+            res = complementary_solution(em, eq, list(a))
+            if res is None:
+                piece = singular_piece(lcp, list(a))
+                if piece == "continuum":
+                    continuum = True
+                elif piece is not None:
+                    sols.add(tuple(to_fraction(v) for v in piece[0]))
+                continue
+            z, w = res
+            if all(v >= 0 for v in z) and all(v >= 0 for v in w):
+                sols.add(tuple(to_fraction(v) for v in z))
+    return sols, continuum

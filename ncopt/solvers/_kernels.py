@@ -42,8 +42,8 @@ KERNELS = ("equilibrate_exponents", "scale_data", "verify_system", "verify_patte
            "verify_mapping", "basis_sign", "lcp_residual", "lemke_tableau", "lemke_start",
            "lemke_run", "lemke_solution", "lemke_fast")
 
-__all__ = ["COMPILED", "COMPILE_FROM", "pick", *KERNELS, "LEMKE_CONTINUE", "LEMKE_SOLUTION",
-           "LEMKE_RAY", "LEMKE_MAX_PIVOTS", "LEMKE_NONFINITE"]
+__all__ = ["COMPILED", "COMPILE_FROM", "pick", "twin_of", *KERNELS, "LEMKE_CONTINUE",
+           "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS", "LEMKE_NONFINITE"]
 
 _U = 2.0 ** -53
 _SMALL = 2.0 ** -400
@@ -877,21 +877,27 @@ COMPILE_FROM = 12
 _FORCE = __import__("os").environ.get("NCOPT_KERNELS", "auto")
 
 
-def _twin():
+def twin_of(name: str, path: str):
+    """The module at ``path`` loaded (once) a second time as ``name`` -- the compiled twin
+    of a kernels module that compiles itself under that name -- or None without numba."""
     import importlib.util
     import sys
 
-    mod = sys.modules.get(_TWIN)
+    mod = sys.modules.get(name)
     if mod is None:
-        spec = importlib.util.spec_from_file_location(_TWIN, __file__)
+        spec = importlib.util.spec_from_file_location(name, path)
         mod = importlib.util.module_from_spec(spec)
-        sys.modules[_TWIN] = mod
+        sys.modules[name] = mod
         try:
             spec.loader.exec_module(mod)
         except ImportError:  # pragma: no cover - numba is a dependency
-            del sys.modules[_TWIN]
+            del sys.modules[name]
             return None
     return mod
+
+
+def _twin():
+    return twin_of(_TWIN, __file__)
 
 
 def _quiet(fn):

@@ -302,20 +302,9 @@ COMPILE_FROM = 12
 
 
 def _twin():
-    import importlib.util
-    import sys
+    from ._kernels import twin_of
 
-    mod = sys.modules.get(_TWIN)
-    if mod is None:
-        spec = importlib.util.spec_from_file_location(_TWIN, __file__)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[_TWIN] = mod
-        try:
-            spec.loader.exec_module(mod)
-        except ImportError:  # pragma: no cover - numba is a dependency
-            del sys.modules[_TWIN]
-            return None
-    return mod
+    return twin_of(_TWIN, __file__)
 
 
 def pick(k: int):

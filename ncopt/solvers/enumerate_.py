@@ -42,8 +42,16 @@ from .._common.deadline import Deadline, TimeLimitReached
 from ..errors import ProblemError
 from ..lcp.data import LCP
 from ._backend import BackendResult, FoundSolution, Status
-from ._bimatrix import Fallback, bipartition, solve_bipartite
-from ._exactcheck import _exact_lp_point, found_solution, scaling, singular_piece, verified_piece
+from ._bimatrix import Fallback, solve_bipartite
+from ._exactcheck import (
+    _exact_lp_point,
+    brute_force_exact,
+    found_solution,
+    scaling,
+    singular_piece,
+    verified_piece,
+)
+from ._structure import EqualColumns, bipartition, duplicate_columns
 
 __all__ = ["enumerate_", "brute_force_exact", "MAX_K"]
 
@@ -91,7 +99,7 @@ def _members(mask: int, k: int) -> list[int]:
     return [i for i in range(k) if (mask >> i) & 1]
 
 
-class _Enumerator:
+class _Enumerator(EqualColumns):
     def __init__(self, lcp: LCP, budget: int, deadline: Deadline, progress):
         self.lcp = lcp
         self.sc = scaling(lcp)
@@ -108,7 +116,7 @@ class _Enumerator:
         self.singular: list[int] = []
         self.singular_seen: set[int] = set()
         #: pairs (i, j, bits) of equal columns of M: every set holding both is singular
-        self.duplicates = _duplicate_columns(lcp)
+        self.duplicates = duplicate_columns(lcp)
         #: with exactly one such pair (i, j), the tree never builds a set holding both:
         #: each is decided from the set without j, which the tree evaluates anyway
         self.merge = self.duplicates[0][:2] if len(self.duplicates) == 1 else None
@@ -197,26 +205,6 @@ class _Enumerator:
             self._decide_exactly(int(batch.sets[b]))
         if self.merge is not None:
             self._decide_merged(batch, tol)
-
-    def _decide_merged(self, batch: _Batch, tol: np.ndarray) -> None:
-        """The sets ``b + {j}`` of the nodes b holding i but not j (columns i, j of M
-        equal): pattern ``b + {j}`` carries the solutions of b with ``w_j = 0`` (z_i
-        split between i and j), so it is empty when b's basic solution is clearly
-        infeasible elsewhere or has w_j clearly nonzero; else decided exactly."""
-        i, j = self.merge
-        sets = batch.sets
-        rows = np.flatnonzero(((sets >> i) & 1 == 1) & ((sets >> j) & 1 == 0))
-        if not len(rows):
-            return
-        self._tick(len(rows))
-        Q = batch.Q[:, rows]
-        wj = Q[j].copy()
-        Q = np.delete(Q, j, axis=0)
-        t = tol[rows]
-        empty = (Q.min(axis=0, initial=np.inf) < -t) | (np.abs(wj) > t)
-        self.stats["singular_by_duplicates"] += int(empty.sum())
-        for b in rows[~empty]:
-            self._singular(int(sets[b]) | (1 << j))
 
     def _expand(self, part: list[_Batch]) -> list[_Batch]:
         """One principal pivot per (node, next index): the next level, grouped by index.
@@ -416,7 +404,7 @@ class _Enumerator:
             # solutions with pattern a are those of a - {j} with w_j = 0 (z_i split).
             # A nonsingular a - {j} carries at most one point; with w_j clearly nonzero
             # or an entry clearly negative (the tree's error model), a carries nothing.
-            if self._merged_is_empty([i for i in a if i != pair[1]], pair[1]):
+            if self._merged_is_empty([i for i in a if i != pair[1]], pair[1], _COND_EXACT):
                 self.stats["singular_by_duplicates"] += 1
                 return
         piece = singular_piece(self.lcp, a, deadline=self.deadline)
@@ -429,39 +417,6 @@ class _Enumerator:
         elif piece is not None:
             z, w = piece
             self._record_exact(mask, z, w, sign=0)
-
-    def _merged_is_empty(self, b: list[int], j: int) -> bool:
-        """Is the basic solution of the pattern b (floats, decided with the error
-        estimate of the tree) clearly infeasible or clearly ``w_j != 0``?  False when
-        floats cannot tell."""
-        M, q = self.M, self.q
-        Mbb = M[np.ix_(b, b)]
-        cond = np.linalg.cond(Mbb) if b else 1.0
-        if not (np.isfinite(cond) and cond < _COND_EXACT):
-            return False
-        u = np.linalg.solve(Mbb, -q[b]) if b else np.zeros(0)
-        w = M[:, b] @ u + q
-        w[b] = 0.0
-        mag = max(self.mag0, float(np.max(np.abs(u), initial=0.0)), float(np.max(np.abs(w))))
-        tol = self._tolerance(np.array([mag]), np.array([max(1.0, cond)]))[0]
-        return bool(np.any(u < -tol) or np.any(w < -tol) or abs(w[j]) > tol)
-
-    def _children(self, mask: int, F: list[int]) -> list[int]:
-        """The children of a node decided on its own (singular), without the set with
-        both equal columns, which is decided from this one (:meth:`_decide_merged`)."""
-        if self.merge is not None and (mask >> self.merge[0]) & 1:
-            i, j = self.merge
-            if not (mask >> j) & 1:
-                self._tick(1)
-                self._singular(mask | (1 << j))
-            F = [p for p in F if p != j]
-        return [mask | (1 << p) for p in F]
-
-    def _duplicate_pair(self, mask: int):
-        for i, j, bits in self.duplicates:
-            if mask & bits == bits:
-                return i, j
-        return None
 
     # -- the answer ------------------------------------------------------------------
     def result(self) -> BackendResult:
@@ -509,23 +464,6 @@ class _Enumerator:
         return BackendResult(status=status, solutions=tuple(found), complete=not self.stopped,
                              degenerate=degenerate or self.continuum, continuum=self.continuum,
                              info=info)
-
-
-def _duplicate_columns(lcp) -> list[tuple[int, int, int]]:
-    """``(i, j, 2^i + 2^j)`` for i < j with column j of M equal to column i (exactly)."""
-    if lcp.exact_in_floats:
-        cols = [tuple(c) for c in np.asarray(lcp.M).T.tolist()]
-    else:
-        em, _ = lcp.exact
-        cols = [tuple(row[j] for row in em.entries) for j in range(lcp.k)]
-    first: dict[tuple, int] = {}
-    out = []
-    for j, c in enumerate(cols):
-        if c in first:
-            out.append((first[c], j, (1 << first[c]) | (1 << j)))
-        else:
-            first[c] = j
-    return out
 
 
 def _continuum_vertex(lcp, z: list, a: list[int]) -> FoundSolution:
@@ -644,33 +582,3 @@ def _progress_bar(k: int, progress: bool | None):
 
     return tqdm(total=2 ** k, desc=f"enumerate k={k}", unit="basis", unit_scale=True,
                 leave=False, disable=None if progress is None else False)
-
-
-def brute_force_exact(lcp: LCP) -> tuple[set[tuple], bool]:
-    """Reference enumeration in exact arithmetic, basis by basis (for tests; O(2^k k^3)).
-
-    Returns the set of distinct solutions z (tuples of Fraction) and whether a
-    continuum exists.
-    """
-    import itertools
-
-    from ..lcp.exact import complementary_solution, to_fraction
-
-    em, eq = lcp.exact
-    sols: set[tuple] = set()
-    continuum = False
-    for size in range(lcp.k + 1):
-        for a in itertools.combinations(range(lcp.k), size):
-            res = complementary_solution(em, eq, list(a))
-            if res is None:
-                piece = singular_piece(lcp, list(a))
-                if piece == "continuum":
-                    continuum = True
-                elif piece is not None:
-                    sols.add(tuple(to_fraction(v) for v in piece[0]))
-                continue
-            z, w = res
-            if all(v >= 0 for v in z) and all(v >= 0 for v in w):
-                sols.add(tuple(to_fraction(v) for v in z))
-    return sols, continuum
-
