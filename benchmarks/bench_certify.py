@@ -5,8 +5,11 @@ The baseline computes every one of the 2^k - 1 principal minors with batched
 vectorised test, O(2^k k^3).  ncopt's exhaustive certificate (Tsatsomeros-Li
 recursion, one rank-1 update per node, O(2^k), every sign decided rigorously) runs
 on the same P-matrices in the same process; the script prints the time ratio at
-k = 20 (issue #3: at most 1/5, target 1/50) and the wall time at k = 30 (required:
-under a minute).
+k = 20 (issue #3: at most 1/5, target 1/50) and the wall time at k = 30 with its ratio
+to the goal of issue 20, 5 s on a 2-core machine (the compiled walk on every core; the
+one-off cost of loading it -- importing numba, reading the cached kernel, or compiling
+it on a machine's first use -- is printed apart).  The machine's load average is
+printed too: on a shared machine the wall times grow with it.
 
 The P-matrices are ``M = D + K + E``: a positive diagonal D, a dense skew-symmetric K
 with entries as large as D's and a small dense E, so the symmetric part is positive
@@ -20,12 +23,14 @@ reducible 42-contact P-matrix that only the block-triangular decomposition decid
 (before it: "undecided" above k = 28); and the same with one body replaced by a non-P
 three-cycle, which must come with a verified witness.
 
-Run:  python benchmarks/bench_certify.py [--k 20] [--k-large 30] [--repeats 3] [--bodies 14]
+Run:  python benchmarks/bench_certify.py [--k 20] [--k-large 30] [--repeats 3]
+      [--repeats-large 3] [--bodies 14]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -38,6 +43,8 @@ def p_matrix(k: int, rng: np.random.Generator) -> np.ndarray:
     return np.diag(rng.uniform(1.0, 3.0, k)) + 0.5 * K + 0.05 * E
 
 
+#: Seconds the exhaustive test may take at k = 30 on a 2-core machine (issue 20).
+GOAL_K30 = 5.0
 #: A 3-contact body: P (minors 1, 1, 1; 1, 21, 1; 121), M + M^T indefinite, not an
 #: H-matrix, not diagonally stable (see tests/test_certify_scale.py for the proofs).
 BODY = np.array([[1.0, 5.0, -4.0], [0.0, 1.0, 4.0], [5.0, 0.0, 1.0]])
@@ -105,6 +112,8 @@ def main() -> None:
     ap.add_argument("--k", type=int, default=20)
     ap.add_argument("--k-large", type=int, default=30)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats-large", type=int, default=3,
+                    help="instances at --k-large (default 3)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--bodies", type=int, default=14,
                     help="three-contact bodies of the reducible problems (default 14: k = 42)")
@@ -134,12 +143,24 @@ def main() -> None:
     print(f"k = {args.k}: time ratio certify / all-minors baseline (geometric mean) "
           f"{gm:.4f} = 1/{1 / gm:.0f}  (required <= 1/5, target <= 1/50)")
 
-    M = p_matrix(args.k_large, rng)
-    t0 = time.perf_counter()
-    cert = ncopt.certify(ncopt.LCP(M, np.zeros(args.k_large)), method="exhaustive")
-    t_large = time.perf_counter() - t0
-    print(f"k = {args.k_large}: certify (exhaustive) {t_large:.1f} s for "
-          f"{cert.info['nodes']} nodes, is_p = {cert.is_p} (required: under 60 s)")
+    from ncopt.certify.exhaustive import load_compiled
+
+    t_load, compiled = load_compiled()
+    print(f"compiled exhaustive walk: {'compiled' if compiled else 'loaded'} in "
+          f"{t_load:.2f} s (once per process{'; compiled once per machine' * compiled}), "
+          f"{len(os.sched_getaffinity(0))} cores")
+    times = []
+    for r in range(args.repeats_large):
+        M = p_matrix(args.k_large, rng)
+        t0 = time.perf_counter()
+        cert = ncopt.certify(ncopt.LCP(M, np.zeros(args.k_large)), method="exhaustive")
+        times.append(time.perf_counter() - t0)
+        print(f"k = {args.k_large}: certify (exhaustive) {times[-1]:.2f} s for "
+              f"{cert.info['nodes']} nodes, is_p = {cert.is_p} (instance {r})")
+    med = float(np.median(times))
+    print(f"k = {args.k_large}: certify (exhaustive) median {med:.2f} s = {med / GOAL_K30:.2f} "
+          f"x the goal of {GOAL_K30:g} s (2-core machine; load average "
+          f"{os.getloadavg()[0]:.1f})")
 
     at_scale(args.bodies, rng)
 

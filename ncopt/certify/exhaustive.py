@@ -12,6 +12,11 @@ carries a rigorous radius bounding the error of all its entries (midpoint-radius
 interval arithmetic with rounding-error terms); a doubtful pivot is decided in
 python-flint ``arb`` balls and, if a ball contains zero, in exact rationals.
 
+Below the breadth-first levels, large trees run the same design compiled
+(:mod:`~ncopt.certify._schur_kernels`: numba, batches of ``NB`` nodes walked depth
+first in the L2 cache, the GIL released) on every core, one batch of roots per task;
+what floats do not settle there comes back here and is decided as above.
+
 References
 ----------
 M. Tsatsomeros and L. Li, "A recursive test for P-matrices", BIT 40 (2000) 410-414.
@@ -19,6 +24,9 @@ M. Tsatsomeros and L. Li, "A recursive test for P-matrices", BIT 40 (2000) 410-4
 
 from __future__ import annotations
 
+import os
+import sys
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,19 +35,33 @@ from .._deadline import Deadline, TimeLimitReached
 from ..errors import ProblemError
 from ..exact import binary_exponent, fmpq_of, to_float
 
-__all__ = ["SchurTree", "Outcome", "members", "minimal_failing_set", "progress_bar"]
+__all__ = ["SchurTree", "Outcome", "members", "minimal_failing_set", "progress_bar",
+           "load_compiled"]
 
 _U = 2.0 ** -53  # unit roundoff of float64
 #: Inflation of every computed radius, covering the rounding of the bound itself.
 _INFLATE = 1.0 + 64 * _U
 #: Absolute floor added to radii (covers underflow in the bound's products).
 _TINY = 2.0 ** -900
+_SUB = 2.0 ** -1074  # the smallest subnormal
 #: Ball-arithmetic precisions (bits) tried before exact rationals.
 _ARB_PRECISIONS = (128, 512)
 #: Largest failing index set shrunk to a minimal one (breadth-first test on it).
 MINIMIZE_K = 22
 #: Blocks of at least this many pairs show a progress bar by default (about a second).
 PROGRESS_K = 24
+#: From this many pairs the depth-first part runs compiled (numba: importing it and
+#: loading the cached kernel costs about a second per process, the numpy walk 0.3 s at
+#: k = 22 and 1 s at k = 24); from ``COMPILED_LOADED_K`` once the kernel is loaded.
+COMPILED_K = 23
+COMPILED_LOADED_K = 16
+#: Roots (nodes of the last breadth-first level) per compiled batch: the batch's
+#: buffers, ``NB sum_m m^2`` doubles, stay in the L2 cache.
+NB = 256
+#: Nodes a compiled walk decides between two looks at the clock and the progress bar
+#: (a few milliseconds).
+WALK_BUDGET = 1 << 22
+_KERNELS = "ncopt.certify._schur_kernels"
 
 
 class _Found(Exception):
@@ -81,13 +103,21 @@ class SchurTree:
                + 3 u (mu + C D / |p|),
 
     the first terms bounding the propagated error, the last the rounding of the
-    update; it is then inflated to cover the rounding of its own computation.  A
-    pivot with ``|p| <= rho`` is doubtful: the node is recomputed in ball arithmetic
-    (exact rationals if the ball still contains zero), which also resets its radius.
+    update; it is then inflated to cover the rounding of its own computation (and
+    each numerator gets ``2^-1074``, the most an underflow in it can lose, before the
+    division).  A pivot with ``|p| <= rho`` is doubtful: the node is recomputed in ball
+    arithmetic (exact rationals if the ball still contains zero), which also resets
+    its radius.
+
+    ``engine``: "numpy" (this class's walk), "compiled" (the depth-first part by
+    :mod:`~ncopt.certify._schur_kernels` on ``threads`` threads, ``batch`` roots per
+    task; what it leaves open is decided here) or "auto" (compiled from
+    :data:`COMPILED_K` pairs, or :data:`COMPILED_LOADED_K` once loaded).
     """
 
     def __init__(self, rows, *, deadline: Deadline | None = None, mode: str = "hybrid",
-                 chunk: int = 1 << 13, budget: int = 1 << 22, bar=None):
+                 chunk: int = 1 << 13, budget: int = 1 << 22, bar=None,
+                 engine: str = "auto", threads: int | None = None, batch: int = NB):
         import flint
 
         k = len(rows)
@@ -99,6 +129,15 @@ class SchurTree:
         self.chunk = chunk
         self.budget = budget
         self.bar = bar
+        if engine == "auto":
+            engine = "compiled" if k >= COMPILED_K or (
+                k >= COMPILED_LOADED_K and _KERNELS in sys.modules) else "numpy"
+        if engine not in ("numpy", "compiled"):
+            raise ProblemError(f"engine must be 'auto', 'numpy' or 'compiled', not {engine!r}")
+        self.engine = engine
+        self.threads = threads if threads is not None else _cores()
+        self.batch = batch
+        self._lock = threading.Lock()
         rows = [[fmpq_of(v) for v in row] for row in rows]
         # Scale row i by a power of two (exact) so that its diagonal lies in [1, 2):
         # the pivots are then O(1) and the node-wide radius meaningful, at any scale.
@@ -211,8 +250,10 @@ class SchurTree:
             C = np.abs(c).max(axis=0)
             D = np.abs(d).max(axis=0)
             den = ap - rho
-            cd = C * D / ap
-            rho2 = (rho + (C * rho + rho * (D + rho)) / den + cd * rho / den
+            # (D / ap first: an underflow in it costs at most C 2^-1075 <= u mu / 2^1000;
+            # the numerators' underflows, 2^-1074 at most, are added before dividing)
+            cd = C * (D / ap)
+            rho2 = (rho + (C * rho + rho * (D + rho) + _SUB) / den + (cd * rho + _SUB) / den
                     + 3 * _U * (mu + cd)) * _INFLATE + _TINY
             mu2 = (mu + cd) * (1 + 4 * _U)
         sets2 = sets | (np.int64(1) << np.int64(depth))
@@ -260,6 +301,10 @@ class SchurTree:
                 mu = np.concatenate([mu, m2])
                 sets = np.concatenate([sets, s2])
                 depth += 1
+            if self.engine == "compiled":
+                # (the compiled walk finds the pivoted children to recompute itself)
+                _CompiledWalk(self, S, rho, mu, sets, depth).run()
+                return Outcome("p", [], self.stats)
             # Then depth first, chunk by chunk; the excluding child is a view.
             n = S.shape[2]
             todo = set(exact_child)
@@ -285,6 +330,208 @@ class SchurTree:
         self._check_time()
         S, rho, mu, exact_child, _ = self._pivots(S, rho, mu, sets, depth, collect=False)
         self._descend(S, rho, mu, sets, depth, exact_child)
+
+
+def load_compiled() -> tuple[float, bool]:
+    """Import the compiled walk and load it (numba; compiled on the first use on a
+    machine, then read from numba's on-disk cache).  Returns the seconds it took and
+    whether it had to be compiled; a no-op once loaded."""
+    import time
+
+    t0 = time.perf_counter()
+    from . import _schur_kernels as K
+
+    if K.walk.signatures:
+        return 0.0, False
+    SchurTree([[2, 1, 0], [0, 2, 1], [1, 0, 2]], engine="compiled", chunk=1).run()
+    return time.perf_counter() - t0, bool(K.walk.stats.cache_misses)
+
+
+def _cores() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+class _CompiledWalk:
+    """The depth-first part of a :class:`SchurTree` walk, compiled, on ``tree.threads``
+    threads: each takes a batch of the roots ``S[:, :, i]`` (depth ``depth``, pivots
+    decided) and walks it with :func:`~ncopt.certify._schur_kernels.walk`, deciding
+    here, under the tree's lock, what the floats leave open.  Raises _Found at a
+    failing pivot and TimeLimitReached when the deadline passes."""
+
+    def __init__(self, tree: SchurTree, S, rho, mu, sets, depth: int):
+        from . import _schur_kernels as K
+
+        self.K, self.tree = K, tree
+        self.k, self.depth = tree.k, depth
+        m, _, n = S.shape
+        self.roots = S.reshape(m * m, n)
+        self.rho, self.mu, self.sets = rho, mu, sets
+        nb = max(1, min(tree.batch, -(-n // (4 * tree.threads))))
+        self.parts = [slice(s, min(n, s + nb)) for s in range(0, n, nb)]
+        self.next = 0
+        self.nodes = [0] * len(self.parts)  # decided by the compiled walk, per batch
+        self._reported = 0
+        self.stop = threading.Event()
+
+    def run(self) -> None:
+        tree = self.tree
+        threads = min(tree.threads, len(self.parts))
+        if threads == 1:
+            self._worker(inline=True)
+            return
+        from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+
+        with ThreadPoolExecutor(threads) as pool:
+            futures = [pool.submit(self._worker) for _ in range(threads)]
+            try:
+                while True:
+                    done, pending = wait(futures, timeout=0.05, return_when=FIRST_EXCEPTION)
+                    self._report()
+                    if any(f.exception() is not None for f in done) or not pending:
+                        break
+                    tree._check_time()
+            finally:
+                self.stop.set()
+                wait(futures)
+                self._report()
+        errors = [f.exception() for f in futures if f.exception() is not None]
+        for e in errors:  # a failing set is a verdict: it wins over a time limit
+            if isinstance(e, _Found):
+                raise e
+        if errors:
+            raise errors[0]
+
+    def _report(self) -> None:
+        """Add the compiled walks' node counts to the statistics and the bar."""
+        total = sum(self.nodes)
+        with self.tree._lock:
+            new = total - self._reported
+            self._reported = total
+            self.tree.stats["nodes"] += new
+            if self.tree.bar is not None and new:
+                self.tree.bar.update(new)
+
+    def _take(self, slot: list) -> slice | None:
+        with self.tree._lock:
+            if self.next >= len(self.parts) or self.stop.is_set():
+                return None
+            slot[0] = self.next
+            self.next += 1
+            return self.parts[slot[0]]
+
+    def _worker(self, inline: bool = False) -> None:
+        K, k, d0 = self.K, self.k, self.depth
+        w = None
+        slot = [0]
+        while (part := self._take(slot)) is not None:
+            nb = part.stop - part.start
+            if w is None or w.flags.size != nb:  # (only the last batch is shorter)
+                w = _Batch.empty(K, k, d0, nb)
+            off = w.off
+            w.buf[off[d0]:off[d0 + 1]] = self.roots[:, part].reshape(-1)
+            w.rho[d0], w.mu[d0], w.mask[d0] = self.rho[part], self.mu[part], self.sets[part]
+            w.Lv[d0], w.phase[d0] = d0, 1
+            w.st[:] = 0
+            w.st[K.DEPTH] = d0
+            while True:
+                code = K.walk(k, nb, d0, w.buf, off, w.rho, w.mu, w.mask, w.Lv, w.phase,
+                              w.st, w.flags, WALK_BUDGET, *w.scratch)
+                self.nodes[slot[0]] = int(w.st[K.NODES])
+                if code == K.DONE:
+                    break
+                if code == K.BUDGET:
+                    if inline:
+                        self._report()
+                        self.tree._check_time()
+                    elif self.stop.is_set():
+                        return
+                    continue
+                with self.tree._lock:
+                    self._settle(code, w)
+        if inline:
+            self._report()
+
+    def _settle(self, code: int, w: _Batch) -> None:
+        """Decide, as the numpy walk does, the columns the compiled walk left open."""
+        K, tree, k = self.K, self.tree, self.k
+        d = int(w.st[K.DEPTH])
+        cols = [int(i) for i in w.flags[:w.st[K.COUNT]]]
+        bit = 1 << d
+        if code == K.FAIL:
+            raise _Found(int(w.st[K.RESULT_MASK]))
+        m = k - d
+        if code == K.DOUBT:
+            S = self._own(w, d)
+            for i in cols:
+                tree.stats["doubtful"] += 1
+                sign, mids, r, mm = tree._node_exact(int(w.mask[d, i]), d)
+                if sign <= 0:
+                    raise _Found(int(w.mask[d, i]) | bit)
+                S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
+            w.phase[d] = 1
+        elif code == K.EXACT_CHILD:
+            S = w.buf[w.off[d]:w.off[d + 1]].reshape(m, m, -1)
+            for i in cols:
+                sign, mids, r, mm = tree._node_exact(int(w.mask[d, i]), d)
+                if sign <= 0:
+                    raise _Found(int(w.mask[d, i]) | bit)
+                S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
+        elif code == K.SMALL:  # 2 x 2 nodes: their two leaves by the numpy walk
+            L = int(w.Lv[d])
+            S = self._view(w, d)
+            for i in cols:
+                node = S[:, :, i:i + 1].copy()
+                r = w.rho[L, i:i + 1].copy()
+                ex = [] if node[0, 0, 0] > r[0] else [0]
+                tree._descend(node, r, w.mu[L, i:i + 1].copy(), w.mask[L, i:i + 1].copy(), d,
+                              ex)
+        else:  # pragma: no cover - the kernel returns no other code
+            raise AssertionError(code)
+
+    def _view(self, w: _Batch, d: int):
+        L = int(w.Lv[d])
+        ld = self.k - L
+        return w.buf[w.off[L]:w.off[L + 1]].reshape(ld, ld, -1)[d - L:, d - L:]
+
+    def _own(self, w: _Batch, d: int):
+        """The batch at depth d in its own buffer (a view is copied there: the
+        buffer of depth d is used by no batch on the path)."""
+        L = int(w.Lv[d])
+        m = self.k - d
+        S = w.buf[w.off[d]:w.off[d + 1]].reshape(m, m, -1)
+        if L != d:
+            S[...] = self._view(w, d)
+            w.rho[d], w.mu[d], w.mask[d] = w.rho[L], w.mu[L], w.mask[L]
+            w.Lv[d] = d
+        return S
+
+
+@dataclass
+class _Batch:
+    """One worker's arrays for :func:`~ncopt.certify._schur_kernels.walk`."""
+
+    buf: np.ndarray
+    off: np.ndarray
+    rho: np.ndarray
+    mu: np.ndarray
+    mask: np.ndarray
+    Lv: np.ndarray
+    phase: np.ndarray
+    st: np.ndarray
+    flags: np.ndarray
+    scratch: tuple
+
+    @classmethod
+    def empty(cls, K, k: int, depth: int, nb: int) -> _Batch:
+        off = K.buffer_offsets(k, depth, nb)
+        return cls(buf=np.empty(off[-1]), off=off, rho=np.zeros((k + 1, nb)),
+                   mu=np.zeros((k + 1, nb)), mask=np.zeros((k + 1, nb), np.int64),
+                   Lv=np.zeros(k + 1, np.int64), phase=np.zeros(k + 1, np.int64),
+                   st=np.zeros(4, np.int64), flags=np.zeros(nb, np.int64),
+                   scratch=(*(np.empty(nb) for _ in range(4)), np.empty(k * nb)))
 
 
 def _sub(rows, I, J):
