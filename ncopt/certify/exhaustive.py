@@ -479,15 +479,12 @@ class _CompiledWalk:
                 if sign <= 0:
                     raise _Found(int(w.mask[d, i]) | bit)
                 S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
-        elif code == K.SMALL:  # 2 x 2 nodes: their two leaves by the numpy walk
+        elif code == K.SMALL:  # small nodes: the subtrees below them by the numpy walk
             L = int(w.Lv[d])
-            S = self._view(w, d)
-            for i in cols:
-                node = S[:, :, i:i + 1].copy()
-                r = w.rho[L, i:i + 1].copy()
-                ex = [] if node[0, 0, 0] > r[0] else [0]
-                tree._descend(node, r, w.mu[L, i:i + 1].copy(), w.mask[L, i:i + 1].copy(), d,
-                              ex)
+            S = self._view(w, d)[:, :, cols]
+            r = w.rho[L, cols]
+            ex = [int(i) for i in np.flatnonzero(~(S[0, 0] > r))]
+            tree._descend(S, r, w.mu[L, cols], w.mask[L, cols], d, ex)
         else:  # pragma: no cover - the kernel returns no other code
             raise AssertionError(code)
 
