@@ -443,3 +443,202 @@ def test_progress_bar_for_exhaustive_tests(capsys):
     ncopt.certify(lcp_of(M), method="exhaustive")  # default: only for long tests
     ncopt.certify(lcp_of(M), method="exhaustive", progress=False)
     assert "exhaustive test" not in capsys.readouterr().err
+
+
+# -- the compiled walk (issue 20) -------------------------------------------------------------
+def _planted(rng, k, N, at):
+    """N on the indices ``at`` of a block-triangular k x k matrix (every principal minor
+    is a product of one of N and positive ones of the rest), so a tiny minor of N sits
+    where the walk meets it: early indices give large nodes, late ones small."""
+    n = len(N)
+    rest = [i for i in range(k) if i not in at]
+    M = np.zeros((k, k))
+    M[np.ix_(at, at)] = N
+    M[np.ix_(rest, rest)] = np.eye(k - n) * 3.0 + 0.3 * rng.standard_normal((k - n, k - n))
+    M[np.ix_(rest, at)] = rng.standard_normal((k - n, n))  # one way: rest -> N
+    return M
+
+
+def _near_singular(rng, n):
+    """A random n x n float block whose proper principal minors are positive and whose
+    determinant is within a rounding of zero: its last diagonal entry is the float
+    nearest to the exact root of the (affine) determinant, so the determinant is
+    ``(x - x*) det N[:-1, :-1]``, of either sign, far below the rounding errors of any
+    float evaluation -- a float sign without a rigorous bound would often be wrong."""
+    while True:
+        N = np.eye(n) * 2.0 + 0.7 * rng.standard_normal((n, n))
+        Q = [[Fraction(float(v)) for v in r] for r in N]
+        Q[-1][-1] = Fraction(0)
+        m, r = exact_minor(N, range(n - 1)), _det(Q)
+        x = float(-r / m) if m else 0.0
+        N[-1, -1] = x
+        if x > 0 and exact_minor(N, range(n)) != 0 and all(
+                exact_minor(N, b) > 0 for s in range(1, n)
+                for b in itertools.combinations(range(n), s)):
+            return N
+
+
+def _det(Q):
+    import flint
+
+    d = flint.fmpq_mat(len(Q), len(Q), [flint.fmpq(v.numerator, v.denominator)
+                                        for row in Q for v in row]).det()
+    return Fraction(int(d.p), int(d.q))
+
+
+def _compiled_cases(rng):
+    """(matrix, its P-ness by brute-force exact minors of the matrix itself)."""
+    from test_certify import SINGULAR_3X3, TINY_NEG, TINY_POS, _tiny_3x3
+
+    mats = [random_matrix(rng, int(rng.integers(6, 10)), kind)
+            for kind in ("int", "float", "skew", "sparse") for _ in range(4)]
+    tiny = [TINY_POS, TINY_NEG, _tiny_3x3(+1), _tiny_3x3(-1), SINGULAR_3X3]
+    tiny += [_near_singular(rng, n) for n in (2, 3, 3, 4, 4, 5, 5, 6)]
+    for N in tiny:
+        n = len(N)
+        mats.append(_planted(rng, 9, np.array(N), list(range(n))))  # met by large nodes
+        mats.append(_planted(rng, 9, np.array(N), list(range(9 - n, 9))))  # by small ones
+    # D1 M D2 spanning subnormal to near overflow, and uniform power-of-two scalings
+    for base in (random_matrix(rng, 8, "skew"), random_matrix(rng, 8, "int")):
+        e1, e2 = rng.integers(-530, 500, 8), rng.integers(-530, 500, 8)
+        mats.append(np.ldexp(base, np.clip(e1[:, None] + e2[None, :], -1070, 1000)))
+        mats += [base * 2.0 ** -1060, base * 2.0 ** 1000]
+    return [(M, brute_is_p(M)) for M in mats]
+
+
+def test_compiled_walk_agrees_with_the_numpy_walk_and_exact_minors(rng, monkeypatch):
+    """Every compiled walk -- breadth-first part cut short (chunk 1, 2, 4) so that the
+    compiled code meets every kind of node, odd batch sizes, one and two threads -- gives
+    the brute-force verdict, decides all 2^k - 1 minors of a P-matrix, and names a set
+    whose exact minor is not positive otherwise; the numpy walk agrees.  The cases reach
+    every way the compiled walk hands a column back (a certain failure, a doubtful
+    pivot, a child floats cannot bound, a small subtree that is not clean).  The tiny
+    and near-singular minors (one rounding from zero) are where a float sign without a
+    rigorous bound goes wrong."""
+    from ncopt.certify import _schur_kernels as K
+    from ncopt.certify import exhaustive
+
+    seen = set()
+    settle = exhaustive._CompiledWalk._settle
+
+    def spy(self, code, w):
+        seen.add(code)
+        return settle(self, code, w)
+
+    monkeypatch.setattr(exhaustive._CompiledWalk, "_settle", spy)
+    cases = _compiled_cases(rng)
+    assert {truth for _, truth in cases} == {True, False}
+    for M, truth in cases:
+        k = len(M)
+        rows = [[Fraction(float(v)) for v in r] for r in M]
+        walks = [exhaustive.SchurTree(rows, engine="numpy")] + [
+            exhaustive.SchurTree(rows, engine="compiled", chunk=chunk, batch=batch,
+                                 threads=threads)
+            for chunk, batch, threads in ((1, 1, 1), (2, 3, 2), (4, 256, 1))]
+        for tree in walks:
+            out = tree.run()
+            assert out.status == ("p" if truth else "fail"), (tree.engine, M)
+            if truth:
+                assert out.stats["nodes"] == 2 ** k - 1
+            else:
+                for mask in out.failing:
+                    assert exact_minor(M, exhaustive.members(mask, k)) <= 0
+                if out.minimal:  # (breadth first: the smallest failing set found)
+                    a = exhaustive.members(min(out.failing, key=lambda m: bin(m).count("1")), k)
+                    assert all(exact_minor(M, b) > 0 for s in range(1, len(a))
+                               for b in itertools.combinations(a, s))
+    assert seen >= {K.FAIL, K.DOUBT, K.EXACT_CHILD, K.SMALL}
+
+
+def test_compiled_walk_failing_set_is_shrunk_to_a_minimal_witness(rng):
+    # the 4-cycle I + 2C (proper minors 1, det -15) on indices the breadth-first levels
+    # (depth <= 13) do not reach: the compiled walk finds a failing set, certify shrinks
+    # it to a minimal one and builds the witness from it
+    k, idx = 24, [3, 9, 17, 23]
+    M = np.eye(k) * 2.0 + 0.05 * rng.standard_normal((k, k))
+    M[np.ix_(idx, idx)] = np.eye(4) + 2 * np.roll(np.eye(4), 1, axis=1)
+    cert = ncopt.certify(lcp_of(M), method="exhaustive")
+    assert cert.is_p is False and cert.method is Method.EXHAUSTIVE
+    assert cert.witness.minimal and exact_minor(M, cert.witness.index_set) < 0
+    check_witness(cert, M)
+
+
+def test_compiled_walk_stops_at_the_time_limit_and_reports_progress(rng):
+    from ncopt.certify.exhaustive import SchurTree, progress_bar
+
+    # 2^30 - 1 minors take seconds: a 0.2 s limit stops the walk long before the end
+    M = random_matrix(rng, 30, "skew")
+    cert = ncopt.certify(lcp_of(M), method="exhaustive", time_limit=0.2)
+    assert cert.is_p is None and "time limit of 0.2 s" in cert.reason
+    assert 0 < cert.info["nodes"] < 2 ** 30 - 1 and cert.verify()
+    # the bar counts every minor once, from both threads
+    k = 18
+    bar = progress_bar(k, True, "test")
+    out = SchurTree(random_matrix(rng, k, "skew").tolist(), engine="compiled", chunk=4,
+                    threads=2, bar=bar).run()
+    assert out.status == "p" and out.stats["nodes"] == bar.n == 2 ** k - 1
+
+
+def _box_corner(S, r, worst: bool, rng):
+    """Exact values within r of the float node S: a random corner of the box, or the
+    one that makes the pivoted child's ``c d / p`` largest (p - r, |c| + r, |d| + r)."""
+    F = [[Fraction(float(v)) for v in row] for row in S]
+    R = Fraction(float(r))
+    m = len(S)
+    if not worst:
+        return [[F[a][b] + R * int(rng.choice([-1, 1])) for b in range(m)] for a in range(m)]
+    sg = lambda v: 1 if v >= 0 else -1  # noqa: E731
+    out = [row[:] for row in F]
+    out[0][0] = F[0][0] - R
+    for t in range(1, m):
+        out[t][0] = F[t][0] + sg(S[t, 0]) * R
+        out[0][t] = F[0][t] + sg(S[0, t]) * R
+        for b in range(1, m):
+            out[t][b] = F[t][b] - sg(S[t, 0] * S[0, b]) * R
+    return out
+
+
+def test_compiled_bounds_contain_every_exact_value_they_claim(rng):
+    """The compiled walk's arithmetic against exact rationals: for float nodes S with
+    exact values anywhere in the box ``|S^ - S| <= r`` (random and worst corners), the
+    pivoted child ``S' = fl(S[1:, 1:] - fl(c fl(d q)))``, ``q = fl(1/p)``, is within the
+    radius ``child_bounds`` gives of the exact child ``S^[1:, 1:] - c^ d^ / p^`` and within
+    its bound ``mu'``; and a 2 x 2 node that ``leaves2`` calls positive has both exact
+    leaves positive -- also at the corner that lowers ``p s - c d`` most."""
+    from ncopt.certify import _schur_kernels as K
+
+    for _ in range(200):
+        m = int(rng.integers(2, 6))
+        S = rng.standard_normal((m, m)) * 2.0 ** float(rng.integers(-20, 20))
+        mu = float(np.abs(S).max())
+        r = float(rng.choice([0.0, mu * 2.0 ** -float(rng.integers(8, 60))]))
+        S[0, 0] = abs(S[0, 0]) + 2 * r + mu * 2.0 ** -float(rng.integers(0, 30))
+        mu = float(np.abs(S).max())
+        p, c, d = S[0, 0], S[1:, 0], S[0, 1:]
+        q = 1.0 / p
+        r2, mu2, fine = K.child_bounds(p, q, float(np.abs(c).max()), float(np.abs(d).max()),
+                                       r, mu)
+        child = S[1:, 1:] - c[:, None] * (d[None, :] * q)  # numpy: the same IEEE operations
+        assert fine and np.abs(child).max() <= mu2
+        for worst in (True, False, False):
+            E = _box_corner(S, r, worst, rng)
+            for a in range(1, m):
+                for b in range(1, m):
+                    exact = E[a][b] - E[a][0] * E[0][b] / E[0][0]
+                    assert abs(exact - Fraction(float(child[a - 1, b - 1]))) <= Fraction(r2)
+    for _ in range(400):
+        p, d, c = 1.0 + rng.random(), rng.standard_normal(), rng.standard_normal()
+        r = float(2.0 ** -float(rng.integers(10, 55)))
+        s = c * d / p + float(rng.choice([-1, 1])) * 2.0 ** -float(rng.integers(5, 55))
+        if not K.leaves2(p, d, c, s, r):
+            continue
+        F = [Fraction(v) for v in (p, d, c, s)]
+        R = Fraction(r)
+        # the worst corner: p s smallest (s > r, so p - r and s - r), c d largest (the
+        # magnitudes of c and d grown when c d > 0, shrunk otherwise)
+        g = R if c * d > 0 else -R
+        worst = (F[0] - R, F[1] + g * (1 if d >= 0 else -1), F[2] + g * (1 if c >= 0 else -1),
+                 F[3] - R)
+        for P_, D_, C_, S_ in [worst] + [tuple(v + R * int(rng.choice([-1, 1])) for v in F)
+                                         for _ in range(3)]:
+            assert S_ > 0 and P_ * S_ - C_ * D_ > 0, (p, d, c, s, r)
