@@ -40,7 +40,8 @@ Methods (:class:`Method`)
     verified exactly).
 ``exhaustive``
     The recursive Schur-complement test (Tsatsomeros and Li, 2000): all ``2^k - 1``
-    minors in ``O(2^k)`` flops, stopping at the first non-positive pivot.
+    minors in ``O(2^k)`` flops, stopping at the first non-positive pivot (compiled and
+    on every core for large k, see :mod:`~ncopt.certify.exhaustive`).
 ``decomposed``
     M is reducible: in its block-triangular form every principal minor is the
     product of the diagonal blocks' minors, so M is P iff every block is; each
@@ -233,13 +234,14 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
         cheap minors): a sufficient test that fails gives ``is_p=None``.
     max_exhaustive_k : int, optional
         Largest block for which ``"auto"`` runs the exhaustive O(2^k) test (default
-        28; k = 30 takes well under a minute).  ``method="exhaustive"`` ignores it.
+        28; from k = 23 it runs compiled on every core: k = 30 takes a few seconds on
+        two, each pair more doubles it).  ``method="exhaustive"`` ignores it.
     time_limit : float, optional
         Seconds for the whole decision (every test polls it); when reached ``is_p``
         is None.  A witness already found is still completed, cheaply.
     progress : bool, optional
         Show a progress bar (tqdm) over the minors of exhaustive tests; default: for
-        tests of 24 pairs or more (about a second and longer).
+        tests of 28 pairs or more (about a second and longer, compiled).
 
     Returns
     -------

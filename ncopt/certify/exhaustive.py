@@ -49,7 +49,7 @@ _ARB_PRECISIONS = (128, 512)
 #: Largest failing index set shrunk to a minimal one (breadth-first test on it).
 MINIMIZE_K = 22
 #: Blocks of at least this many pairs show a progress bar by default (about a second).
-PROGRESS_K = 24
+PROGRESS_K = 28
 #: From this many pairs the depth-first part runs compiled (numba: importing it and
 #: loading the cached kernel costs about a second per process, the numpy walk 0.3 s at
 #: k = 22 and 1 s at k = 24); from ``COMPILED_LOADED_K`` once the kernel is loaded.
