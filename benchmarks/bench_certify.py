@@ -143,7 +143,7 @@ def main() -> None:
     print(f"k = {args.k}: time ratio certify / all-minors baseline (geometric mean) "
           f"{gm:.4f} = 1/{1 / gm:.0f}  (required <= 1/5, target <= 1/50)")
 
-    from ncopt.certify.exhaustive import load_compiled
+    from ncopt.analysis.certificates.exhaustive import load_compiled
 
     t_load, compiled = load_compiled()
     print(f"compiled exhaustive walk: {'compiled' if compiled else 'loaded'} in "

@@ -19,8 +19,8 @@ from test_certify import brute_is_p, check_witness, exact_minor, lcp_of, random_
 
 import ncopt
 from ncopt import CertificateMethod as Method
-from ncopt.certify import BlockCertificate
-from ncopt.certify.decompose import block_triangular, is_block_triangular
+from ncopt.analysis.certificates import BlockCertificate
+from ncopt.analysis.certificates.decompose import block_triangular, is_block_triangular
 
 # A 3-contact "body" that is P but that no test short of the exhaustive one certifies:
 #   minors 1, 1, 1 (diagonal); 1, 21, 1 (pairs 01, 02, 12); det = 1 + 100 + 20 = 121;
@@ -380,7 +380,7 @@ def test_power_of_two_scalings_into_subnormal_and_near_overflow_give_the_same_ve
             assert w.minor == base.witness.minor * Fraction(c) ** len(w.index_set)
             # the load is still of unit norm (or a power of two near it) at any scale
             assert 0.70 <= float(np.linalg.norm(w.load)) <= 1.42
-            d = ncopt._json.plain(cert.as_dict())
+            d = ncopt._common.strict_json.plain(cert.as_dict())
             import json
 
             json.dumps(d, allow_nan=False)  # solutions ~1/c may be beyond floats: null
@@ -515,8 +515,8 @@ def test_compiled_walk_agrees_with_the_numpy_walk_and_exact_minors(rng, monkeypa
     pivot, a child floats cannot bound, a small subtree that is not clean).  The tiny
     and near-singular minors (one rounding from zero) are where a float sign without a
     rigorous bound goes wrong."""
-    from ncopt.certify import _schur_kernels as K
-    from ncopt.certify import exhaustive
+    from ncopt.analysis.certificates import _schur_kernels as K
+    from ncopt.analysis.certificates import exhaustive
 
     seen = set()
     settle = exhaustive._CompiledWalk._settle
@@ -564,7 +564,7 @@ def test_compiled_walk_failing_set_is_shrunk_to_a_minimal_witness(rng):
 
 
 def test_compiled_walk_stops_at_the_time_limit_and_reports_progress(rng):
-    from ncopt.certify.exhaustive import SchurTree, progress_bar
+    from ncopt.analysis.certificates.exhaustive import SchurTree, progress_bar
 
     # 2^30 - 1 minors take seconds: a 0.2 s limit stops the walk long before the end
     M = random_matrix(rng, 30, "skew")
@@ -605,7 +605,7 @@ def test_compiled_bounds_contain_every_exact_value_they_claim(rng):
     radius ``child_bounds`` gives of the exact child ``S^[1:, 1:] - c^ d^ / p^`` and within
     its bound ``mu'``; and a 2 x 2 node that ``leaves2`` calls positive has both exact
     leaves positive -- also at the corner that lowers ``p s - c d`` most."""
-    from ncopt.certify import _schur_kernels as K
+    from ncopt.analysis.certificates import _schur_kernels as K
 
     for _ in range(200):
         m = int(rng.integers(2, 6))
