@@ -183,6 +183,18 @@ def below5(p, d1, d2, d3, d4, c1, s11, s12, s13, s14, c2, s21, s22, s23, s24,
         s41 - c4 * e1, s42 - c4 * e2, s43 - c4 * e3, s44 - c4 * e4, r2, mu2)
 
 
+@_inline
+def bad_columns(ok, flags, nb):
+    """Write the columns i with ``ok[i] == 0`` to the front of ``flags`` (``ok`` may be
+    ``flags`` itself: entry n <= i is written after entry i is read); their count."""
+    n = 0
+    for i in range(nb):
+        if ok[i] == 0:
+            flags[n] = i
+            n += 1
+    return n
+
+
 @_jit
 def walk(k, nb, depth0, buf, off, rho, mu, mask, Lv, phase, st, flags, budget,
          Q, CC, DD, NS, E):
@@ -256,12 +268,7 @@ def walk(k, nb, depth0, buf, off, rho, mu, mask, Lv, phase, st, flags, budget,
                     bad += 0 if ok else 1
                 nodes += 30 * (nb - bad)
                 if bad:
-                    n = 0
-                    for i in range(nb):
-                        if flags[i] == 0:
-                            flags[n] = i
-                            n += 1
-                    st[DEPTH], st[NODES], st[COUNT] = d, nodes, n
+                    st[DEPTH], st[NODES], st[COUNT] = d, nodes, bad_columns(flags, flags, nb)
                     return SMALL
             else:
                 Lv[d + 1] = Lv[d]
@@ -326,12 +333,7 @@ def walk(k, nb, depth0, buf, off, rho, mu, mask, Lv, phase, st, flags, budget,
             phase[d + 1] = 0
             d += 1
             if bad:
-                n = 0
-                for i in range(nb):
-                    if N_[i] == 0.0:
-                        flags[n] = i
-                        n += 1
-                st[DEPTH], st[NODES], st[COUNT] = d, nodes, n
+                st[DEPTH], st[NODES], st[COUNT] = d, nodes, bad_columns(N_, flags, nb)
                 return EXACT_CHILD
         else:  # done: up
             if d == depth0:
