@@ -112,7 +112,9 @@ class SchurTree:
     ``engine``: "numpy" (this class's walk), "compiled" (the depth-first part by
     :mod:`~ncopt.analysis.certificates._schur_kernels` on ``threads`` threads, ``batch`` roots per
     task; what it leaves open is decided here) or "auto" (compiled from
-    :data:`COMPILED_K` pairs, or :data:`COMPILED_LOADED_K` once loaded).
+    :data:`COMPILED_K` pairs, or :data:`COMPILED_LOADED_K` once loaded).  The first
+    compiled run on a machine compiles the kernel (about 10 s, which a time limit
+    cannot interrupt); later processes load it from numba's cache in under a second.
     """
 
     def __init__(self, rows, *, deadline: Deadline | None = None, mode: str = "hybrid",
@@ -468,6 +470,7 @@ class _CompiledWalk:
         if code == DOUBT:
             S = self._own(w, d)
             for i in cols:
+                tree._check_time()  # (an exact node can take long at large k)
                 tree.stats["doubtful"] += 1
                 sign, mids, r, mm = tree._node_exact(int(w.mask[d, i]), d)
                 if sign <= 0:
@@ -477,6 +480,7 @@ class _CompiledWalk:
         elif code == EXACT_CHILD:
             S = w.buf[w.off[d]:w.off[d + 1]].reshape(m, m, -1)
             for i in cols:
+                tree._check_time()
                 sign, mids, r, mm = tree._node_exact(int(w.mask[d, i]), d)
                 if sign <= 0:
                     raise _Found(int(w.mask[d, i]) | bit)
