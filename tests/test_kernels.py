@@ -1,5 +1,5 @@
 """The two copies of the inner loops (plain Python and numba-compiled) agree bit for bit,
-and the choice between them follows the problem's size."""
+and the choice between them follows the problem's size (Lemke's method: always compiled)."""
 
 import numpy as np
 import pytest
@@ -39,8 +39,8 @@ def test_plain_and_compiled_kernels_agree(twin, seed):
     for x, y in zip(_kernels.verify_pattern(Ms, qs, inside, r, c, int(t)),
                     twin.verify_pattern(Ms, qs, inside, r, c, int(t)), strict=True):
         np.testing.assert_array_equal(x, y)
-    for x, y in zip(_kernels.lemke_fast(M, q, 1e-12, 1000, 1000, 8),
-                    twin.lemke_fast(M, q, 1e-12, 1000, 1000, 8), strict=True):
+    for x, y in zip(_kernels.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True),
+                    twin.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True), strict=True):
         np.testing.assert_array_equal(x, y)
 
 
@@ -65,14 +65,126 @@ def test_small_problems_run_plain_python_large_ones_compiled(monkeypatch):
 
 
 @pytest.mark.slow
-def test_a_small_solve_does_not_import_numba():
+def test_a_small_enumeration_does_not_import_numba_but_lemke_runs_compiled():
+    # enumeration of a small problem starts fast (plain Python); Lemke's method has no
+    # plain-Python size band: it runs compiled at every k (issue 20)
     import subprocess
     import sys
 
     code = ("import sys, ncopt; ncopt.solve(ncopt.LCP([[-1.0, 2.0], [3.0, 1.0]], [1.0, -1.0]));"
+            "print('numba' in sys.modules);"
             "ncopt.solve(ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0]), method='lemke');"
-            "print('numba' in sys.modules)")
+            "print('ncopt.solvers._kernels_compiled' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**__import__("os").environ, "NCOPT_KERNELS": "auto"})
-    assert out.stdout.strip() == "False"
+    assert out.stdout.split() == ["False", "True"]
     assert ncopt.solve(ncopt.LCP([[-1.0]], [1.0])).count == 2
+
+
+def _reference_scaling(M, q, iterations):
+    """The documented power-of-two scaling written plainly with frexp/ldexp (no exponent
+    table, no row fast path): rows to [1, 2), then Ruiz half-steps on the columns (the
+    load column with its own exponent t) and rows, until nothing changes."""
+    import math
+
+    k = M.shape[0]
+    A = np.column_stack([M, q])
+    ex = np.array([[math.frexp(v)[1] if v != 0 else None for v in row] for row in A],
+                  dtype=object)
+    r = [1 - max((e for e in row if e is not None), default=1) for row in ex]
+    cc = [0] * (k + 1)
+    for _ in range(iterations):
+        changed = False
+        for j in range(k + 1):
+            es = [ex[i, j] + r[i] + cc[j] for i in range(k) if ex[i, j] is not None]
+            step = -(max(es) // 2) if es else 0
+            changed |= step != 0
+            cc[j] += step
+        for i in range(k):
+            es = [ex[i, j] + r[i] + cc[j] for j in range(k + 1) if ex[i, j] is not None]
+            step = -(max(es) // 2) if es else 0
+            changed |= step != 0
+            r[i] += step
+        if not changed:
+            break
+    scaled = np.array([[math.ldexp(A[i, j], r[i] + cc[j]) if abs(r[i] + cc[j]) < 2000
+                        else 0.0 for j in range(k + 1)] for i in range(k)])
+    return np.array(r), np.array(cc[:k]), cc[k], scaled
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_scaling_matches_a_plain_reference_over_the_float_range(twin, seed):
+    # entries from subnormal to 1e300 (exact powers of two apart), zero rows and columns
+    rng = np.random.default_rng(seed)
+    k = 2 + seed
+    M = rng.standard_normal((k, k)) * np.ldexp(1.0, rng.integers(-1070, 1000, (k, k)))
+    M[rng.random((k, k)) < 0.2] = 0.0
+    q = rng.standard_normal(k) * np.ldexp(1.0, rng.integers(-1070, 1000, k))
+    if seed % 3 == 0:
+        M[0] = 0.0
+    if seed % 4 == 1:  # ordinary data: the row fast path
+        M, q = rng.standard_normal((k, k)), rng.standard_normal(k)
+    r, c, t, scaled = _reference_scaling(M, q, 8)
+    for kern in (_kernels, twin):
+        er, ec, et = kern.equilibrate_exponents(M, q, 8)
+        np.testing.assert_array_equal(er, r)
+        np.testing.assert_array_equal(ec, c)
+        assert et == t
+        rr, cs, ts, Ms, qs, exact = kern.scale_data(M, q, 8)
+        np.testing.assert_array_equal(Ms, scaled[:, :k])
+        np.testing.assert_array_equal(qs, scaled[:, k])
+        # exact iff every entry survives the round trip
+        back = np.ldexp(np.column_stack([Ms, qs]), -(r[:, None] + np.append(c, t)[None, :]))
+        assert exact == bool(np.array_equal(back, np.column_stack([M, q])))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_condensed_tableau_is_the_inverse_basis_times_the_nonbasic_columns(twin, seed):
+    # After any number of pivots the condensed tableau must hold B^-1 A_N and B^-1 q,
+    # with B the columns of [I | -M | -1] of the basic variables (from the state), A_N
+    # those of the nonbasic ones in the order the state gives: checked against
+    # numpy.linalg.solve, independently of the pivoting code.
+    rng = np.random.default_rng(100 + seed)
+    k = 4 + seed
+    M, q = _lcp(seed, k)
+    q = -np.abs(q) - 0.1
+    A = np.hstack([np.eye(k), -M, -np.ones((k, 1))])
+    for kern in (_kernels, twin):
+        T = kern.lemke_tableau(M, q)
+        S = kern.lemke_state(k)
+        kern.lemke_start(T, S, 1e-12)
+        for _ in range(rng.integers(0, k)):
+            if kern.lemke_run(T, S, 1e-12, 10 ** 6, 1) != _kernels.LEMKE_CONTINUE:
+                break
+        basis = S[2:2 + k]
+        where = S[2 + k:]
+        B = A[:, basis]
+        np.testing.assert_allclose(T[:, k + 1], np.linalg.solve(B, q), rtol=1e-9, atol=1e-9)
+        for var in range(2 * k + 1):
+            if where[var] >= 0:
+                np.testing.assert_allclose(T[:, where[var]], np.linalg.solve(B, A[:, var]),
+                                           rtol=1e-9, atol=1e-9)
+            else:
+                assert basis[-1 - where[var]] == var
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_verification_from_the_tableau_agrees_with_the_lu_one(twin, seed):
+    # The final tableau's inverse is only a starting point: with it, with a useless one
+    # (zeros: the LU takes over) or without, the verified answer is the same.
+    k = 3 + seed % 6
+    M, q = _lcp(seed, k)
+    r, c, t, Ms, qs, _ = twin.scale_data(M, q, 8)
+    T = twin.lemke_tableau(Ms, qs)
+    S = twin.lemke_state(k)
+    twin.lemke_start(T, S, 1e-12)
+    if twin.lemke_run(T, S, 1e-12, 10 ** 4, 10 ** 4) != _kernels.LEMKE_SOLUTION:
+        pytest.skip("secondary ray")
+    _, inside = twin.lemke_solution(T, S)
+    plain = twin.verify_pattern(Ms, qs, inside, r, c, t)
+    assert plain[0] == 1  # these LCPs are well conditioned
+    for tab in (T, np.zeros_like(T)):
+        got = twin._verify_pattern(Ms, qs, inside, r, c, t, tab, S)
+        assert got[0] == 1 and got[3] == plain[3] and got[4] == plain[4]
+        np.testing.assert_array_equal(got[1], plain[1])  # both the correct rounding
+        np.testing.assert_array_equal(got[2], plain[2])

@@ -114,7 +114,7 @@ def test_unverified_basis_is_a_failure_not_a_solution(monkeypatch):
     # the float point; now nothing unverified is ever reported.
     from ncopt.solvers._exactcheck import Piece
 
-    kernels = lemke_module._kernels.pick(2)
+    kernels = lemke_module._kernels.compiled()
 
     class Undecided:  # the fast verification inconclusive: the general path
         def __getattr__(self, name):
@@ -126,7 +126,7 @@ def test_unverified_basis_is_a_failure_not_a_solution(monkeypatch):
             ints[1] = 0
             return ints, values
 
-    monkeypatch.setattr(lemke_module._kernels, "pick", lambda k: Undecided())
+    monkeypatch.setattr(lemke_module._kernels, "compiled", lambda: Undecided())
     monkeypatch.setattr(lemke_module, "analyse_pattern",
                         lambda lcp, a, **kw: Piece("empty", pattern=tuple(a)))
     monkeypatch.setattr(lemke_module, "polish", lambda lcp, z, **kw: None)

@@ -39,10 +39,10 @@ import numpy as np
 
 #: The kernels callers use (through :func:`pick`).
 KERNELS = ("equilibrate_exponents", "scale_data", "verify_system", "verify_pattern",
-           "verify_mapping", "basis_sign", "lcp_residual", "lemke_tableau", "lemke_start",
-           "lemke_run", "lemke_solution", "lemke_fast")
+           "verify_mapping", "basis_sign", "lcp_residual", "lemke_tableau", "lemke_state",
+           "lemke_start", "lemke_run", "lemke_solution", "lemke_fast")
 
-__all__ = ["COMPILED", "COMPILE_FROM", "pick", *KERNELS, "LEMKE_CONTINUE", "LEMKE_SOLUTION",
+__all__ = ["COMPILED", "COMPILE_FROM", "pick", "compiled", *KERNELS, "LEMKE_CONTINUE", "LEMKE_SOLUTION",
            "LEMKE_RAY", "LEMKE_MAX_PIVOTS", "LEMKE_NONFINITE"]
 
 _U = 2.0 ** -53
@@ -171,22 +171,76 @@ def _rounds_to_itself(x, err):
 
 
 # -- equilibration ------------------------------------------------------------------------
+#: exponent of a zero entry in :func:`_exponent_table` (sums with any scaling exponent
+#: stay below _NONE // 2, so maxima need no test for zeros)
+_NONE = -(1 << 30)
+
+
 @_jit
-def _exponents(x):
-    """``math.frexp(v)[1]`` of every entry of the 1-D array x (0 for zeros), from the
-    bits where v is normal."""
-    bits = np.ascontiguousarray(x).view(np.int64)
-    out = np.zeros(x.shape[0], np.int64)
-    for i in range(x.shape[0]):
-        v = x[i]
-        if v != 0.0:
-            b = (bits[i] >> 52) & 0x7FF
-            out[i] = b - 1022 if b != 0 else math.frexp(v)[1]
-    return out
+def _exponent_table(M, q):
+    """``math.frexp(v)[1]`` of every entry of ``[M q]`` (k x (k + 1); ``_NONE`` for
+    zeros), from the bits where v is normal."""
+    k = M.shape[0]
+    ex = np.empty((k, k + 1), np.int64)
+    mb = np.ascontiguousarray(M).reshape(k * k).view(np.int64)
+    qb = np.ascontiguousarray(q).view(np.int64)
+    for i in range(k):
+        for j in range(k + 1):
+            v = q[i] if j == k else M[i, j]
+            b = ((qb[i] if j == k else mb[i * k + j]) >> 52) & 0x7FF
+            if v == 0.0:
+                ex[i, j] = _NONE
+            elif b != 0:
+                ex[i, j] = b - 1022
+            else:
+                ex[i, j] = math.frexp(v)[1]
+    return ex
+
+
+@_jit
+def _balance(ex, iterations):
+    """The exponents (r, c, t) of :func:`equilibrate_exponents` from the exponent table."""
+    k = ex.shape[0]
+    r = np.zeros(k, np.int64)
+    cc = np.zeros(k + 1, np.int64)  # c, then t
+    # rows to [1, 2) (full step: exact covariance under uniform scaling)
+    for i in range(k):
+        big = _NONE
+        for j in range(k + 1):
+            big = max(big, ex[i, j])
+        if big > _NONE:
+            r[i] = 1 - big
+    best = np.empty(k + 1, np.int64)
+    for _ in range(iterations):
+        changed = False
+        # columns (and the load column), half steps; rows advance together (vectorised)
+        best[:] = _NONE
+        for i in range(k):
+            for j in range(k + 1):
+                best[j] = max(best[j], ex[i, j] + r[i] + cc[j])
+        for j in range(k + 1):
+            step = -(best[j] // 2) if best[j] > _NONE // 2 else 0
+            if step != 0:
+                changed = True
+                cc[j] += step
+        # rows, half steps
+        for i in range(k):
+            b = _NONE
+            for j in range(k + 1):
+                b = max(b, ex[i, j] + cc[j])
+            b += r[i]
+            step = -(b // 2) if b > _NONE // 2 else 0
+            if step != 0:
+                changed = True
+                r[i] += step
+        if not changed:
+            break
+    return r, cc
 
 
 #: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
 _POW2 = np.ldexp(1.0, np.arange(-1022, 1024))
+
 
 @_jit
 def equilibrate_exponents(M, q, iterations):
@@ -200,81 +254,121 @@ def equilibrate_exponents(M, q, iterations):
     data are then not exact).
     """
     k = M.shape[0]
-    r = np.zeros(k, np.int64)
-    c = np.zeros(k, np.int64)
-    t = 0
-    # binary exponents of [M q] once (zero entries marked), then integer work only
-    none = -(1 << 30)
-    ex = np.full((k, k + 1), none, np.int64)
-    em = _exponents(M.reshape(k * k))
-    eq = _exponents(q)
+    r, cc = _balance(_exponent_table(M, q), iterations)
+    return r, cc[:k].copy(), cc[k]
+
+
+@_jit
+def scale_data(M, q, iterations):
+    """``(r, c, t, M', q', exact)``: the exponents of :func:`equilibrate_exponents`, the
+    scaled data (``ldexp``, correctly rounded) and whether they are exact."""
+    k = M.shape[0]
+    ex = _exponent_table(M, q)
+    r, cc = _balance(ex, iterations)
+    Ms = np.empty((k, k))
+    qs = np.empty(k)
+    exact = True
+    lo = cc.min()
+    hi = cc.max()
+    f = np.empty(k + 1)
     for i in range(k):
-        for j in range(k + 1):
-            v = q[i] if j == k else M[i, j]
-            if v != 0.0:
-                ex[i, j] = eq[i] if j == k else em[i * k + j]
-    # rows to [1, 2) (full step: exact covariance under uniform scaling)
-    for i in range(k):
-        big = none
-        for j in range(k + 1):
-            big = max(big, ex[i, j])
-        if big > none:
-            r[i] = 1 - big
-    for _ in range(iterations):
-        changed = False
-        # columns (and the load column), half steps
-        for j in range(k + 1):
-            best_e = none
-            cj = t if j == k else c[j]
-            for i in range(k):
-                if ex[i, j] > none:
-                    best_e = max(best_e, ex[i, j] + r[i] + cj)
-            step = -(best_e // 2) if best_e > none else 0
-            if step != 0:
-                changed = True
-                if j == k:
-                    t += step
-                else:
-                    c[j] += step
-        # rows, half steps
-        for i in range(k):
-            best_e = none
+        ri = r[i]
+        fast = -1020 <= ri + lo and ri + hi <= 1023
+        if fast:
+            # in the normal range scaling is an exact multiplication: whole rows at once
+            bad = False
             for j in range(k + 1):
-                if ex[i, j] > none:
-                    best_e = max(best_e, ex[i, j] + r[i] + (t if j == k else c[j]))
-            step = -(best_e // 2) if best_e > none else 0
-            if step != 0:
-                changed = True
-                r[i] += step
-        if not changed:
-            break
-    return r, c, t
+                e = ex[i, j] + ri + cc[j]
+                bad |= (e > 1023) | ((e < -1020) & (e > _NONE // 2))
+            fast = not bad
+        if fast:
+            for j in range(k + 1):
+                f[j] = _POW2[ri + cc[j] + 1022]
+            for j in range(k):
+                Ms[i, j] = M[i, j] * f[j]
+            qs[i] = q[i] * f[k]
+            continue
+        for j in range(k + 1):
+            # ldexp rounds outside the normal range; the round trip tells whether exact
+            v = q[i] if j == k else M[i, j]
+            e = ri + cc[j]
+            s = _ldexp(v, int(e))
+            if v != 0.0 and _ldexp(s, int(-e)) != v:
+                exact = False
+            if j == k:
+                qs[i] = s
+            else:
+                Ms[i, j] = s
+    return r, cc[:k].copy(), cc[k], Ms, qs, exact
 
 
 # -- Lemke ----------------------------------------------------------------------------------
+# The tableau is condensed: only the k + 1 nonbasic columns of ``B^-1 [I | -M | -1]`` are
+# stored, then ``B^-1 q`` (a basic variable's column is a unit vector), so a pivot updates
+# k (k + 2) entries instead of k (2k + 2), with the same operations on them as the full
+# tableau (the same path, bit for bit).  Variables: w_i = i, z_j = k + j, z0 = 2k.  The
+# state ``S`` (one int array): ``S[0]`` the entering variable, ``S[1]`` the pivots so
+# far, ``S[2:2+k]`` the basic variable of each row, ``S[2+k:]`` where each variable is:
+# its tableau column (>= 0), or ``-1 - row`` when it is basic.
 @_jit
-def _lexmin(T, rows, nrows, a, k, tol, prefer, first):
+def lemke_tableau(Ms, qs):
+    """``[-M | -1 | q]``, the initial condensed tableau (all w basic)."""
+    k = Ms.shape[0]
+    T = np.empty((k, k + 2))
+    for i in range(k):
+        for j in range(k):
+            T[i, j] = -Ms[i, j]
+        T[i, k] = -1.0
+        T[i, k + 1] = qs[i]
+    return T
+
+
+@_jit
+def lemke_state(k):
+    """The state ``S`` of the initial tableau (see the notes above)."""
+    S = np.empty(3 * k + 3, np.int64)
+    S[0] = 2 * k
+    S[1] = 0
+    for i in range(k):
+        S[2 + i] = i
+        S[2 + k + i] = -1 - i
+        S[2 + 2 * k + i] = i
+    S[2 + 3 * k] = k
+    return S
+
+
+@_jit
+def _lexmin(T, S, rows, nrows, a, tol, prefer, first):
     """Lexicographically smallest row of ``(q~_i, (B^-1)_i) / a_i`` among ``rows[:nrows]``;
     ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
     tie.  ``first``: the initial pivot, whose divisor is d_i = 1."""
+    k = T.shape[0]
     last = T.shape[1] - 1
     cand = rows[:nrows].copy()
+    vals = np.empty(nrows)
     nc = nrows
     for col in range(k + 1):
-        src = last if col == 0 else col - 1
+        # column l >= 1 is column l - 1 of B^-1: the tableau's column of w_(l-1) when it
+        # is nonbasic, the unit vector of its row when it is basic
+        src = last
+        unit = -1
+        if col > 0:
+            src = S[2 + k + col - 1]
+            if src < 0:
+                unit = -1 - src
         m = math.inf
         for t in range(nc):
             i = cand[t]
-            v = T[i, src] / (1.0 if first else a[i])
+            x = T[i, src] if src >= 0 else (1.0 if i == unit else 0.0)
+            v = x / (1.0 if first else a[i])
+            vals[t] = v
             if v < m:
                 m = v
         lim = m + tol * max(1.0, abs(m))
         nn = 0
         for t in range(nc):
-            i = cand[t]
-            v = T[i, src] / (1.0 if first else a[i])
-            if v <= lim:
-                cand[nn] = i
+            if vals[t] <= lim:
+                cand[nn] = cand[t]
                 nn += 1
         nc = nn
         if col == 0 and prefer >= 0:
@@ -287,50 +381,63 @@ def _lexmin(T, rows, nrows, a, k, tol, prefer, first):
 
 
 @_jit
-def _pivot_on(T, basis, row, col):
-    n, m = T.shape
-    piv = T[row, col]
+def _pivot_on(T, S, row, entering):
+    """Exchange ``entering`` with the basic variable of ``row``."""
+    k, m = T.shape
+    ce = S[2 + k + entering]
+    left = S[2 + row]
+    piv = T[row, ce]
     # the normalised pivot row in its own buffer: no aliasing with the rows updated, so
-    # the update loop vectorises (divided, not multiplied by 1/piv: no overflow)
+    # the update loop vectorises (divided, not multiplied by 1/piv: no overflow); column
+    # ce then holds the leaving variable's column, 1/piv in the pivot row
     prow = np.empty(m)
+    col = np.empty(k)
     for j in range(m):
-        v = T[row, j] / piv
-        prow[j] = v
-        T[row, j] = v
-    for i in range(n):
+        prow[j] = T[row, j] / piv
+    inv = 1.0 / piv
+    prow[ce] = inv
+    for i in range(k):
+        col[i] = T[i, ce]
+    for j in range(m):
+        T[row, j] = prow[j]
+    for i in range(k):
         if i != row:
-            f = T[i, col]
+            f = col[i]
             if f != 0.0:
                 for j in range(m):
                     T[i, j] -= f * prow[j]
-    basis[row] = col
+                T[i, ce] = -(f * inv)
+            else:
+                T[i, ce] = 0.0
+    S[2 + row] = entering
+    S[2 + k + entering] = -1 - row
+    S[2 + k + left] = ce
 
 
 @_jit
-def lemke_start(T, basis, st, tol):
-    """First pivot of Lemke's method on ``T = [I | -M | -1 | q]``: z0 enters where
-    ``q_i`` is lexicographically most negative.  ``st = [entering, pivots]``."""
+def lemke_start(T, S, tol):
+    """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
+    negative."""
     k = T.shape[0]
     rows = np.arange(k)
-    a = np.ones(k)
-    leave = _lexmin(T, rows, k, a, k, tol, -1, True)
-    _pivot_on(T, basis, leave, 2 * k)
-    st[0] = leave + k  # the complement of the w that left
-    st[1] = 1
+    leave = _lexmin(T, S, rows, k, T[:, k], tol, -1, True)  # (divisors unused)
+    _pivot_on(T, S, leave, 2 * k)
+    S[0] = leave + k  # the complement of the w that left
+    S[1] = 1
 
 
 @_jit
-def lemke_run(T, basis, st, tol, max_pivots, chunk):
+def lemke_run(T, S, tol, max_pivots, chunk):
     """Up to ``chunk`` complementary pivots; returns a LEMKE_* code (CONTINUE when the
     chunk ran out, so the caller can look at its clock)."""
     k = T.shape[0]
     z0 = 2 * k
     rows = np.empty(k, np.int64)
     for _ in range(chunk):
-        if st[1] >= max_pivots:
+        if S[1] >= max_pivots:
             return LEMKE_MAX_PIVOTS
-        entering = st[0]
-        a = T[:, entering]
+        entering = S[0]
+        a = T[:, S[2 + k + entering]]
         amax = 0.0
         for i in range(k):
             amax = max(amax, abs(a[i]))
@@ -344,22 +451,33 @@ def lemke_run(T, basis, st, tol, max_pivots, chunk):
                 nr += 1
         if nr == 0:
             return LEMKE_RAY
-        z0_row = -1
-        for i in range(k):
-            if basis[i] == z0:
-                z0_row = i
+        z0_row = -1 - S[2 + k + z0]  # z0 is basic until it leaves
         prefer = -1
         for t in range(nr):
             if rows[t] == z0_row:
                 prefer = z0_row
-        leave = _lexmin(T, rows, nr, a, k, tol, prefer, False)
-        left = basis[leave]
-        _pivot_on(T, basis, leave, entering)
-        st[1] += 1
+        leave = _lexmin(T, S, rows, nr, a, tol, prefer, False)
+        left = S[2 + leave]
+        _pivot_on(T, S, leave, entering)
+        S[1] += 1
         if left == z0:
             return LEMKE_SOLUTION
-        st[0] = left + k if left < k else left - k
+        S[0] = left + k if left < k else left - k
     return LEMKE_CONTINUE
+
+
+@_jit
+def lemke_solution(T, S):
+    """The z of the final basis (``max(value, 0)``) and its support mask."""
+    k = T.shape[0]
+    z = np.zeros(k)
+    inside = np.zeros(k, np.bool_)
+    for i in range(k):
+        v = S[2 + i]
+        if k <= v < 2 * k:
+            z[v - k] = max(T[i, k + 1], 0.0)
+            inside[v - k] = True
+    return z, inside
 
 
 # -- verified solve ----------------------------------------------------------------------
@@ -369,6 +487,7 @@ def _lu(A, perm):
     diagonal); returns the permutation's parity, or 0 when a pivot is zero."""
     n = A.shape[0]
     parity = 1
+    prow = np.empty(n)
     for j in range(n):
         p = j
         best = abs(A[j, j])
@@ -388,12 +507,14 @@ def _lu(A, perm):
             perm[p] = tp
             parity = -parity
         piv = A[j, j]
+        for c in range(j + 1, n):  # the pivot row apart: the update loop vectorises
+            prow[c] = A[j, c]
         for i in range(j + 1, n):
             A[i, j] /= piv
             f = A[i, j]
             if f != 0.0:
                 for c in range(j + 1, n):
-                    A[i, c] -= f * A[j, c]
+                    A[i, c] -= f * prow[c]
     return parity
 
 
@@ -452,6 +573,15 @@ def verify_system(K, b, E, e):
     notes applied to the residual of ``u~ + y`` (so err is far below an ulp of u~ for a
     well-conditioned K, and the correct rounding of u* is decided).
     """
+    return _verify(K, b, E, e, np.empty((0, 0)), np.empty(0))
+
+
+@_jit
+def _verify(K, b, E, e, R0, u0):
+    """:func:`verify_system`, trying first the approximate inverse ``R0`` and solution
+    ``u0`` when given (n x n and n: Lemke's final tableau holds ``K^-1`` for free).  The
+    bounds hold for any R and u~, only their quality matters; without them, or when
+    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU."""
     n = K.shape[0]
     m = E.shape[0]
     u = np.zeros(n)
@@ -473,32 +603,54 @@ def verify_system(K, b, E, e):
     parity = _lu(LU, perm) if n else 1
     if parity == 0:
         return 0, u, v, 0, False
-    R = np.empty((n, n))
-    _lu_inverse(LU, perm, R)
     for i in range(n):
         for j in range(n):
-            if not (_in_range(R[i, j]) and _in_range(LU[i, j])):
+            if not _in_range(LU[i, j]):
                 return 0, u, v, 0, False
-    # beta >= ||I - R K||_inf, row by row: |C~| plus the rounding of C~ = I - R K
-    # (BLAS: any summation order and FMA keep |C~ - C| <= gamma_{n+1} (I + |R| |K|))
     kabs = np.zeros(n)
     for l in range(n):
         s = 0.0
         for j in range(n):
             s += abs(K[l, j])
         kabs[l] = _up(s, n)
-    RK = np.dot(R, K) if n else np.zeros((0, 0))
+    R = np.empty((n, n))
     crow = np.zeros(n)
-    beta = 0.0
-    for i in range(n):
-        srow = 0.0
-        rk = 0.0
-        for j in range(n):
-            srow += abs((1.0 if i == j else 0.0) - RK[i, j])
-            rk += abs(R[i, j]) * kabs[j]
-        # |(I - RK~)_ij| is itself rounded once more than RK~: gamma_{n+2}
-        crow[i] = _up(_up(srow, n) + _gam(n + 2) * (1.0 + _up(rk, 2 * n)), 4)
-        beta = max(beta, crow[i])
+    beta = 1.0
+    for attempt in range(2):
+        if attempt == 0:
+            if not (n and R0.shape[0] == n):
+                continue
+            ok = True
+            for i in range(n):
+                u[i] = u0[i] if abs(u0[i]) >= _SMALL else 0.0
+                for j in range(n):
+                    x = R0[i, j]
+                    R[i, j] = x if abs(x) >= _SMALL else 0.0  # any R will do: no underflow
+                    ok = ok and abs(x) <= _LARGE
+            if not ok:
+                continue
+        else:
+            _lu_inverse(LU, perm, R)
+            for i in range(n):
+                for j in range(n):
+                    if not _in_range(R[i, j]):
+                        return 0, u, v, 0, False
+            _lu_solve(LU, perm, b, u)
+        # beta >= ||I - R K||_inf, row by row: |C~| plus the rounding of C~ = I - R K
+        # (BLAS: any summation order and FMA keep |C~ - C| <= gamma_{n+1} (I + |R| |K|))
+        RK = np.dot(R, K) if n else np.zeros((0, 0))
+        beta = 0.0
+        for i in range(n):
+            srow = 0.0
+            rk = 0.0
+            for j in range(n):
+                srow += abs((1.0 if i == j else 0.0) - RK[i, j])
+                rk += abs(R[i, j]) * kabs[j]
+            # |(I - RK~)_ij| is itself rounded once more than RK~: gamma_{n+2}
+            crow[i] = _up(_up(srow, n) + _gam(n + 2) * (1.0 + _up(rk, 2 * n)), 4)
+            beta = max(beta, crow[i])
+        if beta < 1.0:
+            break
     if not beta < 1.0:
         return 0, u, v, 0, False
     # u~ by the LU, refined with Dot2 residuals; then the correction y
@@ -509,7 +661,6 @@ def verify_system(K, b, E, e):
     rb = np.zeros(n)
     negu = np.empty(n)
     negy = np.zeros(n)
-    _lu_solve(LU, perm, b, u)
     for j in range(n):
         negu[j] = -u[j]
     KT = K.T.copy()
@@ -606,41 +757,6 @@ def verify_system(K, b, E, e):
 
 # -- whole steps, so that the Python side makes one call each ------------------------------
 @_jit
-def scale_data(M, q, iterations):
-    """``(r, c, t, M', q', exact)``: the exponents of :func:`equilibrate_exponents`, the
-    scaled data (``ldexp``, correctly rounded) and whether they are exact."""
-    r, c, t = equilibrate_exponents(M, q, iterations)
-    k = M.shape[0]
-    Ms = np.empty((k, k))
-    qs = np.empty(k)
-    exact = True
-    pow2 = _POW2
-    em = _exponents(M.reshape(k * k))
-    eq = _exponents(q)
-    for i in range(k):
-        for j in range(k + 1):
-            v = q[i] if j == k else M[i, j]
-            e = r[i] + (t if j == k else c[j])
-            if v == 0.0:
-                s = v
-            else:
-                # in the normal range the scaling is an exact multiplication; otherwise
-                # ldexp rounds, and the round trip tells whether it was exact
-                fe = eq[i] if j == k else em[i * k + j]
-                if -1020 <= fe + e <= 1023 and -1020 <= e <= 1023:
-                    s = v * pow2[e + 1022] if e != 0 else v
-                else:
-                    s = _ldexp(v, int(e))
-                    if _ldexp(s, int(-e)) != v:
-                        exact = False
-            if j == k:
-                qs[i] = s
-            else:
-                Ms[i, j] = s
-    return r, c, t, Ms, qs, exact
-
-
-@_jit
 def verify_pattern(Ms, qs, inside, r, c, t):
     """:func:`verify_system` for the pattern ``a = {i : inside[i]}`` of the scaled LCP:
     ``K = M'_aa``, ``b = -q'_a``, ``E = M'_ra``, ``e = q'_r``.
@@ -649,6 +765,15 @@ def verify_pattern(Ms, qs, inside, r, c, t):
     z'_j``, ``w_i = 2^(-r_i - t) w'_i``; zero off the support, resp. on a) and
     ``floats_ok``: every value is the proven correct rounding and a normal float.
     """
+    return _verify_pattern(Ms, qs, inside, r, c, t, np.empty((0, 0)), np.empty(0, np.int64))
+
+
+@_jit
+def _verify_pattern(Ms, qs, inside, r, c, t, T, S):
+    """:func:`verify_pattern`; with Lemke's final tableau ``T`` and state ``S`` (not
+    empty) on the same scaled data, the verification starts from the inverse and the
+    solution they hold: ``(M'_aa)^-1`` is minus the block of ``B^-1`` in the rows of
+    z_a and the columns of w_a, and ``z'_a`` the basic values."""
     k = Ms.shape[0]
     n = 0
     for i in range(k):
@@ -677,7 +802,24 @@ def verify_pattern(Ms, qs, inside, r, c, t):
         e[s] = qs[rest[s]]
         for u in range(n):
             E[s, u] = Ms[rest[s], a[u]]
-    code, u, v, sign, rounded = verify_system(K, b, E, e)
+    R0 = np.empty((0, 0))
+    u0 = np.empty(0)
+    if T.shape[0] == k and n:
+        R0 = np.empty((n, n))
+        u0 = np.empty(n)
+        last = T.shape[1] - 1
+        for s in range(n):
+            row = -1 - S[2 + 2 * k + a[s]]  # the row of z_(a_s)
+            col_ok = row >= 0
+            for x in range(n):
+                col = S[2 + k + a[x]]  # the column of w_(a_x)
+                col_ok = col_ok and col >= 0
+                R0[s, x] = -T[row, col] if col_ok else 0.0
+            u0[s] = T[row, last] if col_ok else 0.0
+            if not col_ok:
+                R0 = np.empty((0, 0))
+                break
+    code, u, v, sign, rounded = _verify(K, b, E, e, R0, u0)
     z = np.zeros(k)
     w = np.zeros(k)
     ok = rounded
@@ -693,34 +835,6 @@ def verify_pattern(Ms, qs, inside, r, c, t):
         if not (abs(x) >= tiny and abs(x) < math.inf):
             ok = False
     return code, z, w, sign, ok
-
-
-@_jit
-def lemke_tableau(Ms, qs):
-    """``[I | -M | -1 | q]``, the initial tableau of Lemke's method."""
-    k = Ms.shape[0]
-    T = np.zeros((k, 2 * k + 2))
-    for i in range(k):
-        T[i, i] = 1.0
-        for j in range(k):
-            T[i, k + j] = -Ms[i, j]
-        T[i, 2 * k] = -1.0
-        T[i, 2 * k + 1] = qs[i]
-    return T
-
-
-@_jit
-def lemke_solution(T, basis):
-    """The z of the final basis (``max(value, 0)``) and its support mask."""
-    k = T.shape[0]
-    z = np.zeros(k)
-    inside = np.zeros(k, np.bool_)
-    for i in range(k):
-        v = basis[i]
-        if k <= v < 2 * k:
-            z[v - k] = max(T[i, 2 * k + 1], 0.0)
-            inside[v - k] = True
-    return z, inside
 
 
 @_jit
@@ -751,41 +865,47 @@ def lcp_residual(M, q, z, w):
 
 
 @_jit
-def lemke_fast(M, q, tol, max_pivots, chunk, iterations):
-    """Scaling, Lemke's pivots (up to ``chunk``) and the verified solve, in one call.
+def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
+    """Scaling, Lemke's pivots (up to ``chunk``), the verified solve and the residual, in
+    one call.
 
     Returns ``(ints, values)`` -- two arrays, since every array a compiled function
     hands back costs a boxing: ``ints = [code, vcode, sign, floats_ok, pivots, exact,
-    inside_0 .. inside_k-1]`` (``code`` a LEMKE_* code -- on CONTINUE the caller starts
-    over with the chunked path -- and ``vcode, sign, floats_ok`` those of
-    :func:`verify_pattern` for the final basis, ``vcode = 0`` when it did not run),
-    ``values = [z, w]`` (unscaled).
+    n, a_1 .. a_n, 0 ...]`` (``code`` a LEMKE_* code -- on CONTINUE the caller goes on
+    with the chunked path; ``vcode, sign, floats_ok`` those of :func:`verify_pattern`
+    for the final basis, started from its tableau, ``vcode = 0`` when it did not run
+    (``verify`` False, or the scaled data are not exact); ``a`` the final basis's
+    support), ``values = [z, w, residual]``: z, w unscaled (z the basis's values, and
+    when verified the verified values), the residual :func:`lcp_residual` of the
+    verified z, w on the unscaled data (NaN when not verified).
     """
     r, c, t, Ms, qs, exact = scale_data(M, q, iterations)
     k = M.shape[0]
-    ints = np.zeros(6 + k, np.int64)
-    values = np.zeros(2 * k)
+    ints = np.zeros(7 + k, np.int64)
+    values = np.zeros(2 * k + 1)
+    values[2 * k] = math.nan
     trivial = True
     for i in range(k):
         if not qs[i] >= 0.0:
             trivial = False
     inside = np.zeros(k, np.bool_)
     code = LEMKE_SOLUTION
+    T = np.empty((0, 0))
+    S = np.empty(0, np.int64)
     if not trivial:
         T = lemke_tableau(Ms, qs)
-        basis = np.arange(k)
-        st = np.zeros(2, np.int64)
-        lemke_start(T, basis, st, tol)
-        code = lemke_run(T, basis, st, tol, max_pivots, chunk)
-        ints[4] = st[1]
+        S = lemke_state(k)
+        lemke_start(T, S, tol)
+        code = lemke_run(T, S, tol, max_pivots, chunk)
+        ints[4] = S[1]
         if code == LEMKE_SOLUTION:
-            zs, inside = lemke_solution(T, basis)
+            zs, inside = lemke_solution(T, S)
             for i in range(k):
                 values[i] = _ldexp(zs[i], int(c[i] - t))
     ints[0] = code
     ints[5] = 1 if exact else 0
-    if code == LEMKE_SOLUTION and exact:
-        vcode, z, w, sign, ok = verify_pattern(Ms, qs, inside, r, c, t)
+    if code == LEMKE_SOLUTION and exact and verify:
+        vcode, z, w, sign, ok = _verify_pattern(Ms, qs, inside, r, c, t, T, S)
         ints[1] = vcode
         ints[2] = sign
         ints[3] = 1 if ok else 0
@@ -793,8 +913,13 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations):
             for i in range(k):
                 values[i] = z[i]
                 values[k + i] = w[i]
+            values[2 * k] = lcp_residual(M, q, z, w)
+    n = 0
     for i in range(k):
-        ints[6 + i] = 1 if inside[i] else 0
+        if inside[i]:
+            ints[7 + n] = i
+            n += 1
+    ints[6] = n
     return ints, values
 
 
@@ -921,3 +1046,16 @@ def pick(k: int):
     if _FORCE == "compiled" or k >= COMPILE_FROM or _TWIN in sys.modules:
         return _twin() or sys.modules[__name__]
     return sys.modules[__name__]
+
+
+def compiled():
+    """The compiled twin for every size (plain Python only under ``NCOPT_KERNELS=python``
+    or without numba): Lemke's method, whose plain-Python path is 10-100x slower from
+    k = 5 on.  Its first use in a process costs numba's import and the loading of the
+    cached machine code (about a second; compiling, once per installation, more)."""
+    import sys
+
+    if _FORCE == "python" or COMPILED:
+        return sys.modules[__name__]
+    mod = sys.modules.get(_TWIN)
+    return mod if mod is not None else (_twin() or sys.modules[__name__])

@@ -115,14 +115,15 @@ def lemke_(lcp: LCP, *, time_limit: float | None = None, pivot_tol: float = 1e-1
 
 def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
     chunk = max_pivots if deadline.at is None else _CHUNK
+    kern = _kernels.compiled()
     if not lcp.exact_in_floats:
         if lcp._mapping_source() is not None:
             # an LCP of a defining mapping: pivot on its float view, verify the final
             # pattern on (2.3) itself (no exact A1^-1 A2 unless that is inconclusive)
-            ints, values = _kernels.pick(lcp.k).lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
-                                               8 if equilibrate else 0)
+            ints, values = kern.lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
+                                           8 if equilibrate else 0, False)
             if ints[0] == _kernels.LEMKE_SOLUTION:
-                piece = verified_piece(lcp, np.flatnonzero(ints[6:]).tolist())
+                piece = verified_piece(lcp, ints[7:7 + ints[6]].tolist())
                 if piece is not None and piece.kind == "point":
                     info.update(pivots=int(ints[4]), termination="solution", verified=True,
                                 raw_z=(piece.floats[0] if piece.floats else values[:lcp.k],))
@@ -130,14 +131,15 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
     # one compiled call: scaling, pivots, the verified solve of the final pattern
-    ints, values = _kernels.pick(lcp.k).lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
-                                       8 if equilibrate else 0)
+    ints, values = kern.lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
+                                   8 if equilibrate else 0, True)
     if ints[0] == _kernels.LEMKE_SOLUTION and ints[1] == 1 and ints[3]:
         k = lcp.k
         info.update(pivots=int(ints[4]), termination="solution", verified=True,
                     raw_z=(values[:k],))
-        pattern = tuple(np.flatnonzero(ints[6:]).tolist())
-        return BackendResult(Status.of(True), (_verified_solution(lcp, values[:k], values[k:],
+        pattern = tuple(ints[7:7 + ints[6]].tolist())
+        return BackendResult(Status.of(True), (_verified_solution(lcp, values[:k],
+                                                                values[k:2 * k],
                                                                 int(ints[2]), pattern),),
                              complete=False, degenerate=False, info=info)
     # anything else (a time-limited run past one chunk, a ray, an undecided or failed
@@ -177,29 +179,30 @@ def _lemke_rounded(lcp, tol, max_pivots, equilibrate, deadline, info) -> Backend
                            "float pivots cannot start (use method='enumerate')")
         return BackendResult(Status.of(False, failed=True), (), complete=False,
                              degenerate=False, info=info)
-    T = _kernels.pick(lcp.k).lemke_tableau(Ms, qs)
-    basis = np.arange(k, dtype=np.int64)
-    st = np.zeros(2, dtype=np.int64)
+    kern = _kernels.compiled()
+    T = kern.lemke_tableau(Ms, qs)
+    S = kern.lemke_state(k)
     if np.all(qs >= 0):
         code = _kernels.LEMKE_SOLUTION
     else:
-        _kernels.pick(lcp.k).lemke_start(T, basis, st, tol)
+        kern.lemke_start(T, S, tol)
         code = _kernels.LEMKE_CONTINUE
-    return _finish(lcp, sc, code, T, basis, st, tol, max_pivots, deadline, info)
+    return _finish(lcp, sc, code, T, S, tol, max_pivots, deadline, info)
 
 
-def _finish(lcp, sc, code, T, basis, st, tol, max_pivots, deadline, info) -> BackendResult:
+def _finish(lcp, sc, code, T, S, tol, max_pivots, deadline, info) -> BackendResult:
     """Resume the pivots under the deadline, then decide the final basis."""
+    kern = _kernels.compiled()
     while code == _kernels.LEMKE_CONTINUE:
         deadline.check()
-        code = int(_kernels.pick(lcp.k).lemke_run(T, basis, st, tol, max_pivots, _CHUNK))
-    info["pivots"] = int(st[1])
+        code = int(kern.lemke_run(T, S, tol, max_pivots, _CHUNK))
+    info["pivots"] = int(S[1])
     info["termination"] = _TERMINATION[code]
     if code != _kernels.LEMKE_SOLUTION:
         info["message"] = _MESSAGES[code]
         status = Status.of(False, stopped=code == _kernels.LEMKE_MAX_PIVOTS, failed=True)
         return BackendResult(status, (), complete=False, degenerate=False, info=info)
-    zs, inside = _kernels.pick(lcp.k).lemke_solution(T, basis)
+    zs, inside = kern.lemke_solution(T, S)
     support = tuple(np.flatnonzero(inside).tolist())
     with np.errstate(all="ignore"):
         z = sc.z_from(zs)  # back to the unscaled variables
