@@ -32,6 +32,9 @@ from .errors import ProblemError
 
 __all__ = ["LCP", "DefiningMapping", "complementarity_residual"]
 
+_F64 = np.dtype(np.float64)
+_FINITE, _AND = np.isfinite, np.logical_and.reduce
+
 
 def complementarity_residual(z: np.ndarray, w: np.ndarray, equation_error: float,
                              scale: float, floor: float = 1.0) -> float:
@@ -112,6 +115,19 @@ class LCP:
     _exact: tuple | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
+        M, q = self.M, self.q
+        if (type(M) is np.ndarray and type(q) is np.ndarray and M.dtype is _F64
+                and q.dtype is _F64 and M.ndim == 2 and q.ndim == 1
+                and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(self.name) is str):
+            # the common case, float64 arrays: one C-ordered copy each, one finiteness
+            # test each (the general path says which entry is not finite)
+            M, q = M.copy(), q.copy()
+            if _AND(_FINITE(M), axis=None) and _AND(_FINITE(q)):
+                M.flags.writeable = False
+                q.flags.writeable = False
+                object.__setattr__(self, "M", M)
+                object.__setattr__(self, "q", q)
+                return
         M = iv.square_matrix("M", self.M)
         q = iv.real_vector("q", self.q)
         if q.shape[0] != M.shape[0]:

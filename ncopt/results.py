@@ -13,7 +13,7 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Status", "Deferred"]
+__all__ = ["Solution", "Solutions", "Status", "Deferred", "assemble"]
 
 
 class Status(Enum):
@@ -104,6 +104,55 @@ class LazyField:
         """The :class:`Deferred` behind field ``name`` of ``obj`` if not yet computed."""
         v = obj.__dict__.get("_lazy_" + name)
         return v if isinstance(v, Deferred) else None
+
+
+_SPECS: dict = {}
+
+
+def assemble(cls, **values):
+    """An instance of the frozen dataclass ``cls`` (a result type of this module) with
+    the given fields and the defaults for the rest, without running ``__init__``.
+
+    For hot paths (``solve(lcp, method="lemke")``, some microseconds in all) whose values
+    are already what ``__init__`` would store; these classes have no ``__post_init__``.
+    Lazy fields (:class:`LazyField`) are stored under their slot, as ``__init__`` does.
+    """
+    spec = _SPECS.get(cls) or _spec(cls)
+    defaults, lazy, factories, names = spec
+    if not names.issuperset(values):
+        raise TypeError(f"{cls.__name__} has no field {sorted(set(values) - names)}")
+    obj = object.__new__(cls)
+    d = obj.__dict__
+    d.update(defaults)
+    d.update(values)
+    for name, slot in lazy.items():
+        if name in values:
+            d[slot] = d.pop(name)
+    for name, make in factories:
+        if name not in values:
+            d[name] = make()
+    if len(d) != len(names):
+        given = set(values) | set(defaults) | {name for name, _ in factories}
+        raise TypeError(f"{cls.__name__} needs {sorted(names - given)}")
+    return obj
+
+
+def _spec(cls):
+    import dataclasses
+
+    defaults, lazy, factories = {}, {}, []
+    for f in dataclasses.fields(cls):
+        descriptor = cls.__dict__.get(f.name)
+        if isinstance(descriptor, LazyField):  # its default (None) is stored in the slot
+            lazy[f.name] = descriptor.slot
+            defaults[descriptor.slot] = f.default
+        elif f.default is not dataclasses.MISSING:
+            defaults[f.name] = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            factories.append((f.name, f.default_factory))
+    spec = _SPECS[cls] = (defaults, lazy, tuple(factories),
+                          frozenset(f.name for f in dataclasses.fields(cls)))
+    return spec
 
 
 _VECTORS = ("z", "w", "x", "y", "reactions", "tangential_reactions", "gap_accelerations",

@@ -199,3 +199,50 @@ def test_contact_problems_verified_on_the_mapping_without_exact_inverse(seed):
     match = [r for r in ref if r.exact == s.exact]
     assert len(match) == 1 and match[0].index == s.index and match[0].pattern == s.pattern
     np.testing.assert_array_equal(s.z, match[0].z)  # both the correct rounding
+
+
+_FIELDS = ("z", "w", "index", "exact", "exact_w", "degenerate", "x", "y", "reactions",
+           "gap_accelerations", "accelerations", "residual", "pattern", "continuum",
+           "out_of_range", "tangential_reactions", "modes")
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_lean_path_gives_the_general_paths_answer_field_for_field(seed, monkeypatch):
+    # solve(lcp, method="lemke") on a plain float LCP runs one compiled call and builds
+    # the results directly (issue 20); the general path (BackendResult, FoundSolution,
+    # the dressing in solve) must give the same answer, whatever the outcome: verified
+    # solution, secondary ray, pivot limit; with and without options.
+    import ncopt.solvers as solvers
+
+    rng = np.random.default_rng(1000 + seed)
+    k = int(rng.integers(1, 25))
+    A = rng.standard_normal((k, k))
+    M = A @ A.T / k + 0.1 * np.eye(k) if seed % 3 == 0 else rng.standard_normal((k, k))
+    q = rng.standard_normal(k)
+    options = [{}, {"max_pivots": 2}, {"equilibrate": False, "pivot_tol": 1e-9},
+               {"time_limit": None}][seed % 4]
+    lcp = ncopt.LCP(M, q)
+    ncopt.solve(lcp, method="lemke")  # the backend (and the lean path) loaded
+    assert solvers._LEAN["lemke"](lcp, options) is not None  # the lean path answers
+    lean = ncopt.solve(lcp, method="lemke", **options)
+    monkeypatch.setattr(solvers, "_LEAN", {})
+    general = ncopt.solve(ncopt.LCP(M, q), method="lemke", **options)
+    assert lean.status is general.status and lean.count == general.count
+    assert (lean.complete, lean.degenerate, lean.unique) == (general.complete,
+                                                            general.degenerate, general.unique)
+    assert lean.problem is lcp and lean.lcp is lcp and lean.method == "lemke"
+    assert lean.info.keys() == general.info.keys()
+    for key, value in general.info.items():
+        if key == "raw_z":
+            np.testing.assert_array_equal(lean.info[key][0], value[0])
+        else:
+            assert lean.info[key] == value, key
+    for a, b in zip(lean.solutions, general.solutions, strict=True):
+        for name in _FIELDS:
+            x, y = getattr(a, name), getattr(b, name)
+            if isinstance(y, np.ndarray):
+                np.testing.assert_array_equal(x, y)
+                assert np.signbit(x).tolist() == np.signbit(y).tolist()
+            else:
+                assert x == y and type(x) is type(y), name
+        assert_solution(lcp, a.z)

@@ -85,6 +85,13 @@ def method_info(method: str) -> MethodInfo:
 
 _BACKENDS: dict = {}
 
+#: Backends with a lean path for a plain float LCP: method -> the name of a function
+#: ``(lcp, options) -> Solutions | None`` beside the backend, which does all of
+#: :func:`solve` for the cases it covers (and returns None for the others: the general
+#: path runs).  ``_LEAN`` holds the loaded functions.
+_LEAN_PATHS = {"lemke": "lemke_lean"}
+_LEAN: dict = {}
+
 
 def _backend(method: str):
     fn = _BACKENDS.get(method)
@@ -97,6 +104,8 @@ def _backend(method: str):
         raise SolverNotFoundError(f"method {method!r} needs a package that is not "
                                   f"installed: {exc}") from exc
     fn = _BACKENDS[method] = getattr(mod, info.function)
+    if method in _LEAN_PATHS:
+        _LEAN[method] = getattr(mod, _LEAN_PATHS[method])
     return fn
 
 
@@ -148,6 +157,11 @@ def solve(obj, method: str = "enumerate", **options):
     ----------
     Ivanov (2003), (2.3), (3.2) and Proposition 1.
     """
+    lean = _LEAN.get(method)
+    if lean is not None:
+        sols = lean(obj, options)
+        if sols is not None:
+            return sols
     from ..problem import as_problem
     from ..results import Solution, Solutions
 

@@ -31,16 +31,20 @@ resolution).
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 
 from .. import _validate as iv
 from .._deadline import Deadline, TimeLimitReached
 from ..lcp import LCP
 from . import _kernels
+from ..results import Solution, Solutions, assemble
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
 
-__all__ = ["lemke_"]
+__all__ = ["lemke_", "lemke_lean"]
 
 #: Pivots between two looks at the clock.
 _CHUNK = 64
@@ -113,6 +117,71 @@ def lemke_(lcp: LCP, *, time_limit: float | None = None, pivot_tol: float = 1e-1
                              degenerate=False, info=info)
 
 
+def lemke_lean(lcp, options: dict) -> Solutions | None:
+    """All of ``ncopt.solve(lcp, method="lemke", **options)`` for a plain float LCP, in
+    one compiled call and a few result objects; None for what it does not cover (another
+    problem type, a time limit, an option to check, a verification that needs exact
+    arithmetic), which then takes the general path.
+
+    The answer is the general path's, field for field: the same kernel, the same
+    verified floats, exact values deferred the same way, and the residual
+    :meth:`ncopt.LCP.residual` computed by the kernel on ``lcp.M``, ``lcp.q``.
+    """
+    if type(lcp) is not LCP or not lcp.exact_in_floats:
+        return None
+    tol, max_pivots, balance = 1e-12, None, 8
+    for key, value in options.items():
+        if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
+            tol = value
+        elif key == "max_pivots" and (value is None or (type(value) is int and value >= 1)):
+            max_pivots = value
+        elif key == "equilibrate" and (value is True or value is False):
+            balance = 8 if value else 0
+        elif not (key == "time_limit" and value is None):
+            return None
+    k = lcp.k
+    if max_pivots is None:
+        max_pivots = 50 * k + 1000
+    t0 = time.perf_counter()
+    ints, values = _kernels.compiled().lemke_fast(lcp.M, lcp.q, tol, max_pivots, max_pivots,
+                                                  balance, True)
+    code = int(ints[0])
+    if code == _kernels.LEMKE_SOLUTION:
+        if not (ints[1] == 1 and ints[3]):
+            return None  # not verified in floats: decided exactly on the general path
+        z, w = values[:k], values[k:2 * k]
+        pattern = tuple(ints[7:7 + ints[6]].tolist())
+        residual = float(values[2 * k])
+        if not math.isfinite(residual):
+            residual = lcp._residual_of(z, w)
+        point = Deferred(lambda: _exact_point(lcp, pattern))
+        sol = assemble(Solution, z=z, w=w, index=int(ints[2]), pattern=pattern,
+                       exact=Deferred(lambda: point.get()[0]),
+                       exact_w=Deferred(lambda: point.get()[1]), residual=residual)
+        info = {"pivots": int(ints[4]), "termination": "solution", "verified": True,
+                "inaccurate": False, "raw_z": (z,)}
+        status, found = Status.SOLVED, (sol,)
+    elif code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
+        info = {"pivots": int(ints[4]), "termination": _TERMINATION[code], "verified": False,
+                "inaccurate": False, "message": _MESSAGES[code]}
+        status = Status.FAILED if code == _kernels.LEMKE_RAY else Status.LIMIT_REACHED
+        found = ()
+    else:
+        return None
+    return assemble(Solutions, problem=lcp, lcp=lcp, method="lemke", status=status,
+                    solutions=found, complete=False, degenerate=False,
+                    time=time.perf_counter() - t0, info=info)
+
+
+def _exact_point(lcp, pattern) -> tuple:
+    """The exact ``(z, w)`` (Fractions) of the complementary pattern ``pattern``."""
+    from ..exact import complementary_solution, to_fraction
+
+    em, eq = lcp.exact
+    ez, ew = complementary_solution(em, eq, list(pattern))
+    return tuple(map(to_fraction, ez)), tuple(map(to_fraction, ew))
+
+
 def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
     chunk = max_pivots if deadline.at is None else _CHUNK
     kern = _kernels.compiled()
@@ -150,14 +219,7 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
 def _verified_solution(lcp, z, w, sign, pattern) -> FoundSolution:
     """A solution verified in floats: strictly complementary, so its pattern determines
     it; the exact values are computed on first access."""
-    from ..exact import complementary_solution, to_fraction
-
-    def exact():
-        em, eq = lcp.exact
-        ez, ew = complementary_solution(em, eq, list(pattern))
-        return tuple(map(to_fraction, ez)), tuple(map(to_fraction, ew))
-
-    point = Deferred(exact)
+    point = Deferred(lambda: _exact_point(lcp, pattern))
     return FoundSolution(z=z, exact_z=Deferred(lambda: point.get()[0]), index=sign,
                          pattern=pattern, exact_w=Deferred(lambda: point.get()[1]), w=w)
 
