@@ -81,7 +81,7 @@ def _robust_residual(equation, z, w, data, variables) -> float:
         return complementarity_residual(z * s, w * s, err, scale, floor=s)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class LCP:
     """The linear complementarity problem ``w = M z + q, z, w >= 0, z.w = 0``.
 
@@ -114,31 +114,36 @@ class LCP:
     name: str = ""
     _exact: tuple | None = field(default=None, repr=False, compare=False)
 
-    def __post_init__(self):
-        M, q = self.M, self.q
+    def __init__(self, M, q, name: str = "", _exact=None):
+        # the common case first, float64 arrays: one C-ordered copy each and one
+        # finiteness test each, no validation layer (the general path says which entry
+        # is not finite, or what else is wrong)
         if (type(M) is np.ndarray and type(q) is np.ndarray and M.dtype is _F64
                 and q.dtype is _F64 and M.ndim == 2 and q.ndim == 1
-                and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(self.name) is str):
-            # the common case, float64 arrays: one C-ordered copy each, one finiteness
-            # test each (the general path says which entry is not finite)
-            M, q = M.copy(), q.copy()
-            if _AND(_FINITE(M), axis=None) and _AND(_FINITE(q)):
-                M.flags.writeable = False
-                q.flags.writeable = False
-                object.__setattr__(self, "M", M)
-                object.__setattr__(self, "q", q)
+                and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(name) is str):
+            Mc, qc = M.copy(), q.copy()
+            if _AND(_FINITE(Mc), axis=None) and _AND(_FINITE(qc)):
+                Mc.flags.writeable = False
+                qc.flags.writeable = False
+                put = object.__setattr__
+                put(self, "M", Mc)
+                put(self, "q", qc)
+                put(self, "name", name)
+                put(self, "_exact", _exact)
                 return
-        M = iv.square_matrix("M", self.M)
-        q = iv.real_vector("q", self.q)
+        M = iv.square_matrix("M", M)
+        q = iv.real_vector("q", q)
         if q.shape[0] != M.shape[0]:
             raise ProblemError(f"q must have {M.shape[0]} entries to match M {M.shape}, "
                                f"got {q.shape[0]}")
-        if not isinstance(self.name, str):
-            raise ProblemError(f"name must be a string, got {type(self.name).__name__}")
+        if not isinstance(name, str):
+            raise ProblemError(f"name must be a string, got {type(name).__name__}")
         if not M.flags.c_contiguous:  # compiled kernels read M row by row
             M = iv.readonly(np.ascontiguousarray(M))
         object.__setattr__(self, "M", M)
         object.__setattr__(self, "q", q)
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "_exact", _exact)
 
     @property
     def k(self) -> int:

@@ -13,7 +13,7 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Status", "Deferred", "assemble"]
+__all__ = ["Solution", "Solutions", "Status", "Deferred", "assembler"]
 
 
 class Status(Enum):
@@ -109,35 +109,51 @@ class LazyField:
 _SPECS: dict = {}
 
 
-def assemble(cls, **values):
-    """An instance of the frozen dataclass ``cls`` (a result type of this module) with
-    the given fields and the defaults for the rest, without running ``__init__``.
+def assembler(cls, *names):
+    """A constructor of the frozen dataclass ``cls`` (a result type of this module) that
+    takes the fields ``names`` positionally, gives the others their defaults and does
+    not run ``__init__``.
 
-    For hot paths (``solve(lcp, method="lemke")``, some microseconds in all) whose values
-    are already what ``__init__`` would store; these classes have no ``__post_init__``.
-    Lazy fields (:class:`LazyField`) are stored under their slot, as ``__init__`` does.
+    For hot paths (``solve(lcp, method="lemke")``: a few microseconds in all) whose
+    values are already what ``__init__`` would store; these classes have no
+    ``__post_init__``.  Lazy fields (:class:`LazyField`) are stored in their slot, as
+    ``__init__`` stores them.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> make = assembler(Solution, "z", "w", "index")
+    >>> make(np.zeros(1), np.ones(1), 1).exact is None
+    True
     """
-    spec = _SPECS.get(cls) or _spec(cls)
-    defaults, lazy, factories, names = spec
-    if not names.issuperset(values):
-        raise TypeError(f"{cls.__name__} has no field {sorted(set(values) - names)}")
-    obj = object.__new__(cls)
-    d = obj.__dict__
-    d.update(defaults)
-    d.update(values)
-    for name, slot in lazy.items():
-        if name in values:
-            d[slot] = d.pop(name)
-    for name, make in factories:
-        if name not in values:
-            d[name] = make()
-    if len(d) != len(names):
-        given = set(values) | set(defaults) | {name for name, _ in factories}
-        raise TypeError(f"{cls.__name__} needs {sorted(names - given)}")
-    return obj
+    defaults, lazy, factories, fields = _spec(cls)
+    unknown = [n for n in names if n not in fields]
+    missing = sorted(fields - set(names) - set(defaults) - set(lazy) - {n for n, _ in factories})
+    if unknown or missing:
+        raise TypeError(f"{cls.__name__}: unknown fields {unknown}, missing {missing}")
+    slots = tuple(lazy.get(n, n) for n in names)
+    made = tuple((n, f) for n, f in factories if n not in names)
+    new = object.__new__
+    count = len(slots)
+
+    def build(*values):
+        if len(values) != count:
+            raise TypeError(f"{cls.__name__} takes {count} values here, got {len(values)}")
+        obj = new(cls)
+        d = obj.__dict__
+        d.update(defaults)
+        d.update(zip(slots, values))
+        for n, f in made:
+            d[n] = f()
+        return obj
+
+    return build
 
 
 def _spec(cls):
+    spec = _SPECS.get(cls)
+    if spec is not None:
+        return spec
     import dataclasses
 
     defaults, lazy, factories = {}, {}, []

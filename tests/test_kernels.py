@@ -41,7 +41,7 @@ def test_plain_and_compiled_kernels_agree(twin, seed):
         np.testing.assert_array_equal(x, y)
     for x, y in zip(_kernels.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True),
                     twin.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True), strict=True):
-        np.testing.assert_array_equal(x, y)
+        np.testing.assert_array_equal(x, y)  # (NaN residuals compare equal)
 
 
 def test_overflow_is_inf_in_both_copies(twin):

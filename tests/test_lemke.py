@@ -122,11 +122,11 @@ def test_unverified_basis_is_a_failure_not_a_solution(monkeypatch):
 
         @staticmethod
         def lemke_fast(*args):
-            ints, values = kernels.lemke_fast(*args)
-            ints[1] = 0
-            return ints, values
+            code, _, sign, ok, *rest = kernels.lemke_fast(*args)
+            return (code, 0, sign, ok, *rest)
 
     monkeypatch.setattr(lemke_module._kernels, "compiled", lambda: Undecided())
+    monkeypatch.setattr(lemke_module, "_KERNELS", Undecided())
     monkeypatch.setattr(lemke_module, "analyse_pattern",
                         lambda lcp, a, **kw: Piece("empty", pattern=tuple(a)))
     monkeypatch.setattr(lemke_module, "polish", lambda lcp, z, **kw: None)

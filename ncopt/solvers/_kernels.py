@@ -114,20 +114,24 @@ def _two_prod(a, b):
 
 
 @_jit
-def _dot2(AT, x, y, two, c, out, low, bound):
+def _dot2(AT, x, y, two, c, out, low, bound, scratch):
     """``c + A x (+ A y when two)`` in twice the working precision, as ``out + low`` (a
     TwoSum pair), with ``bound >= |out + low - exact|``; ``AT`` is A transposed.
 
     Dot2 of Ogita-Rump-Oishi, one row per output (the rows advance together, so the
     loop vectorises): before its final rounding the compensated sum is within
     ``gamma_N^2 sum |terms|`` of the exact dot product; with every entry in range no
-    product underflows, so TwoProduct (Dekker) is error-free.
+    product underflows, so TwoProduct (Dekker) is error-free.  ``scratch``: 3m floats.
     """
     n, m = AT.shape
     g2 = _gam(2 * n + 1) ** 2
-    s = c.copy()
-    comp = np.zeros(m)
-    mag = np.abs(c)
+    s = scratch[:m]
+    comp = scratch[m:2 * m]
+    mag = scratch[2 * m:3 * m]
+    for i in range(m):
+        s[i] = c[i]
+        comp[i] = 0.0
+        mag[i] = abs(c[i])
     for j in range(n):
         for rep in range(2 if two else 1):
             xj = x[j] if rep == 0 else y[j]
@@ -338,14 +342,15 @@ def lemke_state(k):
 
 
 @_jit
-def _lexmin(T, S, rows, nrows, a, tol, prefer, first):
+def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
     """Lexicographically smallest row of ``(q~_i, (B^-1)_i) / a_i`` among ``rows[:nrows]``;
     ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
-    tie.  ``first``: the initial pivot, whose divisor is d_i = 1."""
+    tie.  ``first``: the initial pivot, whose divisor is d_i = 1.  ``cand`` (int) and
+    ``vals`` (float): k-vectors of work space."""
     k = T.shape[0]
     last = T.shape[1] - 1
-    cand = rows[:nrows].copy()
-    vals = np.empty(nrows)
+    for t in range(nrows):
+        cand[t] = rows[t]
     nc = nrows
     for col in range(k + 1):
         # column l >= 1 is column l - 1 of B^-1: the tableau's column of w_(l-1) when it
@@ -381,8 +386,9 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first):
 
 
 @_jit
-def _pivot_on(T, S, row, entering):
-    """Exchange ``entering`` with the basic variable of ``row``."""
+def _pivot_on(T, S, row, entering, prow, col):
+    """Exchange ``entering`` with the basic variable of ``row`` (``prow``, ``col``: work
+    space for a row and a column)."""
     k, m = T.shape
     ce = S[2 + k + entering]
     left = S[2 + row]
@@ -390,8 +396,6 @@ def _pivot_on(T, S, row, entering):
     # the normalised pivot row in its own buffer: no aliasing with the rows updated, so
     # the update loop vectorises (divided, not multiplied by 1/piv: no overflow); column
     # ce then holds the leaving variable's column, 1/piv in the pivot row
-    prow = np.empty(m)
-    col = np.empty(k)
     for j in range(m):
         prow[j] = T[row, j] / piv
     inv = 1.0 / piv
@@ -420,8 +424,10 @@ def lemke_start(T, S, tol):
     negative."""
     k = T.shape[0]
     rows = np.arange(k)
-    leave = _lexmin(T, S, rows, k, T[:, k], tol, -1, True)  # (divisors unused)
-    _pivot_on(T, S, leave, 2 * k)
+    work = np.empty(3 * k + 2)
+    leave = _lexmin(T, S, rows, k, T[:, k], tol, -1, True, rows.copy(),
+                    work[:k])  # (divisors unused)
+    _pivot_on(T, S, leave, 2 * k, work[k:2 * k + 2], work[2 * k + 2:])
     S[0] = leave + k  # the complement of the w that left
     S[1] = 1
 
@@ -432,7 +438,10 @@ def lemke_run(T, S, tol, max_pivots, chunk):
     chunk ran out, so the caller can look at its clock)."""
     k = T.shape[0]
     z0 = 2 * k
-    rows = np.empty(k, np.int64)
+    rows = np.empty(2 * k, np.int64)
+    work = np.empty(3 * k + 2)
+    vals, prow, col = work[:k], work[k:2 * k + 2], work[2 * k + 2:]
+    cand = rows[k:]
     for _ in range(chunk):
         if S[1] >= max_pivots:
             return LEMKE_MAX_PIVOTS
@@ -456,9 +465,9 @@ def lemke_run(T, S, tol, max_pivots, chunk):
         for t in range(nr):
             if rows[t] == z0_row:
                 prefer = z0_row
-        leave = _lexmin(T, S, rows, nr, a, tol, prefer, False)
+        leave = _lexmin(T, S, rows, nr, a, tol, prefer, False, cand, vals)
         left = S[2 + leave]
-        _pivot_on(T, S, leave, entering)
+        _pivot_on(T, S, leave, entering, prow, col)
         S[1] += 1
         if left == z0:
             return LEMKE_SOLUTION
@@ -482,12 +491,12 @@ def lemke_solution(T, S):
 
 # -- verified solve ----------------------------------------------------------------------
 @_jit
-def _lu(A, perm):
+def _lu(A, perm, prow):
     """In-place LU with partial pivoting, P A = L U (L unit lower, stored below the
-    diagonal); returns the permutation's parity, or 0 when a pivot is zero."""
+    diagonal); returns the permutation's parity, or 0 when a pivot is zero.  ``prow``:
+    an n-vector of work space."""
     n = A.shape[0]
     parity = 1
-    prow = np.empty(n)
     for j in range(n):
         p = j
         best = abs(A[j, j])
@@ -581,11 +590,33 @@ def _verify(K, b, E, e, R0, u0):
     """:func:`verify_system`, trying first the approximate inverse ``R0`` and solution
     ``u0`` when given (n x n and n: Lemke's final tableau holds ``K^-1`` for free).  The
     bounds hold for any R and u~, only their quality matters; without them, or when
-    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU."""
+    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU.  The work arrays
+    are carved from one buffer (at k = 5 allocations would cost more than the algebra)."""
     n = K.shape[0]
     m = E.shape[0]
-    u = np.zeros(n)
-    v = np.zeros(m)
+    W = np.empty(4 * n * n + m * n + 15 * n + 3 * m + 3 * max(n, m))
+    o = 0
+    LU = W[o:o + n * n].reshape((n, n))
+    o += n * n
+    R = W[o:o + n * n].reshape((n, n))
+    o += n * n
+    RK = W[o:o + n * n].reshape((n, n))
+    o += n * n
+    KT = W[o:o + n * n].reshape((n, n))
+    o += n * n
+    ET = W[o:o + m * n].reshape((n, m))
+    o += m * n
+    vecs = W[o:o + 15 * n].reshape((15, n))
+    o += 15 * n
+    u, prow, kabs, crow, zero, y, r, rl, rb, negu, negy, d, err, ut, lut = (
+        vecs[0], vecs[1], vecs[2], vecs[3], vecs[4], vecs[5], vecs[6], vecs[7], vecs[8],
+        vecs[9], vecs[10], vecs[11], vecs[12], vecs[13], vecs[14])
+    mvecs = W[o:o + 3 * m].reshape((3, m))
+    o += 3 * m
+    v, vb, vl = mvecs[0], mvecs[1], mvecs[2]
+    scratch = W[o:o + 3 * max(n, m)]
+    u[:] = 0.0
+    v[:] = 0.0
     for i in range(n):
         if not _in_range(b[i]):
             return 0, u, v, 0, False
@@ -598,23 +629,20 @@ def _verify(K, b, E, e, R0, u0):
         for j in range(n):
             if not _in_range(E[i, j]):
                 return 0, u, v, 0, False
-    LU = K.copy()
+    LU[:, :] = K
     perm = np.arange(n)
-    parity = _lu(LU, perm) if n else 1
+    parity = _lu(LU, perm, prow) if n else 1
     if parity == 0:
         return 0, u, v, 0, False
     for i in range(n):
         for j in range(n):
             if not _in_range(LU[i, j]):
                 return 0, u, v, 0, False
-    kabs = np.zeros(n)
     for l in range(n):
         s = 0.0
         for j in range(n):
             s += abs(K[l, j])
         kabs[l] = _up(s, n)
-    R = np.empty((n, n))
-    crow = np.zeros(n)
     beta = 1.0
     for attempt in range(2):
         if attempt == 0:
@@ -637,8 +665,8 @@ def _verify(K, b, E, e, R0, u0):
                         return 0, u, v, 0, False
             _lu_solve(LU, perm, b, u)
         # beta >= ||I - R K||_inf, row by row: |C~| plus the rounding of C~ = I - R K
-        # (BLAS: any summation order and FMA keep |C~ - C| <= gamma_{n+1} (I + |R| |K|))
-        RK = np.dot(R, K) if n else np.zeros((0, 0))
+        # (any summation order and FMA keep |C~ - C| <= gamma_{n+1} (I + |R| |K|))
+        _matmul(R, K, RK)
         beta = 0.0
         for i in range(n):
             srow = 0.0
@@ -653,18 +681,13 @@ def _verify(K, b, E, e, R0, u0):
             break
     if not beta < 1.0:
         return 0, u, v, 0, False
-    # u~ by the LU, refined with Dot2 residuals; then the correction y
-    zero = np.zeros(n)
-    y = np.zeros(n)
-    r = np.zeros(n)
-    rl = np.zeros(n)
-    rb = np.zeros(n)
-    negu = np.empty(n)
-    negy = np.zeros(n)
+    # u~ refined with Dot2 residuals: the correction y = R (b - K u~)
+    zero[:] = 0.0
     for j in range(n):
         negu[j] = -u[j]
-    KT = K.T.copy()
-    _dot2(KT, negu, zero, False, b, r, rl, rb)  # r + rl = b - K u~
+        for i in range(n):
+            KT[j, i] = K[i, j]
+    _dot2(KT, negu, zero, False, b, r, rl, rb, scratch)  # r + rl = b - K u~
     for i in range(n):
         s = 0.0
         for j in range(n):
@@ -675,9 +698,8 @@ def _verify(K, b, E, e, R0, u0):
             return 0, u, v, 0, False
         negu[j] = -u[j]
         negy[j] = -y[j]
-    _dot2(KT, negu, negy, True, b, r, rl, rb)  # the residual of u~ + y
+    _dot2(KT, negu, negy, True, b, r, rl, rb, scratch)  # the residual of u~ + y
     # |u* - (u~ + y)| <= d + crow ||d|| / (1 - beta),  d >= |R| (|r~| + rb)
-    d = np.zeros(n)
     dmax = 0.0
     for i in range(n):
         s = 0.0
@@ -686,19 +708,16 @@ def _verify(K, b, E, e, R0, u0):
         d[i] = _up(s, 2 * n + 1)
         dmax = max(dmax, d[i])
     delta = _up(dmax / ((1.0 - beta) * (1.0 - 4.0 * _U)), 2)
-    err = np.zeros(n)
     for i in range(n):
         err[i] = _up(d[i] + crow[i] * delta, 3)
     # sign det K: det(R K) > 0 (beta < 1), and det(R P^T L U) > 0 when also
     # ||R (K - P^T L U)|| < 1 (|K - P^T L U| <= gamma_n P^T |L| |U|): sign det K is then
     # the parity of P times the signs of U's diagonal.
-    ut = np.zeros(n)
     for i in range(n):
         s = 0.0
         for j in range(i, n):
             s += abs(LU[i, j])
         ut[i] = s
-    lut = np.zeros(n)
     for i in range(n):
         s = ut[i]
         for j in range(i):
@@ -731,12 +750,12 @@ def _verify(K, b, E, e, R0, u0):
         if not _rounds_to_itself(s, bnd):
             rounded = False
     if m:
-        vb = np.zeros(m)
-        vl = np.zeros(m)
         for j in range(n):
             negu[j] = -negu[j]  # u~ again (u now holds the rounded sum)
             negy[j] = -negy[j]
-        _dot2(E.T.copy(), negu, negy, True, e, v, vl, vb)  # v + vl = e + E u~ + E y
+            for i in range(m):
+                ET[j, i] = E[i, j]
+        _dot2(ET, negu, negy, True, e, v, vl, vb, scratch)  # v + vl = e + E u~ + E y
         for i in range(m):
             s = 0.0
             for j in range(n):
@@ -753,6 +772,21 @@ def _verify(K, b, E, e, R0, u0):
     if neg:
         return -1, u, v, sign, rounded
     return 0, u, v, sign, rounded
+
+
+@_jit
+def _matmul(A, B, C):
+    """``C = A B`` (n x n); row by row, the inner loop over contiguous rows of B and C
+    (vectorises), no BLAS call: at contact sizes its overhead is the larger cost."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            C[i, j] = 0.0
+        for l in range(n):
+            a = A[i, l]
+            if a != 0.0:
+                for j in range(n):
+                    C[i, j] += a * B[l, j]
 
 
 # -- whole steps, so that the Python side makes one call each ------------------------------
@@ -869,27 +903,27 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     """Scaling, Lemke's pivots (up to ``chunk``), the verified solve and the residual, in
     one call.
 
-    Returns ``(ints, values)`` -- two arrays, since every array a compiled function
-    hands back costs a boxing: ``ints = [code, vcode, sign, floats_ok, pivots, exact,
-    n, a_1 .. a_n, 0 ...]`` (``code`` a LEMKE_* code -- on CONTINUE the caller goes on
-    with the chunked path; ``vcode, sign, floats_ok`` those of :func:`verify_pattern`
-    for the final basis, started from its tableau, ``vcode = 0`` when it did not run
-    (``verify`` False, or the scaled data are not exact); ``a`` the final basis's
-    support), ``values = [z, w, residual]``: z, w unscaled (z the basis's values, and
-    when verified the verified values), the residual :func:`lcp_residual` of the
-    verified z, w on the unscaled data (NaN when not verified).
+    Returns ``(code, vcode, sign, floats_ok, pivots, residual, values, support)``
+    (scalars, then two arrays: what a compiled function hands back costs a boxing
+    each): ``code`` a LEMKE_* code (on CONTINUE the caller goes on with the chunked
+    path); ``vcode, sign, floats_ok`` those of :func:`verify_pattern` for the final
+    basis, started from its tableau (``vcode = 0`` when it did not run: ``verify``
+    False, or the scaled data are not exact); ``residual`` :func:`lcp_residual` of the
+    verified z, w on the unscaled data (NaN when not verified); ``values = [z, w]``
+    unscaled (z the basis's values, the verified ones when verified); ``support`` the
+    final basis's support, ascending.
     """
     r, c, t, Ms, qs, exact = scale_data(M, q, iterations)
     k = M.shape[0]
-    ints = np.zeros(7 + k, np.int64)
-    values = np.zeros(2 * k + 1)
-    values[2 * k] = math.nan
+    values = np.zeros(2 * k)
+    residual = math.nan
     trivial = True
     for i in range(k):
         if not qs[i] >= 0.0:
             trivial = False
     inside = np.zeros(k, np.bool_)
     code = LEMKE_SOLUTION
+    pivots = 0
     T = np.empty((0, 0))
     S = np.empty(0, np.int64)
     if not trivial:
@@ -897,30 +931,30 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
         S = lemke_state(k)
         lemke_start(T, S, tol)
         code = lemke_run(T, S, tol, max_pivots, chunk)
-        ints[4] = S[1]
+        pivots = S[1]
         if code == LEMKE_SOLUTION:
             zs, inside = lemke_solution(T, S)
             for i in range(k):
                 values[i] = _ldexp(zs[i], int(c[i] - t))
-    ints[0] = code
-    ints[5] = 1 if exact else 0
+    vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
         vcode, z, w, sign, ok = _verify_pattern(Ms, qs, inside, r, c, t, T, S)
-        ints[1] = vcode
-        ints[2] = sign
-        ints[3] = 1 if ok else 0
         if vcode == 1:
             for i in range(k):
                 values[i] = z[i]
                 values[k + i] = w[i]
-            values[2 * k] = lcp_residual(M, q, z, w)
+            residual = lcp_residual(M, q, z, w)
     n = 0
     for i in range(k):
         if inside[i]:
-            ints[7 + n] = i
             n += 1
-    ints[6] = n
-    return ints, values
+    support = np.empty(n, np.int64)
+    n = 0
+    for i in range(k):
+        if inside[i]:
+            support[n] = i
+            n += 1
+    return code, vcode, sign, ok, pivots, residual, values, support
 
 
 @_jit

@@ -40,7 +40,7 @@ from .. import _validate as iv
 from .._deadline import Deadline, TimeLimitReached
 from ..lcp import LCP
 from . import _kernels
-from ..results import Solution, Solutions, assemble
+from ..results import Solution, Solutions, assembler
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
 
@@ -143,34 +143,46 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if max_pivots is None:
         max_pivots = 50 * k + 1000
     t0 = time.perf_counter()
-    ints, values = _kernels.compiled().lemke_fast(lcp.M, lcp.q, tol, max_pivots, max_pivots,
-                                                  balance, True)
-    code = int(ints[0])
+    code, vcode, sign, ok, pivots, residual, values, support = _compiled().lemke_fast(
+        lcp.M, lcp.q, tol, max_pivots, max_pivots, balance, True)
     if code == _kernels.LEMKE_SOLUTION:
-        if not (ints[1] == 1 and ints[3]):
+        if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
-        z, w = values[:k], values[k:2 * k]
-        pattern = tuple(ints[7:7 + ints[6]].tolist())
-        residual = float(values[2 * k])
+        z, w = values[:k], values[k:]
+        pattern = tuple(support.tolist())
         if not math.isfinite(residual):
             residual = lcp._residual_of(z, w)
         point = Deferred(lambda: _exact_point(lcp, pattern))
-        sol = assemble(Solution, z=z, w=w, index=int(ints[2]), pattern=pattern,
-                       exact=Deferred(lambda: point.get()[0]),
-                       exact_w=Deferred(lambda: point.get()[1]), residual=residual)
-        info = {"pivots": int(ints[4]), "termination": "solution", "verified": True,
+        sol = _SOLUTION(z, w, int(sign), pattern, Deferred(lambda: point.get()[0]),
+                        Deferred(lambda: point.get()[1]), residual)
+        info = {"pivots": int(pivots), "termination": "solution", "verified": True,
                 "inaccurate": False, "raw_z": (z,)}
         status, found = Status.SOLVED, (sol,)
     elif code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
-        info = {"pivots": int(ints[4]), "termination": _TERMINATION[code], "verified": False,
+        info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
         status = Status.FAILED if code == _kernels.LEMKE_RAY else Status.LIMIT_REACHED
         found = ()
     else:
         return None
-    return assemble(Solutions, problem=lcp, lcp=lcp, method="lemke", status=status,
-                    solutions=found, complete=False, degenerate=False,
-                    time=time.perf_counter() - t0, info=info)
+    return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False,
+                      time.perf_counter() - t0, info)
+
+
+_SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
+_SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
+                       "complete", "degenerate", "time", "info")
+
+
+def _compiled():
+    """The compiled kernels, looked up once (the lean path's hot loop)."""
+    global _KERNELS
+    if _KERNELS is None:
+        _KERNELS = _kernels.compiled()
+    return _KERNELS
+
+
+_KERNELS = None
 
 
 def _exact_point(lcp, pattern) -> tuple:
@@ -189,27 +201,27 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
         if lcp._mapping_source() is not None:
             # an LCP of a defining mapping: pivot on its float view, verify the final
             # pattern on (2.3) itself (no exact A1^-1 A2 unless that is inconclusive)
-            ints, values = kern.lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
-                                           8 if equilibrate else 0, False)
-            if ints[0] == _kernels.LEMKE_SOLUTION:
-                piece = verified_piece(lcp, ints[7:7 + ints[6]].tolist())
+            code, _, _, _, pivots, _, values, support = kern.lemke_fast(
+                lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, False)
+            if code == _kernels.LEMKE_SOLUTION:
+                piece = verified_piece(lcp, support.tolist())
                 if piece is not None and piece.kind == "point":
-                    info.update(pivots=int(ints[4]), termination="solution", verified=True,
+                    info.update(pivots=int(pivots), termination="solution", verified=True,
                                 raw_z=(piece.floats[0] if piece.floats else values[:lcp.k],))
                     return BackendResult(Status.of(True), (found_solution(piece),),
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
     # one compiled call: scaling, pivots, the verified solve of the final pattern
-    ints, values = kern.lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
-                                   8 if equilibrate else 0, True)
-    if ints[0] == _kernels.LEMKE_SOLUTION and ints[1] == 1 and ints[3]:
+    code, vcode, sign, ok, pivots, _, values, support = kern.lemke_fast(
+        lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, True)
+    if code == _kernels.LEMKE_SOLUTION and vcode == 1 and ok:
         k = lcp.k
-        info.update(pivots=int(ints[4]), termination="solution", verified=True,
+        info.update(pivots=int(pivots), termination="solution", verified=True,
                     raw_z=(values[:k],))
-        pattern = tuple(ints[7:7 + ints[6]].tolist())
+        pattern = tuple(support.tolist())
         return BackendResult(Status.of(True), (_verified_solution(lcp, values[:k],
-                                                                values[k:2 * k],
-                                                                int(ints[2]), pattern),),
+                                                                values[k:], int(sign),
+                                                                pattern),),
                              complete=False, degenerate=False, info=info)
     # anything else (a time-limited run past one chunk, a ray, an undecided or failed
     # verification) takes the general path, which decides exactly
