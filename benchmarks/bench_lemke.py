@@ -13,7 +13,8 @@ Peers
 
 Problems: for each k, ``--per-k`` P-matrix LCPs (``M = G G^T / k + S - S^T + I / 10``,
 S, G Gaussian, q Gaussian) and as many contact-like ones (the contact-space matrices of
-random multibody systems, :func:`ncopt.bench.multibody_problem`, as plain float LCPs).
+random multibody systems, :func:`ncopt.studies.bench.multibody_problem`, as plain float
+LCPs).
 
 What is timed: for ncopt the user's whole call -- building the ``LCP`` (validation
 included), ``solve`` with the compiled pivots, the rigorous float verification that
@@ -59,7 +60,7 @@ def p_matrix(k: int, seed: int):
 
 
 def contact_like(k: int, seed: int):
-    from ncopt.bench import multibody_problem
+    from ncopt.studies.bench import multibody_problem
 
     lcp = multibody_problem(k, seed=seed).mapping().lcp()
     return np.array(lcp.M), np.array(lcp.q)

@@ -36,13 +36,13 @@ import time
 
 import numpy as np
 
-from .. import _validate as iv
-from .._deadline import Deadline, TimeLimitReached
-from ..lcp import LCP
+from .._common import validate as iv
+from .._common.deadline import Deadline, TimeLimitReached
+from ..lcp.data import LCP
 from . import _kernels
-from ..results import Solution, Solutions, assembler
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
+from .results import Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -187,7 +187,7 @@ _KERNELS = None
 
 def _exact_point(lcp, pattern) -> tuple:
     """The exact ``(z, w)`` (Fractions) of the complementary pattern ``pattern``."""
-    from ..exact import complementary_solution, to_fraction
+    from ..lcp.exact import complementary_solution, to_fraction
 
     em, eq = lcp.exact
     ez, ew = complementary_solution(em, eq, list(pattern))
