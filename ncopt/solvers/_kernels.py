@@ -42,8 +42,8 @@ KERNELS = ("equilibrate_exponents", "scale_data", "verify_system", "verify_patte
            "verify_mapping", "basis_sign", "lcp_residual", "lemke_tableau", "lemke_state",
            "lemke_start", "lemke_run", "lemke_solution", "lemke_fast")
 
-__all__ = ["COMPILED", "COMPILE_FROM", "pick", "compiled", *KERNELS, "LEMKE_CONTINUE", "LEMKE_SOLUTION",
-           "LEMKE_RAY", "LEMKE_MAX_PIVOTS", "LEMKE_NONFINITE"]
+__all__ = ["COMPILED", "COMPILE_FROM", "pick", "compiled", *KERNELS, "LEMKE_CONTINUE",
+           "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS", "LEMKE_NONFINITE"]
 
 _U = 2.0 ** -53
 _SMALL = 2.0 ** -400
@@ -55,7 +55,9 @@ LEMKE_CONTINUE, LEMKE_SOLUTION, LEMKE_RAY, LEMKE_MAX_PIVOTS, LEMKE_NONFINITE = 0
 #: This file is loaded twice: as ``_kernels``, plain Python without numba (small problems,
 #: where importing numba and loading compiled code -- about a second per process -- costs
 #: far more than it saves), and as its compiled twin ``_kernels_compiled`` (numba, loaded
-#: by :func:`pick` on first use by a large problem).  The same source, so one behaviour.
+#: by :func:`pick` on first use by a large problem, and by :func:`compiled` for Lemke's
+#: method at every size).  The same source, so one behaviour.  numba's cache checks only
+#: this file's time stamp: keep every kernel a compiled kernel calls in this file.
 _TWIN = "ncopt.solvers._kernels_compiled"
 if __name__ == _TWIN:
     import numba as _numba

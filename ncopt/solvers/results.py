@@ -142,7 +142,7 @@ def assembler(cls, *names):
         obj = new(cls)
         d = obj.__dict__
         d.update(defaults)
-        d.update(zip(slots, values))
+        d.update(zip(slots, values, strict=True))
         for n, f in made:
             d[n] = f()
         return obj
