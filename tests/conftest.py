@@ -172,3 +172,15 @@ def mixed_magnitude_lcp(seed: int, k: int = 4, spread: int = 150):
     mag = 10.0 ** rng.integers(-spread, spread + 1, (k, k + 1))
     A = rng.standard_normal((k, k + 1)) * mag
     return ncopt.LCP(A[:, :k], A[:, k])
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_lemke_kernels():
+    """Lemke's compiled kernels loaded (on a fresh checkout: compiled, about a minute on
+    a busy machine) before any test runs under a time limit -- Lemke's method runs them
+    at every size, and the MILP seeds its search with Lemke's solution under a share of
+    its own time limit."""
+    import ncopt
+
+    ncopt.solve(ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0])),
+                method="lemke")
