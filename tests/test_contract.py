@@ -30,14 +30,17 @@ from hypothesis import strategies as st
 import ncopt
 
 METHODS = tuple(ncopt.available_methods())
-#: (method, options) run by the contract: every registered method, and the MILP's second
-#: engine (plain HiGHS MIP, which never claims completeness)
-VARIANTS = tuple((m, {}) for m in METHODS) + (("milp", {"engine": "highs"}),)
+#: (method, options) run by the contract: every registered method, the MILP's second
+#: engine (plain HiGHS MIP, which never claims completeness) and ``method="auto"`` (the
+#: default of solve: it chooses a complete method)
+VARIANTS = tuple((m, {}) for m in METHODS) + (("milp", {"engine": "highs"}), ("auto", {}))
 #: the NLP method is slow per problem (IPOPT multistart): fewer cases
 FEW = {"mpcc"}
 
 
 def _must_complete(method, options):
+    if method == "auto":
+        return True
     return ncopt.method_info(method).proves_complete and options.get("engine") != "highs"
 
 
@@ -45,9 +48,15 @@ def _name(method, options):
     return method + "".join(f"-{v}" for v in options.values())
 
 
+#: auto runs a registered method (enumerate at these sizes): a third of the seeds
+THIRD = {"auto"}
+
+
 def _cases(family, n):
+    def seeds(m):
+        return max(2, n // 6) if m in FEW else max(2, n // 3) if m in THIRD else n
     return [pytest.param(m, o, s, id=f"{_name(m, o)}-{s}") for m, o in VARIANTS
-            for s in range(n if m not in FEW else max(2, n // 6))]
+            for s in range(seeds(m))]
 
 
 def _variants():
