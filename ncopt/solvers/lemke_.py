@@ -31,6 +31,9 @@ resolution).
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 
 from .._common import validate as iv
@@ -39,8 +42,9 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
+from .results import Solution, Solutions, assembler
 
-__all__ = ["lemke_"]
+__all__ = ["lemke_", "lemke_lean"]
 
 #: Pivots between two looks at the clock.
 _CHUNK = 64
@@ -113,32 +117,111 @@ def lemke_(lcp: LCP, *, time_limit: float | None = None, pivot_tol: float = 1e-1
                              degenerate=False, info=info)
 
 
+def lemke_lean(lcp, options: dict) -> Solutions | None:
+    """All of ``ncopt.solve(lcp, method="lemke", **options)`` for a plain float LCP, in
+    one compiled call and a few result objects; None for what it does not cover (another
+    problem type, a time limit, an option to check, a verification that needs exact
+    arithmetic), which then takes the general path.
+
+    The answer is the general path's, field for field: the same kernel, the same
+    verified floats, exact values deferred the same way, and the residual
+    :meth:`ncopt.LCP.residual` computed by the kernel on ``lcp.M``, ``lcp.q``.
+    """
+    if type(lcp) is not LCP or not lcp.exact_in_floats:
+        return None
+    tol, max_pivots, balance = 1e-12, None, 8
+    for key, value in options.items():
+        if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
+            tol = value
+        elif key == "max_pivots" and (value is None or (type(value) is int and value >= 1)):
+            max_pivots = value
+        elif key == "equilibrate" and (value is True or value is False):
+            balance = 8 if value else 0
+        elif not (key == "time_limit" and value is None):
+            return None
+    k = lcp.k
+    if max_pivots is None:
+        max_pivots = 50 * k + 1000
+    t0 = time.perf_counter()
+    code, vcode, sign, ok, pivots, residual, values, support = _compiled().lemke_fast(
+        lcp.M, lcp.q, tol, max_pivots, max_pivots, balance, True)
+    if code == _kernels.LEMKE_SOLUTION:
+        if not (vcode == 1 and ok):
+            return None  # not verified in floats: decided exactly on the general path
+        z, w = values[:k], values[k:]
+        pattern = tuple(support.tolist())
+        if not math.isfinite(residual):
+            residual = lcp._residual_of(z, w)
+        point = Deferred(lambda: _exact_point(lcp, pattern))
+        sol = _SOLUTION(z, w, int(sign), pattern, Deferred(lambda: point.get()[0]),
+                        Deferred(lambda: point.get()[1]), residual)
+        info = {"pivots": int(pivots), "termination": "solution", "verified": True,
+                "inaccurate": False, "raw_z": (z,)}
+        status, found = Status.SOLVED, (sol,)
+    elif code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
+        info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
+                "inaccurate": False, "message": _MESSAGES[code]}
+        status = Status.FAILED if code == _kernels.LEMKE_RAY else Status.LIMIT_REACHED
+        found = ()
+    else:
+        return None
+    return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False,
+                      time.perf_counter() - t0, info)
+
+
+_SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
+_SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
+                       "complete", "degenerate", "time", "info")
+
+
+def _compiled():
+    """The compiled kernels, looked up once (the lean path's hot loop)."""
+    global _KERNELS
+    if _KERNELS is None:
+        _KERNELS = _kernels.compiled()
+    return _KERNELS
+
+
+_KERNELS = None
+
+
+def _exact_point(lcp, pattern) -> tuple:
+    """The exact ``(z, w)`` (Fractions) of the complementary pattern ``pattern``."""
+    from ..lcp.exact import complementary_solution, to_fraction
+
+    em, eq = lcp.exact
+    ez, ew = complementary_solution(em, eq, list(pattern))
+    return tuple(map(to_fraction, ez)), tuple(map(to_fraction, ew))
+
+
 def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
     chunk = max_pivots if deadline.at is None else _CHUNK
+    kern = _kernels.compiled()
     if not lcp.exact_in_floats:
         if lcp._mapping_source() is not None:
             # an LCP of a defining mapping: pivot on its float view, verify the final
             # pattern on (2.3) itself (no exact A1^-1 A2 unless that is inconclusive)
-            ints, values = _kernels.pick(lcp.k).lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
-                                               8 if equilibrate else 0)
-            if ints[0] == _kernels.LEMKE_SOLUTION:
-                piece = verified_piece(lcp, np.flatnonzero(ints[6:]).tolist())
+            code, _, _, _, pivots, _, values, support = kern.lemke_fast(
+                lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, False)
+            if code == _kernels.LEMKE_SOLUTION:
+                piece = verified_piece(lcp, support.tolist())
                 if piece is not None and piece.kind == "point":
-                    info.update(pivots=int(ints[4]), termination="solution", verified=True,
+                    info.update(pivots=int(pivots), termination="solution", verified=True,
                                 raw_z=(piece.floats[0] if piece.floats else values[:lcp.k],))
                     return BackendResult(Status.of(True), (found_solution(piece),),
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
     # one compiled call: scaling, pivots, the verified solve of the final pattern
-    ints, values = _kernels.pick(lcp.k).lemke_fast(lcp.M, lcp.q, tol, max_pivots, chunk,
-                                       8 if equilibrate else 0)
-    if ints[0] == _kernels.LEMKE_SOLUTION and ints[1] == 1 and ints[3]:
+    code, vcode, sign, ok, pivots, _, values, support = kern.lemke_fast(
+        lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, True)
+    if code == _kernels.LEMKE_SOLUTION and vcode == 1 and ok:
         k = lcp.k
-        info.update(pivots=int(ints[4]), termination="solution", verified=True,
+        info.update(pivots=int(pivots), termination="solution", verified=True,
                     raw_z=(values[:k],))
-        pattern = tuple(np.flatnonzero(ints[6:]).tolist())
-        return BackendResult(Status.of(True), (_verified_solution(lcp, values[:k], values[k:],
-                                                                int(ints[2]), pattern),),
+        pattern = tuple(support.tolist())
+        return BackendResult(Status.of(True), (_verified_solution(lcp, values[:k],
+                                                                values[k:], int(sign),
+                                                                pattern),),
                              complete=False, degenerate=False, info=info)
     # anything else (a time-limited run past one chunk, a ray, an undecided or failed
     # verification) takes the general path, which decides exactly
@@ -148,14 +231,7 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
 def _verified_solution(lcp, z, w, sign, pattern) -> FoundSolution:
     """A solution verified in floats: strictly complementary, so its pattern determines
     it; the exact values are computed on first access."""
-    from ..lcp.exact import complementary_solution, to_fraction
-
-    def exact():
-        em, eq = lcp.exact
-        ez, ew = complementary_solution(em, eq, list(pattern))
-        return tuple(map(to_fraction, ez)), tuple(map(to_fraction, ew))
-
-    point = Deferred(exact)
+    point = Deferred(lambda: _exact_point(lcp, pattern))
     return FoundSolution(z=z, exact_z=Deferred(lambda: point.get()[0]), index=sign,
                          pattern=pattern, exact_w=Deferred(lambda: point.get()[1]), w=w)
 
@@ -177,29 +253,30 @@ def _lemke_rounded(lcp, tol, max_pivots, equilibrate, deadline, info) -> Backend
                            "float pivots cannot start (use method='enumerate')")
         return BackendResult(Status.of(False, failed=True), (), complete=False,
                              degenerate=False, info=info)
-    T = _kernels.pick(lcp.k).lemke_tableau(Ms, qs)
-    basis = np.arange(k, dtype=np.int64)
-    st = np.zeros(2, dtype=np.int64)
+    kern = _kernels.compiled()
+    T = kern.lemke_tableau(Ms, qs)
+    S = kern.lemke_state(k)
     if np.all(qs >= 0):
         code = _kernels.LEMKE_SOLUTION
     else:
-        _kernels.pick(lcp.k).lemke_start(T, basis, st, tol)
+        kern.lemke_start(T, S, tol)
         code = _kernels.LEMKE_CONTINUE
-    return _finish(lcp, sc, code, T, basis, st, tol, max_pivots, deadline, info)
+    return _finish(lcp, sc, code, T, S, tol, max_pivots, deadline, info)
 
 
-def _finish(lcp, sc, code, T, basis, st, tol, max_pivots, deadline, info) -> BackendResult:
+def _finish(lcp, sc, code, T, S, tol, max_pivots, deadline, info) -> BackendResult:
     """Resume the pivots under the deadline, then decide the final basis."""
+    kern = _kernels.compiled()
     while code == _kernels.LEMKE_CONTINUE:
         deadline.check()
-        code = int(_kernels.pick(lcp.k).lemke_run(T, basis, st, tol, max_pivots, _CHUNK))
-    info["pivots"] = int(st[1])
+        code = int(kern.lemke_run(T, S, tol, max_pivots, _CHUNK))
+    info["pivots"] = int(S[1])
     info["termination"] = _TERMINATION[code]
     if code != _kernels.LEMKE_SOLUTION:
         info["message"] = _MESSAGES[code]
         status = Status.of(False, stopped=code == _kernels.LEMKE_MAX_PIVOTS, failed=True)
         return BackendResult(status, (), complete=False, degenerate=False, info=info)
-    zs, inside = _kernels.pick(lcp.k).lemke_solution(T, basis)
+    zs, inside = kern.lemke_solution(T, S)
     support = tuple(np.flatnonzero(inside).tolist())
     with np.errstate(all="ignore"):
         z = sc.z_from(zs)  # back to the unscaled variables

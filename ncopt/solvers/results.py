@@ -13,7 +13,7 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Status", "Deferred"]
+__all__ = ["Solution", "Solutions", "Status", "Deferred", "assembler"]
 
 
 class Status(Enum):
@@ -104,6 +104,71 @@ class LazyField:
         """The :class:`Deferred` behind field ``name`` of ``obj`` if not yet computed."""
         v = obj.__dict__.get("_lazy_" + name)
         return v if isinstance(v, Deferred) else None
+
+
+_SPECS: dict = {}
+
+
+def assembler(cls, *names):
+    """A constructor of the frozen dataclass ``cls`` (a result type of this module) that
+    takes the fields ``names`` positionally, gives the others their defaults and does
+    not run ``__init__``.
+
+    For hot paths (``solve(lcp, method="lemke")``: a few microseconds in all) whose
+    values are already what ``__init__`` would store; these classes have no
+    ``__post_init__``.  Lazy fields (:class:`LazyField`) are stored in their slot, as
+    ``__init__`` stores them.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> make = assembler(Solution, "z", "w", "index")
+    >>> make(np.zeros(1), np.ones(1), 1).exact is None
+    True
+    """
+    defaults, lazy, factories, fields = _spec(cls)
+    unknown = [n for n in names if n not in fields]
+    missing = sorted(fields - set(names) - set(defaults) - set(lazy) - {n for n, _ in factories})
+    if unknown or missing:
+        raise TypeError(f"{cls.__name__}: unknown fields {unknown}, missing {missing}")
+    slots = tuple(lazy.get(n, n) for n in names)
+    made = tuple((n, f) for n, f in factories if n not in names)
+    new = object.__new__
+    count = len(slots)
+
+    def build(*values):
+        if len(values) != count:
+            raise TypeError(f"{cls.__name__} takes {count} values here, got {len(values)}")
+        obj = new(cls)
+        d = obj.__dict__
+        d.update(defaults)
+        d.update(zip(slots, values, strict=True))
+        for n, f in made:
+            d[n] = f()
+        return obj
+
+    return build
+
+
+def _spec(cls):
+    spec = _SPECS.get(cls)
+    if spec is not None:
+        return spec
+    import dataclasses
+
+    defaults, lazy, factories = {}, {}, []
+    for f in dataclasses.fields(cls):
+        descriptor = cls.__dict__.get(f.name)
+        if isinstance(descriptor, LazyField):  # its default (None) is stored in the slot
+            lazy[f.name] = descriptor.slot
+            defaults[descriptor.slot] = f.default
+        elif f.default is not dataclasses.MISSING:
+            defaults[f.name] = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            factories.append((f.name, f.default_factory))
+    spec = _SPECS[cls] = (defaults, lazy, tuple(factories),
+                          frozenset(f.name for f in dataclasses.fields(cls)))
+    return spec
 
 
 _VECTORS = ("z", "w", "x", "y", "reactions", "tangential_reactions", "gap_accelerations",
