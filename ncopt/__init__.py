@@ -26,7 +26,7 @@ from .analysis.certificates import Method as CertificateMethod
 from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
-from .lcp.view import ProblemView, as_problem
+from .lcp.view import Criterion, ProblemView, as_problem
 from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
 from .solvers import MethodInfo, available_methods, method_info, solve
 from .solvers.results import Solution, Solutions, Status
@@ -59,6 +59,7 @@ __all__ = [
     "MethodInfo",
     "as_problem",
     "ProblemView",
+    "Criterion",
     "certify",
     "Certificate",
     "Witness",

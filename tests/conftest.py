@@ -77,6 +77,20 @@ def ill_conditioned_lcp(seed: int, k: int = 6):
     return ncopt.LCP(U @ np.diag(np.logspace(0, -12, k)) @ V, rng.standard_normal(k) * 1e-6)
 
 
+def game_lcp(A, B, cost: int | None = None):
+    """The LCP of the bimatrix game with payoffs A (rows) and B (columns): costs
+    ``A' = c - A``, ``B' = c - B`` (c = ``cost``, default ``max + 1``: positive costs),
+    ``M = [[0, A'], [B'^T, 0]]``, ``q = -1``.  Its solutions ``z = (x', y')`` are the
+    Nash equilibria ``(x'/sum x', y'/sum y')``."""
+    import ncopt
+
+    A, B = np.asarray(A), np.asarray(B)
+    m, n = A.shape
+    c = int(max(A.max(), B.max())) + 1 if cost is None else cost
+    M = np.block([[np.zeros((m, m)), c - A], [(c - B).T, np.zeros((n, n))]]).astype(float)
+    return ncopt.LCP(M, -np.ones(m + n))
+
+
 # -- the one contract every registered method keeps ---------------------------------------
 def exact_check(lcp, z) -> bool:
     """Is the exact rational z a solution of the LCP's exact data?  (Independent of any
@@ -110,8 +124,8 @@ def check_method_contract(lcp, method: str, *, must_complete: bool = False, **op
 
     import ncopt
 
-    info = ncopt.method_info(method)
     sols = ncopt.solve(lcp, method=method, **options)
+    info = ncopt.method_info(sols.method)  # for method="auto": the method it chose
     ref, continuum = exact_solution_set(lcp)
     found = set()
     for s in sols.solutions:
@@ -172,3 +186,15 @@ def mixed_magnitude_lcp(seed: int, k: int = 4, spread: int = 150):
     mag = 10.0 ** rng.integers(-spread, spread + 1, (k, k + 1))
     A = rng.standard_normal((k, k + 1)) * mag
     return ncopt.LCP(A[:, :k], A[:, k])
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_lemke_kernels():
+    """Lemke's compiled kernels loaded (on a fresh checkout: compiled, about a minute on
+    a busy machine) before any test runs under a time limit -- Lemke's method runs them
+    at every size, and the MILP seeds its search with Lemke's solution under a share of
+    its own time limit."""
+    import ncopt
+
+    ncopt.solve(ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0])),
+                method="lemke")

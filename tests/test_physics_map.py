@@ -23,7 +23,8 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.lcp.arithmetic import EXACT, FLOAT, Undecided
+from ncopt.errors import UndecidedError
+from ncopt.lcp.arithmetic import EXACT, FLOAT
 
 SCENES = [
     ("block_incline.py", {}, {}), ("block_incline.py", {}, {"alpha": 0.7}),
@@ -162,7 +163,7 @@ class _Cautious(type(EXACT)):
 
     def sign(self, v):
         if abs(v) < EXACT.array([1e-300])[0]:
-            raise Undecided("the value may be zero")
+            raise UndecidedError("the value may be zero")
         return super().sign(v)
 
 
@@ -172,7 +173,7 @@ def test_mode_decisions_go_through_the_number_types_sign():
     cautious = _Cautious()
     pm = block.physics(cautious)
     assert pm.numbers is cautious
-    with pytest.raises(Undecided):  # stick: aT = 0 exactly, which this type cannot say
+    with pytest.raises(UndecidedError):  # stick: aT = 0 exactly, which this type cannot say
         pm.physical(s.exact_w, s.exact)
     # sliding, open: every sign is clear of zero and the type decides like EXACT
     sliding = ncopt.load_scene(PROBLEMS / "block_incline.py").problem(alpha=0.3, v=1.0)

@@ -15,7 +15,7 @@ from conftest import PROBLEMS
 
 import ncopt
 import ncopt.mechanics as mech
-from ncopt.mechanics.scene import MECHANICS_OUTPUTS
+from ncopt.mechanics.reduction import MECHANICS_OUTPUTS
 
 
 def test_public_names_from_ncopt_and_ncopt_mechanics():

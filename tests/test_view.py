@@ -19,7 +19,7 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.lcp.view import Criterion
+from ncopt import Criterion
 
 ROOT = Path(ncopt.__file__).parent
 
@@ -128,7 +128,13 @@ def _imports(path: Path) -> set[str]:
                    "ncopt.testing")),
 ])
 def test_lower_layers_never_import_upper_ones(layer, above):
-    bad = {str(p.relative_to(ROOT)): sorted(n for n in _imports(p) if n.startswith(above))
+    bad = {str(p.relative_to(ROOT)): sorted(n for n in _imports(p) if n.startswith(above)
+                                            and n not in KNOWN.get(str(p.relative_to(ROOT)), ()))
            for p in (ROOT / layer).glob("*.py")}
     assert {k: v for k, v in bad.items() if v} == {}
+
+
+#: The one exception left: LCP's residual runs the compiled kernel Lemke's fast path runs
+#: (so both paths agree to the last bit); the kernels import nothing of ncopt.
+KNOWN = {"lcp/data.py": ("ncopt.solvers._kernels",)}
 

@@ -99,18 +99,28 @@ class PivotedExact:
     def __call__(self):
         return exact_pivoted(self.mapping, self.swapped)
 
+    def exact_system(self):
+        """:meth:`system` in its exact values: the floats when they are the data, else
+        the exact data (object arrays of fmpq)."""
+        if self.float_system:
+            return self.system()
+        from .arithmetic import EXACT
+
+        return self.system(EXACT)
+
     def verify_on_balls(self, inside: np.ndarray):
         """A pattern of this basis decided on ball enclosures of the exact (2.3).
 
         The pattern's unknowns ``x = K^-1 B`` (``K`` the columns of Bs off the pattern
         ``inside``, of -Ns on it) proven strictly positive gives code 1, an entry proven
-        negative -1 (K is proven nonsingular: no ray either), else 0.  Returns ``(code,
-        z, w, sign, floats_ok)`` like :func:`ncopt.solvers._kernels.verify_mapping`: the
-        index ``(-1)^|a| sign det K sign det Bs`` (0 unless both signs are proven), and
-        the floats of z and w, their correct rounding when ``floats_ok`` (both ends of
-        every ball round to the same float).
+        negative -1 (K is proven nonsingular: no ray either), else 0 -- also when the
+        index ``(-1)^|a| sign det K sign det Bs`` is not proven.  Returns ``(code, z, w,
+        sign, floats_ok)`` like :func:`ncopt.solvers._kernels.verify_mapping`, with the
+        floats of z and w, their correct rounding when ``floats_ok`` (both ends of every
+        ball round to the same float).
         """
-        from .arithmetic import BALL, Undecided
+        from ..errors import UndecidedError
+        from .arithmetic import BALL
 
         Bs, Ns, B = self.system(BALL)
         with BALL.context():  # arithmetic on balls rounds at the working precision
@@ -124,8 +134,8 @@ class PivotedExact:
             try:
                 sign = (-1) ** int(inside.sum()) * BALL.sign(BALL.determinant(K)) \
                     * BALL.sign(BALL.determinant(Bs))
-            except Undecided:
-                sign = 0
+            except UndecidedError:  # verified, but the index is unknown: decide exactly
+                return 0, None, None, 0, False
             lo = np.array([float(v.lower()) for v in x])
             hi = np.array([float(v.upper()) for v in x])
         floats_ok = bool(np.array_equal(lo, hi) and np.isfinite(lo).all())

@@ -1,17 +1,24 @@
-"""Number types: one interface for floats, exact rationals and (later) balls.
+"""Number types: one interface for floats, exact rationals and rigorous balls.
 
 Algorithms that must run in more than one arithmetic -- the reduction of the mechanics
 to (2.3) (:mod:`ncopt.mechanics.reduction`), the physics map (:mod:`ncopt.mechanics.physics`)
 -- are written once against a :class:`Numbers`.  Their arrays are numpy arrays: float64
-for :data:`FLOAT`, object arrays of python-flint numbers for :data:`EXACT`, so ``+``,
-``-``, ``*``, ``@``, slicing and ``np.where`` mean the same in every type.  What numpy
-cannot do on object arrays goes through the type: :meth:`Numbers.solve` (linear
-systems) and :meth:`Numbers.sign`.
+for :data:`FLOAT`, object arrays of python-flint numbers otherwise, so ``+``, ``-``,
+``*``, slicing and ``np.where`` mean the same in every type.  What numpy cannot do (or
+not fast) on object arrays goes through the type: :meth:`Numbers.solve`,
+:meth:`Numbers.matmul`, :meth:`Numbers.determinant` and :meth:`Numbers.sign`.
+
+* :data:`FLOAT` -- IEEE doubles, the fast path;
+* :data:`EXACT` -- exact rationals (fmpq): a float is its exact binary value;
+* :data:`BALL` -- arb balls at 128 bits: enclosures of the exact values of float data, as
+  fast as floats (methods verify on them without exact rationals);
+* :data:`RIGOROUS` -- the exact-or-ball values of :mod:`ncopt.lcp.balls` (a scene's CasADi
+  graph evaluated rigorously), at the caller's working precision.
 
 ``sign`` is the one place where such an algorithm decides anything (a reaction that is
-zero, a column that vanishes).  A rigorous ball type (python-flint ``arb``) fits this
-interface: its ``sign`` raises :class:`Undecided` for a ball that contains 0, and the
-caller reports "cannot decide" instead of guessing.
+zero, a column that vanishes).  For the ball types it raises
+:class:`~ncopt.errors.UndecidedError` for a ball that contains 0, and the caller decides
+exactly (or reports "cannot decide") instead of guessing.
 
 Examples
 --------
@@ -32,13 +39,9 @@ import contextlib
 
 import numpy as np
 
-from ..errors import NcoptError
+from ..errors import UndecidedError
 
-__all__ = ["Numbers", "FLOAT", "EXACT", "BALL", "Undecided"]
-
-
-class Undecided(NcoptError, ArithmeticError):
-    """A sign the number type cannot decide (a ball that contains 0)."""
+__all__ = ["Numbers", "FLOAT", "EXACT", "BALL", "RIGOROUS"]
 
 
 class Numbers:
@@ -111,11 +114,11 @@ class Numbers:
         return out
 
     def sign(self, v) -> int:
-        """-1, 0 or 1; :class:`Undecided` when this type cannot tell."""
+        """-1, 0 or 1; :class:`~ncopt.errors.UndecidedError` when this type cannot tell."""
         raise NotImplementedError
 
     def is_zero(self, a) -> np.ndarray:
-        """Elementwise ``sign(a) == 0`` (a boolean array; :class:`Undecided` propagates)."""
+        """Elementwise ``sign(a) == 0`` (a boolean array; an undecided sign raises)."""
         a = np.asarray(a)
         return np.array([self.sign(v) == 0 for v in a.ravel()], dtype=bool).reshape(a.shape)
 
@@ -206,7 +209,7 @@ class _Balls(Numbers):
     """Rigorous enclosures (python-flint ``arb``: midpoint and radius) at a working
     precision: arithmetic as fast as floats in C, every result a ball that contains the
     exact value.  A float is an exact ball (radius 0).  ``sign`` raises
-    :class:`Undecided` for a ball that contains 0 but is not exactly 0."""
+    :class:`~ncopt.errors.UndecidedError` for a ball that contains 0 but is not exactly 0."""
 
     exact = False
     dtype = object
@@ -250,7 +253,8 @@ class _Balls(Numbers):
             return 1
         if v < 0:
             return -1
-        raise Undecided(f"the sign of {v} is undecided at {self.prec} bits")
+        raise UndecidedError(f"the sign of {v} is undecided at {self.prec} bits",
+                             operation="sign", values=(v,), precision=self.prec)
 
     def is_zero(self, a) -> np.ndarray:
         a = np.asarray(a)
@@ -268,6 +272,60 @@ class _Balls(Numbers):
         return hash(("ball", self.prec))
 
 
+class _Rigorous(Numbers):
+    """The values of the rigorous evaluation (:mod:`ncopt.lcp.balls`): exact fmpq where a
+    value is exact, an arb ball elsewhere, in one array.  The working precision is the
+    caller's (:func:`ncopt.lcp.balls.working_precision`, :func:`~ncopt.lcp.balls.refine`);
+    ``sign`` is :func:`ncopt.lcp.balls.decide_sign`."""
+
+    name = "rigorous"
+    exact = False
+    dtype = object
+
+    def array(self, values) -> np.ndarray:
+        from .balls import as_values
+
+        return as_values(values)
+
+    def _each(self, A, B, fn):
+        A, B = np.asarray(A, dtype=object), np.asarray(B, dtype=object)
+        lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2])
+        out = np.empty(lead + (A.shape[-2], B.shape[-1]), dtype=object)
+        for idx in np.ndindex(*lead):
+            out[idx] = fn(A[idx] if A.ndim > 2 else A, B[idx] if B.ndim > 2 else B)
+        return out
+
+    def solve(self, A, B) -> np.ndarray:
+        from .balls import solve
+
+        return self._each(A, B, solve)
+
+    def matmul(self, A, B) -> np.ndarray:
+        from .balls import matmul
+
+        return self._each(A, B, matmul)
+
+    def determinant(self, A):
+        import flint
+
+        from .balls import all_exact
+
+        A = np.asarray(A, dtype=object)
+        if all_exact(A):
+            return flint.fmpq_mat(A.tolist()).det() if A.size else flint.fmpq(1)
+        return flint.arb_mat(A.tolist()).det() if A.size else flint.arb(1)
+
+    def sign(self, v) -> int:
+        from .balls import decide_sign
+
+        return decide_sign(v)
+
+    def to_float(self, v) -> float:
+        from .balls import midpoints
+
+        return float(midpoints(np.array([v], dtype=object))[0])
+
+
 def _to_float(v) -> float:
     from .exact import to_float
 
@@ -280,3 +338,5 @@ FLOAT: Numbers = _Floats()
 EXACT: Numbers = _Rationals()
 #: Rigorous balls at 128 bits (python-flint arb in numpy object arrays).
 BALL: Numbers = _Balls(128)
+#: Exact values and balls mixed (:mod:`ncopt.lcp.balls`, the rigorous evaluation).
+RIGOROUS: Numbers = _Rigorous()

@@ -42,6 +42,9 @@ class ExactMapping(NamedTuple):
     A2: object  # ExactMatrix
     B: list     # fmpq
 
+_F64 = np.dtype(np.float64)
+_FINITE, _AND = np.isfinite, np.logical_and.reduce
+
 
 def complementarity_residual(z: np.ndarray, w: np.ndarray, equation_error: float,
                              scale: float, floor: float = 1.0) -> float:
@@ -88,7 +91,7 @@ def _robust_residual(equation, z, w, data, variables) -> float:
         return complementarity_residual(z * s, w * s, err, scale, floor=s)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class LCP:
     """The linear complementarity problem ``w = M z + q, z, w >= 0, z.w = 0``.
 
@@ -121,18 +124,36 @@ class LCP:
     name: str = ""
     _exact: tuple | None = field(default=None, repr=False, compare=False)
 
-    def __post_init__(self):
-        M = iv.square_matrix("M", self.M)
-        q = iv.real_vector("q", self.q)
+    def __init__(self, M, q, name: str = "", _exact=None):
+        # the common case first, float64 arrays: one C-ordered copy each and one
+        # finiteness test each, no validation layer (the general path says which entry
+        # is not finite, or what else is wrong)
+        if (type(M) is np.ndarray and type(q) is np.ndarray and M.dtype is _F64
+                and q.dtype is _F64 and M.ndim == 2 and q.ndim == 1
+                and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(name) is str):
+            Mc, qc = M.copy(), q.copy()
+            if _AND(_FINITE(Mc), axis=None) and _AND(_FINITE(qc)):
+                Mc.flags.writeable = False
+                qc.flags.writeable = False
+                put = object.__setattr__
+                put(self, "M", Mc)
+                put(self, "q", qc)
+                put(self, "name", name)
+                put(self, "_exact", _exact)
+                return
+        M = iv.square_matrix("M", M)
+        q = iv.real_vector("q", q)
         if q.shape[0] != M.shape[0]:
             raise ProblemError(f"q must have {M.shape[0]} entries to match M {M.shape}, "
                                f"got {q.shape[0]}")
-        if not isinstance(self.name, str):
-            raise ProblemError(f"name must be a string, got {type(self.name).__name__}")
+        if not isinstance(name, str):
+            raise ProblemError(f"name must be a string, got {type(name).__name__}")
         if not M.flags.c_contiguous:  # compiled kernels read M row by row
             M = iv.readonly(np.ascontiguousarray(M))
         object.__setattr__(self, "M", M)
         object.__setattr__(self, "q", q)
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "_exact", _exact)
 
     @property
     def k(self) -> int:
@@ -217,14 +238,13 @@ class LCP:
 
     def _residual_of(self, z: np.ndarray, w: np.ndarray) -> float:
         """:meth:`residual` of finite float64 vectors, unchecked (for methods' results)."""
-        with np.errstate(all="ignore"):
-            err = float(np.max(np.abs(w - (self.M @ z + self.q)), initial=0.0))
-            worst = max(float(np.max(-z, initial=0.0)), float(np.max(-w, initial=0.0)),
-                        float(np.max(np.abs(np.minimum(z, w)), initial=0.0)), err)
-            scale = max(float(np.max(np.abs(self.q), initial=0.0)),
-                        float(np.max(np.abs(self.M).sum(axis=1), initial=0.0))
-                        * float(np.max(np.abs(z), initial=0.0)), 1.0)
-            r = worst / scale
+        # the compiled residual kernel, the one Lemke's fast path runs (both paths must
+        # give the same residual to the last bit).  It lives with the solvers' kernels,
+        # which import nothing of ncopt: the module itself is imported, not the package
+        # (that would be a cycle); a lower home for the kernels is left to their owners.
+        from ..solvers._kernels import pick
+
+        r = float(pick(self.k).lcp_residual(self.M, self.q, z, w))
         if math.isfinite(r):
             return r
         if not np.isfinite(w).all():
@@ -397,7 +417,8 @@ class DefiningMapping:
         s[list(swapped)] = True
         if self._exact is None:
             return nonsingular(np.where(s, -self.A2, self.A1))
-        from .arithmetic import BALL, EXACT, Undecided
+        from ..errors import UndecidedError
+        from .arithmetic import BALL, EXACT
 
         for numbers in (BALL, EXACT):
             A1, A2, _ = self.data(numbers)
@@ -405,7 +426,7 @@ class DefiningMapping:
                 det = numbers.determinant(np.where(s[None, :], -A2, A1))
             try:
                 return numbers.sign(det) != 0
-            except Undecided:
+            except UndecidedError:
                 continue
         raise AssertionError("exact arithmetic decides every sign")  # pragma: no cover
 

@@ -21,7 +21,10 @@
 * :mod:`~ncopt.mechanics.physics` -- the one physics map: a solution (x, y) of (2.3) ->
   reactions, accelerations and modes, in any number type;
 * :mod:`~ncopt.mechanics.loads` -- the physical load space: the loads of (2.3) that applied
-  forces produce.
+  forces produce;
+* :mod:`~ncopt.mechanics.rigorous` (with :mod:`~ncopt.mechanics.rigorous_ops`,
+  :mod:`~ncopt.mechanics.rigorous_reduction`) -- a scene's CasADi graph evaluated exactly
+  in rationals or as rigorous balls, and the contact-space reduction on those values.
 
 Data flow: scene -> ContactProblem -> DefiningMapping (:mod:`ncopt.lcp`) -> solvers.
 """

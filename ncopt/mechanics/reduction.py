@@ -64,7 +64,13 @@ import numpy as np
 from ..lcp.arithmetic import FLOAT, Numbers
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
-           "pair_layout"]
+           "pair_layout", "MECHANICS_OUTPUTS"]
+
+#: The mechanics at an instant, in the order a scene's CasADi function returns them
+#: (:meth:`ncopt.Scene.mechanics_function`; ``Tdot_qdot`` may be absent): what this
+#: reduction reads.
+MECHANICS_OUTPUTS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "slip", "gap", "gap_rate", "mu",
+                     "q", "qdot", "Tdot_qdot")
 
 
 def hadamard_ratio(A: np.ndarray) -> np.ndarray:

@@ -46,13 +46,10 @@ from .contact_problem import KINDS, ContactProblem
 from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
+from .reduction import MECHANICS_OUTPUTS
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
-
-#: The outputs of :meth:`Scene.mechanics_function`, in order (``Tdot_qdot`` optional).
-MECHANICS_OUTPUTS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "slip", "gap", "gap_rate", "mu",
-                     "q", "qdot", "Tdot_qdot")
 
 
 @dataclass(frozen=True, eq=False)

@@ -49,7 +49,7 @@ from .results import Deferred, LazyField
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
            "singular_piece", "polish", "is_isolated", "rounded_data", "equilibrate",
-           "found_solution", "pattern_sets", "exact_dot_values"]
+           "found_solution", "pattern_sets", "exact_dot_values", "brute_force_exact"]
 
 #: Degenerate sets larger than this are not tested for isolation (2^|D| exact checks).
 ISOLATION_MAX_DEGENERATE = 10
@@ -251,12 +251,7 @@ def _exact_point_mapping(source, a: list[int]):
 
     from ..lcp.exact import fmpq_of
 
-    if source.float_system:
-        Bs, Ns, B = source.system()
-    else:  # the mapping's exact data differ from its floats
-        from ..lcp.arithmetic import EXACT
-
-        Bs, Ns, B = source.system(EXACT)
+    Bs, Ns, B = source.exact_system()
     k = B.shape[0]
     inside = np.zeros(k, dtype=bool)
     inside[a] = True
@@ -296,8 +291,6 @@ def verified_piece(lcp, support) -> Piece | None:
         # a mapping whose exact data differ from its floats (a contact problem's exact
         # reduction): verified on ball enclosures of (2.3), no exact data needed
         code, z, w, sign, floats_ok = source.verify_on_balls(inside)
-        if code == 1 and sign == 0:
-            code = 0  # verified, but the index is unknown: decide exactly
     elif source is not None:
         # an LCP of a defining mapping: verified on (2.3) itself, no exact A* needed
         Bs, Ns, B = source.system()
@@ -570,3 +563,32 @@ def polish(lcp, z: np.ndarray, w: np.ndarray | None = None, *, guesses: int = 4,
         if piece.kind in ("point", "continuum"):
             return piece
     return None
+
+
+def brute_force_exact(lcp) -> tuple[set[tuple], bool]:
+    """Reference enumeration in exact arithmetic, basis by basis (for tests; O(2^k k^3)).
+
+    Returns the set of distinct solutions z (tuples of Fraction) and whether a
+    continuum exists.
+    """
+    import itertools
+
+    from ..lcp.exact import complementary_solution, to_fraction
+
+    em, eq = lcp.exact
+    sols: set[tuple] = set()
+    continuum = False
+    for size in range(lcp.k + 1):
+        for a in itertools.combinations(range(lcp.k), size):
+            res = complementary_solution(em, eq, list(a))
+            if res is None:
+                piece = singular_piece(lcp, list(a))
+                if piece == "continuum":
+                    continuum = True
+                elif piece is not None:
+                    sols.add(tuple(to_fraction(v) for v in piece[0]))
+                continue
+            z, w = res
+            if all(v >= 0 for v in z) and all(v >= 0 for v in w):
+                sols.add(tuple(to_fraction(v) for v in z))
+    return sols, continuum

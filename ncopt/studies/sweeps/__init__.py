@@ -153,7 +153,7 @@ def _fingerprint(scene) -> str:
 
 
 # -- batched contact space -------------------------------------------------------------
-#: Outputs of Scene.mechanics_function() (ncopt.mechanics.scene.MECHANICS_OUTPUTS):
+#: Outputs of Scene.mechanics_function() (ncopt.mechanics.reduction.MECHANICS_OUTPUTS):
 #: C, h, Q, J, Jdot_qdot, T, v, g, gdot, mu, q, qdot (and optionally Tdot_qdot).
 _MECH = ("C", "h", "Q", "J", "Jdot_qdot", "T", "v", "g", "gdot", "mu", "q", "qdot",
          "Tdot_qdot")
