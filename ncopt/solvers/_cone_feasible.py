@@ -256,13 +256,39 @@ def _empty_certificate(F, q0, dirs, qf, Df, conds) -> bool:
     m = _clarabel(cost, np.vstack(rows), np.concatenate(rhs), cones)
     if m is None or not -float(cost @ m) > 1e-9:
         return False
-    tol = 1e-9 * max(float(np.abs(m).max()), 1e-300)
-    support = []
-    for i, (start, size) in enumerate(zip(starts, sizes, strict=True)):
-        if m[start] > tol:
-            support.extend(range(start, start + size))
-        elif conds[i].kind == "soc" and np.abs(m[start:start + 3]).max() > tol:
-            return False  # a y_j outside the cone numerically: no clean certificate
+    # phase B: keep half the violation, push every multiplier strictly inside its cone
+    # (lambda_i >= t, y_j0 - t >= |y_j'|), so that the exact projection keeps the signs
+    best = -float(cost @ m)
+    A2 = np.hstack([np.vstack(rows), np.zeros((sum(len(r) for r in rows), 1))])
+    A2 = np.vstack([A2, np.append(cost, 0.0)[None, :]])  # -objective <= -best/2
+    b2 = np.append(np.concatenate(rhs), -best / 2)
+    margin_rows, pos = [], 0
+    for c, size in zip(conds, sizes, strict=True):
+        r = np.zeros((size, nv + 1))
+        r[:, pos:pos + size] = -np.eye(size)
+        r[0, -1] = 1.0  # s = m - t e0
+        margin_rows.append(r)
+        pos += size
+    cones2 = cones[:2] + [clarabel.NonnegativeConeT(1)]
+    A2 = np.vstack([A2[:nu + 2], A2[-1:]] + margin_rows)
+    b2 = np.concatenate([b2[:nu + 2], b2[-1:], np.zeros(nv)])
+    for c in conds:
+        cones2.append(clarabel.NonnegativeConeT(1) if c.kind == "lin"
+                      else clarabel.SecondOrderConeT(3))
+    cost2 = np.zeros(nv + 1)
+    cost2[-1] = -1.0
+    m2 = _clarabel(cost2, A2, b2, cones2)
+    if m2 is not None and m2[-1] > 0:
+        m = m2[:nv]
+        support = list(range(nv))
+    else:
+        tol = 1e-9 * max(float(np.abs(m).max()), 1e-300)
+        support = []
+        for i, (start, size) in enumerate(zip(starts, sizes, strict=True)):
+            if m[start] > tol:
+                support.extend(range(start, start + size))
+            elif conds[i].kind == "soc" and np.abs(m[start:start + 3]).max() > tol:
+                return False  # a y_j outside the cone numerically: no clean certificate
     if not support:
         return False
     # the exact identity's coefficients over F, on the support
