@@ -56,6 +56,8 @@ __all__ = ["solve_slipping", "search_slipping", "MIN_WIDTH"]
 MIN_WIDTH = 1e-7
 #: Initial boxes per angle.
 START_SPLIT = 8
+#: The Krawczyk test is tried on boxes at most this wide (radians); wider ones are split.
+KRAWCZYK_WIDTH = 0.2
 
 
 class _Eq:
@@ -263,7 +265,8 @@ def _examine(eq, rows, box):
         return "excluded"
     if _phys_violated(eq.prob, eq.system, eq.red, th, v):
         return "excluded"
-    if eq.q != 3 * p or not all(x.is_finite() for x in v):
+    if eq.q != 3 * p or not all(x.is_finite() for x in v) or \
+            max(hi - lo for lo, hi in box) > KRAWCZYK_WIDTH:
         return None
     from flint import arb
 
@@ -420,7 +423,7 @@ def solve_slipping(prob, system, deadline):
     return found, [], ""
 
 
-def search_slipping(prob, system, deadline, starts_total: int = 512):
+def search_slipping(prob, system, deadline, starts_total: int = 96):
     """Verified solutions of a combination with p >= 2 free directions (not complete).
 
     Multistart Gauss-Newton on the angles (v by least squares for each th), then each
@@ -460,7 +463,7 @@ def search_slipping(prob, system, deadline, starts_total: int = 512):
     return found
 
 
-def _project(eq, th, iters: int = 60):
+def _project(eq, th, iters: int = 30):
     """Gauss-Newton on the angles: minimise |A(th) v(th) - cc| with v by least squares."""
     for _ in range(iters):
         A = eq.matrix(th)

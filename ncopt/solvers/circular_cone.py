@@ -71,6 +71,7 @@ from ._cone_exact import solve_fixed, solve_one
 from .results import Status
 
 __all__ = ["ConeProblem", "ConeSolution", "ConeContinuum", "ConeSolutions", "solve_cone",
+           "pyramid_mapping",
            "QUANTITIES"]
 
 #: The physical quantities of a solution.
@@ -435,3 +436,13 @@ def _aggregate_unique(prob, sols, conts) -> dict:
             ref, _flat(getattr(s, name) if name in QUANTITIES else s.outputs[name]),
             strict=True)) for s in sols[1:])
     return out
+
+
+def pyramid_mapping(prob: ConeProblem, edges: int):
+    """The pyramid approximation with ``edges`` generators (see
+    :mod:`ncopt.solvers._cone_pyramid`): a :class:`Pyramid` whose ``mapping`` every
+    method of :func:`ncopt.solve` accepts and whose ``physics(x, y)`` maps a solution
+    back to reactions, accelerations, modes and slip directions."""
+    from ._cone_pyramid import pyramid_mapping as build
+
+    return build(prob, edges)
