@@ -31,6 +31,14 @@ def _f(x):
     return float(x.mid()) if hasattr(x, "mid") else float(x)
 
 
+def _q(x):
+    """An exact value (fmpq, or a tuple of them) as Fractions, to compare with closed forms."""
+    if isinstance(x, tuple):
+        return tuple(_q(v) for v in x)
+    assert not hasattr(x, "mid"), f"{x} is a ball, not exact"
+    return Fr(int(x.p), int(x.q))
+
+
 # -- a particle at rest on an incline, pushed sideways -------------------------------------
 # Incline frame: n = z, t1 = up the slope, t2 = horizontal along the slope.  Gravity
 # (m g) has the components -m g sin(alpha) along t1 and -m g cos(alpha) along n; the push
@@ -70,8 +78,8 @@ def test_particle_on_incline_pushed_sideways(P, mu):
 def test_particle_slip_direction_rational_is_exact():
     """F_t = (-6, 8), |F_t| = 10 > mu N = 4: a_t = 6 (-3/5, 4/5) exactly."""
     s = _only(solve_cone(_incline(Fr(8), Fr(1, 2))))
-    assert s.exact and s.directions[0] == (Fr(-3, 5), Fr(4, 5))
-    assert s.tangential_accelerations[0] == (Fr(-18, 5), Fr(24, 5))
+    assert s.exact and _q(s.directions[0]) == (Fr(-3, 5), Fr(4, 5))
+    assert _q(s.tangential_accelerations[0]) == (Fr(-18, 5), Fr(24, 5))
 
 
 def test_particle_threshold_exact_and_one_ulp_each_side():
@@ -82,7 +90,7 @@ def test_particle_threshold_exact_and_one_ulp_each_side():
     s = _only(solve_cone(_incline(8.0, 1.25)))
     assert s.modes == ("stick",) and s.exact
     T = s.tangential[0]
-    assert T[0] ** 2 + T[1] ** 2 == Fr(100)  # on the boundary, decided exactly
+    assert _q(T[0] ** 2 + T[1] ** 2) == 100  # on the boundary, decided exactly
     up = _only(solve_cone(_incline(math.nextafter(8.0, 9.0), 1.25)))
     assert up.modes == ("slip",)
     assert 0 < _f(up.tangential_accelerations[0][1]) < 1e-14
@@ -96,10 +104,11 @@ def test_bilateral_sticking_contact_pulled():
     prob = ConeProblem(np.eye(3), np.zeros((3, 1)), [1, Fr(1, 2), 0], kinds=("bilateral",),
                        sticking=(0,), mu=(Fr(1, 2),))
     s = _only(solve_cone(prob))
-    assert s.modes == ("stick",) and s.reactions == (-1,) and s.tangential[0] == (Fr(-1, 2), 0)
+    assert s.modes == ("stick",) and _q(s.reactions) == (-1,)
+    assert _q(s.tangential[0]) == (Fr(-1, 2), 0)
     s = _only(solve_cone(ConeProblem(np.eye(3), np.zeros((3, 1)), [1, Fr(1, 2), 0],
                                      kinds=("bilateral",), sticking=(0,), mu=(Fr(1, 4),))))
-    assert s.modes == ("slip",) and s.tangential_accelerations[0] == (Fr(1, 4), 0)
+    assert s.modes == ("slip",) and _q(s.tangential_accelerations[0]) == (Fr(1, 4), 0)
 
 
 # -- a rod lying on two contacts: a slip direction not along the applied force -------------
@@ -127,9 +136,9 @@ def _rod(Fx, Fy, mu, g=10):
 def test_rod_two_contacts_slip_direction_not_along_force():
     s = _only(solve_cone(_rod(Fr(1), Fr(4), Fr(1, 2))))
     assert s.exact and s.modes == ("stick", "slip")
-    assert s.tangential == ((-1, Fr(3, 4)), (0, Fr(-5, 2)))
-    assert s.tangential_accelerations == ((0, 0), (0, Fr(9, 2)))
-    assert s.directions[1] == (0, 1)
+    assert _q(s.tangential) == ((-1, Fr(3, 4)), (0, Fr(-5, 2)))
+    assert _q(s.tangential_accelerations) == ((0, 0), (0, Fr(9, 2)))
+    assert _q(s.directions[1]) == (0, 1)
 
 
 def _convex_reference(prob, N):
@@ -138,7 +147,7 @@ def _convex_reference(prob, N):
 
     W, _H, c = prob.floats()
     k = prob.k
-    Wtt = W[k:, k:] + (W[k:, :k] @ N if False else 0)
+    Wtt = W[k:, k:]
     ct = c[k:] + W[k:, :k] @ N
     T = cp.Variable(2 * prob.m)
     cons = [cp.norm(T[2 * u:2 * u + 2]) <= float(prob.mu[u]) * N[j]
@@ -155,7 +164,7 @@ def test_rod_both_slip_matches_convex_program(Fx, Fy, mu):
     s = _only(solve_cone(prob))
     T = _convex_reference(prob, np.array([5.0, 5.0]))
     got = np.array([_f(v) for pair in s.tangential for v in pair])
-    assert np.allclose(got, T, atol=1e-6)
+    assert np.allclose(got, T, atol=1e-4)  # the interior-point solver's tolerance
 
 
 def test_rod_at_rest_axial_force_is_indeterminate():
@@ -189,12 +198,12 @@ def _ball(mu, m=1, r=1, g=10):
                                 math.nextafter(3 / 14, 0), math.nextafter(3 / 14, 1)])
 def test_ball_on_incline_rolls_iff_mu_above_threshold(mu):
     s = _only(solve_cone(_ball(mu)))
-    assert s.reactions == (8,)
+    assert _q(s.reactions) == (8,)
     if Fr(mu) >= Fr(3, 14):
-        assert s.modes == ("stick",) and s.tangential[0] == (Fr(-12, 7), 0)
+        assert s.modes == ("stick",) and _q(s.tangential[0]) == (Fr(-12, 7), 0)
     else:
-        assert s.modes == ("slip",) and s.directions[0] == (1, 0)
-        assert s.tangential_accelerations[0] == (6 - Fr(7, 2) * Fr(mu) * 8, 0)
+        assert s.modes == ("slip",) and _q(s.directions[0]) == (1, 0)
+        assert _q(s.tangential_accelerations[0]) == (6 - Fr(7, 2) * Fr(mu) * 8, 0)
 
 
 # -- a box on four corners pushed at a height ----------------------------------------------
@@ -242,8 +251,9 @@ def test_box_on_four_corners_tips():
     tips = [c for c in sols.continua if c.modes == ("stick", "stick", "open", "open")]
     assert len(tips) == 1 and tips[0].dimension == 1
     p = tips[0].point
-    assert sum(p.reactions) == Fr(49, 4) and sum(t[0] for t in p.tangential) == Fr(-7, 4)
-    assert p.gap_accelerations[2] == p.gap_accelerations[3] == Fr(9, 2)
+    assert sum(_q(p.reactions)) == Fr(49, 4)
+    assert sum(_q(t[0]) for t in p.tangential) == Fr(-7, 4)
+    assert _q(p.gap_accelerations[2]) == _q(p.gap_accelerations[3]) == Fr(9, 2)
     assert tips[0].unique["reactions"] == (True,) * 4
     assert tips[0].unique["tangential"][0] == (True, False)
 
@@ -341,11 +351,16 @@ def test_pyramid_converges_to_the_circular_cone(edges):
 
 
 def test_pyramid_sticks_inside_its_polygon():
-    """|F_t| = 8 < mu N = 10 cos(pi/8): the pyramid with 8 edges sticks too, T = -F_t."""
+    """|F_t| = 6 < mu N = 10 cos(pi/8): the pyramid with 8 edges sticks too, T = -F_t.
+
+    The LCP has several solutions (T = (6, 0) is spread over the edges in several ways);
+    every one has the same physics."""
     pyr = pyramid_mapping(_incline(Fr(0), Fr(5, 4)), 8)
-    s = ncopt.solve(pyr.mapping, method="lemke").solutions[0]
-    ph = pyr.physics(s.x, s.y)
-    assert ph["modes"] == ("stick",) and np.allclose(ph["tangential"][0], [6.0, 0.0])
+    sols = ncopt.solve(pyr.mapping, method="enumerate")
+    assert sols.complete and sols.count >= 1
+    for s in sols.solutions:
+        ph = pyr.physics(s.x, s.y)
+        assert ph["modes"] == ("stick",) and np.allclose(ph["tangential"][0], [6.0, 0.0])
 
 
 # -- limits and input checks ---------------------------------------------------------------
