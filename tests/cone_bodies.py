@@ -63,7 +63,8 @@ def body(m, Iinv, points, normals, *, tangents=None, sticking=(), mu=None, F=(0,
 
 
 def box_inverse_inertia(m, a, b, h):
-    """Iinv of a uniform box of half-sizes a, b, h: I = m diag(b^2 + h^2, a^2 + h^2, a^2 + b^2)/3."""
+    """Iinv of a uniform box of half-sizes a, b, h:
+    I = m diag(b^2 + h^2, a^2 + h^2, a^2 + b^2) / 3."""
     m = Fraction(m)
     return np.diag([3 / (m * (b * b + h * h)), 3 / (m * (a * a + h * h)),
                     3 / (m * (a * a + b * b))]).astype(object)

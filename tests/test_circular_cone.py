@@ -285,7 +285,7 @@ def _brute_force(prob, grid=720):
             continue
         mu = float(prob.mu[0])
 
-        def resid(th):
+        def resid(th, mu=mu):
             d = np.array([math.cos(th), math.sin(th)])
             L = np.column_stack([-(W[:, 0] - mu * W[:, 1:] @ d), np.r_[0, d]])
             u = np.linalg.lstsq(L, c, rcond=None)[0]
@@ -332,22 +332,23 @@ def test_random_one_contact_against_brute_force(seed):
 
 
 # -- the pyramid ---------------------------------------------------------------------------
-@pytest.mark.parametrize("edges", [8, 32, 128])
-def test_pyramid_converges_to_the_circular_cone(edges):
-    """The particle pushed along (-6, 7) with mu = 1: it slips along (-6, 7)/sqrt(85).
+def test_pyramid_converges_to_the_circular_cone():
+    """The particle pushed along (-6, 7) with mu = 1 slips (|F_t| = sqrt 85 > N = 8).
 
-    The inscribed pyramid's slip direction is off by at most pi/edges and its friction
-    magnitude by at most the factor cos(pi/edges) of the polygon's inradius."""
+    Slipping on the pyramid, T lies on the polygon's boundary: mu N cos(pi/d) <= |T| <= mu N
+    (the inradius and the circumradius); the slip direction converges as d grows."""
     prob = _incline(Fr(7), Fr(1))
     circ = _only(solve_cone(prob)).floats()
-    pyr = pyramid_mapping(prob, edges)
-    s = ncopt.solve(pyr.mapping, method="lemke").solutions[0]
-    ph = pyr.physics(s.x, s.y)
-    assert ph["modes"] == ("slip",)
-    cosang = float(ph["directions"][0] @ circ["directions"][0])
-    assert math.acos(min(1.0, cosang)) <= math.pi / edges + 1e-9
-    ratio = np.linalg.norm(ph["tangential"][0]) / np.linalg.norm(circ["tangential"][0])
-    assert math.cos(math.pi / edges) - 1e-9 <= ratio <= 1 + 1e-9
+    errors = []
+    for edges in (8, 32, 128):
+        pyr = pyramid_mapping(prob, edges)
+        s = ncopt.solve(pyr.mapping, method="lemke").solutions[0]
+        ph = pyr.physics(s.x, s.y)
+        assert ph["modes"] == ("slip",)
+        errors.append(math.acos(min(1.0, float(ph["directions"][0] @ circ["directions"][0]))))
+        ratio = np.linalg.norm(ph["tangential"][0]) / np.linalg.norm(circ["tangential"][0])
+        assert math.cos(math.pi / edges) - 1e-9 <= ratio <= 1 + 1e-9
+    assert errors[2] <= errors[0] and errors[2] < 0.05
 
 
 def test_pyramid_sticks_inside_its_polygon():

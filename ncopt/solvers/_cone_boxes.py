@@ -358,7 +358,7 @@ def _distinct(eq, roots):
     for X in roots:
         Xt = _refine(eq, X, 64)
         same = False
-        for Y, Yt in out:
+        for Y, _Yt in out:
             for shift in _shifts(p):
                 Z = [x + s for x, s in zip(Xt[:p], shift, strict=True)] + Xt[p:]
                 if all(Yi.contains(Zi) for Yi, Zi in zip(Y, Z, strict=True)):

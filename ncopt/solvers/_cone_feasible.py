@@ -263,7 +263,7 @@ def _empty_certificate(F, q0, dirs, qf, Df, conds) -> bool:
     A2 = np.vstack([A2, np.append(cost, 0.0)[None, :]])  # -objective <= -best/2
     b2 = np.append(np.concatenate(rhs), -best / 2)
     margin_rows, pos = [], 0
-    for c, size in zip(conds, sizes, strict=True):
+    for size in sizes:
         r = np.zeros((size, nv + 1))
         r[:, pos:pos + size] = -np.eye(size)
         r[0, -1] = 1.0  # s = m - t e0

@@ -15,7 +15,8 @@ imaginary part is exactly zero); the real roots, sorted, are numbered by index.
 
 :class:`Rationals` and :class:`NumberField` have one interface (``coerce``, ``sign``,
 ``approx``, ``ball``, ``value``), so the linear algebra and the feasibility analysis
-(:func:`affine_solve`, :mod:`ncopt.solvers._cone_feasible`) are written once for both.
+(:func:`affine_solve`, :mod:`ncopt.solvers._cone_feasible`) are written once for
+both.
 
 References
 ----------
@@ -30,7 +31,8 @@ import functools
 
 from ..errors import UndecidedError
 
-__all__ = ["Rationals", "NumberField", "NFElem", "QQ", "Balls", "BALLS", "real_roots", "affine_solve",
+__all__ = ["Rationals", "NumberField", "NFElem", "QQ", "Balls", "BALLS", "real_roots",
+           "affine_solve",
            "MAX_ROOT_PREC"]
 
 #: The highest precision (bits) used to decide a sign in a number field; never reached

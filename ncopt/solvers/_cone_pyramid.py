@@ -12,8 +12,10 @@ of every contact (unilateral: ``(gdd, N)``; bilateral: ``N = x - y``, ``|N| = x 
 ``gdd = 0``) this is the paper's system (2.3), ``A1 x - A2 y = B``
 (:class:`ncopt.DefiningMapping`), solvable by every method.  The pyramid answer converges
 to the circular one as d grows: the polygon's inradius is ``mu N cos(pi/d)``, so a stick /
-slip threshold moves by at most a factor ``cos(pi/d)`` (relative error ~ pi^2 / (2 d^2)),
-and a slip direction is off by at most ``pi/d`` (the polygon's facets).
+slip threshold moves by at most a factor ``1/cos(pi/d)`` (relative error ~ pi^2 / (2 d^2)),
+a slipping friction force has ``mu N cos(pi/d) <= |T| <= mu N`` and a direction within
+the polygon's vertex spacing; the slip direction's error is that amplified by
+``mu N / |a_t|`` (benchmarks/bench_cone.py measures both).
 
 References
 ----------
@@ -96,9 +98,17 @@ class Pyramid:
                 "directions": directions}
 
     def _edges(self):
-        d = self.edges
-        return [np.array([math.cos(2 * math.pi * i / d), math.sin(2 * math.pi * i / d)])
-                for i in range(d)]
+        return _generators(self.edges)
+
+
+def _generators(d: int) -> list:
+    """The d unit edges; exact zeros where the angle is a multiple of pi/2 (degeneracy)."""
+    out = []
+    for i in range(d):
+        e = np.array([math.cos(2 * math.pi * i / d), math.sin(2 * math.pi * i / d)])
+        e[np.abs(e) < 1e-15] = 0.0
+        out.append(e)
+    return out
 
 
 def pyramid_mapping(prob, edges: int) -> Pyramid:
@@ -122,8 +132,7 @@ def pyramid_mapping(prob, edges: int) -> Pyramid:
     d = iv.integer("edges", edges, minimum=3)
     W, H, c = prob.floats()
     k, m = prob.k, prob.m
-    E = [np.array([math.cos(2 * math.pi * i / d), math.sin(2 * math.pi * i / d)])
-         for i in range(d)]
+    E = _generators(d)
     names, index = [], {"N": {}, "beta": [], "lambda": []}
     for j in range(k):
         index["N"][j] = len(names)

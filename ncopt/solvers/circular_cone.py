@@ -71,7 +71,7 @@ from ._cone_exact import solve_fixed, solve_one
 from .results import Status
 
 __all__ = ["ConeProblem", "ConeSolution", "ConeContinuum", "ConeSolutions", "solve_cone",
-           "pyramid_mapping",
+           "pyramid_mapping", "solve_combination",
            "QUANTITIES"]
 
 #: The physical quantities of a solution.
@@ -242,7 +242,7 @@ def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
     scale = max(1.0, float(np.abs(W).max(initial=0)) * float(np.abs(r).max(initial=0)),
                 float(np.abs(c).max(initial=0)))
     err = float(np.abs(W @ r + H @ np.abs(N) + c - a).max(initial=0))
-    for j, mode in enumerate(s.modes):
+    for j, _mode in enumerate(s.modes):
         if prob.kinds[j] == "unilateral":
             err = max(err, -min(N[j], 0), -min(gdd[j], 0), abs(N[j] * gdd[j]) / scale)
         else:
@@ -291,7 +291,7 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
             deadline.check()
             visited += 1
             system = build_system(prob, combo)
-            found, why, incomplete = _solve_combo(prob, system, deadline, max_slipping)
+            found, why, incomplete = solve_combination(prob, system, deadline, max_slipping)
             for f in found:
                 undecided = _collect(prob, system, f, sols, conts)
                 if undecided:
@@ -312,8 +312,9 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
                          _aggregate_unique(prob, sols, conts))
 
 
-def _solve_combo(prob, system, deadline, max_slipping):
-    """(found, reasons undecided, reason incomplete) of one combination."""
+def solve_combination(prob, system, deadline, max_slipping: int = 2):
+    """One mode combination (``build_system``): (verdicts, reasons undecided, reason
+    incomplete).  The unit :func:`solve_cone` loops over; benchmarks time it."""
     p = len(system.free)
     try:
         if p == 0:
