@@ -29,7 +29,12 @@ from cone_bodies import X, Y, Z, body, box_inverse_inertia  # noqa: E402
 import ncopt  # noqa: E402
 from ncopt._common.deadline import Deadline  # noqa: E402
 from ncopt.solvers._cone_data import build_system, combinations  # noqa: E402
-from ncopt.solvers.circular_cone import ConeProblem, _solve_combo, pyramid_mapping, solve_cone  # noqa: E402
+from ncopt.solvers.circular_cone import (  # noqa: E402
+    ConeProblem,
+    pyramid_mapping,
+    solve_combination,
+    solve_cone,
+)
 
 
 def scenes():
