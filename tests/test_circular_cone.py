@@ -228,7 +228,7 @@ def _box(P, zP, mu, m=1, g=10):
 @pytest.mark.slow
 def test_box_on_four_corners_stays_in_a_continuum():
     """P = 2 <= mu m g = 5, zP P = 1 <= a m g = 5: the all-stick continuum, dimension 6."""
-    sols = solve_cone(_box(Fr(2), Fr(1, 2), Fr(1, 2)))
+    sols = solve_cone(_box(Fr(2), Fr(1, 2), Fr(1, 2)), max_slipping=1)  # p >= 2: searched
     full = [c for c in sols.continua if c.modes == ("stick",) * 4]
     assert len(full) == 1 and full[0].dimension == 6
     c = full[0]
@@ -247,7 +247,7 @@ def test_box_on_four_corners_tips():
     """P = 4, zP = 2, mu = 1: zP P = 8 > a m g = 5; w = (8 - 5)/(4/3 * 1/2) = 9/2,
     T_x = 9/4 - 4 = -7/4, N = 10 + 9/4 = 49/4, |T_x| <= N: tips with the front corners
     sticking (gdd of the back corners 2 a w = 9/2)."""
-    sols = solve_cone(_box(Fr(4), Fr(2), Fr(1)))
+    sols = solve_cone(_box(Fr(4), Fr(2), Fr(1)), max_slipping=1)
     tips = [c for c in sols.continua if c.modes == ("stick", "stick", "open", "open")]
     assert len(tips) == 1 and tips[0].dimension == 1
     p = tips[0].point

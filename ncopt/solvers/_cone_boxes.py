@@ -423,7 +423,7 @@ def solve_slipping(prob, system, deadline):
     return found, [], ""
 
 
-def search_slipping(prob, system, deadline, starts_total: int = 96):
+def search_slipping(prob, system, deadline, starts_total: int = 48):
     """Verified solutions of a combination with p >= 2 free directions (not complete).
 
     Multistart Gauss-Newton on the angles (v by least squares for each th), then each
