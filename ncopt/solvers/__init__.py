@@ -218,6 +218,21 @@ def solve(obj, method: str = AUTO, **options):
     status, degenerate, info, unique = raw.status, raw.degenerate, dict(raw.info), None
     if auto is not None:
         info["auto"] = auto
+    pieces, components, pieces_complete = (), (), bool(raw.complete)
+    # A continuum the method found is described; so is the neighbourhood of a degenerate
+    # solution of a method without a completeness proof (it may lie on a continuum the
+    # method did not see).  A complete method without a continuum proved the set finite.
+    if raw.continuum or (not raw.complete and any(f.degenerate for f in found)):
+        make = (lambda f: _lcp_solution(lcp, f, Solution)) if to_solution is None else to_solution
+        pieces, components, pieces_complete = _pieces(
+            lcp, found, raw, make, () if view.kind == "lcp" else view.solving_basis,
+            options.get("time_limit"), elapsed, info)
+        if not raw.continuum and not any(p.dimension for p in pieces):
+            pieces, components = (), ()  # isolated points: a finite set has no pieces
+        elif not raw.continuum:
+            degenerate = True
+            if status is Status.SOLVED:
+                status = Status.CONTINUUM
     if view.contact is not None and view.contact.sticking:
         # sticking contacts: solutions are identified and counted by their physics
         from .physical import by_physics
@@ -225,7 +240,42 @@ def solve(obj, method: str = AUTO, **options):
         sols, status, degenerate, unique, info = by_physics(view, raw, sols, info)
     return Solutions(problem=view.source, lcp=lcp, method=method, status=status,
                      solutions=sols, complete=raw.complete, degenerate=degenerate,
-                     time=elapsed, info=info, unique=unique)
+                     time=elapsed, info=info, unique=unique, pieces=pieces,
+                     components=components, pieces_complete=pieces_complete)
+
+
+def _pieces(lcp, found, raw, make, swap, time_limit, elapsed, info):
+    """``(pieces, components, pieces_complete)`` of a continuum the method found
+    (:mod:`.continua`, from the exact solutions; within what is left of ``time_limit``);
+    ``info["pieces"]`` gets its counts, time and, when cut short, why.
+
+    The pieces are all of them only when the method proves its list complete: such a
+    method reports a point of every nonempty pattern's polyhedron (or proves the point
+    isolated), and the description reaches every piece of the components through them.
+    """
+    from .._common.deadline import Deadline
+    from .continua import describe, solution_pieces
+
+    t0 = time.perf_counter()
+    deadline = Deadline(None if time_limit is None else max(0.0, time_limit - elapsed))
+    points, floats_only = [], 0
+    for f in found:
+        if f.exact_z is None:  # no exact value to start from (no method reports such today)
+            floats_only += 1
+            continue
+        ez = tuple(f.exact_z)
+        points.append((ez, tuple(f.exact_w) if f.exact_w is not None else _exact_w(lcp, ez)))
+    desc = describe(lcp, points, deadline=deadline)
+    pieces, components = solution_pieces(desc, lcp, make, swap)
+    complete = bool(raw.complete and desc.complete and not floats_only)
+    message = desc.message
+    if message is None and not raw.complete:
+        message = ("the method does not prove its list complete: these are the pieces of the "
+                   "components through the solutions it found")
+    info["pieces"] = {**desc.info, "complete": complete, "closed": desc.complete,
+                      "message": message,
+                      "time": time.perf_counter() - t0}
+    return pieces, components, complete
 
 
 def _distinct(found) -> list[FoundSolution]:

@@ -45,6 +45,7 @@ import numpy as np
 
 from ..lcp.exact import exact_w
 from ._backend import FoundSolution
+from .pieces import Piece
 from .results import Deferred, LazyField
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
@@ -54,27 +55,6 @@ __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
 #: Degenerate sets larger than this are not tested for isolation (2^|D| exact checks).
 ISOLATION_MAX_DEGENERATE = 10
 _TINY = np.finfo(float).tiny  # smallest normal float
-
-
-@dataclass(frozen=True, eq=False)
-class Piece:
-    """What one complementary pattern carries, decided exactly.
-
-    ``kind`` is ``"point"`` (a single solution ``z, w``), ``"continuum"`` (infinitely
-    many; ``z, w`` is one vertex of them), ``"ray"`` (no solution, but the homogeneous
-    problem ``w = M z`` has a nonzero solution with this pattern: the homogenised
-    program reaches the pattern only at t = 0) or ``"empty"``.  ``z``, ``w`` are tuples
-    of fmpq (computed on first access when the piece was verified in floats; then
-    ``floats`` holds their correctly rounded float values); ``index`` is
-    ``sign det M_aa`` (0 when singular); ``pattern`` the support a.
-    """
-
-    kind: str
-    z: tuple | None = LazyField("z")
-    w: tuple | None = LazyField("w")
-    index: int = 0
-    pattern: tuple[int, ...] | None = None
-    floats: tuple | None = None
 
 
 # -- the float data methods see ------------------------------------------------------------

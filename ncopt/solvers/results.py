@@ -293,8 +293,8 @@ class Solutions:
         says why).
     status : Status
     solutions : tuple of Solution
-        Distinct solutions, sorted by z.  For a continuum, representatives (one point
-        of each piece found).
+        Distinct solutions (each point once), sorted by z.  For a continuum, the points
+        the method found on it (vertices of ``pieces``); ``pieces`` describes it whole.
     complete : bool
         True only when the method proves no solution was missed.
     degenerate : bool
@@ -314,6 +314,24 @@ class Solutions:
         ``"accelerations"``) -> True when it has one value over every solution found,
         False when several, None when undecided -- e.g. a statically indeterminate
         body has a continuum of reactions and unique accelerations.  None otherwise.
+    pieces : tuple of Piece
+        For an infinite solution set: its maximal convex pieces (no piece inside
+        another), each with exact ``vertices`` and ``rays``, ``pattern``, ``dimension``
+        and one :class:`Solution` per vertex (:mod:`ncopt.solvers.continua`); an
+        isolated solution of such a set is a 0-dimensional piece, so the pieces cover
+        every solution found.  In the variables of ``Solution.z`` and ``Solution.w``
+        (the LCP's pairs, also for a contact problem, whose physical solutions may be
+        fewer: see ``unique``).  ``()`` when the set is finite (then ``solutions`` is
+        all of it) or no continuum was found.
+    components : tuple of Component
+        The connected components of the union of ``pieces`` (pieces that share a point
+        share a vertex, decided exactly).
+    pieces_complete : bool
+        True when ``pieces`` is proven to be every maximal piece of the solution set
+        (``()`` proven for a finite one): the method proves its list ``complete`` and
+        the description ran to its end (``info["pieces"]`` has its counts and, when
+        cut short, why).  A method without that proof gives the pieces of the
+        components through the solutions it found.
     """
 
     problem: object
@@ -326,6 +344,9 @@ class Solutions:
     time: float
     info: dict = field(default_factory=dict)
     unique: dict | None = None
+    pieces: tuple = ()
+    components: tuple = ()
+    pieces_complete: bool = False
 
     @property
     def count(self) -> int | float:
@@ -394,12 +415,17 @@ class Solutions:
             "message": self.message,
             "solutions": [s.as_dict(labels) for s in self.solutions],
             "unique": None if self.unique is None else dict(self.unique),
+            "pieces": [p.as_dict(labels) for p in self.pieces],
+            "components": [c.as_dict() for c in self.components],
+            "pieces_complete": bool(self.pieces_complete),
             "info": _jsonable(self.info),
         }
 
-    def summary(self) -> str:
-        """One line: how many solutions, whether that is proven, and why a method
-        stopped or failed.
+    def summary(self, *, pieces: bool = False) -> str:
+        """One line: how many solutions (for a continuum, how many pieces of which
+        dimensions in how many components), whether that is proven, and why a method
+        stopped or failed; with ``pieces=True`` also every piece (its vertices, rays and
+        what varies over it) and every component, a few lines each.
 
         Examples
         --------
@@ -407,20 +433,45 @@ class Solutions:
         >>> ncopt.solve(ncopt.LCP([[2.0]], [-1.0])).summary()[:29]
         '1 solution (complete; method '
         """
+        head = self._head()
+        if not (pieces and self.pieces):
+            return head
+        labels = self._labels()
+        lines = [head]
+        lines += [f"piece {i}: {p.summary(labels)}" for i, p in enumerate(self.pieces, 1)]
+        lines += [f"component {i}: {c.summary()}" for i, c in enumerate(self.components, 1)]
+        return "\n".join(lines)
+
+    def _pieces_text(self) -> str:
+        """``3 pieces (dimensions 1, 1, 0) in 2 components, all of them``."""
+        n, c = len(self.pieces), len(self.components)
+        dims = ", ".join(str(p.dimension) for p in self.pieces)
+        whole = ("all of them" if self.pieces_complete else
+                 "NOT proven to be all")
+        return (f"{n} piece{'s' if n != 1 else ''} (dimension{'s' if n != 1 else ''} {dims}) "
+                f"in {c} component{'s' if c != 1 else ''}, {whole}")
+
+    def _head(self) -> str:
         n = len(self.solutions)
         chosen = " (auto)" if "auto" in self.info else ""
         tail = f"method {self.method}{chosen}, {self.time:.3g} s"
+        proven = "complete" if self.complete else "NOT proven complete"
         if self.status is Status.CONTINUUM:
-            head = (f"infinitely many solutions (a continuum; {n} representative"
-                    f"{'s' if n != 1 else ''}")
-            return f"{head}; {'complete' if self.complete else 'NOT proven complete'}; {tail})"
+            if self.pieces:
+                what = self._pieces_text()
+            else:
+                why = (self.info.get("pieces") or {}).get("message") or "not described"
+                what = f"{n} solution{'s' if n != 1 else ''} found on it; pieces: {why}"
+            return f"infinitely many solutions (a continuum: {what}; {proven}; {tail})"
         noun = f"{n} solution{'s' if n != 1 else ''}"
         if self.status in (Status.FAILED, Status.LIMIT_REACHED):
             found = f"{noun} found" if n else "no solution found"
             return f"{found} ({self.status.value}: {self.message}; {tail})"
-        flags = ["complete" if self.complete else "NOT proven complete"]
+        flags = [proven]
         if self.degenerate:
             flags.append("degenerate")
+        if self.pieces:  # a physical point whose LCP variables form a continuum
+            flags.append(f"its LCP variables form a continuum: {self._pieces_text()}")
         return f"{noun} ({', '.join(flags)}; {tail})"
 
     def __repr__(self) -> str:
