@@ -88,16 +88,31 @@ def lrsnash(A, B, folder: Path):
     wall = time.perf_counter() - t0
     cpu = re.search(r"\*([\d.]+)u\s+([\d.]+)s", out)
     cpu = float(cpu.group(1)) + float(cpu.group(2)) if cpu else float("nan")
-    found, y = set(), None
+    # Output groups (separated by blank lines): one or more "2 y... payoff" lines, then
+    # one or more "1 x... payoff" lines; in a degenerate game a group lists several of
+    # either, and every x of the group pairs with every y of it.
+    found, ys, xs = set(), [], []
+
+    def flush():
+        found.update((x, y) for x in xs for y in ys)
+        xs.clear()
+        ys.clear()
+
     for line in out.splitlines():
         parts = line.split()
-        if not parts or parts[0] not in ("1", "2"):
+        if not parts:
+            flush()
+            continue
+        if parts[0] not in ("1", "2"):
             continue
         vals = [Fraction(v) for v in parts[1:]]
         if parts[0] == "2":  # player 2's strategy (then player 1's payoff)
-            y = tuple(vals[:n])
-        else:  # player 1's strategy, paired with the last y
-            found.add((tuple(vals[:m]), y))
+            if xs:
+                flush()
+            ys.append(tuple(vals[:n]))
+        else:  # player 1's strategy
+            xs.append(tuple(vals[:m]))
+    flush()
     return found, wall, cpu
 
 

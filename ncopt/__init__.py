@@ -30,6 +30,7 @@ from .lcp.view import ProblemView, as_problem
 from .mechanics.scene import Contact, ContactProblem, Parameters, Scene, load_scene
 from .mechanics.urdf import FrameContact
 from .solvers import MethodInfo, available_methods, method_info, solve
+from .solvers.pieces import Component, Piece
 from .solvers.results import Solution, Solutions, Status
 from .studies.sweeps import sweep
 
@@ -68,6 +69,8 @@ __all__ = [
     "Solution",
     "Solutions",
     "Status",
+    "Piece",
+    "Component",
     "classify",
     "Singularity",
     "Sector",

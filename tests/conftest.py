@@ -141,13 +141,22 @@ def check_method_contract(lcp, method: str, *, must_complete: bool = False, **op
         if continuum:
             assert sols.count == math.inf, f"{method}: complete but missed the continuum"
             assert sols.degenerate, f"{method}: a continuum must be flagged degenerate"
-            # representatives of a continuum need not be vertices the brute force lists
+            # representatives of a continuum need not be vertices the brute force lists,
+            # but every solution lies on the pieces, which are then all of them
+            assert sols.pieces and sols.pieces_complete, f"{method}: pieces not described"
+            for z in ref | found:
+                assert any(p.contains(z) for p in sols.pieces), f"{method}: {z} on no piece"
         else:
             assert found == ref, (f"{method}: complete=True with {sorted(found)} but the "
                                   f"solutions are {sorted(ref)}")
             assert sols.count == len(ref)
+            assert sols.pieces == () and sols.pieces_complete
     elif not continuum:
         assert found <= ref, f"{method}: reported solutions that brute force does not have"
+    if sols.pieces_complete:
+        assert sols.complete, f"{method}: all the pieces, but not every solution?"
+    for p in sols.pieces:  # every vertex an exact solution, whatever the method
+        assert all(exact_check(lcp, v) for v in p.vertices), f"{method}: a vertex is wrong"
     return sols
 
 
