@@ -8,10 +8,14 @@ dependency -- skipped when not installed) lists the *extreme* equilibria, the pa
 vertices of the best-response polytopes; ncopt's ``solve(LCP(M, q))`` with the default
 ``method="auto"`` lists the extreme solutions too (with ``count = inf`` when some lie on
 a continuum, as payoff ties make them).  For each game the two lists are compared
-exactly (rationals), one to one.  On some degenerate games ncopt lists an extreme
-equilibrium that lrsnash does not (a pure strategy tied with another best reply); such
-a game counts as agreeing only when every lrsnash equilibrium is in ncopt's list and
-every extra one is checked to be an exact equilibrium against the payoffs.
+exactly (rationals), one to one.  (lrsnash prints a degenerate game's equilibria in
+groups: every player-1 strategy of a group with every player-2 strategy of it.)
+
+Degenerate games (payoffs 1..3, ties everywhere; always run): the solution set is a
+union of convex pieces, ``Solutions.pieces``; the vertices of the pieces, normalised,
+must be exactly lrsnash's extreme equilibria.  Printed per m: games that agree, games
+with a continuum, pieces and components, and the time of the description
+(``info["pieces"]["time"]``) beside the method's and lrsnash's.
 
 Times: lrsnash is run as a subprocess, so its wall time includes its process start
 (about 1-2 ms); its own reported CPU time (user + system, the ``*0.059u 0.004s`` line) is
@@ -122,7 +126,7 @@ def run_games(ms, games: int, seed: int, have_lrs: bool) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         for m in ms:
-            t_lrs, t_cpu, t_nc, agree, cont, counts, more = [], [], [], 0, 0, [], []
+            t_lrs, t_cpu, t_nc, agree, cont, counts = [], [], [], 0, 0, []
             for g in range(games):
                 A, B = game(m, seed + 1000 * m + g)
                 lcp = game_lcp(A, B)
@@ -141,9 +145,6 @@ def run_games(ms, games: int, seed: int, have_lrs: bool) -> None:
                     extra = ours - theirs
                     if theirs == ours:
                         agree += 1
-                    elif theirs <= ours and all(is_equilibrium(A, B, *e) for e in extra):
-                        agree += 1
-                        more.append(len(extra))
                     else:
                         print(f"   m = {m}, game {g}: the lists DIFFER: {len(ours)} vs "
                               f"{len(theirs)} (missing {len(theirs - ours)}, extra "
@@ -151,14 +152,63 @@ def run_games(ms, games: int, seed: int, have_lrs: bool) -> None:
             nc = statistics.median(t_nc)
             if have_lrs:
                 lw, lc = statistics.median(t_lrs), statistics.median(t_cpu)
-                note = (f"  (+{sum(more)} exact extreme equilibria lrsnash does not list, "
-                        f"in {len(more)} degenerate games)" if more else "")
                 print(f"{m:3d} {lw:10.4f} {lc:10.4f} {nc:9.4f} {nc / lw:7.2f} "
-                      f"{nc / max(lc, 1e-3):8.2f} {agree:>3d}/{games:<2d} {cont:8d}  {counts}"
-                      f"{note}")
+                      f"{nc / max(lc, 1e-3):8.2f} {agree:>3d}/{games:<2d} {cont:8d}  {counts}")
             else:
                 print(f"{m:3d} {'-':>10s} {'-':>10s} {nc:9.4f} {'-':>7s} {'-':>8s} {'-':>6s} "
                       f"{cont:8d}  {counts}")
+
+
+def normalised(z, m: int) -> tuple:
+    z = [Fraction(v) for v in z]
+    sx, sy = sum(z[:m]), sum(z[m:])
+    return tuple(v / sx for v in z[:m]), tuple(v / sy for v in z[m:])
+
+
+def run_degenerate(ms, games: int, seed: int, have_lrs: bool) -> None:
+    """Tie-rich games: the vertices of the pieces are lrsnash's extreme equilibria."""
+    print(f"\ndegenerate games (payoffs 1..3), {games} per m: vertices of Solutions.pieces "
+          "against lrsnash's extreme equilibria")
+    print(f"{'m':>3s} {'agree':>6s} {'continua':>8s} {'pieces':>7s} {'compon.':>7s} "
+          f"{'dims':>14s} {'lrsnash s':>10s} {'method s':>9s} {'pieces s':>9s}")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        for m in ms:
+            agree, cont, npieces, ncomp, dims = 0, 0, 0, 0, set()
+            t_lrs, t_method, t_pieces = [], [], []
+            for g in range(games):
+                rng = np.random.default_rng(seed + 5000 + 100 * m + g)
+                A, B = rng.integers(1, 4, (m, m)), rng.integers(1, 4, (m, m))
+                lcp = game_lcp(A, B)
+                t0 = time.perf_counter()
+                sols = ncopt.solve(lcp)
+                wall = time.perf_counter() - t0
+                assert sols.complete and sols.pieces_complete, sols.summary()
+                pts = ([v for p in sols.pieces for v in p.vertices] if sols.pieces
+                       else [s.exact for s in sols])
+                ours = {normalised(z, m) for z in pts}
+                assert all(is_equilibrium(A, B, *e) for e in ours)
+                described = sols.info.get("pieces", {}).get("time", 0.0)
+                t_method.append(wall - described)
+                t_pieces.append(described)
+                cont += sols.count == float("inf")
+                npieces += len(sols.pieces)
+                ncomp += len(sols.components)
+                dims |= {p.dimension for p in sols.pieces}
+                if have_lrs:
+                    theirs, lw, _ = lrsnash(A, B, folder)
+                    t_lrs.append(lw)
+                    if theirs == ours:
+                        agree += 1
+                    else:
+                        print(f"   m = {m}, game {g}: DIFFER: {len(ours)} vertices vs "
+                              f"{len(theirs)} (missing {len(theirs - ours)}, extra "
+                              f"{len(ours - theirs)})")
+            lrs = f"{statistics.median(t_lrs):10.4f}" if have_lrs else f"{'-':>10s}"
+            ok = f"{agree:>3d}/{games:<2d}" if have_lrs else f"{'-':>6s}"
+            print(f"{m:3d} {ok} {cont:8d} {npieces:7d} {ncomp:7d} "
+                  f"{str(sorted(dims)):>14s} {lrs} {statistics.median(t_method):9.4f} "
+                  f"{statistics.median(t_pieces):9.4f}")
 
 
 def run_enumerate(games: int, seed: int) -> None:
@@ -197,6 +247,8 @@ def main(argv=None) -> int:
     p.add_argument("--m", type=int, nargs="*", default=list(range(4, 16)),
                    help="sizes m of the square games (default 4..15)")
     p.add_argument("--large", action="store_true", help="also m = 16, 17, 18")
+    p.add_argument("--degenerate-m", type=int, nargs="*", default=[2, 3, 4, 5, 6],
+                   help="sizes m of the tie-rich games whose pieces are checked (default 2..6)")
     p.add_argument("--crossover", action="store_true",
                    help="enumerate vs milp on contact-like LCPs (the auto crossover)")
     p.add_argument("--seed", type=int, default=0)
@@ -212,6 +264,7 @@ def main(argv=None) -> int:
           f"{time.perf_counter() - t0:.2f} s")
     ms = list(args.m) + ([16, 17, 18] if args.large else [])
     run_games(ms, args.games, args.seed, have_lrs)
+    run_degenerate(args.degenerate_m, args.games, args.seed, have_lrs)
     run_enumerate(args.games, args.seed)
     if args.crossover:
         run_crossover(args.seed)

@@ -22,6 +22,7 @@ from conftest import PROBLEMS, SICONOS, exact_check, game_lcp, random_integer_lc
 
 import ncopt
 from ncopt._common.deadline import Deadline
+from ncopt.lcp.exact import to_fraction
 from ncopt.lcp.siconos import read_lcp
 from ncopt.solvers.continua import describe
 
@@ -55,39 +56,21 @@ def _data(lcp):
     return M, q
 
 
-def _brute_polyhedron(M, q, a):
-    """Vertices and extreme rays (normalised: largest entry of (d, M d) is 1) of P_a."""
-    k = len(q)
-    rest = [i for i in range(k) if i not in a]
-    n = len(a)
-    eqs = [[M[i][j] for j in a] + [-q[i]] for i in a]
-    ineq = [[F(int(t == j)) for j in range(n)] + [F(0)] for t in range(n)]
-    ineq += [[M[i][j] for j in a] + [-q[i]] for i in rest]  # row . u >= rhs
-
-    def feasible(u):
-        return all(sum(r[j] * u[j] for j in range(n)) >= r[n] for r in ineq)
-
-    def embed(u):
-        z = [F(0)] * k
-        for t, i in enumerate(a):
-            z[i] = u[t]
-        return tuple(z)
-
-    vertices, rays = set(), set()
-    if n == 0:
-        return ({(F(0),) * k} if all(v >= 0 for v in q) else set()), set()
+def _brute_vr(n, eqs, ineq):
+    """Vertices and extreme rays (largest |entry| 1) of ``{u : e . u = e0 for e in eqs,
+    g . u >= g0 for g in ineq}`` (rows ``[e..., e0]``), by brute force over tight sets."""
+    V, R = set(), set()
     for size in range(n + 1):
         for T in itertools.combinations(range(len(ineq)), size):
-            rows = eqs + [ineq[t] for t in T]
-            red, piv = _rref(rows, n)
+            red, piv = _rref(eqs + [ineq[t] for t in T], n)
             if any(r[n] != 0 for r in red[len(piv):]):
                 continue
             if len(piv) == n:
                 u = [F(0)] * n
                 for i, c in enumerate(piv):
                     u[c] = red[i][n]
-                if feasible(u):
-                    vertices.add(embed(u))
+                if all(sum(r[j] * u[j] for j in range(n)) >= r[n] for r in ineq):
+                    V.add(tuple(u))
             elif len(piv) == n - 1:
                 free = next(c for c in range(n) if c not in piv)
                 d = [F(0)] * n
@@ -96,14 +79,38 @@ def _brute_polyhedron(M, q, a):
                     d[c] = -red[i][free]
                 for sgn in (1, -1):
                     dd = [sgn * v for v in d]
-                    if all(sum(r[j] * dd[j] for j in range(n)) >= 0 for r in ineq):
-                        z = embed(dd)
-                        w = [sum(M[i][j] * z[j] for j in range(k)) for i in range(k)]
-                        top = max(max(z), max(w))
-                        rays.add(tuple(v / top for v in z))
-    if not vertices:
-        return set(), set()
-    return vertices, rays
+                    if all(sum(r[j] * dd[j] for j in range(n)) >= 0 for r in ineq) and \
+                            all(sum(r[j] * dd[j] for j in range(n)) == 0 for r in eqs):
+                        top = max(abs(v) for v in dd)
+                        R.add(tuple(v / top for v in dd))
+    return (V, R) if V else (set(), set())
+
+
+def _brute_polyhedron(M, q, a):
+    """Vertices and extreme rays (normalised: largest entry of (d, M d) is 1) of P_a."""
+    k = len(q)
+    rest = [i for i in range(k) if i not in a]
+    n = len(a)
+    if n == 0:
+        return ({(F(0),) * k} if all(v >= 0 for v in q) else set()), set()
+    eqs = [[M[i][j] for j in a] + [-q[i]] for i in a]
+    ineq = [[F(int(t == j)) for j in range(n)] + [F(0)] for t in range(n)]
+    ineq += [[M[i][j] for j in a] + [-q[i]] for i in rest]  # row . u >= rhs
+
+    def embed(u):
+        z = [F(0)] * k
+        for t, i in enumerate(a):
+            z[i] = u[t]
+        return tuple(z)
+
+    V, R = _brute_vr(n, eqs, ineq)
+    rays = set()
+    for d in R:
+        z = embed(d)
+        w = [sum(M[i][j] * z[j] for j in range(k)) for i in range(k)]
+        top = max(max(z), max(w))
+        rays.add(tuple(v / top for v in z))
+    return {embed(u) for u in V}, rays
 
 
 def _in_pattern(M, q, b, z, ray=False):
@@ -208,38 +215,13 @@ def test_double_description_against_brute_force_on_random_polyhedra():
             E.append([F(int(v)) for v in rng.integers(0, 3, n)])
             e.append(F(int(rng.integers(0, 4))))
         got = vertices_and_rays(n, E, e, G, h)
-        # the reference: the LCP form with an empty complement is this polyhedron when
-        # written directly; brute force here over all tight sets
-        eqs = [r + [b] for r, b in zip(E, e, strict=True)]
-        ineq = [r + [b] for r, b in zip(G, h, strict=True)]
-        V, R = set(), set()
-        for size in range(n + 1):
-            for T in itertools.combinations(range(len(ineq)), size):
-                red, piv = _rref(eqs + [ineq[t] for t in T], n)
-                if any(r[n] != 0 for r in red[len(piv):]):
-                    continue
-                if len(piv) == n:
-                    u = [F(0)] * n
-                    for i, c in enumerate(piv):
-                        u[c] = red[i][n]
-                    if all(sum(r[j] * u[j] for j in range(n)) >= r[n] for r in ineq):
-                        V.add(tuple(u))
-                elif len(piv) == n - 1:
-                    free = next(c for c in range(n) if c not in piv)
-                    d = [F(0)] * n
-                    d[free] = F(1)
-                    for i, c in enumerate(piv):
-                        d[c] = -red[i][free]
-                    for sgn in (1, -1):
-                        dd = [sgn * v for v in d]
-                        if all(sum(r[j] * dd[j] for j in range(n)) >= 0 for r in ineq) and \
-                                all(sum(r[j] * dd[j] for j in range(n)) == 0 for r in E):
-                            top = max(abs(v) for v in dd)
-                            R.add(tuple(v / top for v in dd))
+        V, R = _brute_vr(n, [r + [b] for r, b in zip(E, e, strict=True)],
+                         [r + [b] for r, b in zip(G, h, strict=True)])
         if not V:
             assert got is None
             continue
-        assert set(got.vertices) == V and set(got.rays) == R
+        assert {tuple(map(to_fraction, v)) for v in got.vertices} == V
+        assert {tuple(map(to_fraction, r)) for r in got.rays} == R
         unbounded += bool(R)
     assert unbounded > 10  # the family has unbounded polyhedra
 

@@ -10,8 +10,9 @@ simplicial cone of d + 1 independent rows, add the other rows one at a time, and
 ray on the positive side with one on the negative side exactly when they are adjacent
 (the combinatorial test: no third ray is tight on every row both are tight on).
 
-Everything is exact: the rows are scaled to integers and the rays kept as primitive
-integer vectors (Python ints), so a vertex is the exact rational it is.  Meant for the
+Everything is exact: python-flint rationals (fmpq) for the affine hull, the rows
+scaled to integers and the rays kept as primitive integer vectors (Python ints) for
+the double description, so a vertex is the exact rational it is.  Meant for the
 small polyhedra of :mod:`ncopt.solvers.continua` (a handful of dimensions, tens of
 rows); a :class:`ncopt._common.deadline.Deadline` is checked at every row.
 
@@ -27,16 +28,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from fractions import Fraction
 
 __all__ = ["VRep", "vertices_and_rays", "affine_hull"]
 
 
 @dataclass(frozen=True)
 class VRep:
-    """``vertices`` and extreme ``rays`` (tuples of Fractions) of a nonempty pointed
-    polyhedron: it is ``conv(vertices) + cone(rays)``.  Each ray is scaled so that its
-    largest entry in absolute value is 1."""
+    """``vertices`` and extreme ``rays`` (tuples of fmpq, sorted) of a nonempty
+    pointed polyhedron: it is ``conv(vertices) + cone(rays)``.  Each ray is scaled so
+    that its largest entry in absolute value is 1."""
 
     vertices: tuple
     rays: tuple
@@ -46,8 +46,9 @@ def _lcm_row(row) -> list[int]:
     """A rational row times the lcm of its denominators (integers, same signs)."""
     den = 1
     for v in row:
-        den = den * v.denominator // math.gcd(den, v.denominator)
-    return [int(v * den) for v in row]
+        d = int(v.q)
+        den = den * d // math.gcd(den, d)
+    return [int(v.p) * (den // int(v.q)) for v in row]
 
 
 def _primitive(r: list[int]) -> tuple[int, ...]:
@@ -59,10 +60,12 @@ def _primitive(r: list[int]) -> tuple[int, ...]:
 
 def affine_hull(A, b):
     """``(u0, N)``: one solution of ``A u = b`` and a basis of the null space of A
-    (columns, as lists of Fractions), or None when ``A u = b`` has no solution.
+    (columns, as lists of fmpq), or None when ``A u = b`` has no solution.
 
-    ``A`` is a list of m rows of n Fractions (m may be 0), ``b`` m Fractions.
+    ``A`` is a list of m >= 1 rows of n fmpq, ``b`` m fmpq.
     """
+    import flint
+
     n = len(A[0]) if A else None
     if n is None:
         raise ValueError("affine_hull needs the number of unknowns: pass at least one row")
@@ -84,7 +87,7 @@ def affine_hull(A, b):
         r += 1
     if any(row[n] != 0 for row in rows[r:]):
         return None
-    zero = Fraction(0)
+    zero = flint.fmpq(0)
     u0 = [zero] * n
     for i, c in enumerate(pivots):
         u0[c] = rows[i][n]
@@ -92,7 +95,7 @@ def affine_hull(A, b):
     N = []
     for f in free:
         col = [zero] * n
-        col[f] = Fraction(1)
+        col[f] = flint.fmpq(1)
         for i, c in enumerate(pivots):
             col[c] = -rows[i][f]
         N.append(col)
@@ -106,9 +109,9 @@ def vertices_and_rays(n: int, A, b, G, h, *, deadline=None) -> VRep | None:
     ----------
     n : int
         Number of unknowns.
-    A, b : list of rows of Fractions, list of Fractions
-        Equations (possibly none).
-    G, h : list of rows of Fractions, list of Fractions
+    A, b : list of rows of rationals, list of rationals
+        Equations (possibly none); int, Fraction, fmpq or float (its exact value).
+    G, h : list of rows of rationals, list of rationals
         Inequalities ``G u >= h``; together with the equations they must bound no line
         (the polyhedron is pointed -- e.g. ``u >= 0`` among them).
     deadline : Deadline, optional
@@ -117,7 +120,7 @@ def vertices_and_rays(n: int, A, b, G, h, *, deadline=None) -> VRep | None:
     Returns
     -------
     VRep or None
-        None when the polyhedron is empty.
+        The vertices and rays as fmpq; None when the polyhedron is empty.
 
     Raises
     ------
@@ -126,20 +129,27 @@ def vertices_and_rays(n: int, A, b, G, h, *, deadline=None) -> VRep | None:
 
     Examples
     --------
-    >>> from fractions import Fraction as F
     >>> from ncopt.lcp.polyhedron import vertices_and_rays
-    >>> one = F(1)
-    >>> v = vertices_and_rays(2, [[one, one]], [one], [[one, 0], [0, one]], [0, 0])
+    >>> v = vertices_and_rays(2, [[1, 1]], [1], [[1, 0], [0, 1]], [0, 0])
     >>> [tuple(map(str, p)) for p in v.vertices], v.rays       # the segment x + y = 1
     ([('0', '1'), ('1', '0')], ())
     """
-    A = [[Fraction(v) for v in row] for row in A]
-    b = [Fraction(v) for v in b]
-    G = [[Fraction(v) for v in row] for row in G]
-    h = [Fraction(v) for v in h]
-    hull = affine_hull(A, b) if A else ([Fraction(0)] * n,
-                                        [[Fraction(int(i == j)) for i in range(n)]
-                                         for j in range(n)])
+    import flint
+
+    from .exact import fmpq_of
+
+    q = flint.fmpq
+
+    def rational(v):
+        return v if type(v) is q else fmpq_of(v)
+
+    A = [[rational(v) for v in row] for row in A]
+    b = [rational(v) for v in b]
+    G = [[rational(v) for v in row] for row in G]
+    h = [rational(v) for v in h]
+    zero = flint.fmpq(0)
+    hull = affine_hull(A, b) if A else ([zero] * n, [[flint.fmpq(int(i == j)) for i in range(n)]
+                                                    for j in range(n)])
     if hull is None:
         return None
     u0, N = hull
@@ -147,9 +157,9 @@ def vertices_and_rays(n: int, A, b, G, h, *, deadline=None) -> VRep | None:
     # rows of the cone in (t, s): (G N) t + (G u0 - h) s >= 0, and s >= 0
     cone = []
     for row, hi in zip(G, h, strict=True):
-        gn = [sum((row[i] * col[i] for i in range(n) if row[i] != 0 and col[i] != 0),
-                  Fraction(0)) for col in N]
-        g0 = sum((row[i] * u0[i] for i in range(n) if row[i] != 0), Fraction(0)) - hi
+        nz = [i for i in range(n) if row[i] != 0]
+        gn = [sum((row[i] * col[i] for i in nz), zero) for col in N]
+        g0 = sum((row[i] * u0[i] for i in nz), zero) - hi
         if not any(gn):
             if g0 < 0:
                 return None  # a constant row that fails
@@ -161,11 +171,11 @@ def vertices_and_rays(n: int, A, b, G, h, *, deadline=None) -> VRep | None:
     for r in rays:
         t, s = r[:d], r[d]
         if s > 0:
-            vertices.append(tuple(u0[i] + sum((Fraction(t[j], s) * N[j][i] for j in range(d)
-                                               if t[j]), Fraction(0)) for i in range(n)))
+            ts = [flint.fmpq(tj, s) for tj in t]
+            vertices.append(tuple(u0[i] + sum((ts[j] * N[j][i] for j in range(d) if t[j]),
+                                              zero) for i in range(n)))
         else:
-            u = [sum((t[j] * N[j][i] for j in range(d) if t[j]), Fraction(0))
-                 for i in range(n)]
+            u = [sum((t[j] * N[j][i] for j in range(d) if t[j]), zero) for i in range(n)]
             top = max(abs(v) for v in u)
             directions.append(tuple(v / top for v in u))
     if not vertices:
@@ -180,10 +190,12 @@ def _integer_row(row) -> list[int]:
 def _independent_rows(rows: list[list[int]], D: int) -> list[int]:
     """Indices of D linearly independent rows (exact elimination), or fewer when the
     rows have rank < D."""
-    basis: list[tuple[int, list[Fraction]]] = []  # (pivot column, reduced row)
+    import flint
+
+    basis: list[tuple[int, list]] = []  # (pivot column, reduced row)
     chosen = []
     for idx, row in enumerate(rows):
-        v = [Fraction(x) for x in row]
+        v = [flint.fmpq(x) for x in row]
         for c, br in basis:
             if v[c] != 0:
                 f = v[c] / br[c]
@@ -214,7 +226,7 @@ def _double_description(rows: list[list[int]], D: int, deadline) -> list[tuple[i
     for i in start:
         full |= 1 << i
     for j in range(D):
-        col = [Fraction(int(Binv[i, j].p), int(Binv[i, j].q)) for i in range(D)]
+        col = [Binv[i, j] for i in range(D)]
         rays.append(_primitive(_lcm_row(col)))
         tight.append(full & ~(1 << start[j]))
     done = set(start)

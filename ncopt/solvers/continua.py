@@ -42,7 +42,6 @@ from __future__ import annotations
 import itertools
 from collections import deque
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 from .._common.deadline import TimeLimitReached
 
@@ -55,7 +54,7 @@ MAX_DEGENERATE = 14
 
 @dataclass(frozen=True)
 class LcpPiece:
-    """One pattern's polyhedron in the LCP's own variables (exact Fractions).
+    """One pattern's polyhedron in the LCP's own variables (exact fmpq).
 
     ``S`` (z not identically 0) and ``Z`` (w identically 0) are its support sets;
     ``pattern`` is the pattern it was computed for (``S <= pattern <= Z``)."""
@@ -86,25 +85,59 @@ class Description:
     info: dict = field(default_factory=dict)
 
 
+def _key(z) -> tuple:
+    """A dictionary key of an fmpq vector (hashing fmpq itself is slow)."""
+    return tuple(v.p for v in z) + tuple(v.q for v in z)
+
+
 class _Data:
-    """The exact data as Fractions (rows of M, q), converted once."""
+    """The exact data (rows of M, q as fmpq) and the w of every point met (cached)."""
 
     def __init__(self, lcp):
-        from ..lcp.exact import to_fraction
+        import flint
 
         em, eq = lcp.exact
         self.em = em
         self.k = lcp.k
-        self.M = [[to_fraction(v) for v in row] for row in em.entries]
-        self.q = [to_fraction(v) for v in eq]
+        self.M = em.entries
+        self.q = list(eq)
+        self.zero = flint.fmpq(0)
+        self.one = flint.fmpq(1)
+        self._w: dict[tuple, tuple] = {}
 
     def w_of(self, z) -> tuple:
-        return tuple(self.q[i] + sum((self.M[i][j] * z[j] for j in range(self.k) if z[j]),
-                                     Fraction(0)) for i in range(self.k))
+        key = _key(z)
+        w = self._w.get(key)
+        if w is None:
+            nz = [j for j in range(self.k) if z[j] != 0]
+            w = self._w[key] = tuple(self.q[i] + sum((self.M[i][j] * z[j] for j in nz), self.zero)
+                                   for i in range(self.k))
+        return w
 
     def dir_of(self, d) -> tuple:
-        return tuple(sum((self.M[i][j] * d[j] for j in range(self.k) if d[j]), Fraction(0))
-                     for i in range(self.k))
+        nz = [j for j in range(self.k) if d[j] != 0]
+        return tuple(sum((self.M[i][j] * d[j] for j in nz), self.zero) for i in range(self.k))
+
+    def only_point(self, a: list[int], z, w, *, deadline=None) -> bool:
+        """Is the solution ``(z, w)`` the only point of ``P_a`` (a in its interval)?
+        Then no direction d leaves it: ``d_~a = 0``, ``(M d)_a = 0``, ``d_i >= 0`` where
+        ``z_i = 0`` and ``(M d)_i >= 0`` where ``w_i = 0`` -- a cone on the degenerate
+        pairs alone, far fewer rows than ``P_a`` itself."""
+        from ..lcp.polyhedron import vertices_and_rays
+
+        inside = set(a)
+        n = len(a)
+        A = [[self.M[i][j] for j in a] for i in a]
+        G = [[self.one if t == s else self.zero for t in range(n)]
+             for s, i in enumerate(a) if z[i] == 0]
+        G += [[self.M[i][j] for j in a] for i in range(self.k)
+              if i not in inside and w[i] == 0]
+        try:
+            cone = vertices_and_rays(n, A, [self.zero] * n, G, [self.zero] * len(G),
+                                     deadline=deadline)
+        except ValueError:  # a line of directions: not a point
+            return False
+        return not cone.rays
 
 
 def pattern_polyhedron(data: _Data, pattern, *, point=None, deadline=None) -> LcpPiece | None:
@@ -117,8 +150,9 @@ def pattern_polyhedron(data: _Data, pattern, *, point=None, deadline=None) -> Lc
     a = sorted(int(i) for i in pattern)
     inside = set(a)
     rest = [i for i in range(k) if i not in inside]
-    zero = Fraction(0)
-    if point is not None and (not a or data.em.minor(a) != 0):
+    zero = data.zero
+    if point is not None and (not a or data.em.minor(a) != 0
+                              or data.only_point(a, *point, deadline=deadline)):
         z, w = point
         vr_vertices, vr_rays = [tuple(z[i] for i in a)], []
     elif not a:
@@ -128,7 +162,7 @@ def pattern_polyhedron(data: _Data, pattern, *, point=None, deadline=None) -> Lc
     else:
         A = [[data.M[i][j] for j in a] for i in a]
         b = [-data.q[i] for i in a]
-        G = [[Fraction(int(i == j)) for j in range(len(a))] for i in range(len(a))]
+        G = [[data.one if i == j else zero for j in range(len(a))] for i in range(len(a))]
         G += [[data.M[i][j] for j in a] for i in rest]
         h = [zero] * len(a) + [-data.q[i] for i in rest]
         vr = vertices_and_rays(len(a), A, b, G, h, deadline=deadline)
@@ -164,15 +198,16 @@ def dimension(vertices, rays) -> int:
     """Affine dimension of ``conv(vertices) + cone(rays)`` (exact rank)."""
     import flint
 
-    if not vertices:
-        return -1
-    v0 = vertices[0]
-    rows = [[a - b for a, b in zip(v, v0, strict=True)] for v in vertices[1:]] + list(rays)
-    if not rows:
-        return 0
     from ..lcp.exact import fmpq_of
 
-    m = flint.fmpq_mat(len(rows), len(v0), [fmpq_of(x) for r in rows for x in r])
+    if not vertices:
+        return -1
+    v0 = [fmpq_of(x) for x in vertices[0]]
+    rows = [[fmpq_of(a) - b for a, b in zip(v, v0, strict=True)] for v in vertices[1:]]
+    rows += [[fmpq_of(x) for x in r] for r in rays]
+    if not rows:
+        return 0
+    m = flint.fmpq_mat(len(rows), len(v0), [x for r in rows for x in r])
     return int(m.rank())
 
 
@@ -184,25 +219,25 @@ def describe(lcp, points, *, deadline=None, max_degenerate: int = MAX_DEGENERATE
     polyhedron exactly; stops cleanly at the ``deadline`` or at a vertex with more than
     ``max_degenerate`` pairs ``z_i = w_i = 0`` (``complete=False`` with the reason).
     """
-    from ..lcp.exact import to_fraction
+    from ..lcp.exact import fmpq_of
 
     data = _Data(lcp)
     polys: dict[tuple, LcpPiece | None] = {}
     seen: set[tuple] = set()
     queue = deque()
     for z, w in points:
-        queue.append((tuple(map(to_fraction, z)), tuple(map(to_fraction, w))))
+        queue.append((tuple(map(fmpq_of, z)), tuple(map(fmpq_of, w))))
     message = None
-    stats = {"vertices_visited": 0, "patterns": 0, "double_descriptions": 0,
+    stats = {"vertices_visited": 0, "patterns": 0, "nontrivial_patterns": 0,
              "skipped_vertices": 0}
     try:
         while queue:
             z, w = queue.popleft()
-            if z in seen:
+            if _key(z) in seen:
                 continue
             if deadline is not None:
                 deadline.check()
-            seen.add(z)
+            seen.add(_key(z))
             stats["vertices_visited"] += 1
             P = [i for i in range(data.k) if z[i] > 0]
             D = [i for i in range(data.k) if z[i] == 0 and w[i] == 0]
@@ -220,12 +255,11 @@ def describe(lcp, points, *, deadline=None, max_degenerate: int = MAX_DEGENERATE
                     if deadline is not None:
                         deadline.check()
                     stats["patterns"] += 1
-                    singular = bool(b) and data.em.minor(list(b)) == 0
-                    stats["double_descriptions"] += singular
                     poly = polys[b] = pattern_polyhedron(data, b, point=(z, w),
                                                          deadline=deadline)
+                    stats["nontrivial_patterns"] += len(poly.vertices) > 1 or bool(poly.rays)
                     for v, vw in zip(poly.vertices, poly.vertices_w, strict=True):
-                        if v not in seen:
+                        if _key(v) not in seen:
                             queue.append((v, vw))
     except TimeLimitReached:
         message = "time_limit reached while describing the pieces; the list may be partial"
@@ -243,12 +277,16 @@ def _maximal(polys: dict) -> list[LcpPiece]:
         p = polys[b]
         if p is not None:
             classes.setdefault(p.key, p)
+    def mask(ix):
+        return sum(1 << int(i) for i in ix)
+
+    carried = [(mask(b), q.key) for b, q in polys.items() if q is not None]
     out = []
     for key, p in classes.items():
-        S, Z = key
-        bigger = any(q is not None and q.key != key and S <= set(b) <= Z
-                     for b, q in polys.items())
-        if not bigger:
+        S, Z = mask(key[0]), mask(key[1])
+        # a pattern b with S <= b <= Z carries a polyhedron containing p; another class
+        # there is a larger one
+        if not any(k != key and not (S & ~b) and not (b & ~Z) for b, k in carried):
             out.append(p)
     out.sort(key=lambda p: (p.vertices[0], sorted(p.S)))
     return out
@@ -267,7 +305,7 @@ def _components(pieces: list[LcpPiece]) -> list[tuple[int, ...]]:
     owner: dict[tuple, int] = {}
     for i, p in enumerate(pieces):
         for v in p.vertices:
-            j = owner.setdefault(v, i)
+            j = owner.setdefault(_key(v), i)
             ri, rj = find(i), find(j)
             if ri != rj:
                 parent[max(ri, rj)] = min(ri, rj)
@@ -285,7 +323,7 @@ def solution_pieces(desc: Description, lcp, make, swap=()) -> tuple[tuple, tuple
     problem); ``swap`` are the pairs whose z and w the solving LCP exchanged (a
     mapping with a singular A1), so the pattern is recomputed from the dressed
     vertices and rays."""
-    from ..lcp.exact import fractions_to_float
+    from ..lcp.exact import fractions_to_float, to_fraction
     from ._backend import FoundSolution
     from .pieces import Component, Piece
 
@@ -304,6 +342,7 @@ def solution_pieces(desc: Description, lcp, make, swap=()) -> tuple[tuple, tuple
         kind = "point" if dim == 0 else "continuum"
         sols = []
         for z, w in zip(p.vertices, p.vertices_w, strict=True):
+            z, w = tuple(map(to_fraction, z)), tuple(map(to_fraction, w))
             support = tuple(i for i, v in enumerate(z) if v > 0)
             deg = any(a == 0 and b == 0 for a, b in zip(z, w, strict=True))
             sols.append(make(FoundSolution(z=fractions_to_float(z), exact_z=z,
@@ -312,10 +351,12 @@ def solution_pieces(desc: Description, lcp, make, swap=()) -> tuple[tuple, tuple
                                            exact_w=w)))
         vz = tuple(tuple(s.exact) for s in sols)
         vw = tuple(tuple(s.exact_w) for s in sols)
+        rays = [(tuple(map(to_fraction, r)), tuple(map(to_fraction, r_w)))
+                for r, r_w in zip(p.rays, p.rays_w, strict=True)]
         rz = tuple(tuple(r_w[i] if i in swapped else r[i] for i in range(len(r)))
-                   for r, r_w in zip(p.rays, p.rays_w, strict=True))
+                   for r, r_w in rays)
         rw = tuple(tuple(r[i] if i in swapped else r_w[i] for i in range(len(r)))
-                   for r, r_w in zip(p.rays, p.rays_w, strict=True))
+                   for r, r_w in rays)
         k = len(vz[0])
         S = tuple(i for i in range(k) if any(v[i] != 0 for v in vz + rz))
         Z = tuple(i for i in range(k) if all(v[i] == 0 for v in vw + rw))
