@@ -385,6 +385,26 @@ def test_box_at_rest_is_one_segment_of_friction_splits():
     assert "accelerations[x] = 0" in text.split("fixed:")[1]
 
 
+def test_mapping_with_singular_a1_has_its_pieces_in_its_own_pairs():
+    """A1 = [[1, 0], [0, 0]], A2 = [[-1, 0], [-1, -1]], B = (1, 1): x1 + y1 = 1,
+    y1 + y2 = 1, and x2 enters no equation.  y1 = 1 (x1 = 0, y2 = 0): x2 >= 0 is free --
+    the half-line (y, x) = ((1, 0), (0, t)); y1 = 0 (x1 = 1, y2 = 1, so x2 = 0): an
+    isolated point.  A1 is singular, so the solver pivots pair 1 (x2 <-> y2); the pieces
+    are reported in y (z) and x (w) of (2.3) all the same."""
+    dm = ncopt.DefiningMapping([[1.0, 0.0], [0.0, 0.0]], [[-1.0, 0.0], [-1.0, -1.0]],
+                               [1.0, 1.0])
+    assert ncopt.as_problem(dm).solving_basis == (1,)
+    for method in ("enumerate", "milp"):
+        sols = ncopt.solve(dm, method=method)
+        assert sols.pieces_complete and len(sols.components) == 2
+        point, line = sols.pieces
+        assert (point.dimension, point.vertices, point.vertices_w) == (0, ((0, 1),), ((1, 0),))
+        assert (line.dimension, line.vertices, line.vertices_w) == (1, ((1, 0),), ((0, 0),))
+        assert line.rays == ((0, 0),) and line.rays_w == ((0, 1),)
+        assert line.pattern == (0,) and point.pattern == (1,)
+        assert [s.x.tolist() for s in line.solutions] == [[0.0, 0.0]]
+
+
 # -- every method ---------------------------------------------------------------------------
 METHODS = [("milp", {}), ("milp", {"engine": "highs"}), ("mpcc", {}), ("lemke", {}),
            ("auto", {})]
@@ -445,7 +465,7 @@ def test_pieces_in_strict_json_and_text():
     assert sols.summary().startswith("infinitely many solutions (a continuum: 1 piece "
                                      "(dimension 1) in 1 component, all of them;")
     text = sols.summary(pieces=True)
-    assert "ray 1: z + t (1, 1), t >= 0" in text and "z[1] >= 1" in text
+    assert "ray 1: z + t (1, 1), w + t (0, 0), t >= 0" in text and "z[1] >= 1" in text
     box = ncopt.solve(ncopt.load_scene(BOX).problem(P=2.0)).as_dict()
     (bp,) = box["pieces"]
     assert bp["pattern"]["contacts"] == ["left", "right", "left.t+", "right.t+"]

@@ -181,8 +181,9 @@ class Piece:
             else:
                 text = self.solutions[i].summary(names) if self.solutions else _point(self, i)
             lines.append(f"  vertex {i + 1}: {text}")
-        for i, r in enumerate(self.rays or ()):
-            lines.append(f"  ray {i + 1}: z + t ({', '.join(_num(x) for x in r)}), t >= 0")
+        for i, (r, rw) in enumerate(zip(self.rays or (), self.rays_w or (), strict=True)):
+            lines.append(f"  ray {i + 1}: z + t ({', '.join(_num(x) for x in r)}), "
+                         f"w + t ({', '.join(_num(x) for x in rw)}), t >= 0")
         if dim:
             lines.extend("  " + t for t in _varies(self, table))
         return "\n".join(lines)
