@@ -372,7 +372,7 @@ def test_box_at_rest_is_one_segment_of_friction_splits():
     got = {tuple(s.tangential_reactions) for s in p.solutions}
     assert len(got) == 2
     for ft in got:
-        assert any(all(math.isclose(x, float(y), rel_tol=1e-12) for x, y in zip(ft, w))
+        assert any(all(math.isclose(x, float(y), rel_tol=1e-12) for x, y in zip(ft, w, strict=True))
                    for w in want)
     for s in p.solutions:
         np.testing.assert_allclose(s.reactions, [float(NL), float(NR)], rtol=1e-12)
