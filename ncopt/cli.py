@@ -323,13 +323,8 @@ def _cmd_solve(args) -> int:
         print(f"method {sols.method} chosen by auto: {sols.info['auto']}")
     if sols.pieces and sols.info["pieces"]["closed"]:
         # a continuum: the pieces above say what varies; the solutions lie on them
-        n = len(sols.solutions)
-        print(f"the method's {n} solution{'s' if n != 1 else ''} lie on these pieces "
+        print(f"the method's {len(sols.solutions)} solution(s) lie on these pieces "
               "(--json lists each)")
-        if sols.unique:
-            print("over every solution: " + ", ".join(
-                f"{q.replace('_', ' ')} {'unique' if u else 'vary' if u is False else 'undecided'}"
-                for q, u in sols.unique.items()))
         return 0
     for i, s in enumerate(sols.solutions, 1):
         print(f"solution {i}: {s.summary(labels)}")

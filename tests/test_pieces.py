@@ -452,6 +452,26 @@ def test_description_honours_the_deadline_and_the_degeneracy_cap():
     assert not capped.complete and "z = w = 0" in capped.message
 
 
+def test_solve_gives_the_description_what_is_left_of_the_time_limit(monkeypatch):
+    """The description runs within ``time_limit`` minus the method's time; cut short, the
+    result says so and does not claim all the pieces."""
+    import ncopt.solvers.continua as continua
+
+    seen = []
+    real = continua.describe
+
+    def spy(lcp, points, *, deadline=None, **kw):
+        seen.append(deadline.remaining())
+        return real(lcp, points, deadline=Deadline(0.0), **kw)  # as if the time ran out
+
+    monkeypatch.setattr(continua, "describe", spy)
+    sols = ncopt.solve(read_lcp(SICONOS / "lcp_CPS_1.dat"), method="enumerate", time_limit=5.0)
+    assert seen and 0 < seen[0] <= 5.0 - sols.time
+    assert sols.complete and not sols.pieces_complete and sols.pieces == ()
+    assert "time_limit" in sols.info["pieces"]["message"]
+    assert "pieces: time_limit reached" in sols.summary()
+
+
 def test_pieces_in_strict_json_and_text():
     sols = ncopt.solve(read_lcp(SICONOS / "lcp_CPS_5.dat"))
     d = json.loads(json.dumps(sols.as_dict(), allow_nan=False))

@@ -490,7 +490,8 @@ class Solutions:
         """One line: how many solutions (for a continuum, how many pieces of which
         dimensions in how many components), whether that is proven, and why a method
         stopped or failed; with ``pieces=True`` also every piece (its vertices, rays and
-        what varies over it) and every component, a few lines each.
+        what varies over it) and every component, a few lines each, and for a contact
+        problem which physical quantities are unique over every solution (``unique``).
 
         Examples
         --------
@@ -505,15 +506,25 @@ class Solutions:
         lines = [head]
         lines += [f"piece {i}: {p.summary(labels)}" for i, p in enumerate(self.pieces, 1)]
         lines += [f"component {i}: {c.summary()}" for i, c in enumerate(self.components, 1)]
+        if self.unique:
+            words = {True: "unique", False: "vary", None: "undecided"}
+            lines.append("over every solution: " + ", ".join(
+                f"{q.replace('_', ' ')} {words[u]}" for q, u in self.unique.items()))
         return "\n".join(lines)
 
     def _pieces_text(self) -> str:
-        """``3 pieces (dimensions 1, 1, 0) in 2 components, all of them``."""
+        """``3 pieces (2 of dimension 1, 1 of dimension 0) in 2 components, all of
+        them``."""
+        from collections import Counter
+
         n, c = len(self.pieces), len(self.components)
-        dims = ", ".join(str(p.dimension) for p in self.pieces)
-        whole = ("all of them" if self.pieces_complete else
-                 "NOT proven to be all")
-        return (f"{n} piece{'s' if n != 1 else ''} (dimension{'s' if n != 1 else ''} {dims}) "
+        dims = sorted(Counter(p.dimension for p in self.pieces).items(), reverse=True)
+        if len(dims) == 1:
+            dims_text = f"dimension {dims[0][0]}"
+        else:
+            dims_text = ", ".join(f"{m} of dimension {d}" for d, m in dims)
+        whole = "all of them" if self.pieces_complete else "NOT proven to be all"
+        return (f"{n} piece{'s' if n != 1 else ''} ({dims_text}) "
                 f"in {c} component{'s' if c != 1 else ''}, {whole}")
 
     def _head(self) -> str:
