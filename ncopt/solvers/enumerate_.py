@@ -519,7 +519,8 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     BackendResult
         ``complete=True`` unless stopped by the time limit; ``continuum=True`` when
         some singular principal submatrix carries infinitely many solutions (each such
-        piece reported by one exact vertex, ``piece="continuum"``).
+        piece reported by one exact vertex, ``piece="continuum"``; :func:`ncopt.solve`
+        then describes the whole set, ``Solutions.pieces``).
 
     Raises
     ------

@@ -27,7 +27,9 @@ _SHAPES = {0: "a point", 1: "a segment", 2: "a polygon"}
 
 
 def _num(v) -> str:
-    t = float(v)
+    from ..lcp.exact import to_float
+
+    t = to_float(v)  # correctly rounded; +-inf beyond the float range
     return "0" if t == 0 else f"{t:.6g}"
 
 
@@ -103,9 +105,10 @@ class Piece:
         return _floats(self.rays)
 
     def contains(self, z) -> bool:
-        """Is the exact z (w from the vertices' affine data) in this piece?  Exact:
-        z is a convex combination of the vertices plus a nonnegative combination of the
-        rays (an exact LP)."""
+        """Does some point of this piece have the exact z?  Exact: z is a convex
+        combination of the vertices' z plus a nonnegative combination of the rays' (an
+        exact LP).  For an LCP z fixes w; for a mapping whose solver swapped pairs (a
+        singular A1) w may still vary."""
         from fractions import Fraction
 
         from ..lcp.exact_lp import minimize
@@ -125,12 +128,14 @@ class Piece:
         names), exact vertices and rays (``"p/q"`` strings in ``exact_*``, floats
         beside), and one :meth:`Solution.as_dict` per vertex."""
         from .._common.strict_json import exact_vector, finite_or_none, indexed
+        from ..lcp.exact import to_float
 
         names = names or {}
         pn = names.get("z")
 
-        def floats(vs):
-            return None if vs is None else [[finite_or_none(v) for v in p] for p in vs]
+        def floats(vs):  # correctly rounded; null beyond the float range
+            return None if vs is None else [[finite_or_none(to_float(v)) for v in p]
+                                            for p in vs]
 
         def exacts(vs):
             return None if vs is None else [exact_vector(p) for p in vs]
@@ -161,6 +166,8 @@ class Piece:
         def pairs(ix):
             return "{" + ", ".join(str(pn[i]) if pn else str(i) for i in ix) + "}"
 
+        if self.vertices is None:  # a pattern decided, not described
+            return f"{self.kind}; pattern {pairs(self.pattern or ())}"
         dim = self.dimension
         shape = _SHAPES.get(dim, f"a {dim}-dimensional polytope")
         if self.rays:
@@ -190,9 +197,11 @@ class Piece:
 
 
 def _floats(vs) -> np.ndarray:
+    from ..lcp.exact import fractions_to_float
+
     if vs is None:
         return np.zeros((0, 0))
-    return np.array([[float(v) for v in p] for p in vs], dtype=float).reshape(len(vs), -1)
+    return np.array([fractions_to_float(p) for p in vs], dtype=float).reshape(len(vs), -1)
 
 
 def _point(piece: Piece, i: int) -> str:
