@@ -318,9 +318,12 @@ def _cmd_solve(args) -> int:
         return _print_json(meta, sols.as_dict())
     labels = _labels(view)
     print(_header(meta))
-    print(sols.summary(pieces=True))
+    head, *pieces = sols.summary(pieces=True).splitlines()
+    print(head)
     if "auto" in sols.info:
         print(f"method {sols.method} chosen by auto: {sols.info['auto']}")
+    for line in pieces:
+        print(line)
     if sols.pieces and sols.info["pieces"]["closed"]:
         # a continuum: the pieces above say what varies; the solutions lie on them
         print(f"the method's {len(sols.solutions)} solution(s) lie on these pieces "
