@@ -41,9 +41,17 @@ import numpy as np
 
 from . import _validate as iv
 from ._frozen import FrozenMapping
-from .contact_space import defining_mappings, reduce_mechanics
+from .contact_space import (
+    FAITHFUL,
+    defining_mappings,
+    exact_mapping_group,
+    exact_reduction,
+    reduce_mechanics,
+    scaled_min_eigenvalue,
+)
 from .errors import ProblemError, SceneError
-from .lcp import DefiningMapping, complementarity_residual
+from .exact import to_float
+from .lcp import DefiningMapping
 
 __all__ = ["ContactProblem", "KINDS", "MODES"]
 
@@ -142,6 +150,9 @@ class ContactProblem:
                           ("parameters", FrozenMapping(dict(self.parameters)))):
             object.__setattr__(self, attr, val)
         _check_redundancy(G, names, self.mechanics)
+        # the elimination (exact when floats cannot do it) refuses contacts whose
+        # reactions are not determined: at construction, like redundant ones
+        self._reduction  # noqa: B018
 
     @property
     def k(self) -> int:
@@ -158,11 +169,46 @@ class ContactProblem:
         return W, np.vstack([self.H, t["H_T"]]), np.concatenate([self.c, t["c_T"]])
 
     @functools.cached_property
-    def _group(self):
+    def _faithful(self) -> bool:
+        """The float contact space fixes the problem: given (no mechanics), or a Delassus
+        matrix G of the normal rows whose scaled smallest eigenvalue is above
+        :data:`FAITHFUL` (else the contacts are nearly redundant and the contact space is
+        recomputed exactly from the mechanics; the tangent rows of sticking contacts may
+        be dependent: static indeterminacy)."""
+        if self.mechanics is None:
+            return True
+        return bool(scaled_min_eigenvalue(self.G[None])[0] > FAITHFUL)
+
+    @functools.cached_property
+    def _space_exact(self):
+        """``(W, Hx, cx)`` as exact rationals (fmpq_mat): the floats' values, or for a
+        contact space that is not :attr:`_faithful`, the exact reduction of the mechanics."""
+        if not self._faithful:
+            return exact_reduction(self.mechanics, self.sticking)
+        from .exact import fmpq_matrix
+
         W, Hx, cx = self._space
-        mu = self.tangential["mu"][None] if self.sticking else None
-        (group,) = defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking, mu)
-        return group
+        return fmpq_matrix(W), fmpq_matrix(Hx), fmpq_matrix(cx[:, None])
+
+    @functools.cached_property
+    def _reduction(self):
+        """``(group, exact)``: the defining mapping's group, and whether the eliminated
+        contacts were solved for exactly (an unfaithful space, or an ill-conditioned
+        eliminated block: floats would lose their reactions or raise)."""
+        mu = self.tangential["mu"] if self.sticking else None
+        if self._faithful:
+            W, Hx, cx = self._space
+            (group,) = defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
+                                         None if mu is None else mu[None], guard=FAITHFUL)
+            if not group.doubtful[0]:
+                return group, False
+        group = exact_mapping_group(self.kinds, *self._space_exact, self.sticking, mu,
+                                    self.contact_names, derived=not self._faithful)
+        return group, True
+
+    @property
+    def _group(self):
+        return self._reduction[0]
 
     @functools.cached_property
     def eliminated(self) -> tuple[int, ...]:
@@ -349,7 +395,15 @@ class ContactProblem:
         keep = [j for j in range(k) if j not in E] + list(range(k, k + s))
         W = self._space[0]
         red = cx[keep]
-        if E:
+        if E and self._reduction[1]:  # exactly: -W_keep,E W_EE^-1 cx_E, rounded once
+            import flint
+
+            We = self._space_exact[0]
+            cE = flint.fmpq_mat(len(E), 1, [_fmpq(v) for v in cx[E]])
+            t = flint.fmpq_mat(len(E), len(E), [We[i, j] for i in E for j in E]).solve(cE)
+            red = np.array([to_float(_fmpq(cx[a]) - sum(
+                (We[a, E[b]] * t[b, 0] for b in range(len(E))), flint.fmpq(0))) for a in keep])
+        elif E:
             red = red - W[np.ix_(keep, E)] @ np.linalg.solve(W[np.ix_(E, E)], cx[E])
         nR = len(keep) - s
         B = np.zeros(len(self.pair_roles))
@@ -396,7 +450,7 @@ class ContactProblem:
             d = self.load_directions[n]
             if self.sticking:
                 d = np.concatenate([d, self.tangential["loads"][n]])
-            cols.append(np.linalg.solve(A1, self.reduced_load(d)))
+            cols.append(_solve(A1, self.reduced_load(d)))
         D = np.column_stack(cols) if vary else np.zeros((lcp.k, 0))
         return lcp.q, D
 
@@ -471,36 +525,46 @@ class ContactProblem:
         return N, F, absN
 
     def _eliminated_reactions(self, N, absN, F, zero):
-        """N_E = -W_EE^-1 (W_E,rest r_rest + H_E |N| + c_E): the eliminated contacts."""
+        """N_E = -W_EE^-1 (W_E,rest r_rest + H_E |N| + c_E): the eliminated contacts
+        (in floats when the elimination was, else exactly and, for floats, rounded)."""
         E = list(self.eliminated)
         k, s = self.k, len(self.sticking)
-        W, Hx, cx = self._space
         rest = [j for j in range(k) if j not in E]
-        cols = rest + list(range(k, k + s))
         r_rest = [N[j] for j in rest] + list(F)
         abs_rest = [absN[j] for j in rest]
-        if isinstance(zero, float):
+        if isinstance(zero, float) and not self._reduction[1]:
+            W, Hx, cx = self._space
+            cols = rest + list(range(k, k + s))
             rhs = (W[np.ix_(E, cols)] @ np.array(r_rest, dtype=float)
                    + Hx[np.ix_(E, rest)] @ np.array(abs_rest, dtype=float) + cx[E])
             NE = -np.linalg.solve(W[np.ix_(E, E)], rhs)
         else:
-            import flint
-
-            from .exact import ExactMatrix
-
-            WE = ExactMatrix(W[np.ix_(E, E)]).sub(range(len(E)), range(len(E)))
-            A = ExactMatrix(np.hstack([W[np.ix_(E, cols)], Hx[np.ix_(E, rest)],
-                                       cx[E][:, None]])).entries
-            vec = [_fmpq(v) for v in r_rest + abs_rest] + [flint.fmpq(1)]
-            rhs = flint.fmpq_mat(len(E), 1, [sum((a * v for a, v in zip(row, vec, strict=True)),
-                                                 flint.fmpq(0)) for row in A])
-            sol = WE.solve(rhs)
-            NE = [-sol[i, 0] for i in range(len(E))]
+            NE = self._eliminated_exactly([_fmpq(v) for v in r_rest + abs_rest])
+            if isinstance(zero, float):
+                NE = [float(to_float(v)) for v in NE]
         N, absN = list(N), list(absN)
         for i, j in enumerate(E):
             N[j] = NE[i]
             absN[j] = abs(NE[i])
         return N, absN
+
+    def _eliminated_exactly(self, values):
+        """``-W_EE^-1 (W_E,cols r + H_E,rest |N_rest| + c_E)`` in exact arithmetic
+        from :attr:`_space_exact`, ``values = r + |N_rest|`` (fmpq)."""
+        import flint
+
+        E = list(self.eliminated)
+        k, s = self.k, len(self.sticking)
+        rest = [j for j in range(k) if j not in E]
+        cols = rest + list(range(k, k + s))
+        W, Hx, cx = self._space_exact
+        coeff = [[W[i, j] for j in cols] + [Hx[i, j] for j in rest] for i in E]
+        rhs = flint.fmpq_mat(len(E), 1, [
+            sum((a * v for a, v in zip(row, values, strict=True)), flint.fmpq(0))
+            + cx[i, 0] for row, i in zip(coeff, E, strict=True)])
+        WEE = flint.fmpq_mat(len(E), len(E), [W[i, j] for i in E for j in E])
+        sol = WEE.solve(rhs)
+        return [-sol[i, 0] for i in range(len(E))]
 
     def _tangential_reactions(self, F, absN):
         """F along every tangent: the unknown F of sticking contacts, -mu sign(v)|N| else
@@ -669,47 +733,87 @@ class ContactProblem:
                  tangential_reactions=None) -> float:
         """Relative residual of the contact laws and of the equations of motion.
 
-        With sticking contacts, ``tangential_reactions`` (F along each tangent) enter the
-        contact space, and the friction law of each sticking contact is checked: the
-        cone ``|F| <= mu |N|`` and friction opposing the tangential acceleration.
+        Dimensionless and scale-free: every quantity counts relative to the size of the
+        terms of its kind, accelerations to ``A``, forces to ``F``
+        (:func:`ncopt.lcp.equation_residual`, :func:`ncopt.lcp.complementarity_residual`):
+
+        * ``A`` -- the largest sum of term magnitudes of an acceleration equation: the
+          contact-space rows ``a = W r + H |N| + c`` and, with mechanics, the kinematics
+          ``J qdd + Jdot qdot = gdd``; their errors, ``gdd_j = 0`` at a bilateral
+          contact, a gap acceleration of a complementary pair and the tangential
+          accelerations of sticking contacts are measured against it;
+        * ``F`` -- the largest sum of term magnitudes of Newton's equations
+          ``C qdd = Q - h + J^T N + T^T F`` (with mechanics) and the largest reaction:
+          Newton's errors, normal reactions of the pairs and the friction law of each
+          sticking contact (the pairs ``(aT+, mu |N| + F)``, ``(aT-, mu |N| - F)``: the
+          cone ``|F| <= mu |N|`` and friction opposing aT) are measured against it.
+
+        So masses and forces scaled by any factor (a change of units) give the same
+        residual, and the correctly rounded exact solution a few ulps.
         """
-        N = np.asarray(reactions, dtype=float)
-        gdd = np.asarray(gap_accelerations, dtype=float)
         K = list(self.sticking)
-        s = len(K)
-        if s and tangential_reactions is None:
+        if K and tangential_reactions is None:
             raise ProblemError("this problem has sticking contacts: the residual needs the "
                                "tangential reactions")
-        W, Hx, cx = self._space
-        FK = np.asarray(tangential_reactions, dtype=float)[K] if s else np.zeros(0)
+        with np.errstate(all="ignore"):
+            r = self._residual(np.float64, reactions, gap_accelerations, accelerations,
+                               tangential_reactions)
+            if not np.isfinite(r):  # a product beyond the float range: wider exponents
+                r = self._residual(np.longdouble, reactions, gap_accelerations,
+                                   accelerations, tangential_reactions)
+        return float(r)
+
+    def _residual(self, dtype, reactions, gap_accelerations, accelerations,
+                  tangential_reactions):
+        from .lcp import complementarity_residual, equation_residual
+
+        def arr(v):
+            return np.asarray(v, dtype=float).astype(dtype)
+
+        def top(v):
+            return np.max(v, initial=0.0)
+
+        N, gdd = arr(reactions), arr(gap_accelerations)
+        K, k = list(self.sticking), self.k
+        W, Hx, cx = (arr(v) for v in self._space)
+        FK = arr(tangential_reactions)[K] if K else np.zeros(0, dtype=dtype)
         r = np.concatenate([N, FK])
         a = W @ r + Hx @ np.abs(N) + cx
-        err = float(np.max(np.abs(gdd - a[:self.k])))
-        scale = max(float(np.max(np.abs(cx))),
-                    float(np.max(np.abs(np.hstack([W, Hx])).sum(axis=1)))
-                    * float(np.max(np.abs(r))))
-        extra_z, extra_w = [], []
-        if s:
-            aT = a[self.k:]
-            bound = self.tangential["mu"] * np.abs(N[K])
-            # the friction pairs as a complementarity check: (aT+, mu|N| + F), (aT-, mu|N| - F)
-            extra_z += [np.maximum(aT, 0.0), np.maximum(-aT, 0.0)]
-            extra_w += [bound + FK, bound - FK]
+        A = top(np.abs(W) @ np.abs(r) + np.abs(Hx) @ np.abs(N) + np.abs(cx))
+        A = max(A, top(np.abs(gdd)))
+        acc_err = [np.abs(gdd - a[:k])]
+        F = top(np.abs(r))
+        force_err = []
         if self.mechanics is not None and accelerations is not None:
-            m = self.mechanics
-            qdd = np.asarray(accelerations, dtype=float)
-            Ft = np.asarray(tangential_reactions, dtype=float) if tangential_reactions \
-                is not None else -np.diag(m["D"]) * np.abs(N)
-            rhs = self._newton_rhs(N, Ft)
-            err = max(err, float(np.max(np.abs(m["C"] @ qdd - rhs))),
-                      float(np.max(np.abs(m["J"] @ qdd + m["Jdot_qdot"] - gdd))))
-            scale = max(scale, float(np.max(np.abs(rhs))))
-        uni = [j for j in range(self.k) if self.kinds[j] == "unilateral"]
-        bil = [j for j in range(self.k) if self.kinds[j] == "bilateral"]
-        err = max(err, float(np.max(np.abs(gdd[bil]), initial=0.0)))
-        z = np.concatenate([N[uni]] + extra_z)
-        w = np.concatenate([gdd[uni]] + extra_w)
-        return complementarity_residual(z, w, err, scale)
+            m = {key: arr(v) for key, v in self.mechanics.items()}
+            qdd = arr(accelerations)
+            Ft = arr(tangential_reactions) if tangential_reactions is not None \
+                else -np.diag(m["D"]) * np.abs(N)
+            force_err.append(np.abs(m["C"] @ qdd - m["Q"] + m["h"] - m["J"].T @ N
+                                    - m["T"].T @ Ft))
+            F = max(F, top(np.abs(m["C"]) @ np.abs(qdd) + np.abs(m["Q"]) + np.abs(m["h"])
+                           + np.abs(m["J"].T) @ np.abs(N) + np.abs(m["T"].T) @ np.abs(Ft)))
+            acc_err.append(np.abs(m["J"] @ qdd + m["Jdot_qdot"] - gdd))
+            A = max(A, top(np.abs(m["J"]) @ np.abs(qdd) + np.abs(m["Jdot_qdot"])))
+        bil = np.array([kd == "bilateral" for kd in self.kinds], dtype=bool)
+        acc_err.append(np.abs(gdd[bil]))
+        normal = (N[~bil], gdd[~bil])  # (force, acceleration)
+        friction = (np.zeros(0), np.zeros(0))  # (acceleration, force)
+        if K:
+            aT = a[k:]
+            bound = arr(self.tangential["mu"]) * np.abs(N[K])
+            F = max(F, top(bound + np.abs(FK)))
+            friction = (np.concatenate([np.maximum(aT, 0), np.maximum(-aT, 0)]),
+                        np.concatenate([bound + FK, bound - FK]))
+
+        def flat(parts):
+            return np.concatenate([np.asarray(p, dtype=float).reshape(-1) for p in parts])
+
+        A, F = float(A), float(F)
+        return max(equation_residual(flat(acc_err), A),
+                   equation_residual(flat(force_err + [np.zeros(0)]), F),
+                   complementarity_residual(flat(normal[:1]), flat(normal[1:]), F, A),
+                   complementarity_residual(flat(friction[:1]), flat(friction[1:]), A, F))
 
     def labels(self) -> dict:
         """Names for the vectors of a solution (for printing and JSON)."""
@@ -765,6 +869,18 @@ def _indeterminate(A, b, n, known):
     return u
 
 
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``A^-1 b`` for an A known to be exactly nonsingular: LAPACK, or when rounding
+    makes its LU break down, exactly (rounded once)."""
+    try:
+        return np.linalg.solve(A, b)
+    except np.linalg.LinAlgError:
+        from .exact import fmpq_matrix
+
+        x = fmpq_matrix(A).solve(fmpq_matrix(np.asarray(b, dtype=float)[:, None]))
+        return np.array([to_float(x[i, 0]) for i in range(x.nrows())])
+
+
 def _fmpq(v):
     from .exact import fmpq_of
 
@@ -790,14 +906,26 @@ def _rounded(values) -> np.ndarray:
 
 
 def _check_redundancy(G: np.ndarray, names: tuple[str, ...], mechanics) -> None:
-    """Redundant contacts make J (and G) rank-deficient: their reactions are undetermined."""
+    """Redundant contacts make J (and G) rank-deficient: their reactions are undetermined.
+
+    Decided for the exact data: the float SVD clears a well-conditioned J at once; a rank
+    it cannot tell is computed in rational arithmetic (contacts that are merely nearly
+    redundant are not refused here; :meth:`ContactProblem._reduction` decides them).
+    """
     A = mechanics["J"] if mechanics is not None else G
-    u, s, _ = np.linalg.svd(A)
+    s = np.linalg.svd(A, compute_uv=False)
     tol = 1e3 * max(A.shape) * np.finfo(float).eps * (s[0] if s.size else 0.0)
-    rank = int(np.sum(s > tol))
-    if rank < len(names):
-        dependent = u[:, -1]  # y with y^T A = 0: the contacts that combine to nothing
-        involved = [names[j] for j in range(len(names)) if abs(dependent[j]) > 1e-8]
-        what = "contact Jacobian J" if mechanics is not None else "matrix G"
-        raise SceneError(f"contacts {', '.join(map(repr, involved))} are redundant: the {what} "
-                         f"has rank {rank} < {len(names)}, so their reactions are not determined")
+    if int(np.sum(s > tol)) == len(names):
+        return
+    from .exact import fmpq_matrix, null_vector
+
+    rank = fmpq_matrix(A).rank()
+    if rank == len(names):
+        return
+    # y with y^T A = 0: the contacts that combine to nothing (A A^T y = 0 exactly)
+    AAt = fmpq_matrix(A) * fmpq_matrix(A).transpose()
+    y = null_vector([[AAt[i, j] for j in range(len(names))] for i in range(len(names))])
+    involved = [names[j] for j in range(len(names)) if y[j] != 0]
+    what = "contact Jacobian J" if mechanics is not None else "matrix G"
+    raise SceneError(f"contacts {', '.join(map(repr, involved))} are redundant: the {what} "
+                     f"has rank {rank} < {len(names)}, so their reactions are not determined")

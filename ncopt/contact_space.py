@@ -53,7 +53,17 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
-           "pair_layout"]
+           "pair_layout", "scaled_min_eigenvalue", "exact_reduction", "exact_schur",
+           "mapping_group", "FAITHFUL", "RESOLVED"]
+
+#: A Delassus matrix W = Jf C^-1 Jf^T computed in floats fixes its smallest eigenvalue
+#: only while the scaled one, ``lambda_min(D^-1/2 W D^-1/2)`` (D = diag W), is well above
+#: the rounding of the product (a few ulps): at or below this, the contacts are nearly
+#: redundant and the contact space is recomputed in exact arithmetic from the mechanics.
+FAITHFUL = 1e-8
+#: An exactly computed Delassus block rounded once to floats (half an ulp per entry)
+#: still fixes its smallest scaled eigenvalue above this; below, nothing in floats can.
+RESOLVED = 1e-12
 
 
 def hadamard_ratio(A: np.ndarray) -> np.ndarray:
@@ -64,6 +74,27 @@ def hadamard_ratio(A: np.ndarray) -> np.ndarray:
     else:
         det = np.abs(np.linalg.det(A))
     return np.divide(det, norms, out=np.zeros_like(det), where=norms > 0)
+
+
+def scaled_min_eigenvalue(W: np.ndarray) -> np.ndarray:
+    """``lambda_min(D^-1/2 W D^-1/2)`` with ``D = diag(W)``, batched over (N, r, r).
+
+    Invariant under a positive diagonal scaling of the contacts (units, masses): 1 for
+    uncoupled contacts, 0 for redundant ones (a zero diagonal, or data that are not
+    finite, count as 0); 1 for r = 0.
+    """
+    W = np.asarray(W, dtype=float)
+    N, r = W.shape[0], W.shape[-1]
+    if r == 0:
+        return np.ones(N)
+    d = np.sqrt(np.abs(np.diagonal(W, axis1=1, axis2=2)))
+    ok = np.isfinite(W).all(axis=(1, 2)) & (d > 0).all(axis=1)
+    dd = np.where(ok[:, None], d, 1.0)
+    with np.errstate(all="ignore"):
+        S = W / dd[:, :, None] / dd[:, None, :]
+    S = np.where((ok & np.isfinite(S).all(axis=(1, 2)))[:, None, None], S, 0.0)
+    out = np.linalg.eigvalsh(0.5 * (S + np.swapaxes(S, 1, 2)))[:, 0]
+    return np.where(ok, out, 0.0)
 
 
 def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(), at=None):
@@ -221,13 +252,92 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
             cr = cg[:, rows] - (GRE @ S[:, :, nr + nR:])[:, :, 0]
         else:
             Wr, Hr, cr = Wg, Hg, cg  # nothing eliminated: rows are all of them, in order
-        pair_contacts, roles = pair_layout(kinds, E, K)
-        if not roles:
-            z = np.zeros((len(pts), 0, 0))
-            yield MappingGroup(pts, tuple(E), (), (), z, z, np.zeros((len(pts), 0)), doubtful)
-            continue
-        A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, mu_sticking[pts])
-        yield MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
+        yield mapping_group(kinds, E, K, Wr, Hr, cr, mu_sticking[pts], pts, doubtful)
+
+
+def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful) -> MappingGroup:
+    """The :class:`MappingGroup` of points whose contacts E are eliminated, from their
+    reduced contact space ``(Wr, Hr, cr)`` (rows and unknowns: the contacts not in E,
+    then the tangent rows of the sticking contacts K)."""
+    k = len(kinds)
+    R = [j for j in range(k) if j not in E]
+    pair_contacts, roles = pair_layout(kinds, E, K)
+    if not roles:
+        z = np.zeros((len(pts), 0, 0))
+        return MappingGroup(pts, tuple(E), (), (), z, z, np.zeros((len(pts), 0)), doubtful)
+    A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, muK)
+    return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
+
+
+def exact_reduction(mechanics, sticking=()):
+    """The contact space ``(W, Hx, cx)`` of :func:`reduce_mechanics`, exactly.
+
+    Every float of ``mechanics`` (``C, h, Q, J, Jdot_qdot, T, Tdot_qdot, D``, as stored
+    by :class:`ncopt.ContactProblem`) is its exact rational value; C is taken as its
+    exact symmetric part, so W is exactly symmetric.  Returned as flint ``fmpq_mat``
+    (r x r, r x k, r x 1).  For nearly redundant contacts, whose float W has lost its
+    smallest eigenvalue (:data:`FAITHFUL`).
+    """
+    import flint
+
+    from .exact import fmpq_matrix, fmpq_of
+
+    m = {key: np.asarray(v, dtype=float) for key, v in mechanics.items()}
+    K = list(sticking)
+    J, T = m["J"], m["T"]
+    k = J.shape[0]
+    Jf = np.vstack([J, T[K]]) if K else J
+    C = fmpq_matrix(m["C"])
+    C = (C + C.transpose()) / 2
+    r = Jf.shape[0]
+    X = C.solve(fmpq_matrix(np.hstack([Jf.T, T.T, m["Q"][:, None], m["h"][:, None]])))
+    P = fmpq_matrix(Jf) * X  # Jf C^-1 [Jf^T, T^T, Q, h]
+    bias = [fmpq_of(v) for v in list(m["Jdot_qdot"]) + [m["Tdot_qdot"][j] for j in K]]
+    d = [fmpq_of(v) for v in np.diag(m["D"])]
+    W = flint.fmpq_mat(r, r, [P[i, j] for i in range(r) for j in range(r)])
+    H = flint.fmpq_mat(r, k, [-P[i, r + j] * d[j] for i in range(r) for j in range(k)])
+    c = flint.fmpq_mat(r, 1, [P[i, r + k] - P[i, r + k + 1] + bias[i] for i in range(r)])
+    return W, H, c
+
+
+def exact_schur(W, H, c, E, R, K):
+    """Eliminate the contacts E from an exact contact space ``a = W r + H |N| + c``.
+
+    With ``rows`` = R then the tangent rows of K: ``N_E = -W_EE^-1 (W_E,rows r_rows +
+    H_E,R |N_R| + c_E)``, and the reduced space is the Schur complement
+    ``W_rows,rows - W_rows,E S``, ... with ``S = W_EE^-1 [W_E,rows, H_E,R, c_E]``.
+
+    Returns
+    -------
+    (Wr, Hr, cr) : fmpq_mat, or None when W_EE is exactly singular.
+    """
+    import flint
+
+    k = H.ncols()
+    rows = list(R) + list(range(k, k + len(K)))
+    E = list(E)
+
+    def block(A, I, J):
+        return flint.fmpq_mat(len(I), len(J), [A[i, j] for i in I for j in J])
+
+    if not E:
+        return block(W, rows, rows), block(H, rows, list(R)), block(c, rows, [0])
+    WEE = block(W, E, E)
+    if WEE.det() == 0:
+        return None
+    nr, nR = len(rows), len(R)
+    rhs = flint.fmpq_mat(len(E), nr + nR + 1,
+                         [v for i in E for v in ([W[i, j] for j in rows] + [H[i, j] for j in R]
+                                                 + [c[i, 0]])])
+    S = WEE.solve(rhs)
+    GRE = block(W, rows, E)
+    red = GRE * S
+    Wr = flint.fmpq_mat(nr, nr, [W[rows[a], rows[b]] - red[a, b]
+                                 for a in range(nr) for b in range(nr)])
+    Hr = flint.fmpq_mat(nr, nR, [H[rows[a], R[b]] - red[a, nr + b]
+                                 for a in range(nr) for b in range(nR)])
+    cr = flint.fmpq_mat(nr, 1, [c[rows[a], 0] - red[a, nr + nR] for a in range(nr)])
+    return Wr, Hr, cr
 
 
 def _assemble(kinds, R, K, Wr, Hr, cr, muK):
@@ -235,14 +345,15 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK):
 
     With N = x - y, |N| = x + y for a bilateral pair and N = |N| = y for a unilateral
     one, the acceleration rows ``W N + H |N| + c`` have the coefficients ``W + H`` on x
-    (bilateral) and ``W + H`` (unilateral) or ``H - W`` (bilateral) on y.
+    (bilateral) and ``W + H`` (unilateral) or ``H - W`` (bilateral) on y.  Generic in the
+    number type: float arrays, or object arrays of fmpq (integer constants only).
     """
     nR, s = len(R), len(K)
     bil = np.array([kinds[j] == "bilateral" for j in R], dtype=bool)
     if s == 0:
         # sliding contacts only: the paper's formulation as printed
         GH = Wr + Hr
-        A1 = np.where(bil[None, None, :], -GH, np.eye(nR))
+        A1 = np.where(bil[None, None, :], -GH, np.eye(nR, dtype=int))
         A2 = np.where(bil[None, None, :], Hr - Wr, GH)
         return A1, A2, np.array(cr)
     P = nR + 2 * s
@@ -253,14 +364,15 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK):
     Habs = np.array(Hr)
     Habs[:, :, tK] -= Wf * muK[:, None, :]
     GH = Wn + Habs
-    acc_x = np.where(bil[None, None, :], GH, 0.0)           # on the normal x's
+    acc_x = np.where(bil[None, None, :], GH, 0)           # on the normal x's
     acc_y = np.where(bil[None, None, :], Habs - Wn, GH)    # on the normal y's
-    A1 = np.zeros((npt, P, P))
-    A2 = np.zeros((npt, P, P))
-    B = np.zeros((npt, P))
+    dtype = Wr.dtype
+    A1 = np.zeros((npt, P, P), dtype=dtype)
+    A2 = np.zeros((npt, P, P), dtype=dtype)
+    B = np.zeros((npt, P), dtype=dtype)
     t = np.arange(nR)
     A1[:, :nR, :nR] = -acc_x[:, :nR]
-    A1[:, t, t] += np.where(bil, 0.0, 1.0)
+    A1[:, t, t] += np.where(bil, 0, 1)
     A2[:, :nR, :nR] = acc_y[:, :nR]
     A2[:, :nR, nR::2] = Wf[:, :nR]                         # lambda columns
     B[:, :nR] = cr[:, :nR]
@@ -268,16 +380,132 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK):
         p = nR + 2 * u
         # aT+ - aT- = aT = (acceleration row of the tangent)
         A1[:, p, :nR] = -acc_x[:, nR + u]
-        A1[:, p, p] = 1.0
+        A1[:, p, p] = 1
         A2[:, p, :nR] = acc_y[:, nR + u]
         A2[:, p, nR::2] = Wf[:, nR + u]
-        A2[:, p, p + 1] = 1.0
+        A2[:, p, p + 1] = 1
         B[:, p] = cr[:, nR + u]
         # kappa + lambda - 2 mu |N| = 0, |N| = y (unilateral) or x + y (bilateral)
-        two_mu = 2.0 * muK[:, u]
-        A1[:, p + 1, p + 1] = 1.0
+        two_mu = 2 * muK[:, u]
+        A1[:, p + 1, p + 1] = 1
         if bil[tn]:
             A1[:, p + 1, tn] = -two_mu
         A2[:, p + 1, tn] = two_mu
-        A2[:, p + 1, p] = -1.0
+        A2[:, p + 1, p] = -1
     return A1, A2, B
+
+
+def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
+                        derived: bool) -> MappingGroup:
+    """The defining mapping (2.3) of one point from an exact contact space (fmpq_mat).
+
+    The frictionless bilateral contacts (H column exactly 0, not sticking) are eliminated
+    exactly (:func:`exact_schur`), the mapping is assembled exactly and rounded once to
+    floats: each entry is the float nearest to its exact value.
+
+    Parameters
+    ----------
+    derived : bool
+        W is derived from mechanics (an exact ``Jf C^-1 Jf^T``), not given: then the
+        rounded mapping must decide what the exact one decides -- every complementary
+        basis matrix (columns of A1 or -A2) with the sign of its exact determinant
+        (:func:`_unresolved_basis`); otherwise no float mapping represents the problem.
+
+    Raises
+    ------
+    SceneError
+        The eliminated block is exactly singular (the reactions of those contacts are
+        not determined), or (``derived``) rounding changes a basis determinant's sign
+        (contacts nearly redundant beyond what floats resolve); the message names the
+        contacts.
+    """
+    from .errors import SceneError
+    from .exact import fmpq_of, to_float
+
+    k = len(kinds)
+    K = list(sticking)
+    E = [j for j in range(k) if kinds[j] == "bilateral" and j not in K
+         and all(H[i, j] == 0 for i in range(H.nrows()))]
+    R = [j for j in range(k) if j not in E]
+    red = exact_schur(W, H, c, E, R, K)
+    if red is None:
+        gone = ", ".join(repr(names[j]) for j in E)
+        raise SceneError(f"frictionless bilateral contacts {gone} cannot be eliminated: their "
+                         "block of the contact-space matrix is exactly singular, so their "
+                         "reactions are not determined (redundant contacts)")
+
+    def objects(m):
+        out = np.empty((1, m.nrows(), m.ncols()), dtype=object)
+        for i in range(m.nrows()):
+            for j in range(m.ncols()):
+                out[0, i, j] = m[i, j]
+        return out
+
+    Wr, Hr, cr = (objects(m) for m in red)
+    muK = np.empty((1, len(K)), dtype=object)
+    for u in range(len(K)):
+        muK[0, u] = fmpq_of(0.0 if mu_sticking is None else mu_sticking[u])
+    rounded = np.vectorize(to_float, otypes=[float])
+    pts, doubtful = np.arange(1), np.zeros(1, dtype=bool)
+    if not pair_layout(kinds, E, K)[1]:
+        return mapping_group(kinds, E, K, rounded(Wr), rounded(Hr), rounded(cr)[:, :, 0],
+                             rounded(muK), pts, doubtful)
+    A1q, A2q, Bq = _assemble(kinds, R, K, Wr, Hr, cr[:, :, 0], muK)
+    A1, A2, B = rounded(A1q), rounded(A2q), rounded(Bq)
+    pair_contacts, roles = pair_layout(kinds, E, K)
+    if derived:
+        bad = _unresolved_basis(A1q[0], A2q[0], A1[0], A2[0])
+        if bad is not None:
+            involved = sorted({roles[p][0] for p in bad})
+            raise SceneError(
+                f"contacts {', '.join(repr(names[j]) for j in involved)} are nearly "
+                "redundant: the contact Jacobian has full rank, but the defining mapping "
+                "(2.3), computed exactly and rounded to floats, has a complementary basis "
+                "whose determinant changes sign (or vanishes) in the rounding: floats "
+                "cannot tell their reactions apart, so ncopt cannot decide this problem")
+    return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
+
+
+#: Largest number of pairs whose 2^P complementary bases are checked one by one.
+_BASES_CHECKED = 12
+
+
+def _unresolved_basis(A1q, A2q, A1, A2):
+    """Pairs of a complementary basis whose determinant the rounding does not keep.
+
+    Basis S (pairs whose y is basic): columns of A1 outside S and of -A2 in S.  The
+    rounded entries differ from the exact ones by half an ulp each, so a basis whose
+    Hadamard ratio is well above the rounding (:data:`RESOLVED`) keeps its sign; the
+    others are compared exactly.  Beyond :data:`_BASES_CHECKED` pairs the pairs in the
+    smallest singular direction of the scaled A1 and A2 stand for them.  None: resolved.
+    """
+    from .exact import fmpq_matrix
+
+    P = A1.shape[0]
+    if P > _BASES_CHECKED:
+        for A in (A1, A2):
+            s = np.linalg.svd(_row_col_scaled(A), compute_uv=True)
+            if s[1][-1] <= RESOLVED * s[1][0]:
+                v = np.abs(s[2][-1])
+                return [i for i in range(P) if v[i] > 1e-3 * v.max()]
+        return None
+    masks = np.array([[(b >> j) & 1 for j in range(P)] for b in range(1 << P)], dtype=bool)
+    bases = np.where(masks[:, None, :], -A2[None], A1[None])
+    ratios = hadamard_ratio(np.swapaxes(bases, 1, 2))
+    for b in np.flatnonzero(ratios <= RESOLVED):
+        exact = np.where(masks[b][None, :], -A2q, A1q)
+        d_exact = fmpq_matrix(exact.tolist()).det()
+        d_float = fmpq_matrix(bases[b]).det()
+        if (d_exact > 0) != (d_float > 0) or (d_exact == 0) != (d_float == 0):
+            u, sv, vt = np.linalg.svd(_row_col_scaled(bases[b]))
+            v = np.abs(vt[-1])
+            return [i for i in range(P) if v[i] > 1e-3 * v.max()]
+    return None
+
+
+def _row_col_scaled(A: np.ndarray) -> np.ndarray:
+    """A with rows, then columns, scaled to unit largest entry (zero ones kept)."""
+    r = np.max(np.abs(A), axis=1)
+    A = A / np.where(r > 0, r, 1.0)[:, None]
+    c = np.max(np.abs(A), axis=0)
+    return A / np.where(c > 0, c, 1.0)[None, :]

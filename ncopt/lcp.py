@@ -30,26 +30,47 @@ import numpy as np
 from . import _validate as iv
 from .errors import ProblemError
 
-__all__ = ["LCP", "DefiningMapping", "complementarity_residual"]
+__all__ = ["LCP", "DefiningMapping", "complementarity_residual", "equation_residual"]
 
 
-def complementarity_residual(z: np.ndarray, w: np.ndarray, equation_error: float,
-                             scale: float, floor: float = 1.0) -> float:
-    """The worst violation, relative to ``max(scale, floor)``, of z >= 0, w >= 0,
-    min(z, w) = 0 and of the linear equation (given as its largest absolute error).
+def _ratio(a: np.ndarray, b) -> np.ndarray:
+    """``|a| / b`` elementwise, 0 where ``b == 0`` (then a is 0 by construction)."""
+    a = np.abs(np.asarray(a, dtype=float))
+    b = np.broadcast_to(np.asarray(b, dtype=float), a.shape)
+    with np.errstate(all="ignore"):
+        return np.where(b > 0, a / np.where(b > 0, b, 1.0), 0.0)
 
-    The complementarity part uses the natural map ``min(z_i, w_i)``, which is zero
-    exactly at complementary pairs and has the units of z and w (unlike z_i w_i).
+
+def equation_residual(errors, scale) -> float:
+    """The worst error of equations relative to the size of their terms.
+
+    For equations ``sum_t term_t = 0`` evaluated at a candidate, ``errors`` are the
+    ``|sum_t term_t|`` and ``scale`` the ``sum_t |term_t|``: per equation (an array; the
+    componentwise backward error of Oettli and Prager), or one number for a group of
+    equations of one kind (one unit), its largest -- for variables computed apart (the
+    accelerations of a contact problem), whose rounding noise in a row with vanishing
+    exact terms is not an error of that row.  Dimensionless, unchanged when the
+    problem's units change, and a few ulps for the correctly rounded exact solution.
+    """
+    return float(np.max(_ratio(errors, scale), initial=0.0))
+
+
+def complementarity_residual(z, w, z_scale, w_scale) -> float:
+    """The worst violation of ``z >= 0, w >= 0, min(z, w) = 0``, each member relative to
+    its own scale (``z_scale``, ``w_scale``: numbers or arrays; 0/0 = 0).
+
+    Pair i contributes ``|z_i|/Z`` when ``z_i < 0``, ``|w_i|/W`` when ``w_i < 0``, and
+    ``min(|z_i|/Z, |w_i|/W)`` (the natural map in dimensionless form: zero exactly at
+    complementary pairs, whatever the units of z and w).
     """
     z = np.asarray(z, dtype=float)
     w = np.asarray(w, dtype=float)
-    worst = max(
-        float(np.max(np.maximum(-z, 0.0), initial=0.0)),
-        float(np.max(np.maximum(-w, 0.0), initial=0.0)),
-        float(np.max(np.abs(np.minimum(z, w)), initial=0.0)),
-        float(equation_error),
-    )
-    return worst / max(scale, floor)
+    if z.size == 0:
+        return 0.0
+    zr, wr = _ratio(z, z_scale), _ratio(w, w_scale)
+    worst = np.maximum(np.minimum(zr, wr), np.maximum(np.where(z < 0, zr, 0.0),
+                                                      np.where(w < 0, wr, 0.0)))
+    return float(np.max(worst))
 
 
 def _down_scale(values) -> float:
@@ -58,24 +79,25 @@ def _down_scale(values) -> float:
     return 1.0 if not big > 1.0 else math.ldexp(1.0, -math.frexp(big)[1])
 
 
-def _robust_residual(equation, z, w, data, variables) -> float:
-    """:func:`complementarity_residual` of ``(z, w)``, overflow-proof.
+def _pair_residual(equation, data, variables) -> float:
+    """The residual of a linear system with complementary pairs, overflow-proof.
 
-    ``equation(sd, sv)`` returns ``(error, scale)`` for the data scaled by the power of
-    two ``sd`` and the variables by ``sv`` (both in units of ``sd sv``).  When the plain
-    float computation overflows (data or solutions near the float maximum), data and
-    variables are scaled down by powers of two -- the same relative measure, computed
-    in range.
+    ``equation(sd, sv)`` returns ``(errors, scale, z, z_scale, w, w_scale)`` for the data
+    scaled by the power of two ``sd`` and the variables by ``sv``: the equations' errors
+    and the size of their terms (:func:`equation_residual`), and the pairs with their
+    scales (:func:`complementarity_residual`).  Every part is a ratio, so powers of two
+    leave it unchanged: when the plain float computation overflows (data or solutions
+    near the float maximum), data and variables are scaled down first.
     """
     with np.errstate(all="ignore"):
-        err, scale = equation(1.0, 1.0)
-        r = complementarity_residual(z, w, err, scale)
-        if math.isfinite(r):
-            return r
-        sd, sv = _down_scale(data), _down_scale(variables)
-        err, scale = equation(sd, sv)
-        s = sd * sv
-        return complementarity_residual(z * s, w * s, err, scale, floor=s)
+        sd = sv = 1.0
+        for _ in range(2):
+            err, scale, z, zs, w, ws = equation(sd, sv)
+            if all(np.isfinite(v).all() for v in (err, scale, zs, ws)):
+                return max(equation_residual(err, scale),
+                           complementarity_residual(z, w, zs, ws))
+            sd, sv = _down_scale(data), _down_scale(variables)
+    return math.inf
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,8 +215,13 @@ class LCP:
     def residual(self, z, w=None) -> float:
         """Relative residual of a candidate solution (0 for an exact solution).
 
-        ``w`` defaults to ``M z + q``; when given, ``|w - (M z + q)|`` counts too.
-        The scale is ``max(1, |q|_inf, |M|_inf |z|_inf)``.
+        ``w`` defaults to ``M z + q``; when given, ``|w - (M z + q)|`` counts too.  Row
+        i's error counts relative to the size of its terms, ``|w_i| + (|M| |z|)_i + |q_i|``,
+        w_i's sign and complementarity relative to ``max(|w_i|, (|M| |z|)_i + |q_i|)``, z's
+        relative to ``max |z|`` (:func:`equation_residual`,
+        :func:`complementarity_residual`).  The correctly rounded exact solution has a
+        residual of a few ulps times k, whatever the scale of the rows.
+        Dimensionless and scale-free: the same for ``(M, s q)`` at ``s z``, any s > 0.
         """
         z = iv.real_vector("z", z, self.k)
         if w is None:
@@ -217,11 +244,11 @@ class LCP:
         def equation(sd, sv):
             Ms, zs = self.M * sd, z * sv
             qs, ws = self.q * (sd * sv), w * (sd * sv)
-            err = float(np.max(np.abs(ws - (Ms @ zs + qs))))
-            return err, max(float(np.max(np.abs(qs))),
-                            float(np.max(np.abs(Ms).sum(axis=1))) * float(np.max(np.abs(zs))))
+            terms = np.abs(Ms) @ np.abs(zs) + np.abs(qs)  # what w is made of
+            return (np.abs(ws - (Ms @ zs + qs)), terms + np.abs(ws), zs,
+                    np.max(np.abs(zs), initial=0.0), ws, np.maximum(terms, np.abs(ws)))
 
-        return _robust_residual(equation, z, w, (self.M, self.q), (z,))
+        return _pair_residual(equation, (self.M, self.q), (z,))
 
     def is_solution(self, z, tol: float = 1e-9) -> bool:
         """True when ``z`` solves the problem within relative tolerance ``tol``."""
@@ -289,19 +316,25 @@ class DefiningMapping:
         return self.A1.shape[0]
 
     def residual(self, x, y) -> float:
-        """Relative residual of a candidate ``(x, y)`` (0 for an exact solution)."""
+        """Relative residual of a candidate ``(x, y)`` (0 for an exact solution).
+
+        Each row of ``A1 x - A2 y = B`` relative to the size of its own terms,
+        ``(|A1| |x| + |A2| |y|)_i + |B_i|`` (rows may have different units: accelerations,
+        and forces for the friction pairs of a sticking contact); signs and
+        complementarity of x relative to ``max |x|`` and of y to ``max |y|``.
+        """
         x = iv.real_vector("x", x, self.k)
         y = iv.real_vector("y", y, self.k)
 
         def equation(sd, sv):
             xs, ys = x * sv, y * sv
-            err = float(np.max(np.abs(self.A1 * sd @ xs - self.A2 * sd @ ys
-                                      - self.B * (sd * sv))))
-            return err, max(float(np.max(np.abs(self.B * (sd * sv)))),
-                            float(np.max(np.abs(np.hstack([self.A1, self.A2]) * sd).sum(axis=1)))
-                            * max(float(np.max(np.abs(xs))), float(np.max(np.abs(ys)))))
+            A1, A2, B = self.A1 * sd, self.A2 * sd, self.B * (sd * sv)
+            err = np.abs(A1 @ xs - A2 @ ys - B)
+            size = np.abs(A1) @ np.abs(xs) + np.abs(A2) @ np.abs(ys) + np.abs(B)
+            return (err, size, ys, np.max(np.abs(ys), initial=0.0),
+                    xs, np.max(np.abs(xs), initial=0.0))
 
-        return _robust_residual(equation, y, x, (self.A1, self.A2, self.B), (x, y))
+        return _pair_residual(equation, (self.A1, self.A2, self.B), (x, y))
 
     def lcp(self) -> LCP:
         """The LCP ``x = A* y + B*`` with ``A* = A1^-1 A2``, ``B* = A1^-1 B`` (paper (3.2)).

@@ -122,14 +122,15 @@ def build_maps(prob) -> _Maps:
     E = list(prob.eliminated)
     sign_sensitive = ()
     if E:
-        W, Hx, cx = prob._space
+        # the exact contact space: the floats' values, or for nearly redundant contacts
+        # the exact reduction of the mechanics (ContactProblem._space_exact)
+        W, Hx, cx = prob._space_exact
         rest = [j for j in range(k) if j not in E]
         cols = rest + list(range(k, k + len(prob.sticking)))
-        WEE = ExactMatrix(W[np.ix_(E, E)]).sub(range(len(E)), range(len(E)))
-        inv = WEE.inv()
-        WEr = ExactMatrix(W[np.ix_(E, cols)]).entries
-        HEr = ExactMatrix(Hx[np.ix_(E, rest)]).entries
-        cE = [fmpq_of(v) for v in cx[E]]
+        inv = flint.fmpq_mat(len(E), len(E), [W[i, j] for i in E for j in E]).inv()
+        WEr = [[W[i, j] for j in cols] for i in E]
+        HEr = [[Hx[i, j] for j in rest] for i in E]
+        cE = [cx[i, 0] for i in E]
         r_rest = [N[j] for j in rest] + [F[j] for j in prob.sticking]
         # t = W_E,rest r_rest + H_E |N_rest| + c_E (affine), N_E = -W_EE^-1 t
         t_rows, t0 = [], []

@@ -48,7 +48,13 @@ import numpy as np
 from . import _validate as iv
 from ._json import plain
 from .contact_problem import ZERO_SLIP as _ZERO_SLIP
-from .contact_space import defining_mappings, hadamard_ratio, reduce_mechanics
+from .contact_space import (
+    FAITHFUL,
+    defining_mappings,
+    hadamard_ratio,
+    reduce_mechanics,
+    scaled_min_eigenvalue,
+)
 from .errors import NcoptError, ProblemError, SceneError
 
 __all__ = ["sweep", "WHAT"]
@@ -290,8 +296,11 @@ def _batched_lcps(kinds, space: _Points, points: np.ndarray):
     every = len(points) == space.c.shape[0]
     W, H, c = (space.W, space.H, space.c) if every else \
         (space.W[points], space.H[points], space.c[points])
+    # nearly redundant contacts: the float Delassus matrix has lost its smallest
+    # eigenvalue, the per-point path recomputes it exactly (or refuses the point)
+    unresolved = scaled_min_eigenvalue(W) <= FAITHFUL
     for g in defining_mappings(kinds, W, H, c, guard=_A1_RATIO):
-        pts, doubtful = points[g.points], g.doubtful.copy()
+        pts, doubtful = points[g.points], g.doubtful | unresolved[g.points]
         kr = len(g.roles)
         if kr == 0:
             yield pts, np.zeros((len(pts), 0, 0)), np.zeros((len(pts), 0)), doubtful

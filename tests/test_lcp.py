@@ -94,7 +94,8 @@ def test_lcp_residual_and_is_solution():
     lcp = ncopt.LCP([[-1.0]], [1.0])
     assert lcp.is_solution([1.0]) and lcp.is_solution([0.0])
     assert not lcp.is_solution([0.5])  # z = w = 0.5: not complementary
-    assert math.isclose(lcp.residual([0.5]), 0.5)
+    # min(|z|/max|z|, |w|/max(|w|, |M||z| + |q|)) = min(0.5/0.5, 0.5/1.5) = 1/3
+    assert math.isclose(lcp.residual([0.5]), 1 / 3)
     assert_solution(lcp, [1.0])
 
 

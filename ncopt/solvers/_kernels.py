@@ -726,28 +726,35 @@ def lemke_solution(T, basis):
 @_jit
 def lcp_residual(M, q, z, w):
     """:meth:`ncopt.LCP.residual` in one pass (nan when something overflows; the caller
-    then takes the overflow-proof path)."""
+    then takes the overflow-proof path): each row's error and w_i relative to the size
+    of that row's terms, z relative to max |z|."""
     k = M.shape[0]
-    qmax = 0.0
     zmax = 0.0
-    worst = 0.0
-    rowmax = 0.0
-    err = 0.0
     for i in range(k):
-        qmax = max(qmax, abs(q[i]))
         zmax = max(zmax, abs(z[i]))
-        worst = max(worst, -z[i], -w[i], abs(min(z[i], w[i])))
+    worst = 0.0
     for i in range(k):
         s = q[i]
-        ra = 0.0
+        terms = abs(q[i])  # the size of what w_i is made of
         for j in range(k):
-            s += M[i, j] * z[j]
-            ra += abs(M[i, j])
-        rowmax = max(rowmax, ra)
-        err = max(err, abs(w[i] - s))
-    if not (worst < math.inf and err < math.inf and rowmax * zmax < math.inf):
-        return math.nan
-    return max(worst, err) / max(max(qmax, rowmax * zmax), 1.0)
+            t = M[i, j] * z[j]
+            s += t
+            terms += abs(t)
+        err = abs(w[i] - s)
+        scale = max(terms, abs(w[i]))
+        if not (err < math.inf and scale < math.inf):
+            return math.nan
+        zr = abs(z[i]) / zmax if zmax > 0 else 0.0
+        wr = abs(w[i]) / scale if scale > 0 else 0.0
+        v = min(zr, wr)
+        if z[i] < 0:
+            v = max(v, zr)
+        if w[i] < 0:
+            v = max(v, wr)
+        if scale > 0:
+            v = max(v, err / (terms + abs(w[i])))
+        worst = max(worst, v)
+    return worst
 
 
 @_jit
