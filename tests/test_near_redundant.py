@@ -24,7 +24,7 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.contact_space import exact_reduction
+from ncopt.mechanics.reduction import exact_reduction
 
 KLEIN = str(PROBLEMS / "painleve_klein.py")
 PHI = float.fromhex("0x1.921fb54441b80p+0")  # pi/2 - 1e-12, the campaign's value
@@ -164,7 +164,7 @@ def test_cli_near_vertical_klein_never_prints_a_traceback(command):
 
 def test_sweep_through_the_near_vertical_klein_equals_the_per_point_api():
     """The batched sweep sends the nearly redundant point to the exact per-point path."""
-    from ncopt.sweep import sweep
+    from ncopt.studies.sweeps import sweep
 
     scene = ncopt.load_scene(KLEIN, contacts=("bilateral", "unilateral"))
     ds = sweep(scene, grid={"phi": [0.6, PHI]}, fixed={"mu1": 0.0, "mu2": 0.0},
