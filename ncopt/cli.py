@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import contextlib
 import math
 import os
 import sys
@@ -41,8 +42,35 @@ from ._common.strict_json import dumps, plain
 __all__ = ["main"]
 
 
+class _Once(argparse.Action):
+    """A single-valued option that may be given once: a second value would silently win
+    (the repeatable options, --set, --option, --grid, take each name once)."""
+
+    def __init__(self, option_strings, dest, flag=False, **kw):
+        if flag:
+            kw.update(nargs=0, default=False)
+        self.flag = flag
+        super().__init__(option_strings, dest, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        seen = namespace.__dict__.setdefault("_given", set())
+        if self.dest in seen:
+            raise argparse.ArgumentError(self, "given twice (give it once)")
+        seen.add(self.dest)
+        setattr(namespace, self.dest, True if self.flag else values)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse, with its errors on one line like every other error of the command."""
+    """argparse, with its errors on one line like every other error of the command, and
+    each single-valued option at most once."""
+
+    def add_argument(self, *args, **kwargs):
+        action = kwargs.get("action")
+        if args and args[0].startswith("-") and action in (None, "store", "store_true"):
+            kwargs["action"] = _Once
+            if action == "store_true":
+                kwargs["flag"] = True
+        return super().add_argument(*args, **kwargs)
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
@@ -84,9 +112,31 @@ def _add_time_limit(p: argparse.ArgumentParser, what: str, default=None) -> None
 
 
 def _time_limit(args) -> float | None:
-    from ._common import validate as iv
+    """What is left of the command's ``--time-limit``: the limit covers the whole
+    command, loading the scene included (:func:`main` starts the clock)."""
+    deadline = getattr(args, "deadline", None)
+    if deadline is None:
+        from ._common import validate as iv
 
-    return iv.time_limit(args.time_limit, "--time-limit")
+        return iv.time_limit(args.time_limit, "--time-limit")
+    return deadline.remaining()
+
+
+@contextlib.contextmanager
+def _loading(args):
+    """Load under the command's time limit: a scene file's code never polls a deadline,
+    so a timer signal interrupts it (main thread, POSIX; elsewhere it runs unbounded)."""
+    from ._common.deadline import Deadline, Interrupted, interrupting
+    from .errors import NcoptError
+
+    deadline = getattr(args, "deadline", None) or Deadline(None)
+    try:
+        with interrupting(deadline):
+            yield
+    except Interrupted:
+        raise NcoptError(f"--time-limit {deadline.time_limit:g} s reached while loading the "
+                         f"scene {args.scene!r} (its module or scene() had not returned)") \
+            from None
 
 
 def _add_scene_arguments(p: argparse.ArgumentParser, *, parameters: bool = True) -> None:
@@ -102,6 +152,11 @@ def _add_scene_arguments(p: argparse.ArgumentParser, *, parameters: bool = True)
 
 
 def _load_scene(args):
+    with _loading(args):
+        return _scene_of(args)
+
+
+def _scene_of(args):
     from .mechanics.scene import load_scene
 
     return load_scene(args.scene, **_assignments(args.option, "--option", literal=True))
@@ -131,10 +186,11 @@ def _load_target(args):
     if path.suffix != ".py" and not path.exists():
         raise SceneError(f"scene {str(path)!r} does not exist "
                          "(give a .py scene or a .dat LCP file)")
-    scene = _load_scene(args)
-    prob = scene.problem(**params)
-    return as_problem(prob), {"scene": scene.name, "options": plain(scene.options),
-                              "parameters": dict(prob.parameters)}
+    with _loading(args):  # the scene's code and its mechanics at the instant
+        scene = _scene_of(args)
+        view = as_problem(scene.problem(**params))
+    return view, {"scene": scene.name, "options": plain(scene.options),
+                  "parameters": dict(view.contact.parameters)}
 
 
 def _labels(view) -> dict:
@@ -587,9 +643,9 @@ def _cmd_sweep(args) -> int:
         raise ProblemError(f"--plot draws a region map over 1 or 2 parameters; --grid names "
                            f"{len(grid)} ({', '.join(grid)})")
     workers = iv.integer("--workers", args.workers, minimum=0, maximum=1024)
-    limit = _time_limit(args)
-    scene = _load_scene(args)
     fixed = _assignments(args.set, "--set", literal=False)
+    scene = _load_scene(args)
+    limit = _time_limit(args)  # what loading left
     pool = concurrent.futures.ProcessPoolExecutor(workers) if workers > 0 else None
     try:
         ds = sweep(scene, grid=grid, fixed=fixed, what=args.what, executor=pool,
@@ -759,6 +815,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
+        if hasattr(args, "time_limit") and args.command != "bench":
+            # the limit covers the whole command (bench: each single solve)
+            from ._common import validate as iv
+            from ._common.deadline import Deadline
+
+            args.deadline = Deadline(iv.time_limit(args.time_limit, "--time-limit"))
         return COMMANDS[args.command][1](args)
     except NcoptError as exc:
         print(f"ncopt {args.command}: error: {_one_line(exc)}", file=sys.stderr)

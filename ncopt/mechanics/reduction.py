@@ -408,14 +408,15 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
     derived : bool
         W is derived from mechanics (an exact ``Jf C^-1 Jf^T``), not given: then the
         rounded mapping must decide what the exact one decides -- every complementary
-        basis matrix (columns of A1 or -A2) with the sign of its exact determinant
-        (:func:`_unresolved_basis`); otherwise no float mapping represents the problem.
+        basis matrix (columns of A1 or -A2), and each with a column replaced by B, with
+        the sign of its exact determinant (:func:`_unresolved_basis`); otherwise no float
+        mapping represents the problem.
 
     Raises
     ------
     SceneError
         The eliminated block is exactly singular (the reactions of those contacts are
-        not determined), or (``derived``) rounding changes a basis determinant's sign
+        not determined), or (``derived``) rounding changes such a determinant's sign
         (contacts nearly redundant beyond what floats resolve); the message names the
         contacts.
     """
@@ -454,51 +455,61 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
     A1, A2, B = rounded(A1q), rounded(A2q), rounded(Bq)
     pair_contacts, roles = pair_layout(kinds, E, K)
     if derived:
-        bad = _unresolved_basis(A1q[0], A2q[0], A1[0], A2[0])
+        bad = _unresolved_basis(A1q[0], A2q[0], Bq[0], A1[0], A2[0], B[0])
         if bad is not None:
             involved = sorted({roles[p][0] for p in bad})
             raise SceneError(
                 f"contacts {', '.join(repr(names[j]) for j in involved)} are nearly "
-                "redundant: the contact Jacobian has full rank, but the defining mapping "
-                "(2.3), computed exactly and rounded to floats, has a complementary basis "
-                "whose determinant changes sign (or vanishes) in the rounding: floats "
-                "cannot tell their reactions apart, so ncopt cannot decide this problem")
+                "redundant: the contact Jacobian has full rank, but in the defining mapping "
+                "(2.3), computed exactly and rounded to floats, a determinant the methods "
+                "decide (of a complementary basis, or with the load B in a column) changes "
+                "sign or vanishes: floats cannot tell their reactions apart, so ncopt "
+                "cannot decide this problem")
     return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
 
 
 #: Largest number of pairs whose 2^P complementary bases are checked one by one.
-_BASES_CHECKED = 12
+_BASES_CHECKED = 10
 
 
-def _unresolved_basis(A1q, A2q, A1, A2):
-    """Pairs of a complementary basis whose determinant the rounding does not keep.
+def _unresolved_basis(A1q, A2q, Bq, A1, A2, B):
+    """Pairs of a complementary basis whose decisions the rounding does not keep.
 
-    Basis S (pairs whose y is basic): columns of A1 outside S and of -A2 in S.  The
-    rounded entries differ from the exact ones by half an ulp each, so a basis whose
-    Hadamard ratio is well above the rounding (:data:`RESOLVED`) keeps its sign; the
-    others are compared exactly.  Beyond :data:`_BASES_CHECKED` pairs the pairs in the
-    smallest singular direction of the scaled A1 and A2 stand for them.  None: resolved.
+    Basis S (pairs whose y is basic): columns of A1 outside S and of -A2 in S.  Every
+    sign the methods decide is that of such a determinant (principal minors of A*, the
+    index of a cone) or of one with a column replaced by B (Cramer: the signs of the
+    basic variables, z and w, at this load).  The rounded entries differ from the exact
+    ones by half an ulp each, so a matrix whose Hadamard ratio is well above the rounding
+    (:data:`RESOLVED`) keeps its sign; the others are compared exactly.  Beyond
+    :data:`_BASES_CHECKED` pairs, the pairs in the smallest singular direction of the
+    scaled A1 or A2 stand for them.  None: resolved.
     """
     from ..lcp.exact import fmpq_matrix
 
     P = A1.shape[0]
     if P > _BASES_CHECKED:
         for A in (A1, A2):
-            s = np.linalg.svd(_row_col_scaled(A), compute_uv=True)
-            if s[1][-1] <= RESOLVED * s[1][0]:
-                v = np.abs(s[2][-1])
+            _, sv, vt = np.linalg.svd(_row_col_scaled(A))
+            if sv[-1] <= RESOLVED * sv[0]:
+                v = np.abs(vt[-1])
                 return [i for i in range(P) if v[i] > 1e-3 * v.max()]
         return None
     masks = np.array([[(b >> j) & 1 for j in range(P)] for b in range(1 << P)], dtype=bool)
     bases = np.where(masks[:, None, :], -A2[None], A1[None])
-    ratios = hadamard_ratio(np.swapaxes(bases, 1, 2))
-    for b in np.flatnonzero(ratios <= RESOLVED):
-        exact = np.where(masks[b][None, :], -A2q, A1q)
-        d_exact = fmpq_matrix(exact.tolist()).det()
-        d_float = fmpq_matrix(bases[b]).det()
+    exact = np.where(masks[:, None, :], -A2q[None], A1q[None])
+    # each basis, then each with column i replaced by B
+    mats = [bases] + [bases.copy() for _ in range(P)]
+    mats_q = [exact] + [exact.copy() for _ in range(P)]
+    for i in range(P):
+        mats[1 + i][:, :, i] = B
+        mats_q[1 + i][:, :, i] = Bq
+    mats, mats_q = np.concatenate(mats), np.concatenate(mats_q)
+    ratios = hadamard_ratio(np.swapaxes(mats, 1, 2))
+    for t in np.flatnonzero(ratios <= RESOLVED):
+        d_exact = fmpq_matrix(mats_q[t].tolist()).det()
+        d_float = fmpq_matrix(mats[t]).det()
         if (d_exact > 0) != (d_float > 0) or (d_exact == 0) != (d_float == 0):
-            u, sv, vt = np.linalg.svd(_row_col_scaled(bases[b]))
-            v = np.abs(vt[-1])
+            v = np.abs(np.linalg.svd(_row_col_scaled(bases[t % len(bases)]))[2][-1])
             return [i for i in range(P) if v[i] > 1e-3 * v.max()]
     return None
 

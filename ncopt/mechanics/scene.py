@@ -43,7 +43,7 @@ import numpy as np
 
 from .._common import validate as iv
 from .contact_problem import KINDS, ContactProblem
-from ..errors import SceneError
+from ..errors import NcoptError, SceneError
 
 __all__ = ["Parameters", "Contact", "Scene", "ContactProblem", "load_scene", "scene_options",
            "KINDS"]
@@ -802,7 +802,7 @@ def load_scene(path, **options) -> Scene:
         bad = [o for o in options if o not in sig.parameters]
         raise SceneError(f"unknown option {', '.join(map(repr, bad)) or ''} for scene "
                          f"{p.name}; it takes: {', '.join(known) or 'no options'}") from None
-    scene = fn(**options)
+    scene = _run_scene_code(path, "scene()", fn, **options)
     if not isinstance(scene, Scene):
         raise SceneError(f"scene() in {str(path)!r} must return an ncopt.Scene, "
                          f"got {type(scene).__name__}")
@@ -825,9 +825,33 @@ def scene_options(path) -> dict[str, object]:
             if prm.kind not in (prm.VAR_POSITIONAL, prm.VAR_KEYWORD)}
 
 
+def _run_scene_code(path, what: str, fn, *args, **kwargs):
+    """Run a scene file's code (its module, or its ``scene()``): ncopt's own errors pass,
+    any other exception becomes a SceneError naming the file and the exception, and a
+    scene never ends ncopt (SystemExit while loading is an error of the scene)."""
+    try:
+        return fn(*args, **kwargs)
+    except NcoptError:
+        raise
+    except SystemExit as exc:
+        raise SceneError(f"scene file {str(path)!r}: {what} called sys.exit({exc.code!r}) "
+                         "while loading; a scene must return, not end the program") from None
+    except Exception as exc:  # noqa: BLE001 - trusted code, any failure is the scene's
+        raise SceneError(f"scene file {str(path)!r} failed to load: {what} raised "
+                         f"{type(exc).__name__}: {_brief(exc)}") from exc
+
+
+def _brief(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text if len(text) <= 300 else text[:297] + "..."
+
+
 def _scene_function(path):
     """Run the scene module at ``path``; its path and its ``scene`` function."""
     p = Path(path)
+    if p.is_dir():
+        raise SceneError(f"scene file {str(path)!r} is a directory, not a scene file "
+                         "(give a .py scene module)")
     if not p.is_file():
         raise SceneError(f"scene file {str(path)!r} does not exist")
     if p.suffix != ".py":
@@ -835,13 +859,7 @@ def _scene_function(path):
     mod_name = f"ncopt_scene_{p.stem}_{abs(hash(p.resolve()))}"
     spec = importlib.util.spec_from_file_location(mod_name, p)
     module = importlib.util.module_from_spec(spec)
-    try:
-        spec.loader.exec_module(module)
-    except SceneError:
-        raise
-    except Exception as exc:
-        raise SceneError(f"scene file {str(path)!r} failed to load: "
-                         f"{type(exc).__name__}: {exc}") from exc
+    _run_scene_code(path, "the module", spec.loader.exec_module, module)
     fn = getattr(module, "scene", None)
     if not callable(fn):
         raise SceneError(f"scene file {str(path)!r} defines no function scene(**options)")
