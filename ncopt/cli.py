@@ -519,7 +519,8 @@ def _cmd_certify(args) -> int:
     view, meta = _load_target(args)
     cert = certify(view, method=args.method, max_exhaustive_k=args.max_exhaustive_k,
                    time_limit=_time_limit(args))
-    verified = None if args.no_verify else cert.verify()
+    # the re-check costs about what the test did: within what is left of the limit
+    verified = None if args.no_verify else cert.verify(time_limit=_time_limit(args))
     if args.json:
         _print_json(meta, {**cert.as_dict(), "verified": verified})
         return 0 if verified is not False else 1
@@ -550,6 +551,9 @@ def _cmd_certify(args) -> int:
             print(f"  solution {i}: {s.summary()}")
     if verified is not None:
         print(f"verified independently in exact arithmetic: {'yes' if verified else 'NO'}")
+    elif not args.no_verify:
+        print("verified independently in exact arithmetic: not finished within the time "
+              "limit (run without --time-limit to re-check)")
     return 0 if verified is not False else 1
 
 
@@ -821,6 +825,8 @@ def main(argv: list[str] | None = None) -> int:
             from ._common.deadline import Deadline
 
             args.deadline = Deadline(iv.time_limit(args.time_limit, "--time-limit"))
+            if args.deadline and argv is None:  # the console script: its process started
+                args.deadline.at -= _process_age()  # the command, not main()
         return COMMANDS[args.command][1](args)
     except NcoptError as exc:
         print(f"ncopt {args.command}: error: {_one_line(exc)}", file=sys.stderr)
@@ -831,6 +837,21 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. `ncopt solve ... | head`: the reader left, not an error
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
         return 0
+
+
+def _process_age() -> float:
+    """Seconds since this process started (interpreter start-up and imports), where the
+    system says (Linux's /proc); else, or beyond any start-up (10 s), 0."""
+    try:
+        with open("/proc/self/stat", "rb") as f:
+            stat = f.read()
+        with open("/proc/uptime", "rb") as f:
+            uptime = float(f.read().split()[0])
+        started = int(stat.rsplit(b")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError, AttributeError):
+        return 0.0
+    age = uptime - started
+    return age if 0.0 <= age <= 10.0 else 0.0
 
 
 def _one_line(exc: Exception) -> str:

@@ -16,8 +16,6 @@ the two frictionless bilateral contacts); these tests pin what ncopt says instea
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -147,18 +145,16 @@ def test_exact_reduction_matches_the_float_one_where_floats_are_good():
 
 
 @pytest.mark.parametrize("command", ["solve", "certify", "classify", "adversary"])
-def test_cli_near_vertical_klein_never_prints_a_traceback(command):
+def test_cli_near_vertical_klein_never_prints_a_traceback(capsys, command):
     """Decided: status 0; nearly redundant pairs: status 2 and one line naming them."""
-    base = [sys.executable, "-m", "ncopt.cli", command, KLEIN, "--set", f"phi={PHI!r}"]
-    ok = subprocess.run(base + ["--set", "mu1=0", "--set", "mu2=0"], capture_output=True,
-                        text=True, timeout=120)
-    assert ok.returncode == 0, ok.stderr
-    assert "Traceback" not in ok.stderr
-    bad = subprocess.run(base + ["--option", "contacts=unilateral,unilateral", "--set",
-                                 "mu1=0", "--set", "mu2=0"], capture_output=True, text=True,
-                         timeout=120)
-    assert bad.returncode == 2
-    lines = bad.stderr.strip().splitlines()
+    from ncopt.cli import main
+
+    base = [command, KLEIN, "--set", f"phi={PHI!r}"]
+    assert main(base + ["--set", "mu1=0", "--set", "mu2=0"]) == 0
+    assert capsys.readouterr().err == ""
+    assert main(base + ["--option", "contacts=unilateral,unilateral", "--set", "mu1=0",
+                        "--set", "mu2=0"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and "'upper', 'lower' are nearly redundant" in lines[0]
 
 

@@ -74,7 +74,7 @@ def _scaled(scene_file, base, keys, e, options=None):
     (ROD, {"mu": 1.5, "theta": 1.1, "thetadot": 5.0}, ("m",), None),  # two solutions
     (KLEIN, {"mu1": 0.3, "mu2": 0.2}, ("X", "Y", "M"), {"contacts": ("bilateral",) * 2}),
 ])
-@pytest.mark.parametrize("e", [-500, 400, 1000])
+@pytest.mark.parametrize("e", [-500, 300, 500])  # the scenes' own float work squares m
 def test_residual_is_invariant_under_power_of_two_rescaling(scene_file, base, keys, options,
                                                             e):
     """Masses and forces times 2^e (for the Klein rod, of unit mass, the loads: the LCP is

@@ -32,21 +32,33 @@ COMMANDS = {
 }
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("command", sorted(COMMANDS))
-def test_a_scene_that_never_returns_is_stopped_by_the_time_limit(tmp_path, command):
+def test_a_scene_that_never_returns_is_stopped_by_the_time_limit(tmp_path, capsys, command):
+    """In this process (pytest runs tests in the main thread, where the timer works)."""
     scene = tmp_path / "forever.py"
     scene.write_text("def scene():\n    while True:\n        pass\n")
     extra = [a.format(tmp=tmp_path) for a in COMMANDS[command]]
     t0 = time.perf_counter()
-    r = subprocess.run([sys.executable, "-m", "ncopt.cli", command, str(scene), *extra,
+    assert main([command, str(scene), *extra, "--time-limit", "0.5"]) == 2
+    wall = time.perf_counter() - t0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--time-limit 0.5 s reached while loading the scene" in err
+    assert wall < 0.5 + 1.5
+
+
+@pytest.mark.slow
+def test_console_script_stops_a_scene_that_never_returns(tmp_path):
+    scene = tmp_path / "forever.py"
+    scene.write_text("def scene():\n    while True:\n        pass\n")
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-m", "ncopt.cli", "solve", str(scene),
                         "--time-limit", str(LIMIT)], capture_output=True, text=True,
                        timeout=60)
     wall = time.perf_counter() - t0
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
     assert "--time-limit 2 s reached while loading the scene" in r.stderr
-    assert wall < LIMIT + 3.0  # interpreter start-up and imports come on top of the limit
+    assert wall < LIMIT + 3.0  # start-up counts against the limit, too
 
 
 def test_loading_time_is_taken_from_the_computation(tmp_path, capsys, monkeypatch):

@@ -109,3 +109,4 @@ def interrupting(deadline: Deadline):
         if old_delay > 0:
             signal.setitimer(signal.ITIMER_REAL,
                              max(old_delay - (time.perf_counter() - t0), 1e-6), old_interval)
+

@@ -313,15 +313,20 @@ class ConeSystem:
         options = {} if time_limit is None else {"time_limit": time_limit}
         return solve(self.problem_at(q, exact), method=method, **options)
 
-    def is_p(self) -> bool:
-        """Every principal minor of M is positive (space q; stops at the first that is not)."""
+    def is_p(self, check=None) -> bool:
+        """Every principal minor of M is positive (space q; stops at the first that is not).
+        ``check`` (a deadline's) is called every 256 determinants."""
         import flint
 
         k = self.k
         if self.space != "q":
             return False
+        n = 0
         for size in range(1, k + 1):
             for a in itertools.combinations(range(k), size):
+                n += 1
+                if check is not None and not n % 256:
+                    check()
                 if flint.fmpq_mat(size, size, [self.M[i][j] for i in a for j in a]).det() <= 0:
                     return False
         return True
@@ -345,20 +350,22 @@ class ConeSystem:
             upper = min(upper, 2 * n_minus + degree, 2 * n_plus - degree)
         return upper
 
-    def minors(self) -> dict[tuple[int, ...], Fraction]:
+    def minors(self, check=None) -> dict[tuple[int, ...], Fraction]:
         """Principal minors ``det M_aa`` (space q), or ``det B_a`` by support (space B);
-        computed once."""
+        computed once.  ``check`` (a deadline's) is called every 256 determinants."""
         if self._minors is None:
-            self._minors = self._all_minors()
+            self._minors = self._all_minors(check)
         return self._minors
 
-    def _all_minors(self) -> dict[tuple[int, ...], Fraction]:
+    def _all_minors(self, check=None) -> dict[tuple[int, ...], Fraction]:
         import flint
 
         out = {}
         k = self.k
         for size in range(0 if self.space == "B" else 1, k + 1):
             for a in itertools.combinations(range(k), size):
+                if check is not None and not len(out) % 256:
+                    check()
                 if self.space == "q":
                     sub = flint.fmpq_mat(size, size, [self.M[i][j] for i in a for j in a])
                 else:

@@ -85,14 +85,14 @@ from ..lcp.exact import to_fraction
 
 __all__ = ["classify", "classify_k2_batch", "Singularity", "Sector", "KINDS", "CASES"]
 
-KINDS = ("regular", "fold", "cusp", "double_fold", "degenerate", "singular")
+KINDS = ("regular", "fold", "cusp", "double_fold", "degenerate", "singular", "undecided")
 #: The k = 2 cases of section 3 and the singularity each one is (see the module docstring).
 CASES = {"a": "fold", "b": "cusp", "c": "fold", "d": "cusp", "e": "fold",
          "f": "double_fold", "g": "fold", "h": "cusp"}
 _KIND_OF_COUNTS = {(1,): "regular", (0, 2): "fold", (1, 3): "cusp", (0, 2, 4): "double_fold",
                    (0, 4): "double_fold"}  # a12 = a21 = 0: two perpendicular folds
 #: P-ness is decided from all 2^k principal minors, exactly.
-_MAX_MINORS_K = 16
+MAX_MINORS_K = 16
 
 
 # -- k <= 2: sectors between the rays -----------------------------------------------------
@@ -275,7 +275,8 @@ class Singularity(CountBounds):
     kind : str
         ``"regular"`` (A* is a P-matrix: one solution for every load, Proposition 1),
         ``"fold"``, ``"cusp"``, ``"double_fold"`` (k <= 2), ``"singular"`` (k >= 3, not
-        P) or ``"degenerate"`` (a zero principal minor or a singular A1; see ``reason``).
+        P), ``"degenerate"`` (a zero principal minor or a singular A1; see ``reason``)
+        or ``"undecided"`` (the time limit passed before the minors were decided).
     case : str or None
         The letter a-h of section 3 for a nondegenerate non-P k = 2 problem.
     counts : tuple of int or None
@@ -363,8 +364,8 @@ class Singularity(CountBounds):
 
         names = self.pair_names
         matrix = None if self.matrix is None else [rounded_vector(r) for r in self.matrix]
-        minors = [{**indexed(a, names), "minor": rounded_or_none(v),
-                   "exact_minor": _exact_strings([v])[0]} for a, v in self.minors.items()]
+        minors = [{**indexed(a, names), "minor": rounded_or_none(v), "exact_minor": str(v)}
+                  for a, v in self.minors.items()]  # Fractions: str is "p/q" or "p"
         return {
             "kind": self.kind, "case": self.case, "k": int(self.k), "space": self.space,
             "contacts": None if names is None else list(names),
@@ -492,7 +493,7 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     Ivanov (2003), section 3, (3.1)-(3.4), Remark 1, Figs 2-3; Proposition 1.
     """
     from .._common import validate as iv
-    from .._common.deadline import Deadline
+    from .._common.deadline import Deadline, TimeLimitReached
     from ..lcp.view import as_problem
 
     view = as_problem(obj)
@@ -514,10 +515,16 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
                                   "system with one solution", problem=obj, pair_names=())
     cs = ConeSystem(view)
     k = cs.k
-    if k > _MAX_MINORS_K:
+    if k > MAX_MINORS_K:
         raise ProblemError(f"obj has k = {k} complementary pairs; classify decides P-ness "
-                           f"from all 2^k principal minors and supports k <= {_MAX_MINORS_K}")
-    minors = cs.minors()
+                           f"from all 2^k principal minors and supports k <= {MAX_MINORS_K}")
+    try:
+        minors = cs.minors(deadline.check)
+    except TimeLimitReached:
+        return Singularity("undecided", None, None, None, k,
+                           reason=f"the time limit of {deadline.time_limit:g} s was reached "
+                                  f"before the {2 ** k - 1} principal minors were decided",
+                           space=cs.space, problem=obj, pair_names=view.pair_names)
     reasons = []
     if cs.a1_singular:
         reasons.append("A1 is singular (det A1 = 0), so (3.2) has no LCP form; loads are "
@@ -646,10 +653,12 @@ def _count_bounds(view, cs: ConeSystem, degenerate: bool, deadline, samples: int
     degree = None
     if not degenerate and cs.space == "q":
         degree = _constant_degree(cs, sums)
-    upper = cs.count_upper(degree)
+    # the proven bound needs every complementary cone's basis: not after the limit
+    upper = None if deadline.expired() else cs.count_upper(degree)
 
     def exact_now():  # nondegenerate: counts are |d|, |d| + 2, ..., at most upper
-        return degree is not None and set(range(abs(degree), upper + 1, 2)) <= set(witnesses)
+        return degree is not None and upper is not None and \
+            set(range(abs(degree), upper + 1, 2)) <= set(witnesses)
 
     if not deadline.expired() and not exact_now():
         for count, exact in _adversarial_witnesses(view, cs, deadline):
@@ -657,9 +666,10 @@ def _count_bounds(view, cs: ConeSystem, degenerate: bool, deadline, samples: int
             solved += 1
     lower = tuple(sorted(witnesses))
     exact_now = exact_now()
-    how = (f"counts from {solved} exactly solved generic loads and a bound from "
-           f"the {cs.count_upper()} nonsingular complementary cones"
-           + (" and the degree" if degree is not None else "")
+    how = (f"counts from {solved} exactly solved generic loads and "
+           + ("no upper bound (the time limit came first)" if upper is None else
+              f"a bound from the {cs.count_upper()} nonsingular complementary cones"
+              + (" and the degree" if degree is not None else ""))
            + ("; together they leave no other count" if exact_now else
               " (counts_lower and count_upper are bounds)"))
     return {"counts_exact": exact_now, "counts_lower": lower, "count_upper": upper,

@@ -31,18 +31,23 @@ def fmpq_of(x):
     """The exact rational value of a float, int, Fraction or fmpq."""
     import flint
 
+    if isinstance(x, float):  # the common case (numpy float64 too): already in lowest terms
+        return flint.fmpq(*x.as_integer_ratio())
     if isinstance(x, flint.fmpq):
         return x
     if isinstance(x, Fraction):
         return flint.fmpq(x.numerator, x.denominator)
     if isinstance(x, int | np.integer):
         return flint.fmpq(int(x))
-    f = Fraction(float(x))
-    return flint.fmpq(f.numerator, f.denominator)
+    return flint.fmpq(*float(x).as_integer_ratio())
 
 
 def to_fraction(x) -> Fraction:
     """fmpq (or anything :func:`fmpq_of` accepts) as a :class:`fractions.Fraction`."""
+    if isinstance(x, Fraction):
+        return x
+    if isinstance(x, float):
+        return Fraction(*x.as_integer_ratio())
     v = fmpq_of(x)
     return Fraction(int(v.p), int(v.q))
 
@@ -296,7 +301,7 @@ def rounded_or_none(v) -> float | None:
     beside it, so nothing is lost when the float is ``null``.
     """
     try:
-        x = float(to_fraction(v))
+        x = float(v if isinstance(v, Fraction) else to_fraction(v))
     except OverflowError:
         return None
     return x if np.isfinite(x) else None

@@ -87,6 +87,14 @@ def scaled_min_eigenvalue(W: np.ndarray) -> np.ndarray:
     N, r = W.shape[0], W.shape[-1]
     if r == 0:
         return np.ones(N)
+    if r <= 2:  # closed forms: 1, and 1 - |rho| for [[1, rho], [rho, 1]] (sweeps: fast)
+        with np.errstate(all="ignore"):
+            d = np.diagonal(W, axis1=1, axis2=2)
+            ok = np.isfinite(W).all(axis=(1, 2)) & (d > 0).all(axis=1)
+            if r == 1:
+                return np.where(ok, 1.0, 0.0)
+            rho = 0.5 * (W[:, 0, 1] + W[:, 1, 0]) / np.sqrt(d[:, 0] * d[:, 1])
+            return np.where(ok & np.isfinite(rho), 1.0 - np.abs(rho), 0.0)
     d = np.sqrt(np.abs(np.diagonal(W, axis1=1, axis2=2)))
     ok = np.isfinite(W).all(axis=(1, 2)) & (d > 0).all(axis=1)
     dd = np.where(ok[:, None], d, 1.0)

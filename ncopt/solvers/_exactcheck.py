@@ -492,16 +492,19 @@ def is_isolated(lcp, z, w, *, deadline=None) -> bool | None:
     return True
 
 
-def found_solution(piece: Piece, degenerate: bool | None = None) -> FoundSolution:
+def found_solution(piece: Piece, degenerate: bool | None = None,
+                   pattern: tuple[int, ...] | None = None) -> FoundSolution:
     """A :class:`FoundSolution` of a point or continuum piece (exact values deferred
-    when the piece was verified in floats)."""
+    when the piece was verified in floats); ``pattern`` overrides the piece's (given
+    here, since ``dataclasses.replace`` would compute the deferred values)."""
     from ..lcp.exact import fractions_to_float, to_fraction
 
+    pattern = piece.pattern if pattern is None else pattern
     if piece.floats is not None and LazyField.pending(piece, "z") is not None:
         zf, wf = piece.floats
         return FoundSolution(
             z=zf, exact_z=Deferred(lambda: tuple(to_fraction(v) for v in piece.z)),
-            index=piece.index, degenerate=False, pattern=piece.pattern, piece=piece.kind,
+            index=piece.index, degenerate=False, pattern=pattern, piece=piece.kind,
             exact_w=Deferred(lambda: tuple(to_fraction(v) for v in piece.w)), w=wf)
     fz = tuple(to_fraction(v) for v in piece.z)
     fw = tuple(to_fraction(v) for v in piece.w)
@@ -509,7 +512,7 @@ def found_solution(piece: Piece, degenerate: bool | None = None) -> FoundSolutio
         degenerate = any(zi == 0 and wi == 0 for zi, wi in zip(fz, fw, strict=True))
     return FoundSolution(z=fractions_to_float(fz), exact_z=fz, index=piece.index,
                          degenerate=bool(degenerate or piece.kind == "continuum"),
-                         pattern=piece.pattern, piece=piece.kind, exact_w=fw)
+                         pattern=pattern, piece=piece.kind, exact_w=fw)
 
 
 def candidate_supports(z: np.ndarray, w: np.ndarray, limit: int = 4) -> list[tuple[int, ...]]:

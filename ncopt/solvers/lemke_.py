@@ -42,8 +42,15 @@ from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verif
 
 __all__ = ["lemke_"]
 
-#: Pivots between two looks at the clock.
+#: Pivots between two looks at the clock, at most; a pivot updates the k x (2k + 2)
+#: tableau, so large problems look after fewer (:func:`_chunk`).
 _CHUNK = 64
+#: Tableau entries updated between two looks at the clock (about 0.1 s).
+_CHUNK_ENTRIES = 2e7
+
+
+def _chunk(k: int) -> int:
+    return max(1, min(_CHUNK, int(_CHUNK_ENTRIES / (2.0 * k * k + 1.0))))
 
 _MESSAGES = {
     _kernels.LEMKE_RAY: ("secondary ray: Lemke's method stopped without a solution (the "
@@ -114,7 +121,7 @@ def lemke_(lcp: LCP, *, time_limit: float | None = None, pivot_tol: float = 1e-1
 
 
 def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
-    chunk = max_pivots if deadline.at is None else _CHUNK
+    chunk = max_pivots if deadline.at is None else _chunk(lcp.k)
     if not lcp.exact_in_floats:
         if lcp._mapping_source() is not None:
             # an LCP of a defining mapping: pivot on its float view, verify the final
@@ -169,7 +176,9 @@ def _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info) -> Backend
 
 def _lemke_rounded(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
     k = lcp.k
+    deadline.check()  # the fast path may have used the time up (large k: seconds)
     sc = scaling(lcp, balance=equilibrate)
+    deadline.check()
     Ms, qs = sc.M, sc.q
     if not (np.isfinite(Ms).all() and np.isfinite(qs).all()):
         info["termination"] = "nonfinite"
@@ -192,7 +201,8 @@ def _finish(lcp, sc, code, T, basis, st, tol, max_pivots, deadline, info) -> Bac
     """Resume the pivots under the deadline, then decide the final basis."""
     while code == _kernels.LEMKE_CONTINUE:
         deadline.check()
-        code = int(_kernels.pick(lcp.k).lemke_run(T, basis, st, tol, max_pivots, _CHUNK))
+        code = int(_kernels.pick(lcp.k).lemke_run(T, basis, st, tol, max_pivots,
+                                                   _chunk(lcp.k)))
     info["pivots"] = int(st[1])
     info["termination"] = _TERMINATION[code]
     if code != _kernels.LEMKE_SOLUTION:

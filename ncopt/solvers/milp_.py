@@ -95,7 +95,6 @@ simplex method", Math. Prog. Comp. 10 (2018) (HiGHS).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -254,8 +253,7 @@ class _Recorder:
             self.continuum = True  # a continuum passes through this degenerate point
 
     def result(self, search, engine: str) -> BackendResult:
-        found = [dataclasses.replace(found_solution(p), pattern=tuple(a))
-                 for p, a in self.solutions.values()]
+        found = [found_solution(p, pattern=tuple(a)) for p, a in self.solutions.values()]
         found.sort(key=lambda s: tuple(np.asarray(s.z, dtype=float)))
         stopped = search.stopped is not None
         status = Status.of(bool(found), stopped=stopped, failed=bool(search.failed),

@@ -83,7 +83,7 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
     from ..analysis.adversary import adversarial_loads
     from ..analysis.certificates import certify
     from ..lcp.view import as_problem
-    from ..analysis.singularities import classify
+    from ..analysis.singularities import MAX_MINORS_K, classify
     from ..solvers import solve
 
     t0 = time.perf_counter()
@@ -123,13 +123,18 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
 
         stage("certify")
         cert = certify(view, time_limit=deadline.remaining())
-        report["certificate"] = {**cert.as_dict(), "verified": cert.verify()}
+        report["certificate"] = {**cert.as_dict(),
+                                 "verified": cert.verify(time_limit=deadline.remaining())}
         done()
 
         stage("classify")
         sing = None
         if view.no_pairs:
             report["singularity"] = {"skipped": "no contact carries a complementary pair"}
+        elif view.k > MAX_MINORS_K:
+            report["singularity"] = {"skipped": f"k = {view.k} pairs: classify decides from "
+                                                f"all 2^k principal minors, k <= "
+                                                f"{MAX_MINORS_K}"}
         else:
             sing = classify(view, time_limit=deadline.remaining())
             report["singularity"] = {**sing.as_dict(), "summary": sing.summary()}
@@ -259,8 +264,9 @@ def format_report(report: dict, header: str = "") -> str:
     lines += [f"  {i}. {sol['summary']}" for i, sol in enumerate(s["solutions"], 1)]
     c = report["certificate"]
     lines.append(f"principal-minor criterion (Proposition 1): {c['summary']}")
+    verdict = {True: "yes", False: "NO", None: "not finished within the time limit"}
     lines.append(f"  {c['method']}: {c['reason']}; verified exactly: "
-                 f"{'yes' if c['verified'] else 'NO'}")
+                 f"{verdict[c['verified']]}")
     g = report["singularity"]
     lines.append(f"singularity: not classified ({g['skipped']})" if "skipped" in g
                  else f"singularity: {g['summary']}")

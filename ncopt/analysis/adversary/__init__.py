@@ -721,7 +721,11 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     notes: list[str] = []
     dim = cs.k if fam is None else len(fam.W[0])
     fam_out = None if fam is None else fam.family
-    if cs.space == "q" and cs.k <= 16 and cs.is_p():
+    try:
+        p_matrix = cs.space == "q" and cs.k <= 16 and cs.is_p(deadline.check)
+    except TimeLimitReached:
+        p_matrix = False  # not decided: the searches below stop at once
+    if p_matrix:
         return AdversarialLoads(None, None, (1,), fam_out, cs.space,
                                 ("A* is a P-matrix: one solution for every load",),
                                 pair_names=names)
@@ -758,9 +762,9 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
         no_solution = search_.no_solution()
     lower = tuple(sorted({a.count for a in (multiple, no_solution)
                           if a is not None and a.count != math.inf} | search_.generic_counts))
-    upper = cs.count_upper(degree) if cs.k <= _SMALL_K else None
+    upper = cs.count_upper(degree) if cs.k <= _SMALL_K and not deadline.expired() else None
     # all loads, nondegenerate: counts lie in |d|, |d| + 2, ..., upper; found all => exact
-    exact = fam is None and degree is not None and \
+    exact = fam is None and degree is not None and upper is not None and \
         set(range(abs(degree), upper + 1, 2)) <= set(lower)
     if deadline.expired():
         notes.append(f"time_limit = {time_limit:g} s reached: the best verified loads found "
@@ -807,14 +811,15 @@ class _MilpSearch:
         self.sampled: list = []  # ((q, exact, sols), generic) of the sampled loads
 
     # -- verification ----------------------------------------------------------------------
-    def solved(self, qf=None, exact=None):
+    def solved(self, qf=None, exact=None, deadline=None):
         """(q, exact, solutions) at the family load nearest ``qf`` (or ``exact``), or None
-        when the complete search did not finish."""
+        when the complete search did not finish by ``deadline`` (default: the search's)."""
         exact = _exact_in_family(self.cs, self.fam, qf) if exact is None else exact
         if not any(exact):
             return None
         q, exact = _normalised(exact)
-        sols, _ = self.cs.solve_generic(q, exact, time_limit=self.deadline.remaining())
+        deadline = self.deadline if deadline is None else deadline
+        sols, _ = self.cs.solve_generic(q, exact, time_limit=deadline.remaining())
         if not sols.complete:
             return None
         return q, exact, sols
@@ -832,7 +837,7 @@ class _MilpSearch:
         A nonzero degree means every load has a solution: a load without one has a
         neighbourhood without one (the cones are closed), hence generic loads with none.
         """
-        if self.cs.space != "q" or self.cs.k > _SMALL_K or \
+        if self.cs.space != "q" or self.cs.k > _SMALL_K or self.deadline.expired() or \
                 any(v == 0 for v in self.cs.minors().values()):
             return None
         sums = {sum(self.cs.index(m) for m in self.masks(got[2]))
@@ -873,7 +878,7 @@ class _MilpSearch:
                 u = -u
             if not np.all(np.isfinite(u)) or not np.any(u):
                 continue
-            got = self.solved(self.Wf @ (u / np.linalg.norm(u)))
+            got = self.solved(self.Wf @ (u / np.linalg.norm(u)), deadline=stop)
             if got is not None:
                 self.sampled.append((got, self.generic(got[2])))
 
@@ -975,6 +980,8 @@ class _MilpSearch:
         from .load_search import ville_vector
 
         cs = self.cs
+        if self.deadline.expired():
+            return None
         cols = [tuple(int(i == j) for i in range(cs.k)) for j in range(cs.k)] \
             if self.fam is None else [tuple(row[c] for row in self.fam.W)
                                       for c in range(self.p)]

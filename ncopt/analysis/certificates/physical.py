@@ -507,9 +507,11 @@ class PhysicalCertificate:
             head = "undecided whether every applied force gives exactly one physical solution"
         return "; ".join([head] + list(self.notes))
 
-    def verify(self) -> bool:
+    def verify(self, *, time_limit: float | None = None) -> bool:
         """Re-check: the witness's count by an exact mode visit; for True, every cell
-        point again."""
+        point again.  ``time_limit`` is taken for the interface of
+        :meth:`Certificate.verify`; these re-checks (load spaces of dimension <= 3) are
+        short and run to their end, as :func:`physical_certificate` does."""
         if self.is_p is False:
             return self.witness is not None and self.witness.verify()
         if self.is_p is True:

@@ -283,7 +283,7 @@ class Certificate:
             return None
         return np.array([fractions_to_float(row) for row in self.matrix]).reshape(self.k, self.k)
 
-    def verify(self, *, exact_limit: int = 18) -> bool:
+    def verify(self, *, exact_limit: int = 18, time_limit: float | None = None) -> bool | None:
         """Re-check the certificate from ``problem``, independently of how it was made.
 
         The exact matrix is recomputed from the stored problem (A* by an exact
@@ -311,15 +311,29 @@ class Certificate:
         * None claims nothing beyond its blocks: True when the stored matrix is the
           problem's.
 
+        Parameters
+        ----------
+        exact_limit : int, optional
+            Largest k re-decided in exact integer arithmetic (exhaustive claims).
+        time_limit : float, optional
+            Seconds for the re-check (the exhaustive claims cost about what the test
+            did); when it passes first, None.
+
         Returns
         -------
-        bool
-            False when anything fails to check (never raises on a tampered certificate).
+        bool or None
+            False when anything fails to check (never raises on a tampered
+            certificate); None only when ``time_limit`` stopped the re-check.
         """
+        from ..._common import validate as iv
+        from ..._common.deadline import Deadline, TimeLimitReached
         from .verify import verify_certificate
 
+        deadline = Deadline(iv.time_limit(time_limit))
         try:
-            return verify_certificate(self, exact_limit)
+            return verify_certificate(self, exact_limit, deadline)
+        except TimeLimitReached:
+            return None
         except (ArithmeticError, ValueError, TypeError, IndexError, AttributeError,
                 KeyError, ProblemError):
             return False

@@ -51,6 +51,9 @@ __all__ = ["small_minor_failure", "symmetric_pd", "symmetric_pd_holds", "h_matri
 
 #: Largest k for which an H-matrix candidate spoilt by rounding is re-solved exactly.
 _EXACT_H_K = 120
+#: A fast machine's dense factorisation speed (flop/s): the LMI is not started when even
+#: at this speed one interior-point step would not fit the time left.
+_LMI_FLOPS = 2e10
 
 
 def small_minor_failure(Mi: np.ndarray) -> tuple[int, ...] | None:
@@ -189,12 +192,11 @@ def diagonal_lmi(rows, deadline) -> tuple[tuple[Fraction, ...] | None, dict]:
     Rows are first scaled by powers of two S (diagonal in [1, 2); ``D = D' S`` for the
     scaled problem's ``D'``, since ``D' (S M) + (S M)^T D' = D M + M^T D``), then
     ``max t  s.t.  D' A + A^T D' >= t I, d' >= 0, sum d' = k`` is solved with Clarabel
-    (within the time left), d' rounded to rationals (10, 13, then 17 significant
-    digits) and the exact leading principal minors of ``D M + M^T D`` checked.
+    (:mod:`.lmi_solver`; within the time left, in a child process killed at the
+    deadline), d' rounded to rationals (10, 13, then 17 significant digits) and the
+    exact leading principal minors of ``D M + M^T D`` checked.
     """
-    import warnings
-
-    import cvxpy as cp
+    from .lmi_solver import solve_diagonal_lmi
 
     k = len(rows)
     info = {"lmi_status": None, "lmi_margin": None}
@@ -206,27 +208,31 @@ def diagonal_lmi(rows, deadline) -> tuple[tuple[Fraction, ...] | None, dict]:
         info["lmi_status"] = "entries beyond the float range relative to the diagonal"
         return None, info
     A = A / (float(np.abs(A).max()) or 1.0)
-    d = cp.Variable(k)
-    t = cp.Variable()
-    X = cp.diag(d) @ A
-    prob = cp.Problem(cp.Maximize(t), [X + X.T - t * np.eye(k) >> 0, d >= 0, cp.sum(d) == k])
     deadline.check()
-    opts = {} if deadline.remaining() is None else {"time_limit": max(deadline.remaining(),
-                                                                      1e-3)}
+    # Clarabel checks its limit between interior-point steps, and its setup and each
+    # step factor a dense matrix of order k(k+1)/2 (a minute at k = 150): not started
+    # when one factorization cannot fit the time left even on a fast machine; with a
+    # limit, solved in a child process killed at the deadline (lmi_solver)
+    left = deadline.remaining()
+    n = k * (k + 1) / 2
+    if left is not None and n ** 3 / 3 / _LMI_FLOPS > left:
+        info["lmi_status"] = (f"not tried: one interior-point step factors a dense matrix "
+                              f"of order {int(n)}, about {n ** 3 / 3 / _LMI_FLOPS:.2g} s "
+                              f"even at {_LMI_FLOPS:.0e} flop/s, more than the "
+                              f"{left:.2g} s left")
+        return None, info
     try:
-        with warnings.catch_warnings():  # an inaccurate solution is caught by the exact check
-            warnings.simplefilter("ignore", UserWarning)
-            prob.solve(solver=cp.CLARABEL, **opts)
-    except cp.error.SolverError as exc:
+        status, t_value, dv = solve_diagonal_lmi(A, deadline)
+    except RuntimeError as exc:
         info["lmi_status"] = f"solver error: {exc}"
         return None, info
-    info["lmi_status"] = prob.status
+    info["lmi_status"] = status
     deadline.check()
-    if prob.status not in ("optimal", "optimal_inaccurate") or t.value is None:
+    if status not in ("solved", "almostsolved") or not np.isfinite(t_value):
         return None, info
-    info["lmi_margin"] = float(t.value)
-    dv = np.asarray(d.value, dtype=float)
-    if not float(t.value) > 1e-9 or not (dv > 0).all():
+    info["lmi_margin"] = float(t_value)
+    dv = np.asarray(dv, dtype=float)
+    if not float(t_value) > 1e-9 or not (dv > 0).all():
         return None, info
     for digits in (10, 13, 17):
         cand = tuple(_round_significant(float(v), digits) * Fraction(2) ** -e

@@ -31,7 +31,7 @@ def independent_matrix(view) -> list[list[Fraction]]:
     return fraction_rows(view.lcp.exact[0].entries)
 
 
-def all_principal_minors_positive(A: np.ndarray, budget: int = 1 << 19) -> bool:
+def all_principal_minors_positive(A: np.ndarray, budget: int = 1 << 19, check=None) -> bool:
     """Every principal minor of an integer matrix positive, exactly.
 
     The Schur-complement tree in fraction-free form (Sylvester's identity): a node
@@ -41,6 +41,8 @@ def all_principal_minors_positive(A: np.ndarray, budget: int = 1 << 19) -> bool:
     """
     stack = [(A[:, :, None].copy(), np.array([1], dtype=object))]
     while stack:
+        if check is not None:
+            check()
         B, den = stack.pop()
         m, _, n = B.shape
         p = B[0, 0]
@@ -57,24 +59,31 @@ def all_principal_minors_positive(A: np.ndarray, budget: int = 1 << 19) -> bool:
     return True
 
 
-def _p_claim_holds(method: Method, rows, diagonal, exact_limit: int) -> bool:
-    """A claim "rows is a P-matrix by ``method``", re-checked exactly."""
+def _p_claim_holds(method: Method, rows, diagonal, exact_limit: int, deadline) -> bool:
+    """A claim "rows is a P-matrix by ``method``", re-checked exactly (TimeLimitReached
+    when ``deadline`` passes first)."""
+    from ..._common.deadline import TimeLimitReached
+
     k = len(rows)
+    check = deadline.check
     if method is Method.SYMMETRIC_PD:
-        return diagonal is None and symmetric_pd_holds(rows)
+        return diagonal is None and symmetric_pd_holds(rows, check)
     if method is Method.H_MATRIX:
         return h_matrix_holds(rows, diagonal)
     if method is Method.DIAGONAL_LMI:
-        return diagonal_lmi_holds(rows, diagonal)
+        return diagonal_lmi_holds(rows, diagonal, check)
     if method is Method.EXHAUSTIVE:
         if diagonal is not None:
             return False
         if k <= exact_limit:
-            return all_principal_minors_positive(integer_matrix(rows))
+            return all_principal_minors_positive(integer_matrix(rows), check=check)
         from .exhaustive import SchurTree
 
         rev = [row[::-1] for row in rows[::-1]]
-        return SchurTree(rev).run().status == "p"
+        status = SchurTree(rev, deadline=deadline).run().status
+        if status == "time":
+            raise TimeLimitReached(deadline.time_limit)
+        return status == "p"
     return False
 
 
@@ -82,7 +91,7 @@ def _sub(rows, idx):
     return [[rows[i][j] for j in idx] for i in idx]
 
 
-def _blocks_hold(cert, view, M, exact_limit: int) -> bool:
+def _blocks_hold(cert, view, M, exact_limit: int, deadline) -> bool:
     """The decomposition is block triangular, exactly, and every block claim holds."""
     blocks = cert.blocks
     if not blocks or not is_block_triangular(M, [b.index_set for b in blocks]):
@@ -93,7 +102,8 @@ def _blocks_hold(cert, view, M, exact_limit: int) -> bool:
         if b.contacts != view.names(b.index_set):
             return False
         if b.is_p is True:
-            if not _p_claim_holds(b.method, _sub(M, b.index_set), b.diagonal, exact_limit):
+            if not _p_claim_holds(b.method, _sub(M, b.index_set), b.diagonal, exact_limit,
+                                  deadline):
                 return False
         elif b.is_p is None:
             if b.method is not Method.NONE or b.diagonal is not None:
@@ -111,7 +121,11 @@ def _blocks_hold(cert, view, M, exact_limit: int) -> bool:
     return len(failing) == 1 and set(cert.witness.index_set) <= set(failing[0].index_set)
 
 
-def verify_certificate(cert, exact_limit: int) -> bool:
+def verify_certificate(cert, exact_limit: int, deadline=None) -> bool:
+    """:meth:`Certificate.verify`; TimeLimitReached when ``deadline`` passes first."""
+    from ..._common.deadline import Deadline
+
+    deadline = Deadline(None) if deadline is None else deadline
     view = as_problem(cert.problem)
     if cert.k != view.k:
         return False
@@ -128,7 +142,7 @@ def verify_certificate(cert, exact_limit: int) -> bool:
     if cert.blocks is not None:
         if cert.method not in (Method.DECOMPOSED, Method.NONE) or cert.diagonal is not None:
             return False
-        if not _blocks_hold(cert, view, M, exact_limit):
+        if not _blocks_hold(cert, view, M, exact_limit, deadline):
             return False
     elif cert.method is Method.DECOMPOSED:
         return False
@@ -144,7 +158,7 @@ def verify_certificate(cert, exact_limit: int) -> bool:
         return True  # every block re-checked above
     if cert.method in (Method.SYMMETRIC_PD, Method.H_MATRIX, Method.DIAGONAL_LMI,
                        Method.EXHAUSTIVE):
-        return _p_claim_holds(cert.method, M, cert.diagonal, exact_limit)
+        return _p_claim_holds(cert.method, M, cert.diagonal, exact_limit, deadline)
     return False
 
 

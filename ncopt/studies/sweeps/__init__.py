@@ -215,8 +215,7 @@ class _ContactSpace:
         base = P.copy()
         base[self.affine] = 0.0
         if self.other:
-            uniq, inverse = np.unique(base[self.other].T, axis=0, return_inverse=True)
-            inverse = inverse.reshape(-1)
+            uniq, inverse = _unique_rows(base[self.other].T)
             first = np.zeros(len(uniq), dtype=int)
             first[inverse[::-1]] = np.arange(N)[::-1]
             at = base[:, first]
@@ -284,6 +283,16 @@ class _Points:
     c: np.ndarray
     sticking: np.ndarray
     invalid: np.ndarray
+
+
+def _unique_rows(A: np.ndarray):
+    """``np.unique(A, axis=0, return_inverse=True)`` (flat inverse); one column sorts
+    as plain floats, several times faster than rows as structured values."""
+    if A.shape[1] == 1:
+        u, inverse = np.unique(A[:, 0], return_inverse=True)
+        return u[:, None], inverse.reshape(-1)
+    u, inverse = np.unique(A, axis=0, return_inverse=True)
+    return u, inverse.reshape(-1)
 
 
 # -- batched mapping and decisions -----------------------------------------------------
@@ -466,8 +475,19 @@ def _per_point(scene, what: str, params: dict) -> dict:
     return {"count": float(sols.count), "complete": bool(sols.complete)}
 
 
-def _run_chunk(spec: _Spec, start: int, stop: int, scene=None) -> dict[str, np.ndarray]:
-    """Evaluate grid points [start, stop): batched, with exact per-point fallbacks."""
+def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
+               stop_at: float | None = None) -> dict[str, np.ndarray] | None:
+    """Evaluate grid points [start, stop): batched, with exact per-point fallbacks.
+
+    ``stop_at`` (``time.time()``, comparable across processes): the chunk is abandoned,
+    None, once it passes -- between the batched groups and between the points decided
+    one by one -- so that a time limit holds within a chunk.
+    """
+    import time
+
+    def late() -> bool:
+        return stop_at is not None and time.time() >= stop_at
+
     scene = _resolve_scene(spec, scene)
     pts = spec.points(start, stop)
     n = stop - start
@@ -480,17 +500,23 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None) -> dict[str, np.n
     out = _empty(spec.what, n)
     cs = _ContactSpace(scene, spec.names)
     space = cs.evaluate(P)
+    if late():
+        return None
     valid = _valid_points(scene, spec, P, cs, space)
     # Points with a sticking contact carry a larger problem, decided physically: per point.
     doubtful = space.sticking.copy()
     batch = np.flatnonzero(~space.sticking & valid)
     for pts_g, M, q, doubt_g in _batched_lcps(scene.kinds, space, batch):
+        if late():
+            return None
         vals, d2 = _decide(spec.what, M, q)
         doubtful[pts_g] = doubt_g | d2
         for key, v in vals.items():
             out[key][pts_g] = v
     redo = np.flatnonzero(doubtful & valid)
     for i in redo:
+        if late():
+            return None
         params = {name: float(P[j, i]) for j, name in enumerate(names)}
         for key, v in _per_point(scene, spec.what, params).items():
             out[key][i] = v
@@ -522,8 +548,7 @@ def _valid_points(scene, spec: _Spec, P: np.ndarray, cs: _ContactSpace,
     # probing the affine ones (friction, loads) at the first and last point.
     rows = [r for r in key_rows if r not in cs.affine]
     if rows:
-        uniq, inverse = np.unique(P[rows].T, axis=0, return_inverse=True)
-        inverse = inverse.reshape(-1)
+        uniq, inverse = _unique_rows(P[rows].T)
     else:
         uniq, inverse = np.zeros((1, 0)), np.zeros(P.shape[1], dtype=int)
     for u in range(len(uniq)):
@@ -738,8 +763,9 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
     progress : bool, optional
         Show a tqdm progress bar (default: for sweeps of more than one chunk).
     time_limit : float, optional
-        Seconds for the whole sweep: no chunk is started after it (chunks already
-        running finish).  The dataset then has ``attrs["complete"] == 0`` and a boolean
+        Seconds for the whole sweep: no chunk is started after it, and a chunk still
+        running then is abandoned (in workers too: they compare wall-clock time, so
+        their clocks should agree).  The dataset then has ``attrs["complete"] == 0`` and a boolean
         variable ``computed``; points not computed hold NaN (``is_p``, ``count``) or
         ``"not_computed"`` (``kind``).  With a checkpoint, run again to go on.
 
@@ -768,6 +794,9 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
 
     from ..._common.deadline import Deadline
 
+    # xarray imports its duck-array modules (dask: seconds) on the first Dataset: now,
+    # not after the time limit, when the chunks are assembled
+    xr.Dataset({"_": ("_", np.zeros(1))})
     spec, scene = _resolve(scene, grid, fixed, what, chunk_size)
     if executor is not None and not isinstance(executor, concurrent.futures.Executor):
         raise ProblemError("executor must be a concurrent.futures.Executor, "
@@ -793,19 +822,26 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
                desc=f"sweep {scene.name} ({what})", unit="chunk")
 
     def finish(i, res):
+        if res is None:  # abandoned at the time limit
+            return
         results[i] = res
         if ckpt:
             ckpt.save(i, res)
         bar.update(1)
 
+    import time
+
+    left = deadline.remaining()
+    stop_at = None if left is None else time.time() + left  # for workers too
     try:
         if executor is None:
             for i in todo:
                 if deadline.expired():
                     break
-                finish(i, _run_chunk(spec, *spec.bounds(i), scene=scene))
+                finish(i, _run_chunk(spec, *spec.bounds(i), scene=scene, stop_at=stop_at))
         else:
-            futures = {executor.submit(_run_chunk, spec, *spec.bounds(i)): i for i in todo}
+            futures = {executor.submit(_run_chunk, spec, *spec.bounds(i), stop_at=stop_at): i
+                       for i in todo}
             try:
                 for fut in concurrent.futures.as_completed(futures,
                                                            timeout=deadline.remaining()):
