@@ -22,7 +22,6 @@ import pytest
 from conftest import PROBLEMS
 
 import ncopt
-from ncopt.mechanics.reduction import exact_reduction
 
 KLEIN = str(PROBLEMS / "painleve_klein.py")
 PHI = float.fromhex("0x1.921fb54441b80p+0")  # pi/2 - 1e-12, the campaign's value
@@ -132,16 +131,6 @@ def test_klein_near_vertical_with_friction_is_the_rounded_exact_mapping(contacts
     if contacts == ("bilateral", "bilateral"):
         # (2.9): the slotted rod is paradox-free iff mu1 + mu2 < 2 cot(phi) = 2e-12
         assert cert.is_p is False
-
-
-def test_exact_reduction_matches_the_float_one_where_floats_are_good():
-    """The exact contact space of the mechanics rounds to the float one (k = 2, phi = 0.6)."""
-    prob = ncopt.load_scene(KLEIN).problem()
-    W, H, c = exact_reduction(prob.mechanics)
-    for exact, flt in ((W, prob.G), (H, prob.H), (c, prob.c[:, None])):
-        vals = np.array([[float(exact[i, j].p) / float(exact[i, j].q)
-                          for j in range(exact.ncols())] for i in range(exact.nrows())])
-        np.testing.assert_allclose(vals, flt, rtol=1e-14, atol=1e-15)
 
 
 @pytest.mark.parametrize("command", ["solve", "certify", "classify", "adversary"])

@@ -48,10 +48,10 @@ from .reduction import (
     FAITHFUL,
     defining_mappings,
     exact_mapping_group,
-    exact_reduction,
     reduce_mechanics,
     scaled_min_eigenvalue,
 )
+from .residual import check_redundancy
 
 __all__ = ["ContactProblem", "KINDS", "MODES"]
 
@@ -149,7 +149,7 @@ class ContactProblem:
                           ("sticking", sticking), ("tangential", tangential),
                           ("parameters", FrozenMapping(dict(self.parameters)))):
             object.__setattr__(self, attr, val)
-        _check_redundancy(G, names, self.mechanics)
+        check_redundancy(G, names, self.mechanics)
         # the elimination (exact when floats cannot do it) refuses contacts whose
         # reactions are not determined: at construction, like redundant ones
         self._reduction  # noqa: B018
@@ -183,9 +183,18 @@ class ContactProblem:
     def _space_exact(self):
         """``(W, Hx, cx)`` as exact rationals (fmpq_mat): the floats' values, or for a
         contact space that is not :attr:`_faithful`, the exact reduction of the mechanics."""
-        if not self._faithful:
-            return exact_reduction(self.mechanics, self.sticking)
         from ..lcp.exact import fmpq_matrix
+
+        if not self._faithful:
+            from .rigorous_reduction import reduce_contact_space
+
+            m = self.mechanics
+            # the float path's sticking and sliding (slip within ZERO_SLIP is zero), so
+            # that the exact space has the same structure: slip 0 where D is 0
+            slip = np.where(np.diag(m["D"]) == 0, 0.0, m["slip"])
+            cs = reduce_contact_space(m["C"], m["h"], m["Q"], m["J"], m["Jdot_qdot"], m["T"],
+                                      slip, m["mu"], m["Tdot_qdot"])
+            return fmpq_matrix(cs.W), fmpq_matrix(cs.H), fmpq_matrix(cs.c[:, None])
 
         W, Hx, cx = self._space
         return fmpq_matrix(W), fmpq_matrix(Hx), fmpq_matrix(cx[:, None])
@@ -755,65 +764,10 @@ class ContactProblem:
         if K and tangential_reactions is None:
             raise ProblemError("this problem has sticking contacts: the residual needs the "
                                "tangential reactions")
-        with np.errstate(all="ignore"):
-            r = self._residual(np.float64, reactions, gap_accelerations, accelerations,
-                               tangential_reactions)
-            if not np.isfinite(r):  # a product beyond the float range: wider exponents
-                r = self._residual(np.longdouble, reactions, gap_accelerations,
-                                   accelerations, tangential_reactions)
-        return float(r)
+        from .residual import contact_residual
 
-    def _residual(self, dtype, reactions, gap_accelerations, accelerations,
-                  tangential_reactions):
-        from ..lcp.data import complementarity_residual, equation_residual
-
-        def arr(v):
-            return np.asarray(v, dtype=float).astype(dtype)
-
-        def top(v):
-            return np.max(v, initial=0.0)
-
-        N, gdd = arr(reactions), arr(gap_accelerations)
-        K, k = list(self.sticking), self.k
-        W, Hx, cx = (arr(v) for v in self._space)
-        FK = arr(tangential_reactions)[K] if K else np.zeros(0, dtype=dtype)
-        r = np.concatenate([N, FK])
-        a = W @ r + Hx @ np.abs(N) + cx
-        A = top(np.abs(W) @ np.abs(r) + np.abs(Hx) @ np.abs(N) + np.abs(cx))
-        A = max(A, top(np.abs(gdd)))
-        acc_err = [np.abs(gdd - a[:k])]
-        F = top(np.abs(r))
-        force_err = []
-        if self.mechanics is not None and accelerations is not None:
-            m = {key: arr(v) for key, v in self.mechanics.items()}
-            qdd = arr(accelerations)
-            Ft = arr(tangential_reactions) if tangential_reactions is not None \
-                else -np.diag(m["D"]) * np.abs(N)
-            force_err.append(np.abs(m["C"] @ qdd - m["Q"] + m["h"] - m["J"].T @ N
-                                    - m["T"].T @ Ft))
-            F = max(F, top(np.abs(m["C"]) @ np.abs(qdd) + np.abs(m["Q"]) + np.abs(m["h"])
-                           + np.abs(m["J"].T) @ np.abs(N) + np.abs(m["T"].T) @ np.abs(Ft)))
-            acc_err.append(np.abs(m["J"] @ qdd + m["Jdot_qdot"] - gdd))
-            A = max(A, top(np.abs(m["J"]) @ np.abs(qdd) + np.abs(m["Jdot_qdot"])))
-        bil = np.array([kd == "bilateral" for kd in self.kinds], dtype=bool)
-        acc_err.append(np.abs(gdd[bil]))
-        normal = (N[~bil], gdd[~bil])  # (force, acceleration)
-        friction = (np.zeros(0), np.zeros(0))  # (acceleration, force)
-        if K:
-            aT = a[k:]
-            bound = arr(self.tangential["mu"]) * np.abs(N[K])
-            F = max(F, top(bound + np.abs(FK)))
-            friction = (np.concatenate([np.maximum(aT, 0), np.maximum(-aT, 0)]),
-                        np.concatenate([bound + FK, bound - FK]))
-
-        def flat(parts):
-            return np.concatenate([np.asarray(p, dtype=float).reshape(-1) for p in parts])
-
-        A, F = float(A), float(F)
-        return max(equation_residual(flat(acc_err), A),
-                   equation_residual(flat(force_err + [np.zeros(0)]), F),
-                   complementarity_residual(flat(normal[:1]), flat(normal[1:]), F, A),
-                   complementarity_residual(flat(friction[:1]), flat(friction[1:]), A, F))
+        return contact_residual(self, reactions, gap_accelerations, accelerations,
+                                tangential_reactions)
 
     def labels(self) -> dict:
         """Names for the vectors of a solution (for printing and JSON)."""
@@ -903,29 +857,3 @@ def _rounded(values) -> np.ndarray:
         except OverflowError:
             out.append(np.inf if f > 0 else -np.inf)
     return np.array(out, dtype=float) + 0.0
-
-
-def _check_redundancy(G: np.ndarray, names: tuple[str, ...], mechanics) -> None:
-    """Redundant contacts make J (and G) rank-deficient: their reactions are undetermined.
-
-    Decided for the exact data: the float SVD clears a well-conditioned J at once; a rank
-    it cannot tell is computed in rational arithmetic (contacts that are merely nearly
-    redundant are not refused here; :meth:`ContactProblem._reduction` decides them).
-    """
-    A = mechanics["J"] if mechanics is not None else G
-    s = np.linalg.svd(A, compute_uv=False)
-    tol = 1e3 * max(A.shape) * np.finfo(float).eps * (s[0] if s.size else 0.0)
-    if int(np.sum(s > tol)) == len(names):
-        return
-    from ..lcp.exact import fmpq_matrix, null_vector
-
-    rank = fmpq_matrix(A).rank()
-    if rank == len(names):
-        return
-    # y with y^T A = 0: the contacts that combine to nothing (A A^T y = 0 exactly)
-    AAt = fmpq_matrix(A) * fmpq_matrix(A).transpose()
-    y = null_vector([[AAt[i, j] for j in range(len(names))] for i in range(len(names))])
-    involved = [names[j] for j in range(len(names)) if y[j] != 0]
-    what = "contact Jacobian J" if mechanics is not None else "matrix G"
-    raise SceneError(f"contacts {', '.join(map(repr, involved))} are redundant: the {what} "
-                     f"has rank {rank} < {len(names)}, so their reactions are not determined")

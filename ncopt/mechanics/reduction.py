@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
-           "pair_layout", "scaled_min_eigenvalue", "exact_reduction", "exact_schur",
+           "pair_layout", "scaled_min_eigenvalue", "exact_schur",
            "mapping_group", "FAITHFUL", "RESOLVED"]
 
 #: A Delassus matrix W = Jf C^-1 Jf^T computed in floats fixes its smallest eigenvalue
@@ -275,37 +275,6 @@ def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful) -> MappingGroup:
         return MappingGroup(pts, tuple(E), (), (), z, z, np.zeros((len(pts), 0)), doubtful)
     A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, muK)
     return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
-
-
-def exact_reduction(mechanics, sticking=()):
-    """The contact space ``(W, Hx, cx)`` of :func:`reduce_mechanics`, exactly.
-
-    Every float of ``mechanics`` (``C, h, Q, J, Jdot_qdot, T, Tdot_qdot, D``, as stored
-    by :class:`ncopt.ContactProblem`) is its exact rational value; C is taken as its
-    exact symmetric part, so W is exactly symmetric.  Returned as flint ``fmpq_mat``
-    (r x r, r x k, r x 1).  For nearly redundant contacts, whose float W has lost its
-    smallest eigenvalue (:data:`FAITHFUL`).
-    """
-    import flint
-
-    from ..lcp.exact import fmpq_matrix, fmpq_of
-
-    m = {key: np.asarray(v, dtype=float) for key, v in mechanics.items()}
-    K = list(sticking)
-    J, T = m["J"], m["T"]
-    k = J.shape[0]
-    Jf = np.vstack([J, T[K]]) if K else J
-    C = fmpq_matrix(m["C"])
-    C = (C + C.transpose()) / 2
-    r = Jf.shape[0]
-    X = C.solve(fmpq_matrix(np.hstack([Jf.T, T.T, m["Q"][:, None], m["h"][:, None]])))
-    P = fmpq_matrix(Jf) * X  # Jf C^-1 [Jf^T, T^T, Q, h]
-    bias = [fmpq_of(v) for v in list(m["Jdot_qdot"]) + [m["Tdot_qdot"][j] for j in K]]
-    d = [fmpq_of(v) for v in np.diag(m["D"])]
-    W = flint.fmpq_mat(r, r, [P[i, j] for i in range(r) for j in range(r)])
-    H = flint.fmpq_mat(r, k, [-P[i, r + j] * d[j] for i in range(r) for j in range(k)])
-    c = flint.fmpq_mat(r, 1, [P[i, r + k] - P[i, r + k + 1] + bias[i] for i in range(r)])
-    return W, H, c
 
 
 def exact_schur(W, H, c, E, R, K):
