@@ -5,6 +5,7 @@ from __future__ import annotations
 import concurrent.futures
 import importlib
 import json
+import math
 import subprocess
 import sys
 import time
@@ -454,3 +455,41 @@ def test_time_limit_with_an_executor_keeps_what_finished():
     ref = sweep(KLEIN, grid=GRID_B, what="certify", chunk_size=4, progress=False)
     np.testing.assert_array_equal(part["is_p"].values[done], ref["is_p"].values[done])
     assert np.isnan(part["is_p"].values[~done]).all()
+
+
+def test_a_refused_checkpoint_says_what_differs(tmp_path):
+    """Issue 17: the message named both sweeps alike ("scene painleve_klein, what=solve,
+    grid mu1[2]" twice) when only a fixed value differed; it says what differs."""
+    scene = ncopt.load_scene(KLEIN)
+    ckpt = tmp_path / "c"
+    base = {"grid": {"mu1": [0.1, 0.2]}, "fixed": {"mu2": 0.3}, "what": "solve"}
+    sweep(scene, checkpoint=ckpt, **base)
+    cases = [
+        ({"fixed": {"mu2": 0.4}}, "fixed value 'mu2': 0.3 in the checkpoint, 0.4 now"),
+        ({"grid": {"mu1": [0.1, math.nextafter(0.2, 1.0)]}},
+         "grid values of 'mu1': value 1 is 0.2 in the checkpoint, 0.20000000000000004 now"),
+        ({"grid": {"mu1": [0.1, 0.2, 0.3]}},
+         "grid values of 'mu1': 2 values from 0.1 to 0.2 in the checkpoint, 3 values from "
+         "0.1 to 0.3 now"),
+        ({"what": "certify", "chunk_size": 20_000},
+         "what: 'solve' in the checkpoint, 'certify' now"),
+        ({"chunk_size": 1}, "chunk size: 20000 in the checkpoint, 1 now"),
+        ({"grid": {"phi": [0.5, 0.6]}, "fixed": {"mu2": 0.3}},
+         "grid parameters: mu1 in the checkpoint, phi now"),
+    ]
+    for change, message in cases:
+        with pytest.raises(ncopt.NcoptError) as info:
+            sweep(scene, checkpoint=ckpt, **{**base, **change})
+        text = str(info.value)
+        assert "belongs to a different sweep" in text and message in text, text
+    with pytest.raises(ncopt.NcoptError, match=r"options: \{\} in the checkpoint, "
+                                               r"\{'slide': -1\} now"):
+        sweep(ncopt.load_scene(KLEIN, slide=-1), checkpoint=ckpt, **base)
+    from ncopt import __version__
+    manifest = ckpt / "manifest.json"
+    doc = json.loads(manifest.read_text())
+    doc["spec"]["version"], doc["key"] = "0.0.1", "another"
+    manifest.write_text(json.dumps(doc))
+    with pytest.raises(ncopt.NcoptError,
+                       match=f"ncopt version: '0.0.1' in the checkpoint, '{__version__}' now"):
+        sweep(scene, checkpoint=ckpt, **base)
