@@ -35,18 +35,10 @@ KLEIN = str(ROOT / "problems" / "painleve_klein.py")
 
 
 def contact_lcp(k: int, seed: int):
-    """The campaign's contact-like LCP: random mass matrix, Jacobians and friction."""
-    import ncopt
+    """The campaign's contact-like LCP (:func:`ncopt.studies.bench.contact_like_lcp`)."""
+    from ncopt.studies.bench import contact_like_lcp
 
-    rng = np.random.default_rng(seed)
-    n = k + 3
-    A = rng.standard_normal((n, n))
-    C = A @ A.T + n * np.eye(n)
-    J, T = rng.standard_normal((k, n)), rng.standard_normal((k, n))
-    d = rng.uniform(0.0, 1.0, k) * rng.choice([-1.0, 1.0], k)
-    Ci = np.linalg.inv(C)
-    M = J @ Ci @ J.T - J @ Ci @ T.T @ np.diag(d) - np.eye(k)
-    return ncopt.LCP(M, rng.standard_normal(k))
+    return contact_like_lcp(k, seed)
 
 
 def write_dat(lcp, path: Path) -> str:

@@ -15,12 +15,15 @@ What every command shares:
   for none, 0-based indices beside contact names, exact values as ``"p/q"`` strings),
   after the problem's own fields (scene, options, parameters, or file); the text is the
   results' ``summary()`` lines, laid out.
-* ``--time-limit SECONDS`` bounds the computation (for ``bench``: each single solve;
-  for ``sweep``: no chunk starts after it).  A method stopped by it reports so (status
-  ``limit_reached``); it is not an error.
-* Bad input exits with status 2 and one line naming the problem, never a traceback;
-  outputs (``--out``, ``--plot``, ``--checkpoint``) are checked before anything is
-  computed.
+* ``--time-limit SECONDS`` bounds the whole command from the start of the process,
+  loading the scene included (a timer signal interrupts a scene's code that does not
+  return: status 2), and the computation gets what is left (for ``bench``: each single
+  solve).  A method stopped by it reports so (status ``limit_reached``); it is not an
+  error.
+* Bad input, an option given twice, and a scene file that fails (any exception,
+  ``sys.exit`` inside it) exit with status 2 and one line naming the problem, never a
+  traceback; outputs (``--out``, ``--plot``, ``--checkpoint``) are checked before
+  anything is computed.
 
 Every subcommand is a function ``_cmd_<name>(args) -> int`` registered in
 :data:`COMMANDS` with the function that adds its arguments.

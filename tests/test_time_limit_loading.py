@@ -62,12 +62,12 @@ def test_console_script_stops_a_scene_that_never_returns(tmp_path):
 
 
 def test_loading_time_is_taken_from_the_computation(tmp_path, capsys, monkeypatch):
-    """A scene that sleeps 1.2 s while loading leaves the solver at most 0.8 s of a 2 s
+    """A scene that sleeps 0.6 s while loading leaves the solver at most 0.4 s of a 1 s
     limit: the method receives what is left, not the whole limit."""
     scene = tmp_path / "slow.py"
     scene.write_text("import runpy\nimport time\n\n"
                      f"_KLEIN = runpy.run_path({KLEIN!r})\n\n"
-                     "def scene():\n    time.sleep(1.2)\n    return _KLEIN['scene']()\n")
+                     "def scene():\n    time.sleep(0.6)\n    return _KLEIN['scene']()\n")
     seen = {}
     import ncopt.solvers as solvers
 
@@ -78,8 +78,8 @@ def test_loading_time_is_taken_from_the_computation(tmp_path, capsys, monkeypatc
         return real(obj, method=method, **options)
 
     monkeypatch.setattr(solvers, "solve", spy)
-    assert main(["solve", str(scene), "--time-limit", "2"]) == 0
-    assert seen["time_limit"] is not None and 0.0 <= seen["time_limit"] <= 0.8
+    assert main(["solve", str(scene), "--time-limit", "1"]) == 0
+    assert seen["time_limit"] is not None and 0.0 <= seen["time_limit"] <= 0.4
 
 
 def test_interrupting_restores_the_previous_handler_and_stops_plain_loops():

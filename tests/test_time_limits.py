@@ -26,15 +26,9 @@ KLEIN = str(PROBLEMS / "painleve_klein.py")
 def contact_lcp(k: int, seed: int = 0):
     """The stress campaign's contact-like LCP: C = A A^T + n I, random J, T, friction,
     M = J C^-1 J^T - J C^-1 T^T diag(mu s) - I."""
-    rng = np.random.default_rng(seed)
-    n = k + 3
-    A = rng.standard_normal((n, n))
-    C = A @ A.T + n * np.eye(n)
-    J, T = rng.standard_normal((k, n)), rng.standard_normal((k, n))
-    d = rng.uniform(0.0, 1.0, k) * rng.choice([-1.0, 1.0], k)
-    Ci = np.linalg.inv(C)
-    return ncopt.LCP(J @ Ci @ J.T - J @ Ci @ T.T @ np.diag(d) - np.eye(k),
-                     rng.standard_normal(k))
+    from ncopt.studies.bench import contact_like_lcp
+
+    return contact_like_lcp(k, seed)
 
 
 def near_identity(k: int, scale: float, seed: int = 0):

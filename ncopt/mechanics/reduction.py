@@ -40,6 +40,17 @@ Complementary pairs (x, y), x, y >= 0, x.y = 0 (the paper's (1.5), (1.6), (2.2))
 Writing every row as ``A1 x - A2 y = B`` gives (2.3).  Sliding contacts keep the
 paper's formulation exactly; a problem pays two pairs per sticking contact only.
 
+Nearly redundant contacts
+-------------------------
+Contacts whose Jacobian rows are nearly dependent (the Painleve-Klein rod at
+phi = pi/2 - 1e-12) have a Delassus matrix whose float value has lost its smallest
+eigenvalue: ``[[1 + e, -1 + e], [-1 + e, 1 + e]]`` with e = 4e-24 is ``[[1, -1], [-1, 1]]``
+in floats.  A scaled smallest eigenvalue at most :data:`FAITHFUL` sends the problem to
+:func:`exact_mapping_group`: the contact space reduced exactly from the mechanics, the
+frictionless bilateral contacts eliminated exactly (:func:`exact_schur`), (2.3)
+assembled exactly and rounded once, and refused (naming the contacts) when the rounding
+changes a sign the methods decide.
+
 References
 ----------
 Ivanov (2003), (1.1)-(1.6), (2.2)-(2.5); F. Pfeiffer, C. Glocker, *Multibody Dynamics
@@ -53,7 +64,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
-           "pair_layout", "scaled_min_eigenvalue", "exact_schur",
+           "pair_layout", "scaled_min_eigenvalue", "exact_schur", "exact_mapping_group",
            "mapping_group", "FAITHFUL", "RESOLVED"]
 
 #: A Delassus matrix W = Jf C^-1 Jf^T computed in floats fixes its smallest eigenvalue
@@ -61,8 +72,9 @@ __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ra
 #: the rounding of the product (a few ulps): at or below this, the contacts are nearly
 #: redundant and the contact space is recomputed in exact arithmetic from the mechanics.
 FAITHFUL = 1e-8
-#: An exactly computed Delassus block rounded once to floats (half an ulp per entry)
-#: still fixes its smallest scaled eigenvalue above this; below, nothing in floats can.
+#: An exactly computed mapping rounded once to floats (half an ulp per entry) keeps the
+#: sign of every determinant whose Hadamard ratio is above this; below, the exact and the
+#: rounded determinant are compared (:func:`exact_mapping_group`).
 RESOLVED = 1e-12
 
 

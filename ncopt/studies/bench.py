@@ -113,6 +113,25 @@ def multibody_problem(k: int = 8, n: int | None = None, cond: float = 1e2,
         mu=rng.uniform(0.0, mu_max, k), q=np.zeros(n), qdot=np.zeros(n))
 
 
+def contact_like_lcp(k: int, seed: int = 0):
+    """The stress campaign's contact-like LCP (issue 17), the hard case of every time limit.
+
+    ``C = A A^T + n I`` (A standard normal, n = k + 3), J and T standard normal (k x n),
+    ``d = mu s`` with mu uniform in [0, 1] and random signs s, and
+    ``M = J C^-1 J^T - J C^-1 T^T diag(d) - I``, q standard normal: far from a P-matrix.
+    """
+    from ..lcp.data import LCP
+
+    rng = np.random.default_rng(seed)
+    n = k + 3
+    A = rng.standard_normal((n, n))
+    C = A @ A.T + n * np.eye(n)
+    J, T = rng.standard_normal((k, n)), rng.standard_normal((k, n))
+    d = rng.uniform(0.0, 1.0, k) * rng.choice([-1.0, 1.0], k)
+    Ci = np.linalg.inv(C)
+    return LCP(J @ Ci @ J.T - J @ Ci @ T.T @ np.diag(d) - np.eye(k), rng.standard_normal(k))
+
+
 def _problems_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "problems"
 
