@@ -12,7 +12,7 @@ analyze), k = 14 (classify, whose limit is k <= 16), k = 100 (mpcc); a positive
 definite k = 2000 LCP with q < 0 (lemke: about k pivots); the MILP
 benchmark's multibody problem at k = 100 (milp); P-matrices I + 0.1 R (k = 30,
 exhaustive certificate; k = 26 for the CLI, whose exact re-check must fit too) and
-I + 0.05 R (k = 60 and 150, diagonal LMI); the Painleve-Klein rod on a 200 x 200 x 20
+I + 0.05 R (k = 60 and 150, diagonal LMI); the Painleve-Klein rod on a 400 x 200 x 20
 grid (phi, mu1, mu2; sweep); ``bench.run(quick=True)`` (its limit bounds each single
 solve: the overshoot reported is the largest single solve's).
 
@@ -90,8 +90,8 @@ def api_cases(limit: float, seed: int) -> dict:
                                                              time_limit=limit),
         "classify k=14": lambda: ncopt.classify(k14, max_k=14, time_limit=limit),
         "adversarial_loads k=30": lambda: ncopt.adversarial_loads(k30, time_limit=limit),
-        "sweep klein 200x200x20 certify": lambda: sweep(
-            klein, grid={"phi": np.linspace(0.2, 1.5, 200), "mu1": np.linspace(0, 3, 200),
+        "sweep klein 400x200x20 certify": lambda: sweep(
+            klein, grid={"phi": np.linspace(0.2, 1.5, 400), "mu1": np.linspace(0, 3, 200),
                          "mu2": np.linspace(0, 3, 20)},
             what="certify", time_limit=limit, progress=False),
         "analyze k=14": lambda: analyze(k14, time_limit=limit, progress=False),
@@ -121,7 +121,7 @@ def cli_cases(limit: float, seed: int, tmp: Path) -> dict:
         "ncopt adversary k=30": ["adversary", dat, *t],
         "ncopt analyze k=14": ["analyze", str(tmp / "k14.dat"), *t],
         "ncopt analyze k=30": ["analyze", dat, *t],
-        "ncopt sweep klein 200x200x20": ["sweep", KLEIN, "--grid", "phi=0.2:1.5:200",
+        "ncopt sweep klein 400x200x20": ["sweep", KLEIN, "--grid", "phi=0.2:1.5:400",
                                          "--grid", "mu1=0:3:200", "--grid", "mu2=0:3:20",
                                          "--what", "certify", "--out", str(tmp / "s.nc"),
                                          *t],

@@ -15,11 +15,11 @@ What every command shares:
   for none, 0-based indices beside contact names, exact values as ``"p/q"`` strings),
   after the problem's own fields (scene, options, parameters, or file); the text is the
   results' ``summary()`` lines, laid out.
-* ``--time-limit SECONDS`` bounds the whole command from the start of the process,
-  loading the scene included (a timer signal interrupts a scene's code that does not
-  return: status 2), and the computation gets what is left (for ``bench``: each single
-  solve).  A method stopped by it reports so (status ``limit_reached``); it is not an
-  error.
+* ``--time-limit SECONDS`` bounds the whole command from its start (after the
+  interpreter's start-up and ncopt's import), loading the scene included (a timer signal
+  interrupts a scene's code that does not return: status 2), and the computation gets
+  what is left (for ``bench``: each single solve).  A method stopped by it reports so
+  (status ``limit_reached``); it is not an error.
 * Bad input, an option given twice, and a scene file that fails (any exception,
   ``sys.exit`` inside it) exit with status 2 and one line naming the problem, never a
   traceback; outputs (``--out``, ``--plot``, ``--checkpoint``) are checked before
@@ -828,8 +828,6 @@ def main(argv: list[str] | None = None) -> int:
             from ._common.deadline import Deadline
 
             args.deadline = Deadline(iv.time_limit(args.time_limit, "--time-limit"))
-            if args.deadline and argv is None:  # the console script: its process started
-                args.deadline.at -= _process_age()  # the command, not main()
         return COMMANDS[args.command][1](args)
     except NcoptError as exc:
         print(f"ncopt {args.command}: error: {_one_line(exc)}", file=sys.stderr)
@@ -840,21 +838,6 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. `ncopt solve ... | head`: the reader left, not an error
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
         return 0
-
-
-def _process_age() -> float:
-    """Seconds since this process started (interpreter start-up and imports), where the
-    system says (Linux's /proc); else, or beyond any start-up (10 s), 0."""
-    try:
-        with open("/proc/self/stat", "rb") as f:
-            stat = f.read()
-        with open("/proc/uptime", "rb") as f:
-            uptime = float(f.read().split()[0])
-        started = int(stat.rsplit(b")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
-    except (OSError, ValueError, IndexError, AttributeError):
-        return 0.0
-    age = uptime - started
-    return age if 0.0 <= age <= 10.0 else 0.0
 
 
 def _one_line(exc: Exception) -> str:

@@ -552,7 +552,9 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
     space = cs.evaluate(P)
     if late():
         return None
-    valid = _valid_points(scene, spec, P, cs, space)
+    valid = _valid_points(scene, spec, P, cs, space, late)
+    if valid is None:
+        return None
     # Points with a sticking contact carry a larger problem, decided physically: per point.
     doubtful = space.sticking.copy()
     batch = np.flatnonzero(~space.sticking & valid)
@@ -580,10 +582,11 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
 
 
 def _valid_points(scene, spec: _Spec, P: np.ndarray, cs: _ContactSpace,
-                  space: _Points) -> np.ndarray:
+                  space: _Points, late=None) -> np.ndarray | None:
     """Points where scene.problem() would succeed: domains per value, mechanics checked
     once per combination of the parameters that do not enter affinely (a contact that
-    sticks while the system moves without Tdot qdot is refused per point)."""
+    sticks while the system moves without Tdot qdot is refused per point).  None when
+    ``late()`` says the time limit passed (checked between combinations)."""
     names = scene.parameter_set.names
     ps = scene.parameter_set
     valid = ~space.invalid
@@ -601,8 +604,13 @@ def _valid_points(scene, spec: _Spec, P: np.ndarray, cs: _ContactSpace,
         uniq, inverse = _unique_rows(P[rows].T)
     else:
         uniq, inverse = np.zeros((1, 0)), np.zeros(P.shape[1], dtype=int)
+    order = np.argsort(inverse, kind="stable")  # the members of each combination
+    cuts = np.searchsorted(inverse[order], np.arange(len(uniq) + 1))
     for u in range(len(uniq)):
-        members = np.flatnonzero((inverse == u) & valid)
+        if late is not None and late():
+            return None
+        members = order[cuts[u]:cuts[u + 1]]
+        members = members[valid[members]]
         if members.size == 0:
             continue
         probe = [members[0], members[-1]]
@@ -843,9 +851,10 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
     >>> ds.is_p.dims
     ('mu1', 'mu2')
     """
-    import xarray as xr
-
     from ..._common.deadline import Deadline
+
+    deadline = Deadline(iv.time_limit(time_limit))  # the whole call, imports included
+    import xarray as xr
 
     # xarray imports its duck-array modules (dask: seconds) on the first Dataset: now,
     # not after the time limit, when the chunks are assembled
@@ -858,7 +867,6 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
         raise ProblemError("executor needs a scene loaded from a file (ncopt.load_scene), so "
                            "that workers can load it again")
     show = iv.flag("progress", progress) if progress is not None else spec.chunks > 1
-    deadline = Deadline(iv.time_limit(time_limit))
     ckpt = _Checkpoint(checkpoint, spec) if checkpoint is not None else None
 
     results: dict[int, dict] = {}
