@@ -42,7 +42,16 @@ from .._common.deadline import Deadline, TimeLimitReached
 from ..errors import ProblemError
 from ..lcp.data import LCP
 from ._backend import BackendResult, FoundSolution, Status
-from ._exactcheck import _exact_lp_point, found_solution, scaling, singular_piece, verified_piece
+from ._bimatrix import Fallback, solve_bipartite
+from ._exactcheck import (
+    _exact_lp_point,
+    brute_force_exact,
+    found_solution,
+    scaling,
+    singular_piece,
+    verified_piece,
+)
+from ._structure import EqualColumns, bipartition, duplicate_columns
 
 __all__ = ["enumerate_", "brute_force_exact", "MAX_K"]
 
@@ -90,7 +99,7 @@ def _members(mask: int, k: int) -> list[int]:
     return [i for i in range(k) if (mask >> i) & 1]
 
 
-class _Enumerator:
+class _Enumerator(EqualColumns):
     def __init__(self, lcp: LCP, budget: int, deadline: Deadline, progress):
         self.lcp = lcp
         self.sc = scaling(lcp)
@@ -105,10 +114,17 @@ class _Enumerator:
         self.exact_solutions: dict[tuple, tuple[int, int, list]] = {}  # z -> (mask, index, w)
         self.continua: list[FoundSolution] = []
         self.singular: list[int] = []
+        self.singular_seen: set[int] = set()
+        #: pairs (i, j, bits) of equal columns of M: every set holding both is singular
+        self.duplicates = duplicate_columns(lcp)
+        #: with exactly one such pair (i, j), the tree never builds a set holding both:
+        #: each is decided from the set without j, which the tree evaluates anyway
+        self.merge = self.duplicates[0][:2] if len(self.duplicates) == 1 else None
         self.continuum = False
         self.stopped = False
         self.stats = {"nodes": 0, "exact_checks": 0, "direct_bases": 0, "singular_bases": 0,
-                      "float_corrections": 0, "verified_in_floats": 0}
+                      "float_corrections": 0, "verified_in_floats": 0,
+                      "singular_by_duplicates": 0}
 
     # -- error model -----------------------------------------------------------------
     def _tolerance(self, mag: np.ndarray, growth: np.ndarray) -> np.ndarray:
@@ -187,6 +203,8 @@ class _Enumerator:
             self.float_solutions.append((int(batch.sets[b]), int(batch.sign[b])))
         for b in np.flatnonzero(~(feasible | infeasible)):
             self._decide_exactly(int(batch.sets[b]))
+        if self.merge is not None:
+            self._decide_merged(batch, tol)
 
     def _expand(self, part: list[_Batch]) -> list[_Batch]:
         """One principal pivot per (node, next index): the next level, grouped by index.
@@ -211,6 +229,19 @@ class _Enumerator:
             for c in range(r):
                 p = batch.last + 1 + c
                 good = ok[c]
+                if self.merge is not None and p == self.merge[1]:
+                    # a set with both equal columns: decided from its set without j
+                    good = good & ((batch.sets >> self.merge[0]) & 1 == 0)
+                    skip = (batch.sets >> self.merge[0]) & 1 == 1
+                    if skip.any():
+                        good_or_skip = good | skip
+                        if not good_or_skip.all():
+                            direct.extend(int(m) | (1 << p) for m in batch.sets[~good_or_skip])
+                        n_good = int(good.sum())
+                        if n_good:
+                            plans.append((batch, c, p, None if n_good == len(batch) else good))
+                            counts[p] = counts.get(p, 0) + n_good
+                        continue
                 n_good = int(good.sum())
                 if n_good < len(batch):
                     direct.extend(int(m) | (1 << p) for m in batch.sets[~good])
@@ -267,6 +298,12 @@ class _Enumerator:
             a = _members(mask, k)
             last = a[-1]
             F = list(range(last + 1, k))
+            if self._duplicate_pair(mask) is not None:
+                # two equal columns: singular, and so is every set below it
+                self._tick(1)
+                self._singular(mask)
+                out.extend(self._direct(self._children(mask, F)) if F else [])
+                continue
             rhs_cols = np.concatenate([M[:, F], q[:, None]], axis=1)
             Maa = M[np.ix_(a, a)]
             cond = np.linalg.cond(Maa) if np.all(np.isfinite(Maa)) else np.inf
@@ -282,7 +319,7 @@ class _Enumerator:
                 if exact is None:
                     self._tick(1)  # decided here, never evaluated as a batch
                     self._singular(mask)
-                    out.extend(self._direct([mask | (1 << p) for p in F]) if F else [])
+                    out.extend(self._direct(self._children(mask, F)) if F else [])
                     continue
                 T, sign = exact
                 growth = 1.0
@@ -355,11 +392,21 @@ class _Enumerator:
 
     def _singular(self, mask: int) -> None:
         """M_aa is exactly singular: the solutions with that pattern form a polyhedron."""
-        if mask in self.singular:
+        if mask in self.singular_seen:
             return
+        self.singular_seen.add(mask)
         self.singular.append(mask)
         self.stats["singular_bases"] += 1
         a = _members(mask, self.k)
+        pair = self._duplicate_pair(mask)
+        if pair is not None:
+            # Columns i and j of M are equal, so z_i, z_j enter only as z_i + z_j: the
+            # solutions with pattern a are those of a - {j} with w_j = 0 (z_i split).
+            # A nonsingular a - {j} carries at most one point; with w_j clearly nonzero
+            # or an entry clearly negative (the tree's error model), a carries nothing.
+            if self._merged_is_empty([i for i in a if i != pair[1]], pair[1], _COND_EXACT):
+                self.stats["singular_by_duplicates"] += 1
+                return
         piece = singular_piece(self.lcp, a, deadline=self.deadline)
         if piece == "continuum":
             # one exact vertex of the polyhedron, for physical post-processing
@@ -376,7 +423,7 @@ class _Enumerator:
         from ..lcp.exact import complementary_solution
 
         found: list[FoundSolution] = []
-        degenerate = bool(self.singular)
+        degenerate = bool(self.singular) or self.stats["singular_by_duplicates"] > 0
         # Float-decided solutions are strictly complementary, hence distinct from each
         # other and from the exact ones; each is verified (in floats with a rigorous
         # bound, else exactly), and the exact verdict wins should the float one have
@@ -398,14 +445,19 @@ class _Enumerator:
             deg = any(zi == 0 and wi == 0 for zi, wi in zip(z, w, strict=True))
             degenerate |= deg
             found.append(_found(list(z), w, sign, degenerate=deg, pattern=_members(mask, self.k)))
-        # a continuum's vertex represents the point solutions equal to it
-        vertices = {tuple(f.exact_z) for f in self.continua}
-        found = [f for f in found if tuple(f.exact_z) not in vertices]
+        # a continuum's vertex represents the point solutions equal to it, and one
+        # vertex reached from several singular patterns is listed once (every such
+        # pattern stays in info["continuum_patterns"])
+        continua: dict[tuple, FoundSolution] = {}
+        for f in self.continua:
+            continua.setdefault(tuple(f.exact_z), f)
+        found = [f for f in found if tuple(f.exact_z) not in continua]
         found.sort(key=lambda s: tuple(s.z))
-        found.extend(self.continua)
+        found.extend(sorted(continua.values(), key=lambda s: tuple(s.z)))
         status = Status.of(bool(found), stopped=self.stopped, continuum=self.continuum)
         info = dict(self.stats)
         info["singular_sets"] = tuple(tuple(_members(m, self.k)) for m in self.singular)
+        info["continuum_patterns"] = tuple(f.pattern for f in self.continua)
         if self.stopped:
             info["message"] = (f"time_limit reached after {self.stats['nodes']} of "
                                f"2^{self.k} bases; the list may be partial")
@@ -435,7 +487,7 @@ def _found(z_exact: list, w_exact: list, sign: int, degenerate: bool,
 
 def enumerate_(lcp: LCP, *, time_limit: float | None = None,
                memory_budget: int = 1 << 22, max_k: int = MAX_K,
-               progress: bool | None = None) -> BackendResult:
+               progress: bool | None = None, bipartite: bool = True) -> BackendResult:
     """Every solution of ``w = M z + q``, with a proof that none was missed.
 
     Parameters
@@ -455,6 +507,12 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     progress : bool, optional
         A progress bar (tqdm, on stderr) over the 2^k bases; None (default): shown when
         the enumeration will take more than about a second and stderr is a terminal.
+    bipartite : bool, optional
+        On a bipartite LCP (``M_RR = 0``, ``M_CC = 0``, e.g. a bimatrix game: most
+        principal submatrices singular) decide every pattern from the vertices of its
+        two polyhedra (:mod:`._bimatrix`; default True; ``info["structure"]`` says so)
+        instead of basis by basis.  Any size up to 62 pairs, since the cost follows the
+        vertices, not 2^k.
 
     Returns
     -------
@@ -471,13 +529,24 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     Notes
     -----
     Cost O(2^k k r) floating-point work (r the columns left to pivot on), plus exact
-    work for borderline and singular bases only.
+    work for borderline and singular bases only; on a bipartite LCP, about k^3 per
+    vertex of its two polyhedra.  The extreme solutions of a bipartite LCP are all
+    listed (an extreme solution on a continuum with ``piece="continuum"``); elsewhere
+    one exact vertex stands for each singular pattern carrying a continuum.
     """
     budget = iv.integer("memory_budget", memory_budget, minimum=1)
     max_k = iv.integer("max_k", max_k, minimum=1, maximum=_MASK_BITS)
     if progress is not None:
         progress = iv.flag("progress", progress)
     k = lcp.k
+    deadline = Deadline(time_limit)
+    split = bipartition(lcp) if iv.flag("bipartite", bipartite) else None
+    fallback = None
+    if split is not None:
+        try:
+            return solve_bipartite(lcp, split, deadline)
+        except Fallback as exc:  # no start vertex, or an exact check caught the float walk
+            fallback = str(exc)
     if k > _MASK_BITS:
         raise ProblemError(f"enumeration needs k <= {_MASK_BITS} pairs, got k = {k}; use "
                            "method='milp' for larger problems")
@@ -486,7 +555,6 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
                            f"max_k = {max_k} pairs); use method='milp' (a complete search "
                            "that scales), pass time_limit= for a partial enumeration, or "
                            f"max_k={k} to enumerate anyway")
-    deadline = Deadline(time_limit)
     bar = _progress_bar(k, progress)
     e = _Enumerator(lcp, budget=budget, deadline=deadline, progress=bar)
     try:
@@ -496,7 +564,10 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
     finally:
         if bar is not None:
             bar.close()
-    return e.result()
+    res = e.result()
+    if fallback is not None:
+        res.info["bipartite_fallback"] = fallback
+    return res
 
 
 #: Seconds per basis, roughly (k = 20 takes about a second on one core).
@@ -511,33 +582,3 @@ def _progress_bar(k: int, progress: bool | None):
 
     return tqdm(total=2 ** k, desc=f"enumerate k={k}", unit="basis", unit_scale=True,
                 leave=False, disable=None if progress is None else False)
-
-
-def brute_force_exact(lcp: LCP) -> tuple[set[tuple], bool]:
-    """Reference enumeration in exact arithmetic, basis by basis (for tests; O(2^k k^3)).
-
-    Returns the set of distinct solutions z (tuples of Fraction) and whether a
-    continuum exists.
-    """
-    import itertools
-
-    from ..lcp.exact import complementary_solution, to_fraction
-
-    em, eq = lcp.exact
-    sols: set[tuple] = set()
-    continuum = False
-    for size in range(lcp.k + 1):
-        for a in itertools.combinations(range(lcp.k), size):
-            res = complementary_solution(em, eq, list(a))
-            if res is None:
-                piece = singular_piece(lcp, list(a))
-                if piece == "continuum":
-                    continuum = True
-                elif piece is not None:
-                    sols.add(tuple(to_fraction(v) for v in piece[0]))
-                continue
-            z, w = res
-            if all(v >= 0 for v in z) and all(v >= 0 for v in w):
-                sols.add(tuple(to_fraction(v) for v in z))
-    return sols, continuum
-
