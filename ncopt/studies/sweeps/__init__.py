@@ -56,6 +56,7 @@ from ...mechanics.reduction import (
     reduce_mechanics,
     scaled_min_eigenvalue,
 )
+from .differences import differences
 
 __all__ = ["sweep", "WHAT"]
 
@@ -129,56 +130,6 @@ class _Spec:
         idx = np.unravel_index(np.arange(start, stop), self.shape)
         return {n: np.asarray(v, dtype=float)[i]
                 for n, v, i in zip(self.names, self.values, idx, strict=True)}
-
-
-def _differences(old: dict, new: dict) -> list[str]:
-    """What differs between two sweeps' :meth:`_Spec.document`, in words: each as
-    "<what>: <value> in the checkpoint, <value> now"."""
-    out = []
-
-    def num(h):  # the shortest repr that round-trips: distinct floats read distinct
-        try:
-            return repr(float.fromhex(h))
-        except (TypeError, ValueError):
-            return repr(h)
-
-    def grid_text(vals):
-        return (f"{len(vals)} value{'s' if len(vals) != 1 else ''}"
-                + (f" from {num(vals[0])} to {num(vals[-1])}" if vals else ""))
-
-    for key, label in (("version", "ncopt version"), ("format", "checkpoint format"),
-                       ("scene", "scene"), ("what", "what"), ("chunk_size", "chunk size")):
-        if old.get(key) != new.get(key):
-            out.append(f"{label}: {old.get(key)!r} in the checkpoint, {new.get(key)!r} now")
-    if old.get("fingerprint") != new.get("fingerprint") and old.get("scene") == new.get("scene"):
-        out.append("the scene's content (its file, or the mechanics its options give) "
-                   "differs from the checkpoint's")
-    if old.get("options") != new.get("options"):
-        out.append(f"options: {old.get('options')!r} in the checkpoint, "
-                   f"{new.get('options')!r} now")
-    on, nn = list(old.get("names") or []), list(new.get("names") or [])
-    if on != nn:
-        out.append(f"grid parameters: {', '.join(on) or 'none'} in the checkpoint, "
-                   f"{', '.join(nn) or 'none'} now")
-    else:
-        for name, ov, nv in zip(nn, old.get("values") or [], new.get("values") or [],
-                                strict=False):
-            if ov == nv:
-                continue
-            if len(ov) == len(nv):
-                i = next(i for i, (a, b) in enumerate(zip(ov, nv, strict=True)) if a != b)
-                out.append(f"grid values of {name!r}: value {i} is {num(ov[i])} in the "
-                           f"checkpoint, {num(nv[i])} now")
-            else:
-                out.append(f"grid values of {name!r}: {grid_text(ov)} in the checkpoint, "
-                           f"{grid_text(nv)} now")
-    of, nf = dict(map(tuple, old.get("fixed") or [])), dict(map(tuple, new.get("fixed") or []))
-    for name in sorted(set(of) | set(nf)):
-        if of.get(name) != nf.get(name):
-            a = "not fixed" if name not in of else num(of[name])
-            b = "not fixed" if name not in nf else num(nf[name])
-            out.append(f"fixed value {name!r}: {a} in the checkpoint, {b} now")
-    return out
 
 
 def _canonical(x):
@@ -672,7 +623,7 @@ class _Checkpoint:
                              "remove the directory or use another checkpoint path") from None
         if found.get("key") != self.key:
             old = found.get("spec")
-            diffs = _differences(old, self.spec.document()) if isinstance(old, dict) else []
+            diffs = differences(old, self.spec.document()) if isinstance(old, dict) else []
             what = "; ".join(diffs) if diffs else (
                 f"{found.get('description', 'unknown')} there, {self.spec.describe()} now")
             raise NcoptError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
