@@ -150,7 +150,7 @@ def test_contact_lcp_k40_beyond_enumeration():
     sols = ncopt.solve(lcp, method="milp", time_limit=120)
     assert sols.complete and sols.count == 1 and sols.info["uncertified_infeasible"] == 0
     assert_solution(lcp, sols[0].z)
-    enum = ncopt.solve(lcp, time_limit=1.0)
+    enum = ncopt.solve(lcp, method="enumerate", time_limit=1.0)  # auto would run the MILP
     assert not enum.complete
 
 
