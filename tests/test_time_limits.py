@@ -94,10 +94,10 @@ def test_certify_respects_its_time_limit(method, lcp):
 def test_certificate_recheck_respects_its_time_limit():
     """The exact re-check of an exhaustive P certificate costs about what the test did;
     with a time limit it stops and says None (not False)."""
-    cert = ncopt.certify(near_identity(22, 0.1), method="exhaustive")
+    cert = ncopt.certify(near_identity(28, 0.1), method="exhaustive")  # 2^28 minors
     assert cert.is_p is True
-    out, wall = _timed(lambda: cert.verify(time_limit=0.05))
-    assert out is None and wall < 0.05 + MARGIN
+    out, wall = _timed(lambda: cert.verify(time_limit=0.02))
+    assert out is None and wall < 0.02 + MARGIN
 
 
 @pytest.mark.slow
