@@ -76,7 +76,9 @@ def api_cases(limit: float, seed: int) -> dict:
         return max(r["time"] for r in rows)  # the limit bounds each single solve
 
     return {
-        "solve enumerate k=30": lambda: ncopt.solve(k30, time_limit=limit),
+        "solve enumerate k=30": lambda: ncopt.solve(k30, method="enumerate",
+                                                    time_limit=limit),
+        "solve auto k=30": lambda: ncopt.solve(k30, time_limit=limit),
         "solve milp k=100": lambda: ncopt.solve(milp100, method="milp", time_limit=limit),
         "solve lemke k=2000 (PD)": lambda: ncopt.solve(pd2000, method="lemke",
                                                        time_limit=limit),
@@ -111,7 +113,8 @@ def cli_cases(limit: float, seed: int, tmp: Path) -> dict:
                     tmp / "p26.dat")
     t = ["--time-limit", f"{limit:g}"]
     return {
-        "ncopt solve k=30": ["solve", dat, *t],
+        "ncopt solve k=30 (auto)": ["solve", dat, *t],
+        "ncopt solve -m enumerate k=30": ["solve", dat, "--method", "enumerate", *t],
         "ncopt solve --method milp k=30": ["solve", dat, "--method", "milp", *t],
         "ncopt certify k=30": ["certify", dat, *t],
         "ncopt certify -m exhaustive k=26 (P)": ["certify", p26, "--method", "exhaustive",
