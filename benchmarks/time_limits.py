@@ -57,48 +57,58 @@ def api_cases(limit: float, seed: int) -> dict:
     from ncopt.studies.report import analyze
     from ncopt.studies.sweeps import sweep
 
-    k30 = contact_lcp(30, seed)
-    k14 = contact_lcp(14, seed)
-    klein = ncopt.load_scene(KLEIN)
     rng = np.random.default_rng(seed)
-    # a P-matrix near I: the exhaustive test must visit all 2^30 index sets
-    p30 = ncopt.LCP(np.eye(30) + 0.1 * rng.standard_normal((30, 30)), np.ones(30))
-    p60 = ncopt.LCP(np.eye(60) + 0.05 * rng.standard_normal((60, 60)), np.ones(60))
-    p150 = ncopt.LCP(np.eye(150) + 0.05 * rng.standard_normal((150, 150)), np.ones(150))
-    k100 = contact_lcp(100, seed)
-    # positive definite, q < 0: Lemke pivots about k times, each O(k^2)
-    R = rng.standard_normal((2000, 2000))
-    pd2000 = ncopt.LCP(R @ R.T / 2000 + np.eye(2000), -np.ones(2000))
-    milp100 = bench.multibody_problem(k=100, cond=1e2, mu_max=1.0, seed=seed).lcp()
 
-    def bench_run():
+    def near_identity(k, scale):  # a P-matrix near I: only a full test decides it
+        return ncopt.LCP(np.eye(k) + scale * rng.standard_normal((k, k)), np.ones(k))
+
+    def pd2000():  # positive definite, q < 0: Lemke pivots about k times, each O(k^2)
+        R = rng.standard_normal((2000, 2000))
+        return ncopt.LCP(R @ R.T / 2000 + np.eye(2000), -np.ones(2000))
+
+    def k30():
+        return contact_lcp(30, seed)
+
+    def k14():
+        return contact_lcp(14, seed)
+
+    def klein():
+        return ncopt.load_scene(KLEIN)
+
+    def bench_run(_):
         rows = bench.run(quick=True, time_limit=limit, progress=False)
         return max(r["time"] for r in rows)  # the limit bounds each single solve
 
+    grid = {"phi": np.linspace(0.2, 1.5, 400), "mu1": np.linspace(0, 3, 200),
+            "mu2": np.linspace(0, 3, 20)}
+    # name -> (build the problem, untimed; the timed call on it)
     return {
-        "solve enumerate k=30": lambda: ncopt.solve(k30, method="enumerate",
-                                                    time_limit=limit),
-        "solve auto k=30": lambda: ncopt.solve(k30, time_limit=limit),
-        "solve milp k=100": lambda: ncopt.solve(milp100, method="milp", time_limit=limit),
-        "solve lemke k=2000 (PD)": lambda: ncopt.solve(pd2000, method="lemke",
-                                                       time_limit=limit),
-        "solve mpcc k=100": lambda: ncopt.solve(k100, method="mpcc", time_limit=limit),
-        "certify k=30 (not P)": lambda: ncopt.certify(k30, time_limit=limit),
-        "certify exhaustive k=30 (P)": lambda: ncopt.certify(p30, method="exhaustive",
-                                                              time_limit=limit),
-        "certify diagonal_lmi k=60": lambda: ncopt.certify(p60, method="diagonal_lmi",
-                                                            time_limit=limit),
-        "certify diagonal_lmi k=150": lambda: ncopt.certify(p150, method="diagonal_lmi",
-                                                             time_limit=limit),
-        "classify k=14": lambda: ncopt.classify(k14, max_k=14, time_limit=limit),
-        "adversarial_loads k=30": lambda: ncopt.adversarial_loads(k30, time_limit=limit),
-        "sweep klein 400x200x20 certify": lambda: sweep(
-            klein, grid={"phi": np.linspace(0.2, 1.5, 400), "mu1": np.linspace(0, 3, 200),
-                         "mu2": np.linspace(0, 3, 20)},
-            what="certify", time_limit=limit, progress=False),
-        "analyze k=14": lambda: analyze(k14, time_limit=limit, progress=False),
-        "analyze k=30": lambda: analyze(k30, time_limit=limit, progress=False),
-        "bench.run quick (per solve)": bench_run,
+        "solve enumerate k=30": (k30, lambda p: ncopt.solve(p, method="enumerate",
+                                                            time_limit=limit)),
+        "solve auto k=30": (k30, lambda p: ncopt.solve(p, time_limit=limit)),
+        "solve milp k=100": (lambda: bench.multibody_problem(
+            k=100, cond=1e2, mu_max=1.0, seed=seed).lcp(),
+            lambda p: ncopt.solve(p, method="milp", time_limit=limit)),
+        "solve lemke k=2000 (PD)": (pd2000, lambda p: ncopt.solve(p, method="lemke",
+                                                                   time_limit=limit)),
+        "solve mpcc k=100": (lambda: contact_lcp(100, seed),
+                             lambda p: ncopt.solve(p, method="mpcc", time_limit=limit)),
+        "certify k=30 (not P)": (k30, lambda p: ncopt.certify(p, time_limit=limit)),
+        "certify exhaustive k=30 (P)": (lambda: near_identity(30, 0.1), lambda p: ncopt.certify(
+            p, method="exhaustive", time_limit=limit)),
+        "certify diagonal_lmi k=60": (lambda: near_identity(60, 0.05), lambda p: ncopt.certify(
+            p, method="diagonal_lmi", time_limit=limit)),
+        "certify diagonal_lmi k=150": (lambda: near_identity(150, 0.05),
+                                       lambda p: ncopt.certify(p, method="diagonal_lmi",
+                                                               time_limit=limit)),
+        "classify k=14": (k14, lambda p: ncopt.classify(p, max_k=14, time_limit=limit)),
+        "adversarial_loads k=30": (k30, lambda p: ncopt.adversarial_loads(p,
+                                                                         time_limit=limit)),
+        "sweep klein 400x200x20 certify": (klein, lambda p: sweep(
+            p, grid=grid, what="certify", time_limit=limit, progress=False)),
+        "analyze k=14": (k14, lambda p: analyze(p, time_limit=limit, progress=False)),
+        "analyze k=30": (k30, lambda p: analyze(p, time_limit=limit, progress=False)),
+        "bench.run quick (per solve)": (lambda: None, bench_run),
     }
 
 
@@ -152,11 +162,12 @@ def main(argv=None) -> int:
     wanted = (lambda name: True) if not args.only else \
         (lambda name: any(s in name for s in args.only))
     print(f"{'entry point':34s} {'limit s':>7s} {'wall s':>7s} {'over s':>7s}")
-    for name, fn in api_cases(args.limit, args.seed).items():
+    for name, (build, fn) in api_cases(args.limit, args.seed).items():
         if not wanted(name):
             continue
+        problem = build()
         t0 = time.perf_counter()
-        out = fn()
+        out = fn(problem)
         wall = out if name.startswith("bench") else time.perf_counter() - t0
         print(f"{name:34s} {args.limit:7.2f} {wall:7.2f} {wall - args.limit:7.2f}", flush=True)
     start, _ = _run_cli(["--version"])

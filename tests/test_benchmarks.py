@@ -14,6 +14,7 @@ SCRIPTS = {
     "bench_sweep.py": (["--n", "40", "--repeats", "1"], "agreement off mu = 0: 1.000000"),
     "bench_games.py": (["--games", "1", "--m", "4"], "on game LCPs, k = 20"),
     "bench_rigorous.py": (["--repeats", "1"], "geometric mean time ratio rigorous / float"),
+    "time_limits.py": (["--limit", "0.3", "--only", "certify k=30"], "ncopt certify k=30"),
 }
 
 
