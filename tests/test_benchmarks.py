@@ -15,6 +15,7 @@ SCRIPTS = {
     "bench_games.py": (["--games", "1", "--m", "4", "--degenerate-m", "2", "3", "4"],
                        "on game LCPs, k = 20"),
     "bench_rigorous.py": (["--repeats", "1"], "geometric mean time ratio rigorous / float"),
+    "time_limits.py": (["--limit", "0.3", "--only", "certify k=30"], "ncopt certify k=30"),
 }
 
 

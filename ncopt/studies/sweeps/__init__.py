@@ -49,7 +49,14 @@ from ..._common import validate as iv
 from ..._common.strict_json import plain
 from ...errors import NcoptError, ProblemError, SceneError
 from ...mechanics.contact_problem import ZERO_SLIP as _ZERO_SLIP
-from ...mechanics.reduction import defining_mappings, hadamard_ratio, reduce_mechanics
+from ...mechanics.reduction import (
+    FAITHFUL,
+    defining_mappings,
+    hadamard_ratio,
+    reduce_mechanics,
+    scaled_min_eigenvalue,
+)
+from .differences import differences
 
 __all__ = ["sweep", "WHAT"]
 
@@ -209,8 +216,7 @@ class _ContactSpace:
         base = P.copy()
         base[self.affine] = 0.0
         if self.other:
-            uniq, inverse = np.unique(base[self.other].T, axis=0, return_inverse=True)
-            inverse = inverse.reshape(-1)
+            uniq, inverse = _unique_rows(base[self.other].T)
             first = np.zeros(len(uniq), dtype=int)
             first[inverse[::-1]] = np.arange(N)[::-1]
             at = base[:, first]
@@ -280,6 +286,16 @@ class _Points:
     invalid: np.ndarray
 
 
+def _unique_rows(A: np.ndarray):
+    """``np.unique(A, axis=0, return_inverse=True)`` (flat inverse); one column sorts
+    as plain floats, several times faster than rows as structured values."""
+    if A.shape[1] == 1:
+        u, inverse = np.unique(A[:, 0], return_inverse=True)
+        return u[:, None], inverse.reshape(-1)
+    u, inverse = np.unique(A, axis=0, return_inverse=True)
+    return u, inverse.reshape(-1)
+
+
 # -- batched mapping and decisions -----------------------------------------------------
 def _batched_lcps(kinds, space: _Points, points: np.ndarray):
     """(2.3) -> (3.2) at ``points`` of a chunk, grouped by which contacts are eliminated.
@@ -290,8 +306,11 @@ def _batched_lcps(kinds, space: _Points, points: np.ndarray):
     every = len(points) == space.c.shape[0]
     W, H, c = (space.W, space.H, space.c) if every else \
         (space.W[points], space.H[points], space.c[points])
+    # nearly redundant contacts: the float Delassus matrix has lost its smallest
+    # eigenvalue, the per-point path recomputes it exactly (or refuses the point)
+    unresolved = scaled_min_eigenvalue(W) <= FAITHFUL
     for g in defining_mappings(kinds, W, H, c, guard=_A1_RATIO):
-        pts, doubtful = points[g.points], g.doubtful.copy()
+        pts, doubtful = points[g.points], g.doubtful | unresolved[g.points]
         kr = len(g.roles)
         if kr == 0:
             yield pts, np.zeros((len(pts), 0, 0)), np.zeros((len(pts), 0)), doubtful
@@ -457,8 +476,19 @@ def _per_point(scene, what: str, params: dict) -> dict:
     return {"count": float(sols.count), "complete": bool(sols.complete)}
 
 
-def _run_chunk(spec: _Spec, start: int, stop: int, scene=None) -> dict[str, np.ndarray]:
-    """Evaluate grid points [start, stop): batched, with exact per-point fallbacks."""
+def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
+               stop_at: float | None = None) -> dict[str, np.ndarray] | None:
+    """Evaluate grid points [start, stop): batched, with exact per-point fallbacks.
+
+    ``stop_at`` (``time.time()``, comparable across processes): the chunk is abandoned,
+    None, once it passes -- between the batched groups and between the points decided
+    one by one -- so that a time limit holds within a chunk.
+    """
+    import time
+
+    def late() -> bool:
+        return stop_at is not None and time.time() >= stop_at
+
     scene = _resolve_scene(spec, scene)
     pts = spec.points(start, stop)
     n = stop - start
@@ -471,17 +501,25 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None) -> dict[str, np.n
     out = _empty(spec.what, n)
     cs = _ContactSpace(scene, spec.names)
     space = cs.evaluate(P)
-    valid = _valid_points(scene, spec, P, cs, space)
+    if late():
+        return None
+    valid = _valid_points(scene, spec, P, cs, space, late)
+    if valid is None:
+        return None
     # Points with a sticking contact carry a larger problem, decided physically: per point.
     doubtful = space.sticking.copy()
     batch = np.flatnonzero(~space.sticking & valid)
     for pts_g, M, q, doubt_g in _batched_lcps(scene.kinds, space, batch):
+        if late():
+            return None
         vals, d2 = _decide(spec.what, M, q)
         doubtful[pts_g] = doubt_g | d2
         for key, v in vals.items():
             out[key][pts_g] = v
     redo = np.flatnonzero(doubtful & valid)
     for i in redo:
+        if late():
+            return None
         params = {name: float(P[j, i]) for j, name in enumerate(names)}
         for key, v in _per_point(scene, spec.what, params).items():
             out[key][i] = v
@@ -495,10 +533,11 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None) -> dict[str, np.n
 
 
 def _valid_points(scene, spec: _Spec, P: np.ndarray, cs: _ContactSpace,
-                  space: _Points) -> np.ndarray:
+                  space: _Points, late=None) -> np.ndarray | None:
     """Points where scene.problem() would succeed: domains per value, mechanics checked
     once per combination of the parameters that do not enter affinely (a contact that
-    sticks while the system moves without Tdot qdot is refused per point)."""
+    sticks while the system moves without Tdot qdot is refused per point).  None when
+    ``late()`` says the time limit passed (checked between combinations)."""
     names = scene.parameter_set.names
     ps = scene.parameter_set
     valid = ~space.invalid
@@ -513,12 +552,16 @@ def _valid_points(scene, spec: _Spec, P: np.ndarray, cs: _ContactSpace,
     # probing the affine ones (friction, loads) at the first and last point.
     rows = [r for r in key_rows if r not in cs.affine]
     if rows:
-        uniq, inverse = np.unique(P[rows].T, axis=0, return_inverse=True)
-        inverse = inverse.reshape(-1)
+        uniq, inverse = _unique_rows(P[rows].T)
     else:
         uniq, inverse = np.zeros((1, 0)), np.zeros(P.shape[1], dtype=int)
+    order = np.argsort(inverse, kind="stable")  # the members of each combination
+    cuts = np.searchsorted(inverse[order], np.arange(len(uniq) + 1))
     for u in range(len(uniq)):
-        members = np.flatnonzero((inverse == u) & valid)
+        if late is not None and late():
+            return None
+        members = order[cuts[u]:cuts[u + 1]]
+        members = members[valid[members]]
         if members.size == 0:
             continue
         probe = [members[0], members[-1]]
@@ -579,9 +622,12 @@ class _Checkpoint:
             raise NcoptError(f"checkpoint manifest {str(manifest)!r} is unreadable ({exc}); "
                              "remove the directory or use another checkpoint path") from None
         if found.get("key") != self.key:
+            old = found.get("spec")
+            diffs = differences(old, self.spec.document()) if isinstance(old, dict) else []
+            what = "; ".join(diffs) if diffs else (
+                f"{found.get('description', 'unknown')} there, {self.spec.describe()} now")
             raise NcoptError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
-                             f"({found.get('description', 'unknown')}); this sweep is "
-                             f"{self.spec.describe()}: use another checkpoint path")
+                             f"({what}): use another checkpoint path")
 
     def _file(self, i: int) -> Path:
         return self.dir / f"chunk-{i:06d}.npz"
@@ -729,8 +775,9 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
     progress : bool, optional
         Show a tqdm progress bar (default: for sweeps of more than one chunk).
     time_limit : float, optional
-        Seconds for the whole sweep: no chunk is started after it (chunks already
-        running finish).  The dataset then has ``attrs["complete"] == 0`` and a boolean
+        Seconds for the whole sweep: no chunk is started after it, and a chunk still
+        running then is abandoned (in workers too: they compare wall-clock time, so
+        their clocks should agree).  The dataset then has ``attrs["complete"] == 0`` and a boolean
         variable ``computed``; points not computed hold NaN (``is_p``, ``count``) or
         ``"not_computed"`` (``kind``).  With a checkpoint, run again to go on.
 
@@ -755,10 +802,14 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
     >>> ds.is_p.dims
     ('mu1', 'mu2')
     """
-    import xarray as xr
-
     from ..._common.deadline import Deadline
 
+    deadline = Deadline(iv.time_limit(time_limit))  # the whole call, imports included
+    import xarray as xr
+
+    # xarray imports its duck-array modules (dask: seconds) on the first Dataset: now,
+    # not after the time limit, when the chunks are assembled
+    xr.Dataset({"_": ("_", np.zeros(1))})
     spec, scene = _resolve(scene, grid, fixed, what, chunk_size)
     if executor is not None and not isinstance(executor, concurrent.futures.Executor):
         raise ProblemError("executor must be a concurrent.futures.Executor, "
@@ -767,7 +818,6 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
         raise ProblemError("executor needs a scene loaded from a file (ncopt.load_scene), so "
                            "that workers can load it again")
     show = iv.flag("progress", progress) if progress is not None else spec.chunks > 1
-    deadline = Deadline(iv.time_limit(time_limit))
     ckpt = _Checkpoint(checkpoint, spec) if checkpoint is not None else None
 
     results: dict[int, dict] = {}
@@ -784,19 +834,26 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
                desc=f"sweep {scene.name} ({what})", unit="chunk")
 
     def finish(i, res):
+        if res is None:  # abandoned at the time limit
+            return
         results[i] = res
         if ckpt:
             ckpt.save(i, res)
         bar.update(1)
 
+    import time
+
+    left = deadline.remaining()
+    stop_at = None if left is None else time.time() + left  # for workers too
     try:
         if executor is None:
             for i in todo:
                 if deadline.expired():
                     break
-                finish(i, _run_chunk(spec, *spec.bounds(i), scene=scene))
+                finish(i, _run_chunk(spec, *spec.bounds(i), scene=scene, stop_at=stop_at))
         else:
-            futures = {executor.submit(_run_chunk, spec, *spec.bounds(i)): i for i in todo}
+            futures = {executor.submit(_run_chunk, spec, *spec.bounds(i), stop_at=stop_at): i
+                       for i in todo}
             try:
                 for fut in concurrent.futures.as_completed(futures,
                                                            timeout=deadline.remaining()):
