@@ -29,6 +29,7 @@ from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
 from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
 from .solvers import MethodInfo, available_methods, method_info, solve
+from .solvers.pieces import Component, Piece
 from .solvers.results import Solution, Solutions, Status
 from .studies.sweeps import sweep
 
@@ -68,6 +69,8 @@ __all__ = [
     "Solution",
     "Solutions",
     "Status",
+    "Piece",
+    "Component",
     "classify",
     "Singularity",
     "Sector",

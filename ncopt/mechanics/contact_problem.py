@@ -57,7 +57,14 @@ from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, SceneError
 from ..lcp.arithmetic import BALL, EXACT, FLOAT, Numbers
 from ..lcp.data import DefiningMapping
-from .reduction import defining_mappings, reduce_mechanics
+from .reduction import (
+    FAITHFUL,
+    defining_mappings,
+    exact_mapping_group,
+    reduce_mechanics,
+    scaled_min_eigenvalue,
+)
+from .residual import check_redundancy
 
 __all__ = ["ContactProblem", "KINDS", "MODES"]
 
@@ -155,7 +162,10 @@ class ContactProblem:
                           ("sticking", sticking), ("tangential", tangential),
                           ("parameters", FrozenMapping(dict(self.parameters)))):
             object.__setattr__(self, attr, val)
-        _check_redundancy(G, names, self.mechanics)
+        check_redundancy(G, names, self.mechanics)
+        # the elimination (exact when floats cannot do it) refuses contacts whose
+        # reactions are not determined: at construction, like redundant ones
+        self._reduction  # noqa: B018
 
     @property
     def k(self) -> int:
@@ -244,12 +254,59 @@ class ContactProblem:
         return out
 
     @functools.cached_property
+    def _faithful(self) -> bool:
+        """The float contact space fixes the problem: given (no mechanics), or a Delassus
+        matrix G of the normal rows whose scaled smallest eigenvalue is above
+        :data:`FAITHFUL` (else the contacts are nearly redundant and the contact space is
+        recomputed exactly from the mechanics; the tangent rows of sticking contacts may
+        be dependent: static indeterminacy)."""
+        if self.mechanics is None:
+            return True
+        return bool(scaled_min_eigenvalue(self.G[None])[0] > FAITHFUL)
+
+    @functools.cached_property
+    def _space_exact(self):
+        """``(W, Hx, cx)`` as exact rationals (fmpq_mat): the floats' values, or for a
+        contact space that is not :attr:`_faithful`, the exact reduction of the mechanics."""
+        import flint
+
+        if self._faithful:
+            space = tuple(EXACT.array(a) for a in self._float_space)
+        else:
+            space = self.space(EXACT)  # the exact reduction of the mechanics
+
+        def matrix(a):
+            a = a.reshape(a.shape[0], -1)
+            return flint.fmpq_mat(a.shape[0], a.shape[1], list(a.ravel()))
+
+        return tuple(matrix(a) for a in space)
+
+    @functools.cached_property
+    def _reduction(self):
+        """``(group, exact)``: the defining mapping's group, and whether the eliminated
+        contacts were solved for exactly (an unfaithful space, or an ill-conditioned
+        eliminated block: floats would lose their reactions or raise)."""
+        mu = self.tangential["mu"] if self.sticking else None
+        if self._faithful:
+            W, Hx, cx = self._float_space
+            (group,) = defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
+                                         None if mu is None else mu[None], guard=FAITHFUL,
+                                         eliminated=self.eliminated)
+            if not group.doubtful[0]:
+                return group, False
+        group = exact_mapping_group(self.kinds, *self._space_exact, self.sticking, mu,
+                                    self.contact_names, derived=not self._faithful)
+        return group, True
+
+
+    @functools.cached_property
     def eliminated(self) -> tuple[int, ...]:
         """Frictionless bilateral contacts, eliminated from the complementarity problem:
         bilateral, not sticking, and no contact row feels their friction (a column of H
         that vanishes), decided on the exact data when floats could err."""
-        (g,) = self._groups(FLOAT, None)
-        E = g.eliminated
+        Hx = self._float_space[1]
+        E = tuple(j for j in range(self.k) if self.kinds[j] == "bilateral"
+                  and j not in self.sticking and not Hx[:, j].any())
         if self.mechanics is None:
             return E  # the floats are the data
         d = np.diag(self.mechanics["D"])
@@ -274,10 +331,9 @@ class ContactProblem:
         return tuple(defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
                                        mu, numbers=nb, eliminated=eliminated))
 
-    @functools.cached_property
+    @property
     def _group(self):
-        (group,) = self._groups(FLOAT, self.eliminated)
-        return group
+        return self._reduction[0]
 
     @functools.cached_property
     def pair_contacts(self) -> tuple[int, ...]:
@@ -540,15 +596,32 @@ class ContactProblem:
                  tangential_reactions=None) -> float:
         """Relative residual of the contact laws and of the equations of motion.
 
-        With sticking contacts, ``tangential_reactions`` (F along each tangent) enter the
-        contact space, and the friction law of each sticking contact is checked: the
-        cone ``|F| <= mu |N|`` and friction opposing the tangential acceleration (see
-        :func:`ncopt.mechanics.physics.residual`).
-        """
-        from .physics import residual
+        Dimensionless and scale-free: every quantity counts relative to the size of the
+        terms of its kind, accelerations to ``A``, forces to ``F``
+        (:func:`ncopt.lcp.equation_residual`, :func:`ncopt.lcp.complementarity_residual`):
 
-        return residual(self, reactions, gap_accelerations, accelerations,
-                        tangential_reactions)
+        * ``A`` -- the largest sum of term magnitudes of an acceleration equation: the
+          contact-space rows ``a = W r + H |N| + c`` and, with mechanics, the kinematics
+          ``J qdd + Jdot qdot = gdd``; their errors, ``gdd_j = 0`` at a bilateral
+          contact, a gap acceleration of a complementary pair and the tangential
+          accelerations of sticking contacts are measured against it;
+        * ``F`` -- the largest sum of term magnitudes of Newton's equations
+          ``C qdd = Q - h + J^T N + T^T F`` (with mechanics) and the largest reaction:
+          Newton's errors, normal reactions of the pairs and the friction law of each
+          sticking contact (the pairs ``(aT+, mu |N| + F)``, ``(aT-, mu |N| - F)``: the
+          cone ``|F| <= mu |N|`` and friction opposing aT) are measured against it.
+
+        So masses and forces scaled by any factor (a change of units) give the same
+        residual, and the correctly rounded exact solution a few ulps.
+        """
+        K = list(self.sticking)
+        if K and tangential_reactions is None:
+            raise ProblemError("this problem has sticking contacts: the residual needs the "
+                               "tangential reactions")
+        from .residual import contact_residual
+
+        return contact_residual(self, reactions, gap_accelerations, accelerations,
+                                tangential_reactions)
 
     def labels(self) -> dict:
         """Names for the vectors of a solution (for printing and JSON)."""
@@ -562,15 +635,4 @@ class ContactProblem:
         return out
 
 
-def _check_redundancy(G: np.ndarray, names: tuple[str, ...], mechanics) -> None:
-    """Redundant contacts make J (and G) rank-deficient: their reactions are undetermined."""
-    A = mechanics["J"] if mechanics is not None else G
-    u, s, _ = np.linalg.svd(A)
-    tol = 1e3 * max(A.shape) * np.finfo(float).eps * (s[0] if s.size else 0.0)
-    rank = int(np.sum(s > tol))
-    if rank < len(names):
-        dependent = u[:, -1]  # y with y^T A = 0: the contacts that combine to nothing
-        involved = [names[j] for j in range(len(names)) if abs(dependent[j]) > 1e-8]
-        what = "contact Jacobian J" if mechanics is not None else "matrix G"
-        raise SceneError(f"contacts {', '.join(map(repr, involved))} are redundant: the {what} "
-                         f"has rank {rank} < {len(names)}, so their reactions are not determined")
+

@@ -34,11 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ProblemError
 from ..lcp.arithmetic import Numbers
-from ..lcp.data import complementarity_residual
 
-__all__ = ["PhysicsMap", "physics_map", "residual", "QUANTITIES"]
+__all__ = ["PhysicsMap", "physics_map", "QUANTITIES"]
 
 #: The physical quantities of a solution (those with mechanics only when the problem has
 #: generalized coordinates), as :meth:`ncopt.ContactProblem.physical` returns them.
@@ -205,49 +203,3 @@ def _physics_map(prob, nb: Numbers) -> PhysicsMap:
                       abs_rows=abs_rows, kinds=prob.kinds, contact_names=prob.contact_names,
                       sticking=prob.sticking)
 
-
-def residual(prob, reactions, gap_accelerations, accelerations=None,
-             tangential_reactions=None) -> float:
-    """Relative residual of the contact laws and the equations of motion, in floats
-    (:meth:`ncopt.ContactProblem.residual`): the contact-space rows
-    ``gdd = W r + H |N| + c``, complementarity of the unilateral pairs and of the friction
-    pairs of sticking contacts (``(aT+, mu|N| + F)``, ``(aT-, mu|N| - F)``), Newton's
-    equations ``C qdd = Q - h + J^T N + T^T F`` and the gap rows ``gdd = J qdd + Jdot qdot``.
-    """
-    N = np.asarray(reactions, dtype=float)
-    gdd = np.asarray(gap_accelerations, dtype=float)
-    K = list(prob.sticking)
-    s = len(K)
-    if s and tangential_reactions is None:
-        raise ProblemError("this problem has sticking contacts: the residual needs the "
-                           "tangential reactions")
-    W, Hx, cx = prob.space()
-    FK = np.asarray(tangential_reactions, dtype=float)[K] if s else np.zeros(0)
-    r = np.concatenate([N, FK])
-    a = W @ r + Hx @ np.abs(N) + cx
-    err = float(np.max(np.abs(gdd - a[:prob.k])))
-    scale = max(float(np.max(np.abs(cx))),
-                float(np.max(np.abs(np.hstack([W, Hx])).sum(axis=1)))
-                * float(np.max(np.abs(r))))
-    extra_z, extra_w = [], []
-    if s:
-        aT = a[prob.k:]
-        bound = prob.tangential["mu"] * np.abs(N[K])
-        # the friction pairs as a complementarity check: (aT+, mu|N| + F), (aT-, mu|N| - F)
-        extra_z += [np.maximum(aT, 0.0), np.maximum(-aT, 0.0)]
-        extra_w += [bound + FK, bound - FK]
-    if prob.mechanics is not None and accelerations is not None:
-        m = prob.mechanics
-        qdd = np.asarray(accelerations, dtype=float)
-        Ft = np.asarray(tangential_reactions, dtype=float) if tangential_reactions \
-            is not None else -np.diag(m["D"]) * np.abs(N)
-        rhs = m["Q"] - m["h"] + m["J"].T @ N + m["T"].T @ Ft
-        err = max(err, float(np.max(np.abs(m["C"] @ qdd - rhs))),
-                  float(np.max(np.abs(m["J"] @ qdd + m["Jdot_qdot"] - gdd))))
-        scale = max(scale, float(np.max(np.abs(rhs))))
-    uni = [j for j in range(prob.k) if prob.kinds[j] == "unilateral"]
-    bil = [j for j in range(prob.k) if prob.kinds[j] == "bilateral"]
-    err = max(err, float(np.max(np.abs(gdd[bil]), initial=0.0)))
-    z = np.concatenate([N[uni]] + extra_z)
-    w = np.concatenate([gdd[uni]] + extra_w)
-    return complementarity_residual(z, w, err, scale)

@@ -45,6 +45,7 @@ import numpy as np
 
 from ..lcp.exact import exact_w
 from ._backend import FoundSolution
+from .pieces import Piece
 from .results import Deferred, LazyField
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
@@ -54,27 +55,6 @@ __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
 #: Degenerate sets larger than this are not tested for isolation (2^|D| exact checks).
 ISOLATION_MAX_DEGENERATE = 10
 _TINY = np.finfo(float).tiny  # smallest normal float
-
-
-@dataclass(frozen=True, eq=False)
-class Piece:
-    """What one complementary pattern carries, decided exactly.
-
-    ``kind`` is ``"point"`` (a single solution ``z, w``), ``"continuum"`` (infinitely
-    many; ``z, w`` is one vertex of them), ``"ray"`` (no solution, but the homogeneous
-    problem ``w = M z`` has a nonzero solution with this pattern: the homogenised
-    program reaches the pattern only at t = 0) or ``"empty"``.  ``z``, ``w`` are tuples
-    of fmpq (computed on first access when the piece was verified in floats; then
-    ``floats`` holds their correctly rounded float values); ``index`` is
-    ``sign det M_aa`` (0 when singular); ``pattern`` the support a.
-    """
-
-    kind: str
-    z: tuple | None = LazyField("z")
-    w: tuple | None = LazyField("w")
-    index: int = 0
-    pattern: tuple[int, ...] | None = None
-    floats: tuple | None = None
 
 
 # -- the float data methods see ------------------------------------------------------------
@@ -498,16 +478,19 @@ def is_isolated(lcp, z, w, *, deadline=None) -> bool | None:
     return True
 
 
-def found_solution(piece: Piece, degenerate: bool | None = None) -> FoundSolution:
+def found_solution(piece: Piece, degenerate: bool | None = None,
+                   pattern: tuple[int, ...] | None = None) -> FoundSolution:
     """A :class:`FoundSolution` of a point or continuum piece (exact values deferred
-    when the piece was verified in floats)."""
+    when the piece was verified in floats); ``pattern`` overrides the piece's (given
+    here, since ``dataclasses.replace`` would compute the deferred values)."""
     from ..lcp.exact import fractions_to_float, to_fraction
 
+    pattern = piece.pattern if pattern is None else pattern
     if piece.floats is not None and LazyField.pending(piece, "z") is not None:
         zf, wf = piece.floats
         return FoundSolution(
             z=zf, exact_z=Deferred(lambda: tuple(to_fraction(v) for v in piece.z)),
-            index=piece.index, degenerate=False, pattern=piece.pattern, piece=piece.kind,
+            index=piece.index, degenerate=False, pattern=pattern, piece=piece.kind,
             exact_w=Deferred(lambda: tuple(to_fraction(v) for v in piece.w)), w=wf)
     fz = tuple(to_fraction(v) for v in piece.z)
     fw = tuple(to_fraction(v) for v in piece.w)
@@ -515,7 +498,7 @@ def found_solution(piece: Piece, degenerate: bool | None = None) -> FoundSolutio
         degenerate = any(zi == 0 and wi == 0 for zi, wi in zip(fz, fw, strict=True))
     return FoundSolution(z=fractions_to_float(fz), exact_z=fz, index=piece.index,
                          degenerate=bool(degenerate or piece.kind == "continuum"),
-                         pattern=piece.pattern, piece=piece.kind, exact_w=fw)
+                         pattern=pattern, piece=piece.kind, exact_w=fw)
 
 
 def candidate_supports(z: np.ndarray, w: np.ndarray, limit: int = 4) -> list[tuple[int, ...]]:

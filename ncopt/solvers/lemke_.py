@@ -46,8 +46,15 @@ from .results import Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
-#: Pivots between two looks at the clock.
+#: Pivots between two looks at the clock, at most; a pivot updates the k x (k + 2)
+#: condensed tableau, so large problems look after fewer (:func:`_chunk`).
 _CHUNK = 64
+#: Tableau entries updated between two looks at the clock (about 0.1 s).
+_CHUNK_ENTRIES = 2e7
+
+
+def _chunk(k: int) -> int:
+    return max(1, min(_CHUNK, int(_CHUNK_ENTRIES / (k * (k + 2.0) + 1.0))))
 
 _MESSAGES = {
     _kernels.LEMKE_RAY: ("secondary ray: Lemke's method stopped without a solution (the "
@@ -195,7 +202,7 @@ def _exact_point(lcp, pattern) -> tuple:
 
 
 def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
-    chunk = max_pivots if deadline.at is None else _CHUNK
+    chunk = max_pivots if deadline.at is None else _chunk(lcp.k)
     kern = _kernels.compiled()
     if not lcp.exact_in_floats:
         if lcp._mapping_source() is not None:
@@ -245,7 +252,9 @@ def _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info) -> Backend
 
 def _lemke_rounded(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
     k = lcp.k
+    deadline.check()  # the fast path may have used the time up (large k: seconds)
     sc = scaling(lcp, balance=equilibrate)
+    deadline.check()
     Ms, qs = sc.M, sc.q
     if not (np.isfinite(Ms).all() and np.isfinite(qs).all()):
         info["termination"] = "nonfinite"
@@ -269,7 +278,7 @@ def _finish(lcp, sc, code, T, S, tol, max_pivots, deadline, info) -> BackendResu
     kern = _kernels.compiled()
     while code == _kernels.LEMKE_CONTINUE:
         deadline.check()
-        code = int(kern.lemke_run(T, S, tol, max_pivots, _CHUNK))
+        code = int(kern.lemke_run(T, S, tol, max_pivots, _chunk(lcp.k)))
     info["pivots"] = int(S[1])
     info["termination"] = _TERMINATION[code]
     if code != _kernels.LEMKE_SOLUTION:
