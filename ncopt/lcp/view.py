@@ -74,7 +74,7 @@ class ProblemView:
     ----------
     source : LCP, DefiningMapping or ContactProblem
         The object the user passed (results keep it as ``problem``).
-    kind : {"lcp", "mapping", "contact"}
+    kind : {"lcp", "mapping", "contact", "cone"}
     contact : ContactProblem or None
     mapping : DefiningMapping or None
         The paper's (2.3) (for a contact problem, over its complementary pairs);
@@ -93,6 +93,10 @@ class ProblemView:
     mapping: object = None
     criterion: Criterion = Criterion.P_MATRIX
     identify_by_physics: bool = False
+    #: a problem with 3D contacts at rest (the circular friction cone, kind ``"cone"``):
+    #: the object whose ``cone_data()`` gives its contact space; it has no pairs of (2.3)
+    #: and :func:`ncopt.solve` sends it to the cone solver
+    cone: object = None
     _lcp: object = field(default=None, repr=False)
     #: () -> LoadSpace or None, called once (the load space is exact work: on demand)
     _load_space: object = field(default=None, repr=False)
@@ -194,6 +198,11 @@ class ProblemView:
 
     def require_lcp(self, purpose: str):
         """:attr:`lcp`, or a ProblemError saying why ``purpose`` cannot have it."""
+        if self.cone is not None:
+            raise ProblemError(f"{purpose}: the problem has 3D contacts at rest (the circular "
+                               "friction cone), which have no LCP form; solve it with "
+                               "ncopt.solve, or its pyramid approximation with "
+                               "friction='pyramid'")
         if self.no_pairs:
             raise ProblemError(f"{purpose}: no contact carries a complementary pair (every "
                                "contact is frictionless and bilateral)")

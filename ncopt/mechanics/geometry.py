@@ -156,10 +156,13 @@ def is_rounded(radius) -> bool:
 def point_contact_terms(c, q, qd, instant, allowed, parameters):
     """Gap, friction-direction row, slip and the quantities to check of a point contact.
 
-    Returns ``(gap, t_row, slip, checks)``; ``checks`` is a list of ``(what, expr)``,
+    Returns ``(gap, t_row, slip, checks, plane)``; ``checks`` is a list of ``(what, expr)``,
     expressions of the parameters at the instant, for :class:`ContactGeometry`:
     ``"normal"`` (a normal that depends on the parameters), ``"radius"`` (a radius that
     does) and ``"rotation"`` (R and ``d vec(R)/dq``, a rounded body in space).
+    ``plane`` (3D only, else None) is ``(B^T Jv, B)``: the rows of the touching material
+    point's velocity along the tangent basis ``B = [t1 t2]`` of n
+    (:func:`ncopt.mechanics.cone_contacts.tangent_basis`), for a contact at rest.
     """
     import casadi as ca
 
@@ -210,12 +213,18 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
     if planar:
         t_row = ca.mtimes(t.T, Jv)
         slip = ca.mtimes(t_row, qd)
+        plane = None
     else:
         vt = vp - n * ca.dot(n, vp)
         slip = ca.sqrt(ca.dot(vt, vt))
         # 0/0 (NaN) when the point does not slip: no direction, never a silent zero
         t_row = ca.mtimes(vt.T, Jv) / slip
-    return gap, t_row, slip, checks
+        # the tangent plane's rows (t1, t2 of n): the circular cone of a contact at rest
+        from .cone_contacts import tangent_basis
+
+        basis = tangent_basis(n)
+        plane = (ca.mtimes(basis.T, Jv), basis)
+    return gap, t_row, slip, checks, plane
 
 
 @dataclass(frozen=True)
@@ -265,8 +274,12 @@ class ContactGeometry:
                 check_rotation(names[j], value[:9].reshape(3, 3, order="F"),
                                value[9:].reshape(-1, 9).T, where)
 
-    def check(self, names, pv, out, parameters) -> list:
-        """Refuse what the point form cannot model here; return ``out`` ready for reduction."""
+    def check(self, names, pv, out, parameters, *, cone: bool = False) -> list:
+        """Refuse what the point form cannot model here; return ``out`` ready for reduction.
+
+        ``cone``: the scene has the tangent planes of its 3D contacts, so a 3D contact at
+        rest with friction is a circular-cone contact (:mod:`ncopt.mechanics.cone_contacts`),
+        not refused; its friction row is then zero like a frictionless one's."""
         from .contact_problem import ZERO_SLIP
 
         _, _, _, _, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
@@ -281,13 +294,13 @@ class ContactGeometry:
                                  "radius for a rounded body; the origin must be a point of the "
                                  "surface; leave it out to put the surface through the point)")
             if self.dimensions[j] == 3 and not abs(v[j, 0]) > ZERO_SLIP * vscale:
-                if mu[j, 0] != 0:
+                if mu[j, 0] != 0 and not cone:
                     raise SceneError(
                         f"contact {name!r} does not slip at the given state (slip speed "
                         f"{v[j, 0]:.3g}) while mu = {mu[j, 0]:g}: sticking in 3D needs the "
                         "circular friction cone, which ncopt does not model (sticking "
                         "contacts are planar only); give the contact a sliding velocity")
-                Tt[j] = 0.0  # frictionless: the direction does not matter
+                Tt[j] = 0.0  # frictionless or in the cone: no sliding direction
                 v[j, 0] = 0.0
         out[5] = Tt
         if len(out) > 12:

@@ -142,7 +142,10 @@ def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(),
     ----------
     C : (m, n, n)
     h : (m, n)
-    J, T : (m, k, n)
+    J : (m, k, n)
+    T : (m, k', n)
+        Friction rows: the first k are the contacts'; rows beyond (k' > k) serve only as
+        carried ``tangents``.
     Jdqd, Tdqd, slip : (m, k)
         ``Jdot qdot``, ``Tdot qdot`` (tangential velocity terms; only the rows in
         ``tangents`` are read) and slip speeds.
@@ -174,7 +177,9 @@ def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(),
     X = numbers.solve(C, np.concatenate([np.swapaxes(Jf, 1, 2), np.swapaxes(T, 1, 2),
                                          h[:, :, None]], axis=2))
     r = Jf.shape[1]
-    CinvJf, CinvT, Cinvh = X[:, :, :r], X[:, :, r:r + k], X[:, :, r + k]
+    # T may carry rows beyond the k friction rows (only carried as tangents: the
+    # tangent planes of 3D contacts at rest, mechanics/cone_contacts.py)
+    CinvJf, CinvT, Cinvh = X[:, :, :r], X[:, :, r:r + k], X[:, :, r + T.shape[1]]
     W = numbers.matmul(Jf, CinvJf)
     W = (W + np.swapaxes(W, 1, 2)) / 2
     E = -numbers.matmul(Jf, CinvT)

@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SceneError
+from .cone_contacts import cone_problem, sticking_3d
 from .contact_problem import KINDS, ContactProblem
 from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
@@ -76,6 +77,10 @@ class Scene:
     #: p -> dQ/d(loads) (n x loads): the applied generalized forces of each load
     #: parameter, so that load families also reach the tangent rows of sticking contacts.
     _load_force_function: object = field(default=None, repr=False)
+    #: p -> (rows B^T Jv (2 k x n), their drift d(B^T Jv qdot)/dq qdot (2 k), the bases
+    #: B (3 x 2 k)): the tangent planes of the 3D contacts (zero for the others), for
+    #: contacts at rest with the circular cone (:mod:`ncopt.mechanics.cone_contacts`)
+    _plane_function: object = field(default=None, repr=False)
     options: dict = field(default_factory=dict)
     description: str = ""
     #: ``(path, options)`` when loaded by :func:`load_scene` (or made by
@@ -147,7 +152,7 @@ class Scene:
         qd_at = _state_column(state, "qdot", n, parameters)
         instant = (ca.vertcat(q, qd), ca.vertcat(q_at, qd_at))
 
-        gaps, t_rows, slips, mus, geometry_checks = [], [], [], [], []
+        gaps, t_rows, slips, mus, geometry_checks, planes = [], [], [], [], [], []
         for c in contacts:
             mu = as_sx(c.mu, f"contact {c.name!r}: mu")
             check_symbols(mu, list(parameters), f"contact {c.name!r}: mu")
@@ -166,9 +171,10 @@ class Scene:
                 slip = ca.mtimes(t_row, qd)
                 geometry_checks.append([])
             else:
-                g, t_row, slip, checks = point_contact_terms(c, q, qd, instant, allowed,
-                                                             parameters)
+                g, t_row, slip, checks, plane = point_contact_terms(c, q, qd, instant,
+                                                                    allowed, parameters)
                 geometry_checks.append(checks)
+                planes.append((len(gaps), plane))
             gaps.append(g)
             t_rows.append(t_row)
             slips.append(slip)
@@ -189,14 +195,16 @@ class Scene:
                 ca.vertcat(*mus), q_at, qd_at, Td_qd]
         outs = ca.substitute(outs, [q, qd], [q_at, qd_at])
         geometry = ContactGeometry.of(name, contacts, geometry_checks, parameters)
+        plane = _planes(planes, len(contacts), q, qd, q_at, qd_at)
         return cls._assemble(name=name, parameters=parameters, outs=outs, contact_names=names,
                              kinds=tuple(c.kind for c in contacts),
                              coordinate_names=tuple(q[i].name() for i in range(n)),
-                             geometry=geometry, options=options, description=description)
+                             geometry=geometry, options=options, description=description,
+                             plane=plane)
 
     @classmethod
     def _assemble(cls, *, name, parameters, outs, contact_names, kinds, coordinate_names,
-                  geometry, options, description, source=None) -> Scene:
+                  geometry, options, description, source=None, plane=None) -> Scene:
         """The scene from the mechanics at the instant, ``outs`` (expressions of the parameters,
         the contract of :meth:`mechanics_function`).
 
@@ -210,7 +218,9 @@ class Scene:
                    kinds=tuple(kinds), coordinate_names=tuple(coordinate_names),
                    _function=fn, _geometry=geometry, options=dict(options or {}),
                    description=description, source=source,
-                   _load_force_function=_load_forces(name, parameters, outs))
+                   _load_force_function=_load_forces(name, parameters, outs),
+                   _plane_function=None if plane is None else ca.Function(
+                       f"{name}_planes", [parameters.vector()], list(plane)))
 
     @classmethod
     def from_urdf(cls, path, *, contacts, q, v, floating_base: bool = True, torques=None,
@@ -260,8 +270,8 @@ class Scene:
             Pinocchio not installed; a file that does not exist or does not parse; a
             frame or joint the robot lacks; a q or v of the wrong length or a
             non-unit quaternion; a singular mass matrix; a frame separating from or
-            moving into its plane; a frame that does not slip (sticking in 3D is out of
-            scope) while its friction is non-zero.
+            moving into its plane.  A frame at rest with friction is a circular-cone
+            contact (:mod:`ncopt.mechanics.cone_contacts`).
 
         Notes
         -----
@@ -278,7 +288,7 @@ class Scene:
                              contact_names=robot.contact_names, kinds=robot.kinds,
                              coordinate_names=robot.coordinate_names, geometry=robot.geometry,
                              options=robot.options, description=robot.description,
-                             source=robot.source)
+                             source=robot.source, plane=robot.plane)
 
     @classmethod
     def from_contact_space(cls, *, name: str, parameters: Parameters, G, H, c,
@@ -317,8 +327,12 @@ class Scene:
         full = self.parameter_set.validate(values)
         return np.array([full[n] for n in self.parameter_set.names], dtype=float)
 
-    def problem(self, **params) -> ContactProblem:
+    def problem(self, **params):
         """The contact problem at these parameter values (others take their defaults).
+
+        A :class:`ContactProblem`; when a 3D contact with friction does not slip at the
+        instant, a :class:`~ncopt.mechanics.cone_contacts.ConeContactProblem` (the
+        circular friction cone; :func:`ncopt.solve` and the analyses take either).
 
         Raises
         ------
@@ -327,9 +341,8 @@ class Scene:
             not symmetric positive definite, an open contact, zero slip with friction,
             redundant contacts; for point contacts also a normal that is not a unit
             vector at these parameters, a negative radius or a rotation that is not one
-            (rounded bodies), a point off its surface (explicit origin) and a
-            3D contact that does not slip while it has friction (sticking in 3D is out
-            of scope).
+            (rounded bodies), a point off its surface (explicit origin), and a planar
+            contact that sticks in a scene whose 3D contacts at rest use the cone.
         """
         full = self.parameter_set.validate(params)
         pv = np.array([full[n] for n in self.parameter_set.names], dtype=float)
@@ -343,14 +356,28 @@ class Scene:
                 G, H, c.reshape(-1), self.kinds, contact_names=self.contact_names,
                 scene=self.name, parameters=full, load_directions=loads)
         out = [np.array(m, dtype=float) for m in self._function(pv)]
+        cone = self._plane_function is not None
         if self._geometry is not None:
-            out = self._geometry.check(self.contact_names, pv, out, full)
+            out = self._geometry.check(self.contact_names, pv, out, full, cone=cone)
         C, h, Q, J, Jd_qd, Tt, v, g, gdot, mu, q_at, qd_at = out[:12]
         Td_qd = out[12].reshape(-1) if len(out) > 12 else None
         forces = None
         if self._load_force_function is not None:
             dQ = np.array(self._load_force_function(pv), dtype=float)
             forces = {n: dQ[:, i].copy() for i, n in enumerate(self.parameter_set.loads)}
+        dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
+        at_rest = sticking_3d(dims, v.reshape(-1), mu.reshape(-1), qd_at.reshape(-1)) \
+            if cone else ()
+        if at_rest:  # the circular friction cone (mechanics/cone_contacts.py)
+            P, Pd, B = (np.array(m, dtype=float) for m in self._plane_function(pv))
+            return cone_problem(
+                scene=self.name, parameters=full, contact_names=self.contact_names,
+                kinds=self.kinds, coordinate_names=self.coordinate_names, C=C,
+                h=h.reshape(-1), Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt,
+                slip=v.reshape(-1), gap=g.reshape(-1), gap_rate=gdot.reshape(-1),
+                mu=mu.reshape(-1), q=q_at.reshape(-1), qdot=qd_at.reshape(-1), plane=P,
+                plane_dot_qdot=Pd.reshape(-1), basis=B, sticking=at_rest, dimensions=dims,
+                load_forces=forces)
         return ContactProblem.from_mechanics_values(
             scene=self.name, parameters=full, contact_names=self.contact_names,
             kinds=self.kinds, coordinate_names=self.coordinate_names, C=C, h=h.reshape(-1),
@@ -436,3 +463,21 @@ def _state_column(state: Mapping, key: str, n: int, parameters: Parameters):
         raise SceneError(f"state[{key!r}] must have {n} entries, got {col.numel()}")
     check_symbols(col, list(parameters), f"state[{key!r}]")
     return col
+
+
+def _planes(planes, k, q, qd, q_at, qd_at):
+    """The outputs of :attr:`Scene._plane_function` from the point contacts' tangent planes
+    (``(index, (B^T Jv, B) or None)``), at the instant; None without a 3D contact."""
+    import casadi as ca
+
+    planes = [(j, p) for j, p in planes if p is not None]
+    if not planes:
+        return None
+    n = q.numel()
+    rows, bases = [ca.SX.zeros(2, n)] * k, [ca.SX.zeros(3, 2)] * k
+    for j, (row, basis) in planes:
+        rows[j], bases[j] = row, basis
+    P = ca.vertcat(*rows)
+    drift = ca.mtimes(ca.jacobian(ca.mtimes(P, qd), q), qd)
+    outs = [P, drift, ca.horzcat(*bases)]
+    return ca.substitute(outs, [q, qd], [q_at, qd_at])

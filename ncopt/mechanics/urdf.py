@@ -45,6 +45,7 @@ import numpy as np
 
 from .._common import validate as iv
 from ..errors import SceneError
+from .cone_contacts import tangent_basis_values
 from .contact_problem import KINDS, ZERO_SLIP
 from .parameters import Parameters
 
@@ -220,9 +221,12 @@ def _contact_rows(pin, model, data, q, v, contacts):
     pin.updateFramePlacements(model, data)
     acc = [np.array(pin.getFrameClassicalAcceleration(
         model, data, f, pin.LOCAL_WORLD_ALIGNED).linear) for f in ids]
+    # angular drift (qdd = 0) of each frame: the rolling term r n x alpha of a round foot
+    ang = [np.array(pin.getFrameAcceleration(
+        model, data, f, pin.LOCAL_WORLD_ALIGNED).angular) for f in ids]
     vscale = max(1.0, float(np.max(np.abs(v), initial=0.0)))
     rows = []
-    for c, J6, a in zip(contacts, Js, acc, strict=True):
+    for c, J6, a, alpha in zip(contacts, Js, acc, ang, strict=True):
         n = np.array(c.normal) / np.linalg.norm(c.normal)
         J = J6[:3]
         rate = float(n @ (J @ v))
@@ -237,17 +241,16 @@ def _contact_rows(pin, model, data, q, v, contacts):
         vt = vp - n * float(n @ vp)
         slip = float(np.linalg.norm(vt))
         if not slip > ZERO_SLIP * vscale:
-            if c.mu != 0:
-                raise SceneError(
-                    f"contact {c.frame!r}: the frame does not slip at the given state (slip "
-                    f"speed {slip:.3g}) while mu = {c.mu:g}: sticking in 3D needs the circular "
-                    "friction cone, which ncopt does not model (sticking contacts are planar "
-                    "only); give the frame a sliding velocity")
-            t_row = np.full(model.nv, np.nan)  # no direction: Scene.problem decides per mu
+            # at rest: no direction (Scene.problem decides per mu: the circular cone)
+            t_row = np.full(model.nv, np.nan)
             slip = 0.0
         else:
             t_row = (vt / slip) @ Jm
-        rows.append((n @ J, float(n @ a), t_row, slip, rate))
+        # the tangent plane (mechanics/cone_contacts.py): rows B^T Jm and their drift,
+        # d/dt of the touching point's velocity a + r n x alpha with n fixed
+        B = tangent_basis_values(n)
+        drift = a + c.radius * np.cross(n, alpha) if c.radius > 0 else a
+        rows.append((n @ J, float(n @ a), t_row, slip, rate, B.T @ Jm, B.T @ drift, B))
     return rows
 
 
@@ -270,6 +273,8 @@ class RobotInstant:
     options: dict
     description: str
     source: tuple
+    #: the tangent planes (:attr:`ncopt.Scene._plane_function`'s outputs, constants)
+    plane: list | None = None
 
 
 def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
@@ -327,6 +332,9 @@ def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
         e[model.joints[model.getJointId(joint)].idx_v] = 1.0
         Q = Q + ca.DM(e) * P[pname]
     J, jd, Tt, slip, rate = (np.array([r[i] for r in rows]) for i in range(5))
+    plane = [ca.SX(ca.DM(np.vstack([r[5] for r in rows]))),
+             ca.SX(ca.DM(np.concatenate([r[6] for r in rows]))),
+             ca.SX(ca.DM(np.hstack([r[7] for r in rows])))]
     k = len(contacts)
     outs = [ca.SX(ca.DM(M)), ca.SX(ca.DM(h)), ca.SX(Q), ca.SX(ca.DM(J)), ca.SX(ca.DM(jd)),
             ca.SX(ca.DM(Tt)), ca.SX(ca.DM(slip)), ca.SX(ca.DM(np.zeros(k))),
@@ -347,5 +355,5 @@ def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
                         contact_names=tuple(frames), kinds=tuple(c.kind for c in contacts),
                         coordinate_names=tuple(coord_names), geometry=geometry,
                         options=dict(plain if options is None else options),
-                        description=description, source=(str(_REBUILD), plain))
+                        description=description, source=(str(_REBUILD), plain), plane=plane)
 

@@ -197,6 +197,11 @@ def solve(obj, method: str = AUTO, **options):
     from ..lcp.view import as_problem
     from .results import Solution, Solutions
 
+    view = as_problem(obj)
+    if view.cone is not None:  # 3D contacts at rest: the circular cone (or its pyramid)
+        from .cone_route import solve_cone_view
+
+        return solve_cone_view(view, method, options)
     auto = None
     if method == AUTO:
         fn = None
@@ -206,7 +211,6 @@ def solve(obj, method: str = AUTO, **options):
     if "time_limit" in options:
         options["time_limit"] = iv.time_limit(options["time_limit"])
 
-    view = as_problem(obj)
     if view.kind == "lcp":  # the common case, without the view's derived forms
         lcp = view.source
         to_solution = None

@@ -1,0 +1,268 @@
+""":func:`ncopt.solve` for problems with 3D contacts at rest: the circular cone, or a pyramid.
+
+A problem whose view has ``cone`` set (:class:`ncopt.mechanics.cone_contacts.ConeContactProblem`,
+from :meth:`ncopt.Scene.problem` when a 3D contact with friction does not slip) is solved
+here, in one of two ways:
+
+* ``friction="circular"`` (default): every solution with the isotropic Coulomb cone, by
+  :func:`ncopt.solvers.circular_cone.solve_cone` (``method`` must be ``"auto"`` or
+  ``"circular_cone"``).  What is proven: every combination of modes with at most
+  ``max_slipping`` (default 2) simultaneously slipping contacts is solved completely
+  and exactly (p = 0: linear algebra over Q, a continuum of reactions decided exactly;
+  p = 1: exact univariate root isolation; p = 2: Krawczyk branch and bound on the torus
+  of slip angles); combinations with more slipping contacts are searched, their
+  solutions verified, and the answer says ``complete=False`` with the reason in
+  ``info["reasons"]``.  The time per combination grows quickly with p (p = 2 is
+  affordable for a few contacts; ``benchmarks/bench_cone.py``), so a robot with four
+  feet has 3^4 = 81 combinations of which 11 have p <= 2 ... 81 - 11 = 70 have p >= 3
+  unless a higher ``max_slipping`` is asked for.
+* ``friction="pyramid", edges=d``: the inscribed pyramid with d edges per contact, an LCP
+  solved by ``method`` (any registered method, ``"auto"`` by default) -- the polyhedral
+  Coulomb model, exactly, for comparison and speed (the threshold moves by at most a
+  factor 1/cos(pi/d); :mod:`ncopt.solvers._cone_pyramid`).  Its count is that of the
+  LCP (the edge forces of one friction force may split in several ways when d is even:
+  see ``unique``).
+
+Each solution is a :class:`ConeSceneSolution`: the :class:`~ncopt.Solution` fields
+(``reactions`` N, ``gap_accelerations``, ``accelerations`` qdd, ``modes``: "open",
+"stick", "slip" or "sliding") and ``slip_directions`` (contact -> world unit vector of the
+tangential acceleration of a slipping contact), ``tangential_accelerations`` and
+``friction`` (contact -> world friction vector of a contact at rest).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._common import validate as iv
+from ..errors import ProblemError
+from .results import Solution, Solutions, Status
+
+__all__ = ["ConeSceneSolution", "ConePiece", "solve_cone_view", "FRICTION_MODELS"]
+
+FRICTION_MODELS = ("circular", "pyramid")
+#: the name of the circular-cone method in results (``Solutions.method``)
+CIRCULAR = "circular_cone"
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class ConeSceneSolution(Solution):
+    """A solution with 3D contacts at rest (the module notes).
+
+    Attributes (beyond :class:`~ncopt.Solution`)
+    ----------
+    slip_directions : dict
+        Contact name -> unit world vector of the tangential acceleration of a contact
+        that starts to slip (friction is ``-mu N`` times it).
+    tangential_accelerations : dict
+        Contact name -> world tangential acceleration of each contact at rest.
+    friction : dict
+        Contact name -> world friction force of each contact at rest.
+    cone : ConeSolution or None
+        The circular-cone solver's record (exact fmpq or rigorous arb values).
+    """
+
+    slip_directions: dict
+    tangential_accelerations: dict
+    friction: dict
+    cone: object = None
+
+
+@dataclass(frozen=True, eq=False)
+class ConePiece:
+    """A continuum of solutions of the circular cone (static indeterminacy, or an arc
+    of slip directions), for :attr:`ncopt.Solutions.pieces`.
+
+    Attributes
+    ----------
+    kind : {"affine", "arc"}
+    dimension : int
+    modes : dict
+    point : ConeSceneSolution
+        A proven solution inside it.
+    unique : dict
+        Quantity -> True when it is constant over the piece (decided exactly).
+    """
+
+    kind: str
+    dimension: int
+    modes: dict
+    point: ConeSceneSolution
+    unique: dict
+
+    def as_dict(self, labels=None) -> dict:
+        return {"kind": self.kind, "dimension": self.dimension, "modes": dict(self.modes),
+                "point": self.point.as_dict(labels), "unique": dict(self.unique)}
+
+    def summary(self, labels=None) -> str:
+        fixed = [q for q, u in self.unique.items() if u]
+        return (f"{self.kind} continuum of dimension {self.dimension}, modes "
+                f"{', '.join(f'{c}: {m}' for c, m in self.modes.items())}; unique: "
+                f"{', '.join(fixed) or 'nothing'}")
+
+
+def solve_cone_view(view, method: str, options: dict) -> Solutions:
+    """:func:`ncopt.solve` of a view with ``cone`` (module notes)."""
+    options = dict(options)
+    friction = iv.choice("friction", options.pop("friction", "circular"), FRICTION_MODELS,
+                         error=ProblemError)
+    if friction == "pyramid":
+        edges = iv.integer("edges", options.pop("edges", 8), minimum=3, error=ProblemError)
+        return _pyramid(view, method, edges, options)
+    if method not in ("auto", CIRCULAR):
+        raise ProblemError(f"method {method!r} solves LCPs: the circular friction cone has "
+                          "no LCP form; leave method='auto' (the circular-cone solver) or "
+                          "ask for its pyramid approximation with friction='pyramid'")
+    unknown = sorted(set(options) - {"time_limit", "max_slipping"})
+    if unknown:
+        raise ProblemError(f"unknown option {unknown[0]!r} for the circular cone; it takes "
+                          "friction, time_limit, max_slipping (or friction='pyramid', edges)")
+    return _circular(view, options.get("time_limit"), options.get("max_slipping", 2))
+
+
+def _circular(view, time_limit, max_slipping) -> Solutions:
+    from .circular_cone import ConeProblem, solve_cone
+
+    prob = view.cone
+    t0 = time.perf_counter()
+    data = prob.cone_data()
+    cp = ConeProblem(data["W"], data["H"], data["c"], data["kinds"], data["sticking"],
+                     data["mu"], names=data["names"], outputs=data["outputs"])
+    built = time.perf_counter() - t0
+    res = solve_cone(cp, time_limit=None if time_limit is None
+                     else max(0.0, iv.time_limit(time_limit, error=ProblemError) - built),
+                     max_slipping=iv.integer("max_slipping", max_slipping, minimum=1,
+                                             error=ProblemError))
+    sols = tuple(_from_cone(prob, s) for s in res.solutions)
+    pieces = tuple(ConePiece(c.kind, c.dimension, _modes(prob, c.point.modes),
+                             _from_cone(prob, c.point, continuum=True), _unique(c.unique))
+                   for c in res.continua)
+    info = {"friction": "circular", "reasons": list(res.reasons),
+            "combinations": res.combinations, "max_slipping": max_slipping,
+            "build_time": built}
+    if res.status is Status.LIMIT_REACHED:
+        info["message"] = res.reasons[-1]
+    unique = _unique(res.unique) if (sols or pieces) else None
+    return Solutions(problem=view.source, lcp=None, method=CIRCULAR, status=res.status,
+                     solutions=sols + tuple(p.point for p in pieces), complete=res.complete,
+                     degenerate=res.degenerate, time=time.perf_counter() - t0, info=info,
+                     unique=unique, pieces=pieces, pieces_complete=res.complete)
+
+
+_QUANTITY = {"reactions": "reactions", "tangential": "friction",
+             "gap_accelerations": "gap_accelerations",
+             "tangential_accelerations": "tangential_accelerations",
+             "accelerations": "accelerations"}
+
+
+def _unique(u) -> dict:
+    out = {}
+    for name, value in dict(u).items():
+        flat = list(_flatten(value))
+        out[_QUANTITY.get(name, name)] = bool(all(flat))
+    return out
+
+
+def _flatten(x):
+    if isinstance(x, tuple | list):
+        for e in x:
+            yield from _flatten(e)
+    else:
+        yield x
+
+
+def _modes(prob, modes) -> dict:
+    """Contact name -> "open", "stick", "slip", or "sliding" (a closed contact that
+    slides, or is frictionless: :data:`ncopt.mechanics.contact_problem.MODES`)."""
+    return {name: "sliding" if m == "closed" else m
+            for name, m in zip(prob.contact_names, modes, strict=True)}
+
+
+def _from_cone(prob, s, continuum: bool = False) -> ConeSceneSolution:
+    f = s.floats()
+    k = prob.k
+    N = np.asarray(f["reactions"], dtype=float).reshape(k)
+    T = np.asarray(f["tangential"], dtype=float).reshape(-1, 2)
+    at = np.asarray(f["tangential_accelerations"], dtype=float).reshape(-1, 2)
+    names = prob.contact_names
+    friction, tacc, dirs = {}, {}, {}
+    for u, j in enumerate(prob.sticking):
+        friction[names[j]] = prob.world_direction(u, T[u])
+        tacc[names[j]] = prob.world_direction(u, at[u])
+    for j, d in f["directions"].items():
+        u = prob.sticking.index(j)
+        v = prob.world_direction(u, d)
+        dirs[names[j]] = v / np.linalg.norm(v)
+    gdd = np.asarray(f["gap_accelerations"], dtype=float).reshape(k)
+    qdd = np.asarray(f["accelerations"], dtype=float) if "accelerations" in f else None
+    z = np.concatenate([N, T.reshape(-1)])
+    w = np.concatenate([gdd, at.reshape(-1)])
+    return ConeSceneSolution(
+        z=z, w=w, reactions=N, gap_accelerations=gdd, accelerations=qdd,
+        residual=_residual(s, prob), modes=_modes(prob, s.modes), continuum=continuum,
+        slip_directions=dirs, tangential_accelerations=tacc, friction=friction, cone=s)
+
+
+def _residual(s, prob) -> float:
+    from .circular_cone import residual_of
+
+    return float(residual_of(_problem_of(prob), s))
+
+
+def _problem_of(prob):
+    from .circular_cone import ConeProblem
+
+    cache = prob.__dict__.setdefault("_cached", {})
+    if "cone_problem" not in cache:
+        d = prob.cone_data()
+        cache["cone_problem"] = ConeProblem(d["W"], d["H"], d["c"], d["kinds"], d["sticking"],
+                                            d["mu"], names=d["names"], outputs=d["outputs"])
+    return cache["cone_problem"]
+
+
+def _pyramid(view, method, edges, options) -> Solutions:
+    from . import solve
+    from .circular_cone import pyramid_mapping
+
+    prob = view.cone
+    t0 = time.perf_counter()
+    pyr = pyramid_mapping(_problem_of(prob), edges)
+    res = solve(pyr.mapping, method=method, **options)
+    X, Y, z = (np.array([[float(v) for v in row] for row in a]) if np.ndim(a) == 2
+               else np.array([float(v) for v in a]) for a in prob.accelerations_map())
+    names = prob.contact_names
+    out = []
+    for s in res.solutions:
+        ph = pyr.physics(s.x, s.y)
+        N, T = ph["reactions"], ph["tangential"]
+        r = np.concatenate([N, T.reshape(-1)])
+        qdd = X @ r + Y @ np.abs(N) + z
+        out.append(ConeSceneSolution(
+            z=s.z, w=s.w, index=s.index, exact=s.exact, degenerate=s.degenerate, x=s.x,
+            y=s.y, reactions=N, gap_accelerations=ph["gap_accelerations"], accelerations=qdd,
+            residual=s.residual, exact_w=s.exact_w, pattern=s.pattern,
+            continuum=s.continuum, out_of_range=s.out_of_range,
+            modes=_modes(prob, ph["modes"]),
+            slip_directions={names[j]: _unit(prob.world_direction(prob.sticking.index(j), d))
+                             for j, d in ph["directions"].items()},
+            tangential_accelerations={names[j]: prob.world_direction(
+                u, ph["tangential_accelerations"][u]) for u, j in enumerate(prob.sticking)},
+            friction={names[j]: prob.world_direction(u, T[u])
+                      for u, j in enumerate(prob.sticking)}))
+    info = dict(res.info)
+    info.update({"friction": "pyramid", "edges": edges, "pairs": pyr.mapping.k})
+    return Solutions(problem=view.source, lcp=res.lcp, method=res.method, status=res.status,
+                     solutions=tuple(out), complete=res.complete, degenerate=res.degenerate,
+                     time=time.perf_counter() - t0, info=info, unique=None,
+                     pieces=res.pieces, components=res.components,
+                     pieces_complete=res.pieces_complete)
+
+
+def _unit(v):
+    v = np.asarray(v, dtype=float)
+    norm = float(np.linalg.norm(v))
+    return v / norm if norm > 0 else v
+
