@@ -248,11 +248,12 @@ def test_3d_rod_sliding_across_its_plane_is_paradox_free():
             assert ncopt.certify(scene.problem(beta=beta, mu=mu, theta=1.0)).is_p is True
 
 
-def test_3d_contact_that_does_not_slip_is_refused_as_sticking():
+def test_3d_contact_that_does_not_slip_uses_the_circular_cone():
     scene = ncopt.load_scene(ROD3)
-    with pytest.raises(ncopt.SceneError, match=r"contact 'floor' does not slip .* sticking in 3D "
-                                               r"needs the circular friction cone"):
-        scene.problem(speed=0.0)
+    prob = scene.problem(speed=0.0)
+    assert ncopt.as_problem(prob).cone is prob and prob.sticking == (0,)
+    sols = ncopt.solve(prob)
+    assert sols.complete and sols.count >= 1 and sols.residual < 1e-12
     # without friction there is no direction to choose: a frictionless contact is fine
     sols = ncopt.solve(scene.problem(speed=0.0, mu=0.0))
     assert sols.count == 1 and math.isclose(sols[0].reactions[0], 9.81 / (1 + 3 * math.cos(
@@ -346,8 +347,7 @@ def test_slip_speed_at_the_zero_threshold():
     np.testing.assert_allclose(tiny.mechanics["T"], unit.mechanics["T"], rtol=1e-12)
     np.testing.assert_allclose(tiny.H, unit.H, rtol=1e-12)
     for speed in (1e-12, 5e-324):  # the second is the smallest subnormal
-        with pytest.raises(ncopt.SceneError, match="does not slip"):
-            scene.problem(beta=0.4, speed=speed)
+        assert ncopt.as_problem(scene.problem(beta=0.4, speed=speed)).cone is not None
 
 
 def test_unit_normal_tolerance():

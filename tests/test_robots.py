@@ -457,16 +457,17 @@ def _world_to_base(q, vec):
     return Rotation.from_quat(q[3:7]).as_matrix().T @ np.asarray(vec, dtype=float)
 
 
-def test_feet_that_do_not_slide_are_refused_as_3d_sticking():
+def test_feet_that_do_not_slide_use_the_circular_cone():
     q, _ = rb.pinocchio_state(("corner_a",))
-    with pytest.raises(ncopt.SceneError, match=r"contact 'corner_a': the frame does not slip .*"
-                                               r"sticking in 3D needs the circular friction cone"):
-        _box_with([ncopt.FrameContact("corner_a", mu=0.5)], q=q, v=np.zeros(6))
-    # frictionless at rest: no direction needed; with friction later, refused then
+    scene = _box_with([ncopt.FrameContact("corner_a", mu=0.5)], q=q, v=np.zeros(6))
+    prob = scene.problem()
+    assert ncopt.as_problem(prob).cone is prob and prob.sticking == (0,)
+    sols = ncopt.solve(prob)
+    assert sols.complete and sols.count >= 1 and sols.residual < 1e-9
+    # frictionless at rest: no direction needed, the paper's form
     scene = _box_with([ncopt.FrameContact("corner_a", mu=0.0)], q=q, v=np.zeros(6))
     assert ncopt.solve(scene.problem()).count == 1
-    with pytest.raises(ncopt.SceneError, match="does not slip"):
-        scene.problem(mu_corner_a=0.3)
+    assert ncopt.as_problem(scene.problem(mu_corner_a=0.3)).cone is not None
 
 
 def test_singular_mass_matrix_is_named():

@@ -449,15 +449,44 @@ def test_ball_spinning_and_sliding_on_a_tilted_plane(spin, roll):
                                rtol=1e-10, atol=1e-9)
 
 
-def test_ball_that_rolls_without_slipping_is_refused_as_3d_sticking():
-    # v_c = -r n x omega: the touching point does not slip; in space that needs the
-    # circular friction cone, which ncopt does not model (kept from issue 12).
+@pytest.mark.parametrize("mu_factor", [1.3, 0.7])
+def test_ball_rolling_on_a_tilted_plane_keeps_rolling_iff_mu_is_above_two_sevenths_tan(mu_factor):
+    # The touching point does not slip (v_c = -r n x omega): the circular cone.  The rolling
+    # condition is d/dt (v_c + r n x omega) = c'' + r n x omega' = 0 (n fixed); with Newton
+    # m c'' = N n + T + m g_vec and Euler I omega' = (-r n) x T (I = 2/5 m r^2, omega x I
+    # omega = 0), whatever omega:
+    #   stick: c''_t = 5/7 g_t, T = -2/7 m g_t, N = m g cos b: |T| <= mu N iff
+    #          mu >= 2/7 tan b (g_t = g_vec - n (n . g_vec), |g_t| = g sin b);
+    #   slip along d: T = -mu N d, a_t = g_t - mu g cos b d - 5/2 mu g cos b d
+    #          = g_t - 7/2 mu g cos b d, so d = g_t/|g_t| and s = g sin b - 7/2 mu g cos b
+    #          > 0 iff mu < 2/7 tan b; then c''_t = g_t - mu g cos b d.
     n = np.array([math.sin(TILT), 0.0, math.cos(TILT)])
-    omega = np.array([0.0, 7.0, 0.0])
+    omega = np.array([0.0, 7.0, 0.0]) + 3.0 * n  # rolling and spinning
     v_c = -R_BALL * np.cross(n, omega)
-    scene, *_ = _ball(v_c, omega)
-    with pytest.raises(ncopt.SceneError, match="contact 'plane' does not slip"):
-        scene.problem()
+    mu = mu_factor * 2 / 7 * math.tan(TILT)
+    scene, *_ = _ball(v_c, omega, mu)
+    prob = scene.problem()
+    assert ncopt.as_problem(prob).cone is prob
+    sols = ncopt.solve(prob)
+    assert sols.complete and sols.count == 1
+    s = sols[0]
+    gvec = np.array([0.0, 0.0, -G0])
+    g_t = gvec - n * (n @ gvec)
+    N = M_BALL * G0 * math.cos(TILT)
+    assert math.isclose(s.reactions[0], N, rel_tol=1e-9)
+    if mu_factor > 1:
+        assert s.modes == {"plane": "stick"} and s.slip_directions == {}
+        np.testing.assert_allclose(s.accelerations[:3], 5 / 7 * g_t, atol=1e-9)
+        np.testing.assert_allclose(s.friction["plane"], -2 / 7 * M_BALL * g_t, atol=1e-9)
+    else:
+        d = g_t / np.linalg.norm(g_t)
+        assert s.modes == {"plane": "slip"}
+        np.testing.assert_allclose(s.slip_directions["plane"], d, atol=1e-9)
+        np.testing.assert_allclose(s.accelerations[:3], g_t - mu * G0 * math.cos(TILT) * d,
+                                   atol=1e-9)
+        np.testing.assert_allclose(s.tangential_accelerations["plane"],
+                                   (G0 * math.sin(TILT) - 3.5 * mu * G0 * math.cos(TILT)) * d,
+                                   atol=1e-9)
     assert _only(ncopt.solve(scene.problem(mu_plane=0.0))).modes == {"plane": "sliding"}
 
 
