@@ -1,0 +1,155 @@
+"""3D scenes at rest with the circular Coulomb cone (issue 21): closed forms through scenes.
+
+Every scene here is built with :meth:`ncopt.Contact.at` (or from a URDF) and solved with
+``ncopt.solve``; the expected values are derived in each test's docstring from Newton's
+(and Euler's) equations, independently of ncopt's reduction.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+import ncopt
+
+
+def _particle(alpha=0.3, mu=0.5, F=0.2, m=2.0, g=9.81):
+    """A particle of mass m at rest on a plane with normal n = (-sin a, 0, cos a) (rising
+    along +x), gravity -g e_z, a sideways push F along +y."""
+    P = ncopt.Parameters({"m": m, "g": g, "mu": mu, "F": F, "alpha": alpha},
+                         loads=("F", "g"), positive=("m",))
+    q = ca.SX.sym("q", 3)
+    qd = ca.SX.sym("qd", 3)
+    n = ca.vertcat(-ca.sin(P["alpha"]), 0, ca.cos(P["alpha"]))
+    return ncopt.Scene.from_mechanics(
+        name="particle", parameters=P, coordinates=q, velocities=qd,
+        kinetic_energy=0.5 * P["m"] * ca.dot(qd, qd),
+        forces=ca.vertcat(0, P["F"], -P["m"] * P["g"]),
+        contacts=[ncopt.Contact.at("plane", point=q, normal=n, mu=P["mu"])],
+        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+
+
+@pytest.mark.parametrize("F", [0.5, 2.0, 4.0, -6.0])
+def test_particle_at_rest_on_an_incline_pushed_sideways(F):
+    """N = m g cos a; the applied tangential force is f = (-m g sin a) u + F e_y with u =
+    (cos a, 0, sin a) up the slope.  It stays (a = 0, T = -f) iff |f| <= mu N; otherwise it
+    slips along f: d = f/|f|, T = -mu N d, m a_t = (|f| - mu N) d."""
+    m, g, alpha, mu = 2.0, 9.81, 0.3, 0.5
+    prob = _particle(alpha, mu, F, m, g).problem()
+    sols = ncopt.solve(prob)
+    assert sols.complete and sols.count == 1 and sols.status is ncopt.Status.SOLVED
+    s = sols[0]
+    N = m * g * math.cos(alpha)
+    u = np.array([math.cos(alpha), 0.0, math.sin(alpha)])
+    f = -m * g * math.sin(alpha) * u + F * np.array([0.0, 1.0, 0.0])
+    assert math.isclose(s.reactions[0], N, rel_tol=1e-12)
+    if np.linalg.norm(f) <= mu * N:
+        assert s.modes == {"plane": "stick"}
+        np.testing.assert_allclose(s.accelerations, 0.0, atol=1e-12)
+        np.testing.assert_allclose(s.friction["plane"], -f, atol=1e-12)
+    else:
+        d = f / np.linalg.norm(f)
+        assert s.modes == {"plane": "slip"}
+        np.testing.assert_allclose(s.slip_directions["plane"], d, atol=1e-12)
+        np.testing.assert_allclose(s.accelerations, (np.linalg.norm(f) - mu * N) / m * d,
+                                   atol=1e-12)
+        np.testing.assert_allclose(s.friction["plane"], -mu * N * d, atol=1e-12)
+    assert sols.residual < 1e-12
+
+
+def test_particle_pyramid_agrees_in_the_limit():
+    """The inscribed pyramid with d edges has inradius mu N cos(pi/d): far inside the cone
+    (F = 2.5: |f| = 6.31 < mu N cos(pi/8) = 8.66) both stay; beyond it (F = 10: |f| =
+    11.56 > mu N = 9.37) both slip, and the pyramid's slip direction tends to the circular
+    one as d grows (its friction lies on the polygon, within pi/d of -d's direction)."""
+    scene = _particle()
+    prob = scene.problem(F=10.0)
+    exact = ncopt.solve(prob)[0].slip_directions["plane"]
+    errors = []
+    for d in (4, 8, 32):
+        sols = ncopt.solve(prob, friction="pyramid", edges=d, time_limit=60)
+        assert sols.complete and sols.count == 1
+        errors.append(float(np.linalg.norm(sols[0].slip_directions["plane"] - exact)))
+    assert errors[-1] < 2 * math.pi / 32 and errors[1] < 2 * math.pi / 8 and errors[-1] <= errors[0]
+    assert ncopt.solve(scene.problem(F=2.5), friction="pyramid", edges=8,
+                       method="enumerate")[0].modes == {"plane": "stick"}
+
+
+def _box(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0, mu=0.3, P=0.2, hp=0.1):
+    """A uniform box 2a x 2b x 2c (I = m/3 diag(b^2 + c^2, a^2 + c^2, a^2 + b^2)) at rest on
+    its four bottom corners (+-a, +-b, -c) on the floor z = 0, pushed along +x at the body
+    point (-a, 0, hp - c) (its back face, at the height hp), gravity -g e_z; coordinates
+    (x, y, z) of the centre and ZYX Euler angles (identity at the instant)."""
+    par = ncopt.Parameters({"a": a, "b": b, "c": c, "m": m, "g": g, "mu": mu, "P": P,
+                            "hp": hp}, loads=("P", "g"), positive=("a", "b", "c", "m"))
+    q = ca.SX.sym("q", 6)
+    qd = ca.SX.sym("qd", 6)
+    yaw, pitch, roll = q[3], q[4], q[5]
+    cz, sz, cy, sy, cx, sx = (ca.cos(yaw), ca.sin(yaw), ca.cos(pitch), ca.sin(pitch),
+                              ca.cos(roll), ca.sin(roll))
+    Rz = ca.vertcat(ca.horzcat(cz, -sz, 0), ca.horzcat(sz, cz, 0), ca.horzcat(0, 0, 1))
+    Ry = ca.vertcat(ca.horzcat(cy, 0, sy), ca.horzcat(0, 1, 0), ca.horzcat(-sy, 0, cy))
+    Rx = ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, cx, -sx), ca.horzcat(0, sx, cx))
+    R = ca.mtimes(Rz, ca.mtimes(Ry, Rx))
+    Rdot = ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3)
+    Wb = ca.mtimes(R.T, Rdot)
+    wb = ca.vertcat(Wb[2, 1], Wb[0, 2], Wb[1, 0])
+    A, B, C, M = par["a"], par["b"], par["c"], par["m"]
+    Ib = ca.diag(ca.vertcat(B**2 + C**2, A**2 + C**2, A**2 + B**2)) * M / 3
+    T = 0.5 * M * ca.dot(qd[:3], qd[:3]) + 0.5 * ca.mtimes(wb.T, ca.mtimes(Ib, wb))
+
+    def world(pt):
+        return q[:3] + ca.mtimes(R, ca.vertcat(*pt))
+
+    push = world((-A, 0, par["hp"] - C))
+    Q = ca.mtimes(ca.jacobian(push, q).T, ca.vertcat(par["P"], 0, 0))
+    Q = Q + ca.vertcat(0, 0, -M * par["g"], 0, 0, 0)
+    corners = [ncopt.Contact.at(f"c{sxn}{syn}", point=world((sxv * A, syv * B, -C)),
+                                normal=(0, 0, 1), mu=par["mu"])
+               for sxn, sxv in (("f", 1), ("b", -1)) for syn, syv in (("l", 1), ("r", -1))]
+    return ncopt.Scene.from_mechanics(
+        name="box4", parameters=par, coordinates=q, velocities=qd, kinetic_energy=T,
+        forces=Q, contacts=corners, state={"q": [0, 0, c, 0, 0, 0], "qdot": [0] * 6})
+
+
+BOX = dict(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0)
+
+
+def test_box_on_four_corners_stays_a_continuum_of_reactions_with_unique_accelerations():
+    """P <= mu m g and P hp <= m g a: it stays.  Moments about the front edge give the
+    back pair N_b = (m g a - P hp) / (2 a) and the front pair m g - N_b; the split between
+    left and right corners, and the friction's split, are not determined (12 reactions, 6
+    equations): a continuum of reactions with a = 0 unique."""
+    prob = _box(mu=0.3, P=0.2, hp=0.1).problem()
+    sols = ncopt.solve(prob, time_limit=120)
+    assert sols.count == math.inf and sols.status is ncopt.Status.CONTINUUM
+    assert sols.unique["accelerations"] is True and sols.unique["reactions"] is False
+    stays = [p for p in sols.pieces if set(p.modes.values()) == {"stick"}]
+    assert len(stays) == 1 and stays[0].kind == "affine" and stays[0].dimension >= 1
+    s = stays[0].point
+    np.testing.assert_allclose(s.accelerations, 0.0, atol=1e-12)
+    Nb = (1.0 * 0.5 - 0.2 * 0.1) / (2 * 0.5)
+    assert math.isclose(s.reactions[2] + s.reactions[3], Nb, rel_tol=1e-9)
+    assert math.isclose(sum(s.reactions), 1.0, rel_tol=1e-12)
+
+
+def test_box_on_four_corners_tips_about_its_front_edge():
+    """P hp > m g a with mu large: the back corners open, the front ones stick and the box
+    turns about the front edge, I_edge alpha = P hp - m g a with I_edge = I_yy + m (a^2 +
+    c^2) = 4/3 m (a^2 + c^2); pitch acceleration (about +y, the box leans forward: the
+    pitch angle's second derivative) -alpha... sign: a push along +x above the floor turns
+    the box about +y, so qdd_pitch = +alpha; the centre's acceleration is alpha e_y x
+    (centre - edge point) = alpha e_y x (-a, 0, c) = alpha (c, 0, a)."""
+    a, c, m, g, P, hp = 0.5, 0.25, 1.0, 1.0, 2.0, 0.4
+    prob = _box(mu=2.0, P=P, hp=hp).problem()
+    sols = ncopt.solve(prob, time_limit=120)
+    alpha = (P * hp - m * g * a) / (4 / 3 * m * (a**2 + c**2))
+    tips = [p for p in sols.pieces
+            if p.modes == {"cfl": "stick", "cfr": "stick", "cbl": "open", "cbr": "open"}]
+    assert len(tips) == 1 and tips[0].unique["accelerations"]
+    qdd = tips[0].point.accelerations
+    np.testing.assert_allclose(qdd[4], alpha, rtol=1e-9)
+    np.testing.assert_allclose(qdd[:3], alpha * np.array([c, 0.0, a]), rtol=1e-9, atol=1e-12)
