@@ -118,13 +118,15 @@ def _box(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0, mu=0.3, P=0.2, hp=0.1):
 BOX = dict(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0)
 
 
+@pytest.mark.slow
 def test_box_on_four_corners_stays_a_continuum_of_reactions_with_unique_accelerations():
     """P <= mu m g and P hp <= m g a: it stays.  Moments about the front edge give the
     back pair N_b = (m g a - P hp) / (2 a) and the front pair m g - N_b; the split between
     left and right corners, and the friction's split, are not determined (12 reactions, 6
-    equations): a continuum of reactions with a = 0 unique."""
+    equations): a continuum of reactions with a = 0 unique.  (It also stays on three
+    corners, a back one unloaded: the same accelerations.)"""
     prob = _box(mu=0.3, P=0.2, hp=0.1).problem()
-    sols = ncopt.solve(prob, time_limit=120)
+    sols = ncopt.solve(prob, time_limit=60, max_slipping=1)
     assert sols.count == math.inf and sols.status is ncopt.Status.CONTINUUM
     assert sols.unique["accelerations"] is True and sols.unique["reactions"] is False
     stays = [p for p in sols.pieces if set(p.modes.values()) == {"stick"}]
@@ -136,16 +138,17 @@ def test_box_on_four_corners_stays_a_continuum_of_reactions_with_unique_accelera
     assert math.isclose(sum(s.reactions), 1.0, rel_tol=1e-12)
 
 
+@pytest.mark.slow
 def test_box_on_four_corners_tips_about_its_front_edge():
     """P hp > m g a with mu large: the back corners open, the front ones stick and the box
     turns about the front edge, I_edge alpha = P hp - m g a with I_edge = I_yy + m (a^2 +
     c^2) = 4/3 m (a^2 + c^2); pitch acceleration (about +y, the box leans forward: the
-    pitch angle's second derivative) -alpha... sign: a push along +x above the floor turns
-    the box about +y, so qdd_pitch = +alpha; the centre's acceleration is alpha e_y x
+    pitch angle's second derivative): a push along +x above the floor turns the box
+    about +y (Ry lifts the back, x = -a, by a sin(pitch)), so qdd_pitch = +alpha; the centre's acceleration is alpha e_y x
     (centre - edge point) = alpha e_y x (-a, 0, c) = alpha (c, 0, a)."""
     a, c, m, g, P, hp = 0.5, 0.25, 1.0, 1.0, 2.0, 0.4
     prob = _box(mu=2.0, P=P, hp=hp).problem()
-    sols = ncopt.solve(prob, time_limit=120)
+    sols = ncopt.solve(prob, time_limit=60, max_slipping=1)
     alpha = (P * hp - m * g * a) / (4 / 3 * m * (a**2 + c**2))
     tips = [p for p in sols.pieces
             if p.modes == {"cfl": "stick", "cfr": "stick", "cbl": "open", "cbr": "open"}]
@@ -153,3 +156,76 @@ def test_box_on_four_corners_tips_about_its_front_edge():
     qdd = tips[0].point.accelerations
     np.testing.assert_allclose(qdd[4], alpha, rtol=1e-9)
     np.testing.assert_allclose(qdd[:3], alpha * np.array([c, 0.0, a]), rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_box_on_four_corners_slides():
+    """P > mu m g with a low push ((hp - c) P + c mu m g <= a m g: moments about the
+    centre keep every corner loaded): all four slip along +x, a = (P - mu m g) / m, the
+    normal reactions split between left and right undetermined (a continuum) with the
+    accelerations unique.  Four contacts slip: beyond max_slipping, so searched and
+    verified, and the list is not proven complete."""
+    prob = _box(mu=0.3, P=0.5, hp=0.1).problem()
+    sols = ncopt.solve(prob, time_limit=60, max_slipping=1)
+    slides = [p for p in sols.pieces if set(p.modes.values()) == {"slip"}]
+    assert len(slides) == 1 and slides[0].unique["accelerations"]
+    s = slides[0].point
+    np.testing.assert_allclose(s.accelerations, [0.5 - 0.3, 0, 0, 0, 0, 0], atol=1e-12)
+    for d in s.slip_directions.values():
+        np.testing.assert_allclose(d, [1.0, 0.0, 0.0], atol=1e-12)
+    assert not sols.complete and any("max_slipping" in r for r in sols.info["reasons"])
+
+
+def _solo_holding_torques(scene):
+    """Torques that hold Solo-12 at rest with the four feet sticking: reactions r = (N,
+    T) balancing the base's Newton-Euler rows (r0 = equal vertical loads, corrected by the
+    least-norm solution of A r = -Q_base, A = the base rows of Jf^T), and the joint torques
+    tau = -(Q_g + Jf^T r)_joints.  Then C qdd = Q + Jf^T r = 0 at these reactions: the feet
+    stick with reactions r and qdd = 0 (W = Jf C^-1 Jf^T is nonsingular: r is the only
+    reaction of the all-stick mode)."""
+    m = scene.problem().mechanics
+    Jf = np.vstack([m["J"], m["plane"]])
+    Qg = m["Q"]
+    r0 = np.zeros(12)
+    r0[:4] = -Qg[2] / 4
+    A = Jf.T[:6]
+    r = r0 + np.linalg.pinv(A) @ (-Qg[:6] - A @ r0)
+    full = Qg + Jf.T @ r
+    prob = scene.problem()
+    taus = {}
+    for name, dQ in prob.load_forces.items():
+        if name.startswith("tau_"):
+            taus[name] = -full[int(np.argmax(np.abs(dQ)))]
+    return r, taus
+
+
+@pytest.mark.slow
+def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
+    pytest.importorskip("pinocchio")
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).parent.parent / "problems" / "solo12.py"
+    spec = importlib.util.spec_from_file_location("solo12_at_rest", path)
+    solo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(solo)
+    try:
+        scene = solo.scene(vx=0.0, vy=0.0, yaw_rate=0.0, torques=True)
+    except ncopt.SceneError as exc:
+        pytest.skip(str(exc))
+    r, taus = _solo_holding_torques(scene)
+    prob = scene.problem(**taus)
+    assert prob.sticking == (0, 1, 2, 3)
+    sols = ncopt.solve(prob, time_limit=15)
+    stays = [s for s in sols if set(s.modes.values()) == {"stick"}]
+    assert len(stays) == 1
+    s = stays[0]
+    np.testing.assert_allclose(s.reactions, r[:4], rtol=1e-9)
+    np.testing.assert_allclose(s.accelerations, 0.0, atol=1e-9)
+    # the time limit cuts the visit of the other 80 mode combinations short: said so
+    assert sols.complete is False or sols.count == 1
+    if not sols.complete:
+        assert sols.info["reasons"]
+    # without the torques the legs fold: the feet do not all stick
+    limp = ncopt.solve(scene.problem(), time_limit=15, max_slipping=1)
+    assert all(set(x.modes.values()) != {"stick"} for x in limp)

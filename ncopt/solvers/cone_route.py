@@ -145,7 +145,7 @@ def _circular(view, time_limit, max_slipping) -> Solutions:
             "build_time": built}
     if res.status is Status.LIMIT_REACHED:
         info["message"] = res.reasons[-1]
-    unique = _unique(res.unique) if (sols or pieces) else None
+    unique = _unique_over(res) if (sols or pieces) else None
     return Solutions(problem=view.source, lcp=None, method=CIRCULAR, status=res.status,
                      solutions=sols + tuple(p.point for p in pieces), complete=res.complete,
                      degenerate=res.degenerate, time=time.perf_counter() - t0, info=info,
@@ -164,6 +164,33 @@ def _unique(u) -> dict:
         flat = list(_flatten(value))
         out[_QUANTITY.get(name, name)] = bool(all(flat))
     return out
+
+
+def _unique_over(res) -> dict:
+    """Quantity -> True when proven to have one value over every solution found: each
+    continuum keeps it constant (decided exactly) and every solution and continuum point
+    has the same exact value (the cone solver's own aggregate is conservative across
+    several continua, e.g. a box at rest on four corners or on three of them)."""
+    from ..lcp.balls import is_exact
+
+    points = list(res.solutions) + [c.point for c in res.continua]
+    out = {}
+    for name, mine in _QUANTITY.items():
+        def values(p, name=name):
+            v = p.outputs.get(name) if name not in _CONE_FIELDS else getattr(p, name)
+            return None if v is None else list(_flatten(v))
+        ref = values(points[0])
+        if ref is None:
+            continue
+        same = all(is_exact(a) and is_exact(b) and a == b
+                   for p in points[1:] for a, b in zip(ref, values(p), strict=True))
+        const = all(all(_flatten(c.unique[name])) if name in c.unique else False
+                    for c in res.continua)
+        out[mine] = bool(same and const and all(is_exact(a) for a in ref))
+    return out
+
+
+_CONE_FIELDS = ("reactions", "tangential", "gap_accelerations", "tangential_accelerations")
 
 
 def _flatten(x):
