@@ -229,3 +229,24 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     # without the torques the legs fold: the feet do not all stick
     limp = ncopt.solve(scene.problem(), time_limit=15, max_slipping=1)
     assert all(set(x.modes.values()) != {"stick"} for x in limp)
+
+
+def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
+    """certify: the particle pushed beyond the cone has one solution at its own force, so
+    nothing is refuted, and "one solution for every force" is not claimed without a proof
+    (undecided, with the reason).  classify and adversarial_loads need an LCP: refused by
+    name, pointing to the pyramid."""
+    prob = _particle().problem(F=10.0)
+    cert = ncopt.certify(prob)
+    assert cert.is_p is None and "not decided for the circular cone" in cert.reason
+    assert cert.info["count"] == 1 and cert.info["complete"]
+    with pytest.raises(ncopt.ProblemError, match="classify: .*circular friction cone"):
+        ncopt.classify(prob)
+    with pytest.raises(ncopt.ProblemError, match="adversarial_loads: .*pyramid"):
+        ncopt.adversarial_loads(prob)
+    # the polyhedral model is an LCP: every analysis runs on it
+    from ncopt.solvers.circular_cone import pyramid_mapping
+    from ncopt.solvers.cone_route import cone_problem_of
+
+    pyr = pyramid_mapping(cone_problem_of(prob), 4)
+    assert ncopt.certify(pyr.mapping).is_p in (True, False)

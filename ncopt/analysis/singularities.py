@@ -497,6 +497,8 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     from ..lcp.view import Criterion, as_problem
 
     view = as_problem(obj)
+    if view.cone is not None:  # the circular cone has no LCP form: say so, by name
+        view.require_lcp("classify")
     max_k = iv.integer("max_k", max_k, minimum=1)
     time_limit = iv.time_limit(time_limit)
     samples = iv.integer("samples", samples, minimum=0)

@@ -41,7 +41,8 @@ from .._common import validate as iv
 from ..errors import ProblemError
 from .results import Solution, Solutions, Status
 
-__all__ = ["ConeSceneSolution", "ConePiece", "solve_cone_view", "FRICTION_MODELS"]
+__all__ = ["ConeSceneSolution", "ConePiece", "solve_cone_view", "FRICTION_MODELS",
+           "cone_problem_of"]
 
 FRICTION_MODELS = ("circular", "pyramid")
 #: the name of the circular-cone method in results (``Solutions.method``)
@@ -124,13 +125,11 @@ def solve_cone_view(view, method: str, options: dict) -> Solutions:
 
 
 def _circular(view, time_limit, max_slipping) -> Solutions:
-    from .circular_cone import ConeProblem, solve_cone
+    from .circular_cone import solve_cone
 
     prob = view.cone
     t0 = time.perf_counter()
-    data = prob.cone_data()
-    cp = ConeProblem(data["W"], data["H"], data["c"], data["kinds"], data["sticking"],
-                     data["mu"], names=data["names"], outputs=data["outputs"])
+    cp = cone_problem_of(prob)
     built = time.perf_counter() - t0
     res = solve_cone(cp, time_limit=None if time_limit is None
                      else max(0.0, iv.time_limit(time_limit, error=ProblemError) - built),
@@ -236,10 +235,11 @@ def _from_cone(prob, s, continuum: bool = False) -> ConeSceneSolution:
 def _residual(s, prob) -> float:
     from .circular_cone import residual_of
 
-    return float(residual_of(_problem_of(prob), s))
+    return float(residual_of(cone_problem_of(prob), s))
 
 
-def _problem_of(prob):
+def cone_problem_of(prob):
+    """The :class:`~ncopt.solvers.circular_cone.ConeProblem` of a ConeContactProblem (cached)."""
     from .circular_cone import ConeProblem
 
     cache = prob.__dict__.setdefault("_cached", {})
@@ -256,7 +256,7 @@ def _pyramid(view, method, edges, options) -> Solutions:
 
     prob = view.cone
     t0 = time.perf_counter()
-    pyr = pyramid_mapping(_problem_of(prob), edges)
+    pyr = pyramid_mapping(cone_problem_of(prob), edges)
     res = solve(pyr.mapping, method=method, **options)
     X, Y, z = (np.array([[float(v) for v in row] for row in a]) if np.ndim(a) == 2
                else np.array([float(v) for v in a]) for a in prob.accelerations_map())

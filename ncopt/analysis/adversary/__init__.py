@@ -699,6 +699,8 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     from ..singularities import MAX_CELLS
 
     view = as_problem(obj)
+    if view.cone is not None:  # the circular cone has no LCP form: say so, by name
+        view.require_lcp("adversarial_loads")
     if vary is not None and family is not None:
         raise ProblemError("give the load family as vary or as family, not both")
     max_dim = iv.integer("max_dim", max_dim, minimum=1)

@@ -301,6 +301,10 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
     if progress is not None:
         progress = iv.flag("progress", progress)
     view = as_problem(obj)
+    if view.cone is not None:  # 3D contacts at rest: the circular cone (cone.py)
+        from .cone import certify_cone
+
+        return certify_cone(view, time_limit=limit)
     if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: the LCP is never P; the criterion is the physical one
         from .physical import certify_sticking
