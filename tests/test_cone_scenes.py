@@ -145,7 +145,8 @@ def test_box_on_four_corners_tips_about_its_front_edge():
     c^2) = 4/3 m (a^2 + c^2); pitch acceleration (about +y, the box leans forward: the
     pitch angle's second derivative): a push along +x above the floor turns the box
     about +y (Ry lifts the back, x = -a, by a sin(pitch)), so qdd_pitch = +alpha; the
-    centre's acceleration is alpha e_y x (centre - edge point) = alpha e_y x (-a, 0, c) = alpha (c, 0, a)."""
+    centre's acceleration is alpha e_y x (centre - edge point) = alpha e_y x (-a, 0, c)
+    = alpha (c, 0, a)."""
     a, c, m, g, P, hp = 0.5, 0.25, 1.0, 1.0, 2.0, 0.4
     prob = _box(mu=2.0, P=P, hp=hp).problem()
     sols = ncopt.solve(prob, time_limit=60, max_slipping=1)
