@@ -78,15 +78,9 @@ def test_particle_pyramid_agrees_in_the_limit():
                        method="enumerate")[0].modes == {"plane": "stick"}
 
 
-def _box(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0, mu=0.3, P=0.2, hp=0.1):
-    """A uniform box 2a x 2b x 2c (I = m/3 diag(b^2 + c^2, a^2 + c^2, a^2 + b^2)) at rest on
-    its four bottom corners (+-a, +-b, -c) on the floor z = 0, pushed along +x at the body
-    point (-a, 0, hp - c) (its back face, at the height hp), gravity -g e_z; coordinates
-    (x, y, z) of the centre and ZYX Euler angles (identity at the instant)."""
-    par = ncopt.Parameters({"a": a, "b": b, "c": c, "m": m, "g": g, "mu": mu, "P": P,
-                            "hp": hp}, loads=("P", "g"), positive=("a", "b", "c", "m"))
-    q = ca.SX.sym("q", 6)
-    qd = ca.SX.sym("qd", 6)
+def _rigid(q, qd, M, Ib):
+    """Kinetic energy of a rigid body (centre q[:3], ZYX Euler angles q[3:], body inertia
+    Ib about the centre) and the map body point -> world point."""
     yaw, pitch, roll = q[3], q[4], q[5]
     cz, sz, cy, sy, cx, sx = (ca.cos(yaw), ca.sin(yaw), ca.cos(pitch), ca.sin(pitch),
                               ca.cos(roll), ca.sin(roll))
@@ -97,12 +91,26 @@ def _box(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0, mu=0.3, P=0.2, hp=0.1):
     Rdot = ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3)
     Wb = ca.mtimes(R.T, Rdot)
     wb = ca.vertcat(Wb[2, 1], Wb[0, 2], Wb[1, 0])
-    A, B, C, M = par["a"], par["b"], par["c"], par["m"]
-    Ib = ca.diag(ca.vertcat(B**2 + C**2, A**2 + C**2, A**2 + B**2)) * M / 3
     T = 0.5 * M * ca.dot(qd[:3], qd[:3]) + 0.5 * ca.mtimes(wb.T, ca.mtimes(Ib, wb))
 
     def world(pt):
         return q[:3] + ca.mtimes(R, ca.vertcat(*pt))
+
+    return T, world
+
+
+def _box(a=0.5, b=0.3, c=0.25, m=1.0, g=1.0, mu=0.3, P=0.2, hp=0.1):
+    """A uniform box 2a x 2b x 2c (I = m/3 diag(b^2 + c^2, a^2 + c^2, a^2 + b^2)) at rest on
+    its four bottom corners (+-a, +-b, -c) on the floor z = 0, pushed along +x at the body
+    point (-a, 0, hp - c) (its back face, at the height hp), gravity -g e_z; coordinates
+    (x, y, z) of the centre and ZYX Euler angles (identity at the instant)."""
+    par = ncopt.Parameters({"a": a, "b": b, "c": c, "m": m, "g": g, "mu": mu, "P": P,
+                            "hp": hp}, loads=("P", "g"), positive=("a", "b", "c", "m"))
+    q = ca.SX.sym("q", 6)
+    qd = ca.SX.sym("qd", 6)
+    A, B, C, M = par["a"], par["b"], par["c"], par["m"]
+    Ib = ca.diag(ca.vertcat(B**2 + C**2, A**2 + C**2, A**2 + B**2)) * M / 3
+    T, world = _rigid(q, qd, M, Ib)
 
     push = world((-A, 0, par["hp"] - C))
     Q = ca.mtimes(ca.jacobian(push, q).T, ca.vertcat(par["P"], 0, 0))
@@ -251,3 +259,57 @@ def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
 
     pyr = pyramid_mapping(cone_problem_of(prob), 4)
     assert ncopt.certify(pyr.mapping).is_p in (True, False)
+
+
+@pytest.mark.slow
+def test_sweep_over_a_3d_scene_at_rest_counts_every_point():
+    """A sweep of the particle over the sideways push: every point is a circular-cone
+    problem, solved per point (one solution, proven complete: it stays for |f| <= mu N,
+    else slips), undecided for certify, "undecided" for classify (no LCP form)."""
+    xr = pytest.importorskip("xarray")
+    scene = _particle()
+    grid = {"F": [2.5, 10.0, -10.0]}
+    ds = ncopt.sweep(scene, grid=grid, what="solve", time_limit=120)
+    assert isinstance(ds, xr.Dataset)
+    assert ds["count"].values.tolist() == [1.0, 1.0, 1.0]
+    assert ds["complete"].values.tolist() == [True, True, True]
+    cert = ncopt.sweep(scene, grid=grid, what="certify", time_limit=120)
+    assert np.isnan(cert["is_p"].values).all()
+    kinds = ncopt.sweep(scene, grid=grid, what="classify", time_limit=120)
+    assert kinds["kind"].values.tolist() == ["undecided"] * 3
+
+
+def test_rod_on_two_contacts_pivots_with_a_slip_direction_not_along_the_push():
+    """A rod of mass m and half-length L (yaw inertia m L^2/3) lies on the floor on its
+    ends (-L, 0, 0) and (L, 0, 0) (its axis on the floor: no moment of horizontal forces
+    about horizontal axes, so N1 = N2 = m g / 2 = N), pushed at the end +L by the
+    horizontal force F = (Fx, Fy).  Solution with end 1 sticking (a pivot) and end 2
+    slipping: end 2 accelerates as alpha e_z x (2 L e_x) = 2 L alpha e_y, so d2 = e_y (not
+    along F) and T2 = -mu N e_y; moments about end 1: 2 L (Fy - mu N) = 4/3 m L^2 alpha;
+    Newton: m L alpha e_y = F + T1 + T2, so T1 = (-Fx, (Fy - mu N) / 2), consistent iff
+    alpha > 0 (Fy > mu N) and |T1| <= mu N.  With m = 1, g = 2 (N = 1), mu = 1/2, L = 1,
+    F = (0.3, 0.9): alpha = 0.6, |T1| = 0.36 <= 0.5."""
+    par = ncopt.Parameters({"m": 1.0, "g": 2.0, "mu": 0.5, "L": 1.0, "Fx": 0.3, "Fy": 0.9},
+                           loads=("Fx", "Fy", "g"), positive=("m", "L"))
+    q, qd = ca.SX.sym("q", 6), ca.SX.sym("qd", 6)
+    M, L = par["m"], par["L"]
+    Ib = ca.diag(ca.vertcat(0.01 * M * L**2, M * L**2 / 3, M * L**2 / 3))
+    T, world = _rigid(q, qd, M, Ib)
+    tip = world((L, 0, 0))
+    Q = ca.mtimes(ca.jacobian(tip, q).T, ca.vertcat(par["Fx"], par["Fy"], 0))
+    Q = Q + ca.vertcat(0, 0, -M * par["g"], 0, 0, 0)
+    ends = [ncopt.Contact.at(name, point=world((x, 0, 0)), normal=(0, 0, 1), mu=par["mu"])
+            for name, x in (("end1", -L), ("end2", L))]
+    scene = ncopt.Scene.from_mechanics(
+        name="rod2", parameters=par, coordinates=q, velocities=qd, kinetic_energy=T,
+        forces=Q, contacts=ends, state={"q": [0] * 6, "qdot": [0] * 6})
+    sols = ncopt.solve(scene.problem(), time_limit=120)
+    assert sols.complete  # two contacts: every combination is proven (p <= 2)
+    pivots = [s for s in sols if s.modes == {"end1": "stick", "end2": "slip"}]
+    assert len(pivots) == 1
+    s = pivots[0]
+    np.testing.assert_allclose(s.reactions, [1.0, 1.0], rtol=1e-12)
+    np.testing.assert_allclose(s.slip_directions["end2"], [0.0, 1.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(s.friction["end2"], [0.0, -0.5, 0.0], atol=1e-12)
+    np.testing.assert_allclose(s.friction["end1"], [-0.3, 0.2, 0.0], atol=1e-12)
+    np.testing.assert_allclose(s.accelerations[:4], [0.0, 0.6, 0.0, 0.6], atol=1e-12)

@@ -252,6 +252,9 @@ class _ContactSpace:
         slip = vals["v"][:, :, 0]
         vscale = np.maximum(1.0, np.abs(qd).max(axis=1, initial=0.0))
         stuck = np.abs(slip) <= _ZERO_SLIP * vscale[:, None]
+        # a 3D contact at rest has no slip direction (its friction row is 0/0): it is
+        # a circular-cone contact when it has friction, decided per point like sticking
+        vals["T"][stuck] = 0.0
         sticking = (stuck[inverse] & (mu > 0)).any(axis=1)
         has_tdqd = "Tdot_qdot" in vals
         Tdqd = vals["Tdot_qdot"][:, :, 0] if has_tdqd else np.zeros_like(slip)
@@ -452,29 +455,42 @@ def _empty(what: str, n: int) -> dict[str, np.ndarray]:
     return {"count": np.full(n, np.nan), "complete": np.zeros(n, dtype=bool)}
 
 
-def _per_point(scene, what: str, params: dict) -> dict:
-    """The per-point API: the reference every batched value must equal."""
+def _per_point(scene, what: str, params: dict, stop_at: float | None = None) -> dict:
+    """The per-point API: the reference every batched value must equal.
+
+    A point with 3D contacts at rest (the circular cone) is solved within what is left
+    of the sweep's time (``stop_at``, ``time.time()``); ``complete`` says whether its count
+    is proven.  Its certificate is that of :mod:`ncopt.analysis.certificates.cone`, and
+    classify, which needs an LCP, gives the kind ``"undecided"``."""
+    import time
+
+    from ...lcp.view import as_problem
+
     try:
         prob = scene.problem(**params)
     except SceneError:
         return {"is_p": np.nan} if what == "certify" else (
             {"kind": "invalid", "case": ""} if what == "classify"
             else {"count": np.nan, "complete": False})
+    cone = as_problem(prob).cone is not None
+    limit = None if stop_at is None or not cone else max(1e-3, stop_at - time.time())
     if what == "certify":
         from ...analysis.certificates import certify
 
-        if not prob.pair_contacts:
+        if not cone and not prob.pair_contacts:
             return {"is_p": 1.0}
-        v = certify(prob).is_p
+        v = certify(prob, time_limit=limit).is_p
         return {"is_p": np.nan if v is None else float(v)}
     if what == "classify":
         from ...analysis.singularities import classify
 
+        if cone:
+            return {"kind": "undecided", "case": ""}
         s = classify(prob)
         return {"kind": s.kind, "case": s.case or ""}
     from ...solvers import solve
 
-    sols = solve(prob)
+    sols = solve(prob) if limit is None else solve(prob, time_limit=limit)
     return {"count": float(sols.count), "complete": bool(sols.complete)}
 
 
@@ -523,7 +539,7 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
         if late():
             return None
         params = {name: float(P[j, i]) for j, name in enumerate(names)}
-        for key, v in _per_point(scene, spec.what, params).items():
+        for key, v in _per_point(scene, spec.what, params, stop_at).items():
             out[key][i] = v
     invalid = np.flatnonzero(~valid)
     for key, v in _empty(spec.what, len(invalid)).items():
