@@ -225,7 +225,7 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     r, taus = _solo_holding_torques(scene)
     prob = scene.problem(**taus)
     assert prob.sticking == (0, 1, 2, 3)
-    sols = ncopt.solve(prob, time_limit=15)
+    sols = ncopt.solve(prob, time_limit=10)
     stays = [s for s in sols if set(s.modes.values()) == {"stick"}]
     assert len(stays) == 1
     s = stays[0]
@@ -236,8 +236,18 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     if not sols.complete:
         assert sols.info["reasons"]
     # without the torques the legs fold: the feet do not all stick
-    limp = ncopt.solve(scene.problem(), time_limit=15, max_slipping=1)
+    limp = ncopt.solve(scene.problem(), time_limit=10, max_slipping=1)
     assert all(set(x.modes.values()) != {"stick"} for x in limp)
+    # certify: nothing refuted at this force, no claim for every force (with the reason)
+    cert = ncopt.certify(prob, time_limit=8)
+    assert cert.is_p is None and cert.info["count"] >= 1
+    # a sweep over a foot's friction, within its time limit: counts per point, and
+    # whether each is proven (the time limit cuts the mode visit short: not proven)
+    ds = ncopt.sweep(scene, grid={"mu_FL_FOOT": [0.4, 0.8]}, fixed=taus, what="solve",
+                     time_limit=16)
+    assert ds.attrs["chunks_done"] == ds.attrs["chunks"]
+    assert ds["count"].values.tolist() == [1.0, 1.0]
+    assert not ds["complete"].values.any()
 
 
 def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():

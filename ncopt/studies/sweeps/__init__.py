@@ -535,11 +535,14 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
         for key, v in vals.items():
             out[key][pts_g] = v
     redo = np.flatnonzero(doubtful & valid)
-    for i in redo:
+    for done, i in enumerate(redo):
         if late():
             return None
         params = {name: float(P[j, i]) for j, name in enumerate(names)}
-        for key, v in _per_point(scene, spec.what, params, stop_at).items():
+        # a fair share of what is left, so that the chunk ends within the time limit
+        share = None if stop_at is None else \
+            time.time() + 0.9 * (stop_at - time.time()) / (len(redo) - done)
+        for key, v in _per_point(scene, spec.what, params, share).items():
             out[key][i] = v
     invalid = np.flatnonzero(~valid)
     for key, v in _empty(spec.what, len(invalid)).items():
