@@ -253,22 +253,26 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
 def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
     """certify: the particle pushed beyond the cone has one solution at its own force, so
     nothing is refuted, and "one solution for every force" is not claimed without a proof
-    (undecided, with the reason).  classify and adversarial_loads need an LCP: refused by
-    name, pointing to the pyramid."""
+    (undecided, with the reason).  classify needs an LCP: refused by name, pointing to the
+    pyramid; adversarial_loads samples forces (each particle force has one motion)."""
     prob = _particle().problem(F=10.0)
     cert = ncopt.certify(prob)
     assert cert.is_p is None and "not decided for the circular cone" in cert.reason
     assert cert.info["count"] == 1 and cert.info["complete"]
     with pytest.raises(ncopt.ProblemError, match="classify: .*circular friction cone"):
         ncopt.classify(prob)
-    with pytest.raises(ncopt.ProblemError, match="adversarial_loads: .*pyramid"):
-        ncopt.adversarial_loads(prob)
-    # the polyhedral model is an LCP: every analysis runs on it
+    adv = ncopt.adversarial_loads(prob, samples=4)  # sampled forces: one motion each
+    assert adv.multiple is None and adv.no_solution is None and adv.counts_lower == (1,)
+    with pytest.raises(ncopt.ProblemError, match="not a load parameter"):
+        ncopt.adversarial_loads(prob, vary=["mu"])
+    # the polyhedral model is an LCP and every analysis runs on it; its pair
+    # (mu |N| - sum beta, lambda) has x independent of lambda: M_ll = 0, never a P-matrix
     from ncopt.solvers.circular_cone import pyramid_mapping
     from ncopt.solvers.cone_route import cone_problem_of
 
     pyr = pyramid_mapping(cone_problem_of(prob), 4)
-    assert ncopt.certify(pyr.mapping).is_p in (True, False)
+    cert = ncopt.certify(pyr.mapping)
+    assert cert.is_p is False and cert.verify()
 
 
 @pytest.mark.slow
@@ -323,3 +327,28 @@ def test_rod_on_two_contacts_pivots_with_a_slip_direction_not_along_the_push():
     np.testing.assert_allclose(s.friction["end2"], [0.0, -0.5, 0.0], atol=1e-12)
     np.testing.assert_allclose(s.friction["end1"], [-0.3, 0.2, 0.0], atol=1e-12)
     np.testing.assert_allclose(s.accelerations[:4], [0.0, 0.6, 0.0, 0.6], atol=1e-12)
+
+
+@pytest.mark.slow
+def test_adversarial_forces_of_painleves_rod_at_rest_refute_uniqueness():
+    """Painleve's rod in space at rest (tan theta = 2, mu = 10, far above the planar
+    threshold 4/3): sampled applied forces, each solved with a proof; one has three
+    motions (the end lifts off, sticks, or starts to slip), which refutes "one solution
+    for every force"; the witness re-checks itself, and certify at that force says
+    False.  For mu = 1/2 (below the threshold) every sampled force has one motion and
+    nothing is claimed beyond the samples."""
+    scene = ncopt.load_scene("problems/painleve_rod_3d.py")
+    calm = ncopt.adversarial_loads(scene.problem(speed=0.0, mu=0.5, theta=math.atan(2)),
+                                   samples=10, time_limit=60)
+    assert calm.multiple is None and calm.no_solution is None
+    assert calm.counts_lower == (1,) and not calm.counts_exact
+    assert not calm.proven_absent("multiple")
+    prob = scene.problem(speed=0.0, mu=10.0, theta=math.atan(2))
+    adv = ncopt.adversarial_loads(prob, samples=150, seed=0, time_limit=120)
+    w = adv.multiple
+    assert w is not None and w.count == 3 and w.verify()
+    assert {s.modes["floor"] for s in w.solutions} == {"open", "stick", "slip"}
+    assert all(s.residual < 1e-9 for s in w.solutions)
+    assert math.isclose(float(np.linalg.norm(w.q)), 1.0)
+    cert = ncopt.certify(w.solutions.problem)
+    assert cert.is_p is False and "3 solutions" in cert.reason

@@ -699,8 +699,13 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
     from ..singularities import MAX_CELLS
 
     view = as_problem(obj)
-    if view.cone is not None:  # the circular cone has no LCP form: say so, by name
-        view.require_lcp("adversarial_loads")
+    if view.cone is not None:  # the circular cone: sampled forces (cone_search.py)
+        from .cone_search import adversarial_cone
+
+        return adversarial_cone(view, family if vary is None else vary,
+                                time_limit=iv.time_limit(time_limit),
+                                samples=iv.integer("samples", samples, minimum=1),
+                                seed=iv.integer("seed", seed, minimum=0))
     if vary is not None and family is not None:
         raise ProblemError("give the load family as vary or as family, not both")
     max_dim = iv.integer("max_dim", max_dim, minimum=1)
