@@ -193,11 +193,12 @@ def _load_target(args):
         scene = _scene_of(args)
         view = as_problem(scene.problem(**params))
     return view, {"scene": scene.name, "options": plain(scene.options),
-                  "parameters": dict(view.contact.parameters)}
+                  "parameters": dict((view.contact or view.cone).parameters)}
 
 
 def _labels(view) -> dict:
-    return {} if view.contact is None else view.contact.labels()
+    problem = view.contact or view.cone  # a contact problem, or one with 3D contacts at rest
+    return {} if problem is None else problem.labels()
 
 
 def _num(v) -> str:
@@ -383,7 +384,7 @@ def _cmd_solve(args) -> int:
         print(f"method {sols.method} chosen by auto: {sols.info['auto']}")
     for line in pieces:
         print(line)
-    if sols.pieces and sols.info["pieces"]["closed"]:
+    if sols.pieces and sols.info.get("pieces", {}).get("closed"):
         # a continuum: the pieces above say what varies; the solutions lie on them
         print(f"the method's {len(sols.solutions)} solution(s) lie on these pieces "
               "(--json lists each)")
@@ -395,6 +396,8 @@ def _cmd_solve(args) -> int:
             v = getattr(s, key)
             if v is not None and len(v):
                 print(f"  {title:18s} {_vector(v, labels.get(key))}")
+        for contact, d in (getattr(s, "slip_directions", None) or {}).items():
+            print(f"  {'slip direction':18s} {contact} = ({', '.join(f'{x:.6g}' for x in d)})")
     if sols.solutions:
         print(f"worst residual {sols.residual:.2e}")
     return 0

@@ -352,3 +352,24 @@ def test_adversarial_forces_of_painleves_rod_at_rest_refute_uniqueness():
     assert math.isclose(float(np.linalg.norm(w.q)), 1.0)
     cert = ncopt.certify(w.solutions.problem)
     assert cert.is_p is False and "3 solutions" in cert.reason
+
+
+def test_cli_solves_a_3d_scene_at_rest(capsys):
+    """``ncopt solve`` on Painleve's rod in space at rest (speed = 0): the circular cone,
+    one solution with low friction, its slip direction printed and in the JSON (a unit
+    vector in the floor)."""
+    import json
+
+    from ncopt.cli import main
+
+    assert main(["solve", "problems/painleve_rod_3d.py", "-s", "speed=0", "-s", "mu=0.1",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["method"] == "circular_cone" and out["complete"] and out["count"] == 1
+    (s,) = out["solutions"]
+    assert s["modes"] == {"floor": "slip"}
+    d = np.array(s["slip_directions"]["floor"])
+    assert math.isclose(float(np.linalg.norm(d)), 1.0) and abs(d[2]) < 1e-12
+    assert main(["solve", "problems/painleve_rod_3d.py", "-s", "speed=0", "-s",
+                 "mu=0.1"]) == 0
+    assert "slip direction     floor = " in capsys.readouterr().out

@@ -71,6 +71,17 @@ class ConeSceneSolution(Solution):
     friction: dict
     cone: object = None
 
+    def as_dict(self, names: dict | None = None) -> dict:
+        """:meth:`ncopt.Solution.as_dict` with ``slip_directions``, ``friction`` and
+        ``tangential_accelerations`` (contact name -> world vector)."""
+        from .._common.strict_json import finite_or_none
+
+        out = super().as_dict(names)
+        for key in ("slip_directions", "friction", "tangential_accelerations"):
+            out[key] = {str(c): [finite_or_none(x) for x in v]
+                        for c, v in getattr(self, key).items()}
+        return out
+
 
 @dataclass(frozen=True, eq=False)
 class ConePiece:
