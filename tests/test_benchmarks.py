@@ -16,6 +16,7 @@ SCRIPTS = {
                        "on game LCPs, k = 20"),
     "bench_rigorous.py": (["--repeats", "1"], "geometric mean time ratio rigorous / float"),
     "time_limits.py": (["--limit", "0.3", "--only", "certify k=30"], "ncopt certify k=30"),
+    "bench_cone_scenes.py": (["--quick"], "particle pushed sideways (slips)"),
 }
 
 

@@ -1,0 +1,107 @@
+"""3D scenes at rest (issue 21): the circular cone against the pyramid, through scenes.
+
+Run: ``python benchmarks/bench_cone_scenes.py [--quick]`` (several minutes: the pyramid's
+LCPs of the box and the robot run to their time limits; ``--quick`` runs the first scene
+only).  For each scene of ``tests/test_cone_scenes.py`` at one
+force, prints, measured in one run on this machine:
+
+* the circular cone: wall time of ``ncopt.solve`` (with its ``max_slipping`` and
+  ``time_limit``), the count, and whether it is proven complete;
+* the pyramid with d = 4, 8, 16 edges (``friction="pyramid"``, ``method="auto"``): wall
+  time as a ratio to the circular one, its count, and its difference from the circular
+  answer: the largest difference of the generalized accelerations of the solutions that
+  have the same modes (relative to the larger of 1 and the circular ones' size: absolute
+  for a body at rest), and the angle (degrees)
+  between the slip directions.
+
+The pyramid's error shrinks like 1/d^2 in the threshold (inradius mu N cos(pi/d)) and like
+1/d in a slip direction that falls between two edges.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+import ncopt  # noqa: E402
+
+
+def cases(quick: bool):
+    import test_cone_scenes as t
+
+    yield "particle pushed sideways (slips)", t._particle().problem(F=10.0), {}
+    if quick:
+        return
+    yield "particle pushed sideways (stays)", t._particle().problem(F=2.5), {}
+    yield "rod on two contacts (pivots)", _rod(), {}
+    yield "box on four corners (slides)", t._box(mu=0.3, P=0.5, hp=0.1).problem(), \
+        {"max_slipping": 1, "time_limit": 60}
+    try:
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "problems"))
+        import solo12
+
+        scene = solo12.scene(vx=0.0, vy=0.0, yaw_rate=0.0, torques=True)
+    except (ImportError, ncopt.SceneError) as exc:
+        print(f"(Solo-12 left out: {exc})")
+        return
+    _, taus = t._solo_holding_torques(scene)
+    yield "Solo-12 at rest, holding torques", scene.problem(**taus), {"time_limit": 20}
+
+
+def _rod():
+    import test_cone_scenes as t
+
+    src = Path(t.__file__).read_text()
+    start = src.index("    par = ncopt.Parameters({\"m\": 1.0, \"g\": 2.0")
+    body = src[start:src.index("    sols = ncopt.solve(scene.problem()", start)]
+    env = {"ncopt": ncopt, "ca": t.ca, "_rigid": t._rigid}
+    exec("\n".join(line[4:] for line in body.splitlines()), env)  # the test's scene
+    return env["scene"].problem()
+
+
+def compare(circ, pyr) -> tuple[float, float]:
+    """(relative acceleration difference, slip-direction angle in degrees) over the
+    solutions of both with the same modes (nan when none match)."""
+    acc, ang = [], []
+    for s in circ:
+        for p in pyr:
+            if p.modes != s.modes:
+                continue
+            scale = max(1.0, float(np.abs(s.accelerations).max()))
+            acc.append(float(np.abs(p.accelerations - s.accelerations).max()) / scale)
+            for c, d in s.slip_directions.items():
+                if c in p.slip_directions:
+                    cos = float(np.clip(d @ p.slip_directions[c], -1.0, 1.0))
+                    ang.append(math.degrees(math.acos(cos)))
+    return (min(acc) if acc else math.nan, max(ang) if ang else 0.0 if acc else math.nan)
+
+
+def main(argv):
+    quick = "--quick" in argv
+    print(f"{'scene':36s} {'circular':>22s} | pyramid d: time ratio, count, "
+          "acc. diff, slip angle")
+    for name, prob, opts in cases(quick):
+        t0 = time.perf_counter()
+        circ = ncopt.solve(prob, **opts)
+        tc = time.perf_counter() - t0
+        proven = "complete" if circ.complete else "partial"
+        line = f"{name:36s} {tc:7.2f} s n={circ.count!s:>3} {proven:>8s} |"
+        for d in (4, 8, 16):
+            t0 = time.perf_counter()
+            pyr = ncopt.solve(prob, friction="pyramid", edges=d,
+                              time_limit=opts.get("time_limit", 60))
+            tp = time.perf_counter() - t0
+            acc, ang = compare(circ, pyr)
+            proven = "" if pyr.complete else " partial"
+            line += f" {d}: {tp / tc:5.2f}x n={pyr.count!s}{proven} {acc:.1e} {ang:.2f}deg;"
+        print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
