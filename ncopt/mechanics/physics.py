@@ -40,7 +40,7 @@ __all__ = ["PhysicsMap", "physics_map", "QUANTITIES"]
 
 #: The physical quantities of a solution (those with mechanics only when the problem has
 #: generalized coordinates), as :meth:`ncopt.ContactProblem.physical` returns them.
-QUANTITIES = ("reactions", "tangential_reactions", "gap_accelerations", "accelerations")
+QUANTITIES = ("reactions", "gap_accelerations", "tangential_reactions", "accelerations")
 
 
 @dataclass(frozen=True, eq=False)
