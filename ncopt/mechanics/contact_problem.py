@@ -226,10 +226,33 @@ class ContactProblem:
             return self.mapping().data(FLOAT)
 
         def build(nb):
+            if nb is not BALL and not self.exact_from_mechanics:
+                g = self._group  # the float mapping's exact values (see exact_from_mechanics)
+                return nb.array(g.A1[0]), nb.array(g.A2[0]), nb.array(g.B[0])
             (g,) = self._groups(nb, self.eliminated)
             return g.A1[0], g.A2[0], g.B[0]
 
         return self._derived("mapping", numbers, build)
+
+    #: Largest number of coordinates (and of contacts) whose mechanics are reduced to
+    #: (2.3) in exact rationals: the cost grows like n^4 (the exact C^-1 J^T has
+    #: n-fold longer numbers than the data): about 0.4 s at n = 32, 60 s at n = 104.
+    EXACT_REDUCTION_MAX = 32
+
+    @functools.cached_property
+    def exact_from_mechanics(self) -> bool:
+        """Whether the exact data of :meth:`mapping` (what the methods' proofs are about)
+        are the exact reduction of the mechanics (True), or the exact values of the
+        float mapping (False: a problem given in contact space, whose G, H, c are the
+        data, or one with more than :attr:`EXACT_REDUCTION_MAX` coordinates or contacts,
+        whose proofs are then about the mapping computed in floats).  Nearly redundant
+        contacts are always reduced exactly (:mod:`ncopt.mechanics.reduction`)."""
+        if self.mechanics is None:
+            return False
+        if not self._faithful:
+            return True
+        n = self.mechanics["C"].shape[0]
+        return max(n, self.k) <= self.EXACT_REDUCTION_MAX
 
     def mechanics_in(self, numbers: Numbers = FLOAT) -> dict:
         """The mechanics at the instant in a number type: ``C, h, Q, J, Jdot_qdot, T,
