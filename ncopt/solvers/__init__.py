@@ -201,7 +201,7 @@ def solve(obj, method: str = AUTO, **options):
     if view.cone is not None:  # 3D contacts at rest: the circular cone (or its pyramid)
         from .cone_route import solve_cone_view
 
-        return solve_cone_view(view, method, options)
+        return solve_cone_view(view, method, options, solve=solve)
     auto = None
     if method == AUTO:
         fn = None

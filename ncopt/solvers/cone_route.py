@@ -116,14 +116,16 @@ class ConePiece:
                 f"{', '.join(fixed) or 'nothing'}")
 
 
-def solve_cone_view(view, method: str, options: dict) -> Solutions:
-    """:func:`ncopt.solve` of a view with ``cone`` (module notes)."""
+def solve_cone_view(view, method: str, options: dict, *, solve) -> Solutions:
+    """:func:`ncopt.solve` of a view with ``cone`` (module notes); ``solve`` is
+    :func:`ncopt.solve` itself (for the pyramid's LCP; passed in, not imported, so that
+    this module does not import the package)."""
     options = dict(options)
     friction = iv.choice("friction", options.pop("friction", "circular"), FRICTION_MODELS,
                          error=ProblemError)
     if friction == "pyramid":
         edges = iv.integer("edges", options.pop("edges", 8), minimum=3, error=ProblemError)
-        return _pyramid(view, method, edges, options)
+        return _pyramid(view, method, edges, options, solve)
     if method not in ("auto", CIRCULAR):
         raise ProblemError(f"method {method!r} solves LCPs: the circular friction cone has "
                           "no LCP form; leave method='auto' (the circular-cone solver) or "
@@ -261,8 +263,7 @@ def cone_problem_of(prob):
     return cache["cone_problem"]
 
 
-def _pyramid(view, method, edges, options) -> Solutions:
-    from . import solve
+def _pyramid(view, method, edges, options, solve) -> Solutions:
     from .circular_cone import pyramid_mapping
 
     prob = view.cone

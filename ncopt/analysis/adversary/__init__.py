@@ -277,9 +277,10 @@ class AdversarialLoad:
         The search for this load ran to its end (the deepest load of the largest
         count, as far as the optimiser can tell); False when it was cut short (e.g. by
         ``time_limit``) and this is the best verified load found so far.
-    search : {"cells", "milp"}
-        How it was found: the exact cell enumeration of a small family, or the
-        mixed-integer search over complementary patterns.
+    search : {"cells", "milp", "samples"}
+        How it was found: the exact cell enumeration of a small family, the
+        mixed-integer search over complementary patterns, or (the circular cone,
+        :mod:`.cone_search`) a sampled applied force, margin 0.
     margin_proof : Solutions or None
         For a no-solution load without a certificate that covers the ball (large k):
         the complete search proving that no load of a box around q -- which contains
@@ -343,6 +344,11 @@ class AdversarialLoad:
         """Re-solve the exact load by enumeration and re-check the certificate."""
         from ...solvers import solve
 
+        if self.search == "samples":  # a sampled force of the circular cone: no margin
+            from .cone_search import physical_count
+
+            sols = solve(self.solutions.problem)
+            return bool(sols.complete and physical_count(sols) == self.count != 1)
         sols = solve(self.solutions.problem, method=self.solutions.method)
         if sols.count != self.count or not sols.complete:
             return False
@@ -705,7 +711,8 @@ def adversarial_loads(obj, vary=None, *, family=None, max_dim: int = 4,
         return adversarial_cone(view, family if vary is None else vary,
                                 time_limit=iv.time_limit(time_limit),
                                 samples=iv.integer("samples", samples, minimum=1),
-                                seed=iv.integer("seed", seed, minimum=0))
+                                seed=iv.integer("seed", seed, minimum=0),
+                                load_type=AdversarialLoad, result_type=AdversarialLoads)
     if vary is not None and family is not None:
         raise ProblemError("give the load family as vary or as family, not both")
     max_dim = iv.integer("max_dim", max_dim, minimum=1)

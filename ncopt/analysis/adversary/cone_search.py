@@ -9,8 +9,8 @@ What this search does, and what it proves:
   solves each with the circular-cone solver within a share of ``time_limit``;
 * a sampled force whose count is **proven** (``complete``) and is not one motion -- no
   solution, several, or a continuum whose accelerations differ -- is a witness: it
-  refutes "one solution for every applied force" and is re-checkable exactly
-  (:meth:`ConeAdversarialLoad.verify` solves it again);
+  refutes "one solution for every applied force" and is re-checkable
+  (:meth:`AdversarialLoad.verify` solves it again; ``search="samples"``);
 * nothing is claimed about the forces not sampled: ``counts`` is None (not the exact
   spectrum), ``counts_lower`` the counts seen with proofs, ``margin`` 0 (no ball of
   forces with the same count is proven).
@@ -20,42 +20,27 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
 
 from ...errors import ProblemError
-from . import AdversarialLoad, AdversarialLoads
 
-__all__ = ["ConeAdversarialLoad", "adversarial_cone"]
-
-
-@dataclass(frozen=True, eq=False)
-class ConeAdversarialLoad(AdversarialLoad):
-    """A witness force of a circular-cone problem: ``q`` is the unit applied generalized
-    force, ``exact`` its exact value, ``solutions`` the proven solution list, ``margin``
-    0 (module notes)."""
-
-    def verify(self) -> bool:
-        """Solve the force again; True when the count is proven and the same, and it is
-        not one motion."""
-        from ...solvers import solve
-
-        sols = solve(self.solutions.problem)
-        return bool(sols.complete and _physical(sols) == self.count and self.count != 1)
+__all__ = ["adversarial_cone", "physical_count"]
 
 
-def _physical(sols):
+def physical_count(sols):
     """The number of motions: a continuum with unique accelerations is one."""
     if sols.count == math.inf:
         return 1 if (sols.unique or {}).get("accelerations") else math.inf
     return sols.count
 
 
-def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16,
-                     seed: int = 0) -> AdversarialLoads:
-    """:func:`ncopt.adversarial_loads` of a view with ``cone`` (module notes)."""
+def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16, seed: int = 0,
+                     load_type, result_type):
+    """:func:`ncopt.adversarial_loads` of a view with ``cone`` (module notes); the result
+    types are the package's (``load_type``: AdversarialLoad, ``result_type``:
+    AdversarialLoads), passed in so that this module does not import the package."""
     from ...solvers import solve
 
     prob = view.cone
@@ -90,11 +75,11 @@ def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16,
         if not sols.complete:
             cut += 1
             continue
-        count = _physical(sols)
+        count = physical_count(sols)
         seen.add(count)
         if count == 1:
             continue
-        load = ConeAdversarialLoad(
+        load = load_type(
             "no_solution" if count == 0 else "multiple", Q / np.linalg.norm(Q),
             tuple(Fraction(float(v)) for v in Q), count, 0.0, sols, loads=loads,
             optimal=False, search="samples")
@@ -107,6 +92,6 @@ def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16,
                      "max_slipping, or the time limit): their counts are unknown")
     notes.append("circular cone: sampled applied forces, counts proven per force; no claim "
                  "for the forces not sampled (margins 0: no ball is proven)")
-    return AdversarialLoads(best, empty, None, None, "Q", tuple(notes), counts_exact=False,
+    return result_type(best, empty, None, None, "Q", tuple(notes), counts_exact=False,
                             counts_lower=tuple(sorted(c for c in seen if c != math.inf)),
                             pair_names=tuple(prob.contact_names))
