@@ -13,15 +13,19 @@ here, in one of two ways:
   of slip angles); combinations with more slipping contacts are searched, their
   solutions verified, and the answer says ``complete=False`` with the reason in
   ``info["reasons"]``.  The time per combination grows quickly with p (p = 2 is
-  affordable for a few contacts; ``benchmarks/bench_cone.py``), so a robot with four
-  feet has 3^4 = 81 combinations of which 11 have p <= 2 ... 81 - 11 = 70 have p >= 3
-  unless a higher ``max_slipping`` is asked for.
+  affordable for a few contacts; ``benchmarks/bench_cone.py``): a body on four contacts
+  (open, stick or slip each: 3^4 = 81 combinations) has C(4, p) 2^(4-p) combinations with
+  p slipping, 16, 32, 24, 8, 1 for p = 0..4, so ``max_slipping=2`` proves 72 and
+  searches 9, ``max_slipping=1`` proves 48 and searches 33 (faster: the p = 2 branch and
+  bound dominates the time).
 * ``friction="pyramid", edges=d``: the inscribed pyramid with d edges per contact, an LCP
   solved by ``method`` (any registered method, ``"auto"`` by default) -- the polyhedral
   Coulomb model, exactly, for comparison and speed (the threshold moves by at most a
   factor 1/cos(pi/d); :mod:`ncopt.solvers._cone_pyramid`).  Its count is that of the
-  LCP (the edge forces of one friction force may split in several ways when d is even:
-  see ``unique``).
+  LCP, not of motions (the edge forces of one friction force may split in several ways
+  when d is even: a continuum of LCP solutions at one motion; ``unique`` is None).  On
+  the scenes of ``benchmarks/bench_cone_scenes.py`` it is slower than the circular cone
+  (its LCPs are degenerate and grow by d + 1 pairs per contact).
 
 Each solution is a :class:`ConeSceneSolution`: the :class:`~ncopt.Solution` fields
 (``reactions`` N, ``gap_accelerations``, ``accelerations`` qdd, ``modes``: "open",
