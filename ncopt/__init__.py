@@ -27,7 +27,15 @@ from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
-from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
+from .mechanics import (
+    Contact,
+    ContactProblem,
+    FrameContact,
+    FrictionLaw,
+    Parameters,
+    Scene,
+    load_scene,
+)
 from .solvers import MethodInfo, available_methods, method_info, solve
 from .solvers.pieces import Component, Piece
 from .solvers.results import Solution, Solutions, Status
@@ -50,6 +58,7 @@ __all__ = [
     "Scene",
     "Contact",
     "FrameContact",
+    "FrictionLaw",
     "Parameters",
     "ContactProblem",
     "load_scene",

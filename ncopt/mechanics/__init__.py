@@ -4,6 +4,8 @@
   domains, which of them are loads);
 * :mod:`~ncopt.mechanics.contacts` -- a contact: a vertex or a rounded body on a fixed plane
   (:meth:`Contact.at`), or a gap and a tangent by hand;
+* :mod:`~ncopt.mechanics.friction` -- friction laws: Coulomb's, and friction forces
+  piecewise linear in the normal load (:class:`FrictionLaw`);
 * :mod:`~ncopt.mechanics.geometry` -- contacts from geometry: a vertex or a rounded body
   (circle, sphere) on a fixed plane, and what is checked at each parameter point;
 * :mod:`~ncopt.mechanics.symbolic` -- CasADi helpers the scene modules share;
@@ -31,10 +33,11 @@ Data flow: scene -> ContactProblem -> DefiningMapping (:mod:`ncopt.lcp`) -> solv
 
 from .contact_problem import KINDS, MODES, ContactProblem
 from .contacts import Contact
+from .friction import FrictionLaw
 from .parameters import Parameters
 from .scene import Scene
 from .scene_files import load_scene, scene_options
 from .urdf import FrameContact
 
-__all__ = ["Parameters", "Contact", "Scene", "ContactProblem", "FrameContact", "load_scene",
+__all__ = ["Parameters", "Contact", "FrictionLaw", "Scene", "ContactProblem", "FrameContact", "load_scene",
            "scene_options", "KINDS", "MODES"]

@@ -59,6 +59,7 @@ from ..lcp.arithmetic import BALL, EXACT, FLOAT, Numbers
 from ..lcp.data import DefiningMapping
 from .reduction import (
     FAITHFUL,
+    Breaks,
     defining_mappings,
     exact_mapping_group,
     reduce_mechanics,
@@ -110,6 +111,12 @@ class ContactProblem:
         (None for contact-space scenes).
     load_directions : dict of str to ndarray
         ``dc / d(load parameter)`` for the scene's load parameters (c is affine in them).
+    laws : tuple of FrictionLaw or None
+        Per contact, its friction law with float entries (:mod:`ncopt.mechanics.friction`)
+        when one has breakpoints; None when every contact follows Coulomb's law (H then
+        carries everything).  H and the sticking ``mu`` hold the first slopes ``mu0``;
+        each breakpoint is one more pair (role ``"break i"``), and the criterion becomes
+        the physical one over the loads with these breakpoints (the load space's offset).
     """
 
     G: np.ndarray
@@ -124,6 +131,7 @@ class ContactProblem:
     load_directions: Mapping[str, np.ndarray] = field(default_factory=dict, repr=False)
     sticking: tuple[int, ...] = ()
     tangential: Mapping[str, np.ndarray] | None = field(default=None, repr=False)
+    laws: tuple | None = field(default=None, repr=False)
 
     def __post_init__(self):
         G = iv.square_matrix("G", self.G)
@@ -160,12 +168,18 @@ class ContactProblem:
         for attr, val in (("G", G), ("H", H), ("c", c), ("kinds", kinds),
                           ("contact_names", names), ("load_directions", loads),
                           ("sticking", sticking), ("tangential", tangential),
-                          ("parameters", FrozenMapping(dict(self.parameters)))):
+                          ("parameters", FrozenMapping(dict(self.parameters))),
+                          ("laws", _checked_laws(self.laws, names, self.mechanics))):
             object.__setattr__(self, attr, val)
         check_redundancy(G, names, self.mechanics)
         # the elimination (exact when floats cannot do it) refuses contacts whose
         # reactions are not determined: at construction, like redundant ones
         self._reduction  # noqa: B018
+        for j in () if self.laws is None else self.eliminated:
+            if self.laws[j] is not None:
+                raise SceneError(f"contact {names[j]!r}: its friction law has breakpoints but "
+                                 "no contact row feels its friction (the contact would be "
+                                 "eliminated); give it Coulomb's law")
 
     @property
     def k(self) -> int:
@@ -281,6 +295,23 @@ class ContactProblem:
 
         return tuple(matrix(a) for a in space)
 
+    def breaks(self, numbers: Numbers = FLOAT) -> Breaks | None:
+        """The breakpoints of the contacts' friction laws in a number type (a batch of
+        one, :class:`ncopt.mechanics.reduction.Breaks`); None under Coulomb's law."""
+        if self.laws is None:
+            return None
+        contacts, vals = [], []
+        for j, law in enumerate(self.laws):
+            if law is None:
+                continue
+            for Nb, d in zip(law.normal, law.drops(), strict=True):
+                contacts.append(j)
+                vals.append((Nb, d, law.slope[0]))
+        if not contacts:
+            return None
+        a = numbers.array(np.array(vals, dtype=float).T[:, None, :])
+        return Breaks(tuple(contacts), a[0], a[1], a[2])
+
     @functools.cached_property
     def _reduction(self):
         """``(group, exact)``: the defining mapping's group, and whether the eliminated
@@ -291,11 +322,12 @@ class ContactProblem:
             W, Hx, cx = self._float_space
             (group,) = defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
                                          None if mu is None else mu[None], guard=FAITHFUL,
-                                         eliminated=self.eliminated)
+                                         eliminated=self.eliminated, breaks=self.breaks())
             if not group.doubtful[0]:
                 return group, False
         group = exact_mapping_group(self.kinds, *self._space_exact, self.sticking, mu,
-                                    self.contact_names, derived=not self._faithful)
+                                    self.contact_names, derived=not self._faithful,
+                                    breaks=self.breaks(EXACT))
         return group, True
 
 
@@ -329,7 +361,8 @@ class ContactProblem:
         W, Hx, cx = self.space(nb)
         mu = nb.array(self.tangential["mu"])[None] if self.sticking else None
         return tuple(defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
-                                       mu, numbers=nb, eliminated=eliminated))
+                                       mu, numbers=nb, eliminated=eliminated,
+                                       breaks=self.breaks(nb)))
 
     @property
     def _group(self):
@@ -341,7 +374,8 @@ class ContactProblem:
 
     @functools.cached_property
     def pair_roles(self) -> tuple[tuple[int, str], ...]:
-        """``(contact, role)`` per pair, role ``"normal"``, ``"t+"`` or ``"t-"``."""
+        """``(contact, role)`` per pair, role ``"normal"``, ``"t+"``, ``"t-"`` or
+        ``"break i"`` (the i-th breakpoint of the contact's friction law)."""
         return self._group.roles
 
     @functools.cached_property
@@ -362,9 +396,11 @@ class ContactProblem:
         from ..lcp.view import Criterion, ProblemView
 
         sticking = bool(self.sticking)
+        # breakpoints: the loads of their pairs are the constants N_b, not free
+        physical = sticking or self.breaks() is not None
         return ProblemView(
             self, "contact", contact=self, mapping=self._mapping,
-            criterion=Criterion.PHYSICAL if sticking else Criterion.P_MATRIX,
+            criterion=Criterion.PHYSICAL if physical else Criterion.P_MATRIX,
             identify_by_physics=sticking, _load_space=self.load_space, _physics=self.physics)
 
     def physics(self, numbers: Numbers = EXACT):
@@ -402,7 +438,7 @@ class ContactProblem:
     def from_mechanics_values(cls, *, scene, parameters, contact_names, kinds,
                               coordinate_names, C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate,
                               mu, q, qdot, load_directions=None, Tdot_qdot=None,
-                              load_forces=None) -> ContactProblem:
+                              load_forces=None, laws=None) -> ContactProblem:
         """Reduce Lagrange's equations at one instant to contact space.
 
         Parameters
@@ -419,6 +455,9 @@ class ContactProblem:
         load_forces : mapping of str to (n,) array, optional
             ``dQ/d(load)``; gives the load directions of every row (the tangent rows of
             sticking contacts included), so that load families work with sticking.
+        laws : sequence of FrictionLaw or None, optional
+            Per contact (None: Coulomb's law with ``mu``), numeric; ``mu`` then holds
+            each law's first slope (see :attr:`laws`).
         """
         n = len(coordinate_names)
         C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
@@ -455,6 +494,11 @@ class ContactProblem:
             if mu[j] < 0:
                 raise SceneError(f"contact {name!r}: friction coefficient mu must be "
                                  f"non-negative, got {mu[j]}")
+        laws = _checked_laws(laws, contact_names, True)
+        for j, law in enumerate(laws or ()):
+            if law is not None and float(law.slope[0]) != mu[j]:
+                raise SceneError(f"contact {contact_names[j]!r}: mu must be the first slope "
+                                 f"of its friction law, {law.slope[0]}, got {mu[j]}")
         sticking = tuple(j for j in range(len(contact_names)) if stuck[j] and mu[j] > 0)
         if Tdot_qdot is None:
             if sticking and np.any(qdot != 0):
@@ -493,7 +537,7 @@ class ContactProblem:
         return cls(G=W[:k, :k], H=Hx[:k], c=cx[:k], kinds=tuple(kinds),
                    contact_names=tuple(contact_names), scene=scene, parameters=parameters,
                    coordinate_names=tuple(coordinate_names), mechanics=mech,
-                   load_directions=loads, sticking=sticking, tangential=tangential)
+                   load_directions=loads, sticking=sticking, tangential=tangential, laws=laws)
 
     def with_forces(self, Q) -> ContactProblem:
         """The same instant with other applied generalized forces Q (n entries).
@@ -512,7 +556,7 @@ class ContactProblem:
             kinds=self.kinds, coordinate_names=self.coordinate_names, C=m["C"], h=m["h"], Q=Q,
             J=m["J"], Jdot_qdot=m["Jdot_qdot"], T=m["T"], slip=m["slip"], gap=np.zeros(k),
             gap_rate=np.zeros(k), mu=m["mu"], q=m["q"], qdot=m["qdot"],
-            Tdot_qdot=m["Tdot_qdot"])
+            Tdot_qdot=m["Tdot_qdot"], laws=self.laws)
 
     # -- the defining mapping ---------------------------------------------------------
     @functools.cached_property
@@ -520,7 +564,8 @@ class ContactProblem:
         g = self._group
         if not g.roles:
             return None
-        pairs = tuple(self.kinds[j] if role == "normal" else f"friction {role[1]}"
+        pairs = tuple(self.kinds[j] if role == "normal" else f"friction law {role}"
+                      if role.startswith("break") else f"friction {role[1]}"
                       for j, role in g.roles)
         # the exact data: this problem's reduction in exact (or ball) arithmetic
         return DefiningMapping.exactly(g.A1[0], g.A2[0], g.B[0], exact=self, pairs=pairs)
@@ -636,3 +681,32 @@ class ContactProblem:
 
 
 
+
+
+def _checked_laws(laws, names, mechanics):
+    """Per-contact friction laws, numeric and checked (naming the contact), or None when
+    every contact follows Coulomb's law (so H carries the friction, as before)."""
+    if laws is None:
+        return None
+    from .friction import FrictionLaw
+
+    laws = tuple(laws)
+    if len(laws) != len(names):
+        raise ProblemError(f"laws must have {len(names)} entries (one per contact), "
+                           f"got {len(laws)}")
+    out = []
+    for name, law in zip(names, laws, strict=True):
+        if law is None:
+            out.append(None)
+            continue
+        if not isinstance(law, FrictionLaw) or not law.is_numeric:
+            raise SceneError(f"contact {name!r}: laws must hold numeric FrictionLaw values "
+                             f"or None, got {law!r}")
+        out.append(law.check(f"contact {name!r}"))
+    if all(law is None or law.is_constant for law in out):
+        return None
+    if mechanics is None:
+        raise ProblemError("friction laws with breakpoints need a problem with mechanics "
+                           "(their loads are the applied forces with the breakpoints fixed)")
+    # Coulomb contacts (and one-piece laws) stay None: their friction is all in H
+    return tuple(None if law is None or law.is_constant else law for law in out)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from ..errors import SceneError
 from .contact_problem import KINDS
+from .friction import FrictionLaw
 from .geometry import check_unit_normal, rounded_body
 from .symbolic import as_column, constant_values
 
@@ -42,8 +43,9 @@ class Contact:
         The gap g(q) >= 0 (unilateral) or g(q) = 0 (bilateral), a distance: its
         gradient in Cartesian space has unit length, so N is a force.
     kind : {"unilateral", "bilateral"}
-    mu : float or CasADi expression of the parameters
-        Coulomb friction coefficient (>= 0).
+    mu : float, CasADi expression of the parameters, or FrictionLaw
+        Coulomb friction coefficient (>= 0), or a load-dependent friction law
+        (:meth:`ncopt.FrictionLaw.piecewise_linear`, entries numbers or expressions).
     tangent : CasADi expression, optional
         The tangential (arc-length) coordinate of the contact point; its rate is the
         slip velocity v, and friction ``-mu |N| sign v`` acts along it.  Required when
@@ -69,6 +71,8 @@ class Contact:
         if self.kind not in KINDS:
             raise SceneError(f"contact {self.name!r}: kind must be 'bilateral' or "
                              f"'unilateral', got {self.kind!r}")
+        if isinstance(self.mu, FrictionLaw):
+            self.mu.check(f"contact {self.name!r}")
         if self.point is None:
             if self.gap is None:
                 raise SceneError(f"contact {self.name!r}: give a gap (Contact(name, gap=...)) "
@@ -124,8 +128,9 @@ class Contact:
             parameters (a plane whose tilt is a parameter).  Checked: a zero or
             non-unit normal, or one of the wrong length, is a SceneError.
         kind : {"unilateral", "bilateral"}
-        mu : float or CasADi expression of the parameters
-            Coulomb friction coefficient (>= 0).
+        mu : float, CasADi expression of the parameters, or FrictionLaw
+            Coulomb friction coefficient (>= 0), or a friction force piecewise linear in
+            the normal load (:class:`ncopt.FrictionLaw`).
         origin : sequence or CasADi column, optional
             A point of the surface (an expression of the parameters).  Default: the
             touching point at the instant, so the contact is closed by construction.
@@ -197,6 +202,16 @@ class Contact:
         """
         return cls(name=name, kind=kind, mu=mu, point=point, normal=normal, origin=origin,
                    radius=radius, rotation=rotation)
+
+    @property
+    def law(self) -> FrictionLaw | None:
+        """The friction law when ``mu`` is one with breakpoints, else None (Coulomb)."""
+        return self.mu if isinstance(self.mu, FrictionLaw) and not self.mu.is_constant else None
+
+    @property
+    def coefficient(self):
+        """The Coulomb coefficient, or the first slope of the friction law."""
+        return self.mu.slope[0] if isinstance(self.mu, FrictionLaw) else self.mu
 
     @property
     def dimension(self) -> int | None:

@@ -11,6 +11,14 @@ the Schur complement of the eliminated contacts, 0 on the ``kappa`` rows of stic
 contacts -- these give the physical load space ``B = V t``, t in R^d, with the bias as a
 basis vector of positive coefficient when it is not in the span of the others.
 
+Friction laws with breakpoints (:mod:`ncopt.mechanics.friction`) put their breakpoints
+N_b into the loads of their pairs, whatever the forces: the loads are the affine family
+``B = V_J t + B0`` with ``B0 = (bias, N*)``.  Since the mapping is positively
+homogeneous, the solutions at ``s (V_J t + B0)``, s > 0, are s times those at
+``V_J t + B0``: the family is the open half-space of ``span(V_J, B0)`` where the
+coefficient of ``B0`` is positive, and ``B0`` is always a basis vector (its breakpoint
+rows are not 0, those of V_J are), taken as the bias is.
+
 The problem's criterion for sticking contacts ("one solution for every applied force",
 :class:`ncopt.lcp.view.Criterion`) ranges over exactly these loads.  Computed exactly,
 from the exact reduction (:meth:`ncopt.ContactProblem.space` with ``EXACT``).
@@ -129,6 +137,12 @@ def load_space(prob) -> LoadSpace:
             provenance.append(j)
         if len(basis) == rows:
             break
+    nbias = len(cols[0]) - 1
+    breaks = prob.breaks(EXACT)
+    if breaks is not None and nbias not in provenance:
+        # the breakpoints make the offset independent (module notes)
+        basis.append([cols[i][nbias] for i in range(rows)])
+        provenance.append(nbias)
     # c -> B: keep the rows that stay, Schur complement of the eliminated ones
     E = list(prob.eliminated)
     keep = [j for j in range(k) if j not in E] + list(range(k, rows))
@@ -142,7 +156,9 @@ def load_space(prob) -> LoadSpace:
         if E:
             red = red - EXACT.matmul(W[np.ix_(keep, E)], EXACT.solve(W[np.ix_(E, E)], Bc[E]))
         V[:nR] = red[:nR]
-        V[nR::2] = red[nR:]  # aT rows (t+); the kappa rows carry no load
+        V[nR:nR + 2 * len(K):2] = red[nR:]  # aT rows (t+); the kappa rows carry no load
+    if breaks is not None:  # the offset's breakpoint rows: N_b
+        V[nR + 2 * len(K):, provenance.index(nbias)] = breaks.normal[0]
     return LoadSpace(basis=V.tolist(), provenance=tuple(provenance), columns=cols,
                      problem=prob)
 
@@ -166,7 +182,7 @@ def reduced_load(prob, c) -> np.ndarray:
     nR = len(keep) - s
     B = np.zeros(len(prob.pair_roles))
     B[:nR] = red[:nR]
-    B[nR::2] = red[nR:]  # aT rows (t+); the t- rows carry no load
+    B[nR:nR + 2 * s:2] = red[nR:]  # aT rows (t+); the t- rows (and breakpoints) carry none
     return B
 
 

@@ -12,6 +12,10 @@ of :mod:`ncopt.mechanics.reduction`,
 * gap accelerations: ``gdd_j = x_j`` (unilateral), 0 (bilateral);
 * the tangential reactions along every tangent: F_j (sticking), ``-mu_j sign(v_j) |N_j|``
   (sliding), 0 without friction;
+* a load-dependent friction law (:mod:`ncopt.mechanics.friction`) replaces ``mu_j |N_j|``
+  by ``F_j(|N_j|) = mu0_j |N_j| - sum_b drop_b u_b`` with ``u_b = y_b`` of the pair of
+  breakpoint b: still affine in (x, y), so a sliding contact's friction is
+  ``-sign(v_j) F_j(|N_j|)`` and a sticking one's ``F_j = lambda_j - F_j(|N_j|)``;
 * the generalized accelerations from Newton's equations (the paper's (1.1)):
   ``C qdd = Q - h + J^T N + T^T F``.
 
@@ -163,6 +167,16 @@ def _physics_map(prob, nb: Numbers) -> PhysicsMap:
     W, Hx, cx = prob.space(nb)
     mu = nb.array(prob.tangential["mu"]) if K else nb.zeros(0)
     F = lam - mu[:, None] * A[K] if K else lam
+    # Phi: F_j(|N_j|) / mu0_j, what the friction columns of Hx multiply (|N| for Coulomb)
+    Phi = A.copy()
+    breaks = prob.breaks(nb)
+    if breaks is not None:
+        bp = [p for p, (_, role) in enumerate(roles) if role.startswith("break")]
+        for b, j in enumerate(breaks.contacts):
+            if j in K:
+                F[K.index(j), P + bp[b]] += breaks.drop[0, b]
+            else:
+                Phi[j, P + bp[b]] -= breaks.drop[0, b] / breaks.first[0, b]
     N0 = nb.zeros(k)
     E = list(prob.eliminated)
     if E:
@@ -170,7 +184,7 @@ def _physics_map(prob, nb: Numbers) -> PhysicsMap:
         cols = rest + list(range(k, k + len(K)))
         r_rest = np.concatenate([N[rest], F]) if K else N[rest]
         # N_E = -W_EE^-1 (W_E,rest r_rest + H_E |N_rest| + c_E), affine in v
-        t = mm(W[np.ix_(E, cols)], r_rest) + mm(Hx[np.ix_(E, rest)], A[rest])
+        t = mm(W[np.ix_(E, cols)], r_rest) + mm(Hx[np.ix_(E, rest)], Phi[rest])
         sol = nb.solve(W[np.ix_(E, E)], np.concatenate([t, cx[E][:, None]], axis=1))
         N[E], N0[E] = -sol[:, :-1], -sol[:, -1]
     rows = {"reactions": (N, N0), "gap_accelerations": (gdd, nb.zeros(k)),
@@ -181,7 +195,7 @@ def _physics_map(prob, nb: Numbers) -> PhysicsMap:
         d = m["d"]  # mu_j sign(v_j) of sliding contacts, 0 at sticking ones
         # along every tangent: F (sticking), -d |N| (sliding); an eliminated contact's
         # |N| is not affine (sign_sensitive) and enters through abs_rows
-        Ft = -d[:, None] * A
+        Ft = -d[:, None] * Phi
         Ft[K] = F
         sign_sensitive = tuple(j for j in E if nb.sign(d[j]) != 0)
         rows["tangential_reactions"] = (Ft, nb.zeros(k))

@@ -76,7 +76,7 @@ from ..lcp.arithmetic import EXACT, FLOAT, Numbers
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
            "pair_layout", "MECHANICS_OUTPUTS", "scaled_min_eigenvalue", "exact_schur",
-           "exact_mapping_group", "mapping_group", "FAITHFUL", "RESOLVED"]
+           "exact_mapping_group", "mapping_group", "FAITHFUL", "RESOLVED", "Breaks"]
 
 #: The mechanics at an instant, in the order a scene's CasADi function returns them
 #: (:meth:`ncopt.Scene.mechanics_function`; ``Tdot_qdot`` may be absent): what this
@@ -206,18 +206,49 @@ def _matvec(numbers: Numbers, A, x):
     return numbers.matmul(A, x[:, :, None])[:, :, 0]
 
 
-def pair_layout(kinds, eliminated, sticking):
+def pair_layout(kinds, eliminated, sticking, breaks=()):
     """The complementary pairs of a problem: ``(pair_contacts, roles)``.
 
-    ``roles[p]`` is ``(contact, "normal" | "t+" | "t-")``: the normal pair of every
-    contact that is not eliminated (in contact order), then two friction pairs per
-    sticking contact.
+    ``roles[p]`` is ``(contact, "normal" | "t+" | "t-" | "break i")``: the normal pair of
+    every contact that is not eliminated (in contact order), then two friction pairs per
+    sticking contact, then one pair per breakpoint of a load-dependent friction law
+    (``breaks``: the contact of each breakpoint, in order; i counts from 1 per contact).
     """
     R = [j for j in range(len(kinds)) if j not in set(eliminated)]
     roles = [(j, "normal") for j in R]
     for j in sticking:
         roles += [(j, "t+"), (j, "t-")]
+    seen: dict = {}
+    for j in breaks:
+        seen[j] = seen.get(j, 0) + 1
+        roles.append((j, f"break {seen[j]}"))
     return tuple(R), tuple(roles)
+
+
+@dataclass(frozen=True)
+class Breaks:
+    """The breakpoints of load-dependent friction laws (:mod:`ncopt.mechanics.friction`),
+    batched like the contact space.
+
+    ``F_j(|N_j|) = mu0_j |N_j| - sum_b drop_b u_b`` with ``u_b = (|N_j| - N_b)_+`` over the
+    breakpoints b of contact j.  Each is one pair of (2.3): ``y_b = u_b``,
+    ``x_b = u_b - |N_j| + N_b``.
+
+    Attributes
+    ----------
+    contacts : tuple of int
+        The contact of each breakpoint (contact order, then breakpoint order).
+    normal, drop, first : (npt, nb) arrays of the number type
+        ``N_b``, ``mu_{b-1} - mu_b`` and the contact's first slope ``mu0`` (> 0).
+    """
+
+    contacts: tuple
+    normal: np.ndarray
+    drop: np.ndarray
+    first: np.ndarray
+
+    def at(self, pts) -> Breaks:
+        return Breaks(self.contacts, self.normal[pts], self.drop[pts], self.first[pts])
 
 
 @dataclass(frozen=True)
@@ -240,7 +271,7 @@ class MappingGroup:
 
 
 def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=None,
-                      numbers: Numbers = FLOAT, eliminated=None):
+                      numbers: Numbers = FLOAT, eliminated=None, breaks: Breaks | None = None):
     """The defining mapping (2.3) at every point, grouped by which contacts are eliminated.
 
     Parameters
@@ -264,6 +295,9 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
         The contacts to eliminate at every point, decided by the caller (a problem's
         float view follows the structure its exact data decide); default: decided per
         point, as below.
+    breaks : Breaks, optional
+        Breakpoints of load-dependent friction laws: one more pair each (never of an
+        eliminated contact).
 
     Yields
     ------
@@ -313,22 +347,24 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
         else:
             Wr, Hr, cr = Wg, Hg, cg  # nothing eliminated: rows are all of them, in order
         yield mapping_group(kinds, E, K, Wr, Hr, cr, mu_sticking[pts], pts, doubtful,
-                            numbers)
+                            numbers, None if breaks is None else breaks.at(pts))
 
 
 def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful,
-                  numbers: Numbers = FLOAT) -> MappingGroup:
+                  numbers: Numbers = FLOAT, breaks: Breaks | None = None) -> MappingGroup:
     """The :class:`MappingGroup` of points whose contacts E are eliminated, from their
     reduced contact space ``(Wr, Hr, cr)`` (rows and unknowns: the contacts not in E,
     then the tangent rows of the sticking contacts K)."""
     k = len(kinds)
     R = [j for j in range(k) if j not in E]
-    pair_contacts, roles = pair_layout(kinds, E, K)
+    pair_contacts, roles = pair_layout(kinds, E, K, () if breaks is None else breaks.contacts)
     if not roles:
         z = numbers.zeros((len(pts), 0, 0))
         return MappingGroup(pts, tuple(E), (), (), z, z, numbers.zeros((len(pts), 0)),
                             doubtful)
     A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers)
+    if breaks is not None and breaks.contacts:
+        A1, A2, B = _with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks, numbers)
     return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
 
 
@@ -427,8 +463,50 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers):
     return A1, A2, B
 
 
+def _with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks: Breaks, numbers):
+    """(2.3) with one more pair per breakpoint of a friction law (:class:`Breaks`).
+
+    Sliding contact j (column t of the reduced H, which carries ``mu0_j sign(v_j)``): its
+    friction term ``H_t F(|N|) / mu0`` adds ``-(drop_b / mu0) H_t u_b`` to every
+    acceleration row.  Sticking contact j: ``F = lambda - F(|N|)`` adds ``W_F drop_b u_b``
+    to the rows and ``-2 drop_b u_b`` to its kappa row.  The breakpoint's own row is
+    ``x_b - y_b + |N_j| = N_b`` with ``|N_j| = y_t`` (unilateral) or ``x_t + y_t``
+    (bilateral).  A1 stays block triangular with a unit block: invertible iff it was.
+    """
+    npt, P0 = B.shape
+    nR, nb = len(R), len(breaks.contacts)
+    P = P0 + nb
+    A1n, A2n, Bn = numbers.zeros((npt, P, P)), numbers.zeros((npt, P, P)), numbers.zeros((npt, P))
+    A1n[:, :P0, :P0], A2n[:, :P0, :P0], Bn[:, :P0] = A1, A2, B
+    one = numbers.eye(1)[0, 0]
+    # acceleration rows: the normal rows, then the tangent row (t+) of each sticking contact
+    acc = list(range(nR)) + [nR + 2 * u for u in range(len(K))]
+    space_row = list(range(nR)) + [nR + u for u in range(len(K))]
+    for b, j in enumerate(breaks.contacts):
+        col = P0 + b
+        t = R.index(j)
+        drop = breaks.drop[:, b]
+        if j in K:
+            u = K.index(j)
+            Wf = Wr[:, :, nR + u]
+            for a, r in zip(acc, space_row, strict=True):
+                A2n[:, a, col] = Wf[:, r] * drop
+            A2n[:, nR + 2 * u + 1, col] = -2 * drop
+        else:
+            rho = drop / breaks.first[:, b]
+            for a, r in zip(acc, space_row, strict=True):
+                A2n[:, a, col] = -rho * Hr[:, r, t]
+        A1n[:, col, col] = one
+        A2n[:, col, col] = one
+        if kinds[j] == "bilateral":
+            A1n[:, col, t] = one
+        A2n[:, col, t] = -one
+        Bn[:, col] = breaks.normal[:, b]
+    return A1n, A2n, Bn
+
+
 def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
-                        derived: bool) -> MappingGroup:
+                        derived: bool, breaks: Breaks | None = None) -> MappingGroup:
     """The defining mapping (2.3) of one point from an exact contact space (fmpq_mat).
 
     The frictionless bilateral contacts (H column exactly 0, not sticking) are eliminated
@@ -480,12 +558,15 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
         muK[0, u] = fmpq_of(0.0 if mu_sticking is None else mu_sticking[u])
     rounded = np.vectorize(to_float, otypes=[float])
     pts, doubtful = np.arange(1), np.zeros(1, dtype=bool)
-    if not pair_layout(kinds, E, K)[1]:
+    bk = () if breaks is None else breaks.contacts
+    if not pair_layout(kinds, E, K, bk)[1]:
         return mapping_group(kinds, E, K, rounded(Wr), rounded(Hr), rounded(cr)[:, :, 0],
                              rounded(muK), pts, doubtful)
     A1q, A2q, Bq = _assemble(kinds, R, K, Wr, Hr, cr[:, :, 0], muK, EXACT)
+    if bk:
+        A1q, A2q, Bq = _with_breaks(kinds, R, K, Wr, Hr, A1q, A2q, Bq, breaks, EXACT)
     A1, A2, B = rounded(A1q), rounded(A2q), rounded(Bq)
-    pair_contacts, roles = pair_layout(kinds, E, K)
+    pair_contacts, roles = pair_layout(kinds, E, K, bk)
     if derived:
         bad = _unresolved_basis(A1q[0], A2q[0], Bq[0], A1[0], A2[0], B[0])
         if bad is not None:

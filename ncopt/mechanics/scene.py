@@ -82,6 +82,9 @@ class Scene:
     #: :meth:`from_urdf`), so that worker processes can load the same scene again with
     #: ``load_scene(path, **options)`` (CasADi symbols do not pickle).
     source: tuple | None = None
+    #: ``(laws, p -> entries)``: the contacts' friction laws with breakpoints (None for
+    #: Coulomb's) and a function evaluating their entries; None without such a law.
+    _laws: object = field(default=None, repr=False)
 
     @property
     def parameters(self) -> dict[str, float]:
@@ -149,7 +152,7 @@ class Scene:
 
         gaps, t_rows, slips, mus, geometry_checks = [], [], [], [], []
         for c in contacts:
-            mu = as_sx(c.mu, f"contact {c.name!r}: mu")
+            mu = as_sx(c.coefficient, f"contact {c.name!r}: mu")
             check_symbols(mu, list(parameters), f"contact {c.name!r}: mu")
             if c.point is None:
                 g = as_sx(c.gap, f"contact {c.name!r}: gap")
@@ -192,11 +195,12 @@ class Scene:
         return cls._assemble(name=name, parameters=parameters, outs=outs, contact_names=names,
                              kinds=tuple(c.kind for c in contacts),
                              coordinate_names=tuple(q[i].name() for i in range(n)),
-                             geometry=geometry, options=options, description=description)
+                             geometry=geometry, options=options, description=description,
+                             laws=tuple(c.law for c in contacts))
 
     @classmethod
     def _assemble(cls, *, name, parameters, outs, contact_names, kinds, coordinate_names,
-                  geometry, options, description, source=None) -> Scene:
+                  geometry, options, description, source=None, laws=None) -> Scene:
         """The scene from the mechanics at the instant, ``outs`` (expressions of the parameters,
         the contract of :meth:`mechanics_function`).
 
@@ -210,7 +214,8 @@ class Scene:
                    kinds=tuple(kinds), coordinate_names=tuple(coordinate_names),
                    _function=fn, _geometry=geometry, options=dict(options or {}),
                    description=description, source=source,
-                   _load_force_function=_load_forces(name, parameters, outs))
+                   _load_force_function=_load_forces(name, parameters, outs),
+                   _laws=_law_function(name, parameters, contact_names, laws))
 
     @classmethod
     def from_urdf(cls, path, *, contacts, q, v, floating_base: bool = True, torques=None,
@@ -356,7 +361,25 @@ class Scene:
             kinds=self.kinds, coordinate_names=self.coordinate_names, C=C, h=h.reshape(-1),
             Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt, slip=v.reshape(-1),
             gap=g.reshape(-1), gap_rate=gdot.reshape(-1), mu=mu.reshape(-1),
-            q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces)
+            q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces,
+            laws=self.laws_at(pv))
+
+    def laws_at(self, pv):
+        """The contacts' friction laws with numbers at the parameter vector ``pv`` (None
+        per Coulomb contact), checked and naming the contact; None without such a law."""
+        if self._laws is None:
+            return None
+        laws, fn = self._laws
+        flat = np.array(fn(pv), dtype=float).reshape(-1)
+        out, at = [], 0
+        for name, law in zip(self.contact_names, laws, strict=True):
+            if law is None:
+                out.append(None)
+                continue
+            n = len(law.expressions())
+            out.append(law.evaluated(flat[at:at + n]).check(f"contact {name!r}"))
+            at += n
+        return tuple(out)
 
     def mechanics_function(self):
         """The CasADi Function ``p -> (C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate, mu, q,
@@ -436,3 +459,22 @@ def _state_column(state: Mapping, key: str, n: int, parameters: Parameters):
         raise SceneError(f"state[{key!r}] must have {n} entries, got {col.numel()}")
     check_symbols(col, list(parameters), f"state[{key!r}]")
     return col
+
+
+def _law_function(name: str, parameters: Parameters, contact_names, laws):
+    """``(laws, p -> entries)`` for the contacts' friction laws with breakpoints (their
+    entries may be expressions of the parameters); None when there is none."""
+    if not laws or all(law is None for law in laws):
+        return None
+    import casadi as ca
+
+    entries = []
+    for cname, law in zip(contact_names, laws, strict=True):
+        if law is None:
+            continue
+        for i, e in enumerate(law.expressions()):
+            sx = as_sx(e, f"contact {cname!r}: friction law entry {i}")
+            check_symbols(sx, list(parameters), f"contact {cname!r}: friction law")
+            entries.append(sx)
+    fn = ca.Function(f"{name}_laws", [parameters.vector()], [ca.vertcat(*entries)])
+    return tuple(laws), fn

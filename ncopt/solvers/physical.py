@@ -86,19 +86,25 @@ def _contact_patterns(prob):
     roles = prob.pair_roles
     out = []
     for j in range(prob.k):
-        pairs = [p for p, (jj, _) in enumerate(roles) if jj == j]
+        pairs = [p for p, (jj, role) in enumerate(roles)
+                 if jj == j and not role.startswith("break")]
         if not pairs:
             continue  # eliminated
+        # a friction law's breakpoints b_1 < ... < b_m: the load is on piece i when the
+        # first i are passed (u_b > 0, so x_b = 0): m + 1 choices
+        brk = [p for p, (jj, role) in enumerate(roles) if jj == j and role.startswith("break")]
+        pieces = [set(brk[:i]) for i in range(len(brk) + 1)]
         if j not in prob.sticking:
             (n,) = pairs
-            out.append((pairs, [frozenset(), frozenset({n})]))
+            modes = [m | b for m in (set(), {n}) for b in pieces]
+            out.append((pairs + brk, [frozenset(m) for m in modes]))
             continue
         n, tp, tm = pairs
         if prob.kinds[j] == "unilateral":
             modes = [{tm}, {n, tp}, {n}, {n, tp, tm}]  # open, stick, slip+, slip-
         else:  # N = x_n - y_n of either sign; stick, slip+, slip-
             modes = [base | m for base in ({n}, set()) for m in ({tp}, set(), {tp, tm})]
-        out.append((pairs, [frozenset(m) for m in modes]))
+        out.append((pairs + brk, [frozenset(m | b) for m in modes for b in pieces]))
     return out
 
 
