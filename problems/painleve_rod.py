@@ -13,7 +13,8 @@ at tan(theta) = 2.
 
 ``law="falling"``: the friction force is piecewise linear in the normal load (the
 paper's Remark 2, Fig. 2 dash-dot line), slope ``mu`` up to the load ``N1`` and ``mu1``
-beyond (:meth:`ncopt.FrictionLaw.piecewise_linear`); parameters ``mu1`` and ``N1``.
+beyond (:meth:`ncopt.FrictionLaw.piecewise_linear`); parameters ``mu1`` and ``N1``, and a
+vertical force ``Y`` on the centre (a load of either sign: a pull lifts the rod).
 """
 
 import math
@@ -35,13 +36,15 @@ def scene(leading=True, law="coulomb"):
                     "thetadot": "angular velocity", "g": "gravity", "m": "mass"}
     positive, nonnegative = ["l", "k", "m"], ["mu", "g"]
     if law == "falling":
-        values.update(mu1=0.5, N1=5.0)
+        values.update(mu1=0.5, N1=5.0, Y=0.0)
         descriptions.update(mu="friction slope up to the load N1",
                             mu1="friction slope beyond the load N1",
-                            N1="normal load where the slope changes")
+                            N1="normal load where the slope changes",
+                            Y="vertical force on the centre")
         positive.append("N1")
         nonnegative.append("mu1")
-    P = ncopt.Parameters(values, positive=positive, nonnegative=nonnegative, loads=("g",),
+    P = ncopt.Parameters(values, positive=positive, nonnegative=nonnegative,
+                         loads=("g", "Y") if law == "falling" else ("g",),
                          descriptions=descriptions)
     l, k, theta, thetadot, m = P["l"], P["k"], P["theta"], P["thetadot"], P["m"]
     x, y, th = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("angle")
@@ -59,5 +62,5 @@ def scene(leading=True, law="coulomb"):
              "qdot": [slip - l * ca.sin(theta) * thetadot, l * ca.cos(theta) * thetadot, thetadot]}
     return ncopt.Scene.from_mechanics(
         name="painleve_rod", parameters=P, coordinates=q, velocities=qd, kinetic_energy=T,
-        forces=ca.vertcat(0, -m * P["g"], 0), contacts=[floor], state=state,
+        forces=ca.vertcat(0, (P["Y"] if law == "falling" else 0) - m * P["g"], 0), contacts=[floor], state=state,
         options={"leading": leading, "law": law}, description=__doc__.splitlines()[0])

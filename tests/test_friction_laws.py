@@ -1,0 +1,282 @@
+"""Load-dependent friction laws (issue 22; the seed's Remark 2, Fig. 2 dash-dot line).
+
+Every answer here is checked against a count done outside the LCP formulation: the rod
+(k = 1) root by root on each linear piece of gdd(N), the Painleve-Klein rod (k = 2) by
+brute force over every combination of modes and pieces.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from fractions import Fraction
+
+import casadi as ca
+import numpy as np
+import pytest
+
+import ncopt
+from ncopt import FrictionLaw
+
+ROD = "problems/painleve_rod.py"
+THETA = 0.8
+
+
+def rod_slope(mu, theta=THETA):
+    """gdd / N of the uniform rod (m = l = 1, k^2 = 1/3, leading end) with coefficient mu.
+
+    Derivation (Newton-Euler, thetadot = 0): the end sits at r = (-cos th, -sin th) from
+    the centre and slides to -x, so friction F = +mu N acts along +x.  y'' = N - g and
+    th'' = (r x f) / k^2 = 3 (-N cos th + F sin th); the end's height y - sin th has
+    gdd = y'' - cos th th'' = (1 + 3 cos^2 th - 3 mu sin th cos th) N - g.
+    """
+    c, s = math.cos(theta), math.sin(theta)
+    return 1 + 3 * c * (c - mu * s)
+
+
+def rod_roots(law: FrictionLaw, Y, theta=THETA):
+    """The solutions N of the rod with friction law ``law`` pulled up by Y (no gravity).
+
+    gdd(N) = Y + sum over pieces: on piece i (N in [N_i, N_{i+1}]) gdd is linear with
+    slope a_i = rod_slope(mu_i), continuous at the breakpoints.  Solutions: N = 0 when
+    gdd(0) = -g >= 0 (the end lifts off or stays), and every N > 0 with gdd(N) = 0 (a root
+    of each linear piece inside its interval).  Exact in Fractions of the floats.
+    """
+    a = [Fraction(rod_slope(float(m), theta)) for m in law.slope]
+    bps = [Fraction(0)] + [Fraction(float(n)) for n in law.normal] + [None]
+    roots = [Fraction(0)] if Fraction(Y) >= 0 else []
+    f0 = Fraction(Y)
+    for i in range(len(a)):
+        lo, hi = bps[i], bps[i + 1]
+        if a[i] != 0:
+            N = lo - f0 / a[i]
+            if N > lo and (hi is None or N <= hi) and N > 0:
+                roots.append(N)
+        if hi is not None:
+            f0 = f0 + a[i] * (hi - lo)
+    return sorted(roots)
+
+
+def rod_problem(law: FrictionLaw, Y):
+    sc = ncopt.load_scene(ROD, law="falling")
+    return sc.problem(theta=THETA, mu=law.slope[0], mu1=law.slope[1], N1=law.normal[0],
+                      g=0.0, Y=Y)
+
+
+#: The paradox threshold at theta = 0.8: (1 + 3 cos^2) / (3 sin cos) = 1.638...
+THRESHOLD = (1 + 3 * math.cos(THETA) ** 2) / (3 * math.sin(THETA) * math.cos(THETA))
+FALLING = FrictionLaw.piecewise_linear(normal=(3.0,), slope=(2.0, 0.5))
+
+
+def test_threshold_is_between_the_slopes():
+    assert FALLING.slope[1] < THRESHOLD < FALLING.slope[0]
+    assert rod_slope(2.0) < 0 < rod_slope(0.5)
+
+
+@pytest.mark.parametrize("g", [-9.81, -1.0, 0.0, 0.5, 1.0, 1.6, 3.0, 50.0])
+def test_rod_falling_law_against_roots_on_each_piece(g):
+    """k = 1: enumerate and the MILP find exactly the roots counted by hand; Lemke one."""
+    roots = rod_roots(FALLING, g)
+    prob = rod_problem(FALLING, g)
+    for method in ("enumerate", "milp"):
+        sols = ncopt.solve(prob, method=method)
+        assert sols.complete and sols.count == len(roots), (method, g)
+        got = sorted(float(s.reactions[0]) for s in sols.solutions)
+        assert np.allclose(got, [float(r) for r in roots], rtol=1e-12, atol=1e-12)
+        for s in sols.solutions:  # tangential reaction -s F(|N|): the rod slides to -x
+            assert float(s.tangential_reactions[0]) == pytest.approx(
+                FALLING.force(float(s.reactions[0])), rel=1e-12, abs=1e-12)
+    lem = ncopt.solve(prob, method="lemke")
+    if lem.count:
+        assert any(abs(float(lem.solutions[0].reactions[0]) - float(r)) < 1e-9 for r in roots)
+
+
+def test_rod_three_solutions_exactly_in_the_band():
+    """The band of three: 0 < -g < -a_0 N_1 (gdd falls from -g on [0, N_1], rises beyond).
+
+    a_0 = rod_slope(2) < 0: with a pull Y > 0, N = 0 is a solution, a root lies on
+    [0, N_1] when Y + a_0 N_1 <= 0 and another beyond.  No load is left without one.
+    """
+    band = -rod_slope(2.0) * 3.0
+    for Y in np.linspace(-2.0, 1.5 * band, 41):
+        n = ncopt.solve(rod_problem(FALLING, float(Y))).count
+        assert n == len(rod_roots(FALLING, float(Y)))
+        assert n >= 1
+        if 0 < Y < band:
+            assert n == 3
+        elif abs(Y - band) > 1e-9 and Y != 0:
+            assert n == 1
+
+
+def test_rod_analyses_of_the_falling_law():
+    """certify: not one solution for every load; classify: counts (1, 3); adversarial:
+    no load without a solution, a load with three."""
+    prob = rod_problem(FALLING, -9.81)
+    cert = ncopt.certify(prob)
+    assert cert.is_p is False and cert.verify()
+    assert ncopt.classify(prob).counts == (1, 3)
+    adv = ncopt.adversarial_loads(prob)
+    assert adv.no_solution is None and adv.multiple.count == 3
+    # below the threshold on both pieces: one solution for every load
+    gentle = FrictionLaw.piecewise_linear(normal=(3.0,), slope=(1.5, 0.5))
+    p2 = rod_problem(gentle, -9.81)
+    assert ncopt.certify(p2).is_p is True
+    assert ncopt.classify(p2).counts == (1,)
+
+
+def test_constant_law_reproduces_coulomb_exactly():
+    """mu=FrictionLaw.constant(mu) is Coulomb's mu: the same mapping, bit for bit."""
+    def rod(mu):
+        return ncopt.Contact.at("floor", point=(x - ca.cos(th), y - ca.sin(th)), normal=(0, 1),
+                                mu=mu, origin=(0, 0))
+
+    x, y, th = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("th")
+    xd, yd, thd = ca.SX.sym("xd"), ca.SX.sym("yd"), ca.SX.sym("thd")
+    probs = []
+    for mu in (2.0, FrictionLaw.constant(2.0)):
+        P = ncopt.Parameters({"g": 9.81}, loads=("g",))
+        sc = ncopt.Scene.from_mechanics(
+            name="rod", parameters=P, coordinates=ca.vertcat(x, y, th),
+            velocities=ca.vertcat(xd, yd, thd),
+            kinetic_energy=0.5 * (xd**2 + yd**2) + thd**2 / 6,
+            forces=ca.vertcat(0, -P["g"], 0), contacts=[rod(mu)],
+            state={"q": [0, math.sin(THETA), THETA], "qdot": [-1, 0, 0]})
+        probs.append(sc.problem(g=-1.0))
+    a, b = (p.mapping() for p in probs)
+    assert np.array_equal(a.A1, b.A1) and np.array_equal(a.A2, b.A2) and np.array_equal(a.B, b.B)
+    sa, sb = (ncopt.solve(p) for p in probs)
+    assert sa.count == sb.count == 2
+    for u, v in zip(sa.solutions, sb.solutions, strict=True):
+        assert np.array_equal(u.reactions, v.reactions)
+        assert np.array_equal(u.accelerations, v.accelerations)
+    # equal slopes: a breakpoint that changes nothing, the same physics
+    flat = rod_problem(FrictionLaw.piecewise_linear(normal=(0.2,), slope=(2.0, 2.0)), 1.0)
+    sf, sc_ = ncopt.solve(flat), sa
+    assert sf.count == sc_.count == 2
+    assert np.allclose(sorted(float(s.reactions[0]) for s in sf.solutions),
+                       sorted(float(s.reactions[0]) for s in sc_.solutions), rtol=1e-12)
+
+
+# -- k = 2: Painleve-Klein with a falling law at each end -----------------------------------
+def klein_scene(kinds, laws):
+    P = ncopt.Parameters({"phi": 0.6, "X": 0.0, "Y": -1.0, "M": 0.0}, loads=("X", "Y", "M"))
+    l, k, phi = 1.0, 0.5, P["phi"]
+    x, y, th = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("angle")
+    xd, yd, thd = ca.SX.sym("xdot"), ca.SX.sym("ydot"), ca.SX.sym("angledot")
+    h = l * ca.sin(phi)
+    upper = ncopt.Contact.at("upper", point=(x + l * ca.cos(th), y + l * ca.sin(th)),
+                             normal=(0, -1), kind=kinds[0], mu=laws[0], origin=(0, h))
+    lower = ncopt.Contact.at("lower", point=(x - l * ca.cos(th), y - l * ca.sin(th)),
+                             normal=(0, 1), kind=kinds[1], mu=laws[1], origin=(0, -h))
+    return ncopt.Scene.from_mechanics(
+        name="klein_laws", parameters=P, coordinates=ca.vertcat(x, y, th),
+        velocities=ca.vertcat(xd, yd, thd),
+        kinetic_energy=0.5 * (xd**2 + yd**2) + 0.5 * k**2 * thd**2,
+        forces=ca.vertcat(P["X"], P["Y"], P["M"]), contacts=[upper, lower],
+        state={"q": [0, 0, phi], "qdot": [1, 0, 0]})
+
+
+def brute_force(prob, laws):
+    """Every solution of gdd = G N + Hhat F(|N|) sign + c by modes and pieces.
+
+    Hhat_j = H[:, j] / mu0_j (H carries the first slope).  Per contact choose: unilateral
+    open (N = 0) or closed (gdd = 0, N >= 0); bilateral N >= 0 or N <= 0 (gdd = 0); and the
+    piece i of |N| (N_i <= |N| <= N_{i+1}), on which F = mu_i |N| + f_i with
+    f_i = sum_{b <= i} (mu_{b-1} - mu_b) N_b.  Each choice is a linear system.
+    """
+    G, H, c = prob.G, prob.H, prob.c
+    k = len(laws)
+    Hhat = H / np.array([law.slope[0] for law in laws])[None, :]
+    found = []
+    opts = []
+    for j, law in enumerate(laws):
+        modes = ("open", "closed") if prob.kinds[j] == "unilateral" else ("plus", "minus")
+        opts.append([(m, i) for m in modes for i in range(law.pieces)])
+    for combo in itertools.product(*opts):
+        Amat, rhs = np.zeros((k, k)), -c.copy()
+        for j, (mode, i) in enumerate(combo):
+            law = laws[j]
+            f = sum((law.slope[b] - law.slope[b + 1]) * law.normal[b] for b in range(i))
+            sgn = -1.0 if mode == "minus" else 1.0
+            # |N_j| = sgn N_j; friction term Hhat_j (mu_i |N_j| + f)
+            Amat[:, j] = G[:, j] + Hhat[:, j] * law.slope[i] * sgn
+            rhs = rhs - Hhat[:, j] * f
+        rows = [r for r in range(k) if combo[r][0] != "open"]
+        open_ = [j for j in range(k) if combo[j][0] == "open"]
+        N = np.zeros(k)
+        cols = [j for j in range(k) if j not in open_]
+        if cols:
+            if any(combo[j][1] != 0 for j in open_):
+                continue
+            sub = Amat[np.ix_(rows, cols)]
+            if abs(np.linalg.det(sub)) < 1e-12:
+                continue
+            N[cols] = np.linalg.solve(sub, rhs[rows] - Amat[np.ix_(rows, open_)] @ N[open_])
+        elif any(i != 0 for _, i in combo):
+            continue
+        gdd = Amat @ N - rhs
+        ok = True
+        for j, (mode, i) in enumerate(combo):
+            law = laws[j]
+            a = abs(N[j])
+            lo = 0.0 if i == 0 else law.normal[i - 1]
+            hi = math.inf if i == law.pieces - 1 else law.normal[i]
+            ok &= lo - 1e-9 <= a <= hi + 1e-9
+            ok &= {"open": gdd[j] >= -1e-9, "closed": N[j] >= -1e-9 and abs(gdd[j]) < 1e-9,
+                   "plus": N[j] >= -1e-9, "minus": N[j] <= 1e-9}[mode]
+        if ok and not any(np.allclose(N, M, atol=1e-8) for M in found):
+            found.append(N)
+    return found
+
+
+@pytest.mark.parametrize("kinds", [("bilateral", "bilateral"), ("unilateral", "unilateral"),
+                                   ("unilateral", "bilateral")])
+def test_painleve_klein_against_brute_force_over_pieces(kinds):
+    """k = 2: enumerate and MILP return every solution brute force over the pieces finds."""
+    laws = (FrictionLaw.piecewise_linear(normal=(0.4, 1.5), slope=(6.0, 2.0, 0.2)),
+            FrictionLaw.piecewise_linear(normal=(0.8,), slope=(0.5, 0.2)))
+    sc = klein_scene(kinds, laws)
+    rng = np.random.default_rng(22)
+    counts = set()
+    for _ in range(12):
+        X, Y, M = rng.normal(scale=2.0, size=3)
+        prob = sc.problem(X=X, Y=Y, M=M)
+        ref = brute_force(prob, laws)
+        for method in ("enumerate", "milp"):
+            sols = ncopt.solve(prob, method=method)
+            assert sols.complete and sols.count == len(ref), (method, X, Y, M)
+            for s in sols.solutions:
+                assert any(np.allclose(s.reactions, N, atol=1e-7) for N in ref)
+        counts.add(len(ref))
+    assert len(counts) > 1  # the loads reach more than one count
+
+
+@pytest.mark.parametrize("normal, slope, what", [
+    ((2.0, 1.0), (1.0, 0.5, 0.2), "increase"),
+    ((-1.0,), (1.0, 0.5), "> 0"),
+    ((1.0,), (1.0, -0.5), ">= 0"),
+    ((1.0, 2.0), (1.0, 0.5), "3 slopes"),
+    ((1.0,), (0.0, 0.5), "positive first slope"),
+])
+def test_bad_laws_are_scene_errors_naming_the_contact(normal, slope, what):
+    law = FrictionLaw.piecewise_linear(normal=normal, slope=slope)
+    with pytest.raises(ncopt.SceneError, match=r"contact 'heel'.*" + what.replace("+", r"\+")):
+        ncopt.Contact.at("heel", point=(0, 0), normal=(0, 1), mu=law)
+
+
+def test_bad_law_from_scene_parameters_names_the_contact():
+    """Breakpoints that are parameters are checked at every parameter point."""
+    P = ncopt.Parameters({"N1": 1.0, "N2": 2.0, "g": 9.81}, loads=("g",))
+    law = FrictionLaw.piecewise_linear(normal=(P["N1"], P["N2"]), slope=(2.0, 1.0, 0.5))
+    x, y, th = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("th")
+    xd, yd, thd = ca.SX.sym("xd"), ca.SX.sym("yd"), ca.SX.sym("thd")
+    sc = ncopt.Scene.from_mechanics(
+        name="rod", parameters=P, coordinates=ca.vertcat(x, y, th),
+        velocities=ca.vertcat(xd, yd, thd), kinetic_energy=0.5 * (xd**2 + yd**2) + thd**2 / 6,
+        forces=ca.vertcat(0, -P["g"], 0),
+        contacts=[ncopt.Contact.at("toe", point=(x - ca.cos(th), y - ca.sin(th)),
+                                   normal=(0, 1), mu=law, origin=(0, 0))],
+        state={"q": [0, math.sin(THETA), THETA], "qdot": [-1, 0, 0]})
+    assert sc.problem().pair_names == ("toe", "toe.break 1", "toe.break 2")
+    with pytest.raises(ncopt.SceneError, match=r"contact 'toe'.*increase"):
+        sc.problem(N1=3.0)
