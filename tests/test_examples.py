@@ -14,7 +14,7 @@ import ncopt
 from ncopt.studies.plot import region_map
 
 EXAMPLES = ["fig1b_no_paradox_regions", "fig1c_classical_regions", "rod_paradox_wedge",
-            "adversarial_loads_study", "work_precision_study"]
+            "adversarial_loads_study", "work_precision_study", "remark2_falling_friction"]
 
 
 @pytest.mark.slow
@@ -27,6 +27,10 @@ def test_example_writes_its_figure(tmp_path, name):
     assert out.stat().st_size > 10_000 and f"wrote {out}" in r.stdout
     if name == "work_precision_study":
         assert "unflagged wrong answers: 0" in r.stdout
+    if name == "remark2_falling_friction":  # no paradox of non-existence; three in the band
+        assert "0 loads without a solution" in r.stdout
+        assert "all inside the band" in r.stdout and ": True; every load" in r.stdout
+        assert "every load inside it has three: True" in r.stdout
 
 
 @pytest.mark.slow
