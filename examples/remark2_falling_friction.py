@@ -53,7 +53,6 @@ def main():
     import matplotlib.pyplot as plt
 
     args = output_path("remark2_falling_friction.png", __doc__.splitlines()[0])
-    coulomb = ncopt.load_scene(PROBLEMS / "painleve_rod.py")
     falling = ncopt.load_scene(PROBLEMS / "painleve_rod.py", law="falling")
     a0, a1 = slope(2.0), slope(0.5)
     fold = -a0 * N1  # the second fold: gdd(N1) = Y + a0 N1 = 0

@@ -62,5 +62,6 @@ def scene(leading=True, law="coulomb"):
              "qdot": [slip - l * ca.sin(theta) * thetadot, l * ca.cos(theta) * thetadot, thetadot]}
     return ncopt.Scene.from_mechanics(
         name="painleve_rod", parameters=P, coordinates=q, velocities=qd, kinetic_energy=T,
-        forces=ca.vertcat(0, (P["Y"] if law == "falling" else 0) - m * P["g"], 0), contacts=[floor], state=state,
+        forces=ca.vertcat(0, (P["Y"] if law == "falling" else 0) - m * P["g"], 0),
+        contacts=[floor], state=state,
         options={"leading": leading, "law": law}, description=__doc__.splitlines()[0])

@@ -280,3 +280,17 @@ def test_bad_law_from_scene_parameters_names_the_contact():
     assert sc.problem().pair_names == ("toe", "toe.break 1", "toe.break 2")
     with pytest.raises(ncopt.SceneError, match=r"contact 'toe'.*increase"):
         sc.problem(N1=3.0)
+
+
+def test_sweep_over_the_law_parameters_matches_per_point_and_the_threshold():
+    """Regular exactly when both slopes are below the threshold 1.638 (each piece of gdd(N)
+    rises); independent of N1 (scaling the loads by t scales the breakpoints by 1/t)."""
+    rod = ncopt.load_scene(ROD, law="falling")
+    mu = np.array([1.0, 1.5, 2.0])
+    mu1 = np.array([0.5, 1.2, 2.5])
+    ds = ncopt.sweep(rod, grid={"mu": mu, "mu1": mu1, "N1": np.array([0.5, 4.0])},
+                     fixed={"theta": THETA}, what="certify")
+    for i, a in enumerate(mu):
+        for j, b in enumerate(mu1):
+            want = float(a < THRESHOLD and b < THRESHOLD)
+            assert (ds["is_p"].values[i, j] == want).all(), (a, b)

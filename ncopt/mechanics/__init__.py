@@ -39,5 +39,6 @@ from .scene import Scene
 from .scene_files import load_scene, scene_options
 from .urdf import FrameContact
 
-__all__ = ["Parameters", "Contact", "FrictionLaw", "Scene", "ContactProblem", "FrameContact", "load_scene",
+__all__ = ["Parameters", "Contact", "FrictionLaw",
+           "Scene", "ContactProblem", "FrameContact", "load_scene",
            "scene_options", "KINDS", "MODES"]

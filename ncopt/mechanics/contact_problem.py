@@ -57,9 +57,9 @@ from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, SceneError
 from ..lcp.arithmetic import BALL, EXACT, FLOAT, Numbers
 from ..lcp.data import DefiningMapping
+from .friction import Breaks, breaks_of, checked_laws
 from .reduction import (
     FAITHFUL,
-    Breaks,
     defining_mappings,
     exact_mapping_group,
     reduce_mechanics,
@@ -169,7 +169,7 @@ class ContactProblem:
                           ("contact_names", names), ("load_directions", loads),
                           ("sticking", sticking), ("tangential", tangential),
                           ("parameters", FrozenMapping(dict(self.parameters))),
-                          ("laws", _checked_laws(self.laws, names, self.mechanics))):
+                          ("laws", checked_laws(self.laws, names, self.mechanics))):
             object.__setattr__(self, attr, val)
         check_redundancy(G, names, self.mechanics)
         # the elimination (exact when floats cannot do it) refuses contacts whose
@@ -297,20 +297,8 @@ class ContactProblem:
 
     def breaks(self, numbers: Numbers = FLOAT) -> Breaks | None:
         """The breakpoints of the contacts' friction laws in a number type (a batch of
-        one, :class:`ncopt.mechanics.reduction.Breaks`); None under Coulomb's law."""
-        if self.laws is None:
-            return None
-        contacts, vals = [], []
-        for j, law in enumerate(self.laws):
-            if law is None:
-                continue
-            for Nb, d in zip(law.normal, law.drops(), strict=True):
-                contacts.append(j)
-                vals.append((Nb, d, law.slope[0]))
-        if not contacts:
-            return None
-        a = numbers.array(np.array(vals, dtype=float).T[:, None, :])
-        return Breaks(tuple(contacts), a[0], a[1], a[2])
+        one, :class:`ncopt.mechanics.friction.Breaks`); None under Coulomb's law."""
+        return breaks_of(self.laws, numbers)
 
     @functools.cached_property
     def _reduction(self):
@@ -494,7 +482,7 @@ class ContactProblem:
             if mu[j] < 0:
                 raise SceneError(f"contact {name!r}: friction coefficient mu must be "
                                  f"non-negative, got {mu[j]}")
-        laws = _checked_laws(laws, contact_names, True)
+        laws = checked_laws(laws, contact_names, True)
         for j, law in enumerate(laws or ()):
             if law is not None and float(law.slope[0]) != mu[j]:
                 raise SceneError(f"contact {contact_names[j]!r}: mu must be the first slope "
@@ -682,31 +670,3 @@ class ContactProblem:
 
 
 
-
-def _checked_laws(laws, names, mechanics):
-    """Per-contact friction laws, numeric and checked (naming the contact), or None when
-    every contact follows Coulomb's law (so H carries the friction, as before)."""
-    if laws is None:
-        return None
-    from .friction import FrictionLaw
-
-    laws = tuple(laws)
-    if len(laws) != len(names):
-        raise ProblemError(f"laws must have {len(names)} entries (one per contact), "
-                           f"got {len(laws)}")
-    out = []
-    for name, law in zip(names, laws, strict=True):
-        if law is None:
-            out.append(None)
-            continue
-        if not isinstance(law, FrictionLaw) or not law.is_numeric:
-            raise SceneError(f"contact {name!r}: laws must hold numeric FrictionLaw values "
-                             f"or None, got {law!r}")
-        out.append(law.check(f"contact {name!r}"))
-    if all(law is None or law.is_constant for law in out):
-        return None
-    if mechanics is None:
-        raise ProblemError("friction laws with breakpoints need a problem with mechanics "
-                           "(their loads are the applied forces with the breakpoints fixed)")
-    # Coulomb contacts (and one-piece laws) stay None: their friction is all in H
-    return tuple(None if law is None or law.is_constant else law for law in out)

@@ -35,9 +35,11 @@ import math
 from dataclasses import dataclass
 from numbers import Real
 
-from ..errors import SceneError
+import numpy as np
 
-__all__ = ["FrictionLaw"]
+from ..errors import ProblemError, SceneError
+
+__all__ = ["FrictionLaw", "Breaks", "with_breaks", "checked_laws", "breaks_of"]
 
 
 def _entry(value, what: str):
@@ -193,3 +195,117 @@ class FrictionLaw:
     def piece(self, N) -> int:
         """The piece of ``N >= 0``: i with ``N_i < N <= N_{i+1}`` (0 for ``N <= N_1``)."""
         return sum(1 for Ni in self.normal if N > Ni)
+
+
+# -- the laws in the defining mapping (2.3) ---------------------------------------------
+@dataclass(frozen=True)
+class Breaks:
+    """The breakpoints of load-dependent friction laws (:mod:`ncopt.mechanics.friction`),
+    batched like the contact space.
+
+    ``F_j(|N_j|) = mu0_j |N_j| - sum_b drop_b u_b`` with ``u_b = (|N_j| - N_b)_+`` over the
+    breakpoints b of contact j.  Each is one pair of (2.3): ``y_b = u_b``,
+    ``x_b = u_b - |N_j| + N_b``.
+
+    Attributes
+    ----------
+    contacts : tuple of int
+        The contact of each breakpoint (contact order, then breakpoint order).
+    normal, drop, first : (npt, nb) arrays of the number type
+        ``N_b``, ``mu_{b-1} - mu_b`` and the contact's first slope ``mu0`` (> 0).
+    """
+
+    contacts: tuple
+    normal: np.ndarray
+    drop: np.ndarray
+    first: np.ndarray
+
+    def at(self, pts) -> Breaks:
+        return Breaks(self.contacts, self.normal[pts], self.drop[pts], self.first[pts])
+
+
+def with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks: Breaks, numbers):
+    """(2.3) with one more pair per breakpoint of a friction law (:class:`Breaks`).
+
+    Sliding contact j (column t of the reduced H, which carries ``mu0_j sign(v_j)``): its
+    friction term ``H_t F(|N|) / mu0`` adds ``-(drop_b / mu0) H_t u_b`` to every
+    acceleration row.  Sticking contact j: ``F = lambda - F(|N|)`` adds ``W_F drop_b u_b``
+    to the rows and ``-2 drop_b u_b`` to its kappa row.  The breakpoint's own row is
+    ``x_b - y_b + |N_j| = N_b`` with ``|N_j| = y_t`` (unilateral) or ``x_t + y_t``
+    (bilateral).  A1 stays block triangular with a unit block: invertible iff it was.
+    """
+    npt, P0 = B.shape
+    nR, nb = len(R), len(breaks.contacts)
+    P = P0 + nb
+    A1n, A2n, Bn = numbers.zeros((npt, P, P)), numbers.zeros((npt, P, P)), numbers.zeros((npt, P))
+    A1n[:, :P0, :P0], A2n[:, :P0, :P0], Bn[:, :P0] = A1, A2, B
+    one = numbers.eye(1)[0, 0]
+    # acceleration rows: the normal rows, then the tangent row (t+) of each sticking contact
+    acc = list(range(nR)) + [nR + 2 * u for u in range(len(K))]
+    space_row = list(range(nR)) + [nR + u for u in range(len(K))]
+    for b, j in enumerate(breaks.contacts):
+        col = P0 + b
+        t = R.index(j)
+        drop = breaks.drop[:, b]
+        if j in K:
+            u = K.index(j)
+            Wf = Wr[:, :, nR + u]
+            for a, r in zip(acc, space_row, strict=True):
+                A2n[:, a, col] = Wf[:, r] * drop
+            A2n[:, nR + 2 * u + 1, col] = -2 * drop
+        else:
+            rho = drop / breaks.first[:, b]
+            for a, r in zip(acc, space_row, strict=True):
+                A2n[:, a, col] = -rho * Hr[:, r, t]
+        A1n[:, col, col] = one
+        A2n[:, col, col] = one
+        if kinds[j] == "bilateral":
+            A1n[:, col, t] = one
+        A2n[:, col, t] = -one
+        Bn[:, col] = breaks.normal[:, b]
+    return A1n, A2n, Bn
+
+
+def checked_laws(laws, names, mechanics):
+    """Per-contact friction laws, numeric and checked (naming the contact), or None when
+    every contact follows Coulomb's law (so H carries the friction, as before)."""
+    if laws is None:
+        return None
+    laws = tuple(laws)
+    if len(laws) != len(names):
+        raise ProblemError(f"laws must have {len(names)} entries (one per contact), "
+                           f"got {len(laws)}")
+    out = []
+    for name, law in zip(names, laws, strict=True):
+        if law is None:
+            out.append(None)
+            continue
+        if not isinstance(law, FrictionLaw) or not law.is_numeric:
+            raise SceneError(f"contact {name!r}: laws must hold numeric FrictionLaw values "
+                             f"or None, got {law!r}")
+        out.append(law.check(f"contact {name!r}"))
+    if all(law is None or law.is_constant for law in out):
+        return None
+    if mechanics is None:
+        raise ProblemError("friction laws with breakpoints need a problem with mechanics "
+                           "(their loads are the applied forces with the breakpoints fixed)")
+    # Coulomb contacts (and one-piece laws) stay None: their friction is all in H
+    return tuple(None if law is None or law.is_constant else law for law in out)
+
+
+def breaks_of(laws, numbers) -> Breaks | None:
+    """The :class:`Breaks` of per-contact laws (None entries: Coulomb) in a number type,
+    a batch of one; None without a breakpoint."""
+    if laws is None:
+        return None
+    contacts, vals = [], []
+    for j, law in enumerate(laws):
+        if law is None:
+            continue
+        for Nb, d in zip(law.normal, law.drops(), strict=True):
+            contacts.append(j)
+            vals.append((Nb, d, law.slope[0]))
+    if not contacts:
+        return None
+    a = numbers.array(np.array(vals, dtype=float).T[:, None, :])
+    return Breaks(tuple(contacts), a[0], a[1], a[2])

@@ -73,10 +73,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..lcp.arithmetic import EXACT, FLOAT, Numbers
+from .friction import Breaks, with_breaks
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
            "pair_layout", "MECHANICS_OUTPUTS", "scaled_min_eigenvalue", "exact_schur",
-           "exact_mapping_group", "mapping_group", "FAITHFUL", "RESOLVED", "Breaks"]
+           "exact_mapping_group", "mapping_group", "FAITHFUL", "RESOLVED"]
 
 #: The mechanics at an instant, in the order a scene's CasADi function returns them
 #: (:meth:`ncopt.Scene.mechanics_function`; ``Tdot_qdot`` may be absent): what this
@@ -226,32 +227,6 @@ def pair_layout(kinds, eliminated, sticking, breaks=()):
 
 
 @dataclass(frozen=True)
-class Breaks:
-    """The breakpoints of load-dependent friction laws (:mod:`ncopt.mechanics.friction`),
-    batched like the contact space.
-
-    ``F_j(|N_j|) = mu0_j |N_j| - sum_b drop_b u_b`` with ``u_b = (|N_j| - N_b)_+`` over the
-    breakpoints b of contact j.  Each is one pair of (2.3): ``y_b = u_b``,
-    ``x_b = u_b - |N_j| + N_b``.
-
-    Attributes
-    ----------
-    contacts : tuple of int
-        The contact of each breakpoint (contact order, then breakpoint order).
-    normal, drop, first : (npt, nb) arrays of the number type
-        ``N_b``, ``mu_{b-1} - mu_b`` and the contact's first slope ``mu0`` (> 0).
-    """
-
-    contacts: tuple
-    normal: np.ndarray
-    drop: np.ndarray
-    first: np.ndarray
-
-    def at(self, pts) -> Breaks:
-        return Breaks(self.contacts, self.normal[pts], self.drop[pts], self.first[pts])
-
-
-@dataclass(frozen=True)
 class MappingGroup:
     """Points of a batch that share one structure, and their mappings (2.3).
 
@@ -364,7 +339,7 @@ def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful,
                             doubtful)
     A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers)
     if breaks is not None and breaks.contacts:
-        A1, A2, B = _with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks, numbers)
+        A1, A2, B = with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks, numbers)
     return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
 
 
@@ -463,48 +438,6 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers):
     return A1, A2, B
 
 
-def _with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks: Breaks, numbers):
-    """(2.3) with one more pair per breakpoint of a friction law (:class:`Breaks`).
-
-    Sliding contact j (column t of the reduced H, which carries ``mu0_j sign(v_j)``): its
-    friction term ``H_t F(|N|) / mu0`` adds ``-(drop_b / mu0) H_t u_b`` to every
-    acceleration row.  Sticking contact j: ``F = lambda - F(|N|)`` adds ``W_F drop_b u_b``
-    to the rows and ``-2 drop_b u_b`` to its kappa row.  The breakpoint's own row is
-    ``x_b - y_b + |N_j| = N_b`` with ``|N_j| = y_t`` (unilateral) or ``x_t + y_t``
-    (bilateral).  A1 stays block triangular with a unit block: invertible iff it was.
-    """
-    npt, P0 = B.shape
-    nR, nb = len(R), len(breaks.contacts)
-    P = P0 + nb
-    A1n, A2n, Bn = numbers.zeros((npt, P, P)), numbers.zeros((npt, P, P)), numbers.zeros((npt, P))
-    A1n[:, :P0, :P0], A2n[:, :P0, :P0], Bn[:, :P0] = A1, A2, B
-    one = numbers.eye(1)[0, 0]
-    # acceleration rows: the normal rows, then the tangent row (t+) of each sticking contact
-    acc = list(range(nR)) + [nR + 2 * u for u in range(len(K))]
-    space_row = list(range(nR)) + [nR + u for u in range(len(K))]
-    for b, j in enumerate(breaks.contacts):
-        col = P0 + b
-        t = R.index(j)
-        drop = breaks.drop[:, b]
-        if j in K:
-            u = K.index(j)
-            Wf = Wr[:, :, nR + u]
-            for a, r in zip(acc, space_row, strict=True):
-                A2n[:, a, col] = Wf[:, r] * drop
-            A2n[:, nR + 2 * u + 1, col] = -2 * drop
-        else:
-            rho = drop / breaks.first[:, b]
-            for a, r in zip(acc, space_row, strict=True):
-                A2n[:, a, col] = -rho * Hr[:, r, t]
-        A1n[:, col, col] = one
-        A2n[:, col, col] = one
-        if kinds[j] == "bilateral":
-            A1n[:, col, t] = one
-        A2n[:, col, t] = -one
-        Bn[:, col] = breaks.normal[:, b]
-    return A1n, A2n, Bn
-
-
 def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
                         derived: bool, breaks: Breaks | None = None) -> MappingGroup:
     """The defining mapping (2.3) of one point from an exact contact space (fmpq_mat).
@@ -564,7 +497,7 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
                              rounded(muK), pts, doubtful)
     A1q, A2q, Bq = _assemble(kinds, R, K, Wr, Hr, cr[:, :, 0], muK, EXACT)
     if bk:
-        A1q, A2q, Bq = _with_breaks(kinds, R, K, Wr, Hr, A1q, A2q, Bq, breaks, EXACT)
+        A1q, A2q, Bq = with_breaks(kinds, R, K, Wr, Hr, A1q, A2q, Bq, breaks, EXACT)
     A1, A2, B = rounded(A1q), rounded(A2q), rounded(Bq)
     pair_contacts, roles = pair_layout(kinds, E, K, bk)
     if derived:

@@ -96,6 +96,11 @@ class Scene:
         return len(self.contact_names)
 
     @property
+    def has_friction_laws(self) -> bool:
+        """True when a contact's friction law has breakpoints (:class:`ncopt.FrictionLaw`)."""
+        return self._laws is not None
+
+    @property
     def has_mechanics(self) -> bool:
         return self.coordinate_names is not None
 

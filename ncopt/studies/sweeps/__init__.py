@@ -508,9 +508,10 @@ def _run_chunk(spec: _Spec, start: int, stop: int, scene=None,
     valid = _valid_points(scene, spec, P, cs, space, late)
     if valid is None:
         return None
-    # Points with a sticking contact carry a larger problem, decided physically: per point.
-    doubtful = space.sticking.copy()
-    batch = np.flatnonzero(~space.sticking & valid)
+    # Points with a sticking contact carry a larger problem, decided physically: per point;
+    # so do scenes with friction laws with breakpoints (more pairs, loads with an offset).
+    doubtful = space.sticking | scene.has_friction_laws
+    batch = np.flatnonzero(~doubtful & valid)
     for pts_g, M, q, doubt_g in _batched_lcps(scene.kinds, space, batch):
         if late():
             return None
