@@ -23,6 +23,7 @@ from .analysis.adversary import (
 )
 from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
 from .analysis.certificates import Method as CertificateMethod
+from .analysis.load_bands import LoadBands, load_bands
 from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
@@ -59,6 +60,8 @@ __all__ = [
     "Contact",
     "FrameContact",
     "FrictionLaw",
+    "load_bands",
+    "LoadBands",
     "Parameters",
     "ContactProblem",
     "load_scene",

@@ -86,9 +86,12 @@ def test_rod_falling_law_against_roots_on_each_piece(g):
         for s in sols.solutions:  # tangential reaction -s F(|N|): the rod slides to -x
             assert float(s.tangential_reactions[0]) == pytest.approx(
                 FALLING.force(float(s.reactions[0])), rel=1e-12, abs=1e-12)
-    lem = ncopt.solve(prob, method="lemke")
-    if lem.count:
-        assert any(abs(float(lem.solutions[0].reactions[0]) - float(r)) < 1e-9 for r in roots)
+    # the incomplete methods: every solution they report is one of the roots
+    for method in ("mpcc", "lemke", "auto"):
+        sols = ncopt.solve(prob, method=method)
+        assert sols.count <= len(roots) and (not sols.complete or sols.count == len(roots))
+        for s in sols.solutions:
+            assert any(abs(float(s.reactions[0]) - float(r)) < 1e-9 for r in roots), method
 
 
 def test_rod_three_solutions_exactly_in_the_band():
@@ -294,3 +297,37 @@ def test_sweep_over_the_law_parameters_matches_per_point_and_the_threshold():
         for j, b in enumerate(mu1):
             want = float(a < THRESHOLD and b < THRESHOLD)
             assert (ds["is_p"].values[i, j] == want).all(), (a, b)
+
+
+def test_load_bands_rod_two_folds_where_the_pieces_say():
+    """Along Y: one solution below 0, three on (0, -a0 N1), one above; folds at 0 and
+    -a0 N1 (the end of the first piece reaches gdd = 0: Y + a0 N1 = 0); at each fold two
+    (a double root).  Coulomb's mu = 2: (0, 2), one fold at 0; mu = 0.5: regular."""
+    lb = ncopt.load_bands(rod_problem(FALLING, 0.0), "Y")
+    assert lb.counts == (1, 3, 1) and lb.at_cuts == (2, 2)
+    assert lb.folds[0] == 0 and float(lb.folds[1]) == pytest.approx(-rod_slope(2.0) * 3.0,
+                                                                     rel=1e-12)
+    assert lb.bands(3) == ((lb.folds[0], lb.folds[1]),)
+    for Y in (-1.0, 0.3, 1.2, 1.7, 4.0):  # the hand count agrees in every band
+        assert lb.count(Y) == len(rod_roots(FALLING, Y))
+    fold = ncopt.load_bands(rod_problem(FrictionLaw.piecewise_linear(
+        normal=(3.0,), slope=(2.0, 2.0)), 0.0), "Y")
+    assert fold.counts == (0, 2) and fold.folds == (0,)
+    regular = ncopt.load_bands(rod_problem(FrictionLaw.piecewise_linear(
+        normal=(3.0,), slope=(0.5, 0.2)), 0.0), "Y")
+    assert regular.counts == (1,) and regular.folds == ()
+
+
+def test_load_bands_painleve_klein_against_brute_force():
+    """k = 2 along Y: the count of each band is brute force's at a point inside it."""
+    laws = (FrictionLaw.piecewise_linear(normal=(0.4, 1.5), slope=(6.0, 2.0, 0.2)),
+            FrictionLaw.piecewise_linear(normal=(0.8,), slope=(0.5, 0.2)))
+    sc = klein_scene(("unilateral", "bilateral"), laws)
+    prob = sc.problem(X=0.3, Y=0.0, M=1.0)
+    lb = ncopt.load_bands(prob, "Y")
+    edges = [float(c) for c in lb.cuts]
+    probes = [edges[0] - 1.0] + [(a + b) / 2 for a, b in zip(edges, edges[1:], strict=False)] \
+        + [edges[-1] + 1.0]
+    for Y, n in zip(probes, lb.counts, strict=True):
+        assert len(brute_force(sc.problem(X=0.3, Y=Y, M=1.0), laws)) == n, Y
+    assert max(lb.counts) >= 3
