@@ -331,3 +331,18 @@ def test_load_bands_painleve_klein_against_brute_force():
     for Y, n in zip(probes, lb.counts, strict=True):
         assert len(brute_force(sc.problem(X=0.3, Y=Y, M=1.0), laws)) == n, Y
     assert max(lb.counts) >= 3
+
+
+def test_residual_measures_the_friction_law():
+    """The physical residual uses F(|N|): a solution beyond the breakpoint is exact to
+    rounding, and the same physics with Coulomb's mu0 |N| in its place is not."""
+    prob = rod_problem(FALLING, 1.0)
+    sols = ncopt.solve(prob)
+    far = [s for s in sols.solutions if float(s.reactions[0]) > 3.0]
+    assert len(far) == 1
+    for s in sols.solutions:
+        assert prob.residual(s.reactions, s.gap_accelerations, s.accelerations,
+                             s.tangential_reactions) < 1e-13
+    s = far[0]
+    wrong = np.array([2.0 * float(s.reactions[0])])  # mu0 N, not F(N)
+    assert prob.residual(s.reactions, s.gap_accelerations, s.accelerations, wrong) > 1e-2

@@ -54,8 +54,14 @@ def _residual(prob, dtype, reactions, gap_accelerations, accelerations,
     W, Hx, cx = (arr(v) for v in prob.space())
     FK = arr(tangential_reactions)[K] if K else np.zeros(0, dtype=dtype)
     r = np.concatenate([N, FK])
-    a = W @ r + Hx @ np.abs(N) + cx
-    A = top(np.abs(W) @ np.abs(r) + np.abs(Hx) @ np.abs(N) + np.abs(cx))
+    # what the friction columns of Hx multiply: |N|, or F(|N|) / mu0 under a friction law
+    # with breakpoints (mechanics/friction.py); the friction bound of a sticking contact
+    phi = np.abs(N)
+    for j, law in enumerate(prob.laws or ()):
+        if law is not None:
+            phi[j] = law.force(phi[j]) / law.slope[0]
+    a = W @ r + Hx @ phi + cx
+    A = top(np.abs(W) @ np.abs(r) + np.abs(Hx) @ phi + np.abs(cx))
     A = max(A, top(np.abs(gdd)))
     acc_err = [np.abs(gdd - a[:k])]
     F = top(np.abs(r))
@@ -64,7 +70,7 @@ def _residual(prob, dtype, reactions, gap_accelerations, accelerations,
         m = {key: arr(v) for key, v in prob.mechanics.items()}
         qdd = arr(accelerations)
         Ft = arr(tangential_reactions) if tangential_reactions is not None \
-            else -np.diag(m["D"]) * np.abs(N)
+            else -np.diag(m["D"]) * phi
         force_err.append(np.abs(m["C"] @ qdd - m["Q"] + m["h"] - m["J"].T @ N
                                 - m["T"].T @ Ft))
         F = max(F, top(np.abs(m["C"]) @ np.abs(qdd) + np.abs(m["Q"]) + np.abs(m["h"])
@@ -77,7 +83,7 @@ def _residual(prob, dtype, reactions, gap_accelerations, accelerations,
     friction = (np.zeros(0), np.zeros(0))  # (acceleration, force)
     if K:
         aT = a[k:]
-        bound = arr(prob.tangential["mu"]) * np.abs(N[K])
+        bound = arr(prob.tangential["mu"]) * phi[K]
         F = max(F, top(bound + np.abs(FK)))
         friction = (np.concatenate([np.maximum(aT, 0), np.maximum(-aT, 0)]),
                     np.concatenate([bound + FK, bound - FK]))
