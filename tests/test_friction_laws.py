@@ -346,3 +346,51 @@ def test_residual_measures_the_friction_law():
     s = far[0]
     wrong = np.array([2.0 * float(s.reactions[0])])  # mu0 N, not F(N)
     assert prob.residual(s.reactions, s.gap_accelerations, s.accelerations, wrong) > 1e-2
+
+
+def block_scene(law, kind="unilateral"):
+    """The block of problems/block_incline.py (mass 1, tan(alpha) = 1/2) with ``law``."""
+    P = ncopt.Parameters({"g": 9.81, "P": 0.0, "v": 0.0}, loads=("g", "P"))
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    xd, yd = ca.SX.sym("xdot"), ca.SX.sym("ydot")
+    c, s = 2 / math.sqrt(5), 1 / math.sqrt(5)
+    incline = ncopt.Contact("incline", gap=-s * x + c * y, kind=kind, mu=law,
+                            tangent=c * x + s * y)
+    return ncopt.Scene.from_mechanics(
+        name="block_law", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd), kinetic_energy=0.5 * (xd**2 + yd**2),
+        forces=ca.vertcat(P["P"] * c, P["P"] * s - P["g"]), contacts=[incline],
+        state={"q": [0, 0], "qdot": [P["v"] * c, P["v"] * s]})
+
+
+@pytest.mark.parametrize("kind", ["unilateral", "bilateral"])
+@pytest.mark.parametrize("g", [2.0, 8.0, 11.0, 12.0, 20.0])
+def test_sticking_block_with_a_falling_law(kind, g):
+    """A sticking contact with F(N) = 0.8 N up to N1 = 5, 0.2 beyond (tan alpha = 1/2).
+
+    N = g cos(alpha) = 2 g / sqrt(5); the block sticks iff g sin(alpha) = N / 2 <= F(N):
+    below N1 always (0.8 > 0.5); beyond, 4 + 0.2 (N - 5) >= N / 2 iff N <= 10.  Sticking:
+    friction N / 2 uphill, no acceleration; slipping: friction F(N) uphill, acceleration
+    (N / 2 - F(N)) down the incline.
+    """
+    law = FrictionLaw.piecewise_linear(normal=(5.0,), slope=(0.8, 0.2))
+    prob = block_scene(law, kind).problem(g=g)
+    assert prob.sticking == (0,) and "incline.break 1" in prob.pair_names
+    N = 2 * g / math.sqrt(5)
+    sols = ncopt.solve(prob, method="enumerate")
+    assert sols.complete and sols.count == 1
+    (s,) = sols.solutions
+    assert float(s.reactions[0]) == pytest.approx(N, rel=1e-12)
+    F = law.force(N)
+    if N / 2 <= F:
+        assert s.modes["incline"] == "stick"
+        assert float(s.tangential_reactions[0]) == pytest.approx(N / 2, rel=1e-12)
+        assert np.allclose(s.accelerations, 0, atol=1e-12)
+    else:
+        assert s.modes["incline"] == "slip"
+        assert float(s.tangential_reactions[0]) == pytest.approx(F, rel=1e-12)
+        a = N / 2 - F  # down the incline, along -t
+        assert np.allclose(s.accelerations, [-a * 2 / math.sqrt(5), -a / math.sqrt(5)],
+                           rtol=1e-10, atol=1e-12)
+    assert prob.residual(s.reactions, s.gap_accelerations, s.accelerations,
+                         s.tangential_reactions) < 1e-12
