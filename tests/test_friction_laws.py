@@ -394,3 +394,35 @@ def test_sticking_block_with_a_falling_law(kind, g):
                            rtol=1e-10, atol=1e-12)
     assert prob.residual(s.reactions, s.gap_accelerations, s.accelerations,
                          s.tangential_reactions) < 1e-12
+
+
+def test_frame_contact_with_a_law_urdf_rod():
+    """The URDF rod (mass 2, l = 0.5, tests/test_robots.py) spinning at thetadot = 6 with
+    F(N) of slope 2 up to N1 = 20 and 0.5 beyond: gdd = a_i N + c on piece i with
+    a_i = (1 + 3 cos t (cos t - mu_i sin t)) / 2 and c = -g + l sin t tdot^2 > 0, a_0 < 0
+    < a_1.  Solutions: N = 0, N = -c / a_0 (<= N1) and N1 - (c + a_0 N1) / a_1."""
+    pytest.importorskip("pinocchio")
+    from pathlib import Path
+
+    urdf = Path(__file__).parent / "data" / "urdf" / "painleve_rod.urdf"
+    theta, tdot, L = 1.1, 6.0, 0.5
+    q = [0.0, L * math.sin(theta), theta]
+    v = [1.0 + L * math.sin(theta) * tdot, L * math.cos(theta) * tdot, tdot]
+    law = FrictionLaw.piecewise_linear(normal=(20.0,), slope=(2.0, 0.5))
+    sc = ncopt.Scene.from_urdf(urdf, contacts=[ncopt.FrameContact("tip", mu=law)], q=q, v=v,
+                               floating_base=False)
+    assert {"mu_tip", "mu1_tip", "N1_tip"} <= set(sc.parameters)
+    prob = sc.problem()
+    a0, a1 = ((1 + 3 * math.cos(theta) * (math.cos(theta) - m * math.sin(theta))) / 2
+              for m in (2.0, 0.5))
+    c = -9.81 + L * math.sin(theta) * tdot**2
+    want = [0.0, -c / a0, 20.0 - (c + a0 * 20.0) / a1]
+    assert a0 < 0 < a1 and -c / a0 < 20.0
+    sols = ncopt.solve(prob, method="enumerate")
+    assert sols.complete
+    np.testing.assert_allclose(sorted(float(s.reactions[0]) for s in sols), want, atol=1e-9)
+    # the scene rebuilds from its plain source (worker processes), law included
+    again = ncopt.load_scene(sc.source[0], **sc.source[1]).problem()
+    assert np.array_equal(again.mapping().A2, prob.mapping().A2)
+    # the breakpoint is a parameter: beyond the root on piece 0 there is no band of three
+    assert ncopt.solve(sc.problem(N1_tip=10.0)).count == 1

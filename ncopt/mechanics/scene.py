@@ -288,7 +288,7 @@ class Scene:
                              contact_names=robot.contact_names, kinds=robot.kinds,
                              coordinate_names=robot.coordinate_names, geometry=robot.geometry,
                              options=robot.options, description=robot.description,
-                             source=robot.source)
+                             source=robot.source, laws=robot.laws)
 
     @classmethod
     def from_contact_space(cls, *, name: str, parameters: Parameters, G, H, c,

@@ -70,8 +70,11 @@ class FrameContact:
         The plane's outward **unit** normal in world coordinates (default: a floor,
         ``(0, 0, 1)``).
     kind : {"unilateral", "bilateral"}
-    mu : float
-        Default of the friction parameter ``mu_<frame>`` (>= 0).
+    mu : float or FrictionLaw
+        Default of the friction parameter ``mu_<frame>`` (>= 0); or a friction force
+        piecewise linear in the normal load (:meth:`ncopt.FrictionLaw.piecewise_linear`,
+        numbers): its first slope is ``mu_<frame>``, the others ``mu<i>_<frame>`` and the
+        breakpoints ``N<i>_<frame>`` (i = 1..m), all parameters with these defaults.
     radius : float
         0 (default), a vertex; ``r > 0``, a sphere of radius r about the frame's origin
         (see :meth:`ncopt.Contact.at` for when to use which).
@@ -85,7 +88,7 @@ class FrameContact:
     frame: str
     normal: tuple = (0.0, 0.0, 1.0)
     kind: str = "unilateral"
-    mu: float = 0.5
+    mu: object = 0.5
     radius: float = 0.0
 
     def __post_init__(self):
@@ -99,13 +102,31 @@ class FrameContact:
         if self.kind not in KINDS:
             raise SceneError(f"{what}: kind must be 'bilateral' or 'unilateral', "
                              f"got {self.kind!r}")
-        mu = iv.finite_scalar(f"{what}: mu", self.mu, error=SceneError,
-                              check=lambda x: x >= 0, requirement="non-negative")
+        from .friction import FrictionLaw
+
+        if isinstance(self.mu, FrictionLaw):
+            if not self.mu.is_numeric:
+                raise SceneError(f"{what}: a friction law of a FrameContact takes numbers "
+                                 "(its entries become parameters of the robot scene)")
+            mu = self.mu.check(what)
+            if mu.is_constant:
+                mu = float(mu.slope[0])
+            else:
+                mu = FrictionLaw(normal=tuple(float(v) for v in mu.normal),
+                                 slope=tuple(float(v) for v in mu.slope))
+        else:
+            mu = iv.finite_scalar(f"{what}: mu", self.mu, error=SceneError,
+                                  check=lambda x: x >= 0, requirement="non-negative")
         radius = iv.finite_scalar(f"{what}: radius", self.radius, error=SceneError,
                                   check=lambda x: x >= 0, requirement="non-negative")
         object.__setattr__(self, "normal", tuple(float(x) for x in n))
         object.__setattr__(self, "mu", mu)
         object.__setattr__(self, "radius", radius)
+
+    @property
+    def coefficient(self) -> float:
+        """The Coulomb coefficient, or the first slope of the friction law."""
+        return self.mu if isinstance(self.mu, float) else float(self.mu.slope[0])
 
 
 def _pinocchio():
@@ -237,12 +258,12 @@ def _contact_rows(pin, model, data, q, v, contacts):
         vt = vp - n * float(n @ vp)
         slip = float(np.linalg.norm(vt))
         if not slip > ZERO_SLIP * vscale:
-            if c.mu != 0:
+            if c.coefficient != 0:
                 raise SceneError(
                     f"contact {c.frame!r}: the frame does not slip at the given state (slip "
-                    f"speed {slip:.3g}) while mu = {c.mu:g}: sticking in 3D needs the circular "
-                    "friction cone, which ncopt does not model (sticking contacts are planar "
-                    "only); give the frame a sliding velocity")
+                    f"speed {slip:.3g}) while mu = {c.coefficient:g}: sticking in 3D needs the "
+                    "circular friction cone, which ncopt does not model (sticking contacts are "
+                    "planar only); give the frame a sliding velocity")
             t_row = np.full(model.nv, np.nan)  # no direction: Scene.problem decides per mu
             slip = 0.0
         else:
@@ -270,6 +291,7 @@ class RobotInstant:
     options: dict
     description: str
     source: tuple
+    laws: tuple = ()  # per contact: its FrictionLaw in the parameters, or None (Coulomb)
 
 
 def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
@@ -311,15 +333,29 @@ def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
     if len(set(taken)) != len(taken):
         raise SceneError(f"the parameter names {taken} collide once frame and joint names are "
                          "made identifiers; rename the frames or joints")
-    defaults = {m: c.mu for m, c in zip(mu_names, contacts, strict=True)}
+    defaults = {m: c.coefficient for m, c in zip(mu_names, contacts, strict=True)}
+    law_names = _law_parameters(contacts)  # per contact: (slope names, breakpoint names)
+    for c, (slopes, normals) in zip(contacts, law_names, strict=True):
+        if slopes:
+            defaults.update(zip(slopes, c.mu.slope[1:], strict=True))
+            defaults.update(zip(normals, c.mu.normal, strict=True))
+    extra = [n for sl, nl in law_names for n in sl + nl]
+    if len(set(taken + extra)) != len(taken) + len(extra):
+        raise SceneError(f"the friction-law parameter names {extra} collide with {taken}")
     defaults["g"] = gravity
     defaults.update({tau_names[j]: t for j, t in tau.items()})
     descriptions = {m: f"friction coefficient at frame {f!r}" for m, f in zip(mu_names, frames,
                                                                             strict=True)}
     descriptions["g"] = "gravity (along -z)"
     descriptions.update({p: f"torque on joint {j!r}" for j, p in tau_names.items()})
-    P = Parameters(defaults, nonnegative=mu_names + ["g"], loads=["g", *tau_names.values()],
-                   descriptions=descriptions)
+    for c, (slopes, normals) in zip(contacts, law_names, strict=True):
+        descriptions.update({n: f"friction slope {i + 1} at frame {c.frame!r}"
+                             for i, n in enumerate(slopes)})
+        descriptions.update({n: f"friction-law breakpoint {i + 1} (normal load) at frame "
+                             f"{c.frame!r}" for i, n in enumerate(normals)})
+    P = Parameters(defaults, nonnegative=mu_names + ["g"] + [n for sl, _ in law_names for n in sl],
+                   positive=[n for _, nl in law_names for n in nl],
+                   loads=["g", *tau_names.values()], descriptions=descriptions)
 
     Q = ca.DM(Q1) * P["g"]
     for joint, pname in tau_names.items():
@@ -334,7 +370,9 @@ def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
             ca.SX(ca.DM(v))]
     plain = {"urdf": str(path.resolve()),
              "contacts": [{"frame": c.frame, "normal": list(c.normal), "kind": c.kind,
-                           "mu": c.mu, "radius": c.radius} for c in contacts],
+                           "mu": c.mu if isinstance(c.mu, float) else
+                           {"normal": list(c.mu.normal), "slope": list(c.mu.slope)},
+                           "radius": c.radius} for c in contacts],
              "q": [float(x) for x in q], "v": [float(x) for x in v],
              "floating_base": floating_base, "torques": {j: t for j, t in tau.items()},
              "gravity": gravity, "name": name, "description": description}
@@ -343,9 +381,28 @@ def robot_instant(path, *, contacts: Sequence[FrameContact], q, v,
     if not description:
         description = (f"robot {model.name!r} from {path.name} ({model.nv} degrees of freedom), "
                        f"contacts at {', '.join(frames)}")
-    return RobotInstant(name=scene_name, parameters=P, outs=outs,
+    from .friction import FrictionLaw
+
+    laws = tuple(None if not sl else FrictionLaw(
+        normal=tuple(P[n] for n in nl), slope=(P[m],) + tuple(P[n] for n in sl))
+        for m, (sl, nl) in zip(mu_names, law_names, strict=True))
+    return RobotInstant(name=scene_name, parameters=P, outs=outs, laws=laws,
                         contact_names=tuple(frames), kinds=tuple(c.kind for c in contacts),
                         coordinate_names=tuple(coord_names), geometry=geometry,
                         options=dict(plain if options is None else options),
                         description=description, source=(str(_REBUILD), plain))
 
+
+
+def _law_parameters(contacts) -> list:
+    """Per contact, the parameter names of its friction law's further slopes and its
+    breakpoints (empty for Coulomb's law)."""
+    out = []
+    for c in contacts:
+        if isinstance(c.mu, float):
+            out.append(([], []))
+            continue
+        m = len(c.mu.normal)
+        out.append(([_identifier(f"mu{i}_", c.frame) for i in range(1, m + 1)],
+                    [_identifier(f"N{i}_", c.frame) for i in range(1, m + 1)]))
+    return out
