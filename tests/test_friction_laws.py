@@ -116,7 +116,11 @@ def test_rod_analyses_of_the_falling_law():
     no load without a solution, a load with three."""
     prob = rod_problem(FALLING, -9.81)
     cert = ncopt.certify(prob)
-    assert cert.is_p is False and cert.verify()
+    assert cert.is_p is False and cert.verify() and cert.witness.count == 3
+    # which pieces break uniqueness: lift-off and a root on piece 0, one on piece 1
+    pieces = sorted(prob.law_pieces(s.reactions)["floor"] for s in cert.witness.solutions)
+    assert pieces == [0, 0, 1]
+    assert "pieces (0-based) of its solutions" in cert.witness.summary()
     assert ncopt.classify(prob).counts == (1, 3)
     adv = ncopt.adversarial_loads(prob)
     assert adv.no_solution is None and adv.multiple.count == 3

@@ -300,6 +300,12 @@ class ContactProblem:
         one, :class:`ncopt.mechanics.friction.Breaks`); None under Coulomb's law."""
         return breaks_of(self.laws, numbers)
 
+    def law_pieces(self, reactions) -> dict:
+        """Contact name -> the piece (0-based) of its friction law that ``|N|`` lies on,
+        for the contacts whose law has breakpoints (``FrictionLaw.piece``)."""
+        return {self.contact_names[j]: law.piece(abs(float(reactions[j])))
+                for j, law in enumerate(self.laws or ()) if law is not None}
+
     @functools.cached_property
     def _reduction(self):
         """``(group, exact)``: the defining mapping's group, and whether the eliminated

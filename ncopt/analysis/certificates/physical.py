@@ -319,6 +319,11 @@ class PhysicalWitness:
         text = f"a physical load with {what} solution{'s' if self.count != 1 else ''}"
         if self.forces is not None:
             text += " (applied forces Q = (" + ", ".join(f"{v:.6g}" for v in self.forces) + "))"
+        if self.solutions is not None and getattr(self.problem, "laws", None):
+            # which pieces of the friction laws the solutions use: where uniqueness breaks
+            pieces = [self.problem.law_pieces(s.reactions) for s in self.solutions.solutions]
+            text += "; friction-law pieces (0-based) of its solutions: " + ", ".join(
+                "{" + ", ".join(f"{n}: {i}" for n, i in p.items()) + "}" for p in pieces)
         return text
 
     def as_dict(self) -> dict:
@@ -431,7 +436,9 @@ class PhysicalCertificate:
             c = self.witness.count
             tail = f"; a load with {'a continuum of' if c == math.inf else int(c)} solution" \
                    f"{'s' if c != 1 else ''}"
-        return f"sticking contacts: {verdict} (counts {self.spectrum.counts}){tail}"
+        what = "sticking contacts" if self.problem is None or self.problem.sticking \
+            else "friction laws with breakpoints"
+        return f"{what}: {verdict} (counts {self.spectrum.counts}){tail}"
 
     def as_dict(self) -> dict:
         from ..._common.strict_json import plain
@@ -638,7 +645,9 @@ def classify_sticking(prob):
         if w is not None and w.count != math.inf:
             witnesses[int(w.count)] = w.exact_load
     finite = None if counts is None else tuple(int(c) for c in counts if c != math.inf)
-    reason = (f"sticking contacts: counts of physical solutions over the physical load space "
+    what = "sticking contacts" if prob.sticking else (
+        "friction laws with breakpoints (the folds along one load: ncopt.load_bands)")
+    reason = (f"{what}: counts of physical solutions over the physical load space "
               f"(dimension {spec.dimension}; loads B of (2.3)); "
               + ("a continuum of reactions for some loads (counts lists the finite ones); "
                  if continuum else "") + " ".join(cert.notes))
