@@ -430,3 +430,33 @@ def test_frame_contact_with_a_law_urdf_rod():
     assert np.array_equal(again.mapping().A2, prob.mapping().A2)
     # the breakpoint is a parameter: beyond the root on piece 0 there is no band of three
     assert ncopt.solve(sc.problem(N1_tip=10.0)).count == 1
+
+
+def test_nearly_redundant_contacts_with_laws_take_the_exact_reduction():
+    """Painleve-Klein at phi = pi/2 - 1e-6: the Delassus matrix's scaled smallest eigenvalue
+    (~cos^2 phi = 1e-12) is below FAITHFUL, so the mapping with its breakpoint pairs is
+    assembled exactly (mechanics/reduction.py exact_mapping_group) -- and still agrees
+    with brute force over the pieces."""
+    laws = (FrictionLaw.piecewise_linear(normal=(0.4, 1.5), slope=(6.0, 2.0, 0.2)),
+            FrictionLaw.piecewise_linear(normal=(0.8,), slope=(0.5, 0.2)))
+    sc = klein_scene(("bilateral", "unilateral"), laws)
+    prob = sc.problem(phi=math.pi / 2 - 1e-6, X=0.3, Y=-1.0, M=0.2)
+    assert prob._reduction[1]  # noqa: SLF001 - the exact path is what this test is about
+    ref = brute_force(prob, laws)
+    sols = ncopt.solve(prob, method="enumerate")
+    assert sols.complete and sols.count == len(ref) == 3
+    for s in sols.solutions:  # brute force solves in floats at condition ~1e12: 1e-4
+        assert any(np.allclose(s.reactions, N, rtol=1e-4, atol=1e-6) for N in ref)
+        assert prob.residual(s.reactions, s.gap_accelerations, s.accelerations,
+                             s.tangential_reactions) < 1e-14
+
+
+def test_scaling_loads_and_breakpoints_together_scales_the_solutions():
+    """(2.3) is positively homogeneous: the solutions at (t Y, t N1) are t times those at
+    (Y, N1) -- why one solution for every force does not depend on the breakpoints' scale."""
+    for Y in (-2.0, 0.7, 1.2):
+        base = sorted(float(s.reactions[0]) for s in ncopt.solve(rod_problem(FALLING, Y)))
+        for t in (0.25, 8.0):
+            law = FrictionLaw.piecewise_linear(normal=(3.0 * t,), slope=FALLING.slope)
+            got = sorted(float(s.reactions[0]) for s in ncopt.solve(rod_problem(law, t * Y)))
+            np.testing.assert_allclose(got, [t * n for n in base], rtol=1e-12, atol=1e-12)
