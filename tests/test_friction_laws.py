@@ -460,3 +460,19 @@ def test_scaling_loads_and_breakpoints_together_scales_the_solutions():
             law = FrictionLaw.piecewise_linear(normal=(3.0 * t,), slope=FALLING.slope)
             got = sorted(float(s.reactions[0]) for s in ncopt.solve(rod_problem(law, t * Y)))
             np.testing.assert_allclose(got, [t * n for n in base], rtol=1e-12, atol=1e-12)
+
+
+def test_readme_friction_law_snippet_says_what_it_prints():
+    """The README block of the friction-law section, run; its comments are the answers."""
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "README.md").read_text()
+    block = text.split("## Friction that depends on the load", 1)[1]
+    block = block.split("```python", 1)[1].split("```", 1)[0]
+    env: dict = {}
+    exec(compile(block, "README", "exec"), env)  # noqa: S102 - our own README
+    prob = env["prob"]
+    assert ncopt.solve(prob).count == 3 and ncopt.certify(prob).is_p is False
+    assert ncopt.classify(prob).counts == (1, 3)
+    summary = ncopt.load_bands(prob, "Y").summary()
+    assert summary in block
