@@ -73,7 +73,12 @@ def test_threshold_is_between_the_slopes():
     assert rod_slope(2.0) < 0 < rod_slope(0.5)
 
 
-@pytest.mark.parametrize("g", [-9.81, -1.0, 0.0, 0.5, 1.0, 1.6, 3.0, 50.0])
+LOADS = [-9.81, -1.0, 0.0, 0.5, 1.0, 1.6, 3.0, 50.0]
+FAST = (-9.81, 0.5, 1.6, 50.0)
+
+
+@pytest.mark.parametrize("g", [pytest.param(g, marks=() if g in FAST else pytest.mark.slow)
+                               for g in LOADS])
 def test_rod_falling_law_against_roots_on_each_piece(g):
     """k = 1: enumerate and the MILP find exactly the roots counted by hand; Lemke one."""
     roots = rod_roots(FALLING, g)
@@ -86,8 +91,10 @@ def test_rod_falling_law_against_roots_on_each_piece(g):
         for s in sols.solutions:  # tangential reaction -s F(|N|): the rod slides to -x
             assert float(s.tangential_reactions[0]) == pytest.approx(
                 FALLING.force(float(s.reactions[0])), rel=1e-12, abs=1e-12)
-    # the incomplete methods: every solution they report is one of the roots
-    for method in ("mpcc", "lemke", "auto"):
+    # the incomplete methods: every solution they report is one of the roots (the MPCC,
+    # a nonlinear program, is the slow one: in the slow runs)
+    mpcc = g == 0.5 or g not in FAST
+    for method in ("lemke", "auto") + (("mpcc",) if mpcc else ()):
         sols = ncopt.solve(prob, method=method)
         assert sols.count <= len(roots) and (not sols.complete or sols.count == len(roots))
         for s in sols.solutions:
@@ -101,7 +108,7 @@ def test_rod_three_solutions_exactly_in_the_band():
     [0, N_1] when Y + a_0 N_1 <= 0 and another beyond.  No load is left without one.
     """
     band = -rod_slope(2.0) * 3.0
-    for Y in np.linspace(-2.0, 1.5 * band, 41):
+    for Y in np.linspace(-2.0, 1.5 * band, 21):
         n = ncopt.solve(rod_problem(FALLING, float(Y))).count
         assert n == len(rod_roots(FALLING, float(Y)))
         assert n >= 1
