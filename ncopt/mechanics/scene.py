@@ -400,7 +400,9 @@ class Scene:
         A scene given in contact space returns its own; for a scene with mechanics it is
         built on first use, symbolically (``G = J C^-1 J^T``, ``H = -J C^-1 T^T D``,
         ``c = J C^-1 (Q - h) + Jdot qdot``, with ``ca.solve``) -- a view for users who want
-        CasADi's batching; ncopt's own problems and sweeps reduce numerically.
+        CasADi's batching; ncopt's own problems and sweeps reduce numerically.  A contact
+        whose friction law has breakpoints enters H with its first slope: the view of the
+        first piece (the breakpoint pairs are :meth:`problem`'s).
         """
         if self._contact_space_function is not None:
             return self._contact_space_function
