@@ -45,10 +45,10 @@ def test_plain_and_compiled_kernels_agree(twin, seed):
 
 
 def test_overflow_is_inf_in_both_copies(twin):
-    # plain math.ldexp raises OverflowError where numba returns inf: _ldexp is one behaviour
+    # plain math.ldexp raises OverflowError where numba returns inf: ldexp is one behaviour
     for kern in (_kernels, twin):
-        assert kern._ldexp(1.5, 1100) == np.inf and kern._ldexp(-1.5, 1100) == -np.inf
-        assert kern._ldexp(1.0, -1080) == 0.0 and kern._ldexp(3.0, 2) == 12.0
+        assert kern.ldexp(1.5, 1100) == np.inf and kern.ldexp(-1.5, 1100) == -np.inf
+        assert kern.ldexp(1.0, -1080) == 0.0 and kern.ldexp(3.0, 2) == 12.0
 
 
 def test_small_problems_run_plain_python_large_ones_compiled(monkeypatch):
@@ -184,7 +184,7 @@ def test_verification_from_the_tableau_agrees_with_the_lu_one(twin, seed):
     plain = twin.verify_pattern(Ms, qs, inside, r, c, t)
     assert plain[0] == 1  # these LCPs are well conditioned
     for tab in (T, np.zeros_like(T)):
-        got = twin._verify_pattern(Ms, qs, inside, r, c, t, tab, S)
+        got = twin.verify_final_pattern(Ms, qs, inside, r, c, t, tab, S)
         assert got[0] == 1 and got[3] == plain[3] and got[4] == plain[4]
         np.testing.assert_array_equal(got[1], plain[1])  # both the correct rounding
         np.testing.assert_array_equal(got[2], plain[2])

@@ -50,7 +50,8 @@ from .results import Deferred, LazyField
 
 __all__ = ["Piece", "Scaling", "scaling", "analyse_pattern", "verified_piece",
            "singular_piece", "polish", "is_isolated", "rounded_data", "equilibrate",
-           "found_solution", "pattern_sets", "exact_dot_values", "brute_force_exact"]
+           "found_solution", "pattern_sets", "exact_dot_values", "brute_force_exact",
+           "exact_lp_point"]
 
 #: Degenerate sets larger than this are not tested for isolation (2^|D| exact checks).
 ISOLATION_MAX_DEGENERATE = 10
@@ -298,7 +299,7 @@ def verified_piece(lcp, support) -> Piece | None:
                  int(sign), pattern, floats=(z, w))
 
 
-def _exact_lp_point(em, eq, a: list[int], homogeneous: bool, deadline=None):
+def exact_lp_point(em, eq, a: list[int], homogeneous: bool, deadline=None):
     """A vertex of ``{u >= 0 : M_aa u + q_a = 0, M_ra u + q_r >= 0}`` (q dropped and
     ``sum u = 1`` added when ``homogeneous``), or None when that set is empty."""
     import flint
@@ -411,11 +412,11 @@ def analyse_pattern(lcp, support, *, deadline=None) -> Piece:
         return Piece("empty", pattern=pattern)
     piece = singular_piece(lcp, a, deadline=deadline)
     if piece is None:
-        if _exact_lp_point(em, eq, a, homogeneous=True, deadline=deadline) is not None:
+        if exact_lp_point(em, eq, a, homogeneous=True, deadline=deadline) is not None:
             return Piece("ray", pattern=pattern)
         return Piece("empty", pattern=pattern)
     if piece == "continuum":
-        z = _exact_lp_point(em, eq, a, homogeneous=False, deadline=deadline)
+        z = exact_lp_point(em, eq, a, homogeneous=False, deadline=deadline)
         return Piece("continuum", tuple(z), tuple(exact_w(em, eq, z, a)), 0, pattern)
     z, w = piece
     return Piece("point", tuple(z), tuple(w), 0, pattern)
@@ -466,7 +467,7 @@ def is_isolated(lcp, z, w, *, deadline=None) -> bool | None:
                 deadline.check()
             if s_exact.minor(sub) != 0:
                 continue  # S_sub d = 0 forces d = 0
-            if _exact_lp_point(s_exact, zeros, list(sub), homogeneous=True,
+            if exact_lp_point(s_exact, zeros, list(sub), homogeneous=True,
                                deadline=deadline) is not None:
                 return False
     return True

@@ -33,11 +33,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["MilpData", "prepare"]
+__all__ = ["MilpData", "prepare", "ETA"]
 
 _U = np.finfo(float).eps / 2
 #: Absolute rounding error of a result in the subnormal range (and of a flush to zero).
-_ETA = 2.0 ** -1074
+ETA = 2.0 ** -1074
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +85,7 @@ class MilpData:
         """A bound on ``|exact - float|`` entrywise, given ``|float|`` (0 when exact)."""
         if self.exact_float:
             return np.zeros_like(absolute)
-        return 2.0 * _U * absolute + _ETA
+        return 2.0 * _U * absolute + ETA
 
     def unscale_z(self, z: np.ndarray) -> np.ndarray:
         """A scaled z (``z' = C^-1 c_t z``) back in the LCP's variables (floats)."""

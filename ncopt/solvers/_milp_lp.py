@@ -55,7 +55,7 @@ import math
 import numpy as np
 
 from .._common.deadline import Deadline, TimeLimitReached
-from ._milp_data import _ETA, MilpData
+from ._milp_data import ETA, MilpData
 
 __all__ = ["NodeLP", "CERTIFICATES"]
 
@@ -126,7 +126,7 @@ class NodeLP:
         # doubled for the rounding of the bounds themselves; eta: underflow in them.
         n = M.shape[0]
         self.gamma = 2.0 * (n + 4) * _EPS
-        self.eta = 4.0 * (n + 2) * _ETA
+        self.eta = 4.0 * (n + 2) * ETA
 
     # -- cut rows ---------------------------------------------------------------------
     def add_cut(self, c: np.ndarray, beta: float) -> None:

@@ -78,7 +78,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._common.deadline import Deadline
-from ._milp_data import _ETA, MilpData
+from ._milp_data import ETA, MilpData
 
 __all__ = ["Quadratic", "find_quadratic", "verify_quadratic"]
 
@@ -249,13 +249,13 @@ class Quadratic:
         absA_z = np.abs(self.A) @ az
         # |fl(c) - c_exact|: fl(A) vs A_exact, the product's rounding, g's, the sum's
         dc = (2.0 * (self.err_A @ az) + 2.0 * self.gamma * absA_z + self.err_g
-              + 2.0 * _U * np.abs(c) + 3.0 * _ETA) * (1.0 + 8.0 * _EPS)
+              + 2.0 * _U * np.abs(c) + 3.0 * ETA) * (1.0 + 8.0 * _EPS)
         beta = float(z0 @ Az)
         dbeta = (float(az @ (self.err_A @ az)) + 2.0 * self.gamma * float(az @ absA_z)
-                 + (self.A.shape[0] + 2) * _ETA)
+                 + (self.A.shape[0] + 2) * ETA)
         dcn = float(np.sqrt(dc @ dc)) * (1.0 + 4.0 * _EPS)
         slack = dbeta + float(dc @ az) + dcn * dcn / (4.0 * self.mu)
-        bound = (beta + slack * (1.0 + 8.0 * _EPS)) + 4.0 * _ETA
+        bound = (beta + slack * (1.0 + 8.0 * _EPS)) + 4.0 * ETA
         bound = float(np.nextafter(bound + abs(bound) * 4.0 * _EPS, math.inf))
         return c, bound
 
@@ -364,8 +364,8 @@ def verify_quadratic(data: MilpData, G: np.ndarray, R: np.ndarray) -> Quadratic 
         A = 0.5 * (GM + GM.T) - R
         g = G @ q
         P = _abs_product_bound(absG, np.abs(M), gamma)
-        err_A = gamma * 0.5 * (P + P.T) + 2.0 * _U * (np.abs(A) + R) + 2.0 * _ETA * (k + 2)
-        err_g = gamma * (absG @ np.abs(q)) * (1.0 + gamma) + 2.0 * _U * np.abs(g) + (k + 2) * _ETA
+        err_A = gamma * 0.5 * (P + P.T) + 2.0 * _U * (np.abs(A) + R) + 2.0 * ETA * (k + 2)
+        err_g = gamma * (absG @ np.abs(q)) * (1.0 + gamma) + 2.0 * _U * np.abs(g) + (k + 2) * ETA
         if not data.exact_float:
             dM = data.data_error(np.abs(M))
             GdM = absG @ dM
@@ -391,7 +391,7 @@ def verify_quadratic(data: MilpData, G: np.ndarray, R: np.ndarray) -> Quadratic 
         LLt = L @ L.T
         absL = np.abs(L)
         res = np.abs(B - LLt) + gamma * (absL @ absL.T) * (1.0 + gamma) \
-            + 2.0 * _U * (np.abs(B) + np.abs(LLt)) + _U * s + 2.0 * _ETA * (k + 2)
+            + 2.0 * _U * (np.abs(B) + np.abs(LLt)) + _U * s + 2.0 * ETA * (k + 2)
         eC = float(res.sum(axis=1).max()) * (1.0 + 2.0 * (k + 4) * _EPS)
     mu = (s - eC - eA) * (1.0 - 4.0 * _EPS)
     if not mu > 0.0:

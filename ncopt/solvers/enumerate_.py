@@ -44,8 +44,8 @@ from ..lcp.data import LCP
 from ._backend import BackendResult, FoundSolution, Status
 from ._bimatrix import Fallback, solve_bipartite
 from ._exactcheck import (
-    _exact_lp_point,
     brute_force_exact,
+    exact_lp_point,
     found_solution,
     scaling,
     singular_piece,
@@ -412,7 +412,7 @@ class _Enumerator(EqualColumns):
             # one exact vertex of the polyhedron, for physical post-processing
             self.continuum = True
             em, eq = self.lcp.exact
-            z = _exact_lp_point(em, eq, a, homogeneous=False, deadline=self.deadline)
+            z = exact_lp_point(em, eq, a, homogeneous=False, deadline=self.deadline)
             self.continua.append(_continuum_vertex(self.lcp, z, a))
         elif piece is not None:
             z, w = piece

@@ -1,0 +1,80 @@
+"""Plain and compiled copies of a kernels module, and the calls between such modules.
+
+A kernels module (:mod:`._kernels_scale`, :mod:`._kernels_verify`,
+:mod:`._kernels_lemke`, :mod:`._vertex_kernels`) is written in the subset of Python
+that numba compiles and is loaded twice: under its own name as plain Python (small
+problems, where importing numba and loading machine code -- about a second a process --
+costs more than it saves) and under ``<name>_compiled`` (:func:`twin_of`), where every
+kernel is compiled (``cache=True``: machine code kept on disk, compiled once per
+installation).  One source, so one behaviour.
+
+A compiled kernel can call only compiled kernels: a module that calls another one's
+kernels takes it through :func:`sibling`, which hands the copy of the same kind.
+
+numba's on-disk cache of a function is invalidated by a change of its own file only, not
+of the files of the kernels it calls (and inlines).  :func:`sibling` therefore, before
+the caller's kernels are decorated, gives the caller's file a time stamp no older than
+the callee's, so that a change to a kernel recompiles every kernel that calls it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import os
+import sys
+
+__all__ = ["COMPILED_SUFFIX", "is_twin", "jit_for", "twin_of", "sibling"]
+
+#: The module name of a compiled copy is the plain name plus this.
+COMPILED_SUFFIX = "_compiled"
+
+
+def is_twin(name: str) -> bool:
+    """Whether the module named ``name`` is a compiled copy."""
+    return name.endswith(COMPILED_SUFFIX)
+
+
+def jit_for(name: str):
+    """The decorator of the kernels of module ``name``: numba's ``njit`` (nopython,
+    cached on disk, no GIL) in a compiled copy, the identity in a plain one."""
+    if not is_twin(name):
+        return lambda fn: fn
+    import numba
+
+    return lambda fn: numba.njit(cache=True, nogil=True)(fn)
+
+
+def twin_of(name: str, path: str):
+    """The module at ``path`` loaded (once) a second time as ``name`` -- the compiled twin
+    of a kernels module that compiles itself under that name -- or None without numba."""
+    mod = sys.modules.get(name)
+    if mod is None:
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        try:
+            spec.loader.exec_module(mod)
+        except ImportError:  # pragma: no cover - numba is a dependency
+            del sys.modules[name]
+            return None
+    return mod
+
+
+def sibling(caller: str, caller_file: str, target: str):
+    """The kernels module ``target`` (a full module name) of the same kind as the module
+    ``caller`` (defined in ``caller_file``): its compiled copy when the caller is one,
+    else the plain module.  Call it before the caller's first kernel is decorated."""
+    if not is_twin(caller):
+        return importlib.import_module(target)
+    path = importlib.util.find_spec(target).origin
+    mod = twin_of(target + COMPILED_SUFFIX, path)
+    if mod is None:  # pragma: no cover - numba is a dependency
+        raise ImportError(f"the compiled copy of {target} could not be loaded")
+    # (after loading the callee, whose own callees may have refreshed its stamp)
+    try:
+        if os.stat(path).st_mtime_ns > os.stat(caller_file).st_mtime_ns:
+            os.utime(caller_file)  # the caller's cached machine code inlines the old callee
+    except OSError:  # a read-only installation: its files do not change
+        pass
+    return mod
