@@ -188,3 +188,82 @@ def test_verification_from_the_tableau_agrees_with_the_lu_one(twin, seed):
         assert got[0] == 1 and got[3] == plain[3] and got[4] == plain[4]
         np.testing.assert_array_equal(got[1], plain[1])  # both the correct rounding
         np.testing.assert_array_equal(got[2], plain[2])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_only_the_true_pattern_verifies_even_started_from_the_final_tableau(twin, seed):
+    # A P-matrix LCP (M = A A^T + I/10 + a skew part: x^T M x > 0) has exactly one
+    # solution; nondegenerate here (generic data), so exactly one of the 2^k patterns
+    # carries a strictly complementary solution.  The verification must accept that
+    # one and no other -- also when handed Lemke's final tableau and state, whose
+    # inverse belongs to the true basis, not to the perturbed pattern it is asked about.
+    import itertools
+
+    from conftest import exact_solution_set
+
+    rng = np.random.default_rng(300 + seed)
+    k = 6
+    A = rng.standard_normal((k, k))
+    S_ = rng.standard_normal((k, k))
+    M = A @ A.T + 0.1 * np.eye(k) + (S_ - S_.T) / 2
+    q = rng.standard_normal(k)
+    zs, continuum = exact_solution_set(ncopt.LCP(M, q))
+    ((z,),) = (zs,)
+    assert not continuum
+    truth = tuple(bool(v > 0) for v in z)
+    r, c, t, Ms, qs, _ = twin.scale_data(M, q, 8)
+    T = twin.lemke_tableau(Ms, qs)
+    S = twin.lemke_state(k)
+    twin.lemke_start(T, S, 1e-12)
+    assert twin.lemke_run(T, S, 1e-12, 10 ** 4, 10 ** 4) == _kernels.LEMKE_SOLUTION
+    accepted = []
+    for bits in itertools.product((False, True), repeat=k):
+        inside = np.array(bits)
+        for got in (twin.verify_pattern(Ms, qs, inside, r, c, t),
+                    twin.verify_final_pattern(Ms, qs, inside, r, c, t, T, S)):
+            if got[0] == 1:
+                accepted.append(bits)
+                assert list(got[1]) == [float(x) for x in z]  # the correct rounding
+    assert accepted == [truth, truth]
+
+
+def test_a_degenerate_solution_is_decided_exactly_not_by_the_float_proof():
+    # M = I, q = (0, -1): the only solution is z = (0, 1), w = (0, 0) -- z_0 = w_0 = 0,
+    # degenerate.  No float bound proves w_0 > 0 (it is 0), so the quick proof cannot
+    # decide: the lean path hands over (None) and the exact path reports the solution,
+    # degenerate, with its exact values.
+    from ncopt.solvers.lemke_ import lemke_lean
+
+    lcp = ncopt.LCP(np.eye(2), np.array([0.0, -1.0]))
+    kern = _kernels.compiled()
+    code, vcode, *_ = kern.lemke_fast(lcp.M, lcp.q, 1e-12, 100, 100, 8, True)
+    assert code == _kernels.LEMKE_SOLUTION and vcode != 1
+    assert lemke_lean(lcp, {}) is None
+    sols = ncopt.solve(lcp, method="lemke")
+    assert sols.status is ncopt.Status.SOLVED and sols.degenerate
+    assert sols[0].exact == (0, 1) and sols[0].exact_w == (0, 0)
+
+
+def test_a_callee_changed_after_its_caller_recompiles_the_caller(tmp_path, monkeypatch):
+    # numba's cache looks at the caller's own file only; sibling() gives the caller's
+    # file a stamp no older than the callee's, so the cached machine code that inlined
+    # the old callee is not reused.
+    import os
+    import sys
+
+    from ncopt.solvers._jitting import sibling
+
+    callee = tmp_path / "ncopt_tmp_callee.py"
+    caller = tmp_path / "ncopt_tmp_caller.py"
+    caller.write_text("X = 1\n")
+    callee.write_text("Y = 2\n")
+    os.utime(caller, ns=(10 ** 18, 10 ** 18))
+    os.utime(callee, ns=(15 * 10 ** 17, 15 * 10 ** 17))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    mod = sibling("ncopt_tmp_caller_compiled", str(caller), "ncopt_tmp_callee")
+    assert mod.Y == 2 and mod.__name__ == "ncopt_tmp_callee_compiled"
+    assert os.stat(caller).st_mtime_ns >= os.stat(callee).st_mtime_ns
+    assert sibling("ncopt_tmp_caller", str(caller), "ncopt_tmp_callee").__name__ == \
+        "ncopt_tmp_callee"  # a plain caller gets the plain module
+    for name in ("ncopt_tmp_callee_compiled", "ncopt_tmp_callee"):
+        sys.modules.pop(name, None)

@@ -246,3 +246,24 @@ def test_lean_path_gives_the_general_paths_answer_field_for_field(seed, monkeypa
             else:
                 assert x == y and type(x) is type(y), name
         assert_solution(lcp, a.z)
+
+
+def test_float_array_lcp_check_rejects_every_nonfinite_entry_and_keeps_huge_ones():
+    # LCP(M, q) of float64 arrays proves finiteness by a finite sum of squares; a NaN or
+    # an infinity anywhere (also beside zeros, also in q) must still be rejected with the
+    # entry named, and entries whose squares overflow (1e200) are finite data.
+    base_M, base_q = np.array([[1.0, 0.0], [0.0, 2.0]]), np.array([0.0, -1.0])
+    for bad in (np.nan, np.inf, -np.inf):
+        for where in ((0, 1), (1, 1)):
+            M = base_M.copy()
+            M[where] = bad
+            with pytest.raises(ncopt.ProblemError, match=r"M has an? (NaN|infinite) entry"):
+                ncopt.LCP(M, base_q)
+        q = base_q.copy()
+        q[0] = bad
+        with pytest.raises(ncopt.ProblemError, match=r"q has an? (NaN|infinite) entry"):
+            ncopt.LCP(base_M, q)
+    lcp = ncopt.LCP(base_M * 1e200, base_q * 1e200)
+    assert lcp.M[1, 1] == 2e200 and not lcp.M.flags.writeable and not lcp.q.flags.writeable
+    sols = ncopt.solve(lcp, method="lemke")
+    assert sols[0].exact == (0, Fraction(1, 2))

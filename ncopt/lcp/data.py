@@ -33,7 +33,7 @@ from ..errors import ProblemError
 __all__ = ["LCP", "DefiningMapping", "complementarity_residual", "equation_residual"]
 
 _F64 = np.dtype(np.float64)
-_FINITE, _AND = np.isfinite, np.logical_and.reduce
+_VDOT, _ISFINITE = np.vdot, math.isfinite
 
 
 def _ratio(a: np.ndarray, b) -> np.ndarray:
@@ -144,9 +144,11 @@ class LCP:
                 and q.dtype is _F64 and M.ndim == 2 and q.ndim == 1
                 and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(name) is str):
             Mc, qc = M.copy(), q.copy()
-            if _AND(_FINITE(Mc), axis=None) and _AND(_FINITE(qc)):
-                Mc.flags.writeable = False
-                qc.flags.writeable = False
+            # a finite sum of squares proves every entry finite (a NaN or an infinity
+            # stays one); one that overflows takes the general path
+            if _ISFINITE(_VDOT(Mc, Mc) + _VDOT(qc, qc)):
+                Mc.setflags(write=False)
+                qc.setflags(write=False)
                 put = object.__setattr__
                 put(self, "M", Mc)
                 put(self, "q", qc)

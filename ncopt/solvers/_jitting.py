@@ -23,6 +23,7 @@ import importlib
 import importlib.util
 import os
 import sys
+import time
 
 __all__ = ["COMPILED_SUFFIX", "is_twin", "jit_for", "twin_of", "sibling"]
 
@@ -73,8 +74,11 @@ def sibling(caller: str, caller_file: str, target: str):
         raise ImportError(f"the compiled copy of {target} could not be loaded")
     # (after loading the callee, whose own callees may have refreshed its stamp)
     try:
-        if os.stat(path).st_mtime_ns > os.stat(caller_file).st_mtime_ns:
-            os.utime(caller_file)  # the caller's cached machine code inlines the old callee
+        stamp = os.stat(path).st_mtime_ns
+        if stamp > os.stat(caller_file).st_mtime_ns:
+            # the caller's cached machine code inlines the old callee: a new stamp
+            now = max(stamp, time.time_ns())
+            os.utime(caller_file, ns=(now, now))
     except OSError:  # a read-only installation: its files do not change
         pass
     return mod

@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from ._jitting import jit_for, sibling
+from ._jitting import is_twin, jit_for, sibling
 
 _jit = jit_for(__name__)
 
@@ -67,16 +67,34 @@ def in_range(x):
     return a == 0.0 or (_SMALL <= a <= _LARGE)
 
 
-@_jit
-def _two_prod(a, b):
-    p = a * b
-    c = _SPLIT * a
-    ah = c - (c - a)
-    al = a - ah
-    c = _SPLIT * b
-    bh = c - (c - b)
-    bl = b - bh
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+if is_twin(__name__):
+    from numba import types as _types
+    from numba.extending import intrinsic as _intrinsic
+
+    @_intrinsic
+    def _fma(typingctx, a, b, c):
+        """``a b + c`` rounded once (LLVM's fma: the FMA instruction where the CPU has
+        one, else a correctly rounded library call)."""
+        sig = _types.float64(_types.float64, _types.float64, _types.float64)
+
+        def codegen(context, builder, signature, args):
+            return builder.fma(*args)
+        return sig, codegen
+
+    @_jit
+    def _prod_err(a, b, bh, bl, p):
+        """The exact error ``a b - p`` of the product ``p = fl(a b)``: one fma."""
+        return _fma(a, b, -p)
+else:
+    def _prod_err(a, b, bh, bl, p):
+        """The exact error ``a b - p`` of ``p = fl(a b)`` by Dekker's TwoProduct, with b
+        split as ``bh + bl`` (Veltkamp).  The compiled copy takes one fma instead: both
+        are error-free (no entry under- or overflows here), so both give this same
+        float and the two copies agree bit for bit."""
+        ca = _SPLIT * a
+        ah = ca - (ca - a)
+        al = a - ah
+        return ((ah * bh - p) + ah * bl + al * bh) + al * bl
 
 
 @_jit
@@ -87,7 +105,7 @@ def _dot2(AT, x, y, two, c, out, low, bound, scratch):
     Dot2 of Ogita-Rump-Oishi, one row per output (the rows advance together, so the
     loop vectorises): before its final rounding the compensated sum is within
     ``gamma_N^2 sum |terms|`` of the exact dot product; with every entry in range no
-    product underflows, so TwoProduct (Dekker) is error-free.  ``scratch``: 3m floats.
+    product underflows, so TwoProduct (an fma, or Dekker's) is error-free.  ``scratch``: 3m floats.
     """
     n, m = AT.shape
     g2 = _gam(2 * n + 1) ** 2
@@ -107,10 +125,7 @@ def _dot2(AT, x, y, two, c, out, low, bound, scratch):
             for i in range(m):
                 a = AT[j, i]
                 p = a * xj
-                ca = _SPLIT * a
-                ah = ca - (ca - a)
-                al = a - ah
-                e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
+                e = _prod_err(a, xj, bh, bl, p)
                 t = s[i] + p
                 z = t - s[i]
                 comp[i] += ((s[i] - (t - z)) + (p - z)) + e

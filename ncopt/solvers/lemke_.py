@@ -134,7 +134,7 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     verified floats, exact values deferred the same way, and the residual
     :meth:`ncopt.LCP.residual` computed by the kernel on ``lcp.M``, ``lcp.q``.
     """
-    if type(lcp) is not LCP or not lcp.exact_in_floats:
+    if type(lcp) is not LCP or lcp._exact is not None:  # (not exact_in_floats)
         return None
     tol, max_pivots, balance = 1e-12, None, 8
     for key, value in options.items():
@@ -146,12 +146,14 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
             balance = 8 if value else 0
         elif not (key == "time_limit" and value is None):
             return None
-    k = lcp.k
+    q = lcp.q
+    k = len(q)
     if max_pivots is None:
         max_pivots = 50 * k + 1000
-    t0 = time.perf_counter()
-    code, vcode, sign, ok, pivots, residual, values, support = _compiled().lemke_fast(
-        lcp.M, lcp.q, tol, max_pivots, max_pivots, balance, True)
+    t0 = _CLOCK()
+    code, vcode, sign, ok, pivots, residual, values, support = (
+        _KERNELS or _compiled()).lemke_fast(lcp.M, q, tol, max_pivots, max_pivots, balance,
+                                            True)
     if code == _kernels.LEMKE_SOLUTION:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
@@ -172,10 +174,10 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         found = ()
     else:
         return None
-    return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False,
-                      time.perf_counter() - t0, info)
+    return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False, _CLOCK() - t0, info)
 
 
+_CLOCK = time.perf_counter
 _SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
