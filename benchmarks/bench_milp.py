@@ -87,7 +87,7 @@ def main() -> None:
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--k", type=int, default=28)
-    ap.add_argument("--k40", type=int, default=40)
+    ap.add_argument("--k40", type=int, default=40, help="0: skip")
     ap.add_argument("--instances", type=int, default=3)
     ap.add_argument("--mu-max", type=float, default=1.0)
     ap.add_argument("--seed", type=int, default=0)
@@ -99,6 +99,18 @@ def main() -> None:
         return stress(args.stress)
 
     print(f"contact-like LCPs from random mechanics, mu in [0, {args.mu_max}]")
+    # one-off costs (imports of cvxpy, HiGHS and flint, loading numba's cached machine
+    # code) are paid once per process, untimed below and reported apart, so the ratio
+    # compares the two searches, not which one happens to run first
+    small = contact_lcp(8, 10 ** 6, args.mu_max)
+    t0 = time.perf_counter()
+    plain_cvxpy(small.M, small.q)
+    t_warm_plain = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ncopt.solve(small, method="milp")
+    t_warm_ours = time.perf_counter() - t0
+    print(f"one-off start-up, a k = 8 problem first (untimed below): plain {t_warm_plain:.2f} s, "
+          f"ncopt {t_warm_ours:.2f} s")
     print(f"k = {args.k}: ncopt milp vs plain cvxpy/HiGHS homogenised MILP with no-good cuts")
     print(f"{'seed':>4} {'solutions':>9} {'plain s':>9} {'(solves)':>8} {'ncopt s':>8} "
           f"{'nodes':>7} {'ratio':>7}")
@@ -119,10 +131,11 @@ def main() -> None:
               f"{res.info['nodes']:>7} {ratios[-1]:>7.3f}{note}")
     gm = float(np.exp(np.mean(np.log(ratios))))
     print(f"time ratio ncopt / plain at k = {args.k} (geometric mean): {gm:.3f}  "
-          f"(required <= 0.5)")
-    print(f"k = {args.k40}: ncopt milp, time to a proven-complete list (target <= 10 s)")
+          f"(issue 5: <= 0.5; issue 20: <= 0.15)")
+    if args.k40:
+        print(f"k = {args.k40}: ncopt milp, time to a proven-complete list (target <= 10 s)")
     times = []
-    for i in range(args.instances):
+    for i in range(args.instances if args.k40 else 0):
         seed = args.seed + i
         lcp = contact_lcp(args.k40, seed, args.mu_max)
         t0 = time.perf_counter()
@@ -130,7 +143,8 @@ def main() -> None:
         times.append(time.perf_counter() - t0)
         print(f"  seed {seed}: {res.count} solution(s), complete={res.complete}, "
               f"{res.info['nodes']} nodes, {times[-1]:.2f} s")
-    print(f"k = {args.k40}: median {float(np.median(times)):.2f} s, max {max(times):.2f} s")
+    if times:
+        print(f"k = {args.k40}: median {float(np.median(times)):.2f} s, max {max(times):.2f} s")
     for k in args.large:
         print(f"k = {k}: ncopt milp, time to a proven-complete list (limit {args.limit:g} s; "
               f"target at k = 60: 60 s)")
