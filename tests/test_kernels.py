@@ -1,6 +1,8 @@
 """The two copies of the inner loops (plain Python and numba-compiled) agree bit for bit,
 and the choice between them follows the problem's size (Lemke's method: always compiled)."""
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -267,3 +269,21 @@ def test_a_callee_changed_after_its_caller_recompiles_the_caller(tmp_path, monke
         "ncopt_tmp_callee"  # a plain caller gets the plain module
     for name in ("ncopt_tmp_callee_compiled", "ncopt_tmp_callee"):
         sys.modules.pop(name, None)
+
+
+def test_gap_below_is_the_smaller_gap_to_a_neighbouring_float(twin):
+    # the correct-rounding test needs min(x - prev(x), next(x) - x) for finite x; the
+    # kernels take it from frexp instead of np.nextafter: the two must agree everywhere,
+    # powers of two (whose lower gap is half the upper), subnormals, zero, the largest
+    # float (whose upper neighbour is inf) and negative numbers included
+    rng = np.random.default_rng(7)
+    xs = [0.0, -0.0, 1.0, 0.5, 2.0 ** -1022, 2.0 ** -1074, 3 * 2.0 ** -1074, 2.0 ** 1023,
+          np.finfo(float).max, np.nextafter(2.0 ** -1022, 0.0), 1.5, 2.0 ** 60, 2.0 ** -900]
+    xs += list(rng.standard_normal(50) * np.ldexp(1.0, rng.integers(-1074, 1023, 50)))
+    ver = sys.modules["ncopt.solvers._kernels_verify_compiled"]
+    from ncopt.solvers import _kernels_verify
+
+    for x in xs + [-x for x in xs]:
+        with np.errstate(over="ignore"):  # next(max) is inf
+            want = min(x - np.nextafter(x, -np.inf), np.nextafter(x, np.inf) - x)
+        assert _kernels_verify.gap_below(x) == want == ver.gap_below(x), x

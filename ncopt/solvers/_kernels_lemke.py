@@ -150,9 +150,11 @@ def lemke_start(T, S, tol):
     """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
     negative."""
     k = T.shape[0]
-    rows = np.arange(k)
+    rows = np.empty(2 * k, np.int64)  # (no np.arange: slow in numba)
+    for i in range(k):
+        rows[i] = i
     work = np.empty(3 * k + 2)
-    leave = _lexmin(T, S, rows, k, T[:, k], tol, -1, True, rows.copy(),
+    leave = _lexmin(T, S, rows[:k], k, T[:, k], tol, -1, True, rows[k:],
                     work[:k])  # (divisors unused)
     _pivot_on(T, S, leave, 2 * k, work[k:2 * k + 2], work[2 * k + 2:])
     S[0] = leave + k  # the complement of the w that left

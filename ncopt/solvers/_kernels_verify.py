@@ -41,12 +41,14 @@ _jit = jit_for(__name__)
 
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 
-__all__ = ["verify_system", "verify_core", "basis_sign", "verify_mapping", "in_range"]
+__all__ = ["verify_system", "verify_core", "basis_sign", "verify_mapping", "in_range",
+           "gap_below"]
 
 _U = 2.0 ** -53
 _SMALL = 2.0 ** -400
 _LARGE = 2.0 ** 400
 _SPLIT = 134217729.0  # 2^27 + 1 (Veltkamp/Dekker)
+_TINY = 2.0 ** -1074
 
 
 @_jit
@@ -148,11 +150,21 @@ def _two_sum(a, b):
 @_jit
 def _rounds_to_itself(x, err):
     """Is every real within ``err`` of the float x rounded to x (nearest, ties even)?"""
-    if not err < math.inf:
+    if not (err < math.inf and abs(x) < math.inf):
         return False
-    lo = x - np.nextafter(x, -math.inf)
-    hi = np.nextafter(x, math.inf) - x
-    return err < 0.5 * min(lo, hi)
+    return err < 0.5 * gap_below(x)
+
+
+@_jit
+def gap_below(x):
+    """The distance from the finite float ``|x|`` to the next float toward zero (2^-1074
+    for zero): the smaller of x's two gaps to its neighbours, from frexp (numba's scalar
+    ``np.nextafter`` costs a quarter of a microsecond a call)."""
+    a = abs(x)
+    if a == 0.0:
+        return _TINY
+    m, e = math.frexp(a)  # a = m 2^e, 1/2 <= m < 1: the gap above is 2^(e - 53)
+    return math.ldexp(1.0, max(e - (54 if m == 0.5 else 53), -1074))
 
 
 # -- verified solve ----------------------------------------------------------------------
@@ -298,7 +310,9 @@ def verify_core(K, b, E, e, R0, u0):
             if not in_range(E[i, j]):
                 return 0, u, v, 0, False
     LU[:, :] = K
-    perm = np.arange(n)
+    perm = np.empty(n, np.int64)  # (numba's np.arange: about 0.4 us a call)
+    for i in range(n):
+        perm[i] = i
     parity = _lu(LU, perm, prow) if n else 1
     if parity == 0:
         return 0, u, v, 0, False
