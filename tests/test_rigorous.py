@@ -451,7 +451,7 @@ def test_painleve_rod_threshold_decided_above_the_float_four_thirds():
     gap = (mp.mpf(k) ** 2 + mp.cos(th) ** 2) / (mp.sin(th) * mp.cos(th)) - mp.mpf(mu)
     assert mp.mpf("7.5e-17") < gap < mp.mpf("7.7e-17")
 
-    cs = RR.evaluate_contact_space(scene._function, [scene.parameter_vector(params)],
+    cs = RR.evaluate_contact_space(scene.mechanics_function(), [scene.parameter_vector(params)],
                                    accuracy=100)
     with RL.working_precision(cs.precision):
         coefficient = cs.G[0, 0] + cs.H[0, 0]

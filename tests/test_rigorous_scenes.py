@@ -67,7 +67,7 @@ def _assert_contains(balls, floats, what):
 
 def _check_against_float(scene, params):
     prob = scene.problem(**params)
-    cs = RL.evaluate_contact_space(scene._function, [scene.parameter_vector(params)])
+    cs = RL.evaluate_contact_space(scene.mechanics_function(), [scene.parameter_vector(params)])
     k = scene.k
     assert cs.sticking == prob.sticking
     _assert_contains(cs.G, prob.G, "G")
@@ -105,9 +105,9 @@ def test_rigorous_mechanics_contain_casadi_doubles(path):
     """The interpreter on a whole mechanics graph, output by output, against CasADi."""
     scene = ncopt.load_scene(PROBLEMS / path)
     pv = scene.parameter_vector(_random_parameters(scene, np.random.default_rng(3)))
-    ev = R.evaluate(scene._function, [pv])
+    ev = R.evaluate(scene.mechanics_function(), [pv])
     for i, (name, got) in enumerate(zip(RL.MECHANICS_OUTPUTS, ev.values, strict=False)):
-        want = np.array(scene._function(pv)[i], dtype=float)
+        want = np.array(scene.mechanics_function()(pv)[i], dtype=float)
         m, r = R.midpoints(got), R.radii(got)
         scale = max(1.0, float(np.abs(want).max(initial=0.0)))
         assert (np.abs(want - m) <= r + 1e-12 * scale).all(), name
@@ -120,7 +120,7 @@ def test_lagrange_box_in_euler_angles_contains_newton_euler():
     mu and g are symbols, and the contact space is exact from those floats (like URDF)."""
     names = ("corner_a", "corner_b", "corner_c")
     scene = rb.box_scene(names)
-    cs = RL.evaluate_contact_space(scene._function, [scene.parameter_vector({})])
+    cs = RL.evaluate_contact_space(scene.mechanics_function(), [scene.parameter_vector({})])
     G, H, c = rb.newton_euler(names, [rb.MU[n] for n in names])
     assert cs.all_exact
     _assert_contains(cs.G, G, "G")
@@ -142,7 +142,7 @@ def test_box_pushed_at_rest_is_exact_and_equals_the_hand_derivation():
     rng = np.random.default_rng(5)
     for params in ({}, _random_parameters(scene, rng), _random_parameters(scene, rng)):
         full = {**scene.parameters, **params}
-        cs = RL.evaluate_contact_space(scene._function, [scene.parameter_vector(params)])
+        cs = RL.evaluate_contact_space(scene.mechanics_function(), [scene.parameter_vector(params)])
         assert cs.all_exact and cs.sticking == (0, 1) and cs.precisions == (64,)
         a, b, m, g, P, h = (Fraction(full[n]) for n in ("a", "b", "m", "g", "P", "h"))
         cinv = [1 / m, 1 / m, 3 / (m * (a * a + b * b))]
@@ -160,11 +160,11 @@ def test_block_on_a_level_incline_is_exact_and_tilted_one_is_not():
     horizontal), sliding H = -(n . t) mu sign(v) / m = 0; at alpha = 0.3 sin, cos are balls."""
     scene = ncopt.load_scene(PROBLEMS / "block_incline.py")
     params = {"alpha": 0.0, "m": 0.7, "g": 9.81, "v": 0.5, "mu": 0.3, "P": 2.0}
-    cs = RL.evaluate_contact_space(scene._function, [scene.parameter_vector(params)])
+    cs = RL.evaluate_contact_space(scene.mechanics_function(), [scene.parameter_vector(params)])
     assert cs.all_exact and cs.sticking == ()
     assert _frac(cs.G[0, 0]) == 1 / Fraction(0.7)
     assert _frac(cs.c[0]) == -Fraction(9.81) and _frac(cs.H[0, 0]) == 0
-    tilted = RL.evaluate_contact_space(scene._function,
+    tilted = RL.evaluate_contact_space(scene.mechanics_function(),
                                        [scene.parameter_vector({"alpha": 0.3, "v": 0.5})])
     assert not tilted.all_exact
 
@@ -187,7 +187,7 @@ def test_particle_with_a_fraction_normal_is_exact():
         state={"q": [0, 0], "qdot": [P["v"] * ny, -P["v"] * nx]})
     values = [Fraction(3, 5), Fraction(4, 5), Fraction(3, 2), Fraction(1, 3), Fraction(2),
               Fraction(1), Fraction(-981, 100)]
-    cs = RL.evaluate_contact_space(scene._function, [values])
+    cs = RL.evaluate_contact_space(scene.mechanics_function(), [values])
     assert cs.all_exact
     assert _frac(cs.G[0, 0]) == Fraction(2, 3) and _frac(cs.H[0, 0]) == 0
     assert _frac(cs.c[0]) == (Fraction(3, 5) * 1 + Fraction(4, 5) * Fraction(-981, 100)) \
@@ -203,7 +203,7 @@ def test_contact_space_function_of_urdf_is_a_rounded_problem_so_the_mechanics_ar
     scene = _urdf_box()
     pv = scene.parameter_vector({})
     via_function = R.evaluate(scene.contact_space_function(), [pv])
-    reduced = RL.evaluate_contact_space(scene._function, [pv])
+    reduced = RL.evaluate_contact_space(scene.mechanics_function(), [pv])
     assert via_function.all_exact and reduced.all_exact
     diff = [abs(_frac(a) - _frac(b)) for a, b in zip(via_function["o0"].flat, reduced.G.flat,
                                                       strict=True)]
@@ -261,7 +261,7 @@ def test_urdf_box_is_exact_from_pinocchios_floats():
     params = {"mu_corner_a": 0.45, "mu_corner_b": 0.1, "mu_corner_c": 0.9, "g": 9.7}
     cs = _check_against_float(scene, params)
     assert cs.all_exact and cs.precisions == (64,)
-    unit = [np.array(m, dtype=float) for m in scene._function(
+    unit = [np.array(m, dtype=float) for m in scene.mechanics_function()(
         scene.parameter_vector({**params, "g": 1.0}))]
     C, h, Q1, J, Jd, T, slip = (unit[i] for i in range(7))
     F = np.vectorize(Fraction, otypes=[object])

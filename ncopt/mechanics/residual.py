@@ -51,7 +51,7 @@ def _residual(prob, dtype, reactions, gap_accelerations, accelerations,
 
     N, gdd = arr(reactions), arr(gap_accelerations)
     K, k = list(prob.sticking), prob.k
-    W, Hx, cx = (arr(v) for v in prob._space)
+    W, Hx, cx = (arr(v) for v in prob.space())
     FK = arr(tangential_reactions)[K] if K else np.zeros(0, dtype=dtype)
     r = np.concatenate([N, FK])
     a = W @ r + Hx @ np.abs(N) + cx

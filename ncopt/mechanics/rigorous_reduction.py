@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ProblemError
+from ..lcp.arithmetic import RIGOROUS
 from ..lcp.balls import (
     ACCURACY,
     MAX_PREC,
@@ -40,20 +41,15 @@ from ..lcp.balls import (
     as_values,
     decide_sign,
     is_exact,
-    matmul,
     normalize,
     refine,
-    solve,
     working_precision,
 )
+from .reduction import MECHANICS_OUTPUTS, reduce_mechanics
 from .rigorous import Evaluation, interpret, program
 
 __all__ = ["ContactSpace", "reduce_contact_space", "evaluate_contact_space",
            "MECHANICS_OUTPUTS"]
-
-#: The outputs of a scene's mechanics Function, in order (Tdot_qdot may be absent).
-MECHANICS_OUTPUTS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "slip", "gap", "gap_rate", "mu",
-                     "q", "qdot", "Tdot_qdot")
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,17 +146,18 @@ def reduce_contact_space(C, h, Q, J, Jdot_qdot, T, slip, mu, Tdot_qdot=None) -> 
     from flint import fmpq
 
     D = np.empty(k, dtype=object)
+    signs = np.zeros(k)  # of the slips, decided
     sticking = []
     for j in range(k):
         muj = vec["mu"][j]
         if is_exact(muj) and muj < 0:
             raise ProblemError(f"mu of contact {j} must be non-negative, got {muj}")
-        s = decide_sign(vec["slip"][j], f"the slip of contact {j}")
+        s = signs[j] = decide_sign(vec["slip"][j], f"the slip of contact {j}")
         if s == 0 and decide_sign(muj, f"the friction coefficient of sticking contact {j}"):
             sticking.append(j)
         D[j] = fmpq(0) if s == 0 else vec["mu"][j] * s
     K = sticking
-    bias = vec["Jdot_qdot"]
+    Td = np.full(k, fmpq(0), dtype=object)  # read only on the sticking rows
     if K:
         if Tdot_qdot is None:
             raise ProblemError(f"contacts {K} stick (zero slip, mu > 0): their tangent rows "
@@ -168,16 +165,14 @@ def reduce_contact_space(C, h, Q, J, Jdot_qdot, T, slip, mu, Tdot_qdot=None) -> 
         Td = as_values(Tdot_qdot, "Tdot_qdot", 1)
         if Td.shape != (k,):
             raise ProblemError(f"Tdot_qdot must have {k} entries, got {Td.shape}")
-        bias = np.concatenate([bias, Td[K]])
-    Jf = np.vstack([J, T[K]]) if K else J
-    r = Jf.shape[0]
-    rhs = np.hstack([Jf.T, T.T, (vec["Q"] - vec["h"])[:, None]])
-    X = solve(C, normalize(rhs))
-    W = matmul(Jf, X[:, :r])
-    H = matmul(-Jf, X[:, r:r + k]) * D[None, :]
-    c = matmul(Jf, X[:, r + k:])[:, 0] + bias
-    return ContactSpace(W=W, H=normalize(H), c=normalize(c), D=normalize(D),
-                        sticking=tuple(K))
+    # the one reduction (ncopt.mechanics.reduction) on these values, with the slips'
+    # signs and the sticking contacts decided above
+    W, H, c = reduce_mechanics(
+        C[None], vec["h"][None], J[None], vec["Jdot_qdot"][None], T[None], Td[None],
+        signs[None], (signs == 0)[None], vec["Q"][None], vec["mu"][None], tangents=K,
+        numbers=RIGOROUS)
+    return ContactSpace(W=normalize(W[0]), H=normalize(H[0]), c=normalize(c[0]),
+                        D=normalize(D), sticking=tuple(K))
 
 
 def evaluate_contact_space(function, inputs, *, accuracy: int = ACCURACY,

@@ -247,7 +247,7 @@ def solve(obj, method: str = AUTO, **options):
             degenerate = True
             if status is Status.SOLVED:
                 status = Status.CONTINUUM
-    if view.contact is not None and view.contact.sticking:
+    if view.identify_by_physics:
         # sticking contacts: solutions are identified and counted by their physics
         from .physical import by_physics
 
