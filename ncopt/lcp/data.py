@@ -157,7 +157,7 @@ class LCP:
             Mc, qc = M.copy(), q.copy()
             # a finite sum of squares proves every entry finite (a NaN or an infinity
             # stays one); one that overflows takes the general path
-            if _ISFINITE(_VDOT(Mc, Mc) + _VDOT(qc, qc)):
+            if _ISFINITE(_VDOT(Mc, Mc)) and _ISFINITE(_VDOT(qc, qc)):
                 Mc.setflags(write=False)
                 qc.setflags(write=False)
                 put = object.__setattr__
