@@ -23,11 +23,20 @@ from .analysis.adversary import (
 )
 from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
 from .analysis.certificates import Method as CertificateMethod
+from .analysis.load_bands import LoadBands, load_bands
 from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
-from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
+from .mechanics import (
+    Contact,
+    ContactProblem,
+    FrameContact,
+    FrictionLaw,
+    Parameters,
+    Scene,
+    load_scene,
+)
 from .solvers import MethodInfo, available_methods, method_info, solve
 from .solvers.pieces import Component, Piece
 from .solvers.results import Solution, Solutions, Status
@@ -50,6 +59,9 @@ __all__ = [
     "Scene",
     "Contact",
     "FrameContact",
+    "FrictionLaw",
+    "load_bands",
+    "LoadBands",
     "Parameters",
     "ContactProblem",
     "load_scene",
