@@ -234,9 +234,29 @@ def _print_json(meta: dict, body: dict) -> int:
 
 
 # -- outputs, checked before anything is computed -----------------------------------------
-def _plot_path(value: str | None, flag: str = "--plot") -> Path | None:
-    """A figure file to write: its directory must exist and matplotlib must know the
-    format (and be installed)."""
+def _add_overwrite(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace output files that exist (without it they are refused)")
+
+
+def _refuse_existing(flag: str, value: str, paths, overwrite: bool) -> None:
+    """The one rule of every command that writes: an output file that exists is refused
+    unless --overwrite is given (checked before anything is computed)."""
+    from .errors import NcoptError
+
+    there = [p for p in paths if p.exists()]
+    if not there or overwrite:
+        return
+    if len(paths) == 1 and str(paths[0]) == str(Path(value)):
+        raise NcoptError(f"{flag} {value!r} exists; pass --overwrite to replace it")
+    raise NcoptError(f"{flag} {value!r} already holds {', '.join(p.name for p in there)}; "
+                     f"pass --overwrite to replace {'it' if len(there) == 1 else 'them'}")
+
+
+def _plot_path(value: str | None, flag: str = "--plot", *,
+               overwrite: bool = False) -> Path | None:
+    """A figure file to write: its directory must exist, matplotlib must know the
+    format (and be installed), and an existing file needs ``--overwrite``."""
     from .errors import NcoptError
 
     if value is None:
@@ -245,6 +265,7 @@ def _plot_path(value: str | None, flag: str = "--plot") -> Path | None:
     if path.is_dir():
         raise NcoptError(f"{flag} {value!r} is a directory; give a file name such as "
                          f"{str(path / 'figure.png')!r}")
+    _refuse_existing(flag, value, [path], overwrite)
     if not path.parent.is_dir():
         raise NcoptError(f"{flag} {value!r}: directory {str(path.parent)!r} does not exist")
     try:
@@ -258,12 +279,16 @@ def _plot_path(value: str | None, flag: str = "--plot") -> Path | None:
     return path
 
 
-def _out_directory(value: str, flag: str = "--out") -> Path:
+def _out_directory(value: str, flag: str = "--out", *, files=(),
+                   overwrite: bool = False) -> Path:
+    """A directory to write ``files`` into (created if needed); those of them that exist
+    need ``--overwrite``."""
     from .errors import NcoptError
 
     path = Path(value)
     if path.exists() and not path.is_dir():
         raise NcoptError(f"{flag} {value!r} exists and is not a directory")
+    _refuse_existing(flag, value, [path / f for f in files], overwrite)
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -405,6 +430,7 @@ def _add_plot_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="PATH",
                    help="write the load-plane picture (the paper's Fig. 2 or 3; k = 1 or 2) "
                         "to PATH (.png, .pdf, .svg)")
+    _add_overwrite(p)
 
 
 def _write_load_plane(path: Path, view, **kw) -> None:
@@ -424,7 +450,7 @@ def _args_classify(p: argparse.ArgumentParser) -> None:
 def _cmd_classify(args) -> int:
     from .analysis.singularities import classify
 
-    plot = _plot_path(args.plot)
+    plot = _plot_path(args.plot, overwrite=args.overwrite)
     view, meta = _load_target(args)
     sing = classify(view, max_k=args.max_k, time_limit=_time_limit(args),
                     progress=sys.stderr.isatty())
@@ -479,8 +505,9 @@ def _vary(text: str | None) -> tuple[str, ...] | None:
 
 def _cmd_adversary(args) -> int:
     from .analysis.adversary import adversarial_loads
+    from .studies.report import load_lines
 
-    plot = _plot_path(args.plot)
+    plot = _plot_path(args.plot, overwrite=args.overwrite)
     vary = _vary(args.vary)
     view, meta = _load_target(args)
     adv = adversarial_loads(view, vary=vary, time_limit=_time_limit(args))
@@ -492,6 +519,8 @@ def _cmd_adversary(args) -> int:
         print(_header(meta))
         print("over " + ("every load" if vary is None else f"loads varying {', '.join(vary)}")
               + ": " + adv.summary())
+        for line in load_lines(adv.as_dict()):
+            print(f"  {line}")
         for a in (adv.multiple, adv.no_solution):
             if a is None:
                 continue
@@ -585,30 +614,36 @@ def _parse_grid(items: list[str] | None) -> dict:
     from ._common import validate as iv
     from .errors import ProblemError
 
+    form = "NAME=LO:HI:N (N values from LO to HI) or NAME=V1,V2,..."
     grid = {}
     for item in items or []:
         name, sep, spec = item.partition("=")
         name = name.strip()
-        if not sep or not name.isidentifier() or not spec:
-            raise ProblemError(f"--grid must look like name=lo:hi:n or name=v1,v2,..., "
-                               f"got {item!r}")
+        if not sep or not name.isidentifier() or not spec.strip():
+            raise ProblemError(f"--grid {item!r}: expected {form}")
         if name in grid:
             raise ProblemError(f"--grid {name} is given twice")
+        if ":" in spec and len(spec.split(":")) != 3:
+            raise ProblemError(f"--grid {item!r}: expected {form}; {spec!r} has "
+                               f"{len(spec.split(':'))} ':'-separated fields, not 3")
         try:
             if ":" in spec:
                 lo, hi, n = spec.split(":")
-                lo = iv.finite_scalar(f"--grid {name}: lo", lo.strip())
-                hi = iv.finite_scalar(f"--grid {name}: hi", hi.strip())
-                n = int(n)
+                lo = iv.finite_scalar(f"--grid {name}: LO", lo.strip())
+                hi = iv.finite_scalar(f"--grid {name}: HI", hi.strip())
+                try:
+                    n = int(n)
+                except ValueError:
+                    raise ValueError(f"N must be a whole number, got {n.strip()!r}") from None
                 if n < 1:
-                    raise ValueError("n must be at least 1")
+                    raise ValueError("N must be at least 1")
                 iv.affordable(f"--grid {name} with {n:,} values", n * _BYTES_PER_GRID_VALUE)
                 values = np.linspace(lo, hi, n)
             else:
                 values = np.array([iv.finite_scalar(f"--grid {name}", v.strip())
                                    for v in spec.split(",")])
         except ValueError as exc:
-            raise ProblemError(f"--grid {name}: cannot read {spec!r} ({exc})") from None
+            raise ProblemError(f"--grid {item!r}: {exc} (expected {form})") from None
         grid[name] = values
     return grid
 
@@ -621,7 +656,7 @@ def _args_sweep(p: argparse.ArgumentParser) -> None:
     p.add_argument("--what", "-w", default="classify", choices=["certify", "classify", "solve"],
                    help="what to compute at every point (default classify)")
     p.add_argument("--out", required=True, metavar="FILE.nc", help="netCDF file to write")
-    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    _add_overwrite(p)
     p.add_argument("--checkpoint", metavar="DIR",
                    help="write finished chunks here; rerunning resumes from them")
     p.add_argument("--workers", type=int, default=0, metavar="N",
@@ -640,8 +675,7 @@ def _netcdf_path(args) -> Path:
                          "name ending in .nc")
     if path.is_dir():
         raise NcoptError(f"--out {args.out!r} is a directory; give a file name ending in .nc")
-    if path.exists() and not args.overwrite:
-        raise NcoptError(f"--out {args.out!r} exists; pass --overwrite to replace it")
+    _refuse_existing("--out", args.out, [path], args.overwrite)
     if not path.parent.is_dir():
         raise NcoptError(f"--out {args.out!r}: directory {str(path.parent)!r} does not exist")
     return path
@@ -656,7 +690,7 @@ def _cmd_sweep(args) -> int:
 
     out = _netcdf_path(args)
     grid = _parse_grid(args.grid)
-    plot = _plot_path(args.plot)
+    plot = _plot_path(args.plot, overwrite=args.overwrite)
     if plot is not None and len(grid) > 2:
         raise ProblemError(f"--plot draws a region map over 1 or 2 parameters; --grid names "
                            f"{len(grid)} ({', '.join(grid)})")
@@ -730,6 +764,7 @@ def _args_analyze(p: argparse.ArgumentParser) -> None:
     p.add_argument("--grid", "-g", action="append", metavar="NAME=LO:HI:N",
                    help="also map the regions over one or two parameters (repeatable)")
     p.add_argument("--out", metavar="DIR", help="write report.json and the figures here")
+    _add_overwrite(p)
     p.add_argument("--vary", metavar="NAMES",
                    help="load parameters for the worst-load search, comma-separated "
                         "(default: the scene's load parameters)")
@@ -745,7 +780,9 @@ def _cmd_analyze(args) -> int:
         raise ProblemError(f"--grid names {len(grid)} parameters; a region map has 1 or 2")
     if grid and Path(args.scene).suffix == ".dat":
         raise ProblemError("--grid needs a scene module, not an LCP data file")
-    out = None if args.out is None else _out_directory(args.out)
+    files = ["report.json", "load_plane.png"] + (["sweep.nc", "regions.png"] if grid else [])
+    out = None if args.out is None else _out_directory(args.out, files=files,
+                                                       overwrite=args.overwrite)
     vary = _vary(args.vary) or "loads"
     view, meta = _load_target(args)
     scene = _load_scene(args) if grid else None
@@ -765,26 +802,31 @@ def _args_bench(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", metavar="DIR", required=True,
                    help="write results.csv and the work-precision plots (*.png) here")
     _add_time_limit(p, "time limit of every single solve", default=20.0)
+    _add_overwrite(p)
+
+
+#: What ncopt bench writes into --out.
+BENCH_FILES = ("results.csv", "work_precision.png", "work_precision_sets.png")
 
 
 def _cmd_bench(args) -> int:
     from .studies import bench
 
     limit = _time_limit(args)
-    out = _out_directory(args.out)
+    out = _out_directory(args.out, files=BENCH_FILES, overwrite=args.overwrite)
     rows = bench.run(quick=args.quick, time_limit=limit,
                      progress=None if sys.stderr.isatty() else False)
-    bench.write_csv(rows, out / "results.csv")
-    bench.plot_work_precision(rows, out / "work_precision.png")
-    bench.plot_work_precision(rows, out / "work_precision_sets.png", measure="set_error")
+    csv, plot, sets = (out / f for f in BENCH_FILES)
+    bench.write_csv(rows, csv)
+    bench.plot_work_precision(rows, plot)
+    bench.plot_work_precision(rows, sets, measure="set_error")
     print(f"{'family':9s} {'method':9s} {'setting':20s} {'median s':>9s} {'worst err':>9s} "
           f"{'missed':>6s} {'spur.':>5s} {'flagged':>7s} {'unflagged wrong':>15s}")
     for s in bench.summarize(rows):
         print(f"{s['family']:9s} {s['method']:9s} {s['setting']:20s} {s['time']:9.3g} "
               f"{s['error']:9.2g} {s['missed']:6d} {s['spurious']:5d} "
               f"{s['flagged']:3d}/{s['runs']:<3d} {s['unflagged_wrong']:15d}")
-    print(f"wrote {out / 'results.csv'}, {out / 'work_precision.png'}, "
-          f"{out / 'work_precision_sets.png'}")
+    print(f"wrote {csv}, {plot}, {sets}")
     return 0
 
 

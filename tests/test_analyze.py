@@ -91,7 +91,8 @@ def test_cli_sweep_writes_netcdf(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["sweep", KLEIN, "--grid", "mu1=0:1", "--out", "x.nc"], "--grid mu1: cannot read"),
+    (["sweep", KLEIN, "--grid", "mu1=0:1", "--out", "x.nc"],
+     "--grid 'mu1=0:1': expected NAME=LO:HI:N"),
     (["sweep", KLEIN, "--grid", "nu=0:1:3", "--out", "x.nc"], "unknown parameter 'nu'"),
     (["analyze", str(SICONOS / "lcp_CPS_1.dat"), "--grid", "a=0:1:2"], "needs a scene module"),
 ])
@@ -148,3 +149,56 @@ def test_analyze_hands_one_problem_view_to_every_stage(monkeypatch):
     views = {id(obj) for _, obj in seen[:4]}
     assert len(views) == 1 and isinstance(seen[0][1], ncopt.ProblemView)
     assert seen[0][1].source is prob
+
+
+def test_analyze_prints_the_accelerations_of_each_solution(capsys):
+    """Issue 23: the README promises accelerations; the report printed reactions only.
+
+    Painleve-Klein, both ends in slots and sliding to the right (xdot = 1, angle fixed):
+    the gaps stay closed (ydd = angledd = 0) and Newton's law along the guides gives
+    xdd = X + F1 + F2 with F_j = -mu_j |N_j| (mass 1, X = 0).  The printed xdd must be
+    that combination of the printed reactions."""
+    mu1, mu2 = 0.5, 3.0
+    assert main(["analyze", KLEIN, "--set", f"mu1={mu1}", "--set", f"mu2={mu2}"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    i = next(i for i, x in enumerate(out) if x.strip().startswith("1. reactions"))
+    react = out[i].split("reactions ")[1].split(";")[0]
+    n1 = float(react.split("upper = ")[1].split(",")[0])
+    n2 = float(react.split("lower = ")[1])
+    acc = out[i + 1].split()
+    assert acc[0] == "accelerations" and acc[1:4] == ["x", "=", acc[3]]
+    assert float(acc[3].rstrip(",")) == pytest.approx(-(mu1 * abs(n1) + mu2 * abs(n2)),
+                                                      rel=1e-5)
+    assert out[i + 1].endswith("y = 0, angle = 0")
+    assert out[i + 2].split() == ["gap", "accelerations", "upper", "=", "0,", "lower", "=", "0"]
+
+
+def test_analyze_of_a_continuum_says_what_varies_and_what_is_unique():
+    """Issue 23: a continuum printed two identical "representatives" (vertices with the
+    same normal reactions).  The box at rest, pushed by P = 2 < mu m g on two sticking
+    corners, is statically indeterminate: the normal reactions are fixed by the moments
+    (their sum m g = 9.81), the friction forces only in their sum (-P); the box stays,
+    so every acceleration is 0 and unique."""
+    prob = ncopt.load_scene(str(PROBLEMS / "box_pushed.py")).problem()
+    text = format_report(analyze(prob))
+    assert "tangential reactions vary" in text and "accelerations unique" in text
+    assert "varies: " in text and "tangential_reactions[left] in [" in text
+    assert "fixed: " in text and "accelerations[x] = 0" in text
+    assert "1. reactions" not in text  # no vertex printed as if it were the answer
+    assert "are vertices of these pieces" in text
+
+
+def test_region_map_says_why_a_fold_has_no_case(capsys):
+    """Issue 23: "fold: 0.8%" (the mu = 0 edges) stood beside "fold (case e)" without a
+    word.  At mu1 = 0 the upper slot is frictionless: that bilateral contact is
+    eliminated, one pair is left and its singularity is a fold of the paper's k = 1.
+    A grid without mu = 0 values has no such region and no note."""
+    argv = ["analyze", KLEIN, "--grid", "mu1=0:6:7", "--grid", "mu2=0:6:7"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.strip().startswith("fold:"))
+    assert "one pair, not 2: at mu1 = 0 or mu2 = 0 a bilateral contact is frictionless" in line
+    assert "fold (case e):" in out
+    assert main(["analyze", KLEIN, "--grid", "mu1=1:6:6", "--grid", "mu2=1:6:6"]) == 0
+    out = capsys.readouterr().out
+    assert "one pair" not in out and "fold:" not in out and "fold (case e):" in out

@@ -140,8 +140,9 @@ def test_every_command_with_time_limit_validates_it_the_same_way(capsys, tmp_pat
     (["sweep", KLEIN, "--grid", "mu1=0:1:40000", "--grid", "mu2=0:1:25000", "--out", "x.nc"],
      "a sweep of 1,000,000,000 points would need about"),
     (["sweep", KLEIN, "--grid", "mu1=0:x:3", "--out", "x.nc"],
-     "--grid mu1: hi must be a real number, got 'x'"),
-    (["sweep", KLEIN, "--grid", "mu1=0:1", "--out", "x.nc"], "--grid mu1: cannot read"),
+     "--grid mu1: HI must be a real number, got 'x'"),
+    (["sweep", KLEIN, "--grid", "mu1=0:1", "--out", "x.nc"],
+     "--grid 'mu1=0:1': expected NAME=LO:HI:N"),
     (["sweep", KLEIN, "--grid", "nu=0:1:3", "--out", "x.nc"], "unknown parameter 'nu'"),
     (["analyze", str(SICONOS / "lcp_CPS_1.dat"), "--grid", "a=0:1:2"], "needs a scene module"),
     (["analyze", KLEIN, "--grid", "mu1=0:1:2", "--grid", "mu2=0:1:2", "--grid", "phi=0.5:1:2"],
@@ -332,3 +333,91 @@ def test_every_command_runs_on_every_shipped_scene(scene, capsys):
             assert code == 0 and not captured.err, (command, captured.err)
             if fmt:
                 _strict(captured.out)
+
+
+@pytest.mark.parametrize("spec, fragment", [
+    ("mu1=0:6", "'0:6' has 2 ':'-separated fields, not 3"),
+    ("mu1=0:6:1:2", "has 4 ':'-separated fields, not 3"),
+    ("mu1=0:6:x", "N must be a whole number, got 'x'"),
+    ("mu1=", "expected NAME=LO:HI:N"),
+])
+def test_a_grid_without_its_count_names_the_option_and_the_form(capsys, tmp_path, spec,
+                                                                fragment):
+    """Issue 23: ``--grid mu1=0:6`` said "not enough values to unpack"."""
+    for command in (["sweep", KLEIN, "--out", str(tmp_path / "s.nc")], ["analyze", KLEIN]):
+        assert main([*command, "--grid", spec]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "unpack" not in err, err
+        assert f"--grid {spec!r}" in err and fragment in err
+        assert "NAME=LO:HI:N (N values from LO to HI) or NAME=V1,V2,..." in err
+
+
+def test_every_command_that_writes_refuses_an_existing_file_without_overwrite(tmp_path, capsys,
+                                                                             monkeypatch):
+    """Issue 23: one rule -- analyze --out used to overwrite silently, sweep --out refused.
+    Every output is checked before anything is computed, and --overwrite replaces it."""
+    import ncopt.studies.bench as bench_module
+
+    def never(*args, **kwargs):
+        raise AssertionError("computed although an output exists")
+
+    monkeypatch.setattr(bench_module, "run", never)
+    png = tmp_path / "old.png"
+    nc = tmp_path / "old.nc"
+    report = tmp_path / "report"
+    report.mkdir()
+    (report / "report.json").write_text("keep me")
+    bench = tmp_path / "bench"
+    bench.mkdir()
+    (bench / "results.csv").write_text("keep me")
+    for f in (png, nc):
+        f.write_text("keep me")
+    cases = [
+        (["classify", KLEIN, "--plot", str(png)], f"--plot {str(png)!r} exists"),
+        (["adversary", KLEIN, "--plot", str(png)], f"--plot {str(png)!r} exists"),
+        (["sweep", KLEIN, "--grid", "mu1=0:1:2", "--out", str(nc)], f"--out {str(nc)!r} exists"),
+        (["sweep", KLEIN, "--grid", "mu1=0:1:2", "--out", str(tmp_path / "new.nc"),
+          "--plot", str(png)], f"--plot {str(png)!r} exists"),
+        (["analyze", KLEIN, "--out", str(report)],
+         f"--out {str(report)!r} already holds report.json"),
+        (["bench", "--quick", "--out", str(bench)],
+         f"--out {str(bench)!r} already holds results.csv"),
+    ]
+    for argv, fragment in cases:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert fragment in err and "pass --overwrite" in err and err.count("\n") == 1, err
+    for f in (png, nc, report / "report.json", bench / "results.csv"):
+        assert f.read_text() == "keep me"
+    assert main(["analyze", KLEIN, "--out", str(report), "--overwrite"]) == 0
+    assert json.loads((report / "report.json").read_text())["solve"]["count"] == 1
+    assert main(["classify", KLEIN, "--plot", str(png), "--overwrite"]) == 0
+    assert png.read_bytes().startswith(b"\x89PNG")
+    capsys.readouterr()
+
+
+def test_adversary_text_says_how_q_t_and_the_loads_relate(capsys):
+    """Issue 23: the output mixed q, t and the load parameters without saying how they
+    relate.  The printed t and s must rebuild the printed unit load q as
+    s (q0 + D t), and t must be the change of the load parameter from its value.
+
+    Painleve-Klein at mu1 = 4, mu2 = 0.5 is a fold (case e): a load with two solutions
+    and one with none, along Y alone (Y enters B linearly, so q0 + D t is the LCP load of
+    the problem with Y = -1 + t, which the test re-solves)."""
+    argv = ["adversary", KLEIN, "--set", "mu1=4", "--set", "mu2=0.5", "--vary", "Y"]
+    assert main([*argv, "--json"]) == 0
+    data = _strict(capsys.readouterr().out)
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "q: the LCP's load (B* = A1^-1 B of (3.2)) scaled to unit length" in out
+    assert "each q = s (q0 + D t), s > 0" in out
+    q0, D = np.array(data["family"]["q0"]), np.array(data["family"]["D"])
+    for key, title in (("multiple", "most solutions"), ("no_solution", "no solution")):
+        a = data[key]
+        line = next(x for x in out.splitlines() if x.strip().startswith(f"{title}: t = ("))
+        t = float(line.split("dY = ")[1].split(")")[0])
+        s = float(line.split("s = ")[1])
+        assert np.allclose(s * (q0 + D @ [t]), a["q"], rtol=1e-5)
+        assert a["loads"]["Y"] == pytest.approx(-1.0 + t, rel=1e-5)
+        again = ncopt.solve(ncopt.load_scene(KLEIN).problem(mu1=4, mu2=0.5, Y=-1.0 + t))
+        assert again.count == a["count"]

@@ -22,6 +22,7 @@ names); :func:`format_report` renders it with their ``summary()`` lines.
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 
@@ -31,7 +32,7 @@ from .._common import validate as iv
 from .._common.strict_json import dumps
 from ..errors import ProblemError
 
-__all__ = ["analyze", "format_report", "sweep_summary"]
+__all__ = ["analyze", "format_report", "sweep_summary", "load_lines", "vector_text"]
 
 
 def _load_parameters(view) -> tuple[str, ...] | None:
@@ -117,6 +118,8 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
         sols = solve(view, time_limit=deadline.remaining())
         labels = {} if view.contact is None else view.contact.labels()
         report["solve"] = {**sols.as_dict(), "summary": sols.summary()}
+        if sols.pieces:  # a continuum: its pieces say what varies and what is unique
+            report["solve"]["pieces_summary"] = sols.summary(pieces=True).splitlines()[1:]
         for d, sol in zip(report["solve"]["solutions"], sols.solutions, strict=True):
             d["summary"] = sol.summary(labels)
         done()
@@ -214,6 +217,9 @@ def _sweep_section(view, scene, grid, fixed, outdir, report, draw: bool, deadlin
     ds = sweep(scene, grid=grid, fixed=base, what=what, progress=False,
                time_limit=deadline.remaining())
     section = {"what": what, **sweep_summary(ds)}
+    notes = _fewer_pairs(ds, view.k)
+    if notes:
+        section["fewer_pairs"] = notes
     if outdir is not None:
         nc = outdir / "sweep.nc"
         ds.to_netcdf(nc)
@@ -225,6 +231,35 @@ def _sweep_section(view, scene, grid, fixed, outdir, report, draw: bool, deadlin
         region_map(ds, scene=scene).savefig(png, dpi=110)
         report["figures"].append(str(png))
     return section
+
+
+def _fewer_pairs(ds, k: int) -> dict[str, str]:
+    """Why a k = 2 region map has a "fold" beside "fold (case e)": where a bilateral
+    contact is frictionless (a grid edge mu = 0) it is eliminated, the point has one
+    complementary pair, and the only singularity of one pair (the paper's k = 1:
+    A1 A2 < 0) is a fold without a case letter.  Label -> the explanation, naming the
+    grid values where it happens when zero values of the parameters cover it."""
+    if k != 2 or "kind" not in ds or "case" not in ds:
+        return {}
+    kind, case = ds["kind"].values.astype(str), ds["case"].values.astype(str)
+    mask = (kind == "fold") & (case == "")
+    if not mask.any():
+        return {}
+    dims = ds["kind"].dims
+    covered = np.zeros(mask.shape, dtype=bool)
+    names = []
+    for axis, name in enumerate(dims):
+        zero = ds[name].values == 0
+        line = np.broadcast_to(np.expand_dims(zero, [a for a in range(len(dims)) if a != axis]),
+                               mask.shape)
+        if (mask & line).any():
+            names.append(name)
+            covered |= line
+    where = " or ".join(f"{n} = 0" for n in names) if names and not (mask & ~covered).any() \
+        else "these points"
+    return {"fold": f"one pair, not {k}: at {where} a bilateral contact is frictionless and "
+                    "is eliminated, and a single pair's singularity is a fold (the paper's "
+                    "k = 1), which has no case letter"}
 
 
 def sweep_summary(ds) -> dict:
@@ -256,12 +291,78 @@ def _num(v) -> str:
     return "-" if v is None else (f"{v:.6g}" if v != 0 else "0")
 
 
+#: Entries below this fraction of a vector's largest entry are rounding noise of float
+#: mechanics (a few ulps of the computation) and print as 0; JSON keeps the floats.
+NOISE = 2.0 ** -46
+
+
+def vector_text(values, names=None) -> str:
+    """A float vector on one line, ``name = value`` when named; noise prints as 0."""
+    vals = [float(v) for v in values]
+    top = max((abs(v) for v in vals if math.isfinite(v)), default=0.0)
+    text = ["0" if abs(v) <= NOISE * top else ("0" if v == 0 else f"{v:.6g}") for v in vals]
+    if names:
+        return ", ".join(f"{n} = {t}" for n, t in zip(names, text, strict=True))
+    return "(" + ", ".join(text) + ")"
+
+
+def load_lines(adv: dict) -> list[str]:
+    """How the worst loads' ``q``, ``t`` and load parameter values relate, with the
+    numbers of each load (from :meth:`AdversarialLoads.as_dict`).
+
+    ``q`` is a load of the LCP (B* = A1^-1 B of (3.2)) scaled to unit length (solution
+    counts do not change under positive scaling).  With a load family, the LCP load of
+    the problem whose load parameters change by ``t`` from their values is
+    ``q0 + D t`` (:meth:`ContactProblem.load_family`), and ``q = s (q0 + D t)`` with
+    ``s > 0``: the parameter values printed in brackets are that problem's.
+    """
+    fam = adv.get("family")
+    lines = ["q: the LCP's load (B* = A1^-1 B of (3.2)) scaled to unit length; a positive "
+             "multiple of a load has the same solutions"]
+    if fam is None:
+        return lines
+    names = fam["names"] or [f"t{i + 1}" for i in range(len(fam["D"][0]) if fam["D"] else 0)]
+    lines.append("each q = s (q0 + D t), s > 0: q0 + D t is the LCP load when the load "
+                 f"parameters {', '.join(names)} change by t from this problem's values "
+                 "(the values in brackets); q0 = " + vector_text(fam["q0"]))
+    q0, D = np.array(fam["q0"], dtype=float), np.array(fam["D"], dtype=float)
+    for key, title in (("multiple", "most solutions"), ("no_solution", "no solution")):
+        a = adv.get(key)
+        if a is None or a.get("t") is None:
+            continue
+        member = q0 + D.reshape(len(q0), -1) @ np.array(a["t"], dtype=float)
+        scale = float(np.dot(member, a["q"]) / np.dot(member, member)) if member.any() \
+            else math.nan
+        change = ", ".join(f"d{n} = {float(v):+.6g}" for n, v in zip(names, a["t"], strict=True))
+        lines.append(f"{title}: t = ({change}), s = {scale:.6g}")
+    return lines
+
+
+def _solve_lines(s: dict) -> list[str]:
+    """The solutions for the problem's own load: each with its accelerations, or, for a
+    continuum, its pieces: what varies over them and what is the same for all (the
+    solutions the method reported are only vertices of the pieces)."""
+    lines = [f"solutions for this load: {s['summary']}"]
+    if s.get("pieces_summary"):
+        lines += [f"  {line}" for line in s["pieces_summary"]]
+        n = len(s["solutions"])
+        lines.append(f"  (the method's {n} solution{'s' if n != 1 else ''} are vertices of "
+                     "these pieces; --json lists each)")
+        return lines
+    for i, sol in enumerate(s["solutions"], 1):
+        lines.append(f"  {i}. {sol['summary']}")
+        for title, key in (("accelerations", "accelerations"),
+                           ("gap accelerations", "gap_accelerations")):
+            v = sol.get(key)
+            if v:
+                lines.append(f"     {title:18s} {vector_text(v.values(), list(v))}")
+    return lines
+
+
 def format_report(report: dict, header: str = "") -> str:
     """The report as text: the summary line of every section's result, laid out."""
     lines = [header] if header else []
-    s = report["solve"]
-    lines.append(f"solutions for this load: {s['summary']}")
-    lines += [f"  {i}. {sol['summary']}" for i, sol in enumerate(s["solutions"], 1)]
+    lines += _solve_lines(report["solve"])
     c = report["certificate"]
     lines.append(f"principal-minor criterion (Proposition 1): {c['summary']}")
     verdict = {True: "yes", False: "NO", None: "not finished within the time limit"}
@@ -278,6 +379,7 @@ def format_report(report: dict, header: str = "") -> str:
         head, *rest = a["summary"].splitlines()
         lines.append(f"worst loads over {fam}: {head}")
         lines += [f"  {line}" for line in rest]
+        lines += [f"  {line}" for line in load_lines(a)]
         cert = (a["no_solution"] or {}).get("certificate")
         if cert is not None:
             lines.append("  certificate of non-existence "
@@ -289,7 +391,9 @@ def format_report(report: dict, header: str = "") -> str:
                          for n, (lo, hi, n_) in sw["grid"].items())
         lines.append(f"region map ({sw['what']}) over {grid}:")
         total = sum(sw["regions"].values()) or 1
+        notes = sw.get("fewer_pairs", {})
         lines += [f"  {name}: {100 * n / total:.1f}% of the grid"
+                  + (f" ({notes[name]})" if name in notes else "")
                   for name, n in sw["regions"].items()]
         if not sw["complete"]:
             lines.append("  (time limit reached: part of the grid was not computed)")
