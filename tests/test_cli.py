@@ -162,12 +162,12 @@ def test_bad_input_exits_2_with_one_line(capsys, argv, fragment):
 
 
 def test_outputs_are_checked_before_anything_is_computed(tmp_path, capsys, monkeypatch):
-    sw = importlib.import_module("ncopt.studies.sweeps")
+    sw = importlib.import_module("ncopt.studies.sweeps._chunk")
 
     def never(*args, **kwargs):
         raise AssertionError("computed before the outputs were checked")
 
-    monkeypatch.setattr(sw, "_run_chunk", never)
+    monkeypatch.setattr(sw, "run_chunk", never)
     existing = tmp_path / "old.nc"
     existing.write_text("keep me")
     a_file = tmp_path / "file"

@@ -78,8 +78,8 @@ def test_checkpoint_resume_gives_the_identical_dataset(tmp_path, monkeypatch):
     grid = {"mu1": np.linspace(0, 3, 20), "mu2": np.linspace(0, 3, 15)}
     full = sweep(scene, grid=grid, what="solve", chunk_size=40)
     ckpt = tmp_path / "ckpt"
-    sw = importlib.import_module("ncopt.studies.sweeps")  # the module (ncopt.sweep is the function)
-    real = sw._run_chunk
+    sw = importlib.import_module("ncopt.studies.sweeps._chunk")  # where sweep() finds it
+    real = sw.run_chunk
     calls = {"n": 0}
 
     def dying(*args, **kwargs):
@@ -88,7 +88,7 @@ def test_checkpoint_resume_gives_the_identical_dataset(tmp_path, monkeypatch):
             raise KeyboardInterrupt  # killed after three chunks
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(sw, "_run_chunk", dying)
+    monkeypatch.setattr(sw, "run_chunk", dying)
     with pytest.raises(KeyboardInterrupt):
         sweep(scene, grid=grid, what="solve", chunk_size=40, checkpoint=ckpt)
     assert len(list(ckpt.glob("chunk-*.npz"))) == 3
@@ -98,7 +98,7 @@ def test_checkpoint_resume_gives_the_identical_dataset(tmp_path, monkeypatch):
         counted["n"] += 1
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(sw, "_run_chunk", counting)
+    monkeypatch.setattr(sw, "run_chunk", counting)
     resumed = sweep(scene, grid=grid, what="solve", chunk_size=40, checkpoint=ckpt)
     assert counted["n"] == -(-300 // 40) - 3  # only the missing chunks were computed
     assert resumed.identical(full)
@@ -240,14 +240,14 @@ def _ckpt_sweep(grid, ckpt, **kw):
 
 
 def _count_chunks(monkeypatch):
-    sw = importlib.import_module("ncopt.studies.sweeps")
-    real, calls = sw._run_chunk, {"n": 0}
+    sw = importlib.import_module("ncopt.studies.sweeps._chunk")
+    real, calls = sw.run_chunk, {"n": 0}
 
     def counting(*args, **kwargs):
         calls["n"] += 1
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(sw, "_run_chunk", counting)
+    monkeypatch.setattr(sw, "run_chunk", counting)
     return calls
 
 
@@ -332,9 +332,10 @@ def test_deleted_manifest_then_another_sweep_does_not_reuse_chunks(tmp_path, mon
 def test_two_sweeps_racing_on_one_empty_directory_cannot_both_own_it(tmp_path):
     import threading
 
-    sw = importlib.import_module("ncopt.studies.sweeps")
+    spec_module = importlib.import_module("ncopt.studies.sweeps._spec")
+    checkpoints = importlib.import_module("ncopt.studies.sweeps._checkpoint")
     scene = ncopt.load_scene(KLEIN)
-    specs = [sw._resolve(scene, {"mu1": [0.1 * (j + 1)]}, None, "solve", None)[0]
+    specs = [spec_module.resolve(scene, {"mu1": [0.1 * (j + 1)]}, None, "solve", None)[0]
              for j in range(8)]
     for attempt in range(5):
         d = tmp_path / f"race{attempt}"
@@ -344,7 +345,7 @@ def test_two_sweeps_racing_on_one_empty_directory_cannot_both_own_it(tmp_path):
         def claim(spec, d=d, barrier=barrier, owners=owners, refused=refused):
             barrier.wait()
             try:
-                sw._Checkpoint(d, spec)
+                checkpoints.Checkpoint(d, spec)
                 owners.append(spec)
             except ncopt.NcoptError as exc:
                 refused.append(str(exc))

@@ -1,0 +1,164 @@
+"""One chunk of a sweep: batched evaluation, validity, and the exact per-point path for
+the points the batch cannot decide."""
+
+from __future__ import annotations
+
+import functools
+import json
+
+import numpy as np
+
+from ...errors import NcoptError, SceneError
+from ._decide import batched_lcps, decide
+from ._space import ContactSpace, Points, unique_rows
+from ._spec import Spec
+
+__all__ = ["run_chunk", "empty", "per_point", "valid_points", "resolve_scene"]
+
+
+@functools.lru_cache(maxsize=8)
+def _scene_from_source(path: str, options_json: str):
+    from ...mechanics.scene import load_scene
+
+    return load_scene(path, **json.loads(options_json))
+
+
+def resolve_scene(spec: Spec, scene=None):
+    if scene is not None:
+        return scene
+    if spec.source is None:  # pragma: no cover - guarded in sweep()
+        raise NcoptError("the scene has no source file to load in a worker")
+    return _scene_from_source(spec.source[0], json.dumps(spec.source[1], sort_keys=True))
+
+
+def empty(what: str, n: int) -> dict[str, np.ndarray]:
+    if what == "certify":
+        return {"is_p": np.full(n, np.nan)}
+    if what == "classify":
+        return {"kind": np.full(n, "", dtype="<U11"), "case": np.full(n, "", dtype="<U1")}
+    return {"count": np.full(n, np.nan), "complete": np.zeros(n, dtype=bool)}
+
+
+def per_point(scene, what: str, params: dict) -> dict:
+    """The per-point API: the reference every batched value must equal."""
+    try:
+        prob = scene.problem(**params)
+    except SceneError:
+        return {"is_p": np.nan} if what == "certify" else (
+            {"kind": "invalid", "case": ""} if what == "classify"
+            else {"count": np.nan, "complete": False})
+    if what == "certify":
+        from ...analysis.certificates import certify
+
+        if not prob.pair_contacts:
+            return {"is_p": 1.0}
+        v = certify(prob).is_p
+        return {"is_p": np.nan if v is None else float(v)}
+    if what == "classify":
+        from ...analysis.singularities import classify
+
+        s = classify(prob)
+        return {"kind": s.kind, "case": s.case or ""}
+    from ...solvers import solve
+
+    sols = solve(prob)
+    return {"count": float(sols.count), "complete": bool(sols.complete)}
+
+
+def run_chunk(spec: Spec, start: int, stop: int, scene=None,
+               stop_at: float | None = None) -> dict[str, np.ndarray] | None:
+    """Evaluate grid points [start, stop): batched, with exact per-point fallbacks.
+
+    ``stop_at`` (``time.time()``, comparable across processes): the chunk is abandoned,
+    None, once it passes -- between the batched groups and between the points decided
+    one by one -- so that a time limit holds within a chunk.
+    """
+    import time
+
+    def late() -> bool:
+        return stop_at is not None and time.time() >= stop_at
+
+    scene = resolve_scene(spec, scene)
+    pts = spec.points(start, stop)
+    n = stop - start
+    names = scene.parameter_set.names
+    fixed = dict(spec.fixed)
+    defaults = scene.parameter_set.defaults
+    P = np.empty((len(names), n))
+    for i, name in enumerate(names):
+        P[i] = pts[name] if name in pts else fixed.get(name, defaults[name])
+    out = empty(spec.what, n)
+    cs = ContactSpace(scene, spec.names)
+    space = cs.evaluate(P)
+    if late():
+        return None
+    valid = valid_points(scene, spec, P, cs, space, late)
+    if valid is None:
+        return None
+    # Points with a sticking contact carry a larger problem, decided physically: per point.
+    doubtful = space.sticking.copy()
+    batch = np.flatnonzero(~space.sticking & valid)
+    for pts_g, M, q, doubt_g in batched_lcps(scene.kinds, space, batch):
+        if late():
+            return None
+        vals, d2 = decide(spec.what, M, q)
+        doubtful[pts_g] = doubt_g | d2
+        for key, v in vals.items():
+            out[key][pts_g] = v
+    redo = np.flatnonzero(doubtful & valid)
+    for i in redo:
+        if late():
+            return None
+        params = {name: float(P[j, i]) for j, name in enumerate(names)}
+        for key, v in per_point(scene, spec.what, params).items():
+            out[key][i] = v
+    invalid = np.flatnonzero(~valid)
+    for key, v in empty(spec.what, len(invalid)).items():
+        out[key][invalid] = v
+    if spec.what == "classify":
+        out["kind"][invalid] = "invalid"
+    out["_redone"] = np.array([len(redo)])
+    return out
+
+
+def valid_points(scene, spec: Spec, P: np.ndarray, cs: ContactSpace,
+                  space: Points, late=None) -> np.ndarray | None:
+    """Points where scene.problem() would succeed: domains per value, mechanics checked
+    once per combination of the parameters that do not enter affinely (a contact that
+    sticks while the system moves without Tdot qdot is refused per point).  None when
+    ``late()`` says the time limit passed (checked between combinations)."""
+    names = scene.parameter_set.names
+    ps = scene.parameter_set
+    valid = ~space.invalid
+    for i, name in enumerate(names):
+        if name in ps.positive:
+            valid &= P[i] > 0
+        if name in ps.nonnegative:
+            valid &= P[i] >= 0
+    key_rows = [names.index(n) for n in spec.names] if spec.names else []
+    # Mechanics validity (mass matrix, closed contacts, slip, redundancy) can change
+    # with any parameter; check each distinct combination of the non-affine grid values,
+    # probing the affine ones (friction, loads) at the first and last point.
+    rows = [r for r in key_rows if r not in cs.affine]
+    if rows:
+        uniq, inverse = unique_rows(P[rows].T)
+    else:
+        uniq, inverse = np.zeros((1, 0)), np.zeros(P.shape[1], dtype=int)
+    order = np.argsort(inverse, kind="stable")  # the members of each combination
+    cuts = np.searchsorted(inverse[order], np.arange(len(uniq) + 1))
+    for u in range(len(uniq)):
+        if late is not None and late():
+            return None
+        members = order[cuts[u]:cuts[u + 1]]
+        members = members[valid[members]]
+        if members.size == 0:
+            continue
+        probe = [members[0], members[-1]]
+        for i in probe:
+            try:
+                scene.problem(**{name: float(P[j, i]) for j, name in enumerate(names)})
+            except SceneError:
+                valid[members] = False
+                break
+    return valid
+

@@ -1,0 +1,151 @@
+"""The contact space of many grid points at once, from one batched CasADi call."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...mechanics.contact_problem import ZERO_SLIP as _ZERO_SLIP
+from ...mechanics.reduction import reduce_mechanics
+
+__all__ = ["ContactSpace", "Points", "unique_rows"]
+
+
+#: Outputs of a mechanics scene's CasADi function (the contract kept by ncopt.mechanics.scene):
+#: C, h, Q, J, Jdot_qdot, T, v, g, gdot, mu, q, qdot (and optionally Tdot_qdot).
+_MECH = ("C", "h", "Q", "J", "Jdot_qdot", "T", "v", "g", "gdot", "mu", "q", "qdot",
+         "Tdot_qdot")
+#: The outputs that may vary from point to point: applied forces and friction.
+_PER_POINT = ("Q", "mu")
+
+
+class ContactSpace:
+    """Contact space at many parameter points, by the one reduction of ncopt.mechanics.reduction.
+
+    For a scene with mechanics, its CasADi function (C, h, Q, J, ...) is evaluated in one
+    batched call (``Function.map``) at each distinct combination of the grid parameters
+    that enter non-affinely; friction coefficients and loads enter only Q and mu, and
+    affinely: their values and Jacobians are evaluated once per combination and the
+    points are filled in with numpy.  Scenes given in contact space (G, H, c) are
+    treated the same way with their own function.
+    """
+
+    def __init__(self, scene, grid_names: tuple[str, ...]):
+        import casadi as ca
+
+        self.scene = scene
+        self.k = scene.k
+        names = scene.parameter_set.names
+        p = ca.SX.sym("p", len(names))
+        self.mechanics = scene.has_mechanics
+        if self.mechanics:
+            outs = list(scene._function(p))  # noqa: SLF001 - the scene's output contract
+            self.labels = _MECH[:len(outs)]
+            per_point = [outs[self.labels.index(n)] for n in _PER_POINT]
+            fixed = [o for n, o in zip(self.labels, outs, strict=True) if n not in _PER_POINT]
+        else:
+            outs = list(scene.contact_space_function()(p))
+            self.labels = ("G", "H", "c")
+            per_point, fixed = outs, []
+        self.shapes = [o.shape for o in outs]
+        vary = ca.vertcat(*[ca.vec(o) for o in per_point])
+        fixed_v = ca.vertcat(*[ca.vec(o) for o in fixed]) if fixed else ca.SX(0, 1)
+        grid_idx = [names.index(n) for n in grid_names]
+        affine = [i for i in grid_idx if not ca.depends_on(fixed_v, p[i])
+                  and not ca.depends_on(ca.jacobian(vary, p[i]), p[i])]
+        if affine:
+            pa = ca.vertcat(*[p[i] for i in affine])
+            if ca.depends_on(ca.jacobian(vary, pa), pa):
+                affine = []
+        self.affine = affine
+        self.other = [i for i in grid_idx if i not in affine]
+        pa = ca.vertcat(*[p[i] for i in affine]) if affine else ca.SX(0, 1)
+        self.fn = ca.Function("contact_space_batch", [p], outs + [ca.jacobian(vary, pa)])
+        self.n_vary = vary.numel()
+
+    def evaluate(self, P: np.ndarray):
+        """``P``: (n_params, N) parameter vectors -> a :class:`Points` of the chunk."""
+        N = P.shape[1]
+        base = P.copy()
+        base[self.affine] = 0.0
+        if self.other:
+            uniq, inverse = unique_rows(base[self.other].T)
+            first = np.zeros(len(uniq), dtype=int)
+            first[inverse[::-1]] = np.arange(N)[::-1]
+            at = base[:, first]
+        else:
+            inverse = np.zeros(N, dtype=int)
+            at = base[:, :1]
+        m = at.shape[1]
+        fn = self.fn.map(m) if m > 1 else self.fn
+        res = fn(at)
+        # map() concatenates the outputs of the m calls horizontally
+        vals = {lab: np.array(res[i], dtype=float).reshape(r, m, c).transpose(1, 0, 2)
+                for i, (lab, (r, c)) in enumerate(zip(self.labels, self.shapes, strict=True))}
+        na = len(self.affine)
+        jac = np.array(res[len(self.labels)], dtype=float).reshape(self.n_vary, m, na)
+        varying = [lab for lab in self.labels if lab in _PER_POINT or not self.mechanics]
+        flat = np.concatenate([vals[lab].transpose(0, 2, 1).reshape(m, -1) for lab in varying],
+                              axis=1)  # column-major vec(), as ca.vec
+        pts = flat[inverse]
+        if na:
+            pts = pts + np.einsum("lpa,ap->pl", jac[:, inverse, :], P[self.affine])
+        per_point, off = {}, 0
+        for lab in varying:
+            r, c = vals[lab].shape[1:]
+            per_point[lab] = pts[:, off:off + r * c].reshape(N, c, r).transpose(0, 2, 1)
+            off += r * c
+        if not self.mechanics:
+            return Points(W=per_point["G"], H=per_point["H"], c=per_point["c"][:, :, 0],
+                           sticking=np.zeros(N, dtype=bool), invalid=np.zeros(N, dtype=bool))
+        Q, mu = per_point["Q"][:, :, 0], per_point["mu"][:, :, 0]
+        qd = vals["qdot"][:, :, 0]
+        slip = vals["v"][:, :, 0]
+        vscale = np.maximum(1.0, np.abs(qd).max(axis=1, initial=0.0))
+        stuck = np.abs(slip) <= _ZERO_SLIP * vscale[:, None]
+        sticking = (stuck[inverse] & (mu > 0)).any(axis=1)
+        has_tdqd = "Tdot_qdot" in vals
+        Tdqd = vals["Tdot_qdot"][:, :, 0] if has_tdqd else np.zeros_like(slip)
+        # a sticking contact while the system moves needs Tdot qdot (scene.problem refuses)
+        invalid = sticking & (qd != 0).any(axis=1)[inverse] if not has_tdqd else \
+            np.zeros(N, dtype=bool)
+        # Bases whose data are not finite or whose mass matrix is not positive definite
+        # are invalid (scene.problem refuses them); identity stands in for the float work.
+        finite = np.ones(m, dtype=bool)
+        for v in vals.values():
+            finite &= np.isfinite(v).reshape(m, -1).all(axis=1)
+        for v in vals.values():
+            v[~finite] = 0.0
+        C = vals["C"]
+        C[~finite] = np.eye(C.shape[1])
+        bad = ~finite | ~(np.linalg.eigvalsh(0.5 * (C + np.swapaxes(C, 1, 2)))[:, 0] > 0)
+        C[bad] = np.eye(C.shape[1])
+        invalid = invalid | bad[inverse]
+        W, H, c = reduce_mechanics(C, vals["h"][:, :, 0], vals["J"],
+                                   vals["Jdot_qdot"][:, :, 0], vals["T"], Tdqd, slip, stuck,
+                                   Q, mu, at=inverse)
+        return Points(W=W, H=H, c=c, sticking=sticking, invalid=invalid)
+
+
+@dataclass(frozen=True)
+class Points:
+    """Contact space of a chunk's points (sliding formulation), and which points have a
+    sticking contact (decided per point) or are invalid."""
+
+    W: np.ndarray
+    H: np.ndarray
+    c: np.ndarray
+    sticking: np.ndarray
+    invalid: np.ndarray
+
+
+def unique_rows(A: np.ndarray):
+    """``np.unique(A, axis=0, return_inverse=True)`` (flat inverse); one column sorts
+    as plain floats, several times faster than rows as structured values."""
+    if A.shape[1] == 1:
+        u, inverse = np.unique(A[:, 0], return_inverse=True)
+        return u[:, None], inverse.reshape(-1)
+    u, inverse = np.unique(A, axis=0, return_inverse=True)
+    return u, inverse.reshape(-1)
+
