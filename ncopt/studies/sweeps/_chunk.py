@@ -13,7 +13,12 @@ from ._decide import batched_lcps, decide
 from ._space import ContactSpace, Points, unique_rows
 from ._spec import Spec
 
-__all__ = ["run_chunk", "empty", "per_point", "valid_points", "resolve_scene"]
+__all__ = ["run_chunk", "empty", "per_point", "valid_points", "resolve_scene", "BLOCK"]
+
+#: Points decided together within a chunk: the batched arrays of a block (a few
+#: hundred kilobytes) stay in the processor's cache, several times faster than one
+#: pass over the whole chunk; the chunk (the unit of checkpoints) is unchanged.
+BLOCK = 1 << 15
 
 
 @functools.lru_cache(maxsize=8)
@@ -98,13 +103,15 @@ def run_chunk(spec: Spec, start: int, stop: int, scene=None,
     # Points with a sticking contact carry a larger problem, decided physically: per point.
     doubtful = space.sticking.copy()
     batch = np.flatnonzero(~space.sticking & valid)
-    for pts_g, M, q, doubt_g in batched_lcps(scene.kinds, space, batch):
-        if late():
-            return None
-        vals, d2 = decide(spec.what, M, q)
-        doubtful[pts_g] = doubt_g | d2
-        for key, v in vals.items():
-            out[key][pts_g] = v
+    for lo in range(0, len(batch), BLOCK):
+        for pts_g, M, q, doubt_g in batched_lcps(scene.kinds, space, batch[lo:lo + BLOCK],
+                                                 loads=spec.what == "solve"):
+            if late():
+                return None
+            vals, d2 = decide(spec.what, M, q)
+            doubtful[pts_g] = doubt_g | d2
+            for key, v in vals.items():
+                out[key][pts_g] = v
     redo = np.flatnonzero(doubtful & valid)
     for i in redo:
         if late():

@@ -17,7 +17,7 @@ from ...mechanics.reduction import (
 )
 from ._space import Points
 
-__all__ = ["batched_lcps", "decide", "minor_signs", "subsets", "small_inverse", "MARGIN",
+__all__ = ["batched_lcps", "lcp_of_mapping", "take", "decide", "minor_signs", "subsets", "MARGIN",
            "A1_RATIO"]
 
 #: Decisions closer to zero than this (relative to their Hadamard scale) are redone exactly.
@@ -29,44 +29,80 @@ _BATCH_SOLVE_MAX_K = 4  # batched enumeration of 2^k bases for what="solve"
 _BATCH_MINORS_MAX_K = 8
 
 
-def batched_lcps(kinds, space: Points, points: np.ndarray):
+def take(A: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """``A[points]`` along the first axis; a broadcast array (one matrix for every
+    point: a sweep over friction and loads) stays a broadcast, not a copy."""
+    if A.ndim and A.shape[0] and A.strides[0] == 0:
+        return np.broadcast_to(A[0], (len(points),) + A.shape[1:])
+    return A[points]
+
+
+def batched_lcps(kinds, space: Points, points: np.ndarray, *, loads: bool = True):
     """(2.3) -> (3.2) at ``points`` of a chunk, grouped by which contacts are eliminated.
 
     Yields ``(points, M, q, doubtful)`` per group; M has shape (n, k', k') with k' the
-    number of complementary pairs (possibly 0).
+    number of complementary pairs (possibly 0); q is None unless ``loads`` (certify and
+    classify read M only).
     """
-    every = len(points) == space.c.shape[0]
-    W, H, c = (space.W, space.H, space.c) if every else \
-        (space.W[points], space.H[points], space.c[points])
+    W, H, c = take(space.W, points), space.H[points], space.c[points]
     # nearly redundant contacts: the float Delassus matrix has lost its smallest
     # eigenvalue, the per-point path recomputes it exactly (or refuses the point)
-    unresolved = scaled_min_eigenvalue(W) <= FAITHFUL
+    if W.shape[0] and W.strides[0] == 0:
+        unresolved = np.broadcast_to(scaled_min_eigenvalue(W[:1]) <= FAITHFUL, (len(points),))
+    else:
+        unresolved = scaled_min_eigenvalue(W) <= FAITHFUL
     for g in defining_mappings(kinds, W, H, c, guard=A1_RATIO):
         pts, doubtful = points[g.points], g.doubtful | unresolved[g.points]
-        kr = len(g.roles)
-        if kr == 0:
+        if not g.roles:
             yield pts, np.zeros((len(pts), 0, 0)), np.zeros((len(pts), 0)), doubtful
             continue
-        doubtful |= hadamard_ratio(g.A1) <= A1_RATIO
-        A1s = np.where(doubtful[:, None, None], np.eye(kr), g.A1)
-        A1inv = small_inverse(A1s)
-        M = A1inv @ g.A2
-        q = np.einsum("nij,nj->ni", A1inv, g.B)
-        yield pts, M, q, doubtful
+        M, q, singular = lcp_of_mapping(g.A1, g.A2, g.B if loads else None)
+        yield pts, M, q, doubtful | singular
 
 
-def small_inverse(A: np.ndarray) -> np.ndarray:
-    """Batched inverse; closed forms for 1 x 1 and 2 x 2 (the common sweeps) are faster."""
-    k = A.shape[1]
-    if k == 1:
-        return 1.0 / A
-    if k == 2:
-        det = A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0]
-        inv = np.empty_like(A)
-        inv[:, 0, 0], inv[:, 1, 1] = A[:, 1, 1] / det, A[:, 0, 0] / det
-        inv[:, 0, 1], inv[:, 1, 0] = -A[:, 0, 1] / det, -A[:, 1, 0] / det
-        return inv
-    return np.linalg.inv(A)
+def lcp_of_mapping(A1: np.ndarray, A2: np.ndarray, B: np.ndarray | None):
+    """``M = A1^-1 A2`` and ``q = A1^-1 B`` (the LCP (3.2) of the mapping (2.3)), batched.
+
+    Returns ``(M, q, singular)``: ``singular`` marks the points whose A1 has a Hadamard
+    ratio ``|det A1| / prod(column norms)`` at most :data:`A1_RATIO` (those carry the
+    identity in place of A1; the caller decides them exactly).  For one and two pairs
+    (the common sweeps) in closed form on the entries: numpy's batched matmul, inverse
+    and small-axis reductions cost several times more than the arithmetic.
+    """
+    n, kr = A1.shape[:2]
+    if kr == 1:
+        a = A1[:, 0, 0]
+        singular = ~(np.abs(a) > 0)  # the ratio of a 1 x 1 matrix is 1 or 0
+        inv = 1.0 / np.where(singular, 1.0, a)
+        M = A2 * inv[:, None, None]
+        return M, None if B is None else B * inv[:, None], singular
+    if kr == 2:
+        a, b, c, d = A1[:, 0, 0], A1[:, 0, 1], A1[:, 1, 0], A1[:, 1, 1]
+        det = a * d - b * c
+        norms = np.sqrt(a * a + c * c) * np.sqrt(b * b + d * d)
+        singular = ~(np.abs(det) > A1_RATIO * norms)
+        if singular.any():
+            a, d = np.where(singular, 1.0, a), np.where(singular, 1.0, d)
+            b, c = np.where(singular, 0.0, b), np.where(singular, 0.0, c)
+            det = np.where(singular, 1.0, det)
+        r = 1.0 / det
+        i00, i01, i10, i11 = d * r, -b * r, -c * r, a * r
+        e00, e01, e10, e11 = A2[:, 0, 0], A2[:, 0, 1], A2[:, 1, 0], A2[:, 1, 1]
+        M = np.empty((n, 2, 2))
+        M[:, 0, 0] = i00 * e00 + i01 * e10
+        M[:, 0, 1] = i00 * e01 + i01 * e11
+        M[:, 1, 0] = i10 * e00 + i11 * e10
+        M[:, 1, 1] = i10 * e01 + i11 * e11
+        if B is None:
+            return M, None, singular
+        q = np.empty((n, 2))
+        q[:, 0] = i00 * B[:, 0] + i01 * B[:, 1]
+        q[:, 1] = i10 * B[:, 0] + i11 * B[:, 1]
+        return M, q, singular
+    singular = hadamard_ratio(A1) <= A1_RATIO
+    A1inv = np.linalg.inv(np.where(singular[:, None, None], np.eye(kr), A1))
+    M = A1inv @ A2
+    return M, None if B is None else np.einsum("nij,nj->ni", A1inv, B), singular
 
 
 def subsets(k: int):
@@ -77,9 +113,18 @@ def minor_signs(M: np.ndarray):
     """Signs of every principal minor, batched; 0 where within the margin (doubtful)."""
     out = {}
     for a in subsets(M.shape[1]):
-        sub = M[:, list(a)][:, :, list(a)]
-        det = np.linalg.det(sub)
-        scale = np.linalg.norm(sub, axis=2).prod(axis=1)
+        if len(a) == 1:  # closed forms (the scale: the product of the rows' norms)
+            det = M[:, a[0], a[0]]
+            scale = np.abs(det)
+        elif len(a) == 2:
+            (i, j) = a
+            w, x, y, z = M[:, i, i], M[:, i, j], M[:, j, i], M[:, j, j]
+            det = w * z - x * y
+            scale = np.sqrt(w * w + x * x) * np.sqrt(y * y + z * z)
+        else:
+            sub = M[:, list(a)][:, :, list(a)]
+            det = np.linalg.det(sub)
+            scale = np.linalg.norm(sub, axis=2).prod(axis=1)
         sign = np.sign(det).astype(np.int8)
         sign[np.abs(det) <= MARGIN * np.maximum(scale, 1e-300)] = 0
         out[a] = sign
@@ -87,8 +132,9 @@ def minor_signs(M: np.ndarray):
 
 
 def decide(what: str, M: np.ndarray, q: np.ndarray):
-    """Batched decision for one structure group; k' = 0 (no pairs) is always regular."""
-    n, k = q.shape
+    """Batched decision for one structure group; k' = 0 (no pairs) is always regular.
+    ``q`` (the loads) is read by ``what="solve"`` only."""
+    n, k = M.shape[:2]
     if k == 0:
         return ({"is_p": np.ones(n)} if what == "certify" else
                 {"kind": np.full(n, "regular"), "case": np.full(n, "")} if what == "classify"

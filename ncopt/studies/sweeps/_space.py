@@ -88,9 +88,22 @@ class ContactSpace:
         varying = [lab for lab in self.labels if lab in _PER_POINT or not self.mechanics]
         flat = np.concatenate([vals[lab].transpose(0, 2, 1).reshape(m, -1) for lab in varying],
                               axis=1)  # column-major vec(), as ca.vec
-        pts = flat[inverse]
-        if na:
-            pts = pts + np.einsum("lpa,ap->pl", jac[:, inverse, :], P[self.affine])
+        if m == 1:  # one base point: the affine part, one output at a time (numpy's
+            # matmul of a tall (N, na) by a small block is many times slower)
+            if na:
+                cols = np.empty((flat.shape[1], N))
+                for lab in range(flat.shape[1]):
+                    cols[lab] = flat[0, lab]
+                    for a, row in enumerate(self.affine):
+                        if jac[lab, 0, a] != 0:
+                            cols[lab] += jac[lab, 0, a] * P[row]
+                pts = cols.T
+            else:
+                pts = np.broadcast_to(flat[0], (N, flat.shape[1]))
+        else:
+            pts = flat[inverse]
+            if na:
+                pts = pts + np.einsum("lpa,ap->pl", jac[:, inverse, :], P[self.affine])
         per_point, off = {}, 0
         for lab in varying:
             r, c = vals[lab].shape[1:]
@@ -104,7 +117,11 @@ class ContactSpace:
         slip = vals["v"][:, :, 0]
         vscale = np.maximum(1.0, np.abs(qd).max(axis=1, initial=0.0))
         stuck = np.abs(slip) <= _ZERO_SLIP * vscale[:, None]
-        sticking = (stuck[inverse] & (mu > 0)).any(axis=1)
+        if m == 1:  # contacts at rest are the same at every point
+            rest = np.flatnonzero(stuck[0])
+            sticking = (mu[:, rest] > 0).any(axis=1) if rest.size else np.zeros(N, dtype=bool)
+        else:
+            sticking = (stuck[inverse] & (mu > 0)).any(axis=1)
         has_tdqd = "Tdot_qdot" in vals
         Tdqd = vals["Tdot_qdot"][:, :, 0] if has_tdqd else np.zeros_like(slip)
         # a sticking contact while the system moves needs Tdot qdot (scene.problem refuses)
