@@ -9,6 +9,7 @@ import json
 import numpy as np
 
 from ...errors import NcoptError, SceneError
+from ._affine import affine_mapping, general_structure
 from ._decide import batched_lcps, decide
 from ._space import ContactSpace, Points, unique_rows
 from ._spec import Spec
@@ -94,7 +95,7 @@ def run_chunk(spec: Spec, start: int, stop: int, scene=None,
         P[i] = pts[name] if name in pts else fixed.get(name, defaults[name])
     out = empty(spec.what, n)
     cs = ContactSpace(scene, spec.names)
-    space = cs.evaluate(P)
+    space = cs.evaluate(P, reduce=not cs.single_base)
     if late():
         return None
     valid = valid_points(scene, spec, P, cs, space, late)
@@ -103,12 +104,42 @@ def run_chunk(spec: Spec, start: int, stop: int, scene=None,
     # Points with a sticking contact carry a larger problem, decided physically: per point.
     doubtful = space.sticking.copy()
     batch = np.flatnonzero(~space.sticking & valid)
+    loads = spec.what == "solve"
+    if cs.single_base:  # the mapping is affine in the grid: one group, filled in
+        other = general_structure(scene.kinds, space.mu, batch)
+        group = batch[~other]
+        amap = affine_mapping(cs, scene.kinds, P, group) if group.size else None
+        if amap is not None:
+            # every point of the batch in blocks (slices when the batch is the whole
+            # chunk, the usual case); the points of other structures are overwritten
+            # by the general path below
+            whole = len(batch) == n
+            for lo in range(0, len(batch), BLOCK):
+                if late():
+                    return None
+                pts_g = slice(lo, min(lo + BLOCK, n)) if whole else batch[lo:lo + BLOCK]
+                with np.errstate(all="ignore"):  # the other structures' values
+                    M, q, singular = amap.lcp(P[:, pts_g], loads=loads)
+                    vals, d2 = decide(spec.what, M, q)
+                doubtful[pts_g] = singular | d2
+                for key, v in vals.items():
+                    out[key][pts_g] = v
+            batch = batch[other]
+        if batch.size:  # the other structures: their contact space, reduced
+            space = cs.evaluate(P[:, batch])
+            index, batch = batch, np.arange(batch.size)
+        else:
+            index = batch
+    else:
+        index = None
     for lo in range(0, len(batch), BLOCK):
         for pts_g, M, q, doubt_g in batched_lcps(scene.kinds, space, batch[lo:lo + BLOCK],
-                                                 loads=spec.what == "solve"):
+                                                 loads=loads):
             if late():
                 return None
             vals, d2 = decide(spec.what, M, q)
+            if index is not None:
+                pts_g = index[pts_g]
             doubtful[pts_g] = doubt_g | d2
             for key, v in vals.items():
                 out[key][pts_g] = v
@@ -137,22 +168,23 @@ def valid_points(scene, spec: Spec, P: np.ndarray, cs: ContactSpace,
     names = scene.parameter_set.names
     ps = scene.parameter_set
     valid = ~space.invalid
-    for i, name in enumerate(names):
-        if name in ps.positive:
-            valid &= P[i] > 0
-        if name in ps.nonnegative:
-            valid &= P[i] >= 0
     key_rows = [names.index(n) for n in spec.names] if spec.names else []
+    for i, name in enumerate(names):
+        row = P[i] if i in key_rows else P[i, :1]  # the others: one value everywhere
+        if name in ps.positive:
+            valid &= row > 0
+        if name in ps.nonnegative:
+            valid &= row >= 0
     # Mechanics validity (mass matrix, closed contacts, slip, redundancy) can change
     # with any parameter; check each distinct combination of the non-affine grid values,
     # probing the affine ones (friction, loads) at the first and last point.
     rows = [r for r in key_rows if r not in cs.affine]
     if rows:
         uniq, inverse = unique_rows(P[rows].T)
-    else:
-        uniq, inverse = np.zeros((1, 0)), np.zeros(P.shape[1], dtype=int)
-    order = np.argsort(inverse, kind="stable")  # the members of each combination
-    cuts = np.searchsorted(inverse[order], np.arange(len(uniq) + 1))
+        order = np.argsort(inverse, kind="stable")  # the members of each combination
+        cuts = np.searchsorted(inverse[order], np.arange(len(uniq) + 1))
+    else:  # one combination: every point
+        uniq, order, cuts = np.zeros((1, 0)), np.arange(P.shape[1]), [0, P.shape[1]]
     for u in range(len(uniq)):
         if late is not None and late():
             return None

@@ -17,8 +17,8 @@ from ...mechanics.reduction import (
 )
 from ._space import Points
 
-__all__ = ["batched_lcps", "lcp_of_mapping", "take", "decide", "minor_signs", "subsets", "MARGIN",
-           "A1_RATIO"]
+__all__ = ["batched_lcps", "lcp_of_mapping", "lcp_of_entries", "take", "decide", "minor_signs",
+           "subsets", "sign_rules", "MARGIN", "A1_RATIO"]
 
 #: Decisions closer to zero than this (relative to their Hadamard scale) are redone exactly.
 MARGIN = 1e-8
@@ -77,32 +77,84 @@ def lcp_of_mapping(A1: np.ndarray, A2: np.ndarray, B: np.ndarray | None):
         M = A2 * inv[:, None, None]
         return M, None if B is None else B * inv[:, None], singular
     if kr == 2:
-        a, b, c, d = A1[:, 0, 0], A1[:, 0, 1], A1[:, 1, 0], A1[:, 1, 1]
-        det = a * d - b * c
-        norms = np.sqrt(a * a + c * c) * np.sqrt(b * b + d * d)
-        singular = ~(np.abs(det) > A1_RATIO * norms)
-        if singular.any():
-            a, d = np.where(singular, 1.0, a), np.where(singular, 1.0, d)
-            b, c = np.where(singular, 0.0, b), np.where(singular, 0.0, c)
-            det = np.where(singular, 1.0, det)
-        r = 1.0 / det
-        i00, i01, i10, i11 = d * r, -b * r, -c * r, a * r
-        e00, e01, e10, e11 = A2[:, 0, 0], A2[:, 0, 1], A2[:, 1, 0], A2[:, 1, 1]
-        M = np.empty((n, 2, 2))
-        M[:, 0, 0] = i00 * e00 + i01 * e10
-        M[:, 0, 1] = i00 * e01 + i01 * e11
-        M[:, 1, 0] = i10 * e00 + i11 * e10
-        M[:, 1, 1] = i10 * e01 + i11 * e11
-        if B is None:
-            return M, None, singular
-        q = np.empty((n, 2))
-        q[:, 0] = i00 * B[:, 0] + i01 * B[:, 1]
-        q[:, 1] = i10 * B[:, 0] + i11 * B[:, 1]
-        return M, q, singular
+        comps = [[A1[:, i, j] for j in range(2)] for i in range(2)]
+        rhs = [[A2[:, i, j] for j in range(2)] for i in range(2)]
+        return lcp_of_entries(comps, rhs, None if B is None else [B[:, 0], B[:, 1]])
     singular = hadamard_ratio(A1) <= A1_RATIO
     A1inv = np.linalg.inv(np.where(singular[:, None, None], np.eye(kr), A1))
     M = A1inv @ A2
     return M, None if B is None else np.einsum("nij,nj->ni", A1inv, B), singular
+
+
+def lcp_of_entries(A1, A2, B):
+    """:func:`lcp_of_mapping` for two pairs, from the entries: ``A1[i][j]`` and
+    ``A2[i][j]`` are arrays over the points (``B[i]`` too, or None).  Returns ``(M, q,
+    singular)`` with M of shape (n, 2, 2)."""
+    (a, b), (c, d) = A1
+    det = a * d - b * c
+    # the Hadamard ratio |det| / (|col 1| |col 2|) above A1_RATIO, squared (no roots)
+    singular = ~(det * det > A1_RATIO ** 2 * ((a * a + c * c) * (b * b + d * d)))
+    if singular.any():
+        a, d = np.where(singular, 1.0, a), np.where(singular, 1.0, d)
+        b, c = np.where(singular, 0.0, b), np.where(singular, 0.0, c)
+        det = np.where(singular, 1.0, det)
+    r = 1.0 / det
+    i00, i01, i10, i11 = d * r, -b * r, -c * r, a * r
+    (e00, e01), (e10, e11) = A2
+    M = np.empty((len(det), 2, 2))
+    M[:, 0, 0] = i00 * e00 + i01 * e10
+    M[:, 0, 1] = i00 * e01 + i01 * e11
+    M[:, 1, 0] = i10 * e00 + i11 * e10
+    M[:, 1, 1] = i10 * e01 + i11 * e11
+    if B is None:
+        return M, None, singular
+    q = np.empty((len(det), 2))
+    q[:, 0] = i00 * B[0] + i01 * B[1]
+    q[:, 1] = i10 * B[0] + i11 * B[1]
+    return M, q, singular
+
+
+#: The letters of section 3 by code (0: regular), and the kind and the entry each reads.
+_LETTERS = np.array(["", "a", "b", "c", "d", "e", "f", "g", "h"], dtype="<U1")
+_USES_OFF = np.array([False, True, True, True, True, False, False, True, True])
+
+
+def sign_rules(M: np.ndarray, *, margin: float):
+    """Kind, case and doubtful points of many 2 x 2 matrices A*: the sign rules of
+    section 3 (:func:`ncopt.analysis.singularities.classify_k2_batch`, whose outputs
+    these equal; the tests compare them), on integer codes rather than strings.
+
+    With a = a11, d = a22: a, d > 0 and det < 0 give a (a12 < 0) or b; a, d < 0 give f
+    (det > 0), g (a12 < 0) or h; mixed signs give e (det < 0), else c or d by the sign
+    of the off-diagonal entry of Remark 1 (a21 when a > 0, a12 when a < 0).  A sign
+    within ``margin`` of its scale is doubtful (decided exactly by the caller).
+    """
+    from ...analysis.singularities import CASES
+
+    a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
+    det = a * d - b * c
+    abs_a, abs_d = np.abs(a), np.abs(d)
+    scale = np.maximum(np.maximum(abs_a, np.abs(b)), np.maximum(np.abs(c), abs_d))
+    tol = margin * np.maximum(scale, np.finfo(float).tiny)
+    doubtful = (abs_a <= tol) | (abs_d <= tol) \
+        | (np.abs(det) <= margin * (np.abs(a * d) + np.abs(b * c)))
+    pos_a, pos_d, neg_a, neg_d = a > 0, d > 0, a < 0, d < 0
+    both_pos, both_neg = pos_a & pos_d, neg_a & neg_d
+    mixed = ~both_pos & ~both_neg
+    neg_det, pos_det, neg_b = det < 0, det > 0, b < 0
+    off = np.where(mixed & pos_a, c, b)
+    code = np.zeros(len(a), dtype=np.int8)
+    code[both_pos & neg_det] = 2
+    code[both_pos & neg_det & neg_b] = 1
+    code[both_neg & pos_det] = 6
+    code[both_neg & neg_det] = 8
+    code[both_neg & neg_det & neg_b] = 7
+    code[mixed & neg_det] = 5
+    code[mixed & pos_det] = 4
+    code[mixed & pos_det & (off < 0)] = 3
+    doubtful |= _USES_OFF[code] & (np.abs(off) <= tol)
+    kinds = np.array(["regular"] + [CASES[x] for x in _LETTERS[1:]], dtype="<U11")
+    return kinds[code], _LETTERS[code], doubtful
 
 
 def subsets(k: int):
@@ -167,9 +219,7 @@ def _decide_classify(M):
         kind[:] = np.where(a > 0, "regular", "fold")  # the paper's k = 1: A1 A2 < 0 folds
         return {"kind": kind, "case": case}, np.abs(a) <= MARGIN
     if k == 2:
-        from ...analysis.singularities import classify_k2_batch
-
-        kind, case, doubtful = classify_k2_batch(M, margin=MARGIN)
+        kind, case, doubtful = sign_rules(M, margin=MARGIN)
         return {"kind": kind, "case": case}, doubtful
     return {"kind": kind, "case": case}, np.ones(n, dtype=bool)
 

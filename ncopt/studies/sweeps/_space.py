@@ -64,8 +64,15 @@ class ContactSpace:
         self.fn = ca.Function("contact_space_batch", [p], outs + [ca.jacobian(vary, pa)])
         self.n_vary = vary.numel()
 
-    def evaluate(self, P: np.ndarray):
-        """``P``: (n_params, N) parameter vectors -> a :class:`Points` of the chunk."""
+    @property
+    def single_base(self) -> bool:
+        """Every grid parameter enters affinely (friction, loads) and the mechanics are
+        those of one base point: the mapping is affine in the grid (see ``_affine``)."""
+        return self.mechanics and not self.other
+
+    def evaluate(self, P: np.ndarray, *, reduce: bool = True):
+        """``P``: (n_params, N) parameter vectors -> a :class:`Points` of the chunk
+        (without W, H, c unless ``reduce``: sticking, validity and mu only)."""
         N = P.shape[1]
         base = P.copy()
         base[self.affine] = 0.0
@@ -139,10 +146,12 @@ class ContactSpace:
         bad = ~finite | ~(np.linalg.eigvalsh(0.5 * (C + np.swapaxes(C, 1, 2)))[:, 0] > 0)
         C[bad] = np.eye(C.shape[1])
         invalid = invalid | bad[inverse]
+        if not reduce:
+            return Points(W=None, H=None, c=None, sticking=sticking, invalid=invalid, mu=mu)
         W, H, c = reduce_mechanics(C, vals["h"][:, :, 0], vals["J"],
                                    vals["Jdot_qdot"][:, :, 0], vals["T"], Tdqd, slip, stuck,
                                    Q, mu, at=inverse)
-        return Points(W=W, H=H, c=c, sticking=sticking, invalid=invalid)
+        return Points(W=W, H=H, c=c, sticking=sticking, invalid=invalid, mu=mu)
 
 
 @dataclass(frozen=True)
@@ -155,6 +164,7 @@ class Points:
     c: np.ndarray
     sticking: np.ndarray
     invalid: np.ndarray
+    mu: np.ndarray | None = None
 
 
 def unique_rows(A: np.ndarray):

@@ -1,0 +1,118 @@
+"""The defining mapping of many points from its affine dependence on friction and loads.
+
+When every grid parameter enters the mechanics affinely and the mechanics are those of
+one base point (:attr:`ContactSpace.single_base`: a sweep over friction coefficients
+and applied loads), the defining mapping (2.3) of the points that share one structure
+-- no contact eliminated, none sticking -- is an affine function of the grid
+parameters p: H = E diag(mu sign v) is linear in mu, c = Jf C^-1 (Q - h) + bias is
+affine in the loads Q, and the sliding formulation's A1, A2, B are linear in H and c
+(:func:`ncopt.mechanics.reduction.defining_mappings`).  So the one reduction is run at
+a reference point p0 and at one step along each parameter,
+
+    X(p) = X(p0) + sum_a (p_a - p0_a) (X(p0 + s_a e_a) - X(p0)) / s_a,   X = A1, A2, B,
+
+and the entries are filled in over arrays of points (numpy's batches of small matrices
+cost several times their arithmetic).  The reference is the corner of the group's
+parameter box and the steps its widths, so |p_a - p0_a| <= s_a: the values differ from
+a point's own reduction by a few rounding errors of the entries' scale, far inside the
+decision margins (a decision within them is redone exactly either way).  Points of
+another structure (a frictionless bilateral contact, eliminated) take the general path.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...mechanics.reduction import FAITHFUL, defining_mappings, scaled_min_eigenvalue
+from ._decide import lcp_of_entries, lcp_of_mapping
+from ._space import ContactSpace
+
+__all__ = ["AffineMapping", "affine_mapping", "general_structure"]
+
+
+def general_structure(kinds, mu: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Which of ``points`` may have another structure than the affine group: a
+    bilateral contact whose friction coefficient is 0 there (it is eliminated)."""
+    bil = [j for j, kd in enumerate(kinds) if kd == "bilateral"]
+    other = np.zeros(len(points), dtype=bool)
+    for j in bil:
+        other |= mu[points, j] == 0
+    return other
+
+
+class AffineMapping:
+    """``A1, A2, B`` of (2.3) as affine functions of the grid parameters (module notes).
+
+    Attributes
+    ----------
+    rows : list of int
+        The affine parameters (rows of the parameter array).
+    p0 : (na,) ndarray
+        The reference values; ``X0`` and ``slopes`` (one per row) for X = A1, A2, B.
+    """
+
+    def __init__(self, rows, p0, values):
+        self.rows = list(rows)
+        self.p0 = p0
+        # values[X]: (na + 1, ...) at p0 and the steps; slopes per unit of each parameter
+        self.X0 = {key: v[0] for key, v in values.items()}
+        self.slopes = {key: v[1:] for key, v in values.items()}
+        self.pairs = self.X0["A1"].shape[0]
+
+    def _entries(self, key: str, dp: list[np.ndarray]):
+        """Every entry of X over the points: nested lists of arrays (components)."""
+        X0, S = self.X0[key], self.slopes[key]
+
+        def entry(idx):
+            out = np.full(dp[0].shape, X0[idx])
+            for a, d in enumerate(dp):
+                slope = S[(a,) + idx]
+                if slope != 0:
+                    out += slope * d
+            return out
+
+        if X0.ndim == 1:
+            return [entry((i,)) for i in range(X0.shape[0])]
+        return [[entry((i, j)) for j in range(X0.shape[1])] for i in range(X0.shape[0])]
+
+    def lcp(self, P: np.ndarray, *, loads: bool):
+        """``(M, q, singular)`` (:func:`lcp_of_mapping`) at the points ``P`` (columns)."""
+        dp = [P[r] - p for r, p in zip(self.rows, self.p0, strict=True)]
+        A1, A2 = self._entries("A1", dp), self._entries("A2", dp)
+        B = self._entries("B", dp) if loads else None
+        if self.pairs == 2:
+            return lcp_of_entries(A1, A2, B)
+        stack = [np.stack([np.stack(row, axis=-1) for row in X], axis=-2) for X in (A1, A2)]
+        return lcp_of_mapping(stack[0], stack[1], None if B is None else np.stack(B, axis=-1))
+
+
+def affine_mapping(cs: ContactSpace, kinds, P: np.ndarray,
+                   members: np.ndarray) -> AffineMapping | None:
+    """The affine mapping of the points ``members`` (columns of P), or None when the
+    reference and step points do not share one structure (sticking, an eliminated
+    contact, invalid or nearly redundant contacts): those points take the general path."""
+    rows = list(cs.affine)
+    whole = len(members) == P.shape[1]
+    values = [P[r] if whole else P[r, members] for r in rows]
+    lo = np.array([v.min() for v in values])
+    hi = np.array([v.max() for v in values])
+    step = np.where(hi > lo, hi - lo, 1.0)
+    ref = np.repeat(P[:, members[:1]], len(rows) + 1, axis=1)
+    ref[rows, :] = lo[:, None]
+    for a, r in enumerate(rows):
+        ref[r, a + 1] += step[a]
+    space = cs.evaluate(ref)
+    if space.sticking.any() or space.invalid.any():
+        return None
+    if (scaled_min_eigenvalue(space.W) <= FAITHFUL).any():
+        return None
+    groups = list(defining_mappings(kinds, space.W, space.H, space.c))
+    if len(groups) != 1 or groups[0].eliminated or not groups[0].roles:
+        return None
+    g = groups[0]
+    values = {}
+    for key, X in (("A1", g.A1), ("A2", g.A2), ("B", g.B)):
+        X = np.asarray(X, dtype=float)
+        slopes = (X[1:] - X[:1]) / step.reshape((-1,) + (1,) * (X.ndim - 1))
+        values[key] = np.concatenate([X[:1], slopes])
+    return AffineMapping(rows, lo, values)
