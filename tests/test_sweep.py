@@ -216,16 +216,25 @@ def test_classical_rod_classification_regions():
     assert {"", "d", "e"} == set(np.unique(ds.case.values))
 
 
-def test_exact_boundary_points_are_decided_exactly():
-    # mu1 + mu2 = 2 cot(phi) exactly on the grid (in floating point): not P there.
+@pytest.mark.parametrize("what", ["certify", "classify"])
+def test_exact_boundary_points_are_decided_exactly(what):
+    """mu1 + mu2 = 2 cot(phi) = 1 (tan phi = 2) passes through three grid points, where
+    a22* = (2 - tan(phi) (mu1 + mu2)) / D is 0 up to the rounding of phi: the float
+    sign of a22* there is noise, so those three points (and only they) are decided by
+    the exact per-point path, and counted."""
     scene = ncopt.load_scene(KLEIN)
     phi = float(np.arctan(2.0))  # 2 cot(phi) = 1
     ds = sweep(scene, grid={"mu1": [0.25, 0.5, 0.75], "mu2": [0.25, 0.5, 0.75]},
-               fixed={"phi": phi}, what="certify")
+               fixed={"phi": phi}, what=what)
     for i, m1 in enumerate([0.25, 0.5, 0.75]):
         for j, m2 in enumerate([0.25, 0.5, 0.75]):
-            expected = ncopt.certify(scene.problem(mu1=m1, mu2=m2, phi=phi)).is_p
-            assert ds.is_p.values[i, j] == float(expected)
+            prob = scene.problem(mu1=m1, mu2=m2, phi=phi)
+            if what == "certify":
+                assert ds.is_p.values[i, j] == float(ncopt.certify(prob).is_p)
+            else:
+                s = ncopt.classify(prob)
+                assert (ds.kind.values[i, j], ds.case.values[i, j]) == (s.kind, s.case or "")
+    assert ds.attrs["exact_points"] == 3
 
 
 # -- checkpoints you can trust ------------------------------------------------------------
@@ -494,3 +503,53 @@ def test_a_refused_checkpoint_says_what_differs(tmp_path):
     with pytest.raises(ncopt.NcoptError,
                        match=f"ncopt version: '0.0.1' in the checkpoint, '{__version__}' now"):
         sweep(scene, checkpoint=ckpt, **base)
+
+
+# -- the batched float paths (issue 20) ---------------------------------------------------
+def test_sweep_sign_rules_equal_classify_k2_batch():
+    """The sweep decides two pairs on integer codes (``_decide.sign_rules``); it must
+    give what ``classify_k2_batch`` gives -- kind, case and the doubtful points -- for
+    every sign pattern, zero entries and exactly singular matrices included."""
+    from ncopt.analysis.singularities import classify_k2_batch
+    from ncopt.studies.sweeps._decide import sign_rules
+
+    rng = np.random.default_rng(7)
+    M = rng.choice([-2.0, -1.0, -1e-12, 0.0, 1e-12, 0.5, 1.0, 3.0], size=(20000, 2, 2))
+    M[:500] = rng.normal(size=(500, 2, 2))
+    M[500:600, 1] = M[500:600, 0] * 2.0  # det exactly 0
+    kind, case, doubtful = sign_rules(M, margin=1e-8)
+    kind_r, case_r, doubtful_r = classify_k2_batch(M, margin=1e-8)
+    np.testing.assert_array_equal(kind, kind_r)
+    np.testing.assert_array_equal(case, case_r)
+    np.testing.assert_array_equal(doubtful, doubtful_r)
+    assert set(np.unique(case)) == set("abcdefgh") | {""}
+
+
+def test_affine_mapping_equals_each_points_own_mapping():
+    """A sweep over friction and loads fills (2.3) in from its affine dependence
+    (``_affine``); at every point it must equal the point's own mapping
+    (``scene.problem(...).mapping()``) to rounding, and the solve sweep built on it
+    must count what ``ncopt.solve`` counts (loads enter B only)."""
+    from ncopt.studies.sweeps._affine import affine_mapping
+    from ncopt.studies.sweeps._space import ContactSpace
+
+    scene = ncopt.load_scene(KLEIN, contacts=("unilateral", "bilateral"))
+    grid = {"mu1": np.linspace(0.1, 3, 4), "mu2": np.linspace(0.2, 2, 3),
+            "Y": np.linspace(-1, 1, 3), "M": [-0.5, 0.3]}
+    names = scene.parameter_set.names
+    cs = ContactSpace(scene, tuple(grid))
+    assert cs.single_base
+    pts = list(np.ndindex(*(len(v) for v in grid.values())))
+    P = np.array([[scene.parameter_set.defaults[n] if n not in grid else
+                   grid[n][idx[list(grid).index(n)]] for n in names] for idx in pts]).T
+    amap = affine_mapping(cs, scene.kinds, P, np.arange(len(pts)))
+    assert amap is not None
+    M, q, singular = amap.lcp(P, loads=True)
+    assert not singular.any()
+    for i in range(len(pts)):
+        lcp = scene.problem(**{n: float(P[j, i]) for j, n in enumerate(names)}).lcp()
+        np.testing.assert_allclose(M[i], lcp.M, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(q[i], lcp.q, rtol=1e-12, atol=1e-12)
+    ds = sweep(scene, grid=grid, what="solve")
+    np.testing.assert_array_equal(ds["count"].values, _per_point_counts(scene, ds))
+    assert len(np.unique(ds["count"].values)) > 1

@@ -162,21 +162,28 @@ def subsets(k: int):
 
 
 def minor_signs(M: np.ndarray):
-    """Signs of every principal minor, batched; 0 where within the margin (doubtful)."""
+    """Signs of every principal minor, batched; 0 where within the margin (doubtful).
+
+    The margin of ``det M_aa`` is relative to the product of the norms of the rows
+    ``M[i, :]``, i in a, whole: every entry of M carries a rounding error of the size of
+    its row (M = A1^-1 A2 is computed), so a minor small against its rows -- a 1 x 1
+    minor m_ii near 0 beside large entries of its row -- is doubtful, not trusted by its
+    own size (which trusted every nonzero diagonal entry).
+    """
+    k = M.shape[1]
+    rows = [np.sqrt((M[:, i, :] ** 2).sum(axis=1)) for i in range(k)]
     out = {}
-    for a in subsets(M.shape[1]):
-        if len(a) == 1:  # closed forms (the scale: the product of the rows' norms)
+    for a in subsets(k):
+        if len(a) == 1:  # closed forms
             det = M[:, a[0], a[0]]
-            scale = np.abs(det)
         elif len(a) == 2:
             (i, j) = a
-            w, x, y, z = M[:, i, i], M[:, i, j], M[:, j, i], M[:, j, j]
-            det = w * z - x * y
-            scale = np.sqrt(w * w + x * x) * np.sqrt(y * y + z * z)
+            det = M[:, i, i] * M[:, j, j] - M[:, i, j] * M[:, j, i]
         else:
-            sub = M[:, list(a)][:, :, list(a)]
-            det = np.linalg.det(sub)
-            scale = np.linalg.norm(sub, axis=2).prod(axis=1)
+            det = np.linalg.det(M[:, list(a)][:, :, list(a)])
+        scale = rows[a[0]]
+        for i in a[1:]:
+            scale = scale * rows[i]
         sign = np.sign(det).astype(np.int8)
         sign[np.abs(det) <= MARGIN * np.maximum(scale, 1e-300)] = 0
         out[a] = sign
