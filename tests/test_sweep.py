@@ -544,11 +544,12 @@ def test_affine_mapping_equals_each_points_own_mapping():
                    grid[n][idx[list(grid).index(n)]] for n in names] for idx in pts]).T
     amap = affine_mapping(cs, scene.kinds, P, np.arange(len(pts)))
     assert amap is not None
-    M, q, singular = amap.lcp(P, loads=True)
+    M, q, singular = amap.lcp(P, loads=True)  # two pairs: M by its entries
     assert not singular.any()
     for i in range(len(pts)):
         lcp = scene.problem(**{n: float(P[j, i]) for j, n in enumerate(names)}).lcp()
-        np.testing.assert_allclose(M[i], lcp.M, rtol=1e-12, atol=1e-12)
+        Mi = [[M[0][0][i], M[0][1][i]], [M[1][0][i], M[1][1][i]]]
+        np.testing.assert_allclose(Mi, lcp.M, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(q[i], lcp.q, rtol=1e-12, atol=1e-12)
     ds = sweep(scene, grid=grid, what="solve")
     np.testing.assert_array_equal(ds["count"].values, _per_point_counts(scene, ds))

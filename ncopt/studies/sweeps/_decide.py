@@ -79,7 +79,8 @@ def lcp_of_mapping(A1: np.ndarray, A2: np.ndarray, B: np.ndarray | None):
     if kr == 2:
         comps = [[A1[:, i, j] for j in range(2)] for i in range(2)]
         rhs = [[A2[:, i, j] for j in range(2)] for i in range(2)]
-        return lcp_of_entries(comps, rhs, None if B is None else [B[:, 0], B[:, 1]])
+        M, q, singular = lcp_of_entries(comps, rhs, None if B is None else [B[:, 0], B[:, 1]])
+        return _array(M), q, singular
     singular = hadamard_ratio(A1) <= A1_RATIO
     A1inv = np.linalg.inv(np.where(singular[:, None, None], np.eye(kr), A1))
     M = A1inv @ A2
@@ -89,7 +90,8 @@ def lcp_of_mapping(A1: np.ndarray, A2: np.ndarray, B: np.ndarray | None):
 def lcp_of_entries(A1, A2, B):
     """:func:`lcp_of_mapping` for two pairs, from the entries: ``A1[i][j]`` and
     ``A2[i][j]`` are arrays over the points (``B[i]`` too, or None).  Returns ``(M, q,
-    singular)`` with M of shape (n, 2, 2)."""
+    singular)`` with M as the nested list of its entries (what :func:`decide` reads
+    fastest) and q of shape (n, 2)."""
     (a, b), (c, d) = A1
     det = a * d - b * c
     # the Hadamard ratio |det| / (|col 1| |col 2|) above A1_RATIO, squared (no roots)
@@ -101,11 +103,8 @@ def lcp_of_entries(A1, A2, B):
     r = 1.0 / det
     i00, i01, i10, i11 = d * r, -b * r, -c * r, a * r
     (e00, e01), (e10, e11) = A2
-    M = np.empty((len(det), 2, 2))
-    M[:, 0, 0] = i00 * e00 + i01 * e10
-    M[:, 0, 1] = i00 * e01 + i01 * e11
-    M[:, 1, 0] = i10 * e00 + i11 * e10
-    M[:, 1, 1] = i10 * e01 + i11 * e11
+    M = [[i00 * e00 + i01 * e10, i00 * e01 + i01 * e11],
+         [i10 * e00 + i11 * e10, i10 * e01 + i11 * e11]]
     if B is None:
         return M, None, singular
     q = np.empty((len(det), 2))
@@ -114,15 +113,38 @@ def lcp_of_entries(A1, A2, B):
     return M, q, singular
 
 
+def _shape(M) -> tuple[int, int]:
+    """(points, pairs) of a batch of matrices: an (n, k, k) array, or (k = 2) the
+    nested list of its entries over the points (:func:`lcp_of_entries`)."""
+    if isinstance(M, list):
+        return len(M[0][0]), len(M)
+    return M.shape[0], M.shape[1]
+
+
+def _entry(M, i: int, j: int) -> np.ndarray:
+    return M[i][j] if isinstance(M, list) else M[:, i, j]
+
+
+def _array(M) -> np.ndarray:
+    if not isinstance(M, list):
+        return M
+    out = np.empty((len(M[0][0]), len(M), len(M)))
+    for i, row in enumerate(M):
+        for j, v in enumerate(row):
+            out[:, i, j] = v
+    return out
+
+
 #: The letters of section 3 by code (0: regular), and the kind and the entry each reads.
 _LETTERS = np.array(["", "a", "b", "c", "d", "e", "f", "g", "h"], dtype="<U1")
 _USES_OFF = np.array([False, True, True, True, True, False, False, True, True])
 
 
-def sign_rules(M: np.ndarray, *, margin: float):
-    """Kind, case and doubtful points of many 2 x 2 matrices A*: the sign rules of
-    section 3 (:func:`ncopt.analysis.singularities.classify_k2_batch`, whose outputs
-    these equal; the tests compare them), on integer codes rather than strings.
+def sign_rules(M, *, margin: float):
+    """Kind, case and doubtful points of many 2 x 2 matrices A* (an (n, 2, 2) array or
+    the nested list of its entries): the sign rules of section 3
+    (:func:`ncopt.analysis.singularities.classify_k2_batch`, whose outputs these equal;
+    the tests compare them), on integer codes rather than strings.
 
     With a = a11, d = a22: a, d > 0 and det < 0 give a (a12 < 0) or b; a, d < 0 give f
     (det > 0), g (a12 < 0) or h; mixed signs give e (det < 0), else c or d by the sign
@@ -131,27 +153,25 @@ def sign_rules(M: np.ndarray, *, margin: float):
     """
     from ...analysis.singularities import CASES
 
-    a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
-    det = a * d - b * c
+    a, b, c, d = _entry(M, 0, 0), _entry(M, 0, 1), _entry(M, 1, 0), _entry(M, 1, 1)
+    ad, bc = a * d, b * c
+    det = ad - bc
     abs_a, abs_d = np.abs(a), np.abs(d)
     scale = np.maximum(np.maximum(abs_a, np.abs(b)), np.maximum(np.abs(c), abs_d))
     tol = margin * np.maximum(scale, np.finfo(float).tiny)
-    doubtful = (abs_a <= tol) | (abs_d <= tol) \
-        | (np.abs(det) <= margin * (np.abs(a * d) + np.abs(b * c)))
-    pos_a, pos_d, neg_a, neg_d = a > 0, d > 0, a < 0, d < 0
-    both_pos, both_neg = pos_a & pos_d, neg_a & neg_d
-    mixed = ~both_pos & ~both_neg
-    neg_det, pos_det, neg_b = det < 0, det > 0, b < 0
+    doubtful = (abs_a <= tol) | (abs_d <= tol) | (np.abs(det) <= margin * (np.abs(ad) + np.abs(bc)))
+    pos_a = a > 0
+    both_pos, both_neg = pos_a & (d > 0), (a < 0) & (d < 0)
+    mixed = ~(both_pos | both_neg)
     off = np.where(mixed & pos_a, c, b)
-    code = np.zeros(len(a), dtype=np.int8)
-    code[both_pos & neg_det] = 2
-    code[both_pos & neg_det & neg_b] = 1
-    code[both_neg & pos_det] = 6
-    code[both_neg & neg_det] = 8
-    code[both_neg & neg_det & neg_b] = 7
-    code[mixed & neg_det] = 5
-    code[mixed & pos_det] = 4
-    code[mixed & pos_det & (off < 0)] = 3
+    # the letter's code as int8 arithmetic on the signs (branch-free: masked writes on
+    # data of mixed signs cost ten times an arithmetic pass)
+    i8 = np.int8
+    nd, pd = (det < 0).view(i8), (det > 0).view(i8)
+    nb, no = (b < 0).view(i8), (off < 0).view(i8)
+    code = both_pos.view(i8) * (nd * (2 - nb)) \
+        + both_neg.view(i8) * (pd * 6 + nd * (8 - nb)) \
+        + mixed.view(i8) * (nd * 5 + pd * (4 - no))
     doubtful |= _USES_OFF[code] & (np.abs(off) <= tol)
     kinds = np.array(["regular"] + [CASES[x] for x in _LETTERS[1:]], dtype="<U11")
     return kinds[code], _LETTERS[code], doubtful
@@ -170,15 +190,20 @@ def minor_signs(M: np.ndarray):
     minor m_ii near 0 beside large entries of its row -- is doubtful, not trusted by its
     own size (which trusted every nonzero diagonal entry).
     """
-    k = M.shape[1]
-    rows = [np.sqrt((M[:, i, :] ** 2).sum(axis=1)) for i in range(k)]
+    _, k = _shape(M)
+    rows = []
+    for i in range(k):
+        sq = _entry(M, i, 0) ** 2
+        for j in range(1, k):
+            sq = sq + _entry(M, i, j) ** 2
+        rows.append(np.sqrt(sq))
     out = {}
     for a in subsets(k):
         if len(a) == 1:  # closed forms
-            det = M[:, a[0], a[0]]
+            det = _entry(M, a[0], a[0])
         elif len(a) == 2:
             (i, j) = a
-            det = M[:, i, i] * M[:, j, j] - M[:, i, j] * M[:, j, i]
+            det = _entry(M, i, i) * _entry(M, j, j) - _entry(M, i, j) * _entry(M, j, i)
         else:
             det = np.linalg.det(M[:, list(a)][:, :, list(a)])
         scale = rows[a[0]]
@@ -192,8 +217,9 @@ def minor_signs(M: np.ndarray):
 
 def decide(what: str, M: np.ndarray, q: np.ndarray):
     """Batched decision for one structure group; k' = 0 (no pairs) is always regular.
-    ``q`` (the loads) is read by ``what="solve"`` only."""
-    n, k = M.shape[:2]
+    ``q`` (the loads) is read by ``what="solve"`` only; M is an (n, k, k) array or, for
+    two pairs, the nested list of its entries (:func:`lcp_of_entries`)."""
+    n, k = _shape(M)
     if k == 0:
         return ({"is_p": np.ones(n)} if what == "certify" else
                 {"kind": np.full(n, "regular"), "case": np.full(n, "")} if what == "classify"
@@ -205,7 +231,7 @@ def decide(what: str, M: np.ndarray, q: np.ndarray):
         return _decide_certify(M)
     if what == "classify":
         return _decide_classify(M)
-    return _decide_solve(M, q)
+    return _decide_solve(_array(M), q)
 
 
 def _decide_certify(M):
@@ -217,12 +243,11 @@ def _decide_certify(M):
 
 
 def _decide_classify(M):
-    k = M.shape[1]
-    n = M.shape[0]
+    n, k = _shape(M)
     kind = np.full(n, "", dtype="<U11")
     case = np.full(n, "", dtype="<U1")
     if k == 1:
-        a = M[:, 0, 0]
+        a = _entry(M, 0, 0)
         kind[:] = np.where(a > 0, "regular", "fold")  # the paper's k = 1: A1 A2 < 0 folds
         return {"kind": kind, "case": case}, np.abs(a) <= MARGIN
     if k == 2:
