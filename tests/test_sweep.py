@@ -554,3 +554,23 @@ def test_affine_mapping_equals_each_points_own_mapping():
     ds = sweep(scene, grid=grid, what="solve")
     np.testing.assert_array_equal(ds["count"].values, _per_point_counts(scene, ds))
     assert len(np.unique(ds["count"].values)) > 1
+
+
+def test_affine_mapping_keeps_small_loads_of_a_wide_load_range_accurate():
+    """Loads from -1e9 to 1e9: the filled-in q at Y = 1e-3 must be that point's own q to
+    rounding of its own size, not to the 1e-7 (= 1e-16 * 1e9) that interpolating from
+    the box's corner would leave (the reference is the load 0, inside the box)."""
+    from ncopt.studies.sweeps._affine import affine_mapping
+    from ncopt.studies.sweeps._space import ContactSpace
+
+    scene = ncopt.load_scene(KLEIN)
+    names = scene.parameter_set.names
+    cs = ContactSpace(scene, ("mu1", "Y"))
+    cols = [(0.3, -1e9), (0.3, 1e-3), (2.0, 1e9), (2.0, 1e-3)]
+    P = np.array([[{"mu1": m, "Y": y}.get(n, scene.parameter_set.defaults[n]) for n in names]
+                  for m, y in cols]).T
+    amap = affine_mapping(cs, scene.kinds, P, np.arange(len(cols)))
+    _, q, _ = amap.lcp(P, loads=True)
+    for i, (m, y) in enumerate(cols):
+        own = scene.problem(mu1=m, Y=y).lcp().q
+        np.testing.assert_allclose(q[i], own, rtol=1e-9, atol=1e-12 * np.abs(own).max())

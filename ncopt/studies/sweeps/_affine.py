@@ -12,11 +12,13 @@ a reference point p0 and at one step along each parameter,
     X(p) = X(p0) + sum_a (p_a - p0_a) (X(p0 + s_a e_a) - X(p0)) / s_a,   X = A1, A2, B,
 
 and the entries are filled in over arrays of points (numpy's batches of small matrices
-cost several times their arithmetic).  The reference is the corner of the group's
-parameter box and the steps its widths, so |p_a - p0_a| <= s_a: the values differ from
-a point's own reduction by a few rounding errors of the entries' scale, far inside the
-decision margins (a decision within them is redone exactly either way).  Points of
-another structure (a frictionless bilateral contact, eliminated) take the general path.
+cost several times their arithmetic).  The reference is the point of the group's
+parameter box nearest 0 (a load range through 0: the load 0; a friction range: its
+least value) and the steps reach the far side of the box, so |p_a - p0_a| <= |s_a|
+and |p_a - p0_a| <= |p_a| where the box contains 0: the rounding is that of a point's
+own reduction (a few ulps of the terms it adds up), far inside the decision margins (a
+decision within them is redone exactly either way).  Points of another structure (a
+frictionless bilateral contact, eliminated) take the general path.
 """
 
 from __future__ import annotations
@@ -96,9 +98,12 @@ def affine_mapping(cs: ContactSpace, kinds, P: np.ndarray,
     values = [P[r] if whole else P[r, members] for r in rows]
     lo = np.array([v.min() for v in values])
     hi = np.array([v.max() for v in values])
-    step = np.where(hi > lo, hi - lo, 1.0)
+    # the reference nearest 0 in the box (loads: 0 itself, so a load near 0 carries no
+    # rounding of the box's far corner), the step to the far side of the box
+    p0 = np.clip(0.0, lo, hi)
+    step = np.where(hi > p0, hi - p0, np.where(lo < p0, lo - p0, 1.0))
     ref = np.repeat(P[:, members[:1]], len(rows) + 1, axis=1)
-    ref[rows, :] = lo[:, None]
+    ref[rows, :] = p0[:, None]
     for a, r in enumerate(rows):
         ref[r, a + 1] += step[a]
     space = cs.evaluate(ref)
@@ -115,4 +120,4 @@ def affine_mapping(cs: ContactSpace, kinds, P: np.ndarray,
         X = np.asarray(X, dtype=float)
         slopes = (X[1:] - X[:1]) / step.reshape((-1,) + (1,) * (X.ndim - 1))
         values[key] = np.concatenate([X[:1], slopes])
-    return AffineMapping(rows, lo, values)
+    return AffineMapping(rows, p0, values)
