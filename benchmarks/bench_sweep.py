@@ -89,6 +89,8 @@ def main() -> None:
     scene = ncopt.load_scene(Path(__file__).parents[1] / "problems" / "painleve_klein.py")
     mu = np.linspace(0.0, 4.0, args.n)
     phi = scene.parameters["phi"]
+    # warm-up: imports (xarray, CasADi's first calls) are not the sweep's cost
+    ncopt.sweep(scene, grid={"mu1": mu[:2], "mu2": mu[:2]}, what="classify", progress=False)
     t_sweep, t_closed, t_rules = [], [], []
     for _ in range(args.repeats):
         t0 = time.perf_counter()

@@ -11,7 +11,8 @@ from conftest import ROOT
 SCRIPTS = {
     "bench_enumerate.py": (["--k", "8", "--repeats", "1"], "time ratio ncopt / baseline"),
     "bench_certify.py": (["--k", "8", "--k-large", "10", "--repeats", "1"], "k = 10: certify"),
-    "bench_sweep.py": (["--n", "40", "--repeats", "1"], "agreement off mu = 0: 1.000000"),
+    "bench_sweep.py": (["--n", "40", "--repeats", "1"],
+                       "agreement with the closed form elsewhere: 1600 of 1600"),
     "bench_games.py": (["--games", "1", "--m", "4", "--degenerate-m", "2", "3", "4"],
                        "on game LCPs, k = 20"),
     "bench_rigorous.py": (["--repeats", "1"], "geometric mean time ratio rigorous / float"),
