@@ -74,7 +74,7 @@ class ContactSpace:
         """``P``: (n_params, N) parameter vectors -> a :class:`Points` of the chunk
         (without W, H, c unless ``reduce``: sticking, validity and mu only)."""
         N = P.shape[1]
-        base = P.copy()
+        base = P.copy() if self.other else P[:, :1].copy()
         base[self.affine] = 0.0
         if self.other:
             uniq, inverse = unique_rows(base[self.other].T)
@@ -98,8 +98,12 @@ class ContactSpace:
         if m == 1:  # one base point: the affine part, one output at a time (numpy's
             # matmul of a tall (N, na) by a small block is many times slower)
             if na:
-                cols = np.empty((flat.shape[1], N))
-                for lab in range(flat.shape[1]):
+                # without the reduction only mu is read (sticking, structure): the
+                # other outputs' columns stay 0
+                start = 0 if reduce or not self.mechanics else \
+                    flat.shape[1] - vals["mu"].shape[1] * vals["mu"].shape[2]
+                cols = np.zeros((flat.shape[1], N))
+                for lab in range(start, flat.shape[1]):
                     cols[lab] = flat[0, lab]
                     for a, row in enumerate(self.affine):
                         if jac[lab, 0, a] != 0:
