@@ -133,7 +133,7 @@ def scene_from_args(args):
 
 
 def _scene_of(args):
-    from ..mechanics.scene import load_scene
+    from ..mechanics.scene_files import load_scene
 
     return load_scene(args.scene, **assignments(args.option, "--option", literal=True))
 

@@ -25,7 +25,7 @@ def describe_arguments(p: argparse.ArgumentParser) -> None:
 def _describe(args) -> dict:
     """Parameters (defaults, bounds, descriptions, loads), options and contacts."""
     from ..errors import ProblemError
-    from ..mechanics.scene import scene_options
+    from ..mechanics.scene_files import scene_options
 
     if Path(args.scene).suffix == ".dat":
         raise ProblemError("describe lists a scene module's parameters and options; an LCP "

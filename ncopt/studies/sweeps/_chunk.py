@@ -24,7 +24,7 @@ BLOCK = 1 << 15
 
 @functools.lru_cache(maxsize=8)
 def _scene_from_source(path: str, options_json: str):
-    from ...mechanics.scene import load_scene
+    from ...mechanics.scene_files import load_scene
 
     return load_scene(path, **json.loads(options_json))
 

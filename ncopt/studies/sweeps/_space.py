@@ -12,7 +12,7 @@ from ...mechanics.reduction import reduce_mechanics
 __all__ = ["ContactSpace", "Points", "unique_rows"]
 
 
-#: Outputs of a mechanics scene's CasADi function (the contract kept by ncopt.mechanics.scene):
+#: Outputs of Scene.mechanics_function() (ncopt.mechanics.reduction.MECHANICS_OUTPUTS):
 #: C, h, Q, J, Jdot_qdot, T, v, g, gdot, mu, q, qdot (and optionally Tdot_qdot).
 _MECH = ("C", "h", "Q", "J", "Jdot_qdot", "T", "v", "g", "gdot", "mu", "q", "qdot",
          "Tdot_qdot")
@@ -40,7 +40,7 @@ class ContactSpace:
         p = ca.SX.sym("p", len(names))
         self.mechanics = scene.has_mechanics
         if self.mechanics:
-            outs = list(scene._function(p))  # noqa: SLF001 - the scene's output contract
+            outs = list(scene.mechanics_function()(p))
             self.labels = _MECH[:len(outs)]
             per_point = [outs[self.labels.index(n)] for n in _PER_POINT]
             fixed = [o for n, o in zip(self.labels, outs, strict=True) if n not in _PER_POINT]

@@ -97,8 +97,9 @@ def canonical(x):
 
 
 def fingerprint(scene) -> str:
-    """sha256 of the scene's source file (when it has one) and of its contact-space
-    function: a checkpoint made before the scene file was edited is not reused."""
+    """sha256 of the scene's source file (when it has one) and of its CasADi function
+    (the mechanics, or the contact space of a contact-space scene): a checkpoint made
+    before the scene file was edited is not reused."""
     h = hashlib.sha256()
     if scene.source is not None:
         path = Path(scene.source[0])
@@ -107,7 +108,8 @@ def fingerprint(scene) -> str:
         except OSError as exc:
             raise SceneError(f"scene file {str(path)!r} cannot be read: {exc.strerror}") from None
     h.update(b"\0")
-    h.update(scene.contact_space_function().serialize().encode())
+    fn = scene.mechanics_function() or scene.contact_space_function()
+    h.update(fn.serialize().encode())
     return h.hexdigest()
 
 
@@ -115,7 +117,8 @@ def fingerprint(scene) -> str:
 def resolve(scene, grid, fixed, what, chunk_size) -> tuple[Spec, object]:
     """Validate the arguments of :func:`sweep` (every one named in its message) and
     resolve them into the sweep's specification."""
-    from ...mechanics.scene import Scene, load_scene
+    from ...mechanics.scene import Scene
+    from ...mechanics.scene_files import load_scene
 
     if isinstance(scene, str | os.PathLike):
         scene = load_scene(scene)
