@@ -542,7 +542,7 @@ def test_affine_mapping_equals_each_points_own_mapping():
     pts = list(np.ndindex(*(len(v) for v in grid.values())))
     P = np.array([[scene.parameter_set.defaults[n] if n not in grid else
                    grid[n][idx[list(grid).index(n)]] for n in names] for idx in pts]).T
-    amap = affine_mapping(cs, scene.kinds, P, np.arange(len(pts)))
+    amap = affine_mapping(cs, scene.kinds, P, np.ones(len(pts), dtype=bool))
     assert amap is not None
     M, q, singular = amap.lcp(P, loads=True)  # two pairs: M by its entries
     assert not singular.any()
@@ -569,7 +569,7 @@ def test_affine_mapping_keeps_small_loads_of_a_wide_load_range_accurate():
     cols = [(0.3, -1e9), (0.3, 1e-3), (2.0, 1e9), (2.0, 1e-3)]
     P = np.array([[{"mu1": m, "Y": y}.get(n, scene.parameter_set.defaults[n]) for n in names]
                   for m, y in cols]).T
-    amap = affine_mapping(cs, scene.kinds, P, np.arange(len(cols)))
+    amap = affine_mapping(cs, scene.kinds, P, np.ones(len(cols), dtype=bool))
     _, q, _ = amap.lcp(P, loads=True)
     for i, (m, y) in enumerate(cols):
         own = scene.problem(mu1=m, Y=y).lcp().q

@@ -66,12 +66,12 @@ class AffineMapping:
         X0, S = self.X0[key], self.slopes[key]
 
         def entry(idx):
-            out = np.full(dp[0].shape, X0[idx])
+            out = None
             for a, d in enumerate(dp):
                 slope = S[(a,) + idx]
                 if slope != 0:
-                    out += slope * d
-            return out
+                    out = slope * d + X0[idx] if out is None else out + slope * d
+            return np.full(dp[0].shape, X0[idx]) if out is None else out
 
         if X0.ndim == 1:
             return [entry((i,)) for i in range(X0.shape[0])]
@@ -90,19 +90,19 @@ class AffineMapping:
 
 def affine_mapping(cs: ContactSpace, kinds, P: np.ndarray,
                    members: np.ndarray) -> AffineMapping | None:
-    """The affine mapping of the points ``members`` (columns of P), or None when the
-    reference and step points do not share one structure (sticking, an eliminated
-    contact, invalid or nearly redundant contacts): those points take the general path."""
+    """The affine mapping of the points ``members`` (a boolean mask over the columns of
+    P, not empty), or None when the reference and step points do not share one
+    structure (sticking, an eliminated contact, invalid or nearly redundant contacts):
+    those points take the general path."""
     rows = list(cs.affine)
-    whole = len(members) == P.shape[1]
-    values = [P[r] if whole else P[r, members] for r in rows]
-    lo = np.array([v.min() for v in values])
-    hi = np.array([v.max() for v in values])
+    lo = np.array([P[r].min(where=members, initial=np.inf) for r in rows])
+    hi = np.array([P[r].max(where=members, initial=-np.inf) for r in rows])
     # the reference nearest 0 in the box (loads: 0 itself, so a load near 0 carries no
     # rounding of the box's far corner), the step to the far side of the box
     p0 = np.clip(0.0, lo, hi)
     step = np.where(hi > p0, hi - p0, np.where(lo < p0, lo - p0, 1.0))
-    ref = np.repeat(P[:, members[:1]], len(rows) + 1, axis=1)
+    first = int(np.argmax(members))
+    ref = np.repeat(P[:, first:first + 1], len(rows) + 1, axis=1)
     ref[rows, :] = p0[:, None]
     for a, r in enumerate(rows):
         ref[r, a + 1] += step[a]

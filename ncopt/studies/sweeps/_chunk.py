@@ -107,8 +107,9 @@ def run_chunk(spec: Spec, start: int, stop: int, scene=None,
     loads = spec.what == "solve"
     if cs.single_base:  # the mapping is affine in the grid: one group, filled in
         other = general_structure(scene.kinds, space.mu, batch)
-        group = batch[~other]
-        amap = affine_mapping(cs, scene.kinds, P, group) if group.size else None
+        group = np.zeros(n, dtype=bool)
+        group[batch] = ~other
+        amap = affine_mapping(cs, scene.kinds, P, group) if group.any() else None
         if amap is not None:
             # every point of the batch in blocks (slices when the batch is the whole
             # chunk, the usual case); the points of other structures are overwritten
