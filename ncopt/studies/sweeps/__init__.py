@@ -5,21 +5,28 @@
 chunks of grid points (flattened in C order); each chunk is evaluated in one go:
 
 1. the scene's contact-space matrices G, H, c at every point of the chunk, from one
-   batched CasADi call (``Function.map``).  Parameters that enter G, H, c affinely
-   (friction coefficients enter H linearly, loads enter c linearly) are not even
-   mapped: the value and the Jacobian are evaluated once per combination of the other
-   parameters and the grid is filled in with numpy;
-2. the defining mapping (2.3) and A* = A1^-1 A2, B* = A1^-1 B, batched in numpy;
+   batched CasADi call (``Function.map``; :mod:`._space`).  Parameters that enter
+   affinely (friction coefficients enter H linearly, loads enter c linearly) are not
+   even mapped: the value and the Jacobian are evaluated once per combination of the
+   other parameters and the grid is filled in with numpy;
+2. the defining mapping (2.3) and A* = A1^-1 A2, B* = A1^-1 B, batched in numpy
+   (:mod:`._decide`).  When every grid parameter enters affinely (a sweep over friction
+   and loads), the mapping of the points that share one structure is affine in the
+   grid: it is reduced at a reference point and one step per parameter and filled in
+   entry by entry (:mod:`._affine`); points of another structure (a frictionless
+   bilateral contact, eliminated) are reduced as in the general case;
 3. the decision (principal minors, singularity case, solution count) in floating
-   point with a relative margin; a point whose decision lies within the margin, whose
-   A1 is nearly singular or whose structure differs (a friction coefficient exactly 0
-   on a bilateral contact) is recomputed exactly by the per-point API
-   (``ncopt.certify``, ``ncopt.classify``, ``ncopt.solve`` on ``scene.problem(...)``).
+   point with a relative margin (:mod:`._decide`); a point whose decision lies within
+   the margin, whose A1 is nearly singular, whose contacts are nearly redundant or that
+   has a sticking contact is recomputed exactly by the per-point API (``ncopt.certify``,
+   ``ncopt.classify``, ``ncopt.solve`` on ``scene.problem(...)``; :mod:`._chunk`), and
+   counted (``attrs["exact_points"]``).
 
 So every value in the dataset is what the per-point API returns for that point.
 
 Finished chunks can be written to a checkpoint directory, atomically; a killed sweep
-resumes without recomputing them and returns an identical dataset.  Chunks can run on
+resumes without recomputing them and returns an identical dataset (:mod:`._checkpoint`;
+the sweep's identity: :mod:`._spec`).  Chunks can run on
 any :class:`concurrent.futures.Executor`, including Dask's
 (``dask.distributed.Client(...).get_executor()``): workers load the scene again from its
 file (scenes are trusted code; CasADi symbols do not pickle).
