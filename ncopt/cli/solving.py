@@ -45,7 +45,7 @@ def solve_command(args) -> int:
         print(f"method {sols.method} chosen by auto: {sols.info['auto']}")
     for line in pieces:
         print(line)
-    if sols.pieces and sols.info["pieces"]["closed"]:
+    if sols.pieces and sols.info.get("pieces", {}).get("closed"):
         # a continuum: the pieces above say what varies; the solutions lie on them
         print(f"the method's {len(sols.solutions)} solution(s) lie on these pieces "
               "(--json lists each)")
@@ -57,6 +57,8 @@ def solve_command(args) -> int:
             v = getattr(s, key)
             if v is not None and len(v):
                 print(f"  {title:18s} {vector_text(v, labels.get(key))}")
+        for contact, d in (getattr(s, "slip_directions", None) or {}).items():
+            print(f"  {'slip direction':18s} {contact} = ({', '.join(f'{x:.6g}' for x in d)})")
     if sols.solutions:
         print(f"worst residual {sols.residual:.2e}")
     return 0

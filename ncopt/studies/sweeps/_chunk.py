@@ -45,29 +45,42 @@ def empty(what: str, n: int) -> dict[str, np.ndarray]:
     return {"count": np.full(n, np.nan), "complete": np.zeros(n, dtype=bool)}
 
 
-def per_point(scene, what: str, params: dict) -> dict:
-    """The per-point API: the reference every batched value must equal."""
+def per_point(scene, what: str, params: dict, stop_at: float | None = None) -> dict:
+    """The per-point API: the reference every batched value must equal.
+
+    A point with 3D contacts at rest (the circular cone) is solved within what is left
+    of the sweep's time (``stop_at``, ``time.time()``); ``complete`` says whether its count
+    is proven.  Its certificate is that of :mod:`ncopt.analysis.certificates.cone`, and
+    classify, which needs an LCP, gives the kind ``"undecided"``."""
+    import time
+
+    from ...lcp.view import as_problem
+
     try:
         prob = scene.problem(**params)
     except SceneError:
         return {"is_p": np.nan} if what == "certify" else (
             {"kind": "invalid", "case": ""} if what == "classify"
             else {"count": np.nan, "complete": False})
+    cone = as_problem(prob).cone is not None
+    limit = None if stop_at is None or not cone else max(1e-3, stop_at - time.time())
     if what == "certify":
         from ...analysis.certificates import certify
 
-        if not prob.pair_contacts:
+        if not cone and not prob.pair_contacts:
             return {"is_p": 1.0}
-        v = certify(prob).is_p
+        v = certify(prob, time_limit=limit).is_p
         return {"is_p": np.nan if v is None else float(v)}
     if what == "classify":
         from ...analysis.singularities import classify
 
+        if cone:
+            return {"kind": "undecided", "case": ""}
         s = classify(prob)
         return {"kind": s.kind, "case": s.case or ""}
     from ...solvers import solve
 
-    sols = solve(prob)
+    sols = solve(prob) if limit is None else solve(prob, time_limit=limit)
     return {"count": float(sols.count), "complete": bool(sols.complete)}
 
 
@@ -146,11 +159,14 @@ def run_chunk(spec: Spec, start: int, stop: int, scene=None,
             for key, v in vals.items():
                 out[key][pts_g] = v
     redo = np.flatnonzero(doubtful & valid)
-    for i in redo:
+    for done, i in enumerate(redo):
         if late():
             return None
         params = {name: float(P[j, i]) for j, name in enumerate(names)}
-        for key, v in per_point(scene, spec.what, params).items():
+        # a fair share of what is left, so that the chunk ends within the time limit
+        share = None if stop_at is None else \
+            time.time() + 0.9 * (stop_at - time.time()) / (len(redo) - done)
+        for key, v in per_point(scene, spec.what, params, share).items():
             out[key][i] = v
     invalid = np.flatnonzero(~valid)
     for key, v in empty(spec.what, len(invalid)).items():
