@@ -41,7 +41,7 @@ import numpy as np
 
 from ..errors import UndecidedError
 
-__all__ = ["Numbers", "FLOAT", "EXACT", "BALL", "RIGOROUS"]
+__all__ = ["Numbers", "FLOAT", "EXACT", "BALL", "RIGOROUS", "balls"]
 
 
 class Numbers:
@@ -340,3 +340,9 @@ EXACT: Numbers = _Rationals()
 BALL: Numbers = _Balls(128)
 #: Exact values and balls mixed (:mod:`ncopt.lcp.balls`, the rigorous evaluation).
 RIGOROUS: Numbers = _Rigorous()
+
+
+def balls(prec: int) -> Numbers:
+    """Arb balls at ``prec`` bits (:data:`BALL` is ``balls(128)``): for decisions that
+    raise the precision until a sign is decided."""
+    return BALL if int(prec) == BALL.prec else _Balls(int(prec))

@@ -107,7 +107,10 @@ class ContactProblem:
         ``"<name>.t+"`` and ``"<name>.t-"`` for the friction pairs of a sticking contact.
     mechanics : dict or None
         ``C, h, Q, J, Jdot_qdot, T, Tdot_qdot, D, q, qdot, slip, mu`` at the instant
-        (None for contact-space scenes).
+        (None for contact-space scenes), the floats the scene evaluated.
+    exact_mechanics : ExactMechanics or None
+        For a scene's problem: its mechanics Function and the parameter values, whose
+        rigorous evaluation gives the exact data (:attr:`exactness`).
     load_directions : dict of str to ndarray
         ``dc / d(load parameter)`` for the scene's load parameters (c is affine in them).
     """
@@ -124,6 +127,10 @@ class ContactProblem:
     load_directions: Mapping[str, np.ndarray] = field(default_factory=dict, repr=False)
     sticking: tuple[int, ...] = ()
     tangential: Mapping[str, np.ndarray] | None = field(default=None, repr=False)
+    #: The scene's mechanics at the parameters' exact values
+    #: (:class:`~ncopt.mechanics.rigorous_scene.ExactMechanics`), the source of the exact
+    #: data; None: the floats of ``mechanics`` are the data.
+    exact_mechanics: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         G = iv.square_matrix("G", self.G)
@@ -244,8 +251,48 @@ class ContactProblem:
                                                 "Tdot_qdot", "mu")}, "d": np.diag(m["D"])}
         return self._derived("mechanics", numbers, self._mechanics_in)
 
+    @property
+    def exactness(self) -> str:
+        """What the exact data of this problem are (every decision is taken on them):
+
+        * ``"exact"`` -- the scene's mechanics evaluated exactly at the parameters given
+          (each float its exact binary value; a rational expression graph): decisions
+          are proofs for the mechanism;
+        * ``"enclosed"`` -- the graph is not rational (sin, cos, sqrt): the data are
+          Arb enclosures of the mechanism; the exact-rational path runs on their
+          midpoints (to 2**-256 relative) and the decisions that make an answer
+          confident are confirmed on the balls (:mod:`ncopt.mechanics.rigorous_decisions`);
+        * ``"floats"`` -- the float mechanics are the data (made from values, e.g.
+          :meth:`with_forces`, :meth:`from_mechanics_values`);
+        * ``"given"`` -- a problem given in contact space: G, H, c are the data.
+        """
+        if self.mechanics is None:
+            return "given"
+        if self.exact_mechanics is None:
+            return "floats"
+        return "exact" if self.exact_mechanics.exact else "enclosed"
+
+    def balls(self, prec: int):
+        """The number type of Arb balls at ``prec`` bits for this problem: with
+        :meth:`space` / :meth:`mapping_data` it gives enclosures of the exact data
+        (of the mechanism, for an ``"enclosed"`` problem)."""
+        from ..lcp.arithmetic import balls
+
+        return balls(prec)
+
     def _mechanics_in(self, numbers: Numbers) -> dict:
         m = self.mechanics
+        src = self.exact_mechanics
+        if src is not None and numbers is not FLOAT:
+            vals = src.rationals() if numbers.exact else (
+                src.balls(numbers.prec) if hasattr(numbers, "prec") else src.values())
+            out = {key: numbers.array(vals[key]) if key in vals else numbers.array(m[key])
+                   for key in ("C", "h", "Q", "J", "Jdot_qdot", "T", "Tdot_qdot", "mu")}
+            C = out["C"]
+            out["C"] = (C + C.T) / 2
+            # mu_j sign(v_j) of the sliding contacts: the exact mu, the float slip's sign
+            out["d"] = out["mu"] * numbers.array(np.sign(np.diag(m["D"])))
+            return out
         out = {key: numbers.array(m[key]) for key in ("h", "Q", "J", "Jdot_qdot", "T",
                                                        "Tdot_qdot", "mu")}
         C = numbers.array(m["C"])
@@ -270,7 +317,7 @@ class ContactProblem:
         contact space that is not :attr:`_faithful`, the exact reduction of the mechanics."""
         import flint
 
-        if self._faithful:
+        if self._faithful and self.exact_mechanics is None:
             space = tuple(EXACT.array(a) for a in self._float_space)
         else:
             space = self.space(EXACT)  # the exact reduction of the mechanics
@@ -294,6 +341,8 @@ class ContactProblem:
                                          eliminated=self.eliminated)
             if not group.doubtful[0]:
                 return group, False
+        if self.sticking and self.exact_mechanics is not None:
+            mu = self.mechanics_in(EXACT)["mu"][list(self.sticking)]
         group = exact_mapping_group(self.kinds, *self._space_exact, self.sticking, mu,
                                     self.contact_names, derived=not self._faithful)
         return group, True
@@ -327,7 +376,10 @@ class ContactProblem:
 
     def _groups(self, nb: Numbers, eliminated):
         W, Hx, cx = self.space(nb)
-        mu = nb.array(self.tangential["mu"])[None] if self.sticking else None
+        mu = None
+        if self.sticking:
+            mu = (self.mechanics_in(nb)["mu"][list(self.sticking)]
+                  if self.exact_mechanics is not None else nb.array(self.tangential["mu"]))[None]
         return tuple(defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
                                        mu, numbers=nb, eliminated=eliminated))
 
@@ -402,7 +454,7 @@ class ContactProblem:
     def from_mechanics_values(cls, *, scene, parameters, contact_names, kinds,
                               coordinate_names, C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate,
                               mu, q, qdot, load_directions=None, Tdot_qdot=None,
-                              load_forces=None) -> ContactProblem:
+                              load_forces=None, exact_mechanics=None) -> ContactProblem:
         """Reduce Lagrange's equations at one instant to contact space.
 
         Parameters
@@ -493,7 +545,8 @@ class ContactProblem:
         return cls(G=W[:k, :k], H=Hx[:k], c=cx[:k], kinds=tuple(kinds),
                    contact_names=tuple(contact_names), scene=scene, parameters=parameters,
                    coordinate_names=tuple(coordinate_names), mechanics=mech,
-                   load_directions=loads, sticking=sticking, tangential=tangential)
+                   load_directions=loads, sticking=sticking, tangential=tangential,
+                   exact_mechanics=exact_mechanics)
 
     def with_forces(self, Q) -> ContactProblem:
         """The same instant with other applied generalized forces Q (n entries).

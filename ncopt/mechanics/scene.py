@@ -47,6 +47,7 @@ from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
 from .reduction import MECHANICS_OUTPUTS
+from .rigorous_scene import ExactMechanics
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
@@ -320,6 +321,12 @@ class Scene:
     def problem(self, **params) -> ContactProblem:
         """The contact problem at these parameter values (others take their defaults).
 
+        The float mechanics are the fast path (what float methods see); the problem's
+        exact data -- on which every decision is taken -- are the scene's mechanics
+        Function evaluated rigorously at the parameters given, each float its exact
+        binary value (:mod:`ncopt.mechanics.rigorous_scene`, :attr:`ContactProblem.exactness`):
+        exact rationals for a rational graph, Arb enclosures otherwise.
+
         Raises
         ------
         SceneError
@@ -356,7 +363,8 @@ class Scene:
             kinds=self.kinds, coordinate_names=self.coordinate_names, C=C, h=h.reshape(-1),
             Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt, slip=v.reshape(-1),
             gap=g.reshape(-1), gap_rate=gdot.reshape(-1), mu=mu.reshape(-1),
-            q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces)
+            q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces,
+            exact_mechanics=ExactMechanics(self._function, pv))
 
     def mechanics_function(self):
         """The CasADi Function ``p -> (C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate, mu, q,

@@ -319,16 +319,39 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
     if view.a1_singular:
         from .witness import singular_witness
 
-        return done(is_p=False, method=Method.SINGULAR_A1, witness=singular_witness(view),
+        return _confirmed(view, done(
+                    is_p=False, method=Method.SINGULAR_A1, witness=singular_witness(view),
                     reason="A1 is singular: A* = A1^-1 A2 does not exist and (2.3) is not "
                            "uniquely solvable for every load (the witness load has two "
-                           "solutions)")
+                           "solutions)"))
     from ...lcp.exact import fraction_rows
 
     rows = fraction_rows(view.lcp.exact[0].entries)
     run = _Run(method, max_k, deadline, progress, "M" if view.kind == "lcp" else "A*")
     kw = _decide_matrix(run, view, rows)
-    return done(matrix=tuple(tuple(r) for r in rows), info=run.info, **kw)
+    return _confirmed(view, done(matrix=tuple(tuple(r) for r in rows), info=run.info, **kw))
+
+
+def _confirmed(view, cert: Certificate) -> Certificate:
+    """For a scene whose exact data are enclosures (``exactness == "enclosed"``: sin,
+    cos, sqrt in its graph) the verdict found on their midpoints is confirmed on the
+    balls (:func:`ncopt.mechanics.rigorous_decisions.confirm_p`); what they cannot
+    decide is reported undecided, naming the minor (issue 19)."""
+    import dataclasses
+
+    contact = view.contact if view.kind == "contact" else None
+    if contact is None or cert.is_p is None or contact.exactness != "enclosed":
+        return cert
+    from ...mechanics.rigorous_decisions import confirm_p
+
+    index_set = cert.witness.index_set if cert.witness is not None else None
+    conf = confirm_p(contact, cert.is_p, index_set)
+    info = {**cert.info, "confirmed_on_balls": conf.decided, "ball_precision": conf.precision}
+    if conf.decided and conf.is_p == cert.is_p:
+        return dataclasses.replace(cert, info=info)
+    return dataclasses.replace(cert, is_p=None, method=Method.NONE, witness=None, blocks=None,
+                               info=info, reason=f"undecided for the mechanism: {conf.reason} "
+                               f"(on the midpoints of its enclosures: {cert.reason})")
 
 
 def _decide_matrix(run: _Run, view, rows) -> dict:

@@ -719,19 +719,33 @@ def adversarial_sticking(prob, vary=None):
                             else None, pair_names=prob.pair_names)
 
 
+def _scaled_floats(values) -> np.ndarray:
+    """Exact numbers (nested lists) as floats after dividing by the largest magnitude:
+    the directions here are scale-free, and exact data of a scene's mechanics can have
+    integers beyond the float range."""
+    from ...lcp.exact import to_float
+
+    flat = [v for row in values for v in row] if values and isinstance(values[0], list) \
+        else list(values)
+    big = max((abs(v) for v in flat), default=1) or 1
+    return np.array([[to_float(v / big) for v in row] for row in values]
+                    if values and isinstance(values[0], list)
+                    else [to_float(v / big) for v in values], dtype=float)
+
+
 def _margin(A1, V, hyperplanes, t) -> float:
     """Radius of the ball around the unit load q = T t / |T t| (T = A1^-1 V, within the
     physical load space) that stays in t's cell: its distance to the nearest facet
     hyperplane.  Positive for a cell's interior point."""
     if not t:
         return 1.0
-    T = np.linalg.solve(A1, np.array([[float(v) for v in row] for row in V]))
-    tv = np.array([float(v) for v in t])
+    T = np.linalg.solve(A1, _scaled_floats([list(row) for row in V]))
+    tv = _scaled_floats(list(t))
     q = T @ tv
     q = q / np.linalg.norm(q)
     G = T @ np.linalg.inv(T.T @ T)  # h -> g in range(T) with T^T g = h
     out = 1.0
     for h in hyperplanes:
-        g = G @ np.array([float(v) for v in h])
+        g = G @ _scaled_floats(list(h))
         out = min(out, abs(float(g @ q)) / float(np.linalg.norm(g)))
     return out

@@ -1,0 +1,141 @@
+"""A scene's mechanics at the exact values of its parameters (issue 19).
+
+A scene's contact problem is computed in floating point from the parameters, so at a
+threshold a decision taken on it can be about a slightly different mechanism (``-3 mu``
+rounds before any exact arithmetic).  :class:`ExactMechanics` evaluates the scene's
+CasADi mechanics Function (:meth:`ncopt.Scene.mechanics_function`) with
+:func:`ncopt.mechanics.rigorous.evaluate` at the parameters given, each float taken as its
+exact binary value:
+
+* where the expression graph is rational (+ - * /, integer powers, square roots of
+  squares, ``cos(0)``), every entry is an exact rational (fmpq): the mechanics *are*
+  exact and every decision ncopt takes on them is a proof for the parameters given;
+* where it is not (sin, cos, sqrt of a non-square), the entries are Arb balls that
+  provably contain the true values, computed to a requested relative accuracy.  The
+  exact-rational path of the solvers then runs on the balls' midpoints (a mechanism
+  within ``2**-accuracy`` of the true one), and the decisions that make an answer
+  confident are confirmed on the balls (:mod:`ncopt.mechanics.rigorous_decisions`), with
+  the precision raised as needed; what cannot be confirmed is reported undecided.
+
+For URDF scenes the data are Pinocchio's floats (its mass matrix, Jacobians and
+velocity terms are float constants of the Function): exact from there; the friction
+coefficients and loads, symbolic parameters, enter exactly.
+
+The values are computed on first use (the float path never pays for them) and cached
+per accuracy; the object pickles as the serialized CasADi Function and the inputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..lcp.balls import exact_of_ball, is_exact, working_precision
+from .reduction import MECHANICS_OUTPUTS
+
+__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY"]
+
+#: The mechanics entries the reduction uses (the others are the state and the checks).
+EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
+#: Relative accuracy (bits) of the balls whose midpoints stand for enclosed entries.
+MIDPOINT_ACCURACY = 256
+
+
+class ExactMechanics:
+    """The mechanics Function of a scene and the parameter values it is evaluated at.
+
+    Parameters
+    ----------
+    function : casadi.Function
+        ``p -> (C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate, mu, q, qdot[, Tdot_qdot])``
+        (:data:`ncopt.mechanics.reduction.MECHANICS_OUTPUTS`).
+    inputs : sequence of float
+        The parameter vector (each float is its exact binary value).
+    """
+
+    def __init__(self, function, inputs):
+        self._function = function
+        self._serial = None
+        self.inputs = tuple(float(v) for v in np.ravel(inputs))
+        self._cache: dict = {}
+
+    def __getstate__(self):
+        return {"serial": self._serial or self._function.serialize(), "inputs": self.inputs}
+
+    def __setstate__(self, state):
+        self._function, self._serial = None, state["serial"]
+        self.inputs, self._cache = state["inputs"], {}
+
+    @property
+    def function(self):
+        if self._function is None:
+            import casadi as ca
+
+            self._function = ca.Function.deserialize(self._serial)
+        return self._function
+
+    def _program(self):
+        if "program" not in self._cache:
+            from .rigorous import program
+
+            self._cache["program"] = program(self.function)
+        return self._cache["program"]
+
+    def values(self, accuracy: int = MIDPOINT_ACCURACY) -> dict:
+        """The mechanics by name (:data:`EXACT_KEYS`), object arrays of fmpq (exact) and
+        arb balls of relative accuracy ``accuracy`` bits (or balls about zero that stay
+        there, see :func:`ncopt.mechanics.rigorous.evaluate`).  Raises
+        :class:`~ncopt.errors.UndecidedError` when a sign the graph takes is undecided."""
+        key = ("values", int(accuracy))
+        if key not in self._cache:
+            from .rigorous import evaluate
+
+            ev = evaluate(self._program(), [list(self.inputs)], accuracy=int(accuracy),
+                          max_prec=max(1024, 4 * int(accuracy)))
+            names = MECHANICS_OUTPUTS[:len(ev.values)]
+            out = {}
+            for name, arr in zip(names, ev.values, strict=True):
+                if name in EXACT_KEYS:
+                    out[name] = arr.reshape(-1) if arr.shape[1] == 1 and name not in (
+                        "C", "J", "T") else arr
+            out["_precision"] = ev.precision
+            self._cache[key] = out
+        return self._cache[key]
+
+    @property
+    def exact(self) -> bool:
+        """Every entry the reduction uses is an exact rational (a rational graph)."""
+        if "exact" not in self._cache:
+            vals = self.values()
+            self._cache["exact"] = all(is_exact(v) for k in EXACT_KEYS if k in vals
+                                       for v in np.ravel(vals[k]))
+        return self._cache["exact"]
+
+    def rationals(self) -> dict:
+        """The entries as fmpq: exact values, and for balls their midpoints (see the
+        module notes: decisions on these are confirmed on the balls)."""
+        if "rationals" not in self._cache:
+            vals = self.values()
+            self._cache["rationals"] = {k: _midpoints(v) for k, v in vals.items()
+                                        if k in EXACT_KEYS}
+        return self._cache["rationals"]
+
+    def balls(self, prec: int) -> dict:
+        """The entries as arb balls at working precision ``prec`` (enclosures)."""
+        key = ("balls", int(prec))
+        if key not in self._cache:
+            import flint
+
+            vals = self.values(max(int(prec), 64))
+            with working_precision(prec):
+                self._cache[key] = {
+                    k: np.vectorize(lambda x: x if not is_exact(x) else flint.arb(x),
+                                    otypes=[object])(v) if v.size else v.astype(object)
+                    for k, v in vals.items() if k in EXACT_KEYS}
+        return self._cache[key]
+
+
+def _midpoints(a: np.ndarray) -> np.ndarray:
+    out = np.empty(a.shape, dtype=object)
+    for idx, x in np.ndenumerate(a):
+        out[idx] = x if is_exact(x) else exact_of_ball(x.mid())
+    return out
