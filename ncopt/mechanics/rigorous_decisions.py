@@ -28,7 +28,8 @@ import numpy as np
 
 from ..errors import UndecidedError
 
-__all__ = ["Confirmation", "confirm_p", "minor_signs", "PRECISIONS", "MAX_CONFIRM_K"]
+__all__ = ["Confirmation", "confirm_p", "minor_signs", "pattern_count", "PRECISIONS",
+           "MAX_CONFIRM_K"]
 
 #: The precisions (bits) at which a sign is tried, in order.
 PRECISIONS = (128, 256, 512, 1024)
@@ -142,6 +143,68 @@ def confirm_p(problem, is_p: bool | None, index_set=None) -> Confirmation:
                         reason=f"{what} is not decided on enclosures of the mechanism at "
                                f"{PRECISIONS[-1]} bits: its value is 0 at the midpoint or "
                                f"within the balls' radius of it{detail}")
+
+
+def pattern_count(problem) -> tuple[int | None, str, int]:
+    """The number of solutions of ``problem``'s mapping (2.3), proven on the enclosures
+    when every complementary basis is nondegenerate.
+
+    Each swap set S gives the basis ``Bs(S)`` (columns of A1, of -A2 on S) and its
+    basic solution ``u = Bs(S)^-1 B`` (x off S and y on S, the others 0): a solution
+    iff ``u >= 0``.  On balls a basis is proven nonsingular and each ``u_i`` proven
+    positive or negative; then the solutions are exactly the bases with ``u > 0``, each
+    a different point (different supports).  A component that stays a ball about 0 at
+    1024 bits (a degenerate solution, a load exactly at a boundary) or a basis not
+    proven nonsingular leaves the count undecided.
+
+    Returns
+    -------
+    count, reason, precision
+        ``count`` None when undecided (``reason`` names the pattern and the pair).
+    """
+    mapping = problem.mapping()
+    k = mapping.k
+    names = problem.pair_names
+    if k > MAX_CONFIRM_K:
+        return None, f"2^{k} complementary bases are too many to confirm on balls", 0
+    last = ""
+    for prec in PRECISIONS:
+        nb = problem.balls(prec)
+        A1, A2, B = mapping.data(nb)
+        count, why = 0, None
+        with nb.context():
+            for r in range(k + 1):
+                for S in itertools.combinations(range(k), r):
+                    swap = np.zeros(k, dtype=bool)
+                    swap[list(S)] = True
+                    basis = np.where(swap[None, :], -A2, A1)
+                    try:
+                        u = nb.solve(basis, B.reshape(-1, 1)).ravel()
+                    except (ZeroDivisionError, ValueError, UndecidedError):
+                        why = f"the basis with pairs {_names(names, S) or 'none'} swapped"
+                        break
+                    try:
+                        signs = [nb.sign(v) for v in u]
+                    except UndecidedError:
+                        neg = any(v < 0 for v in u)
+                        if neg:
+                            continue
+                        why = (f"a component of the basic solution with pairs "
+                               f"{_names(names, S) or 'none'} swapped (0 or within rounding)")
+                        break
+                    if any(sg < 0 for sg in signs):
+                        continue
+                    if any(sg == 0 for sg in signs):
+                        why = f"a degenerate basic solution with pairs {_names(names, S)} swapped"
+                        break
+                    count += 1
+                if why is not None:
+                    break
+        if why is None:
+            return count, f"every complementary basis decided on balls at {prec} bits", prec
+        last = why
+    return None, (f"{last} is not decided on enclosures of the mechanism at "
+                  f"{PRECISIONS[-1]} bits"), PRECISIONS[-1]
 
 
 def _names(names, index_set) -> str:

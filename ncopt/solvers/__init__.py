@@ -252,10 +252,35 @@ def solve(obj, method: str = AUTO, **options):
         from .physical import by_physics
 
         sols, status, degenerate, unique, info = by_physics(view, raw, sols, info)
+    complete = raw.complete
+    if view.contact is not None and view.contact.exactness == "enclosed" and complete:
+        complete = _confirmed_count(view, status, len(sols), info)
     return Solutions(problem=view.source, lcp=lcp, method=method, status=status,
-                     solutions=sols, complete=raw.complete, degenerate=degenerate,
+                     solutions=sols, complete=complete, degenerate=degenerate,
                      time=elapsed, info=info, unique=unique, pieces=pieces,
                      components=components, pieces_complete=pieces_complete)
+
+
+def _confirmed_count(view, status, count, info) -> bool:
+    """A scene whose exact data are enclosures (sin, cos, sqrt in its graph, issue 19):
+    the methods ran on their midpoints; the count is confirmed on the balls by every
+    complementary basis (:func:`ncopt.mechanics.rigorous_decisions.pattern_count`), else
+    the result is not complete and ``info["message"]`` says why."""
+    if view.identify_by_physics:
+        info["message"] = ("the mechanism's data are enclosures and the physical count "
+                           "of sticking contacts is not confirmed on them")
+        return False
+    from ..mechanics.rigorous_decisions import pattern_count
+
+    proven, reason, prec = pattern_count(view.contact)
+    info["confirmed_on_balls"] = proven is not None
+    if proven is not None and status in (Status.SOLVED, Status.NO_SOLUTION) \
+            and proven == count:
+        return True
+    info["message"] = (f"undecided for the mechanism: {reason}" if proven is None else
+                       f"the count on the midpoints ({count}) differs from the count proven "
+                       f"on the enclosures ({proven})")
+    return False
 
 
 def _pieces(lcp, found, raw, make, swap, time_limit, elapsed, info):
