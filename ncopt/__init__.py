@@ -22,6 +22,7 @@ from .analysis.adversary import (
     adversarial_loads,
 )
 from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
+from .analysis.thresholds import Threshold, Thresholds, thresholds
 from .analysis.certificates import Method as CertificateMethod
 from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
@@ -62,6 +63,9 @@ __all__ = [
     "ProblemView",
     "Criterion",
     "certify",
+    "thresholds",
+    "Threshold",
+    "Thresholds",
     "Certificate",
     "Witness",
     "WitnessSolution",

@@ -788,6 +788,20 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def _args_threshold(p) -> None:
+    from .cli_threshold import add_arguments
+
+    _add_scene_arguments(p)
+    add_arguments(p)
+
+
+def _cmd_threshold(args) -> int:
+    from .cli_threshold import run
+
+    return run(args, scene=_load_scene(args),
+               values=_assignments(args.set, "--set", literal=False))
+
+
 #: name -> (add-arguments function, command function, one-line help)
 COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "describe": (_args_describe, _cmd_describe,
@@ -801,6 +815,8 @@ COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
                 "Proposition 1 with proof: is A* a P-matrix (unique solution for every load)?"),
     "analyze": (_args_analyze, _cmd_analyze,
                 "the whole report: solutions, certificate, singularity, worst loads, region map"),
+    "threshold": (_args_threshold, _cmd_threshold,
+                  "every parameter value where the criterion changes, as certified brackets"),
     "sweep": (_args_sweep, _cmd_sweep, "certify, classify or solve over a grid (netCDF out)"),
     "bench": (_args_bench, _cmd_bench,
               "error against run time for every method on ordinary, stiff, extreme scenes"),

@@ -39,11 +39,12 @@ def rod_threshold_mu(theta: float, k: float, l: float = 1.0):
     """Painleve's rod, leading end sliding (mass m, half-length l, radius of gyration k).
 
     Newton-Euler with the contact at the lower end, N up and friction +mu N along x
-    (the end slides to -x): m x'' = mu N, m y'' = N - m g, m k^2 th'' = l cos(th) N +
-    l sin(th) mu N (moments about the centre of the forces at (-l cos th, -l sin th)).
-    The gap y - l sin th has gdd = y'' - l cos(th) th'' + l sin(th) th'^2, so
-    gdd = N/m (1 - (l^2/k^2) cos th (cos th + ... )) -- written for the sign of the
-    slip of the scene, gdd = N/m [1 + (l^2/k^2) cos th (cos th - mu sin th)] + ...;
+    (the end slides to -x): m x'' = mu N, m y'' = N - m g, m k^2 th'' = -l cos(th) N +
+    l sin(th) mu N (moment r_x F_y - r_y F_x about the centre of (mu N, N) at
+    r = (-l cos th, -l sin th)).
+    The gap y - l sin th has gdd = y'' - l cos(th) th'' + l sin(th) th'^2; with the
+    friction opposing the scene's slip (the end leads, problems/painleve_rod.py) this is
+    gdd = (N/m) [1 + (l^2/k^2) cos th (cos th - mu sin th)] + (terms without N), and
     the coefficient vanishes at mu* = (k^2 + l^2 cos^2 th) / (l^2 sin th cos th): the
     mapping is P below, not P above.  Returned as an Arb ball (500 bits) for the exact
     float inputs.
@@ -92,14 +93,16 @@ def test_rod_mu_threshold_decided_for_the_mechanism(rod):
 
 def test_rod_theta_threshold_decided_for_the_mechanism(rod):
     """At mu = 1.5 the coefficient 1 + 3 cos th (cos th - mu sin th) (k^2 = 1/3, l = 1)
-    vanishes where 3 mu sin th cos th = 1 + 3 cos^2 th, i.e. tan^2 th - 4.5 tan th + 2
-    = 0 after dividing by cos^2 th (1 + tan^2 = sec^2): tan th = (4.5 -+ sqrt(12.25)) / 2
-    = 0.5 or 4 -- the rod is not P between atan(0.5) and atan(4).  (k is the float
-    1/sqrt(3), so the exact roots move by ~1e-17: they are bracketed with Arb.)"""
+    vanishes where 3 mu sin th cos th = 1 + 3 cos^2 th, i.e. (dividing by cos^2 th,
+    sec^2 = 1 + tan^2) tan^2 th - 3 mu tan th + 4 = 0: tan th = (4.5 -+ sqrt(4.25)) / 2
+    = 1.2192 or 3.2808 -- the rod is not P between their arctangents.  (k is the float
+    1/sqrt(3), so the exact roots move by ~1e-17: they are found by Newton in Arb and
+    the floats around them decided by the sign of the coefficient on a ball.)"""
     import flint
 
     mu, k = 1.5, 1.0 / math.sqrt(3.0)
-    for tan_root, inside in ((0.5, "above"), (4.0, "below")):
+    for tan_root, inside in (((4.5 - math.sqrt(4.25)) / 2, "above"),
+                             ((4.5 + math.sqrt(4.25)) / 2, "below")):
         # the root of f(th) = k^2 + cos^2 th - mu sin th cos th near atan(tan_root)
         th = math.atan(tan_root)
         with flint.ctx.workprec(300):
