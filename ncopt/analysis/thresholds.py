@@ -380,13 +380,16 @@ def _real_roots(poly, lo, hi, rel_width):
 def _refine(factor, a, b, rel_width):
     """Bisect [a, b] (containing one simple root of the irreducible ``factor``) in
     exact rationals until its relative width is <= rel_width."""
+    import flint
+
+    width = flint.fmpq(*float(rel_width).as_integer_ratio()) / 4
     fa = factor(a)
     if fa == 0:
         return a, a
     fb = factor(b)
     if fb == 0:
         return b, b
-    while (b - a) > rel_width * max(abs(a), abs(b)) / 4:
+    while (b - a) > width * max(abs(a), abs(b)):
         m = (a + b) / 2
         fm = factor(m)
         if fm == 0:
