@@ -254,3 +254,66 @@ def test_exact_data_pickle_and_float_path_unchanged(rod):
     assert again.exactness == "enclosed"
     assert (again.mapping().A1 == prob.mapping().A1).all()
     assert ncopt.certify(again).is_p is True
+
+
+TRIPOD = PROBLEMS / "tripod_slide.py"
+
+
+def tripod_closed_form(mu, H, Ty, g=9.81):
+    """The tripod's LCP from its Newton-Euler derivation (problems/tripod_slide.py), in
+    exact rationals at the floats' values: A = 1 1^T + b b^T + a a^T - mu H a 1^T and
+    c = -g 1 - Ty a (m = Ixx = Iyy = 1), and every solution of ``w = A N + c``,
+    ``0 <= N  perp  w >= 0`` by the 8 patterns (a nonsingular principal block each)."""
+    import itertools
+    from fractions import Fraction as Fr
+
+    a, b = [1, -1, -1], [0, 1, -1]
+    mu, H, Ty, g = Fr(mu), Fr(H), Fr(Ty), Fr(g)
+    A = [[1 + b[i] * b[j] + a[i] * a[j] - mu * H * a[i] for j in range(3)] for i in range(3)]
+    c = [-g - Ty * a[i] for i in range(3)]
+    import flint
+
+    out = []
+    for r in range(4):
+        for S in itertools.combinations(range(3), r):
+            N = [Fr(0)] * 3
+            if S:
+                As = flint.fmpq_mat([[flint.fmpq(A[i][j].numerator, A[i][j].denominator)
+                                      for j in S] for i in S])
+                if As.det() == 0:
+                    raise AssertionError("a singular principal block: not a float point")
+                rhs = flint.fmpq_mat([[flint.fmpq(-c[i].numerator, c[i].denominator)]
+                                      for i in S])
+                sol = As.solve(rhs)
+                for u, i in enumerate(S):
+                    N[i] = Fr(int(sol[u, 0].p), int(sol[u, 0].q))
+            w = [sum(A[i][j] * N[j] for j in range(3)) + c[i] for i in range(3)]
+            if all(v >= 0 for v in N) and all(w[i] >= 0 for i in range(3) if i not in S):
+                out.append(N)
+    return A, out
+
+
+@pytest.mark.parametrize("H", [1.3, 0.3])
+def test_tripod_nearly_singular_block_exact_answers(H):
+    """mu* = 2 / H (not a float): the front foot's block A_11 = 2 - mu H is about
+    +-1e-16 at the floats around mu*; the exact answer -- one solution with
+    N_front = 9.81 / A_11 (about 1e16..1e17) below, none above -- comes from the exact
+    mechanism; ncopt's count and N_front match the closed form."""
+    from fractions import Fraction as Fr
+
+    scene = ncopt.load_scene(TRIPOD)
+    star = Fr(2) / Fr(H)
+    lo = float(star)
+    while Fr(lo) >= star:
+        lo = down(lo)
+    for mu in (down(lo), lo, up(lo), up(lo, 2)):
+        for Ty in (0.0, 5.0):
+            A, expected = tripod_closed_form(mu, H, Ty)
+            prob = scene.problem(mu=mu, H=H, Ty=Ty)
+            assert prob.exactness == "exact"
+            sols = ncopt.solve(prob)
+            assert sols.complete and sols.count == len(expected), (mu.hex(), Ty)
+            for s, N in zip(sols.solutions, expected, strict=True):
+                assert s.reactions[0] == pytest.approx(float(N[0]), rel=1e-12)
+    res = ncopt.thresholds(scene, "mu", (0.5, 10.0), H=H)
+    assert res.complete and any(Fr(t.low) <= star <= Fr(t.high) for t in res.points)
