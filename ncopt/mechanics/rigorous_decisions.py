@@ -155,23 +155,28 @@ def pattern_count(problem) -> tuple[int | None, str, int]:
     positive or negative; then the solutions are exactly the bases with ``u > 0``, each
     a different point (different supports).  A component that stays a ball about 0 at
     1024 bits (a degenerate solution, a load exactly at a boundary) or a basis not
-    proven nonsingular leaves the count undecided.
+    proven nonsingular leaves the count undecided -- except a basis that is exactly
+    singular at the midpoints: an identity of the graph (``sin t cos t - cos t sin t``)
+    that balls cannot prove; it is taken as singular and the reason says so.
 
     Returns
     -------
     count, reason, precision
         ``count`` None when undecided (``reason`` names the pattern and the pair).
     """
+    from ..lcp.arithmetic import EXACT
+
     mapping = problem.mapping()
     k = mapping.k
     names = problem.pair_names
     if k > MAX_CONFIRM_K:
         return None, f"2^{k} complementary bases are too many to confirm on balls", 0
+    E1, E2, _ = mapping.data(EXACT)  # the midpoints' exact data: cancellations show as 0
     last = ""
     for prec in PRECISIONS:
         nb = problem.balls(prec)
         A1, A2, B = mapping.data(nb)
-        count, why = 0, None
+        count, why, cancelled = 0, None, 0
         with nb.context():
             for r in range(k + 1):
                 for S in itertools.combinations(range(k), r):
@@ -181,13 +186,15 @@ def pattern_count(problem) -> tuple[int | None, str, int]:
                     try:
                         u = nb.solve(basis, B.reshape(-1, 1)).ravel()
                     except (ZeroDivisionError, ValueError, UndecidedError):
+                        if EXACT.determinant(np.where(swap[None, :], -E2, E1)) == 0:
+                            cancelled += 1  # singular at the midpoints: an exact identity
+                            continue
                         why = f"the basis with pairs {_names(names, S) or 'none'} swapped"
                         break
                     try:
                         signs = [nb.sign(v) for v in u]
                     except UndecidedError:
-                        neg = any(v < 0 for v in u)
-                        if neg:
+                        if any(v < 0 for v in u):
                             continue
                         why = (f"a component of the basic solution with pairs "
                                f"{_names(names, S) or 'none'} swapped (0 or within rounding)")
@@ -201,7 +208,10 @@ def pattern_count(problem) -> tuple[int | None, str, int]:
                 if why is not None:
                     break
         if why is None:
-            return count, f"every complementary basis decided on balls at {prec} bits", prec
+            note = (f"; {cancelled} bases singular at the midpoints (an identity of the graph "
+                    "such as sin^2 + cos^2 = 1, which balls cannot prove) are taken as "
+                    "singular" if cancelled else "")
+            return count, f"every complementary basis decided on balls at {prec} bits{note}", prec
         last = why
     return None, (f"{last} is not decided on enclosures of the mechanism at "
                   f"{PRECISIONS[-1]} bits"), PRECISIONS[-1]

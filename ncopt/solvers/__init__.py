@@ -254,7 +254,7 @@ def solve(obj, method: str = AUTO, **options):
         sols, status, degenerate, unique, info = by_physics(view, raw, sols, info)
     complete = raw.complete
     if view.contact is not None and view.contact.exactness == "enclosed" and complete:
-        complete = _confirmed_count(view, status, len(sols), info)
+        complete = _confirmed_count(view, raw.status, len(found), info)
     return Solutions(problem=view.source, lcp=lcp, method=method, status=status,
                      solutions=sols, complete=complete, degenerate=degenerate,
                      time=elapsed, info=info, unique=unique, pieces=pieces,
@@ -265,15 +265,14 @@ def _confirmed_count(view, status, count, info) -> bool:
     """A scene whose exact data are enclosures (sin, cos, sqrt in its graph, issue 19):
     the methods ran on their midpoints; the count is confirmed on the balls by every
     complementary basis (:func:`ncopt.mechanics.rigorous_decisions.pattern_count`), else
-    the result is not complete and ``info["message"]`` says why."""
-    if view.identify_by_physics:
-        info["message"] = ("the mechanism's data are enclosures and the physical count "
-                           "of sticking contacts is not confirmed on them")
-        return False
+    the result is not complete and ``info["message"]`` says why.  ``count`` is the number
+    of solutions of the mapping (2.3) (with sticking contacts: before they are identified
+    by their physics, which then maps a proven set)."""
     from ..mechanics.rigorous_decisions import pattern_count
 
     proven, reason, prec = pattern_count(view.contact)
     info["confirmed_on_balls"] = proven is not None
+    info["confirmation"] = reason
     if proven is not None and status in (Status.SOLVED, Status.NO_SOLUTION) \
             and proven == count:
         return True

@@ -303,9 +303,16 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
     view = as_problem(obj)
     if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: the LCP is never P; the criterion is the physical one
+        import dataclasses
+
         from .physical import certify_sticking
 
-        return certify_sticking(view.contact)
+        cert = certify_sticking(view.contact)
+        if view.contact.exactness == "enclosed":  # issue 19: say what was decided on
+            cert = dataclasses.replace(cert, notes=tuple(cert.notes) + (
+                "the mechanism's data are Arb enclosures (sin, cos, sqrt in the scene): "
+                "decided on their midpoints (within 2^-256), not confirmed on the balls",))
+        return cert
     deadline = Deadline(limit)
 
     def done(**kw):
