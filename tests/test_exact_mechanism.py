@@ -317,3 +317,16 @@ def test_tripod_nearly_singular_block_exact_answers(H):
                 assert s.reactions[0] == pytest.approx(float(N[0]), rel=1e-12)
     res = ncopt.thresholds(scene, "mu", (0.5, 10.0), H=H)
     assert res.complete and any(Fr(t.low) <= star <= Fr(t.high) for t in res.points)
+
+
+def test_sweep_cells_at_the_threshold_are_decided_for_the_mechanism(rod):
+    """A certify sweep over floats around the rod's mu* (theta = atan(2)): the batched
+    float decision is within its margin there, so those cells are decided per point --
+    now for the exact mechanism: P up to 0x1.5555555555556p+0, not P above."""
+    theta = math.atan(2)
+    lo, hi = floats_around(rod_threshold_mu(theta, 1 / math.sqrt(3)))
+    grid = [down(lo, 3), down(lo), lo, hi, up(hi), up(hi, 3)]
+    ds = ncopt.sweep(rod, grid={"mu": grid}, fixed={"theta": theta}, what="certify",
+                     progress=False)
+    assert ds.is_p.values.tolist() == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]
+    assert ds.attrs["exact_points"] >= 2

@@ -322,7 +322,23 @@ def _batched_lcps(kinds, space: _Points, points: np.ndarray):
         A1inv = _inverse(A1s)
         M = A1inv @ g.A2
         q = np.einsum("nij,nj->ni", A1inv, g.B)
+        doubtful |= _cancelled_diagonal(kinds, W, H, c, g, A1inv, M)
         yield pts, M, q, doubtful
+
+
+def _cancelled_diagonal(kinds, W, H, c, g, A1inv, M) -> np.ndarray:
+    """Points where a diagonal entry of A* (a 1 x 1 principal minor) is a cancellation of
+    much larger terms -- near a threshold ``1 + cos(th) (cos(th) - mu sin(th))`` is a
+    difference of terms of size 1 -- so that floats have lost its sign: the minors'
+    Hadamard margin cannot see it (a 1 x 1 minor is its own scale); such points are
+    decided per point, for the exact mechanism (issue 19)."""
+    sub = np.asarray(g.points)
+    absolute = list(defining_mappings(kinds, np.abs(W[sub]), np.abs(H[sub]), np.abs(c[sub])))
+    if len(absolute) != 1 or absolute[0].A2.shape != g.A2.shape:
+        return np.ones(len(sub), dtype=bool)  # another structure: decide per point
+    terms = np.einsum("nii->ni", np.abs(A1inv) @ np.abs(absolute[0].A2))
+    diag = np.abs(np.einsum("nii->ni", M))
+    return (diag <= _MARGIN * terms).any(axis=1)
 
 
 def _inverse(A: np.ndarray) -> np.ndarray:
