@@ -60,7 +60,7 @@ def main() -> None:
             continue
         exactness = scene.problem(**params).exactness
 
-        def fresh(exact: bool):
+        def fresh(exact: bool, scene=scene, params=params):
             prob = scene.problem(**params)
             return prob if exact else dataclasses.replace(prob, exact_mechanics=None)
 

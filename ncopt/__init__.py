@@ -22,9 +22,9 @@ from .analysis.adversary import (
     adversarial_loads,
 )
 from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
-from .analysis.thresholds import Threshold, Thresholds, thresholds
 from .analysis.certificates import Method as CertificateMethod
 from .analysis.singularities import Sector, Singularity, classify
+from .analysis.thresholds import Threshold, Thresholds, thresholds
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem

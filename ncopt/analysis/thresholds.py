@@ -308,7 +308,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width):
 
     flo, fhi = flint.fmpq(*lo.as_integer_ratio()), flint.fmpq(*hi.as_integer_ratio())
     roots = []  # (low fmpq, high fmpq, integer polynomial)
-    for S, poly in polys.items():
+    for poly in polys.values():
         if poly == 0:
             continue
         for a, b in _real_roots(poly, flo, fhi, rel_width):
@@ -353,7 +353,6 @@ def _interpolate(xs, ys):
 def _real_roots(poly, lo, hi, rel_width):
     """Brackets ``(a, b)`` (fmpq) of the real roots of ``poly`` in ``[lo, hi]``, each of
     relative width <= rel_width and with a proven sign change or an exact root."""
-    import flint
 
     num = poly.numer()
     sq = num.factor()[1]

@@ -253,19 +253,10 @@ class ContactProblem:
 
     @property
     def exactness(self) -> str:
-        """What the exact data of this problem are (every decision is taken on them):
-
-        * ``"exact"`` -- the scene's mechanics evaluated exactly at the parameters given
-          (each float its exact binary value; a rational expression graph): decisions
-          are proofs for the mechanism;
-        * ``"enclosed"`` -- the graph is not rational (sin, cos, sqrt): the data are
-          Arb enclosures of the mechanism; the exact-rational path runs on their
-          midpoints (to 2**-256 relative) and the decisions that make an answer
-          confident are confirmed on the balls (:mod:`ncopt.mechanics.rigorous_decisions`);
-        * ``"floats"`` -- the float mechanics are the data (made from values, e.g.
-          :meth:`with_forces`, :meth:`from_mechanics_values`);
-        * ``"given"`` -- a problem given in contact space: G, H, c are the data.
-        """
+        """What the exact data (every decision's) are: ``"exact"`` (the scene's mechanics
+        at the parameters' exact values, a rational graph), ``"enclosed"`` (Arb balls:
+        sin, cos, sqrt; see :mod:`ncopt.mechanics.rigorous_scene`), ``"floats"`` (the
+        float mechanics given, e.g. :meth:`with_forces`) or ``"given"`` (contact space)."""
         if self.mechanics is None:
             return "given"
         if self.exact_mechanics is None:
@@ -282,17 +273,8 @@ class ContactProblem:
 
     def _mechanics_in(self, numbers: Numbers) -> dict:
         m = self.mechanics
-        src = self.exact_mechanics
-        if src is not None and numbers is not FLOAT:
-            vals = src.rationals() if numbers.exact else (
-                src.balls(numbers.prec) if hasattr(numbers, "prec") else src.values())
-            out = {key: numbers.array(vals[key]) if key in vals else numbers.array(m[key])
-                   for key in ("C", "h", "Q", "J", "Jdot_qdot", "T", "Tdot_qdot", "mu")}
-            C = out["C"]
-            out["C"] = (C + C.T) / 2
-            # mu_j sign(v_j) of the sliding contacts: the exact mu, the float slip's sign
-            out["d"] = out["mu"] * numbers.array(np.sign(np.diag(m["D"])))
-            return out
+        if self.exact_mechanics is not None:
+            return self.exact_mechanics.mechanics_in(numbers, m)
         out = {key: numbers.array(m[key]) for key in ("h", "Q", "J", "Jdot_qdot", "T",
                                                        "Tdot_qdot", "mu")}
         C = numbers.array(m["C"])

@@ -119,6 +119,20 @@ class ExactMechanics:
                                         if k in EXACT_KEYS}
         return self._cache["rationals"]
 
+    def mechanics_in(self, numbers, floats) -> dict:
+        """The mechanics in a number type of :mod:`ncopt.lcp.arithmetic` (not FLOAT), as
+        :meth:`ncopt.ContactProblem.mechanics_in` returns them: EXACT gets
+        :meth:`rationals`, a ball type :meth:`balls` at its precision, RIGOROUS the
+        values; ``floats`` (the problem's float mechanics) give the slips' signs."""
+        vals = self.rationals() if numbers.exact else (
+            self.balls(numbers.prec) if hasattr(numbers, "prec") else self.values())
+        out = {key: numbers.array(vals[key]) if key in vals else numbers.array(floats[key])
+               for key in EXACT_KEYS}
+        out["C"] = (out["C"] + out["C"].T) / 2
+        # mu_j sign(v_j) of the sliding contacts: the exact mu, the float slip's sign
+        out["d"] = out["mu"] * numbers.array(np.sign(np.diag(floats["D"])))
+        return out
+
     def balls(self, prec: int) -> dict:
         """The entries as arb balls at working precision ``prec`` (enclosures)."""
         key = ("balls", int(prec))
