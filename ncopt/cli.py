@@ -793,13 +793,15 @@ def _args_threshold(p) -> None:
 
     _add_scene_arguments(p)
     add_arguments(p)
+    _add_time_limit(p, "seconds for the whole search (the brackets found so far are printed)")
 
 
 def _cmd_threshold(args) -> int:
     from .cli_threshold import run
 
-    return run(args, scene=_load_scene(args),
-               values=_assignments(args.set, "--set", literal=False))
+    scene = _load_scene(args)
+    return run(args, scene=scene, values=_assignments(args.set, "--set", literal=False),
+               time_limit=_time_limit(args))
 
 
 #: name -> (add-arguments function, command function, one-line help)

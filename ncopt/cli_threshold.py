@@ -24,7 +24,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="largest relative width of a bracket (default 1e-12)")
 
 
-def run(args, *, scene, values: dict) -> int:
+def run(args, *, scene, values: dict, time_limit: float | None = None) -> int:
     """Run the command on a loaded ``scene`` with the other parameters ``values``."""
     from .analysis.thresholds import thresholds
     from .errors import ProblemError
@@ -39,7 +39,8 @@ def run(args, *, scene, values: dict) -> int:
         raise ProblemError(f"--interval must look like LOW:HIGH, got {args.interval!r}")
     names = tuple(n.strip() for n in args.parameter.split(",") if n.strip())
     result = thresholds(scene, names if len(names) > 1 else names[0], interval,
-                        samples=args.samples, rel_width=args.rel_width, **values)
+                        samples=args.samples, rel_width=args.rel_width,
+                        time_limit=time_limit, **values)
     if args.json:
         from ._common.strict_json import dumps
 

@@ -96,7 +96,8 @@ def test_every_command_with_time_limit_validates_it_the_same_way(capsys, tmp_pat
     args = {"solve": [KLEIN], "certify": [KLEIN], "classify": [KLEIN], "adversary": [KLEIN],
             "analyze": [KLEIN], "sweep": [KLEIN, "--grid", "mu1=0:1:2", "--out",
                                           str(tmp_path / "s.nc")],
-            "bench": ["--out", str(tmp_path / "b")]}
+            "bench": ["--out", str(tmp_path / "b")],
+            "threshold": [KLEIN, "--parameter", "mu1", "--interval", "0:1"]}
     assert set(args) == set(COMMANDS) - {"describe"}
     for command, rest in args.items():
         for bad, why in (("-1", "must be a finite number of seconds >= 0, got -1.0"),

@@ -200,7 +200,10 @@ def _canonical_direction(v):
 def _polar(v) -> float:
     if v is None:
         return 0.0
-    return math.atan2(v[1], v[0]) % (2 * math.pi)
+    from fractions import Fraction
+
+    big = max(abs(v[0]), abs(v[1])) or 1  # exact directions may exceed the float range
+    return math.atan2(float(Fraction(v[1], big)), float(Fraction(v[0], big))) % (2 * math.pi)
 
 
 # -- the k = 2 cases -----------------------------------------------------------------------

@@ -141,7 +141,7 @@ def _verdict(scene, names, value, values):
 
 
 def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: float = 1e-12,
-               **values) -> Thresholds:
+               time_limit: float | None = None, **values) -> Thresholds:
     """Every point of ``interval`` where the criterion of ``scene``'s problem changes.
 
     Parameters
@@ -156,6 +156,9 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
         Grid points of the bisection way (default 65).
     rel_width : float
         The largest relative width of a bracket (default 1e-12).
+    time_limit : float, optional
+        Seconds for the search; when reached, the brackets found so far are returned
+        with ``complete=False`` and the reason.
     **values
         The other parameters (defaults otherwise).
 
@@ -192,31 +195,49 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
         raise OptionError(f"samples must be an integer >= 2, got {samples!r}")
     if not (isinstance(rel_width, float | int) and 0 < rel_width < 1):
         raise OptionError(f"rel_width must be in (0, 1), got {rel_width!r}")
+    from .._common import validate as iv
+    from .._common.deadline import Deadline, TimeLimitReached
+
+    deadline = Deadline(iv.time_limit(time_limit))
     values = dict(values)
-    points = _polynomial(scene, names, lo, hi, values, float(rel_width))
+    try:
+        points = _polynomial(scene, names, lo, hi, values, float(rel_width), deadline)
+    except TimeLimitReached:
+        return Thresholds(scene=scene.name, parameter=names, interval=(lo, hi), points=(),
+                          complete=False, values=values,
+                          reason=f"the time limit of {time_limit:g} s was reached")
     if points is not None:
         return Thresholds(scene=scene.name, parameter=names, interval=(lo, hi),
                           points=tuple(points), complete=True, values=values,
                           reason="polynomial dependence: every basis determinant's real "
                                  "roots, isolated exactly")
-    points = _bisection(scene, names, lo, hi, values, samples, float(rel_width))
+    points: list = []
+    reason = (f"bisection from a grid of {samples} points: changes closer than its spacing "
+              "may be missed")
+    try:
+        _bisection(scene, names, lo, hi, values, samples, float(rel_width), deadline, points)
+    except TimeLimitReached:
+        reason = (f"the time limit of {time_limit:g} s was reached: the brackets found "
+                  f"before it ({reason})")
     return Thresholds(scene=scene.name, parameter=names, interval=(lo, hi), points=tuple(points),
-                      complete=False, values=values,
-                      reason=f"bisection from a grid of {samples} points: changes closer "
-                             "than its spacing may be missed")
+                      complete=False, values=values, reason=reason)
 
 
 # -- the bisection way -----------------------------------------------------------------
-def _bisection(scene, names, lo, hi, values, samples, rel_width):
+def _bisection(scene, names, lo, hi, values, samples, rel_width, deadline, out):
+    """Append the brackets to ``out`` (so that a time limit keeps those found)."""
     grid = np.linspace(lo, hi, samples)
-    verdicts = [_verdict(scene, names, float(v), values) for v in grid]
-    out = []
+    verdicts = []
+    for v in grid:
+        deadline.check()
+        verdicts.append(_verdict(scene, names, float(v), values))
     for i in range(samples - 1):
         a, b = float(grid[i]), float(grid[i + 1])
         va, vb = verdicts[i], verdicts[i + 1]
         if va == vb:
             continue
         while b - a > rel_width * max(abs(a), abs(b)) and math.nextafter(a, b) < b:
+            deadline.check()
             m = 0.5 * (a + b)
             vm = _verdict(scene, names, m, values)
             if vm[1] is None:  # at (or within rounding of) the change: step off it
@@ -233,7 +254,6 @@ def _bisection(scene, names, lo, hi, values, samples, rel_width):
                 b, vb = m, vm
         out.append(Threshold(low=a, high=b, criterion=va[0] if va[0] == vb[0] else
                              f"{va[0]} -> {vb[0]}", below=va[1], above=vb[1]))
-    return out
 
 
 # -- the polynomial way ----------------------------------------------------------------
@@ -261,7 +281,7 @@ def _affine_in(scene, names) -> bool:
     return True
 
 
-def _polynomial(scene, names, lo, hi, values, rel_width):
+def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     """The thresholds by exact root isolation, or None when the way does not apply."""
     import flint
 
@@ -283,6 +303,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width):
     subsets = [S for r in range(k + 1) for S in itertools.combinations(range(k), r)]
     dets = {S: [] for S in subsets}
     for v in nodes:
+        deadline.check()
         prob = scene.problem(**{**values, **{n: v for n in names}})
         if prob.sticking or prob.exactness != "exact" or prob.mapping().k != k:
             return None

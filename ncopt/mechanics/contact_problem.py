@@ -256,10 +256,11 @@ class ContactProblem:
         """What the exact data (every decision's) are: ``"exact"`` (the scene's mechanics
         at the parameters' exact values, a rational graph), ``"enclosed"`` (Arb balls:
         sin, cos, sqrt; see :mod:`ncopt.mechanics.rigorous_scene`), ``"floats"`` (the
-        float mechanics given, e.g. :meth:`with_forces`) or ``"given"`` (contact space)."""
+        float mechanics given, e.g. :meth:`with_forces`, or a graph without a rigorous
+        value there: ``exact_mechanics.failure``) or ``"given"`` (contact space)."""
         if self.mechanics is None:
             return "given"
-        if self.exact_mechanics is None:
+        if self.exact_mechanics is None or self.exact_mechanics.failure is not None:
             return "floats"
         return "exact" if self.exact_mechanics.exact else "enclosed"
 
@@ -273,7 +274,7 @@ class ContactProblem:
 
     def _mechanics_in(self, numbers: Numbers) -> dict:
         m = self.mechanics
-        if self.exact_mechanics is not None:
+        if self.exactness in ("exact", "enclosed"):
             return self.exact_mechanics.mechanics_in(numbers, m)
         out = {key: numbers.array(m[key]) for key in ("h", "Q", "J", "Jdot_qdot", "T",
                                                        "Tdot_qdot", "mu")}
@@ -299,7 +300,7 @@ class ContactProblem:
         contact space that is not :attr:`_faithful`, the exact reduction of the mechanics."""
         import flint
 
-        if self._faithful and self.exact_mechanics is None:
+        if self._faithful and self.exactness == "floats":
             space = tuple(EXACT.array(a) for a in self._float_space)
         else:
             space = self.space(EXACT)  # the exact reduction of the mechanics
@@ -323,7 +324,7 @@ class ContactProblem:
                                          eliminated=self.eliminated)
             if not group.doubtful[0]:
                 return group, False
-        if self.sticking and self.exact_mechanics is not None:
+        if self.sticking and self.exactness != "floats":
             mu = self.mechanics_in(EXACT)["mu"][list(self.sticking)]
         group = exact_mapping_group(self.kinds, *self._space_exact, self.sticking, mu,
                                     self.contact_names, derived=not self._faithful)
@@ -361,7 +362,7 @@ class ContactProblem:
         mu = None
         if self.sticking:
             mu = (self.mechanics_in(nb)["mu"][list(self.sticking)]
-                  if self.exact_mechanics is not None else nb.array(self.tangential["mu"]))[None]
+                  if self.exactness != "floats" else nb.array(self.tangential["mu"]))[None]
         return tuple(defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
                                        mu, numbers=nb, eliminated=eliminated))
 

@@ -102,6 +102,21 @@ class ExactMechanics:
         return self._cache[key]
 
     @property
+    def failure(self) -> str | None:
+        """Why the graph has no rigorous value at these inputs (a NaN constant or an
+        undefined operation that reaches an output, e.g. the slip direction of a frame
+        at rest), or None.  The problem's data are then its floats."""
+        if "failure" not in self._cache:
+            from ..errors import EvaluationError, UndecidedError
+
+            try:
+                self.values()
+                self._cache["failure"] = None
+            except (EvaluationError, UndecidedError) as exc:
+                self._cache["failure"] = str(exc)
+        return self._cache["failure"]
+
+    @property
     def exact(self) -> bool:
         """Every entry the reduction uses is an exact rational (a rational graph)."""
         if "exact" not in self._cache:
