@@ -283,8 +283,9 @@ class ContactProblem:
         value there: ``exact_mechanics.failure``) or ``"given"`` (contact space)."""
         if self.mechanics is None:
             return "given"
-        if self.exact_mechanics is None or self.exact_mechanics.failure is not None:
-            return "floats"
+        if self.exact_mechanics is None or not self.exact_from_mechanics \
+                or self.exact_mechanics.failure is not None:
+            return "floats"  # (a large problem's data: its float mapping's exact values)
         return "exact" if self.exact_mechanics.exact else "enclosed"
 
     def balls(self, prec: int):
