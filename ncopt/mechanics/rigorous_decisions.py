@@ -2,7 +2,7 @@
 
 When a scene's expression graph is not rational (sin, cos, sqrt), the exact data of its
 problem are enclosures (:mod:`ncopt.mechanics.rigorous_scene`); ncopt's exact methods
-run on their midpoints, a mechanism within ``2**-256`` of the true one.  The signs that
+run on their midpoints, a mechanism within ``2**-128`` of the true one.  The signs that
 make an answer confident are confirmed here on the balls themselves, at 128, 256, 512
 and 1024 bits, so that a verdict is a proof for the parameters given or is reported
 undecided, naming the minor.

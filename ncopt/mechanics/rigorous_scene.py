@@ -37,7 +37,7 @@ __all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY"]
 #: The mechanics entries the reduction uses (the others are the state and the checks).
 EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
 #: Relative accuracy (bits) of the balls whose midpoints stand for enclosed entries.
-MIDPOINT_ACCURACY = 256
+MIDPOINT_ACCURACY = 128
 
 
 class ExactMechanics:

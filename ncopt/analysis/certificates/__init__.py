@@ -311,7 +311,7 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
         if view.contact.exactness == "enclosed":  # issue 19: say what was decided on
             cert = dataclasses.replace(cert, notes=tuple(cert.notes) + (
                 "the mechanism's data are Arb enclosures (sin, cos, sqrt in the scene): "
-                "decided on their midpoints (within 2^-256), not confirmed on the balls",))
+                "decided on their midpoints (within 2^-128), not confirmed on the balls",))
         return cert
     deadline = Deadline(limit)
 
