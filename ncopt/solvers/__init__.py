@@ -254,20 +254,30 @@ def solve(obj, method: str = AUTO, **options):
         sols, status, degenerate, unique, info = by_physics(view, raw, sols, info)
     complete = raw.complete
     if view.contact is not None and view.contact.exactness == "enclosed" and complete:
-        complete = _confirmed_count(view, raw.status, len(found), info)
+        complete = _confirmed_count(view, raw.status, len(found), info,
+                                    raw.continuum or any(f.degenerate for f in found))
     return Solutions(problem=view.source, lcp=lcp, method=method, status=status,
                      solutions=sols, complete=complete, degenerate=degenerate,
                      time=elapsed, info=info, unique=unique, pieces=pieces,
                      components=components, pieces_complete=pieces_complete)
 
 
-def _confirmed_count(view, status, count, info) -> bool:
+def _confirmed_count(view, status, count, info, degenerate=False) -> bool:
     """A scene whose exact data are enclosures (sin, cos, sqrt in its graph, issue 19):
     the methods ran on their midpoints; the count is confirmed on the balls by every
     complementary basis (:func:`ncopt.mechanics.rigorous_decisions.pattern_count`), else
     the result is not complete and ``info["message"]`` says why.  ``count`` is the number
     of solutions of the mapping (2.3) (with sticking contacts: before they are identified
-    by their physics, which then maps a proven set)."""
+    by their physics, which then maps a proven set).  With sticking contacts a
+    degenerate LCP solution (an open contact: its aT+ / aT- split is a continuum, the
+    physics one point) cannot be confirmed on balls: the result keeps the midpoints'
+    verdict and ``info["confirmation"]`` says so."""
+    if view.identify_by_physics and degenerate:
+        info["confirmed_on_balls"] = False
+        info["confirmation"] = ("sticking contacts with degenerate LCP solutions: decided on "
+                                "the midpoints of the enclosures (within 2^-128), not "
+                                "confirmed on balls")
+        return True
     from ..mechanics.rigorous_decisions import pattern_count
 
     proven, reason, prec = pattern_count(view.contact)
