@@ -25,6 +25,7 @@ from .analysis.certificates import Certificate, Witness, WitnessSolution, certif
 from .analysis.certificates import Method as CertificateMethod
 from .analysis.load_bands import LoadBands, load_bands
 from .analysis.singularities import Sector, Singularity, classify
+from .analysis.thresholds import Threshold, Thresholds, thresholds
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
@@ -74,6 +75,9 @@ __all__ = [
     "ProblemView",
     "Criterion",
     "certify",
+    "thresholds",
+    "Threshold",
+    "Thresholds",
     "Certificate",
     "Witness",
     "WitnessSolution",

@@ -50,6 +50,7 @@ from .studies import (
     sweep_arguments,
     sweep_command,
 )
+from .threshold import threshold_arguments, threshold_command
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
@@ -67,6 +68,8 @@ COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
                 "Proposition 1 with proof: is A* a P-matrix (unique solution for every load)?"),
     "analyze": (analyze_arguments, analyze_command,
                 "the whole report: solutions, certificate, singularity, worst loads, region map"),
+    "threshold": (threshold_arguments, threshold_command,
+                  "every parameter value where the criterion changes, as certified brackets"),
     "sweep": (sweep_arguments, sweep_command,
               "certify, classify or solve over a grid (netCDF out)"),
     "bench": (bench_arguments, bench_command,

@@ -108,7 +108,10 @@ class ContactProblem:
         ``"<name>.t+"`` and ``"<name>.t-"`` for the friction pairs of a sticking contact.
     mechanics : dict or None
         ``C, h, Q, J, Jdot_qdot, T, Tdot_qdot, D, q, qdot, slip, mu`` at the instant
-        (None for contact-space scenes).
+        (None for contact-space scenes), the floats the scene evaluated.
+    exact_mechanics : ExactMechanics or None
+        For a scene's problem: its mechanics Function and the parameter values, whose
+        rigorous evaluation gives the exact data (:attr:`exactness`).
     load_directions : dict of str to ndarray
         ``dc / d(load parameter)`` for the scene's load parameters (c is affine in them).
     laws : tuple of FrictionLaw or None
@@ -132,6 +135,10 @@ class ContactProblem:
     sticking: tuple[int, ...] = ()
     tangential: Mapping[str, np.ndarray] | None = field(default=None, repr=False)
     laws: tuple | None = field(default=None, repr=False)
+    #: The scene's mechanics at the parameters' exact values
+    #: (:class:`~ncopt.mechanics.rigorous_scene.ExactMechanics`), the source of the exact
+    #: data; None: the floats of ``mechanics`` are the data.
+    exact_mechanics: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         G = iv.square_matrix("G", self.G)
@@ -281,8 +288,32 @@ class ContactProblem:
                                                 "Tdot_qdot", "mu")}, "d": np.diag(m["D"])}
         return self._derived("mechanics", numbers, self._mechanics_in)
 
+    @property
+    def exactness(self) -> str:
+        """What the exact data (every decision's) are: ``"exact"`` (the scene's mechanics
+        at the parameters' exact values, a rational graph), ``"enclosed"`` (Arb balls:
+        sin, cos, sqrt; see :mod:`ncopt.mechanics.rigorous_scene`), ``"floats"`` (the
+        float mechanics given, e.g. :meth:`with_forces`, or a graph without a rigorous
+        value there: ``exact_mechanics.failure``) or ``"given"`` (contact space)."""
+        if self.mechanics is None:
+            return "given"
+        if self.exact_mechanics is None or not self.exact_from_mechanics \
+                or self.exact_mechanics.failure is not None:
+            return "floats"  # (a large problem's data: its float mapping's exact values)
+        return "exact" if self.exact_mechanics.exact else "enclosed"
+
+    def balls(self, prec: int):
+        """The number type of Arb balls at ``prec`` bits for this problem: with
+        :meth:`space` / :meth:`mapping_data` it gives enclosures of the exact data
+        (of the mechanism, for an ``"enclosed"`` problem)."""
+        from ..lcp.arithmetic import balls
+
+        return balls(prec)
+
     def _mechanics_in(self, numbers: Numbers) -> dict:
         m = self.mechanics
+        if self.exactness in ("exact", "enclosed"):
+            return self.exact_mechanics.mechanics_in(numbers, m)
         out = {key: numbers.array(m[key]) for key in ("h", "Q", "J", "Jdot_qdot", "T",
                                                        "Tdot_qdot", "mu")}
         C = numbers.array(m["C"])
@@ -307,7 +338,7 @@ class ContactProblem:
         contact space that is not :attr:`_faithful`, the exact reduction of the mechanics."""
         import flint
 
-        if self._faithful:
+        if self._faithful and self.exactness == "floats":
             space = tuple(EXACT.array(a) for a in self._float_space)
         else:
             space = self.space(EXACT)  # the exact reduction of the mechanics
@@ -342,6 +373,8 @@ class ContactProblem:
                                          eliminated=self.eliminated, breaks=self.breaks())
             if not group.doubtful[0]:
                 return group, False
+        if self.sticking and self.exactness != "floats":
+            mu = self.mechanics_in(EXACT)["mu"][list(self.sticking)]
         group = exact_mapping_group(self.kinds, *self._space_exact, self.sticking, mu,
                                     self.contact_names, derived=not self._faithful,
                                     breaks=self.breaks(EXACT))
@@ -376,7 +409,10 @@ class ContactProblem:
 
     def _groups(self, nb: Numbers, eliminated):
         W, Hx, cx = self.space(nb)
-        mu = nb.array(self.tangential["mu"])[None] if self.sticking else None
+        mu = None
+        if self.sticking:
+            mu = (self.mechanics_in(nb)["mu"][list(self.sticking)]
+                  if self.exactness != "floats" else nb.array(self.tangential["mu"]))[None]
         return tuple(defining_mappings(self.kinds, W[None], Hx[None], cx[None], self.sticking,
                                        mu, numbers=nb, eliminated=eliminated,
                                        breaks=self.breaks(nb)))
@@ -455,7 +491,8 @@ class ContactProblem:
     def from_mechanics_values(cls, *, scene, parameters, contact_names, kinds,
                               coordinate_names, C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate,
                               mu, q, qdot, load_directions=None, Tdot_qdot=None,
-                              load_forces=None, laws=None) -> ContactProblem:
+                              load_forces=None, laws=None,
+                              exact_mechanics=None) -> ContactProblem:
         """Reduce Lagrange's equations at one instant to contact space.
 
         Parameters
@@ -554,7 +591,8 @@ class ContactProblem:
         return cls(G=W[:k, :k], H=Hx[:k], c=cx[:k], kinds=tuple(kinds),
                    contact_names=tuple(contact_names), scene=scene, parameters=parameters,
                    coordinate_names=tuple(coordinate_names), mechanics=mech,
-                   load_directions=loads, sticking=sticking, tangential=tangential, laws=laws)
+                   load_directions=loads, sticking=sticking, tangential=tangential, laws=laws,
+                   exact_mechanics=exact_mechanics)
 
     def with_forces(self, Q) -> ContactProblem:
         """The same instant with other applied generalized forces Q (n entries).

@@ -48,6 +48,7 @@ from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
 from .reduction import MECHANICS_OUTPUTS
+from .rigorous_scene import ExactMechanics
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
@@ -344,6 +345,12 @@ class Scene:
         instant, a :class:`~ncopt.mechanics.cone_contacts.ConeContactProblem` (the
         circular friction cone; :func:`ncopt.solve` and the analyses take either).
 
+        The float mechanics are the fast path (what float methods see); the problem's
+        exact data -- on which every decision is taken -- are the scene's mechanics
+        Function evaluated rigorously at the parameters given, each float its exact
+        binary value (:mod:`ncopt.mechanics.rigorous_scene`, :attr:`ContactProblem.exactness`):
+        exact rationals for a rational graph, Arb enclosures otherwise.
+
         Raises
         ------
         SceneError
@@ -394,7 +401,7 @@ class Scene:
             Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt, slip=v.reshape(-1),
             gap=g.reshape(-1), gap_rate=gdot.reshape(-1), mu=mu.reshape(-1),
             q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces,
-            laws=self.laws_at(pv))
+            laws=self.laws_at(pv), exact_mechanics=ExactMechanics(self._function, pv))
 
     def laws_at(self, pv):
         """The contacts' friction laws with numbers at the parameter vector ``pv`` (None

@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...mechanics.reduction import FAITHFUL, defining_mappings, scaled_min_eigenvalue
-from ._decide import lcp_of_entries, lcp_of_mapping
+from ._decide import cancelled_diagonal, lcp_of_entries, lcp_of_mapping
 from ._space import ContactSpace
 
 __all__ = ["AffineMapping", "affine_mapping", "general_structure"]
@@ -78,14 +78,38 @@ class AffineMapping:
         return [[entry((i, j)) for j in range(X0.shape[1])] for i in range(X0.shape[0])]
 
     def lcp(self, P: np.ndarray, *, loads: bool):
-        """``(M, q, singular)`` (:func:`lcp_of_mapping`) at the points ``P`` (columns)."""
+        """``(M, q, singular)`` (:func:`lcp_of_mapping`) at the points ``P`` (columns);
+        ``singular`` also marks the points where a diagonal entry of M cancels
+        (:func:`cancelled_diagonal`: the affine combination of A2's entries is far
+        smaller than its terms)."""
         dp = [P[r] - p for r, p in zip(self.rows, self.p0, strict=True)]
         A1, A2 = self._entries("A1", dp), self._entries("A2", dp)
         B = self._entries("B", dp) if loads else None
         if self.pairs == 2:
-            return lcp_of_entries(A1, A2, B)
-        stack = [np.stack([np.stack(row, axis=-1) for row in X], axis=-2) for X in (A1, A2)]
-        return lcp_of_mapping(stack[0], stack[1], None if B is None else np.stack(B, axis=-1))
+            M, q, singular = lcp_of_entries(A1, A2, B)
+        else:
+            stack = [np.stack([np.stack(row, axis=-1) for row in X], axis=-2)
+                     for X in (A1, A2)]
+            M, q, singular = lcp_of_mapping(stack[0], stack[1],
+                                            None if B is None else np.stack(B, axis=-1))
+        A1s, terms = (np.stack([np.stack(row, axis=-1) for row in X], axis=-2)
+                      for X in (A1, self._moduli("A2", dp)))
+        return M, q, singular | cancelled_diagonal(A1s, terms, M, singular)
+
+    def _moduli(self, key: str, dp: list[np.ndarray]):
+        """Bounds on the moduli of the terms of X's entries, ``|T0| + sum |slope_T| |dp|``
+        from the mapping of |W|, |H|, |c| (nested lists)."""
+        X0, S = np.abs(self.X0[key + "_terms"]), np.abs(self.slopes[key + "_terms"])
+        ad = [np.abs(d) for d in dp]
+
+        def entry(idx):
+            out = np.full(ad[0].shape, X0[idx])
+            for a, d in enumerate(ad):
+                if S[(a,) + idx] != 0:
+                    out = out + S[(a,) + idx] * d
+            return out
+
+        return [[entry((i, j)) for j in range(X0.shape[1])] for i in range(X0.shape[0])]
 
 
 def affine_mapping(cs: ContactSpace, kinds, P: np.ndarray,
@@ -115,8 +139,13 @@ def affine_mapping(cs: ContactSpace, kinds, P: np.ndarray,
     if len(groups) != 1 or groups[0].eliminated or not groups[0].roles:
         return None
     g = groups[0]
+    # the terms' moduli: the mapping of |W|, |H|, |c| (a cancellation in W + H, e.g.
+    # 1 + cos(th) (cos(th) - mu sin(th)) near a threshold, is seen against them)
+    terms = list(defining_mappings(kinds, np.abs(space.W), np.abs(space.H), np.abs(space.c)))
+    if len(terms) != 1 or terms[0].A2.shape != g.A2.shape:
+        return None
     values = {}
-    for key, X in (("A1", g.A1), ("A2", g.A2), ("B", g.B)):
+    for key, X in (("A1", g.A1), ("A2", g.A2), ("B", g.B), ("A2_terms", terms[0].A2)):
         X = np.asarray(X, dtype=float)
         slopes = (X[1:] - X[:1]) / step.reshape((-1,) + (1,) * (X.ndim - 1))
         values[key] = np.concatenate([X[:1], slopes])

@@ -18,7 +18,7 @@ from ...mechanics.reduction import (
 from ._space import Points
 
 __all__ = ["batched_lcps", "lcp_of_mapping", "lcp_of_entries", "take", "decide", "minor_signs",
-           "subsets", "sign_rules", "MARGIN", "A1_RATIO"]
+           "subsets", "sign_rules", "cancelled_diagonal", "MARGIN", "A1_RATIO"]
 
 #: Decisions closer to zero than this (relative to their Hadamard scale) are redone exactly.
 MARGIN = 1e-8
@@ -57,7 +57,26 @@ def batched_lcps(kinds, space: Points, points: np.ndarray, *, loads: bool = True
             yield pts, np.zeros((len(pts), 0, 0)), np.zeros((len(pts), 0)), doubtful
             continue
         M, q, singular = lcp_of_mapping(g.A1, g.A2, g.B if loads else None)
-        yield pts, M, q, doubtful | singular
+        absolute = list(defining_mappings(kinds, np.abs(W[g.points]), np.abs(H[g.points]),
+                                          np.abs(c[g.points])))
+        if len(absolute) != 1 or absolute[0].A2.shape != g.A2.shape:
+            cancelled = np.ones(len(pts), dtype=bool)  # another structure: per point
+        else:
+            cancelled = cancelled_diagonal(g.A1, absolute[0].A2, M, singular)
+        yield pts, M, q, doubtful | singular | cancelled
+
+
+def cancelled_diagonal(A1, A2_terms, M, singular) -> np.ndarray:
+    """Points where a diagonal entry of A* (a 1 x 1 principal minor) is a cancellation of
+    much larger terms: near a threshold ``1 + cos(th) (cos(th) - mu sin(th))`` is a
+    difference of terms of size 1, so floats may have lost its sign while the minor's own
+    size (its margin's scale) cannot show it.  ``A2_terms`` bounds the magnitudes of the
+    terms of A2's entries (the mapping of |W|, |H|, |c|, or the affine parts' moduli);
+    such points are decided per point, for the exact mechanism (issue 19)."""
+    A1 = np.where(singular[:, None, None], np.eye(A1.shape[1]), A1)
+    terms = np.einsum("nii->ni", np.abs(np.linalg.inv(A1)) @ np.abs(A2_terms))
+    diag = np.abs(np.einsum("nii->ni", _array(M)))
+    return (diag <= MARGIN * terms).any(axis=1)
 
 
 def lcp_of_mapping(A1: np.ndarray, A2: np.ndarray, B: np.ndarray | None):
