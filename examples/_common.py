@@ -1,9 +1,9 @@
 """Shared by the example scripts: where the scenes are and where figures go.
 
-A figure goes where ``--out`` says -- a file (``--out fig.png``) or a directory
-(``--out docs/figures``: the script's own file name inside it) -- and by default into
-a new temporary directory, so that running an example never overwrites a tracked
-file unless asked to.
+Every example takes ``--out``: a figure file (``--out out/fig.png``) or a directory
+(``--out out/figures``: the script's own file name inside it).  By default the figure
+goes into a new temporary directory, so that running an example never writes into the
+repository unless asked to (``out/`` is ignored by git).
 """
 
 from __future__ import annotations
@@ -17,12 +17,18 @@ PROBLEMS = ROOT / "problems"
 _FIGURE_SUFFIXES = {".png", ".pdf", ".svg"}
 
 
-def parser(description: str, *, n: int | None = 300) -> argparse.ArgumentParser:
+def title(doc: str) -> str:
+    """The first non-empty line of a docstring (the example's title); sphinx-gallery
+    runs the scripts without their docstring, hence the empty default."""
+    return next((line.strip() for line in (doc or "").splitlines() if line.strip()), "")
+
+
+def parser(doc: str, *, n: int | None = 300) -> argparse.ArgumentParser:
     """``--out PATH`` and (when ``n`` is given) ``--n`` for the grid size."""
-    ap = argparse.ArgumentParser(description=description)
+    ap = argparse.ArgumentParser(description=title(doc))
     ap.add_argument("--out", type=Path, default=None,
                     help="the figure file, or a directory for it (default: a new "
-                         "temporary directory; pass docs/figures to update the README's)")
+                         "temporary directory)")
     if n is not None:
         ap.add_argument("--n", type=int, default=n, help=f"grid points per axis (default {n})")
     return ap
@@ -40,8 +46,8 @@ def figure_path(out: Path | None, default_name: str) -> Path:
     return out / default_name
 
 
-def output_path(default_name: str, description: str):
+def output_path(default_name: str, doc: str, *, n: int = 300):
     """Parse ``--out`` and ``--n``; ``args.out`` is then the figure's path."""
-    args = parser(description).parse_args()
+    args = parser(doc, n=n).parse_args()
     args.out = figure_path(args.out, default_name)
     return args

@@ -1,15 +1,17 @@
-"""How the worst loads of the Painleve-Klein rod change with its angle.
+"""
+How the worst loads of the Painleve-Klein rod change with its angle
+====================================================================
 
 At mu1 = 1.5, mu2 = 0.3 the classical rod (both guides bilateral) is regular while
-mu1 + mu2 < 2 cot(phi), a cusp (case d) while only |mu1 - mu2| < 2 cot(phi), and a fold
-(case e) beyond.  For each angle ``ncopt.adversarial_loads`` finds, among the loads
-(Y, M) (unit norm in the LCP's load plane), the one with the most solutions deepest
-inside its region and the one with no solution deepest outside every complementary cone;
-the margin is how far the load is from the region's boundary.  Dashed: Painleve's
-restriction Y = 0 (only M varies), paradoxical only once |mu1 - mu2| > 2 cot(phi).
+``mu1 + mu2 < 2 cot(phi)``, a cusp (case d) while only ``|mu1 - mu2| < 2 cot(phi)``, and
+a fold (case e) beyond.  For each angle ``ncopt.adversarial_loads`` finds, among the
+loads (Y, M) (unit norm in the LCP's load plane), the one with the most solutions
+deepest inside its region and the one with no solution deepest outside every
+complementary cone; the margin is how far the load is from the region's boundary.
+Dashed: Painleve's restriction Y = 0 (only M varies), paradoxical only once
+``|mu1 - mu2| > 2 cot(phi)``.  Run (default: a new temporary directory)::
 
-Run:  python examples/adversarial_loads_study.py [--n 60] [--out PATH]  (default: a
-temporary directory; --out docs/figures updates the README's figure)
+    .venv/bin/python examples/adversarial_loads_study.py --out out/figures [--n 120]
 """
 
 import math
@@ -27,7 +29,7 @@ def main():
 
     from ncopt.studies.plot import region_colour
 
-    args = output_path("adversarial_loads_study.png", __doc__.splitlines()[0])
+    args = output_path("adversarial_loads_study.png", __doc__)
     scene = ncopt.load_scene(PROBLEMS / "painleve_klein.py")
     mu1, mu2 = 1.5, 0.3
     phis = np.linspace(0.3, 1.45, min(args.n, 120))

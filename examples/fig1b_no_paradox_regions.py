@@ -1,15 +1,17 @@
-"""The paper's Fig. 1b: where the Painleve-Klein rod has no paradox, for each contact case.
+"""
+The paper's Fig. 1b: where the Painleve-Klein rod has no paradox, for each contact case
+=========================================================================================
 
 For each of the four contact cases of section 2 (both guides bilateral, both
 unilateral, and the two mixed cases) the (mu1, mu2) plane is swept with
 ``ncopt.sweep(..., what="certify")`` (Proposition 1, decided exactly) and drawn, once
 for b > k and once for 0 < b < k.  Dashed lines: our closed-form boundaries, derived
-from (2.5) (see tests/test_certify.py): with alpha = 2b/h and beta = (k^2 + b^2)/(b h),
-(2.9) mu1 + mu2 < alpha; (2.12) mu1 < beta, mu1 - mu2 < alpha; (2.13) mu2 < beta,
-mu1 + mu2 < alpha; (2.14) mu1 < beta, mu1 - mu2 < alpha.
+from (2.5) (see ``tests/test_certify.py``): with ``alpha = 2b/h`` and
+``beta = (k^2 + b^2)/(b h)``, (2.9) ``mu1 + mu2 < alpha``; (2.12) ``mu1 < beta,
+mu1 - mu2 < alpha``; (2.13) ``mu2 < beta, mu1 + mu2 < alpha``; (2.14) ``mu1 < beta,
+mu1 - mu2 < alpha``.  Run (default: a new temporary directory)::
 
-Run:  python examples/fig1b_no_paradox_regions.py [--n 300] [--out PATH]  (default: a
-temporary directory; --out docs/figures updates the README's figure)
+    .venv/bin/python examples/fig1b_no_paradox_regions.py --out out/figures [--n 300]
 """
 
 import math
@@ -42,7 +44,7 @@ def main():
 
     from ncopt.studies.plot import region_colour
 
-    args = output_path("fig1b_no_paradox_regions.png", __doc__.splitlines()[0])
+    args = output_path("fig1b_no_paradox_regions.png", __doc__)
     l, phi = 1.0, 0.5
     h, b = l * math.sin(phi), l * math.cos(phi)
     fig = Figure(figsize=(16, 9), layout="constrained")

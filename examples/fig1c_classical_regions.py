@@ -1,10 +1,13 @@
-"""The paper's Fig. 1c: the three paradox regions of the classical Painleve-Klein rod.
+"""
+The paper's Fig. 1c: the three paradox regions of the classical Painleve-Klein rod
+====================================================================================
 
 Both guides bilateral.  ``ncopt.sweep(..., what="classify")`` names the singularity at
-every point of the (mu1, mu2) plane: regular inside mu1 + mu2 < 2 cot(phi) (2.9); folds
-(case e) in the wedges |mu2 - mu1| > 2 cot(phi); a cusp (case d) in the strip between.
+every point of the (mu1, mu2) plane: regular inside ``mu1 + mu2 < 2 cot(phi)`` (2.9);
+folds (case e) in the wedges ``|mu2 - mu1| > 2 cot(phi)``; a cusp (case d) in the strip
+between.  Run (default: a new temporary directory)::
 
-Run:  python examples/fig1c_classical_regions.py [--n 300] [--out PATH]
+    .venv/bin/python examples/fig1c_classical_regions.py --out out/figures [--n 300]
 """
 
 import math
@@ -17,7 +20,7 @@ from ncopt.studies.plot import region_map
 
 
 def main():
-    args = output_path("fig1c_classical_regions.png", __doc__.splitlines()[0])
+    args = output_path("fig1c_classical_regions.png", __doc__)
     phi = 0.6
     alpha = 2 / math.tan(phi)
     mu = np.linspace(0.0, 2.2 * alpha, args.n)[1:]  # mu = 0 would eliminate a frictionless slot

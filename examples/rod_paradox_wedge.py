@@ -1,12 +1,15 @@
-"""Painleve's rod on a rough floor: the paradox wedge in the (theta, mu) plane.
+"""
+Painleve's rod on a rough floor: the paradox wedge in the (theta, mu) plane
+============================================================================
 
-The leading end of a uniform rod (k^2 = l^2 / 3) slides on the floor.  The sweep
+The leading end of a uniform rod (``k^2 = l^2 / 3``) slides on the floor.  The sweep
 certifies Proposition 1 at every (theta, mu): the problem is paradox-free (a unique
-solution for every load) exactly below mu_P(theta) = (1 + 3 cos^2 theta) /
-(3 sin theta cos theta), whose least value 4/3 is reached at tan(theta) = 2 (dashed:
-the closed form; star: its minimum).  The trailing end never has a paradox.
+solution for every load) exactly below
+``mu_P(theta) = (1 + 3 cos^2 theta) / (3 sin theta cos theta)``, whose least value 4/3 is
+reached at ``tan(theta) = 2`` (dashed: the closed form; star: its minimum).  The
+trailing end never has a paradox.  Run (default: a new temporary directory)::
 
-Run:  python examples/rod_paradox_wedge.py [--n 300] [--out PATH]
+    .venv/bin/python examples/rod_paradox_wedge.py --out out/figures [--n 300]
 """
 
 import math
@@ -19,7 +22,7 @@ from ncopt.studies.plot import region_map
 
 
 def main():
-    args = output_path("rod_paradox_wedge.png", __doc__.splitlines()[0])
+    args = output_path("rod_paradox_wedge.png", __doc__)
     theta = np.linspace(0.02, math.pi / 2 - 0.02, args.n)
     mu = np.linspace(0.0, 4.0, args.n)
     lead = ncopt.sweep(ncopt.load_scene(PROBLEMS / "painleve_rod.py", leading=True),

@@ -1,4 +1,6 @@
-"""Solo-12 gliding on a rough floor: where its contact problem is paradox-free.
+"""
+Solo-12 gliding on a rough floor: where its contact problem is paradox-free
+============================================================================
 
 The quadruped of ``problems/solo12.py`` stands in its "standing" pose with its four
 feet on the floor; the base glides (vx, vy) and turns (yaw rate), so every foot
@@ -15,17 +17,16 @@ gravity, which only move the load.  This script
 
 The feet are round (radius 16 mm, the contact at the bottom of each foot);
 ``--foot-radius 0`` puts the contacts at the feet's centres, the model before issue 17.
+Needs ``.venv/bin/pip install -e ".[robots,plot]"``.  Run::
 
-Run:  python examples/solo12_friction_regions.py OUTDIR [--n 81] [--directions 24]
-[--foot-radius R]  (needs ``pip install -e ".[robots,plot]"``)
+    .venv/bin/python examples/solo12_friction_regions.py --out out/figures \\
+        [--n 81] [--directions 24] [--foot-radius R]
 """
 
-import argparse
 import math
-from pathlib import Path
 
 import numpy as np
-from _common import PROBLEMS
+from _common import PROBLEMS, figure_path, parser
 
 import ncopt
 from ncopt.studies.plot import region_map
@@ -53,14 +54,12 @@ def shared_threshold(scene, hi=HI, steps=30):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("outdir", type=Path, help="directory for solo12_regions.png")
-    ap.add_argument("--n", type=int, default=81, help="grid points per friction axis")
+    ap = parser(__doc__, n=81)
     ap.add_argument("--directions", type=int, default=24, help="straight-glide directions")
     ap.add_argument("--foot-radius", type=float, default=None,
                     help="radius of the round feet in metres (default: the scene's, 0.016)")
     args = ap.parse_args()
-    args.outdir.mkdir(parents=True, exist_ok=True)
+    out = figure_path(args.out, "solo12_regions.png")
     feet = {} if args.foot_radius is None else {"foot_radius": args.foot_radius}
 
     scene = ncopt.load_scene(SOLO, **feet)
@@ -73,7 +72,6 @@ def main():
     fig = region_map(ds, "is_p", title=(
         f"Solo-12, base gliding at ({glide['vx']}, {glide['vy']}) m/s, turning at "
         f"{glide['yaw_rate']} rad/s\n{feet_text}"))
-    out = args.outdir / "solo12_regions.png"
     fig.savefig(out, dpi=110)
     isp = ds["is_p"].values == 1
     print(f"wrote {out}")

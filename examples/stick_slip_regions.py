@@ -1,44 +1,39 @@
-"""A rod released from rest on a rough floor: where its end sticks, where it slips.
+"""
+Rod released from rest: where its end sticks, where it slips
+=============================================================
 
-The uniform rod of ``problems/rod_at_rest.py`` (k^2 = l^2 / 3) stands at the angle theta
-with one end on the floor, at rest, under gravity.  Its contact sticks (zero slip), so
-ncopt decides between "stick" (the end stays put, the rod turns about it) and "slip"
-(the end starts to slide outwards) -- issue 13.  This script
+The uniform rod of ``problems/rod_at_rest.py`` (``k^2 = l^2 / 3``) stands at the angle
+theta with one end on the floor, at rest, under gravity.  Its contact sticks (zero
+slip), so ncopt decides between "stick" (the end stays put, the rod turns about it) and
+"slip" (the end starts to slide outwards) -- issue 13.  This script
 
-1. solves the problem on a (theta, mu) grid and colours each point by the contact's mode;
-   the boundary is the closed form mu*(theta) = 3 sin cos / (1 + 3 sin^2) (dashed),
-   derived in ``tests/test_sticking.py``;
+1. solves the problem on a (theta, mu) grid and colours each point by the contact's
+   mode; the boundary is the closed form ``mu*(theta) = 3 sin cos / (1 + 3 sin^2)``
+   (dashed), derived in ``tests/test_sticking.py``;
 2. certifies, on a coarser grid, whether the problem has one solution for *every*
    applied force (not only gravity): that holds exactly below the sliding rod's
-   Painleve bound (1 + 3 cos^2) / (3 sin cos) (dotted; crosses: not uniquely solvable
-   for some force), so at rest the rod under gravity always has one solution, but a
-   suitable pull gives it several;
+   Painleve bound ``(1 + 3 cos^2) / (3 sin cos)`` (dotted; crosses: not uniquely
+   solvable for some force), so at rest the rod under gravity always has one
+   solution, but a suitable pull gives it several;
 
-and writes ``stick_slip_regions.png`` into the directory given on the command line.
+and writes ``stick_slip_regions.png`` where ``--out`` says (default: a new temporary
+directory).  Run::
 
-Run:  python examples/stick_slip_regions.py OUTDIR [--n 60]
+    .venv/bin/python examples/stick_slip_regions.py --out out/figures [--n 60]
 """
 
-import argparse
 import math
-from pathlib import Path
 
 import numpy as np
-from _common import PROBLEMS
+from _common import PROBLEMS, output_path
 
 import ncopt
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("outdir", type=Path, help="directory for stick_slip_regions.png")
-    ap.add_argument("--n", type=int, default=60, help="grid points per axis")
-    args = ap.parse_args()
-    args.outdir.mkdir(parents=True, exist_ok=True)
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    args = output_path("stick_slip_regions.png", __doc__, n=60)
 
     scene = ncopt.load_scene(PROBLEMS / "rod_at_rest.py")
     theta = np.linspace(0.05, math.pi / 2 - 0.05, args.n)
@@ -66,7 +61,8 @@ def main():
     sure = np.abs(cm - cb) > 1e-9 * cb
     cert_agree = bool(((cert.is_p.values == 1) == (cm < cb))[sure].all())
 
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig = Figure(figsize=(7, 5.6), layout="constrained")
+    ax = fig.add_subplot()
     ax.pcolormesh(theta, mu, stick.T, shading="nearest", cmap="Pastel1_r", vmin=0, vmax=1)
     ax.plot(theta, mu_star, "k--", label="mu* = 3 sin cos / (1 + 3 sin^2): stick above")
     inside = bound <= mu[-1]
@@ -80,8 +76,10 @@ def main():
     ax.set_ylabel("mu")
     ax.set_ylim(0, mu[-1])
     ax.set_title("Rod released from rest: the end sticks or slips (uniform rod, gravity)")
-    ax.legend(loc="upper left", fontsize=8)
-    out = args.outdir / "stick_slip_regions.png"
+    # below the axes: inside, the legend covered the crosses near mu = 2
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=1, fontsize=8,
+              frameon=False)
+    out = args.out
     fig.savefig(out, dpi=110)
     print(f"wrote {out}; stick/slip boundary = closed form off one grid step: {agree}; "
           f"certificate = Painleve bound on the coarse grid: {cert_agree}")

@@ -1,4 +1,6 @@
-"""Error against run time for every method, on ordinary, stiff and extreme scenes.
+"""
+Error against run time for every method, on ordinary, stiff and extreme scenes
+===============================================================================
 
 A scripted version of ``ncopt bench``: every method (exact enumeration, the MILP with
 both engines, the MPCC homotopy, Lemke) over its accuracy settings on scenes built from
@@ -6,8 +8,10 @@ mechanics; the reference is exact enumeration.  The figure plots, per family, th
 distance of a returned solution to the exact solution set against the median run time
 (hollow markers: the raw float points before the exact polish).  The table says, per
 method, how many solutions were missed or spurious and whether the method flagged it.
+``--per-family N`` keeps the first N scenes of each family (the documentation's
+build uses 1).  Run (default: a new temporary directory)::
 
-Run:  python examples/work_precision_study.py [--full] [--out PATH]
+    .venv/bin/python examples/work_precision_study.py --out out/figures [--full]
 """
 
 import argparse
@@ -18,12 +22,23 @@ from ncopt.studies import bench
 
 
 def main():
-    ap = parser(__doc__.splitlines()[0], n=None)
+    ap = parser(__doc__, n=None)
     ap.add_argument("--full", action="store_true", help="every scene and setting (~30 s)")
+    ap.add_argument("--per-family", type=int, default=None, metavar="N",
+                    help="only the first N scenes of each family (default: all)")
     ap.add_argument("--n", type=int, default=0, help=argparse.SUPPRESS)  # for the test runner
     args = ap.parse_args()
     out = figure_path(args.out, "work_precision.png")
-    rows = bench.run(quick=not args.full, progress=True)
+    scene_list = bench.scenes(quick=not args.full)
+    if args.per_family is not None:
+        seen: dict[str, int] = {}
+        kept = []
+        for s in scene_list:
+            seen[s.family] = seen.get(s.family, 0) + 1
+            if seen[s.family] <= args.per_family:
+                kept.append(s)
+        scene_list = kept
+    rows = bench.run(scene_list, quick=not args.full, progress=False)
     bench.plot_work_precision(rows, out)
     print(f"{'family':9s} {'method':9s} {'setting':20s} {'median s':>9s} {'worst err':>9s} "
           f"{'missed':>6s} {'spurious':>8s} {'flagged':>7s}")

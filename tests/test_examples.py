@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -14,31 +15,87 @@ import ncopt
 from ncopt.studies.plot import region_map
 
 EXAMPLES = ["fig1b_no_paradox_regions", "fig1c_classical_regions", "rod_paradox_wedge",
-            "adversarial_loads_study", "work_precision_study"]
+            "adversarial_loads_study", "work_precision_study", "stick_slip_regions",
+            "solo12_friction_regions"]
+#: small runs: every example takes --out and these
+SMALL = {"work_precision_study": ["--per-family", "1"],
+         "solo12_friction_regions": ["--n", "5", "--directions", "2"],
+         "stick_slip_regions": ["--n", "12"]}
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_example_writes_its_figure(tmp_path, name):
+    if name.startswith("solo12"):
+        pytest.importorskip("pinocchio")
     out = tmp_path / f"{name}.png"
-    r = subprocess.run([sys.executable, str(ROOT / "examples" / f"{name}.py"), "--n", "24",
-                        "--out", str(out)], capture_output=True, text=True, timeout=300)
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / f"{name}.py"),
+                        *SMALL.get(name, ["--n", "24"]), "--out", str(out)],
+                       capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 10_000 and f"wrote {out}" in r.stdout
     if name == "work_precision_study":
         assert "unflagged wrong answers: 0" in r.stdout
 
 
+def test_every_example_takes_out_and_no_positional_directory():
+    """One convention: ``--out PATH``; the stick-slip and Solo-12 scripts used to take a
+    positional directory and fail with ``--out``."""
+    for script in sorted((ROOT / "examples").glob("[!_]*.py")):
+        r = subprocess.run([sys.executable, str(script), "--help"], capture_output=True,
+                           text=True, timeout=120)
+        assert r.returncode == 0, (script.name, r.stderr)
+        usage = r.stdout.split("options:", 1)[0]
+        assert "--out OUT" in usage, script.name
+        assert "positional arguments" not in r.stdout, script.name
+
+
+@pytest.mark.slow
+def test_stick_slip_legend_covers_no_marker(tmp_path, monkeypatch):
+    """The legend sat inside the axes, over the crosses near mu = 2: it must lie outside."""
+    import runpy
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    saved = []
+    real = Figure.savefig
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: (saved.append(self),
+                                                                   real(self, *a, **k)))
+    monkeypatch.setattr(sys, "argv", ["stick_slip_regions.py", "--n", "12", "--out",
+                                      str(tmp_path)])
+    monkeypatch.syspath_prepend(str(ROOT / "examples"))
+    runpy.run_path(str(ROOT / "examples" / "stick_slip_regions.py"), run_name="__main__")
+    (fig,) = saved
+    FigureCanvasAgg(fig).draw()
+    ax = fig.axes[0]
+    renderer = fig.canvas.get_renderer()
+    legend = ax.get_legend().get_window_extent(renderer)
+    assert not legend.overlaps(ax.get_window_extent(renderer))
+    assert fig.bbox.y0 <= legend.y0  # and it is not cut off below
+
+
+def _tracked_figures() -> dict:
+    """The repository's tracked figures (and when each was last written)."""
+    names = subprocess.run(["git", "ls-files", "*.png"], cwd=ROOT, capture_output=True,
+                           text=True).stdout.split()
+    return {p: (ROOT / p).stat().st_mtime_ns for p in names if (ROOT / p).exists()}
+
+
 @pytest.mark.slow
 def test_example_writes_into_a_new_temporary_directory_by_default(tmp_path):
-    tracked = {p: p.stat().st_mtime_ns for p in (ROOT / "docs").rglob("*.png")}
+    tracked = _tracked_figures()
+    # the default temporary directory is the system's: point it into tmp_path, so that
+    # the test leaves nothing behind in /tmp (it used to leave ncopt-example-* there)
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
     r = subprocess.run([sys.executable, str(ROOT / "examples" / "fig1c_classical_regions.py"),
-                        "--n", "16"], capture_output=True, text=True, timeout=300)
+                        "--n", "16"], capture_output=True, text=True, timeout=300, env=env)
     assert r.returncode == 0, r.stderr
     written = Path(r.stdout.split("wrote ", 1)[1].split()[0])
     assert written.exists() and ROOT not in written.parents
     assert written.parent.name.startswith("ncopt-example-")
-    assert tracked == {p: p.stat().st_mtime_ns for p in (ROOT / "docs").rglob("*.png")}
+    assert written.parent.parent == tmp_path
+    assert tracked == _tracked_figures()
     d = tmp_path / "figs"  # a directory: the script's own file name inside it
     r = subprocess.run([sys.executable, str(ROOT / "examples" / "fig1c_classical_regions.py"),
                         "--n", "16", "--out", str(d)], capture_output=True, text=True,
@@ -71,9 +128,9 @@ def test_region_map_has_one_legend_entry_per_region():
         region_map(ds, "count")
 
 
-def test_readme_scene_snippet_is_a_working_scene(tmp_path):
-    text = (ROOT / "README.md").read_text()
-    block = text.split("## Writing a scene", 1)[1].split("```python", 1)[1].split("```", 1)[0]
+def test_docs_scene_snippet_is_a_working_scene(tmp_path):
+    text = (ROOT / "docs" / "guide" / "scenes.md").read_text()
+    block = text.split("# Writing a scene", 1)[1].split("```python", 1)[1].split("```", 1)[0]
     path = tmp_path / "particle.py"
     path.write_text(block)
     sols = ncopt.solve(ncopt.load_scene(path).problem(mu=0.5, F=-2.0))

@@ -134,8 +134,20 @@ def test_region_map_explains_the_eliminated_contact_on_the_mu_0_axes():
         ("mu1", 0.0), ("mu2", 0.0)]
     fig = region_map(ds, scene=ncopt.load_scene(KLEIN))
     texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert "mu1 = 0: upper eliminated (frictionless, bilateral), k = 1" in texts
+    assert "mu1 = 0: upper eliminated (frictionless, bilateral), k = 1: fold" in texts
     assert "fold" in texts  # the one-pair fold of those lines, next to its explanation
+    # the fold lives only on those one-cell lines, under the dotted marker: a band in the
+    # fold's own colour must be drawn there, or the "fold" swatch names nothing visible
+    from matplotlib.colors import to_hex
+
+    from ncopt.studies.plot import region_colour
+
+    ax = fig.axes[0]
+    bands = [ln for ln in ax.lines if ln.get_linestyle() == "-"
+             and to_hex(ln.get_color()) == region_colour("fold")]
+    assert len(bands) == 2 and all(ln.get_linewidth() > 4 for ln in bands)
+    assert {tuple(ln.get_xdata()) for ln in bands} >= {(0.0, 0.0)}  # mu1 = 0, vertical
+    assert {tuple(ln.get_ydata()) for ln in bands} >= {(0.0, 0.0)}  # mu2 = 0, horizontal
     # unilateral contacts are never eliminated: nothing to explain
     uu = ncopt.load_scene(KLEIN, contacts=("unilateral", "unilateral"))
     ds_uu = ncopt.sweep(uu, grid={"mu1": mu, "mu2": mu}, what="certify")
@@ -190,3 +202,30 @@ def test_marks_labels_and_legend_hide_nothing():
             assert not box[mark].overlaps(box[ray]), (mark, ray)
     legend = ax.get_legend().get_window_extent(renderer)
     assert not legend.overlaps(ax.get_window_extent(renderer))
+
+
+def test_region_map_title_with_many_options_stays_inside_the_figure():
+    """Solo-12's seven options made one title line wider than the figure (clipped on
+    both sides); the default title is wrapped, and every line is drawn inside."""
+    import json
+
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from ncopt.studies.plot import region_map
+
+    ds = ncopt.sweep(ncopt.load_scene(KLEIN), grid={"mu1": np.linspace(0.1, 4, 4),
+                                                     "mu2": np.linspace(0.1, 4, 4)},
+                     what="certify")
+    options = {"vx": 0.3, "vy": 0.1, "yaw_rate": 0.5, "mu": 0.5, "torques": False,
+               "foot_radius": 0.016, "contacts": ["bilateral", "unilateral"]}
+    ds.attrs["options"] = json.dumps(options)
+    fig = region_map(ds)
+    FigureCanvasAgg(fig).draw()
+    ax = fig.axes[0]
+    title = ax.title.get_text()
+    assert "foot_radius=0.016" in title and "principal-minor criterion (certify)" in title
+    assert max(len(line) for line in title.splitlines()) <= 70
+    box = ax.title.get_window_extent(fig.canvas.get_renderer())
+    page = fig.bbox
+    assert page.x0 <= box.x0 and box.x1 <= page.x1 and box.y1 <= page.y1

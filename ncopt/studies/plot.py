@@ -484,7 +484,7 @@ def region_map(ds, variable: str | None = None, *, ax=None, title: str | None = 
     if curves:
         handles += ax.get_legend_handles_labels()[0]
     if scene is not None:
-        handles += _mark_structure_lines(ax, ds, scene, dims)
+        handles += _mark_structure_lines(ax, ds, scene, dims, index, names, colours)
     if legend:  # below the axes: a legend inside would hide regions
         ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13),
                   ncol=2 if len(handles) > 3 else 1, fontsize=8, frameon=False)
@@ -498,30 +498,48 @@ _WHAT = {"kind": "singularity (classify)", "is_p": "principal-minor criterion (c
          "count": "number of solutions (solve)"}
 
 
-def _default_title(ds, variable: str) -> str:
+def _default_title(ds, variable: str, width: int = 70) -> str:
+    """``scene (options): what``, wrapped at ``width`` characters: a robot's options
+    (Solo-12 has seven) ran past both edges of the figure on one line."""
     import json
 
     try:
         options = json.loads(ds.attrs.get("options", "{}"))
     except ValueError:
         options = {}
-    opts = ", ".join(f"{k}={'-'.join(map(str, v)) if isinstance(v, list) else v}"
-                     for k, v in options.items())
+    items = [f"{k}={'-'.join(map(str, v)) if isinstance(v, list) else v}"
+             for k, v in options.items()]
+    what = _WHAT.get(variable, variable)
     scene = ds.attrs.get("scene", "")
-    return f"{scene}{f' ({opts})' if opts else ''}: {_WHAT.get(variable, variable)}"
+    if not items:
+        return f"{scene}: {what}"
+    items[0] = "(" + items[0]
+    items[-1] += "):"
+    text = _wrap(scene, items, width)
+    last = text.rsplit("\n", 1)[-1]
+    return text + ("\n" if len(last) + 1 + len(what) > width else " ") + what
 
 
-def _mark_structure_lines(ax, ds, scene, dims) -> list:
-    """Hatch the grid lines where a contact is eliminated; one legend entry each."""
+def _mark_structure_lines(ax, ds, scene, dims, index, names, colours) -> list:
+    """Mark the grid lines where a contact is eliminated; one legend entry each.
+
+    The line is one cell wide, so its own region (for two contacts, the fold of the one
+    pair left) would be hidden under the marker: a band in that region's colour is drawn
+    beneath the dotted line, and the legend entry names the region.
+    """
     from matplotlib.lines import Line2D
 
     handles = []
     for d, v, text in structure_lines(ds, scene):
-        if d == dims[0]:
-            ax.axvline(v, color="k", lw=2.5, ls=":", zorder=5)
-        elif len(dims) > 1:
-            ax.axhline(v, color="k", lw=2.5, ls=":", zorder=5)
-        else:
+        axis = dims.index(d)
+        if axis > 0 and len(dims) < 2:
             continue
-        handles.append(Line2D([], [], color="k", lw=2.5, ls=":", label=text))
+        where = int(np.argmin(np.abs(ds[d].values - v)))
+        along = np.take(index, where, axis=axis).reshape(-1)
+        region = int(np.bincount(along).argmax())
+        line = ax.axvline if axis == 0 else ax.axhline
+        line(v, color=colours[region], lw=8, zorder=4, clip_on=False)
+        line(v, color="k", lw=2, ls=":", zorder=5, clip_on=False)
+        handles.append(Line2D([], [], color="k", lw=2, ls=":",
+                              label=f"{text}: {names[region]}"))
     return handles
