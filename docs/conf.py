@@ -72,6 +72,9 @@ sphinx_gallery_conf = {
     "only_warn_on_example_error": False,
     "write_computation_times": False,
     "plot_gallery": "True",
+    # every build runs every example again: a figure must come from today's code, not
+    # from a cache keyed by the script's text alone
+    "run_stale_examples": True,
 }
 
 

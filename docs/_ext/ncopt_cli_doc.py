@@ -23,7 +23,18 @@ def commands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentPars
 
 
 def _help(parser: argparse.ArgumentParser) -> str:
-    return parser.format_help().replace("\r", "")
+    """The ``--help`` text, wrapped at 88 columns whatever the terminal of the build."""
+    import os
+
+    saved = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "88"
+    try:
+        return parser.format_help().replace("\r", "")
+    finally:
+        if saved is None:
+            del os.environ["COLUMNS"]
+        else:
+            os.environ["COLUMNS"] = saved
 
 
 class NcoptCli(Directive):

@@ -20,7 +20,7 @@ ARGS = {
     "fig1b_no_paradox_regions": (["--n", "80"], ["--n", "12"]),
     "fig1c_classical_regions": (["--n", "150"], ["--n", "16"]),
     "rod_paradox_wedge": (["--n", "120"], ["--n", "16"]),
-    "solo12_friction_regions": (["--n", "41", "--directions", "8"],
+    "solo12_friction_regions": (["--n", "41", "--directions", "4"],
                                 ["--n", "5", "--directions", "2"]),
     "stick_slip_regions": (["--n", "40"], ["--n", "8"]),
     "work_precision_study": (["--per-family", "1"], ["--per-family", "1"]),
