@@ -116,9 +116,10 @@ def test_glossary_defines_every_term_of_the_output():
 
 
 def test_the_docs_python_snippets_run(tmp_path):
-    """The getting-started, thresholds and Siconos pages' Python runs as written, from
-    the repository's root (the snippets use relative paths)."""
-    for page in ("getting_started.md", "guide/thresholds.md", "guide/siconos.md"):
+    """The README's, getting-started, thresholds and Siconos pages' Python runs as
+    written, from the repository's root (the snippets use relative paths)."""
+    for page in ("../README.md", "getting_started.md", "guide/thresholds.md",
+                 "guide/siconos.md"):
         blocks = re.findall(r"```python\n(.*?)```", (DOCS / page).read_text(), flags=re.S)
         assert blocks, page
         script = tmp_path / f"snippet_{zlib.crc32(page.encode())}.py"
