@@ -165,3 +165,31 @@ def test_site_builds_without_warnings(tmp_path):
         page = (out / "auto_examples" / f"{script.stem}.html").read_text()
         assert f"sphx_glr_{script.stem}_001.png" in page, script.stem
         assert f"examples/{script.stem}.py" in page
+
+
+@pytest.mark.slow
+def test_readme_commands_run_as_written(tmp_path, monkeypatch, capsys):
+    """Every ncopt command of the README (its job table and its blocks) exits 0, run in
+    a directory that looks like a fresh clone (problems/ and tests/data/ beside it); in
+    this process, through ``ncopt.cli.main``, to spare a start-up per command."""
+    from ncopt.cli import main
+
+    (tmp_path / "problems").symlink_to(ROOT / "problems")
+    (tmp_path / "tests").mkdir()
+    (tmp_path / "tests" / "data").symlink_to(ROOT / "tests" / "data")
+    monkeypatch.chdir(tmp_path)
+    ran = []
+    for line in _shell_lines(README.read_text()):
+        for cmd in _commands(line):
+            if re.search(r"\b[A-Z]{3,}\b", cmd):
+                continue  # a placeholder (SCENE, NAME=LO:HI:N)
+            args = cmd.split()
+            if args[0] == "mkdir":
+                (tmp_path / args[-1]).mkdir(parents=True, exist_ok=True)
+            elif args[0] == ".venv/bin/ncopt" and len(args) > 1:
+                status = main(args[1:])
+                assert status == 0, (cmd, capsys.readouterr().err[-2000:])
+                ran.append(args[1])
+    assert {"analyze", "solve", "certify", "classify", "adversary", "sweep", "bench",
+            "describe"} <= set(ran)
+    assert (tmp_path / "out" / "report" / "report.json").exists()
