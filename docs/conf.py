@@ -43,9 +43,10 @@ html_theme = "pydata_sphinx_theme"
 html_title = "ncopt"
 html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
 html_static_path = []
+# pages without sub-pages: no empty "Section Navigation" column
+html_sidebars = {"index": [], "getting_started": [], "benchmarks": []}
 
-autodoc_default_options = {"members": True, "inherited-members": False,
-                           "show-inheritance": False}
+autodoc_default_options = {"members": True}
 autodoc_typehints = "none"
 autosummary_generate = False
 numpydoc_show_class_members = False
