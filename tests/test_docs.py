@@ -11,7 +11,6 @@ import os
 import re
 import subprocess
 import sys
-import zlib
 from pathlib import Path
 
 import pytest
@@ -115,18 +114,15 @@ def test_glossary_defines_every_term_of_the_output():
         assert f"`{mode}`" in text, mode
 
 
-def test_the_docs_python_snippets_run(tmp_path):
+def test_the_docs_python_snippets_run(monkeypatch):
     """The README's, getting-started, thresholds and Siconos pages' Python runs as
     written, from the repository's root (the snippets use relative paths)."""
+    monkeypatch.chdir(ROOT)
     for page in ("../README.md", "getting_started.md", "guide/thresholds.md",
                  "guide/siconos.md"):
         blocks = re.findall(r"```python\n(.*?)```", (DOCS / page).read_text(), flags=re.S)
         assert blocks, page
-        script = tmp_path / f"snippet_{zlib.crc32(page.encode())}.py"
-        script.write_text("\n".join(blocks))
-        r = subprocess.run([sys.executable, str(script)], cwd=ROOT, capture_output=True,
-                           text=True, timeout=300)
-        assert r.returncode == 0, (page, r.stderr[-2000:])
+        exec(compile("\n".join(blocks), page, "exec"), {"__name__": "snippet"})
 
 
 @pytest.mark.slow

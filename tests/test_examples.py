@@ -14,20 +14,16 @@ from conftest import PROBLEMS, ROOT
 import ncopt
 from ncopt.studies.plot import region_map
 
+# (the site's build runs every example too: tests/test_docs.py)
 EXAMPLES = ["fig1b_no_paradox_regions", "fig1c_classical_regions", "rod_paradox_wedge",
-            "adversarial_loads_study", "work_precision_study", "stick_slip_regions",
-            "solo12_friction_regions"]
+            "adversarial_loads_study", "work_precision_study"]
 #: small runs: every example takes --out and these
-SMALL = {"work_precision_study": ["--per-family", "1"],
-         "solo12_friction_regions": ["--n", "5", "--directions", "2"],
-         "stick_slip_regions": ["--n", "12"]}
+SMALL = {"work_precision_study": ["--per-family", "1"]}
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_example_writes_its_figure(tmp_path, name):
-    if name.startswith("solo12"):
-        pytest.importorskip("pinocchio")
     out = tmp_path / f"{name}.png"
     r = subprocess.run([sys.executable, str(ROOT / "examples" / f"{name}.py"),
                         *SMALL.get(name, ["--n", "24"]), "--out", str(out)],
