@@ -26,9 +26,8 @@ from .analysis.certificates import Method as CertificateMethod
 from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
 from .lcp.data import LCP, DefiningMapping
-from .lcp.view import ProblemView, as_problem
-from .mechanics.scene import Contact, ContactProblem, Parameters, Scene, load_scene
-from .mechanics.urdf import FrameContact
+from .lcp.view import Criterion, ProblemView, as_problem
+from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
 from .solvers import MethodInfo, available_methods, method_info, solve
 from .solvers.pieces import Component, Piece
 from .solvers.results import Solution, Solutions, Status
@@ -61,6 +60,7 @@ __all__ = [
     "MethodInfo",
     "as_problem",
     "ProblemView",
+    "Criterion",
     "certify",
     "Certificate",
     "Witness",

@@ -160,7 +160,7 @@ def _load_scene(args):
 
 
 def _scene_of(args):
-    from .mechanics.scene import load_scene
+    from .mechanics.scene_files import load_scene
 
     return load_scene(args.scene, **_assignments(args.option, "--option", literal=True))
 
@@ -288,7 +288,7 @@ def _args_describe(p: argparse.ArgumentParser) -> None:
 def _describe(args) -> dict:
     """Parameters (defaults, bounds, descriptions, loads), options and contacts."""
     from .errors import ProblemError
-    from .mechanics.scene import scene_options
+    from .mechanics.scene_files import scene_options
 
     if Path(args.scene).suffix == ".dat":
         raise ProblemError("describe lists a scene module's parameters and options; an LCP "
