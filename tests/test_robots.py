@@ -333,7 +333,7 @@ def test_solo12_round_feet_against_an_independent_pinocchio_construction(solo):
 
 @pytest.mark.parametrize("foot_radius, threshold", [(None, 1.5538), (0.0, 1.8296)])
 def test_solo12_readme_threshold_for_one_mu(foot_radius, threshold):
-    # The README's figure (examples/solo12_friction_regions.py, 4 decimals) on both sides,
+    # The guide's figures (examples/solo12_friction_regions.py, 4 decimals) on both sides,
     # round feet and the contacts at the centres (the figure before issue 17).  P needs
     # every 1 x 1 minor G_jj + mu H1_jj > 0, so it is at most min_j G_jj / -H1_jj; the
     # feet are nearly decoupled, so it is within half a percent of that bound.
@@ -389,7 +389,7 @@ def test_solo12_analyze_runs_from_the_command_line(tmp_path):
 @pytest.mark.slow
 def test_solo12_example_writes_its_region_map(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "examples" / "solo12_friction_regions.py"),
-                        str(tmp_path), "--n", "9", "--directions", "2"],
+                        "--out", str(tmp_path), "--n", "9", "--directions", "2"],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "solo12_regions.png").stat().st_size > 10_000

@@ -472,7 +472,8 @@ def test_stick_slip_example_writes_its_figure(tmp_path):
     from conftest import ROOT
 
     r = subprocess.run([sys.executable, str(ROOT / "examples" / "stick_slip_regions.py"),
-                        str(tmp_path), "--n", "16"], capture_output=True, text=True, timeout=300)
+                        "--out", str(tmp_path), "--n", "16"], capture_output=True, text=True,
+                       timeout=300)
     assert r.returncode == 0, r.stderr
     out = tmp_path / "stick_slip_regions.png"
     assert out.stat().st_size > 10_000 and f"wrote {out}" in r.stdout
