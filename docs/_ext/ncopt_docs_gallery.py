@@ -19,6 +19,7 @@ ARGS = {
     "adversarial_loads_study": (["--n", "40"], ["--n", "8"]),
     "fig1b_no_paradox_regions": (["--n", "80"], ["--n", "12"]),
     "fig1c_classical_regions": (["--n", "150"], ["--n", "16"]),
+    "remark2_falling_friction": (["--n", "120"], ["--n", "24"]),
     "rod_paradox_wedge": (["--n", "120"], ["--n", "16"]),
     "solo12_friction_regions": (["--n", "41", "--directions", "4"],
                                 ["--n", "5", "--directions", "2"]),

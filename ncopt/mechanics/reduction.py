@@ -73,6 +73,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..lcp.arithmetic import EXACT, FLOAT, Numbers
+from .friction import Breaks, with_breaks
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
            "pair_layout", "MECHANICS_OUTPUTS", "scaled_min_eigenvalue", "exact_schur",
@@ -206,17 +207,22 @@ def _matvec(numbers: Numbers, A, x):
     return numbers.matmul(A, x[:, :, None])[:, :, 0]
 
 
-def pair_layout(kinds, eliminated, sticking):
+def pair_layout(kinds, eliminated, sticking, breaks=()):
     """The complementary pairs of a problem: ``(pair_contacts, roles)``.
 
-    ``roles[p]`` is ``(contact, "normal" | "t+" | "t-")``: the normal pair of every
-    contact that is not eliminated (in contact order), then two friction pairs per
-    sticking contact.
+    ``roles[p]`` is ``(contact, "normal" | "t+" | "t-" | "break i")``: the normal pair of
+    every contact that is not eliminated (in contact order), then two friction pairs per
+    sticking contact, then one pair per breakpoint of a load-dependent friction law
+    (``breaks``: the contact of each breakpoint, in order; i counts from 1 per contact).
     """
     R = [j for j in range(len(kinds)) if j not in set(eliminated)]
     roles = [(j, "normal") for j in R]
     for j in sticking:
         roles += [(j, "t+"), (j, "t-")]
+    seen: dict = {}
+    for j in breaks:
+        seen[j] = seen.get(j, 0) + 1
+        roles.append((j, f"break {seen[j]}"))
     return tuple(R), tuple(roles)
 
 
@@ -240,7 +246,7 @@ class MappingGroup:
 
 
 def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=None,
-                      numbers: Numbers = FLOAT, eliminated=None):
+                      numbers: Numbers = FLOAT, eliminated=None, breaks: Breaks | None = None):
     """The defining mapping (2.3) at every point, grouped by which contacts are eliminated.
 
     Parameters
@@ -264,6 +270,9 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
         The contacts to eliminate at every point, decided by the caller (a problem's
         float view follows the structure its exact data decide); default: decided per
         point, as below.
+    breaks : Breaks, optional
+        Breakpoints of load-dependent friction laws: one more pair each (never of an
+        eliminated contact).
 
     Yields
     ------
@@ -313,22 +322,24 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
         else:
             Wr, Hr, cr = Wg, Hg, cg  # nothing eliminated: rows are all of them, in order
         yield mapping_group(kinds, E, K, Wr, Hr, cr, mu_sticking[pts], pts, doubtful,
-                            numbers)
+                            numbers, None if breaks is None else breaks.at(pts))
 
 
 def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful,
-                  numbers: Numbers = FLOAT) -> MappingGroup:
+                  numbers: Numbers = FLOAT, breaks: Breaks | None = None) -> MappingGroup:
     """The :class:`MappingGroup` of points whose contacts E are eliminated, from their
     reduced contact space ``(Wr, Hr, cr)`` (rows and unknowns: the contacts not in E,
     then the tangent rows of the sticking contacts K)."""
     k = len(kinds)
     R = [j for j in range(k) if j not in E]
-    pair_contacts, roles = pair_layout(kinds, E, K)
+    pair_contacts, roles = pair_layout(kinds, E, K, () if breaks is None else breaks.contacts)
     if not roles:
         z = numbers.zeros((len(pts), 0, 0))
         return MappingGroup(pts, tuple(E), (), (), z, z, numbers.zeros((len(pts), 0)),
                             doubtful)
     A1, A2, B = _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers)
+    if breaks is not None and breaks.contacts:
+        A1, A2, B = with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks, numbers)
     return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
 
 
@@ -428,7 +439,7 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers):
 
 
 def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
-                        derived: bool) -> MappingGroup:
+                        derived: bool, breaks: Breaks | None = None) -> MappingGroup:
     """The defining mapping (2.3) of one point from an exact contact space (fmpq_mat).
 
     The frictionless bilateral contacts (H column exactly 0, not sticking) are eliminated
@@ -480,12 +491,15 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
         muK[0, u] = fmpq_of(0.0 if mu_sticking is None else mu_sticking[u])
     rounded = np.vectorize(to_float, otypes=[float])
     pts, doubtful = np.arange(1), np.zeros(1, dtype=bool)
-    if not pair_layout(kinds, E, K)[1]:
+    bk = () if breaks is None else breaks.contacts
+    if not pair_layout(kinds, E, K, bk)[1]:
         return mapping_group(kinds, E, K, rounded(Wr), rounded(Hr), rounded(cr)[:, :, 0],
                              rounded(muK), pts, doubtful)
     A1q, A2q, Bq = _assemble(kinds, R, K, Wr, Hr, cr[:, :, 0], muK, EXACT)
+    if bk:
+        A1q, A2q, Bq = with_breaks(kinds, R, K, Wr, Hr, A1q, A2q, Bq, breaks, EXACT)
     A1, A2, B = rounded(A1q), rounded(A2q), rounded(Bq)
-    pair_contacts, roles = pair_layout(kinds, E, K)
+    pair_contacts, roles = pair_layout(kinds, E, K, bk)
     if derived:
         bad = _unresolved_basis(A1q[0], A2q[0], Bq[0], A1[0], A2[0], B[0])
         if bad is not None:
