@@ -166,11 +166,12 @@ def load_target(args):
         scene = _scene_of(args)
         view = as_problem(scene.problem(**params))
     return view, {"scene": scene.name, "options": plain(scene.options),
-                  "parameters": dict(view.contact.parameters)}
+                  "parameters": dict((view.contact or view.cone).parameters)}
 
 
 def contact_labels(view) -> dict:
-    return {} if view.contact is None else view.contact.labels()
+    problem = view.contact or view.cone  # a contact problem, or one with 3D contacts at rest
+    return {} if problem is None else problem.labels()
 
 
 def number_text(v) -> str:

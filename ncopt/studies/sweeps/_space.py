@@ -128,6 +128,9 @@ class ContactSpace:
         slip = vals["v"][:, :, 0]
         vscale = np.maximum(1.0, np.abs(qd).max(axis=1, initial=0.0))
         stuck = np.abs(slip) <= _ZERO_SLIP * vscale[:, None]
+        # a 3D contact at rest has no slip direction (its friction row is 0/0): it is
+        # a circular-cone contact when it has friction, decided per point like sticking
+        vals["T"][stuck] = 0.0
         if m == 1:  # contacts at rest are the same at every point
             rest = np.flatnonzero(stuck[0])
             sticking = (mu[:, rest] > 0).any(axis=1) if rest.size else np.zeros(N, dtype=bool)
