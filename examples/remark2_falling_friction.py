@@ -1,4 +1,6 @@
-"""The seed's Remark 2 and Fig. 2: a friction coefficient that falls with the load.
+"""
+The seed's Remark 2 and Fig. 2: a friction coefficient that falls with the load
+================================================================================
 
 Painleve's rod (uniform, theta = 0.8, leading end; problems/painleve_rod.py with
 law="falling"), pulled up at its centre by a vertical force Y, the load of the figure.
@@ -15,7 +17,9 @@ lifts off with gdd = z; z < 0: it stays on the floor with N = -z) against Y:
 
 The points are ncopt's solutions (enumeration, complete), the lines the closed form.
 
-Run:  python examples/remark2_falling_friction.py [--n 300] [--out PATH]
+Run (default: a new temporary directory)::
+
+    .venv/bin/python examples/remark2_falling_friction.py --out out/figures [--n 300]
 """
 
 import math
@@ -52,7 +56,7 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    args = output_path("remark2_falling_friction.png", __doc__.splitlines()[0])
+    args = output_path("remark2_falling_friction.png", __doc__)
     falling = ncopt.load_scene(PROBLEMS / "painleve_rod.py", law="falling")
     a0, a1 = slope(2.0), slope(0.5)
     fold = -a0 * N1  # the second fold: gdd(N1) = Y + a0 N1 = 0
