@@ -24,13 +24,20 @@ from .analysis.adversary import (
 from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
 from .analysis.certificates import Method as CertificateMethod
 from .analysis.singularities import Sector, Singularity, classify
-from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
+from .errors import (
+    NcoptError,
+    OptionError,
+    ProblemError,
+    SceneError,
+    SolverError,
+    SolverNotFoundError,
+)
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
 from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
 from .solvers import MethodInfo, available_methods, method_info, solve
 from .solvers.pieces import Component, Piece
-from .solvers.results import Solution, Solutions, Status
+from .solvers.results import Physics, Solution, Solutions, Status
 from .studies.sweeps import sweep
 
 __version__ = "0.1.0"
@@ -68,6 +75,7 @@ __all__ = [
     "CertificateMethod",
     "Solution",
     "Solutions",
+    "Physics",
     "Status",
     "Piece",
     "Component",
@@ -80,6 +88,7 @@ __all__ = [
     "LoadFamily",
     "NoSolutionCertificate",
     "NcoptError",
+    "OptionError",
     "ProblemError",
     "SceneError",
     "SolverError",

@@ -7,12 +7,22 @@ and says why.
 
 from __future__ import annotations
 
-__all__ = ["NcoptError", "ProblemError", "SceneError", "SolverNotFoundError", "SolverError",
+__all__ = ["NcoptError", "OptionError", "ProblemError", "SceneError", "SolverNotFoundError", "SolverError",
            "EvaluationError", "UndecidedError"]
 
 
 class NcoptError(Exception):
     """Base class of every error ncopt raises on purpose."""
+
+
+class OptionError(NcoptError, ValueError):
+    """Invalid option of a function or command: an unknown method, variant or engine
+    name, a negative or non-numeric ``time_limit``, a ``max_k`` out of range, a
+    ``progress`` that is not callable, a tolerance out of range, an unknown keyword.
+
+    The data may be fine; the way it was asked about is not (bad data raise
+    :class:`ProblemError`).  A ``ValueError``, like ``ProblemError``.
+    """
 
 
 class ProblemError(NcoptError, ValueError):

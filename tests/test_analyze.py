@@ -109,9 +109,9 @@ def test_analyze_under_a_time_limit_says_what_was_cut_short():
     # the certificate's verdict, if any, is still re-checked exactly
     assert rep["certificate"]["verified"] is True
     json.dumps(rep, allow_nan=False)  # strict JSON throughout
-    with pytest.raises(ncopt.ProblemError, match="time_limit must be"):
+    with pytest.raises(ncopt.OptionError, match="time_limit must be"):
         analyze(prob, time_limit=-1)
-    with pytest.raises(ncopt.ProblemError, match="progress must be True or False"):
+    with pytest.raises(ncopt.OptionError, match="progress must be True or False"):
         analyze(prob, progress="yes")
 
 

@@ -425,7 +425,7 @@ def test_time_limit_gives_an_undecided_verdict(rng):
     ({"progress": 1}, "progress must be True or False"),
 ])
 def test_bad_options_are_named(kwargs, message):
-    with pytest.raises(ncopt.ProblemError, match=message):
+    with pytest.raises(ncopt.OptionError, match=message):
         ncopt.certify(lcp_of(np.eye(2)), **kwargs)
     with pytest.raises(ncopt.ProblemError, match="obj must be an LCP"):
         ncopt.certify(np.eye(2))

@@ -123,7 +123,7 @@ def test_unknown_method_and_option_are_named():
     lcp = ncopt.LCP([[1.0]], [1.0])
     with pytest.raises(ncopt.SolverNotFoundError, match="method must be one of"):
         ncopt.solve(lcp, method="simplex")
-    with pytest.raises(ncopt.ProblemError, match="unknown option 'tolerance'"):
+    with pytest.raises(ncopt.OptionError, match="unknown option 'tolerance'"):
         ncopt.solve(lcp, tolerance=1e-3)
     with pytest.raises(ncopt.ProblemError, match="obj must be"):
         ncopt.solve([[1.0]])

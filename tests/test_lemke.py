@@ -128,7 +128,7 @@ def test_unverified_basis_is_a_failure_not_a_solution(monkeypatch):
     monkeypatch.setattr(lemke_module._kernels, "compiled", lambda: Undecided())
     monkeypatch.setattr(lemke_module, "_KERNELS", Undecided())
     monkeypatch.setattr(lemke_module, "analyse_pattern",
-                        lambda lcp, a, **kw: Piece("empty", pattern=tuple(a)))
+                        lambda lcp, a, **kw: Piece(kind="empty", pattern=tuple(a)))
     monkeypatch.setattr(lemke_module, "polish", lambda lcp, z, **kw: None)
     sols = ncopt.solve(ncopt.LCP([[2.0, 1.0], [1.0, 2.0]], [-5.0, -6.0]), method="lemke")
     assert sols.status is ncopt.Status.FAILED and sols.count == 0
@@ -143,9 +143,9 @@ def test_pivot_limit_and_options():
     assert_solution(lcp, sols[0].z)
     short = ncopt.solve(lcp, method="lemke", max_pivots=2)
     assert short.status is ncopt.Status.LIMIT_REACHED and short.count == 0
-    with pytest.raises(ncopt.ProblemError, match="pivot_tol"):
+    with pytest.raises(ncopt.OptionError, match="pivot_tol"):
         ncopt.solve(lcp, method="lemke", pivot_tol=0.5)
-    with pytest.raises(ncopt.ProblemError, match="max_pivots"):
+    with pytest.raises(ncopt.OptionError, match="max_pivots"):
         ncopt.solve(lcp, method="lemke", max_pivots=0)
 
 

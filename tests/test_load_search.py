@@ -184,7 +184,7 @@ def test_time_limit_zero_returns_quickly_with_nothing_claimed():
     (dict(max_copies=1), "max_copies must be at least 2"), (dict(samples=1.5), "samples"),
 ])
 def test_bad_search_options_name_the_argument(kwargs, fragment):
-    with pytest.raises(ncopt.ProblemError, match=fragment):
+    with pytest.raises(ncopt.OptionError, match=fragment):
         ncopt.adversarial_loads(lcp(-np.eye(2)), **kwargs)
 
 

@@ -241,13 +241,13 @@ def test_limits_report_an_incomplete_list():
 
 def test_options_are_checked():
     lcp = ncopt.LCP([[1.0]], [1.0])
-    with pytest.raises(ncopt.ProblemError, match="engine must be one of"):
+    with pytest.raises(ncopt.OptionError, match="engine must be one of"):
         ncopt.solve(lcp, method="milp", engine="cplex")
-    with pytest.raises(ncopt.ProblemError, match="feasibility_tol"):
+    with pytest.raises(ncopt.OptionError, match="feasibility_tol"):
         ncopt.solve(lcp, method="milp", feasibility_tol=1.0)
-    with pytest.raises(ncopt.ProblemError, match="max_nodes"):
+    with pytest.raises(ncopt.OptionError, match="max_nodes"):
         ncopt.solve(lcp, method="milp", max_nodes=0)
-    with pytest.raises(ncopt.ProblemError, match="unknown option"):
+    with pytest.raises(ncopt.OptionError, match="unknown option"):
         ncopt.solve(lcp, method="milp", tolerance=1e-3)
 
 

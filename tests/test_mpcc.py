@@ -64,11 +64,11 @@ def test_seeded_starts_are_reproducible():
 
 def test_options_are_checked():
     lcp = ncopt.LCP([[1.0]], [1.0])
-    with pytest.raises(ncopt.ProblemError, match="starts"):
+    with pytest.raises(ncopt.OptionError, match="starts"):
         ncopt.solve(lcp, method="mpcc", starts=0)
-    with pytest.raises(ncopt.ProblemError, match="eps_end"):
+    with pytest.raises(ncopt.OptionError, match="eps_end"):
         ncopt.solve(lcp, method="mpcc", eps_end=10.0)
-    with pytest.raises(ncopt.ProblemError, match="must not exceed"):
+    with pytest.raises(ncopt.OptionError, match="must not exceed"):
         ncopt.solve(lcp, method="mpcc", eps_end=1e-2, eps_start=1e-3)
 
 

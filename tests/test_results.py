@@ -145,8 +145,8 @@ def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
 
     prob = multibody_problem(k=12, seed=0)
     sol = ncopt.solve(prob, method="lemke")[0]
-    for key in ("reactions", "accelerations", "gap_accelerations", "modes"):
-        assert LazyField.pending(sol, key) is not None, key
+    assert LazyField.pending(sol, "physics") is not None  # one deferred record
+    assert isinstance(sol.physics, ncopt.Physics)  # computed on this first read
     eager = prob.physical(sol.x, sol.y, exact=(sol.exact_w, sol.exact))
     for key in ("reactions", "accelerations", "gap_accelerations"):
         assert np.array_equal(getattr(sol, key), eager[key]), key

@@ -240,7 +240,7 @@ def test_huge_sparse_header_is_refused_before_allocating(tmp_path):
     with pytest.raises(ncopt.ProblemError, match="line 1: .* n = 20000 pairs, more than "
                                                  "max_n = 4096"):
         ncopt.LCP.from_siconos(f)
-    with pytest.raises(ncopt.ProblemError, match="max_n must be at least 1"):
+    with pytest.raises(ncopt.OptionError, match="max_n must be at least 1"):
         read_lcp(f, max_n=0)
 
 

@@ -362,7 +362,7 @@ def test_p_matrix_is_regular_for_any_k():
     (dict(max_k=2.5), "max_k must be an integer"),
 ])
 def test_bad_options_name_the_argument(bad, fragment):
-    with pytest.raises(ncopt.ProblemError, match=fragment):
+    with pytest.raises(ncopt.OptionError, match=fragment):
         ncopt.classify(lcp([[1.0]]), **bad)
 
 

@@ -219,12 +219,12 @@ def test_time_limit_holds_on_tobenna(method):
 
 def test_large_enumeration_refuses_without_a_bound():
     lcp = ncopt.LCP(np.eye(31), -np.ones(31))
-    with pytest.raises(ncopt.ProblemError, match=r"method='milp'.*time_limit"):
+    with pytest.raises(ncopt.OptionError, match=r"method='milp'.*time_limit"):
         ncopt.solve(lcp, method="enumerate")
     # a time limit bounds it, and max_k lets it run: both are accepted
     assert ncopt.solve(lcp, method="enumerate",
                        time_limit=0.0).status is ncopt.Status.LIMIT_REACHED
-    with pytest.raises(ncopt.ProblemError, match="max_k must be at most 62"):
+    with pytest.raises(ncopt.OptionError, match="max_k must be at most 62"):
         ncopt.solve(lcp, method="enumerate", max_k=100)
     # the default (method="auto") runs the MILP at this size
     assert ncopt.solve(lcp).method == "milp"
@@ -232,12 +232,12 @@ def test_large_enumeration_refuses_without_a_bound():
 
 @pytest.mark.parametrize("bad", ["a", 0, -1, 2.5, True])
 def test_memory_budget_is_validated(bad):
-    with pytest.raises(ncopt.ProblemError, match="memory_budget"):
+    with pytest.raises(ncopt.OptionError, match="memory_budget"):
         ncopt.solve(ncopt.LCP(np.eye(2), np.ones(2)), memory_budget=bad)
 
 
 def test_huge_mpcc_starts_refused_before_allocating():
-    with pytest.raises(ncopt.ProblemError, match="starts=1000000000"):
+    with pytest.raises(ncopt.OptionError, match="starts=1000000000"):
         ncopt.solve(ncopt.LCP(np.eye(2), np.ones(2)), method="mpcc", starts=10 ** 9)
 
 
@@ -248,5 +248,5 @@ def test_huge_mpcc_starts_refused_before_allocating():
     ("enumerate", {"time_limit": -1}, "time_limit"),
 ])
 def test_bad_options_name_themselves(method, options, name):
-    with pytest.raises(ncopt.ProblemError, match=name):
+    with pytest.raises(ncopt.OptionError, match=name):
         ncopt.solve(ncopt.LCP(np.eye(2), np.ones(2)), method=method, **options)

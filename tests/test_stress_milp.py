@@ -200,12 +200,12 @@ def test_time_limit_holds_on_tobenna():
 
 @pytest.mark.parametrize("bad", [-1, float("nan"), True, "x", float("inf")])
 def test_bad_time_limits_are_refused(bad):
-    with pytest.raises(ncopt.ProblemError, match="time_limit"):
+    with pytest.raises(ncopt.OptionError, match="time_limit"):
         ncopt.solve(ncopt.LCP([[1.0]], [1.0]), method="milp", time_limit=bad)
 
 
 @pytest.mark.parametrize("option, value", [("equilibrate", 1), ("max_nodes", 2.5),
                                            ("max_nodes", True), ("feasibility_tol", "1e-9")])
 def test_bad_options_are_refused(option, value):
-    with pytest.raises(ncopt.ProblemError, match=option):
+    with pytest.raises(ncopt.OptionError, match=option):
         ncopt.solve(ncopt.LCP([[1.0]], [1.0]), method="milp", **{option: value})

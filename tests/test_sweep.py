@@ -63,7 +63,7 @@ def test_bad_arguments_are_named():
     scene = ncopt.load_scene(KLEIN)
     with pytest.raises(ncopt.SceneError, match="grid names unknown parameter 'nu'"):
         sweep(scene, grid={"nu": [1.0]})
-    with pytest.raises(ncopt.ProblemError, match="what must be one of"):
+    with pytest.raises(ncopt.OptionError, match="what must be one of"):
         sweep(scene, grid={"mu1": [1.0]}, what="optimise")
     with pytest.raises(ncopt.ProblemError, match="also in grid"):
         sweep(scene, grid={"mu1": [1.0]}, fixed={"mu1": 2.0})

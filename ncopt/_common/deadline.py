@@ -17,11 +17,14 @@ import signal
 import threading
 import time
 
+from ..errors import NcoptError
+
 __all__ = ["Deadline", "TimeLimitReached", "Interrupted", "interrupting"]
 
 
-class TimeLimitReached(Exception):
-    """Internal: the deadline passed inside a deep computation (caught by the method)."""
+class TimeLimitReached(NcoptError):
+    """The deadline passed inside a deep computation (caught by the method, which
+    reports ``Status.LIMIT_REACHED``; an NcoptError should one ever escape)."""
 
 
 class Deadline:

@@ -13,9 +13,16 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..errors import ProblemError
+from ..errors import OptionError, ProblemError
 
 __all__ = [
+    "time_limit",
+    "integer",
+    "choice",
+    "flag",
+    "bounded_number",
+    "callback",
+    "affordable",
     "real_matrix",
     "real_vector",
     "square_matrix",
@@ -124,14 +131,15 @@ def _fmt_shape(shape: tuple[int | None, int | None]) -> str:
 # -- options shared by every method and command ----------------------------------------
 # One validator per kind of option, so that ``time_limit`` (say) means the same thing
 # and fails with the same message everywhere: in solve, certify, classify,
-# adversarial_loads, sweep, bench and on the command line.
+# adversarial_loads, sweep, bench and on the command line.  They raise OptionError (a
+# bad way of asking) by default; the checks of data above raise ProblemError.
 
 def _is_number(value) -> bool:
     return (not isinstance(value, bool)
             and isinstance(value, numbers.Real | np.floating | np.integer))
 
 
-def time_limit(value, name: str = "time_limit", *, error: type[Exception] = ProblemError):
+def time_limit(value, name: str = "time_limit", *, error: type[Exception] = OptionError):
     """None (no limit) or a finite number of seconds >= 0, as a float.
 
     ``True``, strings, NaN, infinities and negative values are refused: a limit that
@@ -150,7 +158,7 @@ def time_limit(value, name: str = "time_limit", *, error: type[Exception] = Prob
 
 
 def integer(name: str, value, *, minimum: int | None = None, maximum: int | None = None,
-            error: type[Exception] = ProblemError) -> int:
+            error: type[Exception] = OptionError) -> int:
     """An int (numpy integers too; bools and floats are refused) within the bounds."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral | np.integer):
         raise error(f"{name} must be an integer, got {type(value).__name__} {value!r}")
@@ -162,14 +170,14 @@ def integer(name: str, value, *, minimum: int | None = None, maximum: int | None
     return v
 
 
-def choice(name: str, value, options, *, error: type[Exception] = ProblemError):
+def choice(name: str, value, options, *, error: type[Exception] = OptionError):
     """One of ``options`` (compared with ==; strings only match strings)."""
     if not isinstance(value, str | type(None) | bool | int) or value not in tuple(options):
         raise error(f"{name} must be one of {', '.join(map(repr, options))}, got {value!r}")
     return value
 
 
-def flag(name: str, value, *, error: type[Exception] = ProblemError) -> bool:
+def flag(name: str, value, *, error: type[Exception] = OptionError) -> bool:
     """A bool (numpy bools too); 0/1 and strings are refused."""
     if not isinstance(value, bool | np.bool_):
         raise error(f"{name} must be True or False, got {type(value).__name__} {value!r}")
@@ -177,7 +185,7 @@ def flag(name: str, value, *, error: type[Exception] = ProblemError) -> bool:
 
 
 def bounded_number(name: str, value, low: float, high: float, *,
-                   error: type[Exception] = ProblemError) -> float:
+                   error: type[Exception] = OptionError) -> float:
     """A finite number in ``[low, high]`` (tolerances and the like)."""
     if not _is_number(value) or not math.isfinite(float(value)) \
             or not low <= float(value) <= high:

@@ -29,6 +29,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..errors import ProblemError
+
 __all__ = ["VRep", "vertices_and_rays", "affine_hull"]
 
 
@@ -68,7 +70,7 @@ def affine_hull(A, b):
 
     n = len(A[0]) if A else None
     if n is None:
-        raise ValueError("affine_hull needs the number of unknowns: pass at least one row")
+        raise ProblemError("affine_hull needs the number of unknowns: pass at least one row")
     rows = [list(r) + [bi] for r, bi in zip(A, b, strict=True)]
     pivots = []
     r = 0
@@ -214,8 +216,8 @@ def _double_description(rows: list[list[int]], D: int, deadline) -> list[tuple[i
     """Extreme rays of the pointed cone ``{x in R^D : row . x >= 0 for every row}``."""
     start = _independent_rows(rows, D)
     if len(start) < D:
-        raise ValueError("the polyhedron contains a line (its rows have rank < its "
-                         "dimension); vertices_and_rays needs a pointed polyhedron")
+        raise ProblemError("the polyhedron contains a line (its rows have rank < its "
+                           "dimension); vertices_and_rays needs a pointed polyhedron")
     import flint
 
     B = flint.fmpq_mat(D, D, [v for i in start for v in rows[i]])

@@ -17,14 +17,37 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._common import validate as iv
-from ..errors import ProblemError, SolverNotFoundError
+from .._common.frozen import FrozenMapping
+from ..errors import OptionError, SolverNotFoundError
 from ._backend import BackendResult, FoundSolution, Status
 
-__all__ = ["SOLVERS", "MethodInfo", "solve", "available_methods", "method_info", "Status",
+__all__ = ["SOLVERS", "MethodInfo", "Variant", "solve", "available_methods", "method_info", "Status",
            "BackendResult", "FoundSolution", "AUTO", "choose_method"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
+class Variant:
+    """A named setting of a method's options that changes what it can promise.
+
+    Attributes
+    ----------
+    name : str
+        Its name (``check_method_contract(method, variant=name)``).
+    options : FrozenMapping
+        The keyword options of :func:`solve` that select it (e.g. ``engine="highs"``).
+    description : str
+        One line.
+    proves_complete : bool
+        ``complete=True`` can be returned with these options, and is then a proof.
+    """
+
+    name: str
+    options: FrozenMapping
+    description: str
+    proves_complete: bool
+
+
+@dataclass(frozen=True, kw_only=True)
 class MethodInfo:
     """What a method is and what it can promise (tests, bench and the CLI read these).
 
@@ -39,9 +62,14 @@ class MethodInfo:
     finds : {"all", "one", "some"}
         Every solution, one solution, or several without a guarantee.
     proves_complete : bool
-        ``complete=True`` can be returned, and is then a proof for the exact data.
+        ``complete=True`` can be returned (with the default options), and is then a
+        proof for the exact data.
     exact : bool
         Every reported solution is verified in exact rational arithmetic.
+    variants : tuple of Variant
+        Other settings of its options that change what it promises (the MILP's plain
+        HiGHS engine, which never proves completeness); the default options are not
+        listed.  :func:`ncopt.testing.check_method_contract` runs each.
     """
 
     name: str
@@ -51,22 +79,43 @@ class MethodInfo:
     finds: str
     proves_complete: bool
     exact: bool
+    variants: tuple[Variant, ...] = ()
+
+    def variant(self, name: str | None) -> Variant:
+        """The :class:`Variant` called ``name`` (None: the default options)."""
+        if name is None:
+            return Variant(name="default", options=FrozenMapping({}),
+                           description="the default options",
+                           proves_complete=self.proves_complete)
+        for v in self.variants:
+            if v.name == name:
+                return v
+        known = ", ".join(repr(v.name) for v in self.variants) or "none"
+        raise OptionError(f"variant must be one of the variants of method {self.name!r} "
+                          f"({known}) or None, got {name!r}")
 
 
 #: method name -> MethodInfo (the one registry of backends)
 SOLVERS: dict[str, MethodInfo] = {info.name: info for info in (
-    MethodInfo("enumerate", "ncopt.solvers.enumerate_", "enumerate_",
-               "every complementary basis along a principal-pivot tree; exact, complete",
+    MethodInfo(name="enumerate", module="ncopt.solvers.enumerate_", function="enumerate_",
+               description="every complementary basis along a principal-pivot tree; exact, "
+                           "complete",
                finds="all", proves_complete=True, exact=True),
-    MethodInfo("milp", "ncopt.solvers.milp_", "milp_",
-               "homogenised mixed-integer program, certified branch and bound; complete",
-               finds="all", proves_complete=True, exact=True),
-    MethodInfo("mpcc", "ncopt.solvers.mpcc_", "mpcc_",
-               "complementarity-constrained NLP (CasADi/IPOPT), Scholtes homotopy, "
-               "multistart, exact polish; never complete",
+    MethodInfo(name="milp", module="ncopt.solvers.milp_", function="milp_",
+               description="homogenised mixed-integer program, certified branch and bound; "
+                           "complete",
+               finds="all", proves_complete=True, exact=True,
+               variants=(Variant(name="highs", options=FrozenMapping({"engine": "highs"}),
+                                 description="the HiGHS MIP solver with no-good cuts; never "
+                                             "complete",
+                                 proves_complete=False),)),
+    MethodInfo(name="mpcc", module="ncopt.solvers.mpcc_", function="mpcc_",
+               description="complementarity-constrained NLP (CasADi/IPOPT), Scholtes "
+                           "homotopy, multistart, exact polish; never complete",
                finds="some", proves_complete=False, exact=True),
-    MethodInfo("lemke", "ncopt.solvers.lemke_", "lemke_",
-               "Lemke's complementary pivoting, lexicographic; one solution, exactly verified",
+    MethodInfo(name="lemke", module="ncopt.solvers.lemke_", function="lemke_",
+               description="Lemke's complementary pivoting, lexicographic; one solution, "
+                           "exactly verified",
                finds="one", proves_complete=False, exact=True),
 )}
 
@@ -148,7 +197,7 @@ def _check_options(method: str, fn, options: dict, why: str | None = None) -> No
     chosen = "" if why is None else f" (chosen by method='auto': {why})"
     for key in options:
         if key not in allowed:
-            raise ProblemError(f"unknown option {key!r} for method {method!r}{chosen}; "
+            raise OptionError(f"unknown option {key!r} for method {method!r}{chosen}; "
                                f"it takes: {', '.join(allowed) or 'no options'}")
 
 
@@ -211,8 +260,7 @@ def solve(obj, method: str = AUTO, **options):
         lcp = view.source
         to_solution = None
     elif view.no_pairs:
-        return _linear_problem(view.contact, "enumerate" if fn is None else method,
-                               Solution, Solutions)
+        return _linear_problem(view.contact, "enumerate" if fn is None else method)
     else:
         lcp = view.solving_lcp
         to_solution = _mapping_solution(view, Solution)
@@ -312,14 +360,17 @@ def _distinct(found) -> list[FoundSolution]:
     return list(out.values())
 
 
-def _linear_problem(prob, method, Solution, Solutions):
+def _linear_problem(prob, method):
     """Every contact frictionless and bilateral: a linear system, one solution."""
+    from .results import Physics, Solution, Solutions
+
     t0 = time.perf_counter()
     empty = np.zeros(0)
     phys = prob.physical(empty, empty, exact=((), ()))
     res = prob.residual(phys["reactions"], phys["gap_accelerations"], phys["accelerations"],
                         phys["tangential_reactions"])
-    sol = Solution(z=empty, w=empty, index=1, x=empty, y=empty, residual=res, **phys)
+    sol = Solution(z=empty, w=empty, index=1, x=empty, y=empty, residual=res,
+                   physics=Physics(**phys))
     return Solutions(problem=prob, lcp=None, method=method, status=Status.SOLVED,
                      solutions=(sol,), complete=True, degenerate=False,
                      time=time.perf_counter() - t0, info={"pairs": 0})
@@ -382,12 +433,13 @@ def _swap_pattern(pattern, swap):
 
 def _lcp_solution(lcp, f: FoundSolution, Solution):
     z, w, ez, ew, out, residual = _point(lcp, f)
-    return Solution(z, w, f.index, ez, f.degenerate, None, None, None, None, None, residual,
-                    ew, f.pattern, f.piece == "continuum", out)
+    return Solution(z=z, w=w, index=f.index, exact=ez, degenerate=f.degenerate,
+                    residual=residual, exact_w=ew, pattern=f.pattern,
+                    continuum=f.piece == "continuum", out_of_range=out)
 
 
 def _mapping_solution(view, Solution):
-    from .results import Deferred
+    from .results import Deferred, Physics
 
     dm, problem, swap, lcp = view.mapping, view.contact, view.solving_basis, view.solving_lcp
     s = np.zeros(dm.k, dtype=bool)
@@ -407,20 +459,21 @@ def _mapping_solution(view, Solution):
         x, y = dm.unswap(swap, z, w)
         ey, ex = unswap_exact(ez, ew)
         residual = lcp_residual if out else dm.residual(x, y)
-        extra = {}
+        physics = None
         if problem is not None:
             # physics exactly, from the exact solution (so an exact zero is 0.0); when
             # the exact solution is itself deferred (a float-verified pattern) so is
             # the exact physics, and the residual is that of the float physics
             if ey is None:
-                floats = extra = problem.physical(x, y)
+                floats = problem.physical(x, y)
+                physics = Physics(**floats)
             elif isinstance(ex, Deferred) or isinstance(ey, Deferred):
                 floats = problem.physical(x, y)
-                phys = Deferred(lambda: problem.physical(x, y, exact=tuple(
-                    v.get() if isinstance(v, Deferred) else v for v in (ex, ey))))
-                extra = {key: Deferred(lambda key=key: phys.get()[key]) for key in floats}
+                physics = Deferred(lambda: Physics(**problem.physical(x, y, exact=tuple(
+                    v.get() if isinstance(v, Deferred) else v for v in (ex, ey)))))
             else:
-                floats = extra = problem.physical(x, y, exact=(ex, ey))
+                floats = problem.physical(x, y, exact=(ex, ey))
+                physics = Physics(**floats)
             if not out:
                 residual = max(residual, problem.residual(floats["reactions"],
                                                           floats["gap_accelerations"],
@@ -428,5 +481,5 @@ def _mapping_solution(view, Solution):
                                                           floats["tangential_reactions"]))
         return Solution(z=y, w=x, index=f.index, exact=ey, degenerate=f.degenerate, x=x, y=y,
                         residual=residual, exact_w=ex, pattern=_swap_pattern(f.pattern, swap),
-                        continuum=f.piece == "continuum", out_of_range=out, **extra)
+                        continuum=f.piece == "continuum", out_of_range=out, physics=physics)
     return make

@@ -20,7 +20,7 @@ from .results import Deferred, LazyField, Status
 __all__ = ["Status", "FoundSolution", "BackendResult", "Deferred"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class FoundSolution:
     """One solution as a backend reports it.
 
@@ -51,7 +51,7 @@ class FoundSolution:
     w: np.ndarray | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BackendResult:
     """Raw outcome of one backend run (see :class:`ncopt.Solutions` for the public one)."""
 

@@ -451,7 +451,7 @@ def _solution(lcp, lx: int, ly: int, R, C, walks, locals_, stats, deadline) -> F
             break
     fz = tuple(to_fraction(v) for v in z)
     fw = tuple(to_fraction(v) for v in w)
-    return found_solution(Piece(kind, fz, fw, index, tuple(pattern)))
+    return found_solution(Piece(kind=kind, z=fz, w=fw, index=index, pattern=tuple(pattern)))
 
 
 def solve_bipartite(lcp, split, deadline) -> BackendResult:

@@ -288,7 +288,7 @@ def verified_piece(lcp, support) -> Piece | None:
                                                               sc.t)
     pattern = tuple(a)
     if code == -1:
-        return Piece("empty", pattern=pattern)
+        return Piece(kind="empty", pattern=pattern)
     if code != 1:
         return None
     def exact_point():
@@ -298,10 +298,11 @@ def verified_piece(lcp, support) -> Piece | None:
         # the unscaled values left the normal range (or a rounding is undecided): the
         # pattern is verified, the values are computed exactly
         ez, ew = exact_point()
-        return Piece("point", ez, ew, int(sign), pattern)
+        return Piece(kind="point", z=ez, w=ew, index=int(sign), pattern=pattern)
     point = Deferred(exact_point)
-    return Piece("point", Deferred(lambda: point.get()[0]), Deferred(lambda: point.get()[1]),
-                 int(sign), pattern, floats=(z, w))
+    return Piece(kind="point", z=Deferred(lambda: point.get()[0]),
+                 w=Deferred(lambda: point.get()[1]), index=int(sign), pattern=pattern,
+                 floats=(z, w))
 
 
 def _exact_lp_point(em, eq, a: list[int], homogeneous: bool, deadline=None):
@@ -413,18 +414,20 @@ def analyse_pattern(lcp, support, *, deadline=None) -> Piece:
     if res is not None:
         z, w = res
         if all(v >= 0 for v in z) and all(v >= 0 for v in w):
-            return Piece("point", tuple(z), tuple(w), 1 if em.minor(a) > 0 else -1, pattern)
-        return Piece("empty", pattern=pattern)
+            return Piece(kind="point", z=tuple(z), w=tuple(w),
+                         index=1 if em.minor(a) > 0 else -1, pattern=pattern)
+        return Piece(kind="empty", pattern=pattern)
     piece = singular_piece(lcp, a, deadline=deadline)
     if piece is None:
         if _exact_lp_point(em, eq, a, homogeneous=True, deadline=deadline) is not None:
-            return Piece("ray", pattern=pattern)
-        return Piece("empty", pattern=pattern)
+            return Piece(kind="ray", pattern=pattern)
+        return Piece(kind="empty", pattern=pattern)
     if piece == "continuum":
         z = _exact_lp_point(em, eq, a, homogeneous=False, deadline=deadline)
-        return Piece("continuum", tuple(z), tuple(exact_w(em, eq, z, a)), 0, pattern)
+        return Piece(kind="continuum", z=tuple(z), w=tuple(exact_w(em, eq, z, a)), index=0,
+                     pattern=pattern)
     z, w = piece
-    return Piece("point", tuple(z), tuple(w), 0, pattern)
+    return Piece(kind="point", z=tuple(z), w=tuple(w), index=0, pattern=pattern)
 
 
 def pattern_sets(z, w) -> tuple[list[int], list[int], list[int]]:

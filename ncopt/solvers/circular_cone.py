@@ -78,7 +78,7 @@ __all__ = ["ConeProblem", "ConeSolution", "ConeContinuum", "ConeSolutions", "sol
 QUANTITIES = ("reactions", "tangential", "gap_accelerations", "tangential_accelerations")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ConeSolution:
     """One solution: reactions and accelerations in contact space, and the modes.
 
@@ -126,7 +126,7 @@ class ConeSolution:
         return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ConeContinuum:
     """A continuum of solutions in one combination of modes.
 
@@ -155,7 +155,7 @@ class ConeContinuum:
     arc: tuple | None = None
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ConeSolutions:
     """Every solution found, and what is proven about the list.
 
@@ -307,9 +307,10 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
                        "combinations")
     complete = not reasons
     status = Status.of(bool(sols or conts), stopped=stopped, continuum=bool(conts))
-    return ConeSolutions(prob, tuple(sols), tuple(conts), complete, degenerate, tuple(reasons),
-                         status, time.perf_counter() - start, visited,
-                         _aggregate_unique(prob, sols, conts))
+    return ConeSolutions(problem=prob, solutions=tuple(sols), continua=tuple(conts),
+                         complete=complete, degenerate=degenerate, reasons=tuple(reasons),
+                         status=status, time=time.perf_counter() - start, combinations=visited,
+                         _unique=_aggregate_unique(prob, sols, conts))
 
 
 def solve_combination(prob, system, deadline, max_slipping: int = 2):
@@ -350,8 +351,9 @@ def _collect(prob, system, f, sols, conts) -> str:
         unique[name] = tuple(
             f.arc is None and not any(_output_varies(prob, system, f.field, X, Y, i, d)
                                       for d in v.directions) for i in range(X.shape[0]))
-    conts.append(ConeContinuum(sol.modes, sol, "arc" if f.arc is not None else "affine",
-                               v.dimension, FrozenMapping(unique), f.arc))
+    conts.append(ConeContinuum(modes=sol.modes, point=sol,
+                               kind="arc" if f.arc is not None else "affine",
+                               dimension=v.dimension, unique=FrozenMapping(unique), arc=f.arc))
     return ""
 
 
@@ -389,8 +391,10 @@ def _solution(prob, system, F, q, directions) -> ConeSolution:
     from ..lcp.balls import all_exact
 
     exact = all_exact(list(vals)) and all(all_exact(list(d)) for d in dirs.values())
-    return ConeSolution(tuple(public_mode(mode) for mode in system.combo), N, T, gdd, at,
-                        FrozenMapping(dirs), FrozenMapping(outputs), exact)
+    return ConeSolution(modes=tuple(public_mode(mode) for mode in system.combo), reactions=N,
+                        tangential=T, gap_accelerations=gdd, tangential_accelerations=at,
+                        directions=FrozenMapping(dirs), outputs=FrozenMapping(outputs),
+                        exact=exact)
 
 
 def _unique_of(prob, system, varies) -> FrozenMapping:

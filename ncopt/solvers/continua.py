@@ -52,7 +52,7 @@ __all__ = ["MAX_DEGENERATE", "Description", "LcpPiece", "describe", "pattern_pol
 MAX_DEGENERATE = 14
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LcpPiece:
     """One pattern's polyhedron in the LCP's own variables (exact fmpq).
 
@@ -72,7 +72,7 @@ class LcpPiece:
         return (self.S, self.Z)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Description:
     """The maximal pieces (``pieces``, sorted), the components (tuples of positions in
     ``pieces``), whether the closure ran to its end (``complete``; ``message`` says why
@@ -189,9 +189,10 @@ def pattern_polyhedron(data: _Data, pattern, *, point=None, deadline=None) -> Lc
     Z = frozenset(i for i in range(k) if all(p[i] == 0 for p in vertices_w + rays_w))
     order = sorted(range(len(vertices)), key=lambda t: vertices[t])
     rorder = sorted(range(len(rays)), key=lambda t: rays[t])
-    return LcpPiece(tuple(a), tuple(vertices[t] for t in order),
-                    tuple(vertices_w[t] for t in order), tuple(rays[t] for t in rorder),
-                    tuple(rays_w[t] for t in rorder), S, Z)
+    return LcpPiece(pattern=tuple(a), vertices=tuple(vertices[t] for t in order),
+                    vertices_w=tuple(vertices_w[t] for t in order),
+                    rays=tuple(rays[t] for t in rorder),
+                    rays_w=tuple(rays_w[t] for t in rorder), S=S, Z=Z)
 
 
 def dimension(vertices, rays) -> int:
@@ -267,7 +268,8 @@ def describe(lcp, points, *, deadline=None, max_degenerate: int = MAX_DEGENERATE
     components = _components(pieces)
     stats["pieces"] = len(pieces)
     stats["components"] = len(components)
-    return Description(tuple(pieces), tuple(components), message is None, message, stats)
+    return Description(pieces=tuple(pieces), components=tuple(components),
+                       complete=message is None, message=message, info=stats)
 
 
 def _maximal(polys: dict) -> list[LcpPiece]:
@@ -360,11 +362,13 @@ def solution_pieces(desc: Description, lcp, make, swap=()) -> tuple[tuple, tuple
         k = len(vz[0])
         S = tuple(i for i in range(k) if any(v[i] != 0 for v in vz + rz))
         Z = tuple(i for i in range(k) if all(v[i] == 0 for v in vw + rw))
-        pieces.append(Piece(kind, vz[0], vw[0], sign(sorted(p.S)), S, None, vertices=vz,
+        pieces.append(Piece(kind=kind, z=vz[0], w=vw[0], index=sign(sorted(p.S)), pattern=S,
+                            floats=None, vertices=vz,
                             vertices_w=vw, rays=rz, rays_w=rw, dimension=dim,
                             degenerate_pairs=tuple(i for i in Z if i not in S),
                             solutions=tuple(sols)))
-    components = tuple(Component(tuple(c), max(pieces[i].dimension for i in c),
-                                 all(pieces[i].bounded for i in c))
+    components = tuple(Component(pieces=tuple(c),
+                                 dimension=max(pieces[i].dimension for i in c),
+                                 bounded=all(pieces[i].bounded for i in c))
                        for c in desc.components)
     return tuple(pieces), components

@@ -39,7 +39,7 @@ import numpy as np
 
 from .._common import validate as iv
 from .._common.deadline import Deadline, TimeLimitReached
-from ..errors import ProblemError
+from ..errors import OptionError
 from ..lcp.data import LCP
 from ._backend import BackendResult, FoundSolution, Status
 from ._bimatrix import Fallback, solve_bipartite
@@ -471,8 +471,8 @@ def _continuum_vertex(lcp, z: list, a: list[int]) -> FoundSolution:
     from ._exactcheck import Piece
 
     em, eq = lcp.exact
-    return found_solution(Piece("continuum", tuple(z), tuple(exact_w(em, eq, z, a)), 0,
-                                tuple(a)))
+    return found_solution(Piece(kind="continuum", z=tuple(z), w=tuple(exact_w(em, eq, z, a)),
+                                index=0, pattern=tuple(a)))
 
 
 def _found(z_exact: list, w_exact: list, sign: int, degenerate: bool,
@@ -524,8 +524,9 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
 
     Raises
     ------
-    ProblemError
-        ``k > max_k`` without a time limit, or a bad option.
+    OptionError
+        ``k > max_k`` without a time limit (enumeration is the wrong method: 2^k bases),
+        or a bad option.
 
     Notes
     -----
@@ -549,13 +550,13 @@ def enumerate_(lcp: LCP, *, time_limit: float | None = None,
         except Fallback as exc:  # no start vertex, or an exact check caught the float walk
             fallback = str(exc)
     if k > _MASK_BITS:
-        raise ProblemError(f"enumeration needs k <= {_MASK_BITS} pairs, got k = {k}; use "
-                           "method='milp' for larger problems")
+        raise OptionError(f"enumeration needs k <= {_MASK_BITS} pairs, got k = {k}; use "
+                          "method='milp' for larger problems")
     if k > max_k and time_limit is None:
-        raise ProblemError(f"enumeration of k = {k} pairs visits 2^{k} bases (more than "
-                           f"max_k = {max_k} pairs); use method='milp' (a complete search "
-                           "that scales), pass time_limit= for a partial enumeration, or "
-                           f"max_k={k} to enumerate anyway")
+        raise OptionError(f"enumeration of k = {k} pairs visits 2^{k} bases (more than "
+                          f"max_k = {max_k} pairs); use method='milp' (a complete search "
+                          "that scales), pass time_limit= for a partial enumeration, or "
+                          f"max_k={k} to enumerate anyway")
     bar = _progress_bar(k, progress)
     e = _Enumerator(lcp, budget=budget, deadline=deadline, progress=bar)
     try:

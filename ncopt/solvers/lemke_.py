@@ -120,7 +120,7 @@ def lemke_(lcp: LCP, *, time_limit: float | None = None, pivot_tol: float = 1e-1
     except TimeLimitReached:
         info["termination"] = "time_limit"
         info["message"] = "time_limit reached before a solution was verified"
-        return BackendResult(Status.of(False, stopped=True), (), complete=False,
+        return BackendResult(status=Status.of(False, stopped=True), solutions=(), complete=False,
                              degenerate=False, info=info)
 
 
@@ -215,7 +215,7 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
                 if piece is not None and piece.kind == "point":
                     info.update(pivots=int(pivots), termination="solution", verified=True,
                                 raw_z=(piece.floats[0] if piece.floats else values[:lcp.k],))
-                    return BackendResult(Status.of(True), (found_solution(piece),),
+                    return BackendResult(status=Status.of(True), solutions=(found_solution(piece),),
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
     # one compiled call: scaling, pivots, the verified solve of the final pattern
@@ -226,9 +226,9 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
         info.update(pivots=int(pivots), termination="solution", verified=True,
                     raw_z=(values[:k],))
         pattern = tuple(support.tolist())
-        return BackendResult(Status.of(True), (_verified_solution(lcp, values[:k],
-                                                                values[k:], int(sign),
-                                                                pattern),),
+        return BackendResult(status=Status.of(True),
+                             solutions=(_verified_solution(lcp, values[:k], values[k:],
+                                                           int(sign), pattern),),
                              complete=False, degenerate=False, info=info)
     # anything else (a time-limited run past one chunk, a ray, an undecided or failed
     # verification) takes the general path, which decides exactly
@@ -260,7 +260,7 @@ def _lemke_rounded(lcp, tol, max_pivots, equilibrate, deadline, info) -> Backend
         info["termination"] = "nonfinite"
         info["message"] = ("entries of the exact data lie beyond the float range; Lemke's "
                            "float pivots cannot start (use method='enumerate')")
-        return BackendResult(Status.of(False, failed=True), (), complete=False,
+        return BackendResult(status=Status.of(False, failed=True), solutions=(), complete=False,
                              degenerate=False, info=info)
     kern = _kernels.compiled()
     T = kern.lemke_tableau(Ms, qs)
@@ -284,7 +284,8 @@ def _finish(lcp, sc, code, T, S, tol, max_pivots, deadline, info) -> BackendResu
     if code != _kernels.LEMKE_SOLUTION:
         info["message"] = _MESSAGES[code]
         status = Status.of(False, stopped=code == _kernels.LEMKE_MAX_PIVOTS, failed=True)
-        return BackendResult(status, (), complete=False, degenerate=False, info=info)
+        return BackendResult(status=status, solutions=(), complete=False, degenerate=False,
+                             info=info)
     zs, inside = kern.lemke_solution(T, S)
     support = tuple(np.flatnonzero(inside).tolist())
     with np.errstate(all="ignore"):
@@ -303,11 +304,12 @@ def _report(lcp, support, z, deadline, info) -> BackendResult:
         info["message"] = ("Lemke's final basis does not carry a solution of the exact "
                            "problem, nor does any nearby pattern (the float pivots went "
                            "astray); no solution is reported")
-        return BackendResult(Status.of(False, failed=True), (), complete=False,
+        return BackendResult(status=Status.of(False, failed=True), solutions=(), complete=False,
                              degenerate=False, info=info)
     info["verified"] = True
     f = found_solution(piece)
     continuum = piece.kind == "continuum"
-    return BackendResult(Status.of(True, continuum=continuum), (f,), complete=False,
+    return BackendResult(status=Status.of(True, continuum=continuum), solutions=(f,),
+                         complete=False,
                          degenerate=f.degenerate or piece.index == 0, continuum=continuum,
                          info=info)

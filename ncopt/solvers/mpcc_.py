@@ -34,7 +34,7 @@ import numpy as np
 
 from .._common import validate as iv
 from .._common.deadline import Deadline, TimeLimitReached
-from ..errors import ProblemError
+from ..errors import OptionError
 from ..lcp.data import LCP
 from ._backend import BackendResult, Status
 from ._exactcheck import found_solution, polish, scaling
@@ -92,7 +92,7 @@ def mpcc_(lcp: LCP, *, time_limit: float | None = None, starts: int = 8,
     eps_start = iv.bounded_number("eps_start", eps_start, 1e-16, 1e6)
     eps_factor = iv.bounded_number("eps_factor", eps_factor, 1e-6, 0.9)
     if eps_end > eps_start:
-        raise ProblemError(f"eps_end ({eps_end}) must not exceed eps_start ({eps_start})")
+        raise OptionError(f"eps_end ({eps_end}) must not exceed eps_start ({eps_start})")
     starts = iv.integer("starts", starts, minimum=1)
     max_iter = iv.integer("max_iter", max_iter, minimum=1)
     seed = iv.integer("seed", seed)
@@ -100,7 +100,7 @@ def mpcc_(lcp: LCP, *, time_limit: float | None = None, starts: int = 8,
     k = lcp.k
     # per start: a target, a converged point and IPOPT's status are kept
     iv.affordable(f"mpcc with starts={starts}", float(starts) * (40.0 * k + 200.0),
-                  hint="use fewer starts (each one is an IPOPT homotopy)")
+                  hint="use fewer starts (each one is an IPOPT homotopy)", error=OptionError)
     deadline = Deadline(time_limit)
     sc = scaling(lcp, balance=equilibrate)
     Ms, qs = np.asarray(sc.M), np.asarray(sc.q)
@@ -108,7 +108,7 @@ def mpcc_(lcp: LCP, *, time_limit: float | None = None, starts: int = 8,
         info = {"starts": 0, "converged": 0, "ipopt": (), "unverified": 0, "inaccurate": False,
                 "message": "entries of the exact data lie beyond the float range; IPOPT "
                            "cannot start (use method='enumerate')"}
-        return BackendResult(Status.of(False, failed=True), (), complete=False,
+        return BackendResult(status=Status.of(False, failed=True), solutions=(), complete=False,
                              degenerate=False, info=info)
     solver = _relaxed_solver(Ms, qs, max_iter)
     rng = np.random.default_rng(seed)

@@ -240,7 +240,7 @@ class _Polyhedra:
 
 
 # -- the complete physical solution set (the reference) -----------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PhysicalSet:
     """Every physical solution of a contact problem with sticking contacts.
 
@@ -281,7 +281,8 @@ def _collect(poly: _Polyhedra, pieces) -> PhysicalSet:
         key = _key(_evaluate(poly.maps, pc.vertex))
         seen.setdefault(key, pc.vertex)
     continuum = any(not pc.point for pc in pieces)
-    return PhysicalSet(tuple(seen.values()), continuum, _unique(poly, pieces))
+    return PhysicalSet(points=tuple(seen.values()), continuum=continuum,
+                       unique=_unique(poly, pieces))
 
 
 def _unique(poly: _Polyhedra, pieces) -> dict:
@@ -381,7 +382,7 @@ def _fq(v):
 
 def _solution_from(view, xy):
     """A Solution for an exact point (x, y) of (2.3) found by the mode visit."""
-    from .results import Solution
+    from .results import Physics, Solution
 
     prob = view.contact
     P = len(prob.pair_roles)
@@ -400,7 +401,7 @@ def _solution_from(view, xy):
 
     return Solution(z=z, w=w, index=None, exact=tuple(to_fraction(v) for v in ye),
                     exact_w=tuple(to_fraction(v) for v in xe), degenerate=False, x=x, y=y,
-                    residual=residual, **extra)
+                    residual=residual, physics=Physics(**extra))
 
 
 def _physically_degenerate(prob, sol) -> bool:

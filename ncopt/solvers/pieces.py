@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ProblemError
 from .results import LazyField
 
 __all__ = ["Piece", "Component"]
@@ -33,7 +34,7 @@ def _num(v) -> str:
     return "0" if t == 0 else f"{t:.6g}"
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Piece:
     """The solutions of one complementary pattern, decided exactly.
 
@@ -114,7 +115,7 @@ class Piece:
         from ..lcp.exact_lp import minimize
 
         if self.vertices is None:
-            raise ValueError("contains() needs a described piece (Solutions.pieces)")
+            raise ProblemError("contains() needs a described piece (Solutions.pieces)")
         k = len(z)
         nv, nr = len(self.vertices), len(self.rays or ())
         cols = list(self.vertices) + list(self.rays or ())
@@ -268,7 +269,7 @@ def _varies(piece: Piece, table) -> list[str]:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Component:
     """A connected component of the union of the pieces.
 

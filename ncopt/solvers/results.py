@@ -13,7 +13,7 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Status", "Deferred", "assembler"]
+__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "assembler"]
 
 
 class Status(Enum):
@@ -184,7 +184,50 @@ def _fmt_vector(v, labels=None) -> str:
     return "(" + ", ".join(num(t) for t in v) + ")"
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Physics:
+    """The physics of one solution of a contact problem: what (x, y) of (2.3) means.
+
+    Computed by the problem's one physics map (:mod:`ncopt.mechanics.physics`), exactly
+    from the exact solution and rounded once, so an acceleration that is exactly zero is
+    0.0 (a contact at rest).
+
+    Attributes
+    ----------
+    reactions : ndarray
+        Normal reactions N_j for every contact, in the scene's contact order (signed for
+        bilateral contacts; eliminated frictionless contacts included).
+    tangential_reactions : ndarray or None
+        Tangential (friction) reactions along each contact's tangent: the unknown F of a
+        sticking contact, ``-mu sign(v) |N|`` of a sliding one, 0 without friction
+        (None for scenes given in contact space).
+    gap_accelerations : ndarray
+        Second derivatives of the gaps, ``gdd = G N + H |N| + c``.
+    accelerations : ndarray or None
+        Generalized accelerations ``qdd`` (Newton: ``C qdd = Q - h + J^T N + T^T F``;
+        None for scenes given in contact space).
+    modes : dict
+        Contact name -> ``"open"`` (N = 0), ``"stick"`` (zero slip, stays at rest),
+        ``"slip"`` (zero slip, starts to slip), ``"sliding"`` (already sliding, or
+        frictionless and closed).
+    """
+
+    reactions: np.ndarray | None = None
+    tangential_reactions: np.ndarray | None = None
+    gap_accelerations: np.ndarray | None = None
+    accelerations: np.ndarray | None = None
+    modes: dict | None = None
+
+
+def _physics_property(name: str, doc: str) -> property:
+    def get(self):
+        p = self.physics
+        return None if p is None else getattr(p, name)
+    get.__name__ = name
+    return property(get, doc=doc)
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Solution:
     """One solution of the fundamental problem.
 
@@ -205,17 +248,13 @@ class Solution:
         Some pair has ``z_i = w_i = 0`` (the load lies on a cone boundary).
     x, y : ndarray or None
         The complementary variables of (2.3) (None for a plain LCP).
-    reactions : ndarray or None
-        Normal reactions N_j for every contact of a ContactProblem, in the scene's
-        contact order (signed for bilateral contacts; eliminated frictionless
-        contacts included).  The physical fields (reactions, tangential reactions,
-        gap accelerations, accelerations, modes) are computed exactly from the exact
-        solution and rounded once, on first access when the exact solution is itself
-        deferred.
-    gap_accelerations : ndarray or None
-        Second derivatives of the gaps, ``gdd = G N + H |N| + c``.
-    accelerations : ndarray or None
-        Generalized accelerations ``qdd`` (None for scenes given in contact space).
+    physics : Physics or None
+        Reactions, tangential reactions, gap accelerations, accelerations and modes of
+        a solution of a ContactProblem (None for a plain LCP or mapping); computed
+        exactly from the exact solution and rounded once -- on first access when the
+        exact solution is itself deferred.  ``reactions``, ``tangential_reactions``,
+        ``gap_accelerations``, ``accelerations`` and ``modes`` read it (None without
+        it).
     residual : float
         Relative residual recomputed from the problem (0 for an exact solution; for
         an out-of-range solution it is computed on the exact values; with deferred
@@ -232,14 +271,6 @@ class Solution:
         Some entry of the exact z or w is too large (or too small, but nonzero) for a
         float: the float fields show ``inf`` (or 0) there; ``exact`` and ``exact_w``
         are the answer.
-    tangential_reactions : ndarray or None
-        Tangential (friction) reactions along each contact's tangent: the unknown F of a
-        sticking contact, ``-mu sign(v) |N|`` of a sliding one, 0 without friction
-        (None for scenes given in contact space).
-    modes : dict or None
-        Contact name -> ``"open"`` (N = 0), ``"stick"`` (zero slip, stays at rest),
-        ``"slip"`` (zero slip, starts to slip), ``"sliding"`` (already sliding, or
-        frictionless and closed); None for a plain LCP or mapping.
     """
 
     z: np.ndarray
@@ -250,16 +281,21 @@ class Solution:
     x: np.ndarray | None = None
     y: np.ndarray | None = None
     # the physics of a float-verified solution is computed exactly on first read
-    reactions: np.ndarray | None = LazyField("reactions")
-    gap_accelerations: np.ndarray | None = LazyField("gap_accelerations")
-    accelerations: np.ndarray | None = LazyField("accelerations")
+    physics: Physics | None = LazyField("physics")
     residual: float = 0.0
     exact_w: tuple | None = LazyField("exact_w")
     pattern: tuple[int, ...] | None = None
     continuum: bool = False
     out_of_range: bool = False
-    tangential_reactions: np.ndarray | None = LazyField("tangential_reactions")
-    modes: dict | None = LazyField("modes")
+
+    reactions = _physics_property("reactions", "``physics.reactions`` (None without physics).")
+    tangential_reactions = _physics_property(
+        "tangential_reactions", "``physics.tangential_reactions`` (None without physics).")
+    gap_accelerations = _physics_property(
+        "gap_accelerations", "``physics.gap_accelerations`` (None without physics).")
+    accelerations = _physics_property(
+        "accelerations", "``physics.accelerations`` (None without physics).")
+    modes = _physics_property("modes", "``physics.modes`` (None without physics).")
 
     def as_dict(self, names: dict | None = None) -> dict:
         """Strict-JSON view (see :mod:`ncopt._common.strict_json`).
@@ -343,7 +379,7 @@ def _jsonable(x):
     return repr(x)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Solutions:
     """Every solution a method found, and what it can promise about the list.
 

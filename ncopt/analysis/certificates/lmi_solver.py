@@ -27,6 +27,8 @@ import sys
 
 import numpy as np
 
+from ...errors import SolverError
+
 __all__ = ["diagonal_lmi_data", "solve_diagonal_lmi"]
 
 _SQRT2 = float(np.sqrt(2.0))
@@ -131,7 +133,7 @@ def solve_diagonal_lmi(A: np.ndarray, deadline=None):
         raise TimeLimitReached(deadline.time_limit) from None
     if proc.returncode != 0:
         last = err.decode(errors="replace").strip().splitlines()[-1:] or ["no message"]
-        raise RuntimeError(f"the Clarabel child process failed: {last[0]}")
+        raise SolverError(f"the Clarabel child process failed: {last[0]}")
     res = io.BytesIO(out)
     status = bytes(np.load(res)).decode()
     tx = np.load(res)
