@@ -7,8 +7,8 @@ and says why.
 
 from __future__ import annotations
 
-__all__ = ["NcoptError", "OptionError", "ProblemError", "SceneError", "SolverNotFoundError", "SolverError",
-           "EvaluationError", "UndecidedError"]
+__all__ = ["NcoptError", "OptionError", "ProblemError", "SceneError", "SolverNotFoundError",
+           "SolverError", "EvaluationError", "UndecidedError"]
 
 
 class NcoptError(Exception):

@@ -21,7 +21,6 @@ __all__ = [
     "choice",
     "flag",
     "bounded_number",
-    "callback",
     "affordable",
     "real_matrix",
     "real_vector",

@@ -21,8 +21,8 @@ from .._common.frozen import FrozenMapping
 from ..errors import OptionError, SolverNotFoundError
 from ._backend import BackendResult, FoundSolution, Status
 
-__all__ = ["SOLVERS", "MethodInfo", "Variant", "solve", "available_methods", "method_info", "Status",
-           "BackendResult", "FoundSolution", "AUTO", "choose_method"]
+__all__ = ["SOLVERS", "MethodInfo", "Variant", "solve", "available_methods", "method_info",
+           "Status", "BackendResult", "FoundSolution", "AUTO", "choose_method"]
 
 
 @dataclass(frozen=True, kw_only=True)
