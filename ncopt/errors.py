@@ -8,7 +8,7 @@ and says why.
 from __future__ import annotations
 
 __all__ = ["NcoptError", "OptionError", "ProblemError", "SceneError", "SolverNotFoundError",
-           "SolverError", "EvaluationError", "UndecidedError"]
+           "SolverError", "EvaluationError", "UndecidedError", "ContractViolation"]
 
 
 class NcoptError(Exception):
@@ -81,3 +81,24 @@ class UndecidedError(EvaluationError):
     ``sin(x)**2 + cos(x)**2 - 1``) is never decided.  ``precision`` is the highest
     precision tried.
     """
+
+
+class ContractViolation(NcoptError, AssertionError):
+    """A solver method broke its contract (:func:`ncopt.testing.check_method_contract`).
+
+    ``instance`` names the problem it was given, ``property`` the promise it broke (one
+    of ``"exact"``, ``"complete"``, ``"proves"``, ``"status"``, ``"distinct"``,
+    ``"time_limit"``).  An ``AssertionError``, so test runners report it as a failure.
+    """
+
+    def __init__(self, message: str, *, instance: str = "", property: str = ""):  # noqa: A002
+        super().__init__(message)
+        self.instance = instance
+        self.property = property
+
+    def __reduce__(self):
+        return (_rebuild_violation, (str(self), self.instance, self.property))
+
+
+def _rebuild_violation(message, instance, prop):
+    return ContractViolation(message, instance=instance, property=prop)

@@ -1,90 +1,71 @@
-"""One contract for every registered method (cvxpy's solver_test_helpers idea).
+"""One contract for every registered method and variant (:mod:`ncopt.testing`).
 
-Every method listed in ``ncopt.solvers.SOLVERS`` is run on the shared seeded families of
-``conftest.py`` and on the stress families (the whole float range, power-of-two row and
-column scalings, one ulp from singular, mixed magnitudes) and checked against the exact
-brute force by :func:`conftest.check_method_contract`: every reported solution is an
-exact solution; ``complete=True`` means the list is the true one; otherwise a subset.
-A method's capability record (``MethodInfo``) says what it may claim.
+Every method in ``ncopt.solvers.SOLVERS``, every variant its ``MethodInfo`` declares and
+``method="auto"`` run :func:`ncopt.testing.check_method_contract` on LCPs, sliding and
+sticking contact problems: every reported solution exact (checked in Fractions),
+``complete=True`` only when proven and then the list of the exact enumeration, honest
+statuses, each solution once, ``time_limit`` honoured.
 
-The invariance tests add: on data scaled by powers of two (exactly), a complete
-answer has the same count as on the unscaled data.
+The scaling tests add: on data scaled by powers of two (exactly), a complete answer has
+the same count as on the unscaled data.  The fake backends at the end break one promise
+each and show that the contract catches it.
 """
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
-from conftest import (
-    check_method_contract,
-    ill_conditioned_lcp,
-    mixed_magnitude_lcp,
-    one_ulp_from_singular,
-    random_float_lcp,
-    random_integer_lcp,
-    scaled_lcp,
-)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import ncopt
+from ncopt.solvers import SOLVERS, MethodInfo
+from ncopt.testing import (
+    ContractViolation,
+    check_method_contract,
+    check_result,
+    contract_instances,
+    proves_complete,
+    random_integer_lcp,
+    scaled_lcp,
+)
 
-METHODS = tuple(ncopt.available_methods())
-#: (method, options) run by the contract: every registered method, the MILP's second
-#: engine (plain HiGHS MIP, which never claims completeness) and ``method="auto"`` (the
-#: default of solve: it chooses a complete method)
-VARIANTS = tuple((m, {}) for m in METHODS) + (("milp", {"engine": "highs"}), ("auto", {}))
-#: the NLP method is slow per problem (IPOPT multistart): fewer cases
-FEW = {"mpcc"}
-
-
-def _must_complete(method, options):
-    if method == "auto":
-        return True
-    return ncopt.method_info(method).proves_complete and options.get("engine") != "highs"
-
-
-def _name(method, options):
-    return method + "".join(f"-{v}" for v in options.values())
-
-
-#: auto runs a registered method (enumerate at these sizes): a third of the seeds
-THIRD = {"auto"}
-
-
-def _cases(family, n):
-    def seeds(m):
-        return max(2, n // 6) if m in FEW else max(2, n // 3) if m in THIRD else n
-    return [pytest.param(m, o, s, id=f"{_name(m, o)}-{s}") for m, o in VARIANTS
-            for s in range(seeds(m))]
+#: (method, variant): every registered method with its default options and each variant
+#: it declares, and ``method="auto"`` (the default of solve: it chooses a complete method)
+VARIANTS = tuple((m, None) for m in ncopt.available_methods()) + tuple(
+    (m, v.name) for m in ncopt.available_methods() for v in ncopt.method_info(m).variants) \
+    + (("auto", None),)
+#: seeds per family: the NLP method is slow per problem (IPOPT multistart), auto runs a
+#: registered method (enumerate at these sizes); the plain HiGHS MIP meets every pattern
+#: of a continuum with no-good cuts (the sticking seeds 4 and 5, k = 6 pairs: 8 s each)
+SEEDS = {"mpcc": 2, "auto": 3, "milp-highs": 4}
+KINDS = ("lcp", "sliding", "sticking")
 
 
-def _variants():
-    return [pytest.param(m, o, id=_name(m, o)) for m, o in VARIANTS]
+def _id(method, variant):
+    return method if variant is None else f"{method}-{variant}"
 
 
-def _check(lcp, method, options):
-    return check_method_contract(lcp, method, must_complete=_must_complete(method, options),
-                                 time_limit=60, **options)
+def test_the_registry_declares_the_milp_engines_as_variants():
+    info = ncopt.method_info("milp")
+    (highs,) = info.variants
+    assert dict(highs.options) == {"engine": "highs"} and not highs.proves_complete
+    assert info.variant(None).proves_complete and info.variant("highs") is highs
+    with pytest.raises(ncopt.OptionError, match="variant must be one of"):
+        info.variant("cplex")
 
 
-#: family -> (generator, number of seeds).  Small integers make zero minors, ties,
-#: degenerate solutions and continua; condition numbers up to 1e12 send doubtful float
-#: decisions to exact arithmetic; one ulp from a singular minor; magnitudes 1e+-150 mixed.
-FAMILIES = {
-    "integer": (random_integer_lcp, 60),
-    "float": (random_float_lcp, 20),
-    "ill_conditioned": (ill_conditioned_lcp, 10),
-    "one_ulp_from_singular": (one_ulp_from_singular, 12),
-    "mixed_magnitudes": (mixed_magnitude_lcp, 8),
-}
-
-
-@pytest.mark.parametrize("method,options,family,seed", [
-    pytest.param(*p.values[:2], family, p.values[2], id=f"{family}-{p.id}")
-    for family, (_, n) in FAMILIES.items() for p in _cases(family, n)])
-def test_contract_on_the_seeded_families(method, options, family, seed):
-    _check(FAMILIES[family][0](seed), method, options)
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("method,variant", [pytest.param(m, v, id=_id(m, v))
+                                            for m, v in VARIANTS])
+def test_contract(method, variant, kind):
+    seeds = SEEDS.get(_id(method, variant), 8 if kind == "lcp" else 6)
+    report = check_method_contract(method, variant=variant,
+                                   instances=contract_instances((kind,), seeds=seeds),
+                                   check_time_limit=kind == "lcp")
+    assert len(report.checked) >= seeds
 
 
 # -- the whole float range: exact power-of-two scalings keep the answer -------------------
@@ -97,24 +78,31 @@ def _integer_base(seed):
     return random_integer_lcp(seed, max_k=4)
 
 
-@pytest.mark.parametrize("method,options", _variants())
+def _check_scaled(lcp, base, method, variant):
+    opts = {} if method == "auto" else dict(ncopt.method_info(method).variant(variant).options)
+    sols = ncopt.solve(lcp, method=method, time_limit=60, **opts)
+    proves = proves_complete(method, opts)
+    check_result(sols, lcp, "scaled", proves=proves, must_complete=proves)
+    if sols.complete:
+        assert sols.count == ncopt.solve(base, method="enumerate").count
+
+
+@pytest.mark.parametrize("method,variant", [pytest.param(m, v, id=_id(m, v))
+                                            for m, v in VARIANTS])
 @_SCALE
 @given(seed=st.integers(0, 200), e=st.integers(-1074, 1022))
-def test_uniform_power_of_two_scaling_keeps_the_answer(method, options, seed, e):
+def test_uniform_power_of_two_scaling_keeps_the_answer(method, variant, seed, e):
     base = _integer_base(seed)
-    k = base.k
-    lcp = scaled_lcp(base, np.full(k, e), np.zeros(k))
+    lcp = scaled_lcp(base, np.full(base.k, e), np.zeros(base.k))
     assert np.array_equal(np.ldexp(base.M, e), lcp.M)  # the scaling is exact
-    ref = ncopt.solve(base, method="enumerate")
-    sols = _check(lcp, method, options)
-    if sols.complete:
-        assert sols.count == ref.count
+    _check_scaled(lcp, base, method, variant)
 
 
-@pytest.mark.parametrize("method,options", _variants())
+@pytest.mark.parametrize("method,variant", [pytest.param(m, v, id=_id(m, v))
+                                            for m, v in VARIANTS])
 @_SCALE
 @given(seed=st.integers(0, 200), data=st.data())
-def test_row_and_column_power_of_two_scalings_keep_the_answer(method, options, seed, data):
+def test_row_and_column_power_of_two_scalings_keep_the_answer(method, variant, seed, data):
     base = _integer_base(seed)
     k = base.k
     shift = data.draw(st.sampled_from([-1070, -600, 0, 600, 1015]), label="shift")
@@ -122,28 +110,133 @@ def test_row_and_column_power_of_two_scalings_keep_the_answer(method, options, s
     rows = np.array(data.draw(st.lists(st.integers(lo, hi), min_size=k, max_size=k)))
     cols = np.array(data.draw(st.lists(st.integers(lo, hi), min_size=k, max_size=k)))
     lcp = scaled_lcp(base, rows + shift, cols, q_exp=0)
-    ok = np.array_equal(np.ldexp(base.M, np.add.outer(rows + shift, cols)), lcp.M)
-    assert ok  # exponents chosen so that every product is exact
-    ref = ncopt.solve(base, method="enumerate")
-    sols = _check(lcp, method, options)
-    if sols.complete:
-        assert sols.count == ref.count
+    # exponents chosen so that every product is exact
+    assert np.array_equal(np.ldexp(base.M, np.add.outer(rows + shift, cols)), lcp.M)
+    _check_scaled(lcp, base, method, variant)
 
 
-# -- the reproducers of issue 9 (each was a wrong complete=True or a non-solution) ---------
-REPRODUCERS = {
-    "near_singular_minor": ([[-1.999999999999999, 3.0], [4.0, -5.999999999999999]], [-1.0, 0.0]),
-    "solutions_as_large_as_the_data": ([[-3.0, 2.0], [1.0, -1.0]], [1e15, 1.0]),
-    "near_float_max": ([[2 * 4.25e307, -3 * 4.25e307], [-4.25e307, -3 * 4.25e307]],
-                       [2 * 4.25e307, 3 * 4.25e307]),
-    "lemke_overflow": ([[-1e307, -2e307], [0.0, -1e307]], [-1e307, -1e307]),
-    "entries_near_1e300": ([[1e300, -2e300], [-3e300, 1e300]], [-1e300, 2e300]),
-    "subnormal": ([[5e-324, -1.5e-323], [-1e-323, 5e-324]], [-5e-324, 1e-323]),
+# -- fake backends that break one promise each: the contract catches every one ------------
+def _enumerated(lcp, time_limit=None):
+    from ncopt.solvers.enumerate_ import enumerate_
+
+    return enumerate_(lcp, time_limit=time_limit)
+
+
+def _replace(raw, **changes):
+    import dataclasses
+
+    return dataclasses.replace(raw, **changes)
+
+
+def fake_wrong_solution(lcp, *, time_limit=None):
+    """One entry of the first solution moved by 1/3: not a solution (here)."""
+    from fractions import Fraction
+
+    from ncopt.solvers import FoundSolution
+
+    raw = _enumerated(lcp, time_limit)
+    if not raw.solutions:
+        return raw
+    f = raw.solutions[0]
+    z = tuple(f.exact_z)
+    bad = (Fraction(z[0]) + Fraction(1, 3),) + z[1:]
+    moved = FoundSolution(z=np.array([float(v) for v in bad]), exact_z=bad, index=f.index)
+    return _replace(raw, solutions=(moved,) + tuple(raw.solutions[1:]))
+
+
+def fake_drops_a_solution(lcp, *, time_limit=None):
+    """complete=True, but the last of several solutions is left out."""
+    raw = _enumerated(lcp, time_limit)
+    if len(raw.solutions) < 2 or raw.continuum:
+        return raw
+    return _replace(raw, solutions=tuple(raw.solutions[:-1]))
+
+
+def fake_honest(lcp, *, time_limit=None):
+    """Exactly enumeration: registered as a method that cannot prove completeness, or as
+    one that proves it but says it did not."""
+    return _enumerated(lcp, time_limit)
+
+
+def fake_never_complete(lcp, *, time_limit=None):
+    return _replace(_enumerated(lcp, time_limit), complete=False)
+
+
+def fake_false_continuum(lcp, *, time_limit=None):
+    """Claims a continuum everywhere."""
+    return _replace(_enumerated(lcp, time_limit), status=ncopt.Status.CONTINUUM)
+
+
+def fake_twice(lcp, *, time_limit=None):
+    """The first solution twice: once exact, once deferred (verified in floats, keyed by
+    its pattern), which ncopt.solve cannot tell apart."""
+    from fractions import Fraction
+
+    from ncopt.solvers import FoundSolution
+    from ncopt.solvers.results import Deferred
+
+    raw = _enumerated(lcp, time_limit)
+    if not raw.solutions:
+        return raw
+    f = raw.solutions[0]
+    ez = tuple(Fraction(v) for v in f.exact_z)
+    pattern = tuple(i for i, v in enumerate(ez) if v != 0)
+    again = FoundSolution(z=np.array([float(v) for v in ez]),
+                          exact_z=Deferred(lambda: ez), index=f.index, pattern=pattern)
+    return _replace(raw, solutions=tuple(raw.solutions) + (again,))
+
+
+def fake_overslept(lcp, *, time_limit=None):
+    """Ignores a short time limit."""
+    if time_limit is not None and time_limit < 1:
+        time.sleep(time_limit + 1.0)
+    return _enumerated(lcp, time_limit)
+
+
+FAKES = {  # name -> (function, proves_complete, the property it breaks)
+    "exact": (fake_wrong_solution, True, "exact"),
+    "drops": (fake_drops_a_solution, True, "complete"),
+    "claims": (fake_honest, False, "complete"),
+    "proves": (fake_never_complete, True, "proves"),
+    "status": (fake_false_continuum, True, "status"),
+    "distinct": (fake_twice, True, "distinct"),
+    "time_limit": (fake_overslept, True, "time_limit"),
 }
 
 
-@pytest.mark.parametrize("method,options", _variants())
-@pytest.mark.parametrize("name", sorted(REPRODUCERS))
-def test_issue_9_reproducers(method, options, name):
-    M, q = REPRODUCERS[name]
-    _check(ncopt.LCP(M, q), method, options)
+def _register(monkeypatch, name, fn, proves):
+    method = f"fake-{name}"
+    monkeypatch.setitem(SOLVERS, method, MethodInfo(
+        name=method, module=__name__, function=fn.__name__, description=fn.__doc__ or "",
+        finds="all", proves_complete=proves, exact=True))
+    return method
+
+
+def test_an_honest_fake_keeps_the_contract(monkeypatch):
+    # the reference for the fakes: enumeration registered under another name passes
+    method = _register(monkeypatch, "honest", fake_honest, True)
+    report = check_method_contract(method, instances=contract_instances(("lcp",), seeds=1),
+                                   slack=0.5)
+    assert report.method == method and report.checked[-1].startswith("lcp dense k = 22")
+
+
+@pytest.mark.parametrize("fake", sorted(FAKES))
+def test_the_contract_catches_each_broken_promise(monkeypatch, fake):
+    fn, proves, prop = FAKES[fake]
+    method = _register(monkeypatch, fake, fn, proves)
+    with pytest.raises(ContractViolation) as exc:
+        check_method_contract(method, instances=contract_instances(("lcp",), seeds=1),
+                              slack=0.5)
+    assert exc.value.property == prop, str(exc.value)
+    assert exc.value.instance and str(exc.value).startswith(exc.value.instance)
+    assert isinstance(exc.value, AssertionError) and isinstance(exc.value, ncopt.NcoptError)
+
+
+@pytest.mark.parametrize("kind", ["sliding", "sticking"])
+def test_the_contract_checks_contact_problems_exactly(monkeypatch, kind):
+    # a wrong (x, y) of (2.3) is caught on contact problems too, sticking ones included
+    method = _register(monkeypatch, "exact", fake_wrong_solution, True)
+    with pytest.raises(ContractViolation, match=f"^{kind} ") as exc:
+        check_method_contract(method, instances=contract_instances((kind,), seeds=6),
+                              check_time_limit=False)
+    assert exc.value.property == "exact"

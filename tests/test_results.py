@@ -205,3 +205,37 @@ def test_mapping_with_singular_a1_reports_exact_values_in_its_own_pairs():
     assert got == [((0, 2), (1, 0)), ((1, 2), (0, 0))]
     for s in sols:
         assert s.pattern == tuple(i for i in range(2) if s.exact[i] != 0)
+
+
+def test_solution_nests_its_physics_and_reads_it_through_properties():
+    # A contact problem's solution carries one frozen Physics record; s.reactions etc.
+    # read it (the public names of before), and a plain LCP's solution has none.
+    import dataclasses
+
+    prob = ncopt.load_scene(PROBLEMS / "rod_at_rest.py").problem(mu=0.3)
+    (s,) = ncopt.solve(prob)
+    assert isinstance(s.physics, ncopt.Physics)
+    for key in ("reactions", "tangential_reactions", "gap_accelerations", "accelerations"):
+        assert getattr(s, key) is getattr(s.physics, key), key
+    assert s.modes == s.physics.modes == {"floor": "slip"}
+    assert "physics" in {f.name for f in dataclasses.fields(ncopt.Solution)}
+    assert "reactions" not in {f.name for f in dataclasses.fields(ncopt.Solution)}
+    with pytest.raises(AttributeError):
+        s.reactions = None  # a read-only property
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.physics.reactions = None
+    (t,) = ncopt.solve(ncopt.LCP([[2.0]], [-1.0]))
+    assert t.physics is None and t.reactions is None and t.modes is None
+
+
+@pytest.mark.parametrize("cls", ["Solution", "Solutions", "Physics", "Piece", "Component",
+                                 "MethodInfo"])
+def test_results_are_keyword_only(cls):
+    # built positionally, a result would silently swap fields when one is added
+    import dataclasses
+
+    typ = getattr(ncopt, cls)
+    params = dataclasses.fields(typ)
+    assert all(f.kw_only for f in params), cls
+    with pytest.raises(TypeError):
+        typ(*[None] * len(params))
