@@ -67,7 +67,7 @@ def test_region_map_has_one_legend_entry_per_region():
     fig = region_map(cert)  # one parameter: a strip
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert labels == ["unique solution (P)", "paradox (not P)"]
-    with pytest.raises(ncopt.ProblemError, match="variable 'count' is not in the dataset"):
+    with pytest.raises(ncopt.OptionError, match="variable 'count' is not in the dataset"):
         region_map(ds, "count")
 
 

@@ -23,7 +23,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..errors import ProblemError
+from ..errors import OptionError, ProblemError
 
 __all__ = ["load_plane", "region_map", "region_labels", "region_colour", "structure_lines"]
 
@@ -234,7 +234,7 @@ def _draw_fig2(ax, cs, sing, R: float) -> None:
 def _draw_family(ax, view, vary, R: float) -> None:
     """The load family q0 + D t when it is a line (one varying load parameter)."""
     if view.contact is None:
-        raise ProblemError("vary names load parameters, which only a ContactProblem has")
+        raise OptionError("vary names load parameters, which only a ContactProblem has")
     q0, D = view.contact.load_family(vary)
     if D.shape[1] != 1 or not np.any(D):
         return
@@ -315,8 +315,8 @@ def region_labels(ds, variable: str | None = None):
         if variable is None:
             raise ProblemError("ds has none of the variables is_p, kind, case, count")
     if variable not in ds:
-        raise ProblemError(f"variable {variable!r} is not in the dataset "
-                           f"(it has {', '.join(map(str, ds.data_vars))})")
+        raise OptionError(f"variable {variable!r} is not in the dataset "
+                          f"(it has {', '.join(map(str, ds.data_vars))})")
     values = ds[variable].values
     flat = values.reshape(-1)
     if variable == "kind":
