@@ -35,7 +35,7 @@ from .errors import (
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
 from .mechanics import Contact, ContactProblem, FrameContact, Parameters, Scene, load_scene
-from .solvers import MethodInfo, available_methods, method_info, solve
+from .solvers import MethodInfo, MethodVariant, available_methods, method_info, solve
 from .solvers.pieces import Component, Piece
 from .solvers.results import Physics, Solution, Solutions, Status
 from .studies.sweeps import sweep
@@ -65,6 +65,7 @@ __all__ = [
     "available_methods",
     "method_info",
     "MethodInfo",
+    "MethodVariant",
     "as_problem",
     "ProblemView",
     "Criterion",

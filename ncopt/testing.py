@@ -421,12 +421,18 @@ def check_method_contract(method: str, *, variant: str | None = None, instances=
     ContractViolation
         Naming the instance and the property broken (``exc.instance``, ``exc.property``).
     """
+    from ._common import validate as iv
+    from .errors import OptionError
     from .solvers import method_info, solve
 
     t0 = time.perf_counter()
+    time_limit = iv.time_limit(time_limit)
+    limit = iv.time_limit(limit, "limit")
+    slack = iv.time_limit(slack, "slack")
+    check_time_limit = iv.flag("check_time_limit", check_time_limit)
     if method == "auto":
         if variant is not None:
-            method_info(method)  # SolverNotFoundError: auto has no variants
+            raise OptionError(f"variant must be None for method='auto', got {variant!r}")
         options, proves = {}, True  # auto chooses among the complete methods
     else:
         v = method_info(method).variant(variant)

@@ -55,6 +55,10 @@ def test_the_registry_declares_the_milp_engines_as_variants():
     assert info.variant(None).proves_complete and info.variant("highs") is highs
     with pytest.raises(ncopt.OptionError, match="variant must be one of"):
         info.variant("cplex")
+    with pytest.raises(ncopt.OptionError, match="variant must be one of"):
+        check_method_contract("milp", variant="cplex")
+    with pytest.raises(ncopt.OptionError, match="time_limit"):
+        check_method_contract("milp", time_limit=-1)
 
 
 @pytest.mark.parametrize("kind", KINDS)

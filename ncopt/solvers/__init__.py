@@ -21,12 +21,12 @@ from .._common.frozen import FrozenMapping
 from ..errors import OptionError, SolverNotFoundError
 from ._backend import BackendResult, FoundSolution, Status
 
-__all__ = ["SOLVERS", "MethodInfo", "Variant", "solve", "available_methods", "method_info",
-           "Status", "BackendResult", "FoundSolution", "AUTO", "choose_method"]
+__all__ = ["SOLVERS", "MethodInfo", "MethodVariant", "solve", "available_methods",
+           "method_info", "Status", "BackendResult", "FoundSolution", "AUTO", "choose_method"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class Variant:
+class MethodVariant:
     """A named setting of a method's options that changes what it can promise.
 
     Attributes
@@ -66,7 +66,7 @@ class MethodInfo:
         proof for the exact data.
     exact : bool
         Every reported solution is verified in exact rational arithmetic.
-    variants : tuple of Variant
+    variants : tuple of MethodVariant
         Other settings of its options that change what it promises (the MILP's plain
         HiGHS engine, which never proves completeness); the default options are not
         listed.  :func:`ncopt.testing.check_method_contract` runs each.
@@ -79,14 +79,14 @@ class MethodInfo:
     finds: str
     proves_complete: bool
     exact: bool
-    variants: tuple[Variant, ...] = ()
+    variants: tuple[MethodVariant, ...] = ()
 
-    def variant(self, name: str | None) -> Variant:
-        """The :class:`Variant` called ``name`` (None: the default options)."""
+    def variant(self, name: str | None) -> MethodVariant:
+        """The :class:`MethodVariant` called ``name`` (None: the default options)."""
         if name is None:
-            return Variant(name="default", options=FrozenMapping({}),
-                           description="the default options",
-                           proves_complete=self.proves_complete)
+            return MethodVariant(name="default", options=FrozenMapping({}),
+                                 description="the default options",
+                                 proves_complete=self.proves_complete)
         for v in self.variants:
             if v.name == name:
                 return v
@@ -105,10 +105,11 @@ SOLVERS: dict[str, MethodInfo] = {info.name: info for info in (
                description="homogenised mixed-integer program, certified branch and bound; "
                            "complete",
                finds="all", proves_complete=True, exact=True,
-               variants=(Variant(name="highs", options=FrozenMapping({"engine": "highs"}),
-                                 description="the HiGHS MIP solver with no-good cuts; never "
-                                             "complete",
-                                 proves_complete=False),)),
+               variants=(MethodVariant(name="highs",
+                                       options=FrozenMapping({"engine": "highs"}),
+                                       description="the HiGHS MIP solver with no-good cuts; "
+                                                   "never complete",
+                                       proves_complete=False),)),
     MethodInfo(name="mpcc", module="ncopt.solvers.mpcc_", function="mpcc_",
                description="complementarity-constrained NLP (CasADi/IPOPT), Scholtes "
                            "homotopy, multistart, exact polish; never complete",
