@@ -364,16 +364,9 @@ def _check_complete(sols, view, name, ref, continuum, found, keys) -> None:
 
 def _time_limit_instance():
     """A dense contact-like LCP with k = 22 (enumeration would visit 2^22 bases)."""
-    from .lcp.data import LCP
+    from .studies.bench import contact_like_lcp
 
-    rng = np.random.default_rng(6000)
-    k, n = 22, 25
-    A = rng.standard_normal((n, n))
-    C = A @ A.T + n * np.eye(n)
-    J, T = rng.standard_normal((k, n)), rng.standard_normal((k, n))
-    d = rng.uniform(0.0, 1.0, k) * rng.choice([-1.0, 1.0], k)
-    Ci = np.linalg.inv(C)
-    return LCP(J @ Ci @ J.T - J @ Ci @ T.T @ np.diag(d) - np.eye(k), rng.standard_normal(k))
+    return contact_like_lcp(22, seed=6000)
 
 
 def proves_complete(method: str, options=None) -> bool:
