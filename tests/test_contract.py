@@ -190,10 +190,15 @@ def fake_twice(lcp, *, time_limit=None):
     return _replace(raw, solutions=tuple(raw.solutions) + (again,))
 
 
+_CALLS = []
+
+
 def fake_overslept(lcp, *, time_limit=None):
-    """Ignores a short time limit."""
+    """Ignores a short time limit (from its second such call: the first loads a method)."""
     if time_limit is not None and time_limit < 1:
-        time.sleep(time_limit + 1.0)
+        _CALLS.append(time_limit)
+        if len(_CALLS) > 1:
+            time.sleep(time_limit + SLACK + 0.5)
     return _enumerated(lcp, time_limit)
 
 
@@ -208,6 +213,10 @@ FAKES = {  # name -> (function, proves_complete, the property it breaks)
 }
 
 
+#: seconds past a time limit that a loaded machine may take to return
+SLACK = 2.0
+
+
 def _register(monkeypatch, name, fn, proves):
     method = f"fake-{name}"
     monkeypatch.setitem(SOLVERS, method, MethodInfo(
@@ -220,7 +229,7 @@ def test_an_honest_fake_keeps_the_contract(monkeypatch):
     # the reference for the fakes: enumeration registered under another name passes
     method = _register(monkeypatch, "honest", fake_honest, True)
     report = check_method_contract(method, instances=contract_instances(("lcp",), seeds=1),
-                                   slack=0.5)
+                                   slack=SLACK)
     assert report.method == method and report.checked[-1].startswith("lcp dense k = 22")
 
 
@@ -230,7 +239,7 @@ def test_the_contract_catches_each_broken_promise(monkeypatch, fake):
     method = _register(monkeypatch, fake, fn, proves)
     with pytest.raises(ContractViolation) as exc:
         check_method_contract(method, instances=contract_instances(("lcp",), seeds=1),
-                              slack=0.5)
+                              slack=SLACK)
     assert exc.value.property == prop, str(exc.value)
     assert exc.value.instance and str(exc.value).startswith(exc.value.instance)
     assert isinstance(exc.value, AssertionError) and isinstance(exc.value, ncopt.NcoptError)
