@@ -253,3 +253,13 @@ def test_the_contract_checks_contact_problems_exactly(monkeypatch, kind):
         check_method_contract(method, instances=contract_instances((kind,), seeds=6),
                               check_time_limit=False)
     assert exc.value.property == "exact"
+
+
+def test_the_contract_needs_no_test_framework():
+    # an outside backend's own checks import it: no pytest, no hypothesis, no CasADi
+    import subprocess
+    import sys
+
+    code = ("import sys, ncopt.testing; bad = [m for m in ('pytest', 'hypothesis', 'casadi') "
+            "if m in sys.modules]; assert not bad, bad")
+    subprocess.run([sys.executable, "-c", code], check=True)
