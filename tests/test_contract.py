@@ -65,7 +65,7 @@ def test_the_registry_declares_the_milp_engines_as_variants():
 @pytest.mark.parametrize("method,variant", [pytest.param(m, v, id=_id(m, v))
                                             for m, v in VARIANTS])
 def test_contract(method, variant, kind):
-    seeds = SEEDS.get(_id(method, variant), 8 if kind == "lcp" else 6)
+    seeds = SEEDS.get(_id(method, variant), 15 if kind == "lcp" else 6)
     report = check_method_contract(method, variant=variant,
                                    instances=contract_instances((kind,), seeds=seeds),
                                    check_time_limit=kind == "lcp")
