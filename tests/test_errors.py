@@ -29,7 +29,10 @@ def test_option_error_is_a_value_error_and_not_a_problem_error():
     lambda: ncopt.solve(ncopt.LCP(np.eye(31), -np.ones(31)), method="enumerate"),
     lambda: ncopt.certify(ncopt.LCP([[1.0]], [1.0]), progress="yes"),
     lambda: ncopt.classify(ncopt.LCP([[1.0]], [1.0]), max_k=0),
-], ids=["time_limit", "engine", "unknown", "max_k", "progress", "classify_max_k"])
+    lambda: ncopt.load_bands(ncopt.load_scene(PACKAGE.parent / "problems" / "painleve_rod.py")
+                             .problem(), "nope"),
+], ids=["time_limit", "engine", "unknown", "max_k", "progress", "classify_max_k",
+        "load_bands_parameter"])
 def test_bad_options_raise_option_error(call):
     with pytest.raises(ncopt.OptionError):
         call()
