@@ -58,7 +58,7 @@ def test_every_exception_class_of_ncopt_is_an_ncopt_error():
 #: TypeError of a constructor called wrongly, KeyError of a lookup, a number type's
 #: ZeroDivisionError, an internal invariant's AssertionError/ArithmeticError), by message
 ALLOWED = {
-    "n must be at least 1",  # cli --grid: caught and re-raised as a ProblemError
+    "N must be at least 1", "N must be a whole number",  # cli --grid: caught, re-raised
     "not a JSON object",  # sweeps checkpoint: caught and re-raised as an NcoptError
     "division by zero in a number field",
     "matrix is not singular", "failing set does not fail on re-examination",

@@ -42,8 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._common import validate as iv
-from ..errors import ProblemError
-from .results import Solution, Solutions, Status
+from ..errors import OptionError
+from .results import Physics, Solution, Solutions, Status
 
 __all__ = ["ConeSceneSolution", "ConePiece", "solve_cone_view", "FRICTION_MODELS",
            "cone_problem_of"]
@@ -125,18 +125,17 @@ def solve_cone_view(view, method: str, options: dict, *, solve) -> Solutions:
     :func:`ncopt.solve` itself (for the pyramid's LCP; passed in, not imported, so that
     this module does not import the package)."""
     options = dict(options)
-    friction = iv.choice("friction", options.pop("friction", "circular"), FRICTION_MODELS,
-                         error=ProblemError)
+    friction = iv.choice("friction", options.pop("friction", "circular"), FRICTION_MODELS)
     if friction == "pyramid":
-        edges = iv.integer("edges", options.pop("edges", 8), minimum=3, error=ProblemError)
+        edges = iv.integer("edges", options.pop("edges", 8), minimum=3)
         return _pyramid(view, method, edges, options, solve)
     if method not in ("auto", CIRCULAR):
-        raise ProblemError(f"method {method!r} solves LCPs: the circular friction cone has "
+        raise OptionError(f"method {method!r} solves LCPs: the circular friction cone has "
                           "no LCP form; leave method='auto' (the circular-cone solver) or "
                           "ask for its pyramid approximation with friction='pyramid'")
     unknown = sorted(set(options) - {"time_limit", "max_slipping"})
     if unknown:
-        raise ProblemError(f"unknown option {unknown[0]!r} for the circular cone; it takes "
+        raise OptionError(f"unknown option {unknown[0]!r} for the circular cone; it takes "
                           "friction, time_limit, max_slipping (or friction='pyramid', edges)")
     return _circular(view, options.get("time_limit"), options.get("max_slipping", 2))
 
@@ -149,9 +148,8 @@ def _circular(view, time_limit, max_slipping) -> Solutions:
     cp = cone_problem_of(prob)
     built = time.perf_counter() - t0
     res = solve_cone(cp, time_limit=None if time_limit is None
-                     else max(0.0, iv.time_limit(time_limit, error=ProblemError) - built),
-                     max_slipping=iv.integer("max_slipping", max_slipping, minimum=1,
-                                             error=ProblemError))
+                     else max(0.0, iv.time_limit(time_limit) - built),
+                     max_slipping=iv.integer("max_slipping", max_slipping, minimum=1))
     sols = tuple(_from_cone(prob, s) for s in res.solutions)
     pieces = tuple(ConePiece(c.kind, c.dimension, _modes(prob, c.point.modes),
                              _from_cone(prob, c.point, continuum=True), _unique(c.unique))
@@ -244,8 +242,9 @@ def _from_cone(prob, s, continuum: bool = False) -> ConeSceneSolution:
     z = np.concatenate([N, T.reshape(-1)])
     w = np.concatenate([gdd, at.reshape(-1)])
     return ConeSceneSolution(
-        z=z, w=w, reactions=N, gap_accelerations=gdd, accelerations=qdd,
-        residual=_residual(s, prob), modes=_modes(prob, s.modes), continuum=continuum,
+        z=z, w=w, physics=Physics(reactions=N, gap_accelerations=gdd, accelerations=qdd,
+                                  modes=_modes(prob, s.modes)),
+        residual=_residual(s, prob), continuum=continuum,
         slip_directions=dirs, tangential_accelerations=tacc, friction=friction, cone=s)
 
 
@@ -285,10 +284,10 @@ def _pyramid(view, method, edges, options, solve) -> Solutions:
         qdd = X @ r + Y @ np.abs(N) + z
         out.append(ConeSceneSolution(
             z=s.z, w=s.w, index=s.index, exact=s.exact, degenerate=s.degenerate, x=s.x,
-            y=s.y, reactions=N, gap_accelerations=ph["gap_accelerations"], accelerations=qdd,
+            y=s.y, physics=Physics(reactions=N, gap_accelerations=ph["gap_accelerations"],
+                                   accelerations=qdd, modes=_modes(prob, ph["modes"])),
             residual=s.residual, exact_w=s.exact_w, pattern=s.pattern,
             continuum=s.continuum, out_of_range=s.out_of_range,
-            modes=_modes(prob, ph["modes"]),
             slip_directions={names[j]: _unit(prob.world_direction(prob.sticking.index(j), d))
                              for j, d in ph["directions"].items()},
             tangential_accelerations={names[j]: prob.world_direction(
