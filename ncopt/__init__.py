@@ -26,7 +26,14 @@ from .analysis.certificates import Method as CertificateMethod
 from .analysis.load_bands import LoadBands, load_bands
 from .analysis.singularities import Sector, Singularity, classify
 from .analysis.thresholds import Threshold, Thresholds, thresholds
-from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
+from .errors import (
+    NcoptError,
+    OptionError,
+    ProblemError,
+    SceneError,
+    SolverError,
+    SolverNotFoundError,
+)
 from .lcp.data import LCP, DefiningMapping
 from .lcp.view import Criterion, ProblemView, as_problem
 from .mechanics import (
@@ -38,9 +45,9 @@ from .mechanics import (
     Scene,
     load_scene,
 )
-from .solvers import MethodInfo, available_methods, method_info, solve
+from .solvers import MethodInfo, MethodVariant, available_methods, method_info, solve
 from .solvers.pieces import Component, Piece
-from .solvers.results import Solution, Solutions, Status
+from .solvers.results import Physics, Solution, Solutions, Status
 from .studies.sweeps import sweep
 
 __version__ = "0.1.0"
@@ -71,6 +78,7 @@ __all__ = [
     "available_methods",
     "method_info",
     "MethodInfo",
+    "MethodVariant",
     "as_problem",
     "ProblemView",
     "Criterion",
@@ -84,6 +92,7 @@ __all__ = [
     "CertificateMethod",
     "Solution",
     "Solutions",
+    "Physics",
     "Status",
     "Piece",
     "Component",
@@ -96,6 +105,7 @@ __all__ = [
     "LoadFamily",
     "NoSolutionCertificate",
     "NcoptError",
+    "OptionError",
     "ProblemError",
     "SceneError",
     "SolverError",

@@ -29,7 +29,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..errors import ProblemError
+from ..errors import OptionError, ProblemError
 
 __all__ = ["LoadBands", "load_bands"]
 
@@ -124,11 +124,11 @@ def load_bands(prob, parameter: str, *, max_pairs: int = 12) -> LoadBands:
 
     if parameter not in prob.load_directions:
         known = ", ".join(prob.load_directions) or "none"
-        raise ProblemError(f"parameter {parameter!r} is not a load parameter of this problem "
+        raise OptionError(f"parameter {parameter!r} is not a load parameter of this problem "
                           f"(load parameters: {known})")
     P = len(prob.pair_roles)
     if P > max_pairs:
-        raise ProblemError(f"the problem has {P} pairs; load_bands visits 2^P bases "
+        raise OptionError(f"the problem has {P} pairs; load_bands visits 2^P bases "
                           f"(max_pairs={max_pairs})")
     import flint
 
