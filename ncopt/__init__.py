@@ -17,11 +17,19 @@ J. Appl. Math. Mech. 67 (2003).
 from .analysis.adversary import (
     AdversarialLoad,
     AdversarialLoads,
+    ConeEvidence,
     LoadFamily,
     NoSolutionCertificate,
     adversarial_loads,
 )
-from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
+from .analysis.certificates import (
+    BlockCertificate,
+    Certificate,
+    PhysicalSpectrum,
+    Witness,
+    WitnessSolution,
+    certify,
+)
 from .analysis.certificates import Method as CertificateMethod
 from .analysis.singularities import Sector, Singularity, classify
 from .errors import NcoptError, ProblemError, SceneError, SolverError, SolverNotFoundError
@@ -65,6 +73,8 @@ __all__ = [
     "Certificate",
     "Witness",
     "WitnessSolution",
+    "BlockCertificate",
+    "PhysicalSpectrum",
     "CertificateMethod",
     "Solution",
     "Solutions",
@@ -79,6 +89,7 @@ __all__ = [
     "AdversarialLoad",
     "LoadFamily",
     "NoSolutionCertificate",
+    "ConeEvidence",
     "NcoptError",
     "ProblemError",
     "SceneError",

@@ -546,7 +546,7 @@ def _cmd_certify(args) -> int:
     w = cert.witness
     if w is not None:
         print(f"  witness: {w.summary()}")
-    if isinstance(w, Witness):  # a principal-minor witness: its vectors, laid out
+    if isinstance(w, Witness) and not w.physical:  # a principal-minor witness: its vectors
         names = [view.label(i) for i in range(cert.k)]
         what = "M" if view.kind == "lcp" else "A*"
         if w.index_set:
@@ -561,7 +561,7 @@ def _cmd_certify(args) -> int:
         if not w.load_is_exact:
             print("  (the printed floats round the exact rational load, which --json gives)")
     if w is not None:
-        for i, s in enumerate(w.solutions, 1):
+        for i, s in enumerate(w.solved if w.physical else w.solutions, 1):
             print(f"  solution {i}: {s.summary()}")
     if verified is not None:
         print(f"verified independently in exact arithmetic: {'yes' if verified else 'NO'}")

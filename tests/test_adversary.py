@@ -256,8 +256,9 @@ def test_explicit_load_family_for_an_lcp(rng):
     adv = ncopt.adversarial_loads(lcp(M), vary=fam)
     assert adv.counts == (1, 3) and adv.multiple.count == 3
     np.testing.assert_allclose(adv.multiple.q, -np.ones(2) / math.sqrt(2))
-    # the alias of DESIGN.md
-    assert ncopt.adversarial_loads(lcp(M), family=fam).counts == (1, 3)
+    # family= was an undocumented alias of vary=: it is gone, and refused
+    with pytest.raises(TypeError, match="family"):
+        ncopt.adversarial_loads(lcp(M), family=fam)
     # a family that misses the wedge
     off = ncopt.LoadFamily(np.zeros(2), [[1.0], [0.0]])
     assert ncopt.adversarial_loads(lcp(M), vary=off).multiple is None
@@ -300,8 +301,6 @@ def test_large_families_use_the_milp_search_and_small_ones_the_cells():
 @pytest.mark.parametrize("kwargs, fragment", [
     (dict(vary=("Y",)), "only a ContactProblem has"),
     (dict(vary=ncopt.LoadFamily([0.0], [[1.0]])), "q0 must have 2 entries"),
-    (dict(vary=ncopt.LoadFamily([0.0, 0.0], [[1.0], [1.0]]),
-          family=ncopt.LoadFamily([0.0, 0.0], [[1.0], [1.0]])), "not both"),
     (dict(vary=ncopt.LoadFamily([0.0, 0.0], [[0.0], [0.0]])), "single load 0"),
 ])
 def test_bad_families_name_the_argument(kwargs, fragment):

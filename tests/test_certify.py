@@ -273,7 +273,7 @@ def test_witness_solutions_are_exact_solutions_of_the_float_load():
 def _tamper(cert):
     w = cert.witness
     s0, s1 = w.solutions[0], w.solutions[1]
-    bumped = ncopt.WitnessSolution(s0.exact_z, tuple(v + 1 for v in s0.exact_w))
+    bumped = ncopt.WitnessSolution(exact_z=s0.exact_z, exact_w=tuple(v + 1 for v in s0.exact_w))
     yield dataclasses.replace(cert, is_p=True)
     yield dataclasses.replace(cert, is_p=None)
     yield dataclasses.replace(cert, witness=dataclasses.replace(w, minor=w.minor - 1))
@@ -765,9 +765,9 @@ def test_singular_A1_and_undecided_and_diagonal_as_dict():
 
 def test_values_beyond_the_float_range_are_null_beside_their_exact_strings():
     big, tiny = Fraction(2) ** 1100, Fraction(1, 2 ** 1100)
-    s = ncopt.WitnessSolution((big, Fraction(0)), (Fraction(0), -tiny + tiny))
+    s = ncopt.WitnessSolution(exact_z=(big, Fraction(0)), exact_w=(Fraction(0), -tiny + tiny))
     d = _strict(s.as_dict())
     assert d["z"] == [None, 0.0] and Fraction(d["exact_z"][0]) == big
     assert "~1e331" in s.summary()  # the order of magnitude, not "inf"
-    d = _strict(ncopt.WitnessSolution((tiny,), (Fraction(0),)).as_dict())
+    d = _strict(ncopt.WitnessSolution(exact_z=(tiny,), exact_w=(Fraction(0),)).as_dict())
     assert d["z"] == [0.0] and Fraction(d["exact_z"][0]) == tiny

@@ -251,7 +251,7 @@ def test_tampered_decompositions_fail_verify(rng):
     cyc = lcp_of(np.eye(4) + 2 * np.roll(np.eye(4), 1, axis=1))  # 4-cycle, det -15
     bad = ncopt.certify(cyc)
     assert bad.is_p is False
-    singletons = tuple(BlockCertificate((i,), True, Method.SYMMETRIC_PD)
+    singletons = tuple(BlockCertificate(index_set=(i,), is_p=True, method=Method.SYMMETRIC_PD)
                        for i in range(4))
     forged = dataclasses.replace(bad, is_p=True, method=Method.DECOMPOSED, witness=None,
                                  blocks=singletons)

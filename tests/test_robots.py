@@ -362,7 +362,7 @@ def test_solo12_through_classify_and_adversary(solo):
     high = solo.problem(**{f"mu_{f}": 3.0 for f in FEET})
     sing = ncopt.classify(high)
     assert sing.kind == "singular" and 0 in sing.counts and 1 not in sing.counts
-    adv = ncopt.adversarial_loads(high, family=("g",))
+    adv = ncopt.adversarial_loads(high, vary=("g",))
     assert adv.no_solution is not None and adv.no_solution.certificate.verify()
 
 

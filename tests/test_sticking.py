@@ -418,7 +418,7 @@ def test_rod_at_rest_unique_for_every_load_iff_below_the_painleve_bound(rod, the
     w = cert.witness
     assert w.count != 1 and w.count >= 2  # an open and a closed solution at least
     # the witness is a force at this state: solving that problem gives the same count
-    assert w.solutions.count == w.count and w.solutions.complete
+    assert w.solved.count == w.count and w.solved.complete
     assert np.all(np.isfinite(w.forces))
     assert sing.kind == "singular" and 1 in sing.counts and max(sing.counts) >= 2
     adv = ncopt.adversarial_loads(prob)
@@ -430,7 +430,7 @@ def test_box_at_rest_is_not_unique_a_continuum_of_reactions(box):
     prob = box.problem()
     cert = ncopt.certify(prob)
     assert cert.is_p is False and cert.witness.count == math.inf and cert.verify()
-    assert cert.witness.solutions.unique["accelerations"] is True
+    assert cert.witness.solved.unique["accelerations"] is True
     assert ncopt.classify(prob).kind == "degenerate"
     adv = ncopt.adversarial_loads(prob)
     assert adv.multiple is not None and adv.multiple.count == math.inf and adv.verify()

@@ -56,9 +56,14 @@ from .hyperplanes import (
 )
 
 __all__ = ["CountBounds", "ConeSystem", "Arrangement", "Cell", "ArrangementUnsupported",
-           "ArrangementTooLarge",
+           "ArrangementTooLarge", "MAX_CELLS", "scaled_load",
            "arrangement", "cell_bound", "integer_direction", "canonical", "primitive",
            "dot", "sign", "angle_order", "sector_point"]
+
+
+#: Exact cell enumeration is attempted only below this many cells (an upper bound on the
+#: cells, computed before any is made; see :func:`ncopt.analysis.cones.cell_bound`).
+MAX_CELLS = 200_000
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -341,7 +346,7 @@ class ConeSystem:
         return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Cell:
     point: tuple[int, ...]  # an exact load inside the cell (positive multiples are too)
     cones: tuple[int, ...]  # masks of the nonsingular (closed) cones that contain it
@@ -353,7 +358,7 @@ class ArrangementUnsupported(NcoptError):
     """The count spectrum cannot be decided by this method (the reason is the message)."""
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class Arrangement:
     """Facet hyperplanes of the nonsingular cones, restricted to a load family."""
 
@@ -465,5 +470,11 @@ def arrangement(cs: ConeSystem, W=None, affine: bool = False, *, deadline=None,
         else:
             count = len(masks)
             isum = None if cs.space != "q" else sum(cs.index(m) for m in masks)
-        cells.append(Cell(primitive(q), masks, count, isum))
-    return Arrangement(normals, facets, zero, cells)
+        cells.append(Cell(point=primitive(q), cones=masks, count=count, index_sum=isum))
+    return Arrangement(normals=normals, facets=facets, zero=zero, cells=cells)
+
+
+def scaled_load(point: tuple[int, ...]) -> tuple[Fraction, ...]:
+    """An exact load scaled to max-norm 1 (positive scaling keeps the count)."""
+    m = max(abs(v) for v in point)
+    return tuple(Fraction(v, m) for v in point)

@@ -61,7 +61,6 @@ K. G. Murty, *Linear Complementarity, Linear and Nonlinear Programming* (1988), 
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -72,201 +71,22 @@ import numpy as np
 from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, SolverError
 from ..lcp.exact import to_fraction
-from .cones import (
-    ArrangementTooLarge,
-    ArrangementUnsupported,
-    ConeSystem,
-    CountBounds,
-    angle_order,
-    arrangement,
-    integer_direction,
-    sector_point,
-)
+from .cones import MAX_CELLS, ConeSystem, CountBounds, integer_direction, scaled_load
+from .count_bounds import constant_degree, continuum_load, count_bounds, exact_cells
+from .sectors import CASES, Sector, case_k2, classify_k2_batch, exact_strings, rays_of, sectors_of
 
-__all__ = ["classify", "classify_k2_batch", "Singularity", "Sector", "KINDS", "CASES"]
+__all__ = ["classify", "classify_k2_batch", "Singularity", "Sector", "KINDS", "CASES",
+           "MAX_CELLS"]
 
 KINDS = ("regular", "fold", "cusp", "double_fold", "degenerate", "singular", "undecided")
-#: The k = 2 cases of section 3 and the singularity each one is (see the module docstring).
-CASES = {"a": "fold", "b": "cusp", "c": "fold", "d": "cusp", "e": "fold",
-         "f": "double_fold", "g": "fold", "h": "cusp"}
 _KIND_OF_COUNTS = {(1,): "regular", (0, 2): "fold", (1, 3): "cusp", (0, 2, 4): "double_fold",
                    (0, 4): "double_fold"}  # a12 = a21 = 0: two perpendicular folds
 #: P-ness is decided from all 2^k principal minors, exactly.
 MAX_MINORS_K = 16
 
 
-# -- k <= 2: sectors between the rays -----------------------------------------------------
-@dataclass(frozen=True)
-class Sector:
-    """An open region of the load line (k = 1) or plane (k = 2) with a constant count.
-
-    Attributes
-    ----------
-    start, end : str
-        The bounding rays in the positive (counter-clockwise) direction, e.g. ``"s1"``,
-        ``"e2'"``; coincident rays are joined, ``"e1', s1"``.  For k = 1 both are the
-        half-line's name, ``"q > 0"`` or ``"q < 0"``.
-    start_angle, end_angle : float
-        Their polar angles in [0, 2 pi) (``end_angle`` may be smaller: the sector wraps).
-    count : int
-        Number of solutions of every load inside.
-    load : tuple of Fraction
-        An exact load inside the sector.
-    cones : tuple of tuple of int
-        Supports a (0-based) of the complementary cones ``S*(L_j)`` that contain it.
-    """
-
-    start: str
-    end: str
-    start_angle: float
-    end_angle: float
-    count: int
-    load: tuple
-    cones: tuple
-
-    def as_dict(self, names=None) -> dict:
-        """Strict JSON (:mod:`ncopt._common.strict_json`); ``names``: the contact of every pair."""
-        from .._common.strict_json import indexed
-        from ..lcp.exact import rounded_vector
-
-        return {"start": self.start, "end": self.end, "start_angle": self.start_angle,
-                "end_angle": self.end_angle, "count": int(self.count),
-                "load": rounded_vector(self.load), "exact_load": _exact_strings(self.load),
-                "cones": [indexed(a, names) for a in self.cones]}
-
-    def summary(self) -> str:
-        where = self.start if self.start == self.end else f"{self.start} -> {self.end}"
-        return f"{where}: {_solutions_text(self.count)}"
-
-
-def _solutions_text(count) -> str:
-    """``"1 solution"``, ``"3 solutions"``, ``"infinitely many solutions"``."""
-    if count == math.inf:
-        return "infinitely many solutions"
-    return f"{int(count)} solution{'' if count == 1 else 's'}"
-
-
-def _exact_strings(values) -> list | None:
-    from .._common.strict_json import exact_vector
-
-    return None if values is None else exact_vector(to_fraction(v) for v in values)
-
-
-def _rays(cs: ConeSystem) -> dict[str, tuple[int, ...]]:
-    """The paper's e1', e2', s1, s2 (k = 2) as integer vectors (zero ones left out)."""
-    pre = "e" if cs.space == "q" else "a"
-    out = {}
-    for i in range(cs.k):
-        if any(cs.gx[i]):
-            out[f"{pre}{i + 1}'" if cs.space == "q" else f"A1 e{i + 1}"] = cs.gx[i]
-    for i in range(cs.k):
-        if any(cs.gy[i]):
-            out[f"s{i + 1}"] = cs.gy[i]
-    return out
-
-
-def _sectors(cs: ConeSystem) -> tuple[Sector, ...]:
-    """Exact sectors with counts for k = 1 (half-lines) and k = 2 (Fig. 3)."""
-    if cs.k == 1:
-        out = []
-        for name, q in (("q > 0", (1,)), ("q < 0", (-1,))):
-            name = name.replace("q", "B") if cs.space == "B" else name
-            count, _, masks = cs.generic_count(q)
-            angle = 0.0 if q[0] > 0 else math.pi
-            out.append(Sector(name, name, angle, angle, count, (Fraction(q[0]),),
-                              tuple(cs.members(m) for m in masks)))
-        return tuple(out)
-    dirs: dict[tuple[int, ...], list[str]] = {}
-    for name, v in _rays(cs).items():
-        dirs.setdefault(_canonical_direction(v), []).append(name)
-    order = sorted(dirs, key=functools.cmp_to_key(angle_order))
-    n = len(order)
-    out = []
-    for t in range(max(n, 1)):
-        u, v = (order[t], order[(t + 1) % n]) if n else (None, None)
-        point = sector_point(u, v, n)
-        count, _, masks = cs.generic_count(point)
-        out.append(Sector(", ".join(dirs[u]) if u else "", ", ".join(dirs[v]) if v else "",
-                          _polar(u), _polar(v), count, _scaled(integer_direction(point)),
-                          tuple(cs.members(m) for m in masks)))
-    return tuple(out)
-
-
-def _canonical_direction(v):
-    g = math.gcd(*v)
-    return tuple(x // g for x in v)
-
-
-def _polar(v) -> float:
-    if v is None:
-        return 0.0
-    return math.atan2(v[1], v[0]) % (2 * math.pi)
-
-
-# -- the k = 2 cases -----------------------------------------------------------------------
-def _case_k2(M) -> str | None:
-    """The letter of section 3 for a nondegenerate, non-P 2 x 2 matrix (exact entries)."""
-    a, b, c, d = M[0][0], M[0][1], M[1][0], M[1][1]
-    det = a * d - b * c
-    if a > 0 and d > 0:
-        if det > 0:
-            return None  # (3.1): regular
-        return "a" if b < 0 else "b"  # det < 0 => a12 a21 > a11 a22 > 0
-    if a < 0 and d < 0:
-        if det > 0:
-            return "f"
-        return "g" if b < 0 else "h"  # det < 0 => a12 a21 > 0 (the print's g is misprinted)
-    if det < 0:
-        return "e"
-    off = b if a < 0 else c  # Remark 1: a22 < 0 < a11 interchanges a12 and a21
-    return "c" if off < 0 else "d"
-
-
-def classify_k2_batch(M: np.ndarray, *, margin: float = 1e-8):
-    """Kind and case for many 2 x 2 matrices at once (the sign rules of :func:`_case_k2`).
-
-    Parameters
-    ----------
-    M : (n, 2, 2) ndarray
-        Matrices A* in floating point.
-    margin : float
-        A sign is trusted only when the quantity exceeds ``margin`` times its scale
-        (the largest entry for entries, ``|a11 a22| + |a12 a21|`` for the determinant).
-
-    Returns
-    -------
-    kind : (n,) str array
-    case : (n,) str array ("" for regular)
-    doubtful : (n,) bool array
-        Points whose signs are within the margin (zero minors, i.e. degenerate
-        problems, among them): decide those with :func:`classify`, exactly.
-    """
-    a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
-    det = a * d - b * c
-    scale = np.abs(M).max(axis=(1, 2))
-    tol = margin * np.maximum(scale, np.finfo(float).tiny)
-    doubtful = (np.abs(a) <= tol) | (np.abs(d) <= tol) \
-        | (np.abs(det) <= margin * (np.abs(a * d) + np.abs(b * c)))
-    both_pos, both_neg = (a > 0) & (d > 0), (a < 0) & (d < 0)
-    mixed = ~both_pos & ~both_neg
-    # Remark 1: with a22 < 0 < a11 the roles of a12 and a21 are interchanged
-    off = np.where(mixed & (a > 0), c, b)
-    case = np.full(a.shape, "", dtype="<U1")
-    case[both_pos & (det < 0)] = np.where(b < 0, "a", "b")[both_pos & (det < 0)]
-    case[both_neg & (det > 0)] = "f"
-    case[both_neg & (det < 0)] = np.where(b < 0, "g", "h")[both_neg & (det < 0)]
-    case[mixed & (det < 0)] = "e"
-    case[mixed & (det > 0)] = np.where(off < 0, "c", "d")[mixed & (det > 0)]
-    uses_off = np.isin(case, ["a", "b", "c", "d", "g", "h"])
-    doubtful |= uses_off & (np.abs(off) <= tol)
-    kind = np.full(case.shape, "regular", dtype="<U11")
-    for letter, what in CASES.items():
-        kind[case == letter] = what
-    return kind, case, doubtful
-
-
-# -- the result ----------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+# -- the result ------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Singularity(CountBounds):
     """What :func:`classify` found: the kind of singularity and its exact count spectrum.
 
@@ -376,13 +196,13 @@ class Singularity(CountBounds):
             "degree": self.degree, "reason": self.reason,
             "matrix": matrix,
             "exact_matrix": None if self.matrix is None else
-            [_exact_strings(r) for r in self.matrix],
+            [exact_strings(r) for r in self.matrix],
             "minors": minors,
             "witnesses": {str(int(c)): {"load": rounded_vector(q), "exact_load":
-                                        _exact_strings(q)}
+                                        exact_strings(q)}
                           for c, q in self.witnesses.items()},
             "continuum_load": rounded_vector(self.continuum_load),
-            "exact_continuum_load": _exact_strings(self.continuum_load),
+            "exactcontinuum_load": exact_strings(self.continuum_load),
             "sectors": [s.as_dict(names) for s in self.sectors],
             "rays": {n: _unit_direction(v) for n, v in self.rays.items()},
             "exact_rays": {n: [str(int(x)) for x in v] for n, v in self.rays.items()},
@@ -422,11 +242,6 @@ def _label(view, a: tuple[int, ...]) -> str:
     names = view.names(a)
     return f"[{', '.join(map(str, a))}]" + ("" if names is None else
                                              f" ({', '.join(names)})")
-
-
-#: Exact cell enumeration is attempted only below this many cells (an upper bound on the
-#: cells, computed before any is made; see :func:`ncopt.analysis.cones.cell_bound`).
-MAX_CELLS = 200_000
 
 
 def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: int = 64,
@@ -506,11 +321,9 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     deadline = Deadline(time_limit)
     if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: physical counts over the physical load space
-        from .certificates.physical import classify_sticking
-
-        return classify_sticking(view.contact)
+        return _classify_physical(view, deadline, progress)
     if view.no_pairs:
-        return Singularity("regular", None, (1,), 1, 0,
+        return Singularity(kind="regular", case=None, counts=(1,), degree=1, k=0,
                            reason="no contact carries a complementary pair: a linear "
                                   "system with one solution", problem=obj, pair_names=())
     cs = ConeSystem(view)
@@ -521,7 +334,7 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     try:
         minors = cs.minors(deadline.check)
     except TimeLimitReached:
-        return Singularity("undecided", None, None, None, k,
+        return Singularity(kind="undecided", case=None, counts=None, degree=None, k=k,
                            reason=f"the time limit of {deadline.time_limit:g} s was reached "
                                   f"before the {2 ** k - 1} principal minors were decided",
                            space=cs.space, problem=obj, pair_names=view.pair_names)
@@ -546,14 +359,14 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
         counts, degree = (1,), 1
         witnesses = {1: tuple(Fraction(1) for _ in range(k))}
         if k <= 2:
-            sectors = _sectors(cs)
+            sectors = sectors_of(cs)
     elif k <= 2:
-        sectors = _sectors(cs)
+        sectors = sectors_of(cs)
         for s in sectors:
             witnesses.setdefault(s.count, s.load)
         counts = tuple(sorted(witnesses))
         if not degenerate:
-            degree = _constant_degree(cs, [cs.generic_count(integer_direction(s.load))[1]
+            degree = constant_degree(cs, [cs.generic_count(integer_direction(s.load))[1]
                                            for s in sectors])
     else:
         why = None
@@ -561,15 +374,15 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
             why = (f"the exact spectrum for k = {k} needs the arrangement of up to "
                    f"{k * 2 ** (k - 1)} facet hyperplanes; max_k = {max_k} leaves it out")
         else:
-            arr, why = _exact_cells(cs, deadline, max_cells, progress)
+            arr, why = exact_cells(cs, deadline, max_cells, progress)
             if arr is not None:
                 for c in arr.cells:
-                    witnesses.setdefault(c.count, _scaled(c.point))
+                    witnesses.setdefault(c.count, scaled_load(c.point))
                 counts = tuple(sorted(witnesses))
                 if not degenerate:
-                    degree = _constant_degree(cs, [c.index_sum for c in arr.cells])
+                    degree = constant_degree(cs, [c.index_sum for c in arr.cells])
         if counts is None:
-            bounds = _count_bounds(view, cs, degenerate, deadline, samples, seed, progress)
+            bounds = count_bounds(view, cs, degenerate, deadline, samples, seed, progress)
             witnesses, degree = bounds.pop("witnesses"), bounds.pop("degree")
             if bounds["counts_exact"]:
                 counts = bounds["counts_lower"]
@@ -589,12 +402,12 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
         kind = "singular"
     case = None
     if k == 2 and not degenerate and not is_p:
-        case = _case_k2(cs.M)
+        case = case_k2(cs.M)
         if CASES[case] != kind:  # pragma: no cover - the case table is proven in the tests
             raise SolverError(f"case {case} should be a {CASES[case]} but counts {counts} "
                               f"say {kind}")
-    continuum = _continuum_load(cs) if degenerate else None
-    rays = _rays(cs) if k == 2 else {}
+    continuum = continuum_load(cs) if degenerate else None
+    rays = rays_of(cs) if k == 2 else {}
     return Singularity(kind=kind, case=case, counts=counts, degree=degree, k=k, reason=reason,
                        minors=FrozenMapping(minors),
                        witnesses=FrozenMapping(witnesses), continuum_load=continuum,
@@ -604,137 +417,37 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
                        problem=obj, pair_names=view.pair_names, **bounds)
 
 
-def _exact_cells(cs: ConeSystem, deadline, max_cells: int, progress: bool):
-    """(the arrangement, None) or (None, why it was not afforded)."""
-    from .._common.deadline import TimeLimitReached
+def _classify_physical(view, deadline, progress: bool) -> Singularity:
+    """:func:`classify` under the physical criterion (sticking contacts): the physical
+    count spectrum over the physical load space, as a :class:`Singularity`.
 
-    try:
-        return arrangement(cs, deadline=deadline, max_cells=max_cells, progress=progress), None
-    except ArrangementTooLarge as exc:
-        return None, f"the exact spectrum was not attempted: {exc}"
-    except TimeLimitReached:
-        return None, (f"the cell enumeration did not finish within time_limit = "
-                      f"{deadline.time_limit:g} s")
-    except ArrangementUnsupported as exc:  # pragma: no cover - never for the full space
-        return None, str(exc)
-
-
-def _count_bounds(view, cs: ConeSystem, degenerate: bool, deadline, samples: int,
-                  seed: int, progress: bool) -> dict:
-    """Counts realised by exactly solved generic loads, and a proven upper bound.
-
-    Returns the keyword arguments of :class:`Singularity` (``counts_exact``,
-    ``counts_lower``, ``count_upper``) plus ``witnesses``, ``degree`` and ``how`` (a
-    sentence for the reason).
+    ``kind`` is ``"regular"`` (one solution for every physical load), ``"degenerate"``
+    (a continuum of reactions for some loads, e.g. static indeterminacy),
+    ``"singular"`` (some load has 0 or several solutions) or ``"undecided"`` (the time
+    limit, or more cells than the bound and no witness among the sampled loads);
+    ``case`` is None (the letters a-h are the sliding problem's).
     """
-    witnesses: dict = {}
-    sums: set = set()
-    solved = 0
-    loads = _sample_loads(cs, samples, seed)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
+    from .certificates.physical import certify_physical
 
-        bar = tqdm(total=samples, desc="classify: sampled loads", unit="load", leave=False)
-    try:
-        for exact in loads:
-            if deadline.expired():
-                break
-            counted = _generic_count(cs, exact, deadline)
-            if bar is not None:
-                bar.update()
-            if counted is not None:
-                witnesses.setdefault(counted[0], exact)
-                sums.add(counted[1])
-                solved += 1
-    finally:
-        if bar is not None:
-            bar.close()
-    degree = None
-    if not degenerate and cs.space == "q":
-        degree = _constant_degree(cs, sums)
-    # the proven bound needs every complementary cone's basis: not after the limit
-    upper = None if deadline.expired() else cs.count_upper(degree)
+    cert = certify_physical(view, deadline=deadline, progress=progress)
+    spec = cert.spectrum
+    counts = spec.counts
+    continuum = counts is not None and math.inf in counts or (
+        cert.witness is not None and cert.witness.count == math.inf)
+    kind = ("regular" if cert.is_p else "degenerate" if continuum else
+            "singular" if cert.is_p is False else "undecided")
+    witnesses = {}
+    for w in (spec.no_solution, spec.most, cert.witness):
+        if w is not None and w.count != math.inf:
+            witnesses[int(w.count)] = w.exact_rhs
+    finite = None if counts is None else tuple(int(c) for c in counts if c != math.inf)
+    reason = (f"sticking contacts: counts of physical solutions over the physical load space "
+              f"(dimension {spec.dimension}; loads B of (2.3)); "
+              + ("a continuum of reactions for some loads (counts lists the finite ones); "
+                 if continuum else "") + " ".join(cert.notes))
+    return Singularity(kind=kind, case=None, counts=finite, degree=None, k=view.k,
+                       reason=reason.strip(), witnesses=FrozenMapping(witnesses),
+                       continuum_load=cert.witness.exact_rhs if continuum and cert.witness
+                       else None, space="B", counts_exact=spec.exact and not continuum,
+                       pair_names=view.pair_names)
 
-    def exact_now():  # nondegenerate: counts are |d|, |d| + 2, ..., at most upper
-        return degree is not None and upper is not None and \
-            set(range(abs(degree), upper + 1, 2)) <= set(witnesses)
-
-    if not deadline.expired() and not exact_now():
-        for count, exact in _adversarial_witnesses(view, cs, deadline):
-            witnesses.setdefault(count, exact)
-            solved += 1
-    lower = tuple(sorted(witnesses))
-    exact_now = exact_now()
-    how = (f"counts from {solved} exactly solved generic loads and "
-           + ("no upper bound (the time limit came first)" if upper is None else
-              f"a bound from the {cs.count_upper()} nonsingular complementary cones"
-              + (" and the degree" if degree is not None else ""))
-           + ("; together they leave no other count" if exact_now else
-              " (counts_lower and count_upper are bounds)"))
-    return {"counts_exact": exact_now, "counts_lower": lower, "count_upper": upper,
-            "witnesses": witnesses, "degree": degree, "how": how}
-
-
-def _sample_loads(cs: ConeSystem, samples: int, seed: int):
-    """Exact loads: alternately a random direction and a random point inside a random
-    nonsingular complementary cone (which reaches the regions where cones overlap)."""
-    rng = np.random.default_rng(seed)
-    k = cs.k
-    for t in range(samples):
-        if t % 2 == 0:
-            q = rng.standard_normal(k)
-        else:
-            mask = int(rng.integers(0, 1 << k))
-            cols = np.array([[float(v) for v in col] for col in
-                             (cs.oy[i] if (mask >> i) & 1 else cs.ox[i] for i in range(k))]).T
-            q = cols @ rng.exponential(size=k)
-            if not np.all(np.isfinite(q)) or not np.any(q):
-                q = rng.standard_normal(k)
-        q = q / np.max(np.abs(q))
-        yield tuple(Fraction(float(v)) for v in q)
-
-
-def _generic_count(cs: ConeSystem, exact, deadline) -> tuple[int, int | None] | None:
-    """(count, index sum) of an exact load that turns out generic
-    (:meth:`ConeSystem.generic_masks`), else None."""
-    q = np.array([float(v) for v in exact])
-    _, masks = cs.solve_generic(q, exact, time_limit=deadline.remaining())
-    if masks is None:
-        return None
-    return len(masks), sum(cs.index(m) for m in masks) if cs.space == "q" else None
-
-
-def _adversarial_witnesses(view, cs: ConeSystem, deadline):
-    """(count, exact load) of the verified loads of the mixed-integer load search."""
-    from .adversary import adversarial_loads
-
-    adv = adversarial_loads(view, search="milp", time_limit=deadline.remaining())
-    for a in (adv.multiple, adv.no_solution):
-        if a is not None and cs.generic_masks(a.solutions) is not None:
-            yield a.count, a.exact
-
-
-def _scaled(point: tuple[int, ...]) -> tuple[Fraction, ...]:
-    """An exact load scaled to max-norm 1 (positive scaling keeps the count)."""
-    m = max(abs(v) for v in point)
-    return tuple(Fraction(v, m) for v in point)
-
-
-def _constant_degree(cs: ConeSystem, sums) -> int | None:
-    values = {s for s in sums if s is not None}
-    if len(values) > 1:  # pragma: no cover - the degree theorem
-        raise SolverError(f"index sums {sorted(values)} differ between regions of a "
-                          "nondegenerate problem")
-    return values.pop() if values else None
-
-
-def _continuum_load(cs: ConeSystem) -> tuple | None:
-    """``B_a 1`` for a singular basis a: every ``lam = 1 + t v`` (v in the kernel) solves."""
-    for mask in cs.singular_masks():
-        cols = cs.columns(mask)
-        q = tuple(sum(c[i] for c in cols) for i in range(cs.k))
-        load = _scaled(q) if any(q) else tuple(Fraction(0) for _ in q)
-        if cs.solve_at(np.array([float(v) for v in load]), exact=load).count == math.inf:
-            return load
-    return None

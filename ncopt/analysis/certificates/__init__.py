@@ -81,10 +81,11 @@ from dataclasses import dataclass, field
 from ..._common import validate as iv
 from ..._common.deadline import Deadline, TimeLimitReached
 from ...lcp.view import Criterion, as_problem
-from .results import BlockCertificate, Certificate, Method, Witness, WitnessSolution
+from .methods import Method
+from .results import BlockCertificate, Certificate, PhysicalSpectrum, Witness, WitnessSolution
 
 __all__ = ["certify", "Certificate", "Witness", "WitnessSolution", "BlockCertificate",
-           "Method", "METHOD_OPTIONS"]
+           "PhysicalSpectrum", "Method", "METHOD_OPTIONS"]
 
 #: The values of ``certify(method=...)`` (the command line offers the same).
 METHOD_OPTIONS = ("auto", "exhaustive", "symmetric_pd", "h_matrix", "diagonal_lmi")
@@ -217,13 +218,20 @@ def _sub(rows, idx):
 
 def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
             time_limit: float | None = None, progress: bool | None = None) -> Certificate:
-    """Decide the principal-minor criterion (Proposition 1), with a checkable certificate.
+    """Decide whether the problem has exactly one solution for every load, with a
+    checkable certificate: the principal-minor criterion (Proposition 1) or, for a
+    contact problem with sticking contacts, the physical criterion.
 
     Parameters
     ----------
     obj : LCP, DefiningMapping or ContactProblem
         For an LCP the matrix M; for a defining mapping (2.3) ``A* = A1^-1 A2``,
         computed exactly from the float A1, A2; for a contact problem its mapping's A*.
+        A problem whose view has ``criterion`` ``Criterion.PHYSICAL`` (sticking
+        contacts) is decided by the physical strategy
+        (:mod:`ncopt.analysis.certificates.physical`: one physical solution for every
+        applied force; ``method`` and ``max_exhaustive_k`` do not apply, ``time_limit``
+        and ``progress`` do).
     method : {"auto", "exhaustive", "symmetric_pd", "h_matrix", "diagonal_lmi"}, optional
         ``"auto"`` (default): exact 1 x 1 and 2 x 2 minors; ``M + M^T`` positive
         definite; an H-matrix; then, if M is reducible, each diagonal block of its
@@ -301,12 +309,12 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
     if progress is not None:
         progress = iv.flag("progress", progress)
     view = as_problem(obj)
+    deadline = Deadline(limit)
     if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: the LCP is never P; the criterion is the physical one
-        from .physical import certify_sticking
+        from .physical import certify_physical
 
-        return certify_sticking(view.contact)
-    deadline = Deadline(limit)
+        return certify_physical(view, deadline=deadline, progress=bool(progress))
 
     def done(**kw):
         return Certificate(problem=view.source, k=view.k, pair_names=view.pair_names,

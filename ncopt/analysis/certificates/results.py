@@ -7,8 +7,8 @@ stored problem (see :mod:`ncopt.analysis.certificates.verify`), and every result
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from enum import Enum
 from fractions import Fraction
 
 import numpy as np
@@ -16,22 +16,11 @@ import numpy as np
 from ..._common.strict_json import exact, exact_vector, finite_or_none, indexed, plain
 from ...errors import ProblemError
 from ...lcp.exact import fractions_to_float, rounded_or_none, rounded_vector
+from ...lcp.view import Criterion
+from .methods import Method
 
-__all__ = ["Method", "WitnessSolution", "Witness", "BlockCertificate", "Certificate"]
-
-
-class Method(Enum):
-    """How a verdict was reached (the value is what reports and JSON show)."""
-
-    EXHAUSTIVE = "exhaustive"
-    SMALL_MINORS = "small_minors"
-    SYMMETRIC_PD = "symmetric_pd"
-    H_MATRIX = "h_matrix"
-    DIAGONAL_LMI = "diagonal_lmi"
-    DECOMPOSED = "decomposed"
-    SINGULAR_A1 = "singular_a1"
-    NO_PAIRS = "no_pairs"
-    NONE = "none"
+__all__ = ["Method", "WitnessSolution", "Witness", "BlockCertificate", "Certificate",
+           "PhysicalSpectrum"]
 
 
 # -- text and JSON pieces ---------------------------------------------------------------
@@ -59,7 +48,7 @@ def _indexed(index_set, contacts) -> dict:
 
 
 # -- witnesses ---------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class WitnessSolution:
     """One exact solution of the witness load, in LCP form ``w = M z + q``.
 
@@ -101,76 +90,120 @@ class WitnessSolution:
         return text + (" (degenerate)" if self.degenerate else "")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Witness:
-    """Evidence that the matrix is not P, checkable by anyone in exact arithmetic.
+    """Evidence that a problem is not uniquely solvable for every load, checkable by
+    anyone in exact arithmetic.
+
+    One type for both criteria (:class:`ncopt.Criterion`, the certificate's
+    ``criterion``); the fields of the other criterion are None.
 
     Attributes
     ----------
-    index_set : tuple of int
-        Pairs (0-based, in pair order) whose principal minor is non-positive.  For a
-        singular A1 (``Method.SINGULAR_A1``) it is empty and ``minor`` is det A1 = 0.
-    minor : Fraction
+    index_set : tuple of int or None
+        (P-matrix criterion.)  Pairs (0-based, in pair order) whose principal minor is
+        non-positive.  For a singular A1 (``Method.SINGULAR_A1``) it is empty and
+        ``minor`` is det A1 = 0.
+    minor : Fraction or None
         The exact value of ``det M[index_set, index_set]`` (<= 0).
-    minimal : bool
+    minimal : bool or None
         Every proper principal submatrix of ``M[index_set, index_set]`` is P.
-    vector : tuple of Fraction
+    vector : tuple of Fraction or None
         A sign-reversing vector x != 0, ``x_i (M x)_i <= 0`` for all i (Fiedler-Ptak):
         the difference of the two solutions.  For a singular A1: a null vector of A1.
     load : ndarray or None
         The LCP load q of ``w = M z + q`` (for a mapping, ``B* = A1^-1 B`` of (3.2)),
         scaled to unit Euclidean norm (for a mapping B has unit norm) -- or by the
         power of two nearest to that when only then the floats stay exact; zero when a
-        zero minor leaves no other choice (M = [[0]]).  None for a singular A1.
+        zero minor leaves no other choice (M = [[0]]).  None for a singular A1 and for
+        the physical criterion (its load is ``rhs``).
     exact_load : tuple of Fraction or None
         The load the solutions solve exactly.
     rhs, exact_rhs : ndarray / tuple of Fraction, or None
         For a defining mapping or contact problem: the right-hand side B of (2.3),
         ``A1 x - A2 y = B`` (the contact-space load), for which the solutions hold.
-    load_is_exact : bool
+        For the physical criterion: the physical load B with ``count`` solutions.
+    load_is_exact : bool or None
         The float vector a user would pass back -- ``load`` for an LCP, ``rhs`` for a
         mapping -- equals the exact one, so e.g.
         ``ncopt.solve(ncopt.LCP(M, w.load))`` has at least two solutions.  When False
         the nearest floats may not keep both solutions; use
         :meth:`Certificate.witness_problem`.
-    solutions : tuple of WitnessSolution
-        At least two distinct exact solutions of that load.
-    degenerate : bool
+    solutions : tuple of WitnessSolution or None
+        (P-matrix criterion.)  At least two distinct exact solutions of that load.
+    degenerate : bool or None
         Some solution has a pair with ``z_i = w_i = 0`` (forced by a zero minor).
     contacts : tuple of str or None
         For a ContactProblem: the names of the contacts in ``index_set``.
+    count : int or float or None
+        (Physical criterion.)  The number of physical solutions at ``exact_rhs``: 0,
+        >= 2, or ``math.inf`` for a continuum of reactions.
+    forces : ndarray or None
+        (Physical criterion.)  Applied generalized forces Q that produce this load (up
+        to a positive factor), at the problem's state; None when no force does.
+    solved : Solutions or None
+        (Physical criterion.)  :func:`ncopt.solve` of the problem with ``forces``.
+    coordinates : tuple of Fraction or None
+        (Physical criterion.)  The load's coordinates t in the basis V of the physical
+        load space, ``B = V t``.
     """
 
-    index_set: tuple[int, ...]
-    minor: Fraction
-    minimal: bool
-    vector: tuple[Fraction, ...]
-    load: np.ndarray | None
-    exact_load: tuple[Fraction, ...] | None
-    solutions: tuple[WitnessSolution, ...]
-    load_is_exact: bool
-    degenerate: bool
+    index_set: tuple[int, ...] | None = None
+    minor: Fraction | None = None
+    minimal: bool | None = None
+    vector: tuple[Fraction, ...] | None = None
+    load: np.ndarray | None = None
+    exact_load: tuple[Fraction, ...] | None = None
+    solutions: tuple[WitnessSolution, ...] | None = None
+    load_is_exact: bool | None = None
+    degenerate: bool | None = None
     contacts: tuple[str, ...] | None = None
     rhs: np.ndarray | None = None
     exact_rhs: tuple[Fraction, ...] | None = None
+    count: int | float | None = None
+    forces: np.ndarray | None = None
+    solved: object = field(default=None, repr=False)
+    coordinates: tuple | None = field(default=None, repr=False)
+
+    @property
+    def physical(self) -> bool:
+        """A witness of the physical criterion (a load with ``count`` solutions)."""
+        return self.count is not None
 
     def as_dict(self) -> dict:
         """Strict JSON (:mod:`ncopt._common.strict_json`): the 0-based ``index_set`` beside its
         ``contacts`` (null for a plain LCP or mapping), float roundings beside exact
         ``"p/q"`` strings in the ``exact_*`` fields, ``null`` for what does not apply."""
-        return {
-            **_indexed(self.index_set, self.contacts),
-            "minor": rounded_or_none(self.minor), "exact_minor": exact(self.minor),
+        physical = self.physical
+        out = {
+            **_indexed(() if self.index_set is None else self.index_set, self.contacts),
+            "minor": None if self.minor is None else rounded_or_none(self.minor),
+            "exact_minor": None if self.minor is None else exact(self.minor),
             "minimal": self.minimal,
             "vector": rounded_vector(self.vector), "exact_vector": exact_vector(self.vector),
             "load": rounded_vector(self.load), "exact_load": exact_vector(self.exact_load),
             "rhs": rounded_vector(self.rhs), "exact_rhs": exact_vector(self.exact_rhs),
             "load_is_exact": self.load_is_exact, "degenerate": self.degenerate,
-            "solutions": [s.as_dict() for s in self.solutions],
+            "solutions": (None if self.solved is None else self.solved.as_dict()["solutions"])
+            if physical else [s.as_dict() for s in self.solutions],
         }
+        if physical:  # the physical criterion's fields
+            out.update({"summary": self.summary(),
+                        "count": None if self.count == math.inf else int(self.count),
+                        "continuum": self.count == math.inf,
+                        "forces": None if self.forces is None else plain(self.forces)})
+        return out
 
     def summary(self) -> str:
-        """One line: the failing minor (or the singular A1) and the witness load."""
+        """One line: the failing minor (or the singular A1) and the witness load; for the
+        physical criterion the load's count and the forces that make it."""
+        if self.physical:
+            what = "a continuum of" if self.count == math.inf else str(int(self.count))
+            text = f"a physical load with {what} solution{'s' if self.count != 1 else ''}"
+            if self.forces is not None:
+                text += (" (applied forces Q = ("
+                         + ", ".join(f"{v:.6g}" for v in self.forces) + "))")
+            return text
         n = len(self.solutions)
         if not self.index_set:
             head, load = "A1 is singular (det A1 = 0)", "the right-hand side B"
@@ -182,8 +215,46 @@ class Witness:
         return f"{head}; {load} with {n} exact solution{'s' if n != 1 else ''}{tail}"
 
 
+@dataclass(frozen=True, eq=False, kw_only=True)
+class PhysicalSpectrum:
+    """The physical solution counts over every physical load (criterion ``PHYSICAL``).
+
+    Attributes
+    ----------
+    counts : tuple or None
+        Counts on the open cells of the physical load space (``math.inf`` for a
+        continuum of reactions); None when the cells were not all counted (the cell
+        bound or the time limit; ``notes`` say which).
+    exact : bool
+        The counts are every count of a generic load (every cell was counted and no
+        mode with a singular system makes a region the cells may not see).
+    dimension : int
+        d, the dimension of the physical load space.
+    no_solution, most : Witness or None
+        A load with no solution; a load with the largest count (>= 2 or a continuum).
+    notes : tuple of str
+        What limited the enumeration, if anything.
+    """
+
+    counts: tuple | None
+    exact: bool
+    dimension: int
+    no_solution: Witness | None = None
+    most: Witness | None = None
+    notes: tuple = ()
+
+    def as_dict(self) -> dict:
+        """Strict JSON: the counts (``null`` for a continuum, listed in ``continuum``)."""
+        counts = self.counts
+        return {"counts": None if counts is None else
+                [None if c == math.inf else int(c) for c in counts],
+                "continuum": bool(counts and math.inf in counts),
+                "counts_exact": self.exact, "dimension": self.dimension,
+                "notes": list(self.notes)}
+
+
 # -- blocks of a decomposition -----------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class BlockCertificate:
     """One diagonal block of the block-triangular form and how it was decided.
 
@@ -226,7 +297,7 @@ class BlockCertificate:
 
 
 # -- the certificate ---------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Certificate:
     """The verdict of :func:`certify` and everything needed to re-check it.
 
@@ -234,10 +305,17 @@ class Certificate:
     ----------
     problem : LCP, DefiningMapping or ContactProblem
         What was certified.
+    criterion : Criterion
+        The statement decided (the problem view's, :class:`ncopt.Criterion`).
+        ``P_MATRIX``: Proposition 1, a unique solution for every load of the LCP.
+        ``PHYSICAL`` (sticking contacts): exactly one physical solution (one value of
+        the reactions, hence of the accelerations) for every applied force, i.e. every
+        load of the physical load space.
     is_p : bool or None
-        True: every principal minor of the matrix is positive -- a unique solution
-        for every load (Proposition 1).  False: some minor is <= 0 (see ``witness``).
-        None: not decided (``reason`` says why).
+        True: the criterion holds -- for ``P_MATRIX`` every principal minor of the
+        matrix is positive, for ``PHYSICAL`` every physical load has exactly one
+        physical solution.  False: it fails (see ``witness``).  None: not decided
+        (``reason`` says why: e.g. the time limit or the cell bound).
     method : Method
     reason : str
         One sentence saying what was shown, or why nothing was.
@@ -262,6 +340,10 @@ class Certificate:
         Statistics (nodes visited, doubtful pivots decided in balls or exactly, ...).
     time : float
         Seconds spent by :func:`certify`.
+    spectrum : PhysicalSpectrum or None
+        For ``PHYSICAL``: the counts over the cells of the physical load space.
+    notes : tuple of str
+        For ``PHYSICAL``: what limited the decision, if anything.
     """
 
     problem: object
@@ -269,6 +351,7 @@ class Certificate:
     method: Method
     reason: str
     k: int
+    criterion: Criterion = Criterion.P_MATRIX
     matrix: tuple[tuple[Fraction, ...], ...] | None = field(default=None, repr=False)
     witness: Witness | None = None
     diagonal: tuple[Fraction, ...] | None = None
@@ -276,6 +359,8 @@ class Certificate:
     blocks: tuple[BlockCertificate, ...] | None = field(default=None, repr=False)
     info: dict = field(default_factory=dict, repr=False)
     time: float = 0.0
+    spectrum: PhysicalSpectrum | None = None
+    notes: tuple = ()
 
     @property
     def M(self) -> np.ndarray | None:
@@ -311,6 +396,10 @@ class Certificate:
           claimed not P.
         * None claims nothing beyond its blocks: True when the stored matrix is the
           problem's.
+        * The physical criterion (``criterion`` ``PHYSICAL``): for False, the witness
+          load is ``V t`` of the physical load space and the exact mode visit counts
+          its solutions again (``count``, not 1); for True, every cell of the physical
+          load space is counted again and the modes' common faces re-examined.
 
         Parameters
         ----------
@@ -353,6 +442,8 @@ class Certificate:
         w = self.witness
         if w is None:
             return None
+        if w.physical:  # the physical criterion: the problem with the witness's forces
+            return None if w.forces is None else self.problem.with_forces(w.forces)
         view = as_problem(self.problem)
         if view.mapping is not None and w.load_is_exact:
             return view.mapping.with_B(w.rhs)  # the exact coefficients kept
@@ -370,6 +461,14 @@ class Certificate:
     def summary(self) -> str:
         """One line: the verdict, in the problem's terms."""
         from ...lcp.data import LCP
+
+        if self.criterion is Criterion.PHYSICAL:
+            verdict = {True: "one solution for every physical load",
+                       False: "NOT uniquely solvable for every physical load",
+                       None: "undecided"}[self.is_p]
+            tail = "" if self.witness is None else f"; {self.witness.summary()}"
+            counts = None if self.spectrum is None else self.spectrum.counts
+            return f"sticking contacts: {verdict} (counts {counts}){tail}"
 
         what = "M" if isinstance(self.problem, LCP) else "A*"
         if self.is_p is True:
@@ -404,6 +503,9 @@ class Certificate:
             "exact_diagonal": exact_vector(self.diagonal),
             "blocks": None if self.blocks is None else [b.as_dict() for b in self.blocks],
             "info": plain(self.info), "time": finite_or_none(self.time),
+            "criterion": self.criterion.value,
+            **(self.spectrum.as_dict() if self.spectrum is not None else {}),
+            "notes": list(self.notes),
         }
 
     def __repr__(self) -> str:

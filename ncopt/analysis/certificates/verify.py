@@ -13,10 +13,17 @@ from fractions import Fraction
 
 import numpy as np
 
-from ...lcp.exact import fmpq_matrix, fraction_rows, integer_matrix, matvec, principal_minor
-from ...lcp.view import as_problem
+from ...lcp.exact import (
+    fmpq_matrix,
+    fraction_rows,
+    integer_matrix,
+    matvec,
+    principal_minor,
+    to_fraction,
+)
+from ...lcp.view import Criterion, as_problem
 from .decompose import is_block_triangular
-from .results import Method
+from .methods import Method
 from .sufficient import diagonal_lmi_holds, h_matrix_holds, symmetric_pd_holds
 
 __all__ = ["verify_certificate", "independent_matrix", "all_principal_minors_positive"]
@@ -127,8 +134,10 @@ def verify_certificate(cert, exact_limit: int, deadline=None) -> bool:
 
     deadline = Deadline(None) if deadline is None else deadline
     view = as_problem(cert.problem)
-    if cert.k != view.k:
+    if cert.k != view.k or cert.criterion is not view.criterion:
         return False
+    if cert.criterion is Criterion.PHYSICAL:
+        return _physical_holds(cert, view, deadline)
     if view.no_pairs:
         return cert.is_p is True and cert.method is Method.NO_PAIRS and cert.blocks is None
     if view.a1_singular:
@@ -238,3 +247,32 @@ def _singular_witness_holds(cert, view) -> bool:
     if len(xs) < 2 or w.degenerate != any(s.degenerate for s in w.solutions):
         return False
     return not (w.load_is_exact and [Fraction(float(t)) for t in w.rhs] != B)
+
+
+def _physical_holds(cert, view, deadline) -> bool:
+    """The physical criterion re-checked: a witness load is in the physical load space
+    and its count is recounted by the exact mode visit; a True verdict is decided again
+    (every cell counts one solution and no two modes differ on a common face)."""
+    from ..._common.deadline import TimeLimitReached
+    from ._physical_modes import count_cells, face_witness, recount
+
+    if cert.method is not Method.PHYSICAL_MODES or cert.pair_names != view.pair_names:
+        return False
+    prob = view.contact
+    w = cert.witness
+    if cert.is_p is False:
+        if w is None or not w.physical or w.exact_rhs is None:
+            return False
+        if w.coordinates is not None and (
+                [to_fraction(v) for v in prob.load_space().load(w.coordinates)]
+                != list(w.exact_rhs)):
+            return False
+        return recount(prob, w.exact_rhs) == w.count and w.count != 1
+    if cert.is_p is None:
+        return w is None
+    if w is not None:
+        return False
+    raw = count_cells(prob, deadline=deadline)
+    if raw.stopped is not None:
+        raise TimeLimitReached(deadline.time_limit)
+    return raw.exact and raw.counts == {1} and face_witness(prob, deadline) is None

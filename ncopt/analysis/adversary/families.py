@@ -1,0 +1,184 @@
+"""The load family of :func:`ncopt.adversarial_loads` resolved against the cones:
+its exact generators, and the geometry (unit facet normals within the family) that the
+searches measure margins with."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from ...errors import ProblemError
+from ..cones import integer_direction
+from .results import LoadFamily
+
+__all__ = ["ResolvedFamily", "resolve_family", "Geometry", "milp_outside", "unit_vector",
+           "s_row", "LINEAR_TOL"]
+
+
+#: ``q0`` counts as inside span(D) below this relative least-squares residual.
+LINEAR_TOL = 1e-9
+
+
+@dataclass
+class ResolvedFamily:
+    family: LoadFamily
+    W: list  # k x p exact rational basis of V, scaled to integer columns (row-major)
+    Wf: np.ndarray  # k x p orthonormal float basis of V
+    affine: bool  # V = span(q0, D) with a positive q0 coefficient
+    Dind: list  # indices of the independent columns of D used
+    t0: np.ndarray | None  # linear family: q0 = D t0
+    base: dict | None  # load parameter values of the problem
+
+
+def resolve_family(cs, vary) -> ResolvedFamily | None:
+    from ...lcp.exact import fmpq_of
+
+    if vary is None:
+        return None
+    base = None
+    if isinstance(vary, LoadFamily):
+        fam = vary
+    else:
+        names = (vary,) if isinstance(vary, str) else tuple(vary)
+        if not all(isinstance(n, str) for n in names):
+            raise ProblemError(f"vary must be load parameter names or a LoadFamily, got {vary!r}")
+        obj = cs.view.contact
+        if obj is None:
+            raise ProblemError("vary names load parameters, which only a ContactProblem has; "
+                               "for an LCP or DefiningMapping pass a LoadFamily(q0, D)")
+        if not names:
+            raise ProblemError("vary must name at least one load parameter")
+        if cs.space == "q":
+            q0, D = obj.load_family(names)
+        else:  # A1 singular: the family in the B-plane of (2.3)
+            for n in names:
+                if n not in obj.load_directions:
+                    known = ", ".join(obj.load_directions) or "none"
+                    raise ProblemError(f"vary names {n!r}, which is not a load parameter of "
+                                       f"this problem (load parameters: {known})")
+            q0 = cs.view.mapping.B
+            D = np.column_stack([obj.reduced_load(obj.load_directions[n]) for n in names])
+        fam = LoadFamily(q0, D, names)
+        base = {n: float(obj.parameters[n]) for n in names}
+    k = cs.k
+    if fam.q0.shape[0] != k:
+        raise ProblemError(f"family q0 must have {k} entries for this problem, "
+                           f"got {fam.q0.shape[0]}")
+    # independent columns of D, exactly
+    cols: list[int] = []
+    for j in range(fam.D.shape[1]):
+        if _exact_rank(fam.D[:, cols + [j]]) > len(cols):
+            cols.append(j)
+    D = fam.D[:, cols]
+    t0 = None
+    scale = max(float(np.max(np.abs(fam.q0), initial=0.0)), float(np.max(np.abs(D), initial=0)))
+    if cols:
+        t0, *_ = np.linalg.lstsq(D, fam.q0, rcond=None)
+        linear = float(np.max(np.abs(D @ t0 - fam.q0))) <= LINEAR_TOL * max(scale, 1e-300)
+    else:
+        linear = not np.any(fam.q0)
+    if linear and not cols:
+        raise ProblemError("vary: the load family is the single load 0, which is not generic")
+    basis = D if linear else np.column_stack([fam.q0, D])
+    if not linear and _exact_rank(basis) < basis.shape[1]:  # pragma: no cover - by linear test
+        raise ProblemError("vary: q0 lies in the span of the load directions")
+    W = [[0] * basis.shape[1] for _ in range(k)]
+    for c in range(basis.shape[1]):
+        col = integer_direction([fmpq_of(v) for v in basis[:, c]])
+        for i in range(k):
+            W[i][c] = col[i]
+    Wf, _ = np.linalg.qr(basis)
+    if not linear:  # keep the q0 direction first and positive (the s > 0 side)
+        if Wf[:, 0] @ fam.q0 < 0:
+            Wf[:, 0] = -Wf[:, 0]
+    return ResolvedFamily(fam, W, Wf, not linear, cols, None if not linear else t0, base)
+
+
+def _exact_rank(A: np.ndarray) -> int:
+    import flint
+
+    from ...lcp.exact import fmpq_of
+
+    if A.size == 0:
+        return 0
+    return int(flint.fmpq_mat(A.shape[0], A.shape[1],
+                              [fmpq_of(v) for v in A.reshape(-1)]).rank())
+
+
+# -- float geometry of the arrangement -------------------------------------------------------
+def unit_vector(n) -> np.ndarray:
+    m = max(abs(v) for v in n)
+    v = np.array([float(Fraction(x, m)) for x in n])
+    return v / np.linalg.norm(v)
+
+
+class Geometry:
+    """Facet normals as float rows in family coordinates u (q = Wf u), distance-normalised."""
+
+    def __init__(self, cs, arr, fam: ResolvedFamily | None):
+        self.k = cs.k
+        self.Wf = np.eye(cs.k) if fam is None else fam.Wf
+        self.p = self.Wf.shape[1]
+        self.rows = {}
+        for h, n in enumerate(arr.normals):
+            if h in arr.zero:
+                continue
+            r = self.Wf.T @ unit_vector(n)
+            nr = np.linalg.norm(r)
+            if nr > 0:
+                self.rows[h] = r / nr
+        self.s_row = s_row(fam)  # s > 0 for a homogenised affine family
+
+    def facet_rows(self, arr, mask) -> list[np.ndarray]:
+        return [o * self.rows[h] for h, o in arr.facets[mask] if h in self.rows]
+
+
+def milp_outside(groups: list[np.ndarray], extra: np.ndarray | None, p: int):
+    """max r: for every group one row c with c u <= -r; extra rows g u >= r; |u|_inf <= 1.
+
+    Returns (u, chosen rows per group) or None.  The rows have unit norm, so
+    ``|c u| <= |u|_2 <= sqrt(p)`` and ``sqrt(p) + 1`` is a valid big-M.
+    """
+    import cvxpy as cp
+
+    from ..._common.highs import new_highs
+
+    C = np.vstack(groups)
+    big = math.sqrt(p) + 1.0
+    u, r = cp.Variable(p), cp.Variable()
+    b = cp.Variable(C.shape[0], boolean=True)
+    cons = [C @ u + r <= big * (1 - b), r >= 0, r <= 1, u <= 1, u >= -1]
+    start = 0
+    for g in groups:
+        cons.append(cp.sum(b[start:start + len(g)]) >= 1)
+        start += len(g)
+    if extra is not None:
+        cons.append(extra @ u >= r)
+    prob = cp.Problem(cp.Maximize(r), cons)
+    new_highs()  # the first HiGHS of the process prints a banner to fd 1: muted there
+    try:
+        prob.solve(solver=cp.HIGHS)
+    except cp.SolverError:
+        return None
+    if prob.status not in ("optimal", "optimal_inaccurate") or u.value is None or \
+            r.value is None or r.value <= 0:
+        return None
+    uv = np.asarray(u.value, dtype=float)
+    chosen = [g[int(np.argmin(g @ uv))] for g in groups]
+    return uv, chosen
+
+
+# -- the search ----------------------------------------------------------------------------
+#: Below this many pairs the per-cone Farkas certificate (2^k cones) is built for sampled
+
+def s_row(fam) -> np.ndarray | None:
+    """For a homogenised affine family: the unit row of u -> s, the q0-coordinate of
+    ``q = Wf u`` (family members are the loads with s > 0)."""
+    if fam is None or not fam.affine:
+        return None
+    B = np.column_stack([fam.family.q0, fam.family.D[:, fam.Dind]])
+    e = np.linalg.pinv(B)[0] @ fam.Wf
+    return e / np.linalg.norm(e)

@@ -1,0 +1,335 @@
+"""The physical criterion's algorithm (private to :mod:`.physical` and :mod:`.verify`):
+mode systems, their cones over the physical load space, the cells, the counts and the
+face witness, decided exactly.
+
+Applied forces give the loads ``B = V t`` of (2.3), t in R^d (the problem view's load
+space).  In one combination of contact modes (:func:`ncopt.solvers.physical.mode_patterns`)
+the solution solves a square linear system ``M v = B``; where M is nonsingular
+``v = S t`` with ``S = M^-1 V``, and the mode holds on the polyhedral cone
+``S_i t >= 0`` (i the sign-constrained variables).  The number of physical solutions is
+constant on every open cell of the central arrangement of all those facet
+hyperplanes; the cells come from the one arrangement engine
+(:func:`ncopt.analysis.hyperplanes.central_cells`) in any dimension d, bounded by its
+cell bound and the deadline.  Two modes can still share a solution value only on a
+lower-dimensional set: for every pair of modes an exact LP decides whether their cones
+meet where their solutions differ (:func:`face_witness`).
+
+Everything here returns plain data (rational loads and counts); :mod:`.physical` turns
+it into the :class:`~ncopt.Certificate` and its :class:`~ncopt.Witness`, and
+:mod:`.verify` runs it again to re-check a certificate.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...lcp.arithmetic import EXACT
+from ...solvers.physical import mode_patterns, physical_solutions
+from ..hyperplanes import ArrangementTooLarge, central_cells, integer_direction
+
+__all__ = ["ModeSystem", "ModeAnalysis", "CellCounts", "mode_analysis", "count_cells",
+           "face_witness", "recount", "margin", "fmpq_of", "MAX_CELLS", "SAMPLES"]
+
+#: Cells counted at most (each is one exact mode visit); above it, sampled loads.
+MAX_CELLS = 20_000
+#: Loads sampled (exact mode visits) in search of a witness when the cells are too many.
+SAMPLES = 64
+
+
+def fmpq_of(v):
+    from ...lcp.exact import fmpq_of as convert
+
+    return convert(v)
+
+
+# -- the modes as square systems ----------------------------------------------------------
+@dataclass(frozen=True, kw_only=True)
+class ModeSystem:
+    """One combination of modes: variables, the kept rows, and (when the system is
+    nonsingular) ``S = M^-1 V`` with the variables that must be >= 0."""
+
+    alpha: frozenset
+    variables: tuple  # ("x", j) | ("y", j) | ("aT", p)
+    rows: tuple
+    S: list | None  # len(variables) rows of d fmpq, or None when singular
+    constrained: tuple  # per variable: must be >= 0
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModeAnalysis:
+    """The load space basis V (P x d), every mode's system and the facet hyperplanes
+    (primitive integer normals in t, one per hyperplane)."""
+
+    basis: list
+    dimension: int
+    systems: tuple
+    hyperplanes: tuple
+
+    @property
+    def singular(self) -> bool:
+        return any(s.S is None for s in self.systems)
+
+
+def _system(alpha, A1, A2, roles, V, d) -> ModeSystem:
+    import flint
+
+    P = len(A1)
+    normal = {j: p for p, (j, role) in enumerate(roles) if role == "normal"}
+    tplus = {p: normal[j] for p, (j, role) in enumerate(roles) if role == "t+"}
+    # an open sticking contact: only its kappa pair has x = 0
+    open_t = [p for p, n in tplus.items() if p + 1 in alpha and p not in alpha
+              and n not in alpha]
+    variables, cols, constrained = [], [], []
+    for j in range(P):
+        if any(j in (p, p + 1) for p in open_t):
+            continue
+        if j in alpha:
+            variables.append(("y", j))
+            cols.append([-A2[i][j] for i in range(P)])
+        else:
+            variables.append(("x", j))
+            cols.append([A1[i][j] for i in range(P)])
+        constrained.append(True)
+    for p in open_t:  # aT = aT+ - aT-, free; the kappa row reads 0 = 0
+        variables.append(("aT", p))
+        cols.append([A1[i][p] for i in range(P)])
+        constrained.append(False)
+    rows = [i for i in range(P) if not any(i == p + 1 for p in open_t)]
+    n = len(variables)
+    M = flint.fmpq_mat(n, n, [cols[c][i] for i in rows for c in range(n)])
+    S = None
+    if M.det() != 0:
+        Minv = M.inv()
+        S = [[sum((Minv[a, r] * V[rows[r]][t] for r in range(n)), flint.fmpq(0))
+              for t in range(d)] for a in range(n)]
+    return ModeSystem(alpha=alpha, variables=tuple(variables), rows=tuple(rows), S=S,
+                      constrained=tuple(constrained))
+
+
+def _hyperplanes(systems, d) -> tuple:
+    hs = set()
+    for s in systems:
+        if s.S is None:
+            continue
+        for row, c in zip(s.S, s.constrained, strict=True):
+            if c and any(row):
+                p = integer_direction(row)
+                hs.add(max(p, tuple(-v for v in p)))  # h and -h: one hyperplane
+    return tuple(sorted(hs))
+
+
+#: per problem (they are frozen): the analysis is the expensive part of a re-check
+_ANALYSES: dict = {}
+
+
+def mode_analysis(prob, deadline=None) -> ModeAnalysis:
+    """The load space basis and every mode's system (cached per problem; the deadline
+    is polled between modes and a cut-short analysis caches nothing)."""
+    hit = _ANALYSES.get(prob)
+    if hit is not None:
+        return hit
+    V = prob.load_space().basis
+    d = len(V[0]) if V else 0
+    exact = prob.mapping().exact  # the exact mapping, not its float view
+    A1, A2 = exact.A1.entries, exact.A2.entries
+    systems = []
+    for alpha in mode_patterns(prob):
+        if deadline is not None:
+            deadline.check()
+        systems.append(_system(alpha, A1, A2, prob.pair_roles, V, d))
+    out = ModeAnalysis(basis=V, dimension=d, systems=tuple(systems),
+                       hyperplanes=_hyperplanes(systems, d))
+    if len(_ANALYSES) >= 32:
+        _ANALYSES.pop(next(iter(_ANALYSES)))
+    _ANALYSES[prob] = out
+    return out
+
+
+def _key_rows(prob, system: ModeSystem):
+    """The physical key (N, F of every contact) as rows over the system's variables."""
+    maps = prob.physics(EXACT)
+    P = maps.P
+    rows = []
+    for name in ("reactions", "tangential_reactions"):
+        if name not in maps.rows:
+            continue
+        for L in maps.rows[name][0]:
+            rows.append([L[j] if kind == "x" else L[P + j] if kind == "y" else L[j]
+                         for kind, j in system.variables])
+    return rows
+
+
+# -- counting the cells -------------------------------------------------------------------
+@dataclass(kw_only=True)
+class CellCounts:
+    """What :func:`count_cells` found: the counts, and the deepest loads with no solution
+    and with the most (``(t, B, count, depth)``), and why it stopped short, if it did."""
+
+    dimension: int
+    counts: set = field(default_factory=set)
+    enumerated: bool = False  # every cell was counted
+    singular: bool = False
+    none: tuple | None = None
+    most: tuple | None = None
+    notes: list = field(default_factory=list)
+    stopped: str | None = None  # the reason the count was cut short (the time limit)
+
+    @property
+    def exact(self) -> bool:
+        return self.enumerated and not self.singular and self.stopped is None
+
+
+def count_cells(prob, *, deadline=None, progress: bool = False,
+                max_cells: int = MAX_CELLS) -> CellCounts:
+    """Count the physical solutions at one exact point of every open cell (or, when the
+    cells exceed ``max_cells``, at :data:`SAMPLES` random loads).
+
+    The deadline is polled between cells; when it passes, the result keeps what was
+    counted and says so in ``stopped`` (never raises).
+    """
+    from ..._common.deadline import TimeLimitReached
+
+    out = CellCounts(dimension=0)
+    try:
+        an = mode_analysis(prob, deadline)
+    except TimeLimitReached as e:
+        out.stopped = f"the time limit of {e.args[0]:g} s was reached while the modes' " \
+                      "systems were formed"
+        return out
+    d = out.dimension = an.dimension
+    out.singular = an.singular
+    try:
+        cells = central_cells(an.hyperplanes, d, deadline=deadline, max_cells=max_cells,
+                              progress=progress,
+                              what="the cells of the modes' cones over the physical load space")
+        points = list(cells.values())
+        out.enumerated = True
+    except ArrangementTooLarge as e:
+        rng = np.random.default_rng(13)
+        points = [tuple(fmpq_of(float(x)) for x in rng.standard_normal(d))
+                  for _ in range(SAMPLES)]
+        out.notes.append(f"{e}: {SAMPLES} sampled loads only")
+    except TimeLimitReached as e:
+        out.stopped = (f"the time limit of {e.args[0]:g} s was reached while the cells of "
+                       "the physical load space were enumerated")
+        return out
+    if out.singular and out.enumerated:
+        out.notes.append("some modes have singular systems (e.g. static indeterminacy): the "
+                         "counts are those of the cells of the other modes' cones")
+    A1 = prob.mapping().A1
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(points), desc="physical loads: cells counted", unit="cell",
+                   leave=False)
+    try:
+        for done, t in enumerate(points):
+            if deadline is not None and deadline.expired():
+                out.stopped = (f"the time limit of {deadline.time_limit:g} s was reached "
+                               f"after {done} of {len(points)} cells were counted")
+                break
+            t = tuple(fmpq_of(v) for v in t)
+            scale = max(abs(v) for v in t) if t else 1
+            t = tuple(v / scale for v in t)  # the same ray, entries in [-1, 1]
+            B = prob.load_space().load(t)
+            n = physical_solutions(prob, B, ranges=False).count
+            out.counts.add(n)
+            # witnesses: the deepest cell (largest margin) of no solution / of the most
+            if n == 0 or n >= 2:
+                depth = margin(A1, an.basis, an.hyperplanes, t)
+                if n == 0 and (out.none is None or depth > out.none[3]):
+                    out.none = (t, B, 0, depth)
+                if n >= 2 and (out.most is None or (n, depth) > (out.most[2], out.most[3])):
+                    out.most = (t, B, n, depth)
+            if bar is not None:
+                bar.update()
+    finally:
+        if bar is not None:
+            bar.close()
+    return out
+
+
+def face_witness(prob, deadline=None) -> tuple | None:
+    """``(t, B, count)`` of a load where two modes hold with different solutions and
+    the count is not 1, or None (exact LPs).  Raises TimeLimitReached."""
+    from ...lcp.exact_lp import minimize
+
+    an = mode_analysis(prob, deadline)
+    d = an.dimension
+    systems = [s for s in an.systems if s.S is not None]
+    keys = {id(s): _key_rows(prob, s) for s in systems}
+    for a, b in itertools.combinations(systems, 2):
+        if deadline is not None:
+            deadline.check()
+        Ka = [[_dot(r, [s[t] for s in a.S]) for t in range(d)] for r in keys[id(a)]]
+        Kb = [[_dot(r, [s[t] for s in b.S]) for t in range(d)] for r in keys[id(b)]]
+        diff = [[x - y for x, y in zip(ra, rb, strict=True)]
+                for ra, rb in zip(Ka, Kb, strict=True)]
+        if not any(any(row) for row in diff):
+            continue
+        ineq = [row for s in (a, b) for row, c in zip(s.S, s.constrained, strict=True) if c]
+        for row in diff:
+            if not any(row):
+                continue
+            for sign in (1, -1):
+                t = _lp_point(minimize, ineq, [sign * v for v in row], d)
+                if t is not None:
+                    B = prob.load_space().load(t)
+                    n = physical_solutions(prob, B).count
+                    if n != 1:
+                        return t, B, n
+    return None
+
+
+def recount(prob, exact_load) -> int | float:
+    """The number of physical solutions at an exact load B (the exact mode visit)."""
+    return physical_solutions(prob, [fmpq_of(v) for v in exact_load]).count
+
+
+def _dot(row, col):
+    import flint
+
+    return sum((x * y for x, y in zip(row, col, strict=True)), flint.fmpq(0))
+
+
+def _lp_point(minimize, ineq, obj, d):
+    """A t with ``ineq t >= 0`` and ``obj . t = 1``, or None (exact LP over t = t+ - t-)."""
+    import flint
+
+    q = flint.fmpq
+    m = len(ineq)
+    nv = 2 * d + m  # t+, t-, slacks
+    A = []
+    b = []
+    for i, row in enumerate(ineq):
+        A.append(list(row) + [-v for v in row] + [q(-1) if j == i else q(0) for j in range(m)])
+        b.append(q(0))
+    A.append(list(obj) + [-v for v in obj] + [q(0)] * m)
+    b.append(q(1))
+    res = minimize([q(0)] * nv, A, b)
+    if res.status != "optimal":
+        return None
+    x = res.x
+    return tuple(x[i] - x[d + i] for i in range(d))
+
+
+def margin(A1, V, hyperplanes, t) -> float:
+    """Radius of the ball around the unit load q = T t / |T t| (T = A1^-1 V, within the
+    physical load space) that stays in t's cell: its distance to the nearest facet
+    hyperplane.  Positive for a cell's interior point."""
+    if not t:
+        return 1.0
+    T = np.linalg.solve(A1, np.array([[float(v) for v in row] for row in V]))
+    tv = np.array([float(v) for v in t])
+    q = T @ tv
+    q = q / np.linalg.norm(q)
+    G = T @ np.linalg.inv(T.T @ T)  # h -> g in range(T) with T^T g = h
+    out = 1.0
+    for h in hyperplanes:
+        g = G @ np.array([float(v) for v in h])
+        out = min(out, abs(float(g @ q)) / float(np.linalg.norm(g)))
+    return out
