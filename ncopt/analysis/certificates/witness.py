@@ -261,8 +261,9 @@ def build_witness(view, rows, index_set, minimal: bool, deadline=None) -> Witnes
     else:
         q, sols, exact_in_float = _round_lcp(rows, q, sols)
         rhs = None
-    wsols = tuple(WitnessSolution(tuple(z), tuple(m + qi for m, qi in
-                                                  zip(matvec(rows, z), q, strict=True)))
+    wsols = tuple(WitnessSolution(exact_z=tuple(z),
+                                  exact_w=tuple(m + qi for m, qi in
+                                                zip(matvec(rows, z), q, strict=True)))
                   for z in sols)
     vector = tuple(u - v for u, v in zip(sols[0], sols[1], strict=True))
     return Witness(
@@ -287,7 +288,8 @@ def singular_witness(view) -> Witness:
     xp = [t * s for t in xp]
     xm = [t * s for t in xm]
     zero = tuple(Fraction(0) for _ in v)
-    sols = (WitnessSolution(zero, tuple(xp)), WitnessSolution(zero, tuple(xm)))
+    sols = (WitnessSolution(exact_z=zero, exact_w=tuple(xp)),
+            WitnessSolution(exact_z=zero, exact_w=tuple(xm)))
     return Witness(
         index_set=(), minor=Fraction(0), minimal=True, vector=tuple(v), load=None,
         exact_load=None, solutions=sols, load_is_exact=all(_float_exact(t) for t in B),
