@@ -112,8 +112,10 @@ def test_sampled_no_solution_with_a_box_margin(monkeypatch, rng):
     # has no solution.  Forced onto the large-k path, the margin comes from box proofs and
     # must not exceed the true distance to the wedge's sides.
     import ncopt.analysis.adversary as adversary
+    from ncopt.analysis.adversary import milp_search
 
-    monkeypatch.setattr(adversary, "_SMALL_K", 0)
+    monkeypatch.setattr(adversary, "SMALL_K", 0)
+    monkeypatch.setattr(milp_search, "SMALL_K", 0)
     M = np.array([[-1.0, 1.0], [1.0, 1.0]])
     adv = ncopt.adversarial_loads(lcp(M), search="milp")
     z = adv.no_solution

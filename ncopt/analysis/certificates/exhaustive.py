@@ -139,7 +139,7 @@ class SchurTree:
         self.engine = engine
         self.threads = threads if threads is not None else _cores()
         self.batch = batch
-        self._lock = threading.Lock()
+        self.lock = threading.Lock()
         rows = [[fmpq_of(v) for v in row] for row in rows]
         # Scale row i by a power of two (exact) so that its diagonal lies in [1, 2):
         # the pivots are then O(1) and the node-wide radius meaningful, at any scale.
@@ -160,7 +160,7 @@ class SchurTree:
         self.stats = {"nodes": 0, "doubtful": 0, "ball_decided": 0, "exact_decided": 0}
 
     # -- exact recomputation of one node ------------------------------------------------
-    def _node_exact(self, mask: int, depth: int):
+    def node_exact(self, mask: int, depth: int):
         """Float midpoint, radius and |.| bound of node (mask, depth), and the exact
         sign of its pivot, from ball arithmetic or, failing that, exact rationals."""
         import flint
@@ -229,7 +229,7 @@ class SchurTree:
             S, rho, mu = S.copy(), rho.copy(), mu.copy()  # never write into a parent's view
             for i in doubt:
                 self.stats["doubtful"] += 1
-                sign, mids, r, m = self._node_exact(int(sets[i]), depth)
+                sign, mids, r, m = self.node_exact(int(sets[i]), depth)
                 S[:, :, i] = mids
                 rho[i], mu[i] = r, m
                 if sign <= 0:
@@ -260,13 +260,13 @@ class SchurTree:
             mu2 = (mu + cd) * (1 + 4 * _U)
         sets2 = sets | (np.int64(1) << np.int64(depth))
         for i in exact_child:
-            _, mids, r, m = self._node_exact(int(sets2[i]), depth + 1)
+            _, mids, r, m = self.node_exact(int(sets2[i]), depth + 1)
             out[:, :, i] = mids
             rho2[i], mu2[i] = r, m
         return out, rho2, mu2, sets2
 
     # -- the walk -----------------------------------------------------------------------
-    def _check_time(self):
+    def check_time(self):
         self.deadline.check()
 
     def run(self) -> Outcome:
@@ -285,7 +285,7 @@ class SchurTree:
         try:
             # Breadth first while levels are small: failures found here are minimal.
             while True:
-                self._check_time()
+                self.check_time()
                 S, rho, mu, exact_child, failing = self._pivots(S, rho, mu, sets, depth,
                                                                 collect=True)
                 if failing:
@@ -313,14 +313,14 @@ class SchurTree:
             for s in range(0, n, self.chunk):
                 part = slice(s, min(n, s + self.chunk))
                 ex = [i - s for i in range(part.start, part.stop) if i in todo]
-                self._descend(S[:, :, part], rho[part], mu[part], sets[part], depth, ex)
+                self.descend(S[:, :, part], rho[part], mu[part], sets[part], depth, ex)
         except _Found as found:
             return Outcome("fail", [found.mask], self.stats, minimal=False)
         except TimeLimitReached:
             return Outcome("time", [], self.stats)
         return Outcome("p", [], self.stats)
 
-    def _descend(self, S, rho, mu, sets, depth, exact_child):
+    def descend(self, S, rho, mu, sets, depth, exact_child):
         """Visit both children of already-decided nodes."""
         if S.shape[0] == 1:
             return
@@ -329,9 +329,9 @@ class SchurTree:
         self._visit(inc, r2, m2, s2, depth + 1)
 
     def _visit(self, S, rho, mu, sets, depth):
-        self._check_time()
+        self.check_time()
         S, rho, mu, exact_child, _ = self._pivots(S, rho, mu, sets, depth, collect=False)
-        self._descend(S, rho, mu, sets, depth, exact_child)
+        self.descend(S, rho, mu, sets, depth, exact_child)
 
 
 def load_compiled() -> tuple[float, bool]:
@@ -392,7 +392,7 @@ class _CompiledWalk:
                     self._report()
                     if any(f.exception() is not None for f in done) or not pending:
                         break
-                    tree._check_time()
+                    tree.check_time()
             finally:
                 self.stop.set()
                 wait(futures)
@@ -407,7 +407,7 @@ class _CompiledWalk:
     def _report(self) -> None:
         """Add the compiled walks' node counts to the statistics and the bar."""
         total = sum(self.nodes)
-        with self.tree._lock:
+        with self.tree.lock:
             new = total - self._reported
             self._reported = total
             self.tree.stats["nodes"] += new
@@ -415,7 +415,7 @@ class _CompiledWalk:
                 self.tree.bar.update(new)
 
     def _take(self, slot: list) -> slice | None:
-        with self.tree._lock:
+        with self.tree.lock:
             if self.next >= len(self.parts) or self.stop.is_set():
                 return None
             slot[0] = self.next
@@ -447,11 +447,11 @@ class _CompiledWalk:
                 if code == BUDGET:
                     if inline:
                         self._report()
-                        self.tree._check_time()
+                        self.tree.check_time()
                     elif self.stop.is_set():
                         return
                     continue
-                with self.tree._lock:
+                with self.tree.lock:
                     self._settle(code, w)
         if inline:
             self._report()
@@ -470,9 +470,9 @@ class _CompiledWalk:
         if code == DOUBT:
             S = self._own(w, d)
             for i in cols:
-                tree._check_time()  # (an exact node can take long at large k)
+                tree.check_time()  # (an exact node can take long at large k)
                 tree.stats["doubtful"] += 1
-                sign, mids, r, mm = tree._node_exact(int(w.mask[d, i]), d)
+                sign, mids, r, mm = tree.node_exact(int(w.mask[d, i]), d)
                 if sign <= 0:
                     raise _Found(int(w.mask[d, i]) | bit)
                 S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
@@ -480,8 +480,8 @@ class _CompiledWalk:
         elif code == EXACT_CHILD:
             S = w.buf[w.off[d]:w.off[d + 1]].reshape(m, m, -1)
             for i in cols:
-                tree._check_time()
-                sign, mids, r, mm = tree._node_exact(int(w.mask[d, i]), d)
+                tree.check_time()
+                sign, mids, r, mm = tree.node_exact(int(w.mask[d, i]), d)
                 if sign <= 0:
                     raise _Found(int(w.mask[d, i]) | bit)
                 S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
@@ -490,7 +490,7 @@ class _CompiledWalk:
             S = self._view(w, d)[:, :, cols]
             r = w.rho[L, cols]
             ex = [int(i) for i in np.flatnonzero(~(S[0, 0] > r))]
-            tree._descend(S, r, w.mu[L, cols], w.mask[L, cols], d, ex)
+            tree.descend(S, r, w.mu[L, cols], w.mask[L, cols], d, ex)
         else:  # pragma: no cover - the kernel returns no other code
             raise AssertionError(code)
 

@@ -131,7 +131,9 @@ def solve_diagonal_lmi(A: np.ndarray, deadline=None):
         raise TimeLimitReached(deadline.time_limit) from None
     if proc.returncode != 0:
         last = err.decode(errors="replace").strip().splitlines()[-1:] or ["no message"]
-        raise RuntimeError(f"the Clarabel child process failed: {last[0]}")
+        from ...errors import SolverError  # (here, not at the top: this file is also the child)
+
+        raise SolverError(f"the Clarabel child process failed: {last[0]}")
     res = io.BytesIO(out)
     status = bytes(np.load(res)).decode()
     tx = np.load(res)
