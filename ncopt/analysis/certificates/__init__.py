@@ -22,9 +22,12 @@ The package is split by strategy:
   components of the nonzero pattern): M is P iff each diagonal block is;
 * :mod:`~ncopt.analysis.certificates.exhaustive` -- the recursive Schur-complement test;
 * :mod:`~ncopt.analysis.certificates.witness` -- loads with two exact solutions when M is not P;
-* :mod:`~ncopt.analysis.certificates.results`, :mod:`~ncopt.analysis.certificates.verify` -- the
-  results and
-  their independent exact re-check.
+* :mod:`~ncopt.analysis.certificates.physical` -- the physical criterion of sticking
+  contacts (``Criterion.PHYSICAL``): the modes' cells over the physical load space;
+* :mod:`~ncopt.analysis.certificates.results`, :mod:`~ncopt.analysis.certificates.methods`,
+  :mod:`~ncopt.analysis.certificates.verify` -- the one :class:`Certificate` (its
+  ``criterion`` says which statement it decides), the one :class:`Method` Enum, and the
+  independent exact re-check.
 
 Methods (:class:`Method`)
 -------------------------
@@ -58,6 +61,9 @@ Methods (:class:`Method`)
 ``none``
     Nothing decided (``is_p`` None): a block above ``max_exhaustive_k`` without a
     sufficient certificate, or the time limit.
+``physical_modes``
+    The physical criterion (sticking contacts): every cell of the physical load space
+    counted by the exact mode visit, the modes' common faces by exact LPs.
 
 Witnesses (not P) are loads with two exact solutions, for the whole problem (see
 :mod:`~ncopt.analysis.certificates.witness`).
