@@ -51,6 +51,11 @@ a unit q of V stands for the family member ``q / s = q0 + D t`` (counts are inva
 under positive scaling).  Margins are distances within V, in the norm of the LCP's
 load space (B* of (3.2)).
 
+Modules: :mod:`.results` (what is returned), :mod:`.families` (the family against the
+cones), :mod:`.milp_search` (any k), :mod:`.deepest` (the deepest loads and Farkas
+certificates), :mod:`.load_search` (the MILP and SOCP kernels), :mod:`.physical_loads`
+(the physical criterion: sticking contacts, over every applied force).
+
 References
 ----------
 Ivanov (2003), section 2 ((2.9)-(2.11): Painleve's Y = 0 restriction), section 3.
