@@ -202,7 +202,7 @@ class Singularity(CountBounds):
                                         exact_strings(q)}
                           for c, q in self.witnesses.items()},
             "continuum_load": rounded_vector(self.continuum_load),
-            "exactcontinuum_load": exact_strings(self.continuum_load),
+            "exact_continuum_load": exact_strings(self.continuum_load),
             "sectors": [s.as_dict(names) for s in self.sectors],
             "rays": {n: _unit_direction(v) for n, v in self.rays.items()},
             "exact_rays": {n: [str(int(x)) for x in v] for n, v in self.rays.items()},
