@@ -441,7 +441,9 @@ def _classify_physical(view, deadline, progress: bool) -> Singularity:
         if w is not None and w.count != math.inf:
             witnesses[int(w.count)] = w.exact_rhs
     finite = None if counts is None else tuple(int(c) for c in counts if c != math.inf)
-    reason = (f"sticking contacts: counts of physical solutions over the physical load space "
+    what = "sticking contacts" if view.contact.sticking else (
+        "friction laws with breakpoints (the folds along one load: ncopt.load_bands)")
+    reason = (f"{what}: counts of physical solutions over the physical load space "
               f"(dimension {spec.dimension}; loads B of (2.3)); "
               + ("a continuum of reactions for some loads (counts lists the finite ones); "
                  if continuum else "") + " ".join(cert.notes))

@@ -16,7 +16,7 @@ import numpy as np
 from ..._common.strict_json import exact, exact_vector, finite_or_none, indexed, plain
 from ...errors import ProblemError
 from ...lcp.exact import fractions_to_float, rounded_or_none, rounded_vector
-from ...lcp.view import Criterion
+from ...lcp.view import Criterion, as_problem
 from .methods import Method
 
 __all__ = ["Method", "WitnessSolution", "Witness", "BlockCertificate", "Certificate",
@@ -203,6 +203,12 @@ class Witness:
             if self.forces is not None:
                 text += (" (applied forces Q = ("
                          + ", ".join(f"{v:.6g}" for v in self.forces) + "))")
+            prob = None if self.solved is None else self.solved.problem
+            if getattr(prob, "laws", None):
+                # which pieces of the friction laws the solutions use: where uniqueness breaks
+                pieces = [prob.law_pieces(s.reactions) for s in self.solved.solutions]
+                text += "; friction-law pieces (0-based) of its solutions: " + ", ".join(
+                    "{" + ", ".join(f"{n}: {i}" for n, i in p.items()) + "}" for p in pieces)
             return text
         n = len(self.solutions)
         if not self.index_set:
@@ -437,7 +443,6 @@ class Certificate:
         """
         from ...lcp.data import LCP
         from ...lcp.exact import ExactMatrix
-        from ...lcp.view import as_problem
 
         w = self.witness
         if w is None:
@@ -468,7 +473,10 @@ class Certificate:
                        None: "undecided"}[self.is_p]
             tail = "" if self.witness is None else f"; {self.witness.summary()}"
             counts = None if self.spectrum is None else self.spectrum.counts
-            return f"sticking contacts: {verdict} (counts {counts}){tail}"
+            prob = as_problem(self.problem).contact
+            what = "sticking contacts" if prob is None or prob.sticking \
+                else "friction laws with breakpoints"
+            return f"{what}: {verdict} (counts {counts}){tail}"
 
         what = "M" if isinstance(self.problem, LCP) else "A*"
         if self.is_p is True:
