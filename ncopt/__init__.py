@@ -17,11 +17,19 @@ J. Appl. Math. Mech. 67 (2003).
 from .analysis.adversary import (
     AdversarialLoad,
     AdversarialLoads,
+    ConeEvidence,
     LoadFamily,
     NoSolutionCertificate,
     adversarial_loads,
 )
-from .analysis.certificates import Certificate, Witness, WitnessSolution, certify
+from .analysis.certificates import (
+    BlockCertificate,
+    Certificate,
+    PhysicalSpectrum,
+    Witness,
+    WitnessSolution,
+    certify,
+)
 from .analysis.certificates import Method as CertificateMethod
 from .analysis.load_bands import LoadBands, load_bands
 from .analysis.singularities import Sector, Singularity, classify
@@ -89,6 +97,8 @@ __all__ = [
     "Certificate",
     "Witness",
     "WitnessSolution",
+    "BlockCertificate",
+    "PhysicalSpectrum",
     "CertificateMethod",
     "Solution",
     "Solutions",
@@ -104,6 +114,7 @@ __all__ = [
     "AdversarialLoad",
     "LoadFamily",
     "NoSolutionCertificate",
+    "ConeEvidence",
     "NcoptError",
     "OptionError",
     "ProblemError",

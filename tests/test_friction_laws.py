@@ -125,7 +125,7 @@ def test_rod_analyses_of_the_falling_law():
     cert = ncopt.certify(prob)
     assert cert.is_p is False and cert.verify() and cert.witness.count == 3
     # which pieces break uniqueness: lift-off and a root on piece 0, one on piece 1
-    pieces = sorted(prob.law_pieces(s.reactions)["floor"] for s in cert.witness.solutions)
+    pieces = sorted(prob.law_pieces(s.reactions)["floor"] for s in cert.witness.solved)
     assert pieces == [0, 0, 1]
     assert "pieces (0-based) of its solutions" in cert.witness.summary()
     assert ncopt.classify(prob).counts == (1, 3)
@@ -469,12 +469,13 @@ def test_scaling_loads_and_breakpoints_together_scales_the_solutions():
             np.testing.assert_allclose(got, [t * n for n in base], rtol=1e-12, atol=1e-12)
 
 
-def test_readme_friction_law_snippet_says_what_it_prints():
-    """The README block of the friction-law section, run; its comments are the answers."""
+def test_guide_friction_law_snippet_says_what_it_prints():
+    """The first Python block of the friction-law guide, run; its comments are the
+    answers."""
     from pathlib import Path
 
-    text = (Path(__file__).parents[1] / "README.md").read_text()
-    block = text.split("## Friction that depends on the load", 1)[1]
+    text = (Path(__file__).parents[1] / "docs" / "guide" / "friction_laws.md").read_text()
+    block = text.split("# Friction that depends on the load", 1)[1]
     block = block.split("```python", 1)[1].split("```", 1)[0]
     env: dict = {}
     exec(compile(block, "README", "exec"), env)  # noqa: S102 - our own README

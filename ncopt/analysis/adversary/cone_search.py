@@ -80,9 +80,9 @@ def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16, see
         if count == 1:
             continue
         load = load_type(
-            "no_solution" if count == 0 else "multiple", Q / np.linalg.norm(Q),
-            tuple(Fraction(float(v)) for v in Q), count, 0.0, sols, loads=loads,
-            optimal=False, search="samples")
+            kind="no_solution" if count == 0 else "multiple", q=Q / np.linalg.norm(Q),
+            exact=tuple(Fraction(float(v)) for v in Q), count=count, margin=0.0,
+            solutions=sols, loads=loads, optimal=False, search="samples")
         if count == 0 and empty is None:
             empty = load
         elif count != 0 and (best is None or count > best.count):
@@ -92,6 +92,7 @@ def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16, see
                      "max_slipping, or the time limit): their counts are unknown")
     notes.append("circular cone: sampled applied forces, counts proven per force; no claim "
                  "for the forces not sampled (margins 0: no ball is proven)")
-    return result_type(best, empty, None, None, "Q", tuple(notes), counts_exact=False,
-                            counts_lower=tuple(sorted(c for c in seen if c != math.inf)),
-                            pair_names=tuple(prob.contact_names))
+    return result_type(multiple=best, no_solution=empty, counts=None, family=None, space="Q",
+                       notes=tuple(notes), counts_exact=False,
+                       counts_lower=tuple(sorted(c for c in seen if c != math.inf)),
+                       pair_names=tuple(prob.contact_names))

@@ -22,9 +22,12 @@ The package is split by strategy:
   components of the nonzero pattern): M is P iff each diagonal block is;
 * :mod:`~ncopt.analysis.certificates.exhaustive` -- the recursive Schur-complement test;
 * :mod:`~ncopt.analysis.certificates.witness` -- loads with two exact solutions when M is not P;
-* :mod:`~ncopt.analysis.certificates.results`, :mod:`~ncopt.analysis.certificates.verify` -- the
-  results and
-  their independent exact re-check.
+* :mod:`~ncopt.analysis.certificates.physical` -- the physical criterion of sticking
+  contacts (``Criterion.PHYSICAL``): the modes' cells over the physical load space;
+* :mod:`~ncopt.analysis.certificates.results`, :mod:`~ncopt.analysis.certificates.methods`,
+  :mod:`~ncopt.analysis.certificates.verify` -- the one :class:`Certificate` (its
+  ``criterion`` says which statement it decides), the one :class:`Method` Enum, and the
+  independent exact re-check.
 
 Methods (:class:`Method`)
 -------------------------
@@ -58,6 +61,9 @@ Methods (:class:`Method`)
 ``none``
     Nothing decided (``is_p`` None): a block above ``max_exhaustive_k`` without a
     sufficient certificate, or the time limit.
+``physical_modes``
+    The physical criterion (sticking contacts): every cell of the physical load space
+    counted by the exact mode visit, the modes' common faces by exact LPs.
 
 Witnesses (not P) are loads with two exact solutions, for the whole problem (see
 :mod:`~ncopt.analysis.certificates.witness`).
@@ -81,10 +87,11 @@ from dataclasses import dataclass, field
 from ..._common import validate as iv
 from ..._common.deadline import Deadline, TimeLimitReached
 from ...lcp.view import Criterion, as_problem
-from .results import BlockCertificate, Certificate, Method, Witness, WitnessSolution
+from .methods import Method
+from .results import BlockCertificate, Certificate, PhysicalSpectrum, Witness, WitnessSolution
 
 __all__ = ["certify", "Certificate", "Witness", "WitnessSolution", "BlockCertificate",
-           "Method", "METHOD_OPTIONS"]
+           "PhysicalSpectrum", "Method", "METHOD_OPTIONS"]
 
 #: The values of ``certify(method=...)`` (the command line offers the same).
 METHOD_OPTIONS = ("auto", "exhaustive", "symmetric_pd", "h_matrix", "diagonal_lmi")
@@ -217,13 +224,20 @@ def _sub(rows, idx):
 
 def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
             time_limit: float | None = None, progress: bool | None = None) -> Certificate:
-    """Decide the principal-minor criterion (Proposition 1), with a checkable certificate.
+    """Decide whether the problem has exactly one solution for every load, with a
+    checkable certificate: the principal-minor criterion (Proposition 1) or, for a
+    contact problem with sticking contacts, the physical criterion.
 
     Parameters
     ----------
     obj : LCP, DefiningMapping or ContactProblem
         For an LCP the matrix M; for a defining mapping (2.3) ``A* = A1^-1 A2``,
         computed exactly from the float A1, A2; for a contact problem its mapping's A*.
+        A problem whose view has ``criterion`` ``Criterion.PHYSICAL`` (sticking
+        contacts) is decided by the physical strategy
+        (:mod:`ncopt.analysis.certificates.physical`: one physical solution for every
+        applied force; ``method`` and ``max_exhaustive_k`` do not apply, ``time_limit``
+        and ``progress`` do).
     method : {"auto", "exhaustive", "symmetric_pd", "h_matrix", "diagonal_lmi"}, optional
         ``"auto"`` (default): exact 1 x 1 and 2 x 2 minors; ``M + M^T`` positive
         definite; an H-matrix; then, if M is reducible, each diagonal block of its
@@ -301,6 +315,7 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
     if progress is not None:
         progress = iv.flag("progress", progress)
     view = as_problem(obj)
+    deadline = Deadline(limit)
     if view.cone is not None:  # 3D contacts at rest: the circular cone (cone.py)
         from .cone import certify_cone
 
@@ -309,15 +324,14 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
         # sticking contacts: the LCP is never P; the criterion is the physical one
         import dataclasses
 
-        from .physical import certify_sticking
+        from .physical import certify_physical
 
-        cert = certify_sticking(view.contact)
+        cert = certify_physical(view, deadline=deadline, progress=bool(progress))
         if view.contact.exactness == "enclosed":  # issue 19: say what was decided on
             cert = dataclasses.replace(cert, notes=tuple(cert.notes) + (
                 "the mechanism's data are Arb enclosures (sin, cos, sqrt in the scene): "
                 "decided on their midpoints (within 2^-128), not confirmed on the balls",))
         return cert
-    deadline = Deadline(limit)
 
     def done(**kw):
         return Certificate(problem=view.source, k=view.k, pair_names=view.pair_names,
@@ -331,10 +345,9 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
         from .witness import singular_witness
 
         return _confirmed(view, done(
-                    is_p=False, method=Method.SINGULAR_A1, witness=singular_witness(view),
-                    reason="A1 is singular: A* = A1^-1 A2 does not exist and (2.3) is not "
-                           "uniquely solvable for every load (the witness load has two "
-                           "solutions)"))
+            is_p=False, method=Method.SINGULAR_A1, witness=singular_witness(view),
+            reason="A1 is singular: A* = A1^-1 A2 does not exist and (2.3) is not "
+                   "uniquely solvable for every load (the witness load has two solutions)"))
     from ...lcp.exact import fraction_rows
 
     rows = fraction_rows(view.lcp.exact[0].entries)

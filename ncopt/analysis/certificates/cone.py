@@ -26,8 +26,10 @@ __all__ = ["certify_cone"]
 
 def certify_cone(view, *, time_limit=None):
     """The :class:`~ncopt.Certificate` of a view with ``cone`` (module notes)."""
+    from ...lcp.view import Criterion
     from ...solvers import solve
-    from .results import Certificate, Method
+    from .methods import Method
+    from .results import Certificate
 
     t0 = time.perf_counter()
     prob = view.cone
@@ -43,6 +45,7 @@ def certify_cone(view, *, time_limit=None):
         what = "no solution" if physical == 0 else (
             "a continuum of motions" if count == math.inf else f"{int(count)} solutions")
         return Certificate(problem=view.source, is_p=False, method=Method.NONE, k=0,
+                           criterion=Criterion.PHYSICAL,
                            reason=f"the applied force of this problem has {what} (proven "
                                   "complete by the circular-cone solver): not one solution "
                                   "for every applied force", info=info,
@@ -53,4 +56,5 @@ def certify_cone(view, *, time_limit=None):
         why += "; the problem's own force was not solved completely: " + "; ".join(
             sols.info.get("reasons", [])[:2])
     return Certificate(problem=view.source, is_p=None, method=Method.NONE, k=0, reason=why,
+                       criterion=Criterion.PHYSICAL,
                        info=info, time=time.perf_counter() - t0)

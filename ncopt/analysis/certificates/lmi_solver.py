@@ -27,8 +27,6 @@ import sys
 
 import numpy as np
 
-from ...errors import SolverError
-
 __all__ = ["diagonal_lmi_data", "solve_diagonal_lmi"]
 
 _SQRT2 = float(np.sqrt(2.0))
@@ -133,6 +131,8 @@ def solve_diagonal_lmi(A: np.ndarray, deadline=None):
         raise TimeLimitReached(deadline.time_limit) from None
     if proc.returncode != 0:
         last = err.decode(errors="replace").strip().splitlines()[-1:] or ["no message"]
+        from ...errors import SolverError  # (here, not at the top: this file is also the child)
+
         raise SolverError(f"the Clarabel child process failed: {last[0]}")
     res = io.BytesIO(out)
     status = bytes(np.load(res)).decode()
