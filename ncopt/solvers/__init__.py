@@ -171,7 +171,7 @@ _LEAN_PATHS = {"lemke": "lemke_lean"}
 _LEAN: dict = {}
 
 
-def _backend(method: str):
+def _backend_of(method: str):
     fn = _BACKENDS.get(method)
     if fn is not None:
         return fn
@@ -256,7 +256,7 @@ def solve(obj, method: str = AUTO, **options):
     if method == AUTO:
         fn = None
     else:
-        fn = _backend(method)
+        fn = _backend_of(method)
         _check_options(method, fn, options)
     if "time_limit" in options:
         options["time_limit"] = iv.time_limit(options["time_limit"])
@@ -271,7 +271,7 @@ def solve(obj, method: str = AUTO, **options):
         to_solution = _mapping_solution(view, Solution)
     if fn is None:
         method, auto = choose_method(lcp)
-        fn = _backend(method)
+        fn = _backend_of(method)
         _check_options(method, fn, options, auto)
 
     t0 = time.perf_counter()

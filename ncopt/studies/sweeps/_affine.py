@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...mechanics.reduction import FAITHFUL, defining_mappings, scaled_min_eigenvalue
-from ._decide import cancelled_diagonal, lcp_of_entries, lcp_of_mapping
+from ._decide import MARGIN, cancelled_diagonal, lcp_of_entries, lcp_of_mapping
 from ._space import ContactSpace
 
 __all__ = ["AffineMapping", "affine_mapping", "general_structure"]
@@ -92,8 +92,23 @@ class AffineMapping:
                      for X in (A1, A2)]
             M, q, singular = lcp_of_mapping(stack[0], stack[1],
                                             None if B is None else np.stack(B, axis=-1))
+        T = self._moduli("A2", dp)
+        if self.pairs <= 2:  # closed forms of |A1^-1| |T| on the diagonal (the common sweeps)
+            with np.errstate(all="ignore"):
+                if self.pairs == 1:
+                    terms = [T[0][0] / np.abs(A1[0][0])]
+                else:
+                    (a, b), (c, d) = A1
+                    det = np.abs(a * d - b * c)
+                    terms = [(np.abs(d) * T[0][0] + np.abs(b) * T[1][0]) / det,
+                             (np.abs(c) * T[0][1] + np.abs(a) * T[1][1]) / det]
+                cancelled = np.zeros(len(terms[0]), dtype=bool)
+                for i, t in enumerate(terms):
+                    mii = M[i][i] if isinstance(M, list) else M[:, i, i]
+                    cancelled |= ~(np.abs(mii) > MARGIN * t)
+            return M, q, singular | cancelled
         A1s, terms = (np.stack([np.stack(row, axis=-1) for row in X], axis=-2)
-                      for X in (A1, self._moduli("A2", dp)))
+                      for X in (A1, T))
         return M, q, singular | cancelled_diagonal(A1s, terms, M, singular)
 
     def _moduli(self, key: str, dp: list[np.ndarray]):
