@@ -152,9 +152,11 @@ def pattern_count(problem) -> tuple[int | None, str, int]:
     Each swap set S gives the basis ``Bs(S)`` (columns of A1, of -A2 on S) and its
     basic solution ``u = Bs(S)^-1 B`` (x off S and y on S, the others 0): a solution
     iff ``u >= 0``.  On balls a basis is proven nonsingular and each ``u_i`` proven
-    positive or negative; then the solutions are exactly the bases with ``u > 0``, each
-    a different point (different supports).  A component that stays a ball about 0 at
-    1024 bits (a degenerate solution, a load exactly at a boundary) or a basis not
+    positive, negative or exactly 0; then the solutions are exactly the bases with
+    ``u >= 0``, one point per positive support (the support's columns belong to a
+    nonsingular basis, so the point is the one representation of B on them; a
+    degenerate point reached from several bases counts once).  A component that stays a
+    ball about 0 at 1024 bits (a load within rounding of a boundary) or a basis not
     proven nonsingular leaves the count undecided -- except a basis that is exactly
     singular at the midpoints: an identity of the graph (``sin t cos t - cos t sin t``)
     that balls cannot prove; it is taken as singular and the reason says so.
@@ -176,7 +178,7 @@ def pattern_count(problem) -> tuple[int | None, str, int]:
     for prec in PRECISIONS:
         nb = problem.balls(prec)
         A1, A2, B = mapping.data(nb)
-        count, why, cancelled = 0, None, 0
+        points, why, cancelled = set(), None, 0
         with nb.context():
             for r in range(k + 1):
                 for S in itertools.combinations(range(k), r):
@@ -201,17 +203,20 @@ def pattern_count(problem) -> tuple[int | None, str, int]:
                         break
                     if any(sg < 0 for sg in signs):
                         continue
-                    if any(sg == 0 for sg in signs):
-                        why = f"a degenerate basic solution with pairs {_names(names, S)} swapped"
-                        break
-                    count += 1
+                    # a solution is known by its positive support: the support's columns
+                    # are a subset of a basis proven nonsingular, so B has one
+                    # representation on them (a degenerate point, reached from several
+                    # bases, counts once); a zero component is an exact zero here
+                    points.add(frozenset((i, bool(swap[i])) for i in range(k)
+                                         if signs[i] > 0))
                 if why is not None:
                     break
         if why is None:
             note = (f"; {cancelled} bases singular at the midpoints (an identity of the graph "
                     "such as sin^2 + cos^2 = 1, which balls cannot prove) are taken as "
                     "singular" if cancelled else "")
-            return count, f"every complementary basis decided on balls at {prec} bits{note}", prec
+            return (len(points), f"every complementary basis decided on balls at {prec} bits"
+                    f"{note}", prec)
         last = why
     return None, (f"{last} is not decided on enclosures of the mechanism at "
                   f"{PRECISIONS[-1]} bits"), PRECISIONS[-1]
