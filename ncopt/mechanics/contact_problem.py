@@ -12,31 +12,18 @@ solution maps back to reactions and generalized accelerations.  Its
 * a frictionless bilateral contact is a linear equation: it is eliminated (a Schur
   complement), not carried as a pair.
 
-Sticking contacts
------------------
-A planar contact with friction whose slip is zero at the instant *sticks*: its
-tangential reaction F is an unknown of the friction cone ``|F| <= mu |N|``, and the
-contact either keeps sticking (tangential acceleration ``aT = 0``) or starts to slip
-with the friction at the edge of the cone, opposing aT.  It carries two more
-complementary pairs (Pfeiffer and Glocker's planar formulation, see
-:mod:`ncopt.mechanics.reduction`): ``(aT+, lambda)`` and ``(kappa, aT-)`` with
-``lambda = mu |N| + F``, ``kappa = 2 mu |N| - lambda``, ``aT = aT+ - aT-``.  Sliding
-contacts keep the paper's formulation, so a scene pays only for the contacts that
-stick.  The pairs of an open sticking contact (N = 0) do not fix the split of aT into
-aT+ and aT-: the LCP has a continuum there while the physics is one point, so
-solutions are identified and counted by their physical values (:mod:`ncopt.solvers.physical`).
+Sticking contacts (planar, zero slip, with friction) carry two more pairs each,
+``(aT+, lambda)`` and ``(kappa, aT-)`` (:mod:`ncopt.mechanics.reduction`); an open one
+does not fix the split of aT, so its solutions are identified by their physics
+(:mod:`ncopt.solvers.physical`).  Friction laws with breakpoints add one pair per
+breakpoint (:mod:`ncopt.mechanics.friction`).
 
-Exact data
-----------
-The float arrays are what the scene evaluated; the problem's data are their exact
-values.  :meth:`ContactProblem.space` and :meth:`ContactProblem.mapping_data` reduce the
-mechanics again in exact rationals (``EXACT``) or rigorous balls (``BALL``,
-:mod:`ncopt.lcp.arithmetic`) with the same code (:mod:`ncopt.mechanics.reduction`), so the
-mapping (2.3) carries exact data beside its float view (:meth:`DefiningMapping.exactly`)
-and every decision of a method is taken for them; the one physics map
-(:mod:`ncopt.mechanics.physics`) then turns an exact solution into exact physics: a
-contact at rest has accelerations exactly 0.  Exact work is done on first use, and balls
-(cheap) decide before rationals where they can.
+Exact data: the float arrays are the fast path; every decision is taken on the exact data
+(:attr:`ContactProblem.exactness`): the scene's mechanics evaluated at the parameters'
+exact values (:mod:`ncopt.mechanics.rigorous_scene`), reduced again in rationals or balls
+by the same code (:meth:`~ContactProblem.space`, :meth:`~ContactProblem.mapping_data`),
+and mapped back to physics by :mod:`ncopt.mechanics.physics`.  The checks and the
+reduction of one instant are :mod:`ncopt.mechanics.instant`.
 
 Made by :meth:`ncopt.Scene.problem`, :meth:`ContactProblem.from_mechanics_values` or
 :meth:`ContactProblem.from_matrices`; a problem is its own :class:`ncopt.ProblemView`
@@ -53,11 +40,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._common import validate as iv
-from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, SceneError
 from ..lcp.arithmetic import BALL, EXACT, FLOAT, Numbers
 from ..lcp.data import DefiningMapping
-from .friction import Breaks, breaks_of, checked_laws
+from .friction import Breaks, breaks_of
+from .instant import KINDS, MODES, ZERO_SLIP, checked_fields, instant_fields
 from .reduction import (
     FAITHFUL,
     defining_mappings,
@@ -67,14 +54,8 @@ from .reduction import (
 )
 from .residual import check_redundancy
 
-__all__ = ["ContactProblem", "KINDS", "MODES"]
+__all__ = ["ContactProblem", "KINDS", "MODES", "ZERO_SLIP"]
 
-KINDS = ("bilateral", "unilateral")
-#: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
-MODES = ("open", "stick", "slip", "sliding")
-
-#: Relative size below which a gap, gap rate or slip velocity counts as zero.
-ZERO_SLIP = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,43 +122,9 @@ class ContactProblem:
     exact_mechanics: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
-        G = iv.square_matrix("G", self.G)
-        k = G.shape[0]
-        H = iv.real_matrix("H", self.H, (k, k))
-        c = iv.real_vector("c", self.c, k)
-        kinds = tuple(self.kinds)
-        if len(kinds) != k or any(kd not in KINDS for kd in kinds):
-            raise ProblemError(f"kinds must be {k} of 'bilateral'/'unilateral', got {self.kinds!r}")
-        names = tuple(self.contact_names)
-        if len(names) != k:
-            raise ProblemError(f"contact_names must have {k} entries, got {len(names)}")
-        sticking = tuple(int(j) for j in self.sticking)
-        if sorted(set(sticking)) != list(sticking) or any(not 0 <= j < k for j in sticking):
-            raise ProblemError(f"sticking must be increasing contact indices in [0, {k}), "
-                               f"got {self.sticking!r}")
-        tangential = None
-        if sticking:
-            s = len(sticking)
-            t = dict(self.tangential or {})
-            shapes = {"W_TN": (s, k), "W_TT": (s, s), "H_T": (s, k)}
-            tangential = {key: iv.real_matrix(f"tangential[{key!r}]", t.get(key), shape)
-                          for key, shape in shapes.items()}
-            for key in ("c_T", "mu"):
-                tangential[key] = iv.real_vector(f"tangential[{key!r}]", t.get(key), s)
-            if "loads" in t:
-                tangential["loads"] = FrozenMapping({
-                    str(n): iv.real_vector(f"tangential load direction {n!r}", d, s)
-                    for n, d in dict(t["loads"]).items()})
-            tangential = FrozenMapping(tangential)
-        loads = FrozenMapping({
-            str(n): iv.real_vector(f"load direction {n!r}", d, k)
-            for n, d in dict(self.load_directions).items()})
-        for attr, val in (("G", G), ("H", H), ("c", c), ("kinds", kinds),
-                          ("contact_names", names), ("load_directions", loads),
-                          ("sticking", sticking), ("tangential", tangential),
-                          ("parameters", FrozenMapping(dict(self.parameters))),
-                          ("laws", checked_laws(self.laws, names, self.mechanics))):
+        for attr, val in checked_fields(self).items():
             object.__setattr__(self, attr, val)
+        names, G = self.contact_names, self.G
         check_redundancy(G, names, self.mechanics)
         # the elimination (exact when floats cannot do it) refuses contacts whose
         # reactions are not determined: at construction, like redundant ones
@@ -513,86 +460,12 @@ class ContactProblem:
             Per contact (None: Coulomb's law with ``mu``), numeric; ``mu`` then holds
             each law's first slope (see :attr:`laws`).
         """
-        n = len(coordinate_names)
-        C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
-        if not np.allclose(C, C.T, rtol=1e-12, atol=1e-14 * max(1.0, np.abs(C).max())):
-            raise SceneError("mass matrix C is not symmetric")
-        try:
-            np.linalg.cholesky(C)
-        except np.linalg.LinAlgError:
-            eig = np.linalg.eigvalsh(C)
-            raise SceneError(f"mass matrix C is not positive definite at {dict(parameters)} "
-                             f"(smallest eigenvalue {eig[0]:.3g}): check the masses and "
-                             "radii of gyration") from None
-        arrays = dict(h=h, Q=Q, J=J, T=T, slip=slip, gap=gap, gap_rate=gap_rate, mu=mu,
-                      q=q, qdot=qdot, Jdot_qdot=Jdot_qdot)
-        if Tdot_qdot is not None:
-            arrays["Tdot_qdot"] = Tdot_qdot
-        for label, arr in arrays.items():
-            arr = np.asarray(arr, dtype=float)
-            if not np.all(np.isfinite(arr)):
-                raise SceneError(f"{label} is not finite at {dict(parameters)}")
-            arrays[label] = arr
-        h, Q, J, T, slip = (arrays[x] for x in ("h", "Q", "J", "T", "slip"))
-        gap, gap_rate, mu, q, qdot = (arrays[x] for x in ("gap", "gap_rate", "mu", "q", "qdot"))
-        lscale = max(1.0, float(np.max(np.abs(q))))
-        vscale = max(1.0, float(np.max(np.abs(qdot))))
-        stuck = np.abs(slip) <= ZERO_SLIP * vscale
-        for j, name in enumerate(contact_names):
-            if abs(gap[j]) > ZERO_SLIP * lscale:
-                raise SceneError(f"contact {name!r} is not closed at the given state "
-                                 f"(gap {gap[j]:.3g}); ncopt treats active contacts only")
-            if abs(gap_rate[j]) > ZERO_SLIP * vscale:
-                raise SceneError(f"contact {name!r} is opening or closing at the given state "
-                                 f"(gap rate {gap_rate[j]:.3g}); sustained contact needs 0")
-            if mu[j] < 0:
-                raise SceneError(f"contact {name!r}: friction coefficient mu must be "
-                                 f"non-negative, got {mu[j]}")
-        laws = checked_laws(laws, contact_names, True)
-        for j, law in enumerate(laws or ()):
-            if law is not None and float(law.slope[0]) != mu[j]:
-                raise SceneError(f"contact {contact_names[j]!r}: mu must be the first slope "
-                                 f"of its friction law, {law.slope[0]}, got {mu[j]}")
-        sticking = tuple(j for j in range(len(contact_names)) if stuck[j] and mu[j] > 0)
-        if Tdot_qdot is None:
-            if sticking and np.any(qdot != 0):
-                names = ", ".join(repr(contact_names[j]) for j in sticking)
-                raise SceneError(f"contact {names} sticks (zero slip) while the system moves "
-                                 "(qdot != 0): its tangential acceleration needs the term "
-                                 "Tdot qdot, which this scene does not provide (pass "
-                                 "Tdot_qdot)")
-            Tdqd = np.zeros(len(contact_names))  # quadratic in qdot
-        else:
-            Tdqd = arrays["Tdot_qdot"]
-        Jdqd = arrays["Jdot_qdot"]
-        W, Hx, cx = reduce_mechanics(C[None], h[None], J[None], Jdqd[None], T[None],
-                                     Tdqd[None], slip[None], stuck[None], Q[None], mu[None],
-                                     tangents=sticking)
-        W, Hx, cx = W[0], Hx[0], cx[0]
-        k = len(contact_names)
-        D = np.diag(np.where(stuck, 0.0, mu * np.sign(slip)))
-        loads = dict(load_directions or {})
-        tangential = None
-        if load_forces:
-            Jf = np.vstack([J, T[list(sticking)]])
-            dcf = {name: Jf @ np.linalg.solve(C, np.asarray(dQ, dtype=float))
-                   for name, dQ in dict(load_forces).items()}
-            loads = {name: d[:k] for name, d in dcf.items()}
-        if sticking:
-            tangential = {"W_TN": W[k:, :k], "W_TT": W[k:, k:], "H_T": Hx[k:], "c_T": cx[k:],
-                          "mu": mu[list(sticking)]}
-            if load_forces:
-                tangential["loads"] = {name: d[k:] for name, d in dcf.items()}
-        mech = FrozenMapping({
-            name: iv.readonly(np.array(value, dtype=float)) for name, value in (
-                ("C", C), ("h", h), ("Q", Q), ("J", J), ("Jdot_qdot", Jdqd), ("T", T),
-                ("Tdot_qdot", Tdqd), ("D", D), ("q", q), ("qdot", qdot), ("slip", slip),
-                ("mu", mu))})
-        return cls(G=W[:k, :k], H=Hx[:k], c=cx[:k], kinds=tuple(kinds),
-                   contact_names=tuple(contact_names), scene=scene, parameters=parameters,
-                   coordinate_names=tuple(coordinate_names), mechanics=mech,
-                   load_directions=loads, sticking=sticking, tangential=tangential, laws=laws,
-                   exact_mechanics=exact_mechanics)
+        return cls(**instant_fields(
+            scene=scene, parameters=parameters, contact_names=contact_names, kinds=kinds,
+            coordinate_names=coordinate_names, C=C, h=h, Q=Q, J=J, Jdot_qdot=Jdot_qdot, T=T,
+            slip=slip, gap=gap, gap_rate=gap_rate, mu=mu, q=q, qdot=qdot,
+            load_directions=load_directions, Tdot_qdot=Tdot_qdot, load_forces=load_forces,
+            laws=laws, exact_mechanics=exact_mechanics))
 
     def with_forces(self, Q) -> ContactProblem:
         """The same instant with other applied generalized forces Q (n entries).
@@ -694,25 +567,11 @@ class ContactProblem:
 
     def residual(self, reactions, gap_accelerations, accelerations=None,
                  tangential_reactions=None) -> float:
-        """Relative residual of the contact laws and of the equations of motion.
-
-        Dimensionless and scale-free: every quantity counts relative to the size of the
-        terms of its kind, accelerations to ``A``, forces to ``F``
-        (:func:`ncopt.lcp.equation_residual`, :func:`ncopt.lcp.complementarity_residual`):
-
-        * ``A`` -- the largest sum of term magnitudes of an acceleration equation: the
-          contact-space rows ``a = W r + H |N| + c`` and, with mechanics, the kinematics
-          ``J qdd + Jdot qdot = gdd``; their errors, ``gdd_j = 0`` at a bilateral
-          contact, a gap acceleration of a complementary pair and the tangential
-          accelerations of sticking contacts are measured against it;
-        * ``F`` -- the largest sum of term magnitudes of Newton's equations
-          ``C qdd = Q - h + J^T N + T^T F`` (with mechanics) and the largest reaction:
-          Newton's errors, normal reactions of the pairs and the friction law of each
-          sticking contact (the pairs ``(aT+, mu |N| + F)``, ``(aT-, mu |N| - F)``: the
-          cone ``|F| <= mu |N|`` and friction opposing aT) are measured against it.
-
-        So masses and forces scaled by any factor (a change of units) give the same
-        residual, and the correctly rounded exact solution a few ulps.
+        """Relative residual of the contact laws and of the equations of motion:
+        dimensionless and scale-free, each equation against the size of its terms,
+        accelerations and forces apart (:mod:`ncopt.mechanics.residual`), so masses and
+        forces scaled by any factor give the same residual, and the correctly rounded
+        exact solution a few ulps.
         """
         K = list(self.sticking)
         if K and tangential_reactions is None:
@@ -733,7 +592,3 @@ class ContactProblem:
         if self.coordinate_names is not None:
             out["accelerations"] = list(self.coordinate_names)
         return out
-
-
-
-

@@ -1,5 +1,9 @@
 """The branch and bound's node LP, and the certificates that let it prune a node.
 
+(Over 600 lines on purpose: one algorithm -- the node LP and its four certificate routes
+share the basis, the scaled data and the cut rows; split, a proof would be spread over
+modules.)
+
 A node fixes ``z_j = 0`` (b_j = 0) or ``w_i = 0`` (b_i = 1) for some pairs.  In the
 ``(z, w)`` form ``E x = q`` with ``E = [-M, I]`` (scaled data, :mod:`._milp_data`), its
 relaxation is ``{x >= 0 : E_F x = q}`` over the *free* columns F (those not fixed at 0).

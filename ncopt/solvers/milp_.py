@@ -1,5 +1,9 @@
 """Every solution as a mixed-integer program: the homogenised LCP with binary patterns.
 
+(Over 600 lines on purpose: one algorithm -- the formulation, the branch and bound over
+patterns and its completeness argument read as one proof; split, a proof would be spread
+over modules.)
+
 The formulation
 ---------------
 With one more variable t, the LCP ``w = M z + q`` becomes the homogeneous system
