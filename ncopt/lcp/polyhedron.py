@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 from ..errors import ProblemError
 
-__all__ = ["VRep", "vertices_and_rays", "affine_hull"]
+__all__ = ["solve_linear", "VRep", "vertices_and_rays", "affine_hull"]
 
 
 @dataclass(frozen=True)
@@ -71,33 +71,48 @@ def affine_hull(A, b):
     n = len(A[0]) if A else None
     if n is None:
         raise ProblemError("affine_hull needs the number of unknowns: pass at least one row")
-    rows = [list(r) + [bi] for r, bi in zip(A, b, strict=True)]
+    return solve_linear(A, b, n, coerce=flint.fmpq, is_zero=lambda v: v == 0,
+                        inverse=lambda v: 1 / v)
+
+
+def solve_linear(A, b, n: int, *, coerce, is_zero, inverse):
+    """Every u with ``A u = b`` over an exact field, by Gauss-Jordan elimination:
+    ``(u0, N)`` -- a particular solution and a basis of the null space of A (lists of
+    field elements) -- or None when the system is inconsistent.
+
+    The field is given by ``coerce`` (numbers to its elements), ``is_zero`` (an exact
+    test: every pivot decision is exact) and ``inverse``; rationals (:func:`affine_hull`)
+    or a number field (:mod:`ncopt.solvers._cone_field`).
+    """
+    rows = [[coerce(v) for v in row] + [coerce(bi)] for row, bi in zip(A, b, strict=True)]
+    m = len(rows)
     pivots = []
     r = 0
     for c in range(n):
-        p = next((i for i in range(r, len(rows)) if rows[i][c] != 0), None)
+        if r == m:
+            break
+        p = next((i for i in range(r, m) if not is_zero(rows[i][c])), None)
         if p is None:
             continue
         rows[r], rows[p] = rows[p], rows[r]
-        inv = 1 / rows[r][c]
+        inv = inverse(rows[r][c])
         rows[r] = [v * inv for v in rows[r]]
-        for i in range(len(rows)):
-            if i != r and rows[i][c] != 0:
+        for i in range(m):
+            if i != r and not is_zero(rows[i][c]):
                 f = rows[i][c]
                 rows[i] = [a - f * bb for a, bb in zip(rows[i], rows[r], strict=True)]
         pivots.append(c)
         r += 1
-    if any(row[n] != 0 for row in rows[r:]):
+    if any(not is_zero(row[n]) for row in rows[r:]):
         return None
-    zero = flint.fmpq(0)
+    zero, one = coerce(0), coerce(1)
     u0 = [zero] * n
     for i, c in enumerate(pivots):
         u0[c] = rows[i][n]
-    free = [c for c in range(n) if c not in pivots]
     N = []
-    for f in free:
+    for f in (c for c in range(n) if c not in pivots):
         col = [zero] * n
-        col[f] = flint.fmpq(1)
+        col[f] = one
         for i, c in enumerate(pivots):
             col[c] = -rows[i][f]
         N.append(col)

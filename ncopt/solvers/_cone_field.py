@@ -279,39 +279,10 @@ def affine_solve(F, A, b, n: int):
         elements), or None when the system is inconsistent.  Decisions (zero pivots) are
         exact.
     """
-    rows = [[F.coerce(v) for v in row] + [F.coerce(bi)] for row, bi in zip(A, b, strict=True)]
-    m = len(rows)
-    pivots = []
-    r = 0
-    for col in range(n):
-        piv = next((i for i in range(r, m) if not F.is_zero(rows[i][col])), None)
-        if piv is None:
-            continue
-        rows[r], rows[piv] = rows[piv], rows[r]
-        inv = rows[r][col].inverse() if isinstance(rows[r][col], NFElem) else 1 / rows[r][col]
-        rows[r] = [v * inv for v in rows[r]]
-        for i in range(m):
-            if i != r and not F.is_zero(rows[i][col]):
-                fct = rows[i][col]
-                rows[i] = [a - fct * p for a, p in zip(rows[i], rows[r], strict=True)]
-        pivots.append(col)
-        r += 1
-        if r == m:
-            break
-    if any(not F.is_zero(rows[i][n]) for i in range(r, m)):
-        return None
-    zero = F.coerce(0)
-    x0 = [zero] * n
-    for i, col in enumerate(pivots):
-        x0[col] = rows[i][n]
-    basis = []
-    for free in (c for c in range(n) if c not in pivots):
-        v = [zero] * n
-        v[free] = F.coerce(1)
-        for i, col in enumerate(pivots):
-            v[col] = -rows[i][free]
-        basis.append(v)
-    return x0, basis
+    from ..lcp.polyhedron import solve_linear
+
+    return solve_linear(A, b, n, coerce=F.coerce, is_zero=F.is_zero,
+                        inverse=lambda v: v.inverse() if isinstance(v, NFElem) else 1 / v)
 
 
 class Balls:
