@@ -407,7 +407,8 @@ def test_auto_above_k_20_tries_the_exhaustive_test_then_the_lmi(rng):
 
 
 def test_time_limit_gives_an_undecided_verdict(rng):
-    M = random_matrix(rng, 24, "skew")
+    # 2^40 - 1 minors: no machine finishes them in 0.01 s (24 pairs once did, on CI)
+    M = random_matrix(rng, 40, "skew")
     cert = ncopt.certify(lcp_of(M), method="exhaustive", time_limit=0.01)
     assert cert.is_p is None and "time limit" in cert.reason and cert.verify()
     # zero (the shared convention): stop at the first check, whatever the matrix
@@ -752,7 +753,7 @@ def test_singular_A1_and_undecided_and_diagonal_as_dict():
     assert d["witness"]["index_set"] == [] and d["witness"]["load"] is None
     assert d["witness"]["exact_load"] is None and len(d["witness"]["exact_rhs"]) == 2
     assert "A1 is singular" in sing.witness.summary()
-    und = ncopt.certify(lcp_of(random_matrix(np.random.default_rng(5), 24, "skew")),
+    und = ncopt.certify(lcp_of(random_matrix(np.random.default_rng(5), 40, "skew")),
                         method="exhaustive", time_limit=0.01)
     d = _strict(und.as_dict())
     assert d["is_p"] is None and d["witness"] is None and d["method"] == "none"
