@@ -566,11 +566,11 @@ def test_compiled_walk_failing_set_is_shrunk_to_a_minimal_witness(rng):
 def test_compiled_walk_stops_at_the_time_limit_and_reports_progress(rng):
     from ncopt.analysis.certificates.exhaustive import SchurTree, progress_bar
 
-    # 2^30 - 1 minors take seconds: a 0.2 s limit stops the walk long before the end
-    M = random_matrix(rng, 30, "skew")
+    # 2^34 - 1 minors take most of a minute: a 0.2 s limit stops the walk long before the end
+    M = random_matrix(rng, 34, "skew")
     cert = ncopt.certify(lcp_of(M), method="exhaustive", time_limit=0.2)
     assert cert.is_p is None and "time limit of 0.2 s" in cert.reason
-    assert 0 < cert.info["nodes"] < 2 ** 30 - 1 and cert.verify()
+    assert 0 < cert.info["nodes"] < 2 ** 34 - 1 and cert.verify()
     # the bar counts every minor once, from both threads
     k = 18
     bar = progress_bar(k, True, "test")
