@@ -2,18 +2,26 @@
 
 "One solution for every applied force in the load space" is not a matrix property here:
 the cone is not polyhedral, so neither Proposition 1 nor the arrangement of mode systems
-(:mod:`.physical`) applies.  What this strategy decides, and how:
+(:mod:`.physical`) applies.  What this strategy decides, and how, in order:
 
+* **proven** (``is_p=True``, ``Method.CONE_MONOTONE``): De Saxce's modified velocity is
+  strongly monotone on the product of the contacts' cones -- an exact rational matrix
+  S, built from the exact W, H and rational weights, has positive LDL^T pivots
+  (:mod:`.cone_monotone`, which derives it).  Then the variational inequality of the
+  contact law has exactly one solution for every applied force (every Q, hence every
+  load space).  ``info["monotone"]`` holds the weights, the eps of Young's inequality
+  and the pivots, re-checked by :meth:`ncopt.Certificate.verify`.  The condition is
+  **sufficient, not necessary**: a problem that fails it may still have one solution
+  for every force (a particle on a plane with mu >= 2; a static indeterminacy with
+  unique accelerations).
 * **refuted** (``is_p=False``): the problem's own applied force has a proven count other
   than one physical solution -- none (complete and empty), or several, or a continuum
   whose accelerations are not unique (a static indeterminacy with unique accelerations is
   one motion and does not refute).  ``info["load"]`` is that force Q and
   ``info["count"]`` the count; ``info["solutions"]`` the :class:`ncopt.Solutions`.
-* otherwise **undecided** (``is_p=None``) with the reason: a positive claim for every
-  force needs a proof this strategy does not have.  For the polyhedral model, certify the
-  pyramid's LCP instead (``ncopt.certify(pyramid.mapping)``, exact, Proposition 1 over
-  every LCP load, which contains the physical loads: a P-matrix is a sufficient proof
-  for the pyramid model).
+* otherwise **undecided** (``is_p=None``) with the reason (why the monotonicity proof
+  does not apply or fails, and what the problem's own force gave).  For the polyhedral
+  model, certify the pyramid's LCP instead (``ncopt.certify(pyramid.mapping)``).
 """
 
 from __future__ import annotations
@@ -21,26 +29,52 @@ from __future__ import annotations
 import math
 import time
 
-__all__ = ["certify_cone"]
+__all__ = ["certify_cone", "verify_cone", "monotone_proof"]
+
+
+def monotone_proof(view, deadline):
+    """``(MonotoneEvidence, None)`` or ``(None, reason)`` for a view with ``cone``
+    (:func:`.cone_monotone.find_monotone` on its exact contact-space data)."""
+    from ..._common.deadline import TimeLimitReached
+    from ...solvers.cone_route import cone_problem_of
+    from .cone_monotone import find_monotone
+
+    try:
+        return find_monotone(cone_problem_of(view.cone), deadline)
+    except TimeLimitReached:
+        return None, (f"the time limit of {deadline.time_limit:g} s passed before the "
+                      "monotonicity proof was decided")
 
 
 def certify_cone(view, *, time_limit=None):
     """The :class:`~ncopt.Certificate` of a view with ``cone`` (module notes)."""
+    from ..._common.deadline import Deadline
     from ...lcp.view import Criterion
     from ...solvers import solve
     from .methods import Method
     from .results import Certificate
 
     t0 = time.perf_counter()
+    deadline = Deadline(time_limit)
     prob = view.cone
-    sols = solve(prob, time_limit=time_limit)
+    evidence, not_monotone = monotone_proof(view, deadline)
+    if evidence is not None:
+        return Certificate(
+            problem=view.source, is_p=True, method=Method.CONE_MONOTONE, k=0,
+            criterion=Criterion.PHYSICAL,
+            reason="De Saxce's map is strongly monotone on the contacts' Coulomb cones (S "
+                   "positive definite, exact pivots; a sufficient condition): exactly one "
+                   "solution for every applied force",
+            info={"criterion": "physical", "monotone": evidence.as_dict()},
+            time=time.perf_counter() - t0)
+    sols = solve(prob, time_limit=deadline.remaining())
     unique_motion = bool(sols.unique and sols.unique.get("accelerations"))
     count = sols.count
     physical = 1 if (count == math.inf and unique_motion) else count
     info = {"criterion": "physical", "load": [float(v) for v in prob.mechanics["Q"]],
             "count": None if count == math.inf else int(count),
             "unique_accelerations": unique_motion, "complete": sols.complete,
-            "solutions": sols}
+            "solutions": sols, "not_monotone": not_monotone}
     if sols.complete and physical != 1:
         what = "no solution" if physical == 0 else (
             "a continuum of motions" if count == math.inf else f"{int(count)} solutions")
@@ -50,11 +84,41 @@ def certify_cone(view, *, time_limit=None):
                                   "complete by the circular-cone solver): not one solution "
                                   "for every applied force", info=info,
                            time=time.perf_counter() - t0)
-    why = ("one solution for every applied force is not decided for the circular cone "
-           "(no proof strategy; certify the pyramid's LCP for the polyhedral model)")
+    why = ("one solution for every applied force is not decided for the circular cone: "
+           f"the sufficient strong-monotonicity condition is not met ({not_monotone}); "
+           "this force has " + (f"{physical} motion" if sols.complete else "an unproven count")
+           + " (for the polyhedral model certify the pyramid's LCP)")
     if not sols.complete:
         why += "; the problem's own force was not solved completely: " + "; ".join(
             sols.info.get("reasons", [])[:2])
     return Certificate(problem=view.source, is_p=None, method=Method.NONE, k=0, reason=why,
                        criterion=Criterion.PHYSICAL,
                        info=info, time=time.perf_counter() - t0)
+
+
+def verify_cone(cert, view, deadline) -> bool:
+    """:meth:`ncopt.Certificate.verify` for a view with ``cone``: a True verdict's
+    monotonicity proof is re-checked exactly from the problem's data; a False verdict's
+    force is solved again (complete, the same count, not one motion); None claims
+    nothing (its method is ``NONE``)."""
+    from ...solvers import solve
+    from ...solvers.cone_route import cone_problem_of
+    from .cone_monotone import MonotoneEvidence, check_monotone
+    from .methods import Method
+
+    if cert.witness is not None:
+        return False
+    if cert.is_p is True:
+        if cert.method is not Method.CONE_MONOTONE:
+            return False
+        ev = MonotoneEvidence(**cert.info["monotone"])
+        return check_monotone(cone_problem_of(view.cone), ev, deadline.check)
+    if cert.method is not Method.NONE:
+        return False
+    if cert.is_p is None:
+        return True
+    sols = solve(view.cone.with_forces(cert.info["load"]), time_limit=deadline.remaining())
+    unique = bool(sols.unique and sols.unique.get("accelerations"))
+    count = None if sols.count == math.inf else int(sols.count)
+    return (sols.complete and count == cert.info["count"]
+            and (count != 1 if count is not None else not unique))

@@ -17,7 +17,9 @@ class Method(Enum):
     The principal-minor criterion (``Criterion.P_MATRIX``) is decided by every value
     but the last; ``PHYSICAL_MODES`` decides the physical criterion
     (``Criterion.PHYSICAL``, sticking contacts) by the modes' cells over the physical
-    load space (:mod:`ncopt.analysis.certificates.physical`).
+    load space (:mod:`ncopt.analysis.certificates.physical`); ``CONE_MONOTONE`` decides
+    it for 3D contacts at rest by the strong monotonicity of De Saxce's map
+    (:mod:`ncopt.analysis.certificates.cone_monotone`).
     """
 
     EXHAUSTIVE = "exhaustive"
@@ -30,3 +32,4 @@ class Method(Enum):
     NO_PAIRS = "no_pairs"
     NONE = "none"
     PHYSICAL_MODES = "physical_modes"
+    CONE_MONOTONE = "cone_monotone"

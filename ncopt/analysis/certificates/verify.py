@@ -136,6 +136,10 @@ def verify_certificate(cert, exact_limit: int, deadline=None) -> bool:
     view = as_problem(cert.problem)
     if cert.k != view.k or cert.criterion is not view.criterion:
         return False
+    if view.cone is not None:  # 3D contacts at rest: the cone's own re-check
+        from .cone import verify_cone
+
+        return verify_cone(cert, view, deadline)
     if cert.criterion is Criterion.PHYSICAL:
         return _physical_holds(cert, view, deadline)
     if view.no_pairs:
