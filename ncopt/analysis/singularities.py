@@ -123,7 +123,8 @@ class Singularity(CountBounds):
         k = 2: e1', e2', s1, s2 (directions; zero ones left out).
     space : str
         ``"q"``: loads are the LCP's q, which is B* of (3.2) for a mapping; ``"B"``: A1
-        is singular and loads are the B of (2.3).
+        is singular and loads are the B of (2.3); ``"Q"``: 3D contacts at rest (the
+        circular cone), loads are the applied generalized forces Q.
     matrix : tuple of tuple of Fraction or None
         The exact ``A* = A1^-1 A2`` (the LCP's M); None when A1 is singular.
     counts_exact : bool
@@ -159,8 +160,12 @@ class Singularity(CountBounds):
         """Re-count every witness (and the continuum load) by exact enumeration.
 
         This checks that each reported count occurs; completeness of ``counts`` rests on
-        the cell enumeration, which the tests cross-check independently.
+        the cell enumeration, which the tests cross-check independently.  For 3D
+        contacts at rest (``space == "Q"``) every witness force is solved again by the
+        circular-cone solver: complete, with that number of motions.
         """
+        if self.space == "Q" and self.problem is not None:  # 3D contacts at rest
+            return _cone_witnesses_hold(self)
         if self.problem is None or self.k == 0:
             return True
         cs = ConeSystem(self.problem)
@@ -284,6 +289,13 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     and, in ``continuum_load``, a load with infinitely many solutions; the generic
     counts are still exact (the spans of the singular cones are avoided).
 
+    3D contacts at rest (the circular cone, no complementary cones): ``"regular"`` with
+    counts ``(1,)`` exact when the strong-monotonicity proof of :func:`ncopt.certify`
+    holds (sufficient, not necessary); otherwise the problem's own force and ``samples``
+    random applied forces are solved within ``time_limit``, and ``kind`` is
+    ``"singular"`` / ``"degenerate"`` only for a proven count other than one motion,
+    else ``"undecided"``, with the counts seen in ``counts_lower`` (``space == "Q"``).
+
     When the arrangement is out of reach, ``counts_exact`` is False and:
 
     * ``counts_lower`` holds the counts of generic loads solved exactly (the witnesses):
@@ -312,8 +324,6 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     from ..lcp.view import Criterion, as_problem
 
     view = as_problem(obj)
-    if view.cone is not None:  # the circular cone has no LCP form: say so, by name
-        view.require_lcp("classify")
     max_k = iv.integer("max_k", max_k, minimum=1)
     time_limit = iv.time_limit(time_limit)
     samples = iv.integer("samples", samples, minimum=0)
@@ -321,6 +331,8 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     progress = iv.flag("progress", progress)
     seed = iv.integer("seed", seed, minimum=0)
     deadline = Deadline(time_limit)
+    if view.cone is not None:  # 3D contacts at rest: no cones of (3.2); see _classify_cone
+        return _classify_cone(obj, view, deadline, samples, seed, progress)
     if view.criterion is Criterion.PHYSICAL:
         # sticking contacts: physical counts over the physical load space
         return _classify_physical(view, deadline, progress)
@@ -455,3 +467,80 @@ def _classify_physical(view, deadline, progress: bool) -> Singularity:
                        else None, space="B", counts_exact=spec.exact and not continuum,
                        pair_names=view.pair_names)
 
+
+
+def _cone_witnesses_hold(sing) -> bool:
+    """:meth:`Singularity.verify` for 3D contacts at rest: each witness force Q has, proven
+    complete, its number of motions; the continuum force a continuum of motions."""
+    from ..lcp.view import as_problem
+    from ..solvers import solve
+    from .adversary.cone_search import physical_count
+
+    prob = as_problem(sing.problem).cone
+    pairs = [(c, q) for c, q in sing.witnesses.items()]
+    if sing.continuum_load is not None:
+        pairs.append((math.inf, sing.continuum_load))
+    for count, load in pairs:
+        sols = solve(prob.with_forces([float(v) for v in load]))
+        if not sols.complete or physical_count(sols) != count:
+            return False
+    return True
+
+
+def _classify_cone(obj, view, deadline, samples: int, seed: int, progress: bool) -> Singularity:
+    """:func:`classify` for 3D contacts at rest (the circular cone): no complementary cones,
+    so no exact spectrum, but an honest answer.
+
+    * The positive proof of :func:`ncopt.certify` (De Saxce's map strongly monotone,
+      :mod:`ncopt.analysis.certificates.cone_monotone`, exact) gives ``"regular"`` with
+      counts ``(1,)`` exact: one solution for every applied force.
+    * Otherwise the problem's own force and ``samples`` random applied forces are solved
+      (within ``time_limit``), each count proven where the solve is complete:
+      ``"singular"`` when a force has a proven 0 or several motions, ``"degenerate"`` when
+      one has a proven continuum of motions (accelerations not unique), else
+      ``"undecided"``; ``counts`` None (not the spectrum), ``counts_lower`` the counts
+      seen, ``witnesses`` one force Q per count.
+    """
+    from ..solvers import solve
+    from .adversary.cone_search import physical_count, sample_forces
+    from .certificates.cone import monotone_proof
+
+    prob = view.cone
+    names = tuple(prob.contact_names)
+    Q0 = tuple(Fraction(float(v)) for v in prob.mechanics["Q"])
+    evidence, why = monotone_proof(view, deadline)
+    if evidence is not None:
+        return Singularity(
+            kind="regular", case=None, counts=(1,), degree=None, k=view.k,
+            reason="3D contacts at rest: one solution for every applied force Q, proven by "
+                   "the strong monotonicity of De Saxce's map (a sufficient condition, "
+                   "decided exactly: ncopt.certify, method cone_monotone)",
+            witnesses=FrozenMapping({1: Q0}), space="Q", counts_exact=True, problem=obj,
+            pair_names=names)
+    own = solve(prob, time_limit=deadline.remaining())
+    found, notes = sample_forces(view, None, deadline, samples, seed, progress)
+    forces = [(Q0, own)] + [(tuple(Fraction(float(v)) for v in f.Q), f.solutions)
+                            for f in found]
+    witnesses, continuum, solved = {}, None, 0
+    for Q, sols in forces:
+        if not sols.complete:
+            continue
+        solved += 1
+        count = physical_count(sols)
+        if count == math.inf:
+            continuum = continuum or Q
+        else:
+            witnesses.setdefault(int(count), Q)
+    seen = tuple(sorted(witnesses))
+    kind = ("singular" if any(c != 1 for c in seen) else
+            "degenerate" if continuum is not None else "undecided")
+    what = ", ".join(map(str, seen)) + (", a continuum of motions" if continuum else "")
+    reason = ("3D contacts at rest (the circular cone): the sufficient strong-monotonicity "
+              f"condition is not met ({why}); {solved} of {len(forces)} applied forces (the "
+              f"problem's own, then {len(found)} sampled) solved completely, counts seen "
+              f"{{{what}}}, each proven for its force; nothing is claimed for the forces not "
+              "sampled" + "".join(f"; {n}" for n in notes))
+    return Singularity(kind=kind, case=None, counts=None, degree=None, k=view.k,
+                       reason=reason, witnesses=FrozenMapping(witnesses),
+                       continuum_load=continuum, space="Q", counts_exact=False,
+                       counts_lower=seen, problem=obj, pair_names=names)

@@ -4,7 +4,11 @@ The circular cone has no complementary cones to enumerate and no LCP load space,
 exact cell search of :func:`ncopt.analysis.adversary.adversarial_loads` does not apply.
 What this search does, and what it proves:
 
-* it samples applied generalized forces Q -- every force (random unit directions, seeded)
+* first the positive proof of :func:`ncopt.certify`
+  (:mod:`ncopt.analysis.certificates.cone_monotone`: De Saxce's map strongly monotone,
+  decided exactly): when it holds every applied force has exactly one solution, so no
+  adversarial load exists -- ``counts == (1,)`` exact, both loads None and proven absent;
+* otherwise it samples applied generalized forces Q -- every force (random unit directions, seeded)
   or, with ``vary``, the load parameters' family ``Q = Q0 + sum t_i dQ/dt_i`` -- and
   solves each with the circular-cone solver within a share of ``time_limit``;
 * a sampled force whose count is **proven** (``complete``) and is not one motion -- no
@@ -19,14 +23,14 @@ What this search does, and what it proves:
 from __future__ import annotations
 
 import math
-import time
+from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
 
 from ...errors import ProblemError
 
-__all__ = ["adversarial_cone", "physical_count"]
+__all__ = ["adversarial_cone", "physical_count", "sample_forces", "ForceSample"]
 
 
 def physical_count(sols):
@@ -36,63 +40,118 @@ def physical_count(sols):
     return sols.count
 
 
+@dataclass(frozen=True)
+class ForceSample:
+    """One sampled applied force: Q, its load coordinates (with ``vary``), the
+    :class:`ncopt.Solutions`, and the proven number of motions (None if not complete)."""
+
+    Q: np.ndarray
+    loads: dict | None
+    solutions: object
+    count: object
+
+
+def _vary(prob, vary):
+    """``vary`` as a list of load parameters of the problem (None stays None)."""
+    if vary is None:
+        return None
+    vary = [vary] if isinstance(vary, str) else list(vary)
+    missing = [v for v in vary if v not in prob.load_forces]
+    if missing:
+        raise ProblemError(f"vary names {missing[0]!r}, which is not a load parameter of "
+                           f"this scene; its loads: {', '.join(prob.load_forces) or 'none'}")
+    return vary
+
+
+def sample_forces(view, vary, deadline, samples: int, seed: int, progress: bool = False):
+    """``(samples, notes)``: applied forces of a view with ``cone`` (module notes), each
+    solved with the circular-cone solver within an equal share of what ``deadline``
+    leaves; ``notes`` say what stopped the search or was not proven."""
+    from ...solvers import solve
+
+    prob = view.cone
+    Q0 = np.asarray(prob.mechanics["Q"], dtype=float)
+    n = Q0.shape[0]
+    vary = _vary(prob, vary)
+    if vary is not None:
+        D = np.column_stack([prob.load_forces[v] for v in vary])
+    rng = np.random.default_rng(seed)
+    scale = max(1.0, float(np.linalg.norm(Q0)))
+    out, notes, cut = [], [], 0
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=samples, desc="sampled forces", unit="force")
+    try:
+        for i in range(samples):
+            left = deadline.remaining()
+            if left is not None and left <= 0:
+                notes.append(f"the time limit stopped the search after {i} of {samples} forces")
+                break
+            if vary is None:
+                d = rng.standard_normal(n)
+                Q = scale * d / np.linalg.norm(d)
+            else:
+                Q = Q0 + D @ (scale * rng.standard_normal(D.shape[1]))
+            loads = None if vary is None else dict(zip(vary, (Q - Q0) @ np.linalg.pinv(D).T,
+                                                       strict=True))
+            sols = solve(prob.with_forces(Q), time_limit=None if left is None
+                         else left / (samples - i))
+            cut += not sols.complete
+            out.append(ForceSample(Q, loads, sols,
+                                   physical_count(sols) if sols.complete else None))
+            if bar is not None:
+                bar.update()
+    finally:
+        if bar is not None:
+            bar.close()
+    if cut:
+        notes.append(f"{cut} sampled forces were not solved completely (combinations beyond "
+                     "max_slipping, or the time limit): their counts are unknown")
+    return out, notes
+
+
 def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16, seed: int = 0,
                      load_type, result_type):
     """:func:`ncopt.adversarial_loads` of a view with ``cone`` (module notes); the result
     types are the package's (``load_type``: AdversarialLoad, ``result_type``:
     AdversarialLoads), passed in so that this module does not import the package."""
-    from ...solvers import solve
+    from ..._common.deadline import Deadline
+    from ..certificates.cone import monotone_proof
 
     prob = view.cone
-    m = prob.mechanics
-    Q0 = np.asarray(m["Q"], dtype=float)
-    n = Q0.shape[0]
-    if vary is not None:
-        vary = [vary] if isinstance(vary, str) else list(vary)
-        missing = [v for v in vary if v not in prob.load_forces]
-        if missing:
-            raise ProblemError(f"vary names {missing[0]!r}, which is not a load parameter of "
-                               f"this scene; its loads: {', '.join(prob.load_forces) or 'none'}")
-        D = np.column_stack([prob.load_forces[v] for v in vary])
-    rng = np.random.default_rng(seed)
-    t0 = time.perf_counter()
-    scale = max(1.0, float(np.linalg.norm(Q0)))
-    seen, best, empty, notes, cut = set(), None, None, [], 0
-    for i in range(samples):
-        left = None if time_limit is None else time_limit - (time.perf_counter() - t0)
-        if left is not None and left <= 0:
-            notes.append(f"the time limit stopped the search after {i} of {samples} forces")
-            break
-        if vary is None:
-            d = rng.standard_normal(n)
-            Q = scale * d / np.linalg.norm(d)
-        else:
-            Q = Q0 + D @ (scale * rng.standard_normal(D.shape[1]))
-        loads = None if vary is None else dict(zip(vary, (Q - Q0) @ np.linalg.pinv(D).T,
-                                                   strict=True))
-        sols = solve(prob.with_forces(Q), time_limit=None if left is None
-                     else left / (samples - i))
-        if not sols.complete:
-            cut += 1
+    deadline = Deadline(time_limit)
+    names = tuple(prob.contact_names)
+    _vary(prob, vary)  # the names are checked before anything is claimed
+    evidence, why = monotone_proof(view, deadline)
+    if evidence is not None:
+        return result_type(
+            multiple=None, no_solution=None, counts=(1,), family=None, space="Q",
+            notes=("every applied force has exactly one solution (De Saxce's map is strongly "
+                   "monotone, decided exactly: ncopt.certify, method cone_monotone): no "
+                   "adversarial load exists",), counts_exact=True, counts_lower=(1,),
+            absent=("multiple", "no_solution"), pair_names=names)
+    found, notes = sample_forces(view, vary, deadline, samples, seed)
+    seen, best, empty = set(), None, None
+    for f in found:
+        if f.count is None:
             continue
-        count = physical_count(sols)
-        seen.add(count)
-        if count == 1:
+        seen.add(f.count)
+        if f.count == 1:
             continue
         load = load_type(
-            kind="no_solution" if count == 0 else "multiple", q=Q / np.linalg.norm(Q),
-            exact=tuple(Fraction(float(v)) for v in Q), count=count, margin=0.0,
-            solutions=sols, loads=loads, optimal=False, search="samples")
-        if count == 0 and empty is None:
+            kind="no_solution" if f.count == 0 else "multiple", q=f.Q / np.linalg.norm(f.Q),
+            exact=tuple(Fraction(float(v)) for v in f.Q), count=f.count, margin=0.0,
+            solutions=f.solutions, loads=f.loads, optimal=False, search="samples")
+        if f.count == 0 and empty is None:
             empty = load
-        elif count != 0 and (best is None or count > best.count):
+        elif f.count != 0 and (best is None or f.count > best.count):
             best = load
-    if cut:
-        notes.append(f"{cut} sampled forces were not solved completely (combinations beyond "
-                     "max_slipping, or the time limit): their counts are unknown")
+    notes.append(f"the positive proof does not apply ({why})")
     notes.append("circular cone: sampled applied forces, counts proven per force; no claim "
                  "for the forces not sampled (margins 0: no ball is proven)")
     return result_type(multiple=best, no_solution=empty, counts=None, family=None, space="Q",
                        notes=tuple(notes), counts_exact=False,
                        counts_lower=tuple(sorted(c for c in seen if c != math.inf)),
-                       pair_names=tuple(prob.contact_names))
+                       pair_names=names)
