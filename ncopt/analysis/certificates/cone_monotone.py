@@ -248,8 +248,8 @@ def find_monotone(cp, deadline=None):
     if not np.isfinite(scale) or scale == 0:
         return None, "W is zero: no contact is resisted by inertia"
     if np.linalg.matrix_rank(Wf + Wf.T) < Wf.shape[0]:
-        return None, ("the symmetric part of W is singular (e.g. a static indeterminacy): "
-                      "never strongly monotone")
+        return None, ("the symmetric part of W is singular in floats (e.g. a static "
+                      "indeterminacy): never strongly monotone")
     if deadline is not None:
         deadline.check()
     found = _lmi(Wf / scale, cp, None if deadline is None else deadline.remaining())
