@@ -238,9 +238,9 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     # without the torques the legs fold: the feet do not all stick
     limp = ncopt.solve(scene.problem(), time_limit=10, max_slipping=1)
     assert all(set(x.modes.values()) != {"stick"} for x in limp)
-    # certify: nothing refuted at this force, no claim for every force (with the reason)
+    # certify: one solution for every applied force, proven (strong monotonicity)
     cert = ncopt.certify(prob, time_limit=8)
-    assert cert.is_p is None and cert.info["count"] >= 1
+    assert cert.is_p is True and cert.method.value == "cone_monotone"
     # a sweep over a foot's friction, within its time limit: counts per point, and
     # whether each is proven (the time limit cuts the mode visit short: not proven)
     ds = ncopt.sweep(scene, grid={"mu_FL_FOOT": [0.4, 0.8]}, fixed=taus, what="solve",
@@ -251,18 +251,23 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
 
 
 def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
-    """certify: the particle pushed beyond the cone has one solution at its own force, so
-    nothing is refuted, and "one solution for every force" is not claimed without a proof
-    (undecided, with the reason).  classify needs an LCP: refused by name, pointing to the
-    pyramid; adversarial_loads samples forces (each particle force has one motion)."""
+    """certify: the particle (mu = 1/2 < 2) is proven to have one solution for every
+    applied force (strong monotonicity, tests/test_cone_certify.py derives it); with mu =
+    3 that proof does not exist, its own force has one motion, so nothing is refuted and
+    nothing claimed (undecided, with the reason).  classify and adversarial_loads follow:
+    regular / no adversarial load when proven, else sampled forces, each count proven."""
     prob = _particle().problem(F=10.0)
     cert = ncopt.certify(prob)
+    assert cert.is_p is True and cert.verify()
+    assert ncopt.classify(prob).kind == "regular"
+    rough = _particle(mu=3.0).problem(F=10.0)
+    cert = ncopt.certify(rough)
     assert cert.is_p is None and "not decided for the circular cone" in cert.reason
     assert cert.info["count"] == 1 and cert.info["complete"]
-    with pytest.raises(ncopt.ProblemError, match="classify: .*circular friction cone"):
-        ncopt.classify(prob)
-    adv = ncopt.adversarial_loads(prob, samples=4)  # sampled forces: one motion each
+    assert ncopt.classify(rough, samples=2).kind == "undecided"
+    adv = ncopt.adversarial_loads(rough, samples=4)  # sampled forces: one motion each
     assert adv.multiple is None and adv.no_solution is None and adv.counts_lower == (1,)
+    assert not adv.counts_exact
     with pytest.raises(ncopt.ProblemError, match="not a load parameter"):
         ncopt.adversarial_loads(prob, vary=["mu"])
     # the polyhedral model is an LCP and every analysis runs on it; its pair
@@ -279,7 +284,8 @@ def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
 def test_sweep_over_a_3d_scene_at_rest_counts_every_point():
     """A sweep of the particle over the sideways push: every point is a circular-cone
     problem, solved per point (one solution, proven complete: it stays for |f| <= mu N,
-    else slips), undecided for certify, "undecided" for classify (no LCP form)."""
+    else slips), certified for every force (mu = 1/2 < 2: strong monotonicity) and
+    "regular" for classify."""
     xr = pytest.importorskip("xarray")
     scene = _particle()
     grid = {"F": [2.5, 10.0, -10.0]}
@@ -288,9 +294,9 @@ def test_sweep_over_a_3d_scene_at_rest_counts_every_point():
     assert ds["count"].values.tolist() == [1.0, 1.0, 1.0]
     assert ds["complete"].values.tolist() == [True, True, True]
     cert = ncopt.sweep(scene, grid=grid, what="certify", time_limit=120)
-    assert np.isnan(cert["is_p"].values).all()
+    assert (cert["is_p"].values == 1).all()
     kinds = ncopt.sweep(scene, grid=grid, what="classify", time_limit=120)
-    assert kinds["kind"].values.tolist() == ["undecided"] * 3
+    assert kinds["kind"].values.tolist() == ["regular"] * 3
 
 
 def test_rod_on_two_contacts_pivots_with_a_slip_direction_not_along_the_push():

@@ -51,7 +51,8 @@ def per_point(scene, what: str, params: dict, stop_at: float | None = None) -> d
     A point with 3D contacts at rest (the circular cone) is solved within what is left
     of the sweep's time (``stop_at``, ``time.time()``); ``complete`` says whether its count
     is proven.  Its certificate is that of :mod:`ncopt.analysis.certificates.cone`, and
-    classify, which needs an LCP, gives the kind ``"undecided"``."""
+    its kind that of :func:`ncopt.classify` without sampled forces (``"regular"`` when
+    the monotonicity proof holds, else decided by the point's own force only)."""
     import time
 
     from ...lcp.view import as_problem
@@ -74,9 +75,8 @@ def per_point(scene, what: str, params: dict, stop_at: float | None = None) -> d
     if what == "classify":
         from ...analysis.singularities import classify
 
-        if cone:
-            return {"kind": "undecided", "case": ""}
-        s = classify(prob)
+        # a cone point: the monotonicity proof, else its own force only (no sampling)
+        s = classify(prob, time_limit=limit, samples=0) if cone else classify(prob)
         return {"kind": s.kind, "case": s.case or ""}
     from ...solvers import solve
 
