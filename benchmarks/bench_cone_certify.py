@@ -19,8 +19,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import ncopt  # noqa: E402
 from bench_cone_scenes import cases  # noqa: E402
+
+import ncopt  # noqa: E402
 
 
 def main() -> None:

@@ -101,6 +101,10 @@ def adversarial_loads(obj, vary=None, *, max_dim: int = 4,
         :meth:`ContactProblem.load_family`), or an explicit ``LoadFamily(q0, D)``.
         Default: every load q of the LCP.  A problem under the physical criterion
         (sticking contacts) ranges over every applied force: ``vary`` is refused.
+        With 3D contacts at rest (the circular cone) ``vary`` names load parameters;
+        when the strong-monotonicity proof of :func:`ncopt.certify` holds no
+        adversarial load exists (proven), else forces are sampled, each count proven
+        (:mod:`ncopt.analysis.adversary.cone_search`).
     max_dim : int, optional
         Largest dimension of the load family (k for all loads) for which
         ``search="auto"`` enumerates the cell arrangement (exact); larger families use

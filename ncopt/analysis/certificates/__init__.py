@@ -237,7 +237,10 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
         contacts) is decided by the physical strategy
         (:mod:`ncopt.analysis.certificates.physical`: one physical solution for every
         applied force; ``method`` and ``max_exhaustive_k`` do not apply, ``time_limit``
-        and ``progress`` do).
+        and ``progress`` do).  A problem with 3D contacts at rest (the circular cone)
+        is proven by the strong monotonicity of De Saxce's map (a sufficient condition,
+        exact: :mod:`ncopt.analysis.certificates.cone_monotone`), else refuted or left
+        undecided at its own force (:mod:`ncopt.analysis.certificates.cone`).
     method : {"auto", "exhaustive", "symmetric_pd", "h_matrix", "diagonal_lmi"}, optional
         ``"auto"`` (default): exact 1 x 1 and 2 x 2 minors; ``M + M^T`` positive
         definite; an H-matrix; then, if M is reducible, each diagonal block of its
