@@ -245,19 +245,9 @@ def test_solo12_at_rest_certified_and_consistent_with_the_solver():
     solution for every applied force (joint torques, gravity).  The solver cannot prove
     completeness for four contacts within a short limit, but every solution it verifies
     is a solution: at random forces it must never find two."""
-    pytest.importorskip("pinocchio")
-    import importlib.util
+    from test_cone_scenes import _solo_holding_torques, solo_at_rest
 
-    from test_cone_scenes import _solo_holding_torques
-
-    path = Path(__file__).parent.parent / "problems" / "solo12.py"
-    spec = importlib.util.spec_from_file_location("solo12_cert", path)
-    solo = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(solo)
-    try:
-        scene = solo.scene(vx=0.0, vy=0.0, yaw_rate=0.0, torques=True)
-    except ncopt.SceneError as exc:
-        pytest.skip(str(exc))
+    scene = solo_at_rest()
     _, taus = _solo_holding_torques(scene)
     prob = scene.problem(**taus)
     cert = ncopt.certify(prob, time_limit=30)

@@ -208,8 +208,9 @@ def _solo_holding_torques(scene):
     return r, taus
 
 
-@pytest.mark.slow
-def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
+def solo_at_rest():
+    """Solo-12 standing still with joint torques as loads (skips without Pinocchio or its
+    model)."""
     pytest.importorskip("pinocchio")
     import importlib.util
     from pathlib import Path
@@ -219,9 +220,14 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     solo = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(solo)
     try:
-        scene = solo.scene(vx=0.0, vy=0.0, yaw_rate=0.0, torques=True)
+        return solo.scene(vx=0.0, vy=0.0, yaw_rate=0.0, torques=True)
     except ncopt.SceneError as exc:
         pytest.skip(str(exc))
+
+
+@pytest.mark.slow
+def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
+    scene = solo_at_rest()
     r, taus = _solo_holding_torques(scene)
     prob = scene.problem(**taus)
     assert prob.sticking == (0, 1, 2, 3)
@@ -341,14 +347,20 @@ def test_adversarial_forces_of_painleves_rod_at_rest_refute_uniqueness():
     threshold 4/3): sampled applied forces, each solved with a proof; one has three
     motions (the end lifts off, sticks, or starts to slip), which refutes "one solution
     for every force"; the witness re-checks itself, and certify at that force says
-    False.  For mu = 1/2 (below the threshold) every sampled force has one motion and
-    nothing is claimed beyond the samples."""
+    False.  For mu = 1/2 (below the threshold) no adversarial force exists, proven (the
+    strong-monotonicity certificate, tests/test_cone_certify.py); for mu = 1.3 (below the
+    threshold, beyond that proof) every sampled force has one motion and nothing is
+    claimed beyond the samples."""
     scene = ncopt.load_scene("problems/painleve_rod_3d.py")
     calm = ncopt.adversarial_loads(scene.problem(speed=0.0, mu=0.5, theta=math.atan(2)),
                                    samples=10, time_limit=60)
     assert calm.multiple is None and calm.no_solution is None
-    assert calm.counts_lower == (1,) and not calm.counts_exact
-    assert not calm.proven_absent("multiple")
+    assert calm.counts == (1,) and calm.counts_exact and calm.proven_absent("multiple")
+    near = ncopt.adversarial_loads(scene.problem(speed=0.0, mu=1.3, theta=math.atan(2)),
+                                   samples=10, time_limit=60)
+    assert near.multiple is None and near.no_solution is None
+    assert near.counts_lower == (1,) and not near.counts_exact
+    assert not near.proven_absent("multiple")
     prob = scene.problem(speed=0.0, mu=10.0, theta=math.atan(2))
     adv = ncopt.adversarial_loads(prob, samples=150, seed=0, time_limit=120)
     w = adv.multiple
