@@ -224,7 +224,12 @@ def test_painleve_rod_at_rest_refuted_at_a_derived_force_and_classified_singular
     assert s.counts is None and "nothing is claimed" in s.reason and s.verify()
     adv = ncopt.adversarial_loads(prob, samples=2)
     assert not adv.counts_exact and not adv.proven_absent("multiple")
-    assert ncopt.certify(_rod3d(0.5)).is_p is True
+    calm = _rod3d(0.5)
+    assert ncopt.certify(calm).is_p is True
+    rng = np.random.default_rng(5)
+    for _ in range(6):  # proven for every force: the solver agrees, force by force
+        sols = ncopt.solve(calm.with_forces(20 * rng.standard_normal(5)))
+        assert sols.complete and sols.count == 1
     assert ncopt.certify(_rod3d(1.3)).is_p is None  # not certified, not refuted
 
 

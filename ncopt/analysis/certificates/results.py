@@ -473,6 +473,8 @@ class Certificate:
                        None: "undecided"}[self.is_p]
             tail = "" if self.witness is None else f"; {self.witness.summary()}"
             counts = None if self.spectrum is None else self.spectrum.counts
+            if self.method is Method.CONE_MONOTONE:  # proven for every force, no cells
+                counts = (1,)
             prob = as_problem(self.problem).contact
             what = "sticking contacts" if prob is None or prob.sticking \
                 else "friction laws with breakpoints"
