@@ -58,8 +58,8 @@ def test_particle_on_a_plane_passes_iff_mu_below_two(mu, holds):
     1 is best).  For mu >= 2 no proof exists at all: with T_x, T_y parallel the bound
     dN^2 + |dT|^2 - mu |dN| |dT| is attained and is negative at |dN| = |dT| -- the
     certificate is sufficient, not necessary (the particle has one solution for every
-    force whatever mu)."""
-    ev, why = find_monotone(_one(np.eye(3, dtype=int), mu))
+    force whatever mu: the decoupled proof, tested below, covers it)."""
+    ev, why = find_monotone(_one(np.eye(3, dtype=int), mu), decoupled=False)
     assert (ev is not None) is holds
     if holds:
         assert check_monotone(_one(np.eye(3, dtype=int), mu), ev)
@@ -72,6 +72,29 @@ def test_particle_on_a_plane_passes_iff_mu_below_two(mu, holds):
         assert [Fr(int(v.p), int(v.q)) for v in ldl_pivots(S)] == [p, p, p]
         assert check_monotone(_one(np.eye(3, dtype=int), mu), MonotoneEvidence((1,), (1,),
                                                                               (p, p, p), 0.0))
+
+
+@pytest.mark.parametrize("mu", [Fr(1, 2), Fr(5, 2), Fr(10)])
+def test_decoupled_particle_is_proven_for_every_mu(mu):
+    """W = I: a_n = N + c_n does not depend on T (W_NT = 0), so N is the unique solution of
+    0 <= N  _|_  N + c_n >= 0 (N = max(0, -c_n)), and given N the friction T is the unique
+    solution of the VI over the disk |T| <= mu N with a_t = T + c_t (the projection of
+    -c_t on the disk): one solution for every c and every mu.  The decoupled proof has
+    the pivots of sym(W_NN) = (1) and sym(W_TT) = I: (1, 1, 1); the solver agrees at
+    random forces.  A coupled W (W_NT != 0) never takes this route."""
+    cp = _one(np.eye(3, dtype=int), mu)
+    ev, _ = find_monotone(cp)
+    assert ev.kind == "decoupled" and list(ev.pivots) == [1, 1, 1] and check_monotone(cp, ev)
+    assert not check_monotone(cp, MonotoneEvidence((), (), (1, 1, 2), 0.0, "decoupled"))
+    rng = np.random.default_rng(int(mu * 10))
+    for _ in range(5):
+        c = [Fr(int(v), 4) for v in rng.integers(-20, 21, size=3)]
+        sols = solve_cone(_one(np.eye(3, dtype=int), mu, c))
+        assert sols.complete and sols.count == 1
+        (s,) = sols.solutions
+        assert Fr(str(s.reactions[0])) == max(Fr(0), -c[0])
+    ev, _ = find_monotone(_coupled(Fr(1, 100), mu))
+    assert ev is None or ev.kind == "monotone"
 
 
 def test_coupled_contact_hand_computed_pivots_and_tampering():
@@ -163,20 +186,26 @@ def test_random_single_contacts_certificate_agrees_with_the_solver():
 
 
 def test_particle_scene_certified_for_every_force():
-    """The particle on an incline (mu = 1/2 < 2, W = I/m up to the reduction's rounding):
-    certify proves one solution for every applied force, the proof re-checks, a
-    tampered one does not; the solver at random forces finds one solution, complete."""
-    prob = _particle().problem(F=10.0)
-    cert = ncopt.certify(prob)
-    assert cert.is_p is True and cert.method.value == "cone_monotone"
-    assert "sufficient" in cert.reason and cert.verify()
-    assert cert.as_dict()["info"]["monotone"]["eps"]
+    """The particle on an incline: in the contact's own axes (n, t1, t2) its W is I/m
+    exactly (the reduction leaves W_NT = 0 exactly here), so the decoupled proof holds for
+    every mu, mu = 3 included (beyond the monotone bound's mu < 2).  Painleve's rod at
+    rest with mu = 1/2 (W_NT != 0) is proven by the weighted monotone bound instead.  Both
+    proofs re-check, tampered ones do not; the solver at random forces finds one
+    solution, complete."""
     import dataclasses
 
-    info = dict(cert.info)
-    info["monotone"] = dict(info["monotone"], pivots=[Fr(1)] * 3)
-    assert dataclasses.replace(cert, info=info).verify() is False
-    assert dataclasses.replace(cert, is_p=None).verify() is False  # method says proven
+    prob = _particle(mu=3.0).problem(F=10.0)
+    cert = ncopt.certify(prob)
+    assert cert.is_p is True and cert.method.value == "cone_monotone"
+    assert cert.info["monotone"]["kind"] == "decoupled" and cert.verify()
+    rod = ncopt.certify(_rod3d(0.5))
+    assert rod.is_p is True and rod.info["monotone"]["kind"] == "monotone"
+    assert "sufficient" in rod.reason and rod.verify() and rod.as_dict()["info"]["monotone"]["eps"]
+    for c in (cert, rod):
+        info = dict(c.info)
+        info["monotone"] = dict(info["monotone"], pivots=[Fr(1)] * 3)
+        assert dataclasses.replace(c, info=info).verify() is False
+        assert dataclasses.replace(c, is_p=None).verify() is False  # method says proven
     rng = np.random.default_rng(3)
     for _ in range(6):
         sols = ncopt.solve(prob.with_forces(30 * rng.standard_normal(3)))

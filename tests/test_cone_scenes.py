@@ -257,16 +257,18 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
 
 
 def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
-    """certify: the particle (mu = 1/2 < 2) is proven to have one solution for every
-    applied force (strong monotonicity, tests/test_cone_certify.py derives it); with mu =
-    3 that proof does not exist, its own force has one motion, so nothing is refuted and
-    nothing claimed (undecided, with the reason).  classify and adversarial_loads follow:
-    regular / no adversarial load when proven, else sampled forces, each count proven."""
+    """certify: the particle is proven to have one solution for every applied force
+    (tests/test_cone_certify.py derives the proof); Painleve's rod in space at rest with
+    mu = 1.3 (below its paradox, beyond the proof) has one motion at its own force, so
+    nothing is refuted and nothing claimed (undecided, with the reason).  classify and
+    adversarial_loads follow: regular / no adversarial load when proven, else sampled
+    forces, each count proven."""
     prob = _particle().problem(F=10.0)
     cert = ncopt.certify(prob)
     assert cert.is_p is True and cert.verify()
     assert ncopt.classify(prob).kind == "regular"
-    rough = _particle(mu=3.0).problem(F=10.0)
+    rough = ncopt.load_scene("problems/painleve_rod_3d.py").problem(speed=0.0, mu=1.3,
+                                                                    theta=math.atan(2))
     cert = ncopt.certify(rough)
     assert cert.is_p is None and "not decided for the circular cone" in cert.reason
     assert cert.info["count"] == 1 and cert.info["complete"]

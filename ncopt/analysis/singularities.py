@@ -512,9 +512,8 @@ def _classify_cone(obj, view, deadline, samples: int, seed: int, progress: bool)
     if evidence is not None:
         return Singularity(
             kind="regular", case=None, counts=(1,), degree=None, k=view.k,
-            reason="3D contacts at rest: one solution for every applied force Q, proven by "
-                   "the strong monotonicity of De Saxce's map (a sufficient condition, "
-                   "decided exactly: ncopt.certify, method cone_monotone)",
+            reason="3D contacts at rest: one solution for every applied force Q, proven ("
+                   + evidence.statement() + "; ncopt.certify, method cone_monotone)",
             witnesses=FrozenMapping({1: Q0}), space="Q", counts_exact=True, problem=obj,
             pair_names=names)
     own = solve(prob, time_limit=deadline.remaining())

@@ -128,9 +128,9 @@ def adversarial_cone(view, vary=None, *, time_limit=None, samples: int = 16, see
     if evidence is not None:
         return result_type(
             multiple=None, no_solution=None, counts=(1,), family=None, space="Q",
-            notes=("every applied force has exactly one solution (De Saxce's map is strongly "
-                   "monotone, decided exactly: ncopt.certify, method cone_monotone): no "
-                   "adversarial load exists",), counts_exact=True, counts_lower=(1,),
+            notes=("every applied force has exactly one solution (" + evidence.statement()
+                   + "; ncopt.certify, method cone_monotone): no adversarial load exists",),
+            counts_exact=True, counts_lower=(1,),
             absent=("multiple", "no_solution"), pair_names=names)
     found, notes = sample_forces(view, vary, deadline, samples, seed)
     seen, best, empty = set(), None, None

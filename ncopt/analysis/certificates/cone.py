@@ -10,7 +10,10 @@ the cone is not polyhedral, so neither Proposition 1 nor the arrangement of mode
   (:mod:`.cone_monotone`, which derives it).  Then the variational inequality of the
   contact law has exactly one solution for every applied force (every Q, hence every
   load space).  ``info["monotone"]`` holds the weights, the eps of Young's inequality
-  and the pivots, re-checked by :meth:`ncopt.Certificate.verify`.  The condition is
+  and the pivots, re-checked by :meth:`ncopt.Certificate.verify`.  When the normal
+  accelerations do not depend on the friction (``W_NT = 0`` exactly) the problem splits
+  into a normal problem and a friction problem given N, each proven uniquely solvable
+  the same way (``kind="decoupled"``, for every mu).  The condition is
   **sufficient, not necessary**: a problem that fails it may still have one solution
   for every force (a particle on a plane with mu >= 2; a static indeterminacy with
   unique accelerations).
@@ -62,9 +65,7 @@ def certify_cone(view, *, time_limit=None):
         return Certificate(
             problem=view.source, is_p=True, method=Method.CONE_MONOTONE, k=0,
             criterion=Criterion.PHYSICAL,
-            reason="De Saxce's map is strongly monotone on the contacts' Coulomb cones (S "
-                   "positive definite, exact pivots; a sufficient condition): exactly one "
-                   "solution for every applied force",
+            reason=evidence.statement() + ": exactly one solution for every applied force",
             info={"criterion": "physical", "monotone": evidence.as_dict()},
             time=time.perf_counter() - t0)
     sols = solve(prob, time_limit=deadline.remaining())

@@ -50,6 +50,20 @@ The weights are found as the float optimum of an LMI, linear in ``(lambda, rho)`
 maximising t (``sum lambda = k``), then rounded to rationals; only the exact check
 decides.
 
+Decoupled normals (tried first)
+-------------------------------
+When the normal accelerations do not depend on the tangential reactions -- the rows of
+the normals in W_eff are exactly 0 on the tangential columns (``W_NT = 0``, e.g. a
+particle on a level floor) -- the problem splits: the normal conditions (open: N = 0,
+a_n >= 0; stick, slip: a_n = 0) are a complementarity problem in N alone, with the
+affine map ``W_eff,NN N + c_n``, which has one solution for every c_n when
+``sym(W_eff,NN)`` is positive definite (strongly monotone, Facchinei and Pang Thm
+2.3.3); given N, the friction law at the 3D contacts at rest is VI(D(N), a_t) over the
+disks ``|T_u| <= mu_u N_u`` (stick inside: a_t = 0; slip on the circle: -a_t in the
+normal cone, i.e. a_t = s d with T = -mu N d, s >= 0; N = 0: T = 0), with a_t =
+``W_TT T + W_TN N + c_t``, one solution when ``sym(W_TT)`` is positive definite.  So
+both symmetric blocks positive definite (exact pivots) is a proof too, for every mu.
+
 What it does not decide
 -----------------------
 The condition is sufficient, not necessary.  It needs W_eff nonsingular (a static
@@ -57,7 +71,9 @@ indeterminacy, e.g. a box on four corners or a rod lying on its axis, never pass
 it bounds the friction terms by their worst case: a particle of mass m on a plane (W =
 I/m) gives ``dx^T W dx - mu |dN| |dT| / m``, positive definite iff mu < 2 -- and for
 mu >= 2 the De Saxce map of the particle is not monotone at all (take T_x, T_y parallel),
-although the particle has one solution for every force.  Bilateral contacts at rest
+although the particle has one solution for every force (the decoupled proof covers it
+when W_NT is exactly 0, as the exact reduction gives for a particle in its contact's
+axes; a coupling at rounding level would leave it to the monotone bound).  Bilateral contacts at rest
 (the cone |T| <= mu |N| is not convex) and bilateral sliding contacts with friction
 (|N| not linear on K) are left to the other strategies.
 
@@ -77,7 +93,7 @@ from fractions import Fraction
 import numpy as np
 
 __all__ = ["MonotoneEvidence", "monotone_matrix", "ldl_pivots", "find_monotone",
-           "check_monotone", "effective_matrix"]
+           "check_monotone", "effective_matrix", "decoupled_pivots"]
 
 #: significant digits kept when the LMI's float weights are rounded to rationals
 DIGITS = 10
@@ -96,17 +112,31 @@ class MonotoneEvidence:
     pivots : tuple of Fraction
         The exact LDL^T pivots of S, all positive.
     margin : float
-        The LMI's t for W scaled to max entry 1: how far from failing (floats, informative).
+        The LMI's t for W scaled to max entry 1: how far from failing (floats, informative;
+        0 for the decoupled proof).
+    kind : {"monotone", "decoupled"}
+        ``"decoupled"``: W_NT = 0 and the pivots are those of ``sym(W_eff,NN)`` then of
+        ``sym(W_TT)`` (module notes); weights and eps are empty.
     """
 
     weights: tuple
     eps: tuple
     pivots: tuple
     margin: float
+    kind: str = "monotone"
+
+    def statement(self) -> str:
+        """What was proven, one clause."""
+        if self.kind == "decoupled":
+            return ("the normal accelerations do not depend on the friction (W_NT = 0) and "
+                    "both symmetric blocks are positive definite (exact pivots; a sufficient "
+                    "condition)")
+        return ("De Saxce's map is strongly monotone on the contacts' Coulomb cones (S "
+                "positive definite, exact pivots; a sufficient condition)")
 
     def as_dict(self) -> dict:
         return {"weights": list(self.weights), "eps": list(self.eps),
-                "pivots": list(self.pivots), "margin": self.margin}
+                "pivots": list(self.pivots), "margin": self.margin, "kind": self.kind}
 
 
 def _fmpq(v):
@@ -200,6 +230,20 @@ def ldl_pivots(S, check=None):
     return pivots
 
 
+def decoupled_pivots(cp, W, check=None):
+    """The exact pivots of ``sym(W_NN)`` then ``sym(W_TT)`` when ``W_NT = 0`` exactly
+    (module notes, decoupled normals), else None."""
+    k, n = len(cp.kinds), len(W)
+    if any(W[i][j] != 0 for i in range(k) for j in range(k, n)):
+        return None
+    half = _fmpq(Fraction(1, 2))
+    blocks = [range(k), range(k, n)]
+    pivots = []
+    for b in blocks:
+        pivots += ldl_pivots([[half * (W[i][j] + W[j][i]) for j in b] for i in b], check)
+    return pivots
+
+
 def _lmi(Wf, cp, time_limit):
     """The float LMI of the module notes: ``(t, lambda, rho)``, or None if it failed."""
     import cvxpy as cvx
@@ -235,14 +279,20 @@ def _rational(x: float) -> Fraction:
     return Fraction(f"{x:.{DIGITS}g}")  # the decimal, exactly: short numerators
 
 
-def find_monotone(cp, deadline=None):
-    """``(MonotoneEvidence, None)`` when S is proven positive definite for weights found
-    by the LMI (module notes), else ``(None, reason)``.  ``deadline`` (a
+def find_monotone(cp, deadline=None, *, decoupled: bool = True):
+    """``(MonotoneEvidence, None)`` when the decoupled proof holds (tried first unless
+    ``decoupled`` is False) or S is proven positive definite for weights found by the
+    LMI (module notes), else ``(None, reason)``.  ``deadline`` (a
     :class:`~ncopt._common.deadline.Deadline`) bounds the LMI and the exact check
     (TimeLimitReached)."""
     W, why = effective_matrix(cp)
     if W is None:
         return None, why
+    pivots = decoupled_pivots(cp, W, None if deadline is None else deadline.check) \
+        if decoupled else None
+    if pivots is not None and all(p > 0 for p in pivots) and len(pivots) == len(W):
+        return MonotoneEvidence(weights=(), eps=(), pivots=tuple(_fraction(p) for p in pivots),
+                                margin=0.0, kind="decoupled"), None
     Wf = np.array([[float(v) for v in row] for row in W])
     scale = float(np.max(np.abs(Wf)))
     if not np.isfinite(scale) or scale == 0:
@@ -279,6 +329,12 @@ def check_monotone(cp, evidence: MonotoneEvidence, check=None) -> bool:
     right lengths, and S's exact LDL^T pivots all positive and equal to those stored."""
     W, _ = effective_matrix(cp)
     if W is None:
+        return False
+    if evidence.kind == "decoupled":
+        pivots = decoupled_pivots(cp, W, check)
+        return (pivots is not None and len(pivots) == len(W) and all(p > 0 for p in pivots)
+                and [_fraction(p) for p in pivots] == [Fraction(p) for p in evidence.pivots])
+    if evidence.kind != "monotone":
         return False
     w, e = tuple(evidence.weights), tuple(evidence.eps)
     if len(w) != len(cp.kinds) or len(e) != len(cp.sticking):
