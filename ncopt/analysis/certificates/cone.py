@@ -10,10 +10,10 @@ the cone is not polyhedral, so neither Proposition 1 nor the arrangement of mode
   (:mod:`.cone_monotone`, which derives it).  Then the variational inequality of the
   contact law has exactly one solution for every applied force (every Q, hence every
   load space).  ``info["monotone"]`` holds the weights, the eps of Young's inequality
-  and the pivots, re-checked by :meth:`ncopt.Certificate.verify`.  When the normal
-  accelerations do not depend on the friction (``W_NT = 0`` exactly) the problem splits
-  into a normal problem and a friction problem given N, each proven uniquely solvable
-  the same way (``kind="decoupled"``, for every mu).  The condition is
+  and the pivots, re-checked by :meth:`ncopt.Certificate.verify` (:mod:`.cone_verify`).
+  When the normal accelerations do not depend on the friction (``W_NT = 0`` exactly)
+  the problem splits into a normal problem and a friction problem given N, each proven
+  uniquely solvable the same way (``kind="decoupled"``, for every mu).  The condition is
   **sufficient, not necessary**: a problem that fails it may still have one solution
   for every force (a particle on a plane with mu >= 2; a static indeterminacy with
   unique accelerations).
@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 import time
 
-__all__ = ["certify_cone", "verify_cone", "monotone_proof"]
+__all__ = ["certify_cone", "monotone_proof"]
 
 
 def monotone_proof(view, deadline):
@@ -95,31 +95,3 @@ def certify_cone(view, *, time_limit=None):
     return Certificate(problem=view.source, is_p=None, method=Method.NONE, k=0, reason=why,
                        criterion=Criterion.PHYSICAL,
                        info=info, time=time.perf_counter() - t0)
-
-
-def verify_cone(cert, view, deadline) -> bool:
-    """:meth:`ncopt.Certificate.verify` for a view with ``cone``: a True verdict's
-    monotonicity proof is re-checked exactly from the problem's data; a False verdict's
-    force is solved again (complete, the same count, not one motion); None claims
-    nothing (its method is ``NONE``)."""
-    from ...solvers import solve
-    from ...solvers.cone_route import cone_problem_of
-    from .cone_monotone import MonotoneEvidence, check_monotone
-    from .methods import Method
-
-    if cert.witness is not None:
-        return False
-    if cert.is_p is True:
-        if cert.method is not Method.CONE_MONOTONE:
-            return False
-        ev = MonotoneEvidence(**cert.info["monotone"])
-        return check_monotone(cone_problem_of(view.cone), ev, deadline.check)
-    if cert.method is not Method.NONE:
-        return False
-    if cert.is_p is None:
-        return True
-    sols = solve(view.cone.with_forces(cert.info["load"]), time_limit=deadline.remaining())
-    unique = bool(sols.unique and sols.unique.get("accelerations"))
-    count = None if sols.count == math.inf else int(sols.count)
-    return (sols.complete and count == cert.info["count"]
-            and (count != 1 if count is not None else not unique))

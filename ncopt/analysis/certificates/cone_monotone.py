@@ -73,9 +73,9 @@ I/m) gives ``dx^T W dx - mu |dN| |dT| / m``, positive definite iff mu < 2 -- and
 mu >= 2 the De Saxce map of the particle is not monotone at all (take T_x, T_y parallel),
 although the particle has one solution for every force (the decoupled proof covers it
 when W_NT is exactly 0, as the exact reduction gives for a particle in its contact's
-axes; a coupling at rounding level would leave it to the monotone bound).  Bilateral contacts at rest
-(the cone |T| <= mu |N| is not convex) and bilateral sliding contacts with friction
-(|N| not linear on K) are left to the other strategies.
+axes; a coupling at rounding level would leave it to the monotone bound).  Bilateral
+contacts at rest (the cone |T| <= mu |N| is not convex) and bilateral sliding contacts
+with friction (|N| not linear on K) are left to the other strategies.
 
 References
 ----------

@@ -137,7 +137,7 @@ def verify_certificate(cert, exact_limit: int, deadline=None) -> bool:
     if cert.k != view.k or cert.criterion is not view.criterion:
         return False
     if view.cone is not None:  # 3D contacts at rest: the cone's own re-check
-        from .cone import verify_cone
+        from .cone_verify import verify_cone
 
         return verify_cone(cert, view, deadline)
     if cert.criterion is Criterion.PHYSICAL:
