@@ -92,6 +92,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from ...errors import ProblemError
+
 __all__ = ["MonotoneEvidence", "monotone_matrix", "ldl_pivots", "find_monotone",
            "check_monotone", "effective_matrix", "decoupled_pivots"]
 
@@ -185,7 +187,7 @@ def monotone_matrix(cp, weights, eps, W=None):
     if W is None:
         W, why = effective_matrix(cp)
         if W is None:
-            raise ValueError(why)
+            raise ProblemError(f"cp: {why}")
     k, n = len(cp.kinds), len(W)
     lam = [_fmpq(v) for v in weights]
     ep = [_fmpq(v) for v in eps]
