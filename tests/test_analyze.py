@@ -15,6 +15,7 @@ from ncopt.studies.report import analyze, format_report
 
 KLEIN = str(PROBLEMS / "painleve_klein.py")
 ROD = str(PROBLEMS / "painleve_rod.py")
+AT_REST = str(PROBLEMS / "rod_at_rest.py")
 
 
 def test_analyze_regular_problem_leaves_out_the_worst_load_search(tmp_path):
@@ -122,8 +123,9 @@ def test_analyze_text_is_the_results_summaries(capsys):
     text = format_report(rep)
     assert ncopt.solve(prob).summary().split(";")[0] in text
     assert f"singularity: {ncopt.classify(prob).summary()}" in text
-    assert f"principal-minor criterion (Proposition 1): {ncopt.certify(prob).summary()}" \
-        .split("(method")[0] in text
+    assert f"principal-minor criterion (Proposition 1: A* is a P-matrix): " \
+           f"{ncopt.certify(prob).summary()}".split("(method")[0] in text
+    assert f"  method {ncopt.certify(prob).method.value}: " in text
     assert "1 solutions" not in text
 
 
@@ -202,3 +204,71 @@ def test_region_map_says_why_a_fold_has_no_case(capsys):
     assert main(["analyze", KLEIN, "--grid", "mu1=1:6:6", "--grid", "mu2=1:6:6"]) == 0
     out = capsys.readouterr().out
     assert "one pair" not in out and "fold:" not in out and "fold (case e):" in out
+
+
+def test_the_report_names_the_physical_criterion_of_a_sticking_contact(capsys):
+    """The report called every certificate "principal-minor criterion (Proposition 1)".
+
+    The rod released at rest on the floor (``problems/rod_at_rest.py``, one sticking
+    contact) is decided by the physical criterion, one solution for every applied
+    force: its LCP is never P.  At theta = 1.1 the count spectrum over the applied
+    forces is (1, 3) above the Painleve bound mu_P = (1/3 + cos^2) / (sin cos) = 1.334
+    (tests/test_sticking.py derives it; tests/test_certify_physical.py checks it), so
+    mu = 2 fails the criterion and mu = 1 satisfies it."""
+    scene = ncopt.load_scene(AT_REST)
+    theta = 1.1
+    bound = (1 / 3 + np.cos(theta) ** 2) / (np.sin(theta) * np.cos(theta))
+    assert 1.0 < bound < 2.0
+    rep = analyze(scene.problem(theta=theta, mu=2.0))
+    assert rep["certificate"]["criterion"] == "physical"
+    text = format_report(rep)
+    cert = ncopt.certify(scene.problem(theta=theta, mu=2.0))
+    assert ("physical criterion (one solution for every applied force in the load space): "
+            f"{cert.summary()}") in text
+    assert "  method physical_modes: " in text and "principal-minor" not in text
+    holds = format_report(analyze(scene.problem(theta=theta, mu=1.0)))
+    assert "not searched (the criterion holds: every applied force has exactly one " \
+           "solution)" in holds
+    # ncopt certify prints the same criterion
+    assert main(["certify", AT_REST, "--set", "theta=1.1", "--set", "mu=2"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].startswith("physical criterion (one solution for every applied force")
+    assert "NOT uniquely solvable: for some applied forces there are several solutions or " \
+           "none" in out
+    assert any(line.startswith("  method physical_modes: ") for line in out)
+    assert main(["certify", KLEIN]) == 0
+    assert capsys.readouterr().out.splitlines()[1].startswith(
+        "principal-minor criterion (Proposition 1: A* is a P-matrix): A* is a P-matrix")
+
+
+def _particle_on_a_floor(F=1.0, mu=0.5, m=1.0, g=9.81):
+    """A particle of mass m at rest on the horizontal floor z = 0 (one 3D contact, the
+    circular friction cone), gravity -g e_z, pushed along +x by F."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"m": m, "g": g, "mu": mu, "F": F}, loads=("F", "g"),
+                         positive=("m",))
+    q, qd = ca.SX.sym("q", 3), ca.SX.sym("qd", 3)
+    return ncopt.Scene.from_mechanics(
+        name="particle", parameters=P, coordinates=q, velocities=qd,
+        kinetic_energy=0.5 * P["m"] * ca.dot(qd, qd),
+        forces=ca.vertcat(P["F"], 0, -P["m"] * P["g"]),
+        contacts=[ncopt.Contact.at("floor", point=q, normal=ca.vertcat(0, 0, 1), mu=P["mu"])],
+        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+
+
+def test_the_report_of_a_circular_cone_problem():
+    """The report of a 3D contact at rest stopped at classify (the circular cone has no
+    LCP form), printed accelerations as if named, and called the applied forces of the
+    worst-load search "the LCP's load".  The particle pushed by F = 1 < mu m g = 4.905
+    sticks: N = m g = 9.81, every acceleration 0."""
+    rep = analyze(_particle_on_a_floor().problem())
+    assert rep["solve"]["count"] == 1
+    assert rep["solve"]["solutions"][0]["reactions"] == pytest.approx([9.81], rel=1e-12)
+    assert "circular friction cone" in rep["singularity"]["skipped"]
+    text = format_report(rep)
+    assert "accelerations      (0, 0, 0)" in text
+    assert "physical criterion (one solution for every applied force" in text
+    assert "singularity: not classified (classify: the problem has 3D contacts" in text
+    assert "worst loads over every applied force:" in text
+    assert "q: the applied generalised forces Q" in text and "LCP's load (B*" not in text

@@ -224,7 +224,7 @@ def test_region_map_title_with_many_options_stays_inside_the_figure():
     FigureCanvasAgg(fig).draw()
     ax = fig.axes[0]
     title = ax.title.get_text()
-    assert "foot_radius=0.016" in title and "principal-minor criterion (certify)" in title
+    assert "foot_radius=0.016" in title and "one solution for every load (certify)" in title
     assert max(len(line) for line in title.splitlines()) <= 70
     box = ax.title.get_window_extent(fig.canvas.get_renderer())
     page = fig.bbox

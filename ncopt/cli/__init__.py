@@ -65,7 +65,8 @@ COMMANDS: dict[str, tuple[Callable, Callable, str]] = {
     "adversary": (adversary_arguments, adversary_command,
                   "the loads with the most solutions and with none, deepest in their regions"),
     "certify": (certify_arguments, certify_command,
-                "Proposition 1 with proof: is A* a P-matrix (unique solution for every load)?"),
+                "a unique solution for every load, with proof: A* a P-matrix (Proposition 1), "
+                "or for sticking contacts one solution for every applied force"),
     "analyze": (analyze_arguments, analyze_command,
                 "the whole report: solutions, certificate, singularity, worst loads, region map"),
     "threshold": (threshold_arguments, threshold_command,

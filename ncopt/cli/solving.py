@@ -1,5 +1,5 @@
 """ncopt solve and ncopt certify: every solution for the problem's load, and the
-principal-minor criterion with its proof."""
+uniqueness criterion that applies (principal minors, or physical) with its proof."""
 
 from __future__ import annotations
 
@@ -90,11 +90,14 @@ def certify_command(args) -> int:
     if args.json:
         print_json(meta, {**cert.as_dict(), "verified": verified})
         return 0 if verified is not False else 1
+    from ..studies.report import criterion_title
+
     print(header(meta))
-    print(cert.summary())
+    print(f"{criterion_title(cert.criterion)}: {cert.summary()}")
     if cert.is_p is False:
-        print("NOT uniquely solvable: for some loads there are several solutions or none")
-    print(f"  {cert.method.value}: {cert.reason}")
+        loads = "applied forces" if cert.criterion.value == "physical" else "loads"
+        print(f"NOT uniquely solvable: for some {loads} there are several solutions or none")
+    print(f"  method {cert.method.value}: {cert.reason}")
     w = cert.witness
     if w is not None:
         print(f"  witness: {w.summary()}")

@@ -494,7 +494,9 @@ def region_map(ds, variable: str | None = None, *, ax=None, title: str | None = 
     return fig
 
 
-_WHAT = {"kind": "singularity (classify)", "is_p": "principal-minor criterion (certify)",
+#: The default title's "what"; is_p is the criterion each point's certificate decided
+#: (principal minors, or the physical one where a contact sticks), so it names neither.
+_WHAT = {"kind": "singularity (classify)", "is_p": "one solution for every load (certify)",
          "count": "number of solutions (solve)"}
 
 

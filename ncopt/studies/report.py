@@ -4,7 +4,9 @@
 what the problem does not need:
 
 1. every solution for the problem's own load (:func:`ncopt.solve`, exact enumeration);
-2. the principal-minor criterion with its certificate (:func:`ncopt.certify`, verified);
+2. the uniqueness criterion that applies, with its certificate (:func:`ncopt.certify`,
+   verified): the principal-minor criterion of Proposition 1, or for sticking contacts
+   and the circular cone the physical criterion (:class:`ncopt.Criterion`);
 3. the singularity (:func:`ncopt.classify`: kind, case a-h, exact counts, degree);
 4. unless the criterion holds, the worst loads (:func:`ncopt.adversarial_loads`) over
    the scene's load parameters -- the loads a user can actually apply;
@@ -32,7 +34,21 @@ from .._common import validate as iv
 from .._common.strict_json import dumps
 from ..errors import ProblemError
 
-__all__ = ["analyze", "format_report", "sweep_summary", "load_lines", "vector_text"]
+__all__ = ["analyze", "format_report", "sweep_summary", "load_lines", "vector_text",
+           "CRITERION_TITLES", "criterion_title"]
+
+#: How a report names each criterion (:class:`ncopt.Criterion`, by value).
+CRITERION_TITLES = {
+    "p_matrix": "principal-minor criterion (Proposition 1: A* is a P-matrix)",
+    "physical": "physical criterion (one solution for every applied force in the load space)",
+}
+
+
+def criterion_title(criterion) -> str:
+    """The report's name of a criterion (a :class:`ncopt.Criterion` or its value); a
+    report saved before certificates carried a criterion means the principal-minor one."""
+    value = getattr(criterion, "value", criterion) or "p_matrix"
+    return CRITERION_TITLES.get(value, str(value))
 
 
 def _load_parameters(view) -> tuple[str, ...] | None:
@@ -139,15 +155,19 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
                                                 f"all 2^k principal minors, k <= "
                                                 f"{MAX_MINORS_K}"}
         else:
-            sing = classify(view, time_limit=deadline.remaining())
-            report["singularity"] = {**sing.as_dict(), "summary": sing.summary()}
+            try:
+                sing = classify(view, time_limit=deadline.remaining())
+                report["singularity"] = {**sing.as_dict(), "summary": sing.summary()}
+            except ProblemError as exc:  # e.g. the circular cone, which has no LCP form
+                report["singularity"] = {"skipped": str(exc)}
         done()
 
         stage("worst loads")
         adv = None
         if cert.is_p is True:
-            report["adversarial"] = {"skipped": "the criterion holds: every load has exactly "
-                                                "one solution"}
+            every = "applied force" if cert.criterion.value == "physical" else "load"
+            report["adversarial"] = {"skipped": f"the criterion holds: every {every} has "
+                                                "exactly one solution"}
         else:
             family = _load_parameters(view) if vary == "loads" else vary
             try:
@@ -306,19 +326,32 @@ def vector_text(values, names=None) -> str:
     return "(" + ", ".join(text) + ")"
 
 
+#: What the worst loads' ``q`` is, by the search's load space (AdversarialLoads.space).
+SPACE_LINES = {
+    "q": "q: the LCP's load (B* = A1^-1 B of (3.2)) scaled to unit length; a positive "
+         "multiple of a load has the same solutions",
+    "B": "q: a load B of (2.3) (A1 is singular, so there is no LCP load B*) scaled to unit "
+         "length; a positive multiple of a load has the same solutions",
+    "Q": "q: the applied generalised forces Q (the circular friction cone has no LCP "
+         "load); each was solved on its own",
+}
+
+
 def load_lines(adv: dict) -> list[str]:
     """How the worst loads' ``q``, ``t`` and load parameter values relate, with the
     numbers of each load (from :meth:`AdversarialLoads.as_dict`).
 
     ``q`` is a load of the LCP (B* = A1^-1 B of (3.2)) scaled to unit length (solution
-    counts do not change under positive scaling).  With a load family, the LCP load of
-    the problem whose load parameters change by ``t`` from their values is
+    counts do not change under positive scaling); for a singular A1 a load B of (2.3),
+    for the circular cone the applied forces (:data:`SPACE_LINES`).  With a load
+    family, the LCP load of the problem whose load parameters change by ``t`` from
+    their values is
     ``q0 + D t`` (:meth:`ContactProblem.load_family`), and ``q = s (q0 + D t)`` with
     ``s > 0``: the parameter values printed in brackets are that problem's.
     """
     fam = adv.get("family")
-    lines = ["q: the LCP's load (B* = A1^-1 B of (3.2)) scaled to unit length; a positive "
-             "multiple of a load has the same solutions"]
+    space = adv.get("space", "q")
+    lines = [SPACE_LINES.get(space, SPACE_LINES["q"])]
     if fam is None:
         return lines
     names = fam["names"] or [f"t{i + 1}" for i in range(len(fam["D"][0]) if fam["D"] else 0)]
@@ -354,8 +387,10 @@ def _solve_lines(s: dict) -> list[str]:
         for title, key in (("accelerations", "accelerations"),
                            ("gap accelerations", "gap_accelerations")):
             v = sol.get(key)
-            if v:
-                lines.append(f"     {title:18s} {vector_text(v.values(), list(v))}")
+            if v:  # named by coordinate and contact, or (circular cone) a plain list
+                text = vector_text(v.values(), list(v)) if isinstance(v, dict) \
+                    else vector_text(v)
+                lines.append(f"     {title:18s} {text}")
     return lines
 
 
@@ -364,9 +399,9 @@ def format_report(report: dict, header: str = "") -> str:
     lines = [header] if header else []
     lines += _solve_lines(report["solve"])
     c = report["certificate"]
-    lines.append(f"principal-minor criterion (Proposition 1): {c['summary']}")
+    lines.append(f"{criterion_title(c.get('criterion'))}: {c['summary']}")
     verdict = {True: "yes", False: "NO", None: "not finished within the time limit"}
-    lines.append(f"  {c['method']}: {c['reason']}; verified exactly: "
+    lines.append(f"  method {c['method']}: {c['reason']}; verified exactly: "
                  f"{verdict[c['verified']]}")
     g = report["singularity"]
     lines.append(f"singularity: not classified ({g['skipped']})" if "skipped" in g
@@ -375,7 +410,8 @@ def format_report(report: dict, header: str = "") -> str:
     if "skipped" in a:
         lines.append(f"worst loads: not searched ({a['skipped']})")
     else:
-        fam = "every load" if a["vary"] is None else "loads " + ", ".join(a["vary"])
+        fam = ("every applied force" if a.get("space") == "Q" else "every load") \
+            if a["vary"] is None else "loads " + ", ".join(a["vary"])
         head, *rest = a["summary"].splitlines()
         lines.append(f"worst loads over {fam}: {head}")
         lines += [f"  {line}" for line in rest]
