@@ -304,13 +304,13 @@ def test_large_families_use_the_milp_search_and_small_ones_the_cells():
     (dict(vary=ncopt.LoadFamily([0.0, 0.0], [[0.0], [0.0]])), "single load 0"),
 ])
 def test_bad_families_name_the_argument(kwargs, fragment):
-    with pytest.raises(ncopt.ProblemError, match=fragment):
+    with pytest.raises(ncopt.OptionError, match=fragment):
         ncopt.adversarial_loads(lcp(CASES["a"][0]), **kwargs)
 
 
 def test_unknown_load_parameter_is_named():
     prob = ncopt.load_scene(KLEIN).problem()
-    with pytest.raises(ncopt.ProblemError, match="'Z'"):
+    with pytest.raises(ncopt.OptionError, match="'Z'"):
         ncopt.adversarial_loads(prob, vary=("Z",))
 
 

@@ -191,7 +191,7 @@ def test_bad_search_options_name_the_argument(kwargs, fragment):
 
 
 def test_cells_refused_when_not_affordable():
-    with pytest.raises(ncopt.ProblemError, match="max_cells"):
+    with pytest.raises(ncopt.OptionError, match="search='cells' cannot be used here: .*max_cells"):
         ncopt.adversarial_loads(lcp(mechanics(4, seed=3)), search="cells", max_cells=3)
 
 

@@ -61,13 +61,13 @@ def test_invalid_points_are_marked_not_fatal():
 
 def test_bad_arguments_are_named():
     scene = ncopt.load_scene(KLEIN)
-    with pytest.raises(ncopt.SceneError, match="grid names unknown parameter 'nu'"):
+    with pytest.raises(ncopt.OptionError, match="grid names unknown parameter 'nu'"):
         sweep(scene, grid={"nu": [1.0]})
     with pytest.raises(ncopt.OptionError, match="what must be one of"):
         sweep(scene, grid={"mu1": [1.0]}, what="optimise")
-    with pytest.raises(ncopt.ProblemError, match="also in grid"):
+    with pytest.raises(ncopt.OptionError, match="also in grid"):
         sweep(scene, grid={"mu1": [1.0]}, fixed={"mu1": 2.0})
-    with pytest.raises(ncopt.ProblemError, match=r"grid\['mu1'\] has a NaN"):
+    with pytest.raises(ncopt.OptionError, match=r"grid\['mu1'\] has a NaN"):
         sweep(scene, grid={"mu1": [np.nan]})
     with pytest.raises(ncopt.SceneError, match="must be non-negative"):
         sweep(scene, grid={"mu2": [1.0]}, fixed={"mu1": -1.0})
@@ -174,7 +174,7 @@ def test_executor_needs_a_scene_from_a_file():
     scene = ncopt.Scene.from_contact_space(name="s", parameters=P, G=ca.SX(1.0), H=0.0,
                                            c=P["c"], kinds=["unilateral"])
     with concurrent.futures.ThreadPoolExecutor(1) as pool, \
-            pytest.raises(ncopt.ProblemError, match="scene loaded from a file"):
+            pytest.raises(ncopt.OptionError, match="scene loaded from a file"):
         sweep(scene, grid={"c": [1.0]}, what="solve", executor=pool)
     ds = sweep(scene, grid={"c": [-1.0, 1.0]}, what="solve")  # in-process works
     assert ds["count"].values.tolist() == [1.0, 1.0]
@@ -444,10 +444,10 @@ def test_time_limit_stops_between_chunks_and_a_rerun_completes(tmp_path, fresh_b
     ({"chunk_size": 0}, "chunk_size must be at least 1"),
     ({"what": 3}, "what must be one of"),
     ({"progress": "yes"}, "progress must be True or False"),
-    ({"fixed": [("Y", 1.0)]}, "fixed must be a mapping"),
+    ({"fixed": [("Y", 1.0)]}, "fixed must be None or a mapping"),
     ({"fixed": {"Y": "abc"}}, "parameter 'Y' must be a real number"),
-    ({"executor": "pool"}, "executor must be a concurrent.futures.Executor"),
-    ({"checkpoint": 3}, "checkpoint must be a directory path"),
+    ({"executor": "pool"}, "executor must be None or a concurrent.futures.Executor"),
+    ({"checkpoint": 3}, "checkpoint must be None or a directory path"),
 ])
 def test_bad_options_are_named_errors(kw, fragment):
     kw = {"grid": {"mu1": [0.1]}, **kw}

@@ -58,16 +58,16 @@ def assignments(items: list[str] | None, flag: str, literal: bool) -> dict:
     (never executed; ``ast.literal_eval``), a bare word is a string and ``a,b`` a tuple
     of them; otherwise real numbers."""
     from .._common import validate as iv
-    from ..errors import SceneError
+    from ..errors import OptionError, SceneError
 
     out: dict = {}
     for item in items or []:
         name, sep, value = item.partition("=")
         name = name.strip()
-        if not sep or not name.isidentifier():
-            raise SceneError(f"{flag} must look like name=value, got {item!r}")
+        if not sep or not name.isidentifier():  # malformed flag (a bad value: SceneError)
+            raise OptionError(f"{flag} must look like name=value, got {item!r}")
         if name in out:
-            raise SceneError(f"{flag} {name} is given twice")
+            raise OptionError(f"{flag} {name} is given twice")
         out[name] = _literal(value.strip()) if literal else \
             iv.finite_scalar(f"{flag} {name}", value.strip(), error=SceneError)
     return out
@@ -141,7 +141,7 @@ def _scene_of(args):
 def load_target(args):
     """The view of what the command works on (a ContactProblem, or an LCP from a data
     file), and the fields that describe it in reports."""
-    from ..errors import ProblemError, SceneError
+    from ..errors import OptionError, SceneError
     from ..lcp.view import as_problem
 
     path = Path(args.scene)
@@ -149,7 +149,7 @@ def load_target(args):
     params = assignments(getattr(args, "set", None), "--set", literal=False)
     if path.suffix == ".dat":
         if options or params:
-            raise ProblemError("--option and --set apply to scene modules, not to LCP data files")
+            raise OptionError("--option and --set apply to scene modules, not to LCP data files")
         if path.name.startswith("FC2D"):
             from ..lcp.siconos import read_fc2d
 
@@ -209,40 +209,40 @@ def add_overwrite(p: argparse.ArgumentParser) -> None:
 def refuse_existing(flag: str, value: str, paths, overwrite: bool) -> None:
     """The one rule of every command that writes: an output file that exists is refused
     unless --overwrite is given (checked before anything is computed)."""
-    from ..errors import NcoptError
+    from ..errors import OptionError
 
     there = [p for p in paths if p.exists()]
     if not there or overwrite:
         return
     if len(paths) == 1 and str(paths[0]) == str(Path(value)):
-        raise NcoptError(f"{flag} {value!r} exists; pass --overwrite to replace it")
-    raise NcoptError(f"{flag} {value!r} already holds {', '.join(p.name for p in there)}; "
-                     f"pass --overwrite to replace {'it' if len(there) == 1 else 'them'}")
+        raise OptionError(f"{flag} {value!r} exists; pass --overwrite to replace it")
+    raise OptionError(f"{flag} {value!r} already holds {', '.join(p.name for p in there)}; "
+                      f"pass --overwrite to replace {'it' if len(there) == 1 else 'them'}")
 
 
 def plot_path(value: str | None, flag: str = "--plot", *,
                overwrite: bool = False) -> Path | None:
     """A figure file to write: its directory must exist, matplotlib must know the
     format (and be installed), and an existing file needs ``--overwrite``."""
-    from ..errors import NcoptError
+    from ..errors import NcoptError, OptionError
 
     if value is None:
         return None
     path = Path(value)
     if path.is_dir():
-        raise NcoptError(f"{flag} {value!r} is a directory; give a file name such as "
-                         f"{str(path / 'figure.png')!r}")
+        raise OptionError(f"{flag} {value!r} is a directory; give a file name such as "
+                          f"{str(path / 'figure.png')!r}")
     refuse_existing(flag, value, [path], overwrite)
     if not path.parent.is_dir():
-        raise NcoptError(f"{flag} {value!r}: directory {str(path.parent)!r} does not exist")
+        raise OptionError(f"{flag} {value!r}: directory {str(path.parent)!r} does not exist")
     try:
         from matplotlib.backend_bases import FigureCanvasBase
     except ImportError:  # pragma: no cover - depends on the installation
         raise NcoptError(f"{flag} needs matplotlib (pip install 'ncopt[plot]')") from None
     formats = FigureCanvasBase.get_supported_filetypes()
     if path.suffix.lower().lstrip(".") not in formats:
-        raise NcoptError(f"{flag} {value!r}: the file name must end in one of "
-                         f"{', '.join('.' + f for f in sorted(formats))}")
+        raise OptionError(f"{flag} {value!r}: the file name must end in one of "
+                          f"{', '.join('.' + f for f in sorted(formats))}")
     return path
 
 
@@ -250,11 +250,11 @@ def out_directory(value: str, flag: str = "--out", *, files=(),
                    overwrite: bool = False) -> Path:
     """A directory to write ``files`` into (created if needed); those of them that exist
     need ``--overwrite``."""
-    from ..errors import NcoptError
+    from ..errors import NcoptError, OptionError
 
     path = Path(value)
     if path.exists() and not path.is_dir():
-        raise NcoptError(f"{flag} {value!r} exists and is not a directory")
+        raise OptionError(f"{flag} {value!r} exists and is not a directory")
     refuse_existing(flag, value, [path / f for f in files], overwrite)
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -273,16 +273,16 @@ def save(fig, path: Path, flag: str = "--plot") -> None:
 
 
 def parse_vary(text: str | None) -> tuple[str, ...] | None:
-    from ..errors import ProblemError
+    from ..errors import OptionError
 
     if text is None:
         return None
     names = tuple(v.strip() for v in text.split(",") if v.strip())
     if not names:
-        raise ProblemError(f"--vary must name load parameters, comma-separated, got {text!r}")
+        raise OptionError(f"--vary must name load parameters, comma-separated, got {text!r}")
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
-        raise ProblemError(f"--vary names {', '.join(dup)} twice")
+        raise OptionError(f"--vary names {', '.join(dup)} twice")
     return names
 
 
@@ -298,7 +298,7 @@ def parse_grid(items: list[str] | None) -> dict:
     import numpy as np
 
     from .._common import validate as iv
-    from ..errors import ProblemError
+    from ..errors import OptionError
 
     form = "NAME=LO:HI:N (N values from LO to HI) or NAME=V1,V2,..."
     grid = {}
@@ -306,17 +306,17 @@ def parse_grid(items: list[str] | None) -> dict:
         name, sep, spec = item.partition("=")
         name = name.strip()
         if not sep or not name.isidentifier() or not spec.strip():
-            raise ProblemError(f"--grid {item!r}: expected {form}")
+            raise OptionError(f"--grid {item!r}: expected {form}")
         if name in grid:
-            raise ProblemError(f"--grid {name} is given twice")
+            raise OptionError(f"--grid {name} is given twice")
         if ":" in spec and len(spec.split(":")) != 3:
-            raise ProblemError(f"--grid {item!r}: expected {form}; {spec!r} has "
-                               f"{len(spec.split(':'))} ':'-separated fields, not 3")
+            raise OptionError(f"--grid {item!r}: expected {form}; {spec!r} has "
+                              f"{len(spec.split(':'))} ':'-separated fields, not 3")
         try:
             if ":" in spec:
                 lo, hi, n = spec.split(":")
-                lo = iv.finite_scalar(f"--grid {name}: LO", lo.strip())
-                hi = iv.finite_scalar(f"--grid {name}: HI", hi.strip())
+                lo = iv.finite_scalar(f"--grid {name}: LO", lo.strip(), error=OptionError)
+                hi = iv.finite_scalar(f"--grid {name}: HI", hi.strip(), error=OptionError)
                 try:
                     n = int(n)
                 except ValueError:
@@ -326,9 +326,10 @@ def parse_grid(items: list[str] | None) -> dict:
                 iv.affordable(f"--grid {name} with {n:,} values", n * _BYTES_PER_GRID_VALUE)
                 values = np.linspace(lo, hi, n)
             else:
-                values = np.array([iv.finite_scalar(f"--grid {name}", v.strip())
+                values = np.array([iv.finite_scalar(f"--grid {name}", v.strip(),
+                                                    error=OptionError)
                                    for v in spec.split(",")])
         except ValueError as exc:
-            raise ProblemError(f"--grid {item!r}: {exc} (expected {form})") from None
+            raise OptionError(f"--grid {item!r}: {exc} (expected {form})") from None
         grid[name] = values
     return grid

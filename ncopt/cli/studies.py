@@ -50,17 +50,17 @@ def sweep_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _netcdf_path(args) -> Path:
-    from ..errors import NcoptError
+    from ..errors import OptionError
 
     path = Path(args.out)
     if path.suffix != ".nc":
-        raise NcoptError(f"--out {args.out!r}: the sweep is written as netCDF; give a file "
-                         "name ending in .nc")
+        raise OptionError(f"--out {args.out!r}: the sweep is written as netCDF; give a file "
+                          "name ending in .nc")
     if path.is_dir():
-        raise NcoptError(f"--out {args.out!r} is a directory; give a file name ending in .nc")
+        raise OptionError(f"--out {args.out!r} is a directory; give a file name ending in .nc")
     refuse_existing("--out", args.out, [path], args.overwrite)
     if not path.parent.is_dir():
-        raise NcoptError(f"--out {args.out!r}: directory {str(path.parent)!r} does not exist")
+        raise OptionError(f"--out {args.out!r}: directory {str(path.parent)!r} does not exist")
     return path
 
 
@@ -68,15 +68,15 @@ def sweep_command(args) -> int:
     import concurrent.futures
 
     from .._common import validate as iv
-    from ..errors import NcoptError, ProblemError
+    from ..errors import NcoptError, OptionError
     from ..studies.sweeps import sweep
 
     out = _netcdf_path(args)
     grid = parse_grid(args.grid)
     plot = plot_path(args.plot, overwrite=args.overwrite)
     if plot is not None and len(grid) > 2:
-        raise ProblemError(f"--plot draws a region map over 1 or 2 parameters; --grid names "
-                           f"{len(grid)} ({', '.join(grid)})")
+        raise OptionError(f"--plot draws a region map over 1 or 2 parameters; --grid names "
+                          f"{len(grid)} ({', '.join(grid)})")
     workers = iv.integer("--workers", args.workers, minimum=0, maximum=1024)
     fixed = assignments(args.set, "--set", literal=False)
     scene = scene_from_args(args)
@@ -155,14 +155,15 @@ def analyze_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def analyze_command(args) -> int:
-    from ..errors import ProblemError
+    from ..errors import OptionError
     from ..studies.report import analyze, format_report
 
     grid = parse_grid(args.grid)
     if len(grid) > 2:
-        raise ProblemError(f"--grid names {len(grid)} parameters; a region map has 1 or 2")
+        raise OptionError(f"--grid names {len(grid)} parameters ({', '.join(grid)}); a region "
+                          "map has 1 or 2")
     if grid and Path(args.scene).suffix == ".dat":
-        raise ProblemError("--grid needs a scene module, not an LCP data file")
+        raise OptionError("--grid needs a scene module, not an LCP data file")
     files = ["report.json", "load_plane.png"] + (["sweep.nc", "regions.png"] if grid else [])
     out = None if args.out is None else out_directory(args.out, files=files,
                                                        overwrite=args.overwrite)

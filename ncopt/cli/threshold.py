@@ -27,16 +27,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args, *, scene, values: dict, time_limit: float | None = None) -> int:
     """Run the command on a loaded ``scene`` with the other parameters ``values``."""
     from ..analysis.thresholds import thresholds
-    from ..errors import ProblemError
+    from ..errors import OptionError
 
     low, sep, high = args.interval.partition(":")
     try:
         interval = (float(low), float(high))
     except ValueError:
-        raise ProblemError(f"--interval must look like LOW:HIGH, got {args.interval!r}") \
+        raise OptionError(f"--interval must look like LOW:HIGH, got {args.interval!r}") \
             from None
     if not sep:
-        raise ProblemError(f"--interval must look like LOW:HIGH, got {args.interval!r}")
+        raise OptionError(f"--interval must look like LOW:HIGH, got {args.interval!r}")
     names = tuple(n.strip() for n in args.parameter.split(",") if n.strip())
     result = thresholds(scene, names if len(names) > 1 else names[0], interval,
                         samples=args.samples, rel_width=args.rel_width,

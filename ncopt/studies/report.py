@@ -26,13 +26,14 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
 from .._common import validate as iv
 from .._common.strict_json import dumps
-from ..errors import ProblemError
+from ..errors import OptionError, ProblemError
 
 __all__ = ["analyze", "format_report", "sweep_summary", "load_lines", "vector_text",
            "CRITERION_TITLES", "criterion_title"]
@@ -107,14 +108,17 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
     view = as_problem(target)
     deadline = Deadline(iv.time_limit(time_limit))
     progress = iv.flag("progress", progress)
+    if grid is not None and not isinstance(grid, Mapping):
+        raise OptionError("grid must be None or a mapping of one or two parameter names to "
+                          f"values, got {type(grid).__name__}")
     grid = dict(grid or {})
     if grid and scene is None:
-        raise ProblemError("grid needs the scene the problem came from (scene=...)")
+        raise OptionError("grid needs the scene the problem came from (scene=...)")
     if grid and view.contact is None:
-        raise ProblemError("grid needs a contact problem from a scene, not an LCP")
+        raise OptionError("grid needs a contact problem from a scene, not an LCP")
     if len(grid) > 2:
-        raise ProblemError(f"grid must name one or two parameters for a region map, "
-                           f"got {len(grid)}")
+        raise OptionError(f"grid must name one or two parameters for a region map, "
+                          f"got {len(grid)} ({', '.join(map(str, grid))})")
     outdir = None if out is None else Path(out)
     if outdir is not None:
         outdir.mkdir(parents=True, exist_ok=True)
@@ -174,7 +178,7 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
                 adv = adversarial_loads(view, vary=family, time_limit=deadline.remaining())
                 report["adversarial"] = {"vary": None if family is None else list(family),
                                          **adv.as_dict(), "summary": adv.summary()}
-            except ProblemError as exc:  # e.g. a family this search cannot take
+            except (ProblemError, OptionError) as exc:  # e.g. a family it cannot take
                 report["adversarial"] = {"skipped": str(exc)}
         done()
 

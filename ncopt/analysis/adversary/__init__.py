@@ -65,7 +65,7 @@ from __future__ import annotations
 
 import math
 
-from ...errors import ProblemError
+from ...errors import OptionError
 from .deepest import deepest_multiple, deepest_outside
 from .families import Geometry, resolve_family
 from .milp_search import SMALL_K, MilpSearch
@@ -109,7 +109,7 @@ def adversarial_loads(obj, vary=None, *, max_dim: int = 4,
         Seconds for the whole search (None: no limit).  When it runs out, the best
         verified loads found so far are returned with ``optimal=False``.
     search : {"auto", "cells", "milp"}, optional
-        ``"cells"``: the exact cell enumeration (small families; raises ProblemError
+        ``"cells"``: the exact cell enumeration (small families; raises OptionError
         when it is not affordable); ``"milp"``: the mixed-integer search over
         complementary patterns (any k); ``"auto"``: cells when the family has
         dimension <= max_dim, k <= 8 and the cell bound is affordable, else milp.
@@ -228,7 +228,8 @@ def adversarial_loads(obj, vary=None, *, max_dim: int = 4,
             why = str(exc) if isinstance(exc, ArrangementTooLarge) else \
                 f"the cell enumeration did not finish within time_limit = {time_limit:g} s"
             if not fallback:
-                raise ProblemError(f"search='cells': {why}") from None
+                raise OptionError(f"search='cells' cannot be used here: {why}; use "
+                                  "search='auto' or 'milp'") from None
             notes.append(f"{why}; the mixed-integer search was used instead")
         else:
             return _from_cells(cs, arr, fam, notes, names)

@@ -10,7 +10,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ...errors import ProblemError
+from ...errors import OptionError
 from ..cones import integer_direction
 from .results import LoadFamily
 
@@ -44,29 +44,31 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
     else:
         names = (vary,) if isinstance(vary, str) else tuple(vary)
         if not all(isinstance(n, str) for n in names):
-            raise ProblemError(f"vary must be load parameter names or a LoadFamily, got {vary!r}")
+            raise OptionError("vary must be None, load parameter names or a LoadFamily, "
+                              f"got {vary!r}")
         obj = cs.view.contact
         if obj is None:
-            raise ProblemError("vary names load parameters, which only a ContactProblem has; "
-                               "for an LCP or DefiningMapping pass a LoadFamily(q0, D)")
+            raise OptionError("vary names load parameters, which only a ContactProblem has; "
+                              "for an LCP or DefiningMapping pass a LoadFamily(q0, D)")
+        known = ", ".join(obj.load_directions) or "none"
         if not names:
-            raise ProblemError("vary must name at least one load parameter")
+            raise OptionError(f"vary must name at least one load parameter (load parameters: "
+                              f"{known})")
+        for n in names:
+            if n not in obj.load_directions:
+                raise OptionError(f"vary names {n!r}, which is not a load parameter of "
+                                  f"this problem (load parameters: {known})")
         if cs.space == "q":
             q0, D = obj.load_family(names)
         else:  # A1 singular: the family in the B-plane of (2.3)
-            for n in names:
-                if n not in obj.load_directions:
-                    known = ", ".join(obj.load_directions) or "none"
-                    raise ProblemError(f"vary names {n!r}, which is not a load parameter of "
-                                       f"this problem (load parameters: {known})")
             q0 = cs.view.mapping.B
             D = np.column_stack([obj.reduced_load(obj.load_directions[n]) for n in names])
         fam = LoadFamily(q0, D, names)
         base = {n: float(obj.parameters[n]) for n in names}
     k = cs.k
     if fam.q0.shape[0] != k:
-        raise ProblemError(f"family q0 must have {k} entries for this problem, "
-                           f"got {fam.q0.shape[0]}")
+        raise OptionError(f"vary: the family's q0 must have {k} entries for this problem "
+                          f"(one per complementary pair), got {fam.q0.shape[0]}")
     # independent columns of D, exactly
     cols: list[int] = []
     for j in range(fam.D.shape[1]):
@@ -81,10 +83,10 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
     else:
         linear = not np.any(fam.q0)
     if linear and not cols:
-        raise ProblemError("vary: the load family is the single load 0, which is not generic")
+        raise OptionError("vary: the load family is the single load 0, which is not generic")
     basis = D if linear else np.column_stack([fam.q0, D])
     if not linear and _exact_rank(basis) < basis.shape[1]:  # pragma: no cover - by linear test
-        raise ProblemError("vary: q0 lies in the span of the load directions")
+        raise OptionError("vary: q0 lies in the span of the load directions")
     W = [[0] * basis.shape[1] for _ in range(k)]
     for c in range(basis.shape[1]):
         col = integer_direction([fmpq_of(v) for v in basis[:, c]])

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ...errors import ProblemError
+from ...errors import OptionError
 from ...lcp.view import Criterion
 from ..certificates.physical import STATEMENT, certify_physical, load_margin
 from .results import AdversarialLoad, AdversarialLoads, NoSolutionCertificate
@@ -29,9 +29,9 @@ def physical_adversarial_loads(view, vary, deadline) -> AdversarialLoads:
     exact counts.
     """
     if vary is not None:
-        raise ProblemError("adversarial loads of a problem with sticking contacts range over "
-                           "every applied force (the physical load space); a load family "
-                           "(vary=) is not supported for them yet")
+        raise OptionError("vary must be None for a problem with sticking contacts: its "
+                          "adversarial loads range over every applied force (the physical "
+                          "load space); a load family is not supported for them yet")
     prob = view.contact
     cert = certify_physical(view, deadline=deadline)
     spec = cert.spectrum

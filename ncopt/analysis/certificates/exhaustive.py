@@ -31,8 +31,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..._common import validate as iv
 from ..._common.deadline import Deadline, TimeLimitReached
-from ...errors import ProblemError
+from ...errors import OptionError
 from ...lcp.exact import binary_exponent, fmpq_of, to_float
 
 __all__ = ["SchurTree", "Outcome", "members", "minimal_failing_set", "progress_bar",
@@ -123,19 +124,19 @@ class SchurTree:
         import flint
 
         k = len(rows)
-        if k > 62:
-            raise ProblemError("the exhaustive test supports at most 62 pairs")
+        if k > 62:  # the walk's subsets are bit masks of a 64-bit integer
+            raise OptionError(f"method='exhaustive' decides at most 62 pairs (2^62 principal "
+                              f"minors), got k = {k}; use method='auto' or 'diagonal_lmi'")
         self.k = k
         self.deadline = deadline if deadline is not None else Deadline(None)
         self.mode = mode
         self.chunk = chunk
         self.budget = budget
         self.bar = bar
+        iv.choice("engine", engine, ("auto", "numpy", "compiled"))
         if engine == "auto":
             engine = "compiled" if k >= COMPILED_K or (
                 k >= COMPILED_LOADED_K and _KERNELS in sys.modules) else "numpy"
-        if engine not in ("numpy", "compiled"):
-            raise ProblemError(f"engine must be 'auto', 'numpy' or 'compiled', not {engine!r}")
         self.engine = engine
         self.threads = threads if threads is not None else _cores()
         self.batch = batch

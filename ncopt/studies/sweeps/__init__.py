@@ -42,7 +42,7 @@ import numpy as np
 
 from ..._common import validate as iv
 from ..._common.strict_json import plain
-from ...errors import ProblemError
+from ...errors import OptionError
 from . import _chunk
 from ._checkpoint import Checkpoint
 from ._spec import WHAT, Spec, resolve
@@ -98,9 +98,12 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
 
     Raises
     ------
-    ProblemError, SceneError
-        A bad argument (named in the message), or a grid too large for memory (refused
-        before anything is allocated).
+    OptionError
+        A bad argument (``grid``, ``fixed``, ``what``, ``chunk_size``, ``executor``,
+        ``checkpoint``, ...: named in the message), or a grid too large for memory
+        (refused before anything is allocated).
+    SceneError
+        A parameter the scene does not have, or a value it refuses.
 
     Examples
     --------
@@ -120,11 +123,11 @@ def sweep(scene, grid: Mapping, fixed: Mapping | None = None, what: str = "certi
     xr.Dataset({"_": ("_", np.zeros(1))})
     spec, scene = resolve(scene, grid, fixed, what, chunk_size)
     if executor is not None and not isinstance(executor, concurrent.futures.Executor):
-        raise ProblemError("executor must be a concurrent.futures.Executor, "
-                           f"got {type(executor).__name__}")
+        raise OptionError("executor must be None or a concurrent.futures.Executor, "
+                          f"got {type(executor).__name__}")
     if executor is not None and scene.source is None:
-        raise ProblemError("executor needs a scene loaded from a file (ncopt.load_scene), so "
-                           "that workers can load it again")
+        raise OptionError("executor needs a scene loaded from a file (ncopt.load_scene), so "
+                          "that workers can load it again")
     show = iv.flag("progress", progress) if progress is not None else spec.chunks > 1
     ckpt = Checkpoint(checkpoint, spec) if checkpoint is not None else None
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...errors import NcoptError, ProblemError
+from ...errors import NcoptError, OptionError
 from ._chunk import empty
 from ._spec import Spec
 from .differences import differences
@@ -37,12 +37,13 @@ class Checkpoint:
 
     def __init__(self, path, spec: Spec):
         if not isinstance(path, str | os.PathLike):
-            raise ProblemError(f"checkpoint must be a directory path, got {type(path).__name__}")
+            raise OptionError("checkpoint must be None or a directory path, "
+                              f"got {type(path).__name__}")
         self.dir = Path(path)
         self.spec = spec
         self.key = spec.key()
         if self.dir.exists() and not self.dir.is_dir():
-            raise NcoptError(f"checkpoint {str(self.dir)!r} exists and is not a directory")
+            raise OptionError(f"checkpoint {str(self.dir)!r} exists and is not a directory")
         try:
             self.dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -72,8 +73,8 @@ class Checkpoint:
             diffs = differences(old, self.spec.document()) if isinstance(old, dict) else []
             what = "; ".join(diffs) if diffs else (
                 f"{found.get('description', 'unknown')} there, {self.spec.describe()} now")
-            raise NcoptError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
-                             f"({what}): use another checkpoint path")
+            raise OptionError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
+                              f"({what}): use another checkpoint path")
 
     def _file(self, i: int) -> Path:
         return self.dir / f"chunk-{i:06d}.npz"

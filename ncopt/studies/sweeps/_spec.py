@@ -15,7 +15,7 @@ import numpy as np
 
 from ..._common import validate as iv
 from ..._common.strict_json import plain
-from ...errors import ProblemError, SceneError
+from ...errors import OptionError, ProblemError, SceneError
 
 __all__ = ["WHAT", "Spec", "resolve", "grid_values", "canonical", "fingerprint",
            "CHECKPOINT_FORMAT", "BYTES_PER_POINT"]
@@ -127,22 +127,24 @@ def resolve(scene, grid, fixed, what, chunk_size) -> tuple[Spec, object]:
                            f"got {type(scene).__name__}")
     what = iv.choice("what", what, WHAT)
     if not isinstance(grid, Mapping) or not grid:
-        raise ProblemError("grid must be a non-empty mapping of parameter names to values")
+        raise OptionError("grid must be a non-empty mapping of parameter names to values, "
+                          f"got {grid!r}")
     known = scene.parameter_set.names
     names, values = [], []
     for name, vals in grid.items():
         if name not in known:
-            raise SceneError(f"grid names unknown parameter {name!r}; this scene's parameters "
-                             f"are {', '.join(known)}")
+            raise OptionError(f"grid names unknown parameter {name!r}; this scene's parameters "
+                              f"are {', '.join(known)}")
         names.append(name)
         values.append(grid_values(name, vals))
     if fixed is not None and not isinstance(fixed, Mapping):
-        raise ProblemError(f"fixed must be a mapping of parameter names to values, "
-                           f"got {type(fixed).__name__}")
+        raise OptionError(f"fixed must be None or a mapping of parameter names to values, "
+                          f"got {type(fixed).__name__}")
     fixed = dict(fixed or {})
     for name in fixed:
         if name in grid:
-            raise ProblemError(f"fixed names {name!r}, which is also in grid")
+            raise OptionError(f"fixed names {name!r}, which is also in grid: a parameter is "
+                              "either swept or fixed")
     full_fixed = scene.parameter_set.validate(fixed)
     fixed_items = tuple((n, full_fixed[n]) for n in known if n not in grid)
     if chunk_size is None:
@@ -165,12 +167,12 @@ def grid_values(name: str, vals) -> tuple[float, ...]:
     """One grid dimension: a number or a 1-D sequence of finite numbers."""
     label = f"grid[{name!r}]"
     if isinstance(vals, Mapping | set | frozenset):
-        raise ProblemError(f"{label} must be a number or a 1-D sequence of numbers, "
-                           f"got {type(vals).__name__}")
+        raise OptionError(f"{label} must be a number or a 1-D sequence of numbers, "
+                          f"got {type(vals).__name__}")
     if isinstance(vals, int | float | np.integer | np.floating) and not isinstance(vals, bool):
         vals = [vals]
-    arr = iv.real_vector(label, vals)
+    arr = iv.real_vector(label, vals, error=OptionError)
     if arr.size == 0:
-        raise ProblemError(f"{label} must have at least one value")
+        raise OptionError(f"{label} must have at least one value")
     return tuple(float(v) for v in arr)
 
