@@ -201,3 +201,28 @@ def test_redundancy_is_decided_exactly():
     prob = ncopt.ContactProblem.from_matrices([[1.0, 1.0], [1.0, 1.0 + 2.0 ** -40]],
                                               np.zeros((2, 2)), [-1.0, -1.0], "unilateral")
     assert ncopt.certify(prob).is_p is True
+
+
+def test_the_exact_reduction_is_the_generic_one(monkeypatch):
+    """The exact path eliminated with its own fmpq_mat Schur complement (exact_schur), a
+    second copy of defining_mappings' elimination; now it is defining_mappings itself
+    with numbers=EXACT, rounded once.  The problem of
+    test_nearly_singular_eliminated_block_is_eliminated_exactly (M = 7/4, q = -3/2)."""
+    from ncopt.lcp.arithmetic import EXACT
+    from ncopt.mechanics import reduction
+
+    assert not hasattr(reduction, "exact_schur")
+    seen = []
+    real = reduction.defining_mappings
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs.get("numbers"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(reduction, "defining_mappings", spy)
+    e = 2.0 ** -52
+    G = np.array([[1, 1, 0.5], [1, 1 + e, 0.5], [0.5, 0.5, 2]])
+    prob = ncopt.ContactProblem.from_matrices(G, np.zeros((3, 3)), [1.0, 1.0, -1.0],
+                                              ("bilateral", "bilateral", "unilateral"))
+    assert prob.lcp().M.tolist() == [[1.75]] and prob.lcp().q.tolist() == [-1.5]
+    assert EXACT in seen

@@ -56,9 +56,9 @@ phi = pi/2 - 1e-12) have a Delassus matrix whose float value has lost its smalle
 eigenvalue: ``[[1 + e, -1 + e], [-1 + e, 1 + e]]`` with e = 4e-24 is ``[[1, -1], [-1, 1]]``
 in floats.  A scaled smallest eigenvalue at most :data:`FAITHFUL` sends the problem to
 :func:`exact_mapping_group`: the contact space reduced exactly from the mechanics, the
-frictionless bilateral contacts eliminated exactly (:func:`exact_schur`), (2.3)
-assembled exactly and rounded once, and refused (naming the contacts) when the rounding
-changes a sign the methods decide.
+frictionless bilateral contacts eliminated exactly and (2.3) assembled exactly
+(:func:`defining_mappings` with ``numbers=EXACT``), rounded once, and refused (naming
+the contacts) when the rounding changes a sign the methods decide.
 
 References
 ----------
@@ -76,8 +76,8 @@ from ..lcp.arithmetic import EXACT, FLOAT, Numbers
 from .friction import Breaks, with_breaks
 
 __all__ = ["reduce_mechanics", "defining_mappings", "MappingGroup", "hadamard_ratio",
-           "pair_layout", "MECHANICS_OUTPUTS", "scaled_min_eigenvalue", "exact_schur",
-           "exact_mapping_group", "mapping_group", "FAITHFUL", "RESOLVED"]
+           "pair_layout", "MECHANICS_OUTPUTS", "scaled_min_eigenvalue",
+           "frictionless_bilateral", "exact_mapping_group", "mapping_group", "FAITHFUL", "RESOLVED"]
 
 #: The mechanics at an instant, in the order a scene's CasADi function returns them
 #: (:meth:`ncopt.Scene.mechanics_function`; ``Tdot_qdot`` may be absent): what this
@@ -289,16 +289,12 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
     k = len(kinds)
     K = list(sticking)
     s = len(K)
-    bil = np.array([kd == "bilateral" for kd in kinds])
     if eliminated is not None:
         forced = np.zeros(k, dtype=bool)
         forced[list(eliminated)] = True
         eliminated = np.broadcast_to(forced, H.shape[::2]).copy()
     else:
-        may_eliminate = bil & ~np.isin(np.arange(k), K)
-        eliminated = np.broadcast_to(may_eliminate, H.shape[::2]).copy()
-        for i in range(H.shape[1]):  # a column of H that vanishes (faster than any(axis=1))
-            eliminated &= numbers.is_zero(H[:, i, :])
+        eliminated = frictionless_bilateral(kinds, H, K, numbers)
     code = eliminated.astype(np.int64) @ (np.int64(1) << np.arange(k, dtype=np.int64))
     if mu_sticking is None:
         mu_sticking = numbers.zeros((W.shape[0], s))
@@ -330,6 +326,19 @@ def defining_mappings(kinds, W, H, c, sticking=(), mu_sticking=None, *, guard=No
                             numbers, None if breaks is None else breaks.at(pts))
 
 
+def frictionless_bilateral(kinds, H, sticking, numbers: Numbers = FLOAT) -> np.ndarray:
+    """(N, k) booleans: the contacts :func:`defining_mappings` eliminates at each point,
+    bilateral, not sticking, and with a column of H that vanishes (no row feels their
+    friction), decided by the number type's zero test."""
+    k = len(kinds)
+    bil = np.array([kd == "bilateral" for kd in kinds], dtype=bool).reshape(k)
+    eliminated = np.broadcast_to(bil & ~np.isin(np.arange(k), list(sticking)),
+                                 H.shape[::2]).copy()
+    for i in range(H.shape[1]):  # a column of H that vanishes (faster than any(axis=1))
+        eliminated &= numbers.is_zero(H[:, i, :])
+    return eliminated
+
+
 def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful,
                   numbers: Numbers = FLOAT, breaks: Breaks | None = None) -> MappingGroup:
     """The :class:`MappingGroup` of points whose contacts E are eliminated, from their
@@ -346,46 +355,6 @@ def mapping_group(kinds, E, K, Wr, Hr, cr, muK, pts, doubtful,
     if breaks is not None and breaks.contacts:
         A1, A2, B = with_breaks(kinds, R, K, Wr, Hr, A1, A2, B, breaks, numbers)
     return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
-
-
-def exact_schur(W, H, c, E, R, K):
-    """Eliminate the contacts E from an exact contact space ``a = W r + H |N| + c``.
-
-    With ``rows`` = R then the tangent rows of K: ``N_E = -W_EE^-1 (W_E,rows r_rows +
-    H_E,R |N_R| + c_E)``, and the reduced space is the Schur complement
-    ``W_rows,rows - W_rows,E S``, ... with ``S = W_EE^-1 [W_E,rows, H_E,R, c_E]``.
-
-    Returns
-    -------
-    (Wr, Hr, cr) : fmpq_mat, or None when W_EE is exactly singular.
-    """
-    import flint
-
-    k = H.ncols()
-    rows = list(R) + list(range(k, k + len(K)))
-    E = list(E)
-
-    def block(A, I, J):
-        return flint.fmpq_mat(len(I), len(J), [A[i, j] for i in I for j in J])
-
-    if not E:
-        return block(W, rows, rows), block(H, rows, list(R)), block(c, rows, [0])
-    WEE = block(W, E, E)
-    if WEE.det() == 0:
-        return None
-    nr, nR = len(rows), len(R)
-    rhs = flint.fmpq_mat(len(E), nr + nR + 1,
-                         [v for i in E for v in ([W[i, j] for j in rows] + [H[i, j] for j in R]
-                                                 + [c[i, 0]])])
-    S = WEE.solve(rhs)
-    GRE = block(W, rows, E)
-    red = GRE * S
-    Wr = flint.fmpq_mat(nr, nr, [W[rows[a], rows[b]] - red[a, b]
-                                 for a in range(nr) for b in range(nr)])
-    Hr = flint.fmpq_mat(nr, nR, [H[rows[a], R[b]] - red[a, nr + b]
-                                 for a in range(nr) for b in range(nR)])
-    cr = flint.fmpq_mat(nr, 1, [c[rows[a], 0] - red[a, nr + nR] for a in range(nr)])
-    return Wr, Hr, cr
 
 
 def _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers):
@@ -447,9 +416,9 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
                         derived: bool, breaks: Breaks | None = None) -> MappingGroup:
     """The defining mapping (2.3) of one point from an exact contact space (fmpq_mat).
 
-    The frictionless bilateral contacts (H column exactly 0, not sticking) are eliminated
-    exactly (:func:`exact_schur`), the mapping is assembled exactly and rounded once to
-    floats: each entry is the float nearest to its exact value.
+    :func:`defining_mappings` with ``numbers=EXACT`` (a batch of one) eliminates the
+    frictionless bilateral contacts exactly and assembles the mapping exactly; it is
+    then rounded once to floats: each entry is the float nearest to its exact value.
 
     Parameters
     ----------
@@ -471,44 +440,33 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
     from ..errors import SceneError
     from ..lcp.exact import fmpq_of, to_float
 
-    k = len(kinds)
-    K = list(sticking)
-    E = [j for j in range(k) if kinds[j] == "bilateral" and j not in K
-         and all(H[i, j] == 0 for i in range(H.nrows()))]
-    R = [j for j in range(k) if j not in E]
-    red = exact_schur(W, H, c, E, R, K)
-    if red is None:
-        gone = ", ".join(repr(names[j]) for j in E)
-        raise SceneError(f"frictionless bilateral contacts {gone} cannot be eliminated: their "
-                         "block of the contact-space matrix is exactly singular, so their "
-                         "reactions are not determined (redundant contacts)")
-
-    def objects(m):
+    def objects(m):  # an fmpq_mat as a batch of one
         out = np.empty((1, m.nrows(), m.ncols()), dtype=object)
         for i in range(m.nrows()):
             for j in range(m.ncols()):
                 out[0, i, j] = m[i, j]
         return out
 
-    Wr, Hr, cr = (objects(m) for m in red)
+    Wq, Hq, cq = objects(W), objects(H), objects(c)[:, :, 0]
+    K = list(sticking)
     muK = np.empty((1, len(K)), dtype=object)
     for u in range(len(K)):
         muK[0, u] = fmpq_of(0.0 if mu_sticking is None else mu_sticking[u])
+    try:
+        (group,) = defining_mappings(kinds, Wq, Hq, cq, K, muK, numbers=EXACT, breaks=breaks)
+    except ZeroDivisionError:  # fmpq_mat.solve: the eliminated block is singular
+        gone = ", ".join(repr(names[j]) for j in
+                         np.flatnonzero(frictionless_bilateral(kinds, Hq, K, EXACT)[0]))
+        raise SceneError(f"frictionless bilateral contacts {gone} cannot be eliminated: their "
+                         "block of the contact-space matrix is exactly singular, so their "
+                         "reactions are not determined (redundant contacts)") from None
     rounded = np.vectorize(to_float, otypes=[float])
-    pts, doubtful = np.arange(1), np.zeros(1, dtype=bool)
-    bk = () if breaks is None else breaks.contacts
-    if not pair_layout(kinds, E, K, bk)[1]:
-        return mapping_group(kinds, E, K, rounded(Wr), rounded(Hr), rounded(cr)[:, :, 0],
-                             rounded(muK), pts, doubtful)
-    A1q, A2q, Bq = _assemble(kinds, R, K, Wr, Hr, cr[:, :, 0], muK, EXACT)
-    if bk:
-        A1q, A2q, Bq = with_breaks(kinds, R, K, Wr, Hr, A1q, A2q, Bq, breaks, EXACT)
-    A1, A2, B = rounded(A1q), rounded(A2q), rounded(Bq)
-    pair_contacts, roles = pair_layout(kinds, E, K, bk)
-    if derived:
+    A1q, A2q, Bq = group.A1, group.A2, group.B
+    A1, A2, B = (rounded(a) if a.size else np.zeros(a.shape) for a in (A1q, A2q, Bq))
+    if derived and group.roles:
         bad = _unresolved_basis(A1q[0], A2q[0], Bq[0], A1[0], A2[0], B[0])
         if bad is not None:
-            involved = sorted({roles[p][0] for p in bad})
+            involved = sorted({group.roles[p][0] for p in bad})
             raise SceneError(
                 f"contacts {', '.join(repr(names[j]) for j in involved)} are nearly "
                 "redundant: the contact Jacobian has full rank, but in the defining mapping "
@@ -516,7 +474,8 @@ def exact_mapping_group(kinds, W, H, c, sticking, mu_sticking, names, *,
                 "decide (of a complementary basis, or with the load B in a column) changes "
                 "sign or vanishes: floats cannot tell their reactions apart, so ncopt "
                 "cannot decide this problem")
-    return MappingGroup(pts, tuple(E), pair_contacts, roles, A1, A2, B, doubtful)
+    return MappingGroup(group.points, group.eliminated, group.pair_contacts, group.roles,
+                        A1, A2, B, group.doubtful)
 
 
 #: Largest number of pairs whose 2^P complementary bases are checked one by one.
