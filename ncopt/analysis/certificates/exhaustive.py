@@ -457,6 +457,19 @@ class _CompiledWalk:
         if inline:
             self._report()
 
+    def _exact_nodes(self, w: _Batch, d: int, cols, S, *, doubtful: bool = False) -> None:
+        """Recompute the nodes ``cols`` of depth ``d`` exactly into ``S`` (their Schur
+        complements, radius and scale), counting them as ``doubtful`` pivots if so; a
+        non-positive pivot is a failing set."""
+        tree, bit = self.tree, 1 << d
+        for i in cols:
+            tree.check_time()  # (an exact node can take long at large k)
+            tree.stats["doubtful"] += doubtful
+            sign, mids, r, mm = tree.node_exact(int(w.mask[d, i]), d)
+            if sign <= 0:
+                raise _Found(int(w.mask[d, i]) | bit)
+            S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
+
     def _settle(self, code: int, w: _Batch) -> None:
         """Decide, as the numpy walk does, the columns the compiled walk left open."""
         from ._schur_kernels import COUNT, DEPTH, DOUBT, EXACT_CHILD, FAIL, RESULT_MASK, SMALL
@@ -464,28 +477,14 @@ class _CompiledWalk:
         tree, k = self.tree, self.k
         d = int(w.st[DEPTH])
         cols = [int(i) for i in w.flags[:w.st[COUNT]]]
-        bit = 1 << d
         if code == FAIL:
             raise _Found(int(w.st[RESULT_MASK]))
         m = k - d
         if code == DOUBT:
-            S = self._own(w, d)
-            for i in cols:
-                tree.check_time()  # (an exact node can take long at large k)
-                tree.stats["doubtful"] += 1
-                sign, mids, r, mm = tree.node_exact(int(w.mask[d, i]), d)
-                if sign <= 0:
-                    raise _Found(int(w.mask[d, i]) | bit)
-                S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
+            self._exact_nodes(w, d, cols, self._own(w, d), doubtful=True)
             w.phase[d] = 1
         elif code == EXACT_CHILD:
-            S = w.buf[w.off[d]:w.off[d + 1]].reshape(m, m, -1)
-            for i in cols:
-                tree.check_time()
-                sign, mids, r, mm = tree.node_exact(int(w.mask[d, i]), d)
-                if sign <= 0:
-                    raise _Found(int(w.mask[d, i]) | bit)
-                S[:, :, i], w.rho[d, i], w.mu[d, i] = mids, r, mm
+            self._exact_nodes(w, d, cols, w.buf[w.off[d]:w.off[d + 1]].reshape(m, m, -1))
         elif code == SMALL:  # small nodes: the subtrees below them by the numpy walk
             L = int(w.Lv[d])
             S = self._view(w, d)[:, :, cols]
