@@ -115,6 +115,26 @@ def test_checkpoint_of_another_sweep_is_refused(tmp_path):
               checkpoint=ckpt)
 
 
+def test_checkpoint_without_hard_links_is_still_owned_by_one_sweep(tmp_path, monkeypatch):
+    """The manifest is created by a hard link of a complete file; on a file system
+    without hard links (os.link fails) by O_EXCL: it is written whole, a second sweep
+    into the same directory is refused, and the same sweep resumes."""
+    import os
+
+    def no_links(src, dst, *args, **kwargs):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(os, "link", no_links)
+    scene = ncopt.load_scene(KLEIN)
+    ckpt = tmp_path / "c"
+    first = sweep(scene, grid={"mu1": [0.1, 0.2]}, what="solve", checkpoint=ckpt)
+    assert json.loads((ckpt / "manifest.json").read_text())["chunks"] == 1
+    assert not [p for p in ckpt.iterdir() if p.name.startswith(".")]  # no temporary left
+    with pytest.raises(ncopt.OptionError, match="belongs to a different sweep"):
+        sweep(scene, grid={"mu1": [0.1, 0.3]}, what="solve", checkpoint=ckpt)
+    assert sweep(scene, grid={"mu1": [0.1, 0.2]}, what="solve", checkpoint=ckpt).identical(first)
+
+
 @pytest.mark.slow
 def test_sweep_killed_with_sigkill_resumes_identically(tmp_path):
     # A real kill -9 in the middle of a sweep, then a resume in a new process.

@@ -129,14 +129,19 @@ def _content_hash(arrays: Mapping[str, np.ndarray]) -> str:
     return h.hexdigest()
 
 
+def _write_and_close(fd: int, data: bytes) -> None:
+    """``data`` into the open file ``fd``, flushed to disk, and the file closed."""
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
 def _write_temporary(path: Path, data: bytes) -> str:
     """``data`` in a new temporary file next to ``path``, flushed to disk; its name."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-")
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+        _write_and_close(fd, data)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -164,11 +169,7 @@ def _exclusive_write(path: Path, data: bytes) -> None:
     except FileExistsError:
         raise
     except OSError:  # no hard links on this file system: O_EXCL, then write
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+        _write_and_close(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644), data)
     finally:
         Path(tmp).unlink(missing_ok=True)
     _sync_directory(path.parent)
