@@ -226,6 +226,11 @@ def test_the_report_names_the_physical_criterion_of_a_sticking_contact(capsys):
     assert ("physical criterion (one solution for every applied force in the load space): "
             f"{cert.summary()}") in text
     assert "  method physical_modes: " in text and "principal-minor" not in text
+    # the worst loads range over every applied force (before: "not searched", the
+    # scene's load parameter g refused as a family): the 3 solutions of the spectrum
+    adv = rep["adversarial"]
+    assert adv["vary"] is None and adv["counts"] == [1, 3] and adv["multiple"]["count"] == 3
+    assert "worst loads over every applied force: solution counts {1, 3}" in text
     holds = format_report(analyze(scene.problem(theta=theta, mu=1.0)))
     assert "not searched (the criterion holds: every applied force has exactly one " \
            "solution)" in holds

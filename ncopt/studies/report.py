@@ -173,10 +173,14 @@ def analyze(target, *, scene=None, grid=None, out=None, vary="loads", fixed=None
             report["adversarial"] = {"skipped": f"the criterion holds: every {every} has "
                                                 "exactly one solution"}
         else:
-            family = _load_parameters(view) if vary == "loads" else vary
+            physical = cert.criterion.value == "physical"
+            # the physical criterion's loads are every applied force: no family of them
+            family = (None if physical else _load_parameters(view)) if vary == "loads" \
+                else vary
             try:
                 adv = adversarial_loads(view, vary=family, time_limit=deadline.remaining())
                 report["adversarial"] = {"vary": None if family is None else list(family),
+                                         "applied_forces": physical and family is None,
                                          **adv.as_dict(), "summary": adv.summary()}
             except (ProblemError, OptionError) as exc:  # e.g. a family it cannot take
                 report["adversarial"] = {"skipped": str(exc)}
@@ -414,7 +418,8 @@ def format_report(report: dict, header: str = "") -> str:
     if "skipped" in a:
         lines.append(f"worst loads: not searched ({a['skipped']})")
     else:
-        fam = ("every applied force" if a.get("space") == "Q" else "every load") \
+        forces = a.get("space") == "Q" or a.get("applied_forces")
+        fam = ("every applied force" if forces else "every load") \
             if a["vary"] is None else "loads " + ", ".join(a["vary"])
         head, *rest = a["summary"].splitlines()
         lines.append(f"worst loads over {fam}: {head}")
