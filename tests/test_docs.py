@@ -110,6 +110,11 @@ def test_glossary_defines_every_term_of_the_output():
         assert f"`{status.value}`" in text, status
     for method in ncopt.CertificateMethod:
         assert f"`{method.value}`" in text, method
+    from ncopt.studies.report import criterion_title
+
+    for criterion in ncopt.Criterion:  # as the report and ncopt certify print it
+        assert f"`{criterion.value}`" in text, criterion
+        assert criterion_title(criterion).replace("*", "\\*") in " ".join(text.split())
     for mode in ("sliding", "open", "stick", "slip"):
         assert f"`{mode}`" in text, mode
 
