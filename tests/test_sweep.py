@@ -71,6 +71,8 @@ def test_bad_arguments_are_named():
         sweep(scene, grid={"mu1": [np.nan]})
     with pytest.raises(ncopt.SceneError, match="must be non-negative"):
         sweep(scene, grid={"mu2": [1.0]}, fixed={"mu1": -1.0})
+    with pytest.raises(ncopt.SceneError, match="scene must be an ncopt.Scene or a scene file"):
+        sweep(3, grid={"mu1": [1.0]})  # was a ProblemError: bad data, it said
 
 
 def test_checkpoint_resume_gives_the_identical_dataset(tmp_path, monkeypatch):

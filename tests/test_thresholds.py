@@ -87,10 +87,25 @@ def test_rod_thresholds_in_theta(rod):
 
 
 def test_bad_options_name_the_argument(rod):
-    with pytest.raises(ValueError, match="parameter 'nu'"):
+    """They raised ProblemError under the name OptionError (an import alias)."""
+    with pytest.raises(ncopt.OptionError, match="parameter 'nu'"):
         ncopt.thresholds(rod, "nu", (0, 1))
-    with pytest.raises(ValueError, match="interval"):
+    with pytest.raises(ncopt.OptionError, match="interval"):
         ncopt.thresholds(rod, "mu", (2, 1))
+    with pytest.raises(ncopt.OptionError, match="samples must be an integer >= 2"):
+        ncopt.thresholds(rod, "mu", (1, 2), samples=1)
+    with pytest.raises(ncopt.SceneError, match="scene must be an ncopt.Scene or a scene file"):
+        ncopt.thresholds(3, "mu", (1, 2))
+
+
+def test_a_scene_file_is_a_scene(rod):
+    """Like ncopt.sweep, thresholds takes the scene's file (it raised AttributeError):
+    the same brackets as for the loaded scene.  The rod is paradox-free for mu <
+    (1 + 3 cos^2) / (3 sin cos), at tan(theta) = 2 (cos^2 = 1/5, sin cos = 2/5): 4/3."""
+    a = ncopt.thresholds(str(ROD), "mu", (0.5, 3), theta=math.atan(2))
+    b = ncopt.thresholds(rod, "mu", (0.5, 3), theta=math.atan(2))
+    assert [(p.low, p.high) for p in a.points] == [(p.low, p.high) for p in b.points]
+    assert a.points and a.points[0].low < 4 / 3 < a.points[0].high
 
 
 def test_cli_threshold(capsys):

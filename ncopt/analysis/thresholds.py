@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ProblemError as OptionError  # bad options (OptionError once merged)
+from ..errors import OptionError, SceneError
 
 __all__ = ["Threshold", "Thresholds", "thresholds"]
 
@@ -140,13 +140,29 @@ def _verdict(scene, names, value, values):
     return criterion, cert.is_p
 
 
+def _scene(scene):
+    """A Scene, or the one a scene file defines (as :func:`ncopt.sweep` takes them)."""
+    import os
+
+    from ..mechanics.scene import Scene
+    from ..mechanics.scene_files import load_scene
+
+    if isinstance(scene, str | os.PathLike):
+        scene = load_scene(scene)
+    if not isinstance(scene, Scene):
+        raise SceneError(f"scene must be an ncopt.Scene or a scene file, "
+                         f"got {type(scene).__name__}")
+    return scene
+
+
 def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: float = 1e-12,
                time_limit: float | None = None, **values) -> Thresholds:
     """Every point of ``interval`` where the criterion of ``scene``'s problem changes.
 
     Parameters
     ----------
-    scene : Scene
+    scene : Scene, str or os.PathLike
+        The scene, or its file (:func:`ncopt.load_scene`).
     parameter : str or sequence of str
         The parameter varied; several names are varied together (one value for all,
         e.g. the friction coefficients of every foot).
@@ -176,6 +192,7 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
     >>> t.points[0].low < 4 / 3 < t.points[0].high                      # doctest: +SKIP
     True
     """
+    scene = _scene(scene)
     names = (parameter,) if isinstance(parameter, str) else tuple(parameter)
     if not names or not all(isinstance(n, str) for n in names):
         raise OptionError(f"parameter must be a parameter name or a sequence of them, "

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..._common import validate as iv
 from ..._common.strict_json import plain
-from ...errors import OptionError, ProblemError, SceneError
+from ...errors import OptionError, SceneError
 
 __all__ = ["WHAT", "Spec", "resolve", "grid_values", "canonical", "fingerprint",
            "CHECKPOINT_FORMAT", "BYTES_PER_POINT"]
@@ -123,8 +123,8 @@ def resolve(scene, grid, fixed, what, chunk_size) -> tuple[Spec, object]:
     if isinstance(scene, str | os.PathLike):
         scene = load_scene(scene)
     if not isinstance(scene, Scene):
-        raise ProblemError("scene must be an ncopt.Scene or a scene file, "
-                           f"got {type(scene).__name__}")
+        raise SceneError("scene must be an ncopt.Scene or a scene file, "
+                         f"got {type(scene).__name__}")
     what = iv.choice("what", what, WHAT)
     if not isinstance(grid, Mapping) or not grid:
         raise OptionError("grid must be a non-empty mapping of parameter names to values, "
