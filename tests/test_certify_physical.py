@@ -129,5 +129,5 @@ def test_time_limit_cuts_a_physical_certify_short_and_undecided(two_rods):
 
 
 def test_vary_is_refused_for_the_physical_criterion(rod):
-    with pytest.raises(ncopt.ProblemError, match="vary"):
+    with pytest.raises(ncopt.OptionError, match="vary must be None"):
         ncopt.adversarial_loads(rod.problem(), vary=("g",))
