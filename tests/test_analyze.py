@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -263,17 +264,23 @@ def _particle_on_a_floor(F=1.0, mu=0.5, m=1.0, g=9.81):
 
 
 def test_the_report_of_a_circular_cone_problem():
-    """The report of a 3D contact at rest stopped at classify (the circular cone has no
-    LCP form), printed accelerations as if named, and called the applied forces of the
+    """The report of a 3D contact at rest once stopped at classify (the circular cone has
+    no LCP form), printed accelerations as if named, and called the applied forces of the
     worst-load search "the LCP's load".  The particle pushed by F = 1 < mu m g = 4.905
-    sticks: N = m g = 9.81, every acceleration 0."""
+    sticks: N = m g = 9.81, every acceleration 0; it is proven to have one solution for
+    every force (tests/test_cone_certify.py), so classify says regular and no worst load
+    is searched.  Painleve's rod in space at rest with mu = 1.3 is not proven: the worst
+    loads are searched over the applied forces."""
     rep = analyze(_particle_on_a_floor().problem())
     assert rep["solve"]["count"] == 1
     assert rep["solve"]["solutions"][0]["reactions"] == pytest.approx([9.81], rel=1e-12)
-    assert "circular friction cone" in rep["singularity"]["skipped"]
+    assert rep["singularity"]["kind"] == "regular"
     text = format_report(rep)
     assert "accelerations      (0, 0, 0)" in text
     assert "physical criterion (one solution for every applied force" in text
-    assert "singularity: not classified (classify: the problem has 3D contacts" in text
+    assert "singularity: regular; solution counts {1} (3D contacts at rest" in text
+    assert "worst loads: not searched (the criterion holds" in text
+    rod = ncopt.load_scene(PROBLEMS / "painleve_rod_3d.py")
+    text = format_report(analyze(rod.problem(speed=0.0, mu=1.3, theta=math.atan(2))))
     assert "worst loads over every applied force:" in text
     assert "q: the applied generalised forces Q" in text and "LCP's load (B*" not in text
