@@ -3,8 +3,9 @@
 Run: ``python benchmarks/bench_cone_certify.py`` (a minute).  For each scene of
 ``tests/test_cone_scenes.py`` at its force (the particle, the rod on two contacts,
 Solo-12 standing with holding torques, and a box on four corners), prints, measured in
-one run on this machine: the wall time of ``ncopt.certify`` (the first call includes
-cvxpy's import, printed apart) and of ``Certificate.verify``, the verdict and why.  Then
+one run on this machine: the wall time of ``ncopt.certify`` (the first LMI, Solo-12's
+here, includes cvxpy's import, about a second) and of ``Certificate.verify``, the verdict
+and why.  Then
 the largest mu the proof reaches for Painleve's rod in space at rest (tan theta = 2),
 against the paradox threshold 4/3 (:mod:`ncopt.analysis.certificates.cone_monotone`:
 the condition is sufficient, not necessary).
@@ -25,11 +26,6 @@ import ncopt  # noqa: E402
 
 
 def main() -> None:
-    import test_cone_scenes as t
-
-    start = time.perf_counter()
-    ncopt.certify(t._particle().problem(F=10.0))
-    print(f"first certify (cvxpy and Clarabel imported): {time.perf_counter() - start:.2f} s")
     scenes = [(n, p) for n, p, _ in cases(False) if "stays" not in n]
     for name, prob in scenes:
         start = time.perf_counter()
