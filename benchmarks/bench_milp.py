@@ -31,6 +31,8 @@ honestly incomplete; any broken invariant stops the script with the failing case
 
 Run:  python benchmarks/bench_milp.py [--k 28] [--k40 40] [--large 60 100] [--limit 60]
                                       [--instances 3] [--seed 0] [--stress N]
+      (issue 20's k = 100 goal in one run with the k = 28 ratio:
+       python benchmarks/bench_milp.py --k40 0 --large 100 --limit 120)
 """
 
 from __future__ import annotations
@@ -147,7 +149,7 @@ def main() -> None:
         print(f"k = {args.k40}: median {float(np.median(times)):.2f} s, max {max(times):.2f} s")
     for k in args.large:
         print(f"k = {k}: ncopt milp, time to a proven-complete list (limit {args.limit:g} s; "
-              f"target at k = 60: 60 s)")
+              f"targets: k = 60 in 60 s, issue 12; k = 100 in 120 s, issue 20)")
         for i in range(args.instances):
             seed = args.seed + i
             lcp = contact_lcp(k, seed, args.mu_max)
