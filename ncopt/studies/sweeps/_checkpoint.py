@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...errors import NcoptError, ProblemError
+from ...errors import NcoptError, OptionError
 from ._chunk import empty
 from ._spec import Spec
 from .differences import differences
@@ -37,12 +37,13 @@ class Checkpoint:
 
     def __init__(self, path, spec: Spec):
         if not isinstance(path, str | os.PathLike):
-            raise ProblemError(f"checkpoint must be a directory path, got {type(path).__name__}")
+            raise OptionError("checkpoint must be None or a directory path, "
+                              f"got {type(path).__name__}")
         self.dir = Path(path)
         self.spec = spec
         self.key = spec.key()
         if self.dir.exists() and not self.dir.is_dir():
-            raise NcoptError(f"checkpoint {str(self.dir)!r} exists and is not a directory")
+            raise OptionError(f"checkpoint {str(self.dir)!r} exists and is not a directory")
         try:
             self.dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -72,8 +73,8 @@ class Checkpoint:
             diffs = differences(old, self.spec.document()) if isinstance(old, dict) else []
             what = "; ".join(diffs) if diffs else (
                 f"{found.get('description', 'unknown')} there, {self.spec.describe()} now")
-            raise NcoptError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
-                             f"({what}): use another checkpoint path")
+            raise OptionError(f"checkpoint {str(self.dir)!r} belongs to a different sweep "
+                              f"({what}): use another checkpoint path")
 
     def _file(self, i: int) -> Path:
         return self.dir / f"chunk-{i:06d}.npz"
@@ -128,14 +129,19 @@ def _content_hash(arrays: Mapping[str, np.ndarray]) -> str:
     return h.hexdigest()
 
 
+def _write_and_close(fd: int, data: bytes) -> None:
+    """``data`` into the open file ``fd``, flushed to disk, and the file closed."""
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
 def _write_temporary(path: Path, data: bytes) -> str:
     """``data`` in a new temporary file next to ``path``, flushed to disk; its name."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-")
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+        _write_and_close(fd, data)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -163,11 +169,7 @@ def _exclusive_write(path: Path, data: bytes) -> None:
     except FileExistsError:
         raise
     except OSError:  # no hard links on this file system: O_EXCL, then write
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+        _write_and_close(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644), data)
     finally:
         Path(tmp).unlink(missing_ok=True)
     _sync_directory(path.parent)
