@@ -156,15 +156,13 @@ class LCP:
                 and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(name) is str):
             Mc, qc = M.copy(), q.copy()
             # a finite sum of squares proves every entry finite (a NaN or an infinity
-            # stays one); one that overflows takes the general path
-            if _ISFINITE(_VDOT(Mc, Mc)) and _ISFINITE(_VDOT(qc, qc)):
+            # stays one); one that overflows takes the general path.  (vdot of the flat
+            # view: half its cost on the matrix; ndarray.dot would warn on overflow.)
+            flat = Mc.ravel()
+            if _ISFINITE(_VDOT(flat, flat)) and _ISFINITE(_VDOT(qc, qc)):
                 Mc.setflags(write=False)
                 qc.setflags(write=False)
-                put = object.__setattr__
-                put(self, "M", Mc)
-                put(self, "q", qc)
-                put(self, "name", name)
-                put(self, "_exact", _exact)
+                self.__dict__.update(M=Mc, q=qc, name=name, _exact=_exact)
                 return
         M = iv.square_matrix("M", M)
         q = iv.real_vector("q", q)

@@ -131,22 +131,20 @@ def assembler(cls, *names):
     missing = sorted(fields - set(names) - set(defaults) - set(lazy) - {n for n, _ in factories})
     if unknown or missing:
         raise TypeError(f"{cls.__name__}: unknown fields {unknown}, missing {missing}")
-    slots = tuple(lazy.get(n, n) for n in names)
-    made = tuple((n, f) for n, f in factories if n not in names)
-    new = object.__new__
-    count = len(slots)
-
-    def build(*values):
-        if len(values) != count:
-            raise TypeError(f"{cls.__name__} takes {count} values here, got {len(values)}")
-        obj = new(cls)
-        d = obj.__dict__
-        d.update(defaults)
-        d.update(zip(slots, values, strict=True))
-        for n, f in made:
-            d[n] = f()
-        return obj
-
+    # the constructor's source, generated once (as dataclasses generates __init__): one
+    # store per field, a third of the cost of a loop over the names
+    made = [(n, f) for n, f in factories if n not in names]
+    args = [f"v{i}" for i in range(len(names))]
+    lines = [f"def build({', '.join(args)}):", "    obj = new(cls)", "    d = obj.__dict__",
+             "    d.update(defaults)"]
+    lines += [f"    d[{lazy.get(n, n)!r}] = {a}" for n, a in zip(names, args, strict=True)]
+    lines += [f"    d[{n!r}] = made{i}()" for i, (n, _) in enumerate(made)]
+    lines.append("    return obj")
+    scope = {"new": object.__new__, "cls": cls, "defaults": defaults,
+             **{f"made{i}": f for i, (_, f) in enumerate(made)}}
+    exec("\n".join(lines), scope)  # noqa: S102 - source built from field names only
+    build = scope["build"]
+    build.__qualname__ = f"assembler({cls.__name__})"
     return build
 
 
