@@ -50,16 +50,23 @@ def _exponent_table(M, q):
     ex = np.empty((k, k + 1), np.int64)
     mb = np.ascontiguousarray(M).reshape(k * k).view(np.int64)
     qb = np.ascontiguousarray(q).view(np.int64)
+    sub = False
     for i in range(k):
-        for j in range(k + 1):
-            v = q[i] if j == k else M[i, j]
-            b = ((qb[i] if j == k else mb[i * k + j]) >> 52) & 0x7FF
-            if v == 0.0:
-                ex[i, j] = _NONE
-            elif b != 0:
-                ex[i, j] = b - 1022
-            else:
-                ex[i, j] = math.frexp(v)[1]
+        # branch-free over a row (vectorises): the biased exponent, zero for 0 and for
+        # subnormals, which a second pass (rare) tells apart
+        for j in range(k):
+            b = (mb[i * k + j] >> 52) & 0x7FF
+            ex[i, j] = b - 1022 if b != 0 else _NONE
+            sub |= (b == 0) & (M[i, j] != 0.0)
+        b = (qb[i] >> 52) & 0x7FF
+        ex[i, k] = b - 1022 if b != 0 else _NONE
+        sub |= (b == 0) & (q[i] != 0.0)
+    if sub:
+        for i in range(k):
+            for j in range(k + 1):
+                v = q[i] if j == k else M[i, j]
+                if ex[i, j] == _NONE and v != 0.0:
+                    ex[i, j] = math.frexp(v)[1]
     return ex
 
 
@@ -104,9 +111,6 @@ def _balance(ex, iterations):
     return r, cc
 
 
-#: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
-_POW2 = np.ldexp(1.0, np.arange(-1022, 1024))
-
 
 @_jit
 def equilibrate_exponents(M, q, iterations):
@@ -137,6 +141,7 @@ def scale_data(M, q, iterations):
     lo = cc.min()
     hi = cc.max()
     f = np.empty(k + 1)
+    fb = f.view(np.int64)  # f_j = 2^(r_i + c_j) built from its bits (vectorises)
     for i in range(k):
         ri = r[i]
         fast = -1020 <= ri + lo and ri + hi <= 1023
@@ -149,7 +154,7 @@ def scale_data(M, q, iterations):
             fast = not bad
         if fast:
             for j in range(k + 1):
-                f[j] = _POW2[ri + cc[j] + 1022]
+                fb[j] = (ri + cc[j] + 1023) << 52  # a normal power of two: -1022..1023
             for j in range(k):
                 Ms[i, j] = M[i, j] * f[j]
             qs[i] = q[i] * f[k]
