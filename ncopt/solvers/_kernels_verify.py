@@ -286,17 +286,33 @@ def verify_core(K, b, E, e, R0, u0):
     o += n * n
     ET = W[o:o + m * n].reshape((n, m))
     o += m * n
-    vecs = W[o:o + 15 * n].reshape((15, n))
+    # vectors as flat slices (a reshape and its row views cost ~40 ns each, as much as
+    # the whole algebra at k = 5)
+    u = W[o:o + n]
+    prow = W[o + 1 * n:o + 2 * n]
+    kabs = W[o + 2 * n:o + 3 * n]
+    crow = W[o + 3 * n:o + 4 * n]
+    zero = W[o + 4 * n:o + 5 * n]
+    y = W[o + 5 * n:o + 6 * n]
+    r = W[o + 6 * n:o + 7 * n]
+    rl = W[o + 7 * n:o + 8 * n]
+    rb = W[o + 8 * n:o + 9 * n]
+    negu = W[o + 9 * n:o + 10 * n]
+    negy = W[o + 10 * n:o + 11 * n]
+    d = W[o + 11 * n:o + 12 * n]
+    err = W[o + 12 * n:o + 13 * n]
+    ut = W[o + 13 * n:o + 14 * n]
+    lut = W[o + 14 * n:o + 15 * n]
     o += 15 * n
-    u, prow, kabs, crow, zero, y, r, rl, rb, negu, negy, d, err, ut, lut = (
-        vecs[0], vecs[1], vecs[2], vecs[3], vecs[4], vecs[5], vecs[6], vecs[7], vecs[8],
-        vecs[9], vecs[10], vecs[11], vecs[12], vecs[13], vecs[14])
-    mvecs = W[o:o + 3 * m].reshape((3, m))
+    v = W[o:o + m]
+    vb = W[o + 1 * m:o + 2 * m]
+    vl = W[o + 2 * m:o + 3 * m]
     o += 3 * m
-    v, vb, vl = mvecs[0], mvecs[1], mvecs[2]
     scratch = W[o:o + 3 * max(n, m)]
-    u[:] = 0.0
-    v[:] = 0.0
+    for i in range(n):
+        u[i] = 0.0
+    for i in range(m):
+        v[i] = 0.0
     for i in range(n):
         if not in_range(b[i]):
             return 0, u, v, 0, False
@@ -309,7 +325,9 @@ def verify_core(K, b, E, e, R0, u0):
         for j in range(n):
             if not in_range(E[i, j]):
                 return 0, u, v, 0, False
-    LU[:, :] = K
+    for i in range(n):
+        for j in range(n):
+            LU[i, j] = K[i, j]
     perm = np.empty(n, np.int64)  # (numba's np.arange: about 0.4 us a call)
     for i in range(n):
         perm[i] = i
@@ -364,8 +382,8 @@ def verify_core(K, b, E, e, R0, u0):
     if not beta < 1.0:
         return 0, u, v, 0, False
     # u~ refined with Dot2 residuals: the correction y = R (b - K u~)
-    zero[:] = 0.0
     for j in range(n):
+        zero[j] = 0.0
         negu[j] = -u[j]
         for i in range(n):
             KT[j, i] = K[i, j]
