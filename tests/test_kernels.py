@@ -142,8 +142,8 @@ def test_scaling_matches_a_plain_reference_over_the_float_range(twin, seed):
 
 @pytest.mark.parametrize("seed", range(6))
 def test_condensed_tableau_is_the_inverse_basis_times_the_nonbasic_columns(twin, seed):
-    # After any number of pivots the condensed tableau must hold B^-1 A_N and B^-1 q,
-    # with B the columns of [I | -M | -1] of the basic variables (from the state), A_N
+    # After any number of pivots the condensed tableau (stored transposed: T[c] is
+    # column c) must hold B^-1 A_N and B^-1 q, with B the columns of [I | -M | -1] of the basic variables (from the state), A_N
     # those of the nonbasic ones in the order the state gives: checked against
     # numpy.linalg.solve, independently of the pivoting code.
     rng = np.random.default_rng(100 + seed)
@@ -161,10 +161,10 @@ def test_condensed_tableau_is_the_inverse_basis_times_the_nonbasic_columns(twin,
         basis = S[2:2 + k]
         where = S[2 + k:]
         B = A[:, basis]
-        np.testing.assert_allclose(T[:, k + 1], np.linalg.solve(B, q), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(T[k + 1], np.linalg.solve(B, q), rtol=1e-9, atol=1e-9)
         for var in range(2 * k + 1):
             if where[var] >= 0:
-                np.testing.assert_allclose(T[:, where[var]], np.linalg.solve(B, A[:, var]),
+                np.testing.assert_allclose(T[where[var]], np.linalg.solve(B, A[:, var]),
                                            rtol=1e-9, atol=1e-9)
             else:
                 assert basis[-1 - where[var]] == var

@@ -37,20 +37,23 @@ LEMKE_CONTINUE, LEMKE_SOLUTION, LEMKE_RAY, LEMKE_MAX_PIVOTS, LEMKE_NONFINITE = 0
 # The tableau is condensed: only the k + 1 nonbasic columns of ``B^-1 [I | -M | -1]`` are
 # stored, then ``B^-1 q`` (a basic variable's column is a unit vector), so a pivot updates
 # k (k + 2) entries instead of k (2k + 2), with the same operations on them as the full
-# tableau (the same path, bit for bit).  Variables: w_i = i, z_j = k + j, z0 = 2k.  The
+# tableau (the same path, bit for bit).  It is stored transposed, ``T[c, i]`` the entry of
+# row i in column c: the ratio tests and the pivot read columns, which are then
+# contiguous, and the update runs down columns (both vectorise).  Variables: w_i = i, z_j = k + j, z0 = 2k.  The
 # state ``S`` (one int array): ``S[0]`` the entering variable, ``S[1]`` the pivots so
 # far, ``S[2:2+k]`` the basic variable of each row, ``S[2+k:]`` where each variable is:
 # its tableau column (>= 0), or ``-1 - row`` when it is basic.
 @_jit
 def lemke_tableau(Ms, qs):
-    """``[-M | -1 | q]``, the initial condensed tableau (all w basic)."""
+    """``[-M | -1 | q]`` transposed, the initial condensed tableau (all w basic)."""
     k = Ms.shape[0]
-    T = np.empty((k, k + 2))
+    T = np.empty((k + 2, k))
+    for j in range(k):
+        for i in range(k):
+            T[j, i] = -Ms[i, j]
     for i in range(k):
-        for j in range(k):
-            T[i, j] = -Ms[i, j]
-        T[i, k] = -1.0
-        T[i, k + 1] = qs[i]
+        T[k, i] = -1.0
+        T[k + 1, i] = qs[i]
     return T
 
 
@@ -74,8 +77,8 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
     ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
     tie.  ``first``: the initial pivot, whose divisor is d_i = 1.  ``cand`` (int) and
     ``vals`` (float): k-vectors of work space."""
-    k = T.shape[0]
-    last = T.shape[1] - 1
+    k = T.shape[1]
+    last = T.shape[0] - 1
     for t in range(nrows):
         cand[t] = rows[t]
     nc = nrows
@@ -91,7 +94,7 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
         m = math.inf
         for t in range(nc):
             i = cand[t]
-            x = T[i, src] if src >= 0 else (1.0 if i == unit else 0.0)
+            x = T[src, i] if src >= 0 else (1.0 if i == unit else 0.0)
             v = x / (1.0 if first else a[i])
             vals[t] = v
             if v < m:
@@ -116,30 +119,32 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
 def _pivot_on(T, S, row, entering, prow, col):
     """Exchange ``entering`` with the basic variable of ``row`` (``prow``, ``col``: work
     space for a row and a column)."""
-    k, m = T.shape
+    m, k = T.shape
     ce = S[2 + k + entering]
     left = S[2 + row]
-    piv = T[row, ce]
-    # the normalised pivot row in its own buffer: no aliasing with the rows updated, so
-    # the update loop vectorises (divided, not multiplied by 1/piv: no overflow); column
-    # ce then holds the leaving variable's column, 1/piv in the pivot row
+    piv = T[ce, row]
+    # the normalised pivot row in its own buffer (divided, not multiplied by 1/piv: no
+    # overflow) and the pivot column in another: no aliasing with the entries updated;
+    # column ce then holds the leaving variable's column, 1/piv in the pivot row
     for j in range(m):
-        prow[j] = T[row, j] / piv
+        prow[j] = T[j, row] / piv
     inv = 1.0 / piv
     prow[ce] = inv
     for i in range(k):
-        col[i] = T[i, ce]
+        col[i] = T[ce, i]
+    col[row] = 0.0  # the pivot row is written apart
     for j in range(m):
-        T[row, j] = prow[j]
-    for i in range(k):
-        if i != row:
-            f = col[i]
-            if f != 0.0:
-                for j in range(m):
-                    T[i, j] -= f * prow[j]
-                T[i, ce] = -(f * inv)
-            else:
-                T[i, ce] = 0.0
+        p = prow[j]
+        if j == ce:
+            for i in range(k):
+                f = col[i]
+                T[j, i] = -(f * inv) if f != 0.0 else 0.0
+        elif p != 0.0:
+            # rows with f = 0 keep their entry (a select: the loop still vectorises)
+            for i in range(k):
+                f = col[i]
+                T[j, i] = T[j, i] - f * p if f != 0.0 else T[j, i]
+        T[j, row] = p
     S[2 + row] = entering
     S[2 + k + entering] = -1 - row
     S[2 + k + left] = ce
@@ -149,12 +154,12 @@ def _pivot_on(T, S, row, entering, prow, col):
 def lemke_start(T, S, tol):
     """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
     negative."""
-    k = T.shape[0]
+    k = T.shape[1]
     rows = np.empty(2 * k, np.int64)  # (no np.arange: slow in numba)
     for i in range(k):
         rows[i] = i
     work = np.empty(3 * k + 2)
-    leave = _lexmin(T, S, rows[:k], k, T[:, k], tol, -1, True, rows[k:],
+    leave = _lexmin(T, S, rows[:k], k, T[k], tol, -1, True, rows[k:],
                     work[:k])  # (divisors unused)
     _pivot_on(T, S, leave, 2 * k, work[k:2 * k + 2], work[2 * k + 2:])
     S[0] = leave + k  # the complement of the w that left
@@ -165,7 +170,7 @@ def lemke_start(T, S, tol):
 def lemke_run(T, S, tol, max_pivots, chunk):
     """Up to ``chunk`` complementary pivots; returns a LEMKE_* code (CONTINUE when the
     chunk ran out, so the caller can look at its clock)."""
-    k = T.shape[0]
+    k = T.shape[1]
     z0 = 2 * k
     rows = np.empty(2 * k, np.int64)
     work = np.empty(3 * k + 2)
@@ -175,7 +180,7 @@ def lemke_run(T, S, tol, max_pivots, chunk):
         if S[1] >= max_pivots:
             return LEMKE_MAX_PIVOTS
         entering = S[0]
-        a = T[:, S[2 + k + entering]]
+        a = T[S[2 + k + entering]]
         amax = 0.0
         for i in range(k):
             amax = max(amax, abs(a[i]))
@@ -207,13 +212,13 @@ def lemke_run(T, S, tol, max_pivots, chunk):
 @_jit
 def lemke_solution(T, S):
     """The z of the final basis (``max(value, 0)``) and its support mask."""
-    k = T.shape[0]
+    k = T.shape[1]
     z = np.zeros(k)
     inside = np.zeros(k, np.bool_)
     for i in range(k):
         v = S[2 + i]
         if k <= v < 2 * k:
-            z[v - k] = max(T[i, k + 1], 0.0)
+            z[v - k] = max(T[k + 1, i], 0.0)
             inside[v - k] = True
     return z, inside
 
@@ -268,18 +273,18 @@ def verify_final_pattern(Ms, qs, inside, r, c, t, T, S):
             E[s, u] = Ms[rest[s], a[u]]
     R0 = np.empty((0, 0))
     u0 = np.empty(0)
-    if T.shape[0] == k and n:
+    if T.shape[1] == k and n:
         R0 = np.empty((n, n))
         u0 = np.empty(n)
-        last = T.shape[1] - 1
+        last = T.shape[0] - 1
         for s in range(n):
             row = -1 - S[2 + 2 * k + a[s]]  # the row of z_(a_s)
             col_ok = row >= 0
             for x in range(n):
                 col = S[2 + k + a[x]]  # the column of w_(a_x)
                 col_ok = col_ok and col >= 0
-                R0[s, x] = -T[row, col] if col_ok else 0.0
-            u0[s] = T[row, last] if col_ok else 0.0
+                R0[s, x] = -T[col, row] if col_ok else 0.0
+            u0[s] = T[last, row] if col_ok else 0.0
             if not col_ok:
                 R0 = np.empty((0, 0))
                 break
