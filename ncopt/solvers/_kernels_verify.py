@@ -69,6 +69,13 @@ def in_range(x):
     return a == 0.0 or (_SMALL <= a <= _LARGE)
 
 
+@_jit
+def _in_range_bits(x):
+    """:func:`in_range` without branches (NaN is out of range in both)."""
+    a = abs(x)
+    return (a == 0.0) | ((a >= _SMALL) & (a <= _LARGE))
+
+
 if is_twin(__name__):
     from numba import types as _types
     from numba.extending import intrinsic as _intrinsic
@@ -313,21 +320,19 @@ def verify_core(K, b, E, e, R0, u0):
         u[i] = 0.0
     for i in range(m):
         v[i] = 0.0
+    ok = True  # every entry in range (accumulated without branches: vectorises)
     for i in range(n):
-        if not in_range(b[i]):
-            return 0, u, v, 0, False
+        ok &= _in_range_bits(b[i])
         for j in range(n):
-            if not in_range(K[i, j]):
-                return 0, u, v, 0, False
+            x = K[i, j]
+            ok &= _in_range_bits(x)
+            LU[i, j] = x
     for i in range(m):
-        if not in_range(e[i]):
-            return 0, u, v, 0, False
+        ok &= _in_range_bits(e[i])
         for j in range(n):
-            if not in_range(E[i, j]):
-                return 0, u, v, 0, False
-    for i in range(n):
-        for j in range(n):
-            LU[i, j] = K[i, j]
+            ok &= _in_range_bits(E[i, j])
+    if not ok:
+        return 0, u, v, 0, False
     perm = np.empty(n, np.int64)  # (numba's np.arange: about 0.4 us a call)
     for i in range(n):
         perm[i] = i
@@ -336,8 +341,9 @@ def verify_core(K, b, E, e, R0, u0):
         return 0, u, v, 0, False
     for i in range(n):
         for j in range(n):
-            if not in_range(LU[i, j]):
-                return 0, u, v, 0, False
+            ok &= _in_range_bits(LU[i, j])
+    if not ok:
+        return 0, u, v, 0, False
     for l in range(n):
         s = 0.0
         for j in range(n):
@@ -354,15 +360,17 @@ def verify_core(K, b, E, e, R0, u0):
                 for j in range(n):
                     x = R0[i, j]
                     R[i, j] = x if abs(x) >= _SMALL else 0.0  # any R will do: no underflow
-                    ok = ok and abs(x) <= _LARGE
+                    ok &= abs(x) <= _LARGE
             if not ok:
                 continue
         else:
             _lu_inverse(LU, perm, R)
+            ok = True
             for i in range(n):
                 for j in range(n):
-                    if not in_range(R[i, j]):
-                        return 0, u, v, 0, False
+                    ok &= _in_range_bits(R[i, j])
+            if not ok:
+                return 0, u, v, 0, False
             _lu_solve(LU, perm, b, u)
         # beta >= ||I - R K||_inf, row by row: |C~| plus the rounding of C~ = I - R K
         # (any summation order and FMA keep |C~ - C| <= gamma_{n+1} (I + |R| |K|))
