@@ -24,10 +24,21 @@ _jit = jit_for(__name__)
 __all__ = ["ldexp", "equilibrate_exponents", "scale_data"]
 
 
+#: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
+_POW2 = np.ldexp(1.0, np.arange(-1022, 1024))
+_MIN_NORMAL = 2.0 ** -1022
+
+
 @_jit
 def ldexp(x, e):
     """``x 2^e`` correctly rounded, ``+-inf`` on overflow (plain Python's ``math.ldexp``
     raises there; numba's returns inf: one behaviour for both copies)."""
+    if -1022 <= e <= 1023:
+        # a product by a power of two is exact when it is normal: one multiplication
+        # instead of two library calls (the common case)
+        y = x * _POW2[e + 1022]
+        if _MIN_NORMAL <= abs(y) < math.inf:
+            return y
     if x == 0.0 or x != x or abs(x) == math.inf:
         return x
     if math.frexp(x)[1] + e > 1024:
