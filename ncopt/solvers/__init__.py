@@ -471,8 +471,11 @@ def _swap_pattern(pattern, swap):
 
 
 def _lcp_solution(lcp, f: FoundSolution, Solution):
+    from .results import LazyField
+
     z, w, ez, ew, out, residual = _point(lcp, f)
-    return Solution(z=z, w=w, index=f.index, exact=ez, degenerate=f.degenerate,
+    index = LazyField.pending(f, "index") or f.index  # a deferred index stays deferred
+    return Solution(z=z, w=w, index=index, exact=ez, degenerate=f.degenerate,
                     residual=residual, exact_w=ew, pattern=f.pattern,
                     continuum=f.piece == "continuum", out_of_range=out)
 

@@ -32,7 +32,8 @@ class FoundSolution:
     ``pattern`` is strictly complementary: it determines the exact solution);
     ``exact_w`` likewise the exact ``w`` when the backend has it (else it is
     recomputed).  ``index`` the sign of ``det M[a, a]`` on its support ``a`` (+1/-1; 0
-    if that submatrix is singular, None if unknown).  ``pattern`` is the
+    if that submatrix is singular, None if unknown; possibly a Deferred, when the
+    method proved the submatrix nonsingular but not the sign of its determinant).  ``pattern`` is the
     complementary pattern a (0-based pairs with ``w_a = 0``, z supported in a) the
     solution was decided in, when known; ``piece`` is ``"point"``, or ``"continuum"``
     when z is one exact vertex of an unbounded or non-trivial polyhedron of solutions
@@ -43,7 +44,7 @@ class FoundSolution:
 
     z: np.ndarray
     exact_z: tuple | None = LazyField("exact_z")
-    index: int | None = None
+    index: int | None = LazyField("index")
     degenerate: bool = False
     pattern: tuple[int, ...] | None = None
     piece: str = "point"

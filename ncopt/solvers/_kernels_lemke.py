@@ -234,15 +234,17 @@ def verify_pattern(Ms, qs, inside, r, c, t):
     z'_j``, ``w_i = 2^(-r_i - t) w'_i``; zero off the support, resp. on a) and
     ``floats_ok``: every value is the proven correct rounding and a normal float.
     """
-    return verify_final_pattern(Ms, qs, inside, r, c, t, np.empty((0, 0)), np.empty(0, np.int64))
+    return verify_final_pattern(Ms, qs, inside, r, c, t, np.empty((0, 0)),
+                                np.empty(0, np.int64), True)
 
 
 @_jit
-def verify_final_pattern(Ms, qs, inside, r, c, t, T, S):
+def verify_final_pattern(Ms, qs, inside, r, c, t, T, S, signed=True):
     """:func:`verify_pattern`; with Lemke's final tableau ``T`` and state ``S`` (not
     empty) on the same scaled data, the verification starts from the inverse and the
     solution they hold: ``(M'_aa)^-1`` is minus the block of ``B^-1`` in the rows of
-    z_a and the columns of w_a, and ``z'_a`` the basic values."""
+    z_a and the columns of w_a, and ``z'_a`` the basic values.  ``signed`` False: the
+    sign is not computed (0), see :func:`ncopt.solvers._kernels_verify.verify_core`."""
     k = Ms.shape[0]
     n = 0
     for i in range(k):
@@ -288,7 +290,7 @@ def verify_final_pattern(Ms, qs, inside, r, c, t, T, S):
             if not col_ok:
                 R0 = np.empty((0, 0))
                 break
-    code, u, v, sign, rounded = _verify.verify_core(K, b, E, e, R0, u0)
+    code, u, v, sign, rounded = _verify.verify_core(K, b, E, e, R0, u0, signed)
     z = np.zeros(k)
     w = np.zeros(k)
     ok = rounded
@@ -380,7 +382,7 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
                 values[i] = _scale.ldexp(zs[i], int(c[i] - t))
     vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
-        vcode, z, w, sign, ok = verify_final_pattern(Ms, qs, inside, r, c, t, T, S)
+        vcode, z, w, sign, ok = verify_final_pattern(Ms, qs, inside, r, c, t, T, S, False)
         if vcode == 1:
             for i in range(k):
                 values[i] = z[i]

@@ -269,15 +269,17 @@ def verify_system(K, b, E, e):
     notes applied to the residual of ``u~ + y`` (so err is far below an ulp of u~ for a
     well-conditioned K, and the correct rounding of u* is decided).
     """
-    return verify_core(K, b, E, e, np.empty((0, 0)), np.empty(0))
+    return verify_core(K, b, E, e, np.empty((0, 0)), np.empty(0), True)
 
 
 @_jit
-def verify_core(K, b, E, e, R0, u0):
+def verify_core(K, b, E, e, R0, u0, signed):
     """:func:`verify_system`, trying first the approximate inverse ``R0`` and solution
     ``u0`` when given (n x n and n: Lemke's final tableau holds ``K^-1`` for free).  The
     bounds hold for any R and u~, only their quality matters; without them, or when
-    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU.  The work arrays
+    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU.  ``signed`` False:
+    ``sign det K`` is not asked for (returned 0; code 1 needs no sign: ``beta < 1``
+    proves K nonsingular), and without the fallback no LU is computed at all.  The work arrays
     are carved from one buffer (at k = 5 allocations would cost more than the algebra)."""
     n = K.shape[0]
     m = E.shape[0]
@@ -336,14 +338,13 @@ def verify_core(K, b, E, e, R0, u0):
     perm = np.empty(n, np.int64)  # (numba's np.arange: about 0.4 us a call)
     for i in range(n):
         perm[i] = i
-    parity = _lu(LU, perm, prow) if n else 1
-    if parity == 0:
-        return 0, u, v, 0, False
-    for i in range(n):
-        for j in range(n):
-            ok &= _in_range_bits(LU[i, j])
-    if not ok:
-        return 0, u, v, 0, False
+    parity = 1
+    have_lu = False
+    if signed or not (n and R0.shape[0] == n):
+        parity = _factor_in_range(LU, perm, prow)
+        if parity == 0:
+            return 0, u, v, 0, False
+        have_lu = True
     for l in range(n):
         s = 0.0
         for j in range(n):
@@ -364,6 +365,11 @@ def verify_core(K, b, E, e, R0, u0):
             if not ok:
                 continue
         else:
+            if not have_lu:
+                parity = _factor_in_range(LU, perm, prow)
+                if parity == 0:
+                    return 0, u, v, 0, False
+                have_lu = True
             _lu_inverse(LU, perm, R)
             ok = True
             for i in range(n):
@@ -421,28 +427,29 @@ def verify_core(K, b, E, e, R0, u0):
     # sign det K: det(R K) > 0 (beta < 1), and det(R P^T L U) > 0 when also
     # ||R (K - P^T L U)|| < 1 (|K - P^T L U| <= gamma_n P^T |L| |U|): sign det K is then
     # the parity of P times the signs of U's diagonal.
-    for i in range(n):
-        s = 0.0
-        for j in range(i, n):
-            s += abs(LU[i, j])
-        ut[i] = s
-    for i in range(n):
-        s = ut[i]
-        for j in range(i):
-            s += abs(LU[i, j]) * ut[j]
-        lut[perm[i]] = _up(s, 2 * n)
-    worst = 0.0
-    for i in range(n):
-        s = 0.0
-        for j in range(n):
-            s += abs(R[i, j]) * lut[j]
-        worst = max(worst, _up(s, 2 * n))
     sign = 0
-    if beta + _up(_gam(n) * worst, 2) < 1.0:
-        sign = parity
+    if signed:
         for i in range(n):
-            if LU[i, i] < 0.0:
-                sign = -sign
+            s = 0.0
+            for j in range(i, n):
+                s += abs(LU[i, j])
+            ut[i] = s
+        for i in range(n):
+            s = ut[i]
+            for j in range(i):
+                s += abs(LU[i, j]) * ut[j]
+            lut[perm[i]] = _up(s, 2 * n)
+        worst = 0.0
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += abs(R[i, j]) * lut[j]
+            worst = max(worst, _up(s, 2 * n))
+        if beta + _up(_gam(n) * worst, 2) < 1.0:
+            sign = parity
+            for i in range(n):
+                if LU[i, i] < 0.0:
+                    sign = -sign
     # signs of u* in s + t + [-err, err] (s + t = u~ + y exactly), then of E u* + e
     rounded = True
     pos = True
@@ -475,11 +482,28 @@ def verify_core(K, b, E, e, R0, u0):
                 neg = True
             if not _rounds_to_itself(v[i], bnd):
                 rounded = False
-    if pos and sign != 0:
+    if pos and (sign != 0 or not signed):
         return 1, u, v, sign, rounded
     if neg:
         return -1, u, v, sign, rounded
     return 0, u, v, sign, rounded
+
+
+@_jit
+def _factor_in_range(LU, perm, prow):
+    """:func:`_lu` of the n x n ``LU`` (K copied in) and its entries checked in range:
+    the parity, or 0 (singular, or an entry out of range: inconclusive)."""
+    n = LU.shape[0]
+    if n == 0:
+        return 1
+    parity = _lu(LU, perm, prow)
+    if parity == 0:
+        return 0
+    ok = True
+    for i in range(n):
+        for j in range(n):
+            ok &= _in_range_bits(LU[i, j])
+    return parity if ok else 0
 
 
 @_jit

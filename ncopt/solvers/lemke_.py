@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import Solution, Solutions, assembler
+from .results import DeferredRecord, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -151,7 +151,7 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if max_pivots is None:
         max_pivots = 50 * k + 1000
     t0 = _CLOCK()
-    code, vcode, sign, ok, pivots, residual, values, support = (
+    code, vcode, _, ok, pivots, residual, values, support = (
         _KERNELS or _compiled()).lemke_fast(lcp.M, q, tol, max_pivots, max_pivots, balance,
                                             True)
     if code == _kernels.LEMKE_SOLUTION:
@@ -161,9 +161,9 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         pattern = tuple(support.tolist())
         if not math.isfinite(residual):
             residual = lcp._residual_of(z, w)
-        point = Deferred(lambda: _exact_point(lcp, pattern))
-        sol = _SOLUTION(z, w, int(sign), pattern, Deferred(lambda: point.get()[0]),
-                        Deferred(lambda: point.get()[1]), residual)
+        # exact, exact_w and index in one record, computed on first access of any
+        record = DeferredRecord(lambda: (*_exact_point(lcp, pattern), _index(lcp, pattern)))
+        sol = _SOLUTION(z, w, record, pattern, record, record, residual)
         info = {"pivots": int(pivots), "termination": "solution", "verified": True,
                 "inaccurate": False, "raw_z": (z,)}
         status, found = Status.SOLVED, (sol,)
@@ -194,6 +194,16 @@ def _compiled():
 _KERNELS = None
 
 
+def _index(lcp, pattern) -> int:
+    """``sign det M_aa`` on a pattern whose submatrix the verification proved
+    nonsingular: a rigorous float bound (:func:`basis_sign`), exact when it cannot tell."""
+    a = list(pattern)
+    sign = int(_kernels.pick(lcp.k).basis_sign(np.ascontiguousarray(lcp.M[np.ix_(a, a)])))
+    if sign == 0:
+        sign = 1 if lcp.exact[0].minor(a) > 0 else -1
+    return sign
+
+
 def _exact_point(lcp, pattern) -> tuple:
     """The exact ``(z, w)`` (Fractions) of the complementary pattern ``pattern``."""
     from ..lcp.exact import complementary_solution, to_fraction
@@ -221,7 +231,7 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
     # one compiled call: scaling, pivots, the verified solve of the final pattern
-    code, vcode, sign, ok, pivots, _, values, support = kern.lemke_fast(
+    code, vcode, _, ok, pivots, _, values, support = kern.lemke_fast(
         lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, True)
     if code == _kernels.LEMKE_SOLUTION and vcode == 1 and ok:
         k = lcp.k
@@ -230,18 +240,19 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
         pattern = tuple(support.tolist())
         return BackendResult(status=Status.of(True),
                              solutions=(_verified_solution(lcp, values[:k], values[k:],
-                                                           int(sign), pattern),),
+                                                           pattern),),
                              complete=False, degenerate=False, info=info)
     # anything else (a time-limited run past one chunk, a ray, an undecided or failed
     # verification) takes the general path, which decides exactly
     return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
 
 
-def _verified_solution(lcp, z, w, sign, pattern) -> FoundSolution:
+def _verified_solution(lcp, z, w, pattern) -> FoundSolution:
     """A solution verified in floats: strictly complementary, so its pattern determines
-    it; the exact values are computed on first access."""
+    it; the exact values and the index are computed on first access."""
     point = Deferred(lambda: _exact_point(lcp, pattern))
-    return FoundSolution(z=z, exact_z=Deferred(lambda: point.get()[0]), index=sign,
+    return FoundSolution(z=z, exact_z=Deferred(lambda: point.get()[0]),
+                         index=Deferred(lambda: _index(lcp, pattern)),
                          pattern=pattern, exact_w=Deferred(lambda: point.get()[1]), w=w)
 
 

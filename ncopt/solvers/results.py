@@ -13,7 +13,8 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "assembler"]
+__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "DeferredRecord",
+           "assembler"]
 
 
 class Status(Enum):
@@ -74,25 +75,44 @@ class Deferred:
         return _computed, (self.get(),)
 
 
-def _computed(value) -> Deferred:
-    d = Deferred(None)
+def _computed(value, cls=Deferred) -> Deferred:
+    d = cls(None)
     d._value = value
     return d
 
 
+class DeferredRecord(Deferred):
+    """A :class:`Deferred` whose value is a tuple shared by several lazy fields of one
+    object: a :class:`LazyField` with ``part=i`` reads entry i (one closure for
+    ``exact``, ``exact_w`` and ``index`` of a solution instead of one each)."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "Deferred" + super().__repr__()[8:].replace("(", "Record(", 1)
+
+    def __reduce__(self):
+        return _computed, (self.get(), DeferredRecord)
+
+
 class LazyField:
     """Data descriptor of a frozen dataclass field whose value may be a :class:`Deferred`
-    (resolved, and stored, on first read)."""
+    (resolved, and stored, on first read); ``part``: the entry this field reads of a
+    :class:`DeferredRecord`."""
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, part: int | None = None):
         self.slot = "_lazy_" + name
+        self.part = part
 
     def __get__(self, obj, owner=None):
         if obj is None:
             return None  # the field's default
         v = obj.__dict__.get(self.slot)
         if isinstance(v, Deferred):
+            record = type(v) is DeferredRecord
             v = v.get()
+            if record:
+                v = v[self.part]
             obj.__dict__[self.slot] = v
         return v
 
@@ -238,7 +258,8 @@ class Solution:
         ``out_of_range`` is set.
     index : int or None
         ``sign det M_aa`` on the support a of z (the solution's index); 0 when that
-        submatrix is singular, None when the method does not know.
+        submatrix is singular, None when the method does not know (decided for the
+        exact data on first access when the method verified the solution without it).
     exact : tuple of Fraction or None
         The exact rational z when the method decided it exactly (computed on first
         access when the method verified the solution without rationals).
@@ -273,15 +294,16 @@ class Solution:
 
     z: np.ndarray
     w: np.ndarray
-    index: int | None = None
-    exact: tuple | None = LazyField("exact")
+    # (a DeferredRecord of a float-verified solution holds (exact, exact_w, index))
+    index: int | None = LazyField("index", part=2)
+    exact: tuple | None = LazyField("exact", part=0)
     degenerate: bool = False
     x: np.ndarray | None = None
     y: np.ndarray | None = None
     # the physics of a float-verified solution is computed exactly on first read
     physics: Physics | None = LazyField("physics")
     residual: float = 0.0
-    exact_w: tuple | None = LazyField("exact_w")
+    exact_w: tuple | None = LazyField("exact_w", part=1)
     pattern: tuple[int, ...] | None = None
     continuum: bool = False
     out_of_range: bool = False
