@@ -137,7 +137,7 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if type(lcp) is not LCP or lcp._exact is not None:  # (not exact_in_floats)
         return None
     tol, max_pivots, balance = 1e-12, None, 8
-    for key, value in options.items():
+    for key, value in options.items() if options else ():
         if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
             tol = value
         elif key == "max_pivots" and (value is None or (type(value) is int and value >= 1)):
@@ -154,7 +154,7 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     code, vcode, _, ok, pivots, residual, values, support = (
         _KERNELS or _compiled()).lemke_fast(lcp.M, q, tol, max_pivots, max_pivots, balance,
                                             True)
-    if code == _kernels.LEMKE_SOLUTION:
+    if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
         z, w = values[:k], values[k:]
@@ -164,9 +164,9 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         # exact, exact_w and index in one record, computed on first access of any
         record = DeferredRecord(lambda: (*_exact_point(lcp, pattern), _index(lcp, pattern)))
         sol = _SOLUTION(z, w, record, pattern, record, record, residual)
-        info = {"pivots": int(pivots), "termination": "solution", "verified": True,
+        info = {"pivots": pivots, "termination": "solution", "verified": True,
                 "inaccurate": False, "raw_z": (z,)}
-        status, found = Status.SOLVED, (sol,)
+        status, found = _SOLVED, (sol,)
     elif code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -177,7 +177,9 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False, _CLOCK() - t0, info)
 
 
+# constants of the hot path, looked up once
 _CLOCK = time.perf_counter
+_SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
 _SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
