@@ -68,15 +68,15 @@ class Deferred:
         return self._value
 
     def __repr__(self) -> str:
-        return "Deferred(computed)" if self._fn is None else "Deferred(pending)"
+        return f"{type(self).__name__}({'computed' if self._fn is None else 'pending'})"
 
     def __reduce__(self):
         # a pickled result carries the value (computed now), not the closure
-        return _computed, (self.get(),)
+        return _computed, (self.get(), type(self))
 
 
-def _computed(value, cls=Deferred) -> Deferred:
-    d = cls(None)
+def _computed(value, cls=None) -> Deferred:
+    d = (cls or Deferred)(None)
     d._value = value
     return d
 
@@ -87,12 +87,6 @@ class DeferredRecord(Deferred):
     ``exact``, ``exact_w`` and ``index`` of a solution instead of one each)."""
 
     __slots__ = ()
-
-    def __repr__(self) -> str:
-        return "Deferred" + super().__repr__()[8:].replace("(", "Record(", 1)
-
-    def __reduce__(self):
-        return _computed, (self.get(), DeferredRecord)
 
 
 class LazyField:
@@ -154,18 +148,14 @@ def assembler(cls, *names):
     # the constructor's source, generated once (as dataclasses generates __init__): one
     # store per field, a third of the cost of a loop over the names
     made = [(n, f) for n, f in factories if n not in names]
-    args = [f"v{i}" for i in range(len(names))]
-    lines = [f"def build({', '.join(args)}):", "    obj = new(cls)", "    d = obj.__dict__",
-             "    d.update(defaults)"]
-    lines += [f"    d[{lazy.get(n, n)!r}] = {a}" for n, a in zip(names, args, strict=True)]
-    lines += [f"    d[{n!r}] = made{i}()" for i, (n, _) in enumerate(made)]
-    lines.append("    return obj")
+    args = ", ".join(f"v{i}" for i in range(len(names)))
+    body = [f"d[{lazy.get(n, n)!r}] = v{i}" for i, n in enumerate(names)]
+    body += [f"d[{n!r}] = made{i}()" for i, (n, _) in enumerate(made)]
     scope = {"new": object.__new__, "cls": cls, "defaults": defaults,
              **{f"made{i}": f for i, (_, f) in enumerate(made)}}
-    exec("\n".join(lines), scope)  # noqa: S102 - source built from field names only
-    build = scope["build"]
-    build.__qualname__ = f"assembler({cls.__name__})"
-    return build
+    exec(f"def build({args}):\n    obj = new(cls)\n    d = obj.__dict__\n    d.update(defaults)"
+         "\n    " + "\n    ".join(body) + "\n    return obj", scope)  # noqa: S102 - field names
+    return scope["build"]
 
 
 def _spec(cls):
