@@ -315,13 +315,19 @@ def lcp_residual(M, q, z, w):
     of that row's terms, z relative to max |z|."""
     k = M.shape[0]
     zmax = 0.0
+    nz = np.empty(k, np.int64)  # the support of z: a zero z_j adds a zero term (M finite;
+    n = 0                       # only the sign of a zero sum may differ, and |.| drops it)
     for i in range(k):
         zmax = max(zmax, abs(z[i]))
+        if z[i] != 0.0:
+            nz[n] = i
+            n += 1
     worst = 0.0
     for i in range(k):
         s = q[i]
         terms = abs(q[i])  # the size of what w_i is made of
-        for j in range(k):
+        for u in range(n):
+            j = nz[u]
             t = M[i, j] * z[j]
             s += t
             terms += abs(t)
