@@ -143,9 +143,10 @@ def test_scaling_matches_a_plain_reference_over_the_float_range(twin, seed):
 @pytest.mark.parametrize("seed", range(6))
 def test_condensed_tableau_is_the_inverse_basis_times_the_nonbasic_columns(twin, seed):
     # After any number of pivots the condensed tableau (stored transposed: T[c] is
-    # column c) must hold B^-1 A_N and B^-1 q, with B the columns of [I | -M | -1] of the basic variables (from the state), A_N
-    # those of the nonbasic ones in the order the state gives: checked against
-    # numpy.linalg.solve, independently of the pivoting code.
+    # column c) must hold B^-1 A_N and B^-1 q, with B the columns of [I | -M | -1] of
+    # the basic variables (from the state), A_N those of the nonbasic ones in the order
+    # the state gives: checked against numpy.linalg.solve, independently of the pivoting
+    # code.
     rng = np.random.default_rng(100 + seed)
     k = 4 + seed
     M, q = _lcp(seed, k)

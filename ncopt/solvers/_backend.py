@@ -33,11 +33,11 @@ class FoundSolution:
     ``exact_w`` likewise the exact ``w`` when the backend has it (else it is
     recomputed).  ``index`` the sign of ``det M[a, a]`` on its support ``a`` (+1/-1; 0
     if that submatrix is singular, None if unknown; possibly a Deferred, when the
-    method proved the submatrix nonsingular but not the sign of its determinant).  ``pattern`` is the
-    complementary pattern a (0-based pairs with ``w_a = 0``, z supported in a) the
-    solution was decided in, when known; ``piece`` is ``"point"``, or ``"continuum"``
-    when z is one exact vertex of an unbounded or non-trivial polyhedron of solutions
-    carried by that pattern.  ``w`` is the float ``w = M z + q`` when the backend
+    method proved the submatrix nonsingular but not the sign of its determinant).
+    ``pattern`` is the complementary pattern a (0-based pairs with ``w_a = 0``, z
+    supported in a) the solution was decided in, when known; ``piece`` is ``"point"``,
+    or ``"continuum"`` when z is one exact vertex of an unbounded or non-trivial
+    polyhedron of solutions carried by that pattern.  ``w`` is the float ``w = M z + q`` when the backend
     verified it together with z (the correct rounding of the exact w); otherwise
     :func:`ncopt.solve` recomputes it from the stored problem.
     """

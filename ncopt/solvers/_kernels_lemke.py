@@ -39,10 +39,11 @@ LEMKE_CONTINUE, LEMKE_SOLUTION, LEMKE_RAY, LEMKE_MAX_PIVOTS, LEMKE_NONFINITE = 0
 # k (k + 2) entries instead of k (2k + 2), with the same operations on them as the full
 # tableau (the same path, bit for bit).  It is stored transposed, ``T[c, i]`` the entry of
 # row i in column c: the ratio tests and the pivot read columns, which are then
-# contiguous, and the update runs down columns (both vectorise).  Variables: w_i = i, z_j = k + j, z0 = 2k.  The
-# state ``S`` (one int array): ``S[0]`` the entering variable, ``S[1]`` the pivots so
-# far, ``S[2:2+k]`` the basic variable of each row, ``S[2+k:]`` where each variable is:
-# its tableau column (>= 0), or ``-1 - row`` when it is basic.
+# contiguous, and the update runs down columns (both vectorise).  Variables: w_i = i,
+# z_j = k + j, z0 = 2k.  The state ``S`` (one int array): ``S[0]`` the entering
+# variable, ``S[1]`` the pivots so far, ``S[2:2+k]`` the basic variable of each row,
+# ``S[2+k:]`` where each variable is: its tableau column (>= 0), or ``-1 - row`` when it
+# is basic.
 @_jit
 def lemke_tableau(Ms, qs):
     """``[-M | -1 | q]`` transposed, the initial condensed tableau (all w basic)."""
