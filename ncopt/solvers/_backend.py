@@ -37,9 +37,9 @@ class FoundSolution:
     ``pattern`` is the complementary pattern a (0-based pairs with ``w_a = 0``, z
     supported in a) the solution was decided in, when known; ``piece`` is ``"point"``,
     or ``"continuum"`` when z is one exact vertex of an unbounded or non-trivial
-    polyhedron of solutions carried by that pattern.  ``w`` is the float ``w = M z + q`` when the backend
-    verified it together with z (the correct rounding of the exact w); otherwise
-    :func:`ncopt.solve` recomputes it from the stored problem.
+    polyhedron of solutions carried by that pattern.  ``w`` is the float ``w = M z + q``
+    when the backend verified it together with z (the correct rounding of the exact w);
+    otherwise :func:`ncopt.solve` recomputes it from the stored problem.
     """
 
     z: np.ndarray
