@@ -78,28 +78,38 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
     ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
     tie.  ``first``: the initial pivot, whose divisor is d_i = 1.  ``cand`` (int) and
     ``vals`` (float): k-vectors of work space."""
-    k = T.shape[1]
     last = T.shape[0] - 1
+    m = math.inf
     for t in range(nrows):
-        cand[t] = rows[t]
-    nc = nrows
+        i = rows[t]
+        cand[t] = i
+        v = T[last, i] / (1.0 if first else a[i])
+        vals[t] = v
+        if v < m:
+            m = v
+    return _lex_ties(T, S, cand, nrows, a, tol, prefer, first, vals, m)
+
+
+@_jit
+def _lex_ties(T, S, cand, nc, a, tol, prefer, first, vals, m):
+    """:func:`_lexmin` from its first column's ratios: ``vals[:nc]`` of the rows
+    ``cand[:nc]``, ``m`` their least (so that Lemke's loop computes them while it picks
+    the candidate rows)."""
+    k = T.shape[1]
     for col in range(k + 1):
-        # column l >= 1 is column l - 1 of B^-1: the tableau's column of w_(l-1) when it
-        # is nonbasic, the unit vector of its row when it is basic
-        src = last
-        unit = -1
         if col > 0:
+            # column l >= 1 is column l - 1 of B^-1: the tableau's column of w_(l-1)
+            # when it is nonbasic, the unit vector of its row when it is basic
             src = S[2 + k + col - 1]
-            if src < 0:
-                unit = -1 - src
-        m = math.inf
-        for t in range(nc):
-            i = cand[t]
-            x = T[src, i] if src >= 0 else (1.0 if i == unit else 0.0)
-            v = x / (1.0 if first else a[i])
-            vals[t] = v
-            if v < m:
-                m = v
+            unit = -1 - src if src < 0 else -1
+            m = math.inf
+            for t in range(nc):
+                i = cand[t]
+                x = T[src, i] if src >= 0 else (1.0 if i == unit else 0.0)
+                v = x / (1.0 if first else a[i])
+                vals[t] = v
+                if v < m:
+                    m = v
         lim = m + tol * max(1.0, abs(m))
         nn = 0
         for t in range(nc):
@@ -173,10 +183,10 @@ def lemke_run(T, S, tol, max_pivots, chunk):
     chunk ran out, so the caller can look at its clock)."""
     k = T.shape[1]
     z0 = 2 * k
-    rows = np.empty(2 * k, np.int64)
+    cand = np.empty(k, np.int64)
     work = np.empty(3 * k + 2)
     vals, prow, col = work[:k], work[k:2 * k + 2], work[2 * k + 2:]
-    cand = rows[k:]
+    tq = T[k + 1]  # q~ (a view: the pivots update it in place)
     for _ in range(chunk):
         if S[1] >= max_pivots:
             return LEMKE_MAX_PIVOTS
@@ -188,19 +198,25 @@ def lemke_run(T, S, tol, max_pivots, chunk):
         if not amax < math.inf:
             return LEMKE_NONFINITE
         thr = tol * max(amax, 1e-300)
+        z0_row = -1 - S[2 + k + z0]  # z0 is basic until it leaves
+        # the candidate rows, their first ratios q~_i / a_i and the least, in one pass
+        prefer = -1
         nr = 0
+        m = math.inf
         for i in range(k):
-            if a[i] > thr:
-                rows[nr] = i
+            x = a[i]
+            if x > thr:
+                v = tq[i] / x
+                cand[nr] = i
+                vals[nr] = v
                 nr += 1
+                if v < m:
+                    m = v
+                if i == z0_row:
+                    prefer = i
         if nr == 0:
             return LEMKE_RAY
-        z0_row = -1 - S[2 + k + z0]  # z0 is basic until it leaves
-        prefer = -1
-        for t in range(nr):
-            if rows[t] == z0_row:
-                prefer = z0_row
-        leave = _lexmin(T, S, rows, nr, a, tol, prefer, False, cand, vals)
+        leave = _lex_ties(T, S, cand, nr, a, tol, prefer, False, vals, m)
         left = S[2 + leave]
         _pivot_on(T, S, leave, entering, prow, col)
         S[1] += 1
