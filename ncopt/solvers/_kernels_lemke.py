@@ -37,20 +37,24 @@ LEMKE_CONTINUE, LEMKE_SOLUTION, LEMKE_RAY, LEMKE_MAX_PIVOTS, LEMKE_NONFINITE = 0
 # The tableau is condensed: only the k + 1 nonbasic columns of ``B^-1 [I | -M | -1]`` are
 # stored, then ``B^-1 q`` (a basic variable's column is a unit vector), so a pivot updates
 # k (k + 2) entries instead of k (2k + 2), with the same operations on them as the full
-# tableau (the same path, bit for bit).  Variables: w_i = i, z_j = k + j, z0 = 2k.  The
-# state ``S`` (one int array): ``S[0]`` the entering variable, ``S[1]`` the pivots so
-# far, ``S[2:2+k]`` the basic variable of each row, ``S[2+k:]`` where each variable is:
-# its tableau column (>= 0), or ``-1 - row`` when it is basic.
+# tableau (the same path, bit for bit).  It is stored transposed, ``T[c, i]`` the entry of
+# row i in column c: the ratio tests and the pivot read columns, which are then
+# contiguous, and the update runs down columns (both vectorise).  Variables: w_i = i,
+# z_j = k + j, z0 = 2k.  The state ``S`` (one int array): ``S[0]`` the entering
+# variable, ``S[1]`` the pivots so far, ``S[2:2+k]`` the basic variable of each row,
+# ``S[2+k:]`` where each variable is: its tableau column (>= 0), or ``-1 - row`` when it
+# is basic.
 @_jit
 def lemke_tableau(Ms, qs):
-    """``[-M | -1 | q]``, the initial condensed tableau (all w basic)."""
+    """``[-M | -1 | q]`` transposed, the initial condensed tableau (all w basic)."""
     k = Ms.shape[0]
-    T = np.empty((k, k + 2))
+    T = np.empty((k + 2, k))
+    for j in range(k):
+        for i in range(k):
+            T[j, i] = -Ms[i, j]
     for i in range(k):
-        for j in range(k):
-            T[i, j] = -Ms[i, j]
-        T[i, k] = -1.0
-        T[i, k + 1] = qs[i]
+        T[k, i] = -1.0
+        T[k + 1, i] = qs[i]
     return T
 
 
@@ -74,28 +78,38 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
     ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
     tie.  ``first``: the initial pivot, whose divisor is d_i = 1.  ``cand`` (int) and
     ``vals`` (float): k-vectors of work space."""
-    k = T.shape[0]
-    last = T.shape[1] - 1
+    last = T.shape[0] - 1
+    m = math.inf
     for t in range(nrows):
-        cand[t] = rows[t]
-    nc = nrows
+        i = rows[t]
+        cand[t] = i
+        v = T[last, i] / (1.0 if first else a[i])
+        vals[t] = v
+        if v < m:
+            m = v
+    return _lex_ties(T, S, cand, nrows, a, tol, prefer, first, vals, m)
+
+
+@_jit
+def _lex_ties(T, S, cand, nc, a, tol, prefer, first, vals, m):
+    """:func:`_lexmin` from its first column's ratios: ``vals[:nc]`` of the rows
+    ``cand[:nc]``, ``m`` their least (so that Lemke's loop computes them while it picks
+    the candidate rows)."""
+    k = T.shape[1]
     for col in range(k + 1):
-        # column l >= 1 is column l - 1 of B^-1: the tableau's column of w_(l-1) when it
-        # is nonbasic, the unit vector of its row when it is basic
-        src = last
-        unit = -1
         if col > 0:
+            # column l >= 1 is column l - 1 of B^-1: the tableau's column of w_(l-1)
+            # when it is nonbasic, the unit vector of its row when it is basic
             src = S[2 + k + col - 1]
-            if src < 0:
-                unit = -1 - src
-        m = math.inf
-        for t in range(nc):
-            i = cand[t]
-            x = T[i, src] if src >= 0 else (1.0 if i == unit else 0.0)
-            v = x / (1.0 if first else a[i])
-            vals[t] = v
-            if v < m:
-                m = v
+            unit = -1 - src if src < 0 else -1
+            m = math.inf
+            for t in range(nc):
+                i = cand[t]
+                x = T[src, i] if src >= 0 else (1.0 if i == unit else 0.0)
+                v = x / (1.0 if first else a[i])
+                vals[t] = v
+                if v < m:
+                    m = v
         lim = m + tol * max(1.0, abs(m))
         nn = 0
         for t in range(nc):
@@ -116,30 +130,32 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
 def _pivot_on(T, S, row, entering, prow, col):
     """Exchange ``entering`` with the basic variable of ``row`` (``prow``, ``col``: work
     space for a row and a column)."""
-    k, m = T.shape
+    m, k = T.shape
     ce = S[2 + k + entering]
     left = S[2 + row]
-    piv = T[row, ce]
-    # the normalised pivot row in its own buffer: no aliasing with the rows updated, so
-    # the update loop vectorises (divided, not multiplied by 1/piv: no overflow); column
-    # ce then holds the leaving variable's column, 1/piv in the pivot row
+    piv = T[ce, row]
+    # the normalised pivot row in its own buffer (divided, not multiplied by 1/piv: no
+    # overflow) and the pivot column in another: no aliasing with the entries updated;
+    # column ce then holds the leaving variable's column, 1/piv in the pivot row
     for j in range(m):
-        prow[j] = T[row, j] / piv
+        prow[j] = T[j, row] / piv
     inv = 1.0 / piv
     prow[ce] = inv
     for i in range(k):
-        col[i] = T[i, ce]
+        col[i] = T[ce, i]
+    col[row] = 0.0  # the pivot row is written apart
     for j in range(m):
-        T[row, j] = prow[j]
-    for i in range(k):
-        if i != row:
-            f = col[i]
-            if f != 0.0:
-                for j in range(m):
-                    T[i, j] -= f * prow[j]
-                T[i, ce] = -(f * inv)
-            else:
-                T[i, ce] = 0.0
+        p = prow[j]
+        if j == ce:
+            for i in range(k):
+                f = col[i]
+                T[j, i] = -(f * inv) if f != 0.0 else 0.0
+        elif p != 0.0:
+            # rows with f = 0 keep their entry (a select: the loop still vectorises)
+            for i in range(k):
+                f = col[i]
+                T[j, i] = T[j, i] - f * p if f != 0.0 else T[j, i]
+        T[j, row] = p
     S[2 + row] = entering
     S[2 + k + entering] = -1 - row
     S[2 + k + left] = ce
@@ -149,12 +165,12 @@ def _pivot_on(T, S, row, entering, prow, col):
 def lemke_start(T, S, tol):
     """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
     negative."""
-    k = T.shape[0]
+    k = T.shape[1]
     rows = np.empty(2 * k, np.int64)  # (no np.arange: slow in numba)
     for i in range(k):
         rows[i] = i
     work = np.empty(3 * k + 2)
-    leave = _lexmin(T, S, rows[:k], k, T[:, k], tol, -1, True, rows[k:],
+    leave = _lexmin(T, S, rows[:k], k, T[k], tol, -1, True, rows[k:],
                     work[:k])  # (divisors unused)
     _pivot_on(T, S, leave, 2 * k, work[k:2 * k + 2], work[2 * k + 2:])
     S[0] = leave + k  # the complement of the w that left
@@ -165,36 +181,42 @@ def lemke_start(T, S, tol):
 def lemke_run(T, S, tol, max_pivots, chunk):
     """Up to ``chunk`` complementary pivots; returns a LEMKE_* code (CONTINUE when the
     chunk ran out, so the caller can look at its clock)."""
-    k = T.shape[0]
+    k = T.shape[1]
     z0 = 2 * k
-    rows = np.empty(2 * k, np.int64)
+    cand = np.empty(k, np.int64)
     work = np.empty(3 * k + 2)
     vals, prow, col = work[:k], work[k:2 * k + 2], work[2 * k + 2:]
-    cand = rows[k:]
+    tq = T[k + 1]  # q~ (a view: the pivots update it in place)
     for _ in range(chunk):
         if S[1] >= max_pivots:
             return LEMKE_MAX_PIVOTS
         entering = S[0]
-        a = T[:, S[2 + k + entering]]
+        a = T[S[2 + k + entering]]
         amax = 0.0
         for i in range(k):
             amax = max(amax, abs(a[i]))
         if not amax < math.inf:
             return LEMKE_NONFINITE
         thr = tol * max(amax, 1e-300)
+        z0_row = -1 - S[2 + k + z0]  # z0 is basic until it leaves
+        # the candidate rows, their first ratios q~_i / a_i and the least, in one pass
+        prefer = -1
         nr = 0
+        m = math.inf
         for i in range(k):
-            if a[i] > thr:
-                rows[nr] = i
+            x = a[i]
+            if x > thr:
+                v = tq[i] / x
+                cand[nr] = i
+                vals[nr] = v
                 nr += 1
+                if v < m:
+                    m = v
+                if i == z0_row:
+                    prefer = i
         if nr == 0:
             return LEMKE_RAY
-        z0_row = -1 - S[2 + k + z0]  # z0 is basic until it leaves
-        prefer = -1
-        for t in range(nr):
-            if rows[t] == z0_row:
-                prefer = z0_row
-        leave = _lexmin(T, S, rows, nr, a, tol, prefer, False, cand, vals)
+        leave = _lex_ties(T, S, cand, nr, a, tol, prefer, False, vals, m)
         left = S[2 + leave]
         _pivot_on(T, S, leave, entering, prow, col)
         S[1] += 1
@@ -207,13 +229,13 @@ def lemke_run(T, S, tol, max_pivots, chunk):
 @_jit
 def lemke_solution(T, S):
     """The z of the final basis (``max(value, 0)``) and its support mask."""
-    k = T.shape[0]
+    k = T.shape[1]
     z = np.zeros(k)
     inside = np.zeros(k, np.bool_)
     for i in range(k):
         v = S[2 + i]
         if k <= v < 2 * k:
-            z[v - k] = max(T[i, k + 1], 0.0)
+            z[v - k] = max(T[k + 1, i], 0.0)
             inside[v - k] = True
     return z, inside
 
@@ -229,15 +251,17 @@ def verify_pattern(Ms, qs, inside, r, c, t):
     z'_j``, ``w_i = 2^(-r_i - t) w'_i``; zero off the support, resp. on a) and
     ``floats_ok``: every value is the proven correct rounding and a normal float.
     """
-    return verify_final_pattern(Ms, qs, inside, r, c, t, np.empty((0, 0)), np.empty(0, np.int64))
+    return verify_final_pattern(Ms, qs, inside, r, c, t, np.empty((0, 0)),
+                                np.empty(0, np.int64), True)
 
 
 @_jit
-def verify_final_pattern(Ms, qs, inside, r, c, t, T, S):
+def verify_final_pattern(Ms, qs, inside, r, c, t, T, S, signed=True):
     """:func:`verify_pattern`; with Lemke's final tableau ``T`` and state ``S`` (not
     empty) on the same scaled data, the verification starts from the inverse and the
     solution they hold: ``(M'_aa)^-1`` is minus the block of ``B^-1`` in the rows of
-    z_a and the columns of w_a, and ``z'_a`` the basic values."""
+    z_a and the columns of w_a, and ``z'_a`` the basic values.  ``signed`` False: the
+    sign is not computed (0), see :func:`ncopt.solvers._kernels_verify.verify_core`."""
     k = Ms.shape[0]
     n = 0
     for i in range(k):
@@ -268,22 +292,22 @@ def verify_final_pattern(Ms, qs, inside, r, c, t, T, S):
             E[s, u] = Ms[rest[s], a[u]]
     R0 = np.empty((0, 0))
     u0 = np.empty(0)
-    if T.shape[0] == k and n:
+    if T.shape[1] == k and n:
         R0 = np.empty((n, n))
         u0 = np.empty(n)
-        last = T.shape[1] - 1
+        last = T.shape[0] - 1
         for s in range(n):
             row = -1 - S[2 + 2 * k + a[s]]  # the row of z_(a_s)
             col_ok = row >= 0
             for x in range(n):
                 col = S[2 + k + a[x]]  # the column of w_(a_x)
                 col_ok = col_ok and col >= 0
-                R0[s, x] = -T[row, col] if col_ok else 0.0
-            u0[s] = T[row, last] if col_ok else 0.0
+                R0[s, x] = -T[col, row] if col_ok else 0.0
+            u0[s] = T[last, row] if col_ok else 0.0
             if not col_ok:
                 R0 = np.empty((0, 0))
                 break
-    code, u, v, sign, rounded = _verify.verify_core(K, b, E, e, R0, u0)
+    code, u, v, sign, rounded = _verify.verify_core(K, b, E, e, R0, u0, signed)
     z = np.zeros(k)
     w = np.zeros(k)
     ok = rounded
@@ -308,13 +332,19 @@ def lcp_residual(M, q, z, w):
     of that row's terms, z relative to max |z|."""
     k = M.shape[0]
     zmax = 0.0
+    nz = np.empty(k, np.int64)  # the support of z: a zero z_j adds a zero term (M finite;
+    n = 0                       # only the sign of a zero sum may differ, and |.| drops it)
     for i in range(k):
         zmax = max(zmax, abs(z[i]))
+        if z[i] != 0.0:
+            nz[n] = i
+            n += 1
     worst = 0.0
     for i in range(k):
         s = q[i]
         terms = abs(q[i])  # the size of what w_i is made of
-        for j in range(k):
+        for u in range(n):
+            j = nz[u]
             t = M[i, j] * z[j]
             s += t
             terms += abs(t)
@@ -375,7 +405,7 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
                 values[i] = _scale.ldexp(zs[i], int(c[i] - t))
     vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
-        vcode, z, w, sign, ok = verify_final_pattern(Ms, qs, inside, r, c, t, T, S)
+        vcode, z, w, sign, ok = verify_final_pattern(Ms, qs, inside, r, c, t, T, S, False)
         if vcode == 1:
             for i in range(k):
                 values[i] = z[i]

@@ -24,10 +24,21 @@ _jit = jit_for(__name__)
 __all__ = ["ldexp", "equilibrate_exponents", "scale_data"]
 
 
+#: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
+_POW2 = np.ldexp(1.0, np.arange(-1022, 1024))
+_MIN_NORMAL = 2.0 ** -1022
+
+
 @_jit
 def ldexp(x, e):
     """``x 2^e`` correctly rounded, ``+-inf`` on overflow (plain Python's ``math.ldexp``
     raises there; numba's returns inf: one behaviour for both copies)."""
+    if -1022 <= e <= 1023:
+        # a product by a power of two is exact when it is normal: one multiplication
+        # instead of two library calls (the common case)
+        y = x * _POW2[e + 1022]
+        if _MIN_NORMAL <= abs(y) < math.inf:
+            return y
     if x == 0.0 or x != x or abs(x) == math.inf:
         return x
     if math.frexp(x)[1] + e > 1024:
@@ -50,16 +61,23 @@ def _exponent_table(M, q):
     ex = np.empty((k, k + 1), np.int64)
     mb = np.ascontiguousarray(M).reshape(k * k).view(np.int64)
     qb = np.ascontiguousarray(q).view(np.int64)
+    sub = False
     for i in range(k):
-        for j in range(k + 1):
-            v = q[i] if j == k else M[i, j]
-            b = ((qb[i] if j == k else mb[i * k + j]) >> 52) & 0x7FF
-            if v == 0.0:
-                ex[i, j] = _NONE
-            elif b != 0:
-                ex[i, j] = b - 1022
-            else:
-                ex[i, j] = math.frexp(v)[1]
+        # branch-free over a row (vectorises): the biased exponent, zero for 0 and for
+        # subnormals, which a second pass (rare) tells apart
+        for j in range(k):
+            b = (mb[i * k + j] >> 52) & 0x7FF
+            ex[i, j] = b - 1022 if b != 0 else _NONE
+            sub |= (b == 0) & (M[i, j] != 0.0)
+        b = (qb[i] >> 52) & 0x7FF
+        ex[i, k] = b - 1022 if b != 0 else _NONE
+        sub |= (b == 0) & (q[i] != 0.0)
+    if sub:
+        for i in range(k):
+            for j in range(k + 1):
+                v = q[i] if j == k else M[i, j]
+                if ex[i, j] == _NONE and v != 0.0:
+                    ex[i, j] = math.frexp(v)[1]
     return ex
 
 
@@ -104,9 +122,6 @@ def _balance(ex, iterations):
     return r, cc
 
 
-#: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
-_POW2 = np.ldexp(1.0, np.arange(-1022, 1024))
-
 
 @_jit
 def equilibrate_exponents(M, q, iterations):
@@ -137,6 +152,7 @@ def scale_data(M, q, iterations):
     lo = cc.min()
     hi = cc.max()
     f = np.empty(k + 1)
+    fb = f.view(np.int64)  # f_j = 2^(r_i + c_j) built from its bits (vectorises)
     for i in range(k):
         ri = r[i]
         fast = -1020 <= ri + lo and ri + hi <= 1023
@@ -149,7 +165,7 @@ def scale_data(M, q, iterations):
             fast = not bad
         if fast:
             for j in range(k + 1):
-                f[j] = _POW2[ri + cc[j] + 1022]
+                fb[j] = (ri + cc[j] + 1023) << 52  # a normal power of two: -1022..1023
             for j in range(k):
                 Ms[i, j] = M[i, j] * f[j]
             qs[i] = q[i] * f[k]

@@ -69,6 +69,13 @@ def in_range(x):
     return a == 0.0 or (_SMALL <= a <= _LARGE)
 
 
+@_jit
+def _in_range_bits(x):
+    """:func:`in_range` without branches (NaN is out of range in both)."""
+    a = abs(x)
+    return (a == 0.0) | ((a >= _SMALL) & (a <= _LARGE))
+
+
 if is_twin(__name__):
     from numba import types as _types
     from numba.extending import intrinsic as _intrinsic
@@ -262,15 +269,17 @@ def verify_system(K, b, E, e):
     notes applied to the residual of ``u~ + y`` (so err is far below an ulp of u~ for a
     well-conditioned K, and the correct rounding of u* is decided).
     """
-    return verify_core(K, b, E, e, np.empty((0, 0)), np.empty(0))
+    return verify_core(K, b, E, e, np.empty((0, 0)), np.empty(0), True)
 
 
 @_jit
-def verify_core(K, b, E, e, R0, u0):
+def verify_core(K, b, E, e, R0, u0, signed):
     """:func:`verify_system`, trying first the approximate inverse ``R0`` and solution
     ``u0`` when given (n x n and n: Lemke's final tableau holds ``K^-1`` for free).  The
     bounds hold for any R and u~, only their quality matters; without them, or when
-    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU.  The work arrays
+    ``R0`` does not give ``||I - R0 K|| < 1``, both come from the LU.  ``signed`` False:
+    ``sign det K`` is not asked for (returned 0; code 1 needs no sign: ``beta < 1``
+    proves K nonsingular), and without the fallback no LU is computed at all.  The work arrays
     are carved from one buffer (at k = 5 allocations would cost more than the algebra)."""
     n = K.shape[0]
     m = E.shape[0]
@@ -286,40 +295,56 @@ def verify_core(K, b, E, e, R0, u0):
     o += n * n
     ET = W[o:o + m * n].reshape((n, m))
     o += m * n
-    vecs = W[o:o + 15 * n].reshape((15, n))
+    # vectors as flat slices (a reshape and its row views cost ~40 ns each, as much as
+    # the whole algebra at k = 5)
+    u = W[o:o + n]
+    prow = W[o + 1 * n:o + 2 * n]
+    kabs = W[o + 2 * n:o + 3 * n]
+    crow = W[o + 3 * n:o + 4 * n]
+    zero = W[o + 4 * n:o + 5 * n]
+    y = W[o + 5 * n:o + 6 * n]
+    r = W[o + 6 * n:o + 7 * n]
+    rl = W[o + 7 * n:o + 8 * n]
+    rb = W[o + 8 * n:o + 9 * n]
+    negu = W[o + 9 * n:o + 10 * n]
+    negy = W[o + 10 * n:o + 11 * n]
+    d = W[o + 11 * n:o + 12 * n]
+    err = W[o + 12 * n:o + 13 * n]
+    ut = W[o + 13 * n:o + 14 * n]
+    lut = W[o + 14 * n:o + 15 * n]
     o += 15 * n
-    u, prow, kabs, crow, zero, y, r, rl, rb, negu, negy, d, err, ut, lut = (
-        vecs[0], vecs[1], vecs[2], vecs[3], vecs[4], vecs[5], vecs[6], vecs[7], vecs[8],
-        vecs[9], vecs[10], vecs[11], vecs[12], vecs[13], vecs[14])
-    mvecs = W[o:o + 3 * m].reshape((3, m))
+    v = W[o:o + m]
+    vb = W[o + 1 * m:o + 2 * m]
+    vl = W[o + 2 * m:o + 3 * m]
     o += 3 * m
-    v, vb, vl = mvecs[0], mvecs[1], mvecs[2]
     scratch = W[o:o + 3 * max(n, m)]
-    u[:] = 0.0
-    v[:] = 0.0
     for i in range(n):
-        if not in_range(b[i]):
-            return 0, u, v, 0, False
-        for j in range(n):
-            if not in_range(K[i, j]):
-                return 0, u, v, 0, False
+        u[i] = 0.0
     for i in range(m):
-        if not in_range(e[i]):
-            return 0, u, v, 0, False
+        v[i] = 0.0
+    ok = True  # every entry in range (accumulated without branches: vectorises)
+    for i in range(n):
+        ok &= _in_range_bits(b[i])
         for j in range(n):
-            if not in_range(E[i, j]):
-                return 0, u, v, 0, False
-    LU[:, :] = K
+            x = K[i, j]
+            ok &= _in_range_bits(x)
+            LU[i, j] = x
+    for i in range(m):
+        ok &= _in_range_bits(e[i])
+        for j in range(n):
+            ok &= _in_range_bits(E[i, j])
+    if not ok:
+        return 0, u, v, 0, False
     perm = np.empty(n, np.int64)  # (numba's np.arange: about 0.4 us a call)
     for i in range(n):
         perm[i] = i
-    parity = _lu(LU, perm, prow) if n else 1
-    if parity == 0:
-        return 0, u, v, 0, False
-    for i in range(n):
-        for j in range(n):
-            if not in_range(LU[i, j]):
-                return 0, u, v, 0, False
+    parity = 1
+    have_lu = False
+    if signed or not (n and R0.shape[0] == n):
+        parity = _factor_in_range(LU, perm, prow)
+        if parity == 0:
+            return 0, u, v, 0, False
+        have_lu = True
     for l in range(n):
         s = 0.0
         for j in range(n):
@@ -336,15 +361,22 @@ def verify_core(K, b, E, e, R0, u0):
                 for j in range(n):
                     x = R0[i, j]
                     R[i, j] = x if abs(x) >= _SMALL else 0.0  # any R will do: no underflow
-                    ok = ok and abs(x) <= _LARGE
+                    ok &= abs(x) <= _LARGE
             if not ok:
                 continue
         else:
+            if not have_lu:
+                parity = _factor_in_range(LU, perm, prow)
+                if parity == 0:
+                    return 0, u, v, 0, False
+                have_lu = True
             _lu_inverse(LU, perm, R)
+            ok = True
             for i in range(n):
                 for j in range(n):
-                    if not in_range(R[i, j]):
-                        return 0, u, v, 0, False
+                    ok &= _in_range_bits(R[i, j])
+            if not ok:
+                return 0, u, v, 0, False
             _lu_solve(LU, perm, b, u)
         # beta >= ||I - R K||_inf, row by row: |C~| plus the rounding of C~ = I - R K
         # (any summation order and FMA keep |C~ - C| <= gamma_{n+1} (I + |R| |K|))
@@ -364,8 +396,8 @@ def verify_core(K, b, E, e, R0, u0):
     if not beta < 1.0:
         return 0, u, v, 0, False
     # u~ refined with Dot2 residuals: the correction y = R (b - K u~)
-    zero[:] = 0.0
     for j in range(n):
+        zero[j] = 0.0
         negu[j] = -u[j]
         for i in range(n):
             KT[j, i] = K[i, j]
@@ -395,28 +427,29 @@ def verify_core(K, b, E, e, R0, u0):
     # sign det K: det(R K) > 0 (beta < 1), and det(R P^T L U) > 0 when also
     # ||R (K - P^T L U)|| < 1 (|K - P^T L U| <= gamma_n P^T |L| |U|): sign det K is then
     # the parity of P times the signs of U's diagonal.
-    for i in range(n):
-        s = 0.0
-        for j in range(i, n):
-            s += abs(LU[i, j])
-        ut[i] = s
-    for i in range(n):
-        s = ut[i]
-        for j in range(i):
-            s += abs(LU[i, j]) * ut[j]
-        lut[perm[i]] = _up(s, 2 * n)
-    worst = 0.0
-    for i in range(n):
-        s = 0.0
-        for j in range(n):
-            s += abs(R[i, j]) * lut[j]
-        worst = max(worst, _up(s, 2 * n))
     sign = 0
-    if beta + _up(_gam(n) * worst, 2) < 1.0:
-        sign = parity
+    if signed:
         for i in range(n):
-            if LU[i, i] < 0.0:
-                sign = -sign
+            s = 0.0
+            for j in range(i, n):
+                s += abs(LU[i, j])
+            ut[i] = s
+        for i in range(n):
+            s = ut[i]
+            for j in range(i):
+                s += abs(LU[i, j]) * ut[j]
+            lut[perm[i]] = _up(s, 2 * n)
+        worst = 0.0
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += abs(R[i, j]) * lut[j]
+            worst = max(worst, _up(s, 2 * n))
+        if beta + _up(_gam(n) * worst, 2) < 1.0:
+            sign = parity
+            for i in range(n):
+                if LU[i, i] < 0.0:
+                    sign = -sign
     # signs of u* in s + t + [-err, err] (s + t = u~ + y exactly), then of E u* + e
     rounded = True
     pos = True
@@ -449,11 +482,28 @@ def verify_core(K, b, E, e, R0, u0):
                 neg = True
             if not _rounds_to_itself(v[i], bnd):
                 rounded = False
-    if pos and sign != 0:
+    if pos and (sign != 0 or not signed):
         return 1, u, v, sign, rounded
     if neg:
         return -1, u, v, sign, rounded
     return 0, u, v, sign, rounded
+
+
+@_jit
+def _factor_in_range(LU, perm, prow):
+    """:func:`_lu` of the n x n ``LU`` (K copied in) and its entries checked in range:
+    the parity, or 0 (singular, or an entry out of range: inconclusive)."""
+    n = LU.shape[0]
+    if n == 0:
+        return 1
+    parity = _lu(LU, perm, prow)
+    if parity == 0:
+        return 0
+    ok = True
+    for i in range(n):
+        for j in range(n):
+            ok &= _in_range_bits(LU[i, j])
+    return parity if ok else 0
 
 
 @_jit

@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import Solution, Solutions, assembler
+from .results import DeferredRecord, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -137,7 +137,7 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if type(lcp) is not LCP or lcp._exact is not None:  # (not exact_in_floats)
         return None
     tol, max_pivots, balance = 1e-12, None, 8
-    for key, value in options.items():
+    for key, value in options.items() if options else ():
         if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
             tol = value
         elif key == "max_pivots" and (value is None or (type(value) is int and value >= 1)):
@@ -151,22 +151,22 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if max_pivots is None:
         max_pivots = 50 * k + 1000
     t0 = _CLOCK()
-    code, vcode, sign, ok, pivots, residual, values, support = (
+    code, vcode, _, ok, pivots, residual, values, support = (
         _KERNELS or _compiled()).lemke_fast(lcp.M, q, tol, max_pivots, max_pivots, balance,
                                             True)
-    if code == _kernels.LEMKE_SOLUTION:
+    if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
         z, w = values[:k], values[k:]
         pattern = tuple(support.tolist())
         if not math.isfinite(residual):
             residual = lcp._residual_of(z, w)
-        point = Deferred(lambda: _exact_point(lcp, pattern))
-        sol = _SOLUTION(z, w, int(sign), pattern, Deferred(lambda: point.get()[0]),
-                        Deferred(lambda: point.get()[1]), residual)
-        info = {"pivots": int(pivots), "termination": "solution", "verified": True,
+        # exact, exact_w and index in one record, computed on first access of any
+        record = DeferredRecord(lambda: (*_exact_point(lcp, pattern), _index(lcp, pattern)))
+        sol = _SOLUTION(z, w, record, pattern, record, record, residual)
+        info = {"pivots": pivots, "termination": "solution", "verified": True,
                 "inaccurate": False, "raw_z": (z,)}
-        status, found = Status.SOLVED, (sol,)
+        status, found = _SOLVED, (sol,)
     elif code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -177,7 +177,9 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False, _CLOCK() - t0, info)
 
 
+# constants of the hot path, looked up once
 _CLOCK = time.perf_counter
+_SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
 _SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
@@ -192,6 +194,16 @@ def _compiled():
 
 
 _KERNELS = None
+
+
+def _index(lcp, pattern) -> int:
+    """``sign det M_aa`` on a pattern whose submatrix the verification proved
+    nonsingular: a rigorous float bound (:func:`basis_sign`), exact when it cannot tell."""
+    a = list(pattern)
+    sign = int(_kernels.pick(lcp.k).basis_sign(np.ascontiguousarray(lcp.M[np.ix_(a, a)])))
+    if sign == 0:
+        sign = 1 if lcp.exact[0].minor(a) > 0 else -1
+    return sign
 
 
 def _exact_point(lcp, pattern) -> tuple:
@@ -221,7 +233,7 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
     # one compiled call: scaling, pivots, the verified solve of the final pattern
-    code, vcode, sign, ok, pivots, _, values, support = kern.lemke_fast(
+    code, vcode, _, ok, pivots, _, values, support = kern.lemke_fast(
         lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, True)
     if code == _kernels.LEMKE_SOLUTION and vcode == 1 and ok:
         k = lcp.k
@@ -230,18 +242,19 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
         pattern = tuple(support.tolist())
         return BackendResult(status=Status.of(True),
                              solutions=(_verified_solution(lcp, values[:k], values[k:],
-                                                           int(sign), pattern),),
+                                                           pattern),),
                              complete=False, degenerate=False, info=info)
     # anything else (a time-limited run past one chunk, a ray, an undecided or failed
     # verification) takes the general path, which decides exactly
     return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
 
 
-def _verified_solution(lcp, z, w, sign, pattern) -> FoundSolution:
+def _verified_solution(lcp, z, w, pattern) -> FoundSolution:
     """A solution verified in floats: strictly complementary, so its pattern determines
-    it; the exact values are computed on first access."""
+    it; the exact values and the index are computed on first access."""
     point = Deferred(lambda: _exact_point(lcp, pattern))
-    return FoundSolution(z=z, exact_z=Deferred(lambda: point.get()[0]), index=sign,
+    return FoundSolution(z=z, exact_z=Deferred(lambda: point.get()[0]),
+                         index=Deferred(lambda: _index(lcp, pattern)),
                          pattern=pattern, exact_w=Deferred(lambda: point.get()[1]), w=w)
 
 

@@ -13,7 +13,8 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "assembler"]
+__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "DeferredRecord",
+           "assembler"]
 
 
 class Status(Enum):
@@ -67,32 +68,45 @@ class Deferred:
         return self._value
 
     def __repr__(self) -> str:
-        return "Deferred(computed)" if self._fn is None else "Deferred(pending)"
+        return f"{type(self).__name__}({'computed' if self._fn is None else 'pending'})"
 
     def __reduce__(self):
         # a pickled result carries the value (computed now), not the closure
-        return _computed, (self.get(),)
+        return _computed, (self.get(), type(self))
 
 
-def _computed(value) -> Deferred:
-    d = Deferred(None)
+def _computed(value, cls=None) -> Deferred:
+    d = (cls or Deferred)(None)
     d._value = value
     return d
 
 
+class DeferredRecord(Deferred):
+    """A :class:`Deferred` whose value is a tuple shared by several lazy fields of one
+    object: a :class:`LazyField` with ``part=i`` reads entry i (one closure for
+    ``exact``, ``exact_w`` and ``index`` of a solution instead of one each)."""
+
+    __slots__ = ()
+
+
 class LazyField:
     """Data descriptor of a frozen dataclass field whose value may be a :class:`Deferred`
-    (resolved, and stored, on first read)."""
+    (resolved, and stored, on first read); ``part``: the entry this field reads of a
+    :class:`DeferredRecord`."""
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, part: int | None = None):
         self.slot = "_lazy_" + name
+        self.part = part
 
     def __get__(self, obj, owner=None):
         if obj is None:
             return None  # the field's default
         v = obj.__dict__.get(self.slot)
         if isinstance(v, Deferred):
+            record = type(v) is DeferredRecord
             v = v.get()
+            if record:
+                v = v[self.part]
             obj.__dict__[self.slot] = v
         return v
 
@@ -131,23 +145,17 @@ def assembler(cls, *names):
     missing = sorted(fields - set(names) - set(defaults) - set(lazy) - {n for n, _ in factories})
     if unknown or missing:
         raise TypeError(f"{cls.__name__}: unknown fields {unknown}, missing {missing}")
-    slots = tuple(lazy.get(n, n) for n in names)
-    made = tuple((n, f) for n, f in factories if n not in names)
-    new = object.__new__
-    count = len(slots)
-
-    def build(*values):
-        if len(values) != count:
-            raise TypeError(f"{cls.__name__} takes {count} values here, got {len(values)}")
-        obj = new(cls)
-        d = obj.__dict__
-        d.update(defaults)
-        d.update(zip(slots, values, strict=True))
-        for n, f in made:
-            d[n] = f()
-        return obj
-
-    return build
+    # the constructor's source, generated once (as dataclasses generates __init__): one
+    # store per field, a third of the cost of a loop over the names
+    made = [(n, f) for n, f in factories if n not in names]
+    args = ", ".join(f"v{i}" for i in range(len(names)))
+    body = [f"d[{lazy.get(n, n)!r}] = v{i}" for i, n in enumerate(names)]
+    body += [f"d[{n!r}] = made{i}()" for i, (n, _) in enumerate(made)]
+    scope = {"new": object.__new__, "cls": cls, "defaults": defaults,
+             **{f"made{i}": f for i, (_, f) in enumerate(made)}}
+    exec(f"def build({args}):\n    obj = new(cls)\n    d = obj.__dict__\n    d.update(defaults)"
+         "\n    " + "\n    ".join(body) + "\n    return obj", scope)  # noqa: S102 - field names
+    return scope["build"]
 
 
 def _spec(cls):
@@ -240,7 +248,8 @@ class Solution:
         ``out_of_range`` is set.
     index : int or None
         ``sign det M_aa`` on the support a of z (the solution's index); 0 when that
-        submatrix is singular, None when the method does not know.
+        submatrix is singular, None when the method does not know (decided for the
+        exact data on first access when the method verified the solution without it).
     exact : tuple of Fraction or None
         The exact rational z when the method decided it exactly (computed on first
         access when the method verified the solution without rationals).
@@ -275,15 +284,16 @@ class Solution:
 
     z: np.ndarray
     w: np.ndarray
-    index: int | None = None
-    exact: tuple | None = LazyField("exact")
+    # (a DeferredRecord of a float-verified solution holds (exact, exact_w, index))
+    index: int | None = LazyField("index", part=2)
+    exact: tuple | None = LazyField("exact", part=0)
     degenerate: bool = False
     x: np.ndarray | None = None
     y: np.ndarray | None = None
     # the physics of a float-verified solution is computed exactly on first read
     physics: Physics | None = LazyField("physics")
     residual: float = 0.0
-    exact_w: tuple | None = LazyField("exact_w")
+    exact_w: tuple | None = LazyField("exact_w", part=1)
     pattern: tuple[int, ...] | None = None
     continuum: bool = False
     out_of_range: bool = False
