@@ -214,7 +214,16 @@ def _deepest(qf, Df, conds):
 
 
 def _empty_certificate(F, q0, dirs, qf, Df, conds) -> bool:
-    """Is there an exact conic Farkas certificate that no z satisfies the conditions?"""
+    """Is there an exact conic Farkas certificate that no z satisfies the conditions?
+
+    Two searches: first one with kappa < 0 (robust: the exact projection of the
+    multipliers keeps a negative kappa negative), then one that may rest on a strict
+    condition with kappa = 0 (which the projection can spoil by a rounding of kappa)."""
+    return any(_certificate(F, q0, dirs, qf, Df, conds, kappa_only)
+               for kappa_only in (True, False))
+
+
+def _certificate(F, q0, dirs, qf, Df, conds, kappa_only: bool) -> bool:
     import clarabel
     from flint import fmpq
 
@@ -252,7 +261,7 @@ def _empty_certificate(F, q0, dirs, qf, Df, conds) -> bool:
             rows.append(-np.eye(nv)[starts[i]:starts[i] + 3])
             rhs.append(np.zeros(3))
             cones.append(clarabel.SecondOrderConeT(3))
-    cost = -(strict - a0all / norm)
+    cost = a0all / norm if kappa_only else -(strict - a0all / norm)
     m = _clarabel(cost, np.vstack(rows), np.concatenate(rhs), cones)
     if m is None or not -float(cost @ m) > 1e-9:
         return False
