@@ -25,6 +25,14 @@ and a slipping contact's tangential acceleration ranges over ``a_t,j(z) = b_j + 
   cases are left to the slip-angle solvers.  A box on four corners with one corner
   sticking turns about it: every other corner slips perpendicular to its radius, +-.
 
+A third, cheaper test prunes combinations whose directions are not forced: the
+*relaxation* that lets each slipping contact's friction be any force of its cone
+(``|T| <= mu N`` instead of ``T = -mu N d``) and its tangential acceleration be free is a
+linear system with cone conditions; every solution of the combination is a point of it,
+so when :mod:`ncopt.solvers._cone_feasible` proves it empty (an exact conic Farkas
+certificate) the combination is empty (:func:`relaxation_empty`).  A box pushed forward
+cannot rest on its back edge alone, whatever the friction there.
+
 This decides, with a proof and without any search, the combinations whose slip
 directions are forced by the kinematics -- in particular those where static
 indeterminacy (W singular: a continuum of reactions) defeats an isolation in the
@@ -41,7 +49,7 @@ from ._cone_data import build_system
 from ._cone_exact import solve_fixed
 from ._cone_field import QQ, NumberField, affine_solve
 
-__all__ = ["slip_lines", "solve_by_lines"]
+__all__ = ["slip_lines", "solve_by_lines", "relaxation_empty"]
 
 
 def _space(prob, system):
@@ -166,3 +174,23 @@ def solve_by_lines(prob, system, deadline):
         if f.verdict.kind != "empty":
             found.append(f)
     return found, ""
+
+
+def relaxation_empty(prob, system) -> bool:
+    """Is the relaxation of the combination (module notes) proven empty (exactly)?"""
+    from copy import copy
+
+    from flint import fmpq
+
+    if not system.slipping:
+        return False
+    combo = tuple(m.replace("slip", "stick") for m in system.combo)
+    relaxed = copy(build_system(prob, combo))
+    relaxed.columns = list(relaxed.columns)
+    relaxed.unknowns = list(relaxed.unknowns)
+    stick_of = {j: u for u, j in enumerate(prob.sticking)}
+    for j in system.slipping:  # the tangential acceleration is free: an unknown column
+        for comp, r in enumerate(prob.tangent_rows(stick_of[j])):
+            relaxed.columns.append([fmpq(int(i == r)) for i in range(prob.n)])
+            relaxed.unknowns.append(("at", j, comp))
+    return solve_fixed(prob, relaxed).verdict.kind == "empty"

@@ -66,7 +66,7 @@ from .._common import validate as iv
 from .._common.deadline import Deadline, TimeLimitReached
 from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, UndecidedError
-from ._cone_accel import solve_by_lines
+from ._cone_accel import relaxation_empty, solve_by_lines
 from ._cone_data import ConeProblem, build_system, combinations, phys_layout, public_mode
 from ._cone_exact import solve_fixed, solve_one
 from .results import Status
@@ -324,6 +324,8 @@ def solve_combination(prob, system, deadline, max_slipping: int = 2):
         lined = solve_by_lines(prob, system, deadline)
         if lined is not None:  # directions forced by the kinematics, decided exactly
             return lined[0], [], ""
+        if relaxation_empty(prob, system):  # not even with any friction in the cones
+            return [], [], ""
         if p == 1:
             found, why = solve_one(prob, system, deadline)
             return found, why, ""
