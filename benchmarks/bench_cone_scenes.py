@@ -40,8 +40,11 @@ def cases(quick: bool):
         return
     yield "particle pushed sideways (stays)", t._particle().problem(F=2.5), {}
     yield "rod on two contacts (pivots)", _rod(), {}
-    yield "box on four corners (slides)", t._box(mu=0.3, P=0.5, hp=0.1).problem(), \
-        {"max_slipping": 1, "time_limit": 60}
+    for what, kw in (("slides", dict(mu=0.3, P=0.5, hp=0.1)),
+                     ("stays", dict(mu=0.3, P=0.2, hp=0.1)),
+                     ("tips", dict(mu=2.0, P=2.0, hp=0.4))):
+        yield f"box on four corners ({what})", t._box(**kw).problem(), \
+            {"max_slipping": 1, "time_limit": 60}
     try:
         sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "problems"))
         import solo12
@@ -91,6 +94,8 @@ def main(argv):
         circ = ncopt.solve(prob, **opts)
         tc = time.perf_counter() - t0
         proven = "complete" if circ.complete else "partial"
+        if not circ.complete:
+            proven += f" ({len(circ.info['reasons'])}/{circ.info['combinations']} unproven)"
         line = f"{name:36s} {tc:7.2f} s n={circ.count!s:>3} {proven:>8s} |"
         for d in (4, 8, 16):
             t0 = time.perf_counter()

@@ -88,8 +88,9 @@ def test_the_sliding_box_leaves_only_the_free_direction_combinations_unproven(sl
     diagonal corners, three corners, or four: 2 + 4 + 1 = 7).  With two adjacent
     corners open the relaxation is empty (the box cannot ride on one edge, see above; on
     the side edges by the same moments about x with the push through the middle plane)."""
-    import ncopt
     import test_cone_scenes as t
+
+    import ncopt
 
     sols = ncopt.solve(t._box(mu=0.3, P=0.5, hp=0.1).problem(), time_limit=60, max_slipping=1)
     reasons = sols.info["reasons"]

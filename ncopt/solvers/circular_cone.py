@@ -24,7 +24,13 @@ What is proven, by the number p of contacts that slip in a combination:
   operator to hold exactly one solution.  A box that is neither at the smallest width
   (a singular or tangential solution: a threshold, or a continuum at a slip state)
   makes the answer incomplete, with the reason.
-* p > ``max_slipping``: solutions are searched (multistart Newton), verified (Krawczyk,
+* any p >= 1, first: the combination is decided in acceleration space
+  (:mod:`ncopt.solvers._cone_accel`): when the admissible accelerations force each slip
+  direction onto a line (+- a known vector), the combination is a union of linear systems
+  solved exactly; a contact that cannot slip there, or a relaxation (any friction in the
+  cones) proven empty, excludes it.  Exact for any p, and unaffected by a continuum of
+  reactions (static indeterminacy), since the directions come from the accelerations.
+* p > ``max_slipping`` otherwise: solutions are searched (multistart Newton), verified (Krawczyk,
   or exactly at a rational direction) and returned with ``complete=False``.
 
 Reasons for ``complete=False`` are listed in ``reasons``; ``degenerate`` is set when a

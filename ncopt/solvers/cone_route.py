@@ -10,14 +10,18 @@ here, in one of two ways:
   ``max_slipping`` (default 2) simultaneously slipping contacts is solved completely
   and exactly (p = 0: linear algebra over Q, a continuum of reactions decided exactly;
   p = 1: exact univariate root isolation; p = 2: Krawczyk branch and bound on the torus
-  of slip angles); combinations with more slipping contacts are searched, their
+  of slip angles; any p whose slip directions the kinematics forces onto lines, or whose
+  relaxation with any friction in the cones is empty: exact, in acceleration space,
+  :mod:`ncopt.solvers._cone_accel`); other combinations with more slipping contacts are
+  searched, their
   solutions verified, and the answer says ``complete=False`` with the reason in
   ``info["reasons"]``.  The time per combination grows quickly with p (p = 2 is
   affordable for a few contacts; ``benchmarks/bench_cone.py``): a body on four contacts
   (open, stick or slip each: 3^4 = 81 combinations) has C(4, p) 2^(4-p) combinations with
   p slipping, 16, 32, 24, 8, 1 for p = 0..4, so ``max_slipping=2`` proves 72 and
   searches 9, ``max_slipping=1`` proves 48 and searches 33 (faster: the p = 2 branch and
-  bound dominates the time).
+  bound dominates the time) -- before the acceleration-space decision, which proves 74
+  of the 81 for a box on four corners that slides or stays (71 when it tips).
 * ``friction="pyramid", edges=d``: the inscribed pyramid with d edges per contact, an LCP
   solved by ``method`` (any registered method, ``"auto"`` by default) -- the polyhedral
   Coulomb model, exactly, for comparison and speed (the threshold moves by at most a
