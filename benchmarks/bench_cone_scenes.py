@@ -1,8 +1,10 @@
 """3D scenes at rest (issue 21): the circular cone against the pyramid, through scenes.
 
-Run: ``python benchmarks/bench_cone_scenes.py [--quick]`` (several minutes: the pyramid's
-LCPs of the box and the robot run to their time limits; ``--quick`` runs the first scene
-only).  For each scene of ``tests/test_cone_scenes.py`` at one
+Run: ``python benchmarks/bench_cone_scenes.py [--quick] [--ablation]`` (several minutes:
+the pyramid's LCPs of the box and the robot run to their time limits; ``--quick`` runs the
+first scene only; ``--ablation`` only times the box scenes with and without the
+acceleration-space decision of :mod:`ncopt.solvers._cone_accel`, as a ratio, with the
+number of combinations left unproven by each).  For each scene of ``tests/test_cone_scenes.py`` at one
 force, prints, measured in one run on this machine:
 
 * the circular cone: wall time of ``ncopt.solve`` (with its ``max_slipping`` and
@@ -85,7 +87,34 @@ def compare(circ, pyr) -> tuple[float, float]:
     return (min(acc) if acc else math.nan, max(ang) if ang else 0.0 if acc else math.nan)
 
 
+def ablation():
+    """The box scenes with and without the acceleration-space decision, in one run."""
+    import test_cone_scenes as t
+
+    import ncopt.solvers.circular_cone as cc
+
+    on = (cc.solve_by_lines, cc.relaxation_empty)
+    off = (lambda *a: None, lambda *a: False)
+    for what, kw in (("slides", dict(mu=0.3, P=0.5, hp=0.1)),
+                     ("stays", dict(mu=0.3, P=0.2, hp=0.1)),
+                     ("tips", dict(mu=2.0, P=2.0, hp=0.4))):
+        prob = t._box(**kw).problem()
+        out = {}
+        for label, fns in (("with", on), ("without", off)):
+            cc.solve_by_lines, cc.relaxation_empty = fns
+            t0 = time.perf_counter()
+            sols = ncopt.solve(prob, time_limit=120, max_slipping=1)
+            out[label] = (time.perf_counter() - t0, len(sols.info["reasons"]))
+        cc.solve_by_lines, cc.relaxation_empty = on
+        (tw, rw), (to, ro) = out["with"], out["without"]
+        print(f"box ({what}): with {tw:.2f} s, {rw} unproven; without {to:.2f} s, {ro} "
+              f"unproven; time ratio without/with {to / tw:.2f}x", flush=True)
+
+
 def main(argv):
+    if "--ablation" in argv:
+        ablation()
+        return
     quick = "--quick" in argv
     print(f"{'scene':36s} {'circular':>22s} | pyramid d: time ratio, count, "
           "acc. diff, slip angle")
