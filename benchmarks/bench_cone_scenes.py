@@ -4,8 +4,8 @@ Run: ``python benchmarks/bench_cone_scenes.py [--quick] [--ablation]`` (several 
 the pyramid's LCPs of the box and the robot run to their time limits; ``--quick`` runs the
 first scene only; ``--ablation`` only times the box scenes with and without the
 acceleration-space decision of :mod:`ncopt.solvers._cone_accel`, as a ratio, with the
-number of combinations left unproven by each).  For each scene of ``tests/test_cone_scenes.py`` at one
-force, prints, measured in one run on this machine:
+number of combinations left unproven by each).  For each scene of
+``tests/test_cone_scenes.py`` at one force, prints, measured in one run on this machine:
 
 * the circular cone: wall time of ``ncopt.solve`` (with its ``max_slipping`` and
   ``time_limit``), the count, and whether it is proven complete;
