@@ -96,3 +96,55 @@ def test_the_sliding_box_leaves_only_the_free_direction_combinations_unproven(sl
     reasons = sols.info["reasons"]
     assert len(reasons) == 7 and all("more than max_slipping" in r for r in reasons)
     assert not any("stick" in r.split(":")[0] for r in reasons)
+
+
+def _motion_point(mo, at):
+    """The face and face coordinates of the motion whose slipping contacts' tangential
+    accelerations are ``at`` (one 2-vector per slipping contact): G w = at, scaled onto
+    the cube's boundary."""
+    import numpy as np
+
+    G = np.vstack([mo.Gf[i] for i in range(len(mo.Gf))])
+    w = np.linalg.lstsq(G, np.concatenate(at), rcond=None)[0]
+    assert np.abs(G @ w - np.concatenate(at)).max() < 1e-12
+    i = int(np.argmax(np.abs(w)))
+    w = w / abs(w[i])
+    return (i, int(np.sign(w[i]))), [w[k] for k in range(len(w)) if k != i]
+
+
+def test_motion_exclusion_keeps_the_sliding_box(sliding):
+    """Soundness: the sliding box has the solution with all four corners slipping along
+    +x, a = (P - mu m g)/m = 0.2 (Newton: P - mu sum N = m a, sum N = m g; a pure
+    translation, see tests/test_cone_scenes.py): its motion direction, a_t = (0.2, 0) at
+    every corner, must not be excluded, however small the box around it; a box far from
+    it (the opposite motion, friction pushing the box back against P) is excluded."""
+    from ncopt.solvers._cone_motion import _excluded, _Motion, _setup
+
+    system = build_system(sliding, ("slip",) * 4)
+    mo = _Motion(sliding, system, *_setup(sliding, system))
+    assert mo.rho == 3  # the planar motion: 3 numbers
+    face, om = _motion_point(mo, [(0.2, 0.0)] * 4)
+    for r in (1e-2, 1e-4):
+        assert not _excluded(mo, face, tuple((v - r, v + r) for v in om))[0]
+    back, om = _motion_point(mo, [(-0.2, 0.0)] * 4)
+    assert _excluded(mo, back, tuple((v - 1e-3, v + 1e-3) for v in om))[0]
+
+
+@pytest.mark.slow
+def test_the_staying_box_cannot_slide_on_a_diagonal():
+    """P = 0.2 < mu m g: the box on the diagonal cfr, cbl, both slipping, cfl and cbr
+    open.  At rest a body point's vertical acceleration is affine in its horizontal
+    position, so gdd(cfl) + gdd(cbr) = gdd(cfr) + gdd(cbl) = 0: the open corners stay on
+    the floor too and the box moves in its plane (its motion: 3 numbers, the sphere of
+    directions 2-dimensional).  That no planar motion fits is not derived here in closed
+    form: the proof (every box of motion directions excluded) is cross-checked by the
+    multistart search of the slip angles, which finds nothing either."""
+    import test_cone_scenes as t
+
+    from ncopt.solvers._cone_boxes import search_slipping
+    from ncopt.solvers._cone_motion import motion_excludes
+
+    prob = cone_problem_of(t._box(mu=0.3, P=0.2, hp=0.1).problem())
+    system = build_system(prob, ("open", "slip", "slip", "open"))
+    assert motion_excludes(prob, system, Deadline(None))
+    assert search_slipping(prob, system, Deadline(None)) == []

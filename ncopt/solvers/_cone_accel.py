@@ -49,10 +49,10 @@ from ._cone_data import build_system
 from ._cone_exact import solve_fixed
 from ._cone_field import QQ, NumberField, affine_solve
 
-__all__ = ["slip_lines", "solve_by_lines", "relaxation_empty"]
+__all__ = ["slip_lines", "solve_by_lines", "relaxation_empty", "admissible_space"]
 
 
-def _space(prob, system):
+def admissible_space(prob, system):
     """``(a0, E)``: the admissible accelerations a0 + E z of the combination (exact), or
     None when none exists (a relaxation of the combination's equations)."""
     from flint import fmpq
@@ -88,7 +88,7 @@ def slip_lines(prob, system):
     acceleration is identically zero on the admissible set (it cannot slip), a rational
     vector ``e_j`` when it lies on the line of e_j, or ``"free"`` otherwise; None as a
     whole when no acceleration is admissible (the combination is empty)."""
-    space = _space(prob, system)
+    space = admissible_space(prob, system)
     if space is None:
         return None
     a0, E = space

@@ -30,6 +30,10 @@ What is proven, by the number p of contacts that slip in a combination:
   solved exactly; a contact that cannot slip there, or a relaxation (any friction in the
   cones) proven empty, excludes it.  Exact for any p, and unaffected by a continuum of
   reactions (static indeterminacy), since the directions come from the accelerations.
+* any p >= 2, with ``motion_boxes``: a combination is proven empty by a branch and bound
+  over the directions of its motion (:mod:`ncopt.solvers._cone_motion`: a sphere of
+  dimension rho - 1, rho the rank of the slipping contacts' tangential accelerations,
+  each box excluded by an exact Farkas certificate or an interval solve).
 * p > ``max_slipping`` otherwise: solutions are searched (multistart Newton), verified (Krawczyk,
   or exactly at a rational direction) and returned with ``complete=False``.
 
@@ -75,6 +79,7 @@ from ..errors import ProblemError, UndecidedError
 from ._cone_accel import relaxation_empty, solve_by_lines
 from ._cone_data import ConeProblem, build_system, combinations, phys_layout, public_mode
 from ._cone_exact import solve_fixed, solve_one
+from ._cone_motion import motion_excludes
 from .results import Status
 
 __all__ = ["ConeProblem", "ConeSolution", "ConeContinuum", "ConeSolutions", "solve_cone",
@@ -267,7 +272,7 @@ def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
 
 
 def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
-               max_slipping: int = 2) -> ConeSolutions:
+               max_slipping: int = 2, motion_boxes: int = 0) -> ConeSolutions:
     """Every solution of a contact problem with 3D sticking contacts (module notes).
 
     Parameters
@@ -280,6 +285,11 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
         The largest number of simultaneously slipping contacts whose combinations are
         solved with a completeness proof (>= 1; above 2 the branch and bound grows
         exponentially).  Beyond it, verified solutions are searched, not proven complete.
+    motion_boxes : int
+        0 (default): off.  Otherwise each combination with two or more free slip
+        directions is first tried by the branch and bound over the directions of its
+        motion (:mod:`ncopt.solvers._cone_motion`) with at most this many boxes: proven
+        empty, or left to the other solvers.
 
     Returns
     -------
@@ -289,6 +299,7 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
         raise ProblemError(f"prob must be a ConeProblem, got {type(prob).__name__}")
     limit = iv.time_limit(time_limit)
     max_slipping = iv.integer("max_slipping", max_slipping, minimum=1)
+    motion_boxes = iv.integer("motion_boxes", motion_boxes, minimum=0)
     start = time.perf_counter()
     deadline = Deadline(limit)
     sols, conts, reasons = [], [], []
@@ -298,7 +309,8 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
             deadline.check()
             visited += 1
             system = build_system(prob, combo)
-            found, why, incomplete = solve_combination(prob, system, deadline, max_slipping)
+            found, why, incomplete = solve_combination(prob, system, deadline, max_slipping,
+                                                       motion_boxes)
             for f in found:
                 undecided = _collect(prob, system, f, sols, conts)
                 if undecided:
@@ -320,7 +332,7 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
                          _unique=_aggregate_unique(prob, sols, conts))
 
 
-def solve_combination(prob, system, deadline, max_slipping: int = 2):
+def solve_combination(prob, system, deadline, max_slipping: int = 2, motion_boxes: int = 0):
     """One mode combination (``build_system``): (verdicts, reasons undecided, reason
     incomplete).  The unit :func:`solve_cone` loops over; benchmarks time it."""
     p = len(system.free)
@@ -331,6 +343,8 @@ def solve_combination(prob, system, deadline, max_slipping: int = 2):
         if lined is not None:  # directions forced by the kinematics, decided exactly
             return lined[0], [], ""
         if relaxation_empty(prob, system):  # not even with any friction in the cones
+            return [], [], ""
+        if p >= 2 and motion_boxes and motion_excludes(prob, system, deadline, motion_boxes):
             return [], [], ""
         if p == 1:
             found, why = solve_one(prob, system, deadline)

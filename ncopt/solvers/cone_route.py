@@ -22,6 +22,10 @@ here, in one of two ways:
   searches 9, ``max_slipping=1`` proves 48 and searches 33 (faster: the p = 2 branch and
   bound dominates the time) -- before the acceleration-space decision, which proves 74
   of the 81 for a box on four corners that slides or stays (71 when it tips).
+  ``motion_boxes=B`` (default 0: off) lets each remaining combination with two or more
+  slipping contacts be proven empty by a branch and bound of at most B boxes over the
+  directions of its motion (:mod:`ncopt.solvers._cone_motion`): with B = 20000 a box on
+  four corners that stays is proven complete, every p up to 4 (tens of seconds).
 * ``friction="pyramid", edges=d``: the inscribed pyramid with d edges per contact, an LCP
   solved by ``method`` (any registered method, ``"auto"`` by default) -- the polyhedral
   Coulomb model, exactly, for comparison and speed (the threshold moves by at most a
@@ -137,14 +141,16 @@ def solve_cone_view(view, method: str, options: dict, *, solve) -> Solutions:
         raise OptionError(f"method {method!r} solves LCPs: the circular friction cone has "
                           "no LCP form; leave method='auto' (the circular-cone solver) or "
                           "ask for its pyramid approximation with friction='pyramid'")
-    unknown = sorted(set(options) - {"time_limit", "max_slipping"})
+    unknown = sorted(set(options) - {"time_limit", "max_slipping", "motion_boxes"})
     if unknown:
         raise OptionError(f"unknown option {unknown[0]!r} for the circular cone; it takes "
-                          "friction, time_limit, max_slipping (or friction='pyramid', edges)")
-    return _circular(view, options.get("time_limit"), options.get("max_slipping", 2))
+                          "friction, time_limit, max_slipping, motion_boxes (or "
+                          "friction='pyramid', edges)")
+    return _circular(view, options.get("time_limit"), options.get("max_slipping", 2),
+                     options.get("motion_boxes", 0))
 
 
-def _circular(view, time_limit, max_slipping) -> Solutions:
+def _circular(view, time_limit, max_slipping, motion_boxes=0) -> Solutions:
     from .circular_cone import solve_cone
 
     prob = view.cone
@@ -153,13 +159,15 @@ def _circular(view, time_limit, max_slipping) -> Solutions:
     built = time.perf_counter() - t0
     res = solve_cone(cp, time_limit=None if time_limit is None
                      else max(0.0, iv.time_limit(time_limit) - built),
-                     max_slipping=iv.integer("max_slipping", max_slipping, minimum=1))
+                     max_slipping=iv.integer("max_slipping", max_slipping, minimum=1),
+                     motion_boxes=iv.integer("motion_boxes", motion_boxes, minimum=0))
     sols = tuple(_from_cone(prob, s) for s in res.solutions)
     pieces = tuple(ConePiece(c.kind, c.dimension, _modes(prob, c.point.modes),
                              _from_cone(prob, c.point, continuum=True), _unique(c.unique))
                    for c in res.continua)
     info = {"friction": "circular", "reasons": list(res.reasons),
             "combinations": res.combinations, "max_slipping": max_slipping,
+            "motion_boxes": motion_boxes,
             "build_time": built}
     if res.status is Status.LIMIT_REACHED:
         info["message"] = res.reasons[-1]
