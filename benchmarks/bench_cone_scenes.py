@@ -4,7 +4,8 @@ Run: ``python benchmarks/bench_cone_scenes.py [--quick] [--ablation]`` (several 
 the pyramid's LCPs of the box and the robot run to their time limits; ``--quick`` runs the
 first scene only; ``--ablation`` only times the box scenes with and without the
 acceleration-space decision of :mod:`ncopt.solvers._cone_accel`, as a ratio, with the
-number of combinations left unproven by each).  For each scene of
+number of combinations left unproven by each, and with ``motion_boxes=20000``, the
+branch and bound over motion directions of :mod:`ncopt.solvers._cone_motion`).  For each scene of
 ``tests/test_cone_scenes.py`` at one force, prints, measured in one run on this machine:
 
 * the circular cone: wall time of ``ncopt.solve`` (with its ``max_slipping`` and
@@ -109,6 +110,12 @@ def ablation():
         (tw, rw), (to, ro) = out["with"], out["without"]
         print(f"box ({what}): with {tw:.2f} s, {rw} unproven; without {to:.2f} s, {ro} "
               f"unproven; time ratio without/with {to / tw:.2f}x", flush=True)
+        t0 = time.perf_counter()
+        sols = ncopt.solve(prob, time_limit=600, max_slipping=1, motion_boxes=20000)
+        tm = time.perf_counter() - t0
+        print(f"box ({what}) with motion_boxes=20000: {tm:.2f} s "
+              f"({tm / tw:.1f}x the default), complete={sols.complete}, "
+              f"{len(sols.info['reasons'])} unproven", flush=True)
 
 
 def main(argv):

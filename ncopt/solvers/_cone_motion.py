@@ -230,9 +230,10 @@ def _dot_cols(mo, ye, dirs, w):
     coef = [_q(0.0)] * mo.rho  # y . zeta column = sum_k coef_k w_k, exactly
     for idx, ((_j, _u, g0, g1, g2, h1, h2), ((x, y), _v, _n)) in enumerate(
             zip(mo.system.free, dirs, strict=True)):
-        if _n is None:  # any unit direction: the least value over the circle, exactly
+        if _n is None:  # any unit direction: sign * value at its least over the circle
             a0, a1_, a2_ = dot(g0), dot(g1), dot(g2)
-            out.append(arb(a0) - (arb(a1_ * a1_ + a2_ * a2_)).sqrt())
+            sg = mo.signs[mo.n0 + idx]
+            out.append(arb(a0) - sg * (arb(a1_ * a1_ + a2_ * a2_)).sqrt())
         else:
             out.append(arb(dot(g0)) + x * arb(dot(g1)) + y * arb(dot(g2)))
         a1, a2 = dot(h1), dot(h2)
