@@ -60,6 +60,8 @@ MIN_WIDTH = 1e-4
 MAX_BOXES = 20000
 #: Initial boxes per coordinate of a face (odd: the face's centre is interior).
 START_SPLIT = 5
+
+
 def _q(x):
     from flint import fmpq
 
@@ -122,7 +124,7 @@ class _Motion:
         for g in self.Gf:
             v = g @ w
             nr = float(np.hypot(*v))
-            out.append((v / nr, v, nr))
+            out.append((v / nr if nr > 0 else np.zeros(2), v, nr))
         return out
 
     def dirs_ball(self, face, om):
