@@ -25,7 +25,8 @@ here, in one of two ways:
   ``motion_boxes=B`` (default 0: off) lets each remaining combination with two or more
   slipping contacts be proven empty by a branch and bound of at most B boxes over the
   directions of its motion (:mod:`ncopt.solvers._cone_motion`): with B = 20000 a box on
-  four corners that stays is proven complete, every p up to 4 (tens of seconds).
+  four corners that stays or tips is proven complete, every p up to 4 (one to three
+  minutes; ``benchmarks/bench_cone_scenes.py --ablation``).
 * ``friction="pyramid", edges=d``: the inscribed pyramid with d edges per contact, an LCP
   solved by ``method`` (any registered method, ``"auto"`` by default) -- the polyhedral
   Coulomb model, exactly, for comparison and speed (the threshold moves by at most a
