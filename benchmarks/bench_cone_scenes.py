@@ -1,9 +1,12 @@
 """3D scenes at rest (issue 21): the circular cone against the pyramid, through scenes.
 
-Run: ``python benchmarks/bench_cone_scenes.py [--quick]`` (several minutes: the pyramid's
-LCPs of the box and the robot run to their time limits; ``--quick`` runs the first scene
-only).  For each scene of ``tests/test_cone_scenes.py`` at one
-force, prints, measured in one run on this machine:
+Run: ``python benchmarks/bench_cone_scenes.py [--quick] [--ablation]`` (several minutes:
+the pyramid's LCPs of the box and the robot run to their time limits; ``--quick`` runs the
+first scene only; ``--ablation`` only times the box scenes with and without the
+acceleration-space decision of :mod:`ncopt.solvers._cone_accel`, as a ratio, with the
+number of combinations left unproven by each, and with ``motion_boxes=20000``, the
+branch and bound over motion directions of :mod:`ncopt.solvers._cone_motion`).  For each scene of
+``tests/test_cone_scenes.py`` at one force, prints, measured in one run on this machine:
 
 * the circular cone: wall time of ``ncopt.solve`` (with its ``max_slipping`` and
   ``time_limit``), the count, and whether it is proven complete;
@@ -40,8 +43,11 @@ def cases(quick: bool):
         return
     yield "particle pushed sideways (stays)", t._particle().problem(F=2.5), {}
     yield "rod on two contacts (pivots)", _rod(), {}
-    yield "box on four corners (slides)", t._box(mu=0.3, P=0.5, hp=0.1).problem(), \
-        {"max_slipping": 1, "time_limit": 60}
+    for what, kw in (("slides", dict(mu=0.3, P=0.5, hp=0.1)),
+                     ("stays", dict(mu=0.3, P=0.2, hp=0.1)),
+                     ("tips", dict(mu=2.0, P=2.0, hp=0.4))):
+        yield f"box on four corners ({what})", t._box(**kw).problem(), \
+            {"max_slipping": 1, "time_limit": 60}
     try:
         sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "problems"))
         import solo12
@@ -82,7 +88,40 @@ def compare(circ, pyr) -> tuple[float, float]:
     return (min(acc) if acc else math.nan, max(ang) if ang else 0.0 if acc else math.nan)
 
 
+def ablation():
+    """The box scenes with and without the acceleration-space decision, in one run."""
+    import test_cone_scenes as t
+
+    import ncopt.solvers.circular_cone as cc
+
+    on = (cc.solve_by_lines, cc.relaxation_empty)
+    off = (lambda *a: None, lambda *a: False)
+    for what, kw in (("slides", dict(mu=0.3, P=0.5, hp=0.1)),
+                     ("stays", dict(mu=0.3, P=0.2, hp=0.1)),
+                     ("tips", dict(mu=2.0, P=2.0, hp=0.4))):
+        prob = t._box(**kw).problem()
+        out = {}
+        for label, fns in (("with", on), ("without", off)):
+            cc.solve_by_lines, cc.relaxation_empty = fns
+            t0 = time.perf_counter()
+            sols = ncopt.solve(prob, time_limit=120, max_slipping=1)
+            out[label] = (time.perf_counter() - t0, len(sols.info["reasons"]))
+        cc.solve_by_lines, cc.relaxation_empty = on
+        (tw, rw), (to, ro) = out["with"], out["without"]
+        print(f"box ({what}): with {tw:.2f} s, {rw} unproven; without {to:.2f} s, {ro} "
+              f"unproven; time ratio without/with {to / tw:.2f}x", flush=True)
+        t0 = time.perf_counter()
+        sols = ncopt.solve(prob, time_limit=600, max_slipping=1, motion_boxes=20000)
+        tm = time.perf_counter() - t0
+        print(f"box ({what}) with motion_boxes=20000: {tm:.2f} s "
+              f"({tm / tw:.1f}x the default), complete={sols.complete}, "
+              f"{len(sols.info['reasons'])} unproven", flush=True)
+
+
 def main(argv):
+    if "--ablation" in argv:
+        ablation()
+        return
     quick = "--quick" in argv
     print(f"{'scene':36s} {'circular':>22s} | pyramid d: time ratio, count, "
           "acc. diff, slip angle")
@@ -91,6 +130,8 @@ def main(argv):
         circ = ncopt.solve(prob, **opts)
         tc = time.perf_counter() - t0
         proven = "complete" if circ.complete else "partial"
+        if not circ.complete:
+            proven += f" ({len(circ.info['reasons'])}/{circ.info['combinations']} unproven)"
         line = f"{name:36s} {tc:7.2f} s n={circ.count!s:>3} {proven:>8s} |"
         for d in (4, 8, 16):
             t0 = time.perf_counter()
