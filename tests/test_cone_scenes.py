@@ -60,6 +60,26 @@ def test_particle_at_rest_on_an_incline_pushed_sideways(F):
     assert sols.residual < 1e-12
 
 
+def test_a_friction_law_at_a_3d_contact_at_rest_is_refused_by_name():
+    """The circular cone takes one coefficient: with the law below (slope 2 up to N = 1,
+    then 0.5) the particle's N = m g cos a = 18.7 has coefficient (2 + 0.5 (N - 1))/N =
+    0.58, so using the first slope (2) would let a push of |f| = 12 > 0.58 N = 10.9 stick.
+    ncopt refuses the scene rather than answer for another law."""
+    P = ncopt.Parameters({"m": 2.0, "g": 9.81, "F": 12.0, "alpha": 0.0}, loads=("F", "g"),
+                         positive=("m",))
+    q, qd = ca.SX.sym("q", 3), ca.SX.sym("qd", 3)
+    law = ncopt.FrictionLaw.piecewise_linear(normal=(1.0,), slope=(2.0, 0.5))
+    scene = ncopt.Scene.from_mechanics(
+        name="particle", parameters=P, coordinates=q, velocities=qd,
+        kinetic_energy=0.5 * P["m"] * ca.dot(qd, qd),
+        forces=ca.vertcat(0, P["F"], -P["m"] * P["g"]),
+        contacts=[ncopt.Contact.at("plane", point=q, normal=(0, 0, 1), mu=law)],
+        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'plane': a friction law with "
+                                               r"breakpoints .* 3D contacts at rest"):
+        scene.problem()
+
+
 def test_particle_pyramid_agrees_in_the_limit():
     """The inscribed pyramid with d edges has inradius mu N cos(pi/d): far inside the cone
     (F = 2.5: |f| = 6.31 < mu N cos(pi/8) = 8.66) both stay; beyond it (F = 10: |f| =

@@ -385,6 +385,18 @@ class Scene:
         dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
         at_rest = sticking_3d(dims, v.reshape(-1), mu.reshape(-1), qd_at.reshape(-1)) \
             if cone else ()
+        if at_rest and self._laws is not None:
+            # the cone solver takes one coefficient per contact: a law's first slope
+            # would be used silently, and the answer could be wrong beyond its breakpoint
+            with_law = ", ".join(repr(n) for n, law in zip(self.contact_names,
+                                                           self._laws[0], strict=True)
+                                 if law is not None)
+            rest = ", ".join(repr(self.contact_names[j]) for j in at_rest)
+            raise SceneError(f"contact {with_law}: a friction law with breakpoints "
+                             "(ncopt.FrictionLaw) is not modelled in a scene with 3D "
+                             f"contacts at rest ({rest}): the circular cone takes one "
+                             "Coulomb coefficient per contact; give mu as a number or an "
+                             "expression of the parameters")
         if at_rest:  # the circular friction cone (mechanics/cone_contacts.py)
             P, Pd, B = (np.array(m, dtype=float) for m in self._plane_function(pv))
             return cone_problem(
