@@ -80,11 +80,15 @@ from ._cone_accel import relaxation_empty, solve_by_lines
 from ._cone_data import ConeProblem, build_system, combinations, phys_layout, public_mode
 from ._cone_exact import solve_fixed, solve_one
 from ._cone_motion import motion_excludes
+from .cone_uniqueness import find_monotone
 from .results import Status
 
 __all__ = ["ConeProblem", "ConeSolution", "ConeContinuum", "ConeSolutions", "solve_cone",
-           "pyramid_mapping", "solve_combination",
-           "QUANTITIES"]
+           "pyramid_mapping", "solve_combination", "likely_first",
+           "QUANTITIES", "UNIQUENESS"]
+
+#: ``ConeSolutions.complete_by`` when the list is complete by the uniqueness proof
+UNIQUENESS = "uniqueness proof (cone_monotone)"
 
 #: The physical quantities of a solution.
 QUANTITIES = ("reactions", "tangential", "gap_accelerations", "tangential_accelerations")
@@ -188,6 +192,15 @@ class ConeSolutions:
         Seconds.
     combinations : int
         Mode combinations visited.
+    complete_by : str
+        ``UNIQUENESS`` ("uniqueness proof (cone_monotone)") when ``complete`` holds
+        because the problem is proven to have exactly one solution
+        (:mod:`ncopt.solvers.cone_uniqueness`) and one verified solution was found (the
+        other combinations were not visited); "" otherwise (complete by the visit of
+        every combination, or not complete).
+    uniqueness : str
+        What the uniqueness proof gave: the statement proven, why it does not hold or
+        does not apply, or why it was not tried.
     """
 
     problem: ConeProblem
@@ -199,6 +212,8 @@ class ConeSolutions:
     status: Status
     time: float
     combinations: int = 0
+    complete_by: str = ""
+    uniqueness: str = ""
     _unique: dict = field(default=None, repr=False)
 
     @property
@@ -231,7 +246,8 @@ class ConeSolutions:
         head = (f"{self.count} solution(s), {len(self.continua)} continua, "
                 f"complete={self.complete}, degenerate={self.degenerate}, "
                 f"{self.combinations} mode combinations in {self.time:.3g} s")
-        lines = [head]
+        lines = [head] + ([f"  complete by the {self.complete_by}: {self.uniqueness}"]
+                          if self.complete_by else [])
         for s in self.solutions:
             lines.append(f"  {s.modes}: N = {[round(float(v), 6) for v in s.reactions]}")
         for c in self.continua:
@@ -272,7 +288,8 @@ def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
 
 
 def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
-               max_slipping: int = 2, motion_boxes: int = 0) -> ConeSolutions:
+               max_slipping: int = 2, motion_boxes: int = 0,
+               uniqueness: bool = True) -> ConeSolutions:
     """Every solution of a contact problem with 3D sticking contacts (module notes).
 
     Parameters
@@ -290,6 +307,11 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
         directions is first tried by the branch and bound over the directions of its
         motion (:mod:`ncopt.solvers._cone_motion`) with at most this many boxes: proven
         empty, or left to the other solvers.
+    uniqueness : bool
+        True (default): when the first verified solution is found, try the proof that the
+        problem has exactly one solution (:func:`ncopt.solvers.cone_uniqueness.find_monotone`,
+        exact); when it holds, stop there with ``complete=True`` and ``complete_by`` set.
+        False: visit every combination (for cross-checks).
 
     Returns
     -------
@@ -300,28 +322,48 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
     limit = iv.time_limit(time_limit)
     max_slipping = iv.integer("max_slipping", max_slipping, minimum=1)
     motion_boxes = iv.integer("motion_boxes", motion_boxes, minimum=0)
+    uniqueness = iv.flag("uniqueness", uniqueness)
     start = time.perf_counter()
     deadline = Deadline(limit)
-    sols, conts, reasons = [], [], []
-    degenerate, visited, stopped = False, 0, False
+    # per combination (its index in the enumeration order): solutions, continua, reasons
+    found_at, reasons_at = {}, {}
+    degenerate, visited, stopped, tried = False, 0, False, not uniqueness
+    complete_by, proof = "", ("not tried (uniqueness=False)" if not uniqueness else
+                              "not tried (no verified solution was found)")
     try:
-        for combo in combinations(prob):
+        for index, combo in likely_first(prob):
             deadline.check()
             visited += 1
             system = build_system(prob, combo)
             found, why, incomplete = solve_combination(prob, system, deadline, max_slipping,
                                                        motion_boxes)
+            sols, conts = [], []
             for f in found:
                 undecided = _collect(prob, system, f, sols, conts)
                 if undecided:
                     why = [*why, undecided]
+            found_at[index] = (sols, conts)
             if why:
-                reasons.extend(why)
                 degenerate |= not incomplete
-            if incomplete:
-                reasons.append(incomplete)
+            reasons_at[index] = [*why, incomplete] if incomplete else list(why)
+            if not tried and sols:
+                tried = True
+                proof = "the time limit was reached while it was decided"
+                evidence, proof = find_monotone(prob, deadline)
+                if evidence is not None and len(sols) == 1 and not conts and not any(
+                        s or c for i, (s, c) in found_at.items() if i != index):
+                    # exactly one solution exists (the proof) and this one is verified
+                    proof = evidence.statement()
+                    complete_by = UNIQUENESS
+                    found_at, reasons_at, degenerate = {index: (sols, [])}, {}, False
+                    break
     except TimeLimitReached:
         stopped = True
+    order = sorted(found_at)
+    sols = [s for i in order for s in found_at[i][0]]
+    conts = [c for i in order for c in found_at[i][1]]
+    reasons = [r for i in sorted(reasons_at) for r in reasons_at[i]]
+    if stopped:
         reasons.append(f"the time limit ({limit} s) was reached after {visited} mode "
                        "combinations")
     complete = not reasons
@@ -329,7 +371,19 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
     return ConeSolutions(problem=prob, solutions=tuple(sols), continua=tuple(conts),
                          complete=complete, degenerate=degenerate, reasons=tuple(reasons),
                          status=status, time=time.perf_counter() - start, combinations=visited,
+                         complete_by=complete_by if complete else "", uniqueness=proof,
                          _unique=_aggregate_unique(prob, sols, conts))
+
+
+def likely_first(prob: ConeProblem):
+    """``(index, combination)`` pairs of :func:`combinations` (index: its place there,
+    which orders the answer), visited by number of slipping contacts, then of open
+    contacts: all stick (or closed) first -- the mode of a system at rest, found by one
+    exact linear solve -- so that with the uniqueness proof a system at rest finishes
+    after one combination."""
+    combos = list(enumerate(combinations(prob)))
+    return sorted(combos, key=lambda ic: (sum(m.startswith("slip") for m in ic[1]),
+                                          sum(m == "open" for m in ic[1])))
 
 
 def solve_combination(prob, system, deadline, max_slipping: int = 2, motion_boxes: int = 0):

@@ -22,6 +22,16 @@ here, in one of two ways:
   searches 9, ``max_slipping=1`` proves 48 and searches 33 (faster: the p = 2 branch and
   bound dominates the time) -- before the acceleration-space decision, which proves 74
   of the 81 for a box on four corners that slides or stays (71 when it tips).
+  First, though, with ``uniqueness=True`` (default): once a verified solution is found
+  (the combinations are visited all-stick first, then by number of slipping and of open
+  contacts), the exact proof that the problem has exactly one solution for every force
+  (:mod:`ncopt.solvers.cone_uniqueness`, the proof of ``ncopt.certify``'s
+  ``cone_monotone``) is tried; when it holds that solution is the only one, the other
+  combinations are not visited and the answer is complete with
+  ``info["complete_by"] = "uniqueness proof (cone_monotone)"`` (``info["uniqueness"]``
+  says what was proven, or why the proof did not hold or was not tried).  A robot
+  standing at rest finishes after one combination.  ``uniqueness=False`` visits every
+  combination (for cross-checks).
   ``motion_boxes=B`` (default 0: off) lets each remaining combination with two or more
   slipping contacts be proven empty by a branch and bound of at most B boxes over the
   directions of its motion (:mod:`ncopt.solvers._cone_motion`): with B = 20000 a box on
@@ -142,16 +152,18 @@ def solve_cone_view(view, method: str, options: dict, *, solve) -> Solutions:
         raise OptionError(f"method {method!r} solves LCPs: the circular friction cone has "
                           "no LCP form; leave method='auto' (the circular-cone solver) or "
                           "ask for its pyramid approximation with friction='pyramid'")
-    unknown = sorted(set(options) - {"time_limit", "max_slipping", "motion_boxes"})
+    unknown = sorted(set(options) - {"time_limit", "max_slipping", "motion_boxes",
+                                     "uniqueness"})
     if unknown:
         raise OptionError(f"unknown option {unknown[0]!r} for the circular cone; it takes "
-                          "friction, time_limit, max_slipping, motion_boxes (or "
+                          "friction, time_limit, max_slipping, motion_boxes, uniqueness (or "
                           "friction='pyramid', edges)")
     return _circular(view, options.get("time_limit"), options.get("max_slipping", 2),
-                     options.get("motion_boxes", 0))
+                     options.get("motion_boxes", 0),
+                     iv.flag("uniqueness", options.get("uniqueness", True)))
 
 
-def _circular(view, time_limit, max_slipping, motion_boxes=0) -> Solutions:
+def _circular(view, time_limit, max_slipping, motion_boxes=0, uniqueness=True) -> Solutions:
     from .circular_cone import solve_cone
 
     prob = view.cone
@@ -161,7 +173,8 @@ def _circular(view, time_limit, max_slipping, motion_boxes=0) -> Solutions:
     res = solve_cone(cp, time_limit=None if time_limit is None
                      else max(0.0, iv.time_limit(time_limit) - built),
                      max_slipping=iv.integer("max_slipping", max_slipping, minimum=1),
-                     motion_boxes=iv.integer("motion_boxes", motion_boxes, minimum=0))
+                     motion_boxes=iv.integer("motion_boxes", motion_boxes, minimum=0),
+                     uniqueness=uniqueness)
     sols = tuple(_from_cone(prob, s) for s in res.solutions)
     pieces = tuple(ConePiece(c.kind, c.dimension, _modes(prob, c.point.modes),
                              _from_cone(prob, c.point, continuum=True), _unique(c.unique))
@@ -169,7 +182,9 @@ def _circular(view, time_limit, max_slipping, motion_boxes=0) -> Solutions:
     info = {"friction": "circular", "reasons": list(res.reasons),
             "combinations": res.combinations, "max_slipping": max_slipping,
             "motion_boxes": motion_boxes,
-            "build_time": built}
+            "build_time": built, "uniqueness": res.uniqueness}
+    if res.complete_by:
+        info["complete_by"] = res.complete_by
     if res.status is Status.LIMIT_REACHED:
         info["message"] = res.reasons[-1]
     unique = _unique_over(res) if (sols or pieces) else None
