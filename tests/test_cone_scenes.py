@@ -257,23 +257,27 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     s = stays[0]
     np.testing.assert_allclose(s.reactions, r[:4], rtol=1e-9)
     np.testing.assert_allclose(s.accelerations, 0.0, atol=1e-9)
-    # the time limit cuts the visit of the other 80 mode combinations short: said so
-    assert sols.complete is False or sols.count == 1
-    if not sols.complete:
-        assert sols.info["reasons"]
-    # without the torques the legs fold: the feet do not all stick
+    # the all-stick combination is visited first, and the uniqueness proof (W does not
+    # depend on the torques: the proof certify gives below) makes it the only solution:
+    # complete after one combination of the 81, within the time limit
+    assert sols.complete and sols.count == 1 and sols.status is ncopt.Status.SOLVED
+    assert sols.info["complete_by"] == "uniqueness proof (cone_monotone)"
+    assert sols.info["combinations"] == 1
+    # without the torques the legs fold: the feet do not all stick (one solution, the
+    # same proof: it holds for every applied force)
     limp = ncopt.solve(scene.problem(), time_limit=10, max_slipping=1)
+    assert limp.complete and limp.count == 1
     assert all(set(x.modes.values()) != {"stick"} for x in limp)
     # certify: one solution for every applied force, proven (strong monotonicity)
     cert = ncopt.certify(prob, time_limit=8)
     assert cert.is_p is True and cert.method.value == "cone_monotone"
-    # a sweep over a foot's friction, within its time limit: counts per point, and
-    # whether each is proven (the time limit cuts the mode visit short: not proven)
+    # a sweep over a foot's friction, within its time limit: one solution per point,
+    # each proven complete by the uniqueness proof
     ds = ncopt.sweep(scene, grid={"mu_FL_FOOT": [0.4, 0.8]}, fixed=taus, what="solve",
                      time_limit=16)
     assert ds.attrs["chunks_done"] == ds.attrs["chunks"]
     assert ds["count"].values.tolist() == [1.0, 1.0]
-    assert not ds["complete"].values.any()
+    assert ds["complete"].values.all()
 
 
 def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
