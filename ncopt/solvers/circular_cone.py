@@ -329,7 +329,7 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
     found_at, reasons_at = {}, {}
     degenerate, visited, stopped, tried = False, 0, False, not uniqueness
     complete_by, proof = "", ("not tried (uniqueness=False)" if not uniqueness else
-                              "not tried (no verified solution was found)")
+                              "not tried: no verified solution was found")
     try:
         for index, combo in likely_first(prob):
             deadline.check()
@@ -359,6 +359,9 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
                     break
     except TimeLimitReached:
         stopped = True
+    if not tried and any(c for _s, c in found_at.values()):
+        proof = ("not tried: a continuum of solutions was found (the reactions are not "
+                 "unique), and no isolated solution")
     order = sorted(found_at)
     sols = [s for i in order for s in found_at[i][0]]
     conts = [c for i in order for c in found_at[i][1]]
