@@ -1,11 +1,13 @@
 """3D scenes at rest (issue 21): the circular cone against the pyramid, through scenes.
 
-Run: ``python benchmarks/bench_cone_scenes.py [--quick] [--ablation]`` (several minutes:
+Run: ``python benchmarks/bench_cone_scenes.py [--quick] [--ablation] [--solo]`` (several minutes:
 the pyramid's LCPs of the box and the robot run to their time limits; ``--quick`` runs the
 first scene only; ``--ablation`` only times the box scenes with and without the
 acceleration-space decision of :mod:`ncopt.solvers._cone_accel`, as a ratio, with the
 number of combinations left unproven by each, and with ``motion_boxes=20000``, the
-branch and bound over motion directions of :mod:`ncopt.solvers._cone_motion`).  For each scene of
+branch and bound over motion directions of :mod:`ncopt.solvers._cone_motion`; ``--solo``
+only times Solo-12 standing with and without the uniqueness shortcut, ``uniqueness=False``
+visiting every combination within the row's 20 s limit).  For each scene of
 ``tests/test_cone_scenes.py`` at one force, prints, measured in one run on this machine:
 
 * the circular cone: wall time of ``ncopt.solve`` (with its ``max_slipping`` and
@@ -118,9 +120,28 @@ def ablation():
               f"{len(sols.info['reasons'])} unproven", flush=True)
 
 
+def solo():
+    """Solo-12 standing: the solver with the uniqueness proof (stops at the first verified
+    solution) and without it (every combination, within the 20 s limit), in one run."""
+    *_, (name, prob, opts) = cases(False)
+    out = {}
+    for label, unique in (("with", True), ("without", False)):
+        t0 = time.perf_counter()
+        sols = ncopt.solve(prob, uniqueness=unique, **opts)
+        out[label] = time.perf_counter() - t0
+        print(f"{name}, uniqueness={unique}: {out[label]:.2f} s, n={sols.count}, "
+              f"complete={sols.complete} ({sols.info.get('complete_by', 'visit')}), "
+              f"{sols.info['combinations']} of 81 combinations visited", flush=True)
+    print(f"time ratio without/with {out['without'] / out['with']:.1f}x (without: cut by the "
+          "limit unless complete)")
+
+
 def main(argv):
     if "--ablation" in argv:
         ablation()
+        return
+    if "--solo" in argv:
+        solo()
         return
     quick = "--quick" in argv
     print(f"{'scene':36s} {'circular':>22s} | pyramid d: time ratio, count, "
@@ -129,7 +150,8 @@ def main(argv):
         t0 = time.perf_counter()
         circ = ncopt.solve(prob, **opts)
         tc = time.perf_counter() - t0
-        proven = "complete" if circ.complete else "partial"
+        proven = ("complete" + (" (uniqueness proof)" if "complete_by" in circ.info else "")
+                  if circ.complete else "partial")
         if not circ.complete:
             proven += f" ({len(circ.info['reasons'])}/{circ.info['combinations']} unproven)"
         line = f"{name:36s} {tc:7.2f} s n={circ.count!s:>3} {proven:>8s} |"
