@@ -174,3 +174,30 @@ def test_solo12_standing_with_holding_torques_is_complete_after_one_combination(
     np.testing.assert_allclose(s.reactions, r[:4], rtol=1e-9)
     np.testing.assert_allclose(s.accelerations, 0.0, atol=1e-9)
     assert sols.time < 10
+
+
+def test_the_proof_is_remembered_by_the_data_it_depends_on():
+    """The proof holds for every c (every applied force), so the rod at two forces shares
+    one decision, while the rod with another mu (1/2: proven; 10: no weights, derived in
+    tests/test_cone_certify.py) does not; an answer cut by the time limit is not kept."""
+    import time
+
+    from ncopt._common.deadline import Deadline, TimeLimitReached
+    from ncopt.solvers.cone_route import cone_problem_of
+    from ncopt.solvers.cone_uniqueness import uniqueness_proof
+
+    def cp(mu, Q):
+        return cone_problem_of(_rod3d(mu).with_forces(Q))
+
+    a, b = cp(0.5, [0.0, 0.0, -1.0, 0.0, 0.0]), cp(0.5, [3.0, 1.0, -2.0, 0.0, 1.0])
+    assert list(a.c) != list(b.c)
+    first = uniqueness_proof(a)
+    assert first[0] is not None and uniqueness_proof(b) is first
+    rough = cp(10.0, [0.0, 0.0, -1.0, 0.0, 0.0])
+    assert uniqueness_proof(rough)[0] is None
+    fresh = cp(0.75, [0.0, 0.0, -1.0, 0.0, 0.0])
+    late = Deadline(1e-9)
+    time.sleep(0.01)
+    with pytest.raises(TimeLimitReached):
+        uniqueness_proof(fresh, late)
+    assert uniqueness_proof(fresh)[0] is not None  # mu = 3/4 < 1.08: proven, decided now

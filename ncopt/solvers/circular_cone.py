@@ -80,7 +80,7 @@ from ._cone_accel import relaxation_empty, solve_by_lines
 from ._cone_data import ConeProblem, build_system, combinations, phys_layout, public_mode
 from ._cone_exact import solve_fixed, solve_one
 from ._cone_motion import motion_excludes
-from .cone_uniqueness import find_monotone
+from .cone_uniqueness import uniqueness_proof
 from .results import Status
 
 __all__ = ["ConeProblem", "ConeSolution", "ConeContinuum", "ConeSolutions", "solve_cone",
@@ -309,7 +309,7 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
         empty, or left to the other solvers.
     uniqueness : bool
         True (default): when the first verified solution is found, try the proof that the
-        problem has exactly one solution (:func:`ncopt.solvers.cone_uniqueness.find_monotone`,
+        problem has exactly one solution (:func:`ncopt.solvers.cone_uniqueness.uniqueness_proof`,
         exact); when it holds, stop there with ``complete=True`` and ``complete_by`` set.
         False: visit every combination (for cross-checks).
 
@@ -349,7 +349,7 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
             if not tried and sols:
                 tried = True
                 proof = "the time limit was reached while it was decided"
-                evidence, proof = find_monotone(prob, deadline)
+                evidence, proof = uniqueness_proof(prob, deadline)
                 if evidence is not None and len(sols) == 1 and not conts and not any(
                         s or c for i, (s, c) in found_at.items() if i != index):
                     # exactly one solution exists (the proof) and this one is verified

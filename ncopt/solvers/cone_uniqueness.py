@@ -92,6 +92,7 @@ Thm 2.3.3; Ivanov (2003), Proposition 1 (the P-matrix analogue for sliding conta
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -100,7 +101,7 @@ import numpy as np
 from ..errors import ProblemError
 
 __all__ = ["MonotoneEvidence", "monotone_matrix", "ldl_pivots", "find_monotone",
-           "check_monotone", "effective_matrix", "decoupled_pivots"]
+           "check_monotone", "effective_matrix", "decoupled_pivots", "uniqueness_proof"]
 
 #: significant digits kept when the LMI's float weights are rounded to rationals
 DIGITS = 10
@@ -351,3 +352,31 @@ def check_monotone(cp, evidence: MonotoneEvidence, check=None) -> bool:
     pivots = ldl_pivots(monotone_matrix(cp, w, e, W), check)
     return (len(pivots) == len(W) and all(p > 0 for p in pivots)
             and [_fraction(p) for p in pivots] == [Fraction(p) for p in evidence.pivots])
+
+
+#: decided proofs by the exact data they depend on (W, H, kinds, sticking, mu; not c)
+_PROOFS: OrderedDict = OrderedDict()
+_PROOFS_KEPT = 256
+
+
+def _key(cp) -> tuple:
+    def exact(a):
+        return tuple((int(f.p), int(f.q)) for f in map(_fmpq, np.ravel(a)))
+
+    return (cp.kinds, cp.sticking, np.shape(cp.W), exact(cp.W), exact(cp.H), exact(cp.mu))
+
+
+def uniqueness_proof(cp, deadline=None):
+    """:func:`find_monotone` remembered by the data it depends on: the proof holds for
+    every applied force, i.e. every c, so problems that differ only in c (the same system
+    at other forces: a sweep, sampled loads) decide it once.  Only decided answers are
+    kept (TimeLimitReached passes through)."""
+    key = _key(cp)
+    if key in _PROOFS:
+        _PROOFS.move_to_end(key)
+        return _PROOFS[key]
+    out = find_monotone(cp, deadline)
+    _PROOFS[key] = out
+    while len(_PROOFS) > _PROOFS_KEPT:
+        _PROOFS.popitem(last=False)
+    return out
