@@ -43,6 +43,18 @@ def _same_answers(a, b):
         np.testing.assert_allclose(s.accelerations, t.accelerations, atol=1e-12)
 
 
+def _one_by_both(prob, proven: str):
+    """Solve with the shortcut and with the full visit: one solution, both complete, the
+    same answer, the shortcut's completeness by the proof (``proven`` in its statement)."""
+    fast = ncopt.solve(prob)
+    full = ncopt.solve(prob, uniqueness=False)
+    assert fast.complete and full.complete and fast.count == full.count == 1
+    _same_answers(fast, full)
+    assert fast.info["complete_by"] == UNIQUENESS and proven in fast.info["uniqueness"]
+    assert "complete_by" not in full.info and "not tried" in full.info["uniqueness"]
+    return fast, full
+
+
 def _rod3d(mu):
     scene = ncopt.load_scene("problems/painleve_rod_3d.py")
     return scene.problem(speed=0.0, mu=mu, theta=math.atan(2))
@@ -55,14 +67,7 @@ def test_particle_on_an_incline_the_shortcut_equals_the_full_visit(F):
     contact's axes (W_NT = 0): the decoupled proof holds for every mu, so the first
     verified solution ends the visit; the full visit of the three modes finds the same one
     and nothing else."""
-    prob = _particle(F=F).problem()
-    fast = ncopt.solve(prob)
-    full = ncopt.solve(prob, uniqueness=False)
-    assert fast.complete and full.complete and fast.count == full.count == 1
-    _same_answers(fast, full)
-    assert fast.info["complete_by"] == UNIQUENESS
-    assert "W_NT = 0" in fast.info["uniqueness"]
-    assert "complete_by" not in full.info and "not tried" in full.info["uniqueness"]
+    fast, full = _one_by_both(_particle(F=F).problem(), "W_NT = 0")
     assert full.info["combinations"] == 3
     assert fast.info["combinations"] == (1 if fast[0].modes["plane"] == "stick" else 3)
 
@@ -81,13 +86,7 @@ def test_painleve_rod_with_mu_one_half_the_shortcut_equals_the_full_visit():
     forces = [np.array([0.0, 0.0, -1.0, 0.0, 0.0])] + [20 * rng.standard_normal(5)
                                                         for _ in range(5)]
     for Q in forces:
-        prob = calm.with_forces(Q)
-        fast = ncopt.solve(prob)
-        full = ncopt.solve(prob, uniqueness=False)
-        assert fast.complete and full.complete and fast.count == full.count == 1
-        _same_answers(fast, full)
-        assert fast.info["complete_by"] == UNIQUENESS
-        assert "strongly monotone" in fast.info["uniqueness"]
+        fast, full = _one_by_both(calm.with_forces(Q), "strongly monotone")
         assert fast.info["combinations"] <= full.info["combinations"] == 3
         used += fast.info["combinations"] < full.info["combinations"]
         if Q[2] == -1.0:
