@@ -37,6 +37,14 @@ What is proven, by the number p of contacts that slip in a combination:
 * p > ``max_slipping`` otherwise: solutions are searched (multistart Newton), verified (Krawczyk,
   or exactly at a rational direction) and returned with ``complete=False``.
 
+First of all, the combinations are visited all-stick (and closed) first, then by number of
+slipping and of open contacts, and at the first verified solution (exact, or a Krawczyk
+ball holding exactly one) the exact proof that the problem has exactly one solution for
+every force is tried (:mod:`ncopt.solvers.cone_uniqueness`, De Saxce's map strongly
+monotone): when it holds that solution is the only one, the visit stops and the list is
+complete (``complete_by``; ``uniqueness=False`` turns it off).  A robot standing at rest
+is decided by one linear solve.
+
 Reasons for ``complete=False`` are listed in ``reasons``; ``degenerate`` is set when a
 set could not be decided (a threshold with indeterminacy, a singular solution).
 
@@ -311,6 +319,8 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
         True (default): when the first verified solution is found, try the proof that the
         problem has exactly one solution (:func:`ncopt.solvers.cone_uniqueness.uniqueness_proof`,
         exact); when it holds, stop there with ``complete=True`` and ``complete_by`` set.
+        The proof is decided for the exact data (a ConeProblem holds no balls); a
+        continuum (W singular) or a problem with several solutions never passes it.
         False: visit every combination (for cross-checks).
 
     Returns
