@@ -276,9 +276,9 @@ def test_classify_of_an_uncertified_scene_respects_its_time_limit():
 @pytest.mark.slow
 def test_solo12_at_rest_certified_and_consistent_with_the_solver():
     """Solo-12 standing (four feet at rest, mu = 1/2): the certificate holds -- one
-    solution for every applied force (joint torques, gravity).  The solver cannot prove
-    completeness for four contacts within a short limit, but every solution it verifies
-    is a solution: at random forces it must never find two."""
+    solution for every applied force (joint torques, gravity).  At random forces the solver
+    must never find two, and the one it verifies (if found within the limit) is proven the
+    only one by the same proof (complete by the uniqueness proof, tests/test_cone_unique.py)."""
     from test_cone_scenes import _solo_holding_torques, solo_at_rest
 
     scene = solo_at_rest()
@@ -292,3 +292,4 @@ def test_solo12_at_rest_certified_and_consistent_with_the_solver():
         sols = ncopt.solve(prob.with_forces(Q0 + rng.standard_normal(Q0.shape[0])),
                            time_limit=5, max_slipping=1)
         assert sols.count <= 1
+        assert sols.complete == (sols.count == 1)  # found: the only one (the proof above)
