@@ -200,3 +200,24 @@ def test_the_proof_is_remembered_by_the_data_it_depends_on():
     with pytest.raises(TimeLimitReached):
         uniqueness_proof(fresh, late)
     assert uniqueness_proof(fresh)[0] is not None  # mu = 3/4 < 1.08: proven, decided now
+
+
+def test_certify_after_solve_decides_the_proof_once(monkeypatch):
+    """certify and the solver ask the same remembered proof: after a solve of the rod with
+    mu = 0.6 (proven: below 1.08), certify of the same problem finds the decision made, so
+    the search for the weights (an LMI) runs once, not twice."""
+    import ncopt.solvers.cone_uniqueness as uniqueness
+
+    calls = []
+    search = uniqueness.find_monotone
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return search(*args, **kwargs)
+
+    monkeypatch.setattr(uniqueness, "find_monotone", counted)
+    prob = _rod3d(0.6)
+    assert ncopt.solve(prob).info["complete_by"] == UNIQUENESS
+    cert = ncopt.certify(prob)
+    assert cert.is_p is True and cert.verify()
+    assert len(calls) == 1

@@ -37,13 +37,15 @@ __all__ = ["certify_cone", "monotone_proof"]
 
 def monotone_proof(view, deadline):
     """``(MonotoneEvidence, None)`` or ``(None, reason)`` for a view with ``cone``
-    (:func:`.cone_monotone.find_monotone` on its exact contact-space data)."""
+    (:func:`.cone_monotone.find_monotone` on its exact contact-space data, remembered
+    with the solver's decisions by :func:`ncopt.solvers.cone_uniqueness.uniqueness_proof`:
+    the proof does not depend on the force, so a solve that ran first decided it)."""
     from ..._common.deadline import TimeLimitReached
     from ...solvers.cone_route import cone_problem_of
-    from .cone_monotone import find_monotone
+    from ...solvers.cone_uniqueness import uniqueness_proof
 
     try:
-        return find_monotone(cone_problem_of(view.cone), deadline)
+        return uniqueness_proof(cone_problem_of(view.cone), deadline)
     except TimeLimitReached:
         return None, (f"the time limit of {deadline.time_limit:g} s passed before the "
                       "monotonicity proof was decided")
