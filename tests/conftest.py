@@ -36,6 +36,27 @@ def solution_set(sols) -> set[tuple]:
     return {tuple(Fraction(v) for v in s.exact) for s in sols.solutions}
 
 
+def fraction_solve(A, B):
+    """``(X, det A)`` with ``A X = B`` by Gauss-Jordan in Fractions (A nonsingular, B a
+    list of rows): a reference independent of flint and of ncopt's eliminations."""
+    n = len(A)
+    T = [list(A[i]) + list(B[i]) for i in range(n)]
+    det = Fraction(1)
+    for col in range(n):
+        piv = next(r for r in range(col, n) if T[r][col] != 0)
+        if piv != col:
+            T[col], T[piv] = T[piv], T[col]
+            det = -det
+        p = T[col][col]
+        det *= p
+        T[col] = [v / p for v in T[col]]
+        for r in range(n):
+            if r != col and T[r][col] != 0:
+                f = T[r][col]
+                T[r] = [u - f * v for u, v in zip(T[r], T[col], strict=True)]
+    return [row[n:] for row in T], det
+
+
 def principal_minors(M: np.ndarray) -> dict[tuple, float]:
     k = M.shape[0]
     return {a: float(np.linalg.det(M[np.ix_(a, a)]))

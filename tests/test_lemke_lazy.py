@@ -8,6 +8,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from conftest import fraction_solve
 
 import ncopt
 from ncopt.solvers.results import DeferredRecord, Solution
@@ -21,24 +22,10 @@ def _pattern_solution(M, q, a):
     k = len(q)
     Mf = [[Fraction(float(v)) for v in row] for row in M]
     qf = [Fraction(float(v)) for v in q]
-    n = len(a)
-    A = [[Mf[i][j] for j in a] + [-qf[i]] for i in a]
-    det = Fraction(1)
-    for c in range(n):
-        p = next(r for r in range(c, n) if A[r][c] != 0)  # nonsingular: proven by Lemke
-        if p != c:
-            A[c], A[p] = A[p], A[c]
-            det = -det
-        det *= A[c][c]
-        piv = A[c][c]
-        A[c] = [x / piv for x in A[c]]
-        for r in range(n):
-            if r != c and A[r][c] != 0:
-                f = A[r][c]
-                A[r] = [x - f * y for x, y in zip(A[r], A[c], strict=True)]
+    X, det = fraction_solve([[Mf[i][j] for j in a] for i in a], [[-qf[i]] for i in a])
     z = [Fraction(0)] * k
     for s, i in enumerate(a):
-        z[i] = A[s][n]
+        z[i] = X[s][0]
     w = [sum(Mf[i][j] * z[j] for j in range(k)) + qf[i] for i in range(k)]
     return tuple(z), tuple(w), (1 if det > 0 else -1)
 

@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 import pytest
 import rigid_body as rb
-from conftest import PROBLEMS
+from conftest import PROBLEMS, fraction_solve
 
 import ncopt
 from ncopt.mechanics import rigorous as R
@@ -234,22 +234,6 @@ def _urdf_box(names=("corner_a", "corner_b", "corner_c")):
                                   for n in names], q=q, v=v)
 
 
-def _gauss_jordan(A, B):
-    """X with A X = B in Fractions (a reference independent of flint)."""
-    n = len(A)
-    M = [list(A[i]) + list(B[i]) for i in range(n)]
-    for col in range(n):
-        piv = next(r for r in range(col, n) if M[r][col] != 0)
-        M[col], M[piv] = M[piv], M[col]
-        p = M[col][col]
-        M[col] = [v / p for v in M[col]]
-        for r in range(n):
-            if r != col and M[r][col] != 0:
-                f = M[r][col]
-                M[r] = [u - f * v for u, v in zip(M[r], M[col], strict=True)]
-    return [row[n:] for row in M]
-
-
 def test_urdf_box_is_exact_from_pinocchios_floats():
     """tests/data/urdf/box.urdf, three sliding corners.  The scene's Function holds
     Pinocchio's C, h, J, Jdot v, T, slip as float constants and Q = g Q1: taken exactly,
@@ -269,7 +253,7 @@ def test_urdf_box_is_exact_from_pinocchios_floats():
     mu = [Fraction(params[f"mu_{n}"]) for n in names]
     d = [m * (1 if s > 0 else -1) for m, s in zip(mu, slip.reshape(-1), strict=True)]
     rhs = np.hstack([F(J).T, F(T).T, (g * F(Q1) - F(h))]).tolist()
-    X = np.array(_gauss_jordan(F(C).tolist(), rhs), dtype=object)
+    X = np.array(fraction_solve(F(C).tolist(), rhs)[0], dtype=object)
     Jq = F(J)
     W = Jq @ X[:, :3]
     H = -(Jq @ X[:, 3:6]) * np.array(d, dtype=object)[None, :]
