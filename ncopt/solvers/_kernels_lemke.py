@@ -24,6 +24,7 @@ _jit = jit_for(__name__)
 
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 _verify = sibling(__name__, __file__, "ncopt.solvers._kernels_verify")
+_final = sibling(__name__, __file__, "ncopt.solvers._kernels_final")
 
 __all__ = ["lemke_tableau", "lemke_state", "lemke_start", "lemke_run", "lemke_solution",
            "verify_pattern", "verify_final_pattern", "lcp_residual", "lemke_fast",
@@ -62,6 +63,12 @@ def lemke_tableau(Ms, qs):
 def lemke_state(k):
     """The state ``S`` of the initial tableau (see the notes above)."""
     S = np.empty(3 * k + 3, np.int64)
+    _init_state(S, k)
+    return S
+
+
+@_jit
+def _init_state(S, k):
     S[0] = 2 * k
     S[1] = 0
     for i in range(k):
@@ -69,7 +76,6 @@ def lemke_state(k):
         S[2 + k + i] = -1 - i
         S[2 + 2 * k + i] = i
     S[2 + 3 * k] = k
-    return S
 
 
 @_jit
@@ -166,10 +172,15 @@ def lemke_start(T, S, tol):
     """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
     negative."""
     k = T.shape[1]
-    rows = np.empty(2 * k, np.int64)  # (no np.arange: slow in numba)
-    for i in range(k):
+    _start(T, S, tol, np.empty(2 * k, np.int64), np.empty(3 * k + 2))
+
+
+@_jit
+def _start(T, S, tol, rows, work):
+    """:func:`lemke_start` with its work space: ``rows`` 2k ints, ``work`` 3k + 2 floats."""
+    k = T.shape[1]
+    for i in range(k):  # (no np.arange: slow in numba)
         rows[i] = i
-    work = np.empty(3 * k + 2)
     leave = _lexmin(T, S, rows[:k], k, T[k], tol, -1, True, rows[k:],
                     work[:k])  # (divisors unused)
     _pivot_on(T, S, leave, 2 * k, work[k:2 * k + 2], work[2 * k + 2:])
@@ -182,9 +193,14 @@ def lemke_run(T, S, tol, max_pivots, chunk):
     """Up to ``chunk`` complementary pivots; returns a LEMKE_* code (CONTINUE when the
     chunk ran out, so the caller can look at its clock)."""
     k = T.shape[1]
+    return _run(T, S, tol, max_pivots, chunk, np.empty(k, np.int64), np.empty(3 * k + 2))
+
+
+@_jit
+def _run(T, S, tol, max_pivots, chunk, cand, work):
+    """:func:`lemke_run` with its work space: ``cand`` k ints, ``work`` 3k + 2 floats."""
+    k = T.shape[1]
     z0 = 2 * k
-    cand = np.empty(k, np.int64)
-    work = np.empty(3 * k + 2)
     vals, prow, col = work[:k], work[k:2 * k + 2], work[2 * k + 2:]
     tq = T[k + 1]  # q~ (a view: the pivots update it in place)
     for _ in range(chunk):
@@ -330,10 +346,16 @@ def lcp_residual(M, q, z, w):
     """:meth:`ncopt.LCP.residual` in one pass (nan when something overflows; the caller
     then takes the overflow-proof path): each row's error and w_i relative to the size
     of that row's terms, z relative to max |z|."""
+    return _residual(M, q, z, w, np.empty(M.shape[0], np.int64))
+
+
+@_jit
+def _residual(M, q, z, w, nz):
+    """:func:`lcp_residual`; ``nz``: k ints of work space."""
     k = M.shape[0]
     zmax = 0.0
-    nz = np.empty(k, np.int64)  # the support of z: a zero z_j adds a zero term (M finite;
-    n = 0                       # only the sign of a zero sum may differ, and |.| drops it)
+    n = 0  # the support of z: a zero z_j adds a zero term (M finite; only the sign of a
+    #        zero sum may differ, and |.| drops it)
     for i in range(k):
         zmax = max(zmax, abs(z[i]))
         if z[i] != 0.0:
@@ -380,47 +402,75 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     unscaled (z the basis's values, the verified ones when verified); ``support`` the
     final basis's support, ascending.
     """
-    r, c, t, Ms, qs, exact = _scale.scale_data(M, q, iterations)
     k = M.shape[0]
+    # three allocations serve every step (at k = 5 each costs as much as a pivot):
+    # ints (the scaling's, the state, the pivots' and the pattern's), floats (q', the
+    # scaling's, the pivots' and the verification's) and the tableau above M'^T
+    ni = k * (k + 1) + 3 * k + 2
+    ints = np.empty(ni + 3 * k + 3 + 4 * k, np.int64)
+    S = ints[ni:ni + 3 * k + 3]
+    rows = ints[ni + 3 * k + 3:ni + 5 * k + 3]
+    a = ints[ni + 5 * k + 3:ni + 6 * k + 3]
+    where = ints[ni + 6 * k + 3:ni + 7 * k + 3]
+    floats = np.empty(5 * k + 3 + _final.work_size(k))
+    qs = floats[:k]
+    work = floats[2 * k + 1:5 * k + 3]
+    TM = np.empty((2 * k + 2, k))
+    T = TM[:k + 2]
+    MsT = TM[k + 2:]
+    exact = _scale.scale_into(M, q, iterations, ints, floats[k:2 * k + 1], MsT, qs, True)
+    r = ints[:k]
+    c = ints[k:2 * k]
+    t = ints[2 * k]
     values = np.zeros(2 * k)
     residual = math.nan
     trivial = True
     for i in range(k):
+        where[i] = -1
         if not qs[i] >= 0.0:
             trivial = False
-    inside = np.zeros(k, np.bool_)
     code = LEMKE_SOLUTION
     pivots = 0
-    T = np.empty((0, 0))
-    S = np.empty(0, np.int64)
+    n = 0
     if not trivial:
-        T = lemke_tableau(Ms, qs)
-        S = lemke_state(k)
-        lemke_start(T, S, tol)
-        code = lemke_run(T, S, tol, max_pivots, chunk)
+        for j in range(k):  # the tableau [-M' | -1 | q'] transposed
+            for i in range(k):
+                T[j, i] = -MsT[j, i]
+        for i in range(k):
+            T[k, i] = -1.0
+            T[k + 1, i] = qs[i]
+        _init_state(S, k)
+        _start(T, S, tol, rows, work)
+        code = _run(T, S, tol, max_pivots, chunk, rows, work)
         pivots = S[1]
         if code == LEMKE_SOLUTION:
-            zs, inside = lemke_solution(T, S)
             for i in range(k):
-                values[i] = _scale.ldexp(zs[i], int(c[i] - t))
+                v = S[2 + i]
+                if k <= v < 2 * k:
+                    where[v - k] = i
+            for j in range(k):
+                if where[j] >= 0:
+                    a[n] = j
+                    n += 1
+                    values[j] = _scale.ldexp(max(T[k + 1, where[j]], 0.0), int(c[j] - t))
     vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
-        vcode, z, w, sign, ok = verify_final_pattern(Ms, qs, inside, r, c, t, T, S, False)
-        if vcode == 1:
+        vcode, ok, fallback = _final.verify_basis(MsT, qs, T, S, r, c, t, a, n, where,
+                                                  floats[5 * k + 3:], values)
+        if fallback:  # the tableau's inverse did not serve: the LU path
+            inside = np.empty(k, np.bool_)
             for i in range(k):
-                values[i] = z[i]
-                values[k + i] = w[i]
-            residual = lcp_residual(M, q, z, w)
-    n = 0
-    for i in range(k):
-        if inside[i]:
-            n += 1
+                inside[i] = where[i] >= 0
+            vcode, z, w, sign, ok = verify_final_pattern(
+                np.ascontiguousarray(MsT.T), qs, inside, r, c, t, np.empty((0, 0)),
+                np.empty(0, np.int64), False)
+            if vcode == 1:
+                for i in range(k):
+                    values[i] = z[i]
+                    values[k + i] = w[i]
+        if vcode == 1:
+            residual = _residual(M, q, values[:k], values[k:], rows)
     support = np.empty(n, np.int64)
-    n = 0
-    for i in range(k):
-        if inside[i]:
-            support[n] = i
-            n += 1
+    for s in range(n):
+        support[s] = a[s]
     return code, vcode, sign, ok, pivots, residual, values, support
-
-

@@ -21,7 +21,7 @@ from ._jitting import jit_for
 
 _jit = jit_for(__name__)
 
-__all__ = ["ldexp", "equilibrate_exponents", "scale_data"]
+__all__ = ["ldexp", "equilibrate_exponents", "scale_data", "scale_into"]
 
 
 #: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
@@ -54,11 +54,11 @@ _NONE = -(1 << 30)
 
 
 @_jit
-def _exponent_table(M, q):
-    """``math.frexp(v)[1]`` of every entry of ``[M q]`` (k x (k + 1); ``_NONE`` for
-    zeros), from the bits where v is normal."""
+def _exponent_table(M, q, ex):
+    """``math.frexp(v)[1]`` of every entry of ``[M q]`` into ``ex`` (flat, row i at
+    ``i (k + 1)``; ``_NONE`` for zeros), from the bits where v is normal."""
     k = M.shape[0]
-    ex = np.empty((k, k + 1), np.int64)
+    w = k + 1
     mb = np.ascontiguousarray(M).reshape(k * k).view(np.int64)
     qb = np.ascontiguousarray(q).view(np.int64)
     sub = False
@@ -67,41 +67,42 @@ def _exponent_table(M, q):
         # subnormals, which a second pass (rare) tells apart
         for j in range(k):
             b = (mb[i * k + j] >> 52) & 0x7FF
-            ex[i, j] = b - 1022 if b != 0 else _NONE
+            ex[i * w + j] = b - 1022 if b != 0 else _NONE
             sub |= (b == 0) & (M[i, j] != 0.0)
         b = (qb[i] >> 52) & 0x7FF
-        ex[i, k] = b - 1022 if b != 0 else _NONE
+        ex[i * w + k] = b - 1022 if b != 0 else _NONE
         sub |= (b == 0) & (q[i] != 0.0)
     if sub:
         for i in range(k):
             for j in range(k + 1):
                 v = q[i] if j == k else M[i, j]
-                if ex[i, j] == _NONE and v != 0.0:
-                    ex[i, j] = math.frexp(v)[1]
-    return ex
+                if ex[i * w + j] == _NONE and v != 0.0:
+                    ex[i * w + j] = math.frexp(v)[1]
 
 
 @_jit
-def _balance(ex, iterations):
-    """The exponents (r, c, t) of :func:`equilibrate_exponents` from the exponent table."""
-    k = ex.shape[0]
-    r = np.zeros(k, np.int64)
-    cc = np.zeros(k + 1, np.int64)  # c, then t
+def _balance(ex, iterations, r, cc, best):
+    """The exponents of :func:`equilibrate_exponents` from the exponent table ``ex``
+    (flat, k (k + 1)): r into ``r`` (k), c then t into ``cc`` (k + 1); ``best``: k + 1
+    ints of work space."""
+    k = r.shape[0]
+    w = k + 1
     # rows to [1, 2) (full step: exact covariance under uniform scaling)
+    for j in range(k + 1):
+        cc[j] = 0
     for i in range(k):
         big = _NONE
         for j in range(k + 1):
-            big = max(big, ex[i, j])
-        if big > _NONE:
-            r[i] = 1 - big
-    best = np.empty(k + 1, np.int64)
+            big = max(big, ex[i * w + j])
+        r[i] = 1 - big if big > _NONE else 0
     for _ in range(iterations):
         changed = False
         # columns (and the load column), half steps; rows advance together (vectorised)
-        best[:] = _NONE
+        for j in range(k + 1):
+            best[j] = _NONE
         for i in range(k):
             for j in range(k + 1):
-                best[j] = max(best[j], ex[i, j] + r[i] + cc[j])
+                best[j] = max(best[j], ex[i * w + j] + r[i] + cc[j])
         for j in range(k + 1):
             step = -(best[j] // 2) if best[j] > _NONE // 2 else 0
             if step != 0:
@@ -111,7 +112,7 @@ def _balance(ex, iterations):
         for i in range(k):
             b = _NONE
             for j in range(k + 1):
-                b = max(b, ex[i, j] + cc[j])
+                b = max(b, ex[i * w + j] + cc[j])
             b += r[i]
             step = -(b // 2) if b > _NONE // 2 else 0
             if step != 0:
@@ -119,8 +120,6 @@ def _balance(ex, iterations):
                 r[i] += step
         if not changed:
             break
-    return r, cc
-
 
 
 @_jit
@@ -135,7 +134,11 @@ def equilibrate_exponents(M, q, iterations):
     data are then not exact).
     """
     k = M.shape[0]
-    r, cc = _balance(_exponent_table(M, q), iterations)
+    ex = np.empty(k * (k + 1), np.int64)
+    r = np.empty(k, np.int64)
+    cc = np.empty(2 * k + 2, np.int64)
+    _exponent_table(M, q, ex)
+    _balance(ex, iterations, r, cc[:k + 1], cc[k + 1:])
     return r, cc[:k].copy(), cc[k]
 
 
@@ -144,14 +147,35 @@ def scale_data(M, q, iterations):
     """``(r, c, t, M', q', exact)``: the exponents of :func:`equilibrate_exponents`, the
     scaled data (``ldexp``, correctly rounded) and whether they are exact."""
     k = M.shape[0]
-    ex = _exponent_table(M, q)
-    r, cc = _balance(ex, iterations)
+    ints = np.empty(k * (k + 1) + 3 * k + 2, np.int64)
+    r = ints[:k]
+    cc = ints[k:2 * k + 1]
     Ms = np.empty((k, k))
     qs = np.empty(k)
+    exact = scale_into(M, q, iterations, ints, np.empty(k + 1), Ms, qs, False)
+    return r.copy(), cc[:k].copy(), cc[k], Ms, qs, exact
+
+
+@_jit
+def scale_into(M, q, iterations, ints, f, Ms, qs, transposed):
+    """:func:`scale_data` into given arrays: r into ``ints[:k]``, c then t into
+    ``ints[k:2k+1]``, the scaled matrix into ``Ms`` (k x k; its transpose when
+    ``transposed``) and ``qs``; returns whether the scaled data are exact.  ``ints``:
+    at least k (k + 1) + 3k + 2 ints, ``f``: k + 1 floats (work space: one caller's
+    allocations serve every step)."""
+    k = M.shape[0]
+    r = ints[:k]
+    cc = ints[k:2 * k + 1]
+    ex = ints[3 * k + 2:]
+    _exponent_table(M, q, ex)
+    _balance(ex, iterations, r, cc, ints[2 * k + 1:3 * k + 2])
+    w = k + 1
     exact = True
-    lo = cc.min()
-    hi = cc.max()
-    f = np.empty(k + 1)
+    lo = cc[0]
+    hi = cc[0]
+    for j in range(k + 1):
+        lo = min(lo, cc[j])
+        hi = max(hi, cc[j])
     fb = f.view(np.int64)  # f_j = 2^(r_i + c_j) built from its bits (vectorises)
     for i in range(k):
         ri = r[i]
@@ -160,14 +184,18 @@ def scale_data(M, q, iterations):
             # in the normal range scaling is an exact multiplication: whole rows at once
             bad = False
             for j in range(k + 1):
-                e = ex[i, j] + ri + cc[j]
+                e = ex[i * w + j] + ri + cc[j]
                 bad |= (e > 1023) | ((e < -1020) & (e > _NONE // 2))
             fast = not bad
         if fast:
             for j in range(k + 1):
                 fb[j] = (ri + cc[j] + 1023) << 52  # a normal power of two: -1022..1023
-            for j in range(k):
-                Ms[i, j] = M[i, j] * f[j]
+            if transposed:
+                for j in range(k):
+                    Ms[j, i] = M[i, j] * f[j]
+            else:
+                for j in range(k):
+                    Ms[i, j] = M[i, j] * f[j]
             qs[i] = q[i] * f[k]
             continue
         for j in range(k + 1):
@@ -179,7 +207,8 @@ def scale_data(M, q, iterations):
                 exact = False
             if j == k:
                 qs[i] = s
+            elif transposed:
+                Ms[j, i] = s
             else:
                 Ms[i, j] = s
-    return r, cc[:k].copy(), cc[k], Ms, qs, exact
-
+    return exact

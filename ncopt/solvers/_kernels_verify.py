@@ -42,7 +42,8 @@ _jit = jit_for(__name__)
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 
 __all__ = ["verify_system", "verify_core", "basis_sign", "verify_mapping", "in_range",
-           "gap_below"]
+           "gap_below", "gam", "up", "in_range_bits", "prod_err", "two_sum",
+           "rounds_to_itself", "SMALL", "LARGE", "U", "SPLIT"]
 
 _U = 2.0 ** -53
 _SMALL = 2.0 ** -400
@@ -521,7 +522,6 @@ def _matmul(A, B, C):
                     C[i, j] += a * B[l, j]
 
 
-
 @_jit
 def _balanced(K, b):
     """Rows of ``[K b]``, then columns of K, scaled by powers of two to a largest entry
@@ -592,3 +592,9 @@ def verify_mapping(Bs, Ns, B, inside):
             w[i] = val
     return code, z, w, sign, ok
 
+
+# the error-free transformations and bounds, for the verification of Lemke's final basis
+# in place (:mod:`._kernels_final`)
+gam, up, in_range_bits, prod_err, two_sum, rounds_to_itself = (
+    _gam, _up, _in_range_bits, _prod_err, _two_sum, _rounds_to_itself)
+U, SMALL, LARGE, SPLIT = _U, _SMALL, _LARGE, _SPLIT
