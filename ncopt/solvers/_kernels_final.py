@@ -55,16 +55,14 @@ def work_size(k):
 
 
 @_jit
-def _dot2_rows(MsT, a, n, x, y, two, c, out, low, bound, scratch):
+def _dot2_rows(MsT, a, n, x, y, two, c, out, low, bound, s, comp, mag):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
     :mod:`._kernels_verify` (``_dot2``) with the transposed matrix's rows ``a[:n]``
-    read in place (``scratch``: 3k floats)."""
+    read in place (``s``, ``comp``, ``mag``: k floats each of work space)."""
     k = MsT.shape[1]
-    g2 = _verify.gam(2 * n + 1) ** 2
-    s = scratch[:k]
-    comp = scratch[k:2 * k]
-    mag = scratch[2 * k:3 * k]
+    g = _verify.gam(2 * n + 1)
+    g2 = g * g
     for i in range(k):
         s[i] = c[i]
         comp[i] = 0.0
@@ -94,13 +92,14 @@ def _dot2_rows(MsT, a, n, x, y, two, c, out, low, bound, scratch):
 
 
 @_jit
-def verify_basis(MsT, qs, T, S, r, c, t, a, n, where, W, values):
+def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, W, values):
     """Verify the pattern ``a[:n]`` (ascending) of Lemke's final basis in place.
 
-    ``MsT`` is ``M'^T`` and ``qs`` q' (the scaled data, exponents ``r``, ``c``, ``t``
-    of :func:`ncopt.solvers._kernels_scale.scale_into`), ``T``, ``S`` the final
-    tableau and state on them (:mod:`._kernels_lemke`), ``where[j]`` the tableau row
-    of z_j (j in a) or -1, ``W`` :func:`work_size` floats of work space.
+    ``MsT`` is ``M'^T`` and ``qs`` q' (the scaled data; r, c, t in ``scaling[:k]``,
+    ``scaling[k:2k]`` and ``t``: :func:`ncopt.solvers._kernels_scale.scale_into`),
+    ``T``, ``S`` the final tableau and state on them (:mod:`._kernels_lemke`),
+    ``where[j]`` the tableau row of z_j (j in a) or -1, ``W`` :func:`work_size` floats
+    of work space.
 
     Returns ``(code, floats_ok, fallback)``: code and floats_ok those of
     :func:`ncopt.solvers._kernels_lemke.verify_final_pattern` (``signed`` False); on
@@ -108,26 +107,28 @@ def verify_basis(MsT, qs, T, S, r, c, t, a, n, where, W, values):
     ``fallback`` True: the tableau's inverse did not serve (``beta >= 1`` or an entry
     out of range) and nothing is decided -- the caller runs the LU path.
     """
+    # the work arrays carved here, in code without branches, where numba drops the
+    # reference counting of the views (in the kernel below each would cost ~15 ns)
+    k = MsT.shape[0]
+    o = n * n
+    p = o + 9 * n
+    return _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, W[:o],
+                         W[o:o + n], W[o + n:o + 2 * n], W[o + 2 * n:o + 3 * n],
+                         W[o + 3 * n:o + 4 * n], W[o + 4 * n:o + 5 * n],
+                         W[o + 5 * n:o + 6 * n], W[o + 6 * n:o + 7 * n],
+                         W[o + 7 * n:o + 8 * n], W[o + 8 * n:p], W[p:p + k],
+                         W[p + k:p + 2 * k], W[p + 2 * k:p + 3 * k], W[p + 3 * k:p + 4 * k],
+                         W[p + 4 * k:p + 5 * k], W[p + 5 * k:p + 6 * k],
+                         W[p + 6 * k:p + 7 * k])
+
+
+@_jit
+def _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, RT, u, y, ct, srow, rk,
+                  crow, d, err, rho, acc, out, low, bnd, s1, s2, s3):
+    """:func:`verify_basis` on its work space: ``RT[x n + s] = R[s, x]`` (R ~ K^-1,
+    minus a block of B^-1), n-vectors u .. rho, k-vectors acc .. s3."""
     k = MsT.shape[0]
     last = T.shape[0] - 1
-    nn = n * n
-    RT = W[:nn]  # RT[x n + s] = R[s, x], R ~ K^-1 = minus a block of B^-1
-    o = nn
-    u = W[o:o + n]
-    y = W[o + n:o + 2 * n]
-    ct = W[o + 2 * n:o + 3 * n]
-    srow = W[o + 3 * n:o + 4 * n]
-    rk = W[o + 4 * n:o + 5 * n]
-    crow = W[o + 5 * n:o + 6 * n]
-    d = W[o + 6 * n:o + 7 * n]
-    err = W[o + 7 * n:o + 8 * n]
-    rho = W[o + 8 * n:o + 9 * n]
-    o += 9 * n
-    acc = W[o:o + k]
-    out = W[o + k:o + 2 * k]
-    low = W[o + 2 * k:o + 3 * k]
-    bnd = W[o + 3 * k:o + 4 * k]
-    scratch = W[o + 4 * k:o + 7 * k]
     # every entry of K, b, E, e in range (without branches: vectorises), and the row
     # sums of |K| (column sums of the rows a of M'^T, accumulated in verify_core's order)
     ok = True
@@ -183,7 +184,7 @@ def verify_basis(MsT, qs, T, S, r, c, t, a, n, where, W, values):
     if not beta < 1.0:
         return 0, False, True
     # u~ refined: y = R (b - K u~), b - K u~ = -(out + low) in the rows a
-    _dot2_rows(MsT, a, n, u, u, False, qs, out, low, bnd, scratch)
+    _dot2_rows(MsT, a, n, u, u, False, qs, out, low, bnd, s1, s2, s3)
     for i in range(n):
         y[i] = 0.0
     for j in range(n):
@@ -193,7 +194,7 @@ def verify_basis(MsT, qs, T, S, r, c, t, a, n, where, W, values):
     for j in range(n):
         if not (_verify.in_range(u[j]) and _verify.in_range(y[j])):
             return 0, False, False
-    _dot2_rows(MsT, a, n, u, y, True, qs, out, low, bnd, scratch)
+    _dot2_rows(MsT, a, n, u, y, True, qs, out, low, bnd, s1, s2, s3)
     # |u* - (u~ + y)| <= d + crow ||d|| / (1 - beta),  d >= |R| (|r~| + rb)
     for i in range(n):
         d[i] = 0.0
@@ -248,14 +249,14 @@ def verify_basis(MsT, qs, T, S, r, c, t, a, n, where, W, values):
     # roundings only if normal floats
     tiny = 2.0 ** -1022
     for s in range(n):
-        x = _scale.ldexp(u[s], int(c[a[s]] - t))
+        x = _scale.ldexp(u[s], int(scaling[k + a[s]] - t))
         if code == 1:
             values[a[s]] = x
         if not (abs(x) >= tiny and abs(x) < math.inf):
             rounded = False
     for i in range(k):
         if where[i] < 0:
-            x = _scale.ldexp(out[i], int(-r[i] - t))
+            x = _scale.ldexp(out[i], int(-scaling[i] - t))
             if code == 1:
                 values[k + i] = x
             if not (abs(x) >= tiny and abs(x) < math.inf):

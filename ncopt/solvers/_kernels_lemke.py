@@ -80,7 +80,8 @@ def _init_state(S, k):
 
 @_jit
 def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
-    """Lexicographically smallest row of ``(q~_i, (B^-1)_i) / a_i`` among ``rows[:nrows]``;
+    """Lexicographically smallest row of ``(q~_i, (B^-1)_i) / a_i`` among ``rows[:nrows]``
+    (a the tableau's column ``T[a]``);
     ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
     tie.  ``first``: the initial pivot, whose divisor is d_i = 1.  ``cand`` (int) and
     ``vals`` (float): k-vectors of work space."""
@@ -89,7 +90,7 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
     for t in range(nrows):
         i = rows[t]
         cand[t] = i
-        v = T[last, i] / (1.0 if first else a[i])
+        v = T[last, i] / (1.0 if first else T[a, i])
         vals[t] = v
         if v < m:
             m = v
@@ -100,7 +101,8 @@ def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
 def _lex_ties(T, S, cand, nc, a, tol, prefer, first, vals, m):
     """:func:`_lexmin` from its first column's ratios: ``vals[:nc]`` of the rows
     ``cand[:nc]``, ``m`` their least (so that Lemke's loop computes them while it picks
-    the candidate rows)."""
+    the candidate rows).  No array is made here (nor in any kernel with branches: numba
+    then keeps a view's reference counting, ~15 ns a view)."""
     k = T.shape[1]
     for col in range(k + 1):
         if col > 0:
@@ -112,7 +114,7 @@ def _lex_ties(T, S, cand, nc, a, tol, prefer, first, vals, m):
             for t in range(nc):
                 i = cand[t]
                 x = T[src, i] if src >= 0 else (1.0 if i == unit else 0.0)
-                v = x / (1.0 if first else a[i])
+                v = x / (1.0 if first else T[a, i])
                 vals[t] = v
                 if v < m:
                     m = v
@@ -172,18 +174,20 @@ def lemke_start(T, S, tol):
     """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
     negative."""
     k = T.shape[1]
-    _start(T, S, tol, np.empty(2 * k, np.int64), np.empty(3 * k + 2))
+    work = np.empty(3 * k + 2)
+    _start(T, S, tol, np.empty(2 * k, np.int64), work[:k], work[k:2 * k + 2],
+           work[2 * k + 2:])
 
 
 @_jit
-def _start(T, S, tol, rows, work):
-    """:func:`lemke_start` with its work space: ``rows`` 2k ints, ``work`` 3k + 2 floats."""
+def _start(T, S, tol, rows, vals, prow, col):
+    """:func:`lemke_start` with its work space: ``rows`` 2k ints, ``vals`` k, ``prow``
+    k + 2 and ``col`` k floats."""
     k = T.shape[1]
     for i in range(k):  # (no np.arange: slow in numba)
         rows[i] = i
-    leave = _lexmin(T, S, rows[:k], k, T[k], tol, -1, True, rows[k:],
-                    work[:k])  # (divisors unused)
-    _pivot_on(T, S, leave, 2 * k, work[k:2 * k + 2], work[2 * k + 2:])
+    leave = _lexmin(T, S, rows[:k], k, k, tol, -1, True, rows[k:], vals)  # (divisors unused)
+    _pivot_on(T, S, leave, 2 * k, prow, col)
     S[0] = leave + k  # the complement of the w that left
     S[1] = 1
 
@@ -193,24 +197,25 @@ def lemke_run(T, S, tol, max_pivots, chunk):
     """Up to ``chunk`` complementary pivots; returns a LEMKE_* code (CONTINUE when the
     chunk ran out, so the caller can look at its clock)."""
     k = T.shape[1]
-    return _run(T, S, tol, max_pivots, chunk, np.empty(k, np.int64), np.empty(3 * k + 2))
+    work = np.empty(3 * k + 2)
+    return _run(T, S, tol, max_pivots, chunk, np.empty(k, np.int64), work[:k],
+                work[k:2 * k + 2], work[2 * k + 2:])
 
 
 @_jit
-def _run(T, S, tol, max_pivots, chunk, cand, work):
-    """:func:`lemke_run` with its work space: ``cand`` k ints, ``work`` 3k + 2 floats."""
+def _run(T, S, tol, max_pivots, chunk, cand, vals, prow, col):
+    """:func:`lemke_run` with its work space: ``cand`` k ints, ``vals`` k, ``prow``
+    k + 2 and ``col`` k floats."""
     k = T.shape[1]
     z0 = 2 * k
-    vals, prow, col = work[:k], work[k:2 * k + 2], work[2 * k + 2:]
-    tq = T[k + 1]  # q~ (a view: the pivots update it in place)
     for _ in range(chunk):
         if S[1] >= max_pivots:
             return LEMKE_MAX_PIVOTS
         entering = S[0]
-        a = T[S[2 + k + entering]]
+        a = S[2 + k + entering]  # its column in the tableau
         amax = 0.0
         for i in range(k):
-            amax = max(amax, abs(a[i]))
+            amax = max(amax, abs(T[a, i]))
         if not amax < math.inf:
             return LEMKE_NONFINITE
         thr = tol * max(amax, 1e-300)
@@ -220,9 +225,9 @@ def _run(T, S, tol, max_pivots, chunk, cand, work):
         nr = 0
         m = math.inf
         for i in range(k):
-            x = a[i]
+            x = T[a, i]
             if x > thr:
-                v = tq[i] / x
+                v = T[k + 1, i] / x  # q~_i / a_i
                 cand[nr] = i
                 vals[nr] = v
                 nr += 1
@@ -403,26 +408,36 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     final basis's support, ascending.
     """
     k = M.shape[0]
-    # three allocations serve every step (at k = 5 each costs as much as a pivot):
-    # ints (the scaling's, the state, the pivots' and the pattern's), floats (q', the
-    # scaling's, the pivots' and the verification's) and the tableau above M'^T
-    ni = k * (k + 1) + 3 * k + 2
-    ints = np.empty(ni + 3 * k + 3 + 4 * k, np.int64)
-    S = ints[ni:ni + 3 * k + 3]
-    rows = ints[ni + 3 * k + 3:ni + 5 * k + 3]
-    a = ints[ni + 5 * k + 3:ni + 6 * k + 3]
-    where = ints[ni + 6 * k + 3:ni + 7 * k + 3]
+    # four allocations serve every step (at k = 5 each costs as much as a pivot): ints
+    # (the scaling's, the state, the pivots' and the pattern's), floats (q', the
+    # scaling's, the pivots' and the verification's), the exponent table and the
+    # tableau above M'^T; carved here, in code without branches, where numba drops the
+    # reference counting of the views (in a kernel with branches each costs ~15 ns)
+    ints = np.empty(10 * k + 5, np.int64)
     floats = np.empty(5 * k + 3 + _final.work_size(k))
-    qs = floats[:k]
-    work = floats[2 * k + 1:5 * k + 3]
     TM = np.empty((2 * k + 2, k))
-    T = TM[:k + 2]
-    MsT = TM[k + 2:]
-    exact = _scale.scale_into(M, q, iterations, ints, floats[k:2 * k + 1], MsT, qs, True)
-    r = ints[:k]
-    c = ints[k:2 * k]
-    t = ints[2 * k]
     values = np.zeros(2 * k)
+    a = ints[6 * k + 5:7 * k + 5]
+    code, vcode, sign, ok, pivots, residual, n = _fast(
+        M, q, tol, max_pivots, chunk, iterations, verify, np.empty((k, k + 1), np.int64),
+        ints[:3 * k + 2], ints[3 * k + 2:6 * k + 5], ints[6 * k + 5:8 * k + 5], a,
+        ints[8 * k + 5:9 * k + 5], ints[9 * k + 5:], floats[:k], floats[k:2 * k + 1],
+        floats[2 * k + 1:3 * k + 1], floats[3 * k + 1:4 * k + 3], floats[4 * k + 3:5 * k + 3],
+        floats[5 * k + 3:], TM[:k + 2], TM[k + 2:], values, values[:k], values[k:])
+    support = np.empty(n, np.int64)
+    for s in range(n):
+        support[s] = a[s]
+    return code, vcode, sign, ok, pivots, residual, values, support
+
+
+@_jit
+def _fast(M, q, tol, max_pivots, chunk, iterations, verify, ex, scaling, S, rows, a,
+          where, nz, qs, f, vals, prow, col, W, T, MsT, values, z, w):
+    """:func:`lemke_fast` on its work space; returns its scalars and the support's size
+    (the support in ``a``)."""
+    k = M.shape[0]
+    exact = _scale.scale_into(M, q, iterations, ex, scaling, f, MsT, qs, True)
+    t = scaling[2 * k]
     residual = math.nan
     trivial = True
     for i in range(k):
@@ -440,8 +455,8 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
             T[k, i] = -1.0
             T[k + 1, i] = qs[i]
         _init_state(S, k)
-        _start(T, S, tol, rows, work)
-        code = _run(T, S, tol, max_pivots, chunk, rows, work)
+        _start(T, S, tol, rows, vals, prow, col)
+        code = _run(T, S, tol, max_pivots, chunk, rows, vals, prow, col)
         pivots = S[1]
         if code == LEMKE_SOLUTION:
             for i in range(k):
@@ -452,25 +467,31 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
                 if where[j] >= 0:
                     a[n] = j
                     n += 1
-                    values[j] = _scale.ldexp(max(T[k + 1, where[j]], 0.0), int(c[j] - t))
+                    values[j] = _scale.ldexp(max(T[k + 1, where[j]], 0.0),
+                                             int(scaling[k + j] - t))
     vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
-        vcode, ok, fallback = _final.verify_basis(MsT, qs, T, S, r, c, t, a, n, where,
-                                                  floats[5 * k + 3:], values)
+        vcode, ok, fallback = _final.verify_basis(MsT, qs, T, S, scaling, t, a, n, where,
+                                                  W, values)
         if fallback:  # the tableau's inverse did not serve: the LU path
-            inside = np.empty(k, np.bool_)
-            for i in range(k):
-                inside[i] = where[i] >= 0
-            vcode, z, w, sign, ok = verify_final_pattern(
-                np.ascontiguousarray(MsT.T), qs, inside, r, c, t, np.empty((0, 0)),
-                np.empty(0, np.int64), False)
-            if vcode == 1:
-                for i in range(k):
-                    values[i] = z[i]
-                    values[k + i] = w[i]
+            vcode, sign, ok = _lu_fallback(MsT, qs, where, scaling, t, values)
         if vcode == 1:
-            residual = _residual(M, q, values[:k], values[k:], rows)
-    support = np.empty(n, np.int64)
-    for s in range(n):
-        support[s] = a[s]
-    return code, vcode, sign, ok, pivots, residual, values, support
+            residual = _residual(M, q, z, w, nz)
+    return code, vcode, sign, ok, pivots, residual, n
+
+
+@_jit
+def _lu_fallback(MsT, qs, where, scaling, t, values):
+    """:func:`verify_final_pattern` by its LU path, into ``values`` on code 1."""
+    k = MsT.shape[0]
+    inside = np.empty(k, np.bool_)
+    for i in range(k):
+        inside[i] = where[i] >= 0
+    vcode, z, w, sign, ok = verify_final_pattern(
+        np.ascontiguousarray(MsT.T), qs, inside, scaling[:k], scaling[k:2 * k], t,
+        np.empty((0, 0)), np.empty(0, np.int64), False)
+    if vcode == 1:
+        for i in range(k):
+            values[i] = z[i]
+            values[k + i] = w[i]
+    return vcode, sign, ok
