@@ -9,7 +9,7 @@ where the numbers are read: K and E from the rows ``a`` of the transposed scaled
 ``M'^T`` (row ``a_x`` of ``M'^T`` is column ``a_x`` of ``M'``: the column x of K and of
 E, contiguous over all k rows), the approximate inverse ``R ~ K^-1`` and the solution
 u~ from Lemke's final tableau, nothing gathered into K, E, R0 copies and no work array
-allocated (one buffer from the caller).  Two Dot2 passes over all k rows do the three
+allocated (one 2-D array of work space from the caller).  Two Dot2 passes over all k rows do the three
 of ``verify_core``: ``q' + M'_(:,a) u~`` is minus the residual ``b - K u~`` in the rows
 a; ``q' + M'_(:,a) (u~ + y)`` is minus the residual of ``u~ + y`` in the rows a and
 ``E (u~ + y) + e`` in the others.
@@ -43,34 +43,36 @@ _jit = jit_for(__name__)
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 _verify = sibling(__name__, __file__, "ncopt.solvers._kernels_verify")
 
-__all__ = ["verify_basis", "work_size"]
+__all__ = ["verify_basis"]
 
 _U, _SMALL, _LARGE, _SPLIT = _verify.U, _verify.SMALL, _verify.LARGE, _verify.SPLIT
 
+#: the rows ``k + _NAME`` of the work space V of :func:`verify_basis`: u~, y, a column of
+#: R K, the row sums of |I - R K| and of |R| |K|, crow, d, err, rho (n-vectors); the
+#: sums of |K| and |E| err, Dot2's out, low, bound and work space (k-vectors)
+(_UT, _Y, _CT, _SROW, _RK, _CROW, _D, _ERR, _RHO, _ACC, _OUT, _LOW, _BND, _SUM, _COMP,
+ _MAG) = range(16)
+
 
 @_jit
-def work_size(k):
-    """The floats of work space :func:`verify_basis` needs for k pairs."""
-    return k * k + 9 * k + 8 * k
-
-
-@_jit
-def _dot2_rows(MsT, a, n, x, y, two, c, out, low, bound, s, comp, mag):
+def _dot2_rows(MsT, a, n, V, two, c):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
     :mod:`._kernels_verify` (``_dot2``) with the transposed matrix's rows ``a[:n]``
-    read in place (``s``, ``comp``, ``mag``: k floats each of work space)."""
+    read in place.  In the rows of ``V`` (:func:`verify_basis`): x = ``V[k]``,
+    y = ``V[k + 1]``, out, low, bound into ``V[k + 10 : k + 13]`` (rows _OUT, _LOW,
+    _BND), work space ``V[k + 13 : k + 16]``."""
     k = MsT.shape[1]
     g = _verify.gam(2 * n + 1)
     g2 = g * g
     for i in range(k):
-        s[i] = c[i]
-        comp[i] = 0.0
-        mag[i] = abs(c[i])
+        V[k + _SUM, i] = c[i]
+        V[k + _COMP, i] = 0.0
+        V[k + _MAG, i] = abs(c[i])
     for j in range(n):
         aj = a[j]
         for rep in range(2 if two else 1):
-            xj = x[j] if rep == 0 else y[j]
+            xj = V[k + _UT, j] if rep == 0 else V[k + _Y, j]
             cb = _SPLIT * xj
             bh = cb - (cb - xj)
             bl = xj - bh
@@ -78,28 +80,32 @@ def _dot2_rows(MsT, a, n, x, y, two, c, out, low, bound, s, comp, mag):
                 v = MsT[aj, i]
                 p = v * xj
                 e = _verify.prod_err(v, xj, bh, bl, p)
-                t = s[i] + p
-                z = t - s[i]
-                comp[i] += ((s[i] - (t - z)) + (p - z)) + e
-                s[i] = t
-                mag[i] += abs(p)
+                t = V[k + _SUM, i] + p
+                z = t - V[k + _SUM, i]
+                V[k + _COMP, i] += ((V[k + _SUM, i] - (t - z)) + (p - z)) + e
+                V[k + _SUM, i] = t
+                V[k + _MAG, i] += abs(p)
     for i in range(k):
-        hi, lo = _verify.two_sum(s[i], comp[i])
-        out[i] = hi
-        low[i] = lo
-        bound[i] = _verify.up(2.0 * g2 * _verify.up(mag[i], 2 * n + 1)
+        hi, lo = _verify.two_sum(V[k + _SUM, i], V[k + _COMP, i])
+        V[k + _OUT, i] = hi
+        V[k + _LOW, i] = lo
+        V[k + _BND, i] = _verify.up(2.0 * g2 * _verify.up(V[k + _MAG, i], 2 * n + 1)
                               + 4.0 * _U * abs(lo), 6)
 
 
 @_jit
-def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, W, values):
+def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
     """Verify the pattern ``a[:n]`` (ascending) of Lemke's final basis in place.
 
     ``MsT`` is ``M'^T`` and ``qs`` q' (the scaled data; r, c, t in ``scaling[:k]``,
     ``scaling[k:2k]`` and ``t``: :func:`ncopt.solvers._kernels_scale.scale_into`),
     ``T``, ``S`` the final tableau and state on them (:mod:`._kernels_lemke`),
-    ``where[j]`` the tableau row of z_j (j in a) or -1, ``W`` :func:`work_size` floats
-    of work space.
+    ``where[j]`` the tableau row of z_j (j in a) or -1, ``V`` a (k + 16) x k array of
+    work space: ``V[x, s] = R[s, x]`` (R ~ K^-1, minus a block of B^-1) in its first n
+    rows and columns, then one vector a row (u~, y, ... in the first n entries of rows
+    k .. k + 8, k-vectors in rows k + 9 .. k + 15).  No view is made: numba keeps the
+    reference counting of views made in a kernel with branches (~15 ns each, at k = 5
+    more than the algebra of a row).
 
     Returns ``(code, floats_ok, fallback)``: code and floats_ok those of
     :func:`ncopt.solvers._kernels_lemke.verify_final_pattern` (``signed`` False); on
@@ -107,26 +113,6 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, W, values):
     ``fallback`` True: the tableau's inverse did not serve (``beta >= 1`` or an entry
     out of range) and nothing is decided -- the caller runs the LU path.
     """
-    # the work arrays carved here, in code without branches, where numba drops the
-    # reference counting of the views (in the kernel below each would cost ~15 ns)
-    k = MsT.shape[0]
-    o = n * n
-    p = o + 9 * n
-    return _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, W[:o],
-                         W[o:o + n], W[o + n:o + 2 * n], W[o + 2 * n:o + 3 * n],
-                         W[o + 3 * n:o + 4 * n], W[o + 4 * n:o + 5 * n],
-                         W[o + 5 * n:o + 6 * n], W[o + 6 * n:o + 7 * n],
-                         W[o + 7 * n:o + 8 * n], W[o + 8 * n:p], W[p:p + k],
-                         W[p + k:p + 2 * k], W[p + 2 * k:p + 3 * k], W[p + 3 * k:p + 4 * k],
-                         W[p + 4 * k:p + 5 * k], W[p + 5 * k:p + 6 * k],
-                         W[p + 6 * k:p + 7 * k])
-
-
-@_jit
-def _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, RT, u, y, ct, srow, rk,
-                  crow, d, err, rho, acc, out, low, bnd, s1, s2, s3):
-    """:func:`verify_basis` on its work space: ``RT[x n + s] = R[s, x]`` (R ~ K^-1,
-    minus a block of B^-1), n-vectors u .. rho, k-vectors acc .. s3."""
     k = MsT.shape[0]
     last = T.shape[0] - 1
     # every entry of K, b, E, e in range (without branches: vectorises), and the row
@@ -134,13 +120,13 @@ def _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, RT, u, y, ct, 
     ok = True
     for i in range(k):
         ok &= _verify.in_range_bits(qs[i])
-        acc[i] = 0.0
+        V[k + _ACC, i] = 0.0
     for x in range(n):
         ax = a[x]
         for i in range(k):
             v = MsT[ax, i]
             ok &= _verify.in_range_bits(v)
-            acc[i] += abs(v)
+            V[k + _ACC, i] += abs(v)
     if not ok:
         return 0, False, False
     # R and u~ from the tableau: R[s, x] = -(B^-1)[row of z_(a_s), a_x], the column of
@@ -151,75 +137,75 @@ def _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, RT, u, y, ct, 
             return 0, False, True
         for s in range(n):
             v = -T[col, where[a[s]]]
-            RT[x * n + s] = v if abs(v) >= _SMALL else 0.0
+            V[x, s] = v if abs(v) >= _SMALL else 0.0
             ok &= abs(v) <= _LARGE
     if not ok:
         return 0, False, True
     for s in range(n):
         v = T[last, where[a[s]]]
-        u[s] = v if abs(v) >= _SMALL else 0.0
+        V[k + _UT, s] = v if abs(v) >= _SMALL else 0.0
     # beta >= ||I - R K||_inf row by row (verify_core's bound): column j of C~ = R K
     # is sum_l K_lj R[:, l], K_lj = M'^T[a_j, a_l]
     for i in range(n):
-        srow[i] = 0.0
-        rk[i] = 0.0
+        V[k + _SROW, i] = 0.0
+        V[k + _RK, i] = 0.0
     for j in range(n):
         aj = a[j]
         for i in range(n):
-            ct[i] = 0.0
+            V[k + _CT, i] = 0.0
         for l in range(n):
             f = MsT[aj, a[l]]
             if f != 0.0:
                 for i in range(n):
-                    ct[i] += RT[l * n + i] * f
-        kj = _verify.up(acc[aj], n)
+                    V[k + _CT, i] += V[l, i] * f
+        kj = _verify.up(V[k + _ACC, aj], n)
         for i in range(n):
-            srow[i] += abs((1.0 if i == j else 0.0) - ct[i])
-            rk[i] += abs(RT[j * n + i]) * kj
+            V[k + _SROW, i] += abs((1.0 if i == j else 0.0) - V[k + _CT, i])
+            V[k + _RK, i] += abs(V[j, i]) * kj
     beta = 0.0
     for i in range(n):
-        crow[i] = _verify.up(_verify.up(srow[i], n)
-                             + _verify.gam(n + 2) * (1.0 + _verify.up(rk[i], 2 * n)), 4)
-        beta = max(beta, crow[i])
+        V[k + _CROW, i] = _verify.up(_verify.up(V[k + _SROW, i], n)
+                             + _verify.gam(n + 2) * (1.0 + _verify.up(V[k + _RK, i], 2 * n)), 4)
+        beta = max(beta, V[k + _CROW, i])
     if not beta < 1.0:
         return 0, False, True
     # u~ refined: y = R (b - K u~), b - K u~ = -(out + low) in the rows a
-    _dot2_rows(MsT, a, n, u, u, False, qs, out, low, bnd, s1, s2, s3)
+    _dot2_rows(MsT, a, n, V, False, qs)
     for i in range(n):
-        y[i] = 0.0
+        V[k + _Y, i] = 0.0
     for j in range(n):
-        g = -(out[a[j]] + low[a[j]])
+        g = -(V[k + _OUT, a[j]] + V[k + _LOW, a[j]])
         for i in range(n):
-            y[i] += RT[j * n + i] * g
+            V[k + _Y, i] += V[j, i] * g
     for j in range(n):
-        if not (_verify.in_range(u[j]) and _verify.in_range(y[j])):
+        if not (_verify.in_range(V[k + _UT, j]) and _verify.in_range(V[k + _Y, j])):
             return 0, False, False
-    _dot2_rows(MsT, a, n, u, y, True, qs, out, low, bnd, s1, s2, s3)
+    _dot2_rows(MsT, a, n, V, True, qs)
     # |u* - (u~ + y)| <= d + crow ||d|| / (1 - beta),  d >= |R| (|r~| + rb)
     for i in range(n):
-        d[i] = 0.0
+        V[k + _D, i] = 0.0
     for j in range(n):
         aj = a[j]
-        rho[j] = _verify.up(abs(out[aj]) + abs(low[aj]) + bnd[aj], 2)
+        V[k + _RHO, j] = _verify.up(abs(V[k + _OUT, aj]) + abs(V[k + _LOW, aj]) + V[k + _BND, aj], 2)
     for j in range(n):
-        g = rho[j]
+        g = V[k + _RHO, j]
         for i in range(n):
-            d[i] += abs(RT[j * n + i]) * g
+            V[k + _D, i] += abs(V[j, i]) * g
     dmax = 0.0
     for i in range(n):
-        d[i] = _verify.up(d[i], 2 * n + 1)
-        dmax = max(dmax, d[i])
+        V[k + _D, i] = _verify.up(V[k + _D, i], 2 * n + 1)
+        dmax = max(dmax, V[k + _D, i])
     delta = _verify.up(dmax / ((1.0 - beta) * (1.0 - 4.0 * _U)), 2)
     for i in range(n):
-        err[i] = _verify.up(d[i] + crow[i] * delta, 3)
+        V[k + _ERR, i] = _verify.up(V[k + _D, i] + V[k + _CROW, i] * delta, 3)
     # signs of u* in s + t + [-err, err] (s + t = u~ + y exactly)
     rounded = True
     pos = True
     neg = False
     for i in range(n):
-        s, tt = _verify.two_sum(u[i], y[i])
-        b = _verify.up(err[i] + abs(tt), 2)
-        u[i] = s
+        s, tt = _verify.two_sum(V[k + _UT, i], V[k + _Y, i])
+        b = _verify.up(V[k + _ERR, i] + abs(tt), 2)
+        V[k + _UT, i] = s
         if not s > b:
             pos = False
         if s < -b:
@@ -228,16 +214,16 @@ def _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, RT, u, y, ct, 
             rounded = False
     # then of E u* + e: the rows off a, |E| err accumulated in verify_core's order
     for i in range(k):
-        acc[i] = 0.0
+        V[k + _ACC, i] = 0.0
     for j in range(n):
         aj = a[j]
-        g = err[j]
+        g = V[k + _ERR, j]
         for i in range(k):
-            acc[i] += abs(MsT[aj, i]) * g
+            V[k + _ACC, i] += abs(MsT[aj, i]) * g
     for i in range(k):
         if where[i] < 0:
-            b = _verify.up(bnd[i] + _verify.up(acc[i], 2 * n) + abs(low[i]), 2)
-            v = out[i]
+            b = _verify.up(V[k + _BND, i] + _verify.up(V[k + _ACC, i], 2 * n) + abs(V[k + _LOW, i]), 2)
+            v = V[k + _OUT, i]
             if not v > b:
                 pos = False
             if v < -b:
@@ -249,14 +235,14 @@ def _verify_basis(MsT, qs, T, S, scaling, t, a, n, where, values, RT, u, y, ct, 
     # roundings only if normal floats
     tiny = 2.0 ** -1022
     for s in range(n):
-        x = _scale.ldexp(u[s], int(scaling[k + a[s]] - t))
+        x = _scale.ldexp(V[k + _UT, s], int(scaling[k + a[s]] - t))
         if code == 1:
             values[a[s]] = x
         if not (abs(x) >= tiny and abs(x) < math.inf):
             rounded = False
     for i in range(k):
         if where[i] < 0:
-            x = _scale.ldexp(out[i], int(-scaling[i] - t))
+            x = _scale.ldexp(V[k + _OUT, i], int(-scaling[i] - t))
             if code == 1:
                 values[k + i] = x
             if not (abs(x) >= tiny and abs(x) < math.inf):

@@ -408,14 +408,14 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     final basis's support, ascending.
     """
     k = M.shape[0]
-    # four allocations serve every step (at k = 5 each costs as much as a pivot): ints
+    # five allocations serve every step (at k = 5 each costs as much as a pivot): ints
     # (the scaling's, the state, the pivots' and the pattern's), floats (q', the
-    # scaling's, the pivots' and the verification's), the exponent table and the
-    # tableau above M'^T; carved here, in code without branches, where numba drops the
+    # scaling's, the pivots'), the exponent table, the tableau above M'^T above the
+    # verification's work space, and the values; carved here, in code without branches, where numba drops the
     # reference counting of the views (in a kernel with branches each costs ~15 ns)
     ints = np.empty(10 * k + 5, np.int64)
-    floats = np.empty(5 * k + 3 + _final.work_size(k))
-    TM = np.empty((2 * k + 2, k))
+    floats = np.empty(5 * k + 3)
+    TM = np.empty((3 * k + 18, k))
     values = np.zeros(2 * k)
     a = ints[6 * k + 5:7 * k + 5]
     code, vcode, sign, ok, pivots, residual, n = _fast(
@@ -423,7 +423,7 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
         ints[:3 * k + 2], ints[3 * k + 2:6 * k + 5], ints[6 * k + 5:8 * k + 5], a,
         ints[8 * k + 5:9 * k + 5], ints[9 * k + 5:], floats[:k], floats[k:2 * k + 1],
         floats[2 * k + 1:3 * k + 1], floats[3 * k + 1:4 * k + 3], floats[4 * k + 3:5 * k + 3],
-        floats[5 * k + 3:], TM[:k + 2], TM[k + 2:], values, values[:k], values[k:])
+        TM[:k + 2], TM[k + 2:2 * k + 2], TM[2 * k + 2:], values, values[:k], values[k:])
     support = np.empty(n, np.int64)
     for s in range(n):
         support[s] = a[s]
@@ -432,7 +432,7 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
 
 @_jit
 def _fast(M, q, tol, max_pivots, chunk, iterations, verify, ex, scaling, S, rows, a,
-          where, nz, qs, f, vals, prow, col, W, T, MsT, values, z, w):
+          where, nz, qs, f, vals, prow, col, T, MsT, V, values, z, w):
     """:func:`lemke_fast` on its work space; returns its scalars and the support's size
     (the support in ``a``)."""
     k = M.shape[0]
@@ -472,7 +472,7 @@ def _fast(M, q, tol, max_pivots, chunk, iterations, verify, ex, scaling, S, rows
     vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
         vcode, ok, fallback = _final.verify_basis(MsT, qs, T, S, scaling, t, a, n, where,
-                                                  W, values)
+                                                  V, values)
         if fallback:  # the tableau's inverse did not serve: the LU path
             vcode, sign, ok = _lu_fallback(MsT, qs, where, scaling, t, values)
         if vcode == 1:
