@@ -9,8 +9,8 @@ where the numbers are read: K and E from the rows ``a`` of the transposed scaled
 ``M'^T`` (row ``a_x`` of ``M'^T`` is column ``a_x`` of ``M'``: the column x of K and of
 E, contiguous over all k rows), the approximate inverse ``R ~ K^-1`` and the solution
 u~ from Lemke's final tableau, nothing gathered into K, E, R0 copies and no work array
-allocated (one 2-D array of work space from the caller).  Two Dot2 passes over all k rows do the three
-of ``verify_core``: ``q' + M'_(:,a) u~`` is minus the residual ``b - K u~`` in the rows
+allocated (one 2-D array of work space from the caller).  Two Dot2 passes over all k
+rows do the three of ``verify_core``: ``q' + M'_(:,a) u~`` is minus the residual ``b - K u~`` in the rows
 a; ``q' + M'_(:,a) (u~ + y)`` is minus the residual of ``u~ + y`` in the rows a and
 ``E (u~ + y) + e`` in the others.
 
@@ -164,8 +164,8 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
             V[k + _RK, i] += abs(V[j, i]) * kj
     beta = 0.0
     for i in range(n):
-        V[k + _CROW, i] = _verify.up(_verify.up(V[k + _SROW, i], n)
-                             + _verify.gam(n + 2) * (1.0 + _verify.up(V[k + _RK, i], 2 * n)), 4)
+        V[k + _CROW, i] = _verify.up(_verify.up(V[k + _SROW, i], n) + _verify.gam(n + 2)
+                                     * (1.0 + _verify.up(V[k + _RK, i], 2 * n)), 4)
         beta = max(beta, V[k + _CROW, i])
     if not beta < 1.0:
         return 0, False, True
@@ -186,7 +186,8 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
         V[k + _D, i] = 0.0
     for j in range(n):
         aj = a[j]
-        V[k + _RHO, j] = _verify.up(abs(V[k + _OUT, aj]) + abs(V[k + _LOW, aj]) + V[k + _BND, aj], 2)
+        V[k + _RHO, j] = _verify.up(abs(V[k + _OUT, aj]) + abs(V[k + _LOW, aj])
+                                    + V[k + _BND, aj], 2)
     for j in range(n):
         g = V[k + _RHO, j]
         for i in range(n):
@@ -222,7 +223,8 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
             V[k + _ACC, i] += abs(MsT[aj, i]) * g
     for i in range(k):
         if where[i] < 0:
-            b = _verify.up(V[k + _BND, i] + _verify.up(V[k + _ACC, i], 2 * n) + abs(V[k + _LOW, i]), 2)
+            b = _verify.up(V[k + _BND, i] + _verify.up(V[k + _ACC, i], 2 * n)
+                           + abs(V[k + _LOW, i]), 2)
             v = V[k + _OUT, i]
             if not v > b:
                 pos = False

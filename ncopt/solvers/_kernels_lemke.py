@@ -411,8 +411,9 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     # five allocations serve every step (at k = 5 each costs as much as a pivot): ints
     # (the scaling's, the state, the pivots' and the pattern's), floats (q', the
     # scaling's, the pivots'), the exponent table, the tableau above M'^T above the
-    # verification's work space, and the values; carved here, in code without branches, where numba drops the
-    # reference counting of the views (in a kernel with branches each costs ~15 ns)
+    # verification's work space, and the values; carved here, in code without
+    # branches, where numba drops the reference counting of the views (in a kernel
+    # with branches each costs ~15 ns)
     ints = np.empty(10 * k + 5, np.int64)
     floats = np.empty(5 * k + 3)
     TM = np.empty((3 * k + 18, k))

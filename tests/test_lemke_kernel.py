@@ -1,0 +1,239 @@
+"""The one-call Lemke kernel ``lemke_fast`` and its verification of the final basis read
+in place from the tableau (:mod:`ncopt.solvers._kernels_final`).
+
+Each verified answer is checked against the exact rational solution of its pattern
+(``conftest.fraction_solve`` on the float data read as Fractions): a verified pattern
+must carry an exact solution that is strictly positive with ``w = M z + q`` strictly
+positive off it, and ``floats_ok`` values must be its correct roundings (Python's
+``float(Fraction)`` rounds correctly).  The in-place verification must also return the
+same floats as the general one it replaces (``verify_final_pattern`` started from the
+same tableau, which gathers K, E and the inverse), bit for bit, in both copies.
+"""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from conftest import fraction_solve
+
+from ncopt.solvers import _kernels, _kernels_final
+
+SOLUTION = _kernels.LEMKE_SOLUTION
+
+
+@pytest.fixture(scope="module")
+def twin():
+    twin = _kernels._twin()
+    if twin is None:  # pragma: no cover - numba is a dependency
+        pytest.skip("numba is not installed")
+    return twin
+
+
+def _problems():
+    """P-matrix, contact-like and degenerate LCPs, and extreme scalings of them."""
+    rng = np.random.default_rng(2020)
+    out = []
+    for k in (1, 2, 3, 4, 5, 7, 9, 12):
+        G = rng.standard_normal((k, k))
+        S = rng.standard_normal((k, k))
+        out.append((G @ G.T / k + (S - S.T) / 2 + 0.1 * np.eye(k), rng.standard_normal(k)))
+        # small integers: ties in the ratio tests, zero entries of q and of M
+        out.append((rng.integers(-2, 3, (k, k)).astype(float) + 3 * np.eye(k),
+                    rng.integers(-2, 3, k).astype(float)))
+        # contact-like: a PSD Delassus part and a friction-like skew coupling
+        J = rng.standard_normal((k, max(1, k // 2)))
+        C = rng.standard_normal((k, k)) * 0.3
+        out.append((J @ J.T + np.tril(C) - np.tril(C).T + 1e-3 * np.eye(k),
+                    rng.standard_normal(k)))
+    for k in (3, 5, 8):
+        # degenerate: w = 0 off a chosen support (q = -M z rounded: the exact w there
+        # is an ulp-sized number of either sign, which only the bounds can sign)
+        G = rng.standard_normal((k, k))
+        M = G @ G.T / k + 0.5 * np.eye(k)
+        z = np.where(np.arange(k) < (k + 1) // 2, rng.uniform(0.5, 2.0, k), 0.0)
+        out.append((M, -(M @ z)))
+        Mi = rng.integers(-2, 3, (k, k)).astype(float) + 4 * np.eye(k)
+        out.append((Mi, -(Mi @ np.round(4 * z))))  # integers: w exactly 0 off a
+    extra = []
+    for M, q in out:
+        k = len(q)
+        extra.append((M * 2.0 ** 300, q * 2.0 ** -300))      # far apart, exactly scaled
+        extra.append((M * 1e300, q))                          # near overflow
+        D = np.diag(2.0 ** rng.integers(-450, 450, k))       # rows and columns 2^+-450
+        extra.append((D @ M @ D, D @ q))
+        qs = q.copy()
+        qs[0] = 5e-320                                        # a subnormal load
+        extra.append((M, qs))
+    return out + extra
+
+
+PROBLEMS = _problems()
+
+
+def _exact_check(M, q, res):
+    """The claims of one ``lemke_fast`` answer, decided in rational arithmetic."""
+    code, vcode, sign, ok, pivots, residual, values, support = res
+    k = len(q)
+    if code != SOLUTION or vcode == 0:
+        return
+    a = list(support)
+    rest = [i for i in range(k) if i not in a]
+    F = [[Fraction(float(x)) for x in row] for row in M]
+    Fq = [Fraction(float(x)) for x in q]
+    if a:
+        X, det = fraction_solve([[F[i][j] for j in a] for i in a], [[-Fq[i]] for i in a])
+        assert det != 0
+        u = [row[0] for row in X]
+    else:
+        u = []
+    w = [sum((F[i][j] * uj for j, uj in zip(a, u, strict=True)), Fq[i]) for i in rest]
+    if vcode == 1:
+        assert all(x > 0 for x in u) and all(x > 0 for x in w)
+        if ok:
+            z_ref = np.zeros(k)
+            w_ref = np.zeros(k)
+            z_ref[a] = [float(x) for x in u]
+            w_ref[rest] = [float(x) for x in w]
+            np.testing.assert_array_equal(values[:k], z_ref)
+            np.testing.assert_array_equal(values[k:], w_ref)
+            assert np.isfinite(residual) and residual < 1e-14
+    else:
+        assert vcode == -1 and (any(x < 0 for x in u) or any(x < 0 for x in w))
+
+
+def _general(kern, M, q):
+    """The pivots by the chunked kernels and the general verification
+    (``verify_final_pattern`` from the final tableau: K, E, R0 gathered)."""
+    r, c, t, Ms, qs, exact = kern.scale_data(M, q, 8)
+    if not (qs < 0).any() or not exact:
+        return None
+    T = kern.lemke_tableau(Ms, qs)
+    S = kern.lemke_state(len(q))
+    kern.lemke_start(T, S, 1e-12)
+    if kern.lemke_run(T, S, 1e-12, 1000, 1000) != SOLUTION:
+        return None
+    _, inside = kern.lemke_solution(T, S)
+    return kern.verify_final_pattern(Ms, qs, inside, r, c, int(t), T, S, False)
+
+
+@pytest.mark.parametrize("index", range(0, len(PROBLEMS)))
+def test_lemke_fast_is_exact_and_equals_the_general_verification(twin, index):
+    M, q = PROBLEMS[index]
+    M = np.ascontiguousarray(M)
+    plain = _kernels.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
+    compiled = twin.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
+    for x, y in zip(plain, compiled, strict=True):
+        np.testing.assert_array_equal(x, y)
+    _exact_check(M, q, compiled)
+    ref = _general(twin, M, q)
+    code, vcode, _, ok, _, _, values, _ = compiled
+    if ref is not None:
+        k = len(q)
+        assert (vcode, ok) == (ref[0], ref[4])
+        if vcode == 1:
+            np.testing.assert_array_equal(values[:k], ref[1])
+            np.testing.assert_array_equal(values[k:], ref[2])
+
+
+def test_the_problems_exercise_every_outcome(twin):
+    """The set above reaches verified, inconclusive and unverified answers alike (else
+    the tests above would prove less than they claim)."""
+    seen = set()
+    for M, q in PROBLEMS:
+        code, vcode, _, ok, *_ = twin.lemke_fast(np.ascontiguousarray(M), q, 1e-12, 1000,
+                                                 1000, 8, True)
+        seen.add((code == SOLUTION, vcode, bool(ok)))
+    assert (True, 1, True) in seen and (True, 0, False) in seen and (False, 0, False) in seen
+
+
+def _near_singular(eps_ulps):
+    """``M_aa`` of the final pattern one (or more) ulps from singular: K = [[1, 1],
+    [1, 1 + d]] with d = eps_ulps 2^-52 has det d; q = -(1, 1 + d/2) gives u = K^-1 b =
+    (1/2, 1/2) (check: u1 + u2 = 1, u1 + (1 + d) u2 = 1 + d/2), both positive."""
+    d = eps_ulps * 2.0 ** -52
+    return np.array([[1.0, 1.0], [1.0, 1.0 + d]]), np.array([-1.0, -(1.0 + d / 2)])
+
+
+@pytest.mark.parametrize("ulps", [1, 2, 64, 2 ** 20])
+def test_near_singular_bases_are_never_wrongly_verified(twin, ulps):
+    M, q = _near_singular(ulps)
+    for kern in (_kernels, twin):
+        res = kern.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
+        _exact_check(M, q, res)
+        if res[1] == 1 and res[3]:
+            np.testing.assert_array_equal(res[6][:2], [0.5, 0.5])
+
+
+def test_well_conditioned_bases_need_no_fallback(monkeypatch):
+    """The tableau's inverse serves (no LU) for the well-conditioned P-matrix bases: the
+    in-place path is the one that runs."""
+    flags = []
+    real = _kernels_final.verify_basis
+
+    def spy(*args):
+        out = real(*args)
+        flags.append(out[2])
+        return out
+    monkeypatch.setattr(_kernels_final, "verify_basis", spy)
+    for M, q in PROBLEMS[:24:3]:
+        _kernels.lemke_fast(np.ascontiguousarray(M), q, 1e-12, 1000, 1000, 8, True)
+    assert len(flags) >= 6 and not any(flags)
+
+
+def test_an_unusable_tableau_inverse_falls_back_to_the_lu_path(monkeypatch):
+    """Forced ``fallback`` (as when the tableau's inverse gives beta >= 1): the plain
+    kernel then answers by the LU path, with exact answers still."""
+    calls = []
+    real = _kernels_final.verify_basis
+
+    def refuse(*args):
+        calls.append(real(*args))
+        return 0, False, True
+    monkeypatch.setattr(_kernels_final, "verify_basis", refuse)
+    for M, q in PROBLEMS[:12]:
+        res = _kernels.lemke_fast(np.ascontiguousarray(M), q, 1e-12, 1000, 1000, 8, True)
+        _exact_check(M, q, res)
+        if res[0] == SOLUTION and len(q) > 1:
+            assert res[1] == 1  # these bases are well conditioned: the LU path proves them
+    assert calls
+
+
+def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
+    """``verify_basis`` on a tableau whose inverse block is zeroed: ``beta = 1``, so it
+    must refuse (fallback); with only the tableau's solution row perturbed by 1e-3 the
+    Newton step and the bounds still decide, and the answer equals the exact one."""
+    M, q = PROBLEMS[12]  # k = 5, P-matrix
+    M = np.ascontiguousarray(M)
+    k = len(q)
+    r, c, t, Ms, qs, exact = _kernels.scale_data(M, q, 8)
+    T = _kernels.lemke_tableau(Ms, qs)
+    S = _kernels.lemke_state(k)
+    _kernels.lemke_start(T, S, 1e-12)
+    assert _kernels.lemke_run(T, S, 1e-12, 1000, 1000) == SOLUTION
+    where = -np.ones(k, np.int64)
+    for i in range(k):
+        if k <= S[2 + i] < 2 * k:
+            where[S[2 + i] - k] = i
+    a = np.flatnonzero(where >= 0).astype(np.int64)
+    n = len(a)
+    scaling = np.concatenate([r, c, [t]]).astype(np.int64)
+    MsT = np.ascontiguousarray(Ms.T)
+
+    def run(T):
+        values = np.zeros(2 * k)
+        out = _kernels_final.verify_basis(MsT, qs, T, S, scaling, int(t),
+                                          np.concatenate([a, np.zeros(k - n, np.int64)]),
+                                          n, where, np.empty((k + 16, k)), values)
+        return out, values
+    (code, ok, fallback), values = run(T.copy())
+    assert (code, fallback) == (1, False)
+    bad = T.copy()
+    for x in a:
+        bad[S[2 + k + x], :] = 0.0  # the w_a columns: R = 0
+    assert run(bad)[0] == (0, False, True)
+    off = T.copy()
+    off[-1] *= 1.001
+    (code2, ok2, fallback2), values2 = run(off)
+    assert not fallback2 and code2 in (0, 1)
+    if code2 == 1 and ok2 and ok:
+        np.testing.assert_array_equal(values2, values)
