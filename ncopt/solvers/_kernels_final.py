@@ -10,9 +10,9 @@ where the numbers are read: K and E from the rows ``a`` of the transposed scaled
 E, contiguous over all k rows), the approximate inverse ``R ~ K^-1`` and the solution
 u~ from Lemke's final tableau, nothing gathered into K, E, R0 copies and no work array
 allocated (one 2-D array of work space from the caller).  Two Dot2 passes over all k
-rows do the three of ``verify_core``: ``q' + M'_(:,a) u~`` is minus the residual ``b - K u~`` in the rows
-a; ``q' + M'_(:,a) (u~ + y)`` is minus the residual of ``u~ + y`` in the rows a and
-``E (u~ + y) + e`` in the others.
+rows do the three of ``verify_core``: ``q' + M'_(:,a) u~`` is minus the residual
+``b - K u~`` in the rows a; ``q' + M'_(:,a) (u~ + y)`` is minus the residual of
+``u~ + y`` in the rows a and ``E (u~ + y) + e`` in the others.
 
 Why the same bounds hold (so the proof is the one of :mod:`._kernels_verify`):
 
