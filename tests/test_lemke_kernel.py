@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from conftest import fraction_solve
 
-from ncopt.solvers import _kernels, _kernels_final
+from ncopt.solvers import _kernels, _kernels_final, _kernels_scale
 
 SOLUTION = _kernels.LEMKE_SOLUTION
 
@@ -205,34 +205,41 @@ def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
     M, q = PROBLEMS[12]  # k = 5, P-matrix
     M = np.ascontiguousarray(M)
     k = len(q)
-    r, c, t, Ms, qs, exact = _kernels.scale_data(M, q, 8)
-    T = _kernels.lemke_tableau(Ms, qs)
+    # the work space of lemke_fast (see _kernels_lemke.lemke_fast), filled by its steps
+    IW = np.empty(7 * k + 3, np.int64)
+    E = np.empty((k + 3, k + 1), np.int64)
+    TM = np.empty((3 * k + 18, k))
+    W = np.empty((5, k + 2))
+    assert _kernels_scale.scale_into(M, q, 8, E, W, TM, k + 2, True)
+    TM[:k] = -TM[k + 2:2 * k + 2]
+    TM[k] = -1.0
+    TM[k + 1] = W[0, :k]
     S = _kernels.lemke_state(k)
-    _kernels.lemke_start(T, S, 1e-12)
-    assert _kernels.lemke_run(T, S, 1e-12, 1000, 1000) == SOLUTION
-    where = -np.ones(k, np.int64)
+    _kernels.lemke_start(TM, S, 1e-12)
+    assert _kernels.lemke_run(TM, S, 1e-12, 1000, 1000) == SOLUTION
+    IW[:3 * k + 3] = S
+    ao, wo = 4 * k + 3, 5 * k + 3
+    IW[wo:wo + k] = -1
     for i in range(k):
         if k <= S[2 + i] < 2 * k:
-            where[S[2 + i] - k] = i
-    a = np.flatnonzero(where >= 0).astype(np.int64)
+            IW[wo + S[2 + i] - k] = i
+    a = np.flatnonzero(IW[wo:wo + k] >= 0)
     n = len(a)
-    scaling = np.concatenate([r, c, [t]]).astype(np.int64)
-    MsT = np.ascontiguousarray(Ms.T)
+    IW[ao:ao + n] = a
 
     def run(T):
         values = np.zeros(2 * k)
-        out = _kernels_final.verify_basis(MsT, qs, T, S, scaling, int(t),
-                                          np.concatenate([a, np.zeros(k - n, np.int64)]),
-                                          n, where, np.empty((k + 16, k)), values)
+        out = _kernels_final.verify_basis(T, W, IW, ao, wo, E, n, values)
         return out, values
-    (code, ok, fallback), values = run(T.copy())
+    (code, ok, fallback), values = run(TM.copy())
     assert (code, fallback) == (1, False)
-    bad = T.copy()
+    _exact_check(M, q, (SOLUTION, code, 0, ok, 0, 0.0, values, a))
+    bad = TM.copy()
     for x in a:
         bad[S[2 + k + x], :] = 0.0  # the w_a columns: R = 0
     assert run(bad)[0] == (0, False, True)
-    off = T.copy()
-    off[-1] *= 1.001
+    off = TM.copy()
+    off[k + 1] *= 1.001
     (code2, ok2, fallback2), values2 = run(off)
     assert not fallback2 and code2 in (0, 1)
     if code2 == 1 and ok2 and ok:

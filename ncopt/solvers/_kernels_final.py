@@ -9,7 +9,7 @@ where the numbers are read: K and E from the rows ``a`` of the transposed scaled
 ``M'^T`` (row ``a_x`` of ``M'^T`` is column ``a_x`` of ``M'``: the column x of K and of
 E, contiguous over all k rows), the approximate inverse ``R ~ K^-1`` and the solution
 u~ from Lemke's final tableau, nothing gathered into K, E, R0 copies and no work array
-allocated (one 2-D array of work space from the caller).  Two Dot2 passes over all k
+allocated (the work space rows of the caller's arrays).  Two Dot2 passes over all k
 rows do the three of ``verify_core``: ``q' + M'_(:,a) u~`` is minus the residual
 ``b - K u~`` in the rows a; ``q' + M'_(:,a) (u~ + y)`` is minus the residual of
 ``u~ + y`` in the rows a and ``E (u~ + y) + e`` in the others.
@@ -47,65 +47,70 @@ __all__ = ["verify_basis"]
 
 _U, _SMALL, _LARGE, _SPLIT = _verify.U, _verify.SMALL, _verify.LARGE, _verify.SPLIT
 
-#: the rows ``k + _NAME`` of the work space V of :func:`verify_basis`: u~, y, a column of
-#: R K, the row sums of |I - R K| and of |R| |K|, crow, d, err, rho (n-vectors); the
-#: sums of |K| and |E| err, Dot2's out, low, bound and work space (k-vectors)
+#: the rows ``3k + 2 + _NAME`` of the work space of :func:`verify_basis`: u~, y, a
+#: column of R K, the row sums of |I - R K| and of |R| |K|, crow, d, err, rho
+#: (n-vectors); the sums of |K| and |E| err, Dot2's out, low, bound and work space
+#: (k-vectors).  ``_QS``: the row of q' in the pivots' float work space ``W``.
 (_UT, _Y, _CT, _SROW, _RK, _CROW, _D, _ERR, _RHO, _ACC, _OUT, _LOW, _BND, _SUM, _COMP,
  _MAG) = range(16)
+_QS = 0
 
 
 @_jit
-def _dot2_rows(MsT, a, n, V, two, c):
+def _dot2_rows(TM, IW, ao, n, two, W):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
     :mod:`._kernels_verify` (``_dot2``) with the transposed matrix's rows ``a[:n]``
-    read in place.  In the rows of ``V`` (:func:`verify_basis`): x = ``V[k]``,
-    y = ``V[k + 1]``, out, low, bound into ``V[k + 10 : k + 13]`` (rows _OUT, _LOW,
-    _BND), work space ``V[k + 13 : k + 16]``."""
-    k = MsT.shape[1]
+    read in place (c = q' in ``W[_QS]``; x, y, out, low, bound and work space in the
+    rows of V: see :func:`verify_basis`)."""
+    k = TM.shape[1]
+    mo = k + 2
+    w = 3 * k + 2
     g = _verify.gam(2 * n + 1)
     g2 = g * g
     for i in range(k):
-        V[k + _SUM, i] = c[i]
-        V[k + _COMP, i] = 0.0
-        V[k + _MAG, i] = abs(c[i])
+        TM[w + _SUM, i] = W[_QS, i]
+        TM[w + _COMP, i] = 0.0
+        TM[w + _MAG, i] = abs(W[_QS, i])
     for j in range(n):
-        aj = a[j]
+        aj = IW[ao + j]
         for rep in range(2 if two else 1):
-            xj = V[k + _UT, j] if rep == 0 else V[k + _Y, j]
+            xj = TM[w + _UT, j] if rep == 0 else TM[w + _Y, j]
             cb = _SPLIT * xj
             bh = cb - (cb - xj)
             bl = xj - bh
             for i in range(k):
-                v = MsT[aj, i]
+                v = TM[mo + aj, i]
                 p = v * xj
                 e = _verify.prod_err(v, xj, bh, bl, p)
-                t = V[k + _SUM, i] + p
-                z = t - V[k + _SUM, i]
-                V[k + _COMP, i] += ((V[k + _SUM, i] - (t - z)) + (p - z)) + e
-                V[k + _SUM, i] = t
-                V[k + _MAG, i] += abs(p)
+                t = TM[w + _SUM, i] + p
+                z = t - TM[w + _SUM, i]
+                TM[w + _COMP, i] += ((TM[w + _SUM, i] - (t - z)) + (p - z)) + e
+                TM[w + _SUM, i] = t
+                TM[w + _MAG, i] += abs(p)
     for i in range(k):
-        hi, lo = _verify.two_sum(V[k + _SUM, i], V[k + _COMP, i])
-        V[k + _OUT, i] = hi
-        V[k + _LOW, i] = lo
-        V[k + _BND, i] = _verify.up(2.0 * g2 * _verify.up(V[k + _MAG, i], 2 * n + 1)
-                              + 4.0 * _U * abs(lo), 6)
+        hi, lo = _verify.two_sum(TM[w + _SUM, i], TM[w + _COMP, i])
+        TM[w + _OUT, i] = hi
+        TM[w + _LOW, i] = lo
+        TM[w + _BND, i] = _verify.up(2.0 * g2 * _verify.up(TM[w + _MAG, i], 2 * n + 1)
+                                     + 4.0 * _U * abs(lo), 6)
 
 
 @_jit
-def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
-    """Verify the pattern ``a[:n]`` (ascending) of Lemke's final basis in place.
+def verify_basis(TM, W, IW, ao, wo, E, n, values):
+    """Verify the pattern ``a = IW[ao:ao + n]`` (ascending) of Lemke's final basis in
+    place.
 
-    ``MsT`` is ``M'^T`` and ``qs`` q' (the scaled data; r, c, t in ``scaling[:k]``,
-    ``scaling[k:2k]`` and ``t``: :func:`ncopt.solvers._kernels_scale.scale_into`),
-    ``T``, ``S`` the final tableau and state on them (:mod:`._kernels_lemke`),
-    ``where[j]`` the tableau row of z_j (j in a) or -1, ``V`` a (k + 16) x k array of
-    work space: ``V[x, s] = R[s, x]`` (R ~ K^-1, minus a block of B^-1) in its first n
-    rows and columns, then one vector a row (u~, y, ... in the first n entries of rows
-    k .. k + 8, k-vectors in rows k + 9 .. k + 15).  No view is made: numba keeps the
-    reference counting of views made in a kernel with branches (~15 ns each, at k = 5
-    more than the algebra of a row).
+    ``TM`` holds Lemke's final tableau in its rows ``0 .. k + 1`` (the state in
+    ``IW[:3k + 3]``, :mod:`._kernels_lemke`), ``M'^T`` (the scaled matrix, transposed)
+    in its rows ``k + 2 .. 2k + 1``, then the work space: ``TM[2k + 2 + x, s] =
+    R[s, x]`` (R ~ K^-1, minus a block of B^-1) for x, s < n, and from row
+    ``3k + 2`` on one vector a row (the rows ``_UT`` .. ``_MAG`` below).  q' is
+    ``W[_QS, :k]``, the exponents (r, c, t) in ``E[k, :k]``, ``E[k + 1, :k]`` and
+    ``E[k + 1, k]`` (:func:`ncopt.solvers._kernels_scale.scale_into`),
+    ``IW[wo + j]`` the tableau row of z_j (j in a) or -1.  No view is made: numba
+    keeps the reference counting of views made in a kernel with branches (15-30 ns
+    each, at k = 5 more than the algebra of a row).
 
     Returns ``(code, floats_ok, fallback)``: code and floats_ok those of
     :func:`ncopt.solvers._kernels_lemke.verify_final_pattern` (``signed`` False); on
@@ -113,100 +118,104 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
     ``fallback`` True: the tableau's inverse did not serve (``beta >= 1`` or an entry
     out of range) and nothing is decided -- the caller runs the LU path.
     """
-    k = MsT.shape[0]
-    last = T.shape[0] - 1
+    k = TM.shape[1]
+    last = k + 1  # the tableau's q~
+    mo = k + 2  # M'^T
+    vo = 2 * k + 2  # R^T
+    w = 3 * k + 2  # the vectors
+    t = E[k + 1, k]
     # every entry of K, b, E, e in range (without branches: vectorises), and the row
     # sums of |K| (column sums of the rows a of M'^T, accumulated in verify_core's order)
     ok = True
     for i in range(k):
-        ok &= _verify.in_range_bits(qs[i])
-        V[k + _ACC, i] = 0.0
+        ok &= _verify.in_range_bits(W[_QS, i])
+        TM[w + _ACC, i] = 0.0
     for x in range(n):
-        ax = a[x]
+        ax = IW[ao + x]
         for i in range(k):
-            v = MsT[ax, i]
+            v = TM[mo + ax, i]
             ok &= _verify.in_range_bits(v)
-            V[k + _ACC, i] += abs(v)
+            TM[w + _ACC, i] += abs(v)
     if not ok:
         return 0, False, False
     # R and u~ from the tableau: R[s, x] = -(B^-1)[row of z_(a_s), a_x], the column of
     # the nonbasic w_(a_x); entries below 2^-400 dropped (any R will do)
     for x in range(n):
-        col = S[2 + k + a[x]]
+        col = IW[2 + k + IW[ao + x]]
         if col < 0:
             return 0, False, True
         for s in range(n):
-            v = -T[col, where[a[s]]]
-            V[x, s] = v if abs(v) >= _SMALL else 0.0
+            v = -TM[col, IW[wo + IW[ao + s]]]
+            TM[vo + x, s] = v if abs(v) >= _SMALL else 0.0
             ok &= abs(v) <= _LARGE
     if not ok:
         return 0, False, True
     for s in range(n):
-        v = T[last, where[a[s]]]
-        V[k + _UT, s] = v if abs(v) >= _SMALL else 0.0
+        v = TM[last, IW[wo + IW[ao + s]]]
+        TM[w + _UT, s] = v if abs(v) >= _SMALL else 0.0
     # beta >= ||I - R K||_inf row by row (verify_core's bound): column j of C~ = R K
     # is sum_l K_lj R[:, l], K_lj = M'^T[a_j, a_l]
     for i in range(n):
-        V[k + _SROW, i] = 0.0
-        V[k + _RK, i] = 0.0
+        TM[w + _SROW, i] = 0.0
+        TM[w + _RK, i] = 0.0
     for j in range(n):
-        aj = a[j]
+        aj = IW[ao + j]
         for i in range(n):
-            V[k + _CT, i] = 0.0
+            TM[w + _CT, i] = 0.0
         for l in range(n):
-            f = MsT[aj, a[l]]
+            f = TM[mo + aj, IW[ao + l]]
             if f != 0.0:
                 for i in range(n):
-                    V[k + _CT, i] += V[l, i] * f
-        kj = _verify.up(V[k + _ACC, aj], n)
+                    TM[w + _CT, i] += TM[vo + l, i] * f
+        kj = _verify.up(TM[w + _ACC, aj], n)
         for i in range(n):
-            V[k + _SROW, i] += abs((1.0 if i == j else 0.0) - V[k + _CT, i])
-            V[k + _RK, i] += abs(V[j, i]) * kj
+            TM[w + _SROW, i] += abs((1.0 if i == j else 0.0) - TM[w + _CT, i])
+            TM[w + _RK, i] += abs(TM[vo + j, i]) * kj
     beta = 0.0
     for i in range(n):
-        V[k + _CROW, i] = _verify.up(_verify.up(V[k + _SROW, i], n) + _verify.gam(n + 2)
-                                     * (1.0 + _verify.up(V[k + _RK, i], 2 * n)), 4)
-        beta = max(beta, V[k + _CROW, i])
+        TM[w + _CROW, i] = _verify.up(_verify.up(TM[w + _SROW, i], n) + _verify.gam(n + 2)
+                                     * (1.0 + _verify.up(TM[w + _RK, i], 2 * n)), 4)
+        beta = max(beta, TM[w + _CROW, i])
     if not beta < 1.0:
         return 0, False, True
     # u~ refined: y = R (b - K u~), b - K u~ = -(out + low) in the rows a
-    _dot2_rows(MsT, a, n, V, False, qs)
+    _dot2_rows(TM, IW, ao, n, False, W)
     for i in range(n):
-        V[k + _Y, i] = 0.0
+        TM[w + _Y, i] = 0.0
     for j in range(n):
-        g = -(V[k + _OUT, a[j]] + V[k + _LOW, a[j]])
+        g = -(TM[w + _OUT, IW[ao + j]] + TM[w + _LOW, IW[ao + j]])
         for i in range(n):
-            V[k + _Y, i] += V[j, i] * g
+            TM[w + _Y, i] += TM[vo + j, i] * g
     for j in range(n):
-        if not (_verify.in_range(V[k + _UT, j]) and _verify.in_range(V[k + _Y, j])):
+        if not (_verify.in_range(TM[w + _UT, j]) and _verify.in_range(TM[w + _Y, j])):
             return 0, False, False
-    _dot2_rows(MsT, a, n, V, True, qs)
+    _dot2_rows(TM, IW, ao, n, True, W)
     # |u* - (u~ + y)| <= d + crow ||d|| / (1 - beta),  d >= |R| (|r~| + rb)
     for i in range(n):
-        V[k + _D, i] = 0.0
+        TM[w + _D, i] = 0.0
     for j in range(n):
-        aj = a[j]
-        V[k + _RHO, j] = _verify.up(abs(V[k + _OUT, aj]) + abs(V[k + _LOW, aj])
-                                    + V[k + _BND, aj], 2)
+        aj = IW[ao + j]
+        TM[w + _RHO, j] = _verify.up(abs(TM[w + _OUT, aj]) + abs(TM[w + _LOW, aj])
+                                    + TM[w + _BND, aj], 2)
     for j in range(n):
-        g = V[k + _RHO, j]
+        g = TM[w + _RHO, j]
         for i in range(n):
-            V[k + _D, i] += abs(V[j, i]) * g
+            TM[w + _D, i] += abs(TM[vo + j, i]) * g
     dmax = 0.0
     for i in range(n):
-        V[k + _D, i] = _verify.up(V[k + _D, i], 2 * n + 1)
-        dmax = max(dmax, V[k + _D, i])
+        TM[w + _D, i] = _verify.up(TM[w + _D, i], 2 * n + 1)
+        dmax = max(dmax, TM[w + _D, i])
     delta = _verify.up(dmax / ((1.0 - beta) * (1.0 - 4.0 * _U)), 2)
     for i in range(n):
-        V[k + _ERR, i] = _verify.up(V[k + _D, i] + V[k + _CROW, i] * delta, 3)
+        TM[w + _ERR, i] = _verify.up(TM[w + _D, i] + TM[w + _CROW, i] * delta, 3)
     # signs of u* in s + t + [-err, err] (s + t = u~ + y exactly)
     rounded = True
     pos = True
     neg = False
     for i in range(n):
-        s, tt = _verify.two_sum(V[k + _UT, i], V[k + _Y, i])
-        b = _verify.up(V[k + _ERR, i] + abs(tt), 2)
-        V[k + _UT, i] = s
+        s, tt = _verify.two_sum(TM[w + _UT, i], TM[w + _Y, i])
+        b = _verify.up(TM[w + _ERR, i] + abs(tt), 2)
+        TM[w + _UT, i] = s
         if not s > b:
             pos = False
         if s < -b:
@@ -215,17 +224,17 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
             rounded = False
     # then of E u* + e: the rows off a, |E| err accumulated in verify_core's order
     for i in range(k):
-        V[k + _ACC, i] = 0.0
+        TM[w + _ACC, i] = 0.0
     for j in range(n):
-        aj = a[j]
-        g = V[k + _ERR, j]
+        aj = IW[ao + j]
+        g = TM[w + _ERR, j]
         for i in range(k):
-            V[k + _ACC, i] += abs(MsT[aj, i]) * g
+            TM[w + _ACC, i] += abs(TM[mo + aj, i]) * g
     for i in range(k):
-        if where[i] < 0:
-            b = _verify.up(V[k + _BND, i] + _verify.up(V[k + _ACC, i], 2 * n)
-                           + abs(V[k + _LOW, i]), 2)
-            v = V[k + _OUT, i]
+        if IW[wo + i] < 0:
+            b = _verify.up(TM[w + _BND, i] + _verify.up(TM[w + _ACC, i], 2 * n)
+                           + abs(TM[w + _LOW, i]), 2)
+            v = TM[w + _OUT, i]
             if not v > b:
                 pos = False
             if v < -b:
@@ -237,14 +246,14 @@ def verify_basis(MsT, qs, T, S, scaling, t, a, n, where, V, values):
     # roundings only if normal floats
     tiny = 2.0 ** -1022
     for s in range(n):
-        x = _scale.ldexp(V[k + _UT, s], int(scaling[k + a[s]] - t))
+        x = _scale.ldexp(TM[w + _UT, s], int(E[k + 1, IW[ao + s]] - t))
         if code == 1:
-            values[a[s]] = x
+            values[IW[ao + s]] = x
         if not (abs(x) >= tiny and abs(x) < math.inf):
             rounded = False
     for i in range(k):
-        if where[i] < 0:
-            x = _scale.ldexp(V[k + _OUT, i], int(-scaling[i] - t))
+        if IW[wo + i] < 0:
+            x = _scale.ldexp(TM[w + _OUT, i], int(-E[k, i] - t))
             if code == 1:
                 values[k + i] = x
             if not (abs(x) >= tiny and abs(x) < math.inf):

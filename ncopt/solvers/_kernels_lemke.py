@@ -78,31 +78,36 @@ def _init_state(S, k):
     S[2 + 3 * k] = k
 
 
+# The work space of the pivots, no views (numba keeps the reference counting of a view
+# made in a kernel with branches, 15-30 ns each, as much as a row of a pivot at k = 5):
+# ``I`` an int array, the candidate rows at ``I[co:co + k]``; ``W`` a float array of
+# rows (at least 5, k + 2 wide), ratios in ``W[_VALS]``, the pivot row ``W[_PROW]``
+# and column ``W[_PCOL]`` (rows 0 and 1 serve the scaling: q', then 2^(r_i + c_j)).
+_QS, _POWS, _VALS, _PROW, _PCOL = range(5)
+
+
 @_jit
-def _lexmin(T, S, rows, nrows, a, tol, prefer, first, cand, vals):
-    """Lexicographically smallest row of ``(q~_i, (B^-1)_i) / a_i`` among ``rows[:nrows]``
-    (a the tableau's column ``T[a]``);
-    ties within ``tol`` (relative) go to the next column; ``prefer`` wins a first-column
-    tie.  ``first``: the initial pivot, whose divisor is d_i = 1.  ``cand`` (int) and
-    ``vals`` (float): k-vectors of work space."""
-    last = T.shape[0] - 1
+def _lexmin(T, S, tol, I, co, W):
+    """Lexicographically smallest row of ``(q~_i, (B^-1)_i)`` among all rows (Lemke's
+    first pivot: the divisors are d_i = 1); ties within ``tol`` (relative) go to the
+    next column."""
+    k = T.shape[1]
     m = math.inf
-    for t in range(nrows):
-        i = rows[t]
-        cand[t] = i
-        v = T[last, i] / (1.0 if first else T[a, i])
-        vals[t] = v
+    for i in range(k):
+        I[co + i] = i
+        v = T[k + 1, i]
+        W[_VALS, i] = v
         if v < m:
             m = v
-    return _lex_ties(T, S, cand, nrows, a, tol, prefer, first, vals, m)
+    return _lex_ties(T, S, I, co, k, k, tol, -1, True, W, m)
 
 
 @_jit
-def _lex_ties(T, S, cand, nc, a, tol, prefer, first, vals, m):
-    """:func:`_lexmin` from its first column's ratios: ``vals[:nc]`` of the rows
-    ``cand[:nc]``, ``m`` their least (so that Lemke's loop computes them while it picks
-    the candidate rows).  No array is made here (nor in any kernel with branches: numba
-    then keeps a view's reference counting, ~15 ns a view)."""
+def _lex_ties(T, S, I, co, nc, a, tol, prefer, first, W, m):
+    """:func:`_lexmin` from its first column's ratios: ``W[_VALS, :nc]`` of the rows
+    ``I[co:co + nc]``, ``m`` their least (so that Lemke's loop computes them while it
+    picks the candidate rows), divisors the tableau's column ``T[a]`` (unless
+    ``first``); ``prefer`` wins a first-column tie."""
     k = T.shape[1]
     for col in range(k + 1):
         if col > 0:
@@ -112,33 +117,34 @@ def _lex_ties(T, S, cand, nc, a, tol, prefer, first, vals, m):
             unit = -1 - src if src < 0 else -1
             m = math.inf
             for t in range(nc):
-                i = cand[t]
+                i = I[co + t]
                 x = T[src, i] if src >= 0 else (1.0 if i == unit else 0.0)
                 v = x / (1.0 if first else T[a, i])
-                vals[t] = v
+                W[_VALS, t] = v
                 if v < m:
                     m = v
         lim = m + tol * max(1.0, abs(m))
         nn = 0
         for t in range(nc):
-            if vals[t] <= lim:
-                cand[nn] = cand[t]
+            if W[_VALS, t] <= lim:
+                I[co + nn] = I[co + t]
                 nn += 1
         nc = nn
         if col == 0 and prefer >= 0:
             for t in range(nc):
-                if cand[t] == prefer:
+                if I[co + t] == prefer:
                     return prefer
         if nc == 1:
             break
-    return cand[0]
+    return I[co]
 
 
 @_jit
-def _pivot_on(T, S, row, entering, prow, col):
-    """Exchange ``entering`` with the basic variable of ``row`` (``prow``, ``col``: work
-    space for a row and a column)."""
-    m, k = T.shape
+def _pivot_on(T, S, row, entering, W):
+    """Exchange ``entering`` with the basic variable of ``row`` (the rows k + 2 on of
+    T, if any, are not the tableau's: left alone)."""
+    k = T.shape[1]
+    m = k + 2
     ce = S[2 + k + entering]
     left = S[2 + row]
     piv = T[ce, row]
@@ -146,22 +152,22 @@ def _pivot_on(T, S, row, entering, prow, col):
     # overflow) and the pivot column in another: no aliasing with the entries updated;
     # column ce then holds the leaving variable's column, 1/piv in the pivot row
     for j in range(m):
-        prow[j] = T[j, row] / piv
+        W[_PROW, j] = T[j, row] / piv
     inv = 1.0 / piv
-    prow[ce] = inv
+    W[_PROW, ce] = inv
     for i in range(k):
-        col[i] = T[ce, i]
-    col[row] = 0.0  # the pivot row is written apart
+        W[_PCOL, i] = T[ce, i]
+    W[_PCOL, row] = 0.0  # the pivot row is written apart
     for j in range(m):
-        p = prow[j]
+        p = W[_PROW, j]
         if j == ce:
             for i in range(k):
-                f = col[i]
+                f = W[_PCOL, i]
                 T[j, i] = -(f * inv) if f != 0.0 else 0.0
         elif p != 0.0:
             # rows with f = 0 keep their entry (a select: the loop still vectorises)
             for i in range(k):
-                f = col[i]
+                f = W[_PCOL, i]
                 T[j, i] = T[j, i] - f * p if f != 0.0 else T[j, i]
         T[j, row] = p
     S[2 + row] = entering
@@ -174,20 +180,15 @@ def lemke_start(T, S, tol):
     """First pivot of Lemke's method: z0 enters where ``q_i`` is lexicographically most
     negative."""
     k = T.shape[1]
-    work = np.empty(3 * k + 2)
-    _start(T, S, tol, np.empty(2 * k, np.int64), work[:k], work[k:2 * k + 2],
-           work[2 * k + 2:])
+    _start(T, S, tol, np.empty(k, np.int64), 0, np.empty((5, k + 2)))
 
 
 @_jit
-def _start(T, S, tol, rows, vals, prow, col):
-    """:func:`lemke_start` with its work space: ``rows`` 2k ints, ``vals`` k, ``prow``
-    k + 2 and ``col`` k floats."""
+def _start(T, S, tol, I, co, W):
+    """:func:`lemke_start` with its work space (see the notes above)."""
     k = T.shape[1]
-    for i in range(k):  # (no np.arange: slow in numba)
-        rows[i] = i
-    leave = _lexmin(T, S, rows[:k], k, k, tol, -1, True, rows[k:], vals)  # (divisors unused)
-    _pivot_on(T, S, leave, 2 * k, prow, col)
+    leave = _lexmin(T, S, tol, I, co, W)
+    _pivot_on(T, S, leave, 2 * k, W)
     S[0] = leave + k  # the complement of the w that left
     S[1] = 1
 
@@ -197,15 +198,13 @@ def lemke_run(T, S, tol, max_pivots, chunk):
     """Up to ``chunk`` complementary pivots; returns a LEMKE_* code (CONTINUE when the
     chunk ran out, so the caller can look at its clock)."""
     k = T.shape[1]
-    work = np.empty(3 * k + 2)
-    return _run(T, S, tol, max_pivots, chunk, np.empty(k, np.int64), work[:k],
-                work[k:2 * k + 2], work[2 * k + 2:])
+    return _run(T, S, tol, max_pivots, chunk, np.empty(k, np.int64), 0,
+                np.empty((5, k + 2)))
 
 
 @_jit
-def _run(T, S, tol, max_pivots, chunk, cand, vals, prow, col):
-    """:func:`lemke_run` with its work space: ``cand`` k ints, ``vals`` k, ``prow``
-    k + 2 and ``col`` k floats."""
+def _run(T, S, tol, max_pivots, chunk, I, co, W):
+    """:func:`lemke_run` with its work space (see the notes above)."""
     k = T.shape[1]
     z0 = 2 * k
     for _ in range(chunk):
@@ -228,8 +227,8 @@ def _run(T, S, tol, max_pivots, chunk, cand, vals, prow, col):
             x = T[a, i]
             if x > thr:
                 v = T[k + 1, i] / x  # q~_i / a_i
-                cand[nr] = i
-                vals[nr] = v
+                I[co + nr] = i
+                W[_VALS, nr] = v
                 nr += 1
                 if v < m:
                     m = v
@@ -237,9 +236,9 @@ def _run(T, S, tol, max_pivots, chunk, cand, vals, prow, col):
                     prefer = i
         if nr == 0:
             return LEMKE_RAY
-        leave = _lex_ties(T, S, cand, nr, a, tol, prefer, False, vals, m)
+        leave = _lex_ties(T, S, I, co, nr, a, tol, prefer, False, W, m)
         left = S[2 + leave]
-        _pivot_on(T, S, leave, entering, prow, col)
+        _pivot_on(T, S, leave, entering, W)
         S[1] += 1
         if left == z0:
             return LEMKE_SOLUTION
@@ -351,43 +350,44 @@ def lcp_residual(M, q, z, w):
     """:meth:`ncopt.LCP.residual` in one pass (nan when something overflows; the caller
     then takes the overflow-proof path): each row's error and w_i relative to the size
     of that row's terms, z relative to max |z|."""
-    return _residual(M, q, z, w, np.empty(M.shape[0], np.int64))
+    return _residual(M, q, z, 0, w, 0, np.empty(M.shape[0], np.int64), 0)
 
 
 @_jit
-def _residual(M, q, z, w, nz):
-    """:func:`lcp_residual`; ``nz``: k ints of work space."""
+def _residual(M, q, Z, zo, W, wo, I, no):
+    """:func:`lcp_residual` of ``z = Z[zo:zo + k]``, ``w = W[wo:wo + k]`` (no views
+    made), ``I[no:no + k]`` ints of work space."""
     k = M.shape[0]
     zmax = 0.0
     n = 0  # the support of z: a zero z_j adds a zero term (M finite; only the sign of a
     #        zero sum may differ, and |.| drops it)
     for i in range(k):
-        zmax = max(zmax, abs(z[i]))
-        if z[i] != 0.0:
-            nz[n] = i
+        zmax = max(zmax, abs(Z[zo + i]))
+        if Z[zo + i] != 0.0:
+            I[no + n] = i
             n += 1
     worst = 0.0
     for i in range(k):
         s = q[i]
         terms = abs(q[i])  # the size of what w_i is made of
         for u in range(n):
-            j = nz[u]
-            t = M[i, j] * z[j]
+            j = I[no + u]
+            t = M[i, j] * Z[zo + j]
             s += t
             terms += abs(t)
-        err = abs(w[i] - s)
-        scale = max(terms, abs(w[i]))
+        err = abs(W[wo + i] - s)
+        scale = max(terms, abs(W[wo + i]))
         if not (err < math.inf and scale < math.inf):
             return math.nan
-        zr = abs(z[i]) / zmax if zmax > 0 else 0.0
-        wr = abs(w[i]) / scale if scale > 0 else 0.0
+        zr = abs(Z[zo + i]) / zmax if zmax > 0 else 0.0
+        wr = abs(W[wo + i]) / scale if scale > 0 else 0.0
         v = min(zr, wr)
-        if z[i] < 0:
+        if Z[zo + i] < 0:
             v = max(v, zr)
-        if w[i] < 0:
+        if W[wo + i] < 0:
             v = max(v, wr)
         if scale > 0:
-            v = max(v, err / (terms + abs(w[i])))
+            v = max(v, err / (terms + abs(W[wo + i])))
         worst = max(worst, v)
     return worst
 
@@ -408,42 +408,38 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     final basis's support, ascending.
     """
     k = M.shape[0]
-    # five allocations serve every step (at k = 5 each costs as much as a pivot): ints
-    # (the scaling's, the state, the pivots' and the pattern's), floats (q', the
-    # scaling's, the pivots'), the exponent table, the tableau above M'^T above the
-    # verification's work space, and the values; carved here, in code without
-    # branches, where numba drops the reference counting of the views (in a kernel
-    # with branches each costs ~15 ns)
-    ints = np.empty(10 * k + 5, np.int64)
-    floats = np.empty(5 * k + 3)
+    # five arrays serve every step, no view made (numba keeps the reference counting of
+    # views, 15-30 ns each, as much as a row of a pivot at k = 5): ints (the state at
+    # 0, then the candidate rows, the pattern a, where each z_j is basic, the residual's
+    # work space), the exponents, the tableau above M'^T above the verification's work
+    # space, the floats of the scaling and the pivots, and the values
+    IW = np.empty(7 * k + 3, np.int64)
+    E = np.empty((k + 3, k + 1), np.int64)
     TM = np.empty((3 * k + 18, k))
+    W = np.empty((5, k + 2))
     values = np.zeros(2 * k)
-    a = ints[6 * k + 5:7 * k + 5]
-    code, vcode, sign, ok, pivots, residual, n = _fast(
-        M, q, tol, max_pivots, chunk, iterations, verify, np.empty((k, k + 1), np.int64),
-        ints[:3 * k + 2], ints[3 * k + 2:6 * k + 5], ints[6 * k + 5:8 * k + 5], a,
-        ints[8 * k + 5:9 * k + 5], ints[9 * k + 5:], floats[:k], floats[k:2 * k + 1],
-        floats[2 * k + 1:3 * k + 1], floats[3 * k + 1:4 * k + 3], floats[4 * k + 3:5 * k + 3],
-        TM[:k + 2], TM[k + 2:2 * k + 2], TM[2 * k + 2:], values, values[:k], values[k:])
+    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
+                                                       iterations, verify, IW, E, TM, W,
+                                                       values)
     support = np.empty(n, np.int64)
     for s in range(n):
-        support[s] = a[s]
+        support[s] = IW[4 * k + 3 + s]
     return code, vcode, sign, ok, pivots, residual, values, support
 
 
 @_jit
-def _fast(M, q, tol, max_pivots, chunk, iterations, verify, ex, scaling, S, rows, a,
-          where, nz, qs, f, vals, prow, col, T, MsT, V, values, z, w):
+def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values):
     """:func:`lemke_fast` on its work space; returns its scalars and the support's size
-    (the support in ``a``)."""
+    (the support in ``IW[4k + 3:]``)."""
     k = M.shape[0]
-    exact = _scale.scale_into(M, q, iterations, ex, scaling, f, MsT, qs, True)
-    t = scaling[2 * k]
+    co, ao, wo, no = 3 * k + 3, 4 * k + 3, 5 * k + 3, 6 * k + 3
+    exact = _scale.scale_into(M, q, iterations, E, W, TM, k + 2, True)
+    t = E[k + 1, k]
     residual = math.nan
     trivial = True
     for i in range(k):
-        where[i] = -1
-        if not qs[i] >= 0.0:
+        IW[wo + i] = -1
+        if not W[_QS, i] >= 0.0:
             trivial = False
     code = LEMKE_SOLUTION
     pivots = 0
@@ -451,46 +447,46 @@ def _fast(M, q, tol, max_pivots, chunk, iterations, verify, ex, scaling, S, rows
     if not trivial:
         for j in range(k):  # the tableau [-M' | -1 | q'] transposed
             for i in range(k):
-                T[j, i] = -MsT[j, i]
+                TM[j, i] = -TM[k + 2 + j, i]
         for i in range(k):
-            T[k, i] = -1.0
-            T[k + 1, i] = qs[i]
-        _init_state(S, k)
-        _start(T, S, tol, rows, vals, prow, col)
-        code = _run(T, S, tol, max_pivots, chunk, rows, vals, prow, col)
-        pivots = S[1]
+            TM[k, i] = -1.0
+            TM[k + 1, i] = W[_QS, i]
+        _init_state(IW, k)
+        _start(TM, IW, tol, IW, co, W)
+        code = _run(TM, IW, tol, max_pivots, chunk, IW, co, W)
+        pivots = IW[1]
         if code == LEMKE_SOLUTION:
             for i in range(k):
-                v = S[2 + i]
+                v = IW[2 + i]
                 if k <= v < 2 * k:
-                    where[v - k] = i
+                    IW[wo + v - k] = i
             for j in range(k):
-                if where[j] >= 0:
-                    a[n] = j
+                row = IW[wo + j]
+                if row >= 0:
+                    IW[ao + n] = j
                     n += 1
-                    values[j] = _scale.ldexp(max(T[k + 1, where[j]], 0.0),
-                                             int(scaling[k + j] - t))
+                    values[j] = _scale.ldexp(max(TM[k + 1, row], 0.0), int(E[k + 1, j] - t))
     vcode, sign, ok = 0, 0, False
     if code == LEMKE_SOLUTION and exact and verify:
-        vcode, ok, fallback = _final.verify_basis(MsT, qs, T, S, scaling, t, a, n, where,
-                                                  V, values)
+        vcode, ok, fallback = _final.verify_basis(TM, W, IW, ao, wo, E, n, values)
         if fallback:  # the tableau's inverse did not serve: the LU path
-            vcode, sign, ok = _lu_fallback(MsT, qs, where, scaling, t, values)
+            vcode, sign, ok = _lu_fallback(TM, W, IW, wo, E, values)
         if vcode == 1:
-            residual = _residual(M, q, z, w, nz)
+            residual = _residual(M, q, values, 0, values, k, IW, no)
     return code, vcode, sign, ok, pivots, residual, n
 
 
 @_jit
-def _lu_fallback(MsT, qs, where, scaling, t, values):
+def _lu_fallback(TM, W, IW, wo, E, values):
     """:func:`verify_final_pattern` by its LU path, into ``values`` on code 1."""
-    k = MsT.shape[0]
+    k = TM.shape[1]
     inside = np.empty(k, np.bool_)
     for i in range(k):
-        inside[i] = where[i] >= 0
+        inside[i] = IW[wo + i] >= 0
     vcode, z, w, sign, ok = verify_final_pattern(
-        np.ascontiguousarray(MsT.T), qs, inside, scaling[:k], scaling[k:2 * k], t,
-        np.empty((0, 0)), np.empty(0, np.int64), False)
+        np.ascontiguousarray(TM[k + 2:2 * k + 2].T), W[_QS, :k].copy(), inside,
+        E[k, :k].copy(), E[k + 1, :k].copy(), E[k + 1, k], np.empty((0, 0)),
+        np.empty(0, np.int64), False)
     if vcode == 1:
         for i in range(k):
             values[i] = z[i]

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from ._jitting import jit_for
+from ._jitting import is_twin, jit_for
 
 _jit = jit_for(__name__)
 
@@ -53,12 +53,29 @@ def ldexp(x, e):
 _NONE = -(1 << 30)
 
 
+if is_twin(__name__):
+    from llvmlite import ir as _ir
+    from numba import types as _types
+    from numba.extending import intrinsic as _intrinsic
+
+    @_intrinsic
+    def _bits(typingctx, x):
+        """The bits of the float x as an int64 (a bitcast: no array view, whose
+        reference counting costs more than a row of the table at k = 5)."""
+        def codegen(context, builder, signature, args):
+            return builder.bitcast(args[0], _ir.IntType(64))
+        return _types.int64(_types.float64), codegen
+else:
+    def _bits(x):
+        """The bits of the float x as an int64."""
+        return int(np.float64(x).view(np.int64))
+
+
 @_jit
-def _exponent_table(M, q, mb, qb, ex, r):
-    """``math.frexp(v)[1]`` of every entry of ``[M q]`` into ``ex`` (k x (k + 1);
-    ``_NONE`` for zeros), from the bits ``mb``, ``qb`` (int64 views of M, q) where v is
-    normal; ``r[i]`` the exponent taking row i's largest entry to [1, 2) (0 for a zero
-    row)."""
+def _exponent_table(M, q, E):
+    """``math.frexp(v)[1]`` of every entry of ``[M q]`` into ``E[:k]`` (k x (k + 1);
+    ``_NONE`` for zeros), from the bits where v is normal; ``E[k, i]`` the exponent
+    taking row i's largest entry to [1, 2) (0 for a zero row)."""
     k = M.shape[0]
     sub = False
     for i in range(k):
@@ -66,62 +83,62 @@ def _exponent_table(M, q, mb, qb, ex, r):
         # subnormals, which a second pass (rare) tells apart
         big = _NONE
         for j in range(k):
-            b = (mb[i, j] >> 52) & 0x7FF
+            b = (_bits(M[i, j]) >> 52) & 0x7FF
             x = b - 1022 if b != 0 else _NONE
-            ex[i, j] = x
+            E[i, j] = x
             big = max(big, x)
             sub |= (b == 0) & (M[i, j] != 0.0)
-        b = (qb[i] >> 52) & 0x7FF
+        b = (_bits(q[i]) >> 52) & 0x7FF
         x = b - 1022 if b != 0 else _NONE
-        ex[i, k] = x
+        E[i, k] = x
         big = max(big, x)
         sub |= (b == 0) & (q[i] != 0.0)
-        r[i] = 1 - big if big > _NONE else 0
+        E[k, i] = 1 - big if big > _NONE else 0
     if sub:
         for i in range(k):
             big = _NONE
             for j in range(k + 1):
                 v = q[i] if j == k else M[i, j]
-                if ex[i, j] == _NONE and v != 0.0:
-                    ex[i, j] = math.frexp(v)[1]
-                big = max(big, ex[i, j])
-            r[i] = 1 - big if big > _NONE else 0
+                if E[i, j] == _NONE and v != 0.0:
+                    E[i, j] = math.frexp(v)[1]
+                big = max(big, E[i, j])
+            E[k, i] = 1 - big if big > _NONE else 0
 
 
 @_jit
-def _balance(ex, iterations, r, cc, best):
-    """The exponents of :func:`equilibrate_exponents` from the exponent table ``ex``
-    (k x (k + 1)) and the rows' first step ``r`` (:func:`_exponent_table`; rows to
-    [1, 2), a full step: exact covariance under uniform scaling): r updated, c then t
-    into ``cc`` (k + 1); ``best``: k + 1 ints of work space."""
-    k = r.shape[0]
+def _balance(E, iterations):
+    """The exponents of :func:`equilibrate_exponents` from the exponent table ``E[:k]``
+    and the rows' first step ``E[k, :k]`` (:func:`_exponent_table`; rows to [1, 2), a
+    full step: exact covariance under uniform scaling): r updated in ``E[k, :k]``, c
+    then t into ``E[k + 1]``; ``E[k + 2]`` work space."""
+    k = E.shape[1] - 1
     for j in range(k + 1):
-        cc[j] = 0
+        E[k + 1, j] = 0
     for _ in range(iterations):
         changed = False
         # columns (and the load column), half steps; rows advance together (vectorised)
         for j in range(k + 1):
-            best[j] = _NONE
+            E[k + 2, j] = _NONE
         for i in range(k):
-            ri = r[i]
+            ri = E[k, i]
             for j in range(k + 1):
-                best[j] = max(best[j], ex[i, j] + ri)
+                E[k + 2, j] = max(E[k + 2, j], E[i, j] + ri)
         for j in range(k + 1):
-            b = best[j] + cc[j]
+            b = E[k + 2, j] + E[k + 1, j]
             step = -(b // 2) if b > _NONE // 2 else 0
             if step != 0:
                 changed = True
-                cc[j] += step
+                E[k + 1, j] += step
         # rows, half steps
         for i in range(k):
             b = _NONE
             for j in range(k + 1):
-                b = max(b, ex[i, j] + cc[j])
-            b += r[i]
+                b = max(b, E[i, j] + E[k + 1, j])
+            b += E[k, i]
             step = -(b // 2) if b > _NONE // 2 else 0
             if step != 0:
                 changed = True
-                r[i] += step
+                E[k, i] += step
         if not changed:
             break
 
@@ -138,12 +155,10 @@ def equilibrate_exponents(M, q, iterations):
     data are then not exact).
     """
     k = M.shape[0]
-    ex = np.empty((k, k + 1), np.int64)
-    r = np.empty(k, np.int64)
-    cc = np.empty(2 * k + 2, np.int64)
-    _exponent_table(M, q, _bits(M), _bits(q), ex, r)
-    _balance(ex, iterations, r, cc[:k + 1], cc[k + 1:])
-    return r, cc[:k].copy(), cc[k]
+    E = np.empty((k + 3, k + 1), np.int64)
+    _exponent_table(M, q, E)
+    _balance(E, iterations)
+    return E[k, :k].copy(), E[k + 1, :k].copy(), E[k + 1, k]
 
 
 @_jit
@@ -151,77 +166,60 @@ def scale_data(M, q, iterations):
     """``(r, c, t, M', q', exact)``: the exponents of :func:`equilibrate_exponents`, the
     scaled data (``ldexp``, correctly rounded) and whether they are exact."""
     k = M.shape[0]
-    ints = np.empty(3 * k + 2, np.int64)
+    E = np.empty((k + 3, k + 1), np.int64)
     Ms = np.empty((k, k))
-    qs = np.empty(k)
-    exact = scale_into(M, q, iterations, np.empty((k, k + 1), np.int64), ints,
-                       np.empty(k + 1), Ms, qs, False)
-    return ints[:k].copy(), ints[k:2 * k].copy(), ints[2 * k], Ms, qs, exact
+    F = np.empty((2, k + 1))
+    exact = scale_into(M, q, iterations, E, F, Ms, 0, False)
+    return (E[k, :k].copy(), E[k + 1, :k].copy(), E[k + 1, k], Ms, F[0, :k].copy(),
+            exact)
 
 
 @_jit
-def scale_into(M, q, iterations, ex, ints, f, Ms, qs, transposed):
-    """:func:`scale_data` into given arrays: r into ``ints[:k]``, c then t into
-    ``ints[k:2k+1]``, the scaled matrix into ``Ms`` (k x k; its transpose when
-    ``transposed``) and ``qs``; returns whether the scaled data are exact.  Work space
-    (one caller's allocations serve every step): ``ex`` k x (k + 1) ints, ``ints`` at
-    least 3k + 2 ints, ``f`` k + 1 floats."""
-    # the views made here, in code without branches, where numba drops their reference
-    # counting (in a kernel with branches each costs ~15 ns)
+def scale_into(M, q, iterations, E, F, Ms, o, transposed):
+    """:func:`scale_data` into given arrays, no view made (each would cost ~15-30 ns):
+    the exponents into ``E`` ((k + 3) x (k + 1) ints: the table, then r, then c and t,
+    then work space), the scaled matrix into the rows ``o .. o + k - 1`` of ``Ms`` (its
+    transpose when ``transposed``), q' into ``F[0, :k]`` (``F[1]``: work space, k + 1
+    floats); returns whether the scaled data are exact."""
     k = M.shape[0]
-    r = ints[:k]
-    cc = ints[k:2 * k + 1]
-    _exponent_table(M, q, _bits(M), _bits(q), ex, r)
-    _balance(ex, iterations, r, cc, ints[2 * k + 1:3 * k + 2])
-    return _scaled(M, q, ex, r, cc, f, f.view(np.int64), Ms, qs, transposed)
-
-
-@_jit
-def _bits(x):
-    """The int64 view of the bits of a contiguous float array."""
-    return np.ascontiguousarray(x).view(np.int64)
-
-
-@_jit
-def _scaled(M, q, ex, r, cc, f, fb, Ms, qs, transposed):
-    """The scaled data of :func:`scale_into` from the exponents (``fb``: f's bits)."""
-    k = M.shape[0]
+    _exponent_table(M, q, E)
+    _balance(E, iterations)
     exact = True
-    lo = cc[0]
-    hi = cc[0]
+    lo = E[k + 1, 0]
+    hi = E[k + 1, 0]
     for j in range(k + 1):
-        lo = min(lo, cc[j])
-        hi = max(hi, cc[j])
-    for i in range(k):  # f_j = 2^(r_i + c_j) built from its bits (vectorises)
-        ri = r[i]
+        lo = min(lo, E[k + 1, j])
+        hi = max(hi, E[k + 1, j])
+    for i in range(k):
+        ri = E[k, i]
         if -1020 <= ri + lo and ri + hi <= 1023:
             # in the normal range scaling is an exact multiplication: whole rows at
             # once, undone below when an entry leaves the normal range
             bad = False
             for j in range(k + 1):
-                e = ex[i, j] + ri + cc[j]
+                e = E[i, j] + ri + E[k + 1, j]
                 bad |= (e > 1023) | ((e < -1020) & (e > _NONE // 2))
-                fb[j] = (ri + cc[j] + 1023) << 52  # a normal power of two: -1022..1023
+                F[1, j] = _POW2[ri + E[k + 1, j] + 1022]  # 2^(r_i + c_j), -1022..1023
             if not bad:
                 if transposed:
                     for j in range(k):
-                        Ms[j, i] = M[i, j] * f[j]
+                        Ms[o + j, i] = M[i, j] * F[1, j]
                 else:
                     for j in range(k):
-                        Ms[i, j] = M[i, j] * f[j]
-                qs[i] = q[i] * f[k]
+                        Ms[o + i, j] = M[i, j] * F[1, j]
+                F[0, i] = q[i] * F[1, k]
                 continue
         for j in range(k + 1):
             # ldexp rounds outside the normal range; the round trip tells whether exact
             v = q[i] if j == k else M[i, j]
-            e = ri + cc[j]
+            e = ri + E[k + 1, j]
             s = ldexp(v, int(e))
             if v != 0.0 and ldexp(s, int(-e)) != v:
                 exact = False
             if j == k:
-                qs[i] = s
+                F[0, i] = s
             elif transposed:
-                Ms[j, i] = s
+                Ms[o + j, i] = s
             else:
-                Ms[i, j] = s
+                Ms[o + i, j] = s
     return exact
