@@ -65,10 +65,23 @@ if is_twin(__name__):
         def codegen(context, builder, signature, args):
             return builder.bitcast(args[0], _ir.IntType(64))
         return _types.int64(_types.float64), codegen
+
+    @_intrinsic
+    def _pow2(typingctx, e):
+        """``2^e`` for a normal exponent e (-1022 .. 1023), built from its bits."""
+        def codegen(context, builder, signature, args):
+            bits = builder.shl(builder.add(args[0], _ir.Constant(_ir.IntType(64), 1023)),
+                               _ir.Constant(_ir.IntType(64), 52))
+            return builder.bitcast(bits, _ir.DoubleType())
+        return _types.float64(_types.int64), codegen
 else:
     def _bits(x):
         """The bits of the float x as an int64."""
         return int(np.float64(x).view(np.int64))
+
+    def _pow2(e):
+        """``2^e`` for a normal exponent e (-1022 .. 1023)."""
+        return _POW2[e + 1022]
 
 
 @_jit
@@ -199,7 +212,7 @@ def scale_into(M, q, iterations, E, F, Ms, o, transposed):
             for j in range(k + 1):
                 e = E[i, j] + ri + E[k + 1, j]
                 bad |= (e > 1023) | ((e < -1020) & (e > _NONE // 2))
-                F[1, j] = _POW2[ri + E[k + 1, j] + 1022]  # 2^(r_i + c_j), -1022..1023
+                F[1, j] = _pow2(ri + E[k + 1, j])  # 2^(r_i + c_j), -1022..1023
             if not bad:
                 if transposed:
                     for j in range(k):
