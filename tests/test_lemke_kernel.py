@@ -244,3 +244,28 @@ def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
     assert not fallback2 and code2 in (0, 1)
     if code2 == 1 and ok2 and ok:
         np.testing.assert_array_equal(values2, values)
+
+
+def test_rounding_decision_from_the_bits_equals_gap_below(twin):
+    """The bit-level ``rounds_to_itself`` of the in-place verification decides as the
+    frexp-based one of ``_kernels_verify`` (``err < gap_below(x) / 2``) at the edges:
+    zeros, subnormals, the least normal, powers of two (whose gap below is half the one
+    above), the largest float, non-finite values; for err at and around half a gap."""
+    import sys
+
+    from ncopt.solvers import _kernels_verify
+
+    ver = sys.modules["ncopt.solvers._kernels_verify_compiled"]
+    fin = sys.modules["ncopt.solvers._kernels_final_compiled"]
+    rng = np.random.default_rng(7)
+    xs = [0.0, -0.0, 5e-324, 1e-310, 2.0 ** -1022, 2.0 ** -1021, 0.5, 1.0, 1.5, 3.0,
+          2.0 ** 1023, 1.7976931348623157e308, -2.0 ** -1000, np.inf, -np.inf, np.nan]
+    xs += list(rng.standard_normal(50) * 10.0 ** rng.integers(-300, 300, 50))
+    xs += list(2.0 ** rng.integers(-1074, 1023, 50).astype(float))
+    for x in xs:
+        g = _kernels_verify.gap_below(x) if np.isfinite(x) else 1.0
+        for err in (0.0, 0.25 * g, 0.5 * g, np.nextafter(0.5 * g, 0), g, np.inf, np.nan):
+            want = _kernels_verify.rounds_to_itself(x, err)
+            assert want == ver.rounds_to_itself(x, err), (x, err)
+            assert _kernels_final._rounds_to_itself(x, err) == want, (x, err)
+            assert fin._rounds_to_itself(x, err) == want, (x, err)

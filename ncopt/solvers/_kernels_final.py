@@ -57,6 +57,26 @@ _QS = 0
 
 
 @_jit
+def _rounds_to_itself(x, err):
+    """:func:`ncopt.solvers._kernels_verify.rounds_to_itself` (is every real within
+    ``err`` of x rounded to x?) from the bits of x instead of frexp and ldexp (library
+    calls, ~20 ns each per entry).  The gap below |x|: for a normal x with biased
+    exponent ``be`` the spacing of its binade is ``2^(be - 1075)``, half that below a
+    power of two (the binade below), never under 2^-1074; for zero and subnormals
+    2^-1074 -- ``gap_below``'s values, so the decisions are the same."""
+    if not (err < math.inf and abs(x) < math.inf):
+        return False
+    b = _scale.float_bits(x) & 0x7FFFFFFFFFFFFFFF
+    be = b >> 52
+    e = -1074
+    if be > 0:
+        e = max(be - (1076 if (b & 0xFFFFFFFFFFFFF) == 0 else 1075), -1074)
+    # 2^e exactly: built from its bits where normal, else scaled down from 2^(e + 200)
+    gap = _scale.pow2(e) if e >= -1022 else _scale.pow2(e + 200) * 2.0 ** -200
+    return err < 0.5 * gap
+
+
+@_jit
 def _dot2_rows(TM, IW, ao, n, two, W):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
@@ -220,7 +240,7 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
             pos = False
         if s < -b:
             neg = True
-        if not _verify.rounds_to_itself(s, b):
+        if not _rounds_to_itself(s, b):
             rounded = False
     # then of E u* + e: the rows off a, |E| err accumulated in verify_core's order
     for i in range(k):
@@ -239,7 +259,7 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
                 pos = False
             if v < -b:
                 neg = True
-            if not _verify.rounds_to_itself(v, b):
+            if not _rounds_to_itself(v, b):
                 rounded = False
     code = 1 if pos else (-1 if neg else 0)
     # unscaled (z_j = 2^(c_j - t) z'_j, w_i = 2^(-r_i - t) w'_i): proven correct

@@ -21,36 +21,13 @@ from ._jitting import is_twin, jit_for
 
 _jit = jit_for(__name__)
 
-__all__ = ["ldexp", "equilibrate_exponents", "scale_data", "scale_into"]
+__all__ = ["ldexp", "equilibrate_exponents", "scale_data", "scale_into", "float_bits",
+           "pow2"]
 
 
 #: 2^e for e = -1022 .. 1023 (index e + 1022); a constant inside compiled code
 _POW2 = np.ldexp(1.0, np.arange(-1022, 1024))
 _MIN_NORMAL = 2.0 ** -1022
-
-
-@_jit
-def ldexp(x, e):
-    """``x 2^e`` correctly rounded, ``+-inf`` on overflow (plain Python's ``math.ldexp``
-    raises there; numba's returns inf: one behaviour for both copies)."""
-    if -1022 <= e <= 1023:
-        # a product by a power of two is exact when it is normal: one multiplication
-        # instead of two library calls (the common case)
-        y = x * _POW2[e + 1022]
-        if _MIN_NORMAL <= abs(y) < math.inf:
-            return y
-    if x == 0.0 or x != x or abs(x) == math.inf:
-        return x
-    if math.frexp(x)[1] + e > 1024:
-        return math.copysign(math.inf, x)
-    return math.ldexp(x, e)
-
-
-
-# -- equilibration ------------------------------------------------------------------------
-#: exponent of a zero entry in :func:`_exponent_table` (sums with any scaling exponent
-#: stay below _NONE // 2, so maxima need no test for zeros)
-_NONE = -(1 << 30)
 
 
 if is_twin(__name__):
@@ -82,6 +59,30 @@ else:
     def _pow2(e):
         """``2^e`` for a normal exponent e (-1022 .. 1023)."""
         return _POW2[e + 1022]
+
+
+@_jit
+def ldexp(x, e):
+    """``x 2^e`` correctly rounded, ``+-inf`` on overflow (plain Python's ``math.ldexp``
+    raises there; numba's returns inf: one behaviour for both copies)."""
+    if -1022 <= e <= 1023:
+        # a product by a power of two is exact when it is normal: one multiplication
+        # instead of two library calls (the common case)
+        y = x * _pow2(e)
+        if _MIN_NORMAL <= abs(y) < math.inf:
+            return y
+    if x == 0.0 or x != x or abs(x) == math.inf:
+        return x
+    if math.frexp(x)[1] + e > 1024:
+        return math.copysign(math.inf, x)
+    return math.ldexp(x, e)
+
+
+
+# -- equilibration ------------------------------------------------------------------------
+#: exponent of a zero entry in :func:`_exponent_table` (sums with any scaling exponent
+#: stay below _NONE // 2, so maxima need no test for zeros)
+_NONE = -(1 << 30)
 
 
 @_jit
@@ -236,3 +237,7 @@ def scale_into(M, q, iterations, E, F, Ms, o, transposed):
             else:
                 Ms[o + i, j] = s
     return exact
+
+
+#: the bits of a float (int64) and ``2^e`` from its bits, for other kernels modules
+float_bits, pow2 = _bits, _pow2
