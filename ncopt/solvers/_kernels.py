@@ -1,10 +1,12 @@
 """The compiled inner loops, one namespace: power-of-two scaling, Lemke's pivots, verified
 solves -- and which copy (plain Python or numba) a caller runs.
 
-The kernels live in three modules, each loaded plain and compiled (:mod:`._jitting`):
+The kernels live in four modules, each loaded plain and compiled (:mod:`._jitting`):
 :mod:`._kernels_scale` (equilibration), :mod:`._kernels_verify` (signs of the solution
-of one pattern proven in floats: Rump's verification with Dot2 residuals) and
-:mod:`._kernels_lemke` (the condensed tableau's pivots and the one-call fast path).
+of one pattern proven in floats: Rump's verification with Dot2 residuals),
+:mod:`._kernels_final` (the same verification for Lemke's final basis, read in place
+from the tableau) and :mod:`._kernels_lemke` (the condensed tableau's pivots and the
+one-call fast path).
 This module, loaded the same two ways (plain as ``_kernels``, compiled as
 ``_kernels_compiled``), gathers the copies of its own kind, so ``pick(k).scale_data``
 and ``compiled().lemke_fast`` name one kernel of one kind.

@@ -2,8 +2,11 @@
 
 :func:`lemke_fast` does in one compiled call what ``solve(lcp, method="lemke")`` needs
 for float data: the power-of-two scaling (:mod:`._kernels_scale`), the lexicographic
-complementary pivots, the verified solve of the final basis's pattern started from the
-final tableau's inverse (:mod:`._kernels_verify`) and the residual.
+complementary pivots, the verified solve of the final basis's pattern read in place
+from the final tableau (:mod:`._kernels_final`; :mod:`._kernels_verify` when its
+inverse does not serve) and the residual, on five arrays allocated once and no views
+(numba keeps the reference counting of a view made in a kernel with branches, 15-30 ns
+each: at k = 5 that was a third of the call).
 
 References
 ----------
@@ -402,7 +405,10 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     each): ``code`` a LEMKE_* code (on CONTINUE the caller goes on with the chunked
     path); ``vcode, sign, floats_ok`` those of :func:`verify_pattern` for the final
     basis, started from its tableau (``vcode = 0`` when it did not run: ``verify``
-    False, or the scaled data are not exact); ``residual`` :func:`lcp_residual` of the
+    False, or the scaled data are not exact; ``sign`` 0 unless the LU path ran) --
+    computed in place by :func:`ncopt.solvers._kernels_final.verify_basis`, which
+    returns the same floats as ``verify_final_pattern(..., T, S, False)``, and by that
+    LU path when the tableau's inverse does not serve; ``residual`` :func:`lcp_residual` of the
     verified z, w on the unscaled data (NaN when not verified); ``values = [z, w]``
     unscaled (z the basis's values, the verified ones when verified); ``support`` the
     final basis's support, ascending.
