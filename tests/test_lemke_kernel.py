@@ -23,10 +23,7 @@ SOLUTION = _kernels.LEMKE_SOLUTION
 
 @pytest.fixture(scope="module")
 def twin():
-    twin = _kernels._twin()
-    if twin is None:  # pragma: no cover - numba is a dependency
-        pytest.skip("numba is not installed")
-    return twin
+    return _kernels._twin() or pytest.skip("numba is not installed")
 
 
 def _problems():

@@ -77,6 +77,13 @@ def _rounds_to_itself(x, err):
 
 
 @_jit
+def _signed(x, b, pos, neg, rounded):
+    """The flags updated by an entry x within b of its exact value: all positive so
+    far, some negative, every entry its value's correct rounding."""
+    return pos and x > b, neg or x < -b, rounded and _rounds_to_itself(x, b)
+
+
+@_jit
 def _dot2_rows(TM, IW, ao, n, two, W):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
@@ -236,12 +243,7 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
         s, tt = _verify.two_sum(TM[w + _UT, i], TM[w + _Y, i])
         b = _verify.up(TM[w + _ERR, i] + abs(tt), 2)
         TM[w + _UT, i] = s
-        if not s > b:
-            pos = False
-        if s < -b:
-            neg = True
-        if not _rounds_to_itself(s, b):
-            rounded = False
+        pos, neg, rounded = _signed(s, b, pos, neg, rounded)
     # then of E u* + e: the rows off a, |E| err accumulated in verify_core's order
     for i in range(k):
         TM[w + _ACC, i] = 0.0
@@ -254,13 +256,7 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
         if IW[wo + i] < 0:
             b = _verify.up(TM[w + _BND, i] + _verify.up(TM[w + _ACC, i], 2 * n)
                            + abs(TM[w + _LOW, i]), 2)
-            v = TM[w + _OUT, i]
-            if not v > b:
-                pos = False
-            if v < -b:
-                neg = True
-            if not _rounds_to_itself(v, b):
-                rounded = False
+            pos, neg, rounded = _signed(TM[w + _OUT, i], b, pos, neg, rounded)
     code = 1 if pos else (-1 if neg else 0)
     # unscaled (z_j = 2^(c_j - t) z'_j, w_i = 2^(-r_i - t) w'_i): proven correct
     # roundings only if normal floats
