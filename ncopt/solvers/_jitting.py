@@ -3,10 +3,10 @@
 A kernels module (:mod:`._kernels_scale`, :mod:`._kernels_verify`,
 :mod:`._kernels_final`, :mod:`._kernels_lemke`, :mod:`._vertex_kernels`) is written in
 the subset of Python that numba compiles and is loaded twice: under its own name as
-plain Python (small problems, where importing numba and loading machine code -- about
-a second a process -- costs more than it saves) and under ``<name>_compiled`` (:func:`twin_of`), where every
-kernel is compiled (``cache=True``: machine code kept on disk, compiled once per
-installation).  One source, so one behaviour.
+plain Python (small problems, where importing numba and loading machine code -- about a
+second a process -- costs more than it saves) and under ``<name>_compiled``
+(:func:`twin_of`), where every kernel is compiled (``cache=True``: machine code kept on
+disk, compiled once per installation). One source, so one behaviour.
 
 A compiled kernel can call only compiled kernels: a module that calls another one's
 kernels takes it through :func:`sibling`, which hands the copy of the same kind.
