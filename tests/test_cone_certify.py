@@ -222,7 +222,7 @@ def test_classify_and_adversarial_loads_of_a_certified_scene():
     adv = ncopt.adversarial_loads(prob)
     assert adv.counts == (1,) and adv.counts_exact
     assert adv.proven_absent("multiple") and adv.proven_absent("no_solution")
-    with pytest.raises(ncopt.ProblemError, match="not a load parameter"):
+    with pytest.raises(ncopt.OptionError, match="not a load parameter"):
         ncopt.adversarial_loads(prob, vary=["mu"])
 
 

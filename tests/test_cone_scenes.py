@@ -300,7 +300,7 @@ def test_certify_classify_and_adversarial_loads_on_a_3d_scene_at_rest():
     adv = ncopt.adversarial_loads(rough, samples=4)  # sampled forces: one motion each
     assert adv.multiple is None and adv.no_solution is None and adv.counts_lower == (1,)
     assert not adv.counts_exact
-    with pytest.raises(ncopt.ProblemError, match="not a load parameter"):
+    with pytest.raises(ncopt.OptionError, match="not a load parameter"):
         ncopt.adversarial_loads(prob, vary=["mu"])
     # the polyhedral model is an LCP and every analysis runs on it; its pair
     # (mu |N| - sum beta, lambda) has x independent of lambda: M_ll = 0, never a P-matrix

@@ -28,7 +28,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ...errors import ProblemError
+from ...errors import OptionError
 
 __all__ = ["adversarial_cone", "physical_count", "sample_forces", "ForceSample"]
 
@@ -58,7 +58,7 @@ def _vary(prob, vary):
     vary = [vary] if isinstance(vary, str) else list(vary)
     missing = [v for v in vary if v not in prob.load_forces]
     if missing:
-        raise ProblemError(f"vary names {missing[0]!r}, which is not a load parameter of "
+        raise OptionError(f"vary names {missing[0]!r}, which is not a load parameter of "
                            f"this scene; its loads: {', '.join(prob.load_forces) or 'none'}")
     return vary
 
