@@ -110,3 +110,64 @@ def test_with_q_keeps_the_exact_matrix_of_a_mapping():
     assert ncopt.solve(lcp)[0].exact == (Fraction(3),)  # z = 3 exactly, not 3 +- ulp
     plain = ncopt.LCP([[2.0]], [1.0]).with_q([-4.0])
     assert ncopt.solve(plain)[0].exact == (Fraction(2),)
+
+
+@pytest.mark.parametrize("k", [1, 3, 64, 65, 70])  # one shared buffer up to k = 64, then apart
+def test_float_array_lcp_owns_readonly_c_ordered_copies(k):
+    # LCP(M, q) of float64 arrays takes a fast path (issue 20); whatever the layout of
+    # the input (C, Fortran, a strided view), the LCP must hold read-only C-ordered
+    # float64 copies equal to it, which later changes of the user's arrays leave alone.
+    import pickle
+
+    rng = np.random.default_rng(k)
+    base = rng.standard_normal((2 * k, 2 * k))
+    for M in (base[:k, :k].copy(), np.asfortranarray(base[:k, :k]), base[::2, 1::2],
+              base[:k, :k].T):
+        qbase = rng.standard_normal(2 * k)
+        q = qbase[::2]
+        Mref, qref = np.array(M), np.array(q)
+        lcp = ncopt.LCP(M, q)
+        M[...] = 7.0  # (writes through the views into base and qbase)
+        q[...] = -7.0
+        np.testing.assert_array_equal(lcp.M, Mref)
+        np.testing.assert_array_equal(lcp.q, qref)
+        for a, shape in ((lcp.M, (k, k)), (lcp.q, (k,))):
+            assert a.dtype == np.float64 and a.shape == shape
+            assert a.flags.c_contiguous and a.flags.aligned and not a.flags.writeable
+            with pytest.raises(ValueError):
+                a[0] = 1.0
+        assert lcp.name == "" and lcp.exact_in_floats and lcp.k == k
+        back = pickle.loads(pickle.dumps(lcp))
+        np.testing.assert_array_equal(back.M, Mref)
+        np.testing.assert_array_equal(back.q, qref)
+        assert back.name == "" and back.exact_in_floats
+    named = ncopt.LCP(np.eye(k), np.ones(k), "box")
+    assert named.name == "box" and named.exact_in_floats
+    with pytest.raises(AttributeError):
+        named.name = "other"
+
+
+@pytest.mark.parametrize("k", [2, 64, 65])
+def test_float_array_lcp_refuses_nonfinite_and_keeps_extreme_finite_entries(k):
+    # Non-finite entries anywhere in M or q are refused, naming the argument and the
+    # entry, on both fast paths; subnormal and 1e300 entries are finite data, kept to
+    # the bit (1e300 squared overflows: the general path takes them).
+    M, q = np.eye(k), -np.ones(k)
+    for bad in (np.nan, np.inf, -np.inf):
+        for where in ((0, k - 1), (k - 1, 0)):
+            Mb = M.copy()
+            Mb[where] = bad
+            with pytest.raises(ncopt.ProblemError,
+                               match=rf"M has an? (NaN|infinite) entry at index \({where[0]}, "
+                                     rf"{where[1]}\)"):
+                ncopt.LCP(Mb, q)
+        qb = q.copy()
+        qb[k - 1] = bad
+        with pytest.raises(ncopt.ProblemError,
+                           match=rf"q has an? (NaN|infinite) entry at index {k - 1}"):
+            ncopt.LCP(M, qb)
+    for scale in (5e-324, 1e-310, 1e300, -1.7e308):
+        lcp = ncopt.LCP(M * scale, q * scale)
+        np.testing.assert_array_equal(lcp.M, M * scale)
+        np.testing.assert_array_equal(lcp.q, q * scale)
+        assert not lcp.M.flags.writeable and lcp.M.flags.c_contiguous

@@ -44,7 +44,10 @@ class ExactMapping(NamedTuple):
     B: list     # fmpq
 
 _F64 = np.dtype(np.float64)
-_VDOT, _ISFINITE = np.vdot, math.isfinite
+_VDOT, _ISFINITE, _NDARRAY, _FROMBUFFER = np.vdot, math.isfinite, np.ndarray, np.frombuffer
+#: Up to this k, ``LCP(M, q)`` copies M and q into one buffer (one finiteness test);
+#: above, each is copied apart (bytes objects of megabytes are slow to allocate).
+_ONE_BUFFER_K = 64
 
 
 def _ratio(a: np.ndarray, b) -> np.ndarray:
@@ -148,22 +151,34 @@ class LCP:
     _exact: tuple | None = field(default=None, repr=False, compare=False)
 
     def __init__(self, M, q, name: str = "", _exact=None):
-        # the common case first, float64 arrays: one C-ordered copy each and one
-        # finiteness test each, no validation layer (the general path says which entry
-        # is not finite, or what else is wrong)
-        if (type(M) is np.ndarray and type(q) is np.ndarray and M.dtype is _F64
-                and q.dtype is _F64 and M.ndim == 2 and q.ndim == 1
-                and M.shape[0] == M.shape[1] == q.shape[0] > 0 and type(name) is str):
-            Mc, qc = M.copy(), q.copy()
-            # a finite sum of squares proves every entry finite (a NaN or an infinity
-            # stays one); one that overflows takes the general path.  (vdot of the flat
-            # view: half its cost on the matrix; ndarray.dot would warn on overflow.)
-            flat = Mc.ravel()
-            if _ISFINITE(_VDOT(flat, flat)) and _ISFINITE(_VDOT(qc, qc)):
-                Mc.setflags(write=False)
-                qc.setflags(write=False)
-                self.__dict__.update(M=Mc, q=qc, name=name, _exact=_exact)
-                return
+        # the common case first, float64 arrays: no validation layer (the general path
+        # says which entry is not finite, or what else is wrong).  A finite sum of
+        # squares proves every entry finite (a NaN or an infinity stays one); one that
+        # overflows (entries near 1e300) takes the general path, which accepts them.
+        if (type(M) is _NDARRAY and type(q) is _NDARRAY and M.dtype is _F64
+                and q.dtype is _F64 and type(name) is str):
+            s = q.shape
+            k = s[0] if len(s) == 1 and M.shape == s + s else 0
+            if 0 < k <= _ONE_BUFFER_K:
+                # a small problem (where Lemke's whole solve costs microseconds): M's
+                # and q's bytes copied once, C-ordered, into one immutable buffer whose
+                # rows are M and q -- read-only views, and one sum of squares for both
+                flat = _FROMBUFFER(M.tobytes() + q.tobytes())
+                if _ISFINITE(_VDOT(flat, flat)):
+                    W = flat.reshape(k + 1, k)
+                    d = self.__dict__
+                    d["M"], d["q"] = W[:k], W[k]
+                    if name or _exact is not None:  # else the class defaults
+                        d["name"], d["_exact"] = name, _exact
+                    return
+            elif k:
+                Mc, qc = M.copy(), q.copy()  # (vdot of the flat view: half its cost)
+                flat = Mc.ravel()
+                if _ISFINITE(_VDOT(flat, flat)) and _ISFINITE(_VDOT(qc, qc)):
+                    Mc.setflags(write=False)
+                    qc.setflags(write=False)
+                    self.__dict__.update(M=Mc, q=qc, name=name, _exact=_exact)
+                    return
         M = iv.square_matrix("M", M)
         q = iv.real_vector("q", q)
         if q.shape[0] != M.shape[0]:
