@@ -239,3 +239,41 @@ def test_results_are_keyword_only(cls):
     assert all(f.kw_only for f in params), cls
     with pytest.raises(TypeError):
         typ(*[None] * len(params))
+
+
+@pytest.mark.parametrize("cls", ["Solution", "Solutions"])
+def test_assembled_results_equal_constructed_ones_field_for_field(cls):
+    # assembler() (the Lemke lean path's constructor) stores only the fields it is
+    # given and leaves defaults the class holds to the class (issue 20): every field
+    # must still read what __init__ stores, the result stays frozen, and pickling or
+    # dataclasses.replace keep every field.
+    import dataclasses
+    import pickle
+
+    from ncopt.solvers.results import assembler
+
+    typ = getattr(ncopt, cls)
+    given = {"z": np.array([1.0]), "w": np.array([0.0])} if cls == "Solution" else {
+        "problem": "p", "lcp": "l", "method": "lemke", "status": ncopt.Status.SOLVED,
+        "solutions": (), "complete": False, "degenerate": True, "time": 0.5}
+    for extra in ({}, {"residual": 0.25, "pattern": (0,), "exact": (Fraction(1),)}
+                  if cls == "Solution" else {"info": {"pivots": 1}}):
+        names = {**given, **extra}
+        built = assembler(typ, *names)(*names.values())
+        for copy in (built, pickle.loads(pickle.dumps(built)),
+                     dataclasses.replace(built, **{next(iter(given)): next(iter(given.values()))})):
+            reference = typ(**names)
+            for f in dataclasses.fields(typ):
+                a, b = getattr(copy, f.name), getattr(reference, f.name)
+                if isinstance(b, np.ndarray):
+                    np.testing.assert_array_equal(a, b)
+                else:
+                    assert a == b and type(a) is type(b), f.name
+            with pytest.raises(dataclasses.FrozenInstanceError):
+                copy.degenerate = True
+    make = assembler(typ, *given)
+    if cls == "Solutions":  # a default factory is called per result
+        assert make(*given.values()).info == {}
+        assert make(*given.values()).info is not make(*given.values()).info
+    with pytest.raises(TypeError, match="missing"):
+        assembler(typ, *list(given)[1:])

@@ -7,6 +7,7 @@ problem, not copied from the method (qpsolvers' ``Solution.primal_residual`` ide
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from enum import Enum
@@ -131,7 +132,7 @@ def assembler(cls, *names):
     For hot paths (``solve(lcp, method="lemke")``: a few microseconds in all) whose
     values are already what ``__init__`` would store; these classes have no
     ``__post_init__``.  Lazy fields (:class:`LazyField`) are stored in their slot, as
-    ``__init__`` stores them.
+    ``__init__`` does; a default the class holds (an empty lazy slot reads None) is not.
 
     Examples
     --------
@@ -140,43 +141,42 @@ def assembler(cls, *names):
     >>> make(np.zeros(1), np.ones(1), 1).exact is None
     True
     """
-    defaults, lazy, factories, fields = _spec(cls)
+    stored, lazy, factories, fields, optional = _spec(cls)
     unknown = [n for n in names if n not in fields]
-    missing = sorted(fields - set(names) - set(defaults) - set(lazy) - {n for n, _ in factories})
+    missing = sorted(fields - set(names) - optional)
     if unknown or missing:
         raise TypeError(f"{cls.__name__}: unknown fields {unknown}, missing {missing}")
     # the constructor's source, generated once (as dataclasses generates __init__): one
     # store per field, a third of the cost of a loop over the names
     made = [(n, f) for n, f in factories if n not in names]
     args = ", ".join(f"v{i}" for i in range(len(names)))
-    body = [f"d[{lazy.get(n, n)!r}] = v{i}" for i, n in enumerate(names)]
+    body = ["d.update(defaults)"] if set(stored) - {lazy.get(n, n) for n in names} else []
+    body += [f"d[{lazy.get(n, n)!r}] = v{i}" for i, n in enumerate(names)]
     body += [f"d[{n!r}] = made{i}()" for i, (n, _) in enumerate(made)]
-    scope = {"new": object.__new__, "cls": cls, "defaults": defaults,
+    scope = {"new": object.__new__, "cls": cls, "defaults": stored,
              **{f"made{i}": f for i, (_, f) in enumerate(made)}}
-    exec(f"def build({args}):\n    obj = new(cls)\n    d = obj.__dict__\n    d.update(defaults)"
-         "\n    " + "\n    ".join(body) + "\n    return obj", scope)  # noqa: S102 - field names
+    exec(f"def build({args}):\n    obj = new(cls)\n    d = obj.__dict__\n    "
+         + "\n    ".join(body) + "\n    return obj", scope)  # noqa: S102 - field names
     return scope["build"]
 
 
 def _spec(cls):
-    spec = _SPECS.get(cls)
-    if spec is not None:
-        return spec
-    import dataclasses
-
-    defaults, lazy, factories = {}, {}, []
-    for f in dataclasses.fields(cls):
-        descriptor = cls.__dict__.get(f.name)
-        if isinstance(descriptor, LazyField):  # its default (None) is stored in the slot
-            lazy[f.name] = descriptor.slot
-            defaults[descriptor.slot] = f.default
-        elif f.default is not dataclasses.MISSING:
-            defaults[f.name] = f.default
-        elif f.default_factory is not dataclasses.MISSING:
-            factories.append((f.name, f.default_factory))
-    spec = _SPECS[cls] = (defaults, lazy, tuple(factories),
-                          frozenset(f.name for f in dataclasses.fields(cls)))
-    return spec
+    if cls in _SPECS:
+        return _SPECS[cls]
+    fields = dataclasses.fields(cls)
+    stored, lazy = {}, {}  # (a lazy field's default is None, what its empty slot reads)
+    for f in fields:
+        held = cls.__dict__.get(f.name, dataclasses.MISSING)  # the class attribute
+        if isinstance(held, LazyField):
+            lazy[f.name] = held.slot
+        elif f.default is not dataclasses.MISSING and held is not f.default:
+            stored[f.name] = f.default
+    factories = tuple((f.name, f.default_factory) for f in fields
+                      if f.default_factory is not dataclasses.MISSING)
+    optional = {f.name for f in fields if f.default is not dataclasses.MISSING}
+    _SPECS[cls] = (stored, lazy, factories, frozenset(f.name for f in fields),
+                   optional | {n for n, _ in factories})
+    return _SPECS[cls]
 
 
 _VECTORS = ("z", "w", "x", "y", "reactions", "tangential_reactions", "gap_accelerations",
