@@ -136,6 +136,35 @@ def test_deferred_values_are_computed_once_on_first_access():
         s.exact = None  # still frozen
 
 
+def test_deferred_calls_its_function_on_its_arguments_once_then_lets_them_go():
+    # Deferred(fn, args) (Lemke's lean path: no closure per solve) computes fn(*args)
+    # on first use only, keeps the value, and drops its hold on the arguments.
+    import gc
+    import pickle
+    import weakref
+
+    class Data:
+        pass
+
+    calls = []
+
+    def compute(data, scale):
+        calls.append(data)
+        return (Fraction(scale, 3),)
+
+    data = Data()
+    alive = weakref.ref(data)
+    d = Deferred(compute, (data, 2))
+    del data
+    assert alive() is not None and repr(d) == "Deferred(pending)" and not calls
+    assert d.get() == (Fraction(2, 3),) and d.get() == (Fraction(2, 3),) and len(calls) == 1
+    calls.clear()
+    gc.collect()
+    assert alive() is None and repr(d) == "Deferred(computed)"
+    assert pickle.loads(pickle.dumps(Deferred(compute, (Data(), 1)))).get() == (Fraction(1, 3),)
+    assert Deferred(lambda: 5).get() == 5  # no arguments
+
+
 def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
     # Lemke on a contact problem verifies its pattern in floats: the exact solution and
     # the exact physics are deferred (k = 40 took 0.13 s of exact physics per solve),

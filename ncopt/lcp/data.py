@@ -44,7 +44,7 @@ class ExactMapping(NamedTuple):
     B: list     # fmpq
 
 _F64 = np.dtype(np.float64)
-_VDOT, _ISFINITE, _NDARRAY, _FROMBUFFER = np.vdot, math.isfinite, np.ndarray, np.frombuffer
+_VDOT, _ISFINITE, _NDARRAY = np.vdot, math.isfinite, np.ndarray
 #: Up to this k, ``LCP(M, q)`` copies M and q into one buffer (one finiteness test);
 #: above, each is copied apart (bytes objects of megabytes are slow to allocate).
 _ONE_BUFFER_K = 64
@@ -163,9 +163,8 @@ class LCP:
                 # a small problem (where Lemke's whole solve costs microseconds): M's
                 # and q's bytes copied once, C-ordered, into one immutable buffer whose
                 # rows are M and q -- read-only views, and one sum of squares for both
-                flat = _FROMBUFFER(M.tobytes() + q.tobytes())
-                if _ISFINITE(_VDOT(flat, flat)):
-                    W = flat.reshape(k + 1, k)
+                W = _NDARRAY((k + 1, k), _F64, M.tobytes() + q.tobytes())
+                if _ISFINITE(_VDOT(W, W)):
                     d = self.__dict__
                     d["M"], d["q"] = W[:k], W[k]
                     if name or _exact is not None:  # else the class defaults

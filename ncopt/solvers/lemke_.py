@@ -159,26 +159,25 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
             return None  # not verified in floats: decided exactly on the general path
         z, w = values[:k], values[k:]
         pattern = tuple(support.tolist())
-        if not math.isfinite(residual):
+        if not _ISFINITE(residual):
             residual = lcp._residual_of(z, w)
         # exact, exact_w and index in one record, computed on first access of any
-        record = DeferredRecord(lambda: (*_exact_point(lcp, pattern), _index(lcp, pattern)))
-        sol = _SOLUTION(z, w, record, pattern, record, record, residual)
-        info = {"pivots": pivots, "termination": "solution", "verified": True,
-                "inaccurate": False, "raw_z": (z,)}
-        status, found = _SOLVED, (sol,)
-    elif code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
+        record = DeferredRecord(_exact_record, (lcp, pattern))
+        return _SOLUTIONS(lcp, lcp, "lemke", _SOLVED,
+                          (_SOLUTION(z, w, record, pattern, record, record, residual),),
+                          False, False, _CLOCK() - t0,
+                          {"pivots": pivots, "termination": "solution", "verified": True,
+                           "inaccurate": False, "raw_z": (z,)})
+    if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
         status = Status.FAILED if code == _kernels.LEMKE_RAY else Status.LIMIT_REACHED
-        found = ()
-    else:
-        return None
-    return _SOLUTIONS(lcp, lcp, "lemke", status, found, False, False, _CLOCK() - t0, info)
+        return _SOLUTIONS(lcp, lcp, "lemke", status, (), False, False, _CLOCK() - t0, info)
+    return None
 
 
 # constants of the hot path, looked up once
-_CLOCK = time.perf_counter
+_CLOCK, _ISFINITE = time.perf_counter, math.isfinite
 _SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
 _SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
@@ -194,6 +193,11 @@ def _compiled():
 
 
 _KERNELS = None
+
+
+def _exact_record(lcp, pattern) -> tuple:
+    """``(exact z, exact w, index)`` of a pattern verified in floats."""
+    return (*_exact_point(lcp, pattern), _index(lcp, pattern))
 
 
 def _index(lcp, pattern) -> int:

@@ -49,23 +49,23 @@ class Status(Enum):
 
 
 class Deferred:
-    """A value computed on first use, then kept.
+    """A value computed on first use, ``fn(*args)``, then kept.
 
     A method that verified a solution without rational arithmetic (a verified
     strictly complementary pattern determines the exact solution uniquely) hands the
     exact values over as a Deferred: they are computed only if someone asks.
     """
 
-    __slots__ = ("_fn", "_value")
+    __slots__ = ("_fn", "_args", "_value")
 
-    def __init__(self, fn):
-        self._fn = fn
-        self._value = None
+    def __init__(self, fn, args: tuple = ()):
+        # (arguments rather than a closure: a third cheaper on Lemke's lean path)
+        self._fn, self._args, self._value = fn, args, None
 
     def get(self):
         if self._fn is not None:
-            self._value = self._fn()
-            self._fn = None
+            self._value = self._fn(*self._args)
+            self._fn = self._args = None  # (the inputs are no longer held)
         return self._value
 
     def __repr__(self) -> str:
