@@ -136,6 +136,35 @@ def test_deferred_values_are_computed_once_on_first_access():
         s.exact = None  # still frozen
 
 
+def test_deferred_calls_its_function_on_its_arguments_once_then_lets_them_go():
+    # Deferred(fn, args) (Lemke's lean path: no closure per solve) computes fn(*args)
+    # on first use only, keeps the value, and drops its hold on the arguments.
+    import gc
+    import pickle
+    import weakref
+
+    class Data:
+        pass
+
+    calls = []
+
+    def compute(data, scale):
+        calls.append(data)
+        return (Fraction(scale, 3),)
+
+    data = Data()
+    alive = weakref.ref(data)
+    d = Deferred(compute, (data, 2))
+    del data
+    assert alive() is not None and repr(d) == "Deferred(pending)" and not calls
+    assert d.get() == (Fraction(2, 3),) and d.get() == (Fraction(2, 3),) and len(calls) == 1
+    calls.clear()
+    gc.collect()
+    assert alive() is None and repr(d) == "Deferred(computed)"
+    assert pickle.loads(pickle.dumps(Deferred(compute, (Data(), 1)))).get() == (Fraction(1, 3),)
+    assert Deferred(lambda: 5).get() == 5  # no arguments
+
+
 def test_physics_of_a_float_verified_solution_is_exact_on_first_read():
     # Lemke on a contact problem verifies its pattern in floats: the exact solution and
     # the exact physics are deferred (k = 40 took 0.13 s of exact physics per solve),
@@ -239,3 +268,41 @@ def test_results_are_keyword_only(cls):
     assert all(f.kw_only for f in params), cls
     with pytest.raises(TypeError):
         typ(*[None] * len(params))
+
+
+@pytest.mark.parametrize("cls", ["Solution", "Solutions"])
+def test_assembled_results_equal_constructed_ones_field_for_field(cls):
+    # assembler() (the Lemke lean path's constructor) stores only the fields it is
+    # given and leaves defaults the class holds to the class (issue 20): every field
+    # must still read what __init__ stores, the result stays frozen, and pickling or
+    # dataclasses.replace keep every field.
+    import dataclasses
+    import pickle
+
+    from ncopt.solvers.results import assembler
+
+    typ = getattr(ncopt, cls)
+    given = {"z": np.array([1.0]), "w": np.array([0.0])} if cls == "Solution" else {
+        "problem": "p", "lcp": "l", "method": "lemke", "status": ncopt.Status.SOLVED,
+        "solutions": (), "complete": False, "degenerate": True, "time": 0.5}
+    for extra in ({}, {"residual": 0.25, "pattern": (0,), "exact": (Fraction(1),)}
+                  if cls == "Solution" else {"info": {"pivots": 1}}):
+        names = {**given, **extra}
+        built = assembler(typ, *names)(*names.values())
+        for copy in (built, pickle.loads(pickle.dumps(built)),
+                     dataclasses.replace(built, **{next(iter(given)): next(iter(given.values()))})):
+            reference = typ(**names)
+            for f in dataclasses.fields(typ):
+                a, b = getattr(copy, f.name), getattr(reference, f.name)
+                if isinstance(b, np.ndarray):
+                    np.testing.assert_array_equal(a, b)
+                else:
+                    assert a == b and type(a) is type(b), f.name
+            with pytest.raises(dataclasses.FrozenInstanceError):
+                copy.degenerate = True
+    make = assembler(typ, *given)
+    if cls == "Solutions":  # a default factory is called per result
+        assert make(*given.values()).info == {}
+        assert make(*given.values()).info is not make(*given.values()).info
+    with pytest.raises(TypeError, match="missing"):
+        assembler(typ, *list(given)[1:])
