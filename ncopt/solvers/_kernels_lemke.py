@@ -370,28 +370,38 @@ def _residual(M, q, Z, zo, W, wo, I, no):
             I[no + n] = i
             n += 1
     worst = 0.0
-    for i in range(k):
-        s = q[i]
-        terms = abs(q[i])  # the size of what w_i is made of
+    for i0 in range(0, k, 4):
+        # four rows at a time (the last repeated past k): four independent chains of
+        # additions, each row's terms in its own order (the floats of one at a time)
+        i1, i2, i3 = min(i0 + 1, k - 1), min(i0 + 2, k - 1), min(i0 + 3, k - 1)
+        s0, s1, s2, s3 = q[i0], q[i1], q[i2], q[i3]
+        # the size of what w_i is made of
+        t0, t1, t2, t3 = abs(q[i0]), abs(q[i1]), abs(q[i2]), abs(q[i3])
         for u in range(n):
             j = I[no + u]
-            t = M[i, j] * Z[zo + j]
-            s += t
-            terms += abs(t)
-        err = abs(W[wo + i] - s)
-        scale = max(terms, abs(W[wo + i]))
-        if not (err < math.inf and scale < math.inf):
-            return math.nan
-        zr = abs(Z[zo + i]) / zmax if zmax > 0 else 0.0
-        wr = abs(W[wo + i]) / scale if scale > 0 else 0.0
-        v = min(zr, wr)
-        if Z[zo + i] < 0:
-            v = max(v, zr)
-        if W[wo + i] < 0:
-            v = max(v, wr)
-        if scale > 0:
-            v = max(v, err / (terms + abs(W[wo + i])))
-        worst = max(worst, v)
+            zj = Z[zo + j]
+            x0, x1, x2, x3 = M[i0, j] * zj, M[i1, j] * zj, M[i2, j] * zj, M[i3, j] * zj
+            s0, s1, s2, s3 = s0 + x0, s1 + x1, s2 + x2, s3 + x3
+            t0, t1, t2, t3 = t0 + abs(x0), t1 + abs(x1), t2 + abs(x2), t3 + abs(x3)
+        for r in range(min(4, k - i0)):
+            s = s0 if r == 0 else (s1 if r == 1 else (s2 if r == 2 else s3))
+            terms = t0 if r == 0 else (t1 if r == 1 else (t2 if r == 2 else t3))
+            wi = W[wo + i0 + r]
+            zi = Z[zo + i0 + r]
+            err = abs(wi - s)
+            scale = max(terms, abs(wi))
+            if not (err < math.inf and scale < math.inf):
+                return math.nan
+            zr = abs(zi) / zmax if zmax > 0 else 0.0
+            wr = abs(wi) / scale if scale > 0 else 0.0
+            v = min(zr, wr)
+            if zi < 0:
+                v = max(v, zr)
+            if wi < 0:
+                v = max(v, wr)
+            if scale > 0:
+                v = max(v, err / (terms + abs(wi)))
+            worst = max(worst, v)
     return worst
 
 
