@@ -266,7 +266,8 @@ class Quadratic:
         ``z_j = 0`` where ``b_j = 0`` and ``w_i = 0`` where ``b_i = 1`` (floats; a
         proposal), or None when the float solve fails.  ``(inf, None)``: the polytope
         looked empty.  With ``multipliers=True`` a third entry: the KKT multipliers
-        lambda of the rows ``w = M z + q`` at z* (None with z*).
+        lambda of the rows ``w = M z + q`` at z*, or with ``(inf, None)`` a proposed
+        Farkas vector of the node's polytope (None when there is neither).
 
         With S the columns not fixed, ``A_SS = L L^T`` and centre ``c`` (the minimiser
         of f on the subspace), ``z_S = c + L^-T u`` turns min f into the least-distance
@@ -320,18 +321,24 @@ class Quadratic:
             except RuntimeError:
                 return None
             r = E @ lam - e
+        def rows_of(dmu):  # the multipliers of the rows w = M z + q
+            n_s, n_i, n_e = S.size, ineq.size, eq.size
+            rows = np.zeros(k)
+            rows[ineq] = dmu[n_s:n_s + n_i]
+            rows[eq] = dmu[n_s + n_i:n_s + n_i + n_e] - dmu[n_s + n_i + n_e:]
+            return rows
+
         if not (rn > 1e-12 and r[-1] < -1e-12):
-            return (math.inf, None, None) if multipliers else (math.inf, None)
+            if not multipliers:
+                return math.inf, None
+            # E lam = e: lam >= 0, G^T lam = 0, h^T lam = 1 -- the LDP is infeasible, and
+            # lam in z is a Farkas vector of the node LP (:mod:`._milp_qnode`)
+            return math.inf, None, rows_of(lam / scale) if rn <= 1e-12 else None
         u = -r[:-1] / r[-1]
         z[S] = np.maximum(c + Zi @ u, 0.0)
         if not multipliers:
             return float(u @ u) - rho, z
-        dmu = (2.0 / -float(r[-1])) * lam / scale
-        n_s, n_i, n_e = S.size, ineq.size, eq.size
-        rows = np.zeros(k)
-        rows[ineq] = dmu[n_s:n_s + n_i]
-        rows[eq] = dmu[n_s + n_i:n_s + n_i + n_e] - dmu[n_s + n_i + n_e:]
-        return float(u @ u) - rho, z, rows
+        return float(u @ u) - rho, z, rows_of((2.0 / -float(r[-1])) * lam / scale)
 
 def _dtrtri(L: np.ndarray):
     """``(L^-1, info)`` of a lower triangular L (LAPACK dtrtri)."""

@@ -1,9 +1,5 @@
 """Every solution as a mixed-integer program: the homogenised LCP with binary patterns.
 
-(Over 600 lines on purpose: one algorithm -- the formulation, the branch and bound over
-patterns and its completeness argument read as one proof; split, a proof would be spread
-over modules.)
-
 The formulation
 ---------------
 With one more variable t, the LCP ``w = M z + q`` becomes the homogeneous system
@@ -57,8 +53,10 @@ enforce).  What makes it fast:
   proven for the exact data (:mod:`._milp_quad`): each node first minimises it over its
   polytope; a positive minimum gives a proven tangent cut, and the minimiser's KKT
   multipliers with 1 on that cut are a Farkas vector of the node LP, checked like a
-  ray (radius above the proven bound on every solution) -- no LP solve; otherwise the
-  node is branched on the minimiser;
+  ray (radius above the proven bound on every solution) -- no LP solve; a polytope the
+  minimisation finds empty is pruned by the NNLS solution itself, a Farkas vector of
+  the node LP checked the same way (:mod:`._milp_qnode`); otherwise the node is
+  branched on the minimiser;
 * a degenerate solution z that is proven isolated (:func:`is_isolated`) settles every
   node all of whose patterns pass through z: the solution-level no-good cut
   ``sum_{P} (1 - b_i) + sum_{N} b_i >= 1``, applied as a pruning rule;
@@ -99,8 +97,6 @@ simplex method", Math. Prog. Comp. 10 (2018) (HiGHS).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .._common import validate as iv
@@ -110,6 +106,7 @@ from ._backend import BackendResult, Status
 from ._exactcheck import analyse_pattern, found_solution, is_isolated, pattern_sets
 from ._milp_data import MilpData, prepare
 from ._milp_lp import CERTIFICATES, NodeLP
+from ._milp_qnode import QuadraticTest
 
 __all__ = ["milp_", "ENGINES"]
 
@@ -325,12 +322,11 @@ class _BranchAndBound(_Search):
         self.stats = {"nodes": 0, "leaves": 0, "pruned_certified": 0, "pruned_isolated": 0,
                       "uncertified_infeasible": 0, "undecided_lps": 0, "pruned_quadratic": 0,
                       "quadratic_tests": 0, "cuts_added": 0, "pruned_by_multipliers": 0,
+                      "pruned_by_nnls_farkas": 0,
                       "quadratic": "not used"}
         self.lp: NodeLP | None = None
         self.current_t = 0.0
-        self.quad = None
-        self.quad_tried = False
-        self.max_pool = max(8, self.k)
+        self.qt: QuadraticTest | None = None
 
     def stop(self, why: str) -> None:
         self.stopped = why
@@ -383,72 +379,6 @@ class _BranchAndBound(_Search):
             if f.exact_z is not None:
                 self.rec.record(tuple(i for i, v in enumerate(f.exact_z) if v > 0))
 
-    def _start_quadratic(self) -> None:
-        """Find and prove (Q) (:mod:`._milp_quad`); on failure the search goes on without."""
-        import time
-
-        from ._milp_quad import find_quadratic, verify_quadratic
-
-        self.quad_tried = True
-        t0 = time.perf_counter()
-        left = self.deadline.remaining()
-        budget = self.deadline.within(None if left is None else 0.3 * left)
-        G, R, lam = find_quadratic(self.data.M, budget)
-        quad = verify_quadratic(self.data, G, R) if lam > 0.0 else None
-        self.stats["quadratic_seconds"] = round(time.perf_counter() - t0, 3)
-        if quad is None:
-            self.stats["quadratic"] = "not found" if not lam > 0.0 else "not proven"
-            return
-        self.quad = quad
-        self.gdiag = np.diag(quad.G).copy()
-        if self.lp is not None:
-            self.lp.set_solution_bound(quad.ball_radius())
-        self.stats["quadratic"] = "proven"
-        self.stats["quadratic_mu"] = quad.mu
-
-    def _node_with_quadratic(self, b: np.ndarray):
-        """The node decided with (Q) first (:mod:`._milp_quad`).
-
-        The minimum of f over the node's polytope (floats, a proposal) says what to do:
-        positive, or the polytope looks empty -- the LP with the tangent cut at the
-        minimiser must be infeasible, and its checked certificate prunes; otherwise the
-        minimiser itself is the point to branch on (the hardest point of the node for
-        (Q): both children exclude it) and no LP is solved.  Returns ``(status, x)``
-        like :meth:`NodeLP.solve`, with ``("point", x)`` for the minimiser; None when
-        the float solve failed (the caller solves the LP).
-        """
-        lp, stats = self.lp, self.stats
-        stats["quadratic_tests"] += 1
-        got = self.quad.node_minimum(self.data.M, self.data.q, b, multipliers=True)
-        if got is None:
-            return None
-        val, zq, lam = got
-        if zq is not None and not val > 0.0:
-            return "point", np.concatenate([zq, self.data.M @ zq + self.data.q])
-        if zq is not None:
-            c, beta = self.quad.cut(zq)
-            # an exact power-of-two scaling keeps the row valid and near 1 (conditioning)
-            e = -int(np.frexp(float(np.abs(c).max()))[1]) if np.any(c) else 0
-            c, beta = np.ldexp(c, e), float(np.ldexp(beta, e))
-            if lp.m >= self.max_pool:
-                lp.delete_cuts(np.arange(lp.m - self.max_pool // 2))
-            lp.add_cut(c, beta)
-            stats["cuts_added"] += 1
-            if lam is not None:
-                # the minimiser's KKT multipliers with 1 on the new cut are a Farkas
-                # vector of the node LP: checked, it prunes without the LP
-                y = np.zeros(lp.k + lp.m)
-                y[:lp.k] = lam
-                y[-1] = math.ldexp(1.0, -e)  # the row was scaled by 2^e
-                if lp.prove_empty(b, y):
-                    stats["pruned_quadratic"] += 1
-                    stats["pruned_by_multipliers"] += 1
-                    return "infeasible", "radius"
-        status, x = lp.solve(b)
-        if status == "infeasible" and x is not None and zq is not None:
-            stats["pruned_quadratic"] += 1
-        return status, x
-
     def run(self) -> None:
         k = self.k
         self._seed_with_lemke()
@@ -471,13 +401,14 @@ class _BranchAndBound(_Search):
                 stats["pruned_isolated"] += 1
                 continue
             stats["nodes"] += 1
-            if (not self.quad_tried and self.cuts != "off"
+            if (self.qt is None and self.cuts != "off"
                     and (self.cuts == "on" or stats["nodes"] >= AUTO_CUT_NODES)):
-                self._start_quadratic()
+                self.qt = QuadraticTest(self.data, lp, self.deadline, stats)
+                self.qt.start()
             if basis is not None:
                 lp.warm_start(basis)
-            got = self._node_with_quadratic(b) if (self.quad is not None
-                                                   and free.any()) else None
+            quad = None if self.qt is None else self.qt.quad
+            got = self.qt.node(b) if (quad is not None and free.any()) else None
             # may raise TimeLimitReached: the node stays stacked
             status, x = got if got is not None else lp.solve(b)
             self.stack.pop()
@@ -516,10 +447,10 @@ class _BranchAndBound(_Search):
             idx = np.flatnonzero(allowed)
             zi, wi = np.maximum(z[idx], 0.0), np.maximum(w[idx], 0.0)
             score = zi * wi
-            if self.quad is not None:
+            if quad is not None:
                 # the term G_jj z_j w_j of (Q) at this point, which both children remove
                 # (measured: 25% fewer nodes at k = 60 than the product alone)
-                weighted = score * np.maximum(self.gdiag[idx], 0.0)
+                weighted = score * np.maximum(self.qt.gdiag[idx], 0.0)
                 if weighted.max() > 0:
                     score = weighted
             if score.max() > 0:
