@@ -125,6 +125,11 @@ def test_unverified_basis_is_a_failure_not_a_solution(monkeypatch):
             code, _, sign, ok, *rest = kernels.lemke_fast(*args)
             return (code, 0, sign, ok, *rest)
 
+        @staticmethod
+        def lemke_fast_mask(*args):  # the lean path's variant (k <= 62)
+            code, _, sign, ok, *rest = kernels.lemke_fast_mask(*args)
+            return (code, 0, sign, ok, *rest)
+
     monkeypatch.setattr(lemke_module._kernels, "compiled", lambda: Undecided())
     monkeypatch.setattr(lemke_module, "_KERNELS", Undecided())
     monkeypatch.setattr(lemke_module, "analyse_pattern",

@@ -266,3 +266,63 @@ def test_rounding_decision_from_the_bits_equals_gap_below(twin):
             assert want == ver.rounds_to_itself(x, err), (x, err)
             assert _kernels_final._rounds_to_itself(x, err) == want, (x, err)
             assert fin._rounds_to_itself(x, err) == want, (x, err)
+
+
+def _mask_of(support) -> int:
+    return sum(1 << int(j) for j in support)
+
+
+def test_the_mask_variant_returns_lemke_fast_with_its_support_as_bits(twin):
+    """``lemke_fast_mask`` is ``lemke_fast`` with the support array replaced by the
+    integer whose bit j is set iff j is in it -- in both copies, on every problem."""
+    for M, q in PROBLEMS:
+        M = np.ascontiguousarray(M)
+        for kern in (_kernels, twin):
+            full = kern.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
+            masked = kern.lemke_fast_mask(M, q, 1e-12, 1000, 1000, 8, True)
+            for x, y in zip(full[:7], masked[:7], strict=True):
+                np.testing.assert_array_equal(x, y)
+            assert type(masked[7]) is int and masked[7] == _mask_of(full[7])
+
+
+@pytest.mark.parametrize("k", [61, 62, 63])
+def test_lean_lemke_pattern_on_both_sides_of_the_mask_limit(k):
+    """The lean path takes the support as a bit mask up to k = 62 (its top bit 61) and
+    as an array above: the same pattern either way -- with the top index in the
+    support, so that a mask bit lost at the limit would show -- and the pattern of the
+    general path, whose exact solution it is."""
+    import ncopt
+    from ncopt.solvers import lemke_
+
+    rng = np.random.default_rng(k)
+    G = rng.standard_normal((k, k))
+    M = G @ G.T / k + np.eye(k)  # positive definite: one solution, Lemke finds it
+    z = np.where(rng.random(k) < 0.5, rng.uniform(1.0, 2.0, k), 0.0)
+    z[-1] = 1.5
+    w = np.where(z > 0, 0.0, rng.uniform(1.0, 2.0, k))
+    lcp = ncopt.LCP(M, w - M @ z)  # strictly complementary, support where z > 0
+    lean = lemke_.lemke_lean(lcp, {})
+    assert lean is not None and lean.status is ncopt.Status.SOLVED
+    expected = tuple(int(j) for j in np.flatnonzero(z > 0))
+    assert lean[0].pattern == expected and k - 1 in lean[0].pattern
+    general = lemke_.lemke_(lcp)
+    assert general.solutions[0].pattern == expected
+    assert lean[0].exact == general.solutions[0].exact_z
+
+
+def test_remembered_patterns_are_bounded():
+    """The lean path remembers at most ``_MASKS_KEPT`` patterns, and a pattern it
+    did not keep is still built right."""
+    from ncopt.solvers import lemke_
+
+    saved = dict(lemke_._PATTERNS)
+    try:
+        lemke_._PATTERNS.clear()
+        for mask in range(lemke_._MASKS_KEPT + 10):
+            pattern = lemke_._pattern_of_mask(mask)
+            assert pattern == tuple(j for j in range(mask.bit_length()) if mask >> j & 1)
+        assert len(lemke_._PATTERNS) == lemke_._MASKS_KEPT
+        assert lemke_._pattern_of_mask((1 << 61) | 5) == (0, 2, 61)
+    finally:
+        lemke_._PATTERNS.clear()
+        lemke_._PATTERNS.update(saved)

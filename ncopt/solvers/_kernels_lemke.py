@@ -31,6 +31,7 @@ _final = sibling(__name__, __file__, "ncopt.solvers._kernels_final")
 
 __all__ = ["lemke_tableau", "lemke_state", "lemke_start", "lemke_run", "lemke_solution",
            "verify_pattern", "verify_final_pattern", "lcp_residual", "lemke_fast",
+           "lemke_fast_mask",
            "LEMKE_CONTINUE", "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS",
            "LEMKE_NONFINITE"]
 
@@ -441,6 +442,26 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     for s in range(n):
         support[s] = IW[4 * k + 3 + s]
     return code, vcode, sign, ok, pivots, residual, values, support
+
+
+@_jit
+def lemke_fast_mask(M, q, tol, max_pivots, chunk, iterations, verify):
+    """:func:`lemke_fast` with the support as a bit mask (bit j set iff j is in it) in
+    place of its array, for k <= 62: one array handed back instead of two (each costs
+    a boxing, about 0.45 us, a twentieth of a whole solve at k = 5)."""
+    k = M.shape[0]
+    IW = np.empty(7 * k + 3, np.int64)
+    E = np.empty((k + 3, k + 1), np.int64)
+    TM = np.empty((3 * k + 18, k))
+    W = np.empty((5, k + 2))
+    values = np.zeros(2 * k)
+    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
+                                                       iterations, verify, IW, E, TM, W,
+                                                       values)
+    mask = 0
+    for s in range(n):
+        mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
+    return code, vcode, sign, ok, pivots, residual, values, mask
 
 
 @_jit

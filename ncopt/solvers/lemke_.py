@@ -151,14 +151,18 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if max_pivots is None:
         max_pivots = 50 * k + 1000
     t0 = _CLOCK()
-    code, vcode, _, ok, pivots, residual, values, support = (
-        _KERNELS or _compiled()).lemke_fast(lcp.M, q, tol, max_pivots, max_pivots, balance,
-                                            True)
+    kernels = _KERNELS or _compiled()
+    if k <= _MASK_K:  # the support as a bit mask: one array less to hand back
+        code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast_mask(
+            lcp.M, q, tol, max_pivots, max_pivots, balance, True)
+    else:
+        code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast(
+            lcp.M, q, tol, max_pivots, max_pivots, balance, True)
     if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
         z, w = values[:k], values[k:]
-        pattern = tuple(support.tolist())
+        pattern = _pattern_of_mask(support) if k <= _MASK_K else tuple(support.tolist())
         if not _ISFINITE(residual):
             residual = lcp._residual_of(z, w)
         # exact, exact_w and index in one record, computed on first access of any
@@ -182,6 +186,23 @@ _SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
 _SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
+
+
+#: Up to this k the lean path takes the support as a bit mask (an int64 holds 62 bits
+#: safely) and remembers the pattern tuple of each mask it met, up to _MASKS_KEPT.
+_MASK_K, _MASKS_KEPT = 62, 1 << 14
+_PATTERNS: dict = {}
+
+
+def _pattern_of_mask(mask) -> tuple:
+    """The ascending tuple of the bits set in ``mask`` (remembered: the same pattern
+    comes back across solves of one family, and a dict lookup is a tenth of building it)."""
+    pattern = _PATTERNS.get(mask)
+    if pattern is None:
+        pattern = tuple(j for j in range(mask.bit_length()) if mask >> j & 1)
+        if len(_PATTERNS) < _MASKS_KEPT:
+            _PATTERNS[mask] = pattern
+    return pattern
 
 
 def _compiled():
