@@ -407,6 +407,27 @@ def _residual(M, q, Z, zo, W, wo, I, no):
 
 
 @_jit
+def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify):
+    """:func:`_fast` on buffers of its own; returns its scalars, the support's size,
+    the values and the int buffer (the support in ``IW[4k + 3:]``)."""
+    k = M.shape[0]
+    # five arrays serve every step, no view made (numba keeps the reference counting of
+    # views, 15-30 ns each, as much as a row of a pivot at k = 5): ints (the state at
+    # 0, then the candidate rows, the pattern a, where each z_j is basic, the residual's
+    # work space), the exponents, the tableau above M'^T above the verification's work
+    # space, the floats of the scaling and the pivots, and the values
+    IW = np.empty(7 * k + 3, np.int64)
+    E = np.empty((k + 3, k + 1), np.int64)
+    TM = np.empty((3 * k + 18, k))
+    W = np.empty((5, k + 2))
+    values = np.zeros(2 * k)
+    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
+                                                       iterations, verify, IW, E, TM, W,
+                                                       values)
+    return code, vcode, sign, ok, pivots, residual, n, values, IW
+
+
+@_jit
 def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     """Scaling, Lemke's pivots (up to ``chunk``), the verified solve and the residual, in
     one call.
@@ -425,19 +446,8 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     final basis's support, ascending.
     """
     k = M.shape[0]
-    # five arrays serve every step, no view made (numba keeps the reference counting of
-    # views, 15-30 ns each, as much as a row of a pivot at k = 5): ints (the state at
-    # 0, then the candidate rows, the pattern a, where each z_j is basic, the residual's
-    # work space), the exponents, the tableau above M'^T above the verification's work
-    # space, the floats of the scaling and the pivots, and the values
-    IW = np.empty(7 * k + 3, np.int64)
-    E = np.empty((k + 3, k + 1), np.int64)
-    TM = np.empty((3 * k + 18, k))
-    W = np.empty((5, k + 2))
-    values = np.zeros(2 * k)
-    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
-                                                       iterations, verify, IW, E, TM, W,
-                                                       values)
+    code, vcode, sign, ok, pivots, residual, n, values, IW = _fast_buffers(
+        M, q, tol, max_pivots, chunk, iterations, verify)
     support = np.empty(n, np.int64)
     for s in range(n):
         support[s] = IW[4 * k + 3 + s]
@@ -450,14 +460,8 @@ def lemke_fast_mask(M, q, tol, max_pivots, chunk, iterations, verify):
     place of its array, for k <= 62: one array handed back instead of two (each costs
     a boxing, about 0.45 us, a twentieth of a whole solve at k = 5)."""
     k = M.shape[0]
-    IW = np.empty(7 * k + 3, np.int64)
-    E = np.empty((k + 3, k + 1), np.int64)
-    TM = np.empty((3 * k + 18, k))
-    W = np.empty((5, k + 2))
-    values = np.zeros(2 * k)
-    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
-                                                       iterations, verify, IW, E, TM, W,
-                                                       values)
+    code, vcode, sign, ok, pivots, residual, n, values, IW = _fast_buffers(
+        M, q, tol, max_pivots, chunk, iterations, verify)
     mask = 0
     for s in range(n):
         mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
