@@ -326,3 +326,28 @@ def test_remembered_patterns_are_bounded():
     finally:
         lemke_._PATTERNS.clear()
         lemke_._PATTERNS.update(saved)
+
+
+def test_the_second_solve_in_a_process_loads_no_kernel():
+    """The first ``solve(..., method="lemke")`` of a process takes the general path and
+    the next ones the lean path: both call the same kernel, so the second call loads
+    nothing more from numba's cache (it once cost 26 ms, three thousand solves)."""
+    import subprocess
+    import sys
+
+    code = r"""
+import numpy as np, ncopt
+from ncopt.solvers import _kernels
+lcp = ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]))
+ncopt.solve(lcp, method="lemke")
+kern = _kernels.compiled()
+count = lambda n: len(getattr(getattr(kern, n), "overloads", ()))
+loaded = {n: count(n) for n in _kernels.KERNELS}
+ncopt.solve(lcp, method="lemke")
+print(sum(loaded.values()), [n for n in loaded if count(n) != loaded[n]])
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split(maxsplit=1)
+    if int(out[0]) == 0:
+        pytest.skip("numba is not installed: nothing is compiled")
+    assert out[1].strip() == "[]"

@@ -257,14 +257,16 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
                     return BackendResult(status=Status.of(True), solutions=(found_solution(piece),),
                                          complete=False, degenerate=False, info=info)
         return _lemke_general(lcp, tol, max_pivots, equilibrate, deadline, info)
-    # one compiled call: scaling, pivots, the verified solve of the final pattern
-    code, vcode, _, ok, pivots, _, values, support = kern.lemke_fast(
+    # one compiled call: scaling, pivots, the verified solve of the final pattern (the
+    # lean path's kernel, so that a process loads one)
+    k = lcp.k
+    fast = kern.lemke_fast_mask if k <= _MASK_K else kern.lemke_fast
+    code, vcode, _, ok, pivots, _, values, support = fast(
         lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, True)
     if code == _kernels.LEMKE_SOLUTION and vcode == 1 and ok:
-        k = lcp.k
         info.update(pivots=int(pivots), termination="solution", verified=True,
                     raw_z=(values[:k],))
-        pattern = tuple(support.tolist())
+        pattern = _pattern_of_mask(support) if k <= _MASK_K else tuple(support.tolist())
         return BackendResult(status=Status.of(True),
                              solutions=(_verified_solution(lcp, values[:k], values[k:],
                                                            pattern),),
