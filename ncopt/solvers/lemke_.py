@@ -151,18 +151,12 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if max_pivots is None:
         max_pivots = 50 * k + 1000
     t0 = _CLOCK()
-    kernels = _KERNELS or _compiled()
-    if k <= _MASK_K:  # the support as a bit mask: one array less to hand back
-        code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast_mask(
-            lcp.M, q, tol, max_pivots, max_pivots, balance, True)
-    else:
-        code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast(
-            lcp.M, q, tol, max_pivots, max_pivots, balance, True)
+    code, vcode, ok, pivots, residual, values, pattern = _fast(
+        _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
     if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
         z, w = values[:k], values[k:]
-        pattern = _pattern_of_mask(support) if k <= _MASK_K else tuple(support.tolist())
         if not _ISFINITE(residual):
             residual = lcp._residual_of(z, w)
         # exact, exact_w and index in one record, computed on first access of any
@@ -192,6 +186,19 @@ _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutio
 #: safely) and remembers the pattern tuple of each mask it met, up to _MASKS_KEPT.
 _MASK_K, _MASKS_KEPT = 62, 1 << 14
 _PATTERNS: dict = {}
+
+
+def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
+    """The one-call kernel (scaling, pivots, the verified solve of the final basis) as
+    ``(code, vcode, floats_ok, pivots, residual, values, pattern)``: up to k = 62 its
+    variant that hands the support back as a bit mask (one array less to box)."""
+    if len(q) <= _MASK_K:
+        code, vcode, _, ok, pivots, residual, values, mask = kernels.lemke_fast_mask(
+            M, q, tol, max_pivots, chunk, balance, True)
+        return code, vcode, ok, pivots, residual, values, _pattern_of_mask(mask)
+    code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast(
+        M, q, tol, max_pivots, chunk, balance, True)
+    return code, vcode, ok, pivots, residual, values, tuple(support.tolist())
 
 
 def _pattern_of_mask(mask) -> tuple:
@@ -260,13 +267,11 @@ def _lemke(lcp, tol, max_pivots, equilibrate, deadline, info) -> BackendResult:
     # one compiled call: scaling, pivots, the verified solve of the final pattern (the
     # lean path's kernel, so that a process loads one)
     k = lcp.k
-    fast = kern.lemke_fast_mask if k <= _MASK_K else kern.lemke_fast
-    code, vcode, _, ok, pivots, _, values, support = fast(
-        lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0, True)
+    code, vcode, ok, pivots, _, values, pattern = _fast(
+        kern, lcp.M, lcp.q, tol, max_pivots, chunk, 8 if equilibrate else 0)
     if code == _kernels.LEMKE_SOLUTION and vcode == 1 and ok:
         info.update(pivots=int(pivots), termination="solution", verified=True,
                     raw_z=(values[:k],))
-        pattern = _pattern_of_mask(support) if k <= _MASK_K else tuple(support.tolist())
         return BackendResult(status=Status.of(True),
                              solutions=(_verified_solution(lcp, values[:k], values[k:],
                                                            pattern),),
