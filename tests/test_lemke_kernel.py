@@ -272,17 +272,24 @@ def _mask_of(support) -> int:
     return sum(1 << int(j) for j in support)
 
 
-def test_the_mask_variant_returns_lemke_fast_with_its_support_as_bits(twin):
-    """``lemke_fast_mask`` is ``lemke_fast`` with the support array replaced by the
-    integer whose bit j is set iff j is in it -- in both copies, on every problem."""
+def test_the_into_variant_returns_lemke_fast_with_its_support_as_bits(twin):
+    """``lemke_fast_into`` is ``lemke_fast`` (verify True) with the values written into
+    the caller's array -- whatever it held before -- the support array replaced by the
+    integer whose bit j is set iff j is in it, and no sign: in both copies, on every
+    problem, bit for bit."""
     for M, q in PROBLEMS:
         M = np.ascontiguousarray(M)
+        k = len(q)
         for kern in (_kernels, twin):
             full = kern.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
-            masked = kern.lemke_fast_mask(M, q, 1e-12, 1000, 1000, 8, True)
-            for x, y in zip(full[:7], masked[:7], strict=True):
+            values = np.full(2 * k, np.nan)  # stale contents must not leak through
+            into = kern.lemke_fast_into(M, q, 1e-12, 1000, 1000, 8, values)
+            code, vcode, sign, ok, pivots, residual, full_values, support = full
+            for x, y in zip((code, vcode, ok, pivots, residual), into[:5], strict=True):
                 np.testing.assert_array_equal(x, y)
-            assert type(masked[7]) is int and masked[7] == _mask_of(full[7])
+            np.testing.assert_array_equal(values, full_values)
+            assert type(into[5]) is int and into[5] == _mask_of(support)
+            assert all(type(x) is not np.ndarray for x in into)
 
 
 @pytest.mark.parametrize("k", [61, 62, 63])

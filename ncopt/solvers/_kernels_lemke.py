@@ -31,7 +31,7 @@ _final = sibling(__name__, __file__, "ncopt.solvers._kernels_final")
 
 __all__ = ["lemke_tableau", "lemke_state", "lemke_start", "lemke_run", "lemke_solution",
            "verify_pattern", "verify_final_pattern", "lcp_residual", "lemke_fast",
-           "lemke_fast_mask",
+           "lemke_fast_into",
            "LEMKE_CONTINUE", "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS",
            "LEMKE_NONFINITE"]
 
@@ -407,9 +407,10 @@ def _residual(M, q, Z, zo, W, wo, I, no):
 
 
 @_jit
-def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify):
-    """:func:`_fast` on buffers of its own; returns its scalars, the support's size,
-    the values and the int buffer (the support in ``IW[4k + 3:]``)."""
+def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify, values):
+    """:func:`_fast` on buffers of its own, the values into ``values`` (2k floats,
+    zeroed here); returns its scalars, the support's size and the int buffer (the
+    support in ``IW[4k + 3:]``)."""
     k = M.shape[0]
     # five arrays serve every step, no view made (numba keeps the reference counting of
     # views, 15-30 ns each, as much as a row of a pivot at k = 5): ints (the state at
@@ -420,11 +421,12 @@ def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify):
     E = np.empty((k + 3, k + 1), np.int64)
     TM = np.empty((3 * k + 18, k))
     W = np.empty((5, k + 2))
-    values = np.zeros(2 * k)
+    for i in range(2 * k):
+        values[i] = 0.0
     code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
                                                        iterations, verify, IW, E, TM, W,
                                                        values)
-    return code, vcode, sign, ok, pivots, residual, n, values, IW
+    return code, vcode, sign, ok, pivots, residual, n, IW
 
 
 @_jit
@@ -446,8 +448,9 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     final basis's support, ascending.
     """
     k = M.shape[0]
-    code, vcode, sign, ok, pivots, residual, n, values, IW = _fast_buffers(
-        M, q, tol, max_pivots, chunk, iterations, verify)
+    values = np.empty(2 * k)
+    code, vcode, sign, ok, pivots, residual, n, IW = _fast_buffers(
+        M, q, tol, max_pivots, chunk, iterations, verify, values)
     support = np.empty(n, np.int64)
     for s in range(n):
         support[s] = IW[4 * k + 3 + s]
@@ -455,17 +458,20 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
 
 
 @_jit
-def lemke_fast_mask(M, q, tol, max_pivots, chunk, iterations, verify):
-    """:func:`lemke_fast` with the support as a bit mask (bit j set iff j is in it) in
-    place of its array, for k <= 62: one array handed back instead of two (each costs
-    a boxing, about 0.45 us, a twentieth of a whole solve at k = 5)."""
+def lemke_fast_into(M, q, tol, max_pivots, chunk, iterations, values):
+    """:func:`lemke_fast` (``verify`` True) for k <= 62 with less to box: the values
+    written into the caller's ``values`` (2k floats), the support handed back as a bit
+    mask (bit j set iff j is in it), no sign.  Returns ``(code, vcode, floats_ok,
+    pivots, residual, mask)``, scalars only: an array made in a kernel costs about
+    0.3 us to hand back (a tenth of the whole call at k = 5), one allocated by the
+    caller about 0.1."""
     k = M.shape[0]
-    code, vcode, sign, ok, pivots, residual, n, values, IW = _fast_buffers(
-        M, q, tol, max_pivots, chunk, iterations, verify)
+    code, vcode, sign, ok, pivots, residual, n, IW = _fast_buffers(
+        M, q, tol, max_pivots, chunk, iterations, True, values)
     mask = 0
     for s in range(n):
         mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
-    return code, vcode, sign, ok, pivots, residual, values, mask
+    return code, vcode, ok, pivots, residual, mask
 
 
 @_jit

@@ -191,14 +191,20 @@ _PATTERNS: dict = {}
 def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
     """The one-call kernel (scaling, pivots, the verified solve of the final basis) as
     ``(code, vcode, floats_ok, pivots, residual, values, pattern)``: up to k = 62 its
-    variant that hands the support back as a bit mask (one array less to box)."""
-    if len(q) <= _MASK_K:
-        code, vcode, _, ok, pivots, residual, values, mask = kernels.lemke_fast_mask(
-            M, q, tol, max_pivots, chunk, balance, True)
+    variant that writes the values into an array made here and hands the support back
+    as a bit mask (scalars only: an array made in the kernel costs more to box)."""
+    k = len(q)
+    if k <= _MASK_K:
+        values = _EMPTY(2 * k)
+        code, vcode, ok, pivots, residual, mask = kernels.lemke_fast_into(
+            M, q, tol, max_pivots, chunk, balance, values)
         return code, vcode, ok, pivots, residual, values, _pattern_of_mask(mask)
     code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast(
         M, q, tol, max_pivots, chunk, balance, True)
     return code, vcode, ok, pivots, residual, values, tuple(support.tolist())
+
+
+_EMPTY = np.empty
 
 
 def _pattern_of_mask(mask) -> tuple:
