@@ -84,6 +84,17 @@ def _signed(x, b, pos, neg, rounded):
 
 
 @_jit
+def _term(sm, cp, mg, v, x, xh, xl):
+    """One term ``v x`` of Dot2: the running sum, its compensation and the sum of the
+    terms' magnitudes updated (TwoProduct, then TwoSum)."""
+    p = v * x
+    e = _verify.prod_err(v, x, xh, xl, p)
+    t = sm + p
+    z = t - sm
+    return t, cp + (((sm - (t - z)) + (p - z)) + e), mg + abs(p)
+
+
+@_jit
 def _dot2_rows(TM, IW, ao, n, two, W):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
@@ -101,20 +112,25 @@ def _dot2_rows(TM, IW, ao, n, two, W):
         TM[w + _MAG, i] = abs(W[_QS, i])
     for j in range(n):
         aj = IW[ao + j]
-        for rep in range(2 if two else 1):
-            xj = TM[w + _UT, j] if rep == 0 else TM[w + _Y, j]
-            cb = _SPLIT * xj
-            bh = cb - (cb - xj)
-            bl = xj - bh
-            for i in range(k):
-                v = TM[mo + aj, i]
-                p = v * xj
-                e = _verify.prod_err(v, xj, bh, bl, p)
-                t = TM[w + _SUM, i] + p
-                z = t - TM[w + _SUM, i]
-                TM[w + _COMP, i] += ((TM[w + _SUM, i] - (t - z)) + (p - z)) + e
-                TM[w + _SUM, i] = t
-                TM[w + _MAG, i] += abs(p)
+        xj = TM[w + _UT, j]
+        yj = TM[w + _Y, j] if two else 0.0
+        cb = _SPLIT * xj
+        xh = cb - (cb - xj)
+        xl = xj - xh
+        cb = _SPLIT * yj
+        yh = cb - (cb - yj)
+        yl = yj - yh
+        # the terms of x_j, then of y_j, row by row in one pass (the same operations in
+        # the same order as two passes: the same floats, half the loads and stores)
+        for i in range(k):
+            v = TM[mo + aj, i]
+            sm, cp, mg = _term(TM[w + _SUM, i], TM[w + _COMP, i], TM[w + _MAG, i], v, xj,
+                               xh, xl)
+            if two:
+                sm, cp, mg = _term(sm, cp, mg, v, yj, yh, yl)
+            TM[w + _SUM, i] = sm
+            TM[w + _COMP, i] = cp
+            TM[w + _MAG, i] = mg
     for i in range(k):
         hi, lo = _verify.two_sum(TM[w + _SUM, i], TM[w + _COMP, i])
         TM[w + _OUT, i] = hi
@@ -185,19 +201,34 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
     for i in range(n):
         TM[w + _SROW, i] = 0.0
         TM[w + _RK, i] = 0.0
-    for j in range(n):
-        aj = IW[ao + j]
+    # four columns at a time (rows _CT, _D, _ERR, _RHO, free until later; the last
+    # block repeats column n - 1): the loops over i are short (n), their overhead is
+    # the cost, and each term is the same float in the same order as column by column
+    # (a zero K_lj adds an exact zero: C~ is never -0, R finite)
+    for j0 in range(0, n, 4):
+        j1, j2, j3 = min(j0 + 1, n - 1), min(j0 + 2, n - 1), min(j0 + 3, n - 1)
+        a0, a1, a2, a3 = IW[ao + j0], IW[ao + j1], IW[ao + j2], IW[ao + j3]
         for i in range(n):
             TM[w + _CT, i] = 0.0
+            TM[w + _D, i] = 0.0
+            TM[w + _ERR, i] = 0.0
+            TM[w + _RHO, i] = 0.0
         for l in range(n):
-            f = TM[mo + aj, IW[ao + l]]
-            if f != 0.0:
-                for i in range(n):
-                    TM[w + _CT, i] += TM[vo + l, i] * f
-        kj = _verify.up(TM[w + _ACC, aj], n)
-        for i in range(n):
-            TM[w + _SROW, i] += abs((1.0 if i == j else 0.0) - TM[w + _CT, i])
-            TM[w + _RK, i] += abs(TM[vo + j, i]) * kj
+            al = IW[ao + l]
+            f0, f1, f2, f3 = (TM[mo + a0, al], TM[mo + a1, al], TM[mo + a2, al],
+                              TM[mo + a3, al])
+            for i in range(n):
+                x = TM[vo + l, i]
+                TM[w + _CT, i] += x * f0
+                TM[w + _D, i] += x * f1
+                TM[w + _ERR, i] += x * f2
+                TM[w + _RHO, i] += x * f3
+        for j in range(j0, min(j0 + 4, n)):
+            row = w + (_CT if j == j0 else (_D if j == j1 else (_ERR if j == j2 else _RHO)))
+            kj = _verify.up(TM[w + _ACC, IW[ao + j]], n)
+            for i in range(n):
+                TM[w + _SROW, i] += abs((1.0 if i == j else 0.0) - TM[row, i])
+                TM[w + _RK, i] += abs(TM[vo + j, i]) * kj
     beta = 0.0
     for i in range(n):
         TM[w + _CROW, i] = _verify.up(_verify.up(TM[w + _SROW, i], n) + _verify.gam(n + 2)
