@@ -36,13 +36,21 @@ def is_twin(name: str) -> bool:
     return name.endswith(COMPILED_SUFFIX)
 
 
-def jit_for(name: str):
+def jit_for(name: str, borrowing: bool = False):
     """The decorator of the kernels of module ``name``: numba's ``njit`` (nopython,
-    cached on disk, no GIL) in a compiled copy, the identity in a plain one."""
+    cached on disk, no GIL) in a compiled copy, the identity in a plain one.
+
+    ``borrowing`` True: for kernels that allocate no array (and hand none back), compiled
+    without numba's reference counting -- their array arguments are borrowed from the
+    caller, which keeps them alive.  numba otherwise counts a reference to each array
+    argument on entry and releases it on every exit (an atomic operation each, ~7 ns: a
+    call with four arrays cost ~60 ns, as much as the pivot it served at k = 5)."""
     if not is_twin(name):
         return lambda fn: fn
     import numba
 
+    if borrowing:
+        return lambda fn: numba.njit(cache=True, nogil=True, _nrt=False)(fn)
     return lambda fn: numba.njit(cache=True, nogil=True)(fn)
 
 

@@ -39,6 +39,8 @@ import math
 from ._jitting import jit_for, sibling
 
 _jit = jit_for(__name__)
+#: the kernels that take arrays (and allocate none): no reference counting of them
+_borrow = jit_for(__name__, borrowing=True)
 
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 _verify = sibling(__name__, __file__, "ncopt.solvers._kernels_verify")
@@ -94,7 +96,7 @@ def _term(sm, cp, mg, v, x, xh, xl):
     return t, cp + (((sm - (t - z)) + (p - z)) + e), mg + abs(p)
 
 
-@_jit
+@_borrow
 def _dot2_rows(TM, IW, ao, n, two, W):
     """``c + M'_(:,a) x (+ M'_(:,a) y when two)`` over all k rows in twice the working
     precision, as ``out + low`` with ``bound >= |out + low - exact|``: the Dot2 of
@@ -139,7 +141,7 @@ def _dot2_rows(TM, IW, ao, n, two, W):
                                      + 4.0 * _U * abs(lo), 6)
 
 
-@_jit
+@_borrow
 def verify_basis(TM, W, IW, ao, wo, E, n, values):
     """Verify the pattern ``a = IW[ao:ao + n]`` (ascending) of Lemke's final basis in
     place.

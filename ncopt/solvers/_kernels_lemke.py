@@ -24,6 +24,8 @@ import numpy as np
 from ._jitting import jit_for, sibling
 
 _jit = jit_for(__name__)
+#: the kernels that allocate no array: no reference counting of their arguments
+_borrow = jit_for(__name__, borrowing=True)
 
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 _verify = sibling(__name__, __file__, "ncopt.solvers._kernels_verify")
@@ -71,7 +73,7 @@ def lemke_state(k):
     return S
 
 
-@_jit
+@_borrow
 def _init_state(S, k):
     S[0] = 2 * k
     S[1] = 0
@@ -90,7 +92,7 @@ def _init_state(S, k):
 _QS, _POWS, _VALS, _PROW, _PCOL = range(5)
 
 
-@_jit
+@_borrow
 def _lexmin(T, S, tol, I, co, W):
     """Lexicographically smallest row of ``(q~_i, (B^-1)_i)`` among all rows (Lemke's
     first pivot: the divisors are d_i = 1); ties within ``tol`` (relative) go to the
@@ -106,7 +108,7 @@ def _lexmin(T, S, tol, I, co, W):
     return _lex_ties(T, S, I, co, k, k, tol, -1, True, W, m)
 
 
-@_jit
+@_borrow
 def _lex_ties(T, S, I, co, nc, a, tol, prefer, first, W, m):
     """:func:`_lexmin` from its first column's ratios: ``W[_VALS, :nc]`` of the rows
     ``I[co:co + nc]``, ``m`` their least (so that Lemke's loop computes them while it
@@ -143,7 +145,7 @@ def _lex_ties(T, S, I, co, nc, a, tol, prefer, first, W, m):
     return I[co]
 
 
-@_jit
+@_borrow
 def _pivot_on(T, S, row, entering, W):
     """Exchange ``entering`` with the basic variable of ``row`` (the rows k + 2 on of
     T, if any, are not the tableau's: left alone)."""
@@ -187,7 +189,7 @@ def lemke_start(T, S, tol):
     _start(T, S, tol, np.empty(k, np.int64), 0, np.empty((5, k + 2)))
 
 
-@_jit
+@_borrow
 def _start(T, S, tol, I, co, W):
     """:func:`lemke_start` with its work space (see the notes above)."""
     k = T.shape[1]
@@ -206,7 +208,7 @@ def lemke_run(T, S, tol, max_pivots, chunk):
                 np.empty((5, k + 2)))
 
 
-@_jit
+@_borrow
 def _run(T, S, tol, max_pivots, chunk, I, co, W):
     """:func:`lemke_run` with its work space (see the notes above)."""
     k = T.shape[1]
@@ -357,7 +359,7 @@ def lcp_residual(M, q, z, w):
     return _residual(M, q, z, 0, w, 0, np.empty(M.shape[0], np.int64), 0)
 
 
-@_jit
+@_borrow
 def _residual(M, q, Z, zo, W, wo, I, no):
     """:func:`lcp_residual` of ``z = Z[zo:zo + k]``, ``w = W[wo:wo + k]`` (no views
     made), ``I[no:no + k]`` ints of work space."""
@@ -423,9 +425,14 @@ def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify, values):
     W = np.empty((5, k + 2))
     for i in range(2 * k):
         values[i] = 0.0
-    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
-                                                       iterations, verify, IW, E, TM, W,
-                                                       values)
+    code, vcode, ok, fallback, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
+                                                           iterations, verify, IW, E, TM,
+                                                           W, values)
+    sign = 0
+    if fallback:  # the tableau's inverse did not serve: the LU path (it allocates)
+        vcode, sign, ok = _lu_fallback(TM, W, IW, 5 * k + 3, E, values)
+        if vcode == 1:
+            residual = _residual(M, q, values, 0, values, k, IW, 6 * k + 3)
     return code, vcode, sign, ok, pivots, residual, n, IW
 
 
@@ -474,9 +481,11 @@ def lemke_fast_into(M, q, tol, max_pivots, chunk, iterations, values):
     return code, vcode, ok, pivots, residual, mask
 
 
-@_jit
+@_borrow
 def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values):
-    """:func:`lemke_fast` on its work space; returns its scalars and the support's size
+    """:func:`lemke_fast` on its work space, allocating nothing (so compiled without
+    reference counting); returns its scalars, ``fallback`` (the tableau's inverse did
+    not serve the verification: the caller runs the LU path) and the support's size
     (the support in ``IW[4k + 3:]``)."""
     k = M.shape[0]
     co, ao, wo, no = 3 * k + 3, 4 * k + 3, 5 * k + 3, 6 * k + 3
@@ -513,14 +522,12 @@ def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values
                     IW[ao + n] = j
                     n += 1
                     values[j] = _scale.ldexp(max(TM[k + 1, row], 0.0), int(E[k + 1, j] - t))
-    vcode, sign, ok = 0, 0, False
+    vcode, ok, fallback = 0, False, False
     if code == LEMKE_SOLUTION and exact and verify:
         vcode, ok, fallback = _final.verify_basis(TM, W, IW, ao, wo, E, n, values)
-        if fallback:  # the tableau's inverse did not serve: the LU path
-            vcode, sign, ok = _lu_fallback(TM, W, IW, wo, E, values)
         if vcode == 1:
             residual = _residual(M, q, values, 0, values, k, IW, no)
-    return code, vcode, sign, ok, pivots, residual, n
+    return code, vcode, ok, fallback, pivots, residual, n
 
 
 @_jit

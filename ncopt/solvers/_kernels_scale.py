@@ -20,6 +20,8 @@ import numpy as np
 from ._jitting import is_twin, jit_for
 
 _jit = jit_for(__name__)
+#: the kernels that allocate no array: no reference counting of their arguments
+_borrow = jit_for(__name__, borrowing=True)
 
 __all__ = ["ldexp", "equilibrate_exponents", "scale_data", "scale_into", "float_bits",
            "pow2"]
@@ -85,7 +87,7 @@ def ldexp(x, e):
 _NONE = -(1 << 30)
 
 
-@_jit
+@_borrow
 def _exponent_table(M, q, E):
     """``math.frexp(v)[1]`` of every entry of ``[M q]`` into ``E[:k]`` (k x (k + 1);
     ``_NONE`` for zeros), from the bits where v is normal; ``E[k, i]`` the exponent
@@ -119,7 +121,7 @@ def _exponent_table(M, q, E):
             E[k, i] = 1 - big if big > _NONE else 0
 
 
-@_jit
+@_borrow
 def _balance(E, iterations):
     """The exponents of :func:`equilibrate_exponents` from the exponent table ``E[:k]``
     and the rows' first step ``E[k, :k]`` (:func:`_exponent_table`; rows to [1, 2), a
@@ -188,7 +190,7 @@ def scale_data(M, q, iterations):
             exact)
 
 
-@_jit
+@_borrow
 def scale_into(M, q, iterations, E, F, Ms, o, transposed):
     """:func:`scale_data` into given arrays, no view made (each would cost ~15-30 ns):
     the exponents into ``E`` ((k + 3) x (k + 1) ints: the table, then r, then c and t,
