@@ -130,7 +130,7 @@ def _balance(E, iterations):
     k = E.shape[1] - 1
     for j in range(k + 1):
         E[k + 1, j] = 0
-    for _ in range(iterations):
+    for it in range(iterations):
         changed = False
         # columns (and the load column), half steps; rows advance together (vectorised)
         for j in range(k + 1):
@@ -145,6 +145,10 @@ def _balance(E, iterations):
             if step != 0:
                 changed = True
                 E[k + 1, j] += step
+        if it == 0 and not changed:
+            # the rows' first step put each row's largest exponent (c = 0) at 1, so
+            # their half steps -(1 // 2) are all 0 (a zero row's too): nothing changes
+            break
         # rows, half steps
         for i in range(k):
             b = _NONE
