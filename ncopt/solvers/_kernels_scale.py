@@ -199,8 +199,8 @@ def scale_into(M, q, iterations, E, F, Ms, o, transposed):
     """:func:`scale_data` into given arrays, no view made (each would cost ~15-30 ns):
     the exponents into ``E`` ((k + 3) x (k + 1) ints: the table, then r, then c and t,
     then work space), the scaled matrix into the rows ``o .. o + k - 1`` of ``Ms`` (its
-    transpose when ``transposed``), q' into ``F[0, :k]`` (``F[1]``: work space, k + 1
-    floats); returns whether the scaled data are exact."""
+    transpose when ``transposed``), q' into ``F[0, :k]``; returns whether the scaled
+    data are exact."""
     k = M.shape[0]
     _exponent_table(M, q, E)
     _balance(E, iterations)
@@ -210,25 +210,44 @@ def scale_into(M, q, iterations, E, F, Ms, o, transposed):
     for j in range(k + 1):
         lo = min(lo, E[k + 1, j])
         hi = max(hi, E[k + 1, j])
+    # the rows whose every entry scales exactly by one multiplication (in the normal
+    # range), flagged in E[k + 2] (work space), and their q'_i
     for i in range(k):
         ri = E[k, i]
-        if -1020 <= ri + lo and ri + hi <= 1023:
-            # in the normal range scaling is an exact multiplication: whole rows at
-            # once, undone below when an entry leaves the normal range
+        fast = -1020 <= ri + lo and ri + hi <= 1023
+        if fast:
             bad = False
             for j in range(k + 1):
                 e = E[i, j] + ri + E[k + 1, j]
                 bad |= (e > 1023) | ((e < -1020) & (e > _NONE // 2))
-                F[1, j] = _pow2(ri + E[k + 1, j])  # 2^(r_i + c_j), -1022..1023
-            if not bad:
-                if transposed:
-                    for j in range(k):
-                        Ms[o + j, i] = M[i, j] * F[1, j]
-                else:
-                    for j in range(k):
-                        Ms[o + i, j] = M[i, j] * F[1, j]
-                F[0, i] = q[i] * F[1, k]
-                continue
+            fast = not bad
+        E[k + 2, i] = fast
+        if fast:
+            F[0, i] = q[i] * _pow2(ri + E[k + 1, k])
+    i0 = 0
+    if transposed:
+        # four such rows at a time: the transposed entries of four rows are adjacent,
+        # one short contiguous store a column instead of four strided ones
+        while i0 + 4 <= k and E[k + 2, i0] + E[k + 2, i0 + 1] + E[k + 2, i0 + 2] \
+                + E[k + 2, i0 + 3] == 4:
+            r0, r1, r2, r3 = E[k, i0], E[k, i0 + 1], E[k, i0 + 2], E[k, i0 + 3]
+            for j in range(k):
+                cj = E[k + 1, j]
+                Ms[o + j, i0] = M[i0, j] * _pow2(r0 + cj)
+                Ms[o + j, i0 + 1] = M[i0 + 1, j] * _pow2(r1 + cj)
+                Ms[o + j, i0 + 2] = M[i0 + 2, j] * _pow2(r2 + cj)
+                Ms[o + j, i0 + 3] = M[i0 + 3, j] * _pow2(r3 + cj)
+            i0 += 4
+    for i in range(i0, k):
+        ri = E[k, i]
+        if E[k + 2, i]:
+            if transposed:
+                for j in range(k):
+                    Ms[o + j, i] = M[i, j] * _pow2(ri + E[k + 1, j])
+            else:
+                for j in range(k):
+                    Ms[o + i, j] = M[i, j] * _pow2(ri + E[k + 1, j])
+            continue
         for j in range(k + 1):
             # ldexp rounds outside the normal range; the round trip tells whether exact
             v = q[i] if j == k else M[i, j]
