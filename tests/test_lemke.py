@@ -126,9 +126,9 @@ def test_unverified_basis_is_a_failure_not_a_solution(monkeypatch):
             return (code, 0, sign, ok, *rest)
 
         @staticmethod
-        def lemke_fast_into(*args):  # the lean path's variant (k <= 62)
-            code, _, ok, *rest = kernels.lemke_fast_into(*args)
-            return (code, 0, ok, *rest)
+        def lemke_fast_work(*args):  # the lean path's variant (k <= 62)
+            code, _, ok, fallback, *rest = kernels.lemke_fast_work(*args)
+            return (code, 0, ok, False, *rest)
 
     monkeypatch.setattr(lemke_module._kernels, "compiled", lambda: Undecided())
     monkeypatch.setattr(lemke_module, "_KERNELS", Undecided())

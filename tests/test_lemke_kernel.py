@@ -272,24 +272,80 @@ def _mask_of(support) -> int:
     return sum(1 << int(j) for j in support)
 
 
-def test_the_into_variant_returns_lemke_fast_with_its_support_as_bits(twin):
-    """``lemke_fast_into`` is ``lemke_fast`` (verify True) with the values written into
-    the caller's array -- whatever it held before -- the support array replaced by the
-    integer whose bit j is set iff j is in it, and no sign: in both copies, on every
-    problem, bit for bit."""
+def _work_call(kern, M, q):
+    """``lemke_fast_work`` on fresh arrays filled with NaN (stale contents must not leak
+    through), finished by ``lemke_fallback`` when it answers ``fallback``:
+    ``(code, vcode, ok, pivots, residual, values, mask, fallback)``."""
+    k = len(q)
+    values = np.full(2 * k, np.nan)
+    work = np.full(kern.work_size(k), np.nan)
+    code, vcode, ok, fallback, pivots, residual, mask = kern.lemke_fast_work(
+        M, q, 1e-12, 1000, 1000, 8, values, work)
+    if fallback:
+        vcode, _, ok, residual = kern.lemke_fallback(M, q, work, values)
+    return code, vcode, ok, pivots, residual, values, mask, fallback
+
+
+def test_the_work_variant_returns_lemke_fast_with_its_support_as_bits(twin):
+    """``lemke_fast_work`` (+ ``lemke_fallback``) is ``lemke_fast`` (verify True) on the
+    caller's arrays, with the support array replaced by the integer whose bit j is set
+    iff j is in it, and no sign: in both copies, on every problem, bit for bit; it
+    hands back scalars only."""
     for M, q in PROBLEMS:
         M = np.ascontiguousarray(M)
-        k = len(q)
         for kern in (_kernels, twin):
             full = kern.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
-            values = np.full(2 * k, np.nan)  # stale contents must not leak through
-            into = kern.lemke_fast_into(M, q, 1e-12, 1000, 1000, 8, values)
-            code, vcode, sign, ok, pivots, residual, full_values, support = full
-            for x, y in zip((code, vcode, ok, pivots, residual), into[:5], strict=True):
+            code, vcode, ok, pivots, residual, values, mask, _ = _work_call(kern, M, q)
+            for x, y in zip(full[:2] + full[3:6], (code, vcode, ok, pivots, residual),
+                            strict=True):
                 np.testing.assert_array_equal(x, y)
-            np.testing.assert_array_equal(values, full_values)
-            assert type(into[5]) is int and into[5] == _mask_of(support)
-            assert all(type(x) is not np.ndarray for x in into)
+            np.testing.assert_array_equal(values, full[6])
+            assert type(mask) is int and mask == _mask_of(full[7])
+            assert kern is not twin or type(pivots) is int  # a scalar, not an array
+
+
+def test_the_work_variant_hands_a_refused_inverse_to_the_lu_path(monkeypatch):
+    """Forced ``fallback`` (the tableau's inverse refused, as when beta >= 1):
+    ``lemke_fast_work`` decides nothing and says so, ``lemke_fallback`` then answers by
+    the LU path exactly as ``lemke_fast`` does (which runs it itself), and the lean
+    path's ``_fast`` takes that answer: exact answers still."""
+    from ncopt.solvers import lemke_
+
+    monkeypatch.setattr(_kernels_final, "verify_basis", lambda *args: (0, False, True))
+    seen = 0
+    for M, q in PROBLEMS[:24]:
+        M = np.ascontiguousarray(M)
+        full = _kernels.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
+        code, vcode, ok, pivots, residual, values, mask, fallback = _work_call(
+            _kernels, M, q)
+        if full[0] != SOLUTION or full[1] == 0 and not full[3] and not fallback:
+            continue
+        assert fallback and (vcode, ok) == (full[1], full[3])
+        np.testing.assert_array_equal(values, full[6])
+        np.testing.assert_array_equal(residual, full[5])
+        res = lemke_._fast(_kernels, M, q, 1e-12, 1000, 1000, 8)
+        assert res[:3] == (code, vcode, ok) and res[6] == tuple(full[7].tolist())
+        _exact_check(M, q, full)
+        seen += vcode == 1
+    assert seen >= 6
+
+
+def test_the_work_variant_refuses_arrays_of_the_wrong_size(twin):
+    """The compiled ``lemke_fast_work`` counts no references and writes where it is
+    told: arrays too small (or k above 62) must be refused, not written past."""
+    M, q = PROBLEMS[12]
+    M = np.ascontiguousarray(M)
+    k = len(q)
+    for kern in (_kernels, twin):
+        size = kern.work_size(k)
+        for values, work in ((np.empty(2 * k - 1), np.empty(size)),
+                             (np.empty(2 * k), np.empty(size - 1))):
+            with pytest.raises(ValueError, match="work_size"):
+                kern.lemke_fast_work(M, q, 1e-12, 1000, 1000, 8, values, work)
+    big = np.eye(63)
+    with pytest.raises(ValueError, match="k <= 62"):
+        twin.lemke_fast_work(big, -np.ones(63), 1e-12, 1000, 1000, 8, np.empty(126),
+                             np.empty(twin.work_size(63)))
 
 
 @pytest.mark.parametrize("k", [61, 62, 63])

@@ -22,7 +22,8 @@ from ._jitting import is_twin, sibling, twin_of
 KERNELS = ("equilibrate_exponents", "scale_data", "ldexp", "verify_system",
            "verify_pattern", "verify_final_pattern", "verify_mapping", "basis_sign",
            "lcp_residual", "lemke_tableau", "lemke_state", "lemke_start", "lemke_run",
-           "lemke_solution", "lemke_fast", "lemke_fast_into")
+           "lemke_solution", "lemke_fast", "lemke_fast_work",
+           "lemke_fallback", "work_size")
 
 __all__ = ["COMPILED", "COMPILE_FROM", "pick", "compiled", "twin_of", *KERNELS,
            "LEMKE_CONTINUE", "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS",

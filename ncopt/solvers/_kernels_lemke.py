@@ -33,7 +33,7 @@ _final = sibling(__name__, __file__, "ncopt.solvers._kernels_final")
 
 __all__ = ["lemke_tableau", "lemke_state", "lemke_start", "lemke_run", "lemke_solution",
            "verify_pattern", "verify_final_pattern", "lcp_residual", "lemke_fast",
-           "lemke_fast_into",
+           "lemke_fast_work", "lemke_fallback", "work_size",
            "LEMKE_CONTINUE", "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS",
            "LEMKE_NONFINITE"]
 
@@ -408,32 +408,58 @@ def _residual(M, q, Z, zo, W, wo, I, no):
     return worst
 
 
+# The work space of the one-call path is ONE float array (an allocation costs ~40 ns, a
+# tenth of a pivot), carved by :func:`_fast_work` -- views made in a borrowing kernel
+# cost nothing -- into four: the tableau above M'^T above the verification's work space
+# (``TM``), the floats of the scaling and the pivots (``W``), and, in the same bytes
+# read as ints, the state at 0, then the candidate rows, the pattern a, where each z_j
+# is basic and the residual's work space (``IW``), then the exponents (``E``).
 @_jit
-def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify, values):
-    """:func:`_fast` on buffers of its own, the values into ``values`` (2k floats,
-    zeroed here); returns its scalars, the support's size and the int buffer (the
-    support in ``IW[4k + 3:]``)."""
+def work_size(k):
+    """Floats (8 bytes each) of the work space of :func:`_fast_work` for k pairs."""
+    return (3 * k + 18) * k + 5 * (k + 2) + 7 * k + 3 + (k + 3) * (k + 1)
+
+
+@_borrow
+def _fast_work(M, q, tol, max_pivots, chunk, iterations, verify, B, values):
+    """:func:`_fast` on the work space ``B`` (:func:`work_size` floats), the values
+    into ``values`` (2k floats, zeroed here); returns its scalars, the support's size
+    and, for k <= 62, its bit mask (bit j set iff j is in it; else 0)."""
     k = M.shape[0]
-    # five arrays serve every step, no view made (numba keeps the reference counting of
-    # views, 15-30 ns each, as much as a row of a pivot at k = 5): ints (the state at
-    # 0, then the candidate rows, the pattern a, where each z_j is basic, the residual's
-    # work space), the exponents, the tableau above M'^T above the verification's work
-    # space, the floats of the scaling and the pivots, and the values
-    IW = np.empty(7 * k + 3, np.int64)
-    E = np.empty((k + 3, k + 1), np.int64)
-    TM = np.empty((3 * k + 18, k))
-    W = np.empty((5, k + 2))
+    nt, nw, ni = (3 * k + 18) * k, 5 * (k + 2), 7 * k + 3
+    TM = B[:nt].reshape((3 * k + 18, k))
+    W = B[nt:nt + nw].reshape((5, k + 2))
+    ints = B[nt + nw:].view(np.int64)
+    IW = ints[:ni]
+    E = ints[ni:].reshape((k + 3, k + 1))
     for i in range(2 * k):
         values[i] = 0.0
     code, vcode, ok, fallback, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
                                                            iterations, verify, IW, E, TM,
                                                            W, values)
-    sign = 0
-    if fallback:  # the tableau's inverse did not serve: the LU path (it allocates)
-        vcode, sign, ok = _lu_fallback(TM, W, IW, 5 * k + 3, E, values)
-        if vcode == 1:
-            residual = _residual(M, q, values, 0, values, k, IW, 6 * k + 3)
-    return code, vcode, sign, ok, pivots, residual, n, IW
+    mask = 0
+    if k <= 62:
+        for s in range(n):
+            mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
+    return code, vcode, ok, fallback, pivots, residual, n, mask
+
+
+@_jit
+def _fallback(M, q, B, values):
+    """The LU path (it allocates) when the tableau's inverse did not serve
+    :func:`_fast_work`, on its work space ``B``: ``(vcode, sign, floats_ok,
+    residual)``."""
+    k = M.shape[0]
+    nt, nw, ni = (3 * k + 18) * k, 5 * (k + 2), 7 * k + 3
+    TM = B[:nt].reshape((3 * k + 18, k))
+    W = B[nt:nt + nw].reshape((5, k + 2))
+    ints = B[nt + nw:].view(np.int64)
+    E = ints[ni:].reshape((k + 3, k + 1))
+    vcode, sign, ok = _lu_fallback(TM, W, ints, 5 * k + 3, E, values)
+    residual = math.nan
+    if vcode == 1:
+        residual = _residual(M, q, values, 0, values, k, ints, 6 * k + 3)
+    return vcode, sign, ok, residual
 
 
 @_jit
@@ -456,29 +482,45 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     """
     k = M.shape[0]
     values = np.empty(2 * k)
-    code, vcode, sign, ok, pivots, residual, n, IW = _fast_buffers(
-        M, q, tol, max_pivots, chunk, iterations, verify, values)
+    B = np.empty(work_size(k))
+    code, vcode, ok, fallback, pivots, residual, n, _ = _fast_work(
+        M, q, tol, max_pivots, chunk, iterations, verify, B, values)
+    sign = 0
+    if fallback:
+        vcode, sign, ok, residual = _fallback(M, q, B, values)
+    ints = B[(3 * k + 18) * k + 5 * (k + 2):].view(np.int64)
     support = np.empty(n, np.int64)
     for s in range(n):
-        support[s] = IW[4 * k + 3 + s]
+        support[s] = ints[4 * k + 3 + s]
     return code, vcode, sign, ok, pivots, residual, values, support
 
 
-@_jit
-def lemke_fast_into(M, q, tol, max_pivots, chunk, iterations, values):
-    """:func:`lemke_fast` (``verify`` True) for k <= 62 with less to box: the values
-    written into the caller's ``values`` (2k floats), the support handed back as a bit
-    mask (bit j set iff j is in it), no sign.  Returns ``(code, vcode, floats_ok,
-    pivots, residual, mask)``, scalars only: an array made in a kernel costs about
-    0.3 us to hand back (a tenth of the whole call at k = 5), one allocated by the
-    caller about 0.1."""
+@_borrow
+def lemke_fast_work(M, q, tol, max_pivots, chunk, iterations, values, work):
+    """:func:`lemke_fast` (``verify`` True) for k <= 62 with the least to box: the
+    caller's arrays ``values`` (2k floats: the values, written here) and ``work``
+    (:func:`work_size` floats of work space) -- so that nothing is allocated and the
+    kernel, compiled without reference counting, takes its arrays as they are (an
+    array that numba must count costs ~0.1 us to take, one made here ~0.3 to hand
+    back).  Returns ``(code, vcode, floats_ok, fallback, pivots, residual, mask)``,
+    scalars only: ``mask`` the support (bit j set iff j is in it); ``fallback`` True
+    when the tableau's inverse did not serve the verification, which then is the
+    caller's to finish with :func:`lemke_fallback` (the LU path allocates)."""
     k = M.shape[0]
-    code, vcode, sign, ok, pivots, residual, n, IW = _fast_buffers(
-        M, q, tol, max_pivots, chunk, iterations, True, values)
-    mask = 0
-    for s in range(n):
-        mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
-    return code, vcode, ok, pivots, residual, mask
+    if not (k <= 62 and values.shape[0] == 2 * k and work.shape[0] >= work_size(k)
+            and q.shape[0] == k and M.shape[1] == k):
+        raise ValueError("lemke_fast_work: k <= 62, 2k values and work_size(k) floats")
+    code, vcode, ok, fallback, pivots, residual, n, mask = _fast_work(
+        M, q, tol, max_pivots, chunk, iterations, True, work, values)
+    return code, vcode, ok, fallback, pivots, residual, mask
+
+
+@_jit
+def lemke_fallback(M, q, work, values):
+    """The LU path after :func:`lemke_fast_work` answered ``fallback``, on its work
+    space and values: ``(vcode, sign, floats_ok, residual)``, the values rewritten on
+    vcode 1."""
+    return _fallback(M, q, work, values)
 
 
 @_borrow

@@ -186,19 +186,27 @@ _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutio
 #: safely) and remembers the pattern tuple of each mask it met, up to _MASKS_KEPT.
 _MASK_K, _MASKS_KEPT = 62, 1 << 14
 _PATTERNS: dict = {}
+#: the work space of the kernel (floats) for each k up to _MASK_K
+_WORK = tuple(_kernels.work_size(k) for k in range(_MASK_K + 1))
 
 
 def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
     """The one-call kernel (scaling, pivots, the verified solve of the final basis) as
     ``(code, vcode, floats_ok, pivots, residual, values, pattern)``: up to k = 62 its
-    variant that writes the values into an array made here and hands the support back
-    as a bit mask (scalars only: an array made in the kernel costs more to box)."""
+    variant on arrays made here (values and work space) that hands back scalars only,
+    the support as a bit mask (what a kernel allocates, or takes as numba counted
+    arrays, costs more than making the arrays here)."""
     k = len(q)
     if k <= _MASK_K:
         values = _EMPTY(2 * k)
-        code, vcode, ok, pivots, residual, mask = kernels.lemke_fast_into(
-            M, q, tol, max_pivots, chunk, balance, values)
-        return code, vcode, ok, pivots, residual, values, _pattern_of_mask(mask)
+        work = _EMPTY(_WORK[k])
+        code, vcode, ok, fallback, pivots, residual, mask = kernels.lemke_fast_work(
+            M, q, tol, max_pivots, chunk, balance, values, work)
+        if fallback:  # the tableau's inverse did not serve: the LU path
+            vcode, _, ok, residual = kernels.lemke_fallback(M, q, work, values)
+        pattern = _PATTERNS.get(mask)
+        return (code, vcode, ok, pivots, residual, values,
+                pattern if pattern is not None else _pattern_of_mask(mask))
     code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast(
         M, q, tol, max_pivots, chunk, balance, True)
     return code, vcode, ok, pivots, residual, values, tuple(support.tolist())
