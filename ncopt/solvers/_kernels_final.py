@@ -153,9 +153,9 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
     ``3k + 2`` on one vector a row (the rows ``_UT`` .. ``_MAG`` below).  q' is
     ``W[_QS, :k]``, the exponents (r, c, t) in ``E[k, :k]``, ``E[k + 1, :k]`` and
     ``E[k + 1, k]`` (:func:`ncopt.solvers._kernels_scale.scale_into`),
-    ``IW[wo + j]`` the tableau row of z_j (j in a) or -1.  No view is made: numba
-    keeps the reference counting of views made in a kernel with branches (15-30 ns
-    each, at k = 5 more than the algebra of a row).
+    ``IW[wo + j]`` the tableau row of z_j (j in a) or -1, ``IW[ao - k:ao]`` ints of
+    work space (``ao >= k``).  Compiled without reference counting (it allocates
+    nothing; numba would count each array argument, 15-30 ns each).
 
     Returns ``(code, floats_ok, fallback)``: code and floats_ok those of
     :func:`ncopt.solvers._kernels_lemke.verify_final_pattern` (``signed`` False); on
@@ -185,18 +185,23 @@ def verify_basis(TM, W, IW, ao, wo, E, n, values):
         return 0, False, False
     # R and u~ from the tableau: R[s, x] = -(B^-1)[row of z_(a_s), a_x], the column of
     # the nonbasic w_(a_x); entries below 2^-400 dropped (any R will do)
+    # (the tableau rows of z_(a_s) listed first in IW[ao - k:], the pivots' candidate
+    # rows, free now: one indirection per entry instead of two)
+    ro = ao - k
+    for s in range(n):
+        IW[ro + s] = IW[wo + IW[ao + s]]
     for x in range(n):
         col = IW[2 + k + IW[ao + x]]
         if col < 0:
             return 0, False, True
         for s in range(n):
-            v = -TM[col, IW[wo + IW[ao + s]]]
+            v = -TM[col, IW[ro + s]]
             TM[vo + x, s] = v if abs(v) >= _SMALL else 0.0
             ok &= abs(v) <= _LARGE
     if not ok:
         return 0, False, True
     for s in range(n):
-        v = TM[last, IW[wo + IW[ao + s]]]
+        v = TM[last, IW[ro + s]]
         TM[w + _UT, s] = v if abs(v) >= _SMALL else 0.0
     # beta >= ||I - R K||_inf row by row (verify_core's bound): column j of C~ = R K
     # is sum_l K_lj R[:, l], K_lj = M'^T[a_j, a_l]

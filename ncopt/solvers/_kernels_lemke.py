@@ -4,9 +4,12 @@
 for float data: the power-of-two scaling (:mod:`._kernels_scale`), the lexicographic
 complementary pivots, the verified solve of the final basis's pattern read in place
 from the final tableau (:mod:`._kernels_final`; :mod:`._kernels_verify` when its
-inverse does not serve) and the residual, on five arrays allocated once and no views
-(numba keeps the reference counting of a view made in a kernel with branches, 15-30 ns
-each: at k = 5 that was a third of the call).
+inverse does not serve) and the residual, on one work array; :func:`lemke_fast_work`
+(the lean path's, k <= 62) on the caller's arrays.  Every kernel of that path
+allocates nothing and is compiled without reference counting (``jit_for(...,
+borrowing=True)``): numba counts a reference to each array argument of a call and
+each view, an atomic operation each (15-30 ns a view or argument; two calls a pivot
+with three or four arrays each cost as much as the pivot at k = 5).
 
 References
 ----------
