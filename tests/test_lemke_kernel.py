@@ -414,3 +414,37 @@ print(sum(loaded.values()), [n for n in loaded if count(n) != loaded[n]])
     if int(out[0]) == 0:
         pytest.skip("numba is not installed: nothing is compiled")
     assert out[1].strip() == "[]"
+
+
+def test_the_lean_call_through_the_entry_point_equals_the_dispatcher(twin, monkeypatch):
+    """``_fast`` calls ``lemke_fast_work``'s compiled entry point directly (no type
+    dispatch) once it knows it: the same answers, bit for bit, as through numba's
+    dispatcher; and arrays the entry point must not read (a strided q, a Fortran-ordered
+    M) go through the dispatcher, with the answer of their contiguous copies."""
+    import types
+
+    from ncopt.solvers import lemke_
+
+    via_dispatcher = types.SimpleNamespace(lemke_fast_work=twin.lemke_fast_work,
+                                           lemke_fallback=twin.lemke_fallback)
+    M0, q0 = np.ascontiguousarray(PROBLEMS[0][0]), PROBLEMS[0][1]
+    lemke_._fast(twin, M0, q0, 1e-12, 1000, 1000, 8)
+    lemke_._fast(twin, M0, q0, 1e-12, 1000, 1000, 8)
+    assert lemke_._ENTRY[1] is twin and lemke_._ENTRY[0] is not None
+    for M, q in PROBLEMS:
+        M = np.ascontiguousarray(M)
+        direct = lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8)
+        other = lemke_._fast(via_dispatcher, M, q, 1e-12, 1000, 1000, 8)
+        for x, y in zip(direct, other, strict=True):
+            np.testing.assert_array_equal(x, y)
+        strided = np.repeat(q, 2)[::2]
+        fortran = np.asfortranarray(M)
+        calls = []
+        monkeypatch.setattr(lemke_, "_learn_entry",
+                            lambda kernels: calls.append(1) or kernels.lemke_fast_work)
+        for Mx, qx in ((M, strided), (fortran, q)):
+            res = lemke_._fast(twin, Mx, qx, 1e-12, 1000, 1000, 8)
+            for x, y in zip(res, direct, strict=True):
+                np.testing.assert_array_equal(x, y)
+        assert len(calls) == 2 or len(q) > 62
+        monkeypatch.undo()

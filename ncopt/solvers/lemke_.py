@@ -195,12 +195,17 @@ def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
     ``(code, vcode, floats_ok, pivots, residual, values, pattern)``: up to k = 62 its
     variant on arrays made here (values and work space) that hands back scalars only,
     the support as a bit mask (what a kernel allocates, or takes as numba counted
-    arrays, costs more than making the arrays here)."""
+    arrays, costs more than making the arrays here), called through its compiled entry
+    point once known.  ``M``, ``q``: an LCP's arrays (float64, k x k and k)."""
     k = len(q)
     if k <= _MASK_K:
         values = _EMPTY(2 * k)
         work = _EMPTY(_WORK[k])
-        code, vcode, ok, fallback, pivots, residual, mask = kernels.lemke_fast_work(
+        # the compiled entry point itself where it is known and the arrays are what it
+        # reads (C-contiguous; float64 and the dimensions numba checks or an LCP has)
+        run = (_ENTRY[0] if kernels is _ENTRY[1] and M.flags.c_contiguous
+               and q.flags.c_contiguous else _learn_entry(kernels))
+        code, vcode, ok, fallback, pivots, residual, mask = run(
             M, q, tol, max_pivots, chunk, balance, values, work)
         if fallback:  # the tableau's inverse did not serve: the LU path
             vcode, _, ok, residual = kernels.lemke_fallback(M, q, work, values)
@@ -213,6 +218,28 @@ def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
 
 
 _EMPTY = np.empty
+#: the compiled entry point of ``lemke_fast_work`` for an LCP's arrays, and its kernels
+_ENTRY: tuple = (None, None)
+
+
+def _learn_entry(kernels):
+    """``kernels.lemke_fast_work``, remembering its compiled entry point for the types
+    of an LCP's arrays once numba has it (the dispatcher works out the types of the
+    eight arguments on every call, read-only arrays the slow way: ~0.3 us at k = 5)."""
+    global _ENTRY
+    run = kernels.lemke_fast_work
+    overloads = getattr(run, "overloads", None)
+    if overloads and _ENTRY[1] is not kernels:
+        from numba import types
+
+        def array(ndim, readonly):
+            return types.Array(types.float64, ndim, "C", readonly=readonly)
+        sig = (array(2, True), array(1, True), types.float64, types.int64, types.int64,
+               types.int64, array(1, False), array(1, False))
+        found = overloads.get(sig)
+        if found is not None:
+            _ENTRY = (found.entry_point, kernels)
+    return run
 
 
 def _pattern_of_mask(mask) -> tuple:
