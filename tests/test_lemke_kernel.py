@@ -440,8 +440,11 @@ def test_the_lean_call_through_the_entry_point_equals_the_dispatcher(twin, monke
         strided = np.repeat(q, 2)[::2]
         fortran = np.asfortranarray(M)
         calls = []
-        monkeypatch.setattr(lemke_, "_learn_entry",
-                            lambda kernels: calls.append(1) or kernels.lemke_fast_work)
+
+        def dispatcher(kernels, calls=calls):
+            calls.append(1)
+            return kernels.lemke_fast_work
+        monkeypatch.setattr(lemke_, "_learn_entry", dispatcher)
         for Mx, qx in ((M, strided), (fortran, q)):
             res = lemke_._fast(twin, Mx, qx, 1e-12, 1000, 1000, 8)
             for x, y in zip(res, direct, strict=True):
