@@ -11,7 +11,7 @@ import pytest
 from conftest import fraction_solve
 
 import ncopt
-from ncopt.solvers.results import DeferredRecord, Solution
+from ncopt.solvers.results import LAZY_RECORD, LazyField, Solution
 from ncopt.testing import ContractViolation, check_result
 
 
@@ -66,8 +66,9 @@ def test_lazy_fields_equal_their_eager_values(name, M, q):
         assert sols.status in (ncopt.Status.FAILED, ncopt.Status.CONTINUUM) or not sols.count
         return
     (s,) = sols.solutions
-    pending = any(isinstance(s.__dict__.get(f"_lazy_{n}"), ncopt.solvers.results.Deferred)
-                  for n in ("exact", "exact_w", "index"))
+    pending = LAZY_RECORD in s.__dict__ or any(
+        isinstance(s.__dict__.get(f"_lazy_{n}"), ncopt.solvers.results.Deferred)
+        for n in ("exact", "exact_w", "index"))
     # the eager reference, built before any lazy field is read
     ez, ew, index = _pattern_solution(M, q, list(s.pattern))
     eager = Solution(z=np.array([float(v) for v in ez]), w=np.array([float(v) for v in ew]),
@@ -86,14 +87,36 @@ def test_lazy_fields_equal_their_eager_values(name, M, q):
 
 
 def test_a_verified_solution_defers_one_record():
+    # The lean path stores one plain tuple (fn, *args) for exact, exact_w and index; the
+    # first read of any of them computes all three into their slots and drops the
+    # record.  det [[2, 1], [1, 2]] = 3 > 0; z = (4/3, 7/3) solves 2 z1 + z2 = 5,
+    # z1 + 2 z2 = 6 (w = 0 on the pattern {0, 1}).
     lcp = ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]))
     ncopt.solve(lcp, method="lemke")
-    s = ncopt.solve(lcp, method="lemke")[0]
-    record = s.__dict__["_lazy_exact"]
-    assert type(record) is DeferredRecord and repr(record) == "DeferredRecord(pending)"
-    assert s.__dict__["_lazy_exact_w"] is record and s.__dict__["_lazy_index"] is record
-    assert s.index == 1  # det [[2, 1], [1, 2]] = 3
-    assert s.exact == (Fraction(4, 3), Fraction(7, 3)) and s.exact_w == (0, 0)
+    for first in ("index", "exact", "exact_w"):
+        s = ncopt.solve(lcp, method="lemke")[0]
+        record = s.__dict__[LAZY_RECORD]
+        assert type(record) is tuple and record[1:] == (lcp, (0, 1))
+        assert not {"_lazy_exact", "_lazy_exact_w", "_lazy_index"} & s.__dict__.keys()
+        pending = LazyField.pending(s, first)
+        assert pending is not None and LazyField.pending(s, "physics") is None
+        getattr(s, first)
+        assert LAZY_RECORD not in s.__dict__ and LazyField.pending(s, first) is None
+        assert (s.__dict__["_lazy_exact"], s.__dict__["_lazy_exact_w"],
+                s.__dict__["_lazy_index"]) == ((Fraction(4, 3), Fraction(7, 3)), (0, 0), 1)
+        assert s.index == 1 and type(s.index) is int
+        assert s.exact == (Fraction(4, 3), Fraction(7, 3)) and s.exact_w == (0, 0)
+        assert pending.get() == getattr(s, first)
+        with pytest.raises(AttributeError):
+            s.exact = None  # still frozen
+    # pickling and copying carry the values, not the function and the problem
+    import copy
+
+    for clone in (lambda x: pickle.loads(pickle.dumps(x)), copy.copy, copy.deepcopy):
+        s = ncopt.solve(lcp, method="lemke")[0]
+        t = clone(s)
+        assert LAZY_RECORD not in t.__dict__ and LAZY_RECORD not in s.__dict__
+        assert (t.exact, t.exact_w, t.index) == ((Fraction(4, 3), Fraction(7, 3)), (0, 0), 1)
 
 
 def test_the_self_check_rejects_a_tampered_lazy_result():
@@ -105,9 +128,8 @@ def test_the_self_check_rejects_a_tampered_lazy_result():
     check_result(good, lcp, proves=False)
     bad = ncopt.solve(lcp, method="lemke")
     s = bad[0]
-    wrong = DeferredRecord(lambda: ((Fraction(5, 3), Fraction(7, 3)), (0, 0), 1))
-    for n in ("exact", "exact_w", "index"):
-        s.__dict__[f"_lazy_{n}"] = wrong
+    assert LAZY_RECORD in s.__dict__
+    s.__dict__[LAZY_RECORD] = (lambda: ((Fraction(5, 3), Fraction(7, 3)), (0, 0), 1),)
     with pytest.raises(ContractViolation, match="not a solution"):
         check_result(bad, lcp, proves=False)
 
@@ -127,7 +149,7 @@ def test_the_deferred_index_falls_back_to_the_exact_minor(monkeypatch):
         if sols.status is not ncopt.Status.SOLVED:
             continue
         (s,) = sols.solutions
-        assert type(s.__dict__["_lazy_index"]) is DeferredRecord
+        assert type(s.__dict__[LAZY_RECORD]) is tuple
 
         class Undecided:
             @staticmethod

@@ -156,21 +156,24 @@ class LCP:
         # squares proves every entry finite (a NaN or an infinity stays one); one that
         # overflows (entries near 1e300) takes the general path, which accepts them.
         if (type(M) is _NDARRAY and type(q) is _NDARRAY and M.dtype is _F64
-                and q.dtype is _F64 and type(name) is str):
-            s = q.shape
-            k = s[0] if len(s) == 1 and M.shape == s + s else 0
-            if 0 < k <= _ONE_BUFFER_K:
+                and q.dtype is _F64 and q.ndim == 1 and type(name) is str):
+            k = len(q)
+            if M.shape != (k, k) or not k:
+                pass  # the general path says what is wrong
+            elif k <= _ONE_BUFFER_K:
                 # a small problem (where Lemke's whole solve costs microseconds): M's
                 # and q's bytes copied once, C-ordered, into one immutable buffer whose
                 # rows are M and q -- read-only views, and one sum of squares for both
+                # (np.vdot: ndarray.dot is a fifth cheaper but warns when it overflows)
                 W = _NDARRAY((k + 1, k), _F64, M.tobytes() + q.tobytes())
                 if _ISFINITE(_VDOT(W, W)):
                     d = self.__dict__
-                    d["M"], d["q"] = W[:k], W[k]
+                    d["M"] = W[:k]
+                    d["q"] = W[k]
                     if name or _exact is not None:  # else the class defaults
                         d["name"], d["_exact"] = name, _exact
                     return
-            elif k:
+            else:
                 Mc, qc = M.copy(), q.copy()  # (vdot of the flat view: half its cost)
                 flat = Mc.ravel()
                 if _ISFINITE(_VDOT(flat, flat)) and _ISFINITE(_VDOT(qc, qc)):

@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import DeferredRecord, Solution, Solutions, assembler
+from .results import LAZY_RECORD, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -159,10 +159,10 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         z, w = values[:k], values[k:]
         if not _ISFINITE(residual):
             residual = lcp._residual_of(z, w)
-        # exact, exact_w and index in one record, computed on first access of any
-        record = DeferredRecord(_exact_record, (lcp, pattern))
+        # exact, exact_w and index: one record (a plain tuple), computed on first access
+        # of any of them
         return _SOLUTIONS(lcp, lcp, "lemke", _SOLVED,
-                          (_SOLUTION(z, w, record, pattern, record, record, residual),),
+                          (_SOLUTION(z, w, (_exact_record, lcp, pattern), pattern, residual),),
                           False, False, _CLOCK() - t0,
                           {"pivots": pivots, "termination": "solution", "verified": True,
                            "inaccurate": False, "raw_z": (z,)})
@@ -177,7 +177,7 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
 # constants of the hot path, looked up once
 _CLOCK, _ISFINITE = time.perf_counter, math.isfinite
 _SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
-_SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
+_SOLUTION = assembler(Solution, "z", "w", LAZY_RECORD, "pattern", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
 

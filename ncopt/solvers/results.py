@@ -14,8 +14,8 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "DeferredRecord",
-           "assembler"]
+__all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "LAZY_RECORD",
+           "resolve_record", "assembler"]
 
 
 class Status(Enum):
@@ -82,18 +82,18 @@ def _computed(value, cls=None) -> Deferred:
     return d
 
 
-class DeferredRecord(Deferred):
-    """A :class:`Deferred` whose value is a tuple shared by several lazy fields of one
-    object: a :class:`LazyField` with ``part=i`` reads entry i (one closure for
-    ``exact``, ``exact_w`` and ``index`` of a solution instead of one each)."""
-
-    __slots__ = ()
+#: The key of a solution's ``__dict__`` that holds one deferred record ``(fn, *args)``:
+#: ``fn(*args)`` is a tuple whose entry ``part`` each :class:`LazyField` with that part
+#: reads (``exact``, ``exact_w`` and ``index`` of a float-verified solution: one plain
+#: tuple per solve, no object).  Computed on first read of any of them, then stored in
+#: their slots, the record dropped.
+LAZY_RECORD = "_lazy_record"
 
 
 class LazyField:
     """Data descriptor of a frozen dataclass field whose value may be a :class:`Deferred`
-    (resolved, and stored, on first read); ``part``: the entry this field reads of a
-    :class:`DeferredRecord`."""
+    (resolved, and stored, on first read); ``part``: the entry this field reads of the
+    object's :data:`LAZY_RECORD` when its own slot is empty."""
 
     def __init__(self, name: str, part: int | None = None):
         self.slot = "_lazy_" + name
@@ -102,13 +102,14 @@ class LazyField:
     def __get__(self, obj, owner=None):
         if obj is None:
             return None  # the field's default
-        v = obj.__dict__.get(self.slot)
+        d = obj.__dict__
+        v = d.get(self.slot)
+        if v is None:
+            if self.part is not None and LAZY_RECORD in d:
+                return resolve_record(obj)[self.part]
+            return None
         if isinstance(v, Deferred):
-            record = type(v) is DeferredRecord
-            v = v.get()
-            if record:
-                v = v[self.part]
-            obj.__dict__[self.slot] = v
+            v = d[self.slot] = v.get()
         return v
 
     def __set__(self, obj, value):
@@ -117,8 +118,42 @@ class LazyField:
     @staticmethod
     def pending(obj, name: str) -> Deferred | None:
         """The :class:`Deferred` behind field ``name`` of ``obj`` if not yet computed."""
-        v = obj.__dict__.get("_lazy_" + name)
-        return v if isinstance(v, Deferred) else None
+        d = obj.__dict__
+        v = d.get("_lazy_" + name)
+        if isinstance(v, Deferred):
+            return v
+        if v is None and LAZY_RECORD in d and getattr(
+                type(obj).__dict__.get(name), "part", None) is not None:
+            return Deferred(getattr, (obj, name))
+        return None
+
+
+def resolve_record(obj) -> tuple:
+    """Compute the :data:`LAZY_RECORD` of ``obj`` (if it still has one) into the slots of
+    its parts; the values by part."""
+    d = obj.__dict__
+    rec = d.get(LAZY_RECORD)
+    parts = _record_parts(type(obj))
+    if rec is None:
+        return tuple(d.get(slot) for slot, _ in sorted(parts, key=lambda sp: sp[1]))
+    values = rec[0](*rec[1:])
+    for slot, part in parts:
+        d[slot] = values[part]
+    d.pop(LAZY_RECORD, None)
+    return values
+
+
+_PARTS: dict = {}
+
+
+def _record_parts(cls) -> tuple:
+    """``((slot, part), ...)`` of the record parts of ``cls``'s lazy fields."""
+    parts = _PARTS.get(cls)
+    if parts is None:
+        parts = _PARTS[cls] = tuple(
+            (v.slot, v.part) for c in reversed(cls.__mro__) for v in vars(c).values()
+            if isinstance(v, LazyField) and v.part is not None)
+    return parts
 
 
 _SPECS: dict = {}
@@ -127,7 +162,8 @@ _SPECS: dict = {}
 def assembler(cls, *names):
     """A constructor of the frozen dataclass ``cls`` (a result type of this module) that
     takes the fields ``names`` positionally, gives the others their defaults and does
-    not run ``__init__``.
+    not run ``__init__``.  ``names`` may include :data:`LAZY_RECORD` for a class with
+    record parts (a ``(fn, *args)`` tuple its lazy fields with a ``part`` read).
 
     For hot paths (``solve(lcp, method="lemke")``: a few microseconds in all) whose
     values are already what ``__init__`` would store; these classes have no
@@ -174,8 +210,9 @@ def _spec(cls):
     factories = tuple((f.name, f.default_factory) for f in fields
                       if f.default_factory is not dataclasses.MISSING)
     optional = {f.name for f in fields if f.default is not dataclasses.MISSING}
-    _SPECS[cls] = (stored, lazy, factories, frozenset(f.name for f in fields),
-                   optional | {n for n, _ in factories})
+    record = {LAZY_RECORD} if _record_parts(cls) else set()  # (a pseudo-field)
+    _SPECS[cls] = (stored, lazy, factories, frozenset(f.name for f in fields) | record,
+                   optional | {n for n, _ in factories} | record)
     return _SPECS[cls]
 
 
@@ -284,7 +321,7 @@ class Solution:
 
     z: np.ndarray
     w: np.ndarray
-    # (a DeferredRecord of a float-verified solution holds (exact, exact_w, index))
+    # (the LAZY_RECORD of a float-verified solution computes (exact, exact_w, index))
     index: int | None = LazyField("index", part=2)
     exact: tuple | None = LazyField("exact", part=0)
     degenerate: bool = False
@@ -365,6 +402,12 @@ class Solution:
 
     def __repr__(self) -> str:
         return f"<Solution: {self.summary()}>"
+
+    def __getstate__(self):
+        # a pickled (or copied) solution carries its deferred record's values, not the
+        # function and the problem that compute them
+        resolve_record(self)
+        return self.__dict__
 
 
 _DEFAULT_MESSAGES = {
