@@ -251,6 +251,23 @@ def test_lean_path_gives_the_general_paths_answer_field_for_field(seed, monkeypa
             else:
                 assert x == y and type(x) is type(y), name
         assert_solution(lcp, a.z)
+    # every field of the list, and its JSON view (exact values, index, pattern), but the
+    # clock; the lazy fields read above are compared again on a fresh, untouched result
+    import dataclasses
+    import pickle
+
+    for f in dataclasses.fields(ncopt.Solutions):
+        if f.name not in ("time", "info", "solutions", "problem", "lcp"):
+            x, y = getattr(lean, f.name), getattr(general, f.name)
+            assert x == y and type(x) is type(y), f.name
+    fresh = ncopt.solve(lcp, method="lemke", **options)
+    monkeypatch.setattr(solvers, "_LEAN", {"lemke": solvers.lemke_.lemke_lean})
+    for got in (fresh, pickle.loads(pickle.dumps(ncopt.solve(lcp, method="lemke",
+                                                             **options)))):
+        d, e = got.as_dict(), general.as_dict()
+        assert d.pop("time") >= 0 and e.pop("time") >= 0
+        assert d == e
+    assert fresh.summary().split(", ")[:-1] == general.summary().split(", ")[:-1]
 
 
 def test_float_array_lcp_check_rejects_every_nonfinite_entry_and_keeps_huge_ones():

@@ -306,3 +306,53 @@ def test_assembled_results_equal_constructed_ones_field_for_field(cls):
         assert make(*given.values()).info is not make(*given.values()).info
     with pytest.raises(TypeError, match="missing"):
         assembler(typ, *list(given)[1:])
+
+
+def test_one_call_assembler_builds_a_list_of_one_lazy_solution_like_the_constructors():
+    # assembler(Solutions, ..., one=("solutions", Solution, ...)) (the Lemke lean path)
+    # builds the list and its one solution in one call, the solution's exact values
+    # from a LAZY_RECORD (fn, *args) computed on first read: field for field what the
+    # constructors store with the values given eagerly.
+    import dataclasses
+    import pickle
+
+    from ncopt.solvers.results import LAZY_RECORD, LazyField, assembler
+
+    calls = []
+
+    def record(a, b):
+        calls.append((a, b))
+        return (Fraction(a, 3), Fraction(b)), (Fraction(0), Fraction(1)), -1
+
+    make = assembler(ncopt.Solutions, "problem", "lcp", "method", "status", "complete",
+                     "degenerate", "time", "info",
+                     one=("solutions", ncopt.Solution, "z", "w", LAZY_RECORD, "pattern",
+                          "residual"))
+    z, w = np.array([1 / 3, 2.0]), np.array([0.0, 1.0])
+    lcp = ncopt.LCP(np.eye(2), np.ones(2))  # (as_dict reads the problem's k)
+    outer = (lcp, lcp, "lemke", ncopt.Status.SOLVED, False, True, 0.5, {"pivots": 3})
+    built = make(*outer, z, w, (record, 1, 2), (0, 1), 0.25)
+    sol = ncopt.Solution(z=z, w=w, exact=(Fraction(1, 3), Fraction(2)),
+                         exact_w=(Fraction(0), Fraction(1)), index=-1, pattern=(0, 1),
+                         residual=0.25)
+    reference = ncopt.Solutions(problem=lcp, lcp=lcp, method="lemke",
+                                status=ncopt.Status.SOLVED, solutions=(sol,), complete=False,
+                                degenerate=True, time=0.5, info={"pivots": 3})
+    assert not calls and LazyField.pending(built[0], "exact") is not None
+    for a, b in ((built, reference), (built[0], sol)):
+        for f in dataclasses.fields(type(b)):
+            x, y = getattr(a, f.name), getattr(b, f.name)
+            if isinstance(y, np.ndarray):
+                np.testing.assert_array_equal(x, y)
+            elif f.name != "solutions":
+                assert x == y and type(x) is type(y), f.name
+    assert built.problem is lcp and built.lcp is lcp
+    assert calls == [(1, 2)]  # one computation for exact, exact_w and index
+    assert built.as_dict() == reference.as_dict() and repr(built) == repr(reference)
+    back = pickle.loads(pickle.dumps(make(*outer, z, w, (record, 1, 2), (0, 1), 0.25)))
+    assert back.as_dict() == reference.as_dict() and LAZY_RECORD not in back[0].__dict__
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        built[0].exact = None
+    with pytest.raises(TypeError, match="missing"):
+        assembler(ncopt.Solutions, "problem", "lcp", "method", "status", "complete",
+                  "degenerate", "time", one=("solutions", ncopt.Solution, "z"))  # no w

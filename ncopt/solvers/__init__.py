@@ -244,6 +244,12 @@ def solve(obj, method: str = AUTO, **options):
         sols = lean(obj, options)
         if sols is not None:
             return sols
+    return _solve(obj, method, options)
+
+
+def _solve(obj, method, options):
+    """:func:`solve` beyond a lean path (apart, so that the lean path's call does not
+    create the cells of this one's closures)."""
     from ..lcp.view import as_problem
     from .results import Solution, Solutions
 

@@ -161,11 +161,10 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
             residual = lcp._residual_of(z, w)
         # exact, exact_w and index: one record (a plain tuple), computed on first access
         # of any of them
-        return _SOLUTIONS(lcp, lcp, "lemke", _SOLVED,
-                          (_SOLUTION(z, w, (_exact_record, lcp, pattern), pattern, residual),),
-                          False, False, _CLOCK() - t0,
-                          {"pivots": pivots, "termination": "solution", "verified": True,
-                           "inaccurate": False, "raw_z": (z,)})
+        return _SOLVED_ONE(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0,
+                           {"pivots": pivots, "termination": "solution", "verified": True,
+                            "inaccurate": False, "raw_z": (z,)},
+                           z, w, (_exact_record, lcp, pattern), pattern, residual)
     if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -177,9 +176,12 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
 # constants of the hot path, looked up once
 _CLOCK, _ISFINITE = time.perf_counter, math.isfinite
 _SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
-_SOLUTION = assembler(Solution, "z", "w", LAZY_RECORD, "pattern", "residual")
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
+_SOLVED_ONE = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
+                        "degenerate", "time", "info",
+                        one=("solutions", Solution, "z", "w", LAZY_RECORD, "pattern",
+                             "residual"))
 
 
 #: Up to this k the lean path takes the support as a bit mask (an int64 holds 62 bits
