@@ -129,8 +129,9 @@ _SPECS: dict = {}
 def assembler(cls, *names, one: tuple | None = None):
     """A constructor of the frozen dataclass ``cls`` (a result type of
     :mod:`ncopt.solvers.results`) that takes the fields ``names`` positionally, gives the
-    others their defaults and does not run ``__init__``.  ``names`` may include :data:`LAZY_RECORD` for a class with
-    record parts (a ``(fn, *args)`` tuple its lazy fields with a ``part`` read).
+    others their defaults and does not run ``__init__``.  ``names`` may include
+    :data:`LAZY_RECORD` for a class with record parts (a ``(fn, *args)`` tuple its lazy
+    fields with a ``part`` read).
     ``one=(field, inner_cls, *inner_names)``: field ``field`` is a 1-tuple of an
     ``inner_cls`` assembled from the arguments after those of ``names`` (a
     :class:`Solutions` of one :class:`Solution`, in one call).
