@@ -81,7 +81,7 @@ def test_ncopt_raises_its_own_errors_on_purpose():
     bad = []
     for path in sorted(PACKAGE.rglob("*.py")):
         for name, line, text in _raised(ast.parse(path.read_text())):
-            if name == "TypeError" and path.name == "results.py":
+            if name == "TypeError" and path.name == "lazy.py":
                 continue  # assembler(): the TypeError of a constructor called wrongly
             if not any(a in text for a in ALLOWED):
                 bad.append(f"{path.relative_to(PACKAGE)}:{line}: {name}({text!r})")

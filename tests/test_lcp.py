@@ -171,3 +171,86 @@ def test_float_array_lcp_refuses_nonfinite_and_keeps_extreme_finite_entries(k):
         np.testing.assert_array_equal(lcp.M, M * scale)
         np.testing.assert_array_equal(lcp.q, q * scale)
         assert not lcp.M.flags.writeable and lcp.M.flags.c_contiguous
+
+
+def _inputs(k, rng):
+    """``(label, M, q)``: one LCP's data in every form ``LCP`` takes -- float64 arrays in
+    C, Fortran, strided, transposed and read-only layouts (the fast path), other dtypes,
+    lists, a column q, and entries the fast path's sum of squares cannot take (1e200
+    overflows it) or must keep to the bit (-0.0, subnormals)."""
+    M = rng.integers(-3, 4, (k, k)).astype(float)
+    q = rng.integers(-3, 4, k).astype(float)
+    M[0, 0], q[-1] = -0.0, -0.0
+    ro_M, ro_q = M.copy(), q.copy()
+    ro_M.flags.writeable = ro_q.flags.writeable = False
+    big = np.zeros((2 * k, 2 * k))
+    big[::2, 1::2] = M
+    out = [("C", M.copy(), q.copy()), ("Fortran", np.asfortranarray(M), q.copy()),
+           ("strided", big[::2, 1::2], np.repeat(q, 2)[::2]), ("transposed", M.T.copy().T, q),
+           ("read-only", ro_M, ro_q), ("float32", M.astype(np.float32), q.astype(np.float32)),
+           ("int64", M.astype(np.int64), q.astype(np.int64)), ("lists", M.tolist(), q.tolist()),
+           ("column q", M, q.reshape(-1, 1)), ("huge", M * 1e200, q * 1e200),
+           ("subnormal", M * 5e-324, q * 5e-324)]
+    return out
+
+
+@pytest.mark.parametrize("k", [1, 2, 5, 64, 65])
+def test_every_input_form_gives_the_same_lcp_as_plain_float_lists(k):
+    # The fast path (float64 arrays) and the general path (anything else, or entries
+    # whose squares overflow) must store the same data to the bit (signs of zeros
+    # included), in the same layout: up to k = 64 read-only views into ONE immutable
+    # C-ordered (k + 1, k) buffer whose rows are M, then q (compiled kernels may read
+    # that buffer); and later writes to the caller's arrays must not reach the LCP.
+    rng = np.random.default_rng(50 + k)
+    for label, M, q in _inputs(k, rng):
+        Mf = np.array(M, dtype=float)  # the reference values, through the general path
+        qf = np.array(q, dtype=float).reshape(-1)
+        ref = ncopt.LCP(Mf.tolist(), qf.tolist())
+        lcp = ncopt.LCP(M, q)
+        for a, b in ((lcp.M, ref.M), (lcp.q, ref.q), (lcp.M, Mf), (lcp.q, qf)):
+            assert a.dtype == np.float64 and a.shape == b.shape, label
+            assert a.tobytes() == np.ascontiguousarray(b).tobytes(), label
+            assert a.flags.c_contiguous and not a.flags.writeable, label
+        if k <= 64:
+            for x in (lcp, ref):
+                W = x.M.base
+                assert x.q.base is W and W.shape == (k + 1, k) and W.flags.c_contiguous
+                assert not W.flags.writeable and np.shares_memory(W, x.M), label
+                assert W[:k].tobytes() == x.M.tobytes() and W[k].tobytes() == x.q.tobytes()
+                with pytest.raises(ValueError):
+                    W.flags.writeable = True  # immutable memory (a bytes object)
+        if isinstance(M, np.ndarray) and M.flags.writeable:
+            M[...] = 9
+            assert lcp.M.tobytes() == ref.M.tobytes(), label
+        if isinstance(q, np.ndarray) and q.flags.writeable:
+            q[...] = 9
+            assert lcp.q.tobytes() == ref.q.tobytes(), label
+
+
+@pytest.mark.parametrize("k", [1, 3, 64, 65])
+def test_fast_and_general_paths_refuse_the_same_inputs_with_the_same_message(k):
+    # Whatever path an input takes, a bad one is refused with the general path's
+    # message (the entry named): non-finite entries in every position kind, shapes that
+    # do not match, a 0-d q, an empty problem.
+    M, q = np.eye(k), -np.ones(k)
+    cases = []
+    for bad in (np.nan, np.inf, -np.inf):
+        for where in {(0, 0), (0, k - 1), (k - 1, 0), (k - 1, k - 1)}:
+            Mb = M.copy()
+            Mb[where] = bad
+            cases.append((Mb, q))
+        for i in {0, k - 1}:
+            qb = q.copy()
+            qb[i] = bad
+            cases.append((M, qb))
+    cases += [(M, np.ones(k + 1)), (np.ones((k, k + 1)), q), (M, np.float64(1.0)),
+              (np.ones(k), q), (M, np.ones((k, 2)))]
+    for Mb, qb in cases:
+        with pytest.raises(ncopt.ProblemError) as fast:
+            ncopt.LCP(Mb, qb)
+        with pytest.raises(ncopt.ProblemError) as general:
+            ncopt.LCP(np.asarray(Mb).tolist(), np.asarray(qb).tolist())
+        assert str(fast.value) == str(general.value)
+        assert "entry" not in str(fast.value) or ("M has" in str(fast.value)) == (Mb is not M)
+    with pytest.raises(ncopt.ProblemError, match="M must have at least one row"):
+        ncopt.LCP(np.zeros((0, 0)), np.zeros(0))  # (float64 arrays, yet no fast path)

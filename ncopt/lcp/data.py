@@ -45,8 +45,9 @@ class ExactMapping(NamedTuple):
 
 _F64 = np.dtype(np.float64)
 _VDOT, _ISFINITE, _NDARRAY = np.vdot, math.isfinite, np.ndarray
-#: Up to this k, ``LCP(M, q)`` copies M and q into one buffer (one finiteness test);
-#: above, each is copied apart (bytes objects of megabytes are slow to allocate).
+#: Up to this k, ``LCP(M, q)`` copies M and q into one immutable (k + 1, k) buffer whose
+#: rows are M and q (``lcp.M.base is lcp.q.base``; one finiteness test), whatever the
+#: input; above, each is copied apart (bytes objects of megabytes are slow to allocate).
 _ONE_BUFFER_K = 64
 
 
@@ -188,7 +189,11 @@ class LCP:
                                f"got {q.shape[0]}")
         if not isinstance(name, str):
             raise ProblemError(f"name must be a string, got {type(name).__name__}")
-        if not M.flags.c_contiguous:  # compiled kernels read M row by row
+        k = M.shape[0]
+        if k <= _ONE_BUFFER_K:  # the fast path's layout, whatever the input was
+            W = _NDARRAY((k + 1, k), _F64, M.tobytes() + q.tobytes())
+            M, q = W[:k], W[k]
+        elif not M.flags.c_contiguous:  # compiled kernels read M row by row
             M = iv.readonly(np.ascontiguousarray(M))
         object.__setattr__(self, "M", M)
         object.__setattr__(self, "q", q)
