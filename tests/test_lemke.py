@@ -225,7 +225,7 @@ def test_lean_path_gives_the_general_paths_answer_field_for_field(seed, monkeypa
     M = A @ A.T / k + 0.1 * np.eye(k) if seed % 3 == 0 else rng.standard_normal((k, k))
     q = rng.standard_normal(k)
     options = [{}, {"max_pivots": 2}, {"equilibrate": False, "pivot_tol": 1e-9},
-               {"time_limit": None}][seed % 4]
+               {"time_limit": None}, {"max_pivots": None, "equilibrate": True}][seed % 5]
     lcp = ncopt.LCP(M, q)
     ncopt.solve(lcp, method="lemke")  # the backend (and the lean path) loaded
     assert solvers._LEAN["lemke"](lcp, options) is not None  # the lean path answers

@@ -136,20 +136,19 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     """
     if type(lcp) is not LCP or lcp._exact is not None:  # (not exact_in_floats)
         return None
-    tol, max_pivots, balance = 1e-12, None, 8
-    for key, value in options.items() if options else ():
-        if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
-            tol = value
-        elif key == "max_pivots" and (value is None or (type(value) is int and value >= 1)):
-            max_pivots = value
-        elif key == "equilibrate" and (value is True or value is False):
-            balance = 8 if value else 0
-        elif not (key == "time_limit" and value is None):
-            return None
     q = lcp.q
     k = len(q)
-    if max_pivots is None:
-        max_pivots = 50 * k + 1000
+    tol, max_pivots, balance = 1e-12, 50 * k + 1000, 8
+    if options:
+        for key, value in options.items():
+            if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
+                tol = value
+            elif key == "max_pivots" and (type(value) is int and value >= 1):
+                max_pivots = value
+            elif key == "equilibrate" and (value is True or value is False):
+                balance = 8 if value else 0
+            elif not (value is None and key in ("time_limit", "max_pivots")):
+                return None  # an option to check, or a time limit: the general path
     t0 = _CLOCK()
     code, vcode, ok, pivots, residual, values, pattern = _fast(
         _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
