@@ -160,9 +160,10 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
             residual = lcp._residual_of(z, w)
         # exact, exact_w and index: one record (a plain tuple), computed on first access
         # of any of them
-        return _SOLVED_ONE(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0,
-                           {"pivots": pivots, "termination": "solution", "verified": True,
-                            "inaccurate": False, "raw_z": (z,)},
+        info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
+        info["pivots"] = pivots
+        info["raw_z"] = (z,)
+        return _SOLVED_ONE(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0, info,
                            z, w, (_exact_record, lcp, pattern), pattern, residual)
     if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
@@ -175,6 +176,9 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
 # constants of the hot path, looked up once
 _CLOCK, _ISFINITE = time.perf_counter, math.isfinite
 _SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
+#: the info of a verified solution, the general path's keys in its order
+_SOLVED_INFO = {"pivots": 0, "termination": "solution", "verified": True, "inaccurate": False,
+                "raw_z": None}
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
 _SOLVED_ONE = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
