@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import DeferredRecord, Solution, Solutions, assembler
+from .results import LAZY_RECORD, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -136,20 +136,19 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     """
     if type(lcp) is not LCP or lcp._exact is not None:  # (not exact_in_floats)
         return None
-    tol, max_pivots, balance = 1e-12, None, 8
-    for key, value in options.items() if options else ():
-        if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
-            tol = value
-        elif key == "max_pivots" and (value is None or (type(value) is int and value >= 1)):
-            max_pivots = value
-        elif key == "equilibrate" and (value is True or value is False):
-            balance = 8 if value else 0
-        elif not (key == "time_limit" and value is None):
-            return None
     q = lcp.q
     k = len(q)
-    if max_pivots is None:
-        max_pivots = 50 * k + 1000
+    tol, max_pivots, balance = 1e-12, 50 * k + 1000, 8
+    if options:
+        for key, value in options.items():
+            if key == "pivot_tol" and type(value) is float and 1e-15 <= value <= 1e-3:
+                tol = value
+            elif key == "max_pivots" and (type(value) is int and value >= 1):
+                max_pivots = value
+            elif key == "equilibrate" and (value is True or value is False):
+                balance = 8 if value else 0
+            elif not (value is None and key in ("time_limit", "max_pivots")):
+                return None  # an option to check, or a time limit: the general path
     t0 = _CLOCK()
     code, vcode, ok, pivots, residual, values, pattern = _fast(
         _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
@@ -159,13 +158,13 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         z, w = values[:k], values[k:]
         if not _ISFINITE(residual):
             residual = lcp._residual_of(z, w)
-        # exact, exact_w and index in one record, computed on first access of any
-        record = DeferredRecord(_exact_record, (lcp, pattern))
-        return _SOLUTIONS(lcp, lcp, "lemke", _SOLVED,
-                          (_SOLUTION(z, w, record, pattern, record, record, residual),),
-                          False, False, _CLOCK() - t0,
-                          {"pivots": pivots, "termination": "solution", "verified": True,
-                           "inaccurate": False, "raw_z": (z,)})
+        # exact, exact_w and index: one record (a plain tuple), computed on first access
+        # of any of them
+        info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
+        info["pivots"] = pivots
+        info["raw_z"] = (z,)
+        return _SOLVED_ONE(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0, info,
+                           z, w, (_exact_record, lcp, pattern), pattern, residual)
     if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -177,9 +176,15 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
 # constants of the hot path, looked up once
 _CLOCK, _ISFINITE = time.perf_counter, math.isfinite
 _SOLUTION_CODE, _SOLVED = _kernels.LEMKE_SOLUTION, Status.SOLVED
-_SOLUTION = assembler(Solution, "z", "w", "index", "pattern", "exact", "exact_w", "residual")
+#: the info of a verified solution, the general path's keys in its order
+_SOLVED_INFO = {"pivots": 0, "termination": "solution", "verified": True, "inaccurate": False,
+                "raw_z": None}
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
+_SOLVED_ONE = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
+                        "degenerate", "time", "info",
+                        one=("solutions", Solution, "z", "w", LAZY_RECORD, "pattern",
+                             "residual"))
 
 
 #: Up to this k the lean path takes the support as a bit mask (an int64 holds 62 bits
