@@ -340,10 +340,10 @@ def test_the_work_variant_refuses_arrays_of_the_wrong_size(twin):
         size = kern.work_size(k)
         for values, work in ((np.empty(2 * k - 1), np.empty(size)),
                              (np.empty(2 * k), np.empty(size - 1))):
-            with pytest.raises(ValueError, match="work_size"):
+            with pytest.raises(AssertionError, match="work_size"):
                 kern.lemke_fast_work(M, q, 1e-12, 1000, 1000, 8, values, work)
     big = np.eye(63)
-    with pytest.raises(ValueError, match="k <= 62"):
+    with pytest.raises(AssertionError, match="k <= 62"):
         twin.lemke_fast_work(big, -np.ones(63), 1e-12, 1000, 1000, 8, np.empty(126),
                              np.empty(twin.work_size(63)))
 

@@ -512,7 +512,8 @@ def lemke_fast_work(M, q, tol, max_pivots, chunk, iterations, values, work):
     k = M.shape[0]
     if not (k <= 62 and values.shape[0] == 2 * k and work.shape[0] >= work_size(k)
             and q.shape[0] == k and M.shape[1] == k):
-        raise ValueError("lemke_fast_work: k <= 62, 2k values and work_size(k) floats")
+        # (an internal invariant: the kernel writes where it is told, nothing counted)
+        raise AssertionError("lemke_fast_work: k <= 62, 2k values and work_size(k) floats")
     code, vcode, ok, fallback, pivots, residual, n, mask = _fast_work(
         M, q, tol, max_pivots, chunk, iterations, True, work, values)
     return code, vcode, ok, fallback, pivots, residual, mask
