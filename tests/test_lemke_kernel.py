@@ -451,3 +451,32 @@ def test_the_lean_call_through_the_entry_point_equals_the_dispatcher(twin, monke
                 np.testing.assert_array_equal(x, y)
         assert len(calls) == 2 or len(q) > 62
         monkeypatch.undo()
+
+
+def test_scaling_into_the_transposed_tableau_equals_the_scaled_data(twin):
+    """``scale_into(..., transposed=True)`` (the one-call path: rows that scale by plain
+    multiplications four at a time, the others by ldexp) writes exactly the transpose
+    of ``scale_data``'s scaled matrix, and the same q' and exactness -- on every
+    problem, the 2^+-450 and 1e300 scalings and subnormal loads among them (rows of both
+    kinds side by side), in both copies."""
+    kinds = set()
+    for M, q in PROBLEMS:
+        M = np.ascontiguousarray(M)
+        k = len(q)
+        for kern in (_kernels, twin):
+            r, c, t, Ms, qs, exact = kern.scale_data(M, q, 8)
+            scale = _kernels_scale if kern is _kernels else twin_scale()
+            E = np.empty((k + 3, k + 1), np.int64)
+            F = np.full((2, k + 1), np.nan)
+            T = np.full((k + 3, k), np.nan)
+            assert scale.scale_into(M, q, 8, E, F, T, 2, True) == exact
+            np.testing.assert_array_equal(T[2:k + 2], Ms.T)
+            np.testing.assert_array_equal(F[0, :k], qs)
+            kinds.add(bool(E[k + 2, :k].all()))
+    assert kinds == {True, False}  # some problems have rows that leave the normal range
+
+
+def twin_scale():
+    import sys
+
+    return sys.modules["ncopt.solvers._kernels_scale_compiled"]
