@@ -191,19 +191,60 @@ _SOLVED_ONE = assembler(Solutions, "problem", "lcp", "method", "status", "comple
 #: safely) and remembers the pattern tuple of each mask it met, up to _MASKS_KEPT.
 _MASK_K, _MASKS_KEPT = 62, 1 << 14
 _PATTERNS: dict = {}
+#: the work space of the kernel (floats) for each k up to _MASK_K
+_WORK = tuple(_kernels.work_size(k) for k in range(_MASK_K + 1))
 
 
 def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
     """The one-call kernel (scaling, pivots, the verified solve of the final basis) as
     ``(code, vcode, floats_ok, pivots, residual, values, pattern)``: up to k = 62 its
-    variant that hands the support back as a bit mask (one array less to box)."""
-    if len(q) <= _MASK_K:
-        code, vcode, _, ok, pivots, residual, values, mask = kernels.lemke_fast_mask(
-            M, q, tol, max_pivots, chunk, balance, True)
-        return code, vcode, ok, pivots, residual, values, _pattern_of_mask(mask)
+    variant on arrays made here (values and work space) that hands back scalars only,
+    the support as a bit mask (what a kernel allocates, or takes as numba counted
+    arrays, costs more than making the arrays here), called through its compiled entry
+    point once known.  ``M``, ``q``: an LCP's arrays (float64, k x k and k)."""
+    k = len(q)
+    if k <= _MASK_K:
+        values = _EMPTY(2 * k)
+        work = _EMPTY(_WORK[k])
+        # the compiled entry point itself where it is known and the arrays are what it
+        # reads (C-contiguous; float64 and the dimensions numba checks or an LCP has)
+        run = (_ENTRY[0] if kernels is _ENTRY[1] and M.flags.c_contiguous
+               and q.flags.c_contiguous else _learn_entry(kernels))
+        code, vcode, ok, fallback, pivots, residual, mask = run(
+            M, q, tol, max_pivots, chunk, balance, values, work)
+        if fallback:  # the tableau's inverse did not serve: the LU path
+            vcode, _, ok, residual = kernels.lemke_fallback(M, q, work, values)
+        pattern = _PATTERNS.get(mask)
+        return (code, vcode, ok, pivots, residual, values,
+                pattern if pattern is not None else _pattern_of_mask(mask))
     code, vcode, _, ok, pivots, residual, values, support = kernels.lemke_fast(
         M, q, tol, max_pivots, chunk, balance, True)
     return code, vcode, ok, pivots, residual, values, tuple(support.tolist())
+
+
+_EMPTY = np.empty
+#: the compiled entry point of ``lemke_fast_work`` for an LCP's arrays, and its kernels
+_ENTRY: tuple = (None, None)
+
+
+def _learn_entry(kernels):
+    """``kernels.lemke_fast_work``, remembering its compiled entry point for the types
+    of an LCP's arrays once numba has it (the dispatcher works out the types of the
+    eight arguments on every call, read-only arrays the slow way: ~0.3 us at k = 5)."""
+    global _ENTRY
+    run = kernels.lemke_fast_work
+    overloads = getattr(run, "overloads", None)
+    if overloads and _ENTRY[1] is not kernels:
+        from numba import types
+
+        def array(ndim, readonly):
+            return types.Array(types.float64, ndim, "C", readonly=readonly)
+        sig = (array(2, True), array(1, True), types.float64, types.int64, types.int64,
+               types.int64, array(1, False), array(1, False))
+        found = overloads.get(sig)
+        if found is not None:
+            _ENTRY = (found.entry_point, kernels)
+    return run
 
 
 def _pattern_of_mask(mask) -> tuple:
