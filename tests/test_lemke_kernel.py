@@ -480,3 +480,46 @@ def twin_scale():
     import sys
 
     return sys.modules["ncopt.solvers._kernels_scale_compiled"]
+
+
+def test_a_numba_without_the_entry_point_attributes_keeps_the_dispatcher(twin, monkeypatch):
+    """``_learn_entry`` reads numba's ``overloads`` / ``entry_point`` defensively: a
+    dispatcher without them (another numba) is used as it is, and the answer is the
+    same as through the entry point."""
+    import types
+
+    from ncopt.solvers import lemke_
+
+    class Bare:  # a dispatcher with no overloads attribute
+        def __init__(self, fn):
+            self.fn = fn
+
+        def __call__(self, *args):
+            return self.fn(*args)
+
+    bare = types.SimpleNamespace(lemke_fast_work=Bare(twin.lemke_fast_work),
+                                 lemke_fallback=twin.lemke_fallback)
+    monkeypatch.setattr(lemke_, "_ENTRY", (None, None))
+    M, q = np.ascontiguousarray(PROBLEMS[0][0]), PROBLEMS[0][1]
+    got = lemke_._fast(bare, M, q, 1e-12, 1000, 1000, 8)
+    assert lemke_._ENTRY == (None, None)
+    for x, y in zip(got, lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8), strict=True):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_borrowing_kernels_fall_back_to_counted_ones_without_numbas_option(monkeypatch):
+    """``jit_for(..., borrowing=True)`` compiles without reference counting only when
+    this numba knows the ``_nrt`` option (an underscored, unpromised one); without it
+    the kernel is compiled the ordinary way and still runs."""
+    numba = pytest.importorskip("numba")
+    from ncopt.solvers import _jitting
+
+    def add_one(x):
+        return x + 1
+
+    borrowed = _jitting.jit_for("probe" + _jitting.COMPILED_SUFFIX, borrowing=True)(add_one)
+    assert borrowed.targetoptions.get("_nrt") is False and borrowed(1) == 2
+    monkeypatch.setattr(_jitting, "takes_nrt_option", lambda: False)
+    counted = _jitting.jit_for("probe" + _jitting.COMPILED_SUFFIX, borrowing=True)(add_one)
+    assert isinstance(counted, numba.core.registry.CPUDispatcher)
+    assert "_nrt" not in counted.targetoptions and counted(1) == 2

@@ -49,9 +49,20 @@ def jit_for(name: str, borrowing: bool = False):
         return lambda fn: fn
     import numba
 
-    if borrowing:
+    if borrowing and takes_nrt_option():
         return lambda fn: numba.njit(cache=True, nogil=True, _nrt=False)(fn)
     return lambda fn: numba.njit(cache=True, nogil=True)(fn)
+
+
+def takes_nrt_option() -> bool:
+    """Whether this numba knows the (underscored, so unpromised) ``_nrt`` option that
+    :func:`jit_for` uses for borrowing kernels: a numba without it would refuse the
+    kernels at their first call, so they are then compiled with reference counting."""
+    try:
+        from numba.core.cpu import CPUTargetOptions
+    except ImportError:  # pragma: no cover - depends on the numba version
+        return False
+    return hasattr(CPUTargetOptions, "_nrt")
 
 
 def twin_of(name: str, path: str):

@@ -241,9 +241,11 @@ def _learn_entry(kernels):
             return types.Array(types.float64, ndim, "C", readonly=readonly)
         sig = (array(2, True), array(1, True), types.float64, types.int64, types.int64,
                types.int64, array(1, False), array(1, False))
-        found = overloads.get(sig)
-        if found is not None:
-            _ENTRY = (found.entry_point, kernels)
+        # (numba's own attributes, read defensively: a numba without them keeps the
+        # dispatcher)
+        entry = getattr(overloads.get(sig), "entry_point", None)
+        if entry is not None:
+            _ENTRY = (entry, kernels)
     return run
 
 
