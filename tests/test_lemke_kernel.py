@@ -523,3 +523,54 @@ def test_borrowing_kernels_fall_back_to_counted_ones_without_numbas_option(monke
     counted = _jitting.jit_for("probe" + _jitting.COMPILED_SUFFIX, borrowing=True)(add_one)
     assert isinstance(counted, numba.core.registry.CPUDispatcher)
     assert "_nrt" not in counted.targetoptions and counted(1) == 2
+
+
+def test_the_work_space_is_reused_only_when_free(twin):
+    """``_fast`` keeps each k's work space for the next solve of that k: a reused one
+    full of stale NaNs gives the same answer bit for bit as a fresh one; while one is
+    out (a nested solve) another is made; and solves of one k in two threads at once
+    give each problem's own answer."""
+    import threading
+
+    from ncopt.solvers import lemke_
+
+    cases = [(np.ascontiguousarray(M), q) for M, q in PROBLEMS if len(q) <= 62]
+    fresh = [lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8) for M, q in cases]
+    for (M, q), want in zip(cases, fresh, strict=True):
+        spare = lemke_._SPARE_WORK[len(q)]
+        spare.fill(np.nan)
+        got = lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8)
+        assert lemke_._SPARE_WORK[len(q)] is spare  # the same space, back for the next
+        for x, y in zip(got, want, strict=True):
+            np.testing.assert_array_equal(x, y)
+    M, q = cases[0]
+    held = lemke_._SPARE_WORK.pop(len(q))  # as a solve in progress holds it
+    lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8)
+    assert lemke_._SPARE_WORK[len(q)] is not held
+    # two problems of one k large enough (60) that the threads' kernels overlap (they
+    # run without the GIL): a shared work space would mix their tableaux
+    rng = np.random.default_rng(7)
+    big = []
+    for _ in range(2):
+        G, S = rng.standard_normal((2, 60, 60))
+        big.append((np.ascontiguousarray(G @ G.T / 60 + (S - S.T) / 2 + 0.1 * np.eye(60)),
+                    rng.standard_normal(60)))
+    want = [lemke_._fast(twin, M, q, 1e-12, 5000, 5000, 8) for M, q in big]
+    wrong = []
+
+    def solve_many(order):
+        for _ in range(100):
+            for i in order:
+                got = lemke_._fast(twin, *big[i], 1e-12, 5000, 5000, 8)
+                try:
+                    for x, y in zip(got, want[i], strict=True):
+                        np.testing.assert_array_equal(x, y)  # (NaNs equal)
+                except AssertionError:
+                    wrong.append(i)
+    threads = [threading.Thread(target=solve_many, args=(o,))
+               for o in ((0, 1), (1, 0))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert wrong == []

@@ -193,6 +193,8 @@ _MASK_K, _MASKS_KEPT = 62, 1 << 14
 _PATTERNS: dict = {}
 #: the work space of the kernel (floats) for each k up to _MASK_K
 _WORK = tuple(_kernels.work_size(k) for k in range(_MASK_K + 1))
+#: k -> a work space (``_WORK[k]`` floats) free for the next solve of that k
+_SPARE_WORK: dict = {}
 
 
 def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
@@ -205,7 +207,12 @@ def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
     k = len(q)
     if k <= _MASK_K:
         values = _EMPTY(2 * k)
-        work = _EMPTY(_WORK[k])
+        # the work space of the last solve of this k, taken out while in use (so that a
+        # nested or concurrent solve makes its own): a dict's pop and store cost half an
+        # allocation.  The kernels write it before they read it.
+        work = _SPARE_WORK.pop(k, None)
+        if work is None:
+            work = _EMPTY(_WORK[k])
         # the compiled entry point itself where it is known and the arrays are what it
         # reads (C-contiguous; float64 and the dimensions numba checks or an LCP has)
         run = (_ENTRY[0] if kernels is _ENTRY[1] and M.flags.c_contiguous
@@ -214,6 +221,7 @@ def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
             M, q, tol, max_pivots, chunk, balance, values, work)
         if fallback:  # the tableau's inverse did not serve: the LU path
             vcode, _, ok, residual = kernels.lemke_fallback(M, q, work, values)
+        _SPARE_WORK[k] = work
         pattern = _PATTERNS.get(mask)
         return (code, vcode, ok, pivots, residual, values,
                 pattern if pattern is not None else _pattern_of_mask(mask))
