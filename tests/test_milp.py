@@ -620,13 +620,30 @@ def test_no_certificate_accepted_for_a_node_holding_a_solution_with_cuts():
 
 
 @pytest.mark.slow
-def test_contact_lcp_k60_proven_complete_with_the_quadratic():
+def test_contact_lcp_k60_proven_complete_with_the_quadratic(monkeypatch):
     # k = 60 (benchmarks/bench_milp.py, seed 1): out of reach without (Q) in a minute;
-    # with it, every prune certified and the list proven complete.
+    # with it, every prune certified and the list proven complete.  The uniqueness
+    # proof (which closes this search at 1500 nodes) is switched off to test the tree.
+    import ncopt.solvers.milp_ as milp_module
+
+    monkeypatch.setattr(milp_module, "prove_unique",
+                        lambda *a, **kw: {"proven": False, "reason": "off in this test"})
     lcp = multibody_problem(k=60, cond=1e2, mu_max=1.0, seed=1).lcp()
     sols = ncopt.solve(lcp, method="milp", time_limit=300)
     assert sols.complete and sols.count == 1 and sols.info["uncertified_infeasible"] == 0
     assert sols.info["quadratic"] == "proven" and sols.info["pruned_quadratic"] > 0
+    assert_solution(lcp, sols[0].z)
+
+
+@pytest.mark.slow
+def test_contact_lcp_k60_closed_by_the_uniqueness_proof():
+    # The same k = 60 problem: after 1500 nodes with one nondegenerate solution found,
+    # its uniqueness is proven for the exact data (_milp_unique: the pivot transform at
+    # it and a quadratic with A > 0, g > 0) and the search stops, complete.
+    lcp = multibody_problem(k=60, cond=1e2, mu_max=1.0, seed=1).lcp()
+    sols = ncopt.solve(lcp, method="milp", time_limit=300)
+    assert sols.complete and sols.count == 1
+    assert sols.info["closed_by"] == "uniqueness" and "uniqueness" in sols.info["completeness"]
     assert_solution(lcp, sols[0].z)
 
 

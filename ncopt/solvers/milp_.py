@@ -60,6 +60,12 @@ enforce).  What makes it fast:
 * a degenerate solution z that is proven isolated (:func:`is_isolated`) settles every
   node all of whose patterns pass through z: the solution-level no-good cut
   ``sum_{P} (1 - b_i) + sum_{N} b_i >= 1``, applied as a pruning rule;
+* on long searches (the same :data:`AUTO_CUT_NODES`), once, when exactly one solution
+  is known and it is nondegenerate: a proof that it is the only one
+  (:mod:`._milp_unique`: the exact principal pivot transform that moves it to
+  ``z' = 0``, where a quadratic (Q) with A proven positive definite and ``g = G q'``
+  proven positive admits no other solution; (G, R) proposed by an SDP in SCS).  Proven,
+  it closes the search (``info["closed_by"] = "uniqueness"``, else ``"tree"``);
 * an LP point that is already complementary is decided at once (its solution and its
   isolation become known high in the tree);
 * power-of-two equilibration of ``[M q]`` chosen from the exponents of the exact data,
@@ -75,7 +81,8 @@ What ``complete`` means
 For ``engine="bnb"``, ``complete=True`` is a proof for the exact rational data: the
 tree was exhausted, and every pattern was decided exactly at a leaf, or passes through
 a solution proven isolated in exact arithmetic, or lies in a node proven empty
-(``info["proofs"]`` counts the nodes each kind of certificate closed).  The float
+(``info["proofs"]`` counts the nodes each kind of certificate closed) -- or the one
+solution found was proven unique for the exact data (``info["closed_by"]``).  The float
 solver's tolerances never enter the proof.  ``engine="highs"`` never says
 ``complete=True``: its final infeasibility is HiGHS's claim within its feasibility and
 integrality tolerances (``info["certified"] = False``, the reason in
@@ -107,6 +114,7 @@ from ._exactcheck import analyse_pattern, found_solution, is_isolated, pattern_s
 from ._milp_data import MilpData, prepare
 from ._milp_lp import CERTIFICATES, NodeLP
 from ._milp_qnode import QuadraticTest
+from ._milp_unique import prove_unique
 
 __all__ = ["milp_", "ENGINES"]
 
@@ -157,7 +165,9 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
         Exact solutions (``exact_z``); ``info`` has ``engine``, ``nodes``, ``rays``
         (patterns reached only at t = 0), ``spurious_patterns`` (proposed by the float
         solver, rejected exactly), ``certified``, ``completeness`` (what
-        ``complete`` rests on), ``proofs`` (how the pruned nodes were proven empty)
+        ``complete`` rests on), ``proofs`` (how the pruned nodes were proven empty),
+        ``closed_by`` (``"tree"`` or ``"uniqueness"``; ``uniqueness``: how the attempt
+        ended, when one was made)
         and, when stopped or failed, ``stopped`` and ``message``.
 
     Examples
@@ -323,10 +333,29 @@ class _BranchAndBound(_Search):
                       "uncertified_infeasible": 0, "undecided_lps": 0, "pruned_quadratic": 0,
                       "quadratic_tests": 0, "cuts_added": 0, "pruned_by_multipliers": 0,
                       "pruned_by_nnls_farkas": 0,
-                      "quadratic": "not used"}
+                      "quadratic": "not used", "closed_by": "tree"}
         self.lp: NodeLP | None = None
         self.current_t = 0.0
         self.qt: QuadraticTest | None = None
+        self.unique_tried = False
+
+    def _prove_unique(self) -> bool:
+        """Once, on a long search that has found exactly one solution, nondegenerate:
+        try to prove it the only one (:mod:`._milp_unique`; a proof for the exact data),
+        within 70% of the time left.  True closes the search."""
+        self.unique_tried = True
+        sols = list(self.rec.solutions.values())
+        if len(sols) != 1 or self.rec.continuum or sols[0][0].kind != "point":
+            return False
+        piece, support = sols[0]
+        left = self.deadline.remaining()
+        got = prove_unique(self.rec.lcp, support,
+                           self.deadline.within(None if left is None else 0.7 * left))
+        self.stats["uniqueness"] = got["reason"]
+        if got["proven"]:
+            self.stack.clear()
+            self.stats["closed_by"] = "uniqueness"
+        return bool(got["proven"])
 
     def stop(self, why: str) -> None:
         self.stopped = why
@@ -334,6 +363,10 @@ class _BranchAndBound(_Search):
         self.missed_t = max([t for _, t, _ in self.stack] + [self.current_t])
 
     def completeness(self, complete: bool) -> str:
+        if complete and self.stats.get("closed_by") == "uniqueness":
+            return ("uniqueness proven for the exact data: the principal pivot transform "
+                    "at the solution found and a convex quadratic, proven positive "
+                    "definite with a positive linear term, that every solution satisfies")
         if complete:
             return ("exhaustive branch and bound: every pattern decided exactly at a leaf, "
                     "or passing through a solution proven isolated, or in a node proven "
@@ -401,6 +434,9 @@ class _BranchAndBound(_Search):
                 stats["pruned_isolated"] += 1
                 continue
             stats["nodes"] += 1
+            if (not self.unique_tried and self.cuts != "off"
+                    and stats["nodes"] >= AUTO_CUT_NODES and self._prove_unique()):
+                return
             if (self.qt is None and self.cuts != "off"
                     and (self.cuts == "on" or stats["nodes"] >= AUTO_CUT_NODES)):
                 self.qt = QuadraticTest(self.data, lp, self.deadline, stats)
