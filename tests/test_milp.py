@@ -623,7 +623,7 @@ def test_no_certificate_accepted_for_a_node_holding_a_solution_with_cuts():
 def test_contact_lcp_k60_proven_complete_with_the_quadratic(monkeypatch):
     # k = 60 (benchmarks/bench_milp.py, seed 1): out of reach without (Q) in a minute;
     # with it, every prune certified and the list proven complete.  The uniqueness
-    # proof (which closes this search at 1500 nodes) is switched off to test the tree.
+    # proof is switched off to test the tree alone.
     import ncopt.solvers.milp_ as milp_module
 
     monkeypatch.setattr(milp_module, "prove_unique",
@@ -637,10 +637,10 @@ def test_contact_lcp_k60_proven_complete_with_the_quadratic(monkeypatch):
 
 @pytest.mark.slow
 def test_contact_lcp_k60_closed_by_the_uniqueness_proof():
-    # The same k = 60 problem: after 1500 nodes with one nondegenerate solution found,
-    # its uniqueness is proven for the exact data (_milp_unique: the pivot transform at
-    # it and a quadratic with A > 0, g > 0) and the search stops, complete.
-    lcp = multibody_problem(k=60, cond=1e2, mu_max=1.0, seed=1).lcp()
+    # k = 60, seed 0: after 4000 nodes with one nondegenerate solution found, its
+    # uniqueness is proven for the exact data (_milp_unique: the pivot transform at it
+    # and a quadratic with A > 0, g > 0) and the search stops, complete.
+    lcp = multibody_problem(k=60, cond=1e2, mu_max=1.0, seed=0).lcp()
     sols = ncopt.solve(lcp, method="milp", time_limit=300)
     assert sols.complete and sols.count == 1
     assert sols.info["closed_by"] == "uniqueness" and "uniqueness" in sols.info["completeness"]

@@ -103,7 +103,7 @@ def test_milp_closes_by_uniqueness_and_agrees_with_enumeration(monkeypatch):
     """With the attempt moved to the first node, a P-matrix problem is closed by the
     uniqueness proof (same list as enumeration, complete), and a problem with two
     solutions is closed by the tree as before."""
-    monkeypatch.setattr(milp_module, "AUTO_CUT_NODES", 1)
+    monkeypatch.setattr(milp_module, "UNIQUE_NODES", 1)
     lcp = _pd_problem(7, 11)
     res = ncopt.solve(lcp, method="milp")
     ref = ncopt.solve(lcp, method="enumerate")

@@ -38,6 +38,8 @@ and homogeneous self-dual embedding", JOTA 169 (2016) (SCS).
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from .._common.deadline import Deadline
@@ -121,7 +123,10 @@ def propose_certificate(M: np.ndarray, q: np.ndarray, time_limit: float | None =
             G @ q >= 0, cp.trace(G) == 1]
     opts = {} if time_limit is None else {"time_limit_secs": max(float(time_limit), 0.1)}
     try:
-        cp.Problem(cp.Maximize(lam), cons).solve(solver=cp.SCS, **opts)
+        with warnings.catch_warnings():
+            # an inaccurate SCS answer is only a proposal like any other: the proof decides
+            warnings.simplefilter("ignore")
+            cp.Problem(cp.Maximize(lam), cons).solve(solver=cp.SCS, **opts)
     except (cp.error.SolverError, ValueError):
         return None
     if G.value is None or R.value is None or lam.value is None or not lam.value > 0:

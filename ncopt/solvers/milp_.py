@@ -60,7 +60,7 @@ enforce).  What makes it fast:
 * a degenerate solution z that is proven isolated (:func:`is_isolated`) settles every
   node all of whose patterns pass through z: the solution-level no-good cut
   ``sum_{P} (1 - b_i) + sum_{N} b_i >= 1``, applied as a pruning rule;
-* on long searches (the same :data:`AUTO_CUT_NODES`), once, when exactly one solution
+* on long searches (:data:`UNIQUE_NODES`), once, when exactly one solution
   is known and it is nondegenerate: a proof that it is the only one
   (:mod:`._milp_unique`: the exact principal pivot transform that moves it to
   ``z' = 0``, where a quadratic (Q) with A proven positive definite and ``g = G q'``
@@ -124,6 +124,9 @@ CUTS = ("auto", "on", "off")
 #: ``cuts="auto"`` starts the quadratic after this many nodes: below it the search is
 #: over before the quadratic (an eigenvalue optimisation, about k^3 per step) would pay
 AUTO_CUT_NODES = 1500
+#: the uniqueness proof (an SDP, ~1.4 s at k = 28, ~45 s at k = 100) is tried after this
+#: many nodes: the k = 28 benchmark trees end below it (measured: at most 1,507 nodes, 1 s)
+UNIQUE_NODES = 4000
 
 
 def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
@@ -435,7 +438,7 @@ class _BranchAndBound(_Search):
                 continue
             stats["nodes"] += 1
             if (not self.unique_tried and self.cuts != "off"
-                    and stats["nodes"] >= AUTO_CUT_NODES and self._prove_unique()):
+                    and stats["nodes"] >= UNIQUE_NODES and self._prove_unique()):
                 return
             if (self.qt is None and self.cuts != "off"
                     and (self.cuts == "on" or stats["nodes"] >= AUTO_CUT_NODES)):
