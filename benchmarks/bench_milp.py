@@ -23,7 +23,9 @@ script prints both times, the ratio (issue #5: at most 1/2 at k = 28), the k = 4
 times (target: within 10 s) and, for each size in ``--large`` (default 60 and 100), the
 time to a proven-complete list or the limit ``--limit`` (issue #12: k = 60 within 60 s),
 with the nodes explored.  Every prune is a proof for the exact data (issue #9): the
-``proofs`` column says how many nodes each kind of certificate closed.
+``proofs`` column says how many nodes each kind of certificate closed, and ``closed by``
+whether the tree was exhausted or the one solution found was proven unique
+(``ncopt/solvers/_milp_unique.py``, tried after 4000 nodes).
 
 ``--stress N`` instead tallies N cases of each stress family of
 ``tests/test_stress_milp.py`` (both engines): decided exactly (complete and right) or
@@ -158,7 +160,8 @@ def main() -> None:
             took = time.perf_counter() - t0
             done = "proven complete" if res.complete else f"NOT complete ({res.status.value})"
             print(f"  seed {seed}: {res.count} solution(s), {done}, {res.info['nodes']} nodes, "
-                  f"proofs {res.info['proofs']}, {took:.2f} s")
+                  f"closed by {res.info.get('closed_by')}, proofs {res.info['proofs']}, "
+                  f"{took:.2f} s")
 
 
 def stress(n: int) -> None:
