@@ -272,17 +272,80 @@ def _mask_of(support) -> int:
     return sum(1 << int(j) for j in support)
 
 
-def test_the_mask_variant_returns_lemke_fast_with_its_support_as_bits(twin):
-    """``lemke_fast_mask`` is ``lemke_fast`` with the support array replaced by the
-    integer whose bit j is set iff j is in it -- in both copies, on every problem."""
+def _work_call(kern, M, q):
+    """``lemke_fast_work`` on fresh arrays filled with NaN (stale contents must not leak
+    through), finished by ``lemke_fallback`` when it answers ``fallback``:
+    ``(code, vcode, ok, pivots, residual, values, mask, fallback)``."""
+    k = len(q)
+    values = np.full(2 * k, np.nan)
+    work = np.full(kern.work_size(k), np.nan)
+    code, vcode, ok, fallback, pivots, residual, mask = kern.lemke_fast_work(
+        M, q, 1e-12, 1000, 1000, 8, values, work)
+    if fallback:
+        vcode, _, ok, residual = kern.lemke_fallback(M, q, work, values)
+    return code, vcode, ok, pivots, residual, values, mask, fallback
+
+
+def test_the_work_variant_returns_lemke_fast_with_its_support_as_bits(twin):
+    """``lemke_fast_work`` (+ ``lemke_fallback``) is ``lemke_fast`` (verify True) on the
+    caller's arrays, with the support array replaced by the integer whose bit j is set
+    iff j is in it, and no sign: in both copies, on every problem, bit for bit; it
+    hands back scalars only."""
     for M, q in PROBLEMS:
         M = np.ascontiguousarray(M)
         for kern in (_kernels, twin):
             full = kern.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
-            masked = kern.lemke_fast_mask(M, q, 1e-12, 1000, 1000, 8, True)
-            for x, y in zip(full[:7], masked[:7], strict=True):
+            code, vcode, ok, pivots, residual, values, mask, _ = _work_call(kern, M, q)
+            for x, y in zip(full[:2] + full[3:6], (code, vcode, ok, pivots, residual),
+                            strict=True):
                 np.testing.assert_array_equal(x, y)
-            assert type(masked[7]) is int and masked[7] == _mask_of(full[7])
+            np.testing.assert_array_equal(values, full[6])
+            assert type(mask) is int and mask == _mask_of(full[7])
+            assert kern is not twin or type(pivots) is int  # a scalar, not an array
+
+
+def test_the_work_variant_hands_a_refused_inverse_to_the_lu_path(monkeypatch):
+    """Forced ``fallback`` (the tableau's inverse refused, as when beta >= 1):
+    ``lemke_fast_work`` decides nothing and says so, ``lemke_fallback`` then answers by
+    the LU path exactly as ``lemke_fast`` does (which runs it itself), and the lean
+    path's ``_fast`` takes that answer: exact answers still."""
+    from ncopt.solvers import lemke_
+
+    monkeypatch.setattr(_kernels_final, "verify_basis", lambda *args: (0, False, True))
+    seen = 0
+    for M, q in PROBLEMS[:24]:
+        M = np.ascontiguousarray(M)
+        full = _kernels.lemke_fast(M, q, 1e-12, 1000, 1000, 8, True)
+        code, vcode, ok, pivots, residual, values, mask, fallback = _work_call(
+            _kernels, M, q)
+        if full[0] != SOLUTION or full[1] == 0 and not full[3] and not fallback:
+            continue
+        assert fallback and (vcode, ok) == (full[1], full[3])
+        np.testing.assert_array_equal(values, full[6])
+        np.testing.assert_array_equal(residual, full[5])
+        res = lemke_._fast(_kernels, M, q, 1e-12, 1000, 1000, 8)
+        assert res[:3] == (code, vcode, ok) and res[6] == tuple(full[7].tolist())
+        _exact_check(M, q, full)
+        seen += vcode == 1
+    assert seen >= 6
+
+
+def test_the_work_variant_refuses_arrays_of_the_wrong_size(twin):
+    """The compiled ``lemke_fast_work`` counts no references and writes where it is
+    told: arrays too small (or k above 62) must be refused, not written past."""
+    M, q = PROBLEMS[12]
+    M = np.ascontiguousarray(M)
+    k = len(q)
+    for kern in (_kernels, twin):
+        size = kern.work_size(k)
+        for values, work in ((np.empty(2 * k - 1), np.empty(size)),
+                             (np.empty(2 * k), np.empty(size - 1))):
+            with pytest.raises(AssertionError, match="work_size"):
+                kern.lemke_fast_work(M, q, 1e-12, 1000, 1000, 8, values, work)
+    big = np.eye(63)
+    with pytest.raises(AssertionError, match="k <= 62"):
+        twin.lemke_fast_work(big, -np.ones(63), 1e-12, 1000, 1000, 8, np.empty(126),
+                             np.empty(twin.work_size(63)))
 
 
 @pytest.mark.parametrize("k", [61, 62, 63])
@@ -351,3 +414,112 @@ print(sum(loaded.values()), [n for n in loaded if count(n) != loaded[n]])
     if int(out[0]) == 0:
         pytest.skip("numba is not installed: nothing is compiled")
     assert out[1].strip() == "[]"
+
+
+def test_the_lean_call_through_the_entry_point_equals_the_dispatcher(twin, monkeypatch):
+    """``_fast`` calls ``lemke_fast_work``'s compiled entry point directly (no type
+    dispatch) once it knows it: the same answers, bit for bit, as through numba's
+    dispatcher; and arrays the entry point must not read (a strided q, a Fortran-ordered
+    M) go through the dispatcher, with the answer of their contiguous copies."""
+    import types
+
+    from ncopt.solvers import lemke_
+
+    via_dispatcher = types.SimpleNamespace(lemke_fast_work=twin.lemke_fast_work,
+                                           lemke_fallback=twin.lemke_fallback)
+    M0, q0 = np.ascontiguousarray(PROBLEMS[0][0]), PROBLEMS[0][1]
+    lemke_._fast(twin, M0, q0, 1e-12, 1000, 1000, 8)
+    lemke_._fast(twin, M0, q0, 1e-12, 1000, 1000, 8)
+    assert lemke_._ENTRY[1] is twin and lemke_._ENTRY[0] is not None
+    for M, q in PROBLEMS:
+        M = np.ascontiguousarray(M)
+        direct = lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8)
+        other = lemke_._fast(via_dispatcher, M, q, 1e-12, 1000, 1000, 8)
+        for x, y in zip(direct, other, strict=True):
+            np.testing.assert_array_equal(x, y)
+        strided = np.repeat(q, 2)[::2]
+        fortran = np.asfortranarray(M)
+        calls = []
+
+        def dispatcher(kernels, calls=calls):
+            calls.append(1)
+            return kernels.lemke_fast_work
+        monkeypatch.setattr(lemke_, "_learn_entry", dispatcher)
+        for Mx, qx in ((M, strided), (fortran, q)):
+            res = lemke_._fast(twin, Mx, qx, 1e-12, 1000, 1000, 8)
+            for x, y in zip(res, direct, strict=True):
+                np.testing.assert_array_equal(x, y)
+        assert len(calls) == 2 or len(q) > 62
+        monkeypatch.undo()
+
+
+def test_scaling_into_the_transposed_tableau_equals_the_scaled_data(twin):
+    """``scale_into(..., transposed=True)`` (the one-call path: rows that scale by plain
+    multiplications four at a time, the others by ldexp) writes exactly the transpose
+    of ``scale_data``'s scaled matrix, and the same q' and exactness -- on every
+    problem, the 2^+-450 and 1e300 scalings and subnormal loads among them (rows of both
+    kinds side by side), in both copies."""
+    kinds = set()
+    for M, q in PROBLEMS:
+        M = np.ascontiguousarray(M)
+        k = len(q)
+        for kern in (_kernels, twin):
+            r, c, t, Ms, qs, exact = kern.scale_data(M, q, 8)
+            scale = _kernels_scale if kern is _kernels else twin_scale()
+            E = np.empty((k + 3, k + 1), np.int64)
+            F = np.full((2, k + 1), np.nan)
+            T = np.full((k + 3, k), np.nan)
+            assert scale.scale_into(M, q, 8, E, F, T, 2, True) == exact
+            np.testing.assert_array_equal(T[2:k + 2], Ms.T)
+            np.testing.assert_array_equal(F[0, :k], qs)
+            kinds.add(bool(E[k + 2, :k].all()))
+    assert kinds == {True, False}  # some problems have rows that leave the normal range
+
+
+def twin_scale():
+    import sys
+
+    return sys.modules["ncopt.solvers._kernels_scale_compiled"]
+
+
+def test_a_numba_without_the_entry_point_attributes_keeps_the_dispatcher(twin, monkeypatch):
+    """``_learn_entry`` reads numba's ``overloads`` / ``entry_point`` defensively: a
+    dispatcher without them (another numba) is used as it is, and the answer is the
+    same as through the entry point."""
+    import types
+
+    from ncopt.solvers import lemke_
+
+    class Bare:  # a dispatcher with no overloads attribute
+        def __init__(self, fn):
+            self.fn = fn
+
+        def __call__(self, *args):
+            return self.fn(*args)
+
+    bare = types.SimpleNamespace(lemke_fast_work=Bare(twin.lemke_fast_work),
+                                 lemke_fallback=twin.lemke_fallback)
+    monkeypatch.setattr(lemke_, "_ENTRY", (None, None))
+    M, q = np.ascontiguousarray(PROBLEMS[0][0]), PROBLEMS[0][1]
+    got = lemke_._fast(bare, M, q, 1e-12, 1000, 1000, 8)
+    assert lemke_._ENTRY == (None, None)
+    for x, y in zip(got, lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8), strict=True):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_borrowing_kernels_fall_back_to_counted_ones_without_numbas_option(monkeypatch):
+    """``jit_for(..., borrowing=True)`` compiles without reference counting only when
+    this numba knows the ``_nrt`` option (an underscored, unpromised one); without it
+    the kernel is compiled the ordinary way and still runs."""
+    numba = pytest.importorskip("numba")
+    from ncopt.solvers import _jitting
+
+    def add_one(x):
+        return x + 1
+
+    borrowed = _jitting.jit_for("probe" + _jitting.COMPILED_SUFFIX, borrowing=True)(add_one)
+    assert borrowed.targetoptions.get("_nrt") is False and borrowed(1) == 2
+    monkeypatch.setattr(_jitting, "takes_nrt_option", lambda: False)
+    counted = _jitting.jit_for("probe" + _jitting.COMPILED_SUFFIX, borrowing=True)(add_one)
+    assert isinstance(counted, numba.core.registry.CPUDispatcher)
+    assert "_nrt" not in counted.targetoptions and counted(1) == 2

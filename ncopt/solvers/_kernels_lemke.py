@@ -4,9 +4,12 @@
 for float data: the power-of-two scaling (:mod:`._kernels_scale`), the lexicographic
 complementary pivots, the verified solve of the final basis's pattern read in place
 from the final tableau (:mod:`._kernels_final`; :mod:`._kernels_verify` when its
-inverse does not serve) and the residual, on five arrays allocated once and no views
-(numba keeps the reference counting of a view made in a kernel with branches, 15-30 ns
-each: at k = 5 that was a third of the call).
+inverse does not serve) and the residual, on one work array; :func:`lemke_fast_work`
+(the lean path's, k <= 62) on the caller's arrays.  Every kernel of that path
+allocates nothing and is compiled without reference counting (``jit_for(...,
+borrowing=True)``): numba counts a reference to each array argument of a call and
+each view, an atomic operation each (15-30 ns a view or argument; two calls a pivot
+with three or four arrays each cost as much as the pivot at k = 5).
 
 References
 ----------
@@ -24,6 +27,8 @@ import numpy as np
 from ._jitting import jit_for, sibling
 
 _jit = jit_for(__name__)
+#: the kernels that allocate no array: no reference counting of their arguments
+_borrow = jit_for(__name__, borrowing=True)
 
 _scale = sibling(__name__, __file__, "ncopt.solvers._kernels_scale")
 _verify = sibling(__name__, __file__, "ncopt.solvers._kernels_verify")
@@ -31,7 +36,7 @@ _final = sibling(__name__, __file__, "ncopt.solvers._kernels_final")
 
 __all__ = ["lemke_tableau", "lemke_state", "lemke_start", "lemke_run", "lemke_solution",
            "verify_pattern", "verify_final_pattern", "lcp_residual", "lemke_fast",
-           "lemke_fast_mask",
+           "lemke_fast_work", "lemke_fallback", "work_size",
            "LEMKE_CONTINUE", "LEMKE_SOLUTION", "LEMKE_RAY", "LEMKE_MAX_PIVOTS",
            "LEMKE_NONFINITE"]
 
@@ -71,7 +76,7 @@ def lemke_state(k):
     return S
 
 
-@_jit
+@_borrow
 def _init_state(S, k):
     S[0] = 2 * k
     S[1] = 0
@@ -90,7 +95,7 @@ def _init_state(S, k):
 _QS, _POWS, _VALS, _PROW, _PCOL = range(5)
 
 
-@_jit
+@_borrow
 def _lexmin(T, S, tol, I, co, W):
     """Lexicographically smallest row of ``(q~_i, (B^-1)_i)`` among all rows (Lemke's
     first pivot: the divisors are d_i = 1); ties within ``tol`` (relative) go to the
@@ -106,7 +111,7 @@ def _lexmin(T, S, tol, I, co, W):
     return _lex_ties(T, S, I, co, k, k, tol, -1, True, W, m)
 
 
-@_jit
+@_borrow
 def _lex_ties(T, S, I, co, nc, a, tol, prefer, first, W, m):
     """:func:`_lexmin` from its first column's ratios: ``W[_VALS, :nc]`` of the rows
     ``I[co:co + nc]``, ``m`` their least (so that Lemke's loop computes them while it
@@ -143,7 +148,7 @@ def _lex_ties(T, S, I, co, nc, a, tol, prefer, first, W, m):
     return I[co]
 
 
-@_jit
+@_borrow
 def _pivot_on(T, S, row, entering, W):
     """Exchange ``entering`` with the basic variable of ``row`` (the rows k + 2 on of
     T, if any, are not the tableau's: left alone)."""
@@ -187,7 +192,7 @@ def lemke_start(T, S, tol):
     _start(T, S, tol, np.empty(k, np.int64), 0, np.empty((5, k + 2)))
 
 
-@_jit
+@_borrow
 def _start(T, S, tol, I, co, W):
     """:func:`lemke_start` with its work space (see the notes above)."""
     k = T.shape[1]
@@ -206,7 +211,7 @@ def lemke_run(T, S, tol, max_pivots, chunk):
                 np.empty((5, k + 2)))
 
 
-@_jit
+@_borrow
 def _run(T, S, tol, max_pivots, chunk, I, co, W):
     """:func:`lemke_run` with its work space (see the notes above)."""
     k = T.shape[1]
@@ -357,7 +362,7 @@ def lcp_residual(M, q, z, w):
     return _residual(M, q, z, 0, w, 0, np.empty(M.shape[0], np.int64), 0)
 
 
-@_jit
+@_borrow
 def _residual(M, q, Z, zo, W, wo, I, no):
     """:func:`lcp_residual` of ``z = Z[zo:zo + k]``, ``w = W[wo:wo + k]`` (no views
     made), ``I[no:no + k]`` ints of work space."""
@@ -406,25 +411,58 @@ def _residual(M, q, Z, zo, W, wo, I, no):
     return worst
 
 
+# The work space of the one-call path is ONE float array (an allocation costs ~40 ns, a
+# tenth of a pivot), carved by :func:`_fast_work` -- views made in a borrowing kernel
+# cost nothing -- into four: the tableau above M'^T above the verification's work space
+# (``TM``), the floats of the scaling and the pivots (``W``), and, in the same bytes
+# read as ints, the state at 0, then the candidate rows, the pattern a, where each z_j
+# is basic and the residual's work space (``IW``), then the exponents (``E``).
 @_jit
-def _fast_buffers(M, q, tol, max_pivots, chunk, iterations, verify):
-    """:func:`_fast` on buffers of its own; returns its scalars, the support's size,
-    the values and the int buffer (the support in ``IW[4k + 3:]``)."""
+def work_size(k):
+    """Floats (8 bytes each) of the work space of :func:`_fast_work` for k pairs."""
+    return (3 * k + 18) * k + 5 * (k + 2) + 7 * k + 3 + (k + 3) * (k + 1)
+
+
+@_borrow
+def _fast_work(M, q, tol, max_pivots, chunk, iterations, verify, B, values):
+    """:func:`_fast` on the work space ``B`` (:func:`work_size` floats), the values
+    into ``values`` (2k floats, zeroed here); returns its scalars, the support's size
+    and, for k <= 62, its bit mask (bit j set iff j is in it; else 0)."""
     k = M.shape[0]
-    # five arrays serve every step, no view made (numba keeps the reference counting of
-    # views, 15-30 ns each, as much as a row of a pivot at k = 5): ints (the state at
-    # 0, then the candidate rows, the pattern a, where each z_j is basic, the residual's
-    # work space), the exponents, the tableau above M'^T above the verification's work
-    # space, the floats of the scaling and the pivots, and the values
-    IW = np.empty(7 * k + 3, np.int64)
-    E = np.empty((k + 3, k + 1), np.int64)
-    TM = np.empty((3 * k + 18, k))
-    W = np.empty((5, k + 2))
-    values = np.zeros(2 * k)
-    code, vcode, sign, ok, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
-                                                       iterations, verify, IW, E, TM, W,
-                                                       values)
-    return code, vcode, sign, ok, pivots, residual, n, values, IW
+    nt, nw, ni = (3 * k + 18) * k, 5 * (k + 2), 7 * k + 3
+    TM = B[:nt].reshape((3 * k + 18, k))
+    W = B[nt:nt + nw].reshape((5, k + 2))
+    ints = B[nt + nw:].view(np.int64)
+    IW = ints[:ni]
+    E = ints[ni:].reshape((k + 3, k + 1))
+    for i in range(2 * k):
+        values[i] = 0.0
+    code, vcode, ok, fallback, pivots, residual, n = _fast(M, q, tol, max_pivots, chunk,
+                                                           iterations, verify, IW, E, TM,
+                                                           W, values)
+    mask = 0
+    if k <= 62:
+        for s in range(n):
+            mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
+    return code, vcode, ok, fallback, pivots, residual, n, mask
+
+
+@_jit
+def _fallback(M, q, B, values):
+    """The LU path (it allocates) when the tableau's inverse did not serve
+    :func:`_fast_work`, on its work space ``B``: ``(vcode, sign, floats_ok,
+    residual)``."""
+    k = M.shape[0]
+    nt, nw, ni = (3 * k + 18) * k, 5 * (k + 2), 7 * k + 3
+    TM = B[:nt].reshape((3 * k + 18, k))
+    W = B[nt:nt + nw].reshape((5, k + 2))
+    ints = B[nt + nw:].view(np.int64)
+    E = ints[ni:].reshape((k + 3, k + 1))
+    vcode, sign, ok = _lu_fallback(TM, W, ints, 5 * k + 3, E, values)
+    residual = math.nan
+    if vcode == 1:
+        residual = _residual(M, q, values, 0, values, k, ints, 6 * k + 3)
+    return vcode, sign, ok, residual
 
 
 @_jit
@@ -446,31 +484,54 @@ def lemke_fast(M, q, tol, max_pivots, chunk, iterations, verify):
     final basis's support, ascending.
     """
     k = M.shape[0]
-    code, vcode, sign, ok, pivots, residual, n, values, IW = _fast_buffers(
-        M, q, tol, max_pivots, chunk, iterations, verify)
+    values = np.empty(2 * k)
+    B = np.empty(work_size(k))
+    code, vcode, ok, fallback, pivots, residual, n, _ = _fast_work(
+        M, q, tol, max_pivots, chunk, iterations, verify, B, values)
+    sign = 0
+    if fallback:
+        vcode, sign, ok, residual = _fallback(M, q, B, values)
+    ints = B[(3 * k + 18) * k + 5 * (k + 2):].view(np.int64)
     support = np.empty(n, np.int64)
     for s in range(n):
-        support[s] = IW[4 * k + 3 + s]
+        support[s] = ints[4 * k + 3 + s]
     return code, vcode, sign, ok, pivots, residual, values, support
 
 
-@_jit
-def lemke_fast_mask(M, q, tol, max_pivots, chunk, iterations, verify):
-    """:func:`lemke_fast` with the support as a bit mask (bit j set iff j is in it) in
-    place of its array, for k <= 62: one array handed back instead of two (each costs
-    a boxing, about 0.45 us, a twentieth of a whole solve at k = 5)."""
+@_borrow
+def lemke_fast_work(M, q, tol, max_pivots, chunk, iterations, values, work):
+    """:func:`lemke_fast` (``verify`` True) for k <= 62 with the least to box: the
+    caller's arrays ``values`` (2k floats: the values, written here) and ``work``
+    (:func:`work_size` floats of work space) -- so that nothing is allocated and the
+    kernel, compiled without reference counting, takes its arrays as they are (an
+    array that numba must count costs ~0.1 us to take, one made here ~0.3 to hand
+    back).  Returns ``(code, vcode, floats_ok, fallback, pivots, residual, mask)``,
+    scalars only: ``mask`` the support (bit j set iff j is in it); ``fallback`` True
+    when the tableau's inverse did not serve the verification, which then is the
+    caller's to finish with :func:`lemke_fallback` (the LU path allocates)."""
     k = M.shape[0]
-    code, vcode, sign, ok, pivots, residual, n, values, IW = _fast_buffers(
-        M, q, tol, max_pivots, chunk, iterations, verify)
-    mask = 0
-    for s in range(n):
-        mask |= 1 << int(IW[4 * k + 3 + s])  # int: a Python int in the plain copy
-    return code, vcode, sign, ok, pivots, residual, values, mask
+    if not (k <= 62 and values.shape[0] == 2 * k and work.shape[0] >= work_size(k)
+            and q.shape[0] == k and M.shape[1] == k):
+        # (an internal invariant: the kernel writes where it is told, nothing counted)
+        raise AssertionError("lemke_fast_work: k <= 62, 2k values and work_size(k) floats")
+    code, vcode, ok, fallback, pivots, residual, n, mask = _fast_work(
+        M, q, tol, max_pivots, chunk, iterations, True, work, values)
+    return code, vcode, ok, fallback, pivots, residual, mask
 
 
 @_jit
+def lemke_fallback(M, q, work, values):
+    """The LU path after :func:`lemke_fast_work` answered ``fallback``, on its work
+    space and values: ``(vcode, sign, floats_ok, residual)``, the values rewritten on
+    vcode 1."""
+    return _fallback(M, q, work, values)
+
+
+@_borrow
 def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values):
-    """:func:`lemke_fast` on its work space; returns its scalars and the support's size
+    """:func:`lemke_fast` on its work space, allocating nothing (so compiled without
+    reference counting); returns its scalars, ``fallback`` (the tableau's inverse did
+    not serve the verification: the caller runs the LU path) and the support's size
     (the support in ``IW[4k + 3:]``)."""
     k = M.shape[0]
     co, ao, wo, no = 3 * k + 3, 4 * k + 3, 5 * k + 3, 6 * k + 3
@@ -507,14 +568,12 @@ def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values
                     IW[ao + n] = j
                     n += 1
                     values[j] = _scale.ldexp(max(TM[k + 1, row], 0.0), int(E[k + 1, j] - t))
-    vcode, sign, ok = 0, 0, False
+    vcode, ok, fallback = 0, False, False
     if code == LEMKE_SOLUTION and exact and verify:
         vcode, ok, fallback = _final.verify_basis(TM, W, IW, ao, wo, E, n, values)
-        if fallback:  # the tableau's inverse did not serve: the LU path
-            vcode, sign, ok = _lu_fallback(TM, W, IW, wo, E, values)
         if vcode == 1:
             residual = _residual(M, q, values, 0, values, k, IW, no)
-    return code, vcode, sign, ok, pivots, residual, n
+    return code, vcode, ok, fallback, pivots, residual, n
 
 
 @_jit
