@@ -437,6 +437,8 @@ def test_the_lean_call_through_the_entry_point_equals_the_dispatcher(twin, monke
         other = lemke_._fast(via_dispatcher, M, q, 1e-12, 1000, 1000, 8)
         for x, y in zip(direct, other, strict=True):
             np.testing.assert_array_equal(x, y)
+        lemke_._fast(twin, M, q, 1e-12, 1000, 1000, 8)  # twin's entry point known again
+        assert lemke_._ENTRY[1] is twin or len(q) > 62
         strided = np.repeat(q, 2)[::2]
         fortran = np.asfortranarray(M)
         calls = []
@@ -449,7 +451,11 @@ def test_the_lean_call_through_the_entry_point_equals_the_dispatcher(twin, monke
             res = lemke_._fast(twin, Mx, qx, 1e-12, 1000, 1000, 8)
             for x, y in zip(res, direct, strict=True):
                 np.testing.assert_array_equal(x, y)
-        assert len(calls) == 2 or len(q) > 62
+        # (a 1 x 1 M and a 1-entry q are contiguous in either order or stride)
+        expected = sum(not (Mx.flags.c_contiguous and qx.flags.c_contiguous)
+                       for Mx, qx in ((M, strided), (fortran, q)))
+        assert len(calls) == expected or len(q) > 62
+        assert expected == 2 or len(q) == 1
         monkeypatch.undo()
 
 

@@ -215,10 +215,14 @@ def _fast(kernels, M, q, tol, max_pivots, chunk, balance) -> tuple:
             work = _EMPTY(_WORK[k])
         # the compiled entry point itself where it is known and the arrays are what it
         # reads (C-contiguous; float64 and the dimensions numba checks or an LCP has)
-        run = (_ENTRY[0] if kernels is _ENTRY[1] and M.flags.c_contiguous
-               and q.flags.c_contiguous else _learn_entry(kernels))
-        code, vcode, ok, fallback, pivots, residual, mask = run(
-            M, q, tol, max_pivots, chunk, balance, values, work)
+        if kernels is _ENTRY[1] and M.flags.c_contiguous and q.flags.c_contiguous:
+            code, vcode, ok, fallback, pivots, residual, mask = _ENTRY[0](
+                M, q, tol, max_pivots, chunk, balance, values, work)
+        else:
+            code, vcode, ok, fallback, pivots, residual, mask = _learn_entry(kernels)(
+                M, q, tol, max_pivots, chunk, balance, values, work)
+            if _ENTRY[1] is not kernels:  # numba has the kernel now: learn its entry
+                _learn_entry(kernels)  # point in this first call (tens of us, once)
         if fallback:  # the tableau's inverse did not serve: the LU path
             vcode, _, ok, residual = kernels.lemke_fallback(M, q, work, values)
         _SPARE_WORK[k] = work
