@@ -23,7 +23,7 @@ script prints both times, the ratio (issue #5: at most 1/2 at k = 28), the k = 4
 times (target: within 10 s) and, for each size in ``--large`` (default 60 and 100), the
 time to a proven-complete list or the limit ``--limit`` (issue #12: k = 60 within 60 s),
 with the nodes explored.  Every prune is a proof for the exact data (issue #9): the
-``proofs`` column says how many nodes each kind of certificate closed, and ``closed by``
+``proofs`` column says how many nodes each kind of certificate closed, and ``complete by``
 whether the tree was exhausted or the one solution found was proven unique
 (``ncopt/solvers/_milp_unique.py``, tried after 4000 nodes).
 
@@ -160,7 +160,7 @@ def main() -> None:
             took = time.perf_counter() - t0
             done = "proven complete" if res.complete else f"NOT complete ({res.status.value})"
             print(f"  seed {seed}: {res.count} solution(s), {done}, {res.info['nodes']} nodes, "
-                  f"closed by {res.info.get('closed_by')}, proofs {res.info['proofs']}, "
+                  f"complete by {res.info.get('complete_by')}, proofs {res.info['proofs']}, "
                   f"{took:.2f} s")
 
 

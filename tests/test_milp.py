@@ -26,6 +26,7 @@ from test_siconos import COUNTS
 import ncopt
 from ncopt.solvers._exactcheck import analyse_pattern
 from ncopt.solvers._milp_lp import NodeLP
+from ncopt.solvers.milp_ import BY_UNIQUENESS
 from ncopt.studies.bench import multibody_problem
 
 
@@ -643,7 +644,8 @@ def test_contact_lcp_k60_closed_by_the_uniqueness_proof():
     lcp = multibody_problem(k=60, cond=1e2, mu_max=1.0, seed=0).lcp()
     sols = ncopt.solve(lcp, method="milp", time_limit=300)
     assert sols.complete and sols.count == 1
-    assert sols.info["closed_by"] == "uniqueness" and "uniqueness" in sols.info["completeness"]
+    assert sols.info["complete_by"] == BY_UNIQUENESS
+    assert "uniqueness" in sols.info["completeness"]
     assert_solution(lcp, sols[0].z)
 
 

@@ -107,8 +107,8 @@ def test_milp_closes_by_uniqueness_and_agrees_with_enumeration(monkeypatch):
     lcp = _pd_problem(7, 11)
     res = ncopt.solve(lcp, method="milp")
     ref = ncopt.solve(lcp, method="enumerate")
-    assert res.complete and res.info["closed_by"] == "uniqueness"
+    assert res.complete and res.info["complete_by"] == milp_module.BY_UNIQUENESS
     assert [s.exact for s in res.solutions] == [s.exact for s in ref.solutions]
     two = ncopt.LCP([[-1.0, 0.0], [0.0, 1.0]], [1.0, 1.0])
     res2 = ncopt.solve(two, method="milp")
-    assert res2.complete and res2.info["closed_by"] == "tree" and res2.count == 2
+    assert res2.complete and res2.info["complete_by"] == milp_module.BY_TREE and res2.count == 2

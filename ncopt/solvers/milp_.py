@@ -65,7 +65,8 @@ enforce).  What makes it fast:
   (:mod:`._milp_unique`: the exact principal pivot transform that moves it to
   ``z' = 0``, where a quadratic (Q) with A proven positive definite and ``g = G q'``
   proven positive admits no other solution; (G, R) proposed by an SDP in SCS).  Proven,
-  it closes the search (``info["closed_by"] = "uniqueness"``, else ``"tree"``);
+  it closes the search (``info["complete_by"] = "uniqueness proof (pivot_quadratic)"``,
+  else ``"branch and bound"``; the circular-cone solver names its own proof the same way);
 * an LP point that is already complementary is decided at once (its solution and its
   isolation become known high in the tree);
 * power-of-two equilibration of ``[M q]`` chosen from the exponents of the exact data,
@@ -82,7 +83,7 @@ For ``engine="bnb"``, ``complete=True`` is a proof for the exact rational data: 
 tree was exhausted, and every pattern was decided exactly at a leaf, or passes through
 a solution proven isolated in exact arithmetic, or lies in a node proven empty
 (``info["proofs"]`` counts the nodes each kind of certificate closed) -- or the one
-solution found was proven unique for the exact data (``info["closed_by"]``).  The float
+solution found was proven unique for the exact data (``info["complete_by"]``).  The float
 solver's tolerances never enter the proof.  ``engine="highs"`` never says
 ``complete=True``: its final infeasibility is HiGHS's claim within its feasibility and
 integrality tolerances (``info["certified"] = False``, the reason in
@@ -127,6 +128,8 @@ AUTO_CUT_NODES = 1500
 #: the uniqueness proof (an SDP, ~1.4 s at k = 28, ~45 s at k = 100) is tried after this
 #: many nodes: the k = 28 benchmark trees end below it (measured: at most 1,507 nodes, 1 s)
 UNIQUE_NODES = 4000
+#: ``info["complete_by"]`` of a complete ``engine="bnb"`` search: what it rests on
+BY_TREE, BY_UNIQUENESS = "branch and bound", "uniqueness proof (pivot_quadratic)"
 
 
 def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
@@ -169,8 +172,8 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
         (patterns reached only at t = 0), ``spurious_patterns`` (proposed by the float
         solver, rejected exactly), ``certified``, ``completeness`` (what
         ``complete`` rests on), ``proofs`` (how the pruned nodes were proven empty),
-        ``closed_by`` (``"tree"`` or ``"uniqueness"``; ``uniqueness``: how the attempt
-        ended, when one was made)
+        ``complete_by`` (``"branch and bound"`` or ``"uniqueness proof
+        (pivot_quadratic)"``; ``uniqueness``: how the attempt ended, when one was made)
         and, when stopped or failed, ``stopped`` and ``message``.
 
     Examples
@@ -336,7 +339,7 @@ class _BranchAndBound(_Search):
                       "uncertified_infeasible": 0, "undecided_lps": 0, "pruned_quadratic": 0,
                       "quadratic_tests": 0, "cuts_added": 0, "pruned_by_multipliers": 0,
                       "pruned_by_nnls_farkas": 0,
-                      "quadratic": "not used", "closed_by": "tree"}
+                      "quadratic": "not used", "complete_by": BY_TREE}
         self.lp: NodeLP | None = None
         self.current_t = 0.0
         self.qt: QuadraticTest | None = None
@@ -357,7 +360,7 @@ class _BranchAndBound(_Search):
         self.stats["uniqueness"] = got["reason"]
         if got["proven"]:
             self.stack.clear()
-            self.stats["closed_by"] = "uniqueness"
+            self.stats["complete_by"] = BY_UNIQUENESS
         return bool(got["proven"])
 
     def stop(self, why: str) -> None:
@@ -366,7 +369,7 @@ class _BranchAndBound(_Search):
         self.missed_t = max([t for _, t, _ in self.stack] + [self.current_t])
 
     def completeness(self, complete: bool) -> str:
-        if complete and self.stats.get("closed_by") == "uniqueness":
+        if complete and self.stats.get("complete_by") == BY_UNIQUENESS:
             return ("uniqueness proven for the exact data: the principal pivot transform "
                     "at the solution found and a convex quadratic, proven positive "
                     "definite with a positive linear term, that every solution satisfies")
