@@ -158,10 +158,10 @@ def main() -> None:
             t0 = time.perf_counter()
             res = ncopt.solve(lcp, method="milp", time_limit=args.limit)
             took = time.perf_counter() - t0
-            done = "proven complete" if res.complete else f"NOT complete ({res.status.value})"
+            done = (f"proven complete by {res.info['complete_by']}" if res.complete
+                    else f"NOT complete ({res.status.value})")
             print(f"  seed {seed}: {res.count} solution(s), {done}, {res.info['nodes']} nodes, "
-                  f"complete by {res.info.get('complete_by')}, proofs {res.info['proofs']}, "
-                  f"{took:.2f} s")
+                  f"proofs {res.info['proofs']}, {took:.2f} s")
 
 
 def stress(n: int) -> None:

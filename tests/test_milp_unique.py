@@ -112,3 +112,16 @@ def test_milp_closes_by_uniqueness_and_agrees_with_enumeration(monkeypatch):
     two = ncopt.LCP([[-1.0, 0.0], [0.0, 1.0]], [1.0, 1.0])
     res2 = ncopt.solve(two, method="milp")
     assert res2.complete and res2.info["complete_by"] == milp_module.BY_TREE and res2.count == 2
+
+
+def test_a_stopped_search_names_nothing_its_list_rests_on():
+    """``info["complete_by"]`` names what a complete list rests on; a search stopped by
+    ``max_nodes`` has no complete list, so no such key (it said "branch and bound")."""
+    from ncopt.studies.bench import multibody_problem
+
+    lcp = multibody_problem(20, seed=0).mapping().lcp()
+    res = ncopt.solve(lcp, method="milp", max_nodes=2)
+    assert not res.complete and res.status is ncopt.Status.LIMIT_REACHED
+    assert "complete_by" not in res.info
+    full = ncopt.solve(lcp, method="milp")
+    assert full.complete and full.info["complete_by"] == milp_module.BY_TREE

@@ -172,7 +172,7 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
         (patterns reached only at t = 0), ``spurious_patterns`` (proposed by the float
         solver, rejected exactly), ``certified``, ``completeness`` (what
         ``complete`` rests on), ``proofs`` (how the pruned nodes were proven empty),
-        ``complete_by`` (``"branch and bound"`` or ``"uniqueness proof
+        ``complete_by`` when complete (``"branch and bound"`` or ``"uniqueness proof
         (pivot_quadratic)"``; ``uniqueness``: how the attempt ended, when one was made)
         and, when stopped or failed, ``stopped`` and ``message``.
 
@@ -288,6 +288,8 @@ class _Recorder:
             "raw_z": tuple(self.raw),
             "completeness": search.completeness(complete),
         })
+        if not complete:  # what a complete list rests on: nothing to name
+            info.pop("complete_by", None)
         if stopped:
             info["stopped"] = search.stopped
             info["missed_t_bound"] = float(search.missed_t)
