@@ -60,7 +60,8 @@ def pivot_transform(lcp, support):
     em, eq = lcp.exact
     k = lcp.k
     a = [int(i) for i in support]
-    b = [i for i in range(k) if i not in set(a)]
+    in_a = set(a)
+    b = [i for i in range(k) if i not in in_a]
     E = em.entries
     q = [fmpq_of(v) for v in eq]
     M = [[fmpq_of(v) for v in row] for row in E]
