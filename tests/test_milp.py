@@ -501,10 +501,14 @@ def test_quadratic_on_random_lcps_matches_brute_force(seed):
 def test_an_invalid_cut_would_be_caught(monkeypatch):
     # The search trusts each cut's validity; a cut that cuts off a true solution loses
     # it, and the comparison with brute force sees that -- the cut proofs carry weight.
+    # (A case whose search adds cuts before it has met every solution: with the
+    # quadratic of this session's find_quadratic, k = 10, mu 1.5, seed 6 met all three
+    # first, so no invalid cut could lose one.)
     from ncopt.solvers import _milp_quad
 
-    lcp = multibody_problem(k=10, mu_max=1.5, seed=6).lcp()
+    lcp = multibody_problem(k=8, mu_max=2.0, seed=7).lcp()
     ref, _ = exact_solution_set(lcp)
+    assert len(ref) == 2
     real = _milp_quad.Quadratic.cut
 
     def shallow(self, z0):

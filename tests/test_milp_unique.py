@@ -8,7 +8,7 @@ import pytest
 import ncopt
 import ncopt.solvers.milp_ as milp_module
 from ncopt.solvers._milp_data import prepare
-from ncopt.solvers._milp_unique import pivot_transform, prove_unique
+from ncopt.solvers._milp_unique import pivot_transform, polish_certificate, prove_unique
 
 
 def _pd_problem(k: int, seed: int) -> ncopt.LCP:
@@ -89,14 +89,73 @@ def test_tampered_certificates_fail():
     G, or a G whose g = G q has a negative entry must not prove anything."""
     lcp = ncopt.LCP([[2.0, 1.0], [-1.0, 2.0]], [1.0, 1.0])
     R = np.zeros((2, 2))
-    assert prove_unique(lcp, [], G=np.eye(2), R=R)["proven"]
-    assert not prove_unique(lcp, [], G=-np.eye(2), R=R)["proven"]
-    assert not prove_unique(lcp, [], G=np.array([[1.0, 0.1], [0.0, 1.0]]), R=R)["proven"]
+    # polish=False: the check of the pair given, not of a repaired one
+    assert prove_unique(lcp, [], G=np.eye(2), R=R, polish=False)["proven"]
+    assert not prove_unique(lcp, [], G=-np.eye(2), R=R, polish=False)["proven"]
+    assert not prove_unique(lcp, [], G=np.array([[1.0, 0.1], [0.0, 1.0]]), R=R,
+                            polish=False)["proven"]
     # A = [[1, 0], [0, 0.04]] - ... stays PD but g = G q = (1 - 0.9*1, ...) checks sign:
     Gneg = np.array([[1.0, -1.5], [0.0, 1.0]])
     data = prepare(pivot_transform(lcp, []), equilibrate=False)
     assert (Gneg @ data.q)[0] < 0
-    assert not prove_unique(lcp, [], G=Gneg, R=R)["proven"]
+    assert not prove_unique(lcp, [], G=Gneg, R=R, polish=False)["proven"]
+
+
+# M = [[1, 2], [-2, 1/100]], q = (1, 1): sym(M) = diag(1, 1/100) is positive definite, so
+# z = 0 is the only solution and G = I, R = 0 is a certificate (A = diag(1, 1/100),
+# g = q).  The proposal G0 = diag(1, 1/1000) misses the cone: G0 M = [[1, 2],
+# [-1/500, 1/100000]], sym(G0 M) = [[1, 999/1000], [999/1000, 1/100000]], whose
+# determinant 1/100000 - 0.998001 < 0 -- one negative eigenvalue, while g = (1, 1/1000) > 0.
+_NEAR = ncopt.LCP([[1.0, 2.0], [-2.0, 0.01]], [1.0, 1.0])
+_G_MISS = np.diag([1.0, 0.001])
+
+
+def test_polish_repairs_a_certificate_that_misses_the_cone():
+    """The unpolished proposal fails at the positive definiteness of A (the
+    determinant above); the polish from it yields a pair that passes the full check
+    (verify_quadratic and g > 0) -- and that pair, checked again on its own without a
+    polish, proves it too, so the proof rests on the pair, not on the polish."""
+    R = np.zeros((2, 2))
+    plain = prove_unique(_NEAR, [], G=_G_MISS, R=R, polish=False)
+    assert not plain["proven"] and plain["reason"] == "A not proven positive definite"
+    got = prove_unique(_NEAR, [], G=_G_MISS, R=R)
+    assert got["proven"] and got["polished"], got
+    assert got["unpolished"] == "A not proven positive definite"
+    data = prepare(pivot_transform(_NEAR, []), equilibrate=False)
+    Gp, Rp = polish_certificate(data.M, data.q, _G_MISS, R)
+    off = ~np.eye(2, dtype=bool)
+    assert np.all(Gp[off] <= 0.0) and np.all(Rp >= 0.0) and np.all(Gp @ data.q > 0.0)
+    A = 0.5 * (Gp @ data.M + data.M.T @ Gp.T) - Rp
+    assert np.linalg.eigvalsh(A)[0] > 0.0
+    assert prove_unique(_NEAR, [], G=Gp, R=Rp, polish=False)["proven"]
+
+
+def test_a_broken_polish_is_refused(monkeypatch):
+    """Whatever the polish returns is checked like any proposal: a polish that hands back
+    G = -I (A = -sym(M), negative definite), a positive off-diagonal, or a G with
+    g = G q < 0 (row 0: 1 - 2 * 1 = -1) proves nothing."""
+    import ncopt.solvers._milp_unique as unique
+
+    R = np.zeros((2, 2))
+    for bad in (-np.eye(2), np.array([[1.0, 0.5], [0.0, 1.0]]),
+                np.array([[1.0, -2.0], [0.0, 1.0]])):
+        monkeypatch.setattr(unique, "polish_certificate", lambda *a, b=bad, **kw: (b, R))
+        got = prove_unique(_NEAR, [], G=_G_MISS, R=R)
+        assert not got["proven"] and got["polished"], got
+
+
+def test_polish_keeps_the_linear_term_positive():
+    """find_quadratic with q keeps G q >= 1e-9 q (then scaled by 1/||G||_F <= 1) at
+    every iterate: started from a G whose first row gives G q < 0 (1 - 3 = -2), the
+    result has G q > 0 and a nonpositive off-diagonal."""
+    from ncopt.solvers._milp_quad import find_quadratic
+
+    M = np.array([[1.0, 2.0], [-2.0, 0.01]])
+    q = np.array([1.0, 1.0])
+    G0 = np.array([[1.0, -3.0], [0.0, 1.0]])
+    G, R, lam = find_quadratic(M, max_iter=50, start=(G0, np.zeros((2, 2))), mu=0.01, q=q)
+    assert np.all(G @ q > 0.0) and G[0, 1] <= 0.0 and G[1, 0] <= 0.0
+    assert np.all(R >= 0.0) and np.array_equal(R, R.T)
 
 
 def test_milp_closes_by_uniqueness_and_agrees_with_enumeration(monkeypatch):

@@ -135,20 +135,62 @@ def single_threaded_blas():
 
 
 # -- finding G and R -----------------------------------------------------------------------
-def _project(G: np.ndarray, R: np.ndarray):
-    d = np.diag(G).copy()
-    G = np.minimum(G, 0.0)
-    np.fill_diagonal(G, d)
+#: gradient step ``_STEP mu / lip`` of :func:`find_quadratic` (lip bounds ``||M||_2^2``-ish:
+#: the soft-min's gradient is ``lip / mu``-Lipschitz, and the accelerated method with
+#: restarts tolerates a long step; measured at k = 28 to 60: 128 with mu halved every 75
+#: steps reaches lambda_min within 10% of the 64 / 150 schedule in half the steps)
+_STEP = 128.0
+
+
+def _floor_rows(G: np.ndarray, q: np.ndarray, floor: np.ndarray) -> np.ndarray:
+    """The nearest matrix (Frobenius) to G with a nonpositive off-diagonal and
+    ``G q >= floor`` (q > 0), row by row.
+
+    Row i's projection is ``x(tau) = P(G_i + tau q)`` (P clips the off-diagonal at 0) with
+    the least ``tau >= 0`` such that ``x(tau) q >= floor_i``: the KKT conditions of the
+    projection onto a box intersected with one half-space.  ``x(tau) q`` increases (the
+    diagonal alone gives slope ``q_i^2``), so tau is found by bisection on
+    ``[0, (floor_i - x(0) q) / q_i^2]``, where the upper end is feasible.
+    """
+    k = q.size
+    off = ~np.eye(k, dtype=bool)
+
+    def at(tau):
+        X = G + tau[:, None] * q[None, :]
+        return np.where(off, np.minimum(X, 0.0), X)
+
+    X = at(np.zeros(k))
+    short = X @ q < floor
+    if not short.any():
+        return X
+    lo = np.zeros(k)
+    hi = np.where(short, (floor - X @ q) / (q * q), 0.0)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        ok = at(mid) @ q >= floor
+        hi = np.where(ok, mid, hi)
+        lo = np.where(ok, lo, mid)
+    return at(hi)
+
+
+def _project(G: np.ndarray, R: np.ndarray, q: np.ndarray | None = None):
+    if q is None:
+        d = np.diag(G).copy()
+        G = np.minimum(G, 0.0)
+        np.fill_diagonal(G, d)
+    else:
+        G = _floor_rows(G, q, 1e-9 * q)
     n = float(np.linalg.norm(G))
     if n > 1.0:
-        G = G / n
+        G = G / n  # G q >= 1e-9 q / n stays >= 0
     R = np.maximum(0.5 * (R + R.T), 0.0)
     np.fill_diagonal(R, 0.0)
     return G, R
 
 
-def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: int = 4000,
-                   halve_every: int = 150):
+def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: int = 2000,
+                   halve_every: int = 75, *, start=None, mu: float | None = None,
+                   q: np.ndarray | None = None):
     """``(G, R, lambda_min)`` from the smoothed eigenvalue maximisation (see the module),
     the best iterate found; lambda_min <= 0 means no ellipsoid was found.
 
@@ -156,18 +198,30 @@ def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: in
     ``F_mu(G, R) = -mu log sum_i exp(-lambda_i(A) / mu)``, whose gradient is
     ``(W M^T, -W)`` with W the soft-min eigenprojector; mu is halved every
     ``halve_every`` steps.  It stops when lambda_min has been positive and has gained
-    less than 2% over the last ``2 halve_every`` steps, at ``max_iter``, or at the
-    deadline.
+    less than 2% over the last ``2 halve_every`` steps, when (started from scratch) it
+    is still negative and has gained less than a tenth of its size over them, at
+    ``max_iter``, or at the deadline.
+
+    ``start=(G, R)`` starts from another proposal (scaled to ``||G||_F <= 1``; a polish
+    of an SDP solver's answer), ``mu`` sets the first smoothing (default
+    ``0.1 max |lambda(sym M)| / sqrt(k)``), and ``q`` (> 0) keeps ``G q >= 1e-9 q`` at
+    every iterate (the uniqueness proof's ``g > 0``, :mod:`._milp_unique`).
     """
     deadline = deadline if deadline is not None else Deadline.none()
     M = np.asarray(M, dtype=float)
     k = M.shape[0]
-    G = np.eye(k) / math.sqrt(k)
-    R = np.zeros((k, k))
+    if start is None:
+        G, R = np.eye(k) / math.sqrt(k), np.zeros((k, k))
+    else:
+        G, R = (np.array(v, dtype=float) for v in start)
+    if q is not None:
+        q = np.asarray(q, dtype=float)
+    G, R = _project(G, R, q)
     lip = (float(np.linalg.norm(M, 2)) + 1.0) ** 2
     with single_threaded_blas():
-        lam0 = np.linalg.eigvalsh(0.5 * (M + M.T))
-        mu = 0.1 * float(np.abs(lam0).max()) / math.sqrt(k)
+        if mu is None:
+            lam0 = np.linalg.eigvalsh(0.5 * (M + M.T))
+            mu = 0.1 * float(np.abs(lam0).max()) / math.sqrt(k)
         if not mu > 0.0:
             return G, R, -math.inf
         Gy, Ry, t, F_prev = G, R, 1.0, -math.inf
@@ -188,8 +242,8 @@ def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: in
                 t = 1.0  # adaptive restart of the momentum
             F_prev = F
             W = (V * (wts / s)) @ V.T
-            step = 64.0 * mu / lip
-            Gn, Rn = _project(Gy + step * (W @ M.T), Ry - step * W)
+            step = _STEP * mu / lip
+            Gn, Rn = _project(Gy + step * (W @ M.T), Ry - step * W, q)
             tn = 0.5 * (1.0 + math.sqrt(1.0 + 4.0 * t * t))
             Gy = Gn + ((t - 1.0) / tn) * (Gn - G)
             Ry = Rn + ((t - 1.0) / tn) * (Rn - R)
@@ -200,9 +254,14 @@ def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: in
             if it - mark[0] >= 2 * halve_every:
                 if best[0] > 0.0 and best[0] < 1.02 * mark[1]:
                     break
+                # still negative and gaining less than a tenth of its size: give up
+                # (measured: an ascent that ends positive gains >= 60% a window then)
+                if (start is None and best[0] <= 0.0 < mark[0]
+                        and best[0] - mark[1] < 0.1 * -mark[1]):
+                    break
                 mark = (it, best[0])
         # the iterates y are extrapolations: project the best one and measure it again
-        G, R = _project(best[1], best[2])
+        G, R = _project(best[1], best[2], q)
         lam_best = float(np.linalg.eigvalsh(0.5 * (G @ M + M.T @ G.T) - R)[0])
     return G, R, lam_best
 

@@ -28,6 +28,15 @@ bounds lambda_min(A) below for the exact M', and ``fl(g) - err_g > 0`` bounds th
 g below.  A solution set with two or more points can never pass (the second point
 would violate the proven strict inequality), and a degenerate solution is not tried.
 
+When the optimum of the SDP is small, SCS's answer (accurate to about 1e-4 relative)
+can miss the cone: at k = 100 (seed 1 of the benchmark) ``lambda_min(A) = -1.7e-5``
+against a best margin near 1e-6.  :func:`polish_certificate` then repairs it with the
+projected-gradient ascent of :func:`._milp_quad.find_quadratic` started from SCS's
+(G, R), with a first smoothing of the size of the defect and ``G q' >= 1e-9 q'`` kept at
+every step (each row projected onto the sign pattern and that half-space), so the
+polished pair meets the sign pattern and ``g > 0`` by construction and only has to
+pass the same proof.  The polish changes the proposal, never the proof.
+
 References
 ----------
 R. W. Cottle, J.-S. Pang, R. E. Stone, *The Linear Complementarity Problem* (1992),
@@ -44,9 +53,9 @@ import numpy as np
 
 from .._common.deadline import Deadline
 from ._milp_data import prepare
-from ._milp_quad import single_threaded_blas, verify_quadratic
+from ._milp_quad import find_quadratic, single_threaded_blas, verify_quadratic
 
-__all__ = ["pivot_transform", "propose_certificate", "prove_unique"]
+__all__ = ["pivot_transform", "polish_certificate", "propose_certificate", "prove_unique"]
 
 
 def pivot_transform(lcp, support):
@@ -144,12 +153,50 @@ def propose_certificate(M: np.ndarray, q: np.ndarray, time_limit: float | None =
     return Gv, Rv * sc
 
 
-def prove_unique(lcp, support, deadline: Deadline | None = None, G=None, R=None) -> dict:
+def polish_certificate(M: np.ndarray, q: np.ndarray, G: np.ndarray, R: np.ndarray,
+                       deadline: Deadline | None = None, max_iter: int = 1000):
+    """``(G, R)`` repaired from a proposal that misses the cone (see the module): the
+    ascent of :func:`._milp_quad.find_quadratic` from ``(G, R) / ||G||_F`` with
+    ``G q >= 1e-9 q`` kept (q > 0), first smoothing ``|lambda_min(A)|`` (at least 1e-9
+    of the spread of A's eigenvalues).  Still a proposal: :func:`prove_unique` proves
+    it or refuses it.  None when the ascent finds no positive lambda_min."""
+    M = np.asarray(M, dtype=float)
+    q = np.asarray(q, dtype=float)
+    n = float(np.linalg.norm(G))
+    if not (n > 0.0 and np.isfinite(n) and np.all(q > 0.0)):
+        return None
+    G, R = np.asarray(G, dtype=float) / n, np.asarray(R, dtype=float) / n
+    with single_threaded_blas():
+        lam = np.linalg.eigvalsh(0.5 * (G @ M + M.T @ G.T) - R)
+    mu = max(abs(float(lam[0])), 1e-9 * float(lam[-1] - lam[0]))
+    if not mu > 0.0:
+        return None
+    Gp, Rp, lam_min = find_quadratic(M, deadline, max_iter=max_iter, start=(G, R), mu=mu, q=q)
+    return (Gp, Rp) if lam_min > 0.0 else None
+
+
+def _check(data, G, R):
+    """(proven?, reason, mu) of a certificate for the transformed data."""
+    with single_threaded_blas():
+        quad = verify_quadratic(data, G, R)
+    if quad is None:
+        return False, "A not proven positive definite", None
+    if not np.all(quad.g - quad.err_g > 0.0):
+        return False, "g > 0 not proven", None
+    return True, "principal pivot transform and a proven quadratic", quad.mu
+
+
+def prove_unique(lcp, support, deadline: Deadline | None = None, G=None, R=None,
+                 polish: bool = True) -> dict:
     """Try to prove that the nondegenerate solution with ``support`` is the only one.
 
     Returns a dict with ``"proven"`` (bool) and ``"reason"``; proven only when the
     certificate passes the checks of the module for the exact data.  ``G, R`` given:
     that certificate (for the transformed data) is checked instead of solving the SDP.
+    A certificate that fails is polished (:func:`polish_certificate`; ``polish=False``:
+    not) and the polished one checked the same way (``"polished": True``, and the
+    first failure in ``"unpolished"``).  SCS is given 75% of the time (it overruns by its
+    set-up, about 2.5 s at k = 100), the polish the rest.
     """
     deadline = deadline if deadline is not None else Deadline.none()
     pt = pivot_transform(lcp, support)
@@ -160,15 +207,23 @@ def prove_unique(lcp, support, deadline: Deadline | None = None, G=None, R=None)
         return {"proven": False, "reason": "degenerate solution (q' has a zero)"}
     data = prepare(pt, equilibrate=False)
     if G is None:
-        got = propose_certificate(data.M, data.q, deadline.remaining())
+        left = deadline.remaining()
+        got = propose_certificate(data.M, data.q, None if left is None else 0.75 * left)
         if got is None:
             return {"proven": False, "reason": "the SDP found no certificate"}
         G, R = got
-    with single_threaded_blas():
-        quad = verify_quadratic(data, G, R)
-    if quad is None:
-        return {"proven": False, "reason": "A not proven positive definite"}
-    if not np.all(quad.g - quad.err_g > 0.0):
-        return {"proven": False, "reason": "g > 0 not proven"}
-    return {"proven": True, "reason": "principal pivot transform and a proven quadratic",
-            "mu": quad.mu}
+    ok, reason, mu = _check(data, G, R)
+    if ok or not polish:
+        return {"proven": ok, "reason": reason, "mu": mu} if ok else {"proven": False,
+                                                                      "reason": reason}
+    first = reason
+    got = polish_certificate(data.M, data.q, G, R, deadline)
+    if got is None:
+        return {"proven": False, "reason": f"{first}; the polish found no certificate",
+                "unpolished": first}
+    ok, reason, mu = _check(data, *got)
+    out = {"proven": ok, "reason": reason if ok else f"{first}; polished: {reason}",
+           "polished": True, "unpolished": first}
+    if ok:
+        out["mu"] = mu
+    return out
