@@ -25,7 +25,9 @@ time to a proven-complete list or the limit ``--limit`` (issue #12: k = 60 withi
 with the nodes explored.  Every prune is a proof for the exact data (issue #9): the
 ``proofs`` column says how many nodes each kind of certificate closed, and ``complete by``
 whether the tree was exhausted or the one solution found was proven unique
-(``ncopt/solvers/_milp_unique.py``, tried after 4000 nodes).
+(``ncopt/solvers/_milp_unique.py``, tried after 4000 nodes).  One-off costs (imports,
+compiled code, the first use of scipy.optimize and SCS) are paid by an untimed warm-up
+and printed apart.
 
 ``--stress N`` instead tallies N cases of each stress family of
 ``tests/test_stress_milp.py`` (both engines): decided exactly (complete and right) or
@@ -80,6 +82,19 @@ def plain_cvxpy(M: np.ndarray, q: np.ndarray, time_limit: float = 600.0):
     return found, solves, False
 
 
+def warm_scs() -> None:
+    """SCS through cvxpy once, on ``max t`` with ``[[1, t], [t, 1]] >> 0`` (t = 1): the
+    imports and set-up the uniqueness proof's first SDP would otherwise pay."""
+    import warnings
+
+    import cvxpy as cp
+
+    X = cp.Variable((2, 2), symmetric=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cp.Problem(cp.Maximize(X[0, 1]), [X >> 0, cp.diag(X) == 1]).solve(solver=cp.SCS)
+
+
 def contact_lcp(k: int, seed: int, mu_max: float):
     import ncopt.studies.bench
 
@@ -103,17 +118,23 @@ def main() -> None:
         return stress(args.stress)
 
     print(f"contact-like LCPs from random mechanics, mu in [0, {args.mu_max}]")
-    # one-off costs (imports of cvxpy, HiGHS and flint, loading numba's cached machine
-    # code) are paid once per process, untimed below and reported apart, so the ratio
-    # compares the two searches, not which one happens to run first
+    # one-off costs are paid once per process, untimed below and reported apart, so the
+    # ratio compares the two searches, not which one happens to run first: the imports
+    # of cvxpy, HiGHS and flint, loading numba's cached machine code (Lemke), and every
+    # import a timed search would pay on its first use -- scipy.optimize (the NNLS of
+    # the quadratic node test, 0.3 s; cuts="on" reaches it on a small problem) and SCS
+    # through cvxpy (the uniqueness proof's SDP; a 2 x 2 one here)
     small = contact_lcp(8, 10 ** 6, args.mu_max)
     t0 = time.perf_counter()
     plain_cvxpy(small.M, small.q)
     t_warm_plain = time.perf_counter() - t0
     t0 = time.perf_counter()
     ncopt.solve(small, method="milp")
+    ncopt.solve(small, method="milp", cuts="on")
+    warm_scs()
     t_warm_ours = time.perf_counter() - t0
-    print(f"one-off start-up, a k = 8 problem first (untimed below): plain {t_warm_plain:.2f} s, "
+    print(f"one-off start-up, a k = 8 problem first (untimed below; ncopt: imports of "
+          f"scipy.optimize and SCS included): plain {t_warm_plain:.2f} s, "
           f"ncopt {t_warm_ours:.2f} s")
     print(f"k = {args.k}: ncopt milp vs plain cvxpy/HiGHS homogenised MILP with no-good cuts")
     print(f"{'seed':>4} {'solutions':>9} {'plain s':>9} {'(solves)':>8} {'ncopt s':>8} "

@@ -129,3 +129,54 @@ def test_search_prunes_by_nnls_farkas_and_keeps_every_solution():
         assert solution_set(sols) == ref
         used += sols.info["pruned_by_nnls_farkas"]
     assert used > 0
+
+
+def test_a_hopeless_ascent_gives_up_early(monkeypatch):
+    """Two ascents that can never end positive stop well before max_iter and are refused.
+
+    (1) M = P (I + S0) P with P = I - e e^T / k, S0 skew: z = e has z >= 0, M z = 0 and
+    z^T M z = 0, so for every admissible (G, R) (off-diagonal G <= 0, R >= 0), with
+    w = M z = 0, z^T A z = z^T G w - z^T R z = -z^T R z <= 0: lambda_min(A) > 0 is
+    impossible (a float eigenvalue may still round to +1e-17; the proof refuses it).
+    (2) the k = 40 benchmark problem of seed 0, whose ascent stalls near -4e-5: without
+    the rule for a stalled negative ascent it would spend every one of the 3000 steps.
+    """
+    from ncopt.solvers import _milp_quad
+
+    calls = []
+    real = np.linalg.eigh
+    monkeypatch.setattr(_milp_quad.np.linalg, "eigh", lambda a: calls.append(1) or real(a))
+    k = 12
+    rng = np.random.default_rng(3)
+    S0 = rng.standard_normal((k, k))
+    P = np.eye(k) - np.ones((k, k)) / k
+    M = P @ (np.eye(k) + (S0 - S0.T)) @ P
+    G, R, lam = find_quadratic(M, max_iter=3000)
+    assert lam < 1e-12 and 0 < len(calls) < 1500
+    data = prepare(ncopt.LCP(M, np.ones(k)), equilibrate=False)
+    assert verify_quadratic(data, G, R) is None
+    calls.clear()
+    data = prepare(multibody_problem(k=40, cond=1e2, mu_max=1.0, seed=0).lcp(), True)
+    G, R, lam = find_quadratic(data.M, max_iter=3000)
+    assert lam < 0.0 and len(calls) < 2000
+    assert verify_quadratic(data, G, R) is None
+
+
+@pytest.mark.parametrize("start, used", [(5, True), (10 ** 6, False)])
+def test_auto_starts_the_quadratic_at_the_node_count(monkeypatch, start, used):
+    """cuts="auto" starts the quadratic at AUTO_CUT_NODES nodes (recorded in
+    info["quadratic_started_at"]) and not before; a search shorter than that never pays
+    for it.  Either way the list is brute force's."""
+    import ncopt.solvers.milp_ as milp_module
+
+    monkeypatch.setattr(milp_module, "AUTO_CUT_NODES", start)
+    lcp = multibody_problem(k=10, mu_max=1.5, seed=6).lcp()
+    sols = ncopt.solve(lcp, method="milp")
+    assert sols.info["nodes"] > 5
+    if used:
+        assert sols.info["quadratic_started_at"] == start
+        assert sols.info["quadratic"] == "proven" and sols.info["quadratic_tests"] > 0
+    else:
+        assert sols.info["quadratic"] == "not used" and "quadratic_started_at" not in sols.info
+    ref, _ = exact_solution_set(lcp)
+    assert sols.complete and solution_set(sols) == ref

@@ -59,6 +59,7 @@ class QuadraticTest:
         """Find and prove (Q) (:mod:`._milp_quad`); on failure the search goes on
         without."""
         t0 = time.perf_counter()
+        self.stats["quadratic_started_at"] = self.stats.get("nodes", 0)
         left = self.deadline.remaining()
         budget = self.deadline.within(None if left is None else 0.3 * left)
         G, R, lam = find_quadratic(self.data.M, budget)

@@ -140,6 +140,9 @@ def single_threaded_blas():
 #: restarts tolerates a long step; measured at k = 28 to 60: 128 with mu halved every 75
 #: steps reaches lambda_min within 10% of the 64 / 150 schedule in half the steps)
 _STEP = 128.0
+#: :func:`find_quadratic` stops once a positive lambda_min gains less than this factor
+#: over ``2 halve_every`` steps
+_STOP_GAIN = 1.05
 
 
 def _floor_rows(G: np.ndarray, q: np.ndarray, floor: np.ndarray) -> np.ndarray:
@@ -252,7 +255,7 @@ def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: in
                 mu *= 0.5
                 F_prev = -math.inf
             if it - mark[0] >= 2 * halve_every:
-                if best[0] > 0.0 and best[0] < 1.02 * mark[1]:
+                if best[0] > 0.0 and best[0] < _STOP_GAIN * mark[1]:
                     break
                 # still negative and gaining less than a tenth of its size: give up
                 # (measured: an ascent that ends positive gains >= 60% a window then)
