@@ -122,13 +122,9 @@ __all__ = ["milp_", "ENGINES"]
 ENGINES = ("bnb", "highs")
 #: ``cuts=``: when the branch and bound uses the quadratic inequality (:mod:`._milp_quad`)
 CUTS = ("auto", "on", "off")
-#: ``cuts="auto"`` starts the quadratic after this many nodes: below it the search is
-#: over before the quadratic (an eigenvalue optimisation, about k^3 per step) would pay.
-#: Measured (benchmarks/bench_milp.py problems): the trees after a start at node 300 /
-#: 1500 / 1 have 321-489 / 679-1507 / 173-223 nodes at k = 28, 1805 / 3001 / 1429 at
-#: k = 60 (seed 1); once the search is this long, finding the quadratic (about 1000
-#: steps, 0.1 s at k = 28) costs less than the nodes it saves, and shorter searches
-#: (small problems) never pay for it
+#: ``cuts="auto"`` starts the quadratic after this many nodes (shorter searches never pay
+#: for it).  Measured on the bench_milp problems, a start at node 300 / 1500 gives trees
+#: of 321-489 / 679-1507 nodes at k = 28 and 1805 / 3001 at k = 60 (seed 1)
 AUTO_CUT_NODES = 300
 #: the uniqueness proof (an SDP, ~1.4 s at k = 28, ~45 s at k = 100) is tried after this
 #: many nodes: the k = 28 benchmark trees end below it (measured: at most 1,507 nodes, 1 s)
