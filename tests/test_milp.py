@@ -501,20 +501,30 @@ def test_quadratic_on_random_lcps_matches_brute_force(seed):
 def test_an_invalid_cut_would_be_caught(monkeypatch):
     # The search trusts each cut's validity; a cut that cuts off a true solution loses
     # it, and the comparison with brute force sees that -- the cut proofs carry weight.
-    # (A case whose search adds cuts before it has met every solution: with the
-    # quadratic of this session's find_quadratic, k = 10, mu 1.5, seed 6 met all three
-    # first, so no invalid cut could lose one.)
+    # The node test is made to add a cut at every node with a minimiser (its minimum
+    # reported positive), so the test does not depend on where a search happens to cut:
+    # with the true cuts that is harmless (the cut at z* is valid wherever z* lies, and
+    # the LP decides), with cuts far too deep the list loses a solution.
     from ncopt.solvers import _milp_quad
 
-    lcp = multibody_problem(k=8, mu_max=2.0, seed=7).lcp()
+    lcp = multibody_problem(k=10, mu_max=1.5, seed=6).lcp()
     ref, _ = exact_solution_set(lcp)
-    assert len(ref) == 2
-    real = _milp_quad.Quadratic.cut
+    assert len(ref) == 3
+    real_cut, real_min = _milp_quad.Quadratic.cut, _milp_quad.Quadratic.node_minimum
+
+    def always_cut(self, *args, **kwargs):
+        got = real_min(self, *args, **kwargs)
+        if got is None or got[1] is None:
+            return got
+        return (max(got[0], 1.0),) + tuple(got[1:])
 
     def shallow(self, z0):
-        c, beta = real(self, z0)
+        c, beta = real_cut(self, z0)
         return c, beta - 1.0 * (1.0 + abs(beta))  # far too deep: not valid
 
+    monkeypatch.setattr(_milp_quad.Quadratic, "node_minimum", always_cut)
+    sols = _agrees_with_brute_force(lcp, cuts="on")  # valid cuts everywhere: no loss
+    assert sols.info["cuts_added"] > 0
     monkeypatch.setattr(_milp_quad.Quadratic, "cut", shallow)
     sols = ncopt.solve(lcp, method="milp", cuts="on")
     assert sols.info["cuts_added"] > 0 and sols.count < len(ref)

@@ -201,7 +201,7 @@ def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: in
     ``F_mu(G, R) = -mu log sum_i exp(-lambda_i(A) / mu)``, whose gradient is
     ``(W M^T, -W)`` with W the soft-min eigenprojector; mu is halved every
     ``halve_every`` steps.  It stops when lambda_min has been positive and has gained
-    less than 2% over the last ``2 halve_every`` steps, when (started from scratch) it
+    less than 5% over the last ``2 halve_every`` steps, when (started from scratch) it
     is still negative and has gained less than a tenth of its size over them, at
     ``max_iter``, or at the deadline.
 
@@ -258,8 +258,8 @@ def find_quadratic(M: np.ndarray, deadline: Deadline | None = None, max_iter: in
                 if best[0] > 0.0 and best[0] < _STOP_GAIN * mark[1]:
                     break
                 # still negative and gaining less than a tenth of its size: give up
-                # (measured: an ascent that ends positive gains >= 60% a window then)
-                if (start is None and best[0] <= 0.0 < mark[0]
+                # (measured: an ascent that ends positive gains >= 70% a window then)
+                if (start is None and mark[0] > 0 and best[0] <= 0.0
                         and best[0] - mark[1] < 0.1 * -mark[1]):
                     break
                 mark = (it, best[0])

@@ -127,7 +127,7 @@ CUTS = ("auto", "on", "off")
 #: of 321-489 / 679-1507 nodes at k = 28 and 1805 / 3001 at k = 60 (seed 1)
 AUTO_CUT_NODES = 300
 #: the uniqueness proof (an SDP, ~1.4 s at k = 28, ~45 s at k = 100) is tried after this
-#: many nodes: the k = 28 benchmark trees end below it (measured: at most 1,507 nodes, 1 s)
+#: many nodes: the k = 28 benchmark trees end below it (measured: at most 489 nodes, 1 s)
 UNIQUE_NODES = 4000
 #: ``info["complete_by"]`` of a complete ``engine="bnb"`` search: what it rests on
 BY_TREE, BY_UNIQUENESS = "branch and bound", "uniqueness proof (pivot_quadratic)"
