@@ -59,6 +59,7 @@ import math
 import numpy as np
 
 from .._common.deadline import Deadline, TimeLimitReached
+from . import _kernels_milp
 from ._milp_data import ETA, MilpData
 
 __all__ = ["NodeLP", "CERTIFICATES"]
@@ -89,6 +90,7 @@ class NodeLP:
         self.deadline = deadline if deadline is not None else Deadline.none()
         self.inf = highspy.kHighsInf
         self._kbasic = highspy.HighsBasisStatus.kBasic
+        self._ok = highspy.HighsStatus.kOk
         M, q = data.M, data.q
         self.E = np.hstack([-M, np.eye(k)])
         self.absE = np.abs(self.E)
@@ -117,6 +119,8 @@ class NodeLP:
         self.h = h
         self.free = np.ones(2 * k, dtype=bool)  # z columns, then w (rows), then cut slacks
         self.proofs = dict.fromkeys(CERTIFICATES, 0)
+        self._kern = _kernels_milp.pick(k)
+        self._kinds = {}  # HiGHS model status -> status_kind (a dict built per call)
 
     def _set_rows(self, M, q, dM, dq) -> None:
         """The (extended) row data the certificates read: ``M_ext``, ``q_ext``, errors."""
@@ -124,6 +128,10 @@ class NodeLP:
         self.absM = np.abs(M)
         self.colsum = self.absM.sum(axis=0)
         self.dM = dM
+        # row-major transposes for the interval kernel (a column of M_ext is one row)
+        self.MT = np.ascontiguousarray(M.T)
+        self.absMT = np.ascontiguousarray(self.absM.T)
+        self.dMT = np.empty((0, 0)) if dM is None else np.ascontiguousarray(dM.T)
         self.q = q
         self.dq = dq
         # gamma_n = n u / (1 - n u) <= n eps for the n-term dot products over the rows,
@@ -197,13 +205,13 @@ class NodeLP:
                 raise TimeLimitReached(self.deadline.time_limit)
             set_time_limit(self.h, left)
         self.h.run()
-        kind = status_kind(self.h.getModelStatus())
+        kind = self._kind(status_kind)
         if kind == "failed":
             # Reading a dual ray or basis can leave HiGHS's simplex state unusable for
             # the next warm start (status kUnknown): solve that node from scratch.
             self.h.clearSolver()
             self.h.run()
-            kind = status_kind(self.h.getModelStatus())
+            kind = self._kind(status_kind)
         if kind == "limit" and self.deadline.expired():
             raise TimeLimitReached(self.deadline.time_limit)
         if kind == "optimal":
@@ -218,23 +226,31 @@ class NodeLP:
             return "infeasible", proof
         return "unknown", None
 
+    def _kind(self, status_kind) -> str:
+        """:func:`status_kind` of the model status, remembered per status."""
+        st = self.h.getModelStatus()
+        kind = self._kinds.get(st)
+        if kind is None:
+            kind = self._kinds[st] = status_kind(st)
+        return kind
+
     def _set_node(self, b: np.ndarray) -> None:
         """The node's fixings as column and row bounds (and :attr:`free`)."""
         k = self.k
-        cols = np.ones(2 * k + self.m, dtype=bool)
-        cols[:k][b == 0] = False
-        cols[k:2 * k][b == 1] = False
-        changed = np.flatnonzero(cols != self.free)
-        if changed.size:
-            zc = changed[changed < k]
-            if zc.size:
-                self.h.changeColsBounds(zc.size, zc.astype(np.int32), np.zeros(zc.size),
-                                        np.where(cols[zc], self.inf, 0.0))
-            rc = changed[(changed >= k) & (changed < 2 * k)] - k
-            if rc.size:
-                self.h.changeRowsBounds(rc.size, rc.astype(np.int32), -self.q[rc],
-                                        np.where(cols[k + rc], self.inf, -self.q[rc]))
-            self.free = cols
+        # (few numpy calls: this runs at every node, on k ~ 30 entries)
+        zfree, wfree = b != 0, b != 1
+        zc = np.flatnonzero(zfree != self.free[:k]).astype(np.int32)
+        rc = np.flatnonzero(wfree != self.free[k:2 * k]).astype(np.int32)
+        if zc.size:
+            self.h.changeColsBounds(zc.size, zc, np.zeros(zc.size),
+                                    np.where(zfree[zc], self.inf, 0.0))
+        if rc.size:
+            lower = -self.q[rc]
+            self.h.changeRowsBounds(rc.size, rc, lower,
+                                    np.where(wfree[rc], self.inf, lower))
+        if zc.size or rc.size:
+            # a new array: a caller may hold the old one
+            self.free = np.concatenate([zfree, wfree, self.free[2 * k:]])
 
     def prove_empty(self, b: np.ndarray, y: np.ndarray) -> bool:
         """Does the candidate Farkas vector y (over the LCP rows and the cut rows, e.g.
@@ -264,11 +280,10 @@ class NodeLP:
             return self._farkas_lp()
         y = y / float(np.abs(y).max())  # exact scaling by a float is harmless: any y > 0
         basic = self._basic()
+        if basic is not None and self._kern.interval_either(
+                *self._interval_args(), basic, y, self.gamma, self.eta):
+            return "interval"  # (both signs, the one with q^T y < 0 first)
         signs = [s for s in (1.0, -1.0) if float(self.q @ (s * y)) < 0.0] or [1.0, -1.0]
-        if basic is not None:
-            for s in signs:
-                if self._interval(s * y, basic):
-                    return "interval"
         clean = np.where(np.abs(y) <= 1e-11, 0.0, y)
         for s in signs:
             for cand in (clean, y):
@@ -348,6 +363,22 @@ class NodeLP:
         return "exact" if self.is_farkas(yv) else None
 
     def _basic(self) -> np.ndarray | None:
+        """The basic columns (z, then the w and cut slacks) as a mask, from HiGHS's basic
+        variables (one array; the basis statuses are a list of enum objects).  Any
+        square choice serves the certificates: they prove what they claim for it."""
+        k, n = self.k, self.k + self.m
+        try:
+            status, idx = self.h.getBasicVariables()
+        except Exception:  # pragma: no cover - older highspy
+            status, idx = None, None
+        if status != self._ok or idx is None or len(idx) != n:
+            return self._basic_statuses()
+        idx = np.asarray(idx, dtype=np.int64)
+        basic = np.zeros(k + n, dtype=bool)
+        basic[np.where(idx >= 0, idx, k - 1 - idx)] = True  # row r is -1 - r
+        return basic if int(np.count_nonzero(basic)) == n else None
+
+    def _basic_statuses(self) -> np.ndarray | None:
         try:
             basis = self.h.getBasis()
         except Exception:  # pragma: no cover
@@ -360,90 +391,26 @@ class NodeLP:
     def _targets(self, y: np.ndarray, basic: np.ndarray):
         """``(t, Z, W)``: the basic ``E_j^T y`` (z columns Z first, then the w columns
         W) with rounding-level values set to 0, or None when a free basic target would
-        be negative."""
-        k = self.k
-        Z = np.flatnonzero(basic[:k])
-        W = np.flatnonzero(basic[k:])
-        ymax = float(np.abs(y).max())
-        cz = -(self.M[:, Z].T @ y)
-        tz = np.where(np.abs(cz) <= 1e-9 * (self.colsum[Z] * ymax), 0.0, cz)
-        tw = np.where(np.abs(y[W]) <= 1e-9 * ymax, 0.0, y[W])
-        if np.any(tz[self.free[Z]] < 0.0) or np.any(tw[self.free[k + W]] < 0.0):
+        be negative (:func:`._kernels_milp.targets`)."""
+        n = self.k + self.m
+        t, Z, W = np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+        nz, nw = self._kern.targets(self.MT, self.colsum, self.free, basic,
+                                    np.ascontiguousarray(y, dtype=float), t, Z, W)
+        if nz < 0:
             return None
-        return np.concatenate([tz, tw]), Z, W
+        return t[:nz + nw], Z[:nz], W[:nw]
+
+    def _interval_args(self):
+        return (self.MT, self.absMT, self.dMT, self.dM is not None, self.q, self.dq,
+                self.colsum, self.free)
 
     def _interval(self, y: np.ndarray, basic: np.ndarray) -> bool:
-        """Prove an exact Farkas vector exists next to y (see the module, step 1).
-
-        A basic w_i column is ``e_i``, so ``y*_i = t_i`` exactly for the basic rows W;
-        only the rows R = not W are uncertain, through the square system
-        ``-M[R, Z]^T y*_R = t_Z + M[W, Z]^T t_W`` (Z: the basic z columns), enclosed
-        with an approximate inverse X of ``A = -M[R, Z]^T``.
-        """
-        k = self.k
-        tc = self._targets(y, basic)
-        if tc is None:
-            return False
-        t, Z, W = tc
-        rmask = ~basic[k:]
-        if int(rmask.sum()) != Z.size:
-            return False
-        y = y.copy()
-        y[W] = t[Z.size:]  # exact, by the identity columns
-        M, absM, dM = self.M, self.absM, self.dM
-        absy = np.abs(y)
-        gamma, eta = self.gamma, self.eta
-        dy = 0.0
-        if Z.size:
-            MZ = M[:, Z]
-            A = -MZ[rmask].T
-            try:
-                X = np.linalg.inv(A)
-            except np.linalg.LinAlgError:
-                return False
-            if not np.all(np.isfinite(X)):
-                return False
-            # Newton steps on the basis system ``A y_R = t_Z + M[W, Z]^T y_W``: HiGHS's ray
-            # is accurate to its tolerances, and an enclosure around a y with a 1e-10
-            # residual cannot prove a reduced cost of 1e-10 (cut rows make such ties)
-            for _ in range(2):
-                y[rmask] += X @ (t[:Z.size] + MZ.T @ y)
-            absy = np.abs(y)
-            aX = np.abs(X)
-            aA = np.abs(A)
-            nX = float(aX.sum(axis=1).max())
-            n = Z.size
-            g = (float(np.abs(np.eye(n) - X @ A).sum(axis=1).max())
-                 + gamma * float((aX @ aA).sum(axis=1).max() + 1.0) + n * eta)
-            # residual t_Z - c_Z(y) with c_Z = -(M^T y)_Z, its rounding and data error
-            res = t[:n] + MZ.T @ y
-            err = gamma * (absM[:, Z].T @ absy + np.abs(t[:n]))
-            if dM is not None:
-                g += nX * float(dM[np.ix_(rmask, Z)].sum(axis=0).max())  # ||dA||_inf
-                err = err + dM[:, Z].T @ absy
-            if not g < 0.5:
-                return False
-            rho = float((np.abs(res) + err).max()) + eta
-            dy = nX / (1.0 - g) * rho * (1.0 + 4.0 * _EPS)
-        # lower bounds of c_j(y*) on the free non-basic columns; y* - y lives on R only
-        reach = np.where(rmask, dy, 0.0)
-        nbz = np.flatnonzero(self.free[:k] & ~basic[:k])
-        if nbz.size:
-            Mn, aMn = M[:, nbz], absM[:, nbz]
-            c = -(Mn.T @ y)
-            err = gamma * (aMn.T @ absy) + eta + aMn.T @ reach
-            if dM is not None:
-                err = err + dM[:, nbz].T @ (absy + reach)
-            if np.any(c - err < 0.0):
-                return False
-        nbw = self.free[k:] & rmask
-        if np.any(y[nbw] - dy < 0.0):
-            return False
-        aq = np.abs(self.q)
-        qy = float(self.q @ y) + gamma * float(aq @ absy) + eta + float(aq @ reach)
-        if dM is not None:
-            qy += float(self.dq @ (absy + reach))
-        return qy < 0.0
+        """Prove an exact Farkas vector exists next to y (see the module, step 1):
+        :func:`._kernels_milp.interval_proves`, where the enclosure and its rounding
+        bounds are."""
+        return bool(self._kern.interval_proves(
+            *self._interval_args(), basic, np.ascontiguousarray(y, dtype=float),
+            self.gamma, self.eta))
 
     def set_solution_bound(self, radius: float) -> None:
         """Every solution has ``|z|_2 <= radius`` (scaled; proven by the caller,
