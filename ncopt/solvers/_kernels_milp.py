@@ -44,8 +44,8 @@ import numpy as np
 
 from ._jitting import is_twin, jit_for, twin_of
 
-__all__ = ["targets", "invert", "interval_proves", "interval_either", "pick",
-           "COMPILED"]
+__all__ = ["targets", "invert", "enclosure", "interval_proves", "interval_either", "node_bounds",
+           "pick", "COMPILED"]
 
 _jit = jit_for(__name__)
 _TWIN = "ncopt.solvers._kernels_milp_compiled"
@@ -53,6 +53,13 @@ _TWIN = "ncopt.solvers._kernels_milp_compiled"
 COMPILED = is_twin(__name__)
 #: A rounding-level value: a target ``|c_j| <= ZERO (sum_i |M_ij|) max|y|`` is set to 0.
 ZERO = 1e-9
+
+
+@_jit
+def _top(a, b):
+    """``max(a, b)`` that keeps a NaN in either (the builtin drops a NaN second
+    argument: a bound that overflowed must not read as small)."""
+    return a if (a >= b or a != a) else b
 
 
 @_jit
@@ -141,33 +148,37 @@ def invert(A, X):
 
 
 @_jit
-def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamma, eta):
-    """Does an exact Farkas vector y* exist next to y0 (the enclosure of the module)?
+def enclosure(MT, absMT, dMT, has_dM, colsum, free, basic, y0, gamma, eta, y, R):
+    """The exact y* of the basis, enclosed: ``|y* - y| <= dy`` on the rows ``R[:n]``,
+    ``y* = y`` on the others.
 
     A basic w_i column is ``e_i``, so ``y*_i = t_i`` exactly on the basic rows W; the
     others R solve ``A y*_R = t_Z + M[W, Z]^T t_W`` with ``A = -M[R, Z]^T`` (Z the
-    basic z columns).  With X ~ A^-1 and the proven ``g >= ||I - X A_exact||_inf <
-    1/2``, ``||y* - y||_inf <= ||X|| ||t_Z + M_exact[:, Z]^T y||_inf / (1 - g)`` (Rump
-    2010, theorem 10.2 in the inf-norm); the lower bounds of ``c_j(y*)`` on the free
-    non-basic columns, of ``y*_i`` on the free w columns of R, and the upper bound of
-    ``q_exact^T y*`` then decide.  ``dMT``/``dq``: bounds on ``|exact - float|`` of
-    ``M_ext^T`` and ``q_ext`` (``has_dM`` False: the data are exact floats)."""
+    basic z columns, t their targets, :func:`targets`).  With X ~ A^-1 and the proven
+    ``g >= ||I - X A_exact||_inf``, ``g < 1/2``, A_exact is nonsingular and
+    ``||y* - y||_inf <= ||X|| ||t_Z + M_exact[:, Z]^T y||_inf / (1 - g)`` (Rump 2010,
+    section 10, in the inf-norm).  ``dMT``: a bound on ``|exact - float|`` of
+    ``M_ext^T`` (``has_dM`` False: the data are exact floats).
+
+    Fills y (y0 after two Newton steps, the targets on W) and R; returns ``(dy, n)``,
+    ``dy = -1`` when there is no enclosure (a negative free basic target, a singular or
+    ill-conditioned basis, a non-square one)."""
     k, rows = MT.shape
     t = np.empty(rows)
     Z = np.empty(rows, np.int64)
     W = np.empty(rows, np.int64)
     n, nw = targets(MT, colsum, free, basic, y0, t, Z, W)
     if n < 0:
-        return False
-    R = np.empty(rows, np.int64)
+        return -1.0, 0
     nr = 0
     for i in range(rows):
         if not basic[k + i]:
             R[nr] = i
             nr += 1
     if nr != n:
-        return False
-    y = y0.copy()
+        return -1.0, 0
+    for i in range(rows):
+        y[i] = y0[i]
     for b in range(nw):
         y[W[b]] = t[n + b]  # exact, by the identity columns
     absy = np.empty(rows)
@@ -180,7 +191,7 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
         X = np.empty((n, n))
         LU = A.copy()
         if not invert(LU, X):
-            return False
+            return -1.0, 0
         # Newton steps on the basis system: HiGHS's ray is accurate to its tolerances,
         # and an enclosure around a y with a 1e-10 residual cannot prove a reduced cost
         # of 1e-10 (cut rows make such ties)
@@ -198,6 +209,8 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
                 y[R[b]] += s
         for i in range(rows):
             absy[i] = abs(y[i])
+            if not absy[i] < np.inf:
+                return -1.0, 0
         # g = ||I - X A|| + gamma (|| |X| |A| || + 1) + n eta (+ ||X|| ||dA||)
         arow = np.empty(n)  # row sums of |A|
         for a in range(n):
@@ -224,9 +237,9 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
             s = 0.0
             for c in range(n):
                 s += abs((1.0 if c == b else 0.0) - acc[c])
-            worst = max(worst, s)
-            nX = max(nX, sx)
-            xa = max(xa, sd)
+            worst = _top(worst, s)
+            nX = _top(nX, sx)
+            xa = _top(xa, sd)
         g = worst + gamma * (xa + 1.0) + n * eta
         if has_dM:
             da = 0.0
@@ -234,10 +247,10 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
                 s = 0.0
                 for b in range(n):
                     s += dMT[Z[a], R[b]]
-                da = max(da, s)
+                da = _top(da, s)
             g += nX * da  # ||X|| ||dA||_inf
         if not g < 0.5:
-            return False
+            return -1.0, 0
         # the residual t_Z + M[:, Z]^T y, its rounding and the data error
         rho = 0.0
         for a in range(n):
@@ -253,9 +266,29 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
                 for i in range(rows):
                     d += dMT[j, i] * absy[i]
                 err = err + d
-            rho = max(rho, abs(s) + err)
+            rho = _top(rho, abs(s) + err)
         rho += eta
         dy = nX / (1.0 - g) * rho * (1.0 + gamma)
+        if not dy < np.inf:
+            return -1.0, 0
+    return dy, n
+
+
+@_jit
+def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamma, eta):
+    """Does an exact Farkas vector y* exist next to y0 (the module's step 1)?  y* is
+    :func:`enclosure`'s; the lower bounds of ``c_j(y*)`` on the free non-basic columns,
+    of ``y*_i`` on the free w columns of R, and the upper bound of ``q_exact^T y*``
+    decide (``dq``: a bound on ``|exact - float|`` of ``q_ext``)."""
+    k, rows = MT.shape
+    y = np.empty(rows)
+    R = np.empty(rows, np.int64)
+    dy, n = enclosure(MT, absMT, dMT, has_dM, colsum, free, basic, y0, gamma, eta, y, R)
+    if dy < 0.0:
+        return False
+    absy = np.empty(rows)
+    for i in range(rows):
+        absy[i] = abs(y[i])
     # y* - y lives on R only, within dy
     reach = np.zeros(rows)
     for b in range(n):
@@ -276,11 +309,11 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
                 for i in range(rows):
                     d += dMT[j, i] * (absy[i] + reach[i])
                 err = err + grow * d
-            if -c - err < 0.0:
+            if not -c - err >= 0.0:  # (a NaN proves nothing)
                 return False
     for b in range(n):
         i = R[b]
-        if free[k + i] and y[i] - dy < 0.0:
+        if free[k + i] and not y[i] - dy >= 0.0:
             return False
     qy = 0.0
     qa = 0.0
@@ -315,6 +348,33 @@ def interval_either(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y, gamma
     return 0
 
 
+@_jit
+def node_bounds(b, free, q, inf, zc, zup, rc, rlo, rup):
+    """A node's fixings (``b_j = 0``: ``z_j = 0``; ``b_j = 1``: ``w_j = 0``; -1 free) as
+    the bound changes from the columns now free (``free``, updated in place): the z
+    columns ``zc[:nz]`` get upper bound ``zup`` (inf or 0), the rows ``rc[:nr]`` bounds
+    ``[rlo, rup]`` (``[-q_i, inf)`` or ``[-q_i, -q_i]``).  Returns ``(nz, nr)``."""
+    k = b.shape[0]
+    nz = 0
+    nr = 0
+    for j in range(k):
+        zf = b[j] != 0
+        if zf != free[j]:
+            zc[nz] = j
+            zup[nz] = inf if zf else 0.0
+            free[j] = zf
+            nz += 1
+        wf = b[j] != 1
+        if wf != free[k + j]:
+            lo = -q[j]
+            rc[nr] = j
+            rlo[nr] = lo
+            rup[nr] = inf if wf else lo
+            free[k + j] = wf
+            nr += 1
+    return nz, nr
+
+
 def _quiet(fn):
     """The plain copies compute with numpy scalars, which warn on overflow where the
     compiled ones do not; the kernels decide overflow themselves."""
@@ -328,8 +388,9 @@ def _quiet(fn):
 
 
 if not COMPILED:
-    targets, invert, interval_proves, interval_either = (
-        _quiet(targets), _quiet(invert), _quiet(interval_proves), _quiet(interval_either))
+    targets, invert, enclosure, interval_proves, interval_either, node_bounds = (
+        _quiet(targets), _quiet(invert), _quiet(enclosure), _quiet(interval_proves),
+        _quiet(interval_either), _quiet(node_bounds))
 
 
 # -- which copy to run ---------------------------------------------------------------------

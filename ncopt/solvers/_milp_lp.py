@@ -1,9 +1,5 @@
 """The branch and bound's node LP, and the certificates that let it prune a node.
 
-(Over 600 lines on purpose: one algorithm -- the node LP and its four certificate routes
-share the basis, the scaled data and the cut rows; split, a proof would be spread over
-modules.)
-
 A node fixes ``z_j = 0`` (b_j = 0) or ``w_i = 0`` (b_i = 1) for some pairs.  In the
 ``(z, w)`` form ``E x = q`` with ``E = [-M, I]`` (scaled data, :mod:`._milp_data`), its
 relaxation is ``{x >= 0 : E_F x = q}`` over the *free* columns F (those not fixed at 0).
@@ -18,7 +14,9 @@ basis B, in order of cost:
    rounding error), B is nonsingular and the exact ``y*`` with ``B_exact^T y* = t`` (t
    the basic ``E_j^T y`` with rounding-level values set to 0) satisfies
    ``||y* - y|| <= ||X|| ||t - B_exact^T y|| / (1 - g)``; if that bound leaves every free
-   ``E_j^T y* >= 0`` and ``q^T y* < 0``, y* is an exact certificate.
+   ``E_j^T y* >= 0`` and ``q^T y* < 0``, y* is an exact certificate.  The arithmetic,
+   with the argument that its rounding bounds hold, is :mod:`._kernels_milp` (loops,
+   compiled by numba; the same source runs as plain Python).
 2. ``"radius"`` -- y excludes every point with ``max x < R = -q^T y / sum_j c_j^-``; a
    nonempty node polytope has a vertex, and every vertex is below the Cramer-Hadamard
    bound :meth:`MilpData.log2_vertex_bound`; R above that bound is a proof.
@@ -121,6 +119,9 @@ class NodeLP:
         self.proofs = dict.fromkeys(CERTIFICATES, 0)
         self._kern = _kernels_milp.pick(k)
         self._kinds = {}  # HiGHS model status -> status_kind (a dict built per call)
+        # work arrays of _set_node's bound changes (columns, lower, upper; rows, ...)
+        self._bounds = (np.empty(k, dtype=np.int32), np.zeros(k), np.empty(k),
+                        np.empty(k, dtype=np.int32), np.empty(k), np.empty(k))
 
     def _set_rows(self, M, q, dM, dq) -> None:
         """The (extended) row data the certificates read: ``M_ext``, ``q_ext``, errors."""
@@ -177,19 +178,21 @@ class NodeLP:
 
     # -- solving ----------------------------------------------------------------------
     def basis(self):
-        """The current simplex basis (to warm-start a sibling node from its parent's)."""
-        return self.h.getBasis()
+        """The current simplex basis (to warm-start a sibling node from its parent's),
+        with its number of rows (``basis.row_status`` is a new list at each read)."""
+        return self.k + self.m, self.h.getBasis()
 
     def warm_start(self, basis) -> None:
         """Start the next solve from ``basis`` (a parent's: a few dual pivots away).  Rows
         added since are given basic slacks (still a basis); after a deletion of rows a
         stored basis no longer fits and is skipped."""
         n_rows = self.k + self.m
-        have = len(basis.row_status)
-        if have > n_rows:
-            return
-        if have < n_rows:
-            basis.row_status = list(basis.row_status) + [self._kbasic] * (n_rows - have)
+        have, basis = basis
+        if have != n_rows:
+            rows = list(basis.row_status)  # (its true length: it may have been extended)
+            if len(rows) > n_rows:
+                return
+            basis.row_status = rows + [self._kbasic] * (n_rows - len(rows))
         self.h.setBasis(basis)
 
     def solve(self, b: np.ndarray):
@@ -236,21 +239,13 @@ class NodeLP:
 
     def _set_node(self, b: np.ndarray) -> None:
         """The node's fixings as column and row bounds (and :attr:`free`)."""
-        k = self.k
-        # (few numpy calls: this runs at every node, on k ~ 30 entries)
-        zfree, wfree = b != 0, b != 1
-        zc = np.flatnonzero(zfree != self.free[:k]).astype(np.int32)
-        rc = np.flatnonzero(wfree != self.free[k:2 * k]).astype(np.int32)
-        if zc.size:
-            self.h.changeColsBounds(zc.size, zc, np.zeros(zc.size),
-                                    np.where(zfree[zc], self.inf, 0.0))
-        if rc.size:
-            lower = -self.q[rc]
-            self.h.changeRowsBounds(rc.size, rc, lower,
-                                    np.where(wfree[rc], self.inf, lower))
-        if zc.size or rc.size:
-            # a new array: a caller may hold the old one
-            self.free = np.concatenate([zfree, wfree, self.free[2 * k:]])
+        zc, zlo, zup, rc, rlo, rup = self._bounds
+        nz, nr = self._kern.node_bounds(np.ascontiguousarray(b), self.free, self.q,
+                                        self.inf, zc, zup, rc, rlo, rup)
+        if nz:
+            self.h.changeColsBounds(nz, zc[:nz], zlo[:nz], zup[:nz])
+        if nr:
+            self.h.changeRowsBounds(nr, rc[:nr], rlo[:nr], rup[:nr])
 
     def prove_empty(self, b: np.ndarray, y: np.ndarray) -> bool:
         """Does the candidate Farkas vector y (over the LCP rows and the cut rows, e.g.
