@@ -181,6 +181,73 @@ def test_every_interval_proof_is_an_exact_farkas_vector(copy):
     assert proven > 50
 
 
+def _exact_star(lp, y, basic):
+    """The exact y* of the basis system (the targets of y, the exact extended data):
+    ``y*_W = t_W``, ``-M[R, Z]^T y*_R = t_Z + M[W, Z]^T t_W``."""
+    from ncopt.lcp.exact import fmpq_of
+
+    t, Z, W = lp._targets(y, basic)
+    Mx, _ = lp._exact_rows()
+    n = lp.k + lp.m
+    ys = [flint.fmpq(0)] * n
+    for i, v in zip(W.tolist(), t[Z.size:].tolist(), strict=True):
+        ys[i] = fmpq_of(v)
+    rest = [i for i in range(n) if i not in set(W.tolist())]
+    zb = Z.tolist()
+    if zb:
+        A = flint.fmpq_mat(len(zb), len(rest), [-Mx[i][j] for j in zb for i in rest])
+        rhs = flint.fmpq_mat(len(zb), 1, [
+            fmpq_of(tz) + sum((Mx[i][j] * ys[i] for i in W.tolist()), flint.fmpq(0))
+            for j, tz in zip(zb, t[:Z.size].tolist(), strict=True)])
+        sol = A.solve(rhs)
+        for r, i in enumerate(rest):
+            ys[i] = sol[r, 0]
+    return ys
+
+
+@pytest.mark.parametrize("copy", ["plain", "compiled"])
+def test_enclosure_and_bounds_hold_for_the_exact_solution(copy):
+    # Each claim checked in rational arithmetic against the exact y* of the basis (on
+    # the exact data: rational problems take the data-error path): |y* - y| <= dy on
+    # the rows R and y* = y off them; low_j <= c_j(y*) = -(M_exact^T y*)_j on every z
+    # column; the returned bound >= q_exact^T y*.
+    from ncopt.lcp.exact import fmpq_of
+
+    mod = kern if copy == "plain" else _twin()
+    rng = np.random.default_rng(4)
+    checked = 0
+    for lcp in _problems():
+        lp = NodeLP(prepare(lcp), 1e-9)
+        if lcp.k >= 6:
+            lp.add_cut(np.abs(rng.standard_normal(lcp.k)), 50.0)
+        Mx, qx = lp._exact_rows()
+        n = lp.k + lp.m
+        for _b, y0, basic in _infeasible_nodes(lp, rng, 30):
+            for s in (1.0, -1.0):
+                y, R = np.empty(n), np.empty(n, np.int64)
+                dy, nr = mod.enclosure(lp.MT, lp.absMT, lp.dMT, lp.dM is not None,
+                                       lp.colsum, lp.free, basic, s * y0, lp.gamma,
+                                       lp.eta, y, R)
+                if dy < 0.0:
+                    continue
+                ys = _exact_star(lp, s * y0, basic)
+                rows = set(R[:nr].tolist())
+                for i in range(n):
+                    gap = abs(ys[i] - fmpq_of(float(y[i])))
+                    assert gap <= fmpq_of(dy) if i in rows else gap == 0
+                reach = np.where(np.isin(np.arange(n), R[:nr]), dy, 0.0)
+                low = np.empty(lp.k)
+                qup = mod.farkas_bounds(lp.MT, lp.absMT, lp.dMT, lp.dM is not None, lp.q,
+                                        lp.dq, y, reach, lp.gamma, lp.eta, low)
+                for j in range(lp.k):
+                    cj = -sum((Mx[i][j] * ys[i] for i in range(n)), flint.fmpq(0))
+                    assert fmpq_of(float(low[j])) <= cj
+                assert fmpq_of(float(qup)) >= sum((qx[i] * ys[i] for i in range(n)),
+                                                  flint.fmpq(0))
+                checked += 1
+    assert checked > 200
+
+
 def _holds_solution(b, sols) -> bool:
     return any(all((bj != 0 or z == 0) and (bj != 1 or w == 0)
                    for bj, z, w in zip(b, zs, ws, strict=True)) for zs, ws in sols)

@@ -44,8 +44,8 @@ import numpy as np
 
 from ._jitting import is_twin, jit_for, twin_of
 
-__all__ = ["targets", "invert", "enclosure", "interval_proves", "interval_either", "node_bounds",
-           "pick", "COMPILED"]
+__all__ = ["targets", "invert", "enclosure", "farkas_bounds", "interval_proves",
+           "interval_either", "node_bounds", "pick", "COMPILED"]
 
 _jit = jit_for(__name__)
 _TWIN = "ncopt.solvers._kernels_milp_compiled"
@@ -275,46 +275,31 @@ def enclosure(MT, absMT, dMT, has_dM, colsum, free, basic, y0, gamma, eta, y, R)
 
 
 @_jit
-def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamma, eta):
-    """Does an exact Farkas vector y* exist next to y0 (the module's step 1)?  y* is
-    :func:`enclosure`'s; the lower bounds of ``c_j(y*)`` on the free non-basic columns,
-    of ``y*_i`` on the free w columns of R, and the upper bound of ``q_exact^T y*``
-    decide (``dq``: a bound on ``|exact - float|`` of ``q_ext``)."""
+def farkas_bounds(MT, absMT, dMT, has_dM, q, dq, y, reach, gamma, eta, low):
+    """Bounds for every y* with ``|y* - y| <= reach`` entrywise: ``low[j] <= c_j(y*) =
+    -(M_exact^T y*)_j`` for every z column j (into low, k entries) and the returned
+    ``>= q_exact^T y*`` (``dMT``, ``dq``: bounds on ``|exact - float|``).  The rounding
+    of each computed bound is covered by the module's argument."""
     k, rows = MT.shape
-    y = np.empty(rows)
-    R = np.empty(rows, np.int64)
-    dy, n = enclosure(MT, absMT, dMT, has_dM, colsum, free, basic, y0, gamma, eta, y, R)
-    if dy < 0.0:
-        return False
+    grow = 1.0 + gamma
     absy = np.empty(rows)
     for i in range(rows):
         absy[i] = abs(y[i])
-    # y* - y lives on R only, within dy
-    reach = np.zeros(rows)
-    for b in range(n):
-        reach[R[b]] = dy
-    grow = 1.0 + gamma
     for j in range(k):
-        if free[j] and not basic[j]:
-            c = 0.0
-            e = 0.0
-            r = 0.0
+        c = 0.0
+        e = 0.0
+        r = 0.0
+        for i in range(rows):
+            c += MT[j, i] * y[i]
+            e += absMT[j, i] * absy[i]
+            r += absMT[j, i] * reach[i]
+        err = gamma * e + eta + grow * r
+        if has_dM:
+            d = 0.0
             for i in range(rows):
-                c += MT[j, i] * y[i]
-                e += absMT[j, i] * absy[i]
-                r += absMT[j, i] * reach[i]
-            err = gamma * e + eta + grow * r
-            if has_dM:
-                d = 0.0
-                for i in range(rows):
-                    d += dMT[j, i] * (absy[i] + reach[i])
-                err = err + grow * d
-            if not -c - err >= 0.0:  # (a NaN proves nothing)
-                return False
-    for b in range(n):
-        i = R[b]
-        if free[k + i] and not y[i] - dy >= 0.0:
-            return False
+                d += dMT[j, i] * (absy[i] + reach[i])
+            err = err + grow * d
+        low[j] = -c - err
     qy = 0.0
     qa = 0.0
     qr = 0.0
@@ -325,7 +310,38 @@ def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamm
         qa += aq * absy[i]
         qr += aq * reach[i]
         qd += dq[i] * (absy[i] + reach[i])
-    return qy + gamma * qa + eta + grow * qr + grow * qd < 0.0
+    return qy + gamma * qa + eta + grow * qr + grow * qd
+
+
+@_jit
+def interval_proves(MT, absMT, dMT, has_dM, q, dq, colsum, free, basic, y0, gamma, eta):
+    """Does an exact Farkas vector y* exist next to y0 (the module's step 1)?  y* is
+    :func:`enclosure`'s; the lower bounds of ``c_j(y*)`` on the free non-basic z
+    columns and of ``y*_i`` on the free w columns of R, and the upper bound of
+    ``q_exact^T y*`` (:func:`farkas_bounds`) decide; on the basic columns y* meets its
+    targets, nonnegative where free, exactly."""
+    k, rows = MT.shape
+    y = np.empty(rows)
+    R = np.empty(rows, np.int64)
+    dy, n = enclosure(MT, absMT, dMT, has_dM, colsum, free, basic, y0, gamma, eta, y, R)
+    if dy < 0.0:
+        return False
+    for b in range(n):
+        i = R[b]
+        # (y_i - dy rounded has the sign of the exact difference)
+        if free[k + i] and not y[i] - dy >= 0.0:
+            return False
+    reach = np.zeros(rows)  # y* - y lives on R only, within dy
+    for b in range(n):
+        reach[R[b]] = dy
+    low = np.empty(k)
+    qup = farkas_bounds(MT, absMT, dMT, has_dM, q, dq, y, reach, gamma, eta, low)
+    if not qup < 0.0:
+        return False
+    for j in range(k):
+        if free[j] and not basic[j] and not low[j] >= 0.0:  # (a NaN proves nothing)
+            return False
+    return True
 
 
 @_jit
@@ -388,9 +404,10 @@ def _quiet(fn):
 
 
 if not COMPILED:
-    targets, invert, enclosure, interval_proves, interval_either, node_bounds = (
-        _quiet(targets), _quiet(invert), _quiet(enclosure), _quiet(interval_proves),
-        _quiet(interval_either), _quiet(node_bounds))
+    targets, invert, enclosure, farkas_bounds, interval_proves, interval_either = (
+        _quiet(targets), _quiet(invert), _quiet(enclosure), _quiet(farkas_bounds),
+        _quiet(interval_proves), _quiet(interval_either))
+    node_bounds = _quiet(node_bounds)
 
 
 # -- which copy to run ---------------------------------------------------------------------
