@@ -93,6 +93,13 @@ def test_plain_and_compiled_copies_agree_bit_for_bit():
             lp.add_cut(rng.standard_normal(lcp.k), 5.0)
         args = lp._interval_args()
         for _b, y, basic in _infeasible_nodes(lp, rng, 60):
+            # the basic set from HiGHS's basic variables, by either copy, is the one
+            # its basis statuses give
+            idx = lp.h.getBasicVariables()[1]
+            mask = np.empty_like(basic)
+            assert twin.basic_mask(idx, lp.k, mask) == lp.k + lp.m
+            assert np.array_equal(mask, basic)
+            assert np.array_equal(basic, lp._basic_statuses())
             for s in (1.0, -1.0):
                 ys = s * y
                 outs = []

@@ -45,7 +45,7 @@ import numpy as np
 from ._jitting import is_twin, jit_for, twin_of
 
 __all__ = ["targets", "invert", "enclosure", "farkas_bounds", "interval_proves",
-           "interval_either", "node_bounds", "pick", "COMPILED"]
+           "interval_either", "node_bounds", "basic_mask", "pick", "COMPILED"]
 
 _jit = jit_for(__name__)
 _TWIN = "ncopt.solvers._kernels_milp_compiled"
@@ -391,6 +391,24 @@ def node_bounds(b, free, q, inf, zc, zup, rc, rlo, rup):
     return nz, nr
 
 
+@_jit
+def basic_mask(idx, k, basic):
+    """``basic`` (2k + m entries, cleared here) marks HiGHS's basic variables ``idx``
+    (a column j as j, the slack of row r as ``-1 - r``): z column j, or w/cut column
+    ``k + r``.  Returns how many distinct columns it marked."""
+    for i in range(basic.shape[0]):
+        basic[i] = False
+    count = 0
+    for v in idx:
+        c = v if v >= 0 else k - 1 - v
+        if c < 0 or c >= basic.shape[0]:
+            return -1
+        if not basic[c]:
+            basic[c] = True
+            count += 1
+    return count
+
+
 def _quiet(fn):
     """The plain copies compute with numpy scalars, which warn on overflow where the
     compiled ones do not; the kernels decide overflow themselves."""
@@ -407,7 +425,7 @@ if not COMPILED:
     targets, invert, enclosure, farkas_bounds, interval_proves, interval_either = (
         _quiet(targets), _quiet(invert), _quiet(enclosure), _quiet(farkas_bounds),
         _quiet(interval_proves), _quiet(interval_either))
-    node_bounds = _quiet(node_bounds)
+    node_bounds, basic_mask = _quiet(node_bounds), _quiet(basic_mask)
 
 
 # -- which copy to run ---------------------------------------------------------------------

@@ -368,10 +368,8 @@ class NodeLP:
             status, idx = None, None
         if status != self._ok or idx is None or len(idx) != n:
             return self._basic_statuses()
-        idx = np.asarray(idx, dtype=np.int64)
-        basic = np.zeros(k + n, dtype=bool)
-        basic[np.where(idx >= 0, idx, k - 1 - idx)] = True  # row r is -1 - r
-        return basic if int(np.count_nonzero(basic)) == n else None
+        basic = np.empty(k + n, dtype=bool)
+        return basic if self._kern.basic_mask(idx, k, basic) == n else None
 
     def _basic_statuses(self) -> np.ndarray | None:
         try:
