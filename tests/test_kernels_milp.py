@@ -60,6 +60,18 @@ def _problems():
     return out
 
 
+def _node_lps(mod, seed, cut=None):
+    """``(lp, rng)``: a node LP of each problem running the kernels ``mod``, with the
+    cut row ``(|N(0, 1)|, cut)`` from k = 6 on when ``cut`` is given."""
+    rng = np.random.default_rng(seed)
+    for lcp in _problems():
+        lp = NodeLP(prepare(lcp), 1e-9)
+        lp._kern = mod
+        if cut is not None and lcp.k >= 6:
+            lp.add_cut(np.abs(rng.standard_normal(lcp.k)), cut)
+        yield lp, rng
+
+
 def _infeasible_nodes(lp, rng, count):
     """``(b, y, basic)`` of nodes HiGHS calls infeasible, with its normalised ray."""
     k = lp.k
@@ -171,11 +183,8 @@ def test_every_interval_proof_is_an_exact_farkas_vector(copy):
     # Farkas vector, y* computed in rational arithmetic from the same targets and basis
     # (NodeLP._exact_basis, every sign decided exactly on the exact data) is one.
     mod = kern if copy == "plain" else _twin()
-    rng = np.random.default_rng(8)
     proven = 0
-    for lcp in _problems():
-        lp = NodeLP(prepare(lcp), 1e-9)
-        lp._kern = mod
+    for lp, rng in _node_lps(mod, 8):
         args = lp._interval_args()
         for _b, y, basic in _infeasible_nodes(lp, rng, 40):
             for s in (1.0, -1.0):
@@ -221,12 +230,8 @@ def test_enclosure_and_bounds_hold_for_the_exact_solution(copy):
     from ncopt.lcp.exact import fmpq_of
 
     mod = kern if copy == "plain" else _twin()
-    rng = np.random.default_rng(4)
     checked = 0
-    for lcp in _problems():
-        lp = NodeLP(prepare(lcp), 1e-9)
-        if lcp.k >= 6:
-            lp.add_cut(np.abs(rng.standard_normal(lcp.k)), 50.0)
+    for lp, rng in _node_lps(mod, 4, cut=50.0):
         Mx, qx = lp._exact_rows()
         n = lp.k + lp.m
         for _b, y0, basic in _infeasible_nodes(lp, rng, 30):
