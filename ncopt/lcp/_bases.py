@@ -165,21 +165,25 @@ class PivotedExact:
 
 
 def exact_pivoted(dm, swapped: tuple[int, ...]):
-    """Exact ``(Bs^-1 Ns, Bs^-1 B)`` for :meth:`DefiningMapping.pivoted_lcp`."""
-    import flint
+    """Exact ``(Bs^-1 Ns, Bs^-1 B)`` for :meth:`DefiningMapping.pivoted_lcp`.
 
+    One exact solve ``Bs^-1 [Ns | B]`` (:meth:`ncopt.lcp.arithmetic.Numbers.solve`, a
+    fraction-free elimination), none when Bs is the identity (every pair unilateral and
+    not swapped: then the LCP is the mapping itself).  ZeroDivisionError when Bs is
+    singular.
+    """
+    from .arithmetic import EXACT
     from .exact import ExactMatrix
 
     k = dm.k
     ex = dm.exact
-    e1, e2 = ex.A1.entries, ex.A2.entries
-    sw = set(swapped)
-    basic = flint.fmpq_mat(k, k, [(-e2[i][j] if j in sw else e1[i][j])
-                                  for i in range(k) for j in range(k)])
-    nonbasic = flint.fmpq_mat(k, k, [(-e1[i][j] if j in sw else e2[i][j])
-                                     for i in range(k) for j in range(k)])
-    binv = basic.inv()
-    m = binv * nonbasic
-    qv = binv * flint.fmpq_mat(k, 1, list(ex.B))
-    return ExactMatrix.from_fmpq_mat(m), [qv[i, 0] for i in range(k)]
-
+    e1 = np.array(ex.A1.entries, dtype=object).reshape(k, k)
+    e2 = np.array(ex.A2.entries, dtype=object).reshape(k, k)
+    sw = list(swapped)
+    basic, nonbasic = e1.copy(), e2.copy()
+    basic[:, sw], nonbasic[:, sw] = -e2[:, sw], -e1[:, sw]
+    B = np.array(ex.B, dtype=object).reshape(k)
+    if not np.array_equal(basic, np.eye(k, dtype=int)):
+        X = EXACT.solve(basic, np.column_stack([nonbasic, B]))
+        nonbasic, B = X[:, :k], X[:, k]
+    return ExactMatrix(nonbasic), list(B)

@@ -79,6 +79,14 @@ class Numbers:
         """``A @ B`` (batched over leading axes), with the type's own matrix product."""
         return self._batched(A, B, "mul")
 
+    def solve_products(self, A, B, lefts) -> list[np.ndarray]:
+        """``[L A^-1 B for L in lefts]`` for square A, batched over leading axes (each L
+        (..., q, n)); the solution ``A^-1 B`` itself is not returned, so a type may skip
+        forming it (rationals: one common denominator for every product).  Errors as
+        :meth:`solve`."""
+        X = self.solve(A, B)
+        return [self.matmul(L, X) for L in lefts]
+
     def determinant(self, A):
         """``det A`` of one square matrix (for balls, an enclosure)."""
         A = np.asarray(A, dtype=object)
@@ -156,6 +164,23 @@ class _Floats(Numbers):
     def matmul(self, A, B) -> np.ndarray:
         return np.asarray(A) @ np.asarray(B)
 
+    def solve_products(self, A, B, lefts) -> list[np.ndarray]:
+        X = np.linalg.solve(A, B)
+        out = []
+        for L in lefts:
+            L = np.asarray(L)
+            if L.shape[-2] <= 8 * L.shape[-1]:
+                out.append(L @ X)
+                continue
+            # a tall L (the loads of a sweep) as a short sum over its columns: numpy's
+            # matmul of a tall (N, n) by an (n, r) block is several times slower, small n
+            P = np.zeros(np.broadcast_shapes(L.shape[:-2], X.shape[:-2])
+                         + (L.shape[-2], X.shape[-1]))
+            for i in range(L.shape[-1]):
+                P += L[..., :, i, None] * X[..., None, i, :]
+            out.append(P)
+        return out
+
     def determinant(self, A):
         return float(np.linalg.det(A))
 
@@ -180,20 +205,58 @@ class _Rationals(Numbers):
     dtype = object
 
     def array(self, values) -> np.ndarray:
+        import flint
+
         from .exact import fmpq_of
 
-        a = np.asarray(values, dtype=object)
-        out = np.empty(a.shape, dtype=object)
-        flat, src = out.reshape(-1), a.reshape(-1)
-        for i, v in enumerate(src):
-            flat[i] = fmpq_of(v)
-        return out
+        fmpq = flint.fmpq
+        a = np.asarray(values)
+        if a.dtype.kind == "f":  # a float's exact value (the common case: mechanics)
+            flat = [fmpq(*x.as_integer_ratio()) for x in a.ravel().tolist()]
+        else:
+            a = np.asarray(values, dtype=object)
+            flat = [v if type(v) is fmpq else fmpq_of(v) for v in a.ravel()]
+        return np.fromiter(flat, dtype=object, count=len(flat)).reshape(a.shape)
 
     @staticmethod
     def _matrix():
         import flint
 
         return flint.fmpq_mat
+
+    def solve(self, A, B) -> np.ndarray:
+        """``A^-1 B`` exactly: one fraction-free elimination of the integer rows of
+        ``[A | B]`` (see :meth:`solve_products`), ZeroDivisionError when A is singular."""
+        return self._integer_batched(A, B, None)
+
+    def solve_products(self, A, B, lefts) -> list[np.ndarray]:
+        """``[L A^-1 B for L in lefts]`` exactly, without the rationals of ``A^-1 B``.
+
+        Each row of ``[A | B]`` and of every L is scaled by the lcm of its denominators to
+        integers (a power of two for floats: exact at any magnitude, subnormals
+        included); FLINT's reduced row echelon form of the integer ``[A | B]`` is
+        ``[d I | d A^-1 B]`` with one denominator d (A nonsingular: every pivot on the
+        diagonal), and each product is an integer matrix product divided by d and the
+        row's scale -- one rational (one gcd) per entry of the products only.
+        """
+        return self._integer_batched(A, B, list(lefts))
+
+    def _integer_batched(self, A, B, lefts):
+        A = np.asarray(A, dtype=object)
+        B = np.asarray(B, dtype=object)
+        Ls = [np.asarray(L, dtype=object) for L in (lefts or ())]
+        lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2], *(L.shape[:-2] for L in Ls))
+        n, p = A.shape[-1], B.shape[-1]
+        shapes = [(L.shape[-2], p) for L in Ls] if lefts is not None else [(n, p)]
+        outs = [np.empty(lead + s, dtype=object) for s in shapes]
+        A, B = (np.broadcast_to(a, lead + a.shape[-2:]) for a in (A, B))
+        Ls = [np.broadcast_to(L, lead + L.shape[-2:]) for L in Ls]
+        for idx in np.ndindex(*lead):
+            got = _integer_solve(A[idx], B[idx], [L[idx] for L in Ls] if lefts is not None
+                                 else None)
+            for out, g in zip(outs, got, strict=True):
+                out[idx] = g
+        return outs if lefts is not None else outs[0]
 
     def sign(self, v) -> int:
         return (v > 0) - (v < 0)
@@ -324,6 +387,67 @@ class _Rigorous(Numbers):
         from .balls import midpoints
 
         return float(midpoints(np.array([v], dtype=object))[0])
+
+
+def _integer_rows(a: np.ndarray):
+    """The rows of a 2-D array of rationals times their lcm denominators: (list of
+    integer rows, list of the scales)."""
+    import flint
+
+    from .exact import fmpq_of
+
+    fmpq, one = flint.fmpq, flint.fmpz(1)
+    rows, scales = [], []
+    for row in a.tolist():
+        row = [v if type(v) is fmpq else fmpq_of(v) for v in row]
+        qs = {v.q for v in row}
+        d = one
+        for q in qs:
+            if q != 1:
+                d = d.lcm(q)
+        if d == 1:
+            rows.append([v.p for v in row])
+        else:
+            rows.append([v.p * (d // v.q) for v in row])
+        scales.append(d)
+    return rows, scales
+
+
+def _integer_solve(a: np.ndarray, b: np.ndarray, lefts):
+    """``A^-1 B`` (lefts None) or ``[L A^-1 B for L in lefts]`` of one system, exactly
+    (:meth:`_Rationals.solve_products`)."""
+    import flint
+
+    n, p = a.shape[0], b.shape[1]
+    if a.shape != (n, n) or b.shape[0] != n:
+        raise ValueError("need a square system and compatible right hand side")
+    shapes = [(L.shape[0], p) for L in lefts] if lefts is not None else [(n, p)]
+    if lefts is not None and any(L.shape[1] != n for L in lefts):
+        raise ValueError("each left factor needs as many columns as A has rows")
+    if n == 0:
+        return [EXACT.zeros(s) for s in shapes]
+    rows, _ = _integer_rows(np.concatenate([a, b], axis=1))
+    R, den, _rank = flint.fmpz_mat(rows).rref()
+    if any(R[i, i] != den for i in range(n)):  # a pivot off the diagonal: A is singular
+        raise ZeroDivisionError("singular matrix in solve()")
+    fmpq = flint.fmpq
+    if p == 0 or all(s[0] == 0 for s in shapes):
+        return [EXACT.zeros(s) for s in shapes]
+    ents = R.entries()
+    X = [ents[i * (n + p) + n:(i + 1) * (n + p)] for i in range(n)]
+    if lefts is None:
+        return [np.fromiter((fmpq(v, den) for row in X for v in row), dtype=object,
+                            count=n * p).reshape(n, p)]
+    Lrows, scales = _integer_rows(np.concatenate(lefts, axis=0))
+    P = (flint.fmpz_mat(Lrows) * flint.fmpz_mat(X)).entries()
+    dens = [s * den for s in scales]
+    flat = np.fromiter((fmpq(P[i * p + j], dens[i]) for i in range(len(dens))
+                        for j in range(p)), dtype=object, count=len(dens) * p)
+    out, start = [], 0
+    for q, _ in shapes:
+        out.append(flat[start * p:(start + q) * p].reshape(q, p))
+        start += q
+    return out
 
 
 def _to_float(v) -> float:

@@ -99,8 +99,11 @@ class ExactMatrix:
     __slots__ = ("entries", "shape")
 
     def __init__(self, a):
+        import flint
+
+        fmpq = flint.fmpq
         rows = a.tolist() if isinstance(a, np.ndarray) else [list(r) for r in a]
-        self.entries = [[fmpq_of(v) for v in row] for row in rows]
+        self.entries = [[v if type(v) is fmpq else fmpq_of(v) for v in row] for row in rows]
         self.shape = (len(self.entries), len(self.entries[0]) if self.entries else 0)
 
     @classmethod

@@ -175,29 +175,29 @@ def reduce_mechanics(C, h, J, Jdqd, T, Tdqd, slip, stuck, Q, mu, *, tangents=(),
     m, k = C.shape[0], J.shape[1]
     tangents = list(tangents)
     Jf = np.concatenate([J, T[:, tangents]], axis=1) if tangents else J
-    X = numbers.solve(C, np.concatenate([np.swapaxes(Jf, 1, 2), np.swapaxes(T, 1, 2),
-                                         h[:, :, None]], axis=2))
-    r = Jf.shape[1]
+    JfT = np.swapaxes(Jf, 1, 2)
+    # C is symmetric, so every product is one of Jf C^-1 = (C^-1 Jf^T)^T: W = Jf C^-1 Jf^T,
+    # E = -Jf C^-1 T^T = -(T C^-1 Jf^T)^T, Jf C^-1 h and Jf C^-1 Q -- one solve, r columns.
     # T may carry rows beyond the k friction rows (only carried as tangents: the
     # tangent planes of 3D contacts at rest, mechanics/cone_contacts.py)
-    CinvJf, CinvT, Cinvh = X[:, :, :r], X[:, :, r:r + k], X[:, :, r + T.shape[1]]
-    W = numbers.matmul(Jf, CinvJf)
-    W = (W + np.swapaxes(W, 1, 2)) / 2
-    E = -numbers.matmul(Jf, CinvT)
+    lefts = [Jf, T[:, :k], h[:, None, :]]
+    if m == 1:  # one base point (a single problem, or a sweep over loads and friction)
+        W, TX, hX, QX = numbers.solve_products(C, JfT, lefts + [Q[None]])
+    else:
+        CinvJf = numbers.solve(C, JfT)
+        W, TX, hX = (numbers.matmul(L, CinvJf) for L in lefts)
+    Wt = np.swapaxes(W, 1, 2)
+    if not (numbers.exact and np.array_equal(W, Wt)):  # (exactly symmetric: kept as is)
+        W = (W + Wt) / 2
+    E = -np.swapaxes(TX, 1, 2)
     bias = np.concatenate([Jdqd, Tdqd[:, tangents]], axis=1) if tangents else Jdqd
-    base = bias - _matvec(numbers, Jf, Cinvh)
+    base = bias - hX[:, 0]
     if at is None:
         at = np.arange(m)
-    if m == 1:  # one base point (a single problem, or a sweep over loads and friction)
+    if m == 1:
         d = mu * numbers.array(np.where(stuck[0], 0.0, np.sign(slip[0])))
         H = E[0][None] * d[:, None, :]
-        # c = Jf C^-1 (Q - h) + bias, as a short sum over coordinates: numpy's matmul
-        # of a tall (N, n) by an (n, r) block is several times slower for small n
-        Jt = CinvJf[0]
-        c = np.broadcast_to(base[0], (len(at), Jt.shape[1])).copy()
-        for i in range(Jt.shape[0]):
-            c += Q[:, i, None] * Jt[i]
-        return np.broadcast_to(W, (len(at),) + W.shape[1:]), H, c
+        return np.broadcast_to(W, (len(at),) + W.shape[1:]), H, QX[0] + base[0]
     d = mu * numbers.array(np.where(stuck[at], 0.0, np.sign(slip[at])))
     H = E[at] * d[:, None, :]
     # c = Jf C^-1 (Q - h) + bias; Jf C^-1 = (C^-1 Jf^T)^T since C is symmetric
@@ -371,6 +371,8 @@ def _assemble(kinds, R, K, Wr, Hr, cr, muK, numbers):
     if s == 0:
         # sliding contacts only: the paper's formulation as printed
         GH = Wr + Hr
+        if not bil.any():  # (exact entries are costly: no bilateral columns, none made)
+            return np.broadcast_to(numbers.eye(nR), GH.shape).copy(), GH, np.array(cr)
         A1 = np.where(bil[None, None, :], -GH, numbers.eye(nR))
         A2 = np.where(bil[None, None, :], Hr - Wr, GH)
         return A1, A2, np.array(cr)
