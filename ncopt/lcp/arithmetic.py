@@ -212,7 +212,8 @@ class _Rationals(Numbers):
         fmpq = flint.fmpq
         a = np.asarray(values)
         if a.dtype.kind == "f":  # a float's exact value (the common case: mechanics)
-            flat = [fmpq(*x.as_integer_ratio()) for x in a.ravel().tolist()]
+            zero = fmpq(0)
+            flat = [fmpq(*x.as_integer_ratio()) if x else zero for x in a.ravel().tolist()]
         else:
             a = np.asarray(values, dtype=object)
             flat = [v if type(v) is fmpq else fmpq_of(v) for v in a.ravel()]
@@ -403,8 +404,8 @@ def _integer_rows(a: np.ndarray):
         qs = {v.q for v in row}
         d = one
         for q in qs:
-            if q != 1:
-                d = d.lcm(q)
+            if q != 1 and d % q:
+                d = d * q // d.gcd(q)
         if d == 1:
             rows.append([v.p for v in row])
         else:
@@ -441,11 +442,22 @@ def _integer_solve(a: np.ndarray, b: np.ndarray, lefts):
     Lrows, scales = _integer_rows(np.concatenate(lefts, axis=0))
     P = (flint.fmpz_mat(Lrows) * flint.fmpz_mat(X)).entries()
     dens = [s * den for s in scales]
-    flat = np.fromiter((fmpq(P[i * p + j], dens[i]) for i in range(len(dens))
-                        for j in range(p)), dtype=object, count=len(dens) * p)
+    symmetric_a = None
     out, start = [], 0
-    for q, _ in shapes:
-        out.append(flat[start * p:(start + q) * p].reshape(q, p))
+    for L, (q, _) in zip(lefts, shapes, strict=True):
+        rows = range(start, start + q)
+        if q == p and q > 1 and symmetric_a is None:
+            symmetric_a = bool(np.array_equal(a, a.T))
+        if q == p and q > 1 and symmetric_a and np.array_equal(L, b.T):
+            # B^T A^-1 B with A symmetric is symmetric: one rational per pair of entries
+            o = np.empty((q, p), dtype=object)
+            for i, t in enumerate(rows):
+                o[i, i:] = [fmpq(P[t * p + j], dens[t]) for j in range(i, p)]
+                o[i + 1:, i] = o[i, i + 1:]
+        else:
+            o = np.fromiter((fmpq(P[t * p + j], dens[t]) for t in rows for j in range(p)),
+                            dtype=object, count=q * p).reshape(q, p)
+        out.append(o)
         start += q
     return out
 
