@@ -14,7 +14,15 @@ in one run, alternately:
   within the margin of a boundary redone per point (now rigorously); the per-point cost
   of those cells with and without the exact source gives the ratio.
 
+and first, the cost of the exact data of a mechanism-derived LCP, ``lcp.exact`` (the exact
+reduction of the mechanics, ``reduce_mechanics`` with ``numbers=EXACT``, and the LCP (3.2)
+of its mapping), per instance of the MILP benchmark's multibody problem
+(:func:`ncopt.studies.bench.multibody_problem`, cond 1e2, mu_max 1) at each k: the median
+over fresh instances, flint's import taken before the first.  Beyond 32 coordinates the
+exact data are the float mapping's values (``ContactProblem.EXACT_REDUCTION_MAX``).
+
 Run:  python benchmarks/bench_exact_mechanism.py [--n 1000] [--repeats 3]
+          [--lcp-k 8 16 28 40] [--lcp-only]
 """
 
 from __future__ import annotations
@@ -39,13 +47,42 @@ def best(fn, repeats):
     return min(out)
 
 
+def lcp_exact_times(ks, instances: int) -> None:
+    """Per-instance seconds of ``lcp.exact`` of fresh multibody LCPs (median)."""
+    from ncopt.studies.bench import multibody_problem
+
+    _ = multibody_problem(k=2, seed=0).lcp().exact  # flint's import, once
+    print(f"lcp.exact of a multibody problem (cond 1e2, mu_max 1), median of {instances} "
+          "fresh instances")
+    print(f"{'k':>4s} {'n':>4s} {'exactness':9s} {'seconds':>9s}")
+    for k in ks:
+        ts = []
+        for seed in range(instances):
+            prob = multibody_problem(k=k, cond=1e2, mu_max=1.0, seed=seed)
+            lcp = prob.lcp()
+            t0 = time.perf_counter()
+            lcp.exact  # noqa: B018 (computed on first access)
+            ts.append(time.perf_counter() - t0)
+        source = "mechanics" if prob.exact_from_mechanics else "floats"
+        print(f"{k:4d} {prob.mechanics['C'].shape[0]:4d} {source:9s} "
+              f"{float(np.median(ts)):9.4f}")
+
+
 def main() -> None:
     import ncopt
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=1000)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--lcp-k", type=int, nargs="*", default=[8, 16, 28, 40])
+    ap.add_argument("--lcp-instances", type=int, default=5)
+    ap.add_argument("--lcp-only", action="store_true",
+                    help="only the lcp.exact figures")
     args = ap.parse_args()
+    lcp_exact_times(args.lcp_k, args.lcp_instances)
+    if args.lcp_only:
+        return
+    print()
     cases = [("painleve_rod", {"theta": math.atan(2), "mu": 1.2}),
              ("disk_floor", {"mu": 0.3}),
              ("solo12", {})]
