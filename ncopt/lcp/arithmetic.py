@@ -6,7 +6,9 @@ to (2.3) (:mod:`ncopt.mechanics.reduction`), the physics map (:mod:`ncopt.mechan
 for :data:`FLOAT`, object arrays of python-flint numbers otherwise, so ``+``, ``-``,
 ``*``, slicing and ``np.where`` mean the same in every type.  What numpy cannot do (or
 not fast) on object arrays goes through the type: :meth:`Numbers.solve`,
-:meth:`Numbers.matmul`, :meth:`Numbers.determinant` and :meth:`Numbers.sign`.
+:meth:`Numbers.matmul`, :meth:`Numbers.solve_products` (``L A^-1 B`` without ``A^-1 B``:
+the exact contact space of a mechanism, one fraction-free solve of integer rows),
+:meth:`Numbers.determinant` and :meth:`Numbers.sign`.
 
 * :data:`FLOAT` -- IEEE doubles, the fast path;
 * :data:`EXACT` -- exact rationals (fmpq): a float is its exact binary value;
