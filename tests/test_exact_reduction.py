@@ -21,6 +21,15 @@ from ncopt.lcp.arithmetic import BALL, EXACT, FLOAT
 from ncopt.mechanics.reduction import reduce_mechanics
 
 
+@pytest.fixture(autouse=True, params=["integer rows", "default"])
+def exact_path(request, monkeypatch):
+    """Every test twice: with every exact solve through integer rows (small systems
+    included), and with the default dispatch (fmpq_mat below INTEGER_SOLVE_MIN)."""
+    if request.param == "integer rows":
+        monkeypatch.setattr(EXACT, "INTEGER_SOLVE_MIN", 1)
+    return request.param
+
+
 def fmat(a):
     """A float (or fmpq object) 2-D array as an fmpq_mat, entry by entry."""
     import flint

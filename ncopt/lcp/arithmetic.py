@@ -110,12 +110,13 @@ class Numbers:
         A = np.asarray(A, dtype=object)
         B = np.asarray(B, dtype=object)
         n, m = A.shape[-2], B.shape[-1]
-        out = np.empty(np.broadcast_shapes(A.shape[:-2], B.shape[:-2]) + (n, m), dtype=object)
+        lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2])
+        out = np.empty(lead + (n, m), dtype=object)
+        A, B = np.broadcast_to(A, lead + A.shape[-2:]), np.broadcast_to(B, lead + B.shape[-2:])
         mat = self._matrix()
         with self.context():
-            for idx in np.ndindex(*out.shape[:-2]):
-                a = A[idx] if A.ndim > 2 else A
-                b = B[idx] if B.ndim > 2 else B
+            for idx in np.ndindex(*lead):
+                a, b = A[idx], B[idx]
                 x = mat(a.tolist()) if a.size else mat(a.shape[0], a.shape[1])
                 y = mat(b.tolist()) if b.size else mat(b.shape[0], b.shape[1])
                 r = x.solve(y, **self._solve_options) if op == "solve" else x * y
@@ -244,9 +245,16 @@ class _Rationals(Numbers):
         """
         return self._integer_batched(A, B, list(lefts))
 
+    #: Smallest order of A solved through integer rows: below, fmpq_mat's own solve and
+    #: products are faster (less Python around FLINT).
+    INTEGER_SOLVE_MIN = 10
+
     def _integer_batched(self, A, B, lefts):
         A = np.asarray(A, dtype=object)
         B = np.asarray(B, dtype=object)
+        if A.shape[-1] < self.INTEGER_SOLVE_MIN:
+            X = self._batched(A, B, "solve")
+            return X if lefts is None else [self._batched(L, X, "mul") for L in lefts]
         Ls = [np.asarray(L, dtype=object) for L in (lefts or ())]
         lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2], *(L.shape[:-2] for L in Ls))
         n, p = A.shape[-1], B.shape[-1]
