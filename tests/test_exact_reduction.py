@@ -147,6 +147,16 @@ def test_exact_solve_of_a_singular_matrix_raises():
         EXACT.solve_products(A, EXACT.array(np.eye(3)), [EXACT.array(np.eye(3))])
 
 
+def test_exact_solve_of_incompatible_shapes_names_them():
+    import ncopt
+
+    A = EXACT.array(np.eye(3))
+    with pytest.raises(ncopt.ProblemError, match=r"A \(3, 3\), B \(2, 1\)"):
+        EXACT.solve(A, EXACT.array(np.ones((2, 1))))
+    with pytest.raises(ncopt.ProblemError, match=r"L \[\(1, 2\)\]"):
+        EXACT.solve_products(A, EXACT.array(np.ones((3, 1))), [EXACT.array(np.ones((1, 2)))])
+
+
 def test_exact_solve_one_ulp_from_singular():
     """C = [[1, 1], [1, 1 + 2^-52]] (det 2^-52): C^-1 = 2^52 [[1 + 2^-52, -1], [-1, 1]],
     derived by hand from the 2 x 2 adjugate; the float solve cannot see it."""

@@ -250,14 +250,22 @@ class _Rationals(Numbers):
     INTEGER_SOLVE_MIN = 10
 
     def _integer_batched(self, A, B, lefts):
+        from ..errors import ProblemError
+
         A = np.asarray(A, dtype=object)
         B = np.asarray(B, dtype=object)
-        if A.shape[-1] < self.INTEGER_SOLVE_MIN:
+        n = A.shape[-1] if A.ndim else -1
+        if A.ndim < 2 or B.ndim < 2 or A.shape[-2] != n or B.shape[-2] != n \
+                or any(np.ndim(L) < 2 or np.shape(L)[-1] != n for L in lefts or ()):
+            raise ProblemError(f"A must be square, and B and each left factor L compatible with "
+                               f"it (A B, L A): got A {A.shape}, B {B.shape}, L "
+                               f"{[np.shape(L) for L in lefts or ()]}")
+        if n < self.INTEGER_SOLVE_MIN:
             X = self._batched(A, B, "solve")
             return X if lefts is None else [self._batched(L, X, "mul") for L in lefts]
         Ls = [np.asarray(L, dtype=object) for L in (lefts or ())]
         lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2], *(L.shape[:-2] for L in Ls))
-        n, p = A.shape[-1], B.shape[-1]
+        p = B.shape[-1]
         shapes = [(L.shape[-2], p) for L in Ls] if lefts is not None else [(n, p)]
         outs = [np.empty(lead + s, dtype=object) for s in shapes]
         A, B = (np.broadcast_to(a, lead + a.shape[-2:]) for a in (A, B))
@@ -430,11 +438,7 @@ def _integer_solve(a: np.ndarray, b: np.ndarray, lefts):
     import flint
 
     n, p = a.shape[0], b.shape[1]
-    if a.shape != (n, n) or b.shape[0] != n:
-        raise ValueError("need a square system and compatible right hand side")
     shapes = [(L.shape[0], p) for L in lefts] if lefts is not None else [(n, p)]
-    if lefts is not None and any(L.shape[1] != n for L in lefts):
-        raise ValueError("each left factor needs as many columns as A has rows")
     if n == 0:
         return [EXACT.zeros(s) for s in shapes]
     rows, _ = _integer_rows(np.concatenate([a, b], axis=1))
