@@ -319,12 +319,14 @@ def test_search_decides_the_same_with_either_copy(monkeypatch):
 def test_every_infeasible_node_at_k28_is_proven():
     # The benchmark's k = 28 instances (bench_milp --large): every node HiGHS calls
     # infeasible is proven empty, by the interval certificate but for a few radius
-    # proofs, and the one solution is found by a complete search.
+    # proofs, and the one solution is found by a complete search.  cuts="off": the LP's
+    # own certificates (with the quadratic, from node 300, its multipliers prune too,
+    # checked as radius proofs)
     from ncopt.studies.bench import multibody_problem
 
     for seed in range(3):
         lcp = multibody_problem(k=28, cond=1e2, mu_max=1.0, seed=seed).lcp()
-        res = ncopt.solve(lcp, method="milp")
+        res = ncopt.solve(lcp, method="milp", cuts="off")
         info = res.info
         assert res.complete and len(res.solutions) == 1
         assert info["uncertified_infeasible"] == 0
