@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import os
 import sys
 
@@ -45,6 +46,12 @@ def new_highs():
 def status_kind(model_status) -> str:
     """A HiGHS model status as ``"optimal"``, ``"infeasible"``, ``"limit"`` or
     ``"failed"`` (the map from HiGHS codes onto what the backends decide with)."""
+    return _status_kinds().get(model_status, "failed")
+
+
+@functools.lru_cache(maxsize=1)
+def _status_kinds() -> dict:
+    # built once: it is read after every LP of a branch and bound
     import highspy
 
     S = highspy.HighsModelStatus
@@ -58,7 +65,7 @@ def status_kind(model_status) -> str:
         S.kMemoryLimit: "limit",
         S.kObjectiveBound: "limit",
         S.kObjectiveTarget: "limit",
-    }.get(model_status, "failed")
+    }
 
 
 def set_time_limit(h, seconds: float) -> None:

@@ -204,7 +204,8 @@ class ContactProblem:
 
     #: Largest number of coordinates (and of contacts) whose mechanics are reduced to
     #: (2.3) in exact rationals: the cost grows like n^4 (the exact C^-1 J^T has
-    #: n-fold longer numbers than the data): about 0.4 s at n = 32, 60 s at n = 104.
+    #: n-fold longer numbers than the data): about 0.1 s at n = 32 and 4-5 s at n = 64
+    #: (``benchmarks/bench_exact_mechanism.py --lcp-only``, a loaded machine).
     EXACT_REDUCTION_MAX = 32
 
     @functools.cached_property
