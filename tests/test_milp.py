@@ -353,6 +353,23 @@ def test_highs_time_limit_is_per_solve_not_per_instance():
     assert h.getModelStatus() == highspy.HighsModelStatus.kTimeLimit
 
 
+def test_highs_statuses_map_onto_what_the_backends_decide():
+    """Only an optimum is "optimal" and only a proven infeasibility "infeasible"; every
+    budget stop is a "limit" (never read as an answer), everything else "failed"."""
+    import highspy
+
+    from ncopt._common.highs import status_kind
+
+    S = highspy.HighsModelStatus
+    limits = {S.kTimeLimit, S.kIterationLimit, S.kSolutionLimit, S.kInterrupt,
+              S.kMemoryLimit, S.kObjectiveBound, S.kObjectiveTarget}
+    for name, status in S.__members__.items():
+        want = ("optimal" if status == S.kOptimal else "infeasible"
+                if status == S.kInfeasible else "limit" if status in limits else "failed")
+        assert status_kind(status) == want, name
+    assert status_kind(S.kUnboundedOrInfeasible) == "failed"  # not a proof of emptiness
+
+
 # -- the quadratic inequality (Q) and its cuts (ncopt/solvers/_milp_quad.py) ---------------
 # Contact-like problems where the search finds a proven ellipsoid and the list has several
 # solutions (k, mu_max, seed), found by a scan; every claim below is re-derived exactly.
