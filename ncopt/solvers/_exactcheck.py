@@ -132,6 +132,10 @@ def scaling(lcp, *, balance: bool = True) -> Scaling:
     if np.isfinite(M).all() and np.isfinite(q).all():
         r, c, t, Ms, qs, exact = _kernels.pick(lcp.k).scale_data(M, q, iterations)
         t, exact = int(t), bool(exact) and data_exact
+        if not data_exact:
+            # the rounded data scaled are not the rounding of the exact scaled data when
+            # a rounding lost bits (subnormal, or a nonzero to 0): round it afresh
+            Ms, qs = _rounded_scaled(lcp, r, c, t)
     else:  # exact entries beyond the float range: no float view can be exact
         r, c, t = np.zeros(lcp.k, np.int64), np.zeros(lcp.k, np.int64), 0
         Ms, qs, exact = M.copy(), q.copy(), False
@@ -139,6 +143,23 @@ def scaling(lcp, *, balance: bool = True) -> Scaling:
         a.flags.writeable = False
     got = memo[balance] = Scaling(r, c, t, Ms, qs, exact)
     return got
+
+
+def _rounded_scaled(lcp, r, c, t: int):
+    """The exact data of ``lcp`` times ``2^(r_i + c_j)`` (M) and ``2^(r_i + t)`` (q),
+    each rounded to the nearest float (``+-inf`` beyond the float range)."""
+    from ..lcp.exact import to_float
+
+    def shifted(v, e: int) -> float:
+        return to_float(v * (1 << e) if e >= 0 else v / (1 << -e))
+
+    em, eq = lcp.exact
+    k = lcp.k
+    r, c = [int(v) for v in r], [int(v) for v in c]
+    Ms = np.array([[shifted(em.entries[i][j], r[i] + c[j]) for j in range(k)]
+                   for i in range(k)], dtype=float).reshape(k, k)
+    qs = np.array([shifted(eq[i], r[i] + t) for i in range(k)], dtype=float)
+    return Ms, qs
 
 
 def equilibrate(M: np.ndarray, q: np.ndarray | None = None, *, iterations: int = 8):
