@@ -149,7 +149,9 @@ def prove_unique(lcp, support, deadline: Deadline | None = None, G=None, R=None)
 
     Returns a dict with ``"proven"`` (bool) and ``"reason"``; proven only when the
     certificate passes the checks of the module for the exact data.  ``G, R`` given:
-    that certificate (for the transformed data) is checked instead of solving the SDP.
+    that certificate (for the transformed data) is checked instead of solving the SDP,
+    whose own certificate is for the transformed data equilibrated by powers of two
+    (:func:`._milp_data.prepare`: the same solutions, scaled, so the same proof).
     """
     deadline = deadline if deadline is not None else Deadline.none()
     pt = pivot_transform(lcp, support)
@@ -158,7 +160,10 @@ def prove_unique(lcp, support, deadline: Deadline | None = None, G=None, R=None)
     em, eq = pt.exact
     if not all(v > 0 for v in eq):
         return {"proven": False, "reason": "degenerate solution (q' has a zero)"}
-    data = prepare(pt, equilibrate=False)
+    # the SDP's own certificate is for the power-of-two equilibrated data (the same
+    # solutions, scaled): unscaled, an M' mixing 2^200 and 2^-200 blocks (a pivot of data
+    # scaled so) makes SCS take a minute and fail; a given (G, R) is for M' itself
+    data = prepare(pt, equilibrate=G is None)
     if G is None:
         got = propose_certificate(data.M, data.q, deadline.remaining())
         if got is None:
