@@ -243,6 +243,10 @@ def audit_case(lcp, *, cuts: str = "auto", prune_log: PruneLog | None = None,
     ref = ref if ref is not None else ncopt.solve(lcp, method="enumerate")
     assert ref.complete, lcp.name
     sols = exact_solutions(ref)
+    if lcp.k <= 6 and ref.count != math.inf:  # the judge judged: every basis exactly
+        from ncopt.solvers.enumerate_ import brute_force_exact
+
+        assert brute_force_exact(lcp)[0] == {z for z, _ in sols}, lcp.name
     many = ref.count >= 2  # inf (continuum) included
     if prune_log is not None:
         prune_log.nodes.clear()
@@ -272,7 +276,9 @@ def audit_case(lcp, *, cuts: str = "auto", prune_log: PruneLog | None = None,
             refused += 1
     return {"family": lcp.name.split("/")[0], "count": ref.count, "complete": res.complete,
             "by": by, "refused": refused, "pruned": 0 if prune_log is None else
-            len(prune_log.nodes), "unique_reason": res.info.get("uniqueness")}
+            len(prune_log.nodes), "unique_reason": res.info.get("uniqueness"),
+            "qnode_prunes": res.info.get("pruned_by_nnls_farkas", 0)
+            + res.info.get("pruned_by_multipliers", 0)}
 
 
 @pytest.fixture
@@ -364,19 +370,57 @@ def test_the_proof_closes_power_of_two_scaled_unique_problems(early_uniqueness):
 
 
 # -- the quadratic and NNLS prunes: from the root ---------------------------------------------
-@pytest.mark.parametrize("name", ["far", "near_degenerate", "degenerate_second", "fold",
-                                  "singular_unique"])
+@pytest.mark.parametrize("name", ["near_degenerate", "degenerate_second", "fold"])
 def test_no_node_holding_a_solution_is_pruned_with_cuts_on(name, monkeypatch):
     """``cuts="on"``: (Q) is found and used from the root (its NNLS Farkas vectors and
     tangent cuts prune); every pruned node, whichever certificate, is checked against
     the exact solutions."""
     log = PruneLog(monkeypatch)
-    pruned = 0
+    pruned = qnode = 0
     for seed in range(3):
         lcp = hostile(seed * len(CORES) + CORES.index(name), k=8)
         row = audit_case(lcp, cuts="on", prune_log=log)
         pruned += row["pruned"]
-    assert pruned > 0  # the check saw prunes
+        qnode += row["qnode_prunes"]
+    assert pruned > 0 and qnode > 0  # the check saw prunes, by the NNLS / multiplier routes
+
+
+@pytest.mark.parametrize("name", ["far", "tiny", "near_degenerate", "degenerate_second",
+                                  "fold", "p_matrix"])
+def test_the_proven_quadratic_holds_at_every_exact_solution(name):
+    """(Q) and the ball the radius certificates use, checked exactly at enumeration's
+    solutions (far ones with z ~ 2^81 included): in the MILP's scaled variables
+    ``z'_j = 2^(et - ec_j) z_j``, ``f(z') = z'^T (sym(G M') - R) z' + (G q')^T z' <= 0``
+    in rationals (G, R the proven floats), and ``|z'|_2 <= ball_radius()``.  (``far_exact``,
+    second solution at 2^61..2^201, gets no proven (Q) at k = 6: nothing to check.)"""
+    from ncopt.solvers._milp_data import prepare
+    from ncopt.solvers._milp_quad import find_quadratic, verify_quadratic
+
+    checked = 0
+    for seed in range(4):
+        lcp = hostile(seed * len(CORES) + CORES.index(name), k=6)
+        data = prepare(lcp, equilibrate=True)
+        G, R, lam = find_quadratic(data.M)
+        quad = verify_quadratic(data, G, R) if lam > 0 else None
+        if quad is None:
+            continue
+        Mx, qx = data.exact()
+        k = lcp.k
+        Mf = [[F(int(v.p), int(v.q)) for v in row] for row in Mx]
+        qf = [F(int(v.p), int(v.q)) for v in qx]
+        Gf = [[F(float(v)) for v in row] for row in G]
+        Rf = [[F(float(v)) for v in row] for row in R]
+        radius = F(quad.ball_radius())
+        for s in ncopt.solve(lcp, method="enumerate").solutions:
+            z = [v * F(2) ** int(data.et - data.ec[j]) for j, v in enumerate(s.exact)]
+            w = [sum((Mf[i][j] * z[j] for j in range(k)), qf[i]) for i in range(k)]
+            # f = z^T G w - z^T R z (the identity of the module) for a solution
+            f = (sum(z[i] * Gf[i][j] * w[j] for i in range(k) for j in range(k))
+                 - sum(z[i] * Rf[i][j] * z[j] for i in range(k) for j in range(k)))
+            assert f <= 0, (lcp.name, float(f))
+            assert sum(v * v for v in z) <= radius * radius, (lcp.name, float(radius))
+            checked += 1
+    assert checked > 0
 
 
 # -- Lemke: threads, the spare work arrays, live results ---------------------------------------
@@ -409,6 +453,7 @@ def test_lemke_from_four_threads_at_mixed_and_equal_k():
             for c in cases]
     alone = [ncopt.solve(c, method="lemke") for c in cases]
     alone_z = [tuple(r.solutions[0].exact) if r.count else None for r in alone]
+    alone_f = [np.array(r.solutions[0].z, dtype=float) if r.count else None for r in alone]
     errors: list = []
     barrier = threading.Barrier(4)
 
@@ -421,6 +466,8 @@ def test_lemke_from_four_threads_at_mixed_and_equal_k():
                     _judge_lemke(cases[i], r, refs[i])
                     got = tuple(r.solutions[0].exact) if r.count else None
                     assert got == alone_z[i], (i, got, alone_z[i])
+                    if got is not None:  # the same floats, bit for bit (one kernel path)
+                        assert np.array_equal(np.asarray(r.solutions[0].z), alone_f[i])
         except BaseException as e:  # noqa: BLE001 - reported by the main thread
             errors.append(e)
 
@@ -476,3 +523,51 @@ def test_enumeration_of_an_exact_load_whose_rounding_is_subnormal():
     ref = ncopt.solve(lcp, method="enumerate")
     assert ref.complete and ref.count == 2
     assert {tuple(s.exact) for s in ref.solutions} == brute
+
+
+# -- the larger sweep ----------------------------------------------------------------------
+@pytest.mark.slow
+@pytest.mark.parametrize("block", range(6))
+def test_sweep_of_hostile_cases(block, monkeypatch):
+    """Seeds 40 b .. 40 b + 39 of :func:`hostile` (every core, k = 3..12, every scaling),
+    with the uniqueness attempt at node 1 or 3, ``cuts="auto"`` and ``"on"``: every
+    invariant of :func:`audit_case` (``benchmarks/stress_proofs.py --proofs N`` tallies
+    the same cases)."""
+    log = PruneLog(monkeypatch)
+    for seed in range(40 * block, 40 * block + 40):
+        monkeypatch.setattr(milp_module, "UNIQUE_NODES", 1 + 2 * (seed % 2))
+        lcp = hostile(seed)
+        for cuts in ("auto", "on"):
+            audit_case(lcp, cuts=cuts, prune_log=log)
+
+
+@pytest.mark.slow
+def test_lemke_threads_at_larger_k_with_nested_live_results():
+    """8 threads over k in {20, 40, 62, 63, 80} (the last two past the lean path's bit
+    masks), each keeping every result alive and checking them all at the end against
+    lone solves."""
+    rng = np.random.default_rng(11)
+    cases = []
+    for i in range(20):
+        k = [20, 40, 62, 63, 80][i % 5]
+        B = rng.standard_normal((k, k))
+        cases.append(ncopt.LCP(B @ B.T + np.eye(k), rng.standard_normal(k)))
+    alone = [np.array(ncopt.solve(c, method="lemke").solutions[0].z) for c in cases]
+    errors: list = []
+
+    def work(t):
+        try:
+            kept = [(i, ncopt.solve(cases[i], method="lemke"))
+                    for rep in range(3) for i in range(t % 4, len(cases), 2)]
+            for i, r in kept:
+                assert np.array_equal(np.asarray(r.solutions[0].z), alone[i]), i
+                assert ncopt.testing.solves_lcp(cases[i], r.solutions[0].exact), i
+        except BaseException as e:  # noqa: BLE001 - reported by the main thread
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(t,)) for t in range(8)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert not errors, errors[0]

@@ -146,20 +146,16 @@ def scaling(lcp, *, balance: bool = True) -> Scaling:
 
 
 def _rounded_scaled(lcp, r, c, t: int):
-    """The exact data of ``lcp`` times ``2^(r_i + c_j)`` (M) and ``2^(r_i + t)`` (q),
-    each rounded to the nearest float (``+-inf`` beyond the float range)."""
+    """The exact data times ``2^(r_i + c_j)`` (M), ``2^(r_i + t)`` (q), rounded to nearest."""
     from ..lcp.exact import to_float
 
     def shifted(v, e: int) -> float:
         return to_float(v * (1 << e) if e >= 0 else v / (1 << -e))
 
-    em, eq = lcp.exact
-    k = lcp.k
-    r, c = [int(v) for v in r], [int(v) for v in c]
-    Ms = np.array([[shifted(em.entries[i][j], r[i] + c[j]) for j in range(k)]
-                   for i in range(k)], dtype=float).reshape(k, k)
-    qs = np.array([shifted(eq[i], r[i] + t) for i in range(k)], dtype=float)
-    return Ms, qs
+    (em, eq), r, c = lcp.exact, [int(v) for v in r], [int(v) for v in c]
+    Ms = np.array([[shifted(v, r[i] + c[j]) for j, v in enumerate(row)]
+                   for i, row in enumerate(em.entries)], dtype=float)
+    return Ms, np.array([shifted(v, r[i] + t) for i, v in enumerate(eq)], dtype=float)
 
 
 def equilibrate(M: np.ndarray, q: np.ndarray | None = None, *, iterations: int = 8):
