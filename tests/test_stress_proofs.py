@@ -571,3 +571,32 @@ def test_lemke_threads_at_larger_k_with_nested_live_results():
     for th in threads:
         th.join()
     assert not errors, errors[0]
+
+
+def test_enumeration_agrees_with_brute_force_when_roundings_are_subnormal():
+    """Small rational LCPs (k = 1..5, entries p / q with |p| <= 5, q <= 8) with rows
+    scaled exactly by 2^-1100 .. 2^-1040 (so the float view is subnormal, often a few
+    bits, sometimes 0) and columns by 2^+-20: enumeration's complete list is the exact
+    brute force's.  Before ``scaling()`` rounded the exact scaled data afresh, 7 of
+    these 260 draws gave a wrong complete list (k = 2: none instead of one; k = 4: none
+    instead of four)."""
+    from ncopt.solvers.enumerate_ import brute_force_exact
+
+    rng = np.random.default_rng(1)
+    inexact = 0
+    for it in range(260):
+        k = int(rng.integers(1, 6))
+        M = [[F(int(rng.integers(-5, 6)), int(rng.integers(1, 9))) for _ in range(k)]
+             for _ in range(k)]
+        q = [F(int(rng.integers(-5, 6)), int(rng.integers(1, 9))) for _ in range(k)]
+        r = rng.integers(-1100, -1040, k) if it % 2 else rng.integers(-30, 30, k)
+        c = rng.integers(-20, 20, k)
+        t = int(rng.integers(-1100, -1000)) if it % 3 == 0 else 0
+        M = [[M[i][j] * F(2) ** int(r[i] + c[j]) for j in range(k)] for i in range(k)]
+        q = [q[i] * F(2) ** int(r[i] + t) for i in range(k)]
+        lcp = _lcp_of(M, q, f"draw {it}")
+        inexact += not lcp.exact_in_floats
+        ref = ncopt.solve(lcp, method="enumerate")
+        if ref.complete and ref.count != math.inf:
+            assert {tuple(s.exact) for s in ref.solutions} == brute_force_exact(lcp)[0], it
+    assert inexact > 100
