@@ -61,8 +61,8 @@ _TINY = np.finfo(float).tiny  # smallest normal float
 # -- the float data methods see ------------------------------------------------------------
 def rounded_data(lcp) -> tuple[np.ndarray, np.ndarray, bool]:
     """``(M, q, exact)``: the exact data rounded to nearest (``|error| <= 2^-53
-    |entry|``; ``+-inf`` beyond the float range), and whether the rounding changed
-    nothing.
+    |entry|`` in the normal range, up to 2^-1075 below it; ``+-inf`` beyond it), and
+    whether the rounding changed nothing.
 
     For a plain LCP this is ``lcp.M, lcp.q`` itself (exact); for one made from a
     defining mapping it is the correctly rounded ``A1^-1 A2``, ``A1^-1 B`` rather than
