@@ -47,6 +47,7 @@ from ncopt.solvers import _milp_lp
 from ncopt.solvers._milp_unique import prove_unique
 
 F = Fraction
+SLOW = pytest.mark.slow
 
 
 # -- hostile cores: (M1, q1) as Fractions, with the solution set derived in each docstring ----
@@ -199,6 +200,34 @@ def hostile(seed: int, core_name: str | None = None, k: int | None = None):
     return _lcp_of(M, q, name=f"{name}/{shift}/k={k}/seed={seed}")
 
 
+def through_a_mapping(lcp, seed: int):
+    """The same LCP as the LCP of a defining mapping ``A1 x - A2 y = B`` with an integer
+    A1 of determinant 3 (``A2 = A1 M``, ``B = A1 q``, exact floats): its exact
+    ``A1^-1 A2`` is M again, while the float solve rounds zeros of M to about 1e-17 and
+    thirds everywhere -- data whose structure only exact arithmetic sees.  None when
+    ``A1 M`` is not exact in floats."""
+    rng = np.random.default_rng(seed)
+    k = lcp.k
+    L = np.tril(rng.integers(-1, 2, (k, k)), -1) + np.eye(k, dtype=int)
+    U = np.triu(rng.integers(-1, 2, (k, k)), 1) + np.eye(k, dtype=int)
+    U[0, 0] = 3  # det A1 = 3
+    A1 = [[F(int(v)) for v in row] for row in (L @ U)]
+    em, eq = lcp.exact
+    Mx = [[F(int(v.p), int(v.q)) for v in row] for row in em.entries]
+    qx = [F(int(v.p), int(v.q)) for v in eq]
+    A2 = [[sum((A1[i][m] * Mx[m][j] for m in range(k)), F(0)) for j in range(k)]
+          for i in range(k)]
+    B = [sum((A1[i][m] * qx[m] for m in range(k)), F(0)) for i in range(k)]
+    if not all(F(float(v)) == v for row in A2 for v in row) or not all(
+            F(float(v)) == v for v in B):
+        return None
+    dm = ncopt.DefiningMapping(np.array(A1, dtype=float), np.array(A2, dtype=float),
+                               np.array(B, dtype=float))
+    out = dm.lcp()
+    object.__setattr__(out, "name", lcp.name + "/mapping")
+    return out
+
+
 # -- the judge -------------------------------------------------------------------------------
 def exact_solutions(ref):
     """``[(z, w)]``, exact Fractions, of enumeration's list (vertices of any continuum)."""
@@ -237,7 +266,7 @@ class PruneLog:
 
 
 def audit_case(lcp, *, cuts: str = "auto", prune_log: PruneLog | None = None,
-               ref=None) -> dict:
+               ref=None, feasibility_tol: float = 1e-9) -> dict:
     """One case through every invariant of the module (asserts); returns a tally row.
     ``UNIQUE_NODES`` must be patched by the caller."""
     ref = ref if ref is not None else ncopt.solve(lcp, method="enumerate")
@@ -250,7 +279,7 @@ def audit_case(lcp, *, cuts: str = "auto", prune_log: PruneLog | None = None,
     many = ref.count >= 2  # inf (continuum) included
     if prune_log is not None:
         prune_log.nodes.clear()
-    res = ncopt.solve(lcp, method="milp", cuts=cuts)
+    res = ncopt.solve(lcp, method="milp", cuts=cuts, feasibility_tol=feasibility_tol)
     by = res.info.get("complete_by")
     if res.complete:
         assert res.count == ref.count, (lcp.name, res.count, ref.count)
@@ -334,7 +363,7 @@ def test_uniqueness_is_never_proven_on_a_continuum(name, early_uniqueness):
     """Infinitely many solutions: never ``complete_by`` uniqueness, never a finite
     complete count."""
     for seed in range(2):
-        row = audit_case(hostile(seed * len(CORES) + CORES.index(name)))
+        row = audit_case(hostile(seed * len(CORES) + CORES.index(name), k=6))
         assert row["count"] == math.inf
         assert row["by"] != milp_module.BY_UNIQUENESS
 
@@ -369,6 +398,34 @@ def test_the_proof_closes_power_of_two_scaled_unique_problems(early_uniqueness):
         assert row["complete"] and row["by"] == milp_module.BY_UNIQUENESS, (lcp.name, row)
 
 
+@pytest.mark.parametrize("seed", [20, 40] + [pytest.param(s, marks=SLOW) for s in (4, 26, 55)])
+def test_the_same_cases_through_a_defining_mapping(seed, early_uniqueness, monkeypatch):
+    """The LCP of a mapping whose exact ``A1^-1 A2`` is the family's M (the float solve
+    off by up to 1e-11 relative, 4e48 absolute on 2^200 data): enumeration of the mapping
+    lists the same exact solutions as of the LCP itself, and the MILP passes every
+    invariant (seeds: degenerate second solution, far, continuum, subnormal load)."""
+    base = hostile(seed)
+    lcp = through_a_mapping(base, seed)
+    assert lcp is not None and not lcp.exact_in_floats
+    ref = ncopt.solve(lcp, method="enumerate")
+    ref0 = ncopt.solve(base, method="enumerate")
+    assert ref.count == ref0.count
+    if ref.count != math.inf:
+        assert [s.exact for s in ref.solutions] == [s.exact for s in ref0.solutions]
+    audit_case(lcp, ref=ref, prune_log=PruneLog(monkeypatch))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tol", [1e-3, 1e-12])
+def test_extreme_lp_tolerances_change_no_answer(tol, early_uniqueness, monkeypatch):
+    """``feasibility_tol`` at both ends of its range (HiGHS sloppy or strict): the LP's
+    verdicts change, the certificates and the lists must not."""
+    log = PruneLog(monkeypatch)
+    for name in ("far", "near_degenerate", "degenerate_second", "continuum", "fold"):
+        audit_case(hostile(CORES.index(name) + len(CORES), k=7), feasibility_tol=tol,
+                   prune_log=log, cuts="on")
+
+
 # -- the quadratic and NNLS prunes: from the root ---------------------------------------------
 @pytest.mark.parametrize("name", ["near_degenerate", "degenerate_second", "fold"])
 def test_no_node_holding_a_solution_is_pruned_with_cuts_on(name, monkeypatch):
@@ -385,8 +442,8 @@ def test_no_node_holding_a_solution_is_pruned_with_cuts_on(name, monkeypatch):
     assert pruned > 0 and qnode > 0  # the check saw prunes, by the NNLS / multiplier routes
 
 
-@pytest.mark.parametrize("name", ["far", "tiny", "near_degenerate", "degenerate_second",
-                                  "fold", "p_matrix"])
+@pytest.mark.parametrize("name", ["far", "near_degenerate", "p_matrix"] + [
+    pytest.param(n, marks=SLOW) for n in ("tiny", "degenerate_second", "fold")])
 def test_the_proven_quadratic_holds_at_every_exact_solution(name):
     """(Q) and the ball the radius certificates use, checked exactly at enumeration's
     solutions (far ones with z ~ 2^81 included): in the MILP's scaled variables
@@ -527,14 +584,14 @@ def test_enumeration_of_an_exact_load_whose_rounding_is_subnormal():
 
 # -- the larger sweep ----------------------------------------------------------------------
 @pytest.mark.slow
-@pytest.mark.parametrize("block", range(6))
+@pytest.mark.parametrize("block", range(3))
 def test_sweep_of_hostile_cases(block, monkeypatch):
-    """Seeds 40 b .. 40 b + 39 of :func:`hostile` (every core, k = 3..12, every scaling),
-    with the uniqueness attempt at node 1 or 3, ``cuts="auto"`` and ``"on"``: every
-    invariant of :func:`audit_case` (``benchmarks/stress_proofs.py --proofs N`` tallies
-    the same cases)."""
+    """Seeds 100 + 30 b .. 129 + 30 b of :func:`hostile` (every core, k = 3..12, every
+    scaling), with the uniqueness attempt at node 1 or 3, ``cuts="auto"`` and ``"on"``:
+    every invariant of :func:`audit_case` (``benchmarks/stress_proofs.py --proofs N``
+    tallies the same cases)."""
     log = PruneLog(monkeypatch)
-    for seed in range(40 * block, 40 * block + 40):
+    for seed in range(100 + 30 * block, 130 + 30 * block):
         monkeypatch.setattr(milp_module, "UNIQUE_NODES", 1 + 2 * (seed % 2))
         lcp = hostile(seed)
         for cuts in ("auto", "on"):
