@@ -104,6 +104,16 @@ def core_exact_continuum():
     return M1, [F(-1, 3), F(7, 3)]
 
 
+def core_isolated_and_continuum():
+    """``M1 = [[-1, 0, 0], [-2, 1, -1], [0, -1, 1]]``, q1 = (1, 1, 1): z0 in {0, 1}
+    (w0 = 1 - z0), then the singular 2 x 2 of :func:`core_singular_unique` with load
+    ``(1 - 2 z0, 1)``: for z0 = 0 the load (1, 1) gives only (0, 0) -- the isolated,
+    nondegenerate solution z = 0, w = (1, 1, 1); for z0 = 1 the load (-1, 1) gives the
+    ray of :func:`core_continuum`, {(1, 1 + t, t)}.  One point and a continuum."""
+    M1 = [[F(-1), F(0), F(0)], [F(-2), F(1), F(-1)], [F(0), F(-1), F(1)]]
+    return M1, [F(1), F(1), F(1)]
+
+
 def core_fold(p: int):
     """``M1 = [-1]``, q1 = 2^-p: z = 0 (w = 2^-p) and z = 2^-p (w = 0)."""
     return [[F(-1)]], [F(1, 2 ** p)]
@@ -121,7 +131,8 @@ def core_p_matrix(rng):
 
 
 CORES = ("far", "far_exact", "tiny", "near_degenerate", "degenerate_second",
-         "singular_unique", "continuum", "exact_continuum", "fold", "p_matrix")
+         "singular_unique", "continuum", "exact_continuum", "fold", "p_matrix",
+         "isolated_and_continuum")
 
 
 def core(name: str, rng):
@@ -141,6 +152,8 @@ def core(name: str, rng):
         return core_continuum()
     if name == "exact_continuum":
         return core_exact_continuum()
+    if name == "isolated_and_continuum":
+        return core_isolated_and_continuum()
     if name == "fold":
         return core_fold(int(rng.choice([0, 50, 1070])))
     if name == "p_matrix":
@@ -276,7 +289,7 @@ def audit_case(lcp, *, cuts: str = "auto", prune_log: PruneLog | None = None,
         from ncopt.solvers.enumerate_ import brute_force_exact
 
         assert brute_force_exact(lcp)[0] == {z for z, _ in sols}, lcp.name
-    many = ref.count >= 2  # inf (continuum) included
+    many = ref.count >= 2  # inf (continuum: its vertices listed) included
     if prune_log is not None:
         prune_log.nodes.clear()
     res = ncopt.solve(lcp, method="milp", cuts=cuts, feasibility_tol=feasibility_tol)
@@ -320,7 +333,8 @@ def early_uniqueness(monkeypatch):
 @pytest.mark.parametrize("name,count", [
     ("far", 2), ("far_exact", 2), ("tiny", 2), ("near_degenerate", 2),
     ("degenerate_second", 2), ("singular_unique", 1), ("continuum", math.inf),
-    ("exact_continuum", math.inf), ("fold", 2), ("p_matrix", 1)])
+    ("exact_continuum", math.inf), ("fold", 2), ("p_matrix", 1),
+    ("isolated_and_continuum", math.inf)])
 def test_each_family_has_the_count_derived_for_its_core(name, count):
     """Enumeration's count of the embedded, scaled, permuted problem equals the count
     derived for the core (block triangular embedding with a P-matrix block keeps it)."""
@@ -358,14 +372,16 @@ def test_uniqueness_is_never_proven_with_two_solutions(name, early_uniqueness, m
     assert refused >= 3  # each case has a nondegenerate solution to refuse
 
 
-@pytest.mark.parametrize("name", ["continuum", "exact_continuum"])
+@pytest.mark.parametrize("name", ["continuum", "exact_continuum", "isolated_and_continuum"])
 def test_uniqueness_is_never_proven_on_a_continuum(name, early_uniqueness):
     """Infinitely many solutions: never ``complete_by`` uniqueness, never a finite
-    complete count."""
+    complete count; with an isolated nondegenerate point beside the continuum, the
+    direct proof refuses that point."""
     for seed in range(2):
         row = audit_case(hostile(seed * len(CORES) + CORES.index(name), k=6))
         assert row["count"] == math.inf
         assert row["by"] != milp_module.BY_UNIQUENESS
+        assert row["refused"] >= (name == "isolated_and_continuum")
 
 
 @pytest.mark.parametrize("name", ["singular_unique", "p_matrix"])
@@ -385,7 +401,7 @@ def test_the_proof_closes_power_of_two_scaled_unique_problems(early_uniqueness):
     transform of data scaled by 2^200 mixes 2^200 and 2^-200 blocks.)"""
     import time
 
-    for seed in (4, 6, 7, 8, 12, 16):
+    for seed in (5, 12, 15, 16, 23, 25):
         lcp = hostile(seed * len(CORES) + CORES.index("p_matrix"))
         assert lcp.name.split("/")[1] in ("big", "small", "split"), lcp.name
         ref = ncopt.solve(lcp, method="enumerate")
@@ -398,12 +414,13 @@ def test_the_proof_closes_power_of_two_scaled_unique_problems(early_uniqueness):
         assert row["complete"] and row["by"] == milp_module.BY_UNIQUENESS, (lcp.name, row)
 
 
-@pytest.mark.parametrize("seed", [20, 40] + [pytest.param(s, marks=SLOW) for s in (4, 26, 55)])
+@pytest.mark.parametrize("seed", [11, 26] + [pytest.param(s, marks=SLOW) for s in (10, 28, 59)])
 def test_the_same_cases_through_a_defining_mapping(seed, early_uniqueness, monkeypatch):
     """The LCP of a mapping whose exact ``A1^-1 A2`` is the family's M (the float solve
-    off by up to 1e-11 relative, 4e48 absolute on 2^200 data): enumeration of the mapping
+    off by up to 1e-11 relative, 2e48 absolute on 2^200 data): enumeration of the mapping
     lists the same exact solutions as of the LCP itself, and the MILP passes every
-    invariant (seeds: degenerate second solution, far, continuum, subnormal load)."""
+    invariant (seeds: far, degenerate second solution with a subnormal load, isolated
+    point and continuum, continuum, degenerate second solution on 2^200 data)."""
     base = hostile(seed)
     lcp = through_a_mapping(base, seed)
     assert lcp is not None and not lcp.exact_in_floats
