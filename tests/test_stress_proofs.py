@@ -674,3 +674,19 @@ def test_enumeration_agrees_with_brute_force_when_roundings_are_subnormal():
         if ref.complete and ref.count != math.inf:
             assert {tuple(s.exact) for s in ref.solutions} == brute_force_exact(lcp)[0], it
     assert inexact > 100
+
+
+@pytest.mark.parametrize("M,q", [([[-1.0]], [2.0 ** -1070]),
+                                 ([[-1.0, 0.0], [0.0, 2.0]], [2.0 ** -1070, -2.0 ** -1000]),
+                                 ([[-1.0]], [2.0 ** 1000])])
+def test_milp_without_equilibration_on_extreme_loads(M, q):
+    """Regression (found by this audit): ``equilibrate=False`` with a subnormal load
+    raised ``ValueError: math domain error`` -- the vertex bound took ``log2(sqrt(sum
+    q^2))`` and the squares underflowed to 0.  Each case has the fold's two solutions
+    (``w = -z + q``: z = 0 and z = q; the second pair's ``w = 2 z - 2^-1000`` has the one
+    solution z = 2^-1001), which the MILP must list, complete, as enumeration does."""
+    lcp = ncopt.LCP(np.array(M), np.array(q))
+    res = ncopt.solve(lcp, method="milp", equilibrate=False)
+    ref = ncopt.solve(lcp, method="enumerate")
+    assert res.complete and res.count == ref.count == 2
+    assert [s.exact for s in res.solutions] == [s.exact for s in ref.solutions]

@@ -216,6 +216,10 @@ def _log2_vertex_bound(data: MilpData) -> float:
     cols = np.concatenate([col[col > 0], np.ones(k)])
     logs = np.sort(np.log2(cols) - log_delta)[::-1]
     logs = np.maximum(logs, 0.0)  # each factor ||E_j|| / delta >= 1
-    lq = math.log2(float(np.sqrt(np.sum(data.q ** 2)))) - log_delta
+    # ||q|| scaled by a power of two first: the squares of a subnormal q underflow to 0
+    # (equilibrate=False), and log2(0) raised
+    aq = np.abs(data.q)
+    e = int(np.frexp(float(aq.max()))[1])
+    lq = e + 0.5 * math.log2(float(np.sum(np.ldexp(aq, -e) ** 2))) - log_delta
     # slack for the float evaluation of norms and logarithms
     return lq + float(logs[: k - 1].sum()) + 1e-9 * (k + 1) * (abs(lq) + 1.0) + 1.0
