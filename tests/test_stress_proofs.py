@@ -677,9 +677,8 @@ def test_enumeration_agrees_with_brute_force_when_roundings_are_subnormal():
 
 
 @pytest.mark.parametrize("M,q", [([[-1.0]], [2.0 ** -1070]),
-                                 ([[-1.0, 0.0], [0.0, 2.0]], [2.0 ** -1070, -2.0 ** -1000]),
-                                 ([[-1.0]], [2.0 ** 1000])])
-def test_milp_without_equilibration_on_extreme_loads(M, q):
+                                 ([[-1.0, 0.0], [0.0, 2.0]], [2.0 ** -1070, -2.0 ** -1000])])
+def test_milp_without_equilibration_on_subnormal_loads(M, q):
     """Regression (found by this audit): ``equilibrate=False`` with a subnormal load
     raised ``ValueError: math domain error`` -- the vertex bound took ``log2(sqrt(sum
     q^2))`` and the squares underflowed to 0.  Each case has the fold's two solutions
@@ -690,3 +689,17 @@ def test_milp_without_equilibration_on_extreme_loads(M, q):
     ref = ncopt.solve(lcp, method="enumerate")
     assert res.complete and res.count == ref.count == 2
     assert [s.exact for s in res.solutions] == [s.exact for s in ref.solutions]
+
+
+@pytest.mark.parametrize("engine", ["bnb", "highs"])
+def test_milp_without_equilibration_refuses_what_highs_refuses(engine):
+    """Regression (found by this audit): ``equilibrate=False`` with an entry >= 1e15
+    (HiGHS's ``large_matrix_value``: ``M = 2^200 I``, ``q = (-2^200, 1)``) left HiGHS's
+    model empty and crashed with a numpy broadcast ``ValueError`` reading its solution.
+    Now an OptionError that names the option; equilibrated, the one solution
+    ``z = (1, 0)`` (``w = 2^200 z - (2^200, -1)``) is found, complete."""
+    lcp = ncopt.LCP(np.ldexp(np.eye(2), 200), np.array([-2.0 ** 200, 1.0]))
+    with pytest.raises(ncopt.OptionError, match="equilibrate"):
+        ncopt.solve(lcp, method="milp", equilibrate=False, engine=engine)
+    res = ncopt.solve(lcp, method="milp")
+    assert res.complete and [s.exact for s in res.solutions] == [(1, 0)]

@@ -109,6 +109,7 @@ import numpy as np
 
 from .._common import validate as iv
 from .._common.deadline import Deadline, TimeLimitReached
+from ..errors import OptionError
 from ..lcp.data import LCP
 from ._backend import BackendResult, Status
 from ._exactcheck import analyse_pattern, found_solution, is_isolated, pattern_sets
@@ -155,7 +156,8 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
         It changes speed and which patterns the solver proposes, not what is
         reported: every reported solution and every pruned node is decided exactly.
     equilibrate : bool, optional
-        Scale ``[M q]`` by powers of two first (default True; exact).
+        Scale ``[M q]`` by powers of two first (default True; exact).  False needs
+        every entry below 1e15 in magnitude (HiGHS refuses larger ones): OptionError.
     max_nodes : int, optional
         Limit on branch-and-bound nodes (``"bnb"``) or no-good iterations
         (``"highs"``).
@@ -191,6 +193,9 @@ def milp_(lcp: LCP, *, time_limit: float | None = None, engine: str = "bnb",
     deadline = Deadline(iv.time_limit(time_limit))
     rec = _Recorder(lcp, deadline)
     data = prepare(lcp, equilibrate)
+    if not (equilibrate or float(np.abs(np.hstack([data.M, data.q[:, None]])).max()) < 1e15):
+        raise OptionError("equilibrate=False: an entry of [M q] is 1e15 or more, which HiGHS "
+                          "refuses; use equilibrate=True (exact power-of-two scaling)")
     search = (_BranchAndBound if engine == "bnb" else _HighsMip)(data, rec, tol, deadline,
                                                                  max_nodes)
     search.cuts = cuts
