@@ -511,6 +511,16 @@ def _lemke_cases(n: int, seed: int):
     return out
 
 
+def _in_threads(work, n: int, errors: list) -> None:
+    """``work(t)`` for t = 0..n-1 on n threads at once; the first error re-raised here."""
+    threads = [threading.Thread(target=work, args=(t,)) for t in range(n)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert not errors, errors[0]
+
+
 def _judge_lemke(lcp, res, ref_set) -> None:
     if res.count:
         assert tuple(res.solutions[0].exact) in ref_set
@@ -545,12 +555,7 @@ def test_lemke_from_four_threads_at_mixed_and_equal_k():
         except BaseException as e:  # noqa: BLE001 - reported by the main thread
             errors.append(e)
 
-    threads = [threading.Thread(target=work, args=(t,)) for t in range(4)]
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join()
-    assert not errors, errors[0]
+    _in_threads(work, 4, errors)
     assert any(z is not None for z in alone_z)
 
 
@@ -639,12 +644,7 @@ def test_lemke_threads_at_larger_k_with_nested_live_results():
         except BaseException as e:  # noqa: BLE001 - reported by the main thread
             errors.append(e)
 
-    threads = [threading.Thread(target=work, args=(t,)) for t in range(8)]
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join()
-    assert not errors, errors[0]
+    _in_threads(work, 8, errors)
 
 
 def test_enumeration_agrees_with_brute_force_when_roundings_are_subnormal():
