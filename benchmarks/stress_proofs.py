@@ -59,9 +59,9 @@ def proofs(n: int, unique_nodes: tuple[int, ...] = (1, 3)) -> int:
             "FAILED")
     print(f"{n} hostile LCPs (k = 3..12), cuts auto and on, UNIQUE_NODES in {unique_nodes}; "
           f"{took:.0f} s")
-    print(f"  {'core':<18}" + "".join(f"{c:>22}" for c in cols))
+    print(f"  {'core':<24}" + "".join(f"{c:>22}" for c in cols))
     for core in sorted(rows):
-        print(f"  {core:<18}" + "".join(f"{rows[core][c]:>22}" for c in cols))
+        print(f"  {core:<24}" + "".join(f"{rows[core][c]:>22}" for c in cols))
     return failures
 
 
