@@ -61,8 +61,8 @@ _TINY = np.finfo(float).tiny  # smallest normal float
 # -- the float data methods see ------------------------------------------------------------
 def rounded_data(lcp) -> tuple[np.ndarray, np.ndarray, bool]:
     """``(M, q, exact)``: the exact data rounded to nearest (``|error| <= 2^-53
-    |entry|``; ``+-inf`` beyond the float range), and whether the rounding changed
-    nothing.
+    |entry|`` in the normal range, up to 2^-1075 below it; ``+-inf`` beyond it), and
+    whether the rounding changed nothing.
 
     For a plain LCP this is ``lcp.M, lcp.q`` itself (exact); for one made from a
     defining mapping it is the correctly rounded ``A1^-1 A2``, ``A1^-1 B`` rather than
@@ -132,6 +132,10 @@ def scaling(lcp, *, balance: bool = True) -> Scaling:
     if np.isfinite(M).all() and np.isfinite(q).all():
         r, c, t, Ms, qs, exact = _kernels.pick(lcp.k).scale_data(M, q, iterations)
         t, exact = int(t), bool(exact) and data_exact
+        if not data_exact:
+            # the rounded data scaled are not the rounding of the exact scaled data when
+            # a rounding lost bits (subnormal, or a nonzero to 0): round it afresh
+            Ms, qs = _rounded_scaled(lcp, r, c, t)
     else:  # exact entries beyond the float range: no float view can be exact
         r, c, t = np.zeros(lcp.k, np.int64), np.zeros(lcp.k, np.int64), 0
         Ms, qs, exact = M.copy(), q.copy(), False
@@ -139,6 +143,19 @@ def scaling(lcp, *, balance: bool = True) -> Scaling:
         a.flags.writeable = False
     got = memo[balance] = Scaling(r, c, t, Ms, qs, exact)
     return got
+
+
+def _rounded_scaled(lcp, r, c, t: int):
+    """The exact data times ``2^(r_i + c_j)`` (M), ``2^(r_i + t)`` (q), rounded to nearest."""
+    from ..lcp.exact import to_float
+
+    def shifted(v, e: int) -> float:
+        return to_float(v * (1 << e) if e >= 0 else v / (1 << -e))
+
+    (em, eq), r, c = lcp.exact, [int(v) for v in r], [int(v) for v in c]
+    Ms = np.array([[shifted(v, r[i] + c[j]) for j, v in enumerate(row)]
+                   for i, row in enumerate(em.entries)], dtype=float)
+    return Ms, np.array([shifted(v, r[i] + t) for i, v in enumerate(eq)], dtype=float)
 
 
 def equilibrate(M: np.ndarray, q: np.ndarray | None = None, *, iterations: int = 8):
