@@ -123,9 +123,8 @@ __all__ = ["milp_", "ENGINES"]
 ENGINES = ("bnb", "highs")
 #: ``cuts=``: when the branch and bound uses the quadratic inequality (:mod:`._milp_quad`)
 CUTS = ("auto", "on", "off")
-#: ``cuts="auto"`` starts the quadratic after this many nodes (shorter searches never pay
-#: for it).  Measured on the bench_milp problems, a start at node 300 / 1500 gives trees
-#: of 321-489 / 679-1507 nodes at k = 28 and 1805 / 3001 at k = 60 (seed 1)
+#: ``cuts="auto"`` starts the quadratic after this many nodes: measured on bench_milp, a
+#: start at 300 / 1500 gives trees of 321-489 / 679-1507 nodes at k = 28, 1805 / 3001 at 60
 AUTO_CUT_NODES = 300
 #: the uniqueness proof (an SDP, ~1.4 s at k = 28, ~45 s at k = 100) is tried after this
 #: many nodes: the k = 28 benchmark trees end below it (measured: at most 489 nodes, 1 s)
