@@ -566,10 +566,12 @@ def test_compiled_walk_failing_set_is_shrunk_to_a_minimal_witness(rng):
 def test_compiled_walk_stops_at_the_time_limit_and_reports_progress(rng):
     from ncopt.analysis.certificates.exhaustive import SchurTree, progress_bar
 
-    # 2^34 - 1 minors take most of a minute: a 0.2 s limit stops the walk long before the end
+    # 2^34 - 1 minors take most of a minute: a 1 s limit stops the walk long before the
+    # end, and leaves the walk time to start on a loaded machine (with 0.2 s the limit
+    # once passed before the walk began, and no node was counted)
     M = random_matrix(rng, 34, "skew")
-    cert = ncopt.certify(lcp_of(M), method="exhaustive", time_limit=0.2)
-    assert cert.is_p is None and "time limit of 0.2 s" in cert.reason
+    cert = ncopt.certify(lcp_of(M), method="exhaustive", time_limit=1.0)
+    assert cert.is_p is None and "time limit of 1 s" in cert.reason
     assert 0 < cert.info["nodes"] < 2 ** 34 - 1 and cert.verify()
     # the bar counts every minor once, from both threads
     k = 18
