@@ -118,7 +118,6 @@ class NodeLP:
         self.free = np.ones(2 * k, dtype=bool)  # z columns, then w (rows), then cut slacks
         self.proofs = dict.fromkeys(CERTIFICATES, 0)
         self._kern = _kernels_milp.pick(k)
-        self._kinds = {}  # HiGHS model status -> status_kind (a dict built per call)
         # work arrays of _set_node's bound changes (columns, lower, upper; rows, ...)
         self._bounds = (np.empty(k, dtype=np.int32), np.zeros(k), np.empty(k),
                         np.empty(k, dtype=np.int32), np.empty(k), np.empty(k))
@@ -208,13 +207,13 @@ class NodeLP:
                 raise TimeLimitReached(self.deadline.time_limit)
             set_time_limit(self.h, left)
         self.h.run()
-        kind = self._kind(status_kind)
+        kind = status_kind(self.h.getModelStatus())
         if kind == "failed":
             # Reading a dual ray or basis can leave HiGHS's simplex state unusable for
             # the next warm start (status kUnknown): solve that node from scratch.
             self.h.clearSolver()
             self.h.run()
-            kind = self._kind(status_kind)
+            kind = status_kind(self.h.getModelStatus())
         if kind == "limit" and self.deadline.expired():
             raise TimeLimitReached(self.deadline.time_limit)
         if kind == "optimal":
@@ -228,14 +227,6 @@ class NodeLP:
                 self.proofs[proof] += 1
             return "infeasible", proof
         return "unknown", None
-
-    def _kind(self, status_kind) -> str:
-        """:func:`status_kind` of the model status, remembered per status."""
-        st = self.h.getModelStatus()
-        kind = self._kinds.get(st)
-        if kind is None:
-            kind = self._kinds[st] = status_kind(st)
-        return kind
 
     def _set_node(self, b: np.ndarray) -> None:
         """The node's fixings as column and row bounds (and :attr:`free`)."""
