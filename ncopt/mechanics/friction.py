@@ -302,10 +302,12 @@ def breaks_of(laws, numbers) -> Breaks | None:
     for j, law in enumerate(laws):
         if law is None:
             continue
-        for Nb, d in zip(law.normal, law.drops(), strict=True):
+        for b, Nb in enumerate(law.normal):
             contacts.append(j)
-            vals.append((Nb, d, law.slope[0]))
+            vals.append((Nb, law.slope[b], law.slope[b + 1], law.slope[0]))
     if not contacts:
         return None
-    a = numbers.array(np.array(vals, dtype=float).T[:, None, :])
-    return Breaks(tuple(contacts), a[0], a[1], a[2])
+    # the drops mu_{b-1} - mu_b in the number type: a float difference rounds (0.4 - 0.1),
+    # and the exact data would then carry a last slope the law does not have
+    a = numbers.array(np.array(vals, dtype=object).T[:, None, :])
+    return Breaks(tuple(contacts), a[0], a[1] - a[2], a[3])

@@ -1,0 +1,110 @@
+"""Hostile audit of the load-dependent friction laws (issue 22; the seed's Remark 2).
+
+The scene used throughout is a rational graph, so that every answer can be decided by
+hand in exact rationals: a particle with the coupled mass matrix M = [[a, 1], [1, b]]
+(T = (a xd^2 + 2 xd yd + b yd^2) / 2), a floor y = 0 (gap y, tangent x), sliding to -x,
+applied forces (X, Y).  With the friction force F(N) acting along +x (opposing the slip),
+M qdd = (X + F, Y + N), M^-1 = [[b, -1], [-1, a]] / det, det = a b - 1, so
+
+    gdd = ydd = (a N - F(N) + a Y - X) / det .
+
+The Painleve threshold is mu = a exactly: on a piece of slope mu_i the normal
+acceleration has slope (a - mu_i) / det, falling above a, flat at a.  Each float below
+is its exact binary value (a = 0.1 means the double nearest 1/10), and the hand counts
+are done in Fractions of those values.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction as Fr
+
+import casadi as ca
+import pytest
+
+import ncopt
+from ncopt import FrictionLaw
+
+A, B = 0.1, 20.0
+
+
+def coupled_scene(law, a=A, b=B, kind="unilateral"):
+    P = ncopt.Parameters({"X": 0.0, "Y": 0.0}, loads=("X", "Y"))
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    xd, yd = ca.SX.sym("xd"), ca.SX.sym("yd")
+    T = 0.5 * (a * xd**2 + 2 * xd * yd + b * yd**2)
+    floor = ncopt.Contact("floor", gap=y, tangent=x, kind=kind, mu=law)
+    return ncopt.Scene.from_mechanics(
+        name="coupled", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd), kinetic_energy=T, forces=ca.vertcat(P["X"], P["Y"]),
+        contacts=[floor], state={"q": [0, 0], "qdot": [-1.0, 0]})
+
+
+def hand_roots(law, X, Y, a=A):
+    """The solutions N >= 0 of gdd(N) = 0 (or N = 0 with gdd(0) >= 0), exactly.
+
+    det > 0 does not change signs, so gdd ~ g(N) = a N - F(N) + a Y - X, continuous,
+    linear on each piece [N_i, N_{i+1}] with slope a - mu_i.  Returns the sorted roots,
+    or ``math.inf`` when a piece of slope 0 lies on g = 0 (a continuum)."""
+    import math
+
+    a = Fr(a)
+    mus = [Fr(m) for m in law.slope]
+    bps = [Fr(0)] + [Fr(n) for n in law.normal] + [None]
+    g0 = a * Fr(Y) - Fr(X)
+    roots = {Fr(0)} if g0 >= 0 else set()
+    g = g0  # g at the piece's left end
+    for i, mu in enumerate(mus):
+        lo, hi = bps[i], bps[i + 1]
+        slope = a - mu
+        if slope == 0:
+            if g == 0:
+                return math.inf
+        else:
+            N = lo - g / slope
+            if N >= lo and (hi is None or N <= hi) and N > 0:
+                roots.add(N)
+        if hi is not None:
+            g = g + slope * (hi - lo)
+    return sorted(roots)
+
+
+def count(sols):
+    return sols.count
+
+
+def test_hand_model_is_the_scene():
+    """The scene's contact space is the derivation's: G = a/det, H = -mu0/det (friction
+    +mu0 N along x enters ydd as -mu0 N / det), c = (a Y - X)/det."""
+    prob = coupled_scene(FrictionLaw.constant(0.4)).problem(X=0.5, Y=2.0)
+    det = A * B - 1
+    assert prob.exactness == "exact"
+    assert float(prob.G[0, 0]) == pytest.approx(A / det, rel=1e-15)
+    assert float(prob.H[0, 0]) == pytest.approx(-0.4 / det, rel=1e-15)
+    assert float(prob.c[0]) == pytest.approx((A * 2.0 - 0.5) / det, rel=1e-15)
+
+
+def test_slope_at_the_threshold_after_a_rounded_drop_is_a_continuum():
+    """Bug (fixed in mechanics/friction.py breaks_of): the drop mu0 - mu1 was computed in
+    floats before the exact data were formed, so the exact problem's last slope was not
+    the law's.
+
+    Law slope (0.4, 0.1), N1 = 1, a = 0.1 (all exact binary values; 0.4 = 4 a exactly).
+    At X = 0, Y = 3: g(N) = a N - F(N) + 3a.  Piece 0: g = -3a N + 3a, root N = 1 = N1.
+    Piece 1 (N >= 1): F = 4a + a (N - 1) = 3a + a N, g = 0 for every N >= 1.  Also g(0)
+    = 3a > 0: N = 0.  So a continuum N in [1, inf) plus N = 0.  With the float drop
+    fl(0.4 - 0.1) = 0.30000000000000004 > 3a, the exact data had a last slope below a:
+    two isolated solutions, "complete".
+    """
+    import math
+
+    law = FrictionLaw.piecewise_linear(normal=(1.0,), slope=(0.4, 0.1))
+    assert Fr(0.4) - Fr(0.1) != Fr(0.4 - 0.1)  # the float drop rounds
+    assert hand_roots(law, 0.0, 3.0) == math.inf
+    prob = coupled_scene(law).problem(Y=3.0)
+    for method in ("enumerate", "milp"):
+        sols = ncopt.solve(prob, method=method)
+        assert sols.complete and sols.count == math.inf, method
+    # the exact data carry the law's slopes: the break column is drop / det = 3a / det
+    det = 20 * Fr(A) - 1
+    A2 = prob.mapping().exact.A2.entries
+    assert Fr(int(A2[0][1].p), int(A2[0][1].q)) == 3 * Fr(A) / det
