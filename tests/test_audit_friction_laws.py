@@ -108,3 +108,23 @@ def test_slope_at_the_threshold_after_a_rounded_drop_is_a_continuum():
     det = 20 * Fr(A) - 1
     A2 = prob.mapping().exact.A2.entries
     assert Fr(int(A2[0][1].p), int(A2[0][1].q)) == 3 * Fr(A) / det
+
+
+def test_load_bands_cuts_do_not_move_with_the_problems_load():
+    """Bug (fixed in analysis/load_bands.py): the load direction dB/dY was the float
+    J C^-1 dQ/dY = fl(a / det); B0 + (Y - Y0) dB was then not the exact problem at Y, and
+    the cuts moved with the Y0 the problem was built at.
+
+    Law slope (0.4, 0.05), N1 = 1, X = 0: g(N) = a N - F(N) + a Y; piece 0 has slope -3a,
+    piece 1 slope a - 0.05 > 0.  For Y < 0: one root beyond N1 (g(N1) = a Y - 3a < 0).
+    For Y > 0: N = 0, a root on piece 0 while Y - 3 <= 0, and one beyond: three on
+    (0, 3), two at Y = 3 (double root N = N1) and at Y = 0 (N = 0 twice: the root on
+    piece 0 is N = Y / 3 = 0), one above 3.  Exactly, whatever Y0: folds 0 and 3.
+    """
+    law = FrictionLaw.piecewise_linear(normal=(1.0,), slope=(0.4, 0.05))
+    sc = coupled_scene(law)
+    for Y0 in (0.0, 1.0, 3.0, -2.5):
+        lb = ncopt.load_bands(sc.problem(Y=Y0), "Y")
+        assert lb.folds == (0, 3) and lb.counts == (1, 3, 1) and lb.at_cuts == (2, 2), Y0
+        for Y in (-1.0, 0.0, 1.5, 3.0, 4.0):
+            assert lb.count(Y) == len(hand_roots(law, 0.0, Y)), (Y0, Y)

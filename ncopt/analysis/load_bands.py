@@ -140,8 +140,10 @@ def load_bands(prob, parameter: str, *, max_pairs: int = 12) -> LoadBands:
         if "loads" not in prob.tangential:
             raise ProblemError("the tangent rows' load directions are unknown for this problem")
         d = np.concatenate([d, prob.tangential["loads"][parameter]])
-    dB = [fmpq_of(v) for v in prob.reduced_load(d)]
     s0 = fmpq_of(float(prob.parameters[parameter]))
+    dB = _exact_direction(prob, parameter)
+    if dB is None:  # the floats are the data: their direction, at its exact binary value
+        dB = [fmpq_of(v) for v in prob.reduced_load(d)]
     cuts = set()
     for basis in itertools.product((False, True), repeat=P):
         M = flint.fmpq_mat(P, P, [(-A2[i][j] if basis[j] else A1[i][j])
@@ -172,6 +174,52 @@ def load_bands(prob, parameter: str, *, max_pairs: int = 12) -> LoadBands:
     cuts, at_cuts = [cuts[i] for i in keep], tuple(at_cuts[i] for i in keep)
     return LoadBands(parameter=parameter, cuts=tuple(Fraction(int(c.p), int(c.q)) for c in cuts),
                      counts=counts, at_cuts=at_cuts, problem=prob)
+
+
+def _exact_direction(prob, parameter):
+    """dB/ds of the problem's exact data, or None when its data are its floats.
+
+    The float direction ``J C^-1 dQ/ds`` is rounded: ``B0 + (s - s0) dB`` would then not
+    be the exact problem at s, and the cuts would move with s0 (a fold at 0 reported
+    at 1/9007199254740993).  The loads enter Q affinely, so ``dQ/ds = (Q(s1) - Q(s0)) /
+    (s1 - s0)`` from the exact mechanics at a second value s1; then ``dc = [J; T_K] C^-1
+    dQ/ds`` and B as :func:`ncopt.mechanics.loads.reduced_load` forms it, exactly."""
+    from ..lcp.arithmetic import EXACT
+    from ..lcp.exact import fmpq_of
+    from ..mechanics.rigorous_scene import ExactMechanics
+
+    em = getattr(prob, "exact_mechanics", None)
+    if prob.mechanics is None or prob.exactness not in ("exact", "enclosed"):
+        return None
+    names = list(prob.parameters)
+    inputs = list(em.inputs)
+    if len(names) != len(inputs) or any(float(prob.parameters[n]) != v
+                                        for n, v in zip(names, inputs, strict=True)):
+        return None  # the parameter vector's order is not the parameters' (not a scene's)
+    i = names.index(parameter)
+    s0 = inputs[i]
+    s1 = s0 + 1.0 if s0 + 1.0 != s0 else 2.0 * s0
+    inputs[i] = s1
+    floats = prob.mechanics
+    m0 = prob.mechanics_in(EXACT)
+    m1 = ExactMechanics(em.function, inputs).mechanics_in(EXACT, floats)
+    ds = fmpq_of(s1) - fmpq_of(s0)
+    dQ = (m1["Q"] - m0["Q"]) / ds
+    K = list(prob.sticking)
+    Jf = np.concatenate([m0["J"], m0["T"][K]]) if K else m0["J"]
+    dc = EXACT.matmul(Jf, EXACT.solve(m0["C"], dQ[:, None]))[:, 0]
+    k, E = prob.k, list(prob.eliminated)
+    keep = [j for j in range(k) if j not in E] + list(range(k, k + len(K)))
+    red = dc[keep]
+    if E:
+        W = prob.space(EXACT)[0]
+        red = red - EXACT.matmul(W[np.ix_(keep, E)],
+                                 EXACT.solve(W[np.ix_(E, E)], dc[E][:, None]))[:, 0]
+    nR = len(keep) - len(K)
+    B = EXACT.zeros(len(prob.pair_roles))
+    B[:nR] = red[:nR]
+    B[nR:nR + 2 * len(K):2] = red[nR:]  # aT rows (t+); t- and breakpoint rows carry none
+    return [fmpq_of(v) for v in B]
 
 
 def _plain(c):
