@@ -128,3 +128,33 @@ def test_load_bands_cuts_do_not_move_with_the_problems_load():
         assert lb.folds == (0, 3) and lb.counts == (1, 3, 1) and lb.at_cuts == (2, 2), Y0
         for Y in (-1.0, 0.0, 1.5, 3.0, 4.0):
             assert lb.count(Y) == len(hand_roots(law, 0.0, Y)), (Y0, Y)
+
+
+@pytest.mark.parametrize("normal, slope, what", [
+    ((10**400,), (1.0, 0.5), r"normal\[0\] must be finite"),
+    ((Fr(10**400, 3),), (1.0, 0.5), r"normal\[0\] must be finite"),
+    ((1.0,), (1.0, -(10**400)), r"slope\[1\] must be finite"),
+    ((float("nan"),), (1.0, 0.5), r"normal\[0\] must be finite"),
+    ((1.0,), (float("nan"), 0.5), r"slope\[0\] must be finite"),
+    ((1.0, 1.0), (1.0, 0.5, 0.2), "increase strictly"),
+    ((3.0, 2.0, 1.0), (1.0, 0.5, 0.2, 0.1), "increase strictly"),
+    ((-0.0,), (1.0, 0.5), r"normal\[0\] must be finite"),
+])
+def test_bad_laws_raise_scene_errors_naming_contact_and_entry(normal, slope, what):
+    """Bug (fixed in mechanics/friction.py check): an int or fraction beyond the floats'
+    range made float() raise OverflowError, a traceback instead of an ncopt error."""
+    law = FrictionLaw.piecewise_linear(normal=normal, slope=slope)
+    with pytest.raises(ncopt.SceneError, match=r"contact 'toe'.*" + what):
+        ncopt.Contact("toe", gap=ca.SX.sym("y"), tangent=ca.SX.sym("x"), mu=law)
+
+
+def test_a_law_from_numpy_arrays_is_the_law_from_tuples():
+    """Bug (fixed in mechanics/friction.py): a 1-D array of breakpoints was taken as one
+    entry ("normal[0] must be a number ..., got ndarray")."""
+    import numpy as np
+
+    law = FrictionLaw.piecewise_linear(normal=np.array([1.0, 2.0]),
+                                       slope=np.array([1.0, 0.5, 0.25]))
+    assert law == FrictionLaw.piecewise_linear(normal=(1.0, 2.0), slope=(1.0, 0.5, 0.25))
+    with pytest.raises(ncopt.SceneError, match=r"normal\[0\] must be a number"):
+        FrictionLaw.piecewise_linear(normal=np.array([[1.0, 2.0]]), slope=(1.0, 0.5, 0.2))

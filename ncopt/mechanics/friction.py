@@ -65,8 +65,24 @@ def _entry(value, what: str):
                      f"got {type(value).__name__}")
 
 
+def _entries(value) -> tuple:
+    """A sequence (a tuple, a list, a 1-D array) as a tuple; anything else as one entry."""
+    if isinstance(value, tuple | list) or (isinstance(value, np.ndarray) and value.ndim == 1):
+        return tuple(value)
+    return (value,)
+
+
 def _is_number(v) -> bool:
     return not hasattr(v, "is_constant")
+
+
+def _finite(v) -> bool:
+    """A finite float (an int or fraction beyond the floats' range is not one: the
+    problem's data are floats)."""
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:
+        return False
 
 
 @dataclass(frozen=True)
@@ -97,8 +113,7 @@ class FrictionLaw:
     slope: tuple = (0.0,)
 
     def __post_init__(self):
-        normal = self.normal if isinstance(self.normal, tuple | list) else (self.normal,)
-        slope = self.slope if isinstance(self.slope, tuple | list) else (self.slope,)
+        normal, slope = _entries(self.normal), _entries(self.slope)
         object.__setattr__(self, "normal", tuple(_entry(v, f"normal[{i}]")
                                                  for i, v in enumerate(normal)))
         object.__setattr__(self, "slope", tuple(_entry(v, f"slope[{i}]")
@@ -117,8 +132,7 @@ class FrictionLaw:
         ``len(slope) == len(normal) + 1``; breakpoints increasing and positive, slopes
         non-negative (checked by the contact that uses the law, see :meth:`check`).
         """
-        return cls(normal=tuple(normal) if isinstance(normal, tuple | list) else (normal,),
-                   slope=tuple(slope) if isinstance(slope, tuple | list) else (slope,))
+        return cls(normal=_entries(normal), slope=_entries(slope))
 
     # -- structure ------------------------------------------------------------------------
     @property
@@ -151,16 +165,16 @@ class FrictionLaw:
             raise SceneError(f"{owner}: a friction law with {m} breakpoint(s) needs {m + 1} "
                              f"slopes (one per piece), got {len(self.slope)}")
         for i, v in enumerate(self.slope):
-            if _is_number(v) and not (math.isfinite(float(v)) and v >= 0):
-                raise SceneError(f"{owner}: friction law slope[{i}] must be finite and >= 0, "
-                                 f"got {v}")
+            if _is_number(v) and not (_finite(v) and v >= 0):
+                raise SceneError(f"{owner}: friction law slope[{i}] must be finite "
+                                 f"(a float) and >= 0, got {v}")
         if m and _is_number(self.slope[0]) and self.slope[0] == 0:
             raise SceneError(f"{owner}: a friction law with breakpoints needs a positive "
                              "first slope slope[0]")
         for i, v in enumerate(self.normal):
-            if _is_number(v) and not (math.isfinite(float(v)) and v > 0):
+            if _is_number(v) and not (_finite(v) and v > 0):
                 raise SceneError(f"{owner}: friction law breakpoint normal[{i}] must be "
-                                 f"finite and > 0, got {v}")
+                                 f"finite (a float) and > 0, got {v}")
         for i in range(m - 1):
             a, b = self.normal[i], self.normal[i + 1]
             if _is_number(a) and _is_number(b) and not a < b:
@@ -304,7 +318,9 @@ def breaks_of(laws, numbers) -> Breaks | None:
             continue
         for b, Nb in enumerate(law.normal):
             contacts.append(j)
-            vals.append((Nb, law.slope[b], law.slope[b + 1], law.slope[0]))
+            # the problem's data are floats (H holds float(mu0)): entries as floats
+            vals.append(tuple(float(v) for v in (Nb, law.slope[b], law.slope[b + 1],
+                                                 law.slope[0])))
     if not contacts:
         return None
     # the drops mu_{b-1} - mu_b in the number type: a float difference rounds (0.4 - 0.1),
