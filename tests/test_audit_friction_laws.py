@@ -16,6 +16,7 @@ are done in Fractions of those values.
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction as Fr
 
 import casadi as ca
@@ -158,3 +159,86 @@ def test_a_law_from_numpy_arrays_is_the_law_from_tuples():
     assert law == FrictionLaw.piecewise_linear(normal=(1.0, 2.0), slope=(1.0, 0.5, 0.25))
     with pytest.raises(ncopt.SceneError, match=r"normal\[0\] must be a number"):
         FrictionLaw.piecewise_linear(normal=np.array([[1.0, 2.0]]), slope=(1.0, 0.5, 0.2))
+
+
+def block_scene(law, v=0.0):
+    """A unit block on an incline, in the incline's frame: x uphill, y along the normal;
+    gravity (g = 5) is the load (X, Y) = (-3, -4) for tan(alpha) = 3/4, exactly."""
+    P = ncopt.Parameters({"X": -3.0, "Y": -4.0}, loads=("X", "Y"))
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    xd, yd = ca.SX.sym("xd"), ca.SX.sym("yd")
+    c = ncopt.Contact("incline", gap=y, tangent=x, mu=law)
+    return ncopt.Scene.from_mechanics(
+        name="block", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd), kinetic_energy=0.5 * (xd**2 + yd**2),
+        forces=ca.vertcat(P["X"], P["Y"]), contacts=[c], state={"q": [0, 0], "qdot": [v, 0]})
+
+
+DOWN = math.nextafter(-3.0, -math.inf)  # pulls a little harder downhill
+UP = math.nextafter(-3.0, 0.0)
+
+
+@pytest.mark.parametrize("X, Y", [(-3.0, -4.0), (DOWN, -4.0), (UP, -4.0), (3.0, -4.0),
+                                  (-3.0, math.nextafter(-4.0, -math.inf)),
+                                  (-3.0, math.nextafter(-4.0, 0.0))])
+def test_block_sticks_or_slips_at_the_break_and_the_cone_edge(X, Y):
+    """F(N) = 0.75 N up to N1 = 4, 3 + 0.25 (N - 4) beyond; N = -Y; at rest the block
+    sticks iff |X| <= F(N) (friction -X), else slips with a = X + F(N) sign(-X).  At
+    (X, Y) = (-3, -4), N sits on the breakpoint and the friction on the cone's edge:
+    stick, a = 0.  One float more downhill (DOWN) or less normal load (N = 4 - 4.4e-16,
+    F = 0.75 N): slip, a < 0 by the exact margin; the other side: stick.  Sliding
+    downhill (v = -1) the block always slips: a = X + F(N)."""
+    law = FrictionLaw.piecewise_linear(normal=(4.0,), slope=(0.75, 0.25))
+    N = -Fr(Y)
+    F = Fr(0.75) * N if N <= 4 else 3 + Fr(0.25) * (N - 4)
+    for v in (0.0, -1.0):
+        sols = ncopt.solve(block_scene(law, v).problem(X=X, Y=Y), method="enumerate")
+        assert sols.complete and sols.count == 1
+        (s,) = sols.solutions
+        assert Fr(float(s.reactions[0])) == N
+        if v == 0 and abs(Fr(X)) <= F:
+            assert s.modes["incline"] == "stick"
+            assert Fr(float(s.tangential_reactions[0])) == -Fr(X)
+            assert float(s.accelerations[0]) == 0.0
+        else:
+            sign = 1 if X < 0 or v < 0 else -1  # friction opposes the (impending) slip
+            assert float(s.accelerations[0]) == pytest.approx(float(Fr(X) + sign * F),
+                                                              rel=1e-12, abs=1e-300)
+            assert float(s.tangential_reactions[0]) == pytest.approx(float(sign * F),
+                                                                     rel=1e-15)
+
+
+LAWS = [
+    FrictionLaw.piecewise_linear(normal=(0.5, 1.5), slope=(0.5, 0.025, 0.4)),
+    FrictionLaw.piecewise_linear(normal=(0.25, 1.0, 2.0), slope=(0.375, 0.0625, 0.5, 0.0)),
+    FrictionLaw.piecewise_linear(normal=(1.0,), slope=(0.0625, 0.5)),
+]
+
+
+@pytest.mark.parametrize("law", LAWS)
+def test_load_bands_against_a_hand_count_at_and_beside_every_cut(law):
+    """a = 1/8 (dyadic: every value exact); along Y with X = 1/16.  hand_roots counts the
+    roots of the piecewise-linear g(N) exactly; load_bands must agree in every band, at
+    every cut and one float on each side of it, and on a sweep of 41 loads; every count
+    change lies at a cut."""
+    a = 0.125
+    sc = coupled_scene(law, a=a)
+    lb = ncopt.load_bands(sc.problem(X=0.0625, Y=0.7), "Y")
+
+    def hand(Y):
+        r = hand_roots(law, 0.0625, Y, a=a)
+        return r if r == math.inf else len(r)
+
+    for c in lb.cuts:
+        c = float(c)
+        for Y in (math.nextafter(c, -math.inf), c, math.nextafter(c, math.inf)):
+            assert lb.count(Y) == hand(Y), (c, Y)
+    sweep = [-30 + 1.5 * i for i in range(41)]
+    assert [lb.count(Y) for Y in sweep] == [hand(Y) for Y in sweep]
+    for lo, hi in zip(sweep, sweep[1:], strict=False):
+        if hand(lo) != hand(hi):
+            assert any(lo <= c <= hi for c in lb.folds)
+    # the solver agrees at the float of every cut (a cut need not be a float: 0.025)
+    for c in lb.cuts:
+        Y = float(c)
+        assert ncopt.solve(sc.problem(X=0.0625, Y=Y)).count == lb.count(Y) == hand(Y)
