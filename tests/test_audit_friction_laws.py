@@ -242,3 +242,34 @@ def test_load_bands_against_a_hand_count_at_and_beside_every_cut(law):
     for c in lb.cuts:
         Y = float(c)
         assert ncopt.solve(sc.problem(X=0.0625, Y=Y)).count == lb.count(Y) == hand(Y)
+
+
+def test_a_rising_jump_of_the_coefficient_as_a_steep_piece():
+    """A coefficient jumping from mu1 = 1/16 to mu2 = 1/4 at N0 = 1 makes F jump from
+    N0/16 to N0/4: not a FrictionLaw (F is continuous).  Its steep-piece approximation
+    F = N/16 on [0, 1], slope S on [1, 1 + d], F = N/4 beyond, d = 2^-20, with
+    S = (mu2 (1 + d) - mu1) / d = 3 * 2^16 + 1/4 (exact), is one.  With a = 1/8 and
+    c = a Y - X: g = c + N/16 on [0, 1], falls steeply on the ramp to c - (1 + d)/8, then
+    g = c - N/8.  Hence: c < -1/16: no solution; c = -1/16: N = 1 only; -1/16 < c < 0:
+    N = -16 c and a root on the ramp; 0 <= c < (1 + d)/8: N = 0 and the ramp root;
+    beyond: N = 0 and N = 8 c.  The ramp root is the set-valued law's N = N0 with an
+    intermediate coefficient F/N in [mu1, mu2].  ncopt's solutions are the hand count's
+    (exact), with slopes ~2e5 against 1/8 in the same mapping.
+    """
+    d = 2.0**-20
+    S = (0.25 * (1 + d) - 0.0625) / d
+    assert Fr(S) == (Fr(1, 4) * (1 + Fr(d)) - Fr(1, 16)) / Fr(d)
+    law = FrictionLaw.piecewise_linear(normal=(1.0, 1.0 + d), slope=(0.0625, S, 0.25))
+    sc = coupled_scene(law, a=0.125)
+    for X in (0.125, 0.0625, 0.03125, math.nextafter(0.0625, 0), math.nextafter(0.0625, 1),
+              -0.5, 0.0, 0.0625 - 0.1875 * d):
+        want = hand_roots(law, X, 0.0, a=0.125)
+        sols = ncopt.solve(sc.problem(X=X, Y=0.0), method="enumerate")
+        assert sols.complete and sols.count == len(want), X
+        got = sorted(Fr(float(s.reactions[0])) for s in sols.solutions)
+        assert all(abs(g - w) <= abs(w) * Fr(1, 2**50) for g, w in zip(got, want, strict=True))
+        for N in want:
+            if 1 <= N <= 1 + d:  # on the ramp: an intermediate coefficient
+                assert Fr(1, 16) <= law.force(N) / N <= Fr(1, 4)
+    counts = {X: len(hand_roots(law, X, 0.0, a=0.125)) for X in (0.125, 0.0625, 0.03125, -0.5)}
+    assert counts == {0.125: 0, 0.0625: 1, 0.03125: 2, -0.5: 2}  # as derived above
