@@ -273,3 +273,27 @@ def test_a_rising_jump_of_the_coefficient_as_a_steep_piece():
                 assert Fr(1, 16) <= law.force(N) / N <= Fr(1, 4)
     counts = {X: len(hand_roots(law, X, 0.0, a=0.125)) for X in (0.125, 0.0625, 0.03125, -0.5)}
     assert counts == {0.125: 0, 0.0625: 1, 0.03125: 2, -0.5: 2}  # as derived above
+
+
+def test_witnesses_of_a_law_are_physical_loads():
+    """Bug (fixed in analysis/certificates/_physical_modes.py): the cells of the physical
+    criterion were taken over the whole span of the load space, also where the offset
+    (bias, N*) has a negative coefficient -- loads whose breakpoints are negative, that
+    no applied force makes.  Law slope (1/16, 1/2), N1 = 1, a = 1/8: g = c + N/16 on
+    [0, 1], then falls with slope -3/8, so every c < -1/16 (e.g. X = 1/8, Y = 0) has no
+    solution and every -1/16 < c has two.  certify's witness was the load
+    B = (-1, -1) (breakpoint row -1: not physical, forces None) and adversarial_loads
+    said "a no_solution load exists but no applied force at this state makes it"."""
+    law = FrictionLaw.piecewise_linear(normal=(1.0,), slope=(0.0625, 0.5))
+    prob = coupled_scene(law, a=0.125).problem(X=0.125, Y=0.0)
+    assert hand_roots(law, 0.125, 0.0, a=0.125) == []
+    assert ncopt.solve(prob).count == 0
+    cert = ncopt.certify(prob)
+    assert cert.is_p is False and cert.verify()
+    w = cert.witness
+    assert w.count == 0 and w.exact_rhs[1] > 0 and w.forces is not None
+    X, Y = (Fr(float(v)) for v in w.forces)
+    assert hand_roots(law, float(X), float(Y), a=0.125) == []  # the forces' own count
+    adv = ncopt.adversarial_loads(prob)
+    assert adv.no_solution is not None and adv.no_solution.count == 0
+    assert adv.multiple.count == 2 and ncopt.classify(prob).counts == (0, 2)

@@ -67,6 +67,10 @@ class ModeAnalysis:
     dimension: int
     systems: tuple
     hyperplanes: tuple
+    #: the coordinate of t that must be positive for a load to be physical (the offset:
+    #: the bias, or (bias, N*) of friction laws' breakpoints, when it is a basis vector
+    #: -- :mod:`ncopt.mechanics.loads`), or None when every t is physical
+    offset: int | None = None
 
     @property
     def singular(self) -> bool:
@@ -131,8 +135,11 @@ def mode_analysis(prob, deadline=None) -> ModeAnalysis:
     hit = _ANALYSES.get(prob)
     if hit is not None:
         return hit
-    V = prob.load_space().basis
+    space = prob.load_space()
+    V = space.basis
     d = len(V[0]) if V else 0
+    nbias = len(space.columns[0]) - 1 if space.columns else None
+    offset = space.provenance.index(nbias) if nbias in space.provenance else None
     exact = prob.mapping().exact  # the exact mapping, not its float view
     A1, A2 = exact.A1.entries, exact.A2.entries
     systems = []
@@ -140,8 +147,14 @@ def mode_analysis(prob, deadline=None) -> ModeAnalysis:
         if deadline is not None:
             deadline.check()
         systems.append(_system(alpha, A1, A2, prob.pair_roles, V, d))
+    hyperplanes = _hyperplanes(systems, d)
+    if offset is not None:
+        # the loads with a negative offset coefficient are not physical (breakpoints
+        # below 0): its hyperplane keeps every cell on one side of it
+        e = tuple(int(i == offset) for i in range(d))
+        hyperplanes = tuple(sorted(set(hyperplanes) | {e}))
     out = ModeAnalysis(basis=V, dimension=d, systems=tuple(systems),
-                       hyperplanes=_hyperplanes(systems, d))
+                       hyperplanes=hyperplanes, offset=offset)
     if len(_ANALYSES) >= 32:
         _ANALYSES.pop(next(iter(_ANALYSES)))
     _ANALYSES[prob] = out
@@ -206,10 +219,13 @@ def count_cells(prob, *, deadline=None, progress: bool = False,
                               progress=progress,
                               what="the cells of the modes' cones over the physical load space")
         points = list(cells.values())
+        if an.offset is not None:  # the physical cells only (module notes of loads)
+            points = [t for t in points if t[an.offset] > 0]
         out.enumerated = True
     except ArrangementTooLarge as e:
         rng = np.random.default_rng(13)
-        points = [tuple(fmpq_of(float(x)) for x in rng.standard_normal(d))
+        points = [tuple(fmpq_of(float(abs(x) if i == an.offset else x))
+                        for i, x in enumerate(rng.standard_normal(d)))
                   for _ in range(SAMPLES)]
         out.notes.append(f"{e}: {SAMPLES} sampled loads only")
     except TimeLimitReached as e:
@@ -276,7 +292,7 @@ def face_witness(prob, deadline=None) -> tuple | None:
             if not any(row):
                 continue
             for sign in (1, -1):
-                t = _lp_point(minimize, ineq, [sign * v for v in row], d)
+                t = _lp_point(minimize, ineq, [sign * v for v in row], d, an.offset)
                 if t is not None:
                     B = prob.load_space().load(t)
                     n = physical_solutions(prob, B).count
@@ -296,25 +312,37 @@ def _dot(row, col):
     return sum((x * y for x, y in zip(row, col, strict=True)), flint.fmpq(0))
 
 
-def _lp_point(minimize, ineq, obj, d):
-    """A t with ``ineq t >= 0`` and ``obj . t = 1``, or None (exact LP over t = t+ - t-)."""
+def _lp_point(minimize, ineq, obj, d, offset=None):
+    """A t with ``ineq t >= 0`` and ``obj . t = 1``, or None (exact LP over t = t+ - t-).
+
+    With ``offset``, a t whose coordinate ``offset`` is positive (a physical load): the
+    LP maximises it, capped at 1, and None when its optimum is 0."""
     import flint
 
     q = flint.fmpq
     m = len(ineq)
-    nv = 2 * d + m  # t+, t-, slacks
+    cap = offset is not None
+    nv = 2 * d + m + cap  # t+, t-, slacks (and the cap's slack)
     A = []
     b = []
     for i, row in enumerate(ineq):
-        A.append(list(row) + [-v for v in row] + [q(-1) if j == i else q(0) for j in range(m)])
+        A.append(list(row) + [-v for v in row] + [q(-1) if j == i else q(0) for j in range(m)]
+                 + [q(0)] * cap)
         b.append(q(0))
-    A.append(list(obj) + [-v for v in obj] + [q(0)] * m)
+    A.append(list(obj) + [-v for v in obj] + [q(0)] * (m + cap))
     b.append(q(1))
-    res = minimize([q(0)] * nv, A, b)
+    cost = [q(0)] * nv
+    if cap:
+        e = [q(int(i == offset)) for i in range(d)]
+        A.append(e + [-v for v in e] + [q(0)] * m + [q(1)])
+        b.append(q(1))
+        cost[offset], cost[d + offset] = q(-1), q(1)
+    res = minimize(cost, A, b)
     if res.status != "optimal":
         return None
     x = res.x
-    return tuple(x[i] - x[d + i] for i in range(d))
+    t = tuple(x[i] - x[d + i] for i in range(d))
+    return None if cap and t[offset] <= 0 else t
 
 
 def scaled_floats(values) -> np.ndarray:
