@@ -16,6 +16,7 @@ are done in Fractions of those values.
 
 from __future__ import annotations
 
+import itertools
 import math
 from fractions import Fraction as Fr
 
@@ -67,10 +68,6 @@ def hand_roots(law, X, Y, a=A):
         if hi is not None:
             g = g + slope * (hi - lo)
     return sorted(roots)
-
-
-def count(sols):
-    return sols.count
 
 
 def test_hand_model_is_the_scene():
@@ -297,3 +294,139 @@ def test_witnesses_of_a_law_are_physical_loads():
     adv = ncopt.adversarial_loads(prob)
     assert adv.no_solution is not None and adv.no_solution.count == 0
     assert adv.multiple.count == 2 and ncopt.classify(prob).counts == (0, 2)
+
+
+# -- k = 2: two contacts on one body, exact brute force over modes and pieces ----------------
+#: M = L D L^T with L unit lower triangular (integers) and D powers of two: M^-1 is dyadic
+M2 = ((0.5, 0.5, -1.0), (0.5, 2.5, 1.0), (-1.0, 1.0, 5.0))
+
+
+def two_contact_scene(laws):
+    """q = (x, y, z), T = qd^T M2 qd / 2, contacts y = 0 and z = 0 sliding to -x."""
+    P = ncopt.Parameters({"X": 0.0, "Y": 0.0, "Z": 0.0}, loads=("X", "Y", "Z"))
+    q, qd = ca.SX.sym("q", 3), ca.SX.sym("qd", 3)
+    T = 0.5 * ca.mtimes(qd.T, ca.mtimes(ca.DM(M2), qd))
+    contacts = [ncopt.Contact(name, gap=q[i], tangent=q[0], mu=law)
+                for name, i, law in (("one", 1, laws[0]), ("two", 2, laws[1]))]
+    return ncopt.Scene.from_mechanics(
+        name="two", parameters=P, coordinates=q, velocities=qd, kinetic_energy=T,
+        forces=ca.vertcat(P["X"], P["Y"], P["Z"]), contacts=contacts,
+        state={"q": [0, 0, 0], "qdot": [-1.0, 0, 0]})
+
+
+def _pieces(law):
+    """(lo, hi, mu_i, f_i) per piece: F = mu_i N + f_i on [lo, hi]."""
+    out, f = [], Fr(0)
+    mus = [Fr(m) for m in law.slope]
+    bps = [Fr(0)] + [Fr(n) for n in law.normal] + [None]
+    for i, mu in enumerate(mus):
+        out.append((bps[i], bps[i + 1], mu, f))
+        if i < len(law.normal):
+            f += (mus[i] - mus[i + 1]) * bps[i + 1]
+    return out
+
+
+def brute_two(laws, Q):
+    """Every solution N of the two-contact scene at forces Q, in Fractions.
+
+    With Minv = M2^-1 (exact), c = (Minv Q)[1:], W = Minv[1:, 1:], h = Minv[1:, 0]: the
+    gap accelerations are W N + h (F1 + F2) + c (both frictions act along +x).  Per
+    contact: open (N = 0, gdd >= 0) or closed (gdd = 0, N >= 0), and for a closed one the
+    piece (F = mu_i N + f_i, N on the piece); each choice is a 2 x 2 linear system.
+    A singular choice whose solutions meet the constraints in more than a point is a
+    continuum (returns None: these loads avoid it, asserted)."""
+    import flint
+
+    Mq = flint.fmpq_mat(3, 3, [flint.fmpq(Fr(v).numerator, Fr(v).denominator)
+                               for row in M2 for v in row]).inv()
+    Mi = [[Fr(int(Mq[i, j].p), int(Mq[i, j].q)) for j in range(3)] for i in range(3)]
+    W = [[Mi[1][1], Mi[1][2]], [Mi[2][1], Mi[2][2]]]
+    h = [Mi[1][0], Mi[2][0]]
+    c = [sum(Mi[r][j] * Fr(Q[j]) for j in range(3)) for r in (1, 2)]
+    P = [_pieces(law) for law in laws]
+    found = set()
+    for modes in itertools.product(("open", "closed"), repeat=2):
+        for pc in itertools.product(*[range(len(p)) for p in P]):
+            if any(modes[j] == "open" and pc[j] for j in range(2)):
+                continue
+            A = [[W[r][j] + h[r] * P[j][pc[j]][2] for j in range(2)] for r in range(2)]
+            rhs = [-(h[r] * sum(P[j][pc[j]][3] for j in range(2)) + c[r]) for r in range(2)]
+            closed = [j for j in range(2) if modes[j] == "closed"]
+            N = [Fr(0), Fr(0)]
+            if len(closed) == 1:
+                j = closed[0]
+                assert A[j][j] != 0  # no continuum in these cases
+                N[j] = rhs[j] / A[j][j]
+            elif len(closed) == 2:
+                det = A[0][0] * A[1][1] - A[0][1] * A[1][0]
+                assert det != 0
+                N = [(rhs[0] * A[1][1] - A[0][1] * rhs[1]) / det,
+                     (A[0][0] * rhs[1] - A[1][0] * rhs[0]) / det]
+            ok = all(N[j] >= P[j][pc[j]][0] and (P[j][pc[j]][1] is None
+                                                 or N[j] <= P[j][pc[j]][1]) for j in range(2))
+            g = [sum(A[r][j] * N[j] for j in range(2)) - rhs[r] for r in range(2)]
+            ok &= all(g[j] >= 0 for j in range(2) if modes[j] == "open")
+            if ok:
+                found.add(tuple(N))
+    return sorted(found)
+
+
+TWO_LAWS = [
+    (FrictionLaw.piecewise_linear(normal=(0.25,), slope=(2.0, 4.0)),
+     FrictionLaw.piecewise_linear(normal=(1.0, 2.0), slope=(2.0, 0.25, 0.25))),
+    (FrictionLaw.piecewise_linear(normal=(1.0,), slope=(3.0, 0.375)),
+     FrictionLaw.piecewise_linear(normal=(0.25, 0.75), slope=(2.0, 0.375, 0.25))),
+    (FrictionLaw.constant(0.5),
+     FrictionLaw.piecewise_linear(normal=(0.5,), slope=(0.25, 0.0))),
+]
+
+
+@pytest.mark.parametrize("laws", TWO_LAWS)
+def test_two_contacts_at_and_beside_the_breakpoints_against_brute_force(laws):
+    """Loads designed so that both contacts are closed with N exactly at a breakpoint
+    (or 0, or beyond): with c = -(W N + h (F1(N1) + F2(N2))), Q = M2 J^T c is dyadic,
+    so the floats are exactly these loads; then one float more and less in Y and in Z.
+    enumerate and the MILP must return exactly brute force's solutions, complete."""
+    sc = two_contact_scene(laws)
+    import flint
+
+    Mq = flint.fmpq_mat(3, 3, [flint.fmpq(Fr(v).numerator, Fr(v).denominator)
+                               for row in M2 for v in row]).inv()
+    Mi = [[Fr(int(Mq[i, j].p), int(Mq[i, j].q)) for j in range(3)] for i in range(3)]
+    W = [[Mi[1][1], Mi[1][2]], [Mi[2][1], Mi[2][2]]]
+    h = [Mi[1][0], Mi[2][0]]
+
+    def force(law, N):
+        return next(mu * N + f for lo, hi, mu, f in _pieces(law)
+                    if lo <= N and (hi is None or N <= hi))
+
+    targets = [(Fr(laws[0].normal[0]) if laws[0].normal else Fr(1), Fr(n))
+               for n in (0.0,) + tuple(laws[1].normal) + (3.0,)]
+    seen = set()
+    for N in targets:
+        cvec = [-(W[r][0] * N[0] + W[r][1] * N[1] + h[r] * (force(laws[0], N[0])
+                                                           + force(laws[1], N[1])))
+                for r in range(2)]
+        Q = [sum(Fr(M2[i][1 + r]) * cvec[r] for r in range(2)) for i in range(3)]
+        Qf = [float(v) for v in Q]
+        assert [Fr(v) for v in Qf] == Q
+        variants = [Qf]
+        for i in (1, 2):
+            for to in (-math.inf, math.inf):
+                v = list(Qf)
+                v[i] = math.nextafter(v[i], to)
+                variants.append(v)
+        for Qv in variants:
+            want = brute_two(laws, Qv)
+            if Qv is Qf:
+                assert N in want  # the designed solution
+            seen.add(len(want))
+            prob = sc.problem(X=Qv[0], Y=Qv[1], Z=Qv[2])
+            for method in ("enumerate", "milp"):
+                sols = ncopt.solve(prob, method=method)
+                assert sols.complete and sols.count == len(want), (method, Qv)
+                got = sorted(tuple(Fr(float(x)) for x in s.reactions) for s in sols.solutions)
+                for g, w in zip(got, want, strict=True):
+                    assert all(abs(a - b) <= abs(b) * Fr(1, 2**48) + Fr(1, 2**1000)
+                               for a, b in zip(g, w, strict=True)), (method, Qv)
+    assert len(seen) > 1
