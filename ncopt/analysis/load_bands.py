@@ -13,8 +13,9 @@ are the folds.  With friction laws whose force falls with the load
 folds, three solutions between them; for Coulomb's law above the Painleve threshold, one
 fold at the origin.
 
-Complete and exact for the problem's exact mapping and the float value of the load
-direction (taken at its exact binary value); 2^P bases, so for small P (``max_pairs``).
+Complete and exact for the problem's exact mapping; the load direction dB/ds is the
+exact mechanics' (a scene's problem), or for a problem whose data are floats the float
+direction at its exact binary value; 2^P bases, so for small P (``max_pairs``).
 
 References
 ----------
