@@ -29,11 +29,11 @@ from ncopt import FrictionLaw
 A, B = 0.1, 20.0
 
 
-def coupled_scene(law, a=A, b=B, kind="unilateral"):
+def coupled_scene(law, a=A, b=B, kind="unilateral", mass=1.0):
     P = ncopt.Parameters({"X": 0.0, "Y": 0.0}, loads=("X", "Y"))
     x, y = ca.SX.sym("x"), ca.SX.sym("y")
     xd, yd = ca.SX.sym("xd"), ca.SX.sym("yd")
-    T = 0.5 * (a * xd**2 + 2 * xd * yd + b * yd**2)
+    T = 0.5 * mass * (a * xd**2 + 2 * xd * yd + b * yd**2)
     floor = ncopt.Contact("floor", gap=y, tangent=x, kind=kind, mu=law)
     return ncopt.Scene.from_mechanics(
         name="coupled", parameters=P, coordinates=ca.vertcat(x, y),
@@ -430,3 +430,28 @@ def test_two_contacts_at_and_beside_the_breakpoints_against_brute_force(laws):
                     assert all(abs(a - b) <= abs(b) * Fr(1, 2**48) + Fr(1, 2**1000)
                                for a, b in zip(g, w, strict=True)), (method, Qv)
     assert len(seen) > 1
+
+
+@pytest.mark.parametrize("k", [-600, -40, 40, 600])
+def test_power_of_two_rescalings_scale_the_solutions_exactly(k):
+    """(2.3) is positively homogeneous: forces and breakpoints times t = 2^k give the
+    solutions N times t; the mass matrix times s = 2^k leaves N as it is (M qdd = Q + R:
+    qdd / s, the same N).  Powers of two are exact, so the floats must be equal, not
+    close.  Law slope (1/2, 1/40, 2/5), N = (1/2, 3/2), a = 1/8, X = 1/16, Y = 1: two
+    solutions (hand_roots)."""
+    law = FrictionLaw.piecewise_linear(normal=(0.5, 1.5), slope=(0.5, 0.025, 0.4))
+    assert len(hand_roots(law, 0.0625, 1.0, a=0.125)) == 2
+
+    def reactions(sc, X, Y, method):
+        sols = ncopt.solve(sc.problem(X=X, Y=Y), method=method)
+        assert sols.complete
+        return sorted(float(s.reactions[0]) for s in sols.solutions)
+
+    t = 2.0**k
+    scaled = FrictionLaw.piecewise_linear(normal=(0.5 * t, 1.5 * t), slope=law.slope)
+    for method in ("enumerate", "milp"):
+        base = reactions(coupled_scene(law, a=0.125), 0.0625, 1.0, method)
+        assert len(base) == 2
+        assert reactions(coupled_scene(scaled, a=0.125), 0.0625 * t, t, method) == \
+            [n * t for n in base]
+        assert reactions(coupled_scene(law, a=0.125, mass=t), 0.0625, 1.0, method) == base
