@@ -455,3 +455,33 @@ def test_power_of_two_rescalings_scale_the_solutions_exactly(k):
         assert reactions(coupled_scene(scaled, a=0.125), 0.0625 * t, t, method) == \
             [n * t for n in base]
         assert reactions(coupled_scene(law, a=0.125, mass=t), 0.0625, 1.0, method) == base
+
+
+def test_thresholds_of_a_law_follow_the_physical_criterion():
+    """Bug (fixed in analysis/thresholds.py): for a scene with a friction law the
+    polynomial way took the P-matrix property of the LCP with the breakpoint pairs --
+    whose loads include breakpoints in any order, i.e. other laws -- and reported a
+    threshold mu0 = 0.05, complete, with "not unique" above it.
+
+    Law slopes (mu0, 0, 0.05), breakpoints (1, 2), a = 0.1: g has slopes a - mu0, a,
+    a - 0.05, all positive iff mu0 < a, so one solution for every applied force exactly
+    when mu0 < 0.1 (the double); certify says so at 0.07 and 0.09.  (Taken in the order
+    N2 < N1, the breakpoints give a middle slope mu0 - (0 - 0.05) = mu0 + 0.05, > a for
+    mu0 > 0.05: the LCP is not P there.)  The threshold is the bracket around a."""
+    P = ncopt.Parameters({"X": 0.0, "Y": 3.0, "mu0": 0.07}, loads=("X", "Y"))
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    xd, yd = ca.SX.sym("xd"), ca.SX.sym("yd")
+    law = FrictionLaw.piecewise_linear(normal=(1.0, 2.0), slope=(P["mu0"], 0.0, 0.05))
+    sc = ncopt.Scene.from_mechanics(
+        name="coupled", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd),
+        kinetic_energy=0.5 * (A * xd**2 + 2 * xd * yd + B * yd**2),
+        forces=ca.vertcat(P["X"], P["Y"]),
+        contacts=[ncopt.Contact("floor", gap=y, tangent=x, mu=law)],
+        state={"q": [0, 0], "qdot": [-1.0, 0]})
+    for mu0, unique in ((0.03, True), (0.07, True), (0.09, True), (0.11, False)):
+        assert ncopt.certify(sc.problem(mu0=mu0)).is_p is unique, mu0
+    th = ncopt.thresholds(sc, "mu0", (0.01, 0.3))
+    (t,) = th.points
+    assert t.criterion == "physical" and t.below is True and t.above is False
+    assert t.low <= A <= t.high and t.high - t.low <= 1e-11

@@ -3,7 +3,8 @@
 :func:`thresholds` returns every point of an interval of one parameter (or of several
 varied together) where the criterion of the scene's problem changes -- Proposition 1's
 P-matrix criterion (a unique solution for every load) for sliding contacts, the
-physical criterion (one solution for every applied force) with sticking contacts --
+physical criterion (one solution for every applied force) with sticking contacts or
+friction laws with breakpoints --
 each as a certified bracket ``(low, high)`` with the verdicts on both sides, decided for
 the exact mechanism at those parameter values (:attr:`ncopt.ContactProblem.exactness`).
 
@@ -23,10 +24,11 @@ Two ways:
   point) and at the roots themselves (a zero minor: not P).  The thresholds are exact
   real algebraic numbers (the polynomial and an isolating ball); ``complete`` is True:
   every change in the interval is listed.
-* **bisection** -- otherwise (theta of a rod, sticking contacts): the verdict of
-  :func:`ncopt.certify` (exact, or confirmed on enclosures) on a grid of floats, then
-  bisection over floats of every cell whose ends differ, until the bracket's relative
-  width is at most ``rel_width``; both ends' verdicts are proven.  Two changes closer
+* **bisection** -- otherwise (theta of a rod, sticking contacts, friction laws with
+  breakpoints): the verdict of :func:`ncopt.certify` (exact, or confirmed on
+  enclosures) on a grid of floats, then bisection over floats of every cell whose ends
+  differ, until the bracket's relative width is at most ``rel_width``; both ends'
+  verdicts are proven.  Two changes closer
   than the grid's spacing can be missed: ``complete`` is False and ``reason`` says so.
 """
 
@@ -136,8 +138,18 @@ def _verdict(scene, names, value, values):
 
     prob = scene.problem(**{**values, **{n: value for n in names}})
     cert = certify(prob)
-    criterion = "physical" if prob.sticking else "P-matrix"
+    criterion = "physical" if _physical(prob) else "P-matrix"
     return criterion, cert.is_p
+
+
+def _physical(prob) -> bool:
+    """The problem's criterion is the physical one (sticking contacts, or friction laws
+    with breakpoints: the LCP's loads are then not all physical, and its P-matrix
+    property is not the answer -- a friction law's breakpoint pairs taken in any order
+    are other laws)."""
+    from ..lcp.view import Criterion
+
+    return prob.problem_view().criterion is Criterion.PHYSICAL
 
 
 def _scene(scene):
@@ -307,7 +319,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     if not _affine_in(scene, names):
         return None
     probe = scene.problem(**{**values, **{n: lo for n in names}})
-    if probe.sticking or probe.exactness != "exact":
+    if _physical(probe) or probe.exactness != "exact":
         return None
     try:
         k = probe.mapping().k
@@ -322,7 +334,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     for v in nodes:
         deadline.check()
         prob = scene.problem(**{**values, **{n: v for n in names}})
-        if prob.sticking or prob.exactness != "exact" or prob.mapping().k != k:
+        if _physical(prob) or prob.exactness != "exact" or prob.mapping().k != k:
             return None
         A1, A2, _ = prob.mapping().data(EXACT)
         for S in subsets:
