@@ -291,6 +291,7 @@ def test_witnesses_of_a_law_are_physical_loads():
     assert w.count == 0 and w.exact_rhs[1] > 0 and w.forces is not None
     X, Y = (Fr(float(v)) for v in w.forces)
     assert hand_roots(law, float(X), float(Y), a=0.125) == []  # the forces' own count
+    assert w.summary().endswith("))")  # the forces, and no empty list of pieces
     adv = ncopt.adversarial_loads(prob)
     assert adv.no_solution is not None and adv.no_solution.count == 0
     assert adv.multiple.count == 2 and ncopt.classify(prob).counts == (0, 2)

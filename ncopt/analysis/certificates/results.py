@@ -204,7 +204,7 @@ class Witness:
                 text += (" (applied forces Q = ("
                          + ", ".join(f"{v:.6g}" for v in self.forces) + "))")
             prob = None if self.solved is None else self.solved.problem
-            if getattr(prob, "laws", None):
+            if getattr(prob, "laws", None) and self.solved.solutions:
                 # which pieces of the friction laws the solutions use: where uniqueness breaks
                 pieces = [prob.law_pieces(s.reactions) for s in self.solved.solutions]
                 text += "; friction-law pieces (0-based) of its solutions: " + ", ".join(
