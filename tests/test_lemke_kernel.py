@@ -195,14 +195,12 @@ def test_an_unusable_tableau_inverse_falls_back_to_the_lu_path(monkeypatch):
     assert calls
 
 
-def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
-    """``verify_basis`` on a tableau whose inverse block is zeroed: ``beta = 1``, so it
-    must refuse (fallback); with only the tableau's solution row perturbed by 1e-3 the
-    Newton step and the bounds still decide, and the answer equals the exact one."""
-    M, q = PROBLEMS[12]  # k = 5, P-matrix
+def _final_basis(M, q):
+    """Lemke's final basis of ``(M, q)`` in the work space of ``lemke_fast`` (see
+    ``_kernels_lemke.lemke_fast``), filled by its steps: ``(TM, W, IW, E, S, ao, wo, a)``
+    with ``a`` the support (the rows of z_a listed in ``IW[wo:]``, a in ``IW[ao:]``)."""
     M = np.ascontiguousarray(M)
     k = len(q)
-    # the work space of lemke_fast (see _kernels_lemke.lemke_fast), filled by its steps
     IW = np.empty(7 * k + 3, np.int64)
     E = np.empty((k + 3, k + 1), np.int64)
     TM = np.empty((3 * k + 18, k))
@@ -221,8 +219,18 @@ def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
         if k <= S[2 + i] < 2 * k:
             IW[wo + S[2 + i] - k] = i
     a = np.flatnonzero(IW[wo:wo + k] >= 0)
+    IW[ao:ao + len(a)] = a
+    return TM, W, IW, E, S, ao, wo, a
+
+
+def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
+    """``verify_basis`` on a tableau whose inverse block is zeroed: ``beta = 1``, so it
+    must refuse (fallback); with only the tableau's solution row perturbed by 1e-3 the
+    Newton step and the bounds still decide, and the answer equals the exact one."""
+    M, q = PROBLEMS[12]  # k = 5, P-matrix
+    k = len(q)
+    TM, W, IW, E, S, ao, wo, a = _final_basis(M, q)
     n = len(a)
-    IW[ao:ao + n] = a
 
     def run(T):
         values = np.zeros(2 * k)
@@ -241,6 +249,62 @@ def test_a_zero_inverse_gives_fallback_and_a_wrong_start_no_wrong_answer():
     assert not fallback2 and code2 in (0, 1)
     if code2 == 1 and ok2 and ok:
         np.testing.assert_array_equal(values2, values)
+
+
+def test_the_rows_off_the_support_are_signed_with_the_enclosure_of_u(twin):
+    """The sign of ``w_r = (E u* + e)_r`` off the support is proven on the enclosure
+    ``u* in s + t + [-err, err]``, not on its centre: the ``|E| err`` term of both
+    verifications (in place and ``verify_core``).
+
+    The LCP: ``M = [[4, 1, 0], [1, 4, 0], [1, 1, 4]]``, ``q = (-6, -9, -3 + 2^-20)``;
+    on the support ``a = {0, 1}`` the exact ``u* = (1, 2)`` and ``w_2 = 1 + 2 - 3 +
+    2^-20 > 0``, Lemke's final basis.  Then (on the scaled data) ``q'_2`` is lowered so
+    that the exact ``w'_2 = -2^-40 < 0``: the pattern is no solution any more.  The
+    tableau's inverse is spoiled by 1e-3 (``beta ~ 1e-3 < 1``, still usable) and its
+    solution row by 1e-6, so the Newton step leaves ``s + t`` about 1e-9 from u*: at
+    the centre ``w'_2`` evaluates to about ``+-7.5e-10``, of either sign.  A proof on
+    the centre alone would claim the positive ones (code 1, a wrong solution; both
+    kernels did, with the term removed); the bounds must leave them undecided."""
+    from fractions import Fraction as Fr
+
+    M = np.array([[4.0, 1.0, 0.0], [1.0, 4.0, 0.0], [1.0, 1.0, 4.0]])
+    q = np.array([-6.0, -9.0, -3.0 + 2.0 ** -20])
+    k = 3
+    TM, W, IW, E, S, ao, wo, a = _final_basis(M, q)
+    assert a.tolist() == [0, 1]
+    n = len(a)
+    # the exact w'_2 of the scaled data, and the load q'_2 that makes it -2^-40
+    Ms = [[Fr(float(TM[k + 2 + j, i])) for j in range(k)] for i in range(k)]
+    qs = [Fr(float(x)) for x in W[0, :k]]
+    X, det = fraction_solve([[Ms[i][j] for j in a] for i in a], [[-qs[i]] for i in a])
+    assert det != 0 and all(row[0] > 0 for row in X)
+    centre = sum((Ms[2][j] * row[0] for j, row in zip(a, X, strict=True)), Fr(0))
+    low_q = float(-centre) - 2.0 ** -40
+    assert Fr(low_q) + centre == -Fr(2) ** -40  # the exact w'_2 of the lowered load
+    Mt = np.ascontiguousarray(TM[k + 2:2 * k + 2].T)
+    inside = np.zeros(k, bool)
+    inside[a] = True
+    positive_centres = 0
+    for su in (1.0, -1.0):
+        for sr in (1.0, -1.0):
+            T = TM.copy()
+            Wl = W.copy()
+            Wl[0, 2] = low_q
+            for x in a:
+                T[S[2 + k + x], :] *= 1.0 + sr * 1e-3  # the columns of R
+                T[k + 1, IW[wo + x]] *= 1.0 + su * 1e-6  # u~, the rows of z_a
+            values = np.zeros(2 * k)
+            code, _, fallback = _kernels_final.verify_basis(T, Wl, IW, ao, wo, E, n, values)
+            # the centre's value of w'_2: Dot2's out (a work row of verify_basis)
+            at_centre = T[3 * k + 2 + _kernels_final._OUT, 2]
+            positive_centres += at_centre > 2.0 ** -40
+            assert not fallback and code != 1
+            for kern in (_kernels, twin):
+                general = kern.verify_final_pattern(
+                    Mt, Wl[0, :k].copy(), inside, E[k, :k].copy(), E[k + 1, :k].copy(),
+                    int(E[k + 1, k]), T[:k + 2].copy(), S, False)
+                assert general[0] != 1
+    assert positive_centres == 2  # the case exercises the term (else it proves nothing)
 
 
 def test_rounding_decision_from_the_bits_equals_gap_below(twin):
