@@ -528,23 +528,50 @@ def test_a_refused_checkpoint_says_what_differs(tmp_path):
 
 
 # -- the batched float paths (issue 20) ---------------------------------------------------
-def test_sweep_sign_rules_equal_classify_k2_batch():
-    """The sweep decides two pairs on integer codes (``_decide.sign_rules``); it must
-    give what ``classify_k2_batch`` gives -- kind, case and the doubtful points -- for
-    every sign pattern, zero entries and exactly singular matrices included."""
-    from ncopt.analysis.singularities import classify_k2_batch
-    from ncopt.studies.sweeps._decide import sign_rules
+def test_classify_k2_batch_equals_the_scalar_rules_of_section_3():
+    """The batched sign rules (one implementation, used by the sweep on the entries it
+    has) give, point by point, the letter of the scalar ``case_k2`` (the rules of
+    section 3 written as branches) and its kind; the doubtful points are those with a
+    sign within the margin -- a11, a22, det against ``|a11 a22| + |a12 a21|``, or the
+    off-diagonal entry the letter reads (a12, or a21 when a22 < 0 < a11, Remark 1).
+    Checked for every sign pattern, zero and tiny entries and exactly singular
+    matrices, in both input forms ((n, 2, 2) array and nested entries)."""
+    from ncopt.analysis.sectors import case_k2
+    from ncopt.analysis.singularities import CASES, classify_k2_batch
 
     rng = np.random.default_rng(7)
-    M = rng.choice([-2.0, -1.0, -1e-12, 0.0, 1e-12, 0.5, 1.0, 3.0], size=(20000, 2, 2))
+    M = rng.choice([-2.0, -1.0, -1e-12, 0.0, 1e-12, 0.5, 1.0, 3.0], size=(4000, 2, 2))
     M[:500] = rng.normal(size=(500, 2, 2))
     M[500:600, 1] = M[500:600, 0] * 2.0  # det exactly 0
-    kind, case, doubtful = sign_rules(M, margin=1e-8)
-    kind_r, case_r, doubtful_r = classify_k2_batch(M, margin=1e-8)
-    np.testing.assert_array_equal(kind, kind_r)
-    np.testing.assert_array_equal(case, case_r)
-    np.testing.assert_array_equal(doubtful, doubtful_r)
+    # entries far apart: an off-diagonal entry within the margin of the largest one
+    # decides a letter only beside a huge one, diagonal entries outside it (a12 = 5e4,
+    # a21 = 1e13, a11 = a22 = 1e7: det < 0, the letter a or b read from a doubtful a12)
+    M[600:2600] = rng.choice([-1e13, -1e7, -5e4, -1.0, 1.0, 5e4, 1e7, 1e13], size=(2000, 2, 2))
+    margin = 1e-8
+    kind, case, doubtful = classify_k2_batch(M, margin=margin)
+    nested = [[M[:, i, j].copy() for j in range(2)] for i in range(2)]
+    for got, want in zip(classify_k2_batch(nested, margin=margin), (kind, case, doubtful),
+                         strict=True):
+        np.testing.assert_array_equal(got, want)
     assert set(np.unique(case)) == set("abcdefgh") | {""}
+    off_only = 0  # points doubtful only through the off-diagonal entry a letter reads
+    for m, kd, cs, dbt in zip(M, kind, case, doubtful, strict=True):
+        (a, b), (c, d) = m
+        det = a * d - b * c
+        tol = margin * max(abs(m).max(), np.finfo(float).tiny)
+        letter = case_k2(m) if det != 0 and a != 0 and d != 0 else None
+        off = c if (a > 0) != (d > 0) and a > 0 else b
+        reads_off = letter in ("a", "b", "c", "d", "g", "h")
+        want_doubtful = (abs(a) <= tol or abs(d) <= tol
+                         or abs(det) <= margin * (abs(a * d) + abs(b * c))
+                         or (reads_off and abs(off) <= tol))
+        assert dbt == want_doubtful, m
+        off_only += dbt and reads_off and abs(off) <= tol and not (
+            abs(a) <= tol or abs(d) <= tol or abs(det) <= margin * (abs(a * d) + abs(b * c)))
+        if not dbt:
+            assert cs == (letter or ""), m
+            assert kd == (CASES[letter] if letter else "regular"), m
+    assert off_only > 0
 
 
 def test_affine_mapping_equals_each_points_own_mapping():

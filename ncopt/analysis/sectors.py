@@ -164,13 +164,23 @@ def case_k2(M) -> str | None:
     return "c" if off < 0 else "d"
 
 
-def classify_k2_batch(M: np.ndarray, *, margin: float = 1e-8):
+#: The letters of section 3 by integer code (0: regular), and whether the letter is
+#: decided by an off-diagonal entry's sign (so that entry must not be doubtful).
+_LETTERS = np.array(["", "a", "b", "c", "d", "e", "f", "g", "h"], dtype="<U1")
+_USES_OFF = np.array([False, True, True, True, True, False, False, True, True])
+
+
+def classify_k2_batch(M, *, margin: float = 1e-8):
     """Kind and case for many 2 x 2 matrices at once (the sign rules of :func:`case_k2`).
+
+    With ``a = a11``, ``d = a22``: a, d > 0 and det < 0 give a (a12 < 0) or b; a, d < 0
+    give f (det > 0), g (a12 < 0) or h; mixed signs give e (det < 0), else c or d by the
+    sign of the off-diagonal entry of Remark 1 (a21 when a > 0, a12 when a < 0).
 
     Parameters
     ----------
-    M : (n, 2, 2) ndarray
-        Matrices A* in floating point.
+    M : (n, 2, 2) ndarray, or ``[[a11, a12], [a21, a22]]`` of (n,) arrays
+        Matrices A* in floating point (a sweep hands over the entries, which it has).
     margin : float
         A sign is trusted only when the quantity exceeds ``margin`` times its scale
         (the largest entry for entries, ``|a11 a22| + |a12 a21|`` for the determinant).
@@ -183,25 +193,29 @@ def classify_k2_batch(M: np.ndarray, *, margin: float = 1e-8):
         Points whose signs are within the margin (zero minors, i.e. degenerate
         problems, among them): decide those with :func:`classify`, exactly.
     """
-    a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
-    det = a * d - b * c
-    scale = np.abs(M).max(axis=(1, 2))
+    if isinstance(M, list):
+        (a, b), (c, d) = M
+    else:
+        a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
+    ad, bc = a * d, b * c
+    det = ad - bc
+    abs_a, abs_d = np.abs(a), np.abs(d)
+    scale = np.maximum(np.maximum(abs_a, np.abs(b)), np.maximum(np.abs(c), abs_d))
     tol = margin * np.maximum(scale, np.finfo(float).tiny)
-    doubtful = (np.abs(a) <= tol) | (np.abs(d) <= tol) \
-        | (np.abs(det) <= margin * (np.abs(a * d) + np.abs(b * c)))
-    both_pos, both_neg = (a > 0) & (d > 0), (a < 0) & (d < 0)
-    mixed = ~both_pos & ~both_neg
-    # Remark 1: with a22 < 0 < a11 the roles of a12 and a21 are interchanged
-    off = np.where(mixed & (a > 0), c, b)
-    case = np.full(a.shape, "", dtype="<U1")
-    case[both_pos & (det < 0)] = np.where(b < 0, "a", "b")[both_pos & (det < 0)]
-    case[both_neg & (det > 0)] = "f"
-    case[both_neg & (det < 0)] = np.where(b < 0, "g", "h")[both_neg & (det < 0)]
-    case[mixed & (det < 0)] = "e"
-    case[mixed & (det > 0)] = np.where(off < 0, "c", "d")[mixed & (det > 0)]
-    uses_off = np.isin(case, ["a", "b", "c", "d", "g", "h"])
-    doubtful |= uses_off & (np.abs(off) <= tol)
-    kind = np.full(case.shape, "regular", dtype="<U11")
-    for letter, what in CASES.items():
-        kind[case == letter] = what
-    return kind, case, doubtful
+    doubtful = (abs_a <= tol) | (abs_d <= tol) | (np.abs(det) <= margin * (np.abs(ad) + np.abs(bc)))
+    pos_a = a > 0
+    both_pos, both_neg = pos_a & (d > 0), (a < 0) & (d < 0)
+    mixed = ~(both_pos | both_neg)
+    off = np.where(mixed & pos_a, c, b)  # Remark 1: a22 < 0 < a11 swaps a12 and a21
+    # the letter's code as int8 arithmetic on the signs (branch-free: masked writes on
+    # data of mixed signs cost ten times an arithmetic pass, and sweeps call this on
+    # millions of points)
+    i8 = np.int8
+    nd, pd = (det < 0).view(i8), (det > 0).view(i8)
+    nb, no = (b < 0).view(i8), (off < 0).view(i8)
+    code = both_pos.view(i8) * (nd * (2 - nb)) \
+        + both_neg.view(i8) * (pd * 6 + nd * (8 - nb)) \
+        + mixed.view(i8) * (nd * 5 + pd * (4 - no))
+    doubtful |= _USES_OFF[code] & (np.abs(off) <= tol)
+    kinds = np.array(["regular"] + [CASES[x] for x in _LETTERS[1:]], dtype="<U11")
+    return kinds[code], _LETTERS[code], doubtful

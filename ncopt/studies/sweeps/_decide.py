@@ -9,6 +9,7 @@ import itertools
 
 import numpy as np
 
+from ...analysis.sectors import classify_k2_batch
 from ...mechanics.reduction import (
     FAITHFUL,
     defining_mappings,
@@ -18,7 +19,7 @@ from ...mechanics.reduction import (
 from ._space import Points
 
 __all__ = ["batched_lcps", "lcp_of_mapping", "lcp_of_entries", "take", "decide", "minor_signs",
-           "subsets", "sign_rules", "cancelled_diagonal", "MARGIN", "A1_RATIO"]
+           "subsets", "cancelled_diagonal", "MARGIN", "A1_RATIO"]
 
 #: Decisions closer to zero than this (relative to their Hadamard scale) are redone exactly.
 MARGIN = 1e-8
@@ -154,48 +155,6 @@ def _array(M) -> np.ndarray:
     return out
 
 
-#: The letters of section 3 by code (0: regular), and the kind and the entry each reads.
-_LETTERS = np.array(["", "a", "b", "c", "d", "e", "f", "g", "h"], dtype="<U1")
-_USES_OFF = np.array([False, True, True, True, True, False, False, True, True])
-
-
-def sign_rules(M, *, margin: float):
-    """Kind, case and doubtful points of many 2 x 2 matrices A* (an (n, 2, 2) array or
-    the nested list of its entries): the sign rules of section 3
-    (:func:`ncopt.analysis.singularities.classify_k2_batch`, whose outputs these equal;
-    the tests compare them), on integer codes rather than strings.
-
-    With a = a11, d = a22: a, d > 0 and det < 0 give a (a12 < 0) or b; a, d < 0 give f
-    (det > 0), g (a12 < 0) or h; mixed signs give e (det < 0), else c or d by the sign
-    of the off-diagonal entry of Remark 1 (a21 when a > 0, a12 when a < 0).  A sign
-    within ``margin`` of its scale is doubtful (decided exactly by the caller).
-    """
-    from ...analysis.singularities import CASES
-
-    a, b, c, d = _entry(M, 0, 0), _entry(M, 0, 1), _entry(M, 1, 0), _entry(M, 1, 1)
-    ad, bc = a * d, b * c
-    det = ad - bc
-    abs_a, abs_d = np.abs(a), np.abs(d)
-    scale = np.maximum(np.maximum(abs_a, np.abs(b)), np.maximum(np.abs(c), abs_d))
-    tol = margin * np.maximum(scale, np.finfo(float).tiny)
-    doubtful = (abs_a <= tol) | (abs_d <= tol) | (np.abs(det) <= margin * (np.abs(ad) + np.abs(bc)))
-    pos_a = a > 0
-    both_pos, both_neg = pos_a & (d > 0), (a < 0) & (d < 0)
-    mixed = ~(both_pos | both_neg)
-    off = np.where(mixed & pos_a, c, b)
-    # the letter's code as int8 arithmetic on the signs (branch-free: masked writes on
-    # data of mixed signs cost ten times an arithmetic pass)
-    i8 = np.int8
-    nd, pd = (det < 0).view(i8), (det > 0).view(i8)
-    nb, no = (b < 0).view(i8), (off < 0).view(i8)
-    code = both_pos.view(i8) * (nd * (2 - nb)) \
-        + both_neg.view(i8) * (pd * 6 + nd * (8 - nb)) \
-        + mixed.view(i8) * (nd * 5 + pd * (4 - no))
-    doubtful |= _USES_OFF[code] & (np.abs(off) <= tol)
-    kinds = np.array(["regular"] + [CASES[x] for x in _LETTERS[1:]], dtype="<U11")
-    return kinds[code], _LETTERS[code], doubtful
-
-
 def subsets(k: int):
     return [a for s in range(1, k + 1) for a in itertools.combinations(range(k), s)]
 
@@ -270,7 +229,7 @@ def _decide_classify(M):
         kind[:] = np.where(a > 0, "regular", "fold")  # the paper's k = 1: A1 A2 < 0 folds
         return {"kind": kind, "case": case}, np.abs(a) <= MARGIN
     if k == 2:
-        kind, case, doubtful = sign_rules(M, margin=MARGIN)
+        kind, case, doubtful = classify_k2_batch(M, margin=MARGIN)
         return {"kind": kind, "case": case}, doubtful
     return {"kind": kind, "case": case}, np.ones(n, dtype=bool)
 
