@@ -33,6 +33,7 @@ linear in u, with the N and s columns of a slipping contact affine in its direct
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -56,6 +57,22 @@ def _exact_array(a, what, ndim):
                                "solver needs exact data (floats are taken at their exact "
                                "binary value)")
     return arr
+
+
+def _floats_of(a, what):
+    """The nearest doubles of an exact array; an entry beyond the float range (e.g. W =
+    1/m at a subnormal mass) is refused by name: the solver's searches run in floats."""
+    out = np.empty(a.shape)
+    for idx, v in np.ndenumerate(a):
+        try:
+            out[idx] = float(v)
+        except OverflowError:
+            out[idx] = math.inf
+        if not math.isfinite(out[idx]):
+            raise ProblemError(f"{what} entry {idx} is beyond the float range ({show(v)}): "
+                               "rescale the problem (masses, lengths or forces by a power "
+                               "of two)")
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -155,8 +172,7 @@ class ConeProblem:
             object.__setattr__(self, name, v)
         for arr in (W, H, c):
             arr.setflags(write=False)
-        floats = tuple(np.array([[float(v) for v in row] for row in a]) if a.ndim == 2
-                       else np.array([float(v) for v in a]) for a in (W, H, c))
+        floats = tuple(_floats_of(a, name) for a, name in ((W, "W"), (H, "H"), (c, "c")))
         object.__setattr__(self, "_floats", floats)
 
     @property

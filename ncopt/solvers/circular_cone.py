@@ -265,7 +265,12 @@ class ConeSolutions:
 
 
 def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
-    """The float residual of one solution: equations, complementarity, cones, slip law."""
+    """The float residual of one solution: equations, complementarity, cones, slip law.
+
+    Scale-free: equation and acceleration errors are relative to the largest term of an
+    equation (``|W||r|``, ``|H||N|``, ``|c|``, ``|a|``), force errors (the cone, the slip
+    law) to the largest reaction, so scaling masses or forces by a power of two leaves
+    it unchanged (norms by ``math.hypot``: no overflow at 1e300)."""
     from ..lcp.balls import midpoints
 
     W, H, c = prob.floats()
@@ -275,24 +280,29 @@ def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
     at = midpoints(np.array(s.tangential_accelerations, dtype=object)).reshape(-1)
     r = np.concatenate([N, T])
     a = np.concatenate([gdd, at])
-    scale = max(1.0, float(np.abs(W).max(initial=0)) * float(np.abs(r).max(initial=0)),
-                float(np.abs(c).max(initial=0)))
-    err = float(np.abs(W @ r + H @ np.abs(N) + c - a).max(initial=0))
+    fscale = float(np.abs(r).max(initial=0)) or 1.0
+    rn, Nn = r / fscale, np.abs(N) / fscale
+    terms = np.abs(W) @ np.abs(rn) * fscale + np.abs(H) @ Nn * fscale
+    ascale = max(float(terms.max(initial=0)), float(np.abs(c).max(initial=0)),
+                 float(np.abs(a).max(initial=0))) or 1.0
+    err = float(np.abs((W @ rn) * (fscale / ascale) + (H @ Nn) * (fscale / ascale)
+                       + c / ascale - a / ascale).max(initial=0))
     for j, _mode in enumerate(s.modes):
         if prob.kinds[j] == "unilateral":
-            err = max(err, -min(N[j], 0), -min(gdd[j], 0), abs(N[j] * gdd[j]) / scale)
+            err = max(err, -min(N[j], 0) / fscale, -min(gdd[j], 0) / ascale,
+                      abs((N[j] / fscale) * (gdd[j] / ascale)))
         else:
-            err = max(err, abs(gdd[j]))
+            err = max(err, abs(gdd[j]) / ascale)
     for u, j in enumerate(prob.sticking):
         mu = float(prob.mu[u])
-        Tj, aj = T[2 * u:2 * u + 2], at[2 * u:2 * u + 2]
-        err = max(err, np.linalg.norm(Tj) - mu * abs(N[j]))
+        Tj, aj = T[2 * u:2 * u + 2] / fscale, at[2 * u:2 * u + 2] / ascale
+        err = max(err, math.hypot(*Tj) - mu * abs(N[j]) / fscale)
         if s.modes[j] == "slip":
-            d = aj / max(np.linalg.norm(aj), 1e-300)
-            err = max(err, float(np.abs(Tj + mu * abs(N[j]) * d).max()))
+            d = aj / max(math.hypot(*aj), 1e-300)
+            err = max(err, float(np.abs(Tj + mu * (abs(N[j]) / fscale) * d).max()))
         elif s.modes[j] == "stick":
             err = max(err, float(np.abs(aj).max()))
-    return err / scale
+    return err
 
 
 def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,

@@ -1,0 +1,261 @@
+"""Hostile audit of the circular Coulomb cone at 3D contacts at rest (issue 21).
+
+Independent checks: closed forms derived in each docstring, the float on each side of
+every threshold, exact power-of-two rescalings, huge and tiny magnitudes, and a brute
+force over mode combinations written here (not the solver's algebra): for one slipping
+contact, ``det [L(theta) | c]`` is a trigonometric polynomial of degree 2 in the slip
+angle, whose roots are those of a quartic in ``z = exp(i theta)`` (numpy's companion
+matrix), refined by Newton.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from fractions import Fraction as Fr
+
+import numpy as np
+import pytest
+from cone_bodies import X, Y, Z, body
+
+from ncopt.errors import ProblemError
+from ncopt.solvers.circular_cone import solve_cone
+
+
+def _f(x):
+    return float(x.mid()) if hasattr(x, "mid") else float(x)
+
+
+def _q(x):
+    if isinstance(x, tuple):
+        return tuple(_q(v) for v in x)
+    assert not hasattr(x, "mid"), f"{x} is a ball, not exact"
+    return Fr(int(x.p), int(x.q))
+
+
+# -- a particle on a floor pushed in any direction exactly at |F_t| = mu N ---------------------
+# Unit mass, gravity N0 = 16 along -n, tangential force F_t = (a, b) with a^2 + b^2 = c^2
+# (a Pythagorean triple, so the threshold is exact in binary), mu = c/16: mu N = c.
+# Stays iff |F_t| <= mu N (T = -F_t); else slips along F_t, d = F_t/|F_t|.
+def _particle(Ft, mu, N0=16.0):
+    return body(1.0, np.eye(3, dtype=object), [(0, 0, 0)], [Z], tangents={0: (X, Y)},
+                sticking=(0,), mu=(mu,), F=(Ft[0], Ft[1], -N0))
+
+
+TRIPLES = [(3, 4, 5), (5, 12, 13), (8, 15, 17), (7, 24, 25), (20, 21, 29)]
+
+
+@pytest.mark.parametrize("triple", TRIPLES)
+def test_particle_at_the_cone_edge_in_every_quadrant_and_one_ulp_each_side(triple):
+    """Eight orientations of each triple, exactly at |F_t| = mu N (sticks, on the cone's
+    boundary) and with one component one ulp bigger (slips along F_t) or smaller (sticks);
+    decided exactly, so the mode follows the exact sign of a^2 + b^2 - c^2."""
+    a, b, c = triple
+    mu = c / 16.0
+    for sa, sb, swap in itertools.product((1, -1), (1, -1), (False, True)):
+        base = [float(sa * a), float(sb * b)]
+        if swap:
+            base.reverse()
+        variants = [base]
+        for i, side in itertools.product((0, 1), (-1, 1)):
+            v = list(base)
+            v[i] = math.nextafter(v[i], math.copysign(math.inf, v[i]) * side)
+            variants.append(v)
+        for Ft in variants:
+            for uniqueness in (True, False):
+                sols = solve_cone(_particle(Ft, mu), uniqueness=uniqueness)
+                assert sols.complete and sols.count == 1, sols.summary()
+                (s,) = sols.solutions
+                excess = Fr(Ft[0]) ** 2 + Fr(Ft[1]) ** 2 - Fr(c) ** 2
+                if excess <= 0:
+                    assert s.modes == ("stick",)
+                    assert _q(s.tangential[0]) == (-Fr(Ft[0]), -Fr(Ft[1]))
+                else:
+                    assert s.modes == ("slip",)
+                    norm = math.hypot(*Ft)
+                    d = [_f(v) for v in s.directions[0]]
+                    assert d == pytest.approx([Ft[0] / norm, Ft[1] / norm], abs=2e-16)
+
+
+# -- a hollow sphere at rest on an incline -----------------------------------------------------
+# Thin spherical shell, I = 2/3 m r^2, contact p = (0, 0, -r); t1 down the slope, gravity
+# (m g sin, 0, -m g cos).  Rolling: m a = m g sin + T, I w = -r T, a = r w, so
+# T = -(I/r^2) a and a = m g sin/(m + I/r^2): T = -m g sin I/(I + m r^2) = -(2/5) m g sin.
+# Rolls iff (2/5) tan(alpha) <= mu.  Else slips down with T = -mu N: contact point
+# a_t = (g sin - mu g cos) - r^2 mu N/I = g sin - (5/2) mu g cos, N = m g cos.
+# sin = 3/5, cos = 4/5, m = r = 1, g = 10: threshold 3/10, rolling T = -12/5.
+def _shell(mu):
+    Iinv = np.diag([Fr(3, 2)] * 3).astype(object)
+    return body(1, Iinv, [(0, 0, -1)], [Z], tangents={0: (X, Y)}, sticking=(0,), mu=(mu,),
+                F=(6, 0, -8))
+
+
+@pytest.mark.parametrize("mu", [Fr(3, 10), 0.3, math.nextafter(0.3, 0), math.nextafter(0.3, 1),
+                                Fr(1, 5), 2.0])
+def test_hollow_sphere_rolls_iff_mu_at_least_two_fifths_tan(mu):
+    sols = solve_cone(_shell(mu), uniqueness=False)
+    assert sols.complete and sols.count == 1
+    (s,) = sols.solutions
+    assert _q(s.reactions) == (8,)
+    if Fr(mu) >= Fr(3, 10):
+        assert s.modes == ("stick",) and _q(s.tangential[0]) == (Fr(-12, 5), 0)
+    else:
+        assert s.modes == ("slip",) and _q(s.directions[0]) == (1, 0)
+        assert _q(s.tangential_accelerations[0]) == (6 - Fr(5, 2) * Fr(mu) * 8, 0)
+
+
+# -- exact power-of-two rescaling --------------------------------------------------------------
+# The rod of tests/test_circular_cone.py (contacts at x = -1, 1, inertia diag(1, 1/3, 1/3)):
+# mass M = 2^e and every force 2^(e + f) scales W by 2^-e and c by 2^f, so every reaction
+# scales by 2^(e + f), every acceleration by 2^f, and slip directions do not change --
+# exactly, since W r = a - c is homogeneous and the modes' conditions are cones.
+def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
+    Iinv = np.diag([Fr(1), Fr(3), Fr(3)]).astype(object) / scale_m
+    return body(scale_m, Iinv, [(-1, 0, 0), (1, 0, 0)], [Z, Z],
+                tangents={0: (X, Y), 1: (X, Y)}, sticking=(0, 1), mu=(mu, mu),
+                F=(Fx * scale_m * scale_f, Fy * scale_m * scale_f, -10 * scale_m * scale_f),
+                tau=(0, 0, Fy * scale_m * scale_f))
+
+
+@pytest.mark.parametrize("e, f", [(600, 0), (-600, 0), (0, 700), (0, -700), (300, -900)])
+def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
+    """A stays, B slips along +y (not along the push (1, 4)): T = ((-1, 3/4), (0, -5/2)),
+    a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py)."""
+    sm, sf = Fr(2) ** e, Fr(2) ** f
+    sols = solve_cone(_rod(sm, sf))
+    assert sols.complete and sols.count == 1
+    (s,) = sols.solutions
+    assert s.exact and s.modes == ("stick", "slip")
+    assert _q(s.tangential) == tuple(tuple(v * sm * sf for v in t)
+                                     for t in ((-1, Fr(3, 4)), (0, Fr(-5, 2))))
+    assert _q(s.reactions) == (5 * sm * sf, 5 * sm * sf)
+    assert _q(s.tangential_accelerations) == ((0, 0), (0, Fr(9, 2) * sf))
+    assert _q(s.directions[1]) == (0, 1)
+    assert sols.residual < 1e-15
+
+
+# -- residuals are scale-free, huge and tiny forces -------------------------------------------
+@pytest.mark.parametrize("m", [1e150, 2.0 ** 1000, 1e-150])
+def test_residual_of_a_slipping_particle_is_scale_free(m):
+    """A particle of mass m, gravity 10, a push 5 m along x, mu = 1/4: N = 10 m and
+    |F_t| = 5 m > mu N = 2.5 m, so it slips along x with m a_t = 5 m - 2.5 m, a_t = 2.5.  The residual compares force errors with the forces and acceleration
+    errors with the accelerations, so it is a few ulps at every m (it was 7.8e133 at
+    m = 1e150, inf at m = 2^1000: the cone's error in newtons over a scale in m/s^2)."""
+    prob = body(m, np.eye(3, dtype=object) / m, [(0, 0, 0)], [Z], tangents={0: (X, Y)},
+                sticking=(0,), mu=(0.25,), F=(5 * m, 0, -10 * m))
+    sols = solve_cone(prob)
+    (s,) = sols.solutions
+    assert s.modes == ("slip",)
+    assert _f(s.tangential_accelerations[0][0]) == pytest.approx(2.5, rel=1e-15)
+    assert sols.residual < 1e-15
+
+
+def test_residual_of_a_scene_at_mass_1e150_is_a_few_ulps():
+    """The scene particle of tests/test_cone_scenes.py (incline 0.3, mu = 1/2) at
+    m = 1e150 pushed by 4e150 sideways slips (|f| = m sqrt((g sin a)^2 + 16) > mu m g
+    cos a); its solution is exact to rounding, so the residual is a few ulps (it was
+    7.8e133: the cone's error in newtons divided by an acceleration scale)."""
+    import ncopt
+    from test_cone_scenes import _particle as scene_particle
+
+    sols = ncopt.solve(scene_particle(0.3, 0.5, 4e150, 1e150).problem())
+    assert sols.complete and sols[0].modes == {"plane": "slip"}
+    assert sols.residual < 1e-15
+
+
+def test_entry_beyond_the_float_range_is_refused_by_name():
+    """A subnormal mass m = 2^-1040 makes W = 1/m = 2^1040, beyond the doubles: the
+    solver's searches run in floats, so the problem is refused with a ProblemError naming
+    W (it was flint's OverflowError from inside ConeProblem)."""
+    m = Fr(2) ** -1040  # exact, as a scene's exact reduction gives it
+    with pytest.raises(ProblemError, match=r"W entry \(0, 0\) is beyond the float range"):
+        body(m, np.eye(3, dtype=object) / m, [(0, 0, 0)], [Z], tangents={0: (X, Y)},
+             sticking=(0,), mu=(0.25,), F=(5 * m, 0, -10 * m))
+
+
+# -- brute force over modes, one sticking contact on a random rigid body ----------------------
+def _columns(W, combo, mu, d, k=1):
+    """Columns of L(d) u = c (unknowns: gdd, a_t when open; N, T when stuck; N, s when
+    slipping): a - W r = c with r = (N, T), T = -mu N d, a_t = s d."""
+    n = W.shape[0]
+    e = np.eye(n)
+    (mode,) = combo
+    if mode == "open":
+        return np.column_stack([e[:, 0], e[:, 1], e[:, 2]])
+    if mode == "stick":
+        return np.column_stack([-W[:, 0], -W[:, 1], -W[:, 2]])
+    return np.column_stack([-W[:, 0] + mu * W[:, 1:3] @ d, e[:, 1:3] @ d])
+
+
+def _brute_one_contact(W, c, mu):
+    """Every solution (mode, N, T) of one sticking contact, independently: open and stick
+    are linear solves; slip solves det [L(theta) | c] = 0, a trigonometric polynomial of
+    degree <= 2 (its 5 Fourier coefficients from 8 samples), as a quartic in e^{i theta}."""
+    out = []
+    x = c
+    if x[0] >= 0:
+        out.append(("open", 0.0, np.zeros(2)))
+    r = np.linalg.solve(W, -c)
+    if r[0] > 0 and math.hypot(r[1], r[2]) <= mu * r[0]:
+        out.append(("stick", r[0], r[1:]))
+
+    def det(th):
+        d = np.array([math.cos(th), math.sin(th)])
+        return np.linalg.det(np.column_stack([_columns(W, ("slip",), mu, d), c]))
+
+    samples = np.array([det(2 * math.pi * i / 8) for i in range(8)])
+    co = np.fft.fft(samples) / 8
+    assert np.abs(co[3:6]).max() < 1e-9 * np.abs(co).max()  # degree 2, as derived
+    for z in np.roots([co[2], co[1], co[0], co[7], co[6]]):
+        if abs(abs(z) - 1) > 1e-6:
+            continue
+        th = math.atan2(z.imag, z.real)
+        for _ in range(20):
+            h = 1e-7
+            slope = (det(th + h) - det(th - h)) / (2 * h)
+            if slope == 0:
+                break
+            th -= det(th) / slope
+        d = np.array([math.cos(th), math.sin(th)])
+        L = _columns(W, ("slip",), mu, d)
+        (N, s), *_ = np.linalg.lstsq(L, c, rcond=None)
+        if np.linalg.norm(L @ [N, s] - c) < 1e-8 and N > 1e-9 and s > 1e-9:
+            if not any(m == "slip" and abs(n - N) < 1e-7 for m, n, _t in out):
+                out.append(("slip", N, -mu * N * d))
+    return out
+
+
+def _random_body(seed):
+    """One contact (normal z, tangents x, y) at a random point of a random rigid body with
+    a random applied wrench; data rational (limit_denominator), mu in (0.2, 3)."""
+    rng = np.random.default_rng(seed)
+
+    def q(v, den=8):
+        return Fr(float(v)).limit_denominator(den)
+
+    A = rng.normal(size=(3, 3))
+    Iinv = np.linalg.inv(A @ A.T + 0.05 * np.eye(3))
+    Iinv = np.array([[q(v, 16) for v in row] for row in Iinv], dtype=object)
+    Iinv = (Iinv + Iinv.T) / 2
+    p = tuple(q(v) for v in rng.normal(size=3) * [2, 2, 1])
+    F = tuple(q(v) for v in rng.normal(size=3) * 3)
+    tau = tuple(q(v) for v in rng.normal(size=3) * 3)
+    mu = q(rng.uniform(0.2, 3))
+    return body(1, Iinv, [p], [Z], tangents={0: (X, Y)}, sticking=(0,), mu=(mu,), F=F,
+                tau=tau)
+
+
+# seeds 77, 105, 138 have three solutions (found by the brute force), the others one
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 77, 105, 138, 170, 184])
+def test_one_contact_on_a_random_body_against_the_quartic_brute_force(seed):
+    prob = _random_body(seed)
+    W, _H, c = prob.floats()
+    ref = _brute_one_contact(W, c, float(prob.mu[0]))
+    assert len(ref) == (3 if seed in (77, 105, 138, 170, 184) else 1)
+    for uniqueness in (True, False):
+        sols = solve_cone(prob, uniqueness=uniqueness)
+        assert sols.complete and not sols.continua and len(sols.solutions) == len(ref)
+        for mode, N, T in ref:
+            assert any(s.modes == (mode,) and abs(_f(s.reactions[0]) - N) < 1e-7
+                       and np.allclose([_f(v) for v in s.tangential[0]], T, atol=1e-7)
+                       for s in sols.solutions), (mode, N, T, sols.summary())
