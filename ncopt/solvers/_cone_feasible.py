@@ -128,7 +128,10 @@ def analyse(F, q0, dirs, conditions) -> Verdict:
 
     qf = np.array([F.approx(v) for v in q0])
     Df = np.array([[F.approx(v) for v in d] for d in dirs]).T  # (len q, nu)
-    scale = np.maximum(np.abs(Df).max(axis=0), 1e-300)
+    # directions scaled to the size of q0, so that the conditions' constants and
+    # coefficients are comparable at any scale of the forces (rows are scaled later)
+    size = float(np.abs(qf).max(initial=0)) or 1.0
+    scale = np.maximum(np.abs(Df).max(axis=0) / size, 1e-300)
     z = _deepest(qf, Df / scale, moving)
     if z is not None:
         ze = [fmpq(*float(v).as_integer_ratio()) / fmpq(*float(s).as_integer_ratio())
@@ -229,6 +232,12 @@ def _certificate(F, q0, dirs, qf, Df, conds, kappa_only: bool) -> bool:
 
     nu = Df.shape[1]
     blocks = [_rows(qf, Df, c) for c in conds]
+    # each condition scaled by its own size (a positive factor keeps its cone): reactions
+    # and accelerations may differ by 2^600 in one problem, and a multiplier of a scaled
+    # condition is the multiplier of the condition over that factor (undone below)
+    weights = [max(float(np.abs(A).max()), float(np.abs(a0).max()), 1e-300)
+               for a0, A in blocks]
+    blocks = [(a0 / w, A / w) for (a0, A), w in zip(blocks, weights, strict=True)]
     sizes = [len(a0) for a0, _ in blocks]
     nv = sum(sizes)
     # variables m = multipliers (lambda or y_j, blockwise); identity: sum m.A = 0
@@ -300,6 +309,7 @@ def _certificate(F, q0, dirs, qf, Df, conds, kappa_only: bool) -> bool:
                 return False  # a y_j outside the cone numerically: no clean certificate
     if not support:
         return False
+    m = m / np.repeat(weights, sizes)  # the multipliers of the unscaled conditions
     # the exact identity's coefficients over F, on the support
     exact_cols = []
     for i, c in enumerate(conds):
