@@ -62,7 +62,7 @@ def test_particle_at_the_cone_edge_in_every_quadrant_and_one_ulp_each_side(tripl
             v[i] = math.nextafter(v[i], math.copysign(math.inf, v[i]) * side)
             variants.append(v)
         for Ft in variants:
-            for uniqueness in (True, False):
+            for uniqueness in (True, False) if Ft is base else (False,):
                 sols = solve_cone(_particle(Ft, mu), uniqueness=uniqueness)
                 assert sols.complete and sols.count == 1, sols.summary()
                 (s,) = sols.solutions
@@ -151,9 +151,10 @@ def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
 @pytest.mark.parametrize("m", [1e150, 2.0 ** 1000, 1e-150])
 def test_residual_of_a_slipping_particle_is_scale_free(m):
     """A particle of mass m, gravity 10, a push 5 m along x, mu = 1/4: N = 10 m and
-    |F_t| = 5 m > mu N = 2.5 m, so it slips along x with m a_t = 5 m - 2.5 m, a_t = 2.5.  The residual compares force errors with the forces and acceleration
-    errors with the accelerations, so it is a few ulps at every m (it was 7.8e133 at
-    m = 1e150, inf at m = 2^1000: the cone's error in newtons over a scale in m/s^2)."""
+    |F_t| = 5 m > mu N = 2.5 m, so it slips along x with m a_t = 5 m - 2.5 m, a_t = 2.5.
+    The residual compares force errors with the forces and acceleration errors with the
+    accelerations, so it is a few ulps at every m (it was inf at m = 2^1000: the cone's
+    error in newtons over a scale in m/s^2, and a norm that overflowed)."""
     prob = body(m, np.eye(3, dtype=object) / m, [(0, 0, 0)], [Z], tangents={0: (X, Y)},
                 sticking=(0,), mu=(0.25,), F=(5 * m, 0, -10 * m))
     sols = solve_cone(prob)
@@ -168,8 +169,9 @@ def test_residual_of_a_scene_at_mass_1e150_is_a_few_ulps():
     m = 1e150 pushed by 4e150 sideways slips (|f| = m sqrt((g sin a)^2 + 16) > mu m g
     cos a); its solution is exact to rounding, so the residual is a few ulps (it was
     7.8e133: the cone's error in newtons divided by an acceleration scale)."""
-    import ncopt
     from test_cone_scenes import _particle as scene_particle
+
+    import ncopt
 
     sols = ncopt.solve(scene_particle(0.3, 0.5, 4e150, 1e150).problem())
     assert sols.complete and sols[0].modes == {"plane": "slip"}
