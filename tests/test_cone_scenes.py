@@ -251,7 +251,9 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     r, taus = _solo_holding_torques(scene)
     prob = scene.problem(**taus)
     assert prob.sticking == (0, 1, 2, 3)
-    sols = ncopt.solve(prob, time_limit=10)
+    # (the time limits are caps, generous: this tests answers, not speed -- the limp
+    # solve took 16 s against a 10 s limit on a machine loaded 4x)
+    sols = ncopt.solve(prob, time_limit=60)
     stays = [s for s in sols if set(s.modes.values()) == {"stick"}]
     assert len(stays) == 1
     s = stays[0]
@@ -259,22 +261,22 @@ def test_solo12_at_rest_all_feet_stick_under_gravity_and_holding_torques():
     np.testing.assert_allclose(s.accelerations, 0.0, atol=1e-9)
     # the all-stick combination is visited first, and the uniqueness proof (W does not
     # depend on the torques: the proof certify gives below) makes it the only solution:
-    # complete after one combination of the 81, within the time limit
+    # complete after one combination of the 81
     assert sols.complete and sols.count == 1 and sols.status is ncopt.Status.SOLVED
     assert sols.info["complete_by"] == "uniqueness proof (cone_monotone)"
     assert sols.info["combinations"] == 1
     # without the torques the legs fold: the feet do not all stick (one solution, the
     # same proof: it holds for every applied force)
-    limp = ncopt.solve(scene.problem(), time_limit=10, max_slipping=1)
+    limp = ncopt.solve(scene.problem(), time_limit=60, max_slipping=1)
     assert limp.complete and limp.count == 1
     assert all(set(x.modes.values()) != {"stick"} for x in limp)
     # certify: one solution for every applied force, proven (strong monotonicity)
-    cert = ncopt.certify(prob, time_limit=8)
+    cert = ncopt.certify(prob, time_limit=60)
     assert cert.is_p is True and cert.method.value == "cone_monotone"
-    # a sweep over a foot's friction, within its time limit: one solution per point,
+    # a sweep over a foot's friction: one solution per point,
     # each proven complete by the uniqueness proof
     ds = ncopt.sweep(scene, grid={"mu_FL_FOOT": [0.4, 0.8]}, fixed=taus, what="solve",
-                     time_limit=16)
+                     time_limit=120)
     assert ds.attrs["chunks_done"] == ds.attrs["chunks"]
     assert ds["count"].values.tolist() == [1.0, 1.0]
     assert ds["complete"].values.all()
