@@ -115,7 +115,11 @@ def finite_scalar(name: str, value, *, error: type[Exception] = ProblemError,
                 raise error(f"{name} must be a real number, got {value!r}") from None
         else:
             raise error(f"{name} must be a real number, got {type(value).__name__} {value!r}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:  # an int or Fraction beyond the float range
+        raise error(f"{name} must be finite (within the float range), got a number of "
+                    f"about 10^{len(str(abs(int(value)))) - 1}") from None
     if not math.isfinite(x):
         raise error(f"{name} must be finite, got {x}")
     if check is not None and not check(x):

@@ -204,8 +204,9 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
                               f"(parameters: {', '.join(known)})")
     try:
         lo, hi = (float(v) for v in interval)
-    except (TypeError, ValueError):
-        raise OptionError(f"interval must be two numbers (low, high), got {interval!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise OptionError(f"interval must be two finite numbers (low, high), "
+                          f"got {interval!r}"[:200]) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise OptionError(f"interval must have finite low < high, got {interval!r}")
     if not (isinstance(samples, int) and samples >= 2):

@@ -87,6 +87,26 @@ class Parameters:
 
         return ca.vertcat(*[self._symbols[n] for n in self.names])
 
+    def exact_vector(self, values: Mapping[str, object]) -> list:
+        """The parameter vector (:attr:`names` order) as the mechanism's exact inputs:
+        floats (their exact binary values) and, for a rational value given as such (an
+        int or a :class:`fractions.Fraction` that no float equals, e.g. 1/3), that
+        :class:`~fractions.Fraction`, so that the exact data are those of the parameters
+        given, not of their nearest floats.  ``values`` must have passed :meth:`validate`."""
+        import numbers
+        from fractions import Fraction
+
+        full = self.validate(values)
+        out = []
+        for n in self.names:
+            x = values.get(n, full[n])
+            if isinstance(x, numbers.Rational) and not isinstance(x, bool) \
+                    and Fraction(x) != Fraction(full[n]):
+                out.append(Fraction(x))
+            else:
+                out.append(full[n])
+        return out
+
     def validate(self, values: Mapping[str, object]) -> dict[str, float]:
         """Complete ``values`` with defaults and check names, finiteness and domains."""
         out = dict(self._defaults)

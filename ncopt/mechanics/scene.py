@@ -378,11 +378,12 @@ class Scene:
             out = self._geometry.check(self.contact_names, pv, out, full, cone=cone)
         C, h, Q, J, Jd_qd, Tt, v, g, gdot, mu, q_at, qd_at = out[:12]
         Td_qd = out[12].reshape(-1) if len(out) > 12 else None
+        exact = ExactMechanics(self._function, self.parameter_set.exact_vector(params))
+        dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
         forces = None
         if self._load_force_function is not None:
             dQ = np.array(self._load_force_function(pv), dtype=float)
             forces = {n: dQ[:, i].copy() for i, n in enumerate(self.parameter_set.loads)}
-        dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
         at_rest = sticking_3d(dims, v.reshape(-1), mu.reshape(-1), qd_at.reshape(-1)) \
             if cone else ()
         if at_rest and self._laws is not None:
@@ -413,7 +414,7 @@ class Scene:
             Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt, slip=v.reshape(-1),
             gap=g.reshape(-1), gap_rate=gdot.reshape(-1), mu=mu.reshape(-1),
             q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces,
-            laws=self.laws_at(pv), exact_mechanics=ExactMechanics(self._function, pv))
+            laws=self.laws_at(pv), exact_mechanics=exact)
 
     def laws_at(self, pv):
         """The contacts' friction laws with numbers at the parameter vector ``pv`` (None
