@@ -126,3 +126,41 @@ def test_a_fast_turning_rod_still_slides(rod, thetadot):
     assert sols.complete and sols.count == 2
     assert sorted(s.reactions[0] for s in sols.solutions) == [0.0, pytest.approx(n_star, rel=1e-12)]
     assert ncopt.certify(prob).is_p is False
+
+
+# -- thresholds by bisection -----------------------------------------------------------
+def slanted_root():
+    """tests/test_exact_mechanism.py's slanted particle with a = sqrt(2): A* = 1 + a^2 -
+    a^2 mu = 3 - 2 mu, zero at mu = 1.5 (a float), where the balls contain 0 at every
+    precision (certify: undecided) -- the threshold is exactly 1.5."""
+    from test_exact_mechanism import slanted_particle
+
+    return slanted_particle(root=True)
+
+
+@pytest.mark.parametrize("interval, samples", [((1.0, 2.0), 9), ((1.2, 1.8), 2),
+                                               ((1.2, 1.7), 6)])
+def test_an_undecided_threshold_point_is_one_threshold(interval, samples):
+    """mu = 1.5 is a grid point (first case), the first midpoint (second) or a grid point
+    computed by linspace (third): the bisection stopped there from both sides and listed
+    two thresholds (P -> undecided, undecided -> not P) for the one change at 1.5, or (a
+    midpoint) one wide bracket with an undecided side.  Now one bracket around 1.5,
+    relative width <= 1e-12, P below, not P above, undecided at it."""
+    res = ncopt.thresholds(slanted_root(), "mu", interval, samples=samples, s=2.0)
+    (t,) = res.points
+    assert t.low < 1.5 < t.high and t.relative_width <= 1e-12
+    assert (t.below, t.at, t.above) == (True, None, False)
+    assert not res.complete
+
+
+def test_the_criterion_renamed_with_the_same_verdict_is_no_threshold(disk):
+    """The disk at rest: at mu = 0 the contact is frictionless (the P-matrix criterion,
+    G = 1/m > 0: unique); for mu > 0 it sticks (the physical criterion) and in contact
+    space (N, F) is decoupled, y'' = N / m, aT = x'' + r phi'' = F/m + r^2 F / (m r^2 / 2)
+    = 3 F / m, a positive definite diag(1/m, 3/m): one solution for every applied force.
+    Unique on both sides of 0, so nothing changes in [0, 2]; it reported [0, 5e-324]
+    "P-matrix -> physical, unique below, unique above"."""
+    res = ncopt.thresholds(disk, "mu", (0.0, 2.0), samples=5)
+    assert res.points == ()
+    assert ncopt.certify(disk.problem(mu=0.0)).is_p is True
+    assert ncopt.certify(disk.problem(mu=0.5)).is_p is True

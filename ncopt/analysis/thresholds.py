@@ -237,6 +237,7 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
     except TimeLimitReached:
         reason = (f"the time limit of {time_limit:g} s was reached: the brackets found "
                   f"before it ({reason})")
+    points = _merged_at_undecided(points)
     return Thresholds(scene=scene.name, parameter=names, interval=(lo, hi), points=tuple(points),
                       complete=False, values=values, reason=reason)
 
@@ -249,29 +250,51 @@ def _bisection(scene, names, lo, hi, values, samples, rel_width, deadline, out):
     for v in grid:
         deadline.check()
         verdicts.append(_verdict(scene, names, float(v), values))
-    for i in range(samples - 1):
-        a, b = float(grid[i]), float(grid[i + 1])
-        va, vb = verdicts[i], verdicts[i + 1]
-        if va == vb:
+    cells = [(float(grid[i]), verdicts[i], float(grid[i + 1]), verdicts[i + 1])
+             for i in range(samples - 1)]
+    while cells:
+        a, va, b, vb = cells.pop(0)
+        if va[1] == vb[1]:
+            # the same verdict (a criterion's name may change: the disk at mu = 0 is
+            # frictionless, P-matrix, and physical above; unique on both sides)
             continue
-        while b - a > rel_width * max(abs(a), abs(b)) and math.nextafter(a, b) < b:
+        # a bracket with an undecided end is half of one (see _merged_at_undecided)
+        width = rel_width / 2 if None in (va[1], vb[1]) else rel_width
+        while b - a > width * max(abs(a), abs(b)) and math.nextafter(a, b) < b:
             deadline.check()
             m = 0.5 * (a + b)
             vm = _verdict(scene, names, m, values)
-            if vm[1] is None:  # at (or within rounding of) the change: step off it
-                m2 = math.nextafter(m, b)
-                vm2 = _verdict(scene, names, m2, values)
-                if vm2 != vb and vm2[1] is not None:
-                    a, va = m2, vm2
-                    continue
-                b, vb = m, vm  # keep the undecided point as an end: honest "None" side
+            if vm[1] is None:  # at (or within rounding of) the change: both halves
+                cells[:0] = [(a, va, m, vm), (m, vm, b, vb)]
                 break
-            if vm == va:
-                a = m
+            if vm[1] == va[1]:
+                a, va = m, vm
             else:
                 b, vb = m, vm
-        out.append(Threshold(low=a, high=b, criterion=va[0] if va[0] == vb[0] else
-                             f"{va[0]} -> {vb[0]}", below=va[1], above=vb[1]))
+        else:
+            out.append(Threshold(low=a, high=b, criterion=va[0] if va[0] == vb[0] else
+                                 f"{va[0]} -> {vb[0]}", below=va[1], above=vb[1]))
+
+
+def _merged_at_undecided(points):
+    """One threshold where the bisection stopped at an undecided point from both sides.
+
+    A grid point (or midpoint) where certify cannot decide -- an enclosed graph exactly
+    at its threshold, e.g. A* = 3 - 2 mu with a = sqrt(2) at mu = 1.5 -- ends two
+    brackets, ``[x, m]`` (P below, undecided above) and ``[m, y]`` (undecided below, not
+    P above): one change, not two (with nothing decided between them when the
+    undecided points are several).  They become one bracket ``[x, y]`` with the proven
+    verdicts on its sides and ``at`` None."""
+    out: list = []
+    for t in points:
+        last = out[-1] if out else None
+        if last is not None and last.above is None and t.below is None:
+            out[-1] = Threshold(low=last.low, high=t.high, below=last.below, above=t.above,
+                                at=None, criterion=last.criterion if last.criterion ==
+                                t.criterion else f"{last.criterion} -> {t.criterion}")
+            continue
+        out.append(t)
+    return out
 
 
 # -- the polynomial way ----------------------------------------------------------------
