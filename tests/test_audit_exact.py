@@ -164,3 +164,85 @@ def test_the_criterion_renamed_with_the_same_verdict_is_no_threshold(disk):
     assert res.points == ()
     assert ncopt.certify(disk.problem(mu=0.0)).is_p is True
     assert ncopt.certify(disk.problem(mu=0.5)).is_p is True
+
+
+# -- thresholds by exact root isolation --------------------------------------------------
+def touching(eps=0.0):
+    """A rational scene with two contacts whose basis determinant touches zero.
+
+    Four coordinates, M = I, gaps q1 and q1 + q2 (J = [[1,0,0,0], [1,1,0,0]], G = J J^T =
+    [[1,1],[1,2]]), tangents q2/2 + q3 and r1 q1 + 5/2 q2 + q4 with r1 = -2 + 2 eps, both
+    slipping forwards at qdot = (0,0,1,1).  Contact space (the paper's (1.4)):
+    A = G - mu J T^T = [[1, 1 - r1 mu], [1 - mu/2, 2 - mu (r1 + 5/2)]], so with eps = 0
+    det A = (2 - mu/2) - (1 + 2 mu)(1 - mu/2) = (1 - mu)^2: A is P for mu < 4 except at
+    mu = 1 exactly (a zero determinant), and A22 = 2 - mu/2 vanishes at 4.  With
+    eta = eps > 0: det = 1 - 2 mu + (1 - eta) mu^2, roots 1 / (1 +- sqrt(eta)): not P
+    strictly between them, A22 = 2 - mu (1/2 + 2 eta) vanishes at 4 / (1 + 4 eta)."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"mu": 0.5, "eps": float(eps)}, nonnegative=("mu",))
+    q = [ca.SX.sym(f"q{i}") for i in range(4)]
+    qd = [ca.SX.sym(f"qd{i}") for i in range(4)]
+    r1 = -2 + 2 * P["eps"]
+    one = ncopt.Contact("one", gap=q[0], kind="unilateral", mu=P["mu"],
+                        tangent=0.5 * q[1] + q[2])
+    two = ncopt.Contact("two", gap=q[0] + q[1], kind="unilateral", mu=P["mu"],
+                        tangent=r1 * q[0] + 2.5 * q[1] + q[3])
+    return ncopt.Scene.from_mechanics(
+        name="touching", parameters=P, coordinates=ca.vertcat(*q), velocities=ca.vertcat(*qd),
+        kinetic_energy=0.5 * sum(v**2 for v in qd), forces=ca.vertcat(-1, -1, 0, 0),
+        contacts=[one, two], state={"q": [0, 0, 0, 0], "qdot": [0, 0, 1, 1]})
+
+
+def test_an_isolated_point_where_the_criterion_fails_is_listed():
+    """eps = 0: P on (0.1, 1), not P at 1 (det = 0), P on (1, 4), not P from 4.  The list
+    (complete=True) left mu = 1 out -- P on both sides -- although certify proves it not
+    P there; now it is a threshold with at=False, P on both sides."""
+    scene = touching()
+    assert scene.problem(mu=1.0).exactness == "exact"
+    assert [ncopt.certify(scene.problem(mu=m)).is_p for m in (down(1.0), 1.0, up(1.0))] \
+        == [True, False, True]
+    res = ncopt.thresholds(scene, "mu", (0.1, 5.0))
+    assert res.complete
+    assert [(t.low, t.high, t.below, t.at, t.above) for t in res.points] == [
+        (1.0, 1.0, True, False, True), (4.0, 4.0, True, False, False)]
+
+
+def test_two_thresholds_1e_10_apart_and_the_verdicts_between():
+    """eps = 2.5e-21 (its exact binary value eta): the roots 1 / (1 -+ sqrt(eta)) are
+    1e-10 apart, P below, not P between, P above; then not P beyond 4 / (1 + 4 eta).
+    Every bracket holds its closed form (Arb, 300 bits), and certify at the floats
+    beside each bracket and between the close pair agrees."""
+    import flint
+
+    eps = 2.5e-21
+    scene = touching(eps)
+    res = ncopt.thresholds(scene, "mu", (0.1, 5.0), eps=eps)
+    with flint.ctx.workprec(300):
+        eta = flint.arb(eps)
+        stars = [1 / (1 + eta.sqrt()), 1 / (1 - eta.sqrt()), 4 / (1 + 4 * eta)]
+    assert res.complete and len(res.points) == 3
+    for t, star in zip(res.points, stars, strict=True):
+        assert inside(t, star) and t.relative_width <= 1e-12
+    assert [(t.below, t.above) for t in res.points] == [(True, False), (False, True),
+                                                        (True, False)]
+    first, second, _ = res.points
+    assert second.low - first.high < 2e-10
+
+    def is_p(m):
+        return ncopt.certify(scene.problem(mu=m, eps=eps)).is_p
+
+    assert [is_p(down(first.low)), is_p(1.0), is_p(up(second.high))] == [True, False, True]
+
+
+@pytest.mark.parametrize("interval", [(3.0, 4.0), (4.0, 5.0), (3.5, 4.0)])
+def test_a_threshold_at_an_end_of_the_interval(tripod, interval):
+    """problems/tripod_slide.py with m = Iyy = 1: the principal minors are 2 - mu H,
+    3 + mu H, 6 - mu H, 8 + 4 mu H and 16 (derived in its docstring and by sympy), so
+    A is P iff mu < 2 / H: at H = 1/2 exactly mu = 4, a float, and an end of each
+    interval.  (4, 5) listed nothing -- its 'below' was taken at the root itself; now
+    each lists [4, 4], P below, not P at and above."""
+    res = ncopt.thresholds(tripod, "mu", interval, H=0.5)
+    assert res.complete
+    assert [(t.low, t.high, t.below, t.at, t.above) for t in res.points] == [
+        (4.0, 4.0, True, False, False)]

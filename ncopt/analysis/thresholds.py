@@ -369,7 +369,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
         return all((-1) ** len(S) * polys[S](x) * s0 > 0 for S in subsets if S)
 
     flo, fhi = flint.fmpq(*lo.as_integer_ratio()), flint.fmpq(*hi.as_integer_ratio())
-    roots = []  # (low fmpq, high fmpq, integer polynomial)
+    roots = []  # (low fmpq, high fmpq, integer polynomial): every real root, on the line
     for poly in polys.values():
         if poly == 0:
             continue
@@ -379,17 +379,27 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     merged = []
     for a, b, poly in roots:  # the same root of several determinants: keep one bracket
         if merged and a <= merged[-1][1]:
+            # overlapping brackets: their hull holds both roots (the intersection of two
+            # brackets of distinct roots could hold neither)
             pa, pb, pp = merged[-1]
-            merged[-1] = (max(pa, a), min(pb, b), pp)
+            merged[-1] = (min(pa, a), max(pb, b), pp)
             continue
         merged.append((a, b, poly))
-    out = []
-    edges = [flo] + [x for a, b, _ in merged for x in (a, b)] + [fhi]
+    # the verdict between consecutive roots (and beyond the first and the last, so that
+    # a threshold at an end of the interval has its true outer side)
+    edges = ([merged[0][0] - 1] if merged else [flo]) + [x for a, b, _ in merged
+                                                         for x in (a, b)] \
+        + ([merged[-1][1] + 1] if merged else [fhi])
     sides = [is_p((edges[2 * i] + edges[2 * i + 1]) / 2) for i in range(len(merged) + 1)]
+    out = []
     for i, (a, b, poly) in enumerate(merged):
+        if b < flo or a > fhi:
+            continue
         below, above = sides[i], sides[i + 1]
-        if below == above:
+        if below is False and above is False:
             continue  # a root where no minor changes sign enough to change the verdict
+        # at a root some basis determinant is 0: not P (True on both sides: an isolated
+        # point where the criterion fails, e.g. det = (1 - mu)^2)
         num = poly.numer()
         out.append(Threshold(low=_down(a), high=_up(b), criterion="P-matrix", below=below,
                              above=above, at=False,
@@ -413,8 +423,9 @@ def _interpolate(xs, ys):
 
 
 def _real_roots(poly, lo, hi, rel_width):
-    """Brackets ``(a, b)`` (fmpq) of the real roots of ``poly`` in ``[lo, hi]``, each of
-    relative width <= rel_width and with a proven sign change or an exact root."""
+    """Brackets ``(a, b)`` (fmpq) of every real root of ``poly``, disjoint for distinct
+    roots of one factor; those meeting ``[lo, hi]`` of relative width <= rel_width, with a
+    proven sign change or an exact root."""
 
     num = poly.numer()
     sq = num.factor()[1]
@@ -429,11 +440,8 @@ def _real_roots(poly, lo, hi, rel_width):
             re = z.real
             a = _fmpq_of(re.lower())
             b = _fmpq_of(re.upper())
-            if b < lo or a > hi:
-                continue
-            a, b = _refine(factor, a, b, rel_width)
-            if b < lo or a > hi:
-                continue
+            if not (b < lo or a > hi):  # refined where it is reported
+                a, b = _refine(factor, a, b, rel_width)
             out.append((a, b))
     return out
 
