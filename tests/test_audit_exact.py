@@ -246,3 +246,38 @@ def test_a_threshold_at_an_end_of_the_interval(tripod, interval):
     assert res.complete
     assert [(t.low, t.high, t.below, t.at, t.above) for t in res.points] == [
         (4.0, 4.0, True, False, False)]
+
+
+def slanted_with_a_law():
+    """The slanted particle (a = 2, rational) with a friction law of two slopes: mu up to
+    the normal load N1 = 1, mu1 = 1/2 beyond (Remark 2)."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"mu": 1.0, "mu1": 0.5, "N1": 1.0}, nonnegative=("mu", "mu1"),
+                         positive=("N1",))
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    law = ncopt.FrictionLaw.piecewise_linear(normal=(P["N1"],), slope=(P["mu"], P["mu1"]))
+    contact = ncopt.Contact("line", gap=y + 2 * x, kind="unilateral", mu=law, tangent=2 * x)
+    return ncopt.Scene.from_mechanics(
+        name="slanted_law", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd), kinetic_energy=0.5 * (xd**2 + yd**2),
+        forces=ca.vertcat(0, -1), contacts=[contact], state={"q": [0, 0], "qdot": [1, -2]})
+
+
+def test_a_friction_law_threshold_is_the_physical_criterions():
+    """J = (2, 1), T = (2, 0), M = I: the normal acceleration is 5 N - 4 F(N) + c with
+    F(N) = mu N up to N1 and mu N1 + mu1 (N - N1) beyond, slopes 5 - 4 mu and
+    5 - 4 mu1 = 3.  For mu < 5/4 it increases strictly in N: one solution for every
+    applied force; above, it falls then rises: three solutions for small c > 0.  The
+    criterion is the physical one (the breakpoint's load is a constant, not free), as
+    certify says; thresholds took the P-matrix roots of (2.3) and labelled them
+    "P-matrix".  Now the bracket holds 5/4, with the physical criterion on both sides."""
+    scene = slanted_with_a_law()
+    assert scene.problem().exactness == "exact"
+    res = ncopt.thresholds(scene, "mu", (0.5, 3.0), samples=9)
+    (t,) = res.points
+    assert inside(t, Fr(5, 4)) and t.relative_width <= 1e-12
+    assert (t.criterion, t.below, t.above) == ("physical", True, False)
+    for m, expect in ((down(1.25), True), (up(1.25), False)):
+        cert = ncopt.certify(scene.problem(mu=m))
+        assert cert.is_p is expect and cert.criterion is ncopt.Criterion.PHYSICAL

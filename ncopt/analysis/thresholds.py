@@ -134,9 +134,13 @@ def _verdict(scene, names, value, values):
     on enclosures; None when undecided)."""
     from .certificates import certify
 
+    from ..lcp.view import Criterion
+
     prob = scene.problem(**{**values, **{n: value for n in names}})
     cert = certify(prob)
-    criterion = "physical" if prob.sticking else "P-matrix"
+    # the certificate's own criterion: physical with sticking contacts and with friction
+    # laws that have breakpoints (their pairs' loads are constants)
+    criterion = "physical" if cert.criterion is Criterion.PHYSICAL else "P-matrix"
     return criterion, cert.is_p
 
 
@@ -327,11 +331,17 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     import flint
 
     from ..lcp.arithmetic import EXACT
+    from ..lcp.view import Criterion
 
     if not _affine_in(scene, names):
         return None
+    def physical(prob) -> bool:
+        # the criterion is the physical one (sticking contacts, friction laws with
+        # breakpoints): the P-matrix roots of (2.3) are not its changes
+        return prob.problem_view().criterion is not Criterion.P_MATRIX
+
     probe = scene.problem(**{**values, **{n: lo for n in names}})
-    if probe.sticking or probe.exactness != "exact":
+    if physical(probe) or probe.exactness != "exact":
         return None
     try:
         k = probe.mapping().k
@@ -346,7 +356,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     for v in nodes:
         deadline.check()
         prob = scene.problem(**{**values, **{n: v for n in names}})
-        if prob.sticking or prob.exactness != "exact" or prob.mapping().k != k:
+        if physical(prob) or prob.exactness != "exact" or prob.mapping().k != k:
             return None
         A1, A2, _ = prob.mapping().data(EXACT)
         for S in subsets:
