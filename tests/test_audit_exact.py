@@ -281,3 +281,110 @@ def test_a_friction_law_threshold_is_the_physical_criterions():
     for m, expect in ((down(1.25), True), (up(1.25), False)):
         cert = ncopt.certify(scene.problem(mu=m))
         assert cert.is_p is expect and cert.criterion is ncopt.Criterion.PHYSICAL
+
+
+# -- closed-form thresholds of the problem files ---------------------------------------
+def arb(x):
+    import flint
+
+    return flint.arb(x)
+
+
+@pytest.fixture(autouse=False)
+def prec300():
+    import flint
+
+    with flint.ctx.workprec(300):
+        yield
+
+
+@pytest.mark.slow
+def test_rod_thresholds_in_theta_k_and_l(rod, prec300):
+    """problems/painleve_rod.py (leading end): A* = (1/m) [1 + (l^2/k^2) c (c - mu s)]
+    with c, s = cos, sin theta (derivation in tests/test_exact_mechanism.py), so A* = 0
+    at k* = l sqrt(c (mu s - c)) (P above it), at l* = k / sqrt(c (mu s - c)) (P below)
+    and, as k^2 (1 + t^2) + l^2 - mu l^2 t = 0 in t = tan theta, at two angles (P outside
+    them).  Each bracket holds its Arb value at the float inputs; m, g and thetadot
+    change nothing (m scales A*, g and thetadot enter c only)."""
+    th, mu = arb(1.1), arb(2.0)
+    root = (th.cos() * (mu * th.sin() - th.cos())).sqrt()
+    (t,) = ncopt.thresholds(rod, "k", (0.01, 3.0), samples=9, mu=2.0, theta=1.1)
+    assert inside(t, root) and (t.below, t.above) == (False, True)
+    (t,) = ncopt.thresholds(rod, "l", (0.01, 30.0), samples=9, mu=2.0, theta=1.1, k=0.5)
+    assert inside(t, arb(0.5) / root) and (t.below, t.above) == (True, False)
+    k, l, mu = arb(0.3), arb(2.0), arb(2.0)
+    a, b, c = k**2, -mu * l**2, k**2 + l**2
+    d = (b**2 - 4 * a * c).sqrt()
+    lo, hi = ncopt.thresholds(rod, "theta", (0.05, 1.568), samples=17, mu=2.0, k=0.3, l=2.0)
+    assert inside(lo, ((-b - d) / (2 * a)).atan()) and inside(hi, ((-b + d) / (2 * a)).atan())
+    assert (lo.below, lo.above, hi.below, hi.above) == (True, False, False, True)
+    for name, interval in (("m", (0.1, 10.0)), ("g", (0.1, 100.0)), ("thetadot", (-5.0, 5.0))):
+        assert ncopt.thresholds(rod, name, interval, samples=5, mu=2.0, theta=1.1).points == ()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("phi, mu2", [(0.6, 0.2), (0.3, 1.0)])
+def test_painleve_klein_thresholds(phi, mu2, prec300):
+    """problems/painleve_klein.py, sliding right, mass 1: J = [[0, -1, -l c], [0, 1, -l c]],
+    T = [[1, 0, -l s], [1, 0, l s]], M = diag(1, 1, k^2) (c, s of phi).  With the
+    friction -mu_j |N_j| at each end, the orthant matrices A_sigma = J M^-1 (J^T - T^T
+    diag(mu sigma)) have det = (2 l^2 c / k^2)(2 c - s (sigma1 mu1 - sigma2 mu2)) (sympy).
+    Both ends bilateral: one solution for every load iff all four have one sign (the
+    piecewise-linear map is then a homeomorphism), i.e. mu1 + mu2 < 2 cot(phi).  Both
+    unilateral (sigma = +): A* is P iff A11 = 1 - (l^2/k^2)(mu1 s c - c^2) > 0 and
+    mu1 - mu2 < 2 cot(phi): mu1* = min((k^2 + l^2 c^2) / (l^2 s c), mu2 + 2 cot(phi))."""
+    c, s, k, mu = arb(phi).cos(), arb(phi).sin(), arb(0.5), arb(mu2)
+    klein = {kind: ncopt.load_scene(PROBLEMS / "painleve_klein.py", contacts=kind)
+             for kind in ("bilateral", "unilateral")}
+    expect = {"bilateral": 2 * c / s - mu,
+              "unilateral": min((k**2 + c**2) / (s * c), mu + 2 * c / s, key=float)}
+    for kind, star in expect.items():
+        (t,) = ncopt.thresholds(klein[kind], "mu1", (0.01, 8.0), samples=9, phi=phi, mu2=mu2)
+        assert inside(t, star) and (t.below, t.above) == (True, False), kind
+    (t,) = ncopt.thresholds(klein["bilateral"], ["mu1", "mu2"], (0.01, 8.0), samples=9, phi=phi)
+    assert inside(t, c / s) and (t.below, t.above) == (True, False)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("alpha, gyration", [(0.9, 0.5), (1.3, 0.2)])
+def test_zigzag_a_frame_threshold(alpha, gyration, prec300):
+    """problems/zigzag.py, apexes = 1: two rods of mass 1, half-length 1, radius of
+    gyration gamma, feet P0 and P2 on the floor, sliding forwards without turning.
+    From the Lagrangian (sympy, M at theta1 = alpha, theta2 = -alpha; J, T the
+    gradients of the feet's y and x): det A = 4 (1 + gamma^2 - mu^2 sin^2 alpha) cos^2
+    alpha / ((gamma^2 + sin^2 alpha)(1 + gamma^2 - sin^2 alpha)); the rear foot's A11
+    grows with mu; the front foot's A22 vanishes at mu22 = (2 g^4 + 5 g^2 c2 + 7 g^2 -
+    2 c2^2 + c2 + 3) / ((4 g^2 + 2) s2) (g = gamma, c2, s2 = cos, sin 2 alpha).  A is P
+    iff mu < min(mu22, sqrt(1 + gamma^2) / sin alpha).  (ncopt's solution counts at the
+    floats around it and beyond matched an mpmath enumeration of this LCP, 20/20.)"""
+    a, g = arb(alpha), arb(gyration)
+    s2, c2 = (2 * a).sin(), (2 * a).cos()
+    m22 = (2 * g**4 + 5 * g**2 * c2 + 7 * g**2 - 2 * c2**2 + c2 + 3) / ((4 * g**2 + 2) * s2)
+    md = (1 + g**2).sqrt() / a.sin()
+    star = min(m22, md, key=float)
+    scene = ncopt.load_scene(PROBLEMS / "zigzag.py", apexes=1)
+    (t,) = ncopt.thresholds(scene, "mu", (0.05, 3 * float(star.mid())), samples=9,
+                            alpha=alpha, gyration=gyration)
+    assert inside(t, star) and (t.below, t.above) == (True, False)
+    lo, hi = floats_around(star)
+    counts = [ncopt.solve(scene.problem(mu=m, alpha=alpha, gyration=gyration)).count
+              for m in (lo, hi)]
+    assert counts == [1, 0]
+
+
+@pytest.mark.parametrize("alpha, push", [(0.3, 0.0), (1.2, 0.0), (0.3, -3.0),
+                                         (math.pi / 2 - 1e-12, 0.0), (1e-12, 0.0)])
+def test_block_on_the_incline_at_its_friction_threshold(alpha, push, prec300):
+    """problems/block_incline.py: at rest the block sticks iff |P - m g sin alpha| <=
+    mu m g cos alpha, so mu* = |P - m g sin alpha| / (m g cos alpha) (tan alpha without a
+    push): irrational for a float alpha (an enclosed graph).  At the float below mu* it
+    slips, at the float above it sticks -- decided for the exact mechanism, also 1e-12
+    from pi/2 and from 0."""
+    block = ncopt.load_scene(BLOCK)
+    a, m, g = arb(alpha), arb(1.0), arb(9.81)
+    star = abs(arb(push) - m * g * a.sin()) / (m * g * a.cos())
+    lo, hi = floats_around(star)
+    for mu, mode in ((lo, "slip"), (hi, "stick")):
+        sols = ncopt.solve(block.problem(alpha=alpha, P=push, mu=mu))
+        assert sols.complete and sols.count == 1
+        assert sols.solutions[0].modes == {"incline": mode}

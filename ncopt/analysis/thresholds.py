@@ -132,9 +132,8 @@ class Thresholds:
 def _verdict(scene, names, value, values):
     """(criterion, is_p) of the scene's problem at ``value`` (certify: exact, or confirmed
     on enclosures; None when undecided)."""
-    from .certificates import certify
-
     from ..lcp.view import Criterion
+    from .certificates import certify
 
     prob = scene.problem(**{**values, **{n: value for n in names}})
     cert = certify(prob)
