@@ -388,3 +388,22 @@ def test_block_on_the_incline_at_its_friction_threshold(alpha, push, prec300):
         sols = ncopt.solve(block.problem(alpha=alpha, P=push, mu=mu))
         assert sols.complete and sols.count == 1
         assert sols.solutions[0].modes == {"incline": mode}
+
+
+def test_a_long_double_parameter_is_exact_and_domains_hold_for_the_value_given(disk):
+    """The disk's threshold is 1/3 (gt = gn = 1): numpy.longdouble(1)/3 -+ 2^-60 (64-bit
+    mantissas on x86) lie on either side of it but both round to float(1/3) < 1/3, so
+    the second one slipped; now it rolls.  Fraction(-1, 10**400) rounds to -0.0, which
+    passed the check mu >= 0: a negative friction coefficient for the mechanism; and a
+    positive mass whose float is 0 is refused saying so."""
+    import numpy as np
+
+    if np.finfo(np.longdouble).nmant <= 52:
+        pytest.skip("numpy.longdouble is a double on this platform")
+    third, tiny = np.longdouble(1) / 3, np.longdouble(2) ** -60
+    for mu, mode in ((third - tiny, "slip"), (third + tiny, "stick")):
+        assert ncopt.solve(disk.problem(mu=mu, gt=1, gn=1)).solutions[0].modes == {"floor": mode}
+    with pytest.raises(ncopt.SceneError, match=r"'mu' must be non-negative.*the float -0\.0"):
+        disk.problem(mu=Fr(-1, 10**400))
+    with pytest.raises(ncopt.SceneError, match=r"'m' must be positive.*the float 0\.0"):
+        disk.problem(m=Fr(1, 10**400))

@@ -89,22 +89,15 @@ class Parameters:
 
     def exact_vector(self, values: Mapping[str, object]) -> list:
         """The parameter vector (:attr:`names` order) as the mechanism's exact inputs:
-        floats (their exact binary values) and, for a rational value given as such (an
-        int or a :class:`fractions.Fraction` that no float equals, e.g. 1/3), that
-        :class:`~fractions.Fraction`, so that the exact data are those of the parameters
-        given, not of their nearest floats.  ``values`` must have passed :meth:`validate`."""
-        import numbers
-        from fractions import Fraction
-
+        floats (their exact binary values) and, for a value that no float equals -- an
+        int, a :class:`fractions.Fraction` such as 1/3, a ``numpy.longdouble`` --, its
+        exact :class:`~fractions.Fraction`, so that the exact data are those of the
+        parameters given, not of their nearest floats."""
         full = self.validate(values)
         out = []
         for n in self.names:
-            x = values.get(n, full[n])
-            if isinstance(x, numbers.Rational) and not isinstance(x, bool) \
-                    and Fraction(x) != Fraction(full[n]):
-                out.append(Fraction(x))
-            else:
-                out.append(full[n])
+            exact = _exact_value(values[n]) if n in values else None
+            out.append(exact if exact is not None and exact != full[n] else full[n])
         return out
 
     def validate(self, values: Mapping[str, object]) -> dict[str, float]:
@@ -115,10 +108,39 @@ class Parameters:
                 raise SceneError(f"unknown parameter {name!r}; this scene's parameters are "
                                  f"{', '.join(self.names)}")
             out[name] = iv.finite_scalar(f"parameter {name!r}", value, error=SceneError)
+        def given(name):  # the domain is checked on the value given, not its float
+            exact = _exact_value(values[name]) if name in values else None
+            return out[name] if exact is None else exact
+
+        def shown(name):
+            exact = _exact_value(values[name]) if name in values else None
+            if exact is not None and exact != out[name]:
+                text = str(exact)
+                return (text if len(text) <= 40 else f"{values[name]!r}"[:40] + "...") \
+                    + f" (the float {out[name]!r})"
+            return f"{out[name]}"
+
         for name in self.positive:
-            if not out[name] > 0:
-                raise SceneError(f"parameter {name!r} must be positive, got {out[name]}")
+            if not (out[name] > 0 and given(name) > 0):
+                raise SceneError(f"parameter {name!r} must be positive, got {shown(name)}")
         for name in self.nonnegative:
-            if not out[name] >= 0:
-                raise SceneError(f"parameter {name!r} must be non-negative, got {out[name]}")
+            if not given(name) >= 0:
+                raise SceneError(f"parameter {name!r} must be non-negative, got {shown(name)}")
         return out
+
+
+def _exact_value(x):
+    """The exact value of a number no float may equal (Fraction, int, numpy integers and
+    wider floats) as a Fraction; None for floats and what is not such a number."""
+    import numbers
+    from fractions import Fraction
+
+    import numpy as np
+
+    if isinstance(x, bool | float | np.float64 | np.float32 | np.float16):
+        return None
+    if isinstance(x, numbers.Rational):
+        return Fraction(x)
+    if isinstance(x, np.floating) and np.isfinite(x):
+        return Fraction(*x.as_integer_ratio())
+    return None
