@@ -407,3 +407,29 @@ def test_a_long_double_parameter_is_exact_and_domains_hold_for_the_value_given(d
         disk.problem(mu=Fr(-1, 10**400))
     with pytest.raises(ncopt.SceneError, match=r"'m' must be positive.*the float 0\.0"):
         disk.problem(m=Fr(1, 10**400))
+
+
+def test_a_friction_law_entry_that_rounds_is_refused_not_decided():
+    """The particle on the line y + 3 x = 0 (J = (3, 1), T = (3, 0), M = I): slopes
+    10 - 9 F'(N) of the normal acceleration, so with the second slope x / 7 (an
+    expression) the law is unique for every force iff x / 7 < 10 / 9 (the first slope
+    0.5 gives 5.5 > 0), i.e. x < 70 / 9.  At x = float(70/9) = 7.777777777777778 (below
+    70/9 exactly) x / 7 < 10/9: unique; but x / 7 rounds up to 1.1111111111111112 >
+    10/9, and certify said "not unique" for an "exact" problem.  A law holds floats, so
+    the problem is refused naming the contact and the entry."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"mu": 0.5, "x": 1.5, "N1": 1.0}, nonnegative=("mu", "x"),
+                         positive=("N1",))
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    law = ncopt.FrictionLaw.piecewise_linear(normal=(P["N1"],), slope=(P["mu"], P["x"] / 7))
+    contact = ncopt.Contact("line", gap=y + 3 * x, kind="unilateral", mu=law, tangent=3 * x)
+    scene = ncopt.Scene.from_mechanics(
+        name="rounded_law", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd), kinetic_energy=0.5 * (xd**2 + yd**2),
+        forces=ca.vertcat(0, -1), contacts=[contact], state={"q": [0, 0], "qdot": [1, -3]})
+    xv = float(Fr(70, 9))
+    assert Fr(xv) / 7 < Fr(10, 9) < Fr(xv / 7)
+    with pytest.raises(ncopt.SceneError, match=r"contact 'line': friction law slope\[1\]"):
+        scene.problem(x=xv)
+    assert ncopt.certify(scene.problem(x=7.0)).is_p is True  # x / 7 = 1: a float, unique

@@ -34,7 +34,8 @@ import numpy as np
 from ..lcp.balls import exact_of_ball, is_exact, working_precision
 from .reduction import MECHANICS_OUTPUTS
 
-__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "slips_for_the_mechanism"]
+__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "slips_for_the_mechanism",
+           "inexact_entry"]
 
 #: The mechanics entries the reduction uses (the others are the state and the checks).
 EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
@@ -203,6 +204,26 @@ def slips_for_the_mechanism(exact, slip, stuck, names):
                              "ncopt cannot model it as sliding nor as sticking")
         slip[j], stuck[j] = v, False
     return slip, stuck
+
+
+def inexact_entry(function, inputs, floats) -> int | None:
+    """The index of the first flat output entry of ``function`` (a CasADi Function of
+    the parameter vector) whose exact value at ``inputs`` is not the float ``floats[i]``
+    (an Arb ball, or another rational), or None when every entry is its float."""
+    from fractions import Fraction as Fr
+
+    from ..errors import EvaluationError, UndecidedError
+    from .rigorous import evaluate, program
+
+    try:
+        ev = evaluate(program(function), [list(inputs)], accuracy=64)
+    except (EvaluationError, UndecidedError):
+        return 0
+    flat = [x for arr in ev.values for x in np.ravel(arr, order="F")]
+    for i, (x, f) in enumerate(zip(flat, np.ravel(floats), strict=True)):
+        if not is_exact(x) or Fr(int(x.p), int(x.q)) != Fr(float(f)):
+            return i
+    return None
 
 
 def _midpoints(a: np.ndarray) -> np.ndarray:

@@ -414,15 +414,37 @@ class Scene:
             Q=Q.reshape(-1), J=J, Jdot_qdot=Jd_qd.reshape(-1), T=Tt, slip=v.reshape(-1),
             gap=g.reshape(-1), gap_rate=gdot.reshape(-1), mu=mu.reshape(-1),
             q=q_at.reshape(-1), qdot=qd_at.reshape(-1), Tdot_qdot=Td_qd, load_forces=forces,
-            laws=self.laws_at(pv), exact_mechanics=exact)
+            laws=self.laws_at(pv, exact.inputs), exact_mechanics=exact)
 
-    def laws_at(self, pv):
+    def laws_at(self, pv, exact_inputs=None):
         """The contacts' friction laws with numbers at the parameter vector ``pv`` (None
-        per Coulomb contact), checked and naming the contact; None without such a law."""
+        per Coulomb contact), checked and naming the contact; None without such a law.
+        With ``exact_inputs`` (the mechanism's exact parameter vector) every entry must
+        be its float exactly (:func:`~ncopt.mechanics.rigorous_scene.inexact_entry`):
+        a law holds floats, and a rounded slope is a different mechanism."""
         if self._laws is None:
             return None
         laws, fn = self._laws
         flat = np.array(fn(pv), dtype=float).reshape(-1)
+        if exact_inputs is not None:
+            from .rigorous_scene import inexact_entry
+
+            bad = inexact_entry(fn, exact_inputs, flat)
+            if bad is not None:
+                at = 0
+                for name, law in zip(self.contact_names, laws, strict=True):
+                    n = len(law.expressions()) if law is not None else 0
+                    if at <= bad < at + n:
+                        m = len(law.normal)
+                        entry = f"normal[{bad - at}]" if bad - at < m else \
+                            f"slope[{bad - at - m}]"
+                        raise SceneError(
+                            f"contact {name!r}: friction law {entry} is {float(flat[bad])!r} in "
+                            "floats but not that float for the exact parameters (an "
+                            "expression that rounds, or a parameter no float equals): a "
+                            "law holds floats, so ncopt would decide a different "
+                            "mechanism; give the entry as a float-valued parameter")
+                    at += n
         out, at = [], 0
         for name, law in zip(self.contact_names, laws, strict=True):
             if law is None:
