@@ -433,3 +433,17 @@ def test_a_friction_law_entry_that_rounds_is_refused_not_decided():
     with pytest.raises(ncopt.SceneError, match=r"contact 'line': friction law slope\[1\]"):
         scene.problem(x=xv)
     assert ncopt.certify(scene.problem(x=7.0)).is_p is True  # x / 7 = 1: a float, unique
+
+
+def test_numpy_numbers_as_options_and_values(tripod):
+    """samples=np.int64(5) was refused as "not an integer"; a float32 H is its exact
+    binary value: mu* = 2 / H for m = Iyy = 1 (the tripod's minors, above), bracketed
+    around 2 / Fraction(float32(0.3)), not 2 / 0.3."""
+    import numpy as np
+
+    H = np.float32(0.3)
+    (t,) = ncopt.thresholds(tripod, "mu", (np.float32(5), np.float64(8)), samples=np.int64(5),
+                            H=H)
+    assert inside(t, 2 / Fr(float(H))) and not inside(t, 2 / Fr(0.3))
+    with pytest.raises(ncopt.OptionError, match="samples must be an integer"):
+        ncopt.thresholds(tripod, "mu", (5, 8), samples=True)

@@ -212,8 +212,12 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
                           f"got {interval!r}"[:200]) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise OptionError(f"interval must have finite low < high, got {interval!r}")
-    if not (isinstance(samples, int) and samples >= 2):
+    import numbers
+
+    if isinstance(samples, bool) or not (isinstance(samples, numbers.Integral)
+                                         and samples >= 2):
         raise OptionError(f"samples must be an integer >= 2, got {samples!r}")
+    samples = int(samples)  # numpy integers too
     if not (isinstance(rel_width, float | int) and 0 < rel_width < 1):
         raise OptionError(f"rel_width must be in (0, 1), got {rel_width!r}")
     from .._common import validate as iv
