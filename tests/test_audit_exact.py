@@ -447,3 +447,21 @@ def test_numpy_numbers_as_options_and_values(tripod):
     assert inside(t, 2 / Fr(float(H))) and not inside(t, 2 / Fr(0.3))
     with pytest.raises(ncopt.OptionError, match="samples must be an integer"):
         ncopt.thresholds(tripod, "mu", (5, 8), samples=True)
+
+
+@pytest.mark.parametrize("thetadot", [1e10, 1e17])
+def test_a_fast_turning_rod_in_space_still_slides(thetadot, prec300):
+    """problems/painleve_rod_3d.py at beta = 0 is the planar rod (its docstring): the end
+    slides at `speed` = 1 whatever thetadot, so a = 1 + (l^2/k^2)(cos^2 - mu sin cos) and
+    c = l sin(theta) thetadot^2 - g as in the plane.  The 3D tolerance |v| <= 1e-9
+    max|qdot| made the end a contact at rest (a ConeContactProblem, another mechanism);
+    now it slides: with mu = 2 (a < 0) and c > 0, N = 0 and N = -c / a."""
+    scene = ncopt.load_scene(PROBLEMS / "painleve_rod_3d.py")
+    prob = scene.problem(thetadot=thetadot, mu=2.0)
+    assert isinstance(prob, ncopt.ContactProblem) and prob.sticking == ()
+    th, k = arb(0.8), arb(1 / math.sqrt(3))
+    a = 1 + (th.cos() ** 2 - 2 * th.sin() * th.cos()) / k**2
+    n_star = float((-(th.sin() * arb(thetadot) ** 2 - arb(9.81)) / a).mid())
+    sols = ncopt.solve(prob)
+    assert sols.complete and sorted(s.reactions[0] for s in sols.solutions) == [
+        0.0, pytest.approx(n_star, rel=1e-12)]
