@@ -95,10 +95,6 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     lscale = max(1.0, float(np.max(np.abs(q))))
     vscale = max(1.0, float(np.max(np.abs(qdot))))
     stuck = np.abs(slip) <= ZERO_SLIP * vscale
-    if np.any(qdot != 0):  # a tolerance grown with the velocities: the exact slip decides
-        from .rigorous_scene import slips_for_the_mechanism
-
-        slip, stuck = slips_for_the_mechanism(exact_mechanics, slip, stuck, contact_names)
     for j, name in enumerate(contact_names):
         if abs(gap[j]) > ZERO_SLIP * lscale:
             raise SceneError(f"contact {name!r} is not closed at the given state "

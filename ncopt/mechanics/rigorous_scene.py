@@ -34,8 +34,7 @@ import numpy as np
 from ..lcp.balls import exact_of_ball, is_exact, working_precision
 from .reduction import MECHANICS_OUTPUTS
 
-__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "slips_for_the_mechanism",
-           "inexact_entry"]
+__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "inexact_entry"]
 
 #: The mechanics entries the reduction uses (the others are the state and the checks).
 EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
@@ -98,7 +97,7 @@ class ExactMechanics:
             names = MECHANICS_OUTPUTS[:len(ev.values)]
             out = {}
             for name, arr in zip(names, ev.values, strict=True):
-                if name in EXACT_KEYS or name == "slip":
+                if name in EXACT_KEYS:
                     out[name] = arr.reshape(-1) if arr.shape[1] == 1 and name not in (
                         "C", "J", "T") else arr
             out["_precision"] = ev.precision
@@ -165,45 +164,6 @@ class ExactMechanics:
                                     otypes=[object])(v) if v.size else v.astype(object)
                     for k, v in vals.items() if k in EXACT_KEYS}
         return self._cache[key]
-
-
-def slips_for_the_mechanism(exact, slip, stuck, names):
-    """The slips and the contacts at rest, with the ones a tolerance called at rest
-    decided on the exact mechanics.
-
-    A slip counts as zero in floats when ``|v_j| <= ZERO_SLIP * max(1, |qdot|)``
-    (:mod:`ncopt.mechanics.instant`), so that a rolling state whose float slip is a
-    rounding residue sticks.  But the tolerance grows with the velocities: Painleve's
-    rod turning at ``thetadot = 1e10`` with its end sliding at speed 1 has
-    ``|v| = 1 <= 1e-9 * 9e9`` and was made to stick -- a different mechanism.  Here each
-    such contact is decided on the exact mechanics (``exact``, an
-    :class:`ExactMechanics`): an exact zero (or an enclosure about zero that never
-    leaves it: undecided, kept at rest as the floats say) sticks; a slip whose exact
-    value is decided nonzero slides with that value (correctly rounded).
-
-    Raises
-    ------
-    SceneError
-        Naming the contact, when its exact slip is nonzero but rounds to 0.0.
-    """
-    from ..errors import SceneError
-    from ..lcp.exact import to_float
-
-    slip, stuck = np.array(slip, dtype=float), np.array(stuck, dtype=bool)
-    if exact is None or not stuck.any() or exact.failure is not None:
-        return slip, stuck
-    values = np.ravel(exact.values()["slip"])
-    for j in np.flatnonzero(stuck):
-        x = values[j]
-        if (x == 0) if is_exact(x) else not (x > 0 or x < 0):
-            continue
-        v = to_float(x if is_exact(x) else exact_of_ball(x.mid()))
-        if v == 0:
-            raise SceneError(f"contact {names[j]!r}: its slip speed is about {float(x)!r} "
-                             "for the exact parameters, nonzero but below the float range: "
-                             "ncopt cannot model it as sliding nor as sticking")
-        slip[j], stuck[j] = v, False
-    return slip, stuck
 
 
 def inexact_entry(function, inputs, floats) -> int | None:

@@ -48,7 +48,7 @@ from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
 from .reduction import MECHANICS_OUTPUTS
-from .rigorous_scene import ExactMechanics, slips_for_the_mechanism
+from .rigorous_scene import ExactMechanics
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
@@ -386,10 +386,6 @@ class Scene:
             forces = {n: dQ[:, i].copy() for i, n in enumerate(self.parameter_set.loads)}
         at_rest = sticking_3d(dims, v.reshape(-1), mu.reshape(-1), qd_at.reshape(-1)) \
             if cone else ()
-        if at_rest and np.any(qd_at != 0):  # the tolerance grows with qdot: decide exactly
-            stuck = np.isin(np.arange(self.k), at_rest)
-            _, stuck = slips_for_the_mechanism(exact, v.reshape(-1), stuck, self.contact_names)
-            at_rest = tuple(j for j in at_rest if stuck[j])
         if at_rest and self._laws is not None:
             # the cone solver takes one coefficient per contact: a law's first slope
             # would be used silently, and the answer could be wrong beyond its breakpoint
