@@ -134,11 +134,14 @@ class Thresholds:
 def _verdict(scene, names, value, values):
     """(criterion, is_p) of the scene's problem at ``value`` (certify: exact, or confirmed
     on enclosures; None when undecided)."""
+    from ..lcp.view import Criterion
     from .certificates import certify
 
     prob = scene.problem(**{**values, **{n: value for n in names}})
     cert = certify(prob)
-    criterion = "physical" if _physical(prob) else "P-matrix"
+    # the certificate's own criterion: physical with sticking contacts and with friction
+    # laws that have breakpoints (their pairs' loads are constants)
+    criterion = "physical" if cert.criterion is Criterion.PHYSICAL else "P-matrix"
     return criterion, cert.is_p
 
 
@@ -216,12 +219,17 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
                               f"(parameters: {', '.join(known)})")
     try:
         lo, hi = (float(v) for v in interval)
-    except (TypeError, ValueError):
-        raise OptionError(f"interval must be two numbers (low, high), got {interval!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise OptionError(f"interval must be two finite numbers (low, high), "
+                          f"got {interval!r}"[:200]) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise OptionError(f"interval must have finite low < high, got {interval!r}")
-    if not (isinstance(samples, int) and samples >= 2):
+    import numbers
+
+    if isinstance(samples, bool) or not (isinstance(samples, numbers.Integral)
+                                         and samples >= 2):
         raise OptionError(f"samples must be an integer >= 2, got {samples!r}")
+    samples = int(samples)  # numpy integers too
     if not (isinstance(rel_width, float | int) and 0 < rel_width < 1):
         raise OptionError(f"rel_width must be in (0, 1), got {rel_width!r}")
     from .._common import validate as iv
@@ -248,6 +256,7 @@ def thresholds(scene, parameter, interval, *, samples: int = 65, rel_width: floa
     except TimeLimitReached:
         reason = (f"the time limit of {time_limit:g} s was reached: the brackets found "
                   f"before it ({reason})")
+    points = _merged_at_undecided(points)
     return Thresholds(scene=scene.name, parameter=names, interval=(lo, hi), points=tuple(points),
                       complete=False, values=values, reason=reason)
 
@@ -260,29 +269,51 @@ def _bisection(scene, names, lo, hi, values, samples, rel_width, deadline, out):
     for v in grid:
         deadline.check()
         verdicts.append(_verdict(scene, names, float(v), values))
-    for i in range(samples - 1):
-        a, b = float(grid[i]), float(grid[i + 1])
-        va, vb = verdicts[i], verdicts[i + 1]
-        if va == vb:
+    cells = [(float(grid[i]), verdicts[i], float(grid[i + 1]), verdicts[i + 1])
+             for i in range(samples - 1)]
+    while cells:
+        a, va, b, vb = cells.pop(0)
+        if va[1] == vb[1]:
+            # the same verdict (a criterion's name may change: the disk at mu = 0 is
+            # frictionless, P-matrix, and physical above; unique on both sides)
             continue
-        while b - a > rel_width * max(abs(a), abs(b)) and math.nextafter(a, b) < b:
+        # a bracket with an undecided end is half of one (see _merged_at_undecided)
+        width = rel_width / 2 if None in (va[1], vb[1]) else rel_width
+        while b - a > width * max(abs(a), abs(b)) and math.nextafter(a, b) < b:
             deadline.check()
             m = 0.5 * (a + b)
             vm = _verdict(scene, names, m, values)
-            if vm[1] is None:  # at (or within rounding of) the change: step off it
-                m2 = math.nextafter(m, b)
-                vm2 = _verdict(scene, names, m2, values)
-                if vm2 != vb and vm2[1] is not None:
-                    a, va = m2, vm2
-                    continue
-                b, vb = m, vm  # keep the undecided point as an end: honest "None" side
+            if vm[1] is None:  # at (or within rounding of) the change: both halves
+                cells[:0] = [(a, va, m, vm), (m, vm, b, vb)]
                 break
-            if vm == va:
-                a = m
+            if vm[1] == va[1]:
+                a, va = m, vm
             else:
                 b, vb = m, vm
-        out.append(Threshold(low=a, high=b, criterion=va[0] if va[0] == vb[0] else
-                             f"{va[0]} -> {vb[0]}", below=va[1], above=vb[1]))
+        else:
+            out.append(Threshold(low=a, high=b, criterion=va[0] if va[0] == vb[0] else
+                                 f"{va[0]} -> {vb[0]}", below=va[1], above=vb[1]))
+
+
+def _merged_at_undecided(points):
+    """One threshold where the bisection stopped at an undecided point from both sides.
+
+    A grid point (or midpoint) where certify cannot decide -- an enclosed graph exactly
+    at its threshold, e.g. A* = 3 - 2 mu with a = sqrt(2) at mu = 1.5 -- ends two
+    brackets, ``[x, m]`` (P below, undecided above) and ``[m, y]`` (undecided below, not
+    P above): one change, not two (with nothing decided between them when the
+    undecided points are several).  They become one bracket ``[x, y]`` with the proven
+    verdicts on its sides and ``at`` None."""
+    out: list = []
+    for t in points:
+        last = out[-1] if out else None
+        if last is not None and last.above is None and t.below is None:
+            out[-1] = Threshold(low=last.low, high=t.high, below=last.below, above=t.above,
+                                at=None, criterion=last.criterion if last.criterion ==
+                                t.criterion else f"{last.criterion} -> {t.criterion}")
+            continue
+        out.append(t)
+    return out
 
 
 # -- the polynomial way ----------------------------------------------------------------
@@ -357,7 +388,7 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
         return all((-1) ** len(S) * polys[S](x) * s0 > 0 for S in subsets if S)
 
     flo, fhi = flint.fmpq(*lo.as_integer_ratio()), flint.fmpq(*hi.as_integer_ratio())
-    roots = []  # (low fmpq, high fmpq, integer polynomial)
+    roots = []  # (low fmpq, high fmpq, integer polynomial): every real root, on the line
     for poly in polys.values():
         if poly == 0:
             continue
@@ -367,17 +398,27 @@ def _polynomial(scene, names, lo, hi, values, rel_width, deadline):
     merged = []
     for a, b, poly in roots:  # the same root of several determinants: keep one bracket
         if merged and a <= merged[-1][1]:
+            # overlapping brackets: their hull holds both roots (the intersection of two
+            # brackets of distinct roots could hold neither)
             pa, pb, pp = merged[-1]
-            merged[-1] = (max(pa, a), min(pb, b), pp)
+            merged[-1] = (min(pa, a), max(pb, b), pp)
             continue
         merged.append((a, b, poly))
-    out = []
-    edges = [flo] + [x for a, b, _ in merged for x in (a, b)] + [fhi]
+    # the verdict between consecutive roots (and beyond the first and the last, so that
+    # a threshold at an end of the interval has its true outer side)
+    edges = ([merged[0][0] - 1] if merged else [flo]) + [x for a, b, _ in merged
+                                                         for x in (a, b)] \
+        + ([merged[-1][1] + 1] if merged else [fhi])
     sides = [is_p((edges[2 * i] + edges[2 * i + 1]) / 2) for i in range(len(merged) + 1)]
+    out = []
     for i, (a, b, poly) in enumerate(merged):
+        if b < flo or a > fhi:
+            continue
         below, above = sides[i], sides[i + 1]
-        if below == above:
+        if below is False and above is False:
             continue  # a root where no minor changes sign enough to change the verdict
+        # at a root some basis determinant is 0: not P (True on both sides: an isolated
+        # point where the criterion fails, e.g. det = (1 - mu)^2)
         num = poly.numer()
         out.append(Threshold(low=_down(a), high=_up(b), criterion="P-matrix", below=below,
                              above=above, at=False,
@@ -401,8 +442,9 @@ def _interpolate(xs, ys):
 
 
 def _real_roots(poly, lo, hi, rel_width):
-    """Brackets ``(a, b)`` (fmpq) of the real roots of ``poly`` in ``[lo, hi]``, each of
-    relative width <= rel_width and with a proven sign change or an exact root."""
+    """Brackets ``(a, b)`` (fmpq) of every real root of ``poly``, disjoint for distinct
+    roots of one factor; those meeting ``[lo, hi]`` of relative width <= rel_width, with a
+    proven sign change or an exact root."""
 
     num = poly.numer()
     sq = num.factor()[1]
@@ -417,11 +459,8 @@ def _real_roots(poly, lo, hi, rel_width):
             re = z.real
             a = _fmpq_of(re.lower())
             b = _fmpq_of(re.upper())
-            if b < lo or a > hi:
-                continue
-            a, b = _refine(factor, a, b, rel_width)
-            if b < lo or a > hi:
-                continue
+            if not (b < lo or a > hi):  # refined where it is reported
+                a, b = _refine(factor, a, b, rel_width)
             out.append((a, b))
     return out
 

@@ -27,12 +27,14 @@ per accuracy; the object pickles as the serialized CasADi Function and the input
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 
 from ..lcp.balls import exact_of_ball, is_exact, working_precision
 from .reduction import MECHANICS_OUTPUTS
 
-__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY"]
+__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "inexact_entry"]
 
 #: The mechanics entries the reduction uses (the others are the state and the checks).
 EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
@@ -55,7 +57,8 @@ class ExactMechanics:
     def __init__(self, function, inputs):
         self._function = function
         self._serial = None
-        self.inputs = tuple(float(v) for v in np.ravel(inputs))
+        # floats are their exact binary values; rationals (Fraction) stay exact
+        self.inputs = tuple(v if isinstance(v, Fraction) else float(v) for v in np.ravel(inputs))
         self._cache: dict = {}
 
     def __getstate__(self):
@@ -161,6 +164,26 @@ class ExactMechanics:
                                     otypes=[object])(v) if v.size else v.astype(object)
                     for k, v in vals.items() if k in EXACT_KEYS}
         return self._cache[key]
+
+
+def inexact_entry(function, inputs, floats) -> int | None:
+    """The index of the first flat output entry of ``function`` (a CasADi Function of
+    the parameter vector) whose exact value at ``inputs`` is not the float ``floats[i]``
+    (an Arb ball, or another rational), or None when every entry is its float."""
+    from fractions import Fraction as Fr
+
+    from ..errors import EvaluationError, UndecidedError
+    from .rigorous import evaluate, program
+
+    try:
+        ev = evaluate(program(function), [list(inputs)], accuracy=64)
+    except (EvaluationError, UndecidedError):
+        return 0
+    flat = [x for arr in ev.values for x in np.ravel(arr, order="F")]
+    for i, (x, f) in enumerate(zip(flat, np.ravel(floats), strict=True)):
+        if not is_exact(x) or Fr(int(x.p), int(x.q)) != Fr(float(f)):
+            return i
+    return None
 
 
 def _midpoints(a: np.ndarray) -> np.ndarray:
