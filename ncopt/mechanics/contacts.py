@@ -144,7 +144,9 @@ class Contact:
             The body's orientation: planar, its angle theta(q) (counter-clockwise, an
             expression of the coordinates); in space, its 3 x 3 rotation matrix R(q),
             body to world (a nested sequence or an SX matrix).  A matrix that is not a
-            rotation at the instant, or not one to first order in q, is a SceneError.
+            rotation at the instant, or not one to first order in q, is a SceneError; so
+            is an angle that is not finite, or whose derivative in q is not, at the
+            instant (a constant NaN angle would be a body that never turns).
             With ``radius=0`` it is validated and not used, so a scene may keep it when
             its radius option is 0.
 

@@ -130,6 +130,10 @@ def _rotation(contact: str, dimension: int, rotation):
         if th.numel() != 1:
             raise SceneError(f"{what}: rotation of a planar body is its angle (a scalar "
                              f"expression of the coordinates), got shape {th.shape}")
+        if th.is_constant() and not np.all(np.isfinite(constant_values(th))):
+            # a NaN angle has the derivative 0: the body would silently not turn
+            raise SceneError(f"{what}: the rotation (the body's angle) is not finite: "
+                             f"{float(constant_values(th)[0])!r}")
         return th
     if isinstance(rotation, list | tuple):
         rows = [as_column(row, f"{what}: rotation") for row in rotation]
@@ -159,7 +163,8 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
     Returns ``(gap, t_row, slip, checks, plane)``; ``checks`` is a list of ``(what, expr)``,
     expressions of the parameters at the instant, for :class:`ContactGeometry`:
     ``"normal"`` (a normal that depends on the parameters), ``"radius"`` (a radius that
-    does) and ``"rotation"`` (R and ``d vec(R)/dq``, a rounded body in space).
+    does), ``"angle"`` (theta and ``d theta/dq``, a rounded body in the plane: finite) and
+    ``"rotation"`` (R and ``d vec(R)/dq``, a rounded body in space).
     ``plane`` (3D only, else None) is ``(B^T Jv, B)``: the rows of the touching material
     point's velocity along the tangent basis ``B = [t1 t2]`` of n
     (:func:`ncopt.mechanics.cone_contacts.tangent_basis`), for a contact at rest.
@@ -197,8 +202,10 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
     t = ca.vertcat(n[1], -n[0]) if planar else None
     if rounded:
         if planar:
-            omega = ca.mtimes(ca.jacobian(c.rotation, q), qd)
+            dth = ca.jacobian(c.rotation, q)
+            omega = ca.mtimes(dth, qd)
             vp = vp + r * omega * t  # omega x (-r n) = r omega t
+            checks.append(("angle", ca.substitute(ca.vertcat(c.rotation, dth.T), *instant)))
         else:
             R = c.rotation
             Rd = ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3)
@@ -270,6 +277,11 @@ class ContactGeometry:
                 if not (np.isfinite(value[0]) and value[0] >= 0):
                     raise SceneError(f"contact {names[j]!r}: the radius must be a finite "
                                      f"number >= 0{where}, got {value[0]:g}")
+            elif what == "angle":
+                if not np.all(np.isfinite(value)):
+                    raise SceneError(f"contact {names[j]!r}: the rotation (the body's angle) "
+                                     f"or its derivative in q is not finite{where}: "
+                                     f"{value.tolist()}")
             else:
                 check_rotation(names[j], value[:9].reshape(3, 3, order="F"),
                                value[9:].reshape(-1, 9).T, where)
