@@ -469,6 +469,23 @@ def _ball_motion(case, f):
     return cdd, alpha, cdd + R_B * np.cross(n, alpha)
 
 
+def _rolling_force(case):
+    """(N, f_t) of the ball that keeps rolling: n . c'' = 0 and the slip acceleration's
+    tangential part zero, affine in the force f (columns by differences), solved."""
+    n = case["n"]
+    B = np.linalg.svd(n.reshape(1, 3))[2][1:]
+    rows = []
+    for k in range(3):
+        f = np.zeros(3)
+        f[k] = 1.0
+        cdd, _, sa = _ball_motion(case, f)
+        rows.append(np.concatenate([[n @ cdd], B @ sa]))
+    cdd0, _, sa0 = _ball_motion(case, np.zeros(3))
+    base = np.concatenate([[n @ cdd0], B @ sa0])
+    f = np.linalg.solve(np.array(rows).T - base[:, None], -base)
+    return f @ n, f - (f @ n) * n
+
+
 @pytest.mark.parametrize("seed", [0, 1, 3, 5])
 def test_eccentric_ball_rolling_and_spinning_sticks_as_newton_euler(seed):
     """Rolling: the unknowns f (3); n . c'' = 0 and the tangential part of the slip
@@ -478,18 +495,7 @@ def test_eccentric_ball_rolling_and_spinning_sticks_as_newton_euler(seed):
     -mu N d with the slip acceleration lambda d, lambda > 0)."""
     case = _ball_case(seed, sliding=False)
     n = case["n"]
-    B = np.linalg.svd(n.reshape(1, 3))[2][1:]
-    rows = []
-    for k in range(3):  # the motion is affine in f: columns by differences
-        f = np.zeros(3)
-        f[k] = 1.0
-        cdd, _, sa = _ball_motion(case, f)
-        rows.append(np.concatenate([[n @ cdd], B @ sa]))
-    cdd0, _, sa0 = _ball_motion(case, np.zeros(3))
-    base = np.concatenate([[n @ cdd0], B @ sa0])
-    f = np.linalg.solve(np.array(rows).T - base[:, None], -base)
-    N = f @ n
-    ft = f - N * n
+    N, ft = _rolling_force(case)
     assert N > 0
     for factor in (1.01, 0.99):
         mu = factor * np.linalg.norm(ft) / N
@@ -504,14 +510,14 @@ def test_eccentric_ball_rolling_and_spinning_sticks_as_newton_euler(seed):
             _check_ball_solution(case, s, mu)
 
 
-def _check_ball_solution(case, s, mu):
+def _check_ball_solution(case, s, mu, bilateral=False):
     n = case["n"]
     N = s.reactions[0]
     mode = s.modes["plane"]
     if mode == "sliding":
         vp = case["vc"] + R_B * np.cross(n, case["w"])
         vt = vp - n * (n @ vp)
-        ft = -mu * N * vt / np.linalg.norm(vt)
+        ft = -mu * abs(N) * vt / np.linalg.norm(vt)
     else:
         ft = np.zeros(3) if mode == "open" else np.asarray(s.friction["plane"])
     cdd, _, sa = _ball_motion(case, N * n + ft)
@@ -520,13 +526,32 @@ def _check_ball_solution(case, s, mu):
     if mode == "open":
         assert N == 0 and n @ cdd >= -1e-9
         return
-    assert abs(n @ cdd) < 1e-9 and N >= 0
+    assert abs(n @ cdd) < 1e-9 and (bilateral or N >= 0)
     if mode == "stick":
-        assert np.linalg.norm(st) < 1e-9 and np.linalg.norm(ft) <= mu * N * (1 + 1e-12)
+        assert np.linalg.norm(st) < 1e-9 and np.linalg.norm(ft) <= mu * abs(N) * (1 + 1e-12)
     elif mode == "slip":
-        d = -ft / (mu * N)
+        d = -ft / (mu * abs(N))
         lam = st @ d
         assert lam > 0 and np.allclose(st, lam * d, atol=1e-8)
+
+
+@pytest.mark.parametrize("factor", [1.2, 0.8])
+def test_eccentric_ball_rolling_in_a_bilateral_slot_is_pulled_as_newton_euler(factor):
+    """Seed 4 spins fast enough that rolling needs a pull, N < 0 (a unilateral plane would
+    let it go): in a bilateral slot with mu 20 % above |f_t| / |N| it sticks with that N;
+    20 % below it slips, friction -mu |N| d against its slip acceleration lambda d."""
+    case = _ball_case(4, sliding=False)
+    N, ft = _rolling_force(case)
+    assert N < 0
+    mu = factor * np.linalg.norm(ft) / abs(N)
+    sols = ncopt.solve(_ball(case["e"], case["inertia"], case["n"], case["q0"], case["qd0"],
+                             mu, "bilateral").problem())
+    assert sols.complete and sols.count == 1
+    (s,) = sols
+    assert s.modes == {"plane": "stick" if factor > 1 else "slip"}
+    if factor > 1:
+        assert math.isclose(s.reactions[0], N, rel_tol=1e-11)
+    _check_ball_solution(case, s, mu, bilateral=True)
 
 
 @pytest.mark.parametrize("seed", [0, 2, 4, 7])
