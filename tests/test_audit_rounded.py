@@ -324,6 +324,44 @@ def test_rolling_disk_with_an_exactly_redundant_wall_lobe(ecc, mus):
     assert all(s.reactions[1] == 0 for s in sols if s.modes["floor"] == "stick")
 
 
+def _reparametrised_disk(cubed, mu):
+    """An eccentric disk on an incline (alpha = 0.3) rolling at 7 rad/s, its angle written
+    theta = p (plain) or theta = p^3 (coordinate p, so omega = 3 p^2 p')."""
+    P = ncopt.Parameters({"mu": mu, "g": G0}, nonnegative=["mu", "g"], loads=["g"])
+    x, y, p, xd, yd, pd = (ca.SX.sym(s) for s in ("x", "y", "p", "xd", "yd", "pd"))
+    q, qd = ca.vertcat(x, y, p), ca.vertcat(xd, yd, pd)
+    th = p**3 if cubed else p
+    rot = ca.vertcat(ca.horzcat(ca.cos(th), -ca.sin(th)), ca.horzcat(ca.sin(th), ca.cos(th)))
+    com = ca.vertcat(x, y) + ca.mtimes(rot, ca.DM([0.05, -0.02]))
+    vcom, w = ca.jtimes(com, q, qd), ca.jtimes(th, q, qd)
+    n = (-math.sin(0.3), math.cos(0.3))
+    v = -0.25 * 7.0 * np.array([n[1], -n[0]])
+    p0, pd0 = (0.8, 7.0 / (3 * 0.8**2)) if cubed else (0.8**3, 7.0)
+    return ncopt.Scene.from_mechanics(
+        name="disk", parameters=P, coordinates=q, velocities=qd,
+        kinetic_energy=0.5 * 2.0 * ca.dot(vcom, vcom) + 0.5 * 0.04 * w**2,
+        forces=-ca.gradient(2.0 * P["g"] * com[1], q),
+        contacts=[ncopt.Contact.at("incline", point=(x, y), normal=n, mu=P["mu"], radius=0.25,
+                                   rotation=th)],
+        state={"q": [0, 0, p0], "qdot": [v[0], v[1], pd0]}).problem(), (p0, pd0)
+
+
+@pytest.mark.parametrize("mu", [0.05, 0.3])
+def test_an_angle_that_is_a_nonlinear_function_of_the_coordinates(mu):
+    """The same body and instant (theta = 0.8^3, omega = 7) with theta = p^3: the rolling
+    row is ``t^T dc/dq + r 3 p^2`` and its velocity term carries ``6 p p'^2``, so the
+    modes, reactions and centre accelerations are those of the plain angle, and
+    ``theta'' = 6 p p'^2 + 3 p^2 p''`` is the plain theta''."""
+    (plain, _), (cubed, (p0, pd0)) = _reparametrised_disk(False, mu), _reparametrised_disk(True, mu)
+    a, b = ncopt.solve(plain), ncopt.solve(cubed)
+    assert a.complete and b.complete and a.count == b.count == 1
+    assert a[0].modes == b[0].modes == {"incline": "slip" if mu < 0.1 else "stick"}
+    assert math.isclose(a[0].reactions[0], b[0].reactions[0], rel_tol=1e-12)
+    np.testing.assert_allclose(b[0].accelerations[:2], a[0].accelerations[:2], rtol=1e-11)
+    assert math.isclose(6 * p0 * pd0**2 + 3 * p0**2 * b[0].accelerations[2],
+                        a[0].accelerations[2], rel_tol=1e-11)
+
+
 # -- the pushed rolling disk at its exact threshold --------------------------------------------
 def _pushed_disk(r, omega=5.0, m=1.0):
     """A uniform disk on the floor, pushed at its centre by P, rolling at omega."""
