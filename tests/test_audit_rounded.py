@@ -743,3 +743,86 @@ def test_lengths_times_2_minus_30_keep_the_modes():
     a = _planar_scene(**spec).problem()
     b = _planar_scene(**small, g=G0 * L).problem()
     assert a.sticking == b.sticking == ()
+
+
+FOOT_B, FOOT_B_R = np.array([-0.1, 0.08, 0.05]), 0.03
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_one_round_foot_rolling_one_sliding_at_speed_is_newton_euler(seed):
+    """round_feet.urdf's body with foot_a rolling on the floor (its material point at rest:
+    the circular cone) and foot_b sliding on a tilted plane n_b (gap rate 0): a velocity
+    in the 2-dimensional null space of those 4 rows, spinning.  Every solution, from
+    Contact.at (ZXZ angles) and from the URDF, satisfies Newton-Euler: with f_a = N_a n_a
+    + F_a and f_b = N_b (n_b - mu_b u_b) (u_b the unit slip of foot_b's material point),
+    the accelerations of the origin agree, each closed gap has n . c'' = 0, a sticking
+    foot_a has zero tangential slip acceleration and |F_a| <= mu_a N_a, a slipping one
+    F_a = -mu_a N_a d with its slip acceleration lambda d, lambda > 0."""
+    pytest.importorskip("pinocchio")
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(seed)
+    na, nb = np.array([0.0, 0.0, 1.0]), np.array([-0.48, 0.6, 0.64])
+    q0 = np.array([0, 0, 0, *rng.uniform(0.2, 1.0, 3)])
+    E, R = BALL.at(q0)
+    rows = np.zeros((4, 6))
+    rows[0:3, 0:3], rows[0:3, 3:6] = np.eye(3), -_skew(R @ FOOT_A - FOOT_R * na)
+    rows[3, 0:3], rows[3, 3:6] = nb, -nb @ _skew(R @ FOOT_B)
+    x = np.linalg.svd(rows)[2][4:].T @ rng.normal(size=2) * 6
+    vo, w = x[:3], x[3:]
+    mus = {"foot_a": rng.uniform(0.2, 1.5), "foot_b": rng.uniform(0, 1.5)}
+    feet = {"foot_a": (FOOT_A, FOOT_R, na), "foot_b": (FOOT_B, FOOT_B_R, nb)}
+    P = ncopt.Parameters({**{f"mu_{k}": v for k, v in mus.items()}, "g": G0},
+                         nonnegative=["mu_foot_a", "mu_foot_b", "g"], loads=["g"])
+    bq = BALL
+    G = bq.q[:3] + ca.mtimes(bq.R, ca.DM(FOOT_COM))
+    vG = ca.jtimes(G, bq.q, bq.qd)
+    scene = ncopt.Scene.from_mechanics(
+        name="feet", parameters=P, coordinates=bq.q, velocities=bq.qd,
+        kinetic_energy=0.5 * FOOT_MASS * ca.dot(vG, vG)
+        + 0.5 * ca.dot(bq.wb, ca.mtimes(ca.DM(FOOT_INERTIA), bq.wb)),
+        forces=-ca.gradient(FOOT_MASS * P["g"] * G[2], bq.q),
+        contacts=[ncopt.Contact.at(k, point=bq.q[:3] + ca.mtimes(bq.R, ca.DM(c)),
+                                   normal=tuple(n), mu=P[f"mu_{k}"], radius=r, rotation=bq.R)
+                  for k, (c, r, n) in feet.items()],
+        state={"q": list(q0), "qdot": list(np.concatenate([vo, np.linalg.solve(E, w)]))})
+    urdf = ncopt.Scene.from_urdf(
+        URDF, contacts=[ncopt.FrameContact(k, normal=tuple(n), radius=r, mu=mus[k])
+                        for k, (_, r, n) in feet.items()],
+        q=np.concatenate([np.zeros(3), Rotation.from_matrix(R).as_quat()]),
+        v=np.concatenate([R.T @ vo, R.T @ w]))
+    Iw, rho = R @ FOOT_INERTIA @ R.T, R @ FOOT_COM
+    vb = vo + np.cross(w, R @ FOOT_B - FOOT_B_R * nb)
+    ub = (vb - nb * (nb @ vb)) / np.linalg.norm(vb - nb * (nb @ vb))
+    by_urdf = ncopt.solve(urdf.problem())
+    sols = ncopt.solve(scene.problem())
+    assert sols.complete and by_urdf.complete and sols.count == by_urdf.count >= 1
+    for s, u in zip(sorted(sols, key=lambda s: tuple(s.reactions)),
+                    sorted(by_urdf, key=lambda s: tuple(s.reactions)), strict=True):
+        assert s.modes == u.modes  # (URDF accelerations are Pinocchio's local ones)
+        np.testing.assert_allclose(u.reactions, s.reactions, rtol=1e-9, atol=1e-9)
+    for s in sols:
+        Na, Nb = s.reactions
+        Fa = np.zeros(3) if s.modes["foot_a"] == "open" else np.asarray(s.friction["foot_a"])
+        fa, fb = Na * na + Fa, Nb * (nb - mus["foot_b"] * ub)
+        a_g = (fa + fb) / FOOT_MASS + np.array([0, 0, -G0])
+        alpha = np.linalg.solve(Iw, np.cross(R @ FOOT_A - FOOT_R * na - rho, fa)
+                                + np.cross(R @ FOOT_B - FOOT_B_R * nb - rho, fb)
+                                - np.cross(w, Iw @ w))
+
+        def acc(X, a_g=a_g, alpha=alpha):
+            return a_g + np.cross(alpha, X - rho) + np.cross(w, np.cross(w, X - rho))
+
+        np.testing.assert_allclose(s.accelerations[:3], acc(np.zeros(3)), atol=1e-8)
+        ca_, cb = acc(R @ FOOT_A), acc(R @ FOOT_B)
+        for mode, n, cdd, N in ((s.modes["foot_a"], na, ca_, Na),
+                                (s.modes["foot_b"], nb, cb, Nb)):
+            assert (n @ cdd >= -1e-9 and N == 0) if mode == "open" else abs(n @ cdd) < 1e-8
+        slip = ca_ + FOOT_R * np.cross(na, alpha)
+        st = slip - na * (na @ slip)
+        if s.modes["foot_a"] == "stick":
+            assert np.linalg.norm(st) < 1e-8
+            assert np.linalg.norm(Fa) <= mus["foot_a"] * Na * (1 + 1e-12)
+        elif s.modes["foot_a"] == "slip":
+            d = -Fa / (mus["foot_a"] * Na)
+            assert st @ d > 0 and np.allclose(st, (st @ d) * d, atol=1e-8)
