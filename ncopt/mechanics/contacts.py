@@ -180,9 +180,10 @@ class Contact:
           sign of the slip ``t . v``; a planar contact with friction and zero slip
           (a rolling disk) sticks;
         * in space (3 entries): friction is ``-mu |N| v_t / |v_t|``, with
-          ``v_t = v - n (n . v)``.  A 3D contact that does not slip at the
-          instant would need the circular friction cone of a sticking contact, which is
-          out of scope: :meth:`Scene.problem` refuses it with a SceneError.
+          ``v_t = v - n (n . v)``.  A 3D contact with friction that does not slip at
+          the instant (a ball rolling) is a circular-cone contact: :meth:`Scene.problem`
+          gives a :class:`~ncopt.mechanics.cone_contacts.ConeContactProblem`, whose
+          rolling condition is ``d/dt v = c'' + omega' x (-r n)`` tangential (n fixed).
 
         Examples
         --------
