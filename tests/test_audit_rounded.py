@@ -620,6 +620,59 @@ def test_eccentric_ball_sliding_and_spinning_is_newton_euler(seed, kind):
             np.testing.assert_allclose(s.accelerations[:3], cdd, rtol=1e-9, atol=1e-9)
 
 
+# -- the circular cone at its boundary, decided exactly ---------------------------------------
+_QZ, _QDZ = ca.SX.sym("q", 6), ca.SX.sym("qd", 6)
+
+
+def _zyx(q):
+    def rz(a):
+        return ca.vertcat(ca.horzcat(ca.cos(a), -ca.sin(a), 0), ca.horzcat(ca.sin(a), ca.cos(a), 0),
+                          ca.horzcat(0, 0, 1))
+
+    ry = ca.vertcat(ca.horzcat(ca.cos(q[4]), 0, ca.sin(q[4])), ca.horzcat(0, 1, 0),
+                    ca.horzcat(-ca.sin(q[4]), 0, ca.cos(q[4])))
+    rx = ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, ca.cos(q[5]), -ca.sin(q[5])),
+                    ca.horzcat(0, ca.sin(q[5]), ca.cos(q[5])))
+    return ca.mtimes(rz(q[3]), ca.mtimes(ry, rx))
+
+
+def _pushed_ball(k, mu, w):
+    """A ball (m = 1, r = 1/2, I = k m r^2 about its centre, ZYX angles at 0) on the floor,
+    pushed by the force (3, 0, -4) at its centre, rolling with the angular velocity w."""
+    q, qd = _QZ, _QDZ
+    R = _zyx(q)
+    W = ca.mtimes(R.T, ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3))
+    wb = ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
+    E = np.array(ca.Function("E", [q], [ca.jacobian(ca.mtimes(R, wb), qd)[:, 3:]])(np.zeros(6)))
+    P = ncopt.Parameters({"mu": mu, "s": 1.0}, nonnegative=["mu"], loads=["s"])
+    vc = -0.5 * np.cross([0.0, 0.0, 1.0], w)
+    return ncopt.Scene.from_mechanics(
+        name="ball", parameters=P, coordinates=q, velocities=qd,
+        kinetic_energy=0.5 * ca.dot(qd[:3], qd[:3]) + 0.5 * k * 0.25 * ca.dot(wb, wb),
+        forces=ca.vertcat(3 * P["s"], 0, -4 * P["s"], 0, 0, 0),
+        contacts=[ncopt.Contact.at("floor", point=q[:3], normal=(0, 0, 1), mu=P["mu"],
+                                   radius=0.5, rotation=R)],
+        state={"q": [0] * 6, "qdot": list(np.concatenate([vc, np.linalg.solve(E, w)]))}).problem()
+
+
+@pytest.mark.parametrize("k", [1.0, 0.375])
+@pytest.mark.parametrize("w", [(0.0, 0.0, 0.0), (1.0, 2.0, 4.0)])
+def test_pushed_ball_at_the_cone_boundary_is_decided_exactly(k, w):
+    """Rolling (c'' + r n x omega' = 0 tangential, n = z): with I = k m r^2 isotropic
+    (omega x I omega = 0), m x'' = 3 + F, I omega_y' = r F (lever -r z) and x'' = r
+    omega_y' give F = -3 k / (1 + k), N = 4, so it rolls iff mu >= 3 k / (4 (1 + k)):
+    3/8 for k = 1 (a float: on the cone's boundary it sticks), 9/44 for k = 3/8 (not a
+    float: the floats on each side), whatever omega; the data are dyadic, so exact."""
+    threshold = Fraction(3) * Fraction(k) / (4 * (1 + Fraction(k)))
+    m0 = float(threshold)
+    for mu in (math.nextafter(m0, 0), m0, math.nextafter(m0, 1)):
+        sols = ncopt.solve(_pushed_ball(k, mu, np.array(w)))
+        assert sols.complete and sols.count == 1
+        (s,) = sols
+        assert s.modes == {"floor": "stick" if Fraction(mu) >= threshold else "slip"}
+        assert s.reactions[0] == 4.0
+
+
 # == URDF: a round foot rolling and spinning ==================================================
 URDF = Path(__file__).parent / "data" / "urdf" / "round_feet.urdf"
 FOOT_MASS, FOOT_COM = 2.0, np.array([0.01, 0.015, -0.02])
