@@ -879,3 +879,12 @@ def test_one_round_foot_rolling_one_sliding_at_speed_is_newton_euler(seed):
         elif s.modes["foot_a"] == "slip":
             d = -Fa / (mus["foot_a"] * Na)
             assert st @ d > 0 and np.allclose(st, (st @ d) * d, atol=1e-8)
+
+
+def test_a_complex_rotation_matrix_is_refused_naming_the_contact():
+    """np.asarray(R, dtype=float) dropped the imaginary part of ``I + 1e-3 j`` with a
+    ComplexWarning and took the identity."""
+    x, y, z = (ca.SX.sym(s) for s in "xyz")
+    with pytest.raises(ncopt.SceneError, match=r"contact 'b': rotation must be a real"):
+        ncopt.Contact.at("b", point=(x, y, z), normal=(0, 0, 1), radius=0.1,
+                         rotation=np.eye(3) + 1e-3j)

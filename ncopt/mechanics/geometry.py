@@ -141,6 +141,10 @@ def _rotation(contact: str, dimension: int, rotation):
             raise SceneError(f"{what}: rotation must be a 3 x 3 matrix (body to world)")
         R = ca.horzcat(*rows).T
     else:
+        if isinstance(rotation, np.ndarray) and not np.isrealobj(rotation):
+            # np.asarray(..., float) would drop the imaginary part with a mere warning
+            raise SceneError(f"{what}: rotation must be a real 3 x 3 matrix, got dtype "
+                             f"{rotation.dtype}")
         R = as_sx(np.asarray(rotation, dtype=float) if isinstance(rotation, np.ndarray)
                   else rotation, f"{what}: rotation")
     if R.shape != (3, 3):
