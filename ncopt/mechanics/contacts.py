@@ -148,7 +148,9 @@ class Contact:
             is an angle that is not finite, or whose derivative in q is not, at the
             instant (a constant NaN angle would be a body that never turns).
             With ``radius=0`` it is validated and not used, so a scene may keep it when
-            its radius option is 0.
+            its radius option is 0.  **The convention cannot be checked**: a clockwise
+            angle, or R transposed (world to body), is a valid orientation of a mirrored
+            body, and gives the slip ``c' - r omega t`` instead of ``c' + r omega t``.
 
         When to use which
         -----------------
