@@ -681,6 +681,25 @@ FOOT_INERTIA = np.array([[0.012, 0.001, -0.0008], [0.001, 0.009, 0.0005],
 FOOT_A, FOOT_R = np.array([0.12, -0.04, -0.09]), 0.05
 
 
+def _feet_scene(feet, mus, q0, qd0):
+    """round_feet.urdf's body in ZXZ angles with ``feet = {frame: (centre in body axes,
+    radius, normal)}`` and friction parameters ``mu_<frame>`` (defaults ``mus``)."""
+    P = ncopt.Parameters({**{f"mu_{k}": v for k, v in mus.items()}, "g": G0},
+                         nonnegative=[f"mu_{k}" for k in mus] + ["g"], loads=["g"])
+    bq = BALL
+    G = bq.q[:3] + ca.mtimes(bq.R, ca.DM(FOOT_COM))
+    vG = ca.jtimes(G, bq.q, bq.qd)
+    return ncopt.Scene.from_mechanics(
+        name="feet", parameters=P, coordinates=bq.q, velocities=bq.qd,
+        kinetic_energy=0.5 * FOOT_MASS * ca.dot(vG, vG)
+        + 0.5 * ca.dot(bq.wb, ca.mtimes(ca.DM(FOOT_INERTIA), bq.wb)),
+        forces=-ca.gradient(FOOT_MASS * P["g"] * G[2], bq.q),
+        contacts=[ncopt.Contact.at(k, point=bq.q[:3] + ca.mtimes(bq.R, ca.DM(c)),
+                                   normal=tuple(n), mu=P[f"mu_{k}"], radius=r, rotation=bq.R)
+                  for k, (c, r, n) in feet.items()],
+        state={"q": list(q0), "qdot": list(qd0)})
+
+
 @pytest.mark.parametrize("seed", [5, 8, 9])  # N > 0 at these (others lift off)
 def test_urdf_round_foot_rolling_at_speed_equals_contact_at(seed):
     """round_feet.urdf's body (mass 2, centre of mass and inertia of its URDF) on foot_a
@@ -718,20 +737,7 @@ def test_urdf_round_foot_rolling_at_speed_equals_contact_at(seed):
     N = f @ n
     assert N > 0
     ratio = np.linalg.norm(f - N * n) / N
-    P = ncopt.Parameters({"mu_foot_a": 0.5, "g": G0}, nonnegative=["mu_foot_a", "g"],
-                         loads=["g"])
-    bq = BALL
-    G = bq.q[:3] + ca.mtimes(bq.R, ca.DM(FOOT_COM))
-    vG = ca.jtimes(G, bq.q, bq.qd)
-    scene = ncopt.Scene.from_mechanics(
-        name="foot", parameters=P, coordinates=bq.q, velocities=bq.qd,
-        kinetic_energy=0.5 * FOOT_MASS * ca.dot(vG, vG)
-        + 0.5 * ca.dot(bq.wb, ca.mtimes(ca.DM(FOOT_INERTIA), bq.wb)),
-        forces=-ca.gradient(FOOT_MASS * P["g"] * G[2], bq.q),
-        contacts=[ncopt.Contact.at("foot_a", point=bq.q[:3] + ca.mtimes(bq.R, ca.DM(FOOT_A)),
-                                   normal=tuple(n), mu=P["mu_foot_a"], radius=FOOT_R,
-                                   rotation=bq.R)],
-        state={"q": list(q0), "qdot": list(qd0)})
+    scene = _feet_scene({"foot_a": (FOOT_A, FOOT_R, n)}, {"foot_a": 0.5}, q0, qd0)
     urdf = ncopt.Scene.from_urdf(
         URDF, contacts=[ncopt.FrameContact("foot_a", normal=tuple(n), radius=FOOT_R)],
         q=np.concatenate([np.zeros(3), Rotation.from_matrix(R).as_quat()]),
@@ -825,20 +831,7 @@ def test_one_round_foot_rolling_one_sliding_at_speed_is_newton_euler(seed):
     vo, w = x[:3], x[3:]
     mus = {"foot_a": rng.uniform(0.2, 1.5), "foot_b": rng.uniform(0, 1.5)}
     feet = {"foot_a": (FOOT_A, FOOT_R, na), "foot_b": (FOOT_B, FOOT_B_R, nb)}
-    P = ncopt.Parameters({**{f"mu_{k}": v for k, v in mus.items()}, "g": G0},
-                         nonnegative=["mu_foot_a", "mu_foot_b", "g"], loads=["g"])
-    bq = BALL
-    G = bq.q[:3] + ca.mtimes(bq.R, ca.DM(FOOT_COM))
-    vG = ca.jtimes(G, bq.q, bq.qd)
-    scene = ncopt.Scene.from_mechanics(
-        name="feet", parameters=P, coordinates=bq.q, velocities=bq.qd,
-        kinetic_energy=0.5 * FOOT_MASS * ca.dot(vG, vG)
-        + 0.5 * ca.dot(bq.wb, ca.mtimes(ca.DM(FOOT_INERTIA), bq.wb)),
-        forces=-ca.gradient(FOOT_MASS * P["g"] * G[2], bq.q),
-        contacts=[ncopt.Contact.at(k, point=bq.q[:3] + ca.mtimes(bq.R, ca.DM(c)),
-                                   normal=tuple(n), mu=P[f"mu_{k}"], radius=r, rotation=bq.R)
-                  for k, (c, r, n) in feet.items()],
-        state={"q": list(q0), "qdot": list(np.concatenate([vo, np.linalg.solve(E, w)]))})
+    scene = _feet_scene(feet, mus, q0, np.concatenate([vo, np.linalg.solve(E, w)]))
     urdf = ncopt.Scene.from_urdf(
         URDF, contacts=[ncopt.FrameContact(k, normal=tuple(n), radius=r, mu=mus[k])
                         for k, (_, r, n) in feet.items()],
