@@ -144,9 +144,13 @@ class Contact:
             The body's orientation: planar, its angle theta(q) (counter-clockwise, an
             expression of the coordinates); in space, its 3 x 3 rotation matrix R(q),
             body to world (a nested sequence or an SX matrix).  A matrix that is not a
-            rotation at the instant, or not one to first order in q, is a SceneError.
+            rotation at the instant, or not one to first order in q, is a SceneError; so
+            is an angle that is not finite, or whose derivative in q is not, at the
+            instant (a constant NaN angle would be a body that never turns).
             With ``radius=0`` it is validated and not used, so a scene may keep it when
-            its radius option is 0.
+            its radius option is 0.  **The convention cannot be checked**: a clockwise
+            angle, or R transposed (world to body), is a valid orientation of a mirrored
+            body, and gives the slip ``c' - r omega t`` instead of ``c' + r omega t``.
 
         When to use which
         -----------------
@@ -178,9 +182,10 @@ class Contact:
           sign of the slip ``t . v``; a planar contact with friction and zero slip
           (a rolling disk) sticks;
         * in space (3 entries): friction is ``-mu |N| v_t / |v_t|``, with
-          ``v_t = v - n (n . v)``.  A 3D contact that does not slip at the
-          instant would need the circular friction cone of a sticking contact, which is
-          out of scope: :meth:`Scene.problem` refuses it with a SceneError.
+          ``v_t = v - n (n . v)``.  A 3D contact with friction that does not slip at
+          the instant (a ball rolling) is a circular-cone contact: :meth:`Scene.problem`
+          gives a :class:`~ncopt.mechanics.cone_contacts.ConeContactProblem`, whose
+          rolling condition is ``d/dt v = c'' + omega' x (-r n)`` tangential (n fixed).
 
         Examples
         --------
