@@ -71,3 +71,17 @@ def box_inverse_inertia(m, a, b, h):
 
 
 X, Y, Z = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+
+
+def as_float(x) -> float:
+    """A value of a cone answer (an exact fmpq or an Arb ball: its midpoint) as a float."""
+    return float(x.mid()) if hasattr(x, "mid") else float(x)
+
+
+def as_fraction(x):
+    """An exact value (fmpq, or a tuple of them) as Fractions, to compare with closed
+    forms; a ball fails (it is not exact)."""
+    if isinstance(x, tuple):
+        return tuple(as_fraction(v) for v in x)
+    assert not hasattr(x, "mid"), f"{x} is a ball, not exact"
+    return Fraction(int(x.p), int(x.q))

@@ -17,20 +17,11 @@ from fractions import Fraction as Fr
 import numpy as np
 import pytest
 from cone_bodies import X, Y, Z, body
+from cone_bodies import as_float as _f
+from cone_bodies import as_fraction as _q
 
 from ncopt.errors import ProblemError
 from ncopt.solvers.circular_cone import solve_cone
-
-
-def _f(x):
-    return float(x.mid()) if hasattr(x, "mid") else float(x)
-
-
-def _q(x):
-    if isinstance(x, tuple):
-        return tuple(_q(v) for v in x)
-    assert not hasattr(x, "mid"), f"{x} is a ball, not exact"
-    return Fr(int(x.p), int(x.q))
 
 
 # -- a particle on a floor pushed in any direction exactly at |F_t| = mu N ---------------------

@@ -15,6 +15,8 @@ from fractions import Fraction as Fr
 import numpy as np
 import pytest
 from cone_bodies import X, Y, Z, body, box_inverse_inertia
+from cone_bodies import as_float as _f
+from cone_bodies import as_fraction as _q
 
 import ncopt
 from ncopt.errors import ProblemError
@@ -27,16 +29,6 @@ def _only(sols):
     return sols.solutions[0]
 
 
-def _f(x):
-    return float(x.mid()) if hasattr(x, "mid") else float(x)
-
-
-def _q(x):
-    """An exact value (fmpq, or a tuple of them) as Fractions, to compare with closed forms."""
-    if isinstance(x, tuple):
-        return tuple(_q(v) for v in x)
-    assert not hasattr(x, "mid"), f"{x} is a ball, not exact"
-    return Fr(int(x.p), int(x.q))
 
 
 # -- a particle at rest on an incline, pushed sideways -------------------------------------
