@@ -117,11 +117,13 @@ def test_load_bands_cuts_do_not_move_with_the_problems_load():
     piece 1 slope a - 0.05 > 0.  For Y < 0: one root beyond N1 (g(N1) = a Y - 3a < 0).
     For Y > 0: N = 0, a root on piece 0 while Y - 3 <= 0, and one beyond: three on
     (0, 3), two at Y = 3 (double root N = N1) and at Y = 0 (N = 0 twice: the root on
-    piece 0 is N = Y / 3 = 0), one above 3.  Exactly, whatever Y0: folds 0 and 3.
+    piece 0 is N = Y / 3 = 0), one above 3.  Exactly, whatever Y0: folds 0 and 3 --
+    also for a Y0 no float equals (Fraction(1, 3): the exact mechanism is built at 1/3,
+    so the cuts are measured from 1/3, not from its float; they were off by ~1e-17).
     """
     law = FrictionLaw.piecewise_linear(normal=(1.0,), slope=(0.4, 0.05))
     sc = coupled_scene(law)
-    for Y0 in (0.0, 1.0, 3.0, -2.5):
+    for Y0 in (0.0, 1.0, 3.0, -2.5, Fr(1, 3), Fr(-7, 3)):
         lb = ncopt.load_bands(sc.problem(Y=Y0), "Y")
         assert lb.folds == (0, 3) and lb.counts == (1, 3, 1) and lb.at_cuts == (2, 2), Y0
         for Y in (-1.0, 0.0, 1.5, 3.0, 4.0):

@@ -141,10 +141,12 @@ def load_bands(prob, parameter: str, *, max_pairs: int = 12) -> LoadBands:
         if "loads" not in prob.tangential:
             raise ProblemError("the tangent rows' load directions are unknown for this problem")
         d = np.concatenate([d, prob.tangential["loads"][parameter]])
-    s0 = fmpq_of(float(prob.parameters[parameter]))
-    dB = _exact_direction(prob, parameter)
-    if dB is None:  # the floats are the data: their direction, at its exact binary value
+    exact = _exact_direction(prob, parameter)
+    if exact is None:  # the floats are the data: their direction, at its exact binary value
+        s0 = fmpq_of(float(prob.parameters[parameter]))
         dB = [fmpq_of(v) for v in prob.reduced_load(d)]
+    else:  # B0 is the exact mechanism's at the value given (a Fraction stays exact)
+        s0, dB = exact
     cuts = set()
     for basis in itertools.product((False, True), repeat=P):
         M = flint.fmpq_mat(P, P, [(-A2[i][j] if basis[j] else A1[i][j])
@@ -178,7 +180,9 @@ def load_bands(prob, parameter: str, *, max_pairs: int = 12) -> LoadBands:
 
 
 def _exact_direction(prob, parameter):
-    """dB/ds of the problem's exact data, or None when its data are its floats.
+    """``(s0, dB/ds)`` of the problem's exact data -- the parameter's exact value (the
+    float's binary value, or the Fraction given) and the direction --, or None when its
+    data are its floats.
 
     The float direction ``J C^-1 dQ/ds`` is rounded: ``B0 + (s - s0) dB`` would then not
     be the exact problem at s, and the cuts would move with s0 (a fold at 0 reported
@@ -190,16 +194,18 @@ def _exact_direction(prob, parameter):
     from ..mechanics.rigorous_scene import ExactMechanics
 
     em = getattr(prob, "exact_mechanics", None)
-    if prob.mechanics is None or prob.exactness not in ("exact", "enclosed"):
+    if em is None or prob.mechanics is None or prob.exactness not in ("exact", "enclosed"):
         return None
     names = list(prob.parameters)
     inputs = list(em.inputs)
-    if len(names) != len(inputs) or any(float(prob.parameters[n]) != v
+    # (an exact input is a float or a Fraction; the problem's parameter is its float)
+    if len(names) != len(inputs) or any(float(prob.parameters[n]) != float(v)
                                         for n, v in zip(names, inputs, strict=True)):
         return None  # the parameter vector's order is not the parameters' (not a scene's)
     i = names.index(parameter)
     s0 = inputs[i]
-    s1 = s0 + 1.0 if s0 + 1.0 != s0 else 2.0 * s0
+    f0 = float(s0)
+    s1 = f0 + 1.0 if f0 + 1.0 != f0 else 2.0 * f0  # any other value: Q is affine in s
     inputs[i] = s1
     floats = prob.mechanics
     m0 = prob.mechanics_in(EXACT)
@@ -220,7 +226,7 @@ def _exact_direction(prob, parameter):
     B = EXACT.zeros(len(prob.pair_roles))
     B[:nR] = red[:nR]
     B[nR:nR + 2 * len(K):2] = red[nR:]  # aT rows (t+); t- and breakpoint rows carry none
-    return [fmpq_of(v) for v in B]
+    return fmpq_of(s0), [fmpq_of(v) for v in B]
 
 
 def _plain(c):
