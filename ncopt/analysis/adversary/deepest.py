@@ -226,9 +226,12 @@ def no_solution_certificate(cs, exact) -> NoSolutionCertificate | None:
             for i in range(k):
                 if lam[i, 0] < 0:
                     row = [to_fraction(inv[i, j]) for j in range(k)]
-                    depth = float(lam[i, 0]) / math.sqrt(sum(float(v) ** 2 for v in row))
-                    if best is None or depth < best[0]:
-                        best = (depth, i, row, to_fraction(lam[i, 0]))
+                    value = to_fraction(lam[i, 0])
+                    # the squared distance to facet i, exactly: floats of these entries
+                    # overflow for data near 2^-1000 (B_a^-1 ~ 2^1000)
+                    depth = value * value / sum(v * v for v in row)
+                    if best is None or depth > best[0]:
+                        best = (depth, i, row, value)
             if best is None:
                 return None
             evidence.append(ConeEvidence(support=support, kind="facet", y=tuple(best[2]),
