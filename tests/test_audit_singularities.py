@@ -169,3 +169,77 @@ def test_no_solution_certificate_of_a_power_of_two_scaled_double_fold(scale):
     assert adv.no_solution.margin <= 1.0 and adv.no_solution.certificate.verify()
     assert brute_count(-np.eye(2), adv.no_solution.exact) == 0
     assert brute_count(-np.eye(2), adv.multiple.exact) == 4
+
+
+def _cones_k2(M):
+    """(generators, det) of the four complementary cones: e_i off the support, -M e_i on."""
+    M = [[F(v) for v in row] for row in M]
+    out = []
+    for mask in range(4):
+        g = [(-M[0][i], -M[1][i]) if (mask >> i) & 1 else (F(int(i == 0)), F(int(i == 1)))
+             for i in range(2)]
+        out.append((g, _cross(g[0], g[1])))
+    return out
+
+
+def _coefficients(g, det, q):
+    """lam with q = lam0 g0 + lam1 g1 (Cramer)."""
+    return (_cross(q, g[1]) / det, _cross(g[0], q) / det)
+
+
+def _far(g, q, r) -> bool:
+    """The distance from q to the line through g is at least r (exact, squared)."""
+    return _cross(g, q) ** 2 >= r * r * (g[0] ** 2 + g[1] ** 2)
+
+
+def ball_inside_its_cones(M, q, r) -> bool:
+    """Every load within r of q lies in each closed cone that holds q: q is at distance
+    >= r from both facet lines of each such cone."""
+    for g, det in _cones_k2(M):
+        if det and min(_coefficients(g, det, q)) >= 0:
+            if not (_far(g[0], q, r) and _far(g[1], q, r)):
+                return False
+    return True
+
+
+def ball_outside_every_cone(M, q, r) -> bool:
+    """Every cone is separated from the ball: a facet line with a negative coefficient
+    (the cone on its other side) at distance >= r, or, for a singular cone (a ray or a
+    line), its line at distance >= r."""
+    for g, det in _cones_k2(M):
+        if det:
+            lam = _coefficients(g, det, q)
+            if not any(lam[i] < 0 and _far(g[1 - i], q, r) for i in range(2)):
+                return False
+        else:
+            u = next((v for v in g if v != (0, 0)), None)
+            if u is not None and not _far(u, q, r):
+                return False
+    return True
+
+
+@pytest.mark.parametrize("M", [
+    [[-1.0, -1.0], [-1.0, -1.0]], [[-1.0, 3.0], [1.0, 3.0]], [[1.0, 3.0], [1.0, 0.0]],
+    [[-1.0, -1.0], [-1.0, 1.0]], [[0.0, -1.0], [0.0, -1.0]], [[3.0, 0.0], [1.0, -1.0]],
+])
+def test_cell_margins_are_rounded_down(M):
+    """The margin is "the radius of the ball around q on which every load has at least
+    count solutions (none)"; the cell path measured it with float unit rows, rounded to
+    nearest, and for these matrices it exceeded the exact distance by 1-2 ulps (the
+    multiple load of [[-1, 3], [1, 3]], the no-solution load of [[-1, -1], [-1, -1]],
+    ...), so the claim was false at the ball's rim.
+
+    Checked exactly at the exact load: the squared distance from q to the line of each
+    relevant facet is at least margin^2 (the distance from q to the line through g is
+    |g x q| / |g|), and the count at q is the brute-force count."""
+    adv = ncopt.adversarial_loads(ncopt.LCP(np.array(M), [0.0, 0.0]))
+    Mx = exact(M)
+    assert adv.multiple is not None or adv.no_solution is not None
+    if adv.multiple is not None:
+        a = adv.multiple
+        assert brute_count(Mx, a.exact) == a.count >= 2
+        assert a.margin > 0 and ball_inside_its_cones(Mx, a.exact, F(a.margin))
+    if adv.no_solution is not None:
+        a = adv.no_solution
+        assert brute_count(Mx, a.exact) == 0
+        assert a.margin > 0 and ball_outside_every_cone(Mx, a.exact, F(a.margin))

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..._common.frozen import FrozenMapping
 from ...errors import SolverError
+from ..cones import dot, integer_direction
 from .families import Geometry, ResolvedFamily, milp_outside, unit_vector
 from .results import AdversarialLoad, ConeEvidence, NoSolutionCertificate
 
@@ -110,17 +111,72 @@ def _finish_multiple(cs, arr, geo, fam, qf, top, exact=None) -> AdversarialLoad 
     sols = cs.solve_at(q, exact=exact)
     if sols.count != top or not sols.complete:
         return None
-    masks = _closed_cones(cs, exact)
-    u = geo.Wf.T @ q
-    rows = [r for m in masks for r in geo.facet_rows(arr, m)]
-    if geo.s_row is not None:
-        rows.append(geo.s_row)
-    margin = float(np.min(np.vstack(rows) @ u)) if rows else 1.0
+    margin = _inside_margin(cs, fam, exact, _closed_cones(cs, exact))
     if not margin > 0:
         return None
     t, loads = family_coordinates(fam, q)
     return AdversarialLoad(kind="multiple", q=q, exact=exact, count=sols.count, margin=margin,
                            solutions=sols, t=t, loads=loads)
+
+
+def _exact_family(cs, fam):
+    from .load_search import ExactFamily
+
+    return ExactFamily(cs.k, None if fam is None else fam.W, fam is not None and fam.affine)
+
+
+def _inside_margin(cs, fam, exact, masks) -> float:
+    """Radius (within the family, rounded down) of the ball around the exact load that
+    lies in every cone of ``masks``: the least distance to their facet hyperplanes, from
+    exact barycentric coordinates (hyperplanes containing the whole family are no
+    boundary there); 0 when the load is on a facet.  A float margin of unit float rows
+    could exceed the true distance by an ulp, and "every load of the ball" would then
+    be false at its rim."""
+    import flint
+
+    from ...lcp.exact import fmpq_of
+
+    efam = _exact_family(cs, fam)
+    qv = flint.fmpq_mat(cs.k, 1, [fmpq_of(v) for v in exact])
+    best = efam.s_margin(exact)
+    for mask in masks:
+        _, _, _, inv = cs.basis(mask)
+        lam = inv * qv
+        for i in range(cs.k):
+            row = [inv[i, j] for j in range(cs.k)]
+            if efam.norm_sq(row) == 0:
+                continue  # the family lies in this facet's hyperplane
+            if lam[i, 0] <= 0:
+                return 0.0
+            best = min(best, efam.distance_to_hyperplane(row, exact))
+    return 1.0 if best == math.inf else best
+
+
+def _outside_margin(cs, fam, exact) -> float:
+    """Radius (within the family, rounded down) of the ball around the exact load that
+    every complementary cone misses: per cone the farthest hyperplane that separates it
+    from the load (a facet with a negative barycentric coordinate, or a hyperplane
+    containing a singular cone's span), the least over the cones; 0 when some cone is
+    not separated."""
+    import flint
+
+    from ...lcp.exact import fmpq_of
+
+    efam = _exact_family(cs, fam)
+    k = cs.k
+    qv = flint.fmpq_mat(k, 1, [fmpq_of(v) for v in exact])
+    best = efam.s_margin(exact)
+    for mask in range(1 << k):
+        det, _, kernel, inv = cs.basis(mask)
+        if det:
+            lam = inv * qv
+            seps = [[inv[i, j] for j in range(k)] for i in range(k) if lam[i, 0] < 0]
+        else:
+            seps = [y for y in kernel if dot(y, integer_direction(exact)) != 0]
+        if not seps:
+            return 0.0
+        best = min(best, max(efam.distance_to_hyperplane(y, exact) for y in seps))
+    return best
 
 
 def _closed_cones(cs, exact) -> list[int]:
@@ -195,11 +251,8 @@ def _finish_outside(cs, geo, fam, groups, qf, exact=None) -> AdversarialLoad | N
     cert = no_solution_certificate(cs, exact)
     if cert is None or not cert.verify():
         return None
-    u = geo.Wf.T @ q
-    margin = min((float(-np.min(g @ u)) if len(g) else -math.inf) for g in groups)
-    if geo.s_row is not None:
-        margin = min(margin, float(geo.s_row @ u))
-    if not margin > 0:  # on a boundary within rounding: let the caller try another point
+    margin = _outside_margin(cs, fam, exact)
+    if not margin > 0:  # on a boundary: let the caller try another point
         return None
     t, loads = family_coordinates(fam, q)
     return AdversarialLoad(kind="no_solution", q=q, exact=exact, count=0, margin=margin,
