@@ -243,3 +243,39 @@ def test_cell_margins_are_rounded_down(M):
         a = adv.no_solution
         assert brute_count(Mx, a.exact) == 0
         assert a.margin > 0 and ball_outside_every_cone(Mx, a.exact, F(a.margin))
+
+
+@pytest.mark.parametrize("x", [F(3, 2 ** 1075), F(5, 2 ** 1100), F(7, 2 ** 1040),
+                               F(2 ** 2048 - 1), F(1, 3)])
+def test_sqrt_down_is_a_lower_bound_below_the_normal_range(x):
+    """``sqrt_down(x)`` (every exact margin goes through it) took ``float(x)``, which is
+    rounded to nearest and, for a subnormal x, has little relative accuracy left: x =
+    3 2^-1075 = 1.5 2^-1074 rounds to 2^-1073 (ties to even), so the "rounded down"
+    root was 3.14e-162 > sqrt(x) = 2.72e-162.  A lower bound must satisfy
+    ``r^2 <= x`` exactly; it should also be tight (within 2^-40 relative) while sqrt(x)
+    is a normal float."""
+    from ncopt.analysis.adversary.load_search import sqrt_down
+
+    r = sqrt_down(x)
+    assert F(r) ** 2 <= x
+    assert F(r) ** 2 >= x * (1 - F(1, 2 ** 40))
+
+
+def test_cusp_wedge_of_angle_2_to_minus_552_gets_its_three_solution_load():
+    """M = [[1, 1], [c, c (1 - 2^-52)]], c = 2^-500: a11, a22 > 0, a12 > 0 and det =
+    c (1 - 2^-52) - c = -2^-552 < 0, case b, a cusp (1, 3).  s1 = -(1, c) and s2 =
+    -(1, c (1 - 2^-52)) are parallel to within an angle of about 2^-552, and the three
+    solutions live in that wedge, so the deepest 3-solution unit load has a margin near
+    sin(2^-553) ~ 3.4e-167, whose square is subnormal.  The load must be found (the
+    cell enumeration proves it exists), have 3 solutions by brute force and a margin
+    that is a true radius."""
+    c = 2.0 ** -500
+    M = [[1.0, 1.0], [c, c * (1 - 2.0 ** -52)]]
+    s = ncopt.classify(ncopt.LCP(np.array(M), [0.0, 0.0]))
+    assert (s.kind, s.case, s.counts) == ("cusp", "b", (1, 3))
+    adv = ncopt.adversarial_loads(ncopt.LCP(np.array(M), [0.0, 0.0]))
+    a = adv.multiple
+    assert a.count == 3 == brute_count(exact(M), a.exact)
+    assert 0 < a.margin < 2.0 ** -552
+    assert ball_inside_its_cones(exact(M), a.exact, F(a.margin))
+    assert adv.no_solution is None  # degree 1: every load has a solution

@@ -59,11 +59,18 @@ def sqrt_down(x: Fraction) -> float:
     float range)."""
     if x <= 0:
         return 0.0
+    x = Fraction(x)
+    # sqrt(x) = sqrt(x 4^m) 2^-m with x 4^m near 1: float(x) itself would lose all
+    # relative accuracy below the normal range (a subnormal rounded up by up to 50%)
+    m = (x.denominator.bit_length() - x.numerator.bit_length()) // 2
+    y = x * 4 ** m if m >= 0 else x / 4 ** -m
+    r = math.sqrt(float(y)) * _DOWN
     try:
-        f = float(x)
-    except OverflowError:
-        return math.sqrt(np.finfo(float).max)
-    return math.sqrt(f) * _DOWN if f > 0 else 0.0
+        out = math.ldexp(r, -m)
+    except OverflowError:  # beyond the float range: the largest float is a lower bound
+        return float(np.finfo(float).max)
+    # below the normal range ldexp rounds to nearest: one step down makes it a lower bound
+    return math.nextafter(out, 0.0) if out < np.finfo(float).tiny else out
 
 
 def float_generators(cs) -> tuple[np.ndarray, np.ndarray]:
