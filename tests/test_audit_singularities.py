@@ -279,3 +279,67 @@ def test_cusp_wedge_of_angle_2_to_minus_552_gets_its_three_solution_load():
     assert 0 < a.margin < 2.0 ** -552
     assert ball_inside_its_cones(exact(M), a.exact, F(a.margin))
     assert adv.no_solution is None  # degree 1: every load has a solution
+
+
+def _cross3(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def family_spectrum_k3(M, q0, D) -> set:
+    """Counts along the line ``q0 + D t`` (k = 3, one direction), independently: the
+    count changes only where the line crosses a plane spanned by two generators (e_i,
+    -M e_i; a superset of the facet planes and of the singular cones' spans), at the
+    exact roots t = -n.q0 / n.D; it is constant between them, so the brute-force counts
+    at the midpoints and beyond the extreme roots are the family's spectrum."""
+    k = 3
+    M = [[F(v) for v in row] for row in M]
+    gens = [tuple(F(int(i == j)) for i in range(k)) for j in range(k)] + \
+        [tuple(-M[i][j] for i in range(k)) for j in range(k)]
+    normals = {n for a, b in itertools.combinations(gens, 2) if any(n := _cross3(a, b))}
+    q0, D = [F(v) for v in q0], [F(v) for v in D]
+    # a plane holding the whole line is crossed nowhere (the family lies on those cones'
+    # boundaries, and the brute force counts distinct solutions there)
+    normals = {n for n in normals if any(sum(map(lambda x, y: x * y, n, v)) for v in (q0, D))}
+    roots = sorted({-sum(map(lambda x, y: x * y, n, q0)) / sum(map(lambda x, y: x * y, n, D))
+                    for n in normals if sum(map(lambda x, y: x * y, n, D)) != 0})
+    ts = [roots[0] - 1, roots[-1] + 1] + [(a + b) / 2 for a, b in
+                                          zip(roots, roots[1:], strict=False)] \
+        if roots else [F(0)]
+    out = set()
+    for t in ts:
+        q = [a + t * b for a, b in zip(q0, D, strict=True)]
+        assert all(sum(map(lambda x, y: x * y, n, q)) != 0 for n in normals)
+        out.add(brute_count(M, q))
+    return out
+
+
+@pytest.mark.parametrize("scale", [1.0, 2.0 ** -1070, 2.0 ** 1000, 2.0 ** -600])
+def test_affine_family_at_any_power_of_two_scale(scale):
+    """A family ``q0 + D t`` with q0 and D scaled by one power of two is the same set of
+    loads up to a positive factor, so its counts and unit loads must not change.  At
+    2^-1070 (subnormal data) the float least squares judged q0 = (1, 1, 2) to lie in
+    span(D) = span((2, 2, -2)), dropped q0 from the family and reported counts (0, 1)
+    instead of (0, 2, 4); at 2^1000 cvxpy was handed NaN rows and raised ValueError.
+
+    The spectrum is derived independently (:func:`family_spectrum_k3`): M =
+    [[-2, 2, 0], [-1, 2, 0], [-1, -2, -2]] along (1 + 2t, 1 + 2t, 2 - 2t)."""
+    from ncopt.analysis.adversary import LoadFamily
+
+    M = [[-2.0, 2.0, 0.0], [-1.0, 2.0, 0.0], [-1.0, -2.0, -2.0]]
+    q0, D = [1.0, 1.0, 2.0], [2.0, 2.0, -2.0]
+    truth = family_spectrum_k3(M, q0, D)
+    assert truth == {0, 2, 4}
+    lcp = ncopt.LCP(np.array(M), np.zeros(3))
+    fam = LoadFamily(np.array(q0) * scale, np.array(D).reshape(3, 1) * scale)
+    with np.errstate(all="raise"):  # no float of the family may overflow or vanish
+        adv = ncopt.adversarial_loads(lcp, vary=fam)
+    assert set(adv.counts) == truth
+    base = ncopt.adversarial_loads(lcp, vary=LoadFamily(q0, np.array(D).reshape(3, 1)))
+    for a, b in ((adv.multiple, base.multiple), (adv.no_solution, base.no_solution)):
+        assert a.exact == b.exact and a.margin == b.margin
+    assert adv.multiple.count == 4 == brute_count(exact(M), adv.multiple.exact)
+    assert brute_count(exact(M), adv.no_solution.exact) == 0
+    # the family coordinate: q is a positive multiple of q0 + D t (of the user's data)
+    t = adv.multiple.t[0]
+    member = np.array(q0) + np.array(D) * t
+    assert np.allclose(member / np.linalg.norm(member), adv.multiple.q, atol=1e-9)

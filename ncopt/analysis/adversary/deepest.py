@@ -56,13 +56,15 @@ def family_coordinates(fam: ResolvedFamily | None, q: np.ndarray):
     if fam is None:
         return None, None
     F = fam.family
-    D = F.D[:, fam.Dind]
-    if fam.affine:
-        coef, *_ = np.linalg.lstsq(np.column_stack([F.q0, D]), q, rcond=None)
-        tind = coef[1:] / coef[0]
-    else:
-        coef, *_ = np.linalg.lstsq(D, q, rcond=None)
-        tind = coef - fam.t0
+    D = fam.Dn[:, fam.Dind]  # column j of D times 2^ed[j], q0 times 2^e0 (exact)
+    ed = fam.ed[fam.Dind]
+    with np.errstate(over="ignore", under="ignore"):
+        if fam.affine:  # q = a q0 2^e0 + D 2^ed b, a positive multiple of q0 + D t
+            coef, *_ = np.linalg.lstsq(np.column_stack([fam.q0n, D]), q, rcond=None)
+            tind = np.ldexp(coef[1:] / coef[0], ed - fam.e0)
+        else:
+            coef, *_ = np.linalg.lstsq(D, q, rcond=None)
+            tind = np.ldexp(coef, ed) - fam.t0
     t = np.zeros(F.D.shape[1])
     t[fam.Dind] = tind
     loads = None

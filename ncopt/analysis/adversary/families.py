@@ -31,6 +31,18 @@ class ResolvedFamily:
     Dind: list  # indices of the independent columns of D used
     t0: np.ndarray | None  # linear family: q0 = D t0
     base: dict | None  # load parameter values of the problem
+    # the float work sees q0 2^e0 and the columns of D times 2^ed (largest entries in
+    # [1, 2)): the same family, whatever the data's magnitude (subnormal or near 1e308)
+    q0n: np.ndarray | None = None
+    Dn: np.ndarray | None = None
+    e0: int = 0
+    ed: np.ndarray | None = None
+
+
+def _pow2_exponent(v: np.ndarray) -> int:
+    """e with ``max |v| 2^e`` in [1, 2) (0 for a zero vector): an exact rescaling."""
+    m = float(np.max(np.abs(v), initial=0.0))
+    return 0 if m == 0 else 1 - int(np.frexp(m)[1])
 
 
 def resolve_family(cs, vary) -> ResolvedFamily | None:
@@ -74,29 +86,41 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
     for j in range(fam.D.shape[1]):
         if _exact_rank(fam.D[:, cols + [j]]) > len(cols):
             cols.append(j)
-    D = fam.D[:, cols]
+    # power-of-two rescalings (exact) of q0 and of each column of D describe the same
+    # family; the float decisions below run on them, so that data near 2^-1070 or 2^1000
+    # neither lose their digits (lstsq, QR on subnormals) nor overflow
+    e0 = _pow2_exponent(fam.q0)
+    ed = np.array([_pow2_exponent(fam.D[:, j]) for j in range(fam.D.shape[1])], dtype=int)
+    q0n = np.ldexp(fam.q0, e0)
+    Dn = np.ldexp(fam.D, ed[None, :]) if fam.D.size else fam.D.copy()
+    D = Dn[:, cols]
     t0 = None
-    scale = max(float(np.max(np.abs(fam.q0), initial=0.0)), float(np.max(np.abs(D), initial=0)))
+    scale = max(float(np.max(np.abs(q0n), initial=0.0)), float(np.max(np.abs(D), initial=0)))
     if cols:
-        t0, *_ = np.linalg.lstsq(D, fam.q0, rcond=None)
-        linear = float(np.max(np.abs(D @ t0 - fam.q0))) <= LINEAR_TOL * max(scale, 1e-300)
+        t0n, *_ = np.linalg.lstsq(D, q0n, rcond=None)
+        linear = float(np.max(np.abs(D @ t0n - q0n))) <= LINEAR_TOL * max(scale, 1e-300)
+        # q0 2^e0 = D_n t0n = D diag(2^ed) t0n, so q0 = D t0 with t0 = t0n 2^(ed - e0)
+        with np.errstate(over="ignore", under="ignore"):
+            t0 = np.ldexp(t0n, ed[cols] - e0)
     else:
         linear = not np.any(fam.q0)
     if linear and not cols:
         raise OptionError("vary: the load family is the single load 0, which is not generic")
-    basis = D if linear else np.column_stack([fam.q0, D])
-    if not linear and _exact_rank(basis) < basis.shape[1]:  # pragma: no cover - by linear test
+    basis = D if linear else np.column_stack([q0n, D])
+    exact_basis = fam.D[:, cols] if linear else np.column_stack([fam.q0, fam.D[:, cols]])
+    if not linear and _exact_rank(exact_basis) < basis.shape[1]:  # pragma: no cover
         raise OptionError("vary: q0 lies in the span of the load directions")
     W = [[0] * basis.shape[1] for _ in range(k)]
     for c in range(basis.shape[1]):
-        col = integer_direction([fmpq_of(v) for v in basis[:, c]])
+        col = integer_direction([fmpq_of(v) for v in exact_basis[:, c]])
         for i in range(k):
             W[i][c] = col[i]
     Wf, _ = np.linalg.qr(basis)
     if not linear:  # keep the q0 direction first and positive (the s > 0 side)
-        if Wf[:, 0] @ fam.q0 < 0:
+        if Wf[:, 0] @ q0n < 0:
             Wf[:, 0] = -Wf[:, 0]
-    return ResolvedFamily(fam, W, Wf, not linear, cols, None if not linear else t0, base)
+    return ResolvedFamily(fam, W, Wf, not linear, cols, None if not linear else t0, base,
+                          q0n=q0n, Dn=Dn, e0=e0, ed=ed)
 
 
 def _exact_rank(A: np.ndarray) -> int:
@@ -181,6 +205,7 @@ def s_row(fam) -> np.ndarray | None:
     ``q = Wf u`` (family members are the loads with s > 0)."""
     if fam is None or not fam.affine:
         return None
-    B = np.column_stack([fam.family.q0, fam.family.D[:, fam.Dind]])
+    # the rescaled data (a positive factor on the q0 coordinate keeps the direction)
+    B = np.column_stack([fam.q0n, fam.Dn[:, fam.Dind]])
     e = np.linalg.pinv(B)[0] @ fam.Wf
     return e / np.linalg.norm(e)
