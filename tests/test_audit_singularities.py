@@ -343,3 +343,31 @@ def test_affine_family_at_any_power_of_two_scale(scale):
     t = adv.multiple.t[0]
     member = np.array(q0) + np.array(D) * t
     assert np.allclose(member / np.linalg.norm(member), adv.multiple.q, atol=1e-9)
+
+
+@pytest.mark.parametrize("scale", [2.0 ** 700, 2.0 ** -700, 2.0 ** -1060])
+def test_batch_classification_of_scaled_matrices(scale):
+    """``classify_k2_batch`` (the sweeps' fast path) computed ``a d - b c`` in floats of
+    the raw entries: for M = 2^700 [[1, 2], [1, 1]] both products overflow, inf - inf
+    = nan, and the point came out "regular" and *not* doubtful, although a11, a22 > 0,
+    a12 > 0 and det = -1 < 0 is case b, a cusp; near 2^-1060 the products vanish.  A
+    positive factor changes no sign, so every point must get the kind, case and doubt
+    flag of the unscaled matrix (doubtful points the sweep decides exactly; flagging
+    all of them, as the underflow did, would only be slow); the unscaled answers are
+    those of the exact classify."""
+    from ncopt.analysis.sectors import classify_k2_batch
+
+    vals = (-2.0, -1.0, 0.0, 1.0, 3.0)
+    Ms = np.array([np.reshape(e, (2, 2)) for e in itertools.product(vals, repeat=4)])
+    kind1, case1, doubt1 = classify_k2_batch(Ms)
+    with np.errstate(over="raise", invalid="raise"):  # no inf - inf any more
+        kind, case, doubt = classify_k2_batch(Ms * scale)
+    assert not (doubt & ~doubt1).any() and not (doubt1 & ~doubt).any()
+    ok = ~doubt
+    assert (kind[ok] == kind1[ok]).all() and (case[ok] == case1[ok]).all()
+    for t in np.flatnonzero(ok)[::7]:
+        s = ncopt.classify(ncopt.LCP(Ms[t], [0.0, 0.0]))
+        assert (s.kind, s.case or "") == (kind1[t], case1[t])
+    assert (kind[0], case[0]) == (kind1[0], case1[0])
+    big = classify_k2_batch(np.array([[[1.0, 2.0], [1.0, 1.0]]]) * scale)
+    assert (big[0][0], big[1][0], bool(big[2][0])) == ("cusp", "b", False)

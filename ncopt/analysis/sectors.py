@@ -197,10 +197,17 @@ def classify_k2_batch(M, *, margin: float = 1e-8):
         (a, b), (c, d) = M
     else:
         a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
-    ad, bc = a * d, b * c
-    det = ad - bc
     abs_a, abs_d = np.abs(a), np.abs(d)
     scale = np.maximum(np.maximum(abs_a, np.abs(b)), np.maximum(np.abs(c), abs_d))
+    if np.any((scale > 2.0 ** 500) | (scale < 2.0 ** -500)):
+        # a positive power of two changes no sign: without it a d - b c overflows
+        # (inf - inf = nan: "regular", not doubtful) or underflows near the float range
+        e = np.frexp(scale)[1]
+        a, b, c, d = (np.ldexp(x, -e) for x in (a, b, c, d))
+        abs_a, abs_d = np.abs(a), np.abs(d)
+        scale = np.ldexp(scale, -e)
+    ad, bc = a * d, b * c
+    det = ad - bc
     tol = margin * np.maximum(scale, np.finfo(float).tiny)
     doubtful = (abs_a <= tol) | (abs_d <= tol) | (np.abs(det) <= margin * (np.abs(ad) + np.abs(bc)))
     pos_a = a > 0
