@@ -371,3 +371,180 @@ def test_batch_classification_of_scaled_matrices(scale):
     assert (kind[0], case[0]) == (kind1[0], case1[0])
     big = classify_k2_batch(np.array([[[1.0, 2.0], [1.0, 1.0]]]) * scale)
     assert (big[0][0], big[1][0], bool(big[2][0])) == ("cusp", "b", False)
+
+
+# -- permanent independent checks ----------------------------------------------------------
+def _k2_grid(values):
+    return [[[F(e[0]), F(e[1])], [F(e[2]), F(e[3])]]
+            for e in itertools.product([F(float(v)) for v in values], repeat=4)]
+
+
+def _is_degenerate(M) -> bool:
+    return M[0][0] == 0 or M[1][1] == 0 or M[0][0] * M[1][1] == M[0][1] * M[1][0]
+
+
+def _check_classification_k2(M):
+    """classify against the brute force: the spectrum, the kind (regular iff every
+    principal minor is positive, degenerate iff one vanishes, else by the counts:
+    fold {0, 2}, cusp {1, 3}, double fold {0, 2, 4} or {0, 4}), each witness, each
+    sector's load and, for degenerate problems, the continuum load."""
+    s = ncopt.classify(ncopt.LCP(np.array([[float(v) for v in r] for r in M]), [0.0, 0.0]))
+    spec = spectrum_k2(M)
+    assert s.counts == tuple(sorted(spec)), (M, s.counts, sorted(spec))
+    det = M[0][0] * M[1][1] - M[0][1] * M[1][0]
+    if _is_degenerate(M):
+        assert s.kind == "degenerate" and s.degree is None
+        assert brute_count(M, s.continuum_load) == math.inf
+    elif M[0][0] > 0 and M[1][1] > 0 and det > 0:
+        assert (s.kind, s.counts, s.degree) == ("regular", (1,), 1)
+    else:
+        kind = {(0, 2): "fold", (1, 3): "cusp", (0, 2, 4): "double_fold",
+                (0, 4): "double_fold"}[s.counts]
+        assert s.kind == kind
+    for count, load in s.witnesses.items():
+        assert brute_count(M, load) == count
+    for sec in s.sectors:
+        assert brute_count(M, sec.load) == sec.count
+
+
+@pytest.mark.parametrize("part", range(4))
+def test_k2_every_sign_pattern_against_the_brute_force(part):
+    """All 4^4 matrices with entries in {-1, 0, 1, 3} (a quarter per test): every sign
+    pattern of a11, a12, a21, a22, zeros included (zero rows and columns, exactly
+    singular blocks)."""
+    for M in _k2_grid((-1.0, 0.0, 1.0, 3.0))[part::4]:
+        _check_classification_k2(M)
+
+
+def test_k2_extreme_and_one_ulp_entries_against_the_brute_force():
+    """Entries near the ends of the float range (angles between rays far below any
+    float resolution) and entries one ulp apart (determinants of 2^-52)."""
+    for M in _k2_grid((-1e300, -5e-324, 0.0, 1.0))[::7] + \
+            _k2_grid((1.0, 1.0000000000000002, -1.0, -0.9999999999999999))[::5]:
+        _check_classification_k2(M)
+
+
+def _check_adversary_k2(M):
+    """adversarial_loads against the brute force: a several-solution load exists iff
+    the spectrum reaches 2 and has the largest count; a no-solution load exists iff 0
+    is in the spectrum; each load's count is the brute force's at its exact value and
+    its margin is a true radius (exact ball checks)."""
+    adv = ncopt.adversarial_loads(ncopt.LCP(np.array([[float(v) for v in r] for r in M]),
+                                            [0.0, 0.0]))
+    spec = spectrum_k2(M)
+    top = max(c for c in spec if c != math.inf)
+    assert (adv.multiple is not None) == (top >= 2)
+    if adv.multiple is not None:
+        a = adv.multiple
+        assert a.count == top == brute_count(M, a.exact)
+        assert a.margin > 0 and ball_inside_its_cones(M, a.exact, F(a.margin))
+    assert (adv.no_solution is not None) == (0 in spec)
+    if adv.no_solution is not None:
+        a = adv.no_solution
+        assert brute_count(M, a.exact) == 0 and a.certificate.verify()
+        assert a.margin > 0 and ball_outside_every_cone(M, a.exact, F(a.margin))
+    assert adv.counts == tuple(sorted(spec))
+
+
+def test_k2_adversarial_loads_against_the_brute_force():
+    """Every 13th matrix of the {-1, 0, 1, 3} grid (folds, cusps, double folds,
+    degenerate ones); the scratch run of this audit checked all 256 and 800 more with
+    entries in {-2, -1, -1/3, 0, 1/2, 1, 3}."""
+    for M in _k2_grid((-1.0, 0.0, 1.0, 3.0))[1::13]:
+        _check_adversary_k2(M)
+
+
+def spectrum_k3(M) -> set:
+    """The count spectrum of a k = 3 integer M, independently of ncopt's arrangement.
+
+    Planes: every span of two generators (e_i, -M e_i), a superset of the facet planes
+    and of the singular cones' spans.  Each open cell of their arrangement has an
+    extreme ray on a line r where two planes meet; around r the cells are the sectors
+    of the planes through r, seen in the plane spanned by a = r x e_j, b = r x a.  Each
+    such sector is bounded by the trace t = (n.b) a - (n.a) b of one plane n through
+    r, so the points r + e (+-t +- e' s), s = (n.a) a + (n.b) b, e = 2^-200, e' =
+    2^-400 (far below every gap of small integer data), meet every cell; each is
+    checked to lie on no plane, so its brute-force count is a generic count."""
+    k = 3
+    gens = [tuple(int(i == j) for i in range(k)) for j in range(k)] + \
+        [tuple(-M[i][j] for i in range(k)) for j in range(k)]
+
+    def prim(v):
+        g = math.gcd(*v)
+        v = tuple(x // g for x in v)
+        return v if next(x for x in v if x) > 0 else tuple(-x for x in v)
+
+    def dot3(u, v):
+        return sum(x * y for x, y in zip(u, v, strict=True))
+
+    planes = list({prim(n) for a, b in itertools.combinations(gens, 2)
+                   if any(n := _cross3(a, b))})
+    if len(planes) < 2:
+        points = [(1, 0, 0)] if not planes else [planes[0], tuple(-x for x in planes[0])]
+    else:
+        lines = {prim(r) for n1, n2 in itertools.combinations(planes, 2)
+                 if any(r := _cross3(n1, n2))}
+        e1, e2 = F(1, 2 ** 200), F(1, 2 ** 400)
+        points = []
+        for r0 in lines:
+            for r in (r0, tuple(-x for x in r0)):
+                j = min(range(3), key=lambda i: abs(r[i]))
+                a = _cross3(r, tuple(int(i == j) for i in range(3)))
+                b = _cross3(r, a)
+                for n in planes:
+                    if dot3(n, r):
+                        continue
+                    t = tuple(dot3(n, b) * x - dot3(n, a) * y for x, y in zip(a, b, strict=True))
+                    s = tuple(dot3(n, a) * x + dot3(n, b) * y for x, y in zip(a, b, strict=True))
+                    for st, ss in itertools.product((1, -1), repeat=2):
+                        points.append(tuple(x + e1 * (st * y + ss * e2 * z)
+                                            for x, y, z in zip(r, t, s, strict=True)))
+    out = set()
+    for p in points:
+        assert all(dot3(n, p) != 0 for n in planes)
+        out.add(brute_count(M, p))
+    return out
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_k3_spectrum_against_an_independent_cell_walk(seed):
+    """Random integer 3 x 3 matrices (entries -2..2, the odd ones with a zero row):
+    classify's exact spectrum equals :func:`spectrum_k3`, and its witnesses and
+    continuum load hold under the brute force."""
+    rng = np.random.default_rng(100 + seed)
+    M = rng.integers(-2, 3, size=(3, 3))
+    if seed % 2:
+        M[rng.integers(3)] = 0
+    Ml = [[int(v) for v in row] for row in M]
+    s = ncopt.classify(ncopt.LCP(M.astype(float), np.zeros(3)))
+    assert s.counts_exact and set(s.counts) == spectrum_k3(Ml)
+    for count, load in s.witnesses.items():
+        assert brute_count(Ml, load) == count
+    if s.kind == "degenerate":
+        assert brute_count(Ml, s.continuum_load) == math.inf
+
+
+@pytest.mark.parametrize("blocks, truth", [
+    (("b", "b", "fold"), {0, 2, 6, 18}),
+    (("h", "h", "regular"), {1, 3, 9}),
+    (("f", "f", "regular"), {0, 4, 8, 16}),
+])
+def test_k5_count_bounds_contain_the_product_spectrum(blocks, truth):
+    """A block-diagonal LCP solves block by block, so its spectrum is the set of
+    products of the blocks' spectra (b: cusp {1, 3}; h: cusp {1, 3}, degree -1; f:
+    double fold {0, 2, 4}; fold [[-1]]: {0, 2}; regular [[2]]: {1}).  With max_k = 4,
+    k = 5 gets bounds: the counts it names must be true counts, its upper bound at
+    least the largest one, and an exact claim must be the truth; permuted and scaled by
+    powers of two (D P M P^T D, D positive diagonal), which keeps the spectrum."""
+    from scipy.linalg import block_diag
+
+    parts = {"b": [[1.0, 2.0], [2.0, 1.0]], "h": [[-1.0, 2.0], [2.0, -1.0]],
+             "f": [[-1.0, -0.5], [-0.5, -1.0]], "fold": [[-1.0]], "regular": [[2.0]]}
+    M = block_diag(*[np.array(parts[b]) for b in blocks])
+    rng = np.random.default_rng(len(truth))
+    P = np.eye(5)[rng.permutation(5)]
+    D = np.diag(2.0 ** rng.integers(-3, 4, 5))
+    s = ncopt.classify(ncopt.LCP(D @ P @ M @ P.T, np.zeros(5)), max_k=4, time_limit=30)
+    assert set(s.counts_lower) <= truth and s.count_upper >= max(truth)
+    if s.counts_exact:
+        assert set(s.counts) == truth
