@@ -424,6 +424,14 @@ def test_k2_extreme_and_one_ulp_entries_against_the_brute_force():
         _check_classification_k2(M)
 
 
+def _thin_is_said(adv, a, M):
+    """Margin 0 only for a region thinner than the float range: said in the notes, and
+    the exact load is generic (on no ray's line)."""
+    if a.margin == 0:
+        assert any("thinner than the float range" in n for n in adv.notes)
+        assert all(_cross(a.exact, g) != 0 for g in _rays(M))
+
+
 def _check_adversary_k2(M):
     """adversarial_loads against the brute force: a several-solution load exists iff
     the spectrum reaches 2 and has the largest count; a no-solution load exists iff 0
@@ -437,12 +445,15 @@ def _check_adversary_k2(M):
     if adv.multiple is not None:
         a = adv.multiple
         assert a.count == top == brute_count(M, a.exact)
-        assert a.margin > 0 and ball_inside_its_cones(M, a.exact, F(a.margin))
+        assert a.margin >= 0 and ball_inside_its_cones(M, a.exact, F(a.margin))
+        _thin_is_said(adv, a, M)
     assert (adv.no_solution is not None) == (0 in spec)
     if adv.no_solution is not None:
         a = adv.no_solution
         assert brute_count(M, a.exact) == 0 and a.certificate.verify()
-        assert a.margin > 0 and ball_outside_every_cone(M, a.exact, F(a.margin))
+        assert a.margin >= 0 and ball_outside_every_cone(M, a.exact, F(a.margin))
+        _thin_is_said(adv, a, M)
+    assert adv.verify()
     assert adv.counts == tuple(sorted(spec))
 
 
@@ -548,3 +559,22 @@ def test_k5_count_bounds_contain_the_product_spectrum(blocks, truth):
     assert set(s.counts_lower) <= truth and s.count_upper >= max(truth)
     if s.counts_exact:
         assert set(s.counts) == truth
+
+
+@pytest.mark.parametrize("M", [
+    [[-5e-324, 1e308], [-1e308, 5e-324]],
+    [[5e-324, -1e308], [1e308, -5e-324]],
+    [[0.0, 5e-324], [1e308, 1e308]],
+])
+def test_a_region_thinner_than_the_float_range_still_gets_its_load(M):
+    """adversarial_loads raised SolverError ("no exact load with 3 solutions could be
+    confirmed, although the cell enumeration found one") here.
+
+    M = [[-5e-324, 1e308], [-1e308, 5e-324]]: a11 < 0 < a22, det = 1e616 - 2.5e-647 > 0
+    and a12 > 0, case d, a cusp (1, 3) whose three solutions live between s1 = (5e-324,
+    1e308) and e2' = (0, 1): a wedge of angle ~5e-632, far below the float range.  The
+    second is its transpose's mirror (case d again, Remark 1), the third a degenerate
+    one (a11 = 0) with a 2-solution wedge as thin.  The exact cell point is a true
+    several-solution load; no positive float is at most its radius, so the margin is 0
+    and the notes say why; every other check of :func:`_check_adversary_k2` holds."""
+    _check_adversary_k2(exact(M))

@@ -99,22 +99,32 @@ def deepest_multiple(cs, arr, geo: Geometry, fam, cells, notes) -> AdversarialLo
     notes.append("multiple: the margin optimisation failed; an exact cell point is reported")
     for cell in cells:
         load = _finish_multiple(cs, arr, geo, fam, None, top,
-                                exact=tuple(map(Fraction, cell.point)))
+                                exact=tuple(map(Fraction, cell.point)), thin_ok=True)
         if load is not None:
+            if load.margin == 0:
+                notes.append(_THIN.format(what="multiple", count=top))
             return load
     raise SolverError(  # pragma: no cover - a cell point is strictly inside its cones
         f"no exact load with {top} solutions could be confirmed, although the cell "
         "enumeration found one")
 
 
-def _finish_multiple(cs, arr, geo, fam, qf, top, exact=None) -> AdversarialLoad | None:
+#: A region narrower than the float range (e.g. a wedge between rays of entries 5e-324 and
+#: 1e308): its exact cell point is the load, and 0 is the only float that is no larger
+#: than its true margin.
+_THIN = ("{what}: the region with {count} solutions is thinner than the float range; its "
+         "exact load is reported with margin 0 (the true radius is below 2^-1074)")
+
+
+def _finish_multiple(cs, arr, geo, fam, qf, top, exact=None,
+                     thin_ok: bool = False) -> AdversarialLoad | None:
     exact = exact_in_family(cs, fam, qf) if exact is None else exact
     q, exact = normalised(exact)
     sols = cs.solve_at(q, exact=exact)
     if sols.count != top or not sols.complete:
         return None
     margin = _inside_margin(cs, fam, exact, _closed_cones(cs, exact))
-    if not margin > 0:
+    if margin is None or (margin == 0 and not thin_ok):
         return None
     t, loads = family_coordinates(fam, q)
     return AdversarialLoad(kind="multiple", q=q, exact=exact, count=sols.count, margin=margin,
@@ -127,11 +137,12 @@ def _exact_family(cs, fam):
     return ExactFamily(cs.k, None if fam is None else fam.W, fam is not None and fam.affine)
 
 
-def _inside_margin(cs, fam, exact, masks) -> float:
+def _inside_margin(cs, fam, exact, masks) -> float | None:
     """Radius (within the family, rounded down) of the ball around the exact load that
     lies in every cone of ``masks``: the least distance to their facet hyperplanes, from
     exact barycentric coordinates (hyperplanes containing the whole family are no
-    boundary there); 0 when the load is on a facet.  A float margin of unit float rows
+    boundary there); None when the load is on a facet, 0.0 when the radius is below the
+    float range.  A float margin of unit float rows
     could exceed the true distance by an ulp, and "every load of the ball" would then
     be false at its rim."""
     import flint
@@ -149,17 +160,17 @@ def _inside_margin(cs, fam, exact, masks) -> float:
             if efam.norm_sq(row) == 0:
                 continue  # the family lies in this facet's hyperplane
             if lam[i, 0] <= 0:
-                return 0.0
+                return None
             best = min(best, efam.distance_to_hyperplane(row, exact))
     return 1.0 if best == math.inf else best
 
 
-def _outside_margin(cs, fam, exact) -> float:
+def _outside_margin(cs, fam, exact) -> float | None:
     """Radius (within the family, rounded down) of the ball around the exact load that
     every complementary cone misses: per cone the farthest hyperplane that separates it
     from the load (a facet with a negative barycentric coordinate, or a hyperplane
-    containing a singular cone's span), the least over the cones; 0 when some cone is
-    not separated."""
+    containing a singular cone's span), the least over the cones; None when some cone is
+    not separated, 0.0 when the radius is below the float range."""
     import flint
 
     from ...lcp.exact import fmpq_of
@@ -176,7 +187,7 @@ def _outside_margin(cs, fam, exact) -> float:
         else:
             seps = [y for y in kernel if dot(y, integer_direction(exact)) != 0]
         if not seps:
-            return 0.0
+            return None
         best = min(best, max(efam.distance_to_hyperplane(y, exact) for y in seps))
     return best
 
@@ -236,15 +247,19 @@ def deepest_outside(cs, arr, geo: Geometry, fam, cells, notes) -> AdversarialLoa
                 return load
     notes.append("no_solution: the margin optimisation failed; an exact cell point is reported")
     for cell in cells:
-        load = _finish_outside(cs, geo, fam, groups, None, exact=tuple(map(Fraction, cell.point)))
+        load = _finish_outside(cs, geo, fam, groups, None, exact=tuple(map(Fraction, cell.point)),
+                               thin_ok=True)
         if load is not None:
+            if load.margin == 0:
+                notes.append(_THIN.format(what="no_solution", count=0))
             return load
     raise SolverError(  # pragma: no cover - a zero cell always has a certificate
         "no exact load without solutions could be certified, although the cell enumeration "
         "found one")
 
 
-def _finish_outside(cs, geo, fam, groups, qf, exact=None) -> AdversarialLoad | None:
+def _finish_outside(cs, geo, fam, groups, qf, exact=None,
+                    thin_ok: bool = False) -> AdversarialLoad | None:
     exact = exact_in_family(cs, fam, qf) if exact is None else exact
     q, exact = normalised(exact)
     sols = cs.solve_at(q, exact=exact)
@@ -254,7 +269,7 @@ def _finish_outside(cs, geo, fam, groups, qf, exact=None) -> AdversarialLoad | N
     if cert is None or not cert.verify():
         return None
     margin = _outside_margin(cs, fam, exact)
-    if not margin > 0:  # on a boundary: let the caller try another point
+    if margin is None or (margin == 0 and not thin_ok):  # on a boundary: try another point
         return None
     t, loads = family_coordinates(fam, q)
     return AdversarialLoad(kind="no_solution", q=q, exact=exact, count=0, margin=margin,

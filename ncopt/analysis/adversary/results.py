@@ -219,7 +219,9 @@ class AdversarialLoad:
         Its number of solutions, by exact enumeration (``math.inf`` for a continuum).
     margin : float
         Radius of the ball around q (within the load family) on which every load has at
-        least ``count`` solutions (``multiple``) or none (``no_solution``).
+        least ``count`` solutions (``multiple``) or none (``no_solution``), rounded
+        down; 0 only for a region thinner than the float range (a note says so; the
+        exact load is still inside it).
     solutions : Solutions
         :func:`ncopt.solve` of the load (exact enumeration).
     t : ndarray or None
@@ -307,8 +309,15 @@ class AdversarialLoad:
         sols = solve(self.solutions.problem, method=self.solutions.method)
         if sols.count != self.count or not sols.complete:
             return False
-        if abs(float(np.linalg.norm(self.q)) - 1.0) > 1e-9 or not self.margin > 0:
+        if abs(float(np.linalg.norm(self.q)) - 1.0) > 1e-9 or not self.margin >= 0:
             return False
+        if self.margin == 0 and self.kind == "multiple":
+            # a region thinner than the float range (margin 0 is the only float below
+            # its radius): the load must still be generic, inside every cone it lies in
+            from ..cones import ConeSystem
+
+            if ConeSystem(self.solutions.problem).generic_masks(sols) is None:
+                return False
         if self.kind == "no_solution":
             if self.count != 0:
                 return False
