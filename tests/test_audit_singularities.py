@@ -578,3 +578,21 @@ def test_a_region_thinner_than_the_float_range_still_gets_its_load(M):
     several-solution load; no positive float is at most its radius, so the margin is 0
     and the notes say why; every other check of :func:`_check_adversary_k2` holds."""
     _check_adversary_k2(exact(M))
+
+
+@pytest.mark.xfail(strict=True, raises=ncopt.ProblemError, reason=(
+    "classify of a singular-A1 mapping at 2^-1070 solves its continuum load B (max-norm "
+    "1) through the pivoted LCP, whose q = Bs^-1 B ~ 2^1070 overflows: ProblemError "
+    "'rescale the problem's units' (ncopt/lcp/data.py pivoted_lcp via "
+    "count_bounds.continuum_load); not fixed in this audit"))
+def test_singular_A1_classification_does_not_depend_on_the_data_scale():
+    """A1 = [[1, 0], [1, 0]] (singular), A2 = [[1, 1], [-1, -2]]: loads live in the
+    B-plane, and scaling A1 and A2 by powers of two (here 2^-1070, 2^-1060) only scales
+    the generators A1 e_i, -A2 e_i, so the cones, the kind and the counts cannot change
+    (the unscaled problem is classified fine)."""
+    A1 = np.array([[1.0, 0.0], [1.0, 0.0]])
+    A2 = np.array([[1.0, 1.0], [-1.0, -2.0]])
+    base = ncopt.classify(ncopt.DefiningMapping(A1, A2, [1.0, 0.0]))
+    s = ncopt.classify(ncopt.DefiningMapping(A1 * 2.0 ** -1070, A2 * 2.0 ** -1060,
+                                             [2.0 ** -1070, 0.0]))
+    assert (s.kind, s.counts, s.space) == (base.kind, base.counts, base.space)
