@@ -596,3 +596,27 @@ def test_singular_A1_classification_does_not_depend_on_the_data_scale():
     s = ncopt.classify(ncopt.DefiningMapping(A1 * 2.0 ** -1070, A2 * 2.0 ** -1060,
                                              [2.0 ** -1070, 0.0]))
     assert (s.kind, s.counts, s.space) == (base.kind, base.counts, base.space)
+
+
+@pytest.mark.parametrize("blocks, truth", [
+    (("f", "h"), {0, 2, 4, 6, 12}),
+    (("b", "fold", "fold"), {0, 4, 12}),
+    (("f", "f", "fold"), {0, 8, 16, 32}),
+])
+def test_exact_spectra_of_block_diagonal_problems(blocks, truth):
+    """k = 4 (the default cell enumeration) and k = 5 (max_k = 5): the exact spectrum
+    of a permuted, power-of-two scaled block-diagonal M is the set of products of the
+    blocks' spectra (see :func:`test_k5_count_bounds_contain_the_product_spectrum`);
+    f: {0, 2, 4}, h: {1, 3}, b: {1, 3}, fold: {0, 2}."""
+    from scipy.linalg import block_diag
+
+    parts = {"b": [[1.0, 2.0], [2.0, 1.0]], "h": [[-1.0, 2.0], [2.0, -1.0]],
+             "f": [[-1.0, -0.5], [-0.5, -1.0]], "fold": [[-1.0]]}
+    M = block_diag(*[np.array(parts[b]) for b in blocks])
+    k = len(M)
+    rng = np.random.default_rng(k)
+    P = np.eye(k)[rng.permutation(k)]
+    D = np.diag(2.0 ** rng.integers(-3, 4, k))
+    s = ncopt.classify(ncopt.LCP(D @ P @ M @ P.T, np.zeros(k)), max_k=5, time_limit=60)
+    assert s.counts_exact and set(s.counts) == truth
+    assert s.verify()
