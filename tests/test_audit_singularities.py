@@ -620,3 +620,25 @@ def test_exact_spectra_of_block_diagonal_problems(blocks, truth):
     s = ncopt.classify(ncopt.LCP(D @ P @ M @ P.T, np.zeros(k)), max_k=5, time_limit=60)
     assert s.counts_exact and set(s.counts) == truth
     assert s.verify()
+
+
+def test_a_degenerate_problem_never_claims_that_no_load_has_several_solutions():
+    """M = [[1, 1], [1, 1]] (Siconos' lcp_CPS_1): the cones are the first quadrant,
+    cone(e2, (-1, -1)) and cone((-1, -1), e1), which tile the plane, so every generic
+    load has exactly one solution: counts (1,).  But at q = (-1, -1), w1 = w2 = z1 + z2
+    - 1, so every z >= 0 with z1 + z2 = 1 solves: infinitely many.  adversarial_loads
+    said "most solutions: no such load" and listed "multiple" as proven absent (its
+    docstring: None "when no load of the family has two or more"), which is false
+    there; it must keep the generic answer but report the continuum load."""
+    M = [[1.0, 1.0], [1.0, 1.0]]
+    adv = ncopt.adversarial_loads(ncopt.LCP(np.array(M), [0.0, 0.0]))
+    assert adv.counts == (1,) and adv.multiple is None and adv.no_solution is None
+    assert not adv.proven_absent("multiple") and adv.proven_absent("no_solution")
+    assert brute_count(exact(M), adv.continuum_load) == math.inf
+    assert brute_count(exact(M), (-1, -1)) == math.inf
+    assert "infinitely many" in adv.summary().splitlines()[1]
+    d = adv.as_dict()
+    assert d["absent"] == ["no_solution"] and d["exact_continuum_load"] is not None
+    # a nondegenerate P-matrix still proves the absence of both
+    p = ncopt.adversarial_loads(ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), [0.0, 0.0]))
+    assert p.proven_absent("multiple") and p.proven_absent("no_solution")

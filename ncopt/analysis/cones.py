@@ -233,6 +233,18 @@ class ConeSystem:
     def singular_masks(self) -> list[int]:
         return [m for m in range(1 << self.k) if self.basis(m)[0] == 0]
 
+    def continuum_load(self) -> tuple | None:
+        """A load with infinitely many solutions, exactly, or None: ``B_a 1`` for a
+        singular basis a (every ``lam = 1 + t v``, v in its kernel, solves), scaled to
+        max-norm 1 and confirmed by a complete solve."""
+        for mask in self.singular_masks():
+            cols = self.columns(mask)
+            q = tuple(sum(c[i] for c in cols) for i in range(self.k))
+            load = scaled_load(q) if any(q) else tuple(Fraction(0) for _ in q)
+            if self.solve_at(np.array([float(v) for v in load]), exact=load).count == math.inf:
+                return load
+        return None
+
     def generic_count(self, q) -> tuple[int, int | None, tuple[int, ...]]:
         """(count, index sum, masks) of the nonsingular cones whose interior holds q.
 

@@ -7,7 +7,6 @@ indices give a proven upper bound (:meth:`ncopt.analysis.cones.ConeSystem.count_
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 import numpy as np
@@ -18,7 +17,6 @@ from .cones import (
     ArrangementUnsupported,
     ConeSystem,
     arrangement,
-    scaled_load,
 )
 
 __all__ = ["exact_cells", "count_bounds", "constant_degree", "continuum_load"]
@@ -144,11 +142,6 @@ def constant_degree(cs: ConeSystem, sums) -> int | None:
 
 
 def continuum_load(cs: ConeSystem) -> tuple | None:
-    """``B_a 1`` for a singular basis a: every ``lam = 1 + t v`` (v in the kernel) solves."""
-    for mask in cs.singular_masks():
-        cols = cs.columns(mask)
-        q = tuple(sum(c[i] for c in cols) for i in range(cs.k))
-        load = scaled_load(q) if any(q) else tuple(Fraction(0) for _ in q)
-        if cs.solve_at(np.array([float(v) for v in load]), exact=load).count == math.inf:
-            return load
-    return None
+    """``B_a 1`` for a singular basis a: every ``lam = 1 + t v`` (v in the kernel) solves
+    (:meth:`ConeSystem.continuum_load`)."""
+    return cs.continuum_load()

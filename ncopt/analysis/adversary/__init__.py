@@ -276,6 +276,13 @@ def _from_cells(cs, arr, fam, notes, names) -> AdversarialLoads:
     if any(c.count == 0 for c in arr.cells):
         empty = [c for c in arr.cells if c.count == 0]
         no_solution = deepest_outside(cs, arr, geo, fam, empty, notes)
+    singular = any(not cs.basis(m)[0] for m in range(1 << cs.k))  # cached by the cells
+    continuum = cs.continuum_load() if singular and fam is None else None
+    if continuum is not None and (multiple is None or multiple.count != math.inf):
+        notes.append("degenerate: loads on the span of a singular complementary cone, "
+                     "e.g. continuum_load, have infinitely many solutions (no region; "
+                     "counts are those of generic loads)")
     return AdversarialLoads(multiple=multiple, no_solution=no_solution, counts=counts,
                             family=None if fam is None else fam.family, space=cs.space,
-                            notes=tuple(notes), pair_names=names)
+                            notes=tuple(notes), pair_names=names, continuum_load=continuum,
+                            singular=singular)

@@ -351,6 +351,13 @@ class AdversarialLoads(CountBounds):
     absent : tuple of str
         Kinds of load (``"multiple"``, ``"no_solution"``) proven not to exist although
         the spectrum is not exact (see :meth:`proven_absent`).
+    continuum_load : tuple of Fraction or None
+        A load with infinitely many solutions (degenerate problems: on the span of a
+        singular complementary cone), exact; such loads form no region, so
+        ``multiple`` does not report them, but they do have several solutions.
+    singular : bool
+        Some complementary cone is singular: loads on its span may have infinitely
+        many solutions, so "no load has several solutions" is never claimed.
     counts_exact : bool
         ``counts`` is the exact spectrum; False when only bounds are known.
     counts_lower : tuple of int
@@ -369,6 +376,8 @@ class AdversarialLoads(CountBounds):
     space: str = "q"
     notes: tuple[str, ...] = ()
     absent: tuple[str, ...] = ()
+    continuum_load: tuple | None = None
+    singular: bool = False
 
     def verify(self) -> bool:
         return all(x is None or x.verify() for x in (self.multiple, self.no_solution))
@@ -378,12 +387,17 @@ class AdversarialLoads(CountBounds):
         exact spectrum, or proven (``absent``, e.g. by a nonzero degree)."""
         if getattr(self, kind) is not None:
             return False
+        if kind == "multiple" and (self.singular or self.continuum_load is not None):
+            return False  # generic counts say nothing of a singular cone's span
         return bool(self.counts_exact) or kind in self.absent
 
     def as_dict(self) -> dict:
         """Strict JSON (:mod:`ncopt._common.strict_json`): both loads (null when none exists or
         none was
         found), the counts (null unless exact) with their bounds, family, notes."""
+        from ..._common.strict_json import exact_vector
+        from ...lcp.exact import rounded_vector
+
         names = self.pair_names
         return {
             "contacts": None if names is None else list(names), "space": self.space,
@@ -397,6 +411,9 @@ class AdversarialLoads(CountBounds):
             self.no_solution.as_dict(names),
             "notes": list(self.notes),
             "absent": [kind for kind in ("multiple", "no_solution") if self.proven_absent(kind)],
+            "continuum_load": rounded_vector(self.continuum_load),
+            "exact_continuum_load": None if self.continuum_load is None else
+            exact_vector(self.continuum_load),
         }
 
     def summary(self) -> str:
@@ -407,9 +424,13 @@ class AdversarialLoads(CountBounds):
                 + "}" + ("" if self.count_upper is None else
                          f", none above {self.count_upper}") + " (bounds)"
         lines = [counts]
-        for a, title in ((self.multiple, "most solutions"), (self.no_solution, "no solution")):
-            kind = "multiple" if a is self.multiple else "no_solution"
+        for kind, title in (("multiple", "most solutions"), ("no_solution", "no solution")):
+            a = getattr(self, kind)
             none = "no such load" if self.proven_absent(kind) else "none found"
+            if a is None and kind == "multiple" and self.continuum_load is not None:
+                q = ", ".join(f"{float(v):.6g}" for v in self.continuum_load)
+                none = (f"no region with several solutions, but infinitely many at q = "
+                        f"({q}) (the span of a singular complementary cone)")
             lines.append(f"{title}: " + (none if a is None else a.summary()))
         return "\n".join(lines)
 
