@@ -642,3 +642,26 @@ def test_a_degenerate_problem_never_claims_that_no_load_has_several_solutions():
     # a nondegenerate P-matrix still proves the absence of both
     p = ncopt.adversarial_loads(ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), [0.0, 0.0]))
     assert p.proven_absent("multiple") and p.proven_absent("no_solution")
+
+
+def test_rod_family_whose_float_directions_are_parallel():
+    """Painleve-Klein rod at phi = 1e-12, mu1 = mu2 = 1e150, loads Y and M free.
+
+    By section 2 (tests/test_adversary.py: a bad load exists with Y, M free iff mu1 +
+    mu2 > 2 cot phi), 2e150 > 2e12 gives one, and classify over all loads says cusp
+    (1, 3).  The float A1 is singular to working precision here, so load_family raised
+    numpy's LinAlgError; solved exactly, its two columns A1^-1 dB/dY, A1^-1 dB/dM still
+    round to parallel floats ((5e137, 5e137) and (0.5, 0.5)), and the family was taken
+    as that one line: counts (1,) "exact", "no such load" -- false.  The exact columns
+    are independent, so the family is the whole load plane and its spectrum is (1, 3);
+    the 3-solution load checks out under the brute force on the exact M."""
+    from conftest import PROBLEMS
+
+    scene = ncopt.load_scene(PROBLEMS / "painleve_klein.py")
+    prob = scene.problem(phi=1e-12, mu1=1e150, mu2=1e150)
+    q0, D = prob.load_family(("Y", "M"))
+    assert abs(D[0, 0] * D[1, 1] - D[0, 1] * D[1, 0]) == 0  # parallel in floats
+    adv = ncopt.adversarial_loads(prob, vary=("Y", "M"))
+    assert adv.counts == (1, 3) == ncopt.classify(prob).counts
+    M = [[F(int(v.p), int(v.q)) for v in row] for row in prob.lcp().exact[0].entries]
+    assert brute_count(M, adv.multiple.exact) == 3 == adv.multiple.count

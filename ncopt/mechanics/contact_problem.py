@@ -524,16 +524,19 @@ class ContactProblem:
 
         return reduced_load(self, c)
 
-    def load_family(self, vary: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    def load_family(self, vary: Sequence[str], *, exact: bool = False) -> tuple:
         """The LCP loads ``q(t) = q0 + D t`` of (3.2) as the load parameters ``vary`` change.
 
         Returns ``(q0, D)`` with ``q0 = self.lcp().q`` and one column of D per name in
-        ``vary`` (``dB*/dt = A1^-1 dB/dt``); the other parameters stay at this problem's
-        values (floats: a load family is searched in floats, its answers decided exactly).
+        ``vary`` (``dB*/dt = A1^-1 dB/dt``, solved exactly and rounded); the other
+        parameters stay at this problem's values (floats: a load family is searched in
+        floats, its answers decided exactly).  ``exact=True`` appends the exact q0 and
+        the exact columns of D (lists of fmpq): columns that differ below the float
+        resolution may round to parallel floats.
         """
         from .loads import load_family
 
-        return load_family(self, vary)
+        return load_family(self, vary, exact=exact)
 
     # -- back to physics --------------------------------------------------------------
     def physical(self, x, y, *, exact=None) -> dict:

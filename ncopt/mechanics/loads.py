@@ -186,8 +186,13 @@ def reduced_load(prob, c) -> np.ndarray:
     return B
 
 
-def load_family(prob, vary) -> tuple[np.ndarray, np.ndarray]:
-    """:meth:`ncopt.ContactProblem.load_family`: ``(q0, D)`` of the loads of (3.2)."""
+def load_family(prob, vary, *, exact: bool = False) -> tuple:
+    """:meth:`ncopt.ContactProblem.load_family`: ``(q0, D)`` of the loads of (3.2).
+
+    ``exact=True`` returns ``(q0, D, exact_q0, exact_D)`` with the exact values as well
+    (fmpq lists; ``exact_D`` by column): two directions that differ below the float
+    resolution (mu = 1e150 at phi = 1e-12) round to parallel float columns, but the
+    family of the exact columns is the plane."""
     vary = (vary,) if isinstance(vary, str) else tuple(vary)
     for name in vary:
         if name not in prob.load_directions:
@@ -198,13 +203,26 @@ def load_family(prob, vary) -> tuple[np.ndarray, np.ndarray]:
         raise ProblemError("this problem has sticking contacts, and its scene gives the "
                            "load directions of the normal rows only (pass load_forces "
                            "to from_mechanics_values): the tangent rows are unknown")
+    import flint
+
+    from ..lcp.exact import fmpq_of, fractions_to_float
+
     lcp = prob.lcp()
-    A1 = prob.mapping().A1
-    cols = []
+    # A1^-1 d exactly, then rounded: the float A1 can be singular to working precision
+    # where the exact one is not (mu = 1e150 at phi = 1e-12: LinAlgError), and the
+    # family must be the one of the exact M = A1^-1 A2 that the analysis decides
+    A1 = prob.mapping().exact.A1
+    kk = A1.shape[0]
+    A1 = flint.fmpq_mat(kk, kk, [v for row in A1.entries for v in row])
+    cols, exact_cols = [], []
     for n in vary:
         d = prob.load_directions[n]
         if prob.sticking:
             d = np.concatenate([d, prob.tangential["loads"][n]])
-        cols.append(np.linalg.solve(A1, reduced_load(prob, d)))
+        x = A1.solve(flint.fmpq_mat(kk, 1, [fmpq_of(v) for v in reduced_load(prob, d)]))
+        exact_cols.append([x[i, 0] for i in range(kk)])
+        cols.append(fractions_to_float(exact_cols[-1]))
     D = np.column_stack(cols) if vary else np.zeros((lcp.k, 0))
+    if exact:
+        return lcp.q, D, list(lcp.exact[1]), exact_cols
     return lcp.q, D

@@ -51,6 +51,7 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
     if vary is None:
         return None
     base = None
+    exact_q0 = exact_D = None  # the exact values of fam.q0, fam.D's columns when known
     if isinstance(vary, LoadFamily):
         fam = vary
     else:
@@ -71,7 +72,7 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
                 raise OptionError(f"vary names {n!r}, which is not a load parameter of "
                                   f"this problem (load parameters: {known})")
         if cs.space == "q":
-            q0, D = obj.load_family(names)
+            q0, D, exact_q0, exact_D = obj.load_family(names, exact=True)
         else:  # A1 singular: the family in the B-plane of (2.3)
             q0 = cs.view.mapping.B
             D = np.column_stack([obj.reduced_load(obj.load_directions[n]) for n in names])
@@ -81,10 +82,13 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
     if fam.q0.shape[0] != k:
         raise OptionError(f"vary: the family's q0 must have {k} entries for this problem "
                           f"(one per complementary pair), got {fam.q0.shape[0]}")
+    if exact_D is None:  # the floats are the data
+        exact_q0 = [fmpq_of(v) for v in fam.q0]
+        exact_D = [[fmpq_of(v) for v in fam.D[:, j]] for j in range(fam.D.shape[1])]
     # independent columns of D, exactly
     cols: list[int] = []
     for j in range(fam.D.shape[1]):
-        if _exact_rank(fam.D[:, cols + [j]]) > len(cols):
+        if _exact_rank([exact_D[c] for c in cols + [j]]) > len(cols):
             cols.append(j)
     # power-of-two rescalings (exact) of q0 and of each column of D describe the same
     # family; the float decisions below run on them, so that data near 2^-1070 or 2^1000
@@ -107,12 +111,13 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
     if linear and not cols:
         raise OptionError("vary: the load family is the single load 0, which is not generic")
     basis = D if linear else np.column_stack([q0n, D])
-    exact_basis = fam.D[:, cols] if linear else np.column_stack([fam.q0, fam.D[:, cols]])
+    exact_basis = [exact_D[c] for c in cols] if linear else \
+        [exact_q0] + [exact_D[c] for c in cols]
     if not linear and _exact_rank(exact_basis) < basis.shape[1]:  # pragma: no cover
         raise OptionError("vary: q0 lies in the span of the load directions")
     W = [[0] * basis.shape[1] for _ in range(k)]
     for c in range(basis.shape[1]):
-        col = integer_direction([fmpq_of(v) for v in exact_basis[:, c]])
+        col = integer_direction(exact_basis[c])
         for i in range(k):
             W[i][c] = col[i]
     Wf, _ = np.linalg.qr(basis)
@@ -123,15 +128,15 @@ def resolve_family(cs, vary) -> ResolvedFamily | None:
                           q0n=q0n, Dn=Dn, e0=e0, ed=ed)
 
 
-def _exact_rank(A: np.ndarray) -> int:
+def _exact_rank(columns: list) -> int:
+    """Rank of the matrix with these exact (fmpq) columns."""
     import flint
 
-    from ...lcp.exact import fmpq_of
-
-    if A.size == 0:
+    if not columns:
         return 0
-    return int(flint.fmpq_mat(A.shape[0], A.shape[1],
-                              [fmpq_of(v) for v in A.reshape(-1)]).rank())
+    n = len(columns[0])
+    return int(flint.fmpq_mat(n, len(columns), [c[i] for i in range(n)
+                                                 for c in columns]).rank())
 
 
 # -- float geometry of the arrangement -------------------------------------------------------
