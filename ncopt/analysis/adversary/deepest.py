@@ -33,10 +33,13 @@ def exact_in_family(cs, fam: ResolvedFamily | None, qf: np.ndarray) -> tuple[Fra
 
     if fam is None:
         return tuple(to_fraction(v) for v in qf)
-    Wi = np.array([[float(v) for v in row] for row in fam.W])
-    scale = np.max(np.abs(Wi), axis=0)
-    v, *_ = np.linalg.lstsq(Wi / scale, qf, rcond=None)
-    v = [to_fraction(x) / to_fraction(s) for x, s in zip(v, scale, strict=True)]
+    # each integer column over its largest entry, exactly: the integers of exact
+    # directions can exceed the float range
+    scale = [max(abs(row[c]) for row in fam.W) or 1 for c in range(len(fam.W[0]))]
+    Wi = np.array([[float(Fraction(v, m)) for v, m in zip(row, scale, strict=True)]
+                   for row in fam.W])
+    v, *_ = np.linalg.lstsq(Wi, qf, rcond=None)
+    v = [to_fraction(x) / m for x, m in zip(v, scale, strict=True)]
     return tuple(sum((fam.W[i][c] * v[c] for c in range(len(v))), Fraction(0))
                  for i in range(cs.k))
 

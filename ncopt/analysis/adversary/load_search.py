@@ -389,7 +389,8 @@ def ville_vector(cs, family: ExactFamily, Wcols, *, exact_lp_k: int = 12):
     cost[-1] = -1.0
     slackless = []
     for wcol in Wcols:
-        wf = np.array([float(v) for v in wcol])
+        big = max(abs(int(v)) for v in wcol) or 1  # exact integers may exceed the floats
+        wf = np.array([float(Fraction(int(v), big)) for v in wcol])
         for sigma in (-1.0, 1.0):
             res = linprog(cost, A_ub=A_ub, b_ub=np.zeros(2 * k),
                           A_eq=np.append(wf, 0.0)[None, :], b_eq=[sigma], bounds=bounds,
