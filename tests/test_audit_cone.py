@@ -108,15 +108,8 @@ def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
                 tau=(0, 0, Fy * scale_m * scale_f))
 
 
-_MASS_SCALE_XFAIL = pytest.mark.xfail(strict=True, reason=(
-    "not fixed: at mass 2^-100 and below (W scaled up by 2^100) the p = 2 branch and bound "
-    "(_cone_boxes) leaves the (slip, slip) box around (pi/2, pi/2) undecided, so the "
-    "answer is complete=False where the unit-scale problem is complete"))
-
-
-@pytest.mark.parametrize("e, f", [(600, 0), pytest.param(-600, 0, marks=_MASS_SCALE_XFAIL),
-                                  pytest.param(-100, 0, marks=_MASS_SCALE_XFAIL),
-                                  (0, 700), (0, -700), (300, -900)])
+@pytest.mark.parametrize("e, f", [(600, 0), (-600, 0), (-100, 0), (0, 700), (0, -700),
+                                  (300, -900)])
 def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
     """A stays, B slips along +y (not along the push (1, 4)): T = ((-1, 3/4), (0, -5/2)),
     a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py).

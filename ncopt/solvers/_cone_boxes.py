@@ -60,18 +60,72 @@ START_SPLIT = 8
 KRAWCZYK_WIDTH = 0.2
 
 
+def _top_exponent(values) -> int | None:
+    """``floor(log2 max |v|)`` over exact values, None when all vanish."""
+    from ..lcp.exact import binary_exponent
+
+    return max((binary_exponent(v) for v in values if v != 0), default=None)
+
+
+def dimensionless(prob, system, rows):
+    """The reduced rows in dimensionless unknowns, scaled by powers of two (exactly).
+
+    Contact space is homogeneous: every entry of W and H is an inverse mass and c an
+    acceleration, so a mass scale ``2^e`` multiplies W, H by ``2^-e`` and the reactions
+    N by ``2^e``, and a force scale ``2^f`` multiplies c and every N and s by ``2^f``.
+    With ``2^kw`` the largest power of two not above ``max |W, H|`` and ``2^kc`` that of
+    ``max |c|`` the unknowns are ``N = 2^(kc - kw) N~`` and ``s = 2^kc s~``, each row is
+    divided by 2^kc and then by the power of two of its largest coefficient.  Both
+    exponents shift by exactly -e and f, and the exact reduction's rows (an RREF) differ
+    only by a power of two per row, so the scaled rows -- and with them every float and
+    ball of the branch and bound -- are the same at every power-of-two scale (at unit
+    scale, with the rows' mixed sizes, the floats' row selection was not: at mass
+    2^-30 the (slip, slip) box of a rod around (pi/2, pi/2) was never decided).
+
+    Returns ``(rows, exponents)``: v = 2^exponents * (N~_1, s~_1, ...).
+    """
+    from flint import fmpq
+
+    W, H, c = prob.W, prob.H, prob.c
+    kw = _top_exponent(list(W.flat) + list(H.flat))
+    kw = 0 if kw is None else kw
+    kc = _top_exponent(list(c.flat))
+    kc = 0 if kc is None else kc
+    p = len(system.free)
+    exps = [kc - kw, kc] * p
+    col = [kc - kw] * 3 + [kc] * 2  # a0, a1, a2 multiply N; b1, b2 multiply s
+
+    def times(v, k):
+        return v * fmpq(2) ** k if k else v
+
+    out = []
+    for row in rows:
+        r = [times(v, col[i % 5] - kc) for i, v in enumerate(row[:-1])]
+        kr = _top_exponent(r) or 0
+        out.append(tuple(times(v, -kr) for v in r) + (times(row[-1], -kc - kr),))
+    return out, exps
+
+
 class _Eq:
-    """The reduced equations F(th, v) = 0 in floats and in balls."""
+    """The reduced equations F(th, u) = 0 in floats and in balls, in the dimensionless
+    unknowns u of :func:`dimensionless` (``v = 2^exps u``, :meth:`physical`)."""
 
     def __init__(self, prob, system, red):
         self.prob, self.system, self.red = prob, system, red
         self.p = len(system.free)
-        rows = red.rows
+        rows, self.exps = dimensionless(prob, system, red.rows)
         self.q = len(rows)
         self.coef = np.array([[float(v) for v in row[:-1]] for row in rows]).reshape(
             self.q, self.p, 5) if rows else np.zeros((0, self.p, 5))
         self.cc = np.array([float(row[-1]) for row in rows])
         self.exact = rows
+
+    def physical(self, u):
+        """The enclosures v = (N_1, s_1, ...) of the dimensionless balls u (exact
+        powers of two)."""
+        from flint import arb
+
+        return [x * arb(2) ** k if k else x for x, k in zip(u, self.exps, strict=True)]
 
     # -- floats ---------------------------------------------------------------------------
     def matrix(self, th):
@@ -263,7 +317,7 @@ def _examine(eq, rows, box):
             return "excluded"
     if _violated(eq.prob, eq.system, eq.red, th, v, None):
         return "excluded"
-    if _phys_violated(eq.prob, eq.system, eq.red, th, v):
+    if _phys_violated(eq.prob, eq.system, eq.red, th, eq.physical(v)):
         return "excluded"
     if eq.q != 3 * p or not all(x.is_finite() for x in v) or \
             max(hi - lo for lo, hi in box) > KRAWCZYK_WIDTH:
@@ -343,7 +397,8 @@ def _verdict_at(eq, X):
         Xr = _refine(eq, X, prec)
         with working_precision(prec):
             try:
-                q0, dirs, directions = _phys(prob, system, red, Xr[:p], Xr[p:], u0_dirs=True)
+                q0, dirs, directions = _phys(prob, system, red, Xr[:p], eq.physical(Xr[p:]),
+                                             u0_dirs=True)
                 return Found(BALLS, directions, analyse(BALLS, q0, dirs, system.conditions))
             except UndecidedError as exc:
                 last = exc
