@@ -124,27 +124,105 @@ def analyse(F, q0, dirs, conditions) -> Verdict:
     moving = [c for c in conditions if _moving(c, varies)]
     if not moving:  # every point of the affine set is a solution
         return Verdict("continuum", list(q0), nu, varies, list(dirs))
-    from flint import fmpq
-
-    qf = np.array([F.approx(v) for v in q0])
-    Df = np.array([[F.approx(v) for v in d] for d in dirs]).T  # (len q, nu)
-    # directions scaled to the size of q0, so that the conditions' constants and
-    # coefficients are comparable at any scale of the forces (rows are scaled later)
-    size = float(np.abs(qf).max(initial=0)) or 1.0
-    scale = np.maximum(np.abs(Df).max(axis=0) / size, 1e-300)
-    z = _deepest(qf, Df / scale, moving)
-    if z is not None:
-        ze = [fmpq(*float(v).as_integer_ratio()) / fmpq(*float(s).as_integer_ratio())
-              for v, s in zip(z, scale, strict=True)]
-        q = _combine(F, q0, dirs, ze)
-        if holds(F, q, moving, strictly=True)[0] and holds(F, q, fixed)[0]:
-            return Verdict("continuum", q, nu, varies, list(dirs))
-    if _empty_certificate(F, q0, dirs, qf, Df / scale, moving):
+    shifts, q0s, dirs_s = _normalised(F, q0, dirs, conditions)
+    v = _decide(F, q0s, dirs_s, fixed, moving)
+    if v is not None:  # an interior point of the normalised set: undo the scaling
+        q = [x * F.coerce(_power_of_two(k)) if k else x for x, k in zip(v, shifts, strict=True)]
+        return Verdict("continuum", q, nu, varies, list(dirs))
+    if _empty_certificate(F, q0s, dirs_s, _approx(F, q0s), _approx_dirs(F, dirs_s), moving):
         return Verdict("empty", reason="conic Farkas certificate")
     return Verdict("undecided", reason="the reactions of this mode combination form a set "
                    "with no interior point that was not proven empty (every feasible point "
                    "lies on the boundary of a friction cone or of a sign condition: a "
                    "threshold with static indeterminacy)")
+
+
+def _power_of_two(k: int):
+    from flint import fmpq
+
+    return fmpq(2) ** k
+
+
+def _log2(F, x) -> int | None:
+    """About log2 |x| (the exponent of its ball's midpoint), None for zero."""
+    if F.rational(x) is not None and F.rational(x) == 0:
+        return None
+    mid = F.ball(x).mid()
+    if mid == 0:
+        return None
+    man, exp = mid.man_exp()
+    return int(exp) + abs(int(man)).bit_length() - 1
+
+
+def _normalised(F, q0, dirs, conditions):
+    """The same set with its values and directions scaled by powers of two (exactly).
+
+    The conditions are cones, so a positive factor on each value keeps them when the
+    values of one second-order cone (``mu N`` and ``T`` of one contact) share it; and a
+    positive factor on a direction only rescales its z.  The values are grouped by the
+    cones they share and each group is divided by the power of two of its largest
+    entry of q0 (or of the directions where q0 vanishes), each direction then by that
+    of its largest entry: the floats of the searches are then of order 1 whatever the
+    scale of the forces and of the accelerations -- reactions of 2^-2000 (masses of
+    2^-1000 pushed by 2^-1000) underflowed, and of 2^2000 overflowed.
+
+    Returns ``(shifts, q0', dirs')`` with ``q0 = 2^shifts q0'``.
+    """
+    n = len(q0)
+    group = list(range(n))
+
+    def find(i):
+        while group[i] != i:
+            group[i] = group[group[i]]
+            i = group[i]
+        return i
+
+    for c in conditions:
+        if c.kind == "soc":
+            for t in c.tangent:
+                group[find(t)] = find(c.index)
+    logs0 = [_log2(F, v) for v in q0]
+    logsd = [[_log2(F, v) for v in d] for d in dirs]
+    top = {}
+    for i in range(n):
+        g = find(i)
+        top.setdefault(g, [None, None])
+        for slot, lg in ((0, logs0[i]), (1, max((ld[i] for ld in logsd if ld[i] is not None),
+                                                 default=None))):
+            if lg is not None and (top[g][slot] is None or lg > top[g][slot]):
+                top[g][slot] = lg
+    shifts = []
+    for i in range(n):
+        t0, td = top[find(i)]
+        shifts.append(t0 if t0 is not None else td if td is not None else 0)
+    q0s = [x * F.coerce(_power_of_two(-k)) if k else x for x, k in zip(q0, shifts, strict=True)]
+    dirs_s = []
+    for d, ld in zip(dirs, logsd, strict=True):
+        k = max((lg - s for lg, s in zip(ld, shifts, strict=True) if lg is not None), default=0)
+        dirs_s.append([x * F.coerce(_power_of_two(-s - k)) if s + k else x
+                       for x, s in zip(d, shifts, strict=True)])
+    return shifts, q0s, dirs_s
+
+
+def _approx(F, values) -> np.ndarray:
+    return np.array([F.approx(v) for v in values])
+
+
+def _approx_dirs(F, dirs) -> np.ndarray:
+    return np.array([[F.approx(v) for v in d] for d in dirs]).T  # (len q, nu)
+
+
+def _decide(F, q0, dirs, fixed, moving):
+    """The values of a point of the set with every moving condition strict, or None."""
+    from flint import fmpq
+
+    z = _deepest(_approx(F, q0), _approx_dirs(F, dirs), moving)
+    if z is None:
+        return None
+    q = _combine(F, q0, dirs, [fmpq(*float(v).as_integer_ratio()) for v in z])
+    if holds(F, q, moving, strictly=True)[0] and holds(F, q, fixed)[0]:
+        return q
+    return None
 
 
 def _moving(c: Condition, varies) -> bool:
