@@ -301,10 +301,16 @@ def find_monotone(cp, deadline=None, *, decoupled: bool = True):
     if pivots is not None and all(p > 0 for p in pivots) and len(pivots) == len(W):
         return MonotoneEvidence(weights=(), eps=(), pivots=tuple(_fraction(p) for p in pivots),
                                 margin=0.0, kind="decoupled"), None
-    Wf = np.array([[float(v) for v in row] for row in W])
-    scale = float(np.max(np.abs(Wf)))
-    if not np.isfinite(scale) or scale == 0:
+    from ..lcp.exact import binary_exponent, to_float
+
+    top = max((binary_exponent(v) for row in W for v in row if v != 0), default=None)
+    if top is None:
         return None, "W is zero: no contact is resisted by inertia"
+    # W over the power of two of its largest entry (exact): its floats neither overflow
+    # (W + W^T at a mass of 2^-1021) nor underflow (W of 2^-2000 at a mass of 2^2000)
+    unit = _fmpq(2) ** -top
+    Wf = np.array([[to_float(v * unit) for v in row] for row in W])
+    scale = float(np.max(np.abs(Wf)))
     if np.linalg.matrix_rank(Wf + Wf.T) < Wf.shape[0]:
         return None, ("the symmetric part of W is singular in floats (e.g. a static "
                       "indeterminacy): never strongly monotone")
@@ -322,7 +328,8 @@ def find_monotone(cp, deadline=None, *, decoupled: bool = True):
     lam = np.maximum(lam, 1e-9 * np.max(lam))
     rho = np.maximum(rho, 1e-12)
     weights = tuple(_rational(v) for v in lam)
-    eps = tuple(_rational(scale * rho[u] / lam[c]) for u, c in enumerate(cp.sticking))
+    eps = tuple(_rational(scale * rho[u] / lam[c]) * Fraction(2) ** top
+                for u, c in enumerate(cp.sticking))
     S = monotone_matrix(cp, weights, eps, W)
     pivots = ldl_pivots(S, None if deadline is None else deadline.check)
     if len(pivots) < len(S) or pivots[-1] <= 0:
