@@ -48,7 +48,7 @@ from ..lcp.balls import working_precision
 from ._cone_data import phys_values
 from ._cone_exact import Found, reduce_system, solve_fixed, solve_pivots, with_fixed
 from ._cone_feasible import Verdict, analyse
-from ._cone_field import BALLS
+from ._cone_field import BALLS, top_exponent
 
 __all__ = ["solve_slipping", "search_slipping", "MIN_WIDTH"]
 
@@ -58,13 +58,6 @@ MIN_WIDTH = 1e-7
 START_SPLIT = 8
 #: The Krawczyk test is tried on boxes at most this wide (radians); wider ones are split.
 KRAWCZYK_WIDTH = 0.2
-
-
-def _top_exponent(values) -> int | None:
-    """``floor(log2 max |v|)`` over exact values, None when all vanish."""
-    from ..lcp.exact import binary_exponent
-
-    return max((binary_exponent(v) for v in values if v != 0), default=None)
 
 
 def dimensionless(prob, system, rows):
@@ -87,9 +80,9 @@ def dimensionless(prob, system, rows):
     from flint import fmpq
 
     W, H, c = prob.W, prob.H, prob.c
-    kw = _top_exponent(list(W.flat) + list(H.flat))
+    kw = top_exponent(list(W.flat) + list(H.flat))
     kw = 0 if kw is None else kw
-    kc = _top_exponent(list(c.flat))
+    kc = top_exponent(list(c.flat))
     kc = 0 if kc is None else kc
     p = len(system.free)
     exps = [kc - kw, kc] * p
@@ -101,7 +94,7 @@ def dimensionless(prob, system, rows):
     out = []
     for row in rows:
         r = [times(v, col[i % 5] - kc) for i, v in enumerate(row[:-1])]
-        kr = _top_exponent(r) or 0
+        kr = top_exponent(r) or 0
         out.append(tuple(times(v, -kr) for v in r) + (times(row[-1], -kc - kr),))
     return out, exps
 

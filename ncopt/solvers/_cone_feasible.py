@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._cone_field import affine_solve
+from ._cone_field import affine_solve, binary_size
 
 __all__ = ["Condition", "Verdict", "analyse", "holds"]
 
@@ -144,14 +144,9 @@ def _power_of_two(k: int):
 
 
 def _log2(F, x) -> int | None:
-    """About log2 |x| (the exponent of its ball's midpoint), None for zero."""
-    if F.rational(x) is not None and F.rational(x) == 0:
-        return None
-    mid = F.ball(x).mid()
-    if mid == 0:
-        return None
-    man, exp = mid.man_exp()
-    return int(exp) + abs(int(man)).bit_length() - 1
+    """About log2 |x| (exactly when rational; else its ball's midpoint), None for 0."""
+    r = F.rational(x)
+    return binary_size(r if r is not None else F.ball(x))
 
 
 def _normalised(F, q0, dirs, conditions):

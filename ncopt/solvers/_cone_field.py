@@ -32,8 +32,7 @@ import functools
 from ..errors import UndecidedError
 
 __all__ = ["Rationals", "NumberField", "NFElem", "QQ", "Balls", "BALLS", "real_roots",
-           "affine_solve",
-           "MAX_ROOT_PREC"]
+           "affine_solve", "binary_size", "top_exponent", "MAX_ROOT_PREC"]
 
 #: The highest precision (bits) used to decide a sign in a number field; never reached
 #: in practice (a nonzero element is decided long before), a guard against a bug.
@@ -50,6 +49,28 @@ def _flint():
 def _fmpq(x):
     fl = _flint()
     return x if type(x) is fl.fmpq else fl.fmpq(x)
+
+
+def binary_size(x) -> int | None:
+    """``floor(log2 |x|)`` of a nonzero exact value (fmpq, Fraction, int, float) or of
+    a ball's midpoint (arb); None for zero.  Used to rescale by exact powers of two."""
+    fl = _flint()
+    if isinstance(x, fl.arb):
+        mid = x.mid()
+        if mid == 0:
+            return None
+        man, exp = mid.man_exp()
+        return int(exp) + abs(int(man)).bit_length() - 1
+    if x == 0:
+        return None
+    from ..lcp.exact import binary_exponent
+
+    return binary_exponent(x)
+
+
+def top_exponent(values) -> int | None:
+    """The largest :func:`binary_size` of the values, None when all vanish."""
+    return max((k for k in map(binary_size, values) if k is not None), default=None)
 
 
 class Rationals:

@@ -87,6 +87,7 @@ from ..errors import ProblemError, UndecidedError
 from ._cone_accel import relaxation_empty, solve_by_lines
 from ._cone_data import ConeProblem, build_system, combinations, phys_layout, public_mode
 from ._cone_exact import solve_fixed, solve_one
+from ._cone_field import top_exponent
 from ._cone_motion import motion_excludes
 from .cone_uniqueness import uniqueness_proof
 from .results import Status
@@ -270,14 +271,32 @@ def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
     Scale-free: equation and acceleration errors are relative to the largest term of an
     equation (``|W||r|``, ``|H||N|``, ``|c|``, ``|a|``), force errors (the cone, the slip
     law) to the largest reaction, so scaling masses or forces by a power of two leaves
-    it unchanged (norms by ``math.hypot``: no overflow at 1e300)."""
+    it unchanged (norms by ``math.hypot``: no overflow at 1e300).  The exact values are
+    first divided by powers of two (forces by that of the largest reaction,
+    accelerations and W r by that of the largest acceleration term), so reactions of
+    2^2000 or 2^-2000 (beyond the doubles) are measured as well as reactions of 1."""
+    from flint import arb, fmpq
+
     from ..lcp.balls import midpoints
 
-    W, H, c = prob.floats()
-    N = midpoints(np.array(s.reactions, dtype=object))
-    T = midpoints(np.array(s.tangential, dtype=object)).reshape(-1)
-    gdd = midpoints(np.array(s.gap_accelerations, dtype=object))
-    at = midpoints(np.array(s.tangential_accelerations, dtype=object)).reshape(-1)
+    def exact(values):
+        return np.array(values, dtype=object).reshape(-1)
+
+    Ne, Te = exact(s.reactions), exact(s.tangential)
+    ge, ae = exact(s.gap_accelerations), exact(s.tangential_accelerations)
+    kf = top_exponent(list(Ne) + list(Te)) or 0
+    ka = max((k for k in (top_exponent(list(prob.c) + list(ge) + list(ae)),
+                          _plus(top_exponent(list(prob.W.flat) + list(prob.H.flat)), kf))
+              if k is not None), default=0)
+
+    def scaled(values, k):
+        two = fmpq(2) ** -k
+        return midpoints(np.array([(v if isinstance(v, arb) else fmpq(v)) * two
+                                   for v in np.asarray(values, dtype=object).flat],
+                                  dtype=object)).reshape(np.shape(values))
+
+    W, H, c = scaled(prob.W, ka - kf), scaled(prob.H, ka - kf), scaled(prob.c, ka)
+    N, T, gdd, at = scaled(Ne, kf), scaled(Te, kf), scaled(ge, ka), scaled(ae, ka)
     r = np.concatenate([N, T])
     a = np.concatenate([gdd, at])
     fscale = float(np.abs(r).max(initial=0)) or 1.0
@@ -303,6 +322,10 @@ def residual_of(prob: ConeProblem, s: ConeSolution) -> float:
         elif s.modes[j] == "stick":
             err = max(err, float(np.abs(aj).max()))
     return err
+
+
+def _plus(k, d):
+    return None if k is None else k + d
 
 
 def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
