@@ -193,7 +193,10 @@ def _krawczyk(eq, rows, X, x_mid):
         return None, None
     if not np.all(np.isfinite(Y)):
         return None, None
-    xt = [arb(v) for v in x_mid]
+    # x~ must lie in X (the mean-value form holds on segments inside X): a float midpoint
+    # of a box refined below the floats' resolution may not, and then K(X) could miss
+    # the root -- at a threshold this "proved" a slip rate of 7e-33 where the root's is 0
+    xt = [a if Xi.contains(a) else Xi.mid() for a, Xi in zip(map(arb, x_mid), X, strict=True)]
     Fx = arb_mat([[v] for v in eq.ball_F(rows, xt)])
     JX = arb_mat(eq.ball_J(rows, X))
     Ym = arb_mat(Y.tolist())
