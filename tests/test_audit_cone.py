@@ -97,9 +97,23 @@ def test_hollow_sphere_rolls_iff_mu_at_least_two_fifths_tan(mu):
 
 # -- exact power-of-two rescaling --------------------------------------------------------------
 # The rod of tests/test_circular_cone.py (contacts at x = -1, 1, inertia diag(1, 1/3, 1/3)):
-# mass M = 2^e and every force 2^(e + f) scales W by 2^-e and c by 2^f, so every reaction
-# scales by 2^(e + f), every acceleration by 2^f, and slip directions do not change --
-# exactly, since W r = a - c is homogeneous and the modes' conditions are cones.
+# mass M = 2^e (inertia 2^e times the unit one) and every applied force 2^(e + f).
+# Contact space: W = J C^-1 J^T with C^-1 = 2^-e C1^-1, so W = 2^-e W1; c = J C^-1 Q with
+# Q = 2^(e + f) Q1, so c = 2^f c1.  If (r, a) solves a = W1 r + c1 with the modes'
+# conditions, then (2^(e + f) r, 2^f a) solves a' = W r' + c:
+#     W r' + c = 2^-e W1 2^(e + f) r + 2^f c1 = 2^f (W1 r + c1) = 2^f a = a',
+# and every condition is a cone, kept by a positive factor: N > 0, |T| <= mu N,
+# T = -mu N d and a_t = s d with s > 0 (s scales by 2^f, d does not change), gdd >= 0.
+# The map is a bijection (inverse factors), so the count, the modes and completeness are
+# the same, reactions scale by 2^(e + f), accelerations by 2^f, slip directions not at all.
+# Where the doubles stop: the solver's searches run in floats of the data, so an entry of
+# W or c at or beyond 2^1024 is refused by name.  The rod's largest entries are W[0, 0] =
+# 1/M + 3 (p x n)_y^2 / M = 4/M (contact A: p x z = (0, 1, 0), Iinv_yy = 3/M) and c[5] =
+# 2^f (F_y + L tau_z / I_z) = 2^f (4 + 12) = 16 2^f (B's y row): e >= -1021 and f <= 1019.
+# Below there is no limit: the data are exact, and every decision is made on power-of-two
+# normalised copies of them (the box search in dimensionless unknowns, the feasibility
+# sets and the residual scaled by their own sizes), so e = 2000 (W of 2^-1998, zero as a
+# float) or f = -2000 are decided exactly as e = f = 0.
 def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
     Iinv = np.diag([Fr(1), Fr(3), Fr(3)]).astype(object) / scale_m
     return body(scale_m, Iinv, [(-1, 0, 0), (1, 0, 0)], [Z, Z],
@@ -108,19 +122,28 @@ def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
                 tau=(0, 0, Fy * scale_m * scale_f))
 
 
-@pytest.mark.parametrize("e, f", [(600, 0), (-600, 0), (-100, 0), (0, 700), (0, -700),
-                                  (300, -900)])
+_E = (-1021, -600, -100, -30, 0, 600, 1000, 2000)
+_F = (-2000, -700, 0, 700, 1019)
+
+
+@pytest.mark.parametrize("e, f", list(itertools.product(_E, _F)) + [(300, -900)])
 def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
     """A stays, B slips along +y (not along the push (1, 4)): T = ((-1, 3/4), (0, -5/2)),
-    a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py).
+    a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py), scaled as
+    derived above.
 
     Forces by 2^-700 (f = -700) were complete=False before the fix in
     _cone_feasible.analyse: the all-stick set's directions were normalised to 1 while
     its constants were 2^-700, so Clarabel found no Farkas certificate ("no interior
-    point ... not proven empty"); directions are now scaled to the size of q0."""
+    point ... not proven empty"); directions are now scaled to the size of q0.  Masses
+    of 2^-30 and below (e <= -30) were complete=False: the (slip, slip) box search ran
+    in N and s, whose sizes differ by 2^-e, and its float row selection never decided
+    the box around (pi/2, pi/2); it now runs in dimensionless unknowns.  Reactions of
+    2^-2000 or 2^3019 (beyond the doubles) left the all-stick set undecided or raised
+    OverflowError, and the residual was nan; both now measure power-of-two scaled copies."""
     sm, sf = Fr(2) ** e, Fr(2) ** f
     sols = solve_cone(_rod(sm, sf))
-    assert sols.complete and sols.count == 1
+    assert sols.complete and sols.count == 1, sols.summary()
     (s,) = sols.solutions
     assert s.exact and s.modes == ("stick", "slip")
     assert _q(s.tangential) == tuple(tuple(v * sm * sf for v in t)
@@ -129,6 +152,80 @@ def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
     assert _q(s.tangential_accelerations) == ((0, 0), (0, Fr(9, 2) * sf))
     assert _q(s.directions[1]) == (0, 1)
     assert sols.residual < 1e-15
+
+
+def test_rod_beyond_the_float_range_is_refused_by_name():
+    """The limits derived above: W[0, 0] = 4/M reaches 2^1024 at M = 2^-1022, and c[5] =
+    16 2^f at f = 1020; one power of two inside, both are solved (the grid above)."""
+    with pytest.raises(ProblemError, match=r"W entry \(0, 0\) is beyond the float range"):
+        _rod(Fr(2) ** -1022, Fr(1))
+    with pytest.raises(ProblemError, match=r"c entry \(5,\) is beyond the float range"):
+        _rod(Fr(1), Fr(2) ** 1020)
+
+
+def _same_scaled(got, want, k):
+    """got / 2^k is want: exactly for an exact value (fmpq); for a ball the midpoint
+    exactly and the radius within a factor of two."""
+    from flint import arb, fmpq
+
+    if not hasattr(want, "mid"):
+        return not hasattr(got, "mid") and got * fmpq(2) ** -k == want
+    if not hasattr(got, "mid"):
+        return False
+    # midpoints as mantissa * 2^exponent: exact (a product would round to 53 bits)
+    (gm, ge), (wm, we) = got.mid().man_exp(), want.mid().man_exp()
+    same_mid = gm == wm and (gm == 0 or ge - we == k)
+    return same_mid and _f(got.rad() * arb(2) ** -k) <= 2 * _f(want.rad())
+
+
+@pytest.mark.parametrize("e, f", list(itertools.product((-1021, -30, 0, 1000, 2000),
+                                                        (-2000, 0, 1019))))
+def test_rod_with_both_ends_slipping_rescaled_is_the_same_ball(e, f):
+    """Both ends slip (mu = 1/10 < the stick thresholds: p = 2, an irrational root proven
+    by Krawczyk, checked against a convex program in tests/test_circular_cone.py) at mass
+    2^e and forces 2^(e + f): the same count, modes and completeness, and the same balls
+    scaled as derived above -- their midpoints exactly, since the box search and the
+    refinement run in dimensionless unknowns (the same floats and balls at every scale)
+    and arb multiplies by powers of two exactly; radii within a factor of two (arb's
+    radius rounding after the power of two is applied)."""
+    unit = solve_cone(_rod(Fr(1), Fr(1), mu=Fr(1, 10)))
+    sols = solve_cone(_rod(Fr(2) ** e, Fr(2) ** f, mu=Fr(1, 10)))
+    assert unit.complete and unit.count == 1
+    assert sols.complete and sols.count == 1, sols.summary()
+    (u,), (s,) = unit.solutions, sols.solutions
+    assert s.modes == u.modes == ("slip", "slip") and not s.exact
+    pairs = [(s.reactions, u.reactions, e + f),
+             (sum(s.tangential, ()), sum(u.tangential, ()), e + f),
+             (sum(s.tangential_accelerations, ()), sum(u.tangential_accelerations, ()), f),
+             (sum(s.directions.values(), ()), sum(u.directions.values(), ()), 0)]
+    for got, want, k in pairs:
+        for g, w in zip(got, want, strict=True):
+            assert _same_scaled(g, w, k), (g, w, k)
+    assert sols.residual == unit.residual < 1e-15
+
+
+@pytest.mark.parametrize("e, f", [(0, 0), (-1000, 0), (1000, -1000), (-600, 1000)])
+def test_rod_at_the_cone_edge_says_incomplete_at_every_scale_never_two(e, f):
+    """The rod pushed by (3/2, 13/2) at B with mu = 1/2 (unit scale; formulas of
+    tests/test_circular_cone.py, m = L = 1, I_z = 1/3, N = 5): A sticks, B slips along +y
+    with w = 2 L (F_y - mu N_B)/(m L^2 + I_z) = (3/2)(13/2 - 5/2) = 6, a_B = (0, 2 L w) =
+    (0, 12), T_A = (-F_x, m L w - F_y + mu N_B) = (-3/2, 2): |T_A| = 5/2 = mu N_A, A is
+    exactly on its cone.  The solution is unique (with N fixed the tangential problem is a
+    strictly convex program), but the (slip, slip) equations hold the same state as a root
+    with A's slip rate 0 -- a regular root of equations that do not see the sign of s --
+    so no box around it is excluded or proven: the answer must be count 1 with
+    complete=False and that reason, at every scale.  It was count 2: Krawczyk on a float
+    x~ outside a box refined below the floats' resolution "proved" a (slip, slip) solution
+    with slip rate 7e-33."""
+    sm, sf = Fr(2) ** e, Fr(2) ** f
+    sols = solve_cone(_rod(sm, sf, Fx=Fr(3, 2), Fy=Fr(13, 2)))
+    assert sols.count == 1 and not sols.complete, sols.summary()
+    assert any("mode ('slip', 'slip')" in r and "singular or tangential" in r
+               for r in sols.reasons)
+    (s,) = sols.solutions
+    assert s.exact and s.modes == ("stick", "slip")
+    assert _q(s.tangential) == ((Fr(-3, 2) * sm * sf, 2 * sm * sf), (0, Fr(-5, 2) * sm * sf))
+    assert _q(s.tangential_accelerations) == ((0, 0), (0, 12 * sf))
 
 
 # -- residuals are scale-free, huge and tiny forces -------------------------------------------
