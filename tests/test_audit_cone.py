@@ -204,6 +204,33 @@ def test_rod_with_both_ends_slipping_rescaled_is_the_same_ball(e, f):
     assert sols.residual == unit.residual < 1e-15
 
 
+@pytest.mark.parametrize("e", [-1021, -30, 0, 1060, 2000])
+def test_uniqueness_proof_of_an_off_centre_contact_holds_at_every_mass(e):
+    """One contact at p = (1, 0, -1) from the centre of a body of mass M = 2^e (inverse
+    inertia 3/M), mu = 1/4, gravity 10 M and a push (2 M, M): the contact's normal and
+    tangential accelerations are coupled by the rotation (p x n = (0, -1, 0) and p x t1 =
+    (0, -1, 0) share a component), so the decoupled proof does not apply and the LMI's
+    weights prove De Saxce's map strongly monotone.  W = W1/M exactly (rescaling above),
+    so the proof -- a statement about W and mu only, with the weights' eps scaling by
+    1/M -- holds at every M.  At M = 2^-1021 the float W + W^T overflowed ("singular in
+    floats") and at M = 2^2000 analyse raised OverflowError; W is now divided by the
+    power of two of its largest entry before the LMI.  The slip's reaction scales by M."""
+    m = Fr(2) ** e
+
+    def particle(m):
+        return body(m, np.diag([Fr(3)] * 3).astype(object) / m, [(1, 0, -1)], [Z],
+                    tangents={0: (X, Y)}, sticking=(0,), mu=(Fr(1, 4),),
+                    F=(2 * m, m, -10 * m))
+
+    unit, sols = solve_cone(particle(Fr(1))), solve_cone(particle(m))
+    assert unit.complete_by and "strongly monotone" in unit.uniqueness
+    assert sols.complete and sols.count == 1
+    assert (sols.complete_by, sols.uniqueness) == (unit.complete_by, unit.uniqueness)
+    (s,), (u,) = sols.solutions, unit.solutions
+    assert s.modes == u.modes == ("slip",)
+    assert all(_same_scaled(g, w, e) for g, w in zip(s.reactions, u.reactions, strict=True))
+
+
 @pytest.mark.parametrize("e, f", [(0, 0), (-1000, 0), (1000, -1000), (-600, 1000)])
 def test_rod_at_the_cone_edge_says_incomplete_at_every_scale_never_two(e, f):
     """The rod pushed by (3/2, 13/2) at B with mu = 1/2 (unit scale; formulas of
