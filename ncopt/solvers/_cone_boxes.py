@@ -20,6 +20,10 @@ for the q' compressed rows i (q' = 3p when the other contacts are determinate).
   (hence in the box), K(X) disjoint from X proves none (Krawczyk 1969, Moore 1977);
 * otherwise bisects the widest angle.
 
+Every float and ball of the search is computed on the rows of :func:`dimensionless`
+(exact powers of two on the unknowns and the rows), so the search is the same at every
+power-of-two scale of the masses and of the forces.
+
 A box still undecided at the smallest width (a singular root: a threshold, a tangency, or
 a continuum such as static indeterminacy while slipping) stops the proof: the
 combination is reported incomplete and its solutions are searched instead
