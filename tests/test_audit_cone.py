@@ -10,13 +10,14 @@ matrix), refined by Newton.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from cone_bodies import X, Y, Z, body
+from cone_bodies import X, Y, Z, body, box_inverse_inertia
 from cone_bodies import as_float as _f
 from cone_bodies import as_fraction as _q
 
@@ -202,6 +203,50 @@ def test_rod_with_both_ends_slipping_rescaled_is_the_same_ball(e, f):
         for g, w in zip(got, want, strict=True):
             assert _same_scaled(g, w, k), (g, w, k)
     assert sols.residual == unit.residual < 1e-15
+
+
+# The tripod of benchmarks/bench_cone.py: three feet at height -1/2 under a box of
+# half-sizes (1, 1, 1/2), mu = 1/3, gravity 10; pushed by (2, 1) it stays in a continuum
+# of reactions (three feet, six tangential unknowns, three equations), pushed by (8, 1)
+# (> mu N = 10/3 in all) it slides on all three feet: p = 3 > max_slipping, so that
+# combination is searched and verified, never proven -- complete=False with that reason.
+_TRIPOD = [(Fr(1), Fr(0), Fr(-1, 2)), (Fr(-1, 2), Fr(7, 8), Fr(-1, 2)),
+           (Fr(-1, 2), Fr(-7, 8), Fr(-1, 2))]
+
+
+@functools.cache
+def _tripod_answer(e, f, push):
+    m, sf = Fr(2) ** e, Fr(2) ** f
+    F, tau = ((push, 1, -10), (0, Fr(1, 2) if push == 2 else 0, Fr(1, 3)))
+    prob = body(m, box_inverse_inertia(1, Fr(1), Fr(1), Fr(1, 2)) / m, _TRIPOD, [Z] * 3,
+                tangents={j: (X, Y) for j in range(3)}, sticking=range(3), mu=(Fr(1, 3),) * 3,
+                F=tuple(v * m * sf for v in F), tau=tuple(v * m * sf for v in tau))
+    return solve_cone(prob)
+
+
+@pytest.mark.parametrize("e, f", [(-1000, 0), (1000, -1000), (-30, 700)])
+def test_tripod_at_extreme_scales_gives_the_unit_answer(e, f):
+    """Three contacts at masses 2^e and forces 2^(e + f) (rescaling above): the same
+    continuum (all stick, the same dimension) and the same sliding solution (its balls'
+    midpoints scaled exactly), both complete=False with only the reason that three
+    contacts slip beyond max_slipping.  Before, at these scales the two-slipping
+    combinations were left undecided too and the sliding solution was not found at all
+    (count 0 where the unit scale has 1)."""
+    for push in (2, 8):
+        unit, sols = _tripod_answer(0, 0, push), _tripod_answer(e, f, push)
+        assert not sols.complete and sols.count == unit.count
+        assert len(sols.reasons) == len(unit.reasons) == 1
+        assert "3 contacts slip (more than max_slipping = 2)" in sols.reasons[0]
+        assert [(c.modes, c.dimension) for c in sols.continua] == \
+            [(c.modes, c.dimension) for c in unit.continua]
+        assert [s.modes for s in sols.solutions] == [s.modes for s in unit.solutions]
+        for s, u in zip(sols.solutions, unit.solutions, strict=True):
+            assert all(_same_scaled(g, w, e + f) for g, w in zip(s.reactions, u.reactions,
+                                                                 strict=True))
+            assert all(_same_scaled(g, w, f) for g, w in
+                       zip(sum(s.tangential_accelerations, ()),
+                           sum(u.tangential_accelerations, ()), strict=True))
+    assert _tripod_answer(0, 0, 8).count == 1 and _tripod_answer(0, 0, 2).count == math.inf
 
 
 @pytest.mark.parametrize("e", [-1021, -30, 0, 1060, 2000])
