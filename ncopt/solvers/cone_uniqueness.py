@@ -301,9 +301,10 @@ def find_monotone(cp, deadline=None, *, decoupled: bool = True):
     if pivots is not None and all(p > 0 for p in pivots) and len(pivots) == len(W):
         return MonotoneEvidence(weights=(), eps=(), pivots=tuple(_fraction(p) for p in pivots),
                                 margin=0.0, kind="decoupled"), None
-    from ..lcp.exact import binary_exponent, to_float
+    from ..lcp.exact import to_float
+    from ._cone_field import top_exponent
 
-    top = max((binary_exponent(v) for row in W for v in row if v != 0), default=None)
+    top = top_exponent([v for row in W for v in row])
     if top is None:
         return None, "W is zero: no contact is resisted by inertia"
     # W over the power of two of its largest entry (exact): its floats neither overflow
