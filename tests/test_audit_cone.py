@@ -249,6 +249,35 @@ def test_tripod_at_extreme_scales_gives_the_unit_answer(e, f):
     assert _tripod_answer(0, 0, 8).count == 1 and _tripod_answer(0, 0, 2).count == math.inf
 
 
+@pytest.mark.slow
+def test_motion_boxes_exclude_the_diagonal_slide_at_any_scale():
+    """The staying box of tests/test_cone_complete.py (P = 0.2 < mu m g, the diagonal
+    cfr, cbl slipping, cfl, cbr open): no planar motion fits, proven there by the branch
+    and bound over the motion directions.  At mass 2^-600 and forces 2^0 (W by 2^600, c by
+    2^600, derived above) the combination is as empty; the proof failed at every scale but
+    the unit one (its float LPs' margins mixed reactions and accelerations), and is now run
+    on the normalised problem (W, H and c over their largest powers of two), the same at
+    every scale."""
+    import test_cone_scenes as t
+
+    from ncopt._common.deadline import Deadline
+    from ncopt.lcp.exact import to_fraction
+    from ncopt.solvers._cone_data import ConeProblem, build_system
+    from ncopt.solvers._cone_motion import motion_excludes
+    from ncopt.solvers.cone_route import cone_problem_of
+
+    prob = cone_problem_of(t._box(mu=0.3, P=0.2, hp=0.1).problem())
+
+    def scaled(a, k):
+        return np.array([to_fraction(v) * Fr(2) ** k for v in a.flat],
+                        dtype=object).reshape(a.shape)
+
+    big = ConeProblem(scaled(prob.W, 600), scaled(prob.H, 600), scaled(prob.c, 600),
+                      kinds=prob.kinds, sticking=prob.sticking, mu=prob.mu)
+    assert motion_excludes(big, build_system(big, ("open", "slip", "slip", "open")),
+                           Deadline(None))
+
+
 @pytest.mark.parametrize("e", [-1021, -30, 0, 1060, 2000])
 def test_uniqueness_proof_of_an_off_centre_contact_holds_at_every_mass(e):
     """One contact at p = (1, 0, -1) from the centre of a body of mass M = 2^e (inverse

@@ -44,7 +44,7 @@ from ..lcp.balls import as_values, is_exact, show
 from ._cone_feasible import Condition
 
 __all__ = ["ConeProblem", "contact_modes", "ModeSystem", "build_system", "public_mode",
-           "phys_layout", "KINDS"]
+           "phys_layout", "normalised", "KINDS"]
 
 KINDS = ("unilateral", "bilateral")
 
@@ -371,6 +371,29 @@ def phys_values(prob: ConeProblem, system: ModeSystem, F, u_const, free_values, 
         q[lay["at"] + 2 * u], q[lay["at"] + 2 * u + 1] = sslip[j] * x, sslip[j] * y
         q[lay["s"] + system.slipping.index(j)] = sslip[j]
     return q
+
+
+def normalised(prob: ConeProblem) -> ConeProblem:
+    """The problem with W, H over the power of two of their largest entry and c over
+    that of its largest (exact, outputs dropped).
+
+    A solution (N, T, a) of ``prob`` is one (2^(kw - kc) N, 2^(kw - kc) T, 2^-kc a) of
+    the normalised problem and back (``a = W r + H |N| + c`` is homogeneous and every
+    mode condition is a cone), so a combination is empty for both or neither; every
+    power-of-two scale of the masses and forces has the same normalised problem."""
+    from flint import fmpq
+
+    from ._cone_field import top_exponent
+
+    kw = top_exponent(list(prob.W.flat) + list(prob.H.flat)) or 0
+    kc = top_exponent(list(prob.c)) or 0
+
+    def times(a, k):
+        return np.array([fmpq(v) * fmpq(2) ** k if k else v for v in a.flat],
+                        dtype=object).reshape(a.shape)
+
+    return ConeProblem(times(prob.W, -kw), times(prob.H, -kw), times(prob.c, -kc),
+                       kinds=prob.kinds, sticking=prob.sticking, mu=prob.mu, names=prob.names)
 
 
 def combinations(prob: ConeProblem):

@@ -50,6 +50,7 @@ import math
 import numpy as np
 
 from ._cone_accel import admissible_space
+from ._cone_data import build_system, normalised
 from ._cone_field import QQ, affine_solve
 
 __all__ = ["motion_excludes", "MIN_WIDTH", "MAX_BOXES"]
@@ -317,6 +318,10 @@ def motion_excludes(prob, system, deadline, max_boxes: int = MAX_BOXES) -> bool:
     """Is the combination proven empty by the branch and bound over the directions of its
     motion (module notes)?  False when the parametrisation does not apply (a drift, rho <
     2), or a box is neither excluded at ``MIN_WIDTH`` nor within ``max_boxes`` boxes."""
+    # decided on the normalised problem (same emptiness): the margins of its float LPs
+    # are then comparable at every power-of-two scale of the masses and the forces
+    prob = normalised(prob)
+    system = build_system(prob, system.combo, system.fixed)
     setup = _setup(prob, system)
     if setup is None:
         return False
