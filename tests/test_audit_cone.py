@@ -97,24 +97,8 @@ def test_hollow_sphere_rolls_iff_mu_at_least_two_fifths_tan(mu):
 
 
 # -- exact power-of-two rescaling --------------------------------------------------------------
-# The rod of tests/test_circular_cone.py (contacts at x = -1, 1, inertia diag(1, 1/3, 1/3)):
-# mass M = 2^e (inertia 2^e times the unit one) and every applied force 2^(e + f).
-# Contact space: W = J C^-1 J^T with C^-1 = 2^-e C1^-1, so W = 2^-e W1; c = J C^-1 Q with
-# Q = 2^(e + f) Q1, so c = 2^f c1.  If (r, a) solves a = W1 r + c1 with the modes'
-# conditions, then (2^(e + f) r, 2^f a) solves a' = W r' + c:
-#     W r' + c = 2^-e W1 2^(e + f) r + 2^f c1 = 2^f (W1 r + c1) = 2^f a = a',
-# and every condition is a cone, kept by a positive factor: N > 0, |T| <= mu N,
-# T = -mu N d and a_t = s d with s > 0 (s scales by 2^f, d does not change), gdd >= 0.
-# The map is a bijection (inverse factors), so the count, the modes and completeness are
-# the same, reactions scale by 2^(e + f), accelerations by 2^f, slip directions not at all.
-# Where the doubles stop: the solver's searches run in floats of the data, so an entry of
-# W or c at or beyond 2^1024 is refused by name.  The rod's largest entries are W[0, 0] =
-# 1/M + 3 (p x n)_y^2 / M = 4/M (contact A: p x z = (0, 1, 0), Iinv_yy = 3/M) and c[5] =
-# 2^f (F_y + L tau_z / I_z) = 2^f (4 + 12) = 16 2^f (B's y row): e >= -1021 and f <= 1019.
-# Below there is no limit: the data are exact, and every decision is made on power-of-two
-# normalised copies of them (the box search in dimensionless unknowns, the feasibility
-# sets and the residual scaled by their own sizes), so e = 2000 (W of 2^-1998, zero as a
-# float) or f = -2000 are decided exactly as e = f = 0.
+# The rod of tests/test_circular_cone.py at mass 2^e and forces 2^(e + f); the scaling law
+# and where the doubles stop are derived in test_rod_rescaled_by_powers_of_two_scales_exactly.
 def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
     Iinv = np.diag([Fr(1), Fr(3), Fr(3)]).astype(object) / scale_m
     return body(scale_m, Iinv, [(-1, 0, 0), (1, 0, 0)], [Z, Z],
@@ -131,7 +115,26 @@ _F = (-2000, -700, 0, 700, 1019)
 def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
     """A stays, B slips along +y (not along the push (1, 4)): T = ((-1, 3/4), (0, -5/2)),
     a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py), scaled as
-    derived above.
+    derived here.
+
+    The rod of tests/test_circular_cone.py (contacts at x = -1, 1, inertia diag(1, 1/3, 1/3)):
+    mass M = 2^e (inertia 2^e times the unit one) and every applied force 2^(e + f).
+    Contact space: W = J C^-1 J^T with C^-1 = 2^-e C1^-1, so W = 2^-e W1; c = J C^-1 Q with
+    Q = 2^(e + f) Q1, so c = 2^f c1.  If (r, a) solves a = W1 r + c1 with the modes'
+    conditions, then (2^(e + f) r, 2^f a) solves a' = W r' + c:
+        W r' + c = 2^-e W1 2^(e + f) r + 2^f c1 = 2^f (W1 r + c1) = 2^f a = a',
+    and every condition is a cone, kept by a positive factor: N > 0, |T| <= mu N,
+    T = -mu N d and a_t = s d with s > 0 (s scales by 2^f, d does not change), gdd >= 0.
+    The map is a bijection (inverse factors), so the count, the modes and completeness are
+    the same, reactions scale by 2^(e + f), accelerations by 2^f, slip directions not at all.
+    Where the doubles stop: the solver's searches run in floats of the data, so an entry of
+    W or c at or beyond 2^1024 is refused by name.  The rod's largest entries are W[0, 0] =
+    1/M + 3 (p x n)_y^2 / M = 4/M (contact A: p x z = (0, 1, 0), Iinv_yy = 3/M) and c[5] =
+    2^f (F_y + L tau_z / I_z) = 2^f (4 + 12) = 16 2^f (B's y row): e >= -1021 and f <= 1019.
+    Below there is no limit: the data are exact, and every decision is made on power-of-two
+    normalised copies of them (the box search in dimensionless unknowns, the feasibility
+    sets and the residual scaled by their own sizes), so e = 2000 (W of 2^-1998, zero as a
+    float) or f = -2000 are decided exactly as e = f = 0.
 
     Forces by 2^-700 (f = -700) were complete=False before the fix in
     _cone_feasible.analyse: the all-stick set's directions were normalised to 1 while
@@ -156,8 +159,9 @@ def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
 
 
 def test_rod_beyond_the_float_range_is_refused_by_name():
-    """The limits derived above: W[0, 0] = 4/M reaches 2^1024 at M = 2^-1022, and c[5] =
-    16 2^f at f = 1020; one power of two inside, both are solved (the grid above)."""
+    """The limits derived in the rod's rescaling test: W[0, 0] = 4/M reaches 2^1024 at
+    M = 2^-1022, and c[5] = 16 2^f at f = 1020; one power of two inside, both are solved
+    (that test's grid)."""
     with pytest.raises(ProblemError, match=r"W entry \(0, 0\) is beyond the float range"):
         _rod(Fr(2) ** -1022, Fr(1))
     with pytest.raises(ProblemError, match=r"c entry \(5,\) is beyond the float range"):
@@ -182,12 +186,12 @@ def _same_scaled(got, want, k):
 @pytest.mark.parametrize("e, f", list(itertools.product((-1021, -30, 0, 1000, 2000),
                                                         (-2000, 0, 1019))))
 def test_rod_with_both_ends_slipping_rescaled_is_the_same_ball(e, f):
-    """Both ends slip (mu = 1/10 < the stick thresholds: p = 2, an irrational root proven
-    by Krawczyk, checked against a convex program in tests/test_circular_cone.py) at mass
-    2^e and forces 2^(e + f): the same count, modes and completeness, and the same balls
-    scaled as derived above -- their midpoints exactly, since the box search and the
-    refinement run in dimensionless unknowns (the same floats and balls at every scale)
-    and arb multiplies by powers of two exactly; radii within a factor of two (arb's
+    """Both ends slip (mu = 1/10 < the stick thresholds: p = 2, an irrational root proven by
+    Krawczyk, checked against a convex program in tests/test_circular_cone.py) at mass 2^e
+    and forces 2^(e + f): the same count, modes and completeness, and the same balls scaled
+    as derived in the rod's rescaling test -- their midpoints exactly, since the box search
+    and the refinement run in dimensionless unknowns (the same floats and balls at every
+    scale) and arb multiplies by powers of two exactly; radii within a factor of two (arb's
     radius rounding after the power of two is applied)."""
     unit = solve_cone(_rod(Fr(1), Fr(1), mu=Fr(1, 10)))
     sols = solve_cone(_rod(Fr(2) ** e, Fr(2) ** f, mu=Fr(1, 10)))
@@ -226,7 +230,7 @@ def _tripod_answer(e, f, push):
 
 @pytest.mark.parametrize("e, f", [(-1000, 0), (1000, -1000), (-30, 700)])
 def test_tripod_at_extreme_scales_gives_the_unit_answer(e, f):
-    """Three contacts at masses 2^e and forces 2^(e + f) (rescaling above): the same
+    """Three contacts at masses 2^e and forces 2^(e + f) (the rod's rescaling test): the same
     continuum (all stick, the same dimension) and the same sliding solution (its balls'
     midpoints scaled exactly), both complete=False with only the reason that three
     contacts slip beyond max_slipping.  Before, at these scales the two-slipping
@@ -251,13 +255,13 @@ def test_tripod_at_extreme_scales_gives_the_unit_answer(e, f):
 
 @pytest.mark.slow
 def test_motion_boxes_exclude_the_diagonal_slide_at_any_scale():
-    """The staying box of tests/test_cone_complete.py (P = 0.2 < mu m g, the diagonal
-    cfr, cbl slipping, cfl, cbr open): no planar motion fits, proven there by the branch
-    and bound over the motion directions.  At mass 2^-600 and forces 2^0 (W by 2^600, c by
-    2^600, derived above) the combination is as empty; the proof failed at every scale but
-    the unit one (its float LPs' margins mixed reactions and accelerations), and is now run
-    on the normalised problem (W, H and c over their largest powers of two), the same at
-    every scale."""
+    """The staying box of tests/test_cone_complete.py (P = 0.2 < mu m g, the diagonal cfr, cbl
+    slipping, cfl, cbr open): no planar motion fits, proven there by the branch and bound
+    over the motion directions. At mass 2^-600 and forces 2^0 (W by 2^600, c by 2^600,
+    derived in the rod's rescaling test) the combination is as empty; the proof failed at
+    every scale but the unit one (its float LPs' margins mixed reactions and accelerations),
+    and is now run on the normalised problem (W, H and c over their largest powers of two),
+    the same at every scale."""
     import test_cone_scenes as t
 
     from ncopt._common.deadline import Deadline
@@ -284,7 +288,7 @@ def test_uniqueness_proof_of_an_off_centre_contact_holds_at_every_mass(e):
     inertia 3/M), mu = 1/4, gravity 10 M and a push (2 M, M): the contact's normal and
     tangential accelerations are coupled by the rotation (p x n = (0, -1, 0) and p x t1 =
     (0, -1, 0) share a component), so the decoupled proof does not apply and the LMI's
-    weights prove De Saxce's map strongly monotone.  W = W1/M exactly (rescaling above),
+    weights prove De Saxce's map strongly monotone.  W = W1/M exactly (the rod's rescaling test),
     so the proof -- a statement about W and mu only, with the weights' eps scaling by
     1/M -- holds at every M.  At M = 2^-1021 the float W + W^T overflowed ("singular in
     floats") and at M = 2^2000 analyse raised OverflowError; W is now divided by the
