@@ -104,11 +104,13 @@ def test_a_number_beyond_the_float_range_is_a_named_error(rod, value):
 
 
 # -- the slip at the instant ---------------------------------------------------------
-@pytest.mark.xfail(strict=True, reason="design rule (tests/test_geometry.py::test_slip_speed_at_"
-                   "the_zero_threshold, the rolling ball of tests/test_rounded.py): a slip "
-                   "<= 1e-9 max(1, |qdot|) is zero slip, so a rod turning at >= ~1e9 rad/s "
-                   "with its end sliding at 1 is modelled as sticking; deciding it on the "
-                   "exact slip broke those rules (fix reverted)")
+@pytest.mark.xfail(strict=True, reason="design rule (ncopt.mechanics.instant.negligible): a "
+                   "slip is zero when |slip_j| <= 1e-9 sum_i |T_ji qdot_i| (in space the "
+                   "lengths of its vector terms B^T Jv_i qdot_i), relative to the terms it "
+                   "is made of; the end's slip -1 is made of terms ~l thetadot = 1e10..1e17, "
+                   "and 1e-9 of ~2e10 is 20 > 1, so it is zero and the rod sticks; deciding "
+                   "it on the exact slip would make rolling bodies (float slips ~1e-17 of "
+                   "unit terms) slide")
 @pytest.mark.parametrize("thetadot", [1e10, 1e16, 1e17])
 def test_a_fast_turning_rod_still_slides(rod, thetadot):
     """problems/painleve_rod.py: qdot = (-1 - l sin(th) thd, l cos(th) thd, thd), so the
@@ -454,11 +456,13 @@ def test_numpy_numbers_as_options_and_values(tripod):
         ncopt.thresholds(tripod, "mu", (5, 8), samples=True)
 
 
-@pytest.mark.xfail(strict=True, reason="design rule (tests/test_geometry.py::test_slip_speed_at_"
-                   "the_zero_threshold, the rolling ball of tests/test_rounded.py): a slip "
-                   "<= 1e-9 max(1, |qdot|) is zero slip, so a rod turning at >= ~1e9 rad/s "
-                   "with its end sliding at 1 is modelled as sticking; deciding it on the "
-                   "exact slip broke those rules (fix reverted)")
+@pytest.mark.xfail(strict=True, reason="design rule (ncopt.mechanics.instant.negligible): a "
+                   "slip is zero when |slip_j| <= 1e-9 sum_i |T_ji qdot_i| (in space the "
+                   "lengths of its vector terms B^T Jv_i qdot_i), relative to the terms it "
+                   "is made of; the end's slip -1 is made of terms ~l thetadot = 1e10..1e17, "
+                   "and 1e-9 of ~2e10 is 20 > 1, so it is zero and the rod sticks; deciding "
+                   "it on the exact slip would make rolling bodies (float slips ~1e-17 of "
+                   "unit terms) slide")
 @pytest.mark.parametrize("thetadot", [1e10, 1e17])
 def test_a_fast_turning_rod_in_space_still_slides(thetadot, prec300):
     """problems/painleve_rod_3d.py at beta = 0 is the planar rod (its docstring): the end

@@ -784,15 +784,13 @@ def test_a_planar_angle_outside_its_domain_at_the_instant_is_refused_naming_the_
     assert _spinning_disk(lambda th: -th).mechanics["slip"][0] == -1.25
 
 
-@pytest.mark.xfail(strict=True, reason="the zero-slip rule |slip| <= 1e-9 max(1, |qdot|) is "
-                   "absolute below unit speeds: small lengths make a sliding contact stick")
 def test_lengths_times_2_minus_30_keep_the_modes():
     """The same homogeneity as above with L = 2^-30, M = 2^40: the touching points slip at
-    r L omega ~ 1e-10 .. 1e-8 m/s while omega is unchanged, so the zero-slip threshold
-    ``1e-9 max(1, max |qdot|)`` (mechanics/instant.py, geometry.py, cone_contacts.py,
-    urdf.py, sweeps) takes both sliding contacts for rolling ones: a different problem
-    (sticking contacts, other solutions) is answered with complete=True.  A rule relative
-    to the terms that make up the slip (``|T| |qdot|`` per contact) would be scale-free."""
+    r L omega ~ 1e-10 .. 1e-8 m/s while omega is unchanged.  The former zero-slip
+    threshold ``1e-9 max(1, max |qdot|)`` took both sliding contacts for rolling ones (a
+    different problem answered with complete=True); the rule relative to the terms that
+    make up each slip (``|slip_j| <= 1e-9 sum_i |T_ji qdot_i|``,
+    :func:`ncopt.mechanics.instant.negligible`) is scale-free: both still slide."""
     spec = _floor_and_wall(0)
     L, M = 2.0**-30, 2.0**40
     small = {**spec, "m": spec["m"] * M, "inertia": spec["inertia"] * M * L * L,

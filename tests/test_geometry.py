@@ -339,15 +339,28 @@ def test_3d_rod_is_invariant_under_power_of_two_rescaling(scale, mass):
 
 
 def test_slip_speed_at_the_zero_threshold():
-    # The slip direction is a direction: a tiny but decidable slip (2^-20) gives the same
-    # friction row as a unit one; at or below the zero threshold (1e-9 times the larger of
-    # 1 and the largest velocity, the rule of planar contacts too) it is sticking.
+    """The slip direction is a direction: a tiny but decidable slip (2^-20) gives the same
+    friction row as a unit one.  Zero is relative to the terms the slip is made of
+    (:func:`ncopt.mechanics.instant.negligible`: ``|v| <= 1e-9 sum_i |B^T Jv_i qdot_i|``).
+    At thetadot = 0 the end's velocity is the centre's alone, ``speed * s``, so its terms
+    are of the size of the slip itself: 1e-12 is a slip (same row), not zero (under the
+    former absolute rule ``1e-9 max(1, max |qdot|)`` it was).  With thetadot = 1 the end's
+    velocity is the centre's ``speed s + l e'`` minus ``l e'``, terms of size
+    ``l |e'| = 1``, and 1e-12 <= 1e-9 is zero: a contact at rest (the circular cone).
+    The smallest subnormal speed 5e-324 is at rest either way: its squared length
+    underflows, so the float slip speed is exactly 0."""
     scene = ncopt.load_scene(ROD3)
     unit, tiny = scene.problem(beta=0.4), scene.problem(beta=0.4, speed=2.0**-20)
     np.testing.assert_allclose(tiny.mechanics["T"], unit.mechanics["T"], rtol=1e-12)
     np.testing.assert_allclose(tiny.H, unit.H, rtol=1e-12)
-    for speed in (1e-12, 5e-324):  # the second is the smallest subnormal
-        assert ncopt.as_problem(scene.problem(beta=0.4, speed=speed)).cone is not None
+    alone = scene.problem(beta=0.4, speed=1e-12)
+    assert ncopt.as_problem(alone).cone is None
+    np.testing.assert_allclose(alone.mechanics["T"], unit.mechanics["T"], rtol=1e-12)
+    assert ncopt.as_problem(scene.problem(beta=0.4, speed=1e-12, thetadot=1.0)).cone \
+        is not None
+    for thetadot in (0.0, 1.0):  # the smallest subnormal
+        assert ncopt.as_problem(scene.problem(beta=0.4, speed=5e-324,
+                                              thetadot=thetadot)).cone is not None
 
 
 def test_unit_normal_tolerance():

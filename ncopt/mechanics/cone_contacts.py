@@ -240,7 +240,7 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
     at rest with friction; ``dimensions`` per contact (2, 3 or None).
     """
     from .._common import validate as iv
-    from .contact_problem import ZERO_SLIP
+    from .instant import negligible, rate_terms
 
     n = len(coordinate_names)
     C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
@@ -256,22 +256,28 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
         if not np.all(np.isfinite(arr)):
             raise SceneError(f"{label} is not finite at {dict(parameters)}")
         arrays[label] = arr
-    lscale = max(1.0, float(np.max(np.abs(arrays["q"]), initial=0.0)))
-    vscale = max(1.0, float(np.max(np.abs(arrays["qdot"]), initial=0.0)))
     slip = arrays["slip"].copy()
     T = np.array(T, dtype=float)
+    # the zero rule, each value against its terms (as instant_fields): the rows of J and T
+    # times qdot, the gap's J_ji q_i; a 3D contact's slip comes decided (0 at rest, its
+    # row 0: ContactGeometry.check), so only the planar ones are decided here
+    closed = negligible(arrays["gap"], arrays["J"] * arrays["q"][None, :])
+    sustained = negligible(arrays["gap_rate"],
+                           rate_terms(arrays["J"], arrays["qdot"], arrays["gap_rate"]))
+    with np.errstate(invalid="ignore"):
+        resting = negligible(slip, rate_terms(T, arrays["qdot"], slip))
+    resting = np.where(np.equal(dimensions, 3), slip == 0, resting)
     for j, name in enumerate(contact_names):
-        if abs(arrays["gap"][j]) > ZERO_SLIP * lscale:
+        if not closed[j]:
             raise SceneError(f"contact {name!r} is not closed at the given state (gap "
                              f"{arrays['gap'][j]:.3g}); ncopt treats active contacts only")
-        if abs(arrays["gap_rate"][j]) > ZERO_SLIP * vscale:
+        if not sustained[j]:
             raise SceneError(f"contact {name!r} is opening or closing at the given state (gap "
                              f"rate {arrays['gap_rate'][j]:.3g}); sustained contact needs 0")
         if arrays["mu"][j] < 0:
             raise SceneError(f"contact {name!r}: friction coefficient mu must be "
                              f"non-negative, got {arrays['mu'][j]}")
-        at_rest = abs(slip[j]) <= ZERO_SLIP * vscale
-        if at_rest:
+        if resting[j]:
             slip[j] = 0.0
             T[j] = 0.0
             if arrays["mu"][j] > 0 and dimensions[j] != 3:
@@ -305,11 +311,7 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
                               coordinate_names=tuple(coordinate_names), load_forces=forces)
 
 
-def sticking_3d(dimensions, slip, mu, qdot) -> tuple:
-    """The 3D contacts at rest with friction (zero slip relative to the velocity scale)."""
-    from .contact_problem import ZERO_SLIP
-
-    vscale = max(1.0, float(np.max(np.abs(qdot), initial=0.0)))
-    return tuple(j for j, d in enumerate(dimensions)
-                 if d == 3 and abs(slip[j]) <= ZERO_SLIP * vscale and mu[j] > 0)
-
+def sticking_3d(dimensions, slip, mu) -> tuple:
+    """The 3D contacts at rest with friction: their slip, decided by the zero rule
+    (:meth:`ncopt.mechanics.geometry.ContactGeometry.check`, the URDF rows), is 0."""
+    return tuple(j for j, d in enumerate(dimensions) if d == 3 and slip[j] == 0 and mu[j] > 0)

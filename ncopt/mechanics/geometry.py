@@ -168,7 +168,10 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
     expressions of the parameters at the instant, for :class:`ContactGeometry`:
     ``"normal"`` (a normal that depends on the parameters), ``"radius"`` (a radius that
     does), ``"angle"`` (theta and ``d theta/dq``, a rounded body in the plane: finite) and
-    ``"rotation"`` (R and ``d vec(R)/dq``, a rounded body in space).
+    ``"rotation"`` (R and ``d vec(R)/dq``, a rounded body in space), and for the zero
+    rule (:func:`ncopt.mechanics.instant.negligible`) ``"gap terms"`` (with an origin:
+    ``n_k p_k``, ``n_k origin_k`` and r, the terms of the gap) and ``"slip rows"`` (in
+    space: ``B^T Jv``, whose columns times qdot are the slip's vector terms).
     ``plane`` (3D only, else None) is ``(B^T Jv, B)``: the rows of the touching material
     point's velocity along the tangent basis ``B = [t1 t2]`` of n
     (:func:`ncopt.mechanics.cone_contacts.tangent_basis`), for a contact at rest.
@@ -200,6 +203,9 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
         check_symbols(c.origin, list(parameters), f"{what}: origin (a fixed point of the "
                       "surface, so it may depend on the parameters only)")
         gap = ca.dot(n, p - c.origin) - (r if rounded else 0)
+        # the terms the gap is the sum of, for the zero rule (ContactGeometry.check)
+        checks.append(("gap terms", ca.substitute(ca.vertcat(
+            ca.times(n, p), ca.times(n, c.origin), r if rounded else 0), *instant)))
     Jp = ca.jacobian(p, q)
     vp = ca.mtimes(Jp, qd)
     planar = p.numel() == 2
@@ -235,6 +241,8 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
 
         basis = tangent_basis(n)
         plane = (ca.mtimes(basis.T, Jv), basis)
+        # the slip's vector terms (columns of B^T Jv times qdot), for the zero rule
+        checks.append(("slip rows", ca.substitute(plane[0], *instant)))
     return gap, t_row, slip, checks, plane
 
 
@@ -269,13 +277,18 @@ class ContactGeometry:
                               " at the default parameters")
         return geometry
 
-    def check_values(self, names, pv, where: str) -> None:
-        """Normals of unit length, radii >= 0 and rotations orthonormal at ``pv``."""
+    def check_values(self, names, pv, where: str) -> dict:
+        """Normals of unit length, radii >= 0 and rotations orthonormal at ``pv``; returns
+        the terms at ``pv`` (``{(what, j): values}`` for ``"gap terms"`` and ``"slip
+        rows"``, see :func:`point_contact_terms`)."""
         if self.checks is None:
-            return
+            return {}
+        terms = {}
         for (what, j), value in zip(self.items, self.checks.call([pv]), strict=True):
             value = np.array(value, dtype=float).reshape(-1, order="F")
-            if what == "normal":
+            if what in ("gap terms", "slip rows"):
+                terms[what, j] = value
+            elif what == "normal":
                 check_unit_normal(names[j], value, where)
             elif what == "radius":
                 if not (np.isfinite(value[0]) and value[0] >= 0):
@@ -289,27 +302,46 @@ class ContactGeometry:
             else:
                 check_rotation(names[j], value[:9].reshape(3, 3, order="F"),
                                value[9:].reshape(-1, 9).T, where)
+        return terms
 
     def check(self, names, pv, out, parameters, *, cone: bool = False) -> list:
         """Refuse what the point form cannot model here; return ``out`` ready for reduction.
 
+        The gaps and the 3D slips of point contacts are decided here, by the zero rule
+        :func:`ncopt.mechanics.instant.negligible`, and set to exactly 0 when zero: a gap
+        ``n . (p - origin) - r`` against its terms ``n_k p_k``, ``n_k origin_k``, ``r``
+        and the coordinates' parts ``J_ji q_i`` (a plane through the touching point is
+        closed by construction); the slip speed ``|v_t|`` of a 3D contact against the
+        lengths ``|B^T Jv_i qdot_i|`` of its vector terms (the tangent-plane rows
+        ``B^T Jv`` times qdot, column by column).  A frame of a URDF comes with its slip
+        decided (:mod:`ncopt.mechanics.urdf`: exactly 0 at rest).  Planar slips are
+        decided with the others (:func:`ncopt.mechanics.instant.instant_fields`).
+
         ``cone``: the scene has the tangent planes of its 3D contacts, so a 3D contact at
         rest with friction is a circular-cone contact (:mod:`ncopt.mechanics.cone_contacts`),
         not refused; its friction row is then zero like a frictionless one's."""
-        from .contact_problem import ZERO_SLIP
+        from .instant import negligible
 
-        _, _, _, _, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
-        self.check_values(names, pv, f" at {dict(parameters)}")
-        lscale = max(1.0, float(np.max(np.abs(q_at), initial=0.0)))
-        vscale = max(1.0, float(np.max(np.abs(qd_at), initial=0.0)))
-        Tt = Tt.copy()
+        _, _, _, J, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
+        terms = self.check_values(names, pv, f" at {dict(parameters)}")
+        q_at, qd_at = q_at.reshape(-1), qd_at.reshape(-1)
+        Tt, g = Tt.copy(), g.copy()
         for j, name in enumerate(names):
-            if self.origin_given[j] and abs(g[j, 0]) > ZERO_SLIP * lscale:
+            if self.dimensions[j] is None:
+                continue  # a contact given by its gap: decided with the others
+            if self.origin_given[j] and not negligible(g[j, 0], np.concatenate(
+                    [terms[("gap terms", j)], J[j] * q_at])):
                 raise SceneError(f"contact {name!r}: the contact point is not on its surface at "
                                  f"the given state: n.(p - origin) = {g[j, 0]:.6g} (minus the "
                                  "radius for a rounded body; the origin must be a point of the "
                                  "surface; leave it out to put the surface through the point)")
-            if self.dimensions[j] == 3 and not abs(v[j, 0]) > ZERO_SLIP * vscale:
+            g[j, 0] = 0.0
+            if self.dimensions[j] != 3:
+                continue
+            rows = terms.get(("slip rows", j))
+            lengths = () if rows is None else np.hypot(
+                *(rows.reshape(2, -1, order="F") * qd_at[None, :]))
+            if negligible(v[j, 0], lengths):
                 if mu[j, 0] != 0 and not cone:
                     raise SceneError(
                         f"contact {name!r} does not slip at the given state (slip speed "
@@ -318,6 +350,7 @@ class ContactGeometry:
                         "contacts are planar only); give the contact a sliding velocity")
                 Tt[j] = 0.0  # frictionless or in the cone: no sliding direction
                 v[j, 0] = 0.0
+        out[7] = g
         out[5] = Tt
         if len(out) > 12:
             # Tdot qdot serves sticking contacts only, which are planar; for a 3D contact the

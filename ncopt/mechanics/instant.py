@@ -12,14 +12,62 @@ from ..errors import ProblemError, SceneError
 from .friction import checked_laws
 from .reduction import reduce_mechanics
 
-__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "instant_fields"]
+__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "instant_fields", "negligible",
+           "rate_terms"]
 
 KINDS = ("bilateral", "unilateral")
 #: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
 MODES = ("open", "stick", "slip", "sliding")
 
-#: Relative size below which a gap, gap rate or slip velocity counts as zero.
+#: Relative size below which a gap, gap rate or slip velocity counts as zero: relative to
+#: the terms it is the sum of (:func:`negligible`).
 ZERO_SLIP = 1e-9
+
+
+def negligible(value, terms):
+    """Whether a sum is zero at the instant, relative to the terms it is made of.
+
+    The one zero rule of a slip, a gap rate and a gap (every module that decides one
+    calls this): ``value = sum_i terms_i`` (up to rounding) is zero when
+
+        |value| <= ZERO_SLIP * sum_i |terms_i|,
+
+    e.g. the slip ``s_j = sum_i T_ji qdot_i`` of contact j against the sizes
+    ``|T_ji qdot_i|`` of its terms.  The rule is scale-free: lengths, masses and the
+    time scale multiply value and terms alike, so a body 2^-30 m long slipping at
+    1e-10 m/s slides, and a rolling ball whose float slip is 1e-17 from terms of size
+    1 rolls.  An exact 0 is zero whatever the terms (also NaN ones: a 3D contact at rest
+    has no slip direction), so a body at rest, with all terms 0, is at rest.  A vector
+    sum (the slip of a 3D contact) passes the lengths of its vector terms.
+
+    Parameters
+    ----------
+    value : float or array (...)
+    terms : array (..., m)
+        The terms of each value (last axis; m = 0 allowed: only an exact 0 is zero).
+
+    Returns
+    -------
+    bool or bool array (...)
+    """
+    value = np.asarray(value, dtype=float)
+    terms = np.asarray(terms, dtype=float)
+    scale = np.sum(np.abs(terms), axis=-1) if terms.size else np.zeros(value.shape)
+    with np.errstate(invalid="ignore"):
+        out = (value == 0) | (np.abs(value) <= ZERO_SLIP * scale)
+    return bool(out) if out.ndim == 0 else out
+
+
+def rate_terms(rows, qdot, value):
+    """The terms of ``value_j = sum_i rows_ji qdot_i + e_j`` for :func:`negligible`:
+    ``rows_ji qdot_i`` and the explicit remainder ``e_j = value_j - rows_j . qdot`` (a
+    time term, e.g. a moving surface; rounding otherwise), ``(k, n + 1)``."""
+    rows = np.asarray(rows, dtype=float)
+    qdot = np.asarray(qdot, dtype=float)
+    value = np.asarray(value, dtype=float)
+    products = rows * qdot[..., None, :]
+    rest = value - products.sum(axis=-1)
+    return np.concatenate([products, rest[..., None]], axis=-1)
 
 
 def checked_fields(problem) -> dict:
@@ -69,7 +117,14 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     :meth:`ncopt.ContactProblem.from_mechanics_values`): the data checked (a symmetric
     positive definite C, finite arrays, closed contacts, a friction law's first slope),
     the sticking contacts found (zero slip, with friction), and the reduction to contact
-    space (:func:`ncopt.mechanics.reduction.reduce_mechanics`)."""
+    space (:func:`ncopt.mechanics.reduction.reduce_mechanics`).
+
+    Zero is decided by :func:`negligible`, each value against its terms: the slip
+    ``slip_j`` against ``T_ji qdot_i`` and the remainder ``slip_j - T_j . qdot`` (an
+    explicit time term, e.g. a moving belt under a body at rest), the gap rate likewise
+    with the rows of J, and the gap ``gap_j`` against the coordinates' parts ``J_ji q_i``
+    (the position terms this function sees; the geometry of point contacts,
+    :class:`~ncopt.mechanics.geometry.ContactGeometry`, decides their gaps first)."""
     n = len(coordinate_names)
     C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
     if not np.allclose(C, C.T, rtol=1e-12, atol=1e-14 * max(1.0, np.abs(C).max())):
@@ -92,14 +147,16 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
         arrays[label] = arr
     h, Q, J, T, slip = (arrays[x] for x in ("h", "Q", "J", "T", "slip"))
     gap, gap_rate, mu, q, qdot = (arrays[x] for x in ("gap", "gap_rate", "mu", "q", "qdot"))
-    lscale = max(1.0, float(np.max(np.abs(q))))
-    vscale = max(1.0, float(np.max(np.abs(qdot))))
-    stuck = np.abs(slip) <= ZERO_SLIP * vscale
+    # the zero rule (negligible): each value against its terms -- the slip's and the gap
+    # rate's rows times qdot (and an explicit time term), the gap's J_ji q_i
+    stuck = negligible(slip, rate_terms(T, qdot, slip))
+    closed = negligible(gap, J * q[None, :])
+    sustained = negligible(gap_rate, rate_terms(J, qdot, gap_rate))
     for j, name in enumerate(contact_names):
-        if abs(gap[j]) > ZERO_SLIP * lscale:
+        if not closed[j]:
             raise SceneError(f"contact {name!r} is not closed at the given state "
                              f"(gap {gap[j]:.3g}); ncopt treats active contacts only")
-        if abs(gap_rate[j]) > ZERO_SLIP * vscale:
+        if not sustained[j]:
             raise SceneError(f"contact {name!r} is opening or closing at the given state "
                              f"(gap rate {gap_rate[j]:.3g}); sustained contact needs 0")
         if mu[j] < 0:

@@ -384,7 +384,7 @@ class Scene:
         if self._load_force_function is not None:
             dQ = np.array(self._load_force_function(pv), dtype=float)
             forces = {n: dQ[:, i].copy() for i, n in enumerate(self.parameter_set.loads)}
-        at_rest = sticking_3d(dims, v.reshape(-1), mu.reshape(-1), qd_at.reshape(-1)) \
+        at_rest = sticking_3d(dims, v.reshape(-1), mu.reshape(-1)) \
             if cone else ()
         if at_rest and self._laws is not None:
             # the cone solver takes one coefficient per contact: a law's first slope

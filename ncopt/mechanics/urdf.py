@@ -46,7 +46,8 @@ import numpy as np
 from .._common import validate as iv
 from ..errors import SceneError
 from .cone_contacts import tangent_basis_values
-from .contact_problem import KINDS, ZERO_SLIP
+from .contact_problem import KINDS
+from .instant import negligible
 from .parameters import Parameters
 
 __all__ = ["FrameContact", "RobotInstant", "robot_instant"]
@@ -245,7 +246,6 @@ def _contact_rows(pin, model, data, q, v, contacts):
     # angular drift (qdd = 0) of each frame: the rolling term r n x alpha of a round foot
     ang = [np.array(pin.getFrameAcceleration(
         model, data, f, pin.LOCAL_WORLD_ALIGNED).angular) for f in ids]
-    vscale = max(1.0, float(np.max(np.abs(v), initial=0.0)))
     rows = []
     for c, J6, a, alpha in zip(contacts, Js, acc, ang, strict=True):
         n = np.array(c.normal) / np.linalg.norm(c.normal)
@@ -254,14 +254,17 @@ def _contact_rows(pin, model, data, q, v, contacts):
         # the touching material point: omega x (-r n) = r n x omega (rows of J6[3:])
         Jm = J + c.radius * np.cross(n, J6[3:], axis=0) if c.radius > 0 else J
         vp = Jm @ v
-        if abs(rate) > ZERO_SLIP * vscale:
+        B = tangent_basis_values(n)
+        # the zero rule (negligible), each value against its terms: the normal rate's
+        # (n^T J)_i v_i; the slip speed's vector terms B^T Jm_i v_i (their lengths)
+        if not negligible(rate, (n @ J) * v):
             how = "separating from" if rate > 0 else "moving into"
             raise SceneError(f"contact {c.frame!r}: the frame is {how} its surface at the given "
                              f"state (normal velocity n . dp/dt = {rate:.6g}); ncopt treats "
                              "sustained contacts only, so the normal velocity must be 0")
         vt = vp - n * float(n @ vp)
         slip = float(np.linalg.norm(vt))
-        if not slip > ZERO_SLIP * vscale:
+        if negligible(slip, np.hypot(*((B.T @ Jm) * v[None, :]))):
             # at rest: no direction (Scene.problem decides per mu: the circular cone)
             t_row = np.full(model.nv, np.nan)
             slip = 0.0
@@ -269,7 +272,6 @@ def _contact_rows(pin, model, data, q, v, contacts):
             t_row = (vt / slip) @ Jm
         # the tangent plane (mechanics/cone_contacts.py): rows B^T Jm and their drift,
         # d/dt of the touching point's velocity a + r n x alpha with n fixed
-        B = tangent_basis_values(n)
         drift = a + c.radius * np.cross(n, alpha) if c.radius > 0 else a
         rows.append((n @ J, float(n @ a), t_row, slip, rate, B.T @ Jm, B.T @ drift, B))
     return rows

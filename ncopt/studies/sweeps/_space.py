@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...mechanics.contact_problem import ZERO_SLIP as _ZERO_SLIP
+from ...mechanics.instant import negligible, rate_terms
 from ...mechanics.reduction import reduce_mechanics
 
 __all__ = ["ContactSpace", "Points", "unique_rows"]
@@ -126,8 +126,12 @@ class ContactSpace:
         Q, mu = per_point["Q"][:, :, 0], per_point["mu"][:, :, 0]
         qd = vals["qdot"][:, :, 0]
         slip = vals["v"][:, :, 0]
-        vscale = np.maximum(1.0, np.abs(qd).max(axis=1, initial=0.0))
-        stuck = np.abs(slip) <= _ZERO_SLIP * vscale[:, None]
+        # the zero rule of Scene.problem (instant_fields): each slip against its terms
+        # T_ji qdot_i (and the remainder); an exact 0 is zero, its row NaN or not.  A 3D
+        # contact's row is its slip speed's (u^T Jv), whose terms are no larger than the
+        # vector terms Scene.problem weighs (ContactGeometry.check)
+        with np.errstate(invalid="ignore"):
+            stuck = negligible(slip, rate_terms(vals["T"], qd, slip))
         # a 3D contact at rest has no slip direction (its friction row is 0/0): it is
         # a circular-cone contact when it has friction, decided per point like sticking
         vals["T"][stuck] = 0.0
