@@ -240,7 +240,7 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
     at rest with friction; ``dimensions`` per contact (2, 3 or None).
     """
     from .._common import validate as iv
-    from .instant import negligible, rate_terms
+    from .instant import gap_terms, negligible, rate_terms
 
     n = len(coordinate_names)
     C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
@@ -261,7 +261,7 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
     # the zero rule, each value against its terms (as instant_fields): the rows of J and T
     # times qdot, the gap's J_ji q_i; a 3D contact's slip comes decided (0 at rest, its
     # row 0: ContactGeometry.check), so only the planar ones are decided here
-    closed = negligible(arrays["gap"], arrays["J"] * arrays["q"][None, :])
+    closed = negligible(arrays["gap"], gap_terms(arrays["J"], arrays["q"]))
     sustained = negligible(arrays["gap_rate"],
                            rate_terms(arrays["J"], arrays["qdot"], arrays["gap_rate"]))
     with np.errstate(invalid="ignore"):

@@ -320,17 +320,18 @@ class ContactGeometry:
         ``cone``: the scene has the tangent planes of its 3D contacts, so a 3D contact at
         rest with friction is a circular-cone contact (:mod:`ncopt.mechanics.cone_contacts`),
         not refused; its friction row is then zero like a frictionless one's."""
-        from .instant import negligible
+        from .instant import gap_terms, negligible
 
         _, _, _, J, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
         terms = self.check_values(names, pv, f" at {dict(parameters)}")
-        q_at, qd_at = q_at.reshape(-1), qd_at.reshape(-1)
+        coordinates = gap_terms(J, q_at)
+        qd_at = qd_at.reshape(-1)
         Tt, g = Tt.copy(), g.copy()
         for j, name in enumerate(names):
             if self.dimensions[j] is None:
                 continue  # a contact given by its gap: decided with the others
             if self.origin_given[j] and not negligible(g[j, 0], np.concatenate(
-                    [terms[("gap terms", j)], J[j] * q_at])):
+                    [terms[("gap terms", j)], coordinates[j]])):
                 raise SceneError(f"contact {name!r}: the contact point is not on its surface at "
                                  f"the given state: n.(p - origin) = {g[j, 0]:.6g} (minus the "
                                  "radius for a rounded body; the origin must be a point of the "

@@ -12,8 +12,8 @@ from ..errors import ProblemError, SceneError
 from .friction import checked_laws
 from .reduction import reduce_mechanics
 
-__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "instant_fields", "negligible",
-           "rate_terms"]
+__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "gap_terms", "instant_fields",
+           "negligible", "rate_terms"]
 
 KINDS = ("bilateral", "unilateral")
 #: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
@@ -56,6 +56,17 @@ def negligible(value, terms):
     with np.errstate(invalid="ignore"):
         out = (value == 0) | (np.abs(value) <= ZERO_SLIP * scale)
     return bool(out) if out.ndim == 0 else out
+
+
+def gap_terms(J, q):
+    """The position terms of the gaps for :func:`negligible`: the coordinates' parts
+    ``J_ji q_i`` (k, n); none (k, 0) when q is not the coordinates of the velocities
+    (a URDF's quaternion: 7 entries for 6 velocities; its gaps are 0 by construction)."""
+    J = np.asarray(J, dtype=float)
+    q = np.asarray(q, dtype=float).reshape(-1)
+    if J.shape[-1] != q.size:
+        return np.zeros(J.shape[:-1] + (0,))
+    return J * q
 
 
 def rate_terms(rows, qdot, value):
@@ -150,7 +161,7 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     # the zero rule (negligible): each value against its terms -- the slip's and the gap
     # rate's rows times qdot (and an explicit time term), the gap's J_ji q_i
     stuck = negligible(slip, rate_terms(T, qdot, slip))
-    closed = negligible(gap, J * q[None, :])
+    closed = negligible(gap, gap_terms(J, q))
     sustained = negligible(gap_rate, rate_terms(J, qdot, gap_rate))
     for j, name in enumerate(contact_names):
         if not closed[j]:
