@@ -154,7 +154,7 @@ class ContactSpace:
             v[~finite] = 0.0
         C = vals["C"]
         C[~finite] = np.eye(C.shape[1])
-        bad = ~finite | ~(np.linalg.eigvalsh(0.5 * (C + np.swapaxes(C, 1, 2)))[:, 0] > 0)
+        bad = ~finite | ~_positive_definite(C)
         C[bad] = np.eye(C.shape[1])
         invalid = invalid | bad[inverse]
         if not reduce:
@@ -176,6 +176,20 @@ class Points:
     sticking: np.ndarray
     invalid: np.ndarray
     mu: np.ndarray | None = None
+
+
+def _positive_definite(C: np.ndarray) -> np.ndarray:
+    """Per matrix of the stack C (m, n, n), whether its symmetric part is positive
+    definite, scale-free: decided on ``D^-1/2 C D^-1/2`` (D its diagonal, positive), a
+    congruence, so that masses and inertias of very different sizes (a body 2^-30 m
+    long: inertia ~1e-18 beside the mass) do not drown the smallest eigenvalue in the
+    rounding of the largest, as Scene.problem's Cholesky factorisation does not."""
+    C = 0.5 * (C + np.swapaxes(C, 1, 2))
+    d = np.diagonal(C, axis1=1, axis2=2)
+    ok = (d > 0).all(axis=1)
+    s = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
+    ok[ok] = np.linalg.eigvalsh((C * s[:, :, None] * s[:, None, :])[ok])[:, 0] > 0
+    return ok
 
 
 def unique_rows(A: np.ndarray):
