@@ -312,12 +312,14 @@ def test_a_robot_keeps_its_modes_at_every_speed():
 # -- a sweep decides as the scalar path ---------------------------------------------------------
 def test_a_sweep_at_a_small_scale_agrees_with_the_scalar_path():
     """The sweep's batch (studies/sweeps/_space.py) decides zero slip by the same rule as
-    Scene.problem: at lengths 2^-30 the lobes slide (slips ~1e-9 .. 1e-8) and take the
-    batched path, never the per-point one; the rolling disk at that scale sticks at every
-    point; every point's answer is the scalar path's."""
+    Scene.problem: at lengths 2^-40 the lobes slide (slips ~1e-12 .. 1e-11) and take the
+    batched path, never the per-point one (under the former absolute rule they were
+    contacts at rest); the rolling disk at that scale sticks at every point; every
+    point's answer is the scalar path's.  (Masses 2^20: inertia 2^-60 beside the mass
+    2^21, which the sweep's positive-definiteness check must take as it is.)"""
     from ncopt.studies.sweeps._space import ContactSpace
 
-    L = 2.0**-30
+    L = 2.0**-40
     grid = {"mu_floor": [0.2, 0.7, 1.4, 2.5], "mu_wall": [0.3, 1.2, 2.6]}
     lobes = _lobes(L, 2.0**20, 1.0)
     names = lobes.parameter_set.names
