@@ -127,9 +127,12 @@ class ContactSpace:
         qd = vals["qdot"][:, :, 0]
         slip = vals["v"][:, :, 0]
         # the zero rule of Scene.problem (instant_fields): each slip against its terms
-        # T_ji qdot_i (and the remainder); an exact 0 is zero, its row NaN or not.  A 3D
-        # contact's row is its slip speed's (u^T Jv), whose terms are no larger than the
-        # vector terms Scene.problem weighs (ContactGeometry.check)
+        # T_ji qdot_i and the remainder; an exact 0 is zero, its row NaN or not (a 3D
+        # contact at rest, or a URDF frame, whose slip comes decided).  A 3D point
+        # contact's row is its slip speed's Jacobian u^T Jv: terms |u . Jv_i qdot_i| no
+        # larger than the lengths Scene.problem weighs (ContactGeometry.check), equal for
+        # a slip along one direction -- the two rules agree but on a rounding-level slip
+        # across every term's direction
         with np.errstate(invalid="ignore"):
             stuck = negligible(slip, rate_terms(vals["T"], qd, slip))
         # a 3D contact at rest has no slip direction (its friction row is 0/0): it is
