@@ -259,7 +259,7 @@ def test_a_ball_in_space_keeps_its_mode_at_every_scale(L, S, sliding):
     assert math.isclose(sols[0].reactions[0], M * g * math.cos(TILT), rel_tol=1e-12)
 
 
-# -- a robot (URDF): velocities scaled --------------------------------------------------------------
+# -- a robot (URDF): velocities scaled ---------------------------------------------------------
 FOOT_A, FOOT_B = np.array([0.12, -0.04, -0.09]), np.array([-0.1, 0.08, 0.05])
 N_A, N_B = np.array([0.0, 0.0, 1.0]), np.array([-0.48, 0.6, 0.64])
 
