@@ -104,19 +104,24 @@ def test_a_number_beyond_the_float_range_is_a_named_error(rod, value):
 
 
 # -- the slip at the instant ---------------------------------------------------------
-@pytest.mark.xfail(strict=True, reason="design rule (ncopt.mechanics.instant.negligible): a "
-                   "slip is zero when |slip_j| <= 1e-9 sum_i |T_ji qdot_i| (in space the "
-                   "lengths of its vector terms B^T Jv_i qdot_i), relative to the terms it "
-                   "is made of; the end's slip -1 is made of terms ~l thetadot = 1e10..1e17, "
-                   "and 1e-9 of ~2e10 is 20 > 1, so it is zero and the rod sticks; deciding "
-                   "it on the exact slip would make rolling bodies (float slips ~1e-17 of "
-                   "unit terms) slide")
+#: why a fast-turning rod's sliding end is taken as at rest (a design decision)
+FAST_ROD_RULE = (
+    "design rule (ncopt.mechanics.instant.negligible): a slip is zero when |slip_j| <= "
+    "1e-9 sum_i |T_ji qdot_i| (in space the lengths of its vector terms B^T Jv_i qdot_i), "
+    "relative to the terms it is made of; the end's slip -1 is made of terms ~l thetadot "
+    "= 1e10..1e17, and 1e-9 of ~2e10 is 20 > 1, so it is zero and the rod sticks; deciding "
+    "it on the exact slip would make rolling bodies (float slips ~1e-17 of unit terms) "
+    "slide")
+
+
+@pytest.mark.xfail(strict=True, reason=FAST_ROD_RULE)
 @pytest.mark.parametrize("thetadot", [1e10, 1e16, 1e17])
 def test_a_fast_turning_rod_still_slides(rod, thetadot):
     """problems/painleve_rod.py: qdot = (-1 - l sin(th) thd, l cos(th) thd, thd), so the
     end's slip x' + l sin(th) th' is exactly -1 (the leading end slides) at every
-    thetadot.  The float check |v| <= 1e-9 max|qdot| called it zero from thetadot ~ 1e9
-    (and at 1e17 the float slip is 0.0 by cancellation), so the rod was made to stick.
+    thetadot.  The zero rule |v| <= 1e-9 (|x'| + |l sin(th) th'|) calls it zero from
+    thetadot ~ 1e9 (and at 1e17 the float slip is 0.0 by cancellation), so the rod is
+    made to stick (FAST_ROD_RULE).
     Sliding, with gdd = a N + c, a = 1 + (l^2/k^2) cos th (cos th - mu sin th) < 0 at
     th = 1.1, mu = 2 (above the threshold 1.3335), and c = l sin(th) thd^2 - g > 0:
     two solutions, N = 0 (lift-off) and N = -c / a."""
@@ -456,20 +461,15 @@ def test_numpy_numbers_as_options_and_values(tripod):
         ncopt.thresholds(tripod, "mu", (5, 8), samples=True)
 
 
-@pytest.mark.xfail(strict=True, reason="design rule (ncopt.mechanics.instant.negligible): a "
-                   "slip is zero when |slip_j| <= 1e-9 sum_i |T_ji qdot_i| (in space the "
-                   "lengths of its vector terms B^T Jv_i qdot_i), relative to the terms it "
-                   "is made of; the end's slip -1 is made of terms ~l thetadot = 1e10..1e17, "
-                   "and 1e-9 of ~2e10 is 20 > 1, so it is zero and the rod sticks; deciding "
-                   "it on the exact slip would make rolling bodies (float slips ~1e-17 of "
-                   "unit terms) slide")
+@pytest.mark.xfail(strict=True, reason=FAST_ROD_RULE)
 @pytest.mark.parametrize("thetadot", [1e10, 1e17])
 def test_a_fast_turning_rod_in_space_still_slides(thetadot, prec300):
     """problems/painleve_rod_3d.py at beta = 0 is the planar rod (its docstring): the end
     slides at `speed` = 1 whatever thetadot, so a = 1 + (l^2/k^2)(cos^2 - mu sin cos) and
-    c = l sin(theta) thetadot^2 - g as in the plane.  The 3D tolerance |v| <= 1e-9
-    max|qdot| made the end a contact at rest (a ConeContactProblem, another mechanism);
-    now it slides: with mu = 2 (a < 0) and c > 0, N = 0 and N = -c / a."""
+    c = l sin(theta) thetadot^2 - g as in the plane.  The zero rule, |v| <= 1e-9 times
+    the lengths of the slip's vector terms (~1.4 thetadot), makes the end a contact at
+    rest (a ConeContactProblem, another mechanism; FAST_ROD_RULE); sliding, with mu = 2
+    (a < 0) and c > 0, it would have N = 0 and N = -c / a."""
     scene = ncopt.load_scene(PROBLEMS / "painleve_rod_3d.py")
     prob = scene.problem(thetadot=thetadot, mu=2.0)
     assert isinstance(prob, ncopt.ContactProblem) and prob.sticking == ()
