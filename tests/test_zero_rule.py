@@ -346,3 +346,21 @@ def test_a_sweep_at_a_small_scale_agrees_with_the_scalar_path():
     solved = ncopt.sweep(disk, grid={"mu": mus}, what="solve")
     for i, mu in enumerate(mus):
         assert solved["count"].values[i] == ncopt.solve(disk.problem(mu=mu)).count
+
+
+@pytest.mark.parametrize("sliding", [False, True], ids=["rolling", "sliding"])
+@pytest.mark.parametrize(("L", "S"), [(SCALES[0], SCALES[0]), (1.0, 1.0), (SCALES[2], SCALES[0]),
+                                      (SCALES[2], SCALES[2])])
+def test_a_sweep_decides_a_ball_in_space_as_the_scalar_path(L, S, sliding):
+    """In space the sweep weighs the slip speed against its friction row's terms
+    ``|u . Jv_i qdot_i|`` (all it has), Scene.problem against the lengths of the vector
+    terms ``|B^T Jv_i qdot_i|``; for the ball (its float slip speed a rounding when it
+    rolls) the two decide alike at every scale: rolling goes to the per-point path (a
+    circular-cone contact), sliding to the batch."""
+    from ncopt.studies.sweeps._space import ContactSpace
+
+    scene = _ball(L, 2.0**-8, S, sliding)
+    P = np.array([[scene.parameters[n]] for n in scene.parameter_set.names])
+    space = ContactSpace(scene, ("mu",)).evaluate(P, reduce=False)
+    assert space.sticking.tolist() == [not sliding]
+    assert (ncopt.as_problem(scene.problem()).cone is not None) == (not sliding)
