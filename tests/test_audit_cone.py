@@ -10,13 +10,14 @@ matrix), refined by Newton.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from cone_bodies import X, Y, Z, body
+from cone_bodies import X, Y, Z, body, box_inverse_inertia
 from cone_bodies import as_float as _f
 from cone_bodies import as_fraction as _q
 
@@ -96,10 +97,8 @@ def test_hollow_sphere_rolls_iff_mu_at_least_two_fifths_tan(mu):
 
 
 # -- exact power-of-two rescaling --------------------------------------------------------------
-# The rod of tests/test_circular_cone.py (contacts at x = -1, 1, inertia diag(1, 1/3, 1/3)):
-# mass M = 2^e and every force 2^(e + f) scales W by 2^-e and c by 2^f, so every reaction
-# scales by 2^(e + f), every acceleration by 2^f, and slip directions do not change --
-# exactly, since W r = a - c is homogeneous and the modes' conditions are cones.
+# The rod of tests/test_circular_cone.py at mass 2^e and forces 2^(e + f); the scaling law
+# and where the doubles stop are derived in test_rod_rescaled_by_powers_of_two_scales_exactly.
 def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
     Iinv = np.diag([Fr(1), Fr(3), Fr(3)]).astype(object) / scale_m
     return body(scale_m, Iinv, [(-1, 0, 0), (1, 0, 0)], [Z, Z],
@@ -108,26 +107,47 @@ def _rod(scale_m, scale_f, Fx=Fr(1), Fy=Fr(4), mu=Fr(1, 2)):
                 tau=(0, 0, Fy * scale_m * scale_f))
 
 
-_MASS_SCALE_XFAIL = pytest.mark.xfail(strict=True, reason=(
-    "not fixed: at mass 2^-100 and below (W scaled up by 2^100) the p = 2 branch and bound "
-    "(_cone_boxes) leaves the (slip, slip) box around (pi/2, pi/2) undecided, so the "
-    "answer is complete=False where the unit-scale problem is complete"))
+_E = (-1021, -600, -100, -30, 0, 600, 1000, 2000)
+_F = (-2000, -700, 0, 700, 1019)
 
 
-@pytest.mark.parametrize("e, f", [(600, 0), pytest.param(-600, 0, marks=_MASS_SCALE_XFAIL),
-                                  pytest.param(-100, 0, marks=_MASS_SCALE_XFAIL),
-                                  (0, 700), (0, -700), (300, -900)])
+@pytest.mark.parametrize("e, f", list(itertools.product(_E, _F)) + [(300, -900)])
 def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
     """A stays, B slips along +y (not along the push (1, 4)): T = ((-1, 3/4), (0, -5/2)),
-    a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py).
+    a_t(B) = (0, 9/2) at unit scale (derived in tests/test_circular_cone.py), scaled as
+    derived here.
+
+    The rod of tests/test_circular_cone.py (contacts at x = -1, 1, inertia diag(1, 1/3, 1/3)):
+    mass M = 2^e (inertia 2^e times the unit one) and every applied force 2^(e + f).
+    Contact space: W = J C^-1 J^T with C^-1 = 2^-e C1^-1, so W = 2^-e W1; c = J C^-1 Q with
+    Q = 2^(e + f) Q1, so c = 2^f c1.  If (r, a) solves a = W1 r + c1 with the modes'
+    conditions, then (2^(e + f) r, 2^f a) solves a' = W r' + c:
+        W r' + c = 2^-e W1 2^(e + f) r + 2^f c1 = 2^f (W1 r + c1) = 2^f a = a',
+    and every condition is a cone, kept by a positive factor: N > 0, |T| <= mu N,
+    T = -mu N d and a_t = s d with s > 0 (s scales by 2^f, d does not change), gdd >= 0.
+    The map is a bijection (inverse factors), so the count, the modes and completeness are
+    the same, reactions scale by 2^(e + f), accelerations by 2^f, slip directions not at all.
+    Where the doubles stop: the solver's searches run in floats of the data, so an entry of
+    W or c at or beyond 2^1024 is refused by name.  The rod's largest entries are W[0, 0] =
+    1/M + 3 (p x n)_y^2 / M = 4/M (contact A: p x z = (0, 1, 0), Iinv_yy = 3/M) and c[5] =
+    2^f (F_y + L tau_z / I_z) = 2^f (4 + 12) = 16 2^f (B's y row): e >= -1021 and f <= 1019.
+    Below there is no limit: the data are exact, and every decision is made on power-of-two
+    normalised copies of them (the box search in dimensionless unknowns, the feasibility
+    sets and the residual scaled by their own sizes), so e = 2000 (W of 2^-1998, zero as a
+    float) or f = -2000 are decided exactly as e = f = 0.
 
     Forces by 2^-700 (f = -700) were complete=False before the fix in
     _cone_feasible.analyse: the all-stick set's directions were normalised to 1 while
     its constants were 2^-700, so Clarabel found no Farkas certificate ("no interior
-    point ... not proven empty"); directions are now scaled to the size of q0."""
+    point ... not proven empty"); directions are now scaled to the size of q0.  Masses
+    of 2^-30 and below (e <= -30) were complete=False: the (slip, slip) box search ran
+    in N and s, whose sizes differ by 2^-e, and its float row selection never decided
+    the box around (pi/2, pi/2); it now runs in dimensionless unknowns.  Reactions of
+    2^-2000 or 2^3019 (beyond the doubles) left the all-stick set undecided or raised
+    OverflowError, and the residual was nan; both now measure power-of-two scaled copies."""
     sm, sf = Fr(2) ** e, Fr(2) ** f
     sols = solve_cone(_rod(sm, sf))
-    assert sols.complete and sols.count == 1
+    assert sols.complete and sols.count == 1, sols.summary()
     (s,) = sols.solutions
     assert s.exact and s.modes == ("stick", "slip")
     assert _q(s.tangential) == tuple(tuple(v * sm * sf for v in t)
@@ -136,6 +156,181 @@ def test_rod_rescaled_by_powers_of_two_scales_exactly(e, f):
     assert _q(s.tangential_accelerations) == ((0, 0), (0, Fr(9, 2) * sf))
     assert _q(s.directions[1]) == (0, 1)
     assert sols.residual < 1e-15
+
+
+def test_rod_beyond_the_float_range_is_refused_by_name():
+    """The limits derived in the rod's rescaling test: W[0, 0] = 4/M reaches 2^1024 at
+    M = 2^-1022, and c[5] = 16 2^f at f = 1020; one power of two inside, both are solved
+    (that test's grid)."""
+    with pytest.raises(ProblemError, match=r"W entry \(0, 0\) is beyond the float range"):
+        _rod(Fr(2) ** -1022, Fr(1))
+    with pytest.raises(ProblemError, match=r"c entry \(5,\) is beyond the float range"):
+        _rod(Fr(1), Fr(2) ** 1020)
+
+
+def _same_scaled(got, want, k):
+    """got / 2^k is want: exactly for an exact value (fmpq); for a ball the midpoint
+    exactly and the radius within a factor of two."""
+    from flint import arb, fmpq
+
+    if not hasattr(want, "mid"):
+        return not hasattr(got, "mid") and got * fmpq(2) ** -k == want
+    if not hasattr(got, "mid"):
+        return False
+    # midpoints as mantissa * 2^exponent: exact (a product would round to 53 bits)
+    (gm, ge), (wm, we) = got.mid().man_exp(), want.mid().man_exp()
+    same_mid = gm == wm and (gm == 0 or ge - we == k)
+    return same_mid and _f(got.rad() * arb(2) ** -k) <= 2 * _f(want.rad())
+
+
+@pytest.mark.parametrize("e, f", list(itertools.product((-1021, -30, 0, 1000, 2000),
+                                                        (-2000, 0, 1019))))
+def test_rod_with_both_ends_slipping_rescaled_is_the_same_ball(e, f):
+    """Both ends slip (mu = 1/10 < the stick thresholds: p = 2, an irrational root proven by
+    Krawczyk, checked against a convex program in tests/test_circular_cone.py) at mass 2^e
+    and forces 2^(e + f): the same count, modes and completeness, and the same balls scaled
+    as derived in the rod's rescaling test -- their midpoints exactly, since the box search
+    and the refinement run in dimensionless unknowns (the same floats and balls at every
+    scale) and arb multiplies by powers of two exactly; radii within a factor of two (arb's
+    radius rounding after the power of two is applied)."""
+    unit = solve_cone(_rod(Fr(1), Fr(1), mu=Fr(1, 10)))
+    sols = solve_cone(_rod(Fr(2) ** e, Fr(2) ** f, mu=Fr(1, 10)))
+    assert unit.complete and unit.count == 1
+    assert sols.complete and sols.count == 1, sols.summary()
+    (u,), (s,) = unit.solutions, sols.solutions
+    assert s.modes == u.modes == ("slip", "slip") and not s.exact
+    pairs = [(s.reactions, u.reactions, e + f),
+             (sum(s.tangential, ()), sum(u.tangential, ()), e + f),
+             (sum(s.tangential_accelerations, ()), sum(u.tangential_accelerations, ()), f),
+             (sum(s.directions.values(), ()), sum(u.directions.values(), ()), 0)]
+    for got, want, k in pairs:
+        for g, w in zip(got, want, strict=True):
+            assert _same_scaled(g, w, k), (g, w, k)
+    assert sols.residual == unit.residual < 1e-15
+
+
+# The tripod of benchmarks/bench_cone.py: three feet at height -1/2 under a box of
+# half-sizes (1, 1, 1/2), mu = 1/3, gravity 10; pushed by (2, 1) it stays in a continuum
+# of reactions (three feet, six tangential unknowns, three equations), pushed by (8, 1)
+# (> mu N = 10/3 in all) it slides on all three feet: p = 3 > max_slipping, so that
+# combination is searched and verified, never proven -- complete=False with that reason.
+_TRIPOD = [(Fr(1), Fr(0), Fr(-1, 2)), (Fr(-1, 2), Fr(7, 8), Fr(-1, 2)),
+           (Fr(-1, 2), Fr(-7, 8), Fr(-1, 2))]
+
+
+@functools.cache
+def _tripod_answer(e, f, push):
+    m, sf = Fr(2) ** e, Fr(2) ** f
+    F, tau = ((push, 1, -10), (0, Fr(1, 2) if push == 2 else 0, Fr(1, 3)))
+    prob = body(m, box_inverse_inertia(1, Fr(1), Fr(1), Fr(1, 2)) / m, _TRIPOD, [Z] * 3,
+                tangents={j: (X, Y) for j in range(3)}, sticking=range(3), mu=(Fr(1, 3),) * 3,
+                F=tuple(v * m * sf for v in F), tau=tuple(v * m * sf for v in tau))
+    return solve_cone(prob)
+
+
+@pytest.mark.parametrize("e, f", [(-1000, 0), (1000, -1000), (-30, 700)])
+def test_tripod_at_extreme_scales_gives_the_unit_answer(e, f):
+    """Three contacts at masses 2^e and forces 2^(e + f) (the rod's rescaling test): the same
+    continuum (all stick, the same dimension) and the same sliding solution (its balls'
+    midpoints scaled exactly), both complete=False with only the reason that three
+    contacts slip beyond max_slipping.  Before, at these scales the two-slipping
+    combinations were left undecided too and the sliding solution was not found at all
+    (count 0 where the unit scale has 1)."""
+    for push in (2, 8):
+        unit, sols = _tripod_answer(0, 0, push), _tripod_answer(e, f, push)
+        assert not sols.complete and sols.count == unit.count
+        assert len(sols.reasons) == len(unit.reasons) == 1
+        assert "3 contacts slip (more than max_slipping = 2)" in sols.reasons[0]
+        assert [(c.modes, c.dimension) for c in sols.continua] == \
+            [(c.modes, c.dimension) for c in unit.continua]
+        assert [s.modes for s in sols.solutions] == [s.modes for s in unit.solutions]
+        for s, u in zip(sols.solutions, unit.solutions, strict=True):
+            assert all(_same_scaled(g, w, e + f) for g, w in zip(s.reactions, u.reactions,
+                                                                 strict=True))
+            assert all(_same_scaled(g, w, f) for g, w in
+                       zip(sum(s.tangential_accelerations, ()),
+                           sum(u.tangential_accelerations, ()), strict=True))
+    assert _tripod_answer(0, 0, 8).count == 1 and _tripod_answer(0, 0, 2).count == math.inf
+
+
+@pytest.mark.slow
+def test_motion_boxes_exclude_the_diagonal_slide_at_any_scale():
+    """The staying box of tests/test_cone_complete.py (P = 0.2 < mu m g, the diagonal cfr, cbl
+    slipping, cfl, cbr open): no planar motion fits, proven there by the branch and bound
+    over the motion directions. At mass 2^-600 and forces 2^0 (W by 2^600, c by 2^600,
+    derived in the rod's rescaling test) the combination is as empty; the proof failed at
+    every scale but the unit one (its float LPs' margins mixed reactions and accelerations),
+    and is now run on the normalised problem (W, H and c over their largest powers of two),
+    the same at every scale."""
+    import test_cone_scenes as t
+
+    from ncopt._common.deadline import Deadline
+    from ncopt.lcp.exact import to_fraction
+    from ncopt.solvers._cone_data import ConeProblem, build_system
+    from ncopt.solvers._cone_motion import motion_excludes
+    from ncopt.solvers.cone_route import cone_problem_of
+
+    prob = cone_problem_of(t._box(mu=0.3, P=0.2, hp=0.1).problem())
+
+    def scaled(a, k):
+        return np.array([to_fraction(v) * Fr(2) ** k for v in a.flat],
+                        dtype=object).reshape(a.shape)
+
+    big = ConeProblem(scaled(prob.W, 600), scaled(prob.H, 600), scaled(prob.c, 600),
+                      kinds=prob.kinds, sticking=prob.sticking, mu=prob.mu)
+    assert motion_excludes(big, build_system(big, ("open", "slip", "slip", "open")),
+                           Deadline(None))
+
+
+@pytest.mark.parametrize("e", [-1021, -30, 0, 1060, 2000])
+def test_uniqueness_proof_of_an_off_centre_contact_holds_at_every_mass(e):
+    """One contact at p = (1, 0, -1) from the centre of a body of mass M = 2^e (inverse
+    inertia 3/M), mu = 1/4, gravity 10 M and a push (2 M, M): the contact's normal and
+    tangential accelerations are coupled by the rotation (p x n = (0, -1, 0) and p x t1 =
+    (0, -1, 0) share a component), so the decoupled proof does not apply and the LMI's
+    weights prove De Saxce's map strongly monotone.  W = W1/M exactly (the rod's rescaling test),
+    so the proof -- a statement about W and mu only, with the weights' eps scaling by
+    1/M -- holds at every M.  At M = 2^-1021 the float W + W^T overflowed ("singular in
+    floats") and at M = 2^2000 analyse raised OverflowError; W is now divided by the
+    power of two of its largest entry before the LMI.  The slip's reaction scales by M."""
+    m = Fr(2) ** e
+
+    def particle(m):
+        return body(m, np.diag([Fr(3)] * 3).astype(object) / m, [(1, 0, -1)], [Z],
+                    tangents={0: (X, Y)}, sticking=(0,), mu=(Fr(1, 4),),
+                    F=(2 * m, m, -10 * m))
+
+    unit, sols = solve_cone(particle(Fr(1))), solve_cone(particle(m))
+    assert unit.complete_by and "strongly monotone" in unit.uniqueness
+    assert sols.complete and sols.count == 1
+    assert (sols.complete_by, sols.uniqueness) == (unit.complete_by, unit.uniqueness)
+    (s,), (u,) = sols.solutions, unit.solutions
+    assert s.modes == u.modes == ("slip",)
+    assert all(_same_scaled(g, w, e) for g, w in zip(s.reactions, u.reactions, strict=True))
+
+
+@pytest.mark.parametrize("e, f", [(0, 0), (-1000, 0), (1000, -1000), (-600, 1000)])
+def test_rod_at_the_cone_edge_says_incomplete_at_every_scale_never_two(e, f):
+    """The rod pushed by (3/2, 13/2) at B with mu = 1/2 (unit scale; formulas of
+    tests/test_circular_cone.py, m = L = 1, I_z = 1/3, N = 5): A sticks, B slips along +y
+    with w = 2 L (F_y - mu N_B)/(m L^2 + I_z) = (3/2)(13/2 - 5/2) = 6, a_B = (0, 2 L w) =
+    (0, 12), T_A = (-F_x, m L w - F_y + mu N_B) = (-3/2, 2): |T_A| = 5/2 = mu N_A, A is
+    exactly on its cone.  The solution is unique (with N fixed the tangential problem is a
+    strictly convex program), but the (slip, slip) equations hold the same state as a root
+    with A's slip rate 0 -- a regular root of equations that do not see the sign of s --
+    so no box around it is excluded or proven: the answer must be count 1 with
+    complete=False and that reason, at every scale.  It was count 2: Krawczyk on a float
+    x~ outside a box refined below the floats' resolution "proved" a (slip, slip) solution
+    with slip rate 7e-33."""
+    sm, sf = Fr(2) ** e, Fr(2) ** f
+    sols = solve_cone(_rod(sm, sf, Fx=Fr(3, 2), Fy=Fr(13, 2)))
+    assert sols.count == 1 and not sols.complete, sols.summary()
+    assert any("mode ('slip', 'slip')" in r and "singular or tangential" in r
+               for r in sols.reasons)
+    (s,) = sols.solutions
+    assert s.exact and s.modes == ("stick", "slip")
+    assert _q(s.tangential) == ((Fr(-3, 2) * sm * sf, 2 * sm * sf), (0, Fr(-5, 2) * sm * sf))
+    assert _q(s.tangential_accelerations) == ((0, 0), (0, 12 * sf))
 
 
 # -- residuals are scale-free, huge and tiny forces -------------------------------------------
