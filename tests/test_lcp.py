@@ -151,9 +151,12 @@ def test_float_array_lcp_owns_readonly_c_ordered_copies(k):
 def test_float_array_lcp_refuses_nonfinite_and_keeps_extreme_finite_entries(k):
     # Non-finite entries anywhere in M or q are refused, naming the argument and the
     # entry, on both fast paths; subnormal and 1e300 entries are finite data, kept to
-    # the bit (1e300 squared overflows: the general path takes them).
+    # the bit (the small fast path screens the top byte of each entry, sign and 7
+    # exponent bits: 2^1008 passes it (exponent 0x7EF), 2^1009 (0x7F0) and 1.7e308 do
+    # not and take the general path, as NaN and infinity do -- a NaN with its sign bit
+    # set too (top byte 0xFF); above k = 64 1e300 squared overflows the sum of squares).
     M, q = np.eye(k), -np.ones(k)
-    for bad in (np.nan, np.inf, -np.inf):
+    for bad in (np.nan, -np.nan, np.copysign(np.nan, -1.0), np.inf, -np.inf):
         for where in ((0, k - 1), (k - 1, 0)):
             Mb = M.copy()
             Mb[where] = bad
@@ -166,7 +169,7 @@ def test_float_array_lcp_refuses_nonfinite_and_keeps_extreme_finite_entries(k):
         with pytest.raises(ncopt.ProblemError,
                            match=rf"q has an? (NaN|infinite) entry at index {k - 1}"):
             ncopt.LCP(M, qb)
-    for scale in (5e-324, 1e-310, 1e300, -1.7e308):
+    for scale in (5e-324, 1e-310, 1e300, 2.0 ** 1008, 2.0 ** 1009, -2.0 ** 1009, -1.7e308):
         lcp = ncopt.LCP(M * scale, q * scale)
         np.testing.assert_array_equal(lcp.M, M * scale)
         np.testing.assert_array_equal(lcp.q, q * scale)

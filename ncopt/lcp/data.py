@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import itertools
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -49,6 +50,13 @@ _VDOT, _ISFINITE, _NDARRAY = np.vdot, math.isfinite, np.ndarray
 #: rows are M and q (``lcp.M.base is lcp.q.base``; one finiteness test), whatever the
 #: input; above, each is copied apart (bytes objects of megabytes are slow to allocate).
 _ONE_BUFFER_K = 64
+#: The byte of a float64's 8 bytes that holds its sign and the top 7 bits of its 11-bit
+#: exponent (the last one in little-endian order).  Where it is 0x7F or 0xFF the exponent
+#: is at least 0x7F0, |x| >= 2^1009: every NaN and infinity, and finite entries near the
+#: float maximum.  Where no entry has it, every entry is finite: two byte searches of
+#: the copy's bytes (``bytes.__contains__`` of an int is a memchr), a fifth of a sum of
+#: squares (``np.vdot``'s call, 0.6 us) at k = 5.
+_TOP_BYTE = 7 if sys.byteorder == "little" else 0
 
 
 def _ratio(a: np.ndarray, b) -> np.ndarray:
@@ -153,9 +161,11 @@ class LCP:
 
     def __init__(self, M, q, name: str = "", _exact=None):
         # the common case first, float64 arrays: no validation layer (the general path
-        # says which entry is not finite, or what else is wrong).  A finite sum of
-        # squares proves every entry finite (a NaN or an infinity stays one); one that
-        # overflows (entries near 1e300) takes the general path, which accepts them.
+        # says which entry is not finite, or what else is wrong).  Finiteness: see
+        # _TOP_BYTE below k = 65; above, a finite sum of squares proves every entry
+        # finite (a NaN or an infinity stays one).  What these screens do not pass
+        # (entries near 1e300 and up, finite or not) takes the general path, which
+        # accepts the finite ones.
         if (type(M) is _NDARRAY and type(q) is _NDARRAY and M.dtype is _F64
                 and q.dtype is _F64 and q.ndim == 1 and type(name) is str):
             k = len(q)
@@ -164,10 +174,13 @@ class LCP:
             elif k <= _ONE_BUFFER_K:
                 # a small problem (where Lemke's whole solve costs microseconds): M's
                 # and q's bytes copied once, C-ordered, into one immutable buffer whose
-                # rows are M and q -- read-only views, and one sum of squares for both
-                # (np.vdot: ndarray.dot is a fifth cheaper but warns when it overflows)
-                W = _NDARRAY((k + 1, k), _F64, M.tobytes() + q.tobytes())
-                if _ISFINITE(_VDOT(W, W)):
+                # rows are M and q (read-only views), taken when no entry's top byte
+                # says exponent >= 0x7F0 (:data:`_TOP_BYTE`); the rest (NaN, infinity,
+                # or finite entries near the float maximum) take the general path
+                data = M.tobytes() + q.tobytes()
+                top = data[_TOP_BYTE::8]
+                if 127 not in top and 255 not in top:
+                    W = _NDARRAY((k + 1, k), _F64, data)
                     d = self.__dict__
                     d["M"] = W[:k]
                     d["q"] = W[k]
