@@ -149,9 +149,26 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
                 balance = 8 if value else 0
             elif not (value is None and key in ("time_limit", "max_pivots")):
                 return None  # an option to check, or a time limit: the general path
+    entry, owner = _ENTRY
     t0 = _CLOCK()
-    code, vcode, ok, pivots, residual, values, pattern = _fast(
-        _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
+    if owner is _KERNELS and owner is not None and k <= _MASK_K:
+        # :func:`_fast` inline, its entry point known: an LCP's arrays up to k = 64 are
+        # the rows of one C-contiguous float64 buffer (LCP.__init__), what it reads
+        values = _EMPTY(2 * k)
+        work = _SPARE_WORK.pop(k, None)
+        if work is None:
+            work = _EMPTY(_WORK[k])
+        code, vcode, ok, fallback, pivots, residual, mask = entry(
+            lcp.M, q, tol, max_pivots, max_pivots, balance, values, work)
+        if fallback:  # the tableau's inverse did not serve: the LU path
+            vcode, _, ok, residual = owner.lemke_fallback(lcp.M, q, work, values)
+        _SPARE_WORK[k] = work
+        pattern = _PATTERNS.get(mask)
+        if pattern is None:
+            pattern = _pattern_of_mask(mask)
+    else:
+        code, vcode, ok, pivots, residual, values, pattern = _fast(
+            _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
     if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
