@@ -159,3 +159,62 @@ def test_the_deferred_index_falls_back_to_the_exact_minor(monkeypatch):
         with monkeypatch.context() as m:
             m.setattr(lemke_module._kernels, "pick", lambda k: Undecided())
             assert s.index == _pattern_solution(M, q, list(s.pattern))[2]
+
+
+def test_the_lean_result_builds_its_solution_on_first_read():
+    # The lean path leaves ``solutions`` pending (one plain tuple record); the first read
+    # builds the one Solution -- the point (4/3, 7/3) of det [[2, 1], [1, 2]] = 3 > 0,
+    # w = 0 on the pattern {0, 1} -- and later reads are the stored tuple.  The result
+    # stays frozen; pickles and copies carry the solutions, not the record; the
+    # proposed float point in info is the solution's z (one array).
+    import copy
+    import dataclasses
+
+    from ncopt.solvers.results import PENDING_SOLUTIONS
+
+    lcp = ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]))
+    ncopt.solve(lcp, method="lemke")
+    sols = ncopt.solve(lcp, method="lemke")
+    d = sols.__dict__
+    assert PENDING_SOLUTIONS in d and "solutions" not in d
+    assert sols.status is ncopt.Status.SOLVED and sols.info["pivots"] >= 1
+    first = sols.solutions
+    assert PENDING_SOLUTIONS not in d and d["solutions"] is first and sols.solutions is first
+    assert len(first) == 1 and type(first[0]) is Solution
+    s = first[0]
+    assert s.exact == (Fraction(4, 3), Fraction(7, 3)) and s.exact_w == (0, 0)
+    assert s.pattern == (0, 1) and s.index == 1 and sols.info["raw_z"][0] is s.z
+    np.testing.assert_array_equal(s.w, [0.0, 0.0])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        sols.solutions = ()
+    for clone in (lambda x: pickle.loads(pickle.dumps(x)), copy.copy, copy.deepcopy):
+        pending = ncopt.solve(lcp, method="lemke")
+        t = clone(pending)
+        assert PENDING_SOLUTIONS not in t.__dict__ and PENDING_SOLUTIONS not in pending.__dict__
+        assert t.count == 1 and t[0].exact == (Fraction(4, 3), Fraction(7, 3))
+    # every reader of the field sees it: count, len, iteration, indexing, residual, dict
+    for read in (lambda r: r.count, len, lambda r: list(r), lambda r: r[0],
+                 lambda r: r.residual, lambda r: r.as_dict()["solutions"]):
+        r = ncopt.solve(lcp, method="lemke")
+        read(r)
+        assert PENDING_SOLUTIONS not in r.__dict__ and len(r.__dict__["solutions"]) == 1
+    check_result(ncopt.solve(lcp, method="lemke"), lcp, proves=False)
+
+
+def test_a_tampered_pending_solution_is_caught_by_the_self_check():
+    # the pending record is what the self-check reads: one whose solution is another
+    # point (z off by 1/3, exact record included) must be caught
+    from ncopt.solvers.results import PENDING_SOLUTIONS
+
+    lcp = ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]))
+    ncopt.solve(lcp, method="lemke")
+    bad = ncopt.solve(lcp, method="lemke")
+    fn, *args = bad.__dict__[PENDING_SOLUTIONS]
+
+    def other(*a):
+        (s,) = fn(*a)
+        s.__dict__[LAZY_RECORD] = (lambda: ((Fraction(5, 3), Fraction(7, 3)), (0, 0), 1),)
+        return (s,)
+    bad.__dict__[PENDING_SOLUTIONS] = (other, *args)
+    with pytest.raises(ContractViolation, match="not a solution"):
+        check_result(bad, lcp, proves=False)

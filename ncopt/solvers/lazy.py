@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import dataclasses
 
-__all__ = ["Deferred", "LAZY_RECORD", "LazyField", "resolve_record", "assembler"]
+__all__ = ["Deferred", "LAZY_RECORD", "LazyField", "PendingField", "resolve_record",
+           "resolve_pending", "assembler"]
 
 
 class Deferred:
@@ -110,6 +111,48 @@ def resolve_record(obj) -> tuple:
     return values
 
 
+class PendingField:
+    """Non-data descriptor of a frozen dataclass field that a hot path may leave pending:
+    ``(fn, *args)`` under the key ``key`` of the object's ``__dict__`` (Lemke's lean
+    path: the ``solutions`` of a :class:`~ncopt.solvers.results.Solutions`, whose
+    :class:`~ncopt.solvers.results.Solution` is then built only if someone reads it).
+    The first read computes ``fn(*args)``, stores it as the field's value and drops the
+    record; from then on the instance's value shadows this descriptor (a plain read).
+    Set on the class after the dataclass is made (its ``__init__`` stores the field as
+    usual, which also shadows it).
+    """
+
+    def __init__(self, name: str, key: str):
+        self.name, self.key = name, key
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        d = obj.__dict__
+        rec = d.get(self.key)
+        if rec is None:
+            if self.name in d:  # (computed by another thread meanwhile)
+                return d[self.name]
+            raise AttributeError(self.name)
+        value = d.setdefault(self.name, rec[0](*rec[1:]))
+        d.pop(self.key, None)
+        return value
+
+
+def resolve_pending(obj) -> None:
+    """Compute every pending field of ``obj`` (:class:`PendingField`), e.g. before it is
+    pickled or copied (the values travel, not the function and its arguments)."""
+    for name, key in _pending_fields(type(obj)):
+        if key in obj.__dict__:
+            getattr(obj, name)
+
+
+def _pending_fields(cls) -> tuple:
+    """``((name, key), ...)`` of the :class:`PendingField` attributes of ``cls``."""
+    return tuple((v.name, v.key) for c in reversed(cls.__mro__) for v in vars(c).values()
+                 if isinstance(v, PendingField))
+
+
 _PARTS: dict = {}
 
 
@@ -134,7 +177,8 @@ def assembler(cls, *names, one: tuple | None = None):
     fields with a ``part`` read).
     ``one=(field, inner_cls, *inner_names)``: field ``field`` is a 1-tuple of an
     ``inner_cls`` assembled from the arguments after those of ``names`` (a
-    :class:`Solutions` of one :class:`Solution`, in one call).
+    :class:`Solutions` of one :class:`Solution`, in one call).  The key of a
+    :class:`PendingField` may stand for its field (its ``(fn, *args)`` record).
 
     For hot paths (``solve(lcp, method="lemke")``: a few microseconds in all) whose
     values are already what ``__init__`` would store; these classes have no
@@ -201,6 +245,8 @@ def _spec(cls):
                       if f.default_factory is not dataclasses.MISSING)
     optional = {f.name for f in fields if f.default is not dataclasses.MISSING}
     record = {LAZY_RECORD} if _record_parts(cls) else set()  # (a pseudo-field)
+    pending = _pending_fields(cls)  # (a pending record in place of its field)
+    record |= {key for _, key in pending}
     _SPECS[cls] = (stored, lazy, factories, frozenset(f.name for f in fields) | record,
-                   optional | {n for n, _ in factories} | record)
+                   optional | {n for n, _ in factories} | record | {n for n, _ in pending})
     return _SPECS[cls]

@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import LAZY_RECORD, Solution, Solutions, assembler
+from .results import LAZY_RECORD, PENDING_SOLUTIONS, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -172,16 +172,16 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
     if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
-        z, w = values[:k], values[k:]
+        z = values[:k]
         if not _ISFINITE(residual):
-            residual = lcp._residual_of(z, w)
-        # exact, exact_w and index: one record (a plain tuple), computed on first access
-        # of any of them
+            residual = lcp._residual_of(z, values[k:])
         info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
         info["pivots"] = pivots
         info["raw_z"] = (z,)
-        return _SOLVED_ONE(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0, info,
-                           z, w, (_exact_record, lcp, pattern), pattern, residual)
+        # the Solution itself is built on first read of ``solutions`` (a plain tuple
+        # record: a third of the result's cost when nobody reads it)
+        return _SOLVED_PENDING(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0,
+                               info, (_one_solution, lcp, z, values, pattern, residual))
     if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -198,10 +198,17 @@ _SOLVED_INFO = {"pivots": 0, "termination": "solution", "verified": True, "inacc
                 "raw_z": None}
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
-_SOLVED_ONE = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
-                        "degenerate", "time", "info",
-                        one=("solutions", Solution, "z", "w", LAZY_RECORD, "pattern",
-                             "residual"))
+_SOLVED_PENDING = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
+                            "degenerate", "time", "info", PENDING_SOLUTIONS)
+_SOLUTION = assembler(Solution, "z", "w", LAZY_RECORD, "pattern", "residual")
+
+
+def _one_solution(lcp, z, values, pattern, residual) -> tuple:
+    """The ``solutions`` of a lean result: its one verified solution, whose exact,
+    exact_w and index are one record (a plain tuple) computed on first access of any
+    of them."""
+    return (_SOLUTION(z, values[len(z):], (_exact_record, lcp, pattern), pattern,
+                      residual),)
 
 
 #: Up to this k the lean path takes the support as a bit mask (an int64 holds 62 bits

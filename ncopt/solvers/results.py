@@ -13,10 +13,18 @@ from enum import Enum
 
 import numpy as np
 
-from .lazy import LAZY_RECORD, Deferred, LazyField, assembler, resolve_record
+from .lazy import (
+    LAZY_RECORD,
+    Deferred,
+    LazyField,
+    PendingField,
+    assembler,
+    resolve_pending,
+    resolve_record,
+)
 
 __all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "LAZY_RECORD",
-           "resolve_record", "assembler"]
+           "PENDING_SOLUTIONS", "resolve_record", "assembler"]
 
 
 class Status(Enum):
@@ -474,3 +482,14 @@ class Solutions:
 
     def __repr__(self) -> str:
         return f"<Solutions: {self.summary()}>"
+
+    def __getstate__(self):
+        # a pickled (or copied) result carries its solutions, not a pending record
+        resolve_pending(self)
+        return self.__dict__
+
+
+#: The key of a :class:`Solutions`' ``__dict__`` that holds its pending ``solutions``,
+#: ``(fn, *args)``: Lemke's lean path builds the :class:`Solution` only when it is read.
+PENDING_SOLUTIONS = "_pending_solutions"
+Solutions.solutions = PendingField("solutions", PENDING_SOLUTIONS)
