@@ -347,6 +347,12 @@ def _work_call(kern, M, q):
         M, q, 1e-12, 1000, 1000, 8, values, work)
     if fallback:
         vcode, _, ok, residual = kern.lemke_fallback(M, q, work, values)
+    else:
+        # the work variant leaves the residual to its caller (the lean path computes
+        # it on first read of the solution): lcp_residual of the values it wrote
+        assert np.isnan(residual)
+        if vcode == 1:
+            residual = kern.lcp_residual(M, q, values[:k].copy(), values[k:].copy())
     return code, vcode, ok, pivots, residual, values, mask, fallback
 
 

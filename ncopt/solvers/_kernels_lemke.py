@@ -506,7 +506,10 @@ def lemke_fast_work(M, q, tol, max_pivots, chunk, iterations, values, work):
     kernel, compiled without reference counting, takes its arrays as they are (an
     array that numba must count costs ~0.1 us to take, one made here ~0.3 to hand
     back).  Returns ``(code, vcode, floats_ok, fallback, pivots, residual, mask)``,
-    scalars only: ``mask`` the support (bit j set iff j is in it); ``fallback`` True
+    scalars only: ``residual`` NaN (not computed: :func:`lcp_residual` of the values,
+    the same floats, is the caller's when it needs it -- Lemke's lean path on first
+    read of its solution) unless the LU path ran; ``mask`` the support (bit j set iff
+    j is in it); ``fallback`` True
     when the tableau's inverse did not serve the verification, which then is the
     caller's to finish with :func:`lemke_fallback` (the LU path allocates)."""
     k = M.shape[0]
@@ -515,7 +518,7 @@ def lemke_fast_work(M, q, tol, max_pivots, chunk, iterations, values, work):
         # (an internal invariant: the kernel writes where it is told, nothing counted)
         raise AssertionError("lemke_fast_work: k <= 62, 2k values and work_size(k) floats")
     code, vcode, ok, fallback, pivots, residual, n, mask = _fast_work(
-        M, q, tol, max_pivots, chunk, iterations, True, work, values)
+        M, q, tol, max_pivots, chunk, iterations, 2, work, values)
     return code, vcode, ok, fallback, pivots, residual, mask
 
 
@@ -532,7 +535,8 @@ def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values
     """:func:`lemke_fast` on its work space, allocating nothing (so compiled without
     reference counting); returns its scalars, ``fallback`` (the tableau's inverse did
     not serve the verification: the caller runs the LU path) and the support's size
-    (the support in ``IW[4k + 3:]``)."""
+    (the support in ``IW[4k + 3:]``).  ``verify``: False, True, or 2 to verify without
+    the residual (NaN)."""
     k = M.shape[0]
     co, ao, wo, no = 3 * k + 3, 4 * k + 3, 5 * k + 3, 6 * k + 3
     exact = _scale.scale_into(M, q, iterations, E, W, TM, k + 2, True)
@@ -571,7 +575,7 @@ def _fast(M, q, tol, max_pivots, chunk, iterations, verify, IW, E, TM, W, values
     vcode, ok, fallback = 0, False, False
     if code == LEMKE_SOLUTION and exact and verify:
         vcode, ok, fallback = _final.verify_basis(TM, W, IW, ao, wo, E, n, values)
-        if vcode == 1:
+        if vcode == 1 and verify != 2:
             residual = _residual(M, q, values, 0, values, k, IW, no)
     return code, vcode, ok, fallback, pivots, residual, n
 

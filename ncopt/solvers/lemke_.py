@@ -173,8 +173,6 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
         z = values[:k]
-        if not _ISFINITE(residual):
-            residual = lcp._residual_of(z, values[k:])
         info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
         info["pivots"] = pivots
         info["raw_z"] = (z,)
@@ -206,9 +204,12 @@ _SOLUTION = assembler(Solution, "z", "w", LAZY_RECORD, "pattern", "residual")
 def _one_solution(lcp, z, values, pattern, residual) -> tuple:
     """The ``solutions`` of a lean result: its one verified solution, whose exact,
     exact_w and index are one record (a plain tuple) computed on first access of any
-    of them."""
-    return (_SOLUTION(z, values[len(z):], (_exact_record, lcp, pattern), pattern,
-                      residual),)
+    of them.  ``residual`` NaN (the compiled entry point leaves it, or it overflowed):
+    :meth:`ncopt.LCP.residual` of the verified values, by the same compiled kernel."""
+    w = values[len(z):]
+    if not _ISFINITE(residual):
+        residual = lcp._residual_of(z, w)
+    return (_SOLUTION(z, w, (_exact_record, lcp, pattern), pattern, residual),)
 
 
 #: Up to this k the lean path takes the support as a bit mask (an int64 holds 62 bits
