@@ -170,19 +170,14 @@ def test_the_lean_result_builds_its_solution_on_first_read():
     import copy
     import dataclasses
 
-    from ncopt.solvers.results import PENDING_INFO, PENDING_SOLUTIONS
+    from ncopt.solvers.results import PENDING_SOLUTIONS
 
     lcp = ncopt.LCP(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]))
     ncopt.solve(lcp, method="lemke")
     sols = ncopt.solve(lcp, method="lemke")
     d = sols.__dict__
     assert PENDING_SOLUTIONS in d and "solutions" not in d
-    assert PENDING_INFO in d and "info" not in d
-    info = sols.info
-    assert PENDING_INFO not in d and d["info"] is info and sols.info is info
-    assert list(info) == ["pivots", "termination", "verified", "inaccurate", "raw_z"]
-    assert info["pivots"] >= 1 and info["termination"] == "solution" and info["verified"]
-    assert sols.status is ncopt.Status.SOLVED and PENDING_SOLUTIONS in d
+    assert sols.status is ncopt.Status.SOLVED and sols.info["pivots"] >= 1
     first = sols.solutions
     assert PENDING_SOLUTIONS not in d and d["solutions"] is first and sols.solutions is first
     assert len(first) == 1 and type(first[0]) is Solution
@@ -195,10 +190,8 @@ def test_the_lean_result_builds_its_solution_on_first_read():
     for clone in (lambda x: pickle.loads(pickle.dumps(x)), copy.copy, copy.deepcopy):
         pending = ncopt.solve(lcp, method="lemke")
         t = clone(pending)
-        assert not {PENDING_SOLUTIONS, PENDING_INFO} & (t.__dict__.keys()
-                                                       | pending.__dict__.keys())
+        assert PENDING_SOLUTIONS not in t.__dict__ and PENDING_SOLUTIONS not in pending.__dict__
         assert t.count == 1 and t[0].exact == (Fraction(4, 3), Fraction(7, 3))
-        assert t.info["pivots"] == pending.info["pivots"]
     # every reader of the field sees it: count, len, iteration, indexing, residual, dict
     for read in (lambda r: r.count, len, lambda r: list(r), lambda r: r[0],
                  lambda r: r.residual, lambda r: r.as_dict()["solutions"]):

@@ -219,9 +219,7 @@ def _stores(cls, names, var, values, scope) -> list[str]:
     missing = sorted(fields - set(names) - optional)
     if unknown or missing:
         raise TypeError(f"{cls.__name__}: unknown fields {unknown}, missing {missing}")
-    pending = {key: name for name, key in _pending_fields(cls)}
-    given = set(names) | {pending[n] for n in names if n in pending}
-    made = [(n, f) for n, f in factories if n not in given]
+    made = [(n, f) for n, f in factories if n not in names]
     scope.update({f"{var}_cls": cls, f"{var}_defaults": stored,
                   **{f"{var}_made{i}": f for i, (_, f) in enumerate(made)}})
     body = [f"{var} = new({var}_cls)", f"d = {var}.__dict__"]

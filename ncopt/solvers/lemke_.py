@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import LAZY_RECORD, PENDING_INFO, PENDING_SOLUTIONS, Solution, Solutions, assembler
+from .results import LAZY_RECORD, PENDING_SOLUTIONS, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -173,11 +173,13 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
         z = values[:k]
-        # the Solution and the info dict are built on first read of ``solutions``,
-        # ``info`` (plain tuple records: a third of the result's cost when unread)
+        info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
+        info["pivots"] = pivots
+        info["raw_z"] = (z,)
+        # the Solution itself is built on first read of ``solutions`` (a plain tuple
+        # record: a third of the result's cost when nobody reads it)
         return _SOLVED_PENDING(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0,
-                               (_solved_info, pivots, z),
-                               (_one_solution, lcp, z, values, pattern, residual))
+                               info, (_one_solution, lcp, z, values, pattern, residual))
     if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -195,16 +197,7 @@ _SOLVED_INFO = {"pivots": 0, "termination": "solution", "verified": True, "inacc
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
 _SOLVED_PENDING = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
-                            "degenerate", "time", PENDING_INFO, PENDING_SOLUTIONS)
-
-
-def _solved_info(pivots, z) -> dict:
-    """The ``info`` of a lean result's verified solution (the general path's keys in its
-    order; ``raw_z`` the proposed float point, the solution's z)."""
-    info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
-    info["pivots"] = pivots
-    info["raw_z"] = (z,)
-    return info
+                            "degenerate", "time", "info", PENDING_SOLUTIONS)
 _SOLUTION = assembler(Solution, "z", "w", LAZY_RECORD, "pattern", "residual")
 
 

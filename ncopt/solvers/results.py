@@ -24,7 +24,7 @@ from .lazy import (
 )
 
 __all__ = ["Solution", "Solutions", "Physics", "Status", "Deferred", "LAZY_RECORD",
-           "PENDING_SOLUTIONS", "PENDING_INFO", "resolve_record", "assembler"]
+           "PENDING_SOLUTIONS", "resolve_record", "assembler"]
 
 
 class Status(Enum):
@@ -489,9 +489,7 @@ class Solutions:
         return self.__dict__
 
 
-#: The keys of a :class:`Solutions`' ``__dict__`` that hold its pending ``solutions`` and
-#: ``info``, ``(fn, *args)`` each: Lemke's lean path builds its :class:`Solution` and
-#: its info dict only when they are read.
-PENDING_SOLUTIONS, PENDING_INFO = "_pending_solutions", "_pending_info"
+#: The key of a :class:`Solutions`' ``__dict__`` that holds its pending ``solutions``,
+#: ``(fn, *args)``: Lemke's lean path builds the :class:`Solution` only when it is read.
+PENDING_SOLUTIONS = "_pending_solutions"
 Solutions.solutions = PendingField("solutions", PENDING_SOLUTIONS)
-Solutions.info = PendingField("info", PENDING_INFO)
