@@ -42,7 +42,7 @@ from ..lcp.data import LCP
 from . import _kernels
 from ._backend import BackendResult, Deferred, FoundSolution, Status
 from ._exactcheck import analyse_pattern, found_solution, polish, scaling, verified_piece
-from .results import LAZY_RECORD, Solution, Solutions, assembler
+from .results import LAZY_RECORD, PENDING_SOLUTIONS, Solution, Solutions, assembler
 
 __all__ = ["lemke_", "lemke_lean"]
 
@@ -149,22 +149,37 @@ def lemke_lean(lcp, options: dict) -> Solutions | None:
                 balance = 8 if value else 0
             elif not (value is None and key in ("time_limit", "max_pivots")):
                 return None  # an option to check, or a time limit: the general path
+    entry, owner = _ENTRY
     t0 = _CLOCK()
-    code, vcode, ok, pivots, residual, values, pattern = _fast(
-        _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
+    if owner is _KERNELS and owner is not None and k <= _MASK_K:
+        # :func:`_fast` inline, its entry point known: an LCP's arrays up to k = 64 are
+        # the rows of one C-contiguous float64 buffer (LCP.__init__), what it reads
+        values = _EMPTY(2 * k)
+        work = _SPARE_WORK.pop(k, None)
+        if work is None:
+            work = _EMPTY(_WORK[k])
+        code, vcode, ok, fallback, pivots, residual, mask = entry(
+            lcp.M, q, tol, max_pivots, max_pivots, balance, values, work)
+        if fallback:  # the tableau's inverse did not serve: the LU path
+            vcode, _, ok, residual = owner.lemke_fallback(lcp.M, q, work, values)
+        _SPARE_WORK[k] = work
+        pattern = _PATTERNS.get(mask)
+        if pattern is None:
+            pattern = _pattern_of_mask(mask)
+    else:
+        code, vcode, ok, pivots, residual, values, pattern = _fast(
+            _KERNELS or _compiled(), lcp.M, q, tol, max_pivots, max_pivots, balance)
     if code == _SOLUTION_CODE:
         if not (vcode == 1 and ok):
             return None  # not verified in floats: decided exactly on the general path
-        z, w = values[:k], values[k:]
-        if not _ISFINITE(residual):
-            residual = lcp._residual_of(z, w)
-        # exact, exact_w and index: one record (a plain tuple), computed on first access
-        # of any of them
+        z = values[:k]
         info = _SOLVED_INFO.copy()  # (half the cost of a dict display of 5 keys)
         info["pivots"] = pivots
         info["raw_z"] = (z,)
-        return _SOLVED_ONE(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0, info,
-                           z, w, (_exact_record, lcp, pattern), pattern, residual)
+        # the Solution itself is built on first read of ``solutions`` (a plain tuple
+        # record: a third of the result's cost when nobody reads it)
+        return _SOLVED_PENDING(lcp, lcp, "lemke", _SOLVED, False, False, _CLOCK() - t0,
+                               info, (_one_solution, lcp, z, values, pattern, residual))
     if code == _kernels.LEMKE_RAY or code == _kernels.LEMKE_MAX_PIVOTS:
         info = {"pivots": int(pivots), "termination": _TERMINATION[code], "verified": False,
                 "inaccurate": False, "message": _MESSAGES[code]}
@@ -181,10 +196,20 @@ _SOLVED_INFO = {"pivots": 0, "termination": "solution", "verified": True, "inacc
                 "raw_z": None}
 _SOLUTIONS = assembler(Solutions, "problem", "lcp", "method", "status", "solutions",
                        "complete", "degenerate", "time", "info")
-_SOLVED_ONE = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
-                        "degenerate", "time", "info",
-                        one=("solutions", Solution, "z", "w", LAZY_RECORD, "pattern",
-                             "residual"))
+_SOLVED_PENDING = assembler(Solutions, "problem", "lcp", "method", "status", "complete",
+                            "degenerate", "time", "info", PENDING_SOLUTIONS)
+_SOLUTION = assembler(Solution, "z", "w", LAZY_RECORD, "pattern", "residual")
+
+
+def _one_solution(lcp, z, values, pattern, residual) -> tuple:
+    """The ``solutions`` of a lean result: its one verified solution, whose exact,
+    exact_w and index are one record (a plain tuple) computed on first access of any
+    of them.  ``residual`` NaN (the compiled entry point leaves it, or it overflowed):
+    :meth:`ncopt.LCP.residual` of the verified values, by the same compiled kernel."""
+    w = values[len(z):]
+    if not _ISFINITE(residual):
+        residual = lcp._residual_of(z, w)
+    return (_SOLUTION(z, w, (_exact_record, lcp, pattern), pattern, residual),)
 
 
 #: Up to this k the lean path takes the support as a bit mask (an int64 holds 62 bits
