@@ -11,6 +11,7 @@ import numpy as np
 
 from ..._common.frozen import FrozenMapping
 from ...errors import SolverError
+from ..cones import dot, integer_direction
 from .families import Geometry, ResolvedFamily, milp_outside, unit_vector
 from .results import AdversarialLoad, ConeEvidence, NoSolutionCertificate
 
@@ -32,10 +33,13 @@ def exact_in_family(cs, fam: ResolvedFamily | None, qf: np.ndarray) -> tuple[Fra
 
     if fam is None:
         return tuple(to_fraction(v) for v in qf)
-    Wi = np.array([[float(v) for v in row] for row in fam.W])
-    scale = np.max(np.abs(Wi), axis=0)
-    v, *_ = np.linalg.lstsq(Wi / scale, qf, rcond=None)
-    v = [to_fraction(x) / to_fraction(s) for x, s in zip(v, scale, strict=True)]
+    # each integer column over its largest entry, exactly: the integers of exact
+    # directions can exceed the float range
+    scale = [max(abs(row[c]) for row in fam.W) or 1 for c in range(len(fam.W[0]))]
+    Wi = np.array([[float(Fraction(v, m)) for v, m in zip(row, scale, strict=True)]
+                   for row in fam.W])
+    v, *_ = np.linalg.lstsq(Wi, qf, rcond=None)
+    v = [to_fraction(x) / m for x, m in zip(v, scale, strict=True)]
     return tuple(sum((fam.W[i][c] * v[c] for c in range(len(v))), Fraction(0))
                  for i in range(cs.k))
 
@@ -55,13 +59,15 @@ def family_coordinates(fam: ResolvedFamily | None, q: np.ndarray):
     if fam is None:
         return None, None
     F = fam.family
-    D = F.D[:, fam.Dind]
-    if fam.affine:
-        coef, *_ = np.linalg.lstsq(np.column_stack([F.q0, D]), q, rcond=None)
-        tind = coef[1:] / coef[0]
-    else:
-        coef, *_ = np.linalg.lstsq(D, q, rcond=None)
-        tind = coef - fam.t0
+    D = fam.Dn[:, fam.Dind]  # column j of D times 2^ed[j], q0 times 2^e0 (exact)
+    ed = fam.ed[fam.Dind]
+    with np.errstate(over="ignore", under="ignore"):
+        if fam.affine:  # q = a q0 2^e0 + D 2^ed b, a positive multiple of q0 + D t
+            coef, *_ = np.linalg.lstsq(np.column_stack([fam.q0n, D]), q, rcond=None)
+            tind = np.ldexp(coef[1:] / coef[0], ed - fam.e0)
+        else:
+            coef, *_ = np.linalg.lstsq(D, q, rcond=None)
+            tind = np.ldexp(coef, ed) - fam.t0
     t = np.zeros(F.D.shape[1])
     t[fam.Dind] = tind
     loads = None
@@ -96,31 +102,97 @@ def deepest_multiple(cs, arr, geo: Geometry, fam, cells, notes) -> AdversarialLo
     notes.append("multiple: the margin optimisation failed; an exact cell point is reported")
     for cell in cells:
         load = _finish_multiple(cs, arr, geo, fam, None, top,
-                                exact=tuple(map(Fraction, cell.point)))
+                                exact=tuple(map(Fraction, cell.point)), thin_ok=True)
         if load is not None:
+            if load.margin == 0:
+                notes.append(_THIN.format(what="multiple", count=top))
             return load
     raise SolverError(  # pragma: no cover - a cell point is strictly inside its cones
         f"no exact load with {top} solutions could be confirmed, although the cell "
         "enumeration found one")
 
 
-def _finish_multiple(cs, arr, geo, fam, qf, top, exact=None) -> AdversarialLoad | None:
+#: A region narrower than the float range (e.g. a wedge between rays of entries 5e-324 and
+#: 1e308): its exact cell point is the load, and 0 is the only float that is no larger
+#: than its true margin.
+_THIN = ("{what}: the region with {count} solutions is thinner than the float range; its "
+         "exact load is reported with margin 0 (the true radius is below 2^-1074)")
+
+
+def _finish_multiple(cs, arr, geo, fam, qf, top, exact=None,
+                     thin_ok: bool = False) -> AdversarialLoad | None:
     exact = exact_in_family(cs, fam, qf) if exact is None else exact
     q, exact = normalised(exact)
     sols = cs.solve_at(q, exact=exact)
     if sols.count != top or not sols.complete:
         return None
-    masks = _closed_cones(cs, exact)
-    u = geo.Wf.T @ q
-    rows = [r for m in masks for r in geo.facet_rows(arr, m)]
-    if geo.s_row is not None:
-        rows.append(geo.s_row)
-    margin = float(np.min(np.vstack(rows) @ u)) if rows else 1.0
-    if not margin > 0:
+    margin = _inside_margin(cs, fam, exact, _closed_cones(cs, exact))
+    if margin is None or (margin == 0 and not thin_ok):
         return None
     t, loads = family_coordinates(fam, q)
     return AdversarialLoad(kind="multiple", q=q, exact=exact, count=sols.count, margin=margin,
                            solutions=sols, t=t, loads=loads)
+
+
+def _exact_family(cs, fam):
+    from .load_search import ExactFamily
+
+    return ExactFamily(cs.k, None if fam is None else fam.W, fam is not None and fam.affine)
+
+
+def _inside_margin(cs, fam, exact, masks) -> float | None:
+    """Radius (within the family, rounded down) of the ball around the exact load that
+    lies in every cone of ``masks``: the least distance to their facet hyperplanes, from
+    exact barycentric coordinates (hyperplanes containing the whole family are no
+    boundary there); None when the load is on a facet, 0.0 when the radius is below the
+    float range.  A float margin of unit float rows
+    could exceed the true distance by an ulp, and "every load of the ball" would then
+    be false at its rim."""
+    import flint
+
+    from ...lcp.exact import fmpq_of
+
+    efam = _exact_family(cs, fam)
+    qv = flint.fmpq_mat(cs.k, 1, [fmpq_of(v) for v in exact])
+    best = efam.s_margin(exact)
+    for mask in masks:
+        _, _, _, inv = cs.basis(mask)
+        lam = inv * qv
+        for i in range(cs.k):
+            row = [inv[i, j] for j in range(cs.k)]
+            if efam.norm_sq(row) == 0:
+                continue  # the family lies in this facet's hyperplane
+            if lam[i, 0] <= 0:
+                return None
+            best = min(best, efam.distance_to_hyperplane(row, exact))
+    return 1.0 if best == math.inf else best
+
+
+def _outside_margin(cs, fam, exact) -> float | None:
+    """Radius (within the family, rounded down) of the ball around the exact load that
+    every complementary cone misses: per cone the farthest hyperplane that separates it
+    from the load (a facet with a negative barycentric coordinate, or a hyperplane
+    containing a singular cone's span), the least over the cones; None when some cone is
+    not separated, 0.0 when the radius is below the float range."""
+    import flint
+
+    from ...lcp.exact import fmpq_of
+
+    efam = _exact_family(cs, fam)
+    k = cs.k
+    qv = flint.fmpq_mat(k, 1, [fmpq_of(v) for v in exact])
+    best = efam.s_margin(exact)
+    for mask in range(1 << k):
+        det, _, kernel, inv = cs.basis(mask)
+        if det:
+            lam = inv * qv
+            seps = [[inv[i, j] for j in range(k)] for i in range(k) if lam[i, 0] < 0]
+        else:
+            seps = [y for y in kernel if dot(y, integer_direction(exact)) != 0]
+        if not seps:
+            return None
+        best = min(best, max(efam.distance_to_hyperplane(y, exact) for y in seps))
+    return best
 
 
 def _closed_cones(cs, exact) -> list[int]:
@@ -178,15 +250,19 @@ def deepest_outside(cs, arr, geo: Geometry, fam, cells, notes) -> AdversarialLoa
                 return load
     notes.append("no_solution: the margin optimisation failed; an exact cell point is reported")
     for cell in cells:
-        load = _finish_outside(cs, geo, fam, groups, None, exact=tuple(map(Fraction, cell.point)))
+        load = _finish_outside(cs, geo, fam, groups, None, exact=tuple(map(Fraction, cell.point)),
+                               thin_ok=True)
         if load is not None:
+            if load.margin == 0:
+                notes.append(_THIN.format(what="no_solution", count=0))
             return load
     raise SolverError(  # pragma: no cover - a zero cell always has a certificate
         "no exact load without solutions could be certified, although the cell enumeration "
         "found one")
 
 
-def _finish_outside(cs, geo, fam, groups, qf, exact=None) -> AdversarialLoad | None:
+def _finish_outside(cs, geo, fam, groups, qf, exact=None,
+                    thin_ok: bool = False) -> AdversarialLoad | None:
     exact = exact_in_family(cs, fam, qf) if exact is None else exact
     q, exact = normalised(exact)
     sols = cs.solve_at(q, exact=exact)
@@ -195,11 +271,8 @@ def _finish_outside(cs, geo, fam, groups, qf, exact=None) -> AdversarialLoad | N
     cert = no_solution_certificate(cs, exact)
     if cert is None or not cert.verify():
         return None
-    u = geo.Wf.T @ q
-    margin = min((float(-np.min(g @ u)) if len(g) else -math.inf) for g in groups)
-    if geo.s_row is not None:
-        margin = min(margin, float(geo.s_row @ u))
-    if not margin > 0:  # on a boundary within rounding: let the caller try another point
+    margin = _outside_margin(cs, fam, exact)
+    if margin is None or (margin == 0 and not thin_ok):  # on a boundary: try another point
         return None
     t, loads = family_coordinates(fam, q)
     return AdversarialLoad(kind="no_solution", q=q, exact=exact, count=0, margin=margin,
@@ -226,9 +299,12 @@ def no_solution_certificate(cs, exact) -> NoSolutionCertificate | None:
             for i in range(k):
                 if lam[i, 0] < 0:
                     row = [to_fraction(inv[i, j]) for j in range(k)]
-                    depth = float(lam[i, 0]) / math.sqrt(sum(float(v) ** 2 for v in row))
-                    if best is None or depth < best[0]:
-                        best = (depth, i, row, to_fraction(lam[i, 0]))
+                    value = to_fraction(lam[i, 0])
+                    # the squared distance to facet i, exactly: floats of these entries
+                    # overflow for data near 2^-1000 (B_a^-1 ~ 2^1000)
+                    depth = value * value / sum(v * v for v in row)
+                    if best is None or depth > best[0]:
+                        best = (depth, i, row, value)
             if best is None:
                 return None
             evidence.append(ConeEvidence(support=support, kind="facet", y=tuple(best[2]),
