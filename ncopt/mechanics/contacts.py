@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..errors import SceneError
 from .contact_problem import KINDS
 from .friction import FrictionLaw
@@ -101,6 +103,12 @@ class Contact:
             if origin.numel() != point.numel():
                 raise SceneError(f"contact {self.name!r}: origin must have {point.numel()} "
                                  f"entries like the point, got {origin.numel()}")
+            # a NaN or infinite coordinate along a zero entry of the normal would vanish in
+            # the gap n.(p - origin) (CasADi folds 0 * nan to 0): refuse it here
+            if origin.is_constant() and not np.all(np.isfinite(constant_values(origin))):
+                raise SceneError(f"contact {self.name!r}: the origin is not finite: "
+                                 f"{constant_values(origin).tolist()}; give a point of the "
+                                 "surface")
         radius, rotation = rounded_body(self.name, point.numel(), self.radius, self.rotation)
         object.__setattr__(self, "point", point)
         object.__setattr__(self, "normal", normal)

@@ -1,0 +1,384 @@
+"""Hostile audit of planar sticking (issue 13), point contacts and 3D sliding (issue 11).
+
+Every expected value is derived here by Newton-Euler (by hand, confirmed with sympy in a
+scratch script) and, where the data are rational, compared *exactly*: ncopt computes the
+physics exactly from the float data and rounds once, so each float it reports must equal
+``float(Fraction)`` of the closed form.  The geometries are new to the suite: a ladder
+against a wall (two sticking contacts on non-parallel surfaces), a disk at rest driven
+by a torque (roll or slip onset, both directions), a rod on two supports pushed along its
+axis, all written with ``Contact.at``, at their exact thresholds and one float either
+side; and a particle sliding on a tilted plane in space in many directions.
+
+Conventions: a planar ``Contact.at`` with normal n has the tangent t = (n_y, -n_x); F is
+the tangential reaction along t, N the normal one; at rest |F| <= mu N, and F = -mu N
+sign(aT) when the contact point starts to slip with tangential acceleration aT.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction as Fr
+
+import numpy as np
+import pytest
+
+import ncopt
+
+METHODS = ("auto", "enumerate", "milp", "lemke")
+COMPLETE = ("auto", "enumerate", "milp")
+HALF = Fr(1, 2)
+
+
+def _body(name, parameters, contacts, forces, q0, k2=None):
+    """A planar rigid body (centre x, y, angle phi; phi = 0 at the instant) at rest."""
+    import casadi as ca
+
+    x, y, phi = (ca.SX.sym(n) for n in ("x", "y", "phi"))
+    xd, yd, phid = (ca.SX.sym(n) for n in ("xd", "yd", "phid"))
+    P = parameters
+    m = P["m"]
+    inertia = m * (P["k2"] if k2 is None else k2)
+    T = 0.5 * m * (xd**2 + yd**2) + 0.5 * inertia * phid**2
+    R = ca.vertcat(ca.horzcat(ca.cos(phi), -ca.sin(phi)), ca.horzcat(ca.sin(phi), ca.cos(phi)))
+    centre = ca.vertcat(x, y)
+
+    def at(offset):  # the world position of the body point at ``offset`` from the centre
+        return centre + ca.mtimes(R, ca.vertcat(*offset))
+
+    return ncopt.Scene.from_mechanics(
+        name=name, parameters=P, coordinates=ca.vertcat(x, y, phi),
+        velocities=ca.vertcat(xd, yd, phid), kinetic_energy=T,
+        forces=forces(P), contacts=contacts(P, at), state={"q": q0(P), "qdot": [0, 0, 0]})
+
+
+# -- a ladder against a wall, both ends at rest ---------------------------------------------
+def _ladder():
+    """Ends A = centre - R(phi)(p, q) on the floor (n = (0, 1), t = (1, 0)) and
+    B = centre + R(phi)(p, q) on a wall to the right (n = (-1, 0), t = (0, 1)): a ladder
+    at the angle atan(q / p) with the floor.  Mass m, k^2 = k2, gravity g."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"p": 1.0, "q": 1.0, "mu1": 0.5, "mu2": 0.5, "m": 1.0, "k2": 0.5,
+                          "g": 1.0}, positive=("m", "k2"), nonnegative=("mu1", "mu2"),
+                         loads=("g",))
+
+    def contacts(P, at):
+        return [ncopt.Contact.at("floor", point=at((-P["p"], -P["q"])), normal=(0, 1),
+                                 mu=P["mu1"]),
+                ncopt.Contact.at("wall", point=at((P["p"], P["q"])), normal=(-1, 0),
+                                 mu=P["mu2"])]
+
+    return _body("ladder", P, contacts, lambda P: ca.vertcat(0, -P["m"] * P["g"], 0),
+                 lambda P: [0, P["q"], 0])
+
+
+@pytest.fixture(scope="module")
+def ladder():
+    return _ladder()
+
+
+def _ladder_slips(p, q, mu1, mu2, m=1, k2=HALF, g=1):
+    """Both ends slip (A away from the wall, B down): F_A = mu1 N_A, F_B = mu2 N_B.
+
+    Newton-Euler (forces at A: (F_A, N_A) at -(p, q); at B: (-N_B, F_B) at (p, q)):
+        m xdd = F_A - N_B,   m ydd = N_A + F_B - m g,
+        m k2 phidd = (-p N_A + q F_A) + (p F_B + q N_B),
+        gdd_A = ydd - p phidd = 0,   gdd_B = -xdd + q phidd = 0.
+    Solved (sympy): with D = k2 (1 + mu1 mu2) + (p^2 + q^2)(1 - mu1 mu2) + 2 p q (mu2 - mu1)
+    and s = p (1 - mu1 mu2) - 2 mu1 q,
+        phidd = -g s / D,  xdd = q phidd,  ydd = p phidd,
+        N_A = m g (k2 + mu2 p q + q^2) / D,  N_B = m g (mu1 (k2 - q^2) + p q) / D,
+        aT_A = xdd + q phidd = 2 q phidd,  aT_B = ydd + p phidd = 2 p phidd,
+    consistent (aT < 0) iff s > 0: the ladder slips iff q / p < (1 - mu1 mu2) / (2 mu1),
+    the textbook limit tan(theta) = (1 - mu1 mu2) / (2 mu1).  Otherwise it stays, with the
+    four reactions bound by three equations: a continuum (static indeterminacy), except
+    exactly at the limit, where both ends are at their cone's edge (one point)."""
+    p, q, mu1, mu2, m, k2, g = (Fr(v) for v in (p, q, mu1, mu2, m, k2, g))
+    D = k2 * (1 + mu1 * mu2) + (p * p + q * q) * (1 - mu1 * mu2) + 2 * p * q * (mu2 - mu1)
+    s = p * (1 - mu1 * mu2) - 2 * mu1 * q
+    phidd = -g * s / D
+    NA = m * g * (k2 + mu2 * p * q + q * q) / D
+    NB = m * g * (mu1 * (k2 - q * q) + p * q) / D
+    return s, (NA, NB), (mu1 * NA, mu2 * NB), (q * phidd, p * phidd, phidd)
+
+
+def _floats(values):
+    return [float(v) for v in values]
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_ladder_exactly_at_its_slip_limit_is_one_static_solution(ladder, method):
+    """p = 1, mu1 = mu2 = 1/2: the limit is q = (1 - 1/4) / 1 = 3/4, exact.  There the
+    static set is one point: F_A = mu1 N_A, F_B = mu2 N_B with N_A + F_B = m g,
+    F_A = N_B, so N_A = m g / (1 + mu1 mu2) = 4/5, F_A = N_B = 2/5, F_B = 1/5, and
+    the moment about A, 2 q N_B + 2 p F_B = m g p, holds (3/5 + 2/5 = 1).  Not a continuum,
+    and the slipping mode gives the same physics (zero acceleration): one solution."""
+    sols = ncopt.solve(ladder.problem(p=1, q=Fr(3, 4), mu1=HALF, mu2=HALF), method=method)
+    assert sols.count == 1, sols.summary()
+    assert sols.complete == (method in COMPLETE)
+    (s,) = sols
+    assert s.modes == {"floor": "stick", "wall": "stick"}
+    assert s.reactions.tolist() == [0.8, 0.4]
+    assert s.tangential_reactions.tolist() == [0.4, 0.2]
+    assert s.accelerations.tolist() == [0.0, 0.0, 0.0]
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_ladder_one_float_below_its_limit_slips(ladder, method):
+    """q = 3/4 - 2^-53 (the float below): s = 3/4 - q = 2^-53 > 0, both ends slip with
+    the closed form of :func:`_ladder_slips`, every float the rounding of the exact value."""
+    q = math.nextafter(0.75, 0)
+    sols = ncopt.solve(ladder.problem(p=1, q=q, mu1=HALF, mu2=HALF), method=method)
+    assert sols.count == 1, sols.summary()
+    (s,) = sols
+    sig, N, F, qdd = _ladder_slips(1, q, HALF, HALF)
+    assert sig == Fr(1, 2**53)
+    assert s.modes == {"floor": "slip", "wall": "slip"}
+    assert s.reactions.tolist() == _floats(N)
+    assert s.tangential_reactions.tolist() == _floats(F)
+    assert s.accelerations.tolist() == _floats(qdd)
+    assert all(a < 0 for a in s.accelerations)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_ladder_one_float_above_its_limit_stays_indeterminate(ladder, method):
+    """q = 3/4 + 2^-52: s < 0, the ladder stays; the three equations of statics leave one
+    reaction free (F_A = N_B, N_A + F_B = m g, 2 q N_B + 2 p F_B = m g p), and just above
+    the limit a small interval of it satisfies both cones: a continuum, accelerations 0."""
+    sols = ncopt.solve(ladder.problem(p=1, q=math.nextafter(0.75, 1), mu1=HALF, mu2=HALF),
+                       method=method)
+    assert sols.status is ncopt.Status.CONTINUUM and sols.count == math.inf
+    assert sols.complete == (method in COMPLETE)
+    assert sols.unique["accelerations"] is True
+    assert sols.unique["tangential_reactions"] is False
+    for s in sols:
+        assert s.accelerations.tolist() == [0.0, 0.0, 0.0]
+        assert s.modes == {"floor": "stick", "wall": "stick"}
+        N, F = s.reactions, s.tangential_reactions
+        assert math.isclose(F[0], N[1], rel_tol=1e-15)  # F_A = N_B
+        assert math.isclose(N[0] + F[1], 1.0, rel_tol=1e-15)  # N_A + F_B = m g
+        assert abs(F[0]) <= 0.5 * N[0] * (1 + 1e-15) and abs(F[1]) <= 0.5 * N[1] * (1 + 1e-15)
+
+
+@pytest.mark.parametrize("p, q, mu1, mu2", [
+    (1, HALF, HALF, HALF), (2, Fr(3, 4), Fr(1, 4), Fr(3, 4)), (1, Fr(1, 8), Fr(1, 10), 0),
+    (Fr(3, 2), 1, Fr(1, 4), Fr(3, 8))])
+def test_ladder_slips_as_newton_euler_says(ladder, p, q, mu1, mu2):
+    """Inside the slip region (s > 0), several geometries and frictions (mu2 = 0: a smooth
+    wall, the wall contact frictionless and so not a sticking contact)."""
+    sig, N, F, qdd = _ladder_slips(p, q, mu1, mu2)
+    assert sig > 0
+    (s,) = ncopt.solve(ladder.problem(p=p, q=q, mu1=mu1, mu2=mu2))
+    assert s.reactions.tolist() == _floats(N)
+    assert s.tangential_reactions.tolist() == _floats(F)
+    assert s.accelerations.tolist() == _floats(qdd)
+    assert s.modes["floor"] == "slip"
+    assert s.modes["wall"] == ("slip" if mu2 else "sliding")  # documented: frictionless
+
+
+@pytest.mark.parametrize("e", [-500, -3, 5, 500])
+def test_ladder_scales_exactly_with_powers_of_two(ladder, e):
+    """Lengths p, q times 2^e and k2 times 2^(2e): reactions unchanged, the centre's
+    accelerations unchanged, phidd times 2^-e.  Mass times 2^e: reactions times 2^e.
+    Gravity times 2^e: reactions and accelerations times 2^e.  Each exactly (floats)."""
+    q = math.nextafter(0.75, 0)
+    base = ncopt.solve(ladder.problem(p=1, q=q))[0]
+    L = 2.0**e
+    s = ncopt.solve(ladder.problem(p=L, q=q * L, k2=0.5 * L * L))[0]
+    assert s.reactions.tolist() == base.reactions.tolist()
+    assert s.accelerations.tolist() == [base.accelerations[0], base.accelerations[1],
+                                        base.accelerations[2] / L]
+    s = ncopt.solve(ladder.problem(p=1, q=q, m=L))[0]
+    assert s.reactions.tolist() == (base.reactions * L).tolist()
+    assert s.accelerations.tolist() == base.accelerations.tolist()
+    s = ncopt.solve(ladder.problem(p=1, q=q, g=L))[0]
+    assert s.tangential_reactions.tolist() == (base.tangential_reactions * L).tolist()
+    assert s.accelerations.tolist() == (base.accelerations * L).tolist()
+    assert s.modes == base.modes == {"floor": "slip", "wall": "slip"}
+
+
+# -- a disk at rest driven by a torque: roll or slip onset ----------------------------------
+def _disk():
+    """Disk of radius r, mass m, I = m r^2 / 2 at rest on the floor; torque tau (counter-
+    clockwise), push Px at the centre, gravity g; its lowest material point as a vertex."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"r": 1.0, "m": 1.0, "mu": 0.5, "g": 1.0, "tau": 0.0, "Px": 0.0},
+                         positive=("r", "m"), nonnegative=("mu",), loads=("g", "tau", "Px"))
+
+    def contacts(P, at):
+        return [ncopt.Contact.at("floor", point=at((0, -P["r"])), normal=(0, 1), mu=P["mu"])]
+
+    return _body("disk", P, contacts,
+                 lambda P: ca.vertcat(P["Px"], -P["m"] * P["g"], P["tau"]),
+                 lambda P: [0, P["r"], 0], k2=0.5 * P["r"] ** 2)
+
+
+@pytest.fixture(scope="module")
+def disk():
+    return _disk()
+
+
+def _disk_closed_form(tau, Px=0, r=1, m=1, mu=HALF, g=1):
+    """Newton-Euler, the force (F, N) at (0, -r) from the centre (moment r F):
+        m xdd = Px + F,  m ydd = N - m g,  (m r^2 / 2) phidd = tau + r F,
+    the contact point's tangential acceleration aT = xdd + r phidd (at rest).
+    Rolling (aT = 0): (Px + F) + 2 (tau + r F) / r = 0, F = -(Px + 2 tau / r) / 3, N = m g,
+    allowed iff |Px + 2 tau / r| <= 3 mu m g.  Otherwise it starts to slip with
+    F = -mu m g sign(Px + 2 tau / r), aT = (Px + 2 tau / r + 3 F) / m: the sign of the drive."""
+    tau, Px, r, m, mu, g = (Fr(v) for v in (tau, Px, r, m, mu, g))
+    drive = Px + 2 * tau / r
+    if abs(drive) <= 3 * mu * m * g:
+        F, mode = -drive / 3, "stick"
+    else:
+        F, mode = -mu * m * g * (1 if drive > 0 else -1), "slip"
+    return mode, m * g, F, ((Px + F) / m, Fr(0), 2 * (tau + r * F) / (m * r * r))
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("tau", [Fr(3, 4), -Fr(3, 4), math.nextafter(0.75, 0),
+                                 math.nextafter(0.75, 1), -math.nextafter(0.75, 1),
+                                 -math.nextafter(0.75, 0), Fr(1, 10), 5.0, -5.0])
+@pytest.mark.parametrize("Px", [0, Fr(1, 3)])
+def test_disk_rolls_or_starts_to_slip_under_a_torque(disk, method, tau, Px):
+    """r = m = g = 1, mu = 1/2, Px = 0: the limit is |tau| = 3/2 r mu m g = 3/4 exactly,
+    rolling at it and below, slipping one float above, in the torque's direction."""
+    mode, N, F, qdd = _disk_closed_form(tau, Px)
+    sols = ncopt.solve(disk.problem(tau=tau, Px=Px), method=method)
+    assert sols.count == 1, sols.summary()
+    (s,) = sols
+    assert s.modes == {"floor": mode}
+    assert s.reactions.tolist() == [float(N)]
+    assert s.tangential_reactions.tolist() == [float(F)]
+    assert s.accelerations.tolist() == _floats(qdd)
+    if Px == 0 and abs(tau) in (Fr(3, 4), math.nextafter(0.75, 0)):
+        assert mode == "stick"
+    elif Px == 0 and abs(tau) == math.nextafter(0.75, 1):
+        assert mode == "slip"
+
+
+# -- a rod on two supports pushed along its axis -------------------------------------------
+def _rod2():
+    """A horizontal rod (centre x, y; phi = 0) on two floor supports at -a and +b along it
+    (n = (0, 1)), pushed by Fx along its axis at the centre; gravity g."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"a": 1.0, "b": 1.0, "mu1": 0.5, "mu2": 0.5, "m": 1.0, "k2": 0.5,
+                          "g": 1.0, "Fx": 0.0}, positive=("m", "k2"),
+                         nonnegative=("mu1", "mu2"), loads=("g", "Fx"))
+
+    def contacts(P, at):
+        return [ncopt.Contact.at("left", point=at((-P["a"], 0)), normal=(0, 1), mu=P["mu1"]),
+                ncopt.Contact.at("right", point=at((P["b"], 0)), normal=(0, 1), mu=P["mu2"])]
+
+    return _body("rod2", P, contacts, lambda P: ca.vertcat(P["Fx"], -P["m"] * P["g"], 0),
+                 lambda P: [0, 0, 0])
+
+
+@pytest.mark.parametrize("Fx, kind", [(HALF, "point"), (math.nextafter(0.5, 0), "continuum"),
+                                      (math.nextafter(0.5, 1), "slip"), (-2, "slip"),
+                                      (Fr(1, 5), "continuum")])
+def test_rod_on_two_supports_pushed_along_its_axis(Fx, kind):
+    """Supports at -a, +b: N_L = m g b / (a + b), N_R = m g a / (a + b) (moments; the push
+    along the axis has no moment).  It stays iff |Fx| <= mu1 N_L + mu2 N_R (the split of
+    friction between the supports free: a continuum, a single point exactly at the limit,
+    both at their cone's edge), else both slip: F_i = -mu_i N_i sign(Fx),
+    xdd = (Fx + F_L + F_R) / m.  Here a = b = 1, mu1 = mu2 = 1/2, m g = 1: N = (1/2, 1/2),
+    the limit |Fx| = 1/2 (F = (-1/4, -1/4) there), exact."""
+    rod = _rod2()
+    for method in METHODS:
+        sols = ncopt.solve(rod.problem(Fx=Fx), method=method)
+        if kind == "continuum":
+            assert sols.status is ncopt.Status.CONTINUUM, (method, sols.summary())
+            assert sols.unique["accelerations"] and not sols.unique["tangential_reactions"]
+            continue
+        assert sols.count == 1, (method, sols.summary())
+        (s,) = sols
+        assert s.reactions.tolist() == [0.5, 0.5]
+        if kind == "point":
+            assert s.modes == {"left": "stick", "right": "stick"}
+            assert s.tangential_reactions.tolist() == [-0.25, -0.25]
+            assert s.accelerations.tolist() == [0.0, 0.0, 0.0]
+        else:
+            sign = 1 if Fx > 0 else -1
+            assert s.modes == {"left": "slip", "right": "slip"}
+            assert s.tangential_reactions.tolist() == [-0.25 * sign, -0.25 * sign]
+            assert s.accelerations.tolist() == [float(Fr(Fx) - sign * HALF), 0.0, 0.0]
+
+
+def test_rod_on_unequal_supports_stays_up_to_its_exact_limit():
+    """a = 1, b = 3, mu1 = 1/4, mu2 = 3/4, m g = 1: N_L = 3/4, N_R = 1/4, the limit
+    mu1 N_L + mu2 N_R = 3/16 + 3/16 = 3/8 (exact); at it one static point
+    (F = (-3/16, -3/16)), one float above both slip with xdd = Fx - 3/8."""
+    rod = _rod2()
+    kw = dict(a=1, b=3, mu1=Fr(1, 4), mu2=Fr(3, 4))
+    (s,) = ncopt.solve(rod.problem(Fx=Fr(3, 8), **kw))
+    assert s.reactions.tolist() == [0.75, 0.25]
+    assert s.tangential_reactions.tolist() == [-0.1875, -0.1875]
+    assert s.accelerations.tolist() == [0.0, 0.0, 0.0]
+    Fx = math.nextafter(0.375, 1)
+    (s,) = ncopt.solve(rod.problem(Fx=Fx, **kw))
+    assert s.modes == {"left": "slip", "right": "slip"}
+    assert s.accelerations.tolist() == [float(Fr(Fx) - Fr(3, 8)), 0.0, 0.0]
+    assert ncopt.solve(rod.problem(Fx=math.nextafter(0.375, 0), **kw)).count == math.inf
+
+
+# -- a particle sliding on a tilted plane in space -----------------------------------------
+def _particle_3d():
+    """A point mass on the plane through the origin with normal n = (0, -sin a, cos a),
+    sliding with speed u along cos(b) t1 + sin(b) t2, t1 = (1, 0, 0), t2 = (0, cos a, sin a);
+    gravity (0, 0, -g)."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"alpha": 0.3, "mu": 0.5, "m": 1.0, "g": 9.81, "u": 1.0, "beta": 0.0},
+                         positive=("m",), nonnegative=("mu",), loads=("g",))
+    x, y, z = (ca.SX.sym(n) for n in "xyz")
+    xd, yd, zd = (ca.SX.sym(n + "d") for n in "xyz")
+    al, be, u = P["alpha"], P["beta"], P["u"]
+    n = ca.vertcat(0, -ca.sin(al), ca.cos(al))
+    v = u * (ca.cos(be) * ca.vertcat(1, 0, 0) + ca.sin(be) * ca.vertcat(0, ca.cos(al),
+                                                                        ca.sin(al)))
+    c = ncopt.Contact.at("plane", point=ca.vertcat(x, y, z), normal=n, origin=(0, 0, 0),
+                         mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="particle_3d", parameters=P, coordinates=ca.vertcat(x, y, z),
+        velocities=ca.vertcat(xd, yd, zd), kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2 + zd**2),
+        forces=ca.vertcat(0, 0, -P["m"] * P["g"]), contacts=[c],
+        state={"q": [0, 0, 0], "qdot": [v[0], v[1], v[2]]})
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.3, -0.7, 1.2, math.pi / 2 - 1e-12, 1e-12])
+def test_particle_sliding_on_a_tilted_plane_in_every_direction(alpha):
+    """m a = -m g e_z + N n - mu N v/|v| with a.n = 0 (the contact stays closed):
+    N = m g cos(alpha) (n_z = cos alpha, and v, t are orthogonal to n), and
+    a = -g e_z + g cos(alpha) n - mu g cos(alpha) (cos b t1 + sin b t2), independent of
+    the speed u.  Evaluated with 40 digits (mpmath); ncopt's floats within 1 ulp of g."""
+    mpmath = pytest.importorskip("mpmath")
+    mpmath.mp.dps = 40
+    scene = _particle_3d()
+    for beta in (0.0, 0.5, math.pi / 2, 2.0, math.pi, -1.0, 1e-12):
+        for mu, u in ((0.5, 1.0), (2.0, 1e-3), (0.0, 7.0)):
+            sols = ncopt.solve(scene.problem(alpha=alpha, beta=beta, mu=mu, u=u))
+            assert sols.count == 1 and sols.complete
+            (s,) = sols
+            A, B, g = mpmath.mpf(alpha), mpmath.mpf(beta), mpmath.mpf(9.81)
+            N = g * mpmath.cos(A)
+            a = [-mu * N * mpmath.cos(B),
+                 -N * mpmath.sin(A) - mu * N * mpmath.sin(B) * mpmath.cos(A),
+                 -g + N * mpmath.cos(A) - mu * N * mpmath.sin(B) * mpmath.sin(A)]
+            assert s.modes == {"plane": "sliding"}
+            assert abs(s.reactions[0] - float(N)) <= 2e-16 * 9.81
+            assert max(abs(s.accelerations[i] - float(a[i])) for i in range(3)) <= 2e-16 * 9.81
+
+
+# -- bad input -------------------------------------------------------------------------------
+@pytest.mark.parametrize("origin", [(float("nan"), 0.0), (float("inf"), 0.0), (0.0, -math.inf)])
+def test_a_non_finite_origin_is_refused_naming_it(origin):
+    """The floor y = 0 with the origin (nan, 0): n = (0, 1) makes the gap
+    n.(p - origin) = y, the NaN multiplied by the zero entry of n and folded away by
+    CasADi, so the scene used to build and solve as if the origin were fine."""
+    import casadi as ca
+
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    with pytest.raises(ncopt.SceneError, match="'floor': the origin is not finite"):
+        ncopt.Contact.at("floor", point=(x, y), normal=(0, 1), mu=0.5, origin=origin)
