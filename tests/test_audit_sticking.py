@@ -382,3 +382,129 @@ def test_a_non_finite_origin_is_refused_naming_it(origin):
     x, y = ca.SX.sym("x"), ca.SX.sym("y")
     with pytest.raises(ncopt.SceneError, match="'floor': the origin is not finite"):
         ncopt.Contact.at("floor", point=(x, y), normal=(0, 1), mu=0.5, origin=origin)
+
+
+# -- a sticking end and a sliding end, with velocity terms: exact mode enumeration ---------
+def _pivot():
+    """A horizontal rod (centre x, y; phi = 0) whose left end A rests on the floor and turns
+    about it at omega = w (A at rest: the centre moves with (0, w p)), while its right end B
+    slides up or down a wall (n = (-1, 0), t = (0, 1)) with the slip 2 w p.  Push P towards
+    the wall at the centre, moment M, gravity g."""
+    import casadi as ca
+
+    P = ncopt.Parameters({"p": 1.0, "muA": 0.5, "muB": 0.5, "m": 1.0, "k2": 0.5, "g": 1.0,
+                          "P": 1.0, "M": 0.0, "w": 1.0}, positive=("m", "k2"),
+                         nonnegative=("muA", "muB"), loads=("g", "P", "M"))
+    x, y, phi = (ca.SX.sym(n) for n in ("x", "y", "phi"))
+    xd, yd, phid = (ca.SX.sym(n) for n in ("xd", "yd", "phid"))
+    R = ca.vertcat(ca.horzcat(ca.cos(phi), -ca.sin(phi)), ca.horzcat(ca.sin(phi), ca.cos(phi)))
+    off = ca.mtimes(R, ca.vertcat(P["p"], 0))
+    centre = ca.vertcat(x, y)
+    m = P["m"]
+    return ncopt.Scene.from_mechanics(
+        name="pivot", parameters=P, coordinates=ca.vertcat(x, y, phi),
+        velocities=ca.vertcat(xd, yd, phid),
+        kinetic_energy=0.5 * m * (xd**2 + yd**2) + 0.5 * m * P["k2"] * phid**2,
+        forces=ca.vertcat(P["P"], -m * P["g"], P["M"]),
+        contacts=[ncopt.Contact.at("floor", point=centre - off, normal=(0, 1), mu=P["muA"]),
+                  ncopt.Contact.at("wall", point=centre + off, normal=(-1, 0), mu=P["muB"])],
+        state={"q": [0, 0, 0], "qdot": [0, P["w"] * P["p"], P["w"]]})
+
+
+def _pivot_solutions(p, muA, muB, m, k2, g, P, M, w):
+    """Every solution by exact enumeration of the modes (Fractions), from Newton-Euler.
+
+    Unknowns xdd, ydd, phidd, N_A, F_A, N_B, F_B.  Forces (F_A, N_A) at A = centre - (p, 0),
+    (-N_B, F_B) at B = centre + (p, 0):
+        m xdd = P + F_A - N_B,   m ydd = -m g + N_A + F_B,   m k2 phidd = M - p N_A + p F_B.
+    Point accelerations of a body turning at w: a = a_c + phidd z x r - w^2 r, so
+        A (r = (-p, 0)): gdd_A = ydd - p phidd,  aT_A = xdd + w^2 p;
+        B (r = (p, 0)):  gdd_B = -(xdd - w^2 p) = -xdd + w^2 p.
+    A (zero slip): open (N = F = 0, gdd >= 0), stick (gdd = aT = 0, |F| <= muA N),
+    slip+ (F = -muA N, aT >= 0), slip- (F = muA N, aT <= 0); B slides with the slip
+    v_B = 2 w p: open, or closed with F_B = -muB N_B sign(w).  Each combination is a square
+    linear system (7 equations), nonsingular except A sticking with B closed, which is
+    inconsistent (A fixed, B can only move along the circle about A, whose centripetal
+    acceleration w^2 2p points away from the wall); solutions with the same reactions are one."""
+    from conftest import fraction_solve
+
+    p, muA, muB, m, k2, g, P, M, w = (Fr(v) for v in (p, muA, muB, m, k2, g, P, M, w))
+    sw = 1 if w > 0 else -1
+    # rows over (xdd, ydd, phidd, NA, FA, NB, FB) | rhs
+    motion = [([m, 0, 0, 0, -1, 1, 0], P), ([0, m, 0, -1, 0, 0, -1], -m * g),
+              ([0, 0, m * k2, p, 0, 0, -p], M)]
+    gA, aA, gB = [0, 1, -p, 0, 0, 0, 0], [1, 0, 0, 0, 0, 0, 0], [-1, 0, 0, 0, 0, 0, 0]
+    gA0, aA0, gB0 = Fr(0), w * w * p, w * w * p  # the velocity terms
+
+    def dot(row, z):
+        return sum(a * b for a, b in zip(row, z, strict=True))
+
+    out = set()
+    for mA in ("open", "stick", "slip+", "slip-"):
+        for mB in ("open", "closed"):
+            if (mA, mB) == ("stick", "closed"):
+                continue  # aT_A = 0 and gdd_B = 0 ask xdd = -w^2 p = w^2 p: none (w != 0)
+            rows = list(motion)
+            if mA == "open":
+                rows += [([0, 0, 0, 1, 0, 0, 0], 0), ([0, 0, 0, 0, 1, 0, 0], 0)]
+            else:
+                rows.append((gA, -gA0))
+                rows.append((aA, -aA0) if mA == "stick" else
+                            ([0, 0, 0, muA if mA == "slip+" else -muA, 1, 0, 0], 0))
+            if mB == "open":
+                rows += [([0, 0, 0, 0, 0, 1, 0], 0), ([0, 0, 0, 0, 0, 0, 1], 0)]
+            else:
+                rows += [(gB, -gB0), ([0, 0, 0, 0, 0, muB * sw, 1], 0)]
+            A = [[Fr(v) for v in r] for r, _ in rows]
+            try:
+                X, _ = fraction_solve(A, [[Fr(b)] for _, b in rows])
+            except StopIteration:  # singular (a degenerate draw): none among those below
+                raise ZeroDivisionError(f"singular combination {(mA, mB)}") from None
+            z = [x[0] for x in X]
+            NA, FA, NB = z[3], z[4], z[5]
+            ok = [NA >= 0, NB >= 0]
+            if mA == "open":
+                ok.append(dot(gA, z) + gA0 >= 0)
+            elif mA == "stick":
+                ok.append(abs(FA) <= muA * NA)
+            else:
+                ok.append((dot(aA, z) + aA0) * (1 if mA == "slip+" else -1) >= 0)
+            if mB == "open":
+                ok.append(dot(gB, z) + gB0 >= 0)
+            if all(ok):
+                out.add(tuple(z))
+    return out
+
+
+def test_pivoting_rod_against_a_wall_matches_exact_mode_enumeration():
+    """Seeded rational draws of the pivoting rod (a sticking end with its centripetal term,
+    a sliding end) and two draws found by the same enumeration to have 3 and 2 solutions:
+    ncopt's solution set (count, reactions, accelerations; proven complete) equals the
+    exact enumeration of :func:`_pivot_solutions`.  Draws with a singular combination
+    (degenerate data) are left out."""
+    import random
+
+    scene = _pivot()
+    rnd = random.Random(11)
+    draws = [dict(p=HALF, muA=Fr(3, 2), muB=Fr(9, 2), m=1, k2=Fr(1, 16), g=1, P=Fr(5, 2),
+                  M=Fr(5, 2), w=1),
+             dict(p=1, muA=2, muB=4, m=1, k2=Fr(1, 8), g=1, P=3, M=Fr(5, 2), w=Fr(3, 2))]
+    draws += [dict(p=Fr(rnd.choice((1, 2, 3)), 2), muA=Fr(rnd.randint(0, 8), 4),
+                   muB=Fr(rnd.randint(4, 40), 4), m=1, k2=Fr(rnd.choice((1, 2, 3)), 16), g=1,
+                   P=Fr(rnd.randint(-8, 8), 2), M=Fr(rnd.randint(-6, 6), 2),
+                   w=Fr(rnd.choice((-2, -1, 1, 2, 3)), 2)) for _ in range(30)]
+    counts = set()
+    for pars in draws:
+        try:
+            ref = _pivot_solutions(**pars)
+        except ZeroDivisionError:
+            continue
+        counts.add(len(ref))
+        sols = ncopt.solve(scene.problem(**pars), method="enumerate")
+        assert sols.complete and sols.count == len(ref), (pars, sols.summary())
+        got = sorted((tuple(s.accelerations) + (s.reactions[0], s.tangential_reactions[0],
+                                                s.reactions[1], s.tangential_reactions[1]))
+                     for s in sols)
+        want = sorted(tuple(float(v) for v in z) for z in ref)
+        np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-14)
+    assert counts == {1, 2, 3}
