@@ -665,3 +665,18 @@ def test_urdf_rod_at_rest_sticks_or_slips_as_the_planar_rod(theta, rel):
         assert math.isclose(sol.friction["tip"][0], -F, rel_tol=1e-12)
         if rel < 0:
             assert sol.friction["tip"][1] == 0.0
+
+
+@pytest.mark.parametrize("name", ["mu", "tau", "Px"])
+def test_a_parameter_below_the_float_range_is_refused_naming_it(disk, name):
+    """mu = 10^-400 (a Fraction) is a friction coefficient > 0: the disk's contact at rest
+    sticks (|F| <= 10^-400 N; driven by tau = 1 it slips with F = -10^-400).  Its float is
+    0, and ncopt decided the contact's structure on the float: frictionless, mode
+    "sliding", no friction at all.  Like a number beyond the float range, a nonzero
+    number below it is refused, naming the parameter (the domain checks come first:
+    Fraction(-1, 10**400) for mu is "must be non-negative")."""
+    with pytest.raises(ncopt.SceneError, match=f"parameter '{name}' is below the float range"):
+        disk.problem(**{name: Fr(1, 10**400)}, tau=1) if name != "tau" else \
+            disk.problem(tau=Fr(1, 10**400))
+    assert disk.problem(mu=0, tau=1).sticking == ()  # an exact 0 is no friction
+    assert disk.problem(mu=5e-324, tau=1).sticking == (0,)  # the least float sticks

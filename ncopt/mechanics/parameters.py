@@ -126,6 +126,12 @@ class Parameters:
         for name in self.nonnegative:
             if not given(name) >= 0:
                 raise SceneError(f"parameter {name!r} must be non-negative, got {shown(name)}")
+        for name in values:
+            # below the float range, like beyond it: the float 0 would decide the structure
+            # (a friction coefficient 1e-400 made a contact frictionless, not sticking)
+            if out[name] == 0 and given(name) != 0:
+                raise SceneError(f"parameter {name!r} is below the float range: got "
+                                 f"{shown(name)}; give 0 or a number the floats can hold")
         return out
 
 
