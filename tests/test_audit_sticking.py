@@ -680,3 +680,57 @@ def test_a_parameter_below_the_float_range_is_refused_naming_it(disk, name):
             disk.problem(tau=Fr(1, 10**400))
     assert disk.problem(mu=0, tau=1).sticking == ()  # an exact 0 is no friction
     assert disk.problem(mu=5e-324, tau=1).sticking == (0,)  # the least float sticks
+
+
+# -- a rounded disk on an incline: sliding, rolling while moving, slip onset ---------------
+def test_rounded_disk_on_an_incline_slides_rolls_or_starts_to_slip():
+    """A disk (radius r = 1, m = 1, I = 1/2) as a rounded body (``radius``, ``rotation``)
+    on the plane through the origin with normal n = (-sin a, cos a), t = (cos a, sin a),
+    its centre moving with v t and turning at w; torque tau, gravity g = 1.  Slip of the
+    touching point: v + r w.  Newton-Euler: N = m g cos a (no centripetal term for a
+    rounded body), m a_t = -m g sin a + F, I phidd = tau + r F.  Sliding (v + r w != 0):
+    F = -mu N sign(v + r w).  Rolling (zero slip, also while moving: v = -r w): a_t +
+    r phidd = 0 gives F = (g sin a - 2 tau) / 3, allowed iff |F| <= mu N; else it starts
+    to slip with F = -mu N sign(-g sin a + 2 tau).  The centre accelerates by a_t t.
+    Expected values with 40 digits (mpmath); ncopt within 1e-15 absolute."""
+    mpmath = pytest.importorskip("mpmath")
+    import casadi as ca
+
+    mpmath.mp.dps = 40
+    x, y, ph, xd, yd, phd = (ca.SX.sym(n) for n in ("x", "y", "ph", "xd", "yd", "phd"))
+    P = ncopt.Parameters({"mu": 0.5, "tau": 0.0, "w": 0.0, "v": 1.0, "al": 0.0},
+                         nonnegative=("mu",), loads=("tau",))
+    n = ca.vertcat(-ca.sin(P["al"]), ca.cos(P["al"]))
+    t = ca.vertcat(ca.cos(P["al"]), ca.sin(P["al"]))
+    disk = ncopt.Contact.at("plane", point=ca.vertcat(x, y), normal=n, origin=(0, 0),
+                            mu=P["mu"], radius=1.0, rotation=ph)
+    scene = ncopt.Scene.from_mechanics(
+        name="rolling", parameters=P, coordinates=ca.vertcat(x, y, ph),
+        velocities=ca.vertcat(xd, yd, phd),
+        kinetic_energy=0.5 * (xd**2 + yd**2) + 0.25 * phd**2,
+        forces=ca.vertcat(0, -1, P["tau"]), contacts=[disk],
+        state={"q": [n[0], n[1], 0], "qdot": [P["v"] * t[0], P["v"] * t[1], P["w"]]})
+    modes = set()
+    for al in (0.0, 0.4):
+        for v, w in ((1.0, 0.0), (-1.0, -2.0), (-2.0, 2.0), (0.0, 0.0)):
+            for tau in (0.0, 2.0):
+                for mu in (0.3, 2.0):
+                    (s,) = ncopt.solve(scene.problem(al=al, v=v, w=w, tau=tau, mu=mu))
+                    A = mpmath.mpf(al)
+                    N = mpmath.cos(A)
+                    if v + w != 0:
+                        F, mode = -mu * N * (1 if v + w > 0 else -1), "sliding"
+                    else:
+                        F, mode = (mpmath.sin(A) - 2 * tau) / 3, "stick"
+                        if abs(F) > mu * N:
+                            drive = -mpmath.sin(A) + 2 * tau
+                            F, mode = -mu * N * (1 if drive > 0 else -1), "slip"
+                    at = -mpmath.sin(A) + F
+                    want = [at * mpmath.cos(A), at * mpmath.sin(A), 2 * (tau + F)]
+                    assert s.modes == {"plane": mode}, (al, v, w, tau, mu)
+                    assert abs(s.reactions[0] - float(N)) <= 1e-15
+                    err = max(abs(float(e) - u)
+                              for e, u in zip(want, s.accelerations, strict=True))
+                    assert err <= 1e-15
+                    modes.add(mode)
+    assert modes == {"sliding", "stick", "slip"}
