@@ -734,3 +734,74 @@ def test_rounded_disk_on_an_incline_slides_rolls_or_starts_to_slip():
                     assert err <= 1e-15
                     modes.add(mode)
     assert modes == {"sliding", "stick", "slip"}
+
+
+# -- two stacked blocks, both contacts at rest (two bodies, six complementary pairs) -------
+def _stack():
+    """Bottom block (x1, y1; mass m1) on the floor, top block (x2, y2; m2) on it, both at
+    rest; push P on the bottom, Q on the top (along x), gravity g.  The interface is the
+    direct form gap y2 - y1, tangent x2 - x1 (unit: a distance and an arc length)."""
+    import casadi as ca
+
+    x1, y1, x2, y2 = (ca.SX.sym(n) for n in ("x1", "y1", "x2", "y2"))
+    v = [ca.SX.sym(n + "d") for n in ("x1", "y1", "x2", "y2")]
+    P = ncopt.Parameters({"mu1": 0.5, "mu2": 0.25, "m1": 1.0, "m2": 1.0, "g": 1.0, "P": 0.0,
+                          "Q": 0.0}, positive=("m1", "m2"), nonnegative=("mu1", "mu2"),
+                         loads=("g", "P", "Q"))
+    return ncopt.Scene.from_mechanics(
+        name="stack", parameters=P, coordinates=ca.vertcat(x1, y1, x2, y2),
+        velocities=ca.vertcat(*v),
+        kinetic_energy=0.5 * P["m1"] * (v[0]**2 + v[1]**2) + 0.5 * P["m2"] * (v[2]**2 + v[3]**2),
+        forces=ca.vertcat(P["P"], -P["m1"] * P["g"], P["Q"], -P["m2"] * P["g"]),
+        contacts=[ncopt.Contact("floor", gap=y1, mu=P["mu1"], tangent=x1),
+                  ncopt.Contact("inter", gap=y2 - y1, mu=P["mu2"], tangent=x2 - x1)],
+        state={"q": [0, 0, 0, 0], "qdot": [0, 0, 0, 0]})
+
+
+def _stack_closed_form(P, Q, mu1=HALF, mu2=Fr(1, 4), m1=1, m2=1, g=1):
+    """N1 = (m1 + m2) g, N2 = m2 g; F1 the floor's friction on the bottom, F2 the
+    interface's on the top (-F2 on the bottom): m1 a1 = P + F1 - F2, m2 a2 = Q + F2.
+    In order: all at rest (F1 = -(P + Q), F2 = -Q within the cones); moving together
+    (a = (P + Q - mu1 N1 s) / (m1 + m2), s = sign of a, F2 = m2 a - Q within its cone); the
+    bottom at rest, the top slipping (F2 = -mu2 N2 s2, a2 = (Q + F2) / m2 of sign s2, F1 =
+    F2 - P within its cone); both slipping (F1 = -mu1 N1 s1, F2 = -mu2 N2 s2 with
+    sign a1 = s1, sign(a2 - a1) = s2).  With mu1 = 1/2, mu2 = 1/4, unit masses, g = 1
+    and Q = 0 the bottom moves for P > 1 and the top slips on it for (P - 1) / 2 > 1/4,
+    P > 3/2; with P = 0 the top slips for Q > 1/4 while the bottom stays (1/4 < 1)."""
+    mu1, mu2, m1, m2, g, P, Q = map(Fr, (mu1, mu2, m1, m2, g, P, Q))
+    N1, N2 = (m1 + m2) * g, m2 * g
+    if abs(P + Q) <= mu1 * N1 and abs(Q) <= mu2 * N2:
+        return ("stick", "stick"), (0, 0), (-(P + Q), -Q)
+    for s in (1, -1):
+        a = (P + Q - mu1 * N1 * s) / (m1 + m2)
+        if a * s > 0 and abs(m2 * a - Q) <= mu2 * N2:
+            return ("slip", "stick"), (a, a), (-mu1 * N1 * s, m2 * a - Q)
+    for s2 in (1, -1):
+        F2 = -mu2 * N2 * s2
+        if (Q + F2) * s2 > 0 and abs(F2 - P) <= mu1 * N1:
+            return ("stick", "slip"), (0, (Q + F2) / m2), (F2 - P, F2)
+    for s1 in (1, -1):
+        for s2 in (1, -1):
+            F1, F2 = -mu1 * N1 * s1, -mu2 * N2 * s2
+            a1, a2 = (P + F1 - F2) / m1, (Q + F2) / m2
+            if a1 * s1 > 0 and (a2 - a1) * s2 > 0:
+                return ("slip", "slip"), (a1, a2), (F1, F2)
+    raise AssertionError("no mode combination holds")
+
+
+@pytest.mark.parametrize("P, Q", [
+    (1, 0), (math.nextafter(1.0, 2), 0), (math.nextafter(1.0, 0), 0), (Fr(3, 2), 0),
+    (math.nextafter(1.5, 2), 0), (math.nextafter(1.5, 0), 0), (-5, 0), (0, Fr(1, 4)),
+    (0, math.nextafter(0.25, 1)), (0, -3), (-1, 1), (HALF, Fr(3, 4))])
+def test_two_stacked_blocks_at_rest_stick_move_together_or_slip(P, Q):
+    """Each threshold exactly and one float either side (closed form above)."""
+    modes, (a1, a2), (F1, F2) = _stack_closed_form(P, Q)
+    scene = _stack()
+    for method in METHODS:
+        sols = ncopt.solve(scene.problem(P=P, Q=Q), method=method)
+        assert sols.count == 1, (method, sols.summary())
+        (s,) = sols
+        assert s.modes == {"floor": modes[0], "inter": modes[1]}
+        assert s.accelerations.tolist() == [float(a1), 0.0, float(a2), 0.0]
+        assert s.tangential_reactions.tolist() == [float(F1), float(F2)]
+        assert s.reactions.tolist() == [2.0, 1.0]
