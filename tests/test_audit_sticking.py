@@ -805,3 +805,27 @@ def test_two_stacked_blocks_at_rest_stick_move_together_or_slip(P, Q):
         assert s.accelerations.tolist() == [float(a1), 0.0, float(a2), 0.0]
         assert s.tangential_reactions.tolist() == [float(F1), float(F2)]
         assert s.reactions.tolist() == [2.0, 1.0]
+
+
+@pytest.mark.xfail(strict=True, reason="a friction coefficient given as an expression whose "
+                   "float underflows to 0 (a * b with a = b = 1e-200) makes the contact "
+                   "frictionless: Scene.problem decides the sticking contacts on the float "
+                   "mu (mechanics/instant.py), not the exact one")
+def test_an_underflowing_friction_expression_still_sticks():
+    """mu = a * b with a = b = 1e-200 is exactly 1e-400 > 0 (each float is its exact value):
+    the point at rest on the floor with no push sticks (F = 0 inside |F| <= 1e-400 N), so
+    its mode is "stick"; ncopt says "sliding" (frictionless), or should refuse the data."""
+    import casadi as ca
+
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    P = ncopt.Parameters({"a": 1e-200, "b": 1e-200})
+    c = ncopt.Contact.at("c", point=ca.vertcat(x, y), normal=(0, 1), mu=P["a"] * P["b"])
+    scene = ncopt.Scene.from_mechanics(
+        name="tiny", parameters=P, coordinates=ca.vertcat(x, y), velocities=ca.vertcat(xd, yd),
+        kinetic_energy=0.5 * (xd**2 + yd**2), forces=ca.vertcat(0, -1), contacts=[c],
+        state={"q": [0, 0], "qdot": [0, 0]})
+    try:
+        (s,) = ncopt.solve(scene.problem())
+    except ncopt.SceneError:
+        return  # refusing the data is right too
+    assert s.modes == {"c": "stick"}
