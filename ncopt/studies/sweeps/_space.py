@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...mechanics.contact_problem import ZERO_SLIP as _ZERO_SLIP
+from ...mechanics.instant import negligible, rate_terms
 from ...mechanics.reduction import reduce_mechanics
 
 __all__ = ["ContactSpace", "Points", "unique_rows"]
@@ -126,8 +126,15 @@ class ContactSpace:
         Q, mu = per_point["Q"][:, :, 0], per_point["mu"][:, :, 0]
         qd = vals["qdot"][:, :, 0]
         slip = vals["v"][:, :, 0]
-        vscale = np.maximum(1.0, np.abs(qd).max(axis=1, initial=0.0))
-        stuck = np.abs(slip) <= _ZERO_SLIP * vscale[:, None]
+        # the zero rule of Scene.problem (instant_fields): each slip against its terms
+        # T_ji qdot_i and the remainder; an exact 0 is zero, its row NaN or not (a 3D
+        # contact at rest, or a URDF frame, whose slip comes decided).  A 3D point
+        # contact's row is its slip speed's Jacobian u^T Jv: terms |u . Jv_i qdot_i| no
+        # larger than the lengths Scene.problem weighs (ContactGeometry.check), equal for
+        # a slip along one direction -- the two rules agree but on a rounding-level slip
+        # across every term's direction
+        with np.errstate(invalid="ignore"):
+            stuck = negligible(slip, rate_terms(vals["T"], qd, slip))
         # a 3D contact at rest has no slip direction (its friction row is 0/0): it is
         # a circular-cone contact when it has friction, decided per point like sticking
         vals["T"][stuck] = 0.0
@@ -150,7 +157,7 @@ class ContactSpace:
             v[~finite] = 0.0
         C = vals["C"]
         C[~finite] = np.eye(C.shape[1])
-        bad = ~finite | ~(np.linalg.eigvalsh(0.5 * (C + np.swapaxes(C, 1, 2)))[:, 0] > 0)
+        bad = ~finite | ~_positive_definite(C)
         C[bad] = np.eye(C.shape[1])
         invalid = invalid | bad[inverse]
         if not reduce:
@@ -172,6 +179,20 @@ class Points:
     sticking: np.ndarray
     invalid: np.ndarray
     mu: np.ndarray | None = None
+
+
+def _positive_definite(C: np.ndarray) -> np.ndarray:
+    """Per matrix of the stack C (m, n, n), whether its symmetric part is positive
+    definite, scale-free: decided on ``D^-1/2 C D^-1/2`` (D its diagonal, positive), a
+    congruence, so that masses and inertias of very different sizes (a body 2^-30 m
+    long: inertia ~1e-18 beside the mass) do not drown the smallest eigenvalue in the
+    rounding of the largest, as Scene.problem's Cholesky factorisation does not."""
+    C = 0.5 * (C + np.swapaxes(C, 1, 2))
+    d = np.diagonal(C, axis1=1, axis2=2)
+    ok = (d > 0).all(axis=1)
+    s = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
+    ok[ok] = np.linalg.eigvalsh((C * s[:, :, None] * s[:, None, :])[ok])[:, 0] > 0
+    return ok
 
 
 def unique_rows(A: np.ndarray):
