@@ -109,10 +109,14 @@ def finite_scalar(name: str, value, *, error: type[Exception] = ProblemError,
     """A finite real number; ``check`` (with its ``requirement`` text) adds a condition."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real | np.floating | np.integer):
         if isinstance(value, str):
+            text = value
             try:
-                value = float(value)
+                value = float(text)
             except ValueError:
-                raise error(f"{name} must be a real number, got {value!r}") from None
+                raise error(f"{name} must be a real number, got {text!r}") from None
+            if value == 0 and _nonzero_decimal(text):
+                # float('1e-400') is 0.0: the number typed is not the one that would be used
+                raise error(f"{name} is below the float range (its float is 0), got {text!r}")
         else:
             raise error(f"{name} must be a real number, got {type(value).__name__} {value!r}")
     try:
@@ -125,6 +129,16 @@ def finite_scalar(name: str, value, *, error: type[Exception] = ProblemError,
     if check is not None and not check(x):
         raise error(f"{name} must be {requirement}, got {x}")
     return x
+
+
+def _nonzero_decimal(text: str) -> bool:
+    """Whether ``text`` is a decimal (or ``p/q``) literal of a nonzero number."""
+    from fractions import Fraction
+
+    try:
+        return Fraction(text.strip().replace("_", "")) != 0
+    except (ValueError, ZeroDivisionError):
+        return False
 
 
 def _fmt_shape(shape: tuple[int | None, int | None]) -> str:
