@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...mechanics.instant import negligible, rate_terms
-from ...mechanics.reduction import reduce_mechanics
+from ...mechanics.reduction import reduce_mechanics, scaled_min_eigenvalue
 
 __all__ = ["ContactSpace", "Points", "unique_rows"]
 
@@ -157,7 +157,10 @@ class ContactSpace:
             v[~finite] = 0.0
         C = vals["C"]
         C[~finite] = np.eye(C.shape[1])
-        bad = ~finite | ~_positive_definite(C)
+        # positive definite, decided scale-free on D^-1/2 C D^-1/2 (D its diagonal): an
+        # inertia ~1e-18 beside a mass of 2 (a body 2^-30 m long) must not drown in the
+        # rounding of the largest eigenvalue
+        bad = ~finite | ~(scaled_min_eigenvalue(C) > 0)
         C[bad] = np.eye(C.shape[1])
         invalid = invalid | bad[inverse]
         if not reduce:
@@ -179,20 +182,6 @@ class Points:
     sticking: np.ndarray
     invalid: np.ndarray
     mu: np.ndarray | None = None
-
-
-def _positive_definite(C: np.ndarray) -> np.ndarray:
-    """Per matrix of the stack C (m, n, n), whether its symmetric part is positive
-    definite, scale-free: decided on ``D^-1/2 C D^-1/2`` (D its diagonal, positive), a
-    congruence, so that masses and inertias of very different sizes (a body 2^-30 m
-    long: inertia ~1e-18 beside the mass) do not drown the smallest eigenvalue in the
-    rounding of the largest, as Scene.problem's Cholesky factorisation does not."""
-    C = 0.5 * (C + np.swapaxes(C, 1, 2))
-    d = np.diagonal(C, axis1=1, axis2=2)
-    ok = (d > 0).all(axis=1)
-    s = 1.0 / np.sqrt(np.where(d > 0, d, 1.0))
-    ok[ok] = np.linalg.eigvalsh((C * s[:, :, None] * s[:, None, :])[ok])[:, 0] > 0
-    return ok
 
 
 def unique_rows(A: np.ndarray):
