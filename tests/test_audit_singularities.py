@@ -580,11 +580,6 @@ def test_a_region_thinner_than_the_float_range_still_gets_its_load(M):
     _check_adversary_k2(exact(M))
 
 
-@pytest.mark.xfail(strict=True, raises=ncopt.ProblemError, reason=(
-    "classify of a singular-A1 mapping at 2^-1070 solves its continuum load B (max-norm "
-    "1) through the pivoted LCP, whose q = Bs^-1 B ~ 2^1070 overflows: ProblemError "
-    "'rescale the problem's units' (ncopt/lcp/data.py pivoted_lcp via "
-    "count_bounds.continuum_load); not fixed in this audit"))
 def test_singular_A1_classification_does_not_depend_on_the_data_scale():
     """A1 = [[1, 0], [1, 0]] (singular), A2 = [[1, 1], [-1, -2]]: loads live in the
     B-plane, and scaling A1 and A2 by powers of two (here 2^-1070, 2^-1060) only scales

@@ -84,10 +84,18 @@ def test_singular_A1_is_an_error_for_lcp_but_solved_by_pivoting():
     assert got == [((0.0, 0.0), (1.0, 2.0)), ((1.0, 0.0), (0.0, 2.0))]
 
 
-def test_every_basis_singular_is_reported():
+def test_every_basis_singular_is_solved_support_by_support():
+    """A1 = A2 = 0, B = 1: ``0 = 1`` has no solution (it used to be refused: no basis has
+    an LCP form); B = 0 is solved by every complementary (x, y), a continuum.  The
+    mapping has no LCP form in any basis, so dm.lcp() names why."""
     dm = ncopt.DefiningMapping(np.zeros((1, 1)), np.zeros((1, 1)), [1.0])
+    sols = ncopt.solve(dm)
+    assert (sols.count, sols.complete, sols.degenerate) == (0, True, True)
+    assert ncopt.solve(dm.with_B([0.0])).count == math.inf
+    with pytest.raises(ncopt.ProblemError, match="A1 is singular"):
+        dm.lcp()
     with pytest.raises(ncopt.ProblemError, match="every complementary basis"):
-        ncopt.solve(dm)
+        dm.nonsingular_swap()
 
 
 def test_lcp_residual_and_is_solution():

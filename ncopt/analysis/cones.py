@@ -113,7 +113,9 @@ class ConeSystem:
         self.obj = view.source
         self.dm = view.mapping
         self.a1_singular = view.a1_singular
-        self.lcp = view.lcp  # None when A1 is singular: no (3.2) form
+        # None when A1 is singular: no (3.2) form; its matrix alone when B* = A1^-1 B is
+        # beyond the float range (the cones do not depend on the load)
+        self.lcp = view.matrix_lcp
         import flint
 
         # exact entries are flint fmpq throughout
@@ -234,15 +236,19 @@ class ConeSystem:
         return [m for m in range(1 << self.k) if self.basis(m)[0] == 0]
 
     def continuum_load(self) -> tuple | None:
-        """A load with infinitely many solutions, exactly, or None: ``B_a 1`` for a
-        singular basis a (every ``lam = 1 + t v``, v in its kernel, solves), scaled to
-        max-norm 1 and confirmed by a complete solve."""
+        """A load with infinitely many solutions, exactly, or None (no singular basis):
+        ``B_a 1`` for the first singular basis a, scaled to max-norm 1.
+
+        A proof, not a sample: with ``v != 0`` in the kernel of ``B_a``, every ``lam = 1 +
+        t v`` with ``|t| max|v| < 1`` is positive and has ``B_a lam = B_a 1``, and each
+        such lam is a different solution (``lam_i`` is ``z_i`` for i in a, ``w_i`` else;
+        in the B-plane ``y_i`` and ``x_i``).  So no solve is needed, and none can fail on
+        the problem's scale (a pivoted LCP whose load ``Bs^-1 B`` is beyond the float
+        range) or on a mapping whose every complementary basis is singular."""
         for mask in self.singular_masks():
-            cols = self.columns(mask)
+            cols = self.columns(mask)  # positive multiples of B_a's columns: lam > 0 still
             q = tuple(sum(c[i] for c in cols) for i in range(self.k))
-            load = scaled_load(q) if any(q) else tuple(Fraction(0) for _ in q)
-            if self.solve_at(np.array([float(v) for v in load]), exact=load).count == math.inf:
-                return load
+            return scaled_load(q) if any(q) else tuple(Fraction(0) for _ in q)
         return None
 
     def generic_count(self, q) -> tuple[int, int | None, tuple[int, ...]]:

@@ -356,6 +356,10 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     if cs.a1_singular:
         reasons.append("A1 is singular (det A1 = 0), so (3.2) has no LCP form; loads are "
                        "taken in the B-plane of (2.3)")
+    if view.all_bases_singular:
+        reasons.append("every complementary basis is singular (no LCP form in any basis): "
+                       "every complementary cone is lower-dimensional, so generic loads "
+                       "have no solution")
     zero = [a for a, v in minors.items() if v == 0 and a]  # a = (): det A1, said above
     if zero:
         what = "principal minor" if cs.space == "q" else "complementary basis determinant"

@@ -12,6 +12,8 @@ message, what it is dealing with:
   certify reports "not uniquely solvable" with a witness, classify works in the
   B-plane of (2.3));
 * ``view.lcp`` -- the LCP of (3.2), built and made exact once, cached;
+  ``view.matrix_lcp`` -- its matrix alone (``q = 0`` when ``B*`` is beyond the float
+  range); ``view.all_bases_singular`` -- no complementary basis has an LCP form;
 * ``view.pair_names`` -- the contact name of every complementary pair;
 * ``view.criterion`` -- which uniqueness criterion applies (:class:`Criterion`): the
   principal-minor criterion of Proposition 1, or "one solution for every applied force in
@@ -180,12 +182,38 @@ class ProblemView:
         return self.mapping.lcp()
 
     @functools.cached_property
+    def matrix_lcp(self):
+        """An LCP with the exact matrix of (3.2), for what depends on the matrix alone
+        (the principal-minor criterion, the complementary cones, the count spectrum):
+        :attr:`lcp`, or -- when the load ``B* = A1^-1 B`` is beyond the float range, which
+        says nothing about ``A* = A1^-1 A2`` -- ``A*`` with ``q = 0``.  None when
+        :attr:`lcp` is None."""
+        from .data import FloatRangeError
+
+        try:
+            return self.lcp
+        except FloatRangeError as exc:
+            if exc.part != "load":
+                raise
+            return self.mapping.matrix_lcp()
+
+    @functools.cached_property
     def solving_basis(self) -> tuple[int, ...]:
         """A complementary basis (pairs whose x and y swap roles) with a nonsingular
-        matrix: ``()`` -- the (3.2) form -- whenever A1 is invertible."""
+        matrix: ``()`` -- the (3.2) form -- whenever A1 is invertible.  ProblemError when
+        :attr:`all_bases_singular`."""
         if self.mapping is None or not self.a1_singular:
             return ()
         return self.mapping.nonsingular_swap()
+
+    @functools.cached_property
+    def all_bases_singular(self) -> bool:
+        """Every complementary basis of (2.3) is singular (decided exactly): the mapping
+        has no LCP form in any basis (no :attr:`solving_lcp`); every complementary cone
+        is lower-dimensional, so generic loads have no solution."""
+        if self.mapping is None or not self.a1_singular:
+            return False
+        return self.mapping.first_nonsingular_swap() is None
 
     @functools.cached_property
     def solving_lcp(self):

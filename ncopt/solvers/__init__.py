@@ -272,6 +272,10 @@ def _solve(obj, method, options):
         to_solution = None
     elif view.no_pairs:
         return _linear_problem(view.contact, "enumerate" if fn is None else method)
+    elif view.all_bases_singular:  # no LCP form in any basis: (2.3) support by support
+        from .singular_bases import solve_all_singular
+
+        return solve_all_singular(view, method, options)
     else:
         lcp = view.solving_lcp
         to_solution = _mapping_solution(view, Solution)

@@ -196,7 +196,9 @@ def _plain_generators(problem, space):
         P = [[to_fraction(v) for v in row] for row in exact.A1.entries]
         N = [[to_fraction(v) for v in row] for row in exact.A2.entries]
         return P, N
-    em = view.require_lcp("the no-solution certificate").exact[0]
+    # the matrix alone: B* = A1^-1 B (possibly beyond the float range) plays no part
+    lcp = view.matrix_lcp or view.require_lcp("the no-solution certificate")
+    em = lcp.exact[0]
     k = em.shape[0]
     N = [[to_fraction(v) for v in row] for row in em.entries]
     P = [[Fraction(int(i == j)) for j in range(k)] for i in range(k)]

@@ -353,7 +353,7 @@ def certify(obj, *, method: str = "auto", max_exhaustive_k: int = 28,
                    "uniquely solvable for every load (the witness load has two solutions)"))
     from ...lcp.exact import fraction_rows
 
-    rows = fraction_rows(view.lcp.exact[0].entries)
+    rows = fraction_rows(view.matrix_lcp.exact[0].entries)  # B* plays no part
     run = _Run(method, max_k, deadline, progress, "M" if view.kind == "lcp" else "A*")
     kw = _decide_matrix(run, view, rows)
     return _confirmed(view, done(matrix=tuple(tuple(r) for r in rows), info=run.info, **kw))

@@ -55,6 +55,7 @@ def per_point(scene, what: str, params: dict, stop_at: float | None = None) -> d
     the monotonicity proof holds, else decided by the point's own force only)."""
     import time
 
+    from ...lcp.data import FloatRangeError
     from ...lcp.view import as_problem
 
     try:
@@ -65,6 +66,18 @@ def per_point(scene, what: str, params: dict, stop_at: float | None = None) -> d
             else {"count": np.nan, "complete": False})
     cone = as_problem(prob).cone is not None
     limit = None if stop_at is None or not cone else max(1e-3, stop_at - time.time())
+    try:
+        return _decide_point(prob, what, cone, limit)
+    except FloatRangeError:
+        # A* or B* = A1^-1 B beyond the float range (no LCP form in floats; classify and
+        # certify need A* only): this point is undecided, not the end of the sweep
+        return {"is_p": np.nan} if what == "certify" else (
+            {"kind": "undecided", "case": ""} if what == "classify"
+            else {"count": np.nan, "complete": False})
+
+
+def _decide_point(prob, what: str, cone: bool, limit) -> dict:
+    """:func:`per_point` once the problem is built."""
     if what == "certify":
         from ...analysis.certificates import certify
 
