@@ -174,6 +174,24 @@ def test_k2_equal_rank_one_blocks():
                solve_counts={(1.0, 1.0): math.inf, (0.0, 0.0): math.inf, (1.0, 0.0): 0})
 
 
+@pytest.mark.parametrize("max_k", [4, 2])
+def test_k3_all_bases_singular_by_cells_and_by_bounds(max_k):
+    """A1 = ones(3, 3), A2 = -A1: ``x1 + x2 + x3 + y1 + y2 + y3 = B1 = B2 = B3``, every
+    generator (1, 1, 1), every basis singular.  No cone is full-dimensional, so a
+    generic load has no solution: counts (0,) -- from the cells (max_k = 4), and from
+    the bounds (max_k = 2), where the proven upper bound is 0 (no nonsingular cone) and
+    a sampled load has 0, which leaves no other count (the bounds used to stop at
+    "counts not computed").  Continuum load (1, 1, 1): x = (t, 1 - t, 0) at B = 3 (1,
+    1, 1) scaled."""
+    A = np.ones((3, 3))
+    dm = ncopt.DefiningMapping(A, -A, np.ones(3))
+    s = ncopt.classify(dm, max_k=max_k)
+    assert (s.kind, s.counts, s.counts_exact, s.count_upper) == ("degenerate", (0,), True, 0)
+    assert s.continuum_load == (1, 1, 1) and s.verify()
+    assert ncopt.solve(dm.with_B([1.0, 1.0, 1.0])).count == math.inf
+    assert ncopt.solve(dm.with_B([1.0, 1.0, 0.0])).count == 0
+
+
 def test_all_singular_solve_refuses_methods_that_need_an_lcp():
     """Only the support-by-support enumeration applies; an explicit LCP method is an
     OptionError naming the method and why (no LCP form in any basis)."""
@@ -215,3 +233,26 @@ def test_sweep_points_whose_B_star_overflows_are_undecided_not_an_error():
     with np.errstate(all="ignore"):  # the batched float q overflows: that flags the points
         got = sweep(scene, grid=grid, fixed=fixed, what="solve")
     assert np.isnan(got["count"].values).all() and not got["complete"].values.any()
+
+
+def test_verify_of_a_singular_A1_classification_at_2_to_minus_1070():
+    """The classification of test_singular_A1_classification_does_not_depend_on_the_data_scale
+    (A1 = 2^-1070 [[1, 0], [1, 0]], A2 = 2^-1060 [[1, 1], [-1, -2]]) re-counts its
+    witnesses and continuum load, loads B of max-norm 1: solved as they are, their pivoted
+    LCP load Bs^-1 B is about 2^1068 and verify raised.  Counts do not change with a
+    positive factor, so verify solves them at 2^e B, e the size of the data."""
+    A1 = np.array([[1.0, 0.0], [1.0, 0.0]]) * 2.0 ** -1070
+    A2 = np.array([[1.0, 1.0], [-1.0, -2.0]]) * 2.0 ** -1060
+    s = ncopt.classify(ncopt.DefiningMapping(A1, A2, [2.0 ** -1070, 0.0]))
+    assert s.kind == "degenerate" and s.counts == (0, 1) and s.verify()
+
+
+def test_cone_system_solves_an_exact_B_plane_load_not_its_rounding():
+    """In the B-plane (A1 singular) a load of 1/3 was solved at its float rounding; the
+    problem solved must carry B = (1/3, 0) exactly (A1 = [[1, 0], [1, 0]], A2 = [[1, 1],
+    [-1, -2]])."""
+    from ncopt.analysis.cones import ConeSystem
+
+    dm = ncopt.DefiningMapping([[1.0, 0.0], [1.0, 0.0]], [[1.0, 1.0], [-1.0, -2.0]], [1.0, 0])
+    sols = ConeSystem(dm).solve_at(np.array([1 / 3, 0.0]), exact=(F(1, 3), F(0)))
+    assert [F(int(v.p), int(v.q)) for v in sols.problem.exact.B] == [F(1, 3), 0]

@@ -251,6 +251,18 @@ class ConeSystem:
             return scaled_load(q) if any(q) else tuple(Fraction(0) for _ in q)
         return None
 
+    def load_scale(self) -> Fraction:
+        """A power of two to multiply a unit load by before solving it when only its
+        count matters (counts are the same at every positive multiple of a load): 1 in
+        space q; in the B-plane the size of the largest coefficient of A1, A2, so that a
+        load of max-norm 1 against data near 2^-1070 keeps the pivoted load ``Bs^-1 B``
+        within the float range."""
+        if self.space == "q":
+            return Fraction(1)
+        big = max(float(np.max(np.abs(self.dm.A1), initial=0.0)),
+                  float(np.max(np.abs(self.dm.A2), initial=0.0)))
+        return Fraction(2) ** math.frexp(big)[1] if big > 0 else Fraction(1)
+
     def generic_count(self, q) -> tuple[int, int | None, tuple[int, ...]]:
         """(count, index sum, masks) of the nonsingular cones whose interior holds q.
 
@@ -293,6 +305,9 @@ class ConeSystem:
             return LCP.exactly(self.lcp.M, q, exact_M=self.lcp.exact[0],
                                exact_q=exact_vector(q) if exact is None else exact,
                                name=self.lcp.name)
+        if exact is not None and any(Fraction(float(f)) != v for f, v in zip(q, exact,
+                                                                          strict=True)):
+            return self.dm.with_B(list(exact))  # the load itself, not its rounding
         return self.dm.with_B(q)  # the exact coefficients kept
 
     def solve_at(self, q, exact=None, *, method: str = "enumerate", time_limit=None):

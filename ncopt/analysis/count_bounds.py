@@ -74,9 +74,14 @@ def count_bounds(view, cs: ConeSystem, degenerate: bool, deadline, samples: int,
     # the proven bound needs every complementary cone's basis: not after the limit
     upper = None if deadline.expired() else cs.count_upper(degree)
 
-    def exact_now():  # nondegenerate: counts are |d|, |d| + 2, ..., at most upper
-        return degree is not None and upper is not None and \
-            set(range(abs(degree), upper + 1, 2)) <= set(witnesses)
+    def exact_now():
+        # every generic count is in 0..upper; nondegenerate: in |d|, |d| + 2, ..., upper
+        # (upper = 0: no nonsingular cone, e.g. every basis singular -- counts (0,))
+        if upper is None:
+            return False
+        allowed = range(abs(degree), upper + 1, 2) if degree is not None else \
+            range(upper + 1)
+        return set(allowed) <= set(witnesses)
 
     if not deadline.expired() and not exact_now():
         for count, exact in _adversarial_witnesses(view, cs, deadline):

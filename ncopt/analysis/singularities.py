@@ -169,12 +169,14 @@ class Singularity(CountBounds):
         if self.problem is None or self.k == 0:
             return True
         cs = ConeSystem(self.problem)
+        scale = cs.load_scale()  # counts do not change with a positive factor
         for count, load in self.witnesses.items():
+            load = tuple(v * scale for v in load)
             sols, _ = cs.solve_generic(np.array([float(v) for v in load]), load)
             if sols.count != count:
                 return False
         if self.continuum_load is not None:
-            load = self.continuum_load
+            load = tuple(v * scale for v in self.continuum_load)
             if cs.solve_at(np.array([float(v) for v in load]), exact=load).count != math.inf:
                 return False
         return True

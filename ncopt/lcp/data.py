@@ -599,7 +599,8 @@ class DefiningMapping:
             q = fractions_to_float(eq)
             if not (np.isfinite(M).all() and np.isfinite(q).all()):
                 raise _range_error(M, q, em, eq, "(3.2)" if not s.any() else
-                                   f"the basis with pairs {sorted(swapped)} swapped", swapped)
+                                   f"in the basis with pairs {sorted(swapped)} swapped",
+                                   swapped)
         return LCP(M, q, _exact=exact)
 
     def matrix_lcp(self, swapped=()) -> LCP:

@@ -25,7 +25,7 @@ from __future__ import annotations
 import time
 from fractions import Fraction
 
-from ..errors import OptionError
+from ..errors import OptionError, ProblemError
 
 __all__ = ["solve_all_singular", "MAX_K"]
 
@@ -91,8 +91,9 @@ def solve_all_singular(view, method: str, options: dict):
                           "mapping whose every complementary basis is singular; it takes: "
                           "time_limit")
     if k > MAX_K:
-        raise OptionError(f"obj has k = {k} pairs and every complementary basis is "
-                          f"singular: solving it enumerates 2^k supports, for k <= {MAX_K}")
+        raise ProblemError(f"obj has k = {k} pairs and every complementary basis is "
+                           f"singular: solving it enumerates the 2^k supports, supported "
+                           f"for k <= {MAX_K}")
     t0 = time.perf_counter()
     deadline = Deadline(options.get("time_limit"))
     dm, problem = view.mapping, view.contact
