@@ -7,8 +7,9 @@ and says why.
 
 from __future__ import annotations
 
-__all__ = ["NcoptError", "OptionError", "ProblemError", "SceneError", "SolverNotFoundError",
-           "SolverError", "EvaluationError", "UndecidedError", "ContractViolation"]
+__all__ = ["NcoptError", "OptionError", "ProblemError", "FloatRangeError", "SceneError",
+           "SolverNotFoundError", "SolverError", "EvaluationError", "UndecidedError",
+           "ContractViolation"]
 
 
 class NcoptError(Exception):
@@ -28,6 +29,24 @@ class OptionError(NcoptError, ValueError):
 class ProblemError(NcoptError, ValueError):
     """Invalid numerical data: wrong shape, NaN or infinity, a singular matrix where
     an invertible one is required, an unreadable file of numbers."""
+
+
+class FloatRangeError(ProblemError):
+    """An LCP form of a defining mapping has entries beyond the float range (about
+    1.8e308): ``part`` is ``"matrix"`` (``Bs^-1 Ns``, e.g. ``A* = A1^-1 A2``) or
+    ``"load"`` (``Bs^-1 B``, e.g. ``B* = A1^-1 B``).  The exact data are fine; an LCP
+    needs finite floats.  A ProblemError."""
+
+    def __init__(self, message: str, *, part: str):
+        super().__init__(message)
+        self.part = part
+
+    def __reduce__(self):
+        return _rebuild_range, (str(self), self.part)
+
+
+def _rebuild_range(message, part):
+    return FloatRangeError(message, part=part)
 
 
 class SceneError(NcoptError, ValueError):

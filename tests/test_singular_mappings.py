@@ -17,7 +17,7 @@ import pytest
 from test_audit_singularities import brute_count
 
 import ncopt
-from ncopt.lcp.data import FloatRangeError
+from ncopt.errors import FloatRangeError
 
 T = 2.0 ** -600
 

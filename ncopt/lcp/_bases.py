@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ProblemError
+from ..errors import FloatRangeError, ProblemError
 
-__all__ = ["GivenExact", "PivotedExact", "exact_pivoted", "nonsingular", "row_scaled",
-           "scaled_solve"]
+__all__ = ["GivenExact", "PivotedExact", "exact_pivoted", "nonsingular", "range_error",
+           "row_scaled", "scaled_solve"]
 
 
 def row_scaled(a: np.ndarray, *others: np.ndarray):
@@ -187,3 +187,33 @@ def exact_pivoted(dm, swapped: tuple[int, ...]):
         X = EXACT.solve(basic, np.column_stack([nonbasic, B]))
         nonbasic, B = X[:, :k], X[:, k]
     return ExactMatrix(nonbasic), list(B)
+
+
+def range_error(M, q, em, eq, form: str, swapped) -> FloatRangeError:
+    """The :class:`FloatRangeError` naming the first entry of the LCP form ``(M, q)``
+    (roundings of the exact ``em``, ``eq``, one of them not finite) that is beyond the
+    float range, and why it cannot be answered in floats."""
+    from .exact import binary_exponent
+
+    pivoted = bool(len(swapped))
+    bad = np.argwhere(~np.isfinite(M))
+    if len(bad):
+        i, j = (int(v) for v in bad[0])
+        name = "Bs^-1 Ns" if pivoted else "A* = A1^-1 A2"
+        e = binary_exponent(em.entries[i][j])
+        return FloatRangeError(
+            f"{name} (the matrix of the LCP form {form}) has entry ({i}, {j}) of about "
+            f"2^{e}, beyond the float range (about 2^1024): an LCP needs float data; "
+            + ("rescale the columns of A1 and A2 by powers of two (every sign is kept)"
+               if pivoted else f"multiply A2 by 2^-{e - 1000} or less (y scales by the "
+               "inverse power of two, x is unchanged, every principal minor keeps its "
+               "sign)"), part="matrix")
+    i = int(np.flatnonzero(~np.isfinite(q))[0])
+    e = binary_exponent(eq[i])
+    name = "Bs^-1 B" if pivoted else "B* = A1^-1 B"
+    return FloatRangeError(
+        f"{name} (the load of the LCP form {form}) has entry {i} of about 2^{e}, beyond "
+        "the float range (about 2^1024), so solve cannot pose the LCP (it needs float "
+        f"data, and solutions may reach that size); multiply B by 2^-{e - 1000} or less "
+        "(every solution scales by the same power of two, exactly).  certify, classify "
+        "and adversarial_loads do not depend on B and answer as it is", part="load")

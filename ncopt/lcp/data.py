@@ -31,10 +31,10 @@ import numpy as np
 
 from .._common import validate as iv
 from ..errors import ProblemError
-from ._bases import GivenExact, PivotedExact, nonsingular, scaled_solve
+from ._bases import GivenExact, PivotedExact, nonsingular, range_error, scaled_solve
 
-__all__ = ["LCP", "DefiningMapping", "ExactMapping", "FloatRangeError",
-           "complementarity_residual", "equation_residual"]
+__all__ = ["LCP", "DefiningMapping", "ExactMapping", "complementarity_residual",
+           "equation_residual"]
 
 
 class ExactMapping(NamedTuple):
@@ -43,52 +43,6 @@ class ExactMapping(NamedTuple):
     A1: object  # ExactMatrix
     A2: object  # ExactMatrix
     B: list     # fmpq
-
-
-class FloatRangeError(ProblemError):
-    """An LCP form of a defining mapping has entries beyond the float range (about
-    1.8e308): ``part`` is ``"matrix"`` (``Bs^-1 Ns``, e.g. ``A* = A1^-1 A2``) or
-    ``"load"`` (``Bs^-1 B``, e.g. ``B* = A1^-1 B``).  The exact data are fine; an LCP
-    needs finite floats.  A ProblemError."""
-
-    def __init__(self, message: str, *, part: str):
-        super().__init__(message)
-        self.part = part
-
-    def __reduce__(self):
-        return _rebuild_range_error, (str(self), self.part)
-
-
-def _rebuild_range_error(message, part):
-    return FloatRangeError(message, part=part)
-
-
-def _range_error(M, q, em, eq, form: str, swapped) -> FloatRangeError:
-    """The :class:`FloatRangeError` naming the first entry of the LCP form ``(M, q)``
-    (roundings of the exact ``em``, ``eq``, one of them not finite) that is beyond the
-    float range, and why it cannot be answered in floats."""
-    from .exact import binary_exponent
-
-    pivoted = bool(len(swapped))
-    bad = np.argwhere(~np.isfinite(M))
-    if len(bad):
-        i, j = (int(v) for v in bad[0])
-        name = "Bs^-1 Ns" if pivoted else "A* = A1^-1 A2"
-        e = binary_exponent(em.entries[i][j])
-        return FloatRangeError(
-            f"{name} (the matrix of the LCP form {form}) has entry ({i}, {j}) of about "
-            f"2^{e}, beyond the float range (about 2^1024): an LCP needs float data; "
-            f"multiply A2 by 2^-{e - 1000} or less (y scales by the inverse power of two, x "
-            "is unchanged, and every principal minor keeps its sign)", part="matrix")
-    i = int(np.flatnonzero(~np.isfinite(q))[0])
-    e = binary_exponent(eq[i])
-    name = "Bs^-1 B" if pivoted else "B* = A1^-1 B"
-    return FloatRangeError(
-        f"{name} (the load of the LCP form {form}) has entry {i} of about 2^{e}, beyond "
-        "the float range (about 2^1024), so solve cannot pose the LCP (it needs float "
-        f"data, and solutions may reach that size); multiply B by 2^-{e - 1000} or less "
-        "(every solution scales by the same power of two, exactly).  certify, classify "
-        "and adversarial_loads do not depend on B and answer as it is", part="load")
 
 
 _F64 = np.dtype(np.float64)
@@ -598,34 +552,21 @@ class DefiningMapping:
             M = np.array([fractions_to_float(row) for row in em.entries])
             q = fractions_to_float(eq)
             if not (np.isfinite(M).all() and np.isfinite(q).all()):
-                raise _range_error(M, q, em, eq, "(3.2)" if not s.any() else
-                                   f"in the basis with pairs {sorted(swapped)} swapped",
-                                   swapped)
+                raise range_error(M, q, em, eq, "(3.2)" if not s.any() else
+                                  f"in the basis with pairs {sorted(swapped)} swapped",
+                                  swapped)
         return LCP(M, q, _exact=exact)
 
     def matrix_lcp(self, swapped=()) -> LCP:
-        """:meth:`pivoted_lcp` with the load ``B = 0``: its matrix alone, exactly.
-
-        What depends on the matrix only -- the principal-minor criterion, the cones and
-        the count spectrum (:func:`ncopt.certify`, :func:`ncopt.classify`,
-        :func:`ncopt.adversarial_loads`) -- asks this form when the problem's own load
-        ``A1^-1 B`` is beyond the float range (:class:`FloatRangeError` with
-        ``part == "load"``), which says nothing about ``A* = A1^-1 A2``.
-
-        Raises
-        ------
-        ProblemError
-            The basis is singular; :class:`FloatRangeError` when the matrix itself
-            has entries beyond the float range.
-        """
+        """:meth:`pivoted_lcp` with the load ``B = 0``: its exact matrix alone, for what
+        depends on the matrix only (:func:`ncopt.certify`, :func:`ncopt.classify`,
+        :func:`ncopt.adversarial_loads`) when ``Bs^-1 B`` is beyond the float range
+        (:class:`~ncopt.errors.FloatRangeError` with ``part == "load"``)."""
         return self.with_B(np.zeros(self.k)).pivoted_lcp(swapped)
-    def nonsingular_swap(self) -> tuple[int, ...]:
-        """A swap set whose complementary basis is nonsingular, trying () first.
 
-        Raises ProblemError when every complementary basis is singular
-        (:meth:`first_nonsingular_swap` is None; :func:`ncopt.solve` then solves (2.3)
-        basis by basis, exactly).
-        """
+    def nonsingular_swap(self) -> tuple[int, ...]:
+        """:meth:`first_nonsingular_swap`; ProblemError when every complementary basis is
+        singular (:func:`ncopt.solve` then solves (2.3) support by support)."""
         swap = self.first_nonsingular_swap()
         if swap is None:
             raise ProblemError("every complementary basis of the defining mapping (A1, A2) "
@@ -634,8 +575,8 @@ class DefiningMapping:
         return swap
 
     def first_nonsingular_swap(self) -> tuple[int, ...] | None:
-        """:meth:`nonsingular_swap`, or None when every complementary basis is singular
-        (decided exactly; smallest swap sets first)."""
+        """A swap set whose complementary basis is nonsingular (decided exactly; () first,
+        then the smallest sets), or None when every complementary basis is singular."""
         k = self.k
         for size in range(k + 1):
             for swap in itertools.combinations(range(k), size):

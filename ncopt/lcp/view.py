@@ -188,7 +188,7 @@ class ProblemView:
         :attr:`lcp`, or -- when the load ``B* = A1^-1 B`` is beyond the float range, which
         says nothing about ``A* = A1^-1 A2`` -- ``A*`` with ``q = 0``.  None when
         :attr:`lcp` is None."""
-        from .data import FloatRangeError
+        from ..errors import FloatRangeError
 
         try:
             return self.lcp

@@ -55,7 +55,7 @@ def per_point(scene, what: str, params: dict, stop_at: float | None = None) -> d
     the monotonicity proof holds, else decided by the point's own force only)."""
     import time
 
-    from ...lcp.data import FloatRangeError
+    from ...errors import FloatRangeError
     from ...lcp.view import as_problem
 
     try:
