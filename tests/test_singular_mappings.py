@@ -256,3 +256,28 @@ def test_cone_system_solves_an_exact_B_plane_load_not_its_rounding():
     dm = ncopt.DefiningMapping([[1.0, 0.0], [1.0, 0.0]], [[1.0, 1.0], [-1.0, -2.0]], [1.0, 0])
     sols = ConeSystem(dm).solve_at(np.array([1 / 3, 0.0]), exact=(F(1, 3), F(0)))
     assert [F(int(v.p), int(v.q)) for v in sols.problem.exact.B] == [F(1, 3), 0]
+
+
+def test_sweep_solve_never_counts_a_point_whose_float_load_overflowed():
+    """Two bilateral contacts in contact space, G = 1.5 t U, H = -0.5 t U, U = [[1, 1],
+    [0, 1]], c = (c, c): A1 and A2 are G + H = t U and G - H = 2 t U up to one common
+    factor, so A* = 2 I, a P-matrix: exactly one solution for every load (Proposition 1).
+    At t = 1e-20, c = 1e300, B* = A1^-1 B is (1/t) [[1, -1], [0, 1]] B: entry 0 is
+    exactly 0 but inf - inf = NaN in floats, entry 1 about 1e320.  The batched float
+    count read the NaN as "no feasible basis" and reported 0 solutions, complete -- a
+    false proof.  Such a point goes to the exact per-point solve, which refuses by name:
+    NaN, not complete.  c = 1 keeps its batched count 1."""
+    import casadi as ca
+
+    from ncopt.studies.sweeps import sweep
+
+    P = ncopt.Parameters({"c": 1.0, "t": 1.0})
+    t, c = P["t"], P["c"]
+    U = ca.vertcat(ca.horzcat(t, t), ca.horzcat(0, t))
+    scene = ncopt.Scene.from_contact_space(name="two", parameters=P, G=1.5 * U, H=-0.5 * U,
+                                           c=ca.vertcat(c, c), kinds=["bilateral"] * 2)
+    assert ncopt.classify(scene.problem(t=1e-20, c=1e300)).kind == "regular"
+    with np.errstate(all="ignore"):
+        got = sweep(scene, grid={"c": [1.0, 1e300]}, fixed={"t": 1e-20}, what="solve")
+    assert got["count"].values[0] == 1 and got["complete"].values[0]
+    assert np.isnan(got["count"].values[1]) and not got["complete"].values[1]

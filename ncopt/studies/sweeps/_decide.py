@@ -203,6 +203,19 @@ def decide(what: str, M: np.ndarray, q: np.ndarray):
                 {"kind": np.full(n, "regular"), "case": np.full(n, "")} if what == "classify"
                 else {"count": np.ones(n), "complete": np.ones(n, dtype=bool)}), \
             np.zeros(n, dtype=bool)
+    # a point whose float M (or, to solve, q) overflowed -- A1^-1 A2, A1^-1 B beyond the
+    # float range, inf - inf = NaN -- is decided by no float test: per point, exactly
+    if isinstance(M, list):  # the nested entries of k = 2 (lcp_of_entries)
+        lost = ~np.logical_and.reduce([np.isfinite(v) for row in M for v in row])
+    else:
+        lost = ~np.isfinite(M).all(axis=(1, 2))
+    if what == "solve":
+        lost |= ~np.isfinite(q).all(axis=1)
+    vals, doubtful = _decide(what, M, q, n, k)
+    return vals, doubtful | lost
+
+
+def _decide(what: str, M, q, n: int, k: int):
     if what == "certify":
         if k > _BATCH_MINORS_MAX_K:
             return {"is_p": np.zeros(n)}, np.ones(n, dtype=bool)
