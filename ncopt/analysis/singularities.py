@@ -289,7 +289,9 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     (Proposition 1), else "singular" with counts from the arrangement of complementary
     cones.  A zero principal minor or a singular A1 gives "degenerate" with the reason
     and, in ``continuum_load``, a load with infinitely many solutions; the generic
-    counts are still exact (the spans of the singular cones are avoided).
+    counts are still exact (the spans of the singular cones are avoided).  When every
+    complementary basis is singular every cone is lower-dimensional: counts ``(0,)``.
+    Only A1 and A2 matter: a load ``B* = A1^-1 B`` beyond the float range is no obstacle.
 
     3D contacts at rest (the circular cone, no complementary cones): ``"regular"`` with
     counts ``(1,)`` exact when the strong-monotonicity proof of :func:`ncopt.certify`

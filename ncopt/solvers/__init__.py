@@ -226,6 +226,20 @@ def solve(obj, method: str = AUTO, **options):
         ``solutions`` (each with ``z``, ``w`` and, for a ContactProblem,
         ``reactions`` and ``accelerations``), ``residual`` and ``time``.
 
+    Raises
+    ------
+    ProblemError
+        Bad data; :class:`~ncopt.errors.FloatRangeError` (a ProblemError) when the LCP
+        form of a mapping, ``A*`` or ``B* = A1^-1 B``, has entries beyond the float range
+        (the message names the entry and how to rescale).
+
+    Notes
+    -----
+    A mapping with a singular A1 is solved in another complementary basis; one whose
+    every complementary basis is singular has no LCP form at all and is solved support
+    by support with exact LPs (:mod:`ncopt.solvers.singular_bases`; ``method`` "auto"
+    or "enumerate").
+
     Examples
     --------
     >>> import ncopt

@@ -35,7 +35,7 @@ def independent_matrix(view) -> list[list[Fraction]]:
         a1 = fmpq_matrix(view.mapping.exact.A1.entries)
         m = a1.solve(fmpq_matrix(view.mapping.exact.A2.entries))
         return fraction_rows([[m[i, j] for j in range(view.k)] for i in range(view.k)])
-    return fraction_rows(view.matrix_lcp.exact[0].entries)
+    return fraction_rows(view.lcp.exact[0].entries)
 
 
 def all_principal_minors_positive(A: np.ndarray, budget: int = 1 << 19, check=None) -> bool:
