@@ -347,8 +347,11 @@ def test_slip_speed_at_the_zero_threshold():
     former absolute rule ``1e-9 max(1, max |qdot|)`` it was).  With thetadot = 1 the end's
     velocity is the centre's ``speed s + l e'`` minus ``l e'``, terms of size
     ``l |e'| = 1``, and 1e-12 <= 1e-9 is zero: a contact at rest (the circular cone).
-    The smallest subnormal speed 5e-324 is at rest either way: its squared length
-    underflows, so the float slip speed is exactly 0."""
+    The smallest subnormal speed 5e-324 follows the same rule: the slip speed is a length
+    computed without squares (``hypot``: 5e-324, not the 0 its squared length underflows
+    to), so at thetadot = 0 it slides with the unit speed's solution (no velocity enters
+    Lagrange's equations but the slip's direction, which the exact data keep: the float
+    row is rounded to the subnormal grid), and at thetadot = 1 it is at rest."""
     scene = ncopt.load_scene(ROD3)
     unit, tiny = scene.problem(beta=0.4), scene.problem(beta=0.4, speed=2.0**-20)
     np.testing.assert_allclose(tiny.mechanics["T"], unit.mechanics["T"], rtol=1e-12)
@@ -358,9 +361,14 @@ def test_slip_speed_at_the_zero_threshold():
     np.testing.assert_allclose(alone.mechanics["T"], unit.mechanics["T"], rtol=1e-12)
     assert ncopt.as_problem(scene.problem(beta=0.4, speed=1e-12, thetadot=1.0)).cone \
         is not None
-    for thetadot in (0.0, 1.0):  # the smallest subnormal
-        assert ncopt.as_problem(scene.problem(beta=0.4, speed=5e-324,
-                                              thetadot=thetadot)).cone is not None
+    slowest = scene.problem(beta=0.4, speed=5e-324)  # the smallest subnormal
+    assert ncopt.as_problem(slowest).cone is None
+    (a,), (b,) = ncopt.solve(unit), ncopt.solve(slowest)
+    assert b.modes == a.modes == {"floor": "sliding"}
+    assert b.reactions.tolist() == a.reactions.tolist()
+    assert b.accelerations.tolist() == a.accelerations.tolist()
+    assert ncopt.as_problem(scene.problem(beta=0.4, speed=5e-324, thetadot=1.0)).cone \
+        is not None
 
 
 def test_unit_normal_tolerance():

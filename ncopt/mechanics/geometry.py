@@ -25,6 +25,7 @@ work is that of forces at the touching point, as the paper's (1.1) needs.
 
 from __future__ import annotations
 
+import math
 import numbers
 from dataclasses import dataclass
 
@@ -35,7 +36,7 @@ from ..errors import SceneError
 from .symbolic import as_column, as_sx, check_symbols, constant_values
 
 __all__ = ["check_unit_normal", "check_rotation", "rounded_body", "point_contact_terms",
-           "ContactGeometry"]
+           "ContactGeometry", "length", "length_sx"]
 
 #: How far from 1 the length of a unit normal may be (rounding of cos/sin, decimals).
 UNIT_TOL = 1e-9
@@ -44,17 +45,35 @@ UNIT_TOL = 1e-9
 ROTATION_TOL = 1e-9
 
 
+def length(v) -> float:
+    """The Euclidean length of a vector, without the underflow or overflow of its squares
+    (``math.hypot``: ``np.linalg.norm((0, 1e-200))`` is 0, ``(0, 1e200)``'s is inf)."""
+    return math.hypot(*np.asarray(v, dtype=float).reshape(-1).tolist())
+
+
+def length_sx(v):
+    """:func:`length` of a CasADi column (``hypot``, nested: no underflowing squares, so a
+    slip of 1e-200 m/s has the speed 1e-200, not 0)."""
+    import casadi as ca
+
+    out = v[0]
+    for i in range(1, v.numel()):
+        out = ca.hypot(out, v[i])
+    return out
+
+
 def check_unit_normal(contact: str, n: np.ndarray, where: str = "") -> None:
     """A surface normal must be a unit vector: its scale would scale the friction."""
-    length = float(np.linalg.norm(n))
+    n = np.asarray(n, dtype=float)
     if not np.all(np.isfinite(n)):
         raise SceneError(f"contact {contact!r}: the normal is not finite{where}: {n.tolist()}")
-    if length == 0.0:
+    size = length(n)  # (0, 1e-200) has the length 1e-200: it is not zero
+    if size == 0.0:
         raise SceneError(f"contact {contact!r}: the normal is zero{where}; give the surface's "
                          "outward unit normal")
-    if abs(length - 1.0) > UNIT_TOL:
+    if abs(size - 1.0) > UNIT_TOL:
         raise SceneError(f"contact {contact!r}: the normal {n.tolist()} has length "
-                         f"{length:.12g}{where}, not 1; give the surface's outward unit normal "
+                         f"{size:.12g}{where}, not 1; give the surface's outward unit normal "
                          "(a longer normal would scale the gap, and with it the friction)")
 
 
@@ -185,7 +204,7 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
     check_symbols(n_raw, list(parameters), f"{what}: normal (the surface is a fixed plane, "
                   "so its normal may depend on the parameters only)")
     checks = [] if n_raw.is_constant() else [("normal", n_raw)]
-    n = n_raw / ca.norm_2(n_raw)  # removes the rounding of a unit normal's length
+    n = n_raw / length_sx(n_raw)  # removes the rounding of a unit normal's length
     r = c.radius
     rounded = is_rounded(r)
     if isinstance(r, ca.SX):
@@ -233,7 +252,7 @@ def point_contact_terms(c, q, qd, instant, allowed, parameters):
         plane = None
     else:
         vt = vp - n * ca.dot(n, vp)
-        slip = ca.sqrt(ca.dot(vt, vt))
+        slip = length_sx(vt)
         # 0/0 (NaN) when the point does not slip: no direction, never a silent zero
         t_row = ca.mtimes(vt.T, Jv) / slip
         # the tangent plane's rows (t1, t2 of n): the circular cone of a contact at rest

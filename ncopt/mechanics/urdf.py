@@ -47,6 +47,7 @@ from .._common import validate as iv
 from ..errors import SceneError
 from .cone_contacts import tangent_basis_values
 from .contact_problem import KINDS
+from .geometry import length
 from .instant import negligible
 from .parameters import Parameters
 
@@ -176,10 +177,10 @@ def _configuration(pin, model, q, v, floating_base: bool):
     v = iv.real_vector("v", v, model.nv, error=SceneError).copy()
     if floating_base:
         quat = q[3:7]
-        if abs(float(np.linalg.norm(quat)) - 1.0) > 1e-9:
+        if abs(length(quat) - 1.0) > 1e-9:
             raise SceneError(f"q[3:7] is the base orientation, a unit quaternion (x, y, z, w) "
                              f"in Pinocchio's convention; got {quat.tolist()} of length "
-                             f"{np.linalg.norm(quat):.12g}")
+                             f"{length(quat):.12g}")
         q = pin.normalize(model, q)
     return q, v
 
@@ -248,7 +249,7 @@ def _contact_rows(pin, model, data, q, v, contacts):
         model, data, f, pin.LOCAL_WORLD_ALIGNED).angular) for f in ids]
     rows = []
     for c, J6, a, alpha in zip(contacts, Js, acc, ang, strict=True):
-        n = np.array(c.normal) / np.linalg.norm(c.normal)
+        n = np.array(c.normal) / length(c.normal)
         J = J6[:3]
         rate = float(n @ (J @ v))
         # the touching material point: omega x (-r n) = r n x omega (rows of J6[3:])
@@ -263,7 +264,7 @@ def _contact_rows(pin, model, data, q, v, contacts):
                              f"state (normal velocity n . dp/dt = {rate:.6g}); ncopt treats "
                              "sustained contacts only, so the normal velocity must be 0")
         vt = vp - n * float(n @ vp)
-        slip = float(np.linalg.norm(vt))
+        slip = length(vt)  # (a slip of 1e-200 m/s slides: no underflowing squares)
         if negligible(slip, np.hypot(*((B.T @ Jm) * v[None, :]))):
             # at rest: no direction (Scene.problem decides per mu: the circular cone)
             t_row = np.full(model.nv, np.nan)

@@ -1,0 +1,86 @@
+"""Scenes whose data lie at the edges of the float range: either the exact answer, or a
+refusal that names the input and the range (never a message about an intermediate
+array, and never a decision taken on an underflowed or overflowed float).
+
+Every expected value is derived in the test's docstring (Newton-Euler or statics); where
+the data are rational ncopt computes the physics exactly and rounds once, so each float
+it reports must equal ``float(Fraction)`` of the closed form.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction as Fr
+
+import casadi as ca
+import pytest
+
+import ncopt
+
+
+def _particle_3d(vx, vy):
+    """A unit point mass on the floor z = 0 (n = (0, 0, 1)), weight 1, mu = 1/2, moving
+    with the velocity (vx, vy, 0) given as parameters."""
+    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
+    P = ncopt.Parameters({"mu": 0.5, "vx": vx, "vy": vy})
+    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="particle3d", parameters=P, coordinates=ca.vertcat(x, y, z),
+        velocities=ca.vertcat(xd, yd, zd), kinetic_energy=0.5 * (xd**2 + yd**2 + zd**2),
+        forces=ca.vertcat(0, 0, -1), contacts=[c],
+        state={"q": [0, 0, 0], "qdot": [P["vx"], P["vy"], 0]})
+
+
+# -- item 3: lengths of normals and slips without underflowing squares ------------------------
+@pytest.mark.parametrize("v", [1.0, 1e-200, 2.0**-1070, 1e300])
+def test_a_slow_3d_slip_slides_along_its_direction(v):
+    """Velocity (3v, 4v, 0): the slip direction is (3/5, 4/5) whatever v > 0 (the speed
+    is 5v; |(3e-200, 4e-200)| computed as sqrt(sum of squares) underflows to 0, which
+    made the particle "at rest" in the friction cone).  Newton-Euler: N = 1 (weight 1,
+    zdd = 0), F = -mu N (3/5, 4/5) = (-3/10, -2/5), so qdd = (-3/10, -2/5, 0), the mode
+    "sliding" and the tangential reaction -mu N = -1/2."""
+    p = _particle_3d(3 * v, 4 * v).problem()
+    assert isinstance(p, ncopt.ContactProblem)
+    (s,) = ncopt.solve(p)
+    assert s.modes == {"floor": "sliding"}
+    assert s.reactions.tolist() == [1.0]
+    assert s.tangential_reactions.tolist() == [-0.5]
+    assert s.accelerations.tolist() == [float(Fr(-3, 10)), float(Fr(-2, 5)), 0.0]
+
+
+@pytest.mark.parametrize("normal, shown", [((0, 1e-200), r"1e-200"),
+                                           ((0, 5e-324), r"4\.94[0-9]*e-324"),
+                                           ((0, 1e200), r"1e\+200")])
+def test_a_tiny_or_huge_normal_is_refused_with_its_length(normal, shown):
+    """A normal must be a unit vector (its length is checked: a user's (0, 2) is refused
+    as "length 2, not 1", tests/test_geometry.py); (0, 1e-200) has the length 1e-200,
+    not 0 (the squares underflowed: "the normal is zero" named the wrong cause), and
+    (0, 1e200) has 1e200, not inf."""
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    with pytest.raises(ncopt.SceneError, match=rf"has length {shown}, not 1"):
+        ncopt.Contact.at("floor", point=(x, y), normal=normal, mu=0.5)
+
+
+def test_a_urdf_frame_slipping_at_1e_200_slides_like_at_1():
+    """The URDF Painleve rod (tests/test_robots.py) at theta = 1 with the tip sliding at
+    speed s along +x and thetadot = 0: no velocity enters Lagrange's equations but the
+    slip's direction (no centripetal terms), so the contact problem at s = 1e-200 is the
+    one at s = 1 -- the frame slides (|v_t| computed without squares: 1e-200, not 0)."""
+    pytest.importorskip("pinocchio")
+    from pathlib import Path
+
+    urdf = Path(__file__).parent / "data" / "urdf" / "painleve_rod.urdf"
+    problems = []
+    for speed in (1.0, 1e-200):
+        scene = ncopt.Scene.from_urdf(urdf, contacts=[ncopt.FrameContact("tip", mu=0.5)],
+                                      q=[0.0, 0.5 * math.sin(1.0), 1.0], v=[speed, 0.0, 0.0],
+                                      floating_base=False)
+        problems.append(scene.problem())
+    a, b = problems
+    assert isinstance(b, ncopt.ContactProblem) and not b.sticking
+    for m in ("G", "H", "c"):
+        assert getattr(a, m).tolist() == getattr(b, m).tolist()
+    (sa,), (sb,) = ncopt.solve(a), ncopt.solve(b)
+    assert sb.modes == sa.modes == {"tip": "sliding"}
+    assert sb.reactions.tolist() == sa.reactions.tolist()
+    assert sb.accelerations.tolist() == sa.accelerations.tolist()
