@@ -807,10 +807,6 @@ def test_two_stacked_blocks_at_rest_stick_move_together_or_slip(P, Q):
         assert s.reactions.tolist() == [2.0, 1.0]
 
 
-@pytest.mark.xfail(strict=True, reason="a friction coefficient given as an expression whose "
-                   "float underflows to 0 (a * b with a = b = 1e-200) makes the contact "
-                   "frictionless: Scene.problem decides the sticking contacts on the float "
-                   "mu (mechanics/instant.py), not the exact one")
 def test_an_underflowing_friction_expression_still_sticks():
     """mu = a * b with a = b = 1e-200 is exactly 1e-400 > 0 (each float is its exact value):
     the point at rest on the floor with no push sticks (F = 0 inside |F| <= 1e-400 N), so

@@ -84,3 +84,60 @@ def test_a_urdf_frame_slipping_at_1e_200_slides_like_at_1():
     assert sb.modes == sa.modes == {"tip": "sliding"}
     assert sb.reactions.tolist() == sa.reactions.tolist()
     assert sb.accelerations.tolist() == sa.accelerations.tolist()
+
+
+# -- item 4: the sign of a friction coefficient is its exact sign ------------------------------
+def _pushed_point(mu_of, values):
+    """A unit point mass at rest on the floor (n = (0, 1), t = (1, 0)), weight 1, pushed
+    by Fx along the floor; its friction coefficient mu_of(P), an expression."""
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    P = ncopt.Parameters({**values, "Fx": 1.0}, loads=("Fx",))
+    c = ncopt.Contact.at("c", point=ca.vertcat(x, y), normal=(0, 1), mu=mu_of(P))
+    return ncopt.Scene.from_mechanics(
+        name="pushed", parameters=P, coordinates=ca.vertcat(x, y), velocities=ca.vertcat(xd, yd),
+        kinetic_energy=0.5 * (xd**2 + yd**2), forces=ca.vertcat(P["Fx"], -1), contacts=[c],
+        state={"q": [0, 0], "qdot": [0, 0]})
+
+
+def _associativity(P):
+    return (P["a"] * P["b"]) * P["c"] - P["a"] * (P["b"] * P["c"])
+
+
+@pytest.mark.parametrize("mu_of", [_associativity, lambda P: -_associativity(P)],
+                         ids=["float+", "float-"])
+def test_an_exactly_zero_coefficient_is_frictionless_whatever_its_float(mu_of):
+    """mu = (ab)c - a(bc) is exactly 0 (associativity) with a, b, c = 0.1, 0.2, 0.3, its
+    float +-8.7e-19 (the two roundings differ): the contact is frictionless.  Pushed by
+    Fx = 1: N = 1 (weight), F = 0, xdd = Fx = 1, the mode of a frictionless contact
+    "sliding" (it was a "slip" with F = -8.7e-19, or refused as a negative mu)."""
+    (s,) = ncopt.solve(_pushed_point(mu_of, {"a": 0.1, "b": 0.2, "c": 0.3}).problem())
+    assert s.modes == {"c": "sliding"}
+    assert s.reactions.tolist() == [1.0] and s.tangential_reactions.tolist() == [0.0]
+    assert s.accelerations.tolist() == [1.0, 0.0]
+
+
+def test_a_positive_coefficient_whose_float_rounds_to_zero_has_friction():
+    """mu = e^2 - f with e = 1 + 2^-30, f = 1 + 2^-29: exactly 2^-60 > 0 (e^2 = 1 + 2^-29 +
+    2^-60), its float 0 (e^2 rounds to f).  At rest with friction the contact sticks or
+    slips: Fx = 1 > mu N = 2^-60, so it slips forwards, F = -mu N = -2^-60 and
+    xdd = 1 - 2^-60, whose float is 1.0 (1 - 2^-53 is the float below 1)."""
+    scene = _pushed_point(lambda P: P["e"] * P["e"] - P["f"], {"e": 1 + 2.0**-30,
+                                                              "f": 1 + 2.0**-29})
+    p = scene.problem()
+    assert p.sticking == (0,)
+    (s,) = ncopt.solve(p)
+    assert s.modes == {"c": "slip"}
+    assert s.reactions.tolist() == [1.0] and s.tangential_reactions.tolist() == [-(2.0**-60)]
+    assert s.accelerations.tolist() == [1.0, 0.0]
+
+
+@pytest.mark.parametrize("sign, message", [
+    (1, r"mu is exactly 1\.00000e-400 > 0, below the float range"),
+    (-1, r"mu must be non-negative; it is exactly -1\.00000e-400")])
+def test_a_coefficient_beyond_the_float_range_is_refused_by_name(sign, message):
+    """mu = +-a b with a = b = 1e-200: exactly +-1e-400 (each float its exact binary value:
+    1e-200 is not 10^-200, so the product shows 1.00000e-400 to six digits), its float
+    +-0: with friction no float represents, or negative -- refused, naming the contact."""
+    scene = _pushed_point(lambda P: sign * P["a"] * P["b"], {"a": 1e-200, "b": 1e-200})
+    with pytest.raises(ncopt.SceneError, match=rf"contact 'c': friction coefficient {message}"):
+        scene.problem()

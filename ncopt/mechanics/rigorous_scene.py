@@ -34,7 +34,8 @@ import numpy as np
 from ..lcp.balls import exact_of_ball, is_exact, working_precision
 from .reduction import MECHANICS_OUTPUTS
 
-__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "inexact_entry"]
+__all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "inexact_entry",
+           "with_exact_signs", "magnitude"]
 
 #: The mechanics entries the reduction uses (the others are the state and the checks).
 EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
@@ -184,6 +185,72 @@ def inexact_entry(function, inputs, floats) -> int | None:
         if not is_exact(x) or Fr(int(x.p), int(x.q)) != Fr(float(f)):
             return i
     return None
+
+
+def with_exact_signs(function, inputs, floats, names) -> np.ndarray:
+    """The friction coefficients ``floats`` (one per contact, the float values of
+    ``function``, a CasADi Function of the parameter vector), checked against the signs
+    of their exact values at ``inputs``: a coefficient decides whether a contact at rest
+    sticks (mu > 0) or is frictionless, so that sign is the exact one, never that of a
+    float that underflowed (``a * b`` with a = b = 1e-200 is exactly 1e-400 > 0, its
+    float 0) or whose rounding crossed zero.
+
+    An exact 0 gives 0.0 (the float of an exact zero may be a rounding residue), an
+    exact positive value whose float is not positive its nearest float; a sign the
+    evaluation does not decide (a ball about zero) keeps the float.
+
+    Raises
+    ------
+    SceneError
+        A coefficient that is exactly positive but below the float range (the contact
+        has friction, but no float represents it: the float fast path and the exact data
+        would be different mechanisms), or exactly negative while its float is not
+        (naming the contact and the exact value).
+    """
+    from ..errors import EvaluationError, SceneError, UndecidedError
+    from ..lcp.balls import decide_sign, midpoints
+    from .rigorous import evaluate, program
+
+    floats = np.array(floats, dtype=float).reshape(-1)
+    try:
+        (values,) = evaluate(program(function), [list(inputs)], accuracy=64).values
+    except (EvaluationError, UndecidedError):
+        return floats  # no rigorous value: the floats are the data (exactness "floats")
+    out = floats.copy()
+    for j, x in enumerate(np.ravel(values)):
+        try:
+            sign = decide_sign(x)
+        except UndecidedError:
+            continue
+        nearest = float(midpoints([x])[0])
+        if sign == 0:
+            out[j] = 0.0
+        elif sign < 0 and not floats[j] < 0:
+            raise SceneError(f"contact {names[j]!r}: friction coefficient mu must be "
+                             f"non-negative; it is exactly {magnitude(x)} < 0 (its float "
+                             f"{float(floats[j])!r} lost the sign)")
+        elif sign > 0 and nearest == 0:
+            raise SceneError(f"contact {names[j]!r}: friction coefficient mu is exactly "
+                             f"{magnitude(x)} > 0, below the float range (the smallest "
+                             "positive float is ~4.9e-324; its float is "
+                             f"{float(floats[j])!r}): ncopt cannot represent this "
+                             "friction; give a coefficient a float represents (0 for a "
+                             "frictionless contact)")
+        elif sign > 0 and not floats[j] > 0:
+            out[j] = nearest
+    return out
+
+
+def magnitude(x) -> str:
+    """An exact rational or a ball in 6 significant digits, whatever its exponent
+    (``1e-400`` is not a float: ``float()`` would print 0)."""
+    import decimal
+
+    if not is_exact(x):
+        return x.str(6, radius=False)
+    with decimal.localcontext() as ctx:
+        ctx.prec = 6
+        return format(decimal.Decimal(int(x.p)) / decimal.Decimal(int(x.q)), ".6g")
 
 
 def _midpoints(a: np.ndarray) -> np.ndarray:

@@ -48,7 +48,7 @@ from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
 from .reduction import MECHANICS_OUTPUTS
-from .rigorous_scene import ExactMechanics
+from .rigorous_scene import ExactMechanics, with_exact_signs
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
@@ -91,6 +91,10 @@ class Scene:
     #: ``(laws, p -> entries)``: the contacts' friction laws with breakpoints (None for
     #: Coulomb's) and a function evaluating their entries; None without such a law.
     _laws: object = field(default=None, repr=False)
+    #: p -> mu (one per contact) when a coefficient is an expression of the parameters
+    #: (not a parameter or a constant, whose floats are exact): its sign is decided on
+    #: its exact value (:func:`~ncopt.mechanics.rigorous_scene.with_exact_signs`)
+    _mu_function: object = field(default=None, repr=False)
 
     @property
     def parameters(self) -> dict[str, float]:
@@ -231,7 +235,8 @@ class Scene:
                    _load_force_function=_load_forces(name, parameters, outs),
                    _plane_function=None if plane is None else ca.Function(
                        f"{name}_planes", [parameters.vector()], list(plane)),
-                   _laws=_law_function(name, parameters, contact_names, laws))
+                   _laws=_law_function(name, parameters, contact_names, laws),
+                   _mu_function=_mu_function(name, parameters, outs[9]))
 
     @classmethod
     def from_urdf(cls, path, *, contacts, q, v, floating_base: bool = True, torques=None,
@@ -373,12 +378,15 @@ class Scene:
                 G, H, c.reshape(-1), self.kinds, contact_names=self.contact_names,
                 scene=self.name, parameters=full, load_directions=loads)
         out = [np.array(m, dtype=float) for m in self._function(pv)]
+        exact = ExactMechanics(self._function, self.parameter_set.exact_vector(params))
+        if self._mu_function is not None:  # whether a contact has friction: exactly
+            out[9] = with_exact_signs(self._mu_function, exact.inputs, out[9],
+                                      self.contact_names).reshape(out[9].shape)
         cone = self._plane_function is not None
         if self._geometry is not None:
             out = self._geometry.check(self.contact_names, pv, out, full, cone=cone)
         C, h, Q, J, Jd_qd, Tt, v, g, gdot, mu, q_at, qd_at = out[:12]
         Td_qd = out[12].reshape(-1) if len(out) > 12 else None
-        exact = ExactMechanics(self._function, self.parameter_set.exact_vector(params))
         dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
         forces = None
         if self._load_force_function is not None:
@@ -553,6 +561,17 @@ def _planes(planes, k, q, qd, q_at, qd_at):
     drift = ca.mtimes(ca.jacobian(ca.mtimes(P, qd), q), qd)
     outs = [P, drift, ca.horzcat(*bases)]
     return ca.substitute(outs, [q, qd], [q_at, qd_at])
+
+
+def _mu_function(name: str, parameters: Parameters, mu):
+    """p -> the friction coefficients, when one is an expression whose float may round
+    (or underflow) across zero; None when each is a parameter or a constant."""
+    import casadi as ca
+
+    mu = ca.SX(mu)
+    if all(mu[i].is_symbolic() or mu[i].is_constant() for i in range(mu.numel())):
+        return None
+    return ca.Function(f"{name}_mu", [parameters.vector()], [mu])
 
 
 def _law_function(name: str, parameters: Parameters, contact_names, laws):
