@@ -141,3 +141,124 @@ def test_a_coefficient_beyond_the_float_range_is_refused_by_name(sign, message):
     scene = _pushed_point(lambda P: sign * P["a"] * P["b"], {"a": 1e-200, "b": 1e-200})
     with pytest.raises(ncopt.SceneError, match=rf"contact 'c': friction coefficient {message}"):
         scene.problem()
+
+
+# -- items 1 and 2: overflow in the reduction, masses at the edges of the range -------------
+def _disk():
+    """Disk of radius r = 1, mass m, I = m r^2 / 2, at rest on the floor (n = (0, 1),
+    t = (1, 0)), its lowest material point the contact; torque tau (counter-clockwise),
+    gravity m g (g = 1), mu = 1/2; coordinates (x, y, phi)."""
+    x, y, phi, xd, yd, phid = (ca.SX.sym(n) for n in ("x", "y", "phi", "xd", "yd", "phid"))
+    P = ncopt.Parameters({"m": 1.0, "tau": 0.0, "mu": 0.5}, positive=("m",), loads=("tau",))
+    m = P["m"]
+    point = ca.vertcat(x + ca.sin(phi), y - ca.cos(phi))  # R(phi) (0, -1) from the centre
+    c = ncopt.Contact.at("floor", point=point, normal=(0, 1), mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="disk", parameters=P, coordinates=ca.vertcat(x, y, phi),
+        velocities=ca.vertcat(xd, yd, phid),
+        kinetic_energy=0.5 * m * (xd**2 + yd**2) + 0.25 * m * phid**2,
+        forces=ca.vertcat(0, -m, P["tau"]), contacts=[c],
+        state={"q": [0, 1, 0], "qdot": [0, 0, 0]})
+
+
+def _disk_closed_form(m, tau, mu=Fr(1, 2)):
+    """Newton-Euler with the force (F, N) at (0, -1) from the centre (moment F):
+        m xdd = F,  m ydd = N - m,  (m / 2) phidd = tau + F,  aT = xdd + phidd.
+    Rolling (aT = 0): F + 2 (tau + F) = 0, F = -2 tau / 3, N = m, allowed iff
+    |2 tau| <= 3 mu m; else it slips, F = -mu m sign(tau).  The accelerations are
+    (F / m, 0, 2 (tau + F) / m): unchanged when m and tau scale together."""
+    m, tau = Fr(m), Fr(tau)
+    if abs(2 * tau) <= 3 * mu * m:
+        mode, F = "stick", -2 * tau / 3
+    else:
+        mode, F = "slip", -mu * m * (1 if tau > 0 else -1)
+    return mode, m, F, (F / m, Fr(0), 2 * (tau + F) / m)
+
+
+@pytest.fixture(scope="module")
+def disk():
+    return _disk()
+
+
+@pytest.mark.parametrize("e", [0, -1000, 1000, -1022])
+@pytest.mark.parametrize("t", [Fr(1, 2), Fr(3, 4), 1, -1])
+def test_masses_and_forces_scaled_by_a_power_of_two_scale_the_reactions_exactly(disk, e, t):
+    """Mass 2^e and torque t 2^e (the forces scale with the masses): the same mode and
+    count, reactions times 2^e exactly, the same accelerations (the closed form of
+    :func:`_disk_closed_form`; the limit |2 tau| = 3 mu m is t = 3/4, rolling there).
+    2^-1000 and 2^1000: every float of C, G = J C^-1 J^T (~2^-e) and the reactions is
+    a normal float, so every rounding scales exactly; 2^-1022 (C's m / 2 and F subnormal)
+    is answered exactly too (the exact data are the mechanism's, and every float is the
+    rounding of its exact value)."""
+    scale = Fr(2) ** e
+    mode, N, F, qdd = _disk_closed_form(scale, t * scale)
+    sols = ncopt.solve(disk.problem(m=float(scale), tau=float(t * scale)))
+    assert sols.count == 1, sols.summary()
+    (s,) = sols
+    assert s.modes == {"floor": mode}
+    assert s.reactions.tolist() == [float(N)]
+    assert s.tangential_reactions.tolist() == [float(F)]
+    assert s.accelerations.tolist() == [float(v) for v in qdd]
+
+
+def test_a_mass_below_the_float_range_is_refused_naming_the_masses(disk):
+    """m = 2^-1060 (subnormal): C = diag(m, m, m / 2) and the normal row J = (0, 1, 0)
+    (phi = 0) give G = J C^-1 J^T = 1/m = 2^1060 ~ 1.23537e319, beyond the largest float,
+    while the reactions (N = m) are floats: no float contact problem holds this instant.
+    m = 5e-324: m / 2 rounds to 0, a float C that is not positive definite (the exact one
+    is).  Both refused naming the masses, the range and m, with the rescaling that keeps
+    the answer (formerly "G has a NaN entry" and "C not positive definite")."""
+    with pytest.raises(ncopt.SceneError, match=r"contact 'floor': the coefficient G of its "
+                       r"normal row is exactly 1\.23537e\+319, beyond the float range .*from "
+                       r"the masses .*at m = 8\.095e-320.*multiply the masses and the forces "
+                       r"by one power of two"):
+        disk.problem(m=2.0**-1060)
+    with pytest.raises(ncopt.SceneError, match=r"mass matrix C is not positive definite in "
+                       r"floats: it has the entry 5e-324 at \(x\), below the normal float "
+                       r"range .* at m = 5e-324.*multiply the masses and the forces"):
+        disk.problem(m=5e-324)
+
+
+def test_a_mass_beyond_the_float_range_is_refused_naming_the_masses(disk):
+    """m = 2^1023, the largest power of two: G = J C^-1 J^T = 1/m = 2^-1023 (J = (0, 1, 0)
+    at phi = 0) is subnormal -- a Delassus matrix whose floats have lost their precision
+    (the float methods saw a singular matrix and raised LinAlgError while rolling).
+    Refused naming G, the range and m."""
+    with pytest.raises(ncopt.SceneError, match=r"contact 'floor': the coefficient G of its "
+                       r"normal row is 1\.1125[0-9]*e-308, below the normal float range .*"
+                       r"at m = 8\.98846567431158e\+307.*multiply the masses and the forces"):
+        disk.problem(m=2.0**1023, tau=2.0**1022)
+
+
+def test_a_torque_whose_free_acceleration_overflows_is_refused_naming_it(disk):
+    """m = 1, tau = 1e308: the free tangential acceleration c_T = xdd0 + phidd0 with
+    xdd0 = 0, phidd0 = tau / (m / 2) = 2e308 -- beyond the largest float (~1.8e308): the
+    instant has no float contact problem (formerly "an infinite c_T entry").  Refused,
+    naming the contact, c_T, its exact value 2.00000e+308 and the load tau."""
+    with pytest.raises(ncopt.SceneError, match=r"contact 'floor': the free acceleration c_T "
+                       r"of its tangent row is exactly 2\.00000e\+308, beyond the float "
+                       r"range .* from the load tau = 1e\+308.*divide the loads"):
+        disk.problem(tau=1e308)
+
+
+def test_an_overflowing_intermediate_is_computed_exactly():
+    """A point of mass 1/2 on the floor (C = diag(1/2, 1/2), J = (0, 1), T = (1, 0)),
+    sliding (slip 1, mu = 1/2), its applied force equal to its velocity terms,
+    Q = h = (0, F): c = J C^-1 (Q - h) = 0 exactly, G = 2, H = 0, so N = 0, gdd = 0 and
+    qdd = C^-1 (Q - h + J^T N) = 0 -- the answer of F = 1 for F = 1e308 too, where the
+    floats 2 Q_y and 2 h_y overflowed (formerly "c has a NaN entry")."""
+    import numpy as np
+
+    def problem(F):
+        return ncopt.ContactProblem.from_mechanics_values(
+            scene="balanced", parameters={}, contact_names=("floor",), kinds=("unilateral",),
+            coordinate_names=("x", "y"), C=np.diag([0.5, 0.5]), h=[0.0, F], Q=[0.0, F],
+            J=[[0.0, 1.0]], Jdot_qdot=[0.0], T=[[1.0, 0.0]], slip=[1.0], gap=[0.0],
+            gap_rate=[0.0], mu=[0.5], q=[0.0, 0.0], qdot=[1.0, 0.0])
+
+    big, one = problem(1e308), problem(1.0)
+    assert big.G.tolist() == [[2.0]] and big.c.tolist() == [0.0]
+    (a,), (b,) = ncopt.solve(one), ncopt.solve(big)
+    assert b.modes == a.modes
+    assert b.reactions.tolist() == a.reactions.tolist() == [0.0]
+    assert b.accelerations.tolist() == a.accelerations.tolist() == [0.0, 0.0]

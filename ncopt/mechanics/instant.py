@@ -12,8 +12,8 @@ from ..errors import ProblemError, SceneError
 from .friction import checked_laws
 from .reduction import reduce_mechanics
 
-__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "gap_terms", "instant_fields",
-           "negligible", "rate_terms"]
+__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "check_mass_range", "exact_space",
+           "gap_terms", "instant_fields", "negligible", "rate_terms"]
 
 KINDS = ("bilateral", "unilateral")
 #: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
@@ -143,6 +143,7 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     try:
         np.linalg.cholesky(C)
     except np.linalg.LinAlgError:
+        check_mass_range(C, coordinate_names, parameters)
         eig = np.linalg.eigvalsh(C)
         raise SceneError(f"mass matrix C is not positive definite at {dict(parameters)} "
                          f"(smallest eigenvalue {eig[0]:.3g}): check the masses and "
@@ -190,11 +191,19 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     else:
         Tdqd = arrays["Tdot_qdot"]
     Jdqd = arrays["Jdot_qdot"]
-    W, Hx, cx = reduce_mechanics(C[None], h[None], J[None], Jdqd[None], T[None],
-                                 Tdqd[None], slip[None], stuck[None], Q[None], mu[None],
-                                 tangents=sticking)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is handled below
+        W, Hx, cx = reduce_mechanics(C[None], h[None], J[None], Jdqd[None], T[None],
+                                     Tdqd[None], slip[None], stuck[None], Q[None], mu[None],
+                                     tangents=sticking)
     W, Hx, cx = W[0], Hx[0], cx[0]
     k = len(contact_names)
+    if not (np.isfinite(W).all() and np.isfinite(Hx).all() and np.isfinite(cx).all()):
+        # an intermediate overflowed (or the data are beyond the float range): reduce the
+        # floats' exact values and round once (:func:`exact_space`)
+        W, Hx, cx = exact_space(
+            dict(C=C, h=h, J=J, Jdot_qdot=Jdqd, T=T, Tdot_qdot=Tdqd, slip=slip, Q=Q, mu=mu),
+            stuck, sticking, contact_names, parameters, load_forces)
+    check_delassus_range(W, contact_names, sticking, parameters)
     D = np.diag(np.where(stuck, 0.0, mu * np.sign(slip)))
     loads = dict(load_directions or {})
     tangential = None
@@ -218,3 +227,136 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
                 coordinate_names=tuple(coordinate_names), mechanics=mech,
                 load_directions=loads, sticking=sticking, tangential=tangential, laws=laws,
                 exact_mechanics=exact_mechanics)
+
+
+#: The smallest normal float: a mass matrix with a nonzero entry below it has lost
+#: precision (subnormal) or its inverse -- the contact-space matrix -- overflows.
+TINY = float(np.finfo(float).tiny)
+
+
+def _extreme(parameters) -> str:
+    """The parameters whose squares leave the float range (``|p| < 2^-511`` or
+    ``> 2^511``), ``"name = value"``, for a message naming the culprit; or all of them."""
+    items = {n: v for n, v in dict(parameters).items() if isinstance(v, int | float)}
+    far = {n: v for n, v in items.items() if v != 0 and not 2.0**-511 < abs(v) < 2.0**511}
+    return ", ".join(f"{n} = {v!r}" for n, v in (far or items).items())
+
+
+def check_mass_range(C, coordinate_names, parameters) -> None:
+    """Refuse a mass matrix that is not positive definite in floats because its entries
+    underflowed (a mass 5e-324 times 1/2 is 0): a nonzero entry below the normal float
+    range.  The problem is the same with masses and forces multiplied by a power of two
+    (the reactions scale by it exactly, the accelerations do not change), which the
+    message proposes.  (Subnormal entries of a positive definite C are its floats'
+    business: the exact data are the mechanism's; a G beyond the float range is refused
+    by :func:`exact_space`.)"""
+    small = (C != 0) & (np.abs(C) < TINY)
+    if not small.any():
+        return
+    i, j = (int(x) for x in np.argwhere(small)[0])
+    names = tuple(coordinate_names)
+    where = names[i] if i == j else f"{names[i]}, {names[j]}"
+    raise SceneError(
+        f"mass matrix C is not positive definite in floats: it has the entry "
+        f"{float(C[i, j])!r} at ({where}), below the normal float range ({TINY:.4g}), at "
+        f"{_extreme(parameters)}: the masses are beyond what floats resolve; "
+        f"{_MASS_ADVICE}")
+
+
+def check_delassus_range(W, contact_names, sticking, parameters) -> None:
+    """Refuse a Delassus matrix ``W = Jf C^-1 Jf^T`` with a diagonal entry (``J_j C^-1
+    J_j^T > 0``) below the normal float range: masses so large that the contact problem's
+    floats have lost their precision (the float methods would see a singular matrix)."""
+    d = np.abs(np.diag(W))
+    small = np.flatnonzero((d != 0) & (d < TINY))
+    if not small.size:
+        return
+    row, k = int(small[0]), len(contact_names)
+    contact = contact_names[row if row < k else sticking[row - k]]
+    term = "G" if row < k else "W_TT"
+    raise SceneError(
+        f"contact {contact!r}: the coefficient {term} of its "
+        f"{'normal' if row < k else 'tangent'} row is {float(W[row, row])!r}, below the "
+        f"normal float range ({TINY:.4g}), from the masses (at {_extreme(parameters)}): a "
+        f"contact problem holds floats, so ncopt cannot represent this instant; "
+        f"{_MASS_ADVICE}")
+
+
+_MASS_ADVICE = ("multiply the masses and the forces by one power of two 2^k into the float "
+                "range (the reactions scale by 2^k exactly, the accelerations do not "
+                "change)")
+_LOAD_ADVICE = ("divide the loads (forces, torques, gravity) by a power of two 2^k (the "
+                "reactions and accelerations scale by 2^-k exactly)")
+
+
+def exact_space(m, stuck, sticking, contact_names, parameters, load_forces=None):
+    """``(W, Hx, cx)`` of :func:`reduce_mechanics` computed exactly from the floats of the
+    mechanics ``m`` and rounded once: the float reduction overflowed.
+
+    Raises
+    ------
+    SceneError
+        An entry whose exact value is beyond the float range: the term (a normal row's
+        ``G``, ``H`` or ``c``, a sticking contact's tangent row), its exact size, the load
+        parameter that contributes most to it (the largest exact part ``Jf C^-1 dQ/dl l``)
+        and how to rescale.
+    """
+    from ..lcp.arithmetic import EXACT
+    from ..lcp.exact import to_float
+    from .rigorous_scene import magnitude
+
+    ex = {key: EXACT.array(value) for key, value in m.items() if key not in ("slip",)}
+    ex["C"] = (ex["C"] + ex["C"].T) / 2
+    W, Hx, cx = (a[0] for a in reduce_mechanics(
+        ex["C"][None], ex["h"][None], ex["J"][None], ex["Jdot_qdot"][None], ex["T"][None],
+        ex["Tdot_qdot"][None], m["slip"][None], stuck[None], ex["Q"][None], ex["mu"][None],
+        tangents=sticking, numbers=EXACT))
+    rounded = [np.vectorize(to_float, otypes=[float])(a) for a in (W, Hx, cx)]
+    k = len(contact_names)
+    for label, exact, floats in zip(("W", "H", "c"), (W, Hx, cx), rounded, strict=True):
+        bad = np.argwhere(~np.isfinite(floats))
+        if not bad.size:
+            continue
+        idx = tuple(int(x) for x in bad[0])
+        row = idx[0]
+        contact = contact_names[row if row < k else sticking[row - k]]
+        col = idx[-1]
+        if row < k:
+            term = {"W": "G" if col < k else "W_TN", "H": "H", "c": "c"}[label]
+        else:
+            term = {"W": "W_TN" if col < k else "W_TT", "H": "H_T", "c": "c_T"}[label]
+        if label == "c":
+            what, advice = "the free acceleration", _LOAD_ADVICE
+            cause = _largest_load(m, ex, sticking, row, parameters, load_forces)
+        else:
+            what, advice = "the coefficient", _MASS_ADVICE
+            cause = f"the masses (C's smallest diagonal entry {float(np.diag(m['C']).min())!r}, " \
+                f"at {_extreme(parameters)})"
+        raise SceneError(
+            f"contact {contact!r}: {what} {term} of its "
+            f"{'normal' if row < k else 'tangent'} row is exactly {magnitude(exact[idx])}, "
+            f"beyond the float range (~1.8e308), from {cause}: a contact problem holds "
+            f"floats, so ncopt cannot represent this instant; {advice}")
+    return tuple(rounded)
+
+
+def _largest_load(m, ex, sticking, row, parameters, load_forces) -> str:
+    """The load parameter whose exact part ``(Jf C^-1 dQ/dl)_row l`` of a free
+    acceleration is the largest, ``"the load name = value"``; else the applied forces."""
+    from ..lcp.arithmetic import EXACT
+
+    values = dict(parameters)
+    Jf = np.concatenate([m["J"], m["T"][list(sticking)]]) if sticking else m["J"]
+    best, size = None, None
+    for name, dQ in dict(load_forces or {}).items():
+        value = values.get(name)
+        if not isinstance(value, int | float) or value == 0:
+            continue
+        part = EXACT.matmul(EXACT.array(Jf[row][None]), EXACT.solve(
+            ex["C"], EXACT.array(np.asarray(dQ, dtype=float))[:, None]))[0, 0] * \
+            EXACT.array(value)
+        if size is None or abs(part) > size:
+            best, size = f"the load {name} = {value!r}", abs(part)
+    if best is not None:
+        return best
+    return f"the applied forces Q = {m['Q'].tolist()} (at {_extreme(parameters)})"
