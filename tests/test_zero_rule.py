@@ -364,3 +364,46 @@ def test_a_sweep_decides_a_ball_in_space_as_the_scalar_path(L, S, sliding):
     space = ContactSpace(scene, ("mu",)).evaluate(P, reduce=False)
     assert space.sticking.tolist() == [not sliding]
     assert (ncopt.as_problem(scene.problem()).cone is not None) == (not sliding)
+
+
+def _cancelling_slider():
+    """Unit masses x, y, z, w (T = |qdot|^2 / 2), weight 1 along -z; the floor point
+    p = (x + w, y, z), n = (0, 0, 1), mu = 1/2; qdot = (1, eps, 0, -1) at the instant."""
+    x, y, z, w, xd, yd, zd, wd = (ca.SX.sym(n) for n in ("x", "y", "z", "w", "xd", "yd",
+                                                           "zd", "wd"))
+    P = ncopt.Parameters({"mu": 0.5, "eps": 1e-12}, nonnegative=("mu",))
+    c = ncopt.Contact.at("floor", point=ca.vertcat(x + w, y, z), normal=(0, 0, 1), mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="slider", parameters=P, coordinates=ca.vertcat(x, y, z, w),
+        velocities=ca.vertcat(xd, yd, zd, wd),
+        kinetic_energy=0.5 * (xd**2 + yd**2 + zd**2 + wd**2), forces=ca.vertcat(0, 0, -1, 0),
+        contacts=[c], state={"q": [0, 0, 0, 0], "qdot": [1, P["eps"], 0, -1]})
+
+
+@pytest.mark.parametrize("eps, at_rest", [(1e-12, True), (1e-6, False)])
+def test_a_sweep_weighs_a_3d_slip_against_its_vector_terms(eps, at_rest):
+    """The sweep decides a 3D slip by the function Scene.problem uses
+    (:func:`ncopt.mechanics.instant.slip_terms`): the lengths of the vector terms.
+    The floor point's velocity is v = (xd + wd, yd, 0) = (0, eps, 0), its vector terms
+    Jv_i qdot_i = (1, 0), (0, eps), (-1, 0) of lengths 1, eps, 1: a slip eps <= 1e-9
+    (2 + eps) is a rounding across the terms' directions, zero, so at eps = 1e-12 the
+    contact is at rest -- a circular-cone contact (mu > 0): N = 1, F = 0, qdd = 0,
+    "stick".  The friction row's terms u . Jv_i qdot_i (u = (0, 1, 0)) are 0, eps, 0,
+    against which the former sweep rule weighed eps and slid (batched as sliding, where
+    the per-point answer is a cone contact).  At eps = 1e-6 > 2e-9 both slide: F = -mu N
+    along +y, N = 1, ydd = -1/2."""
+    from ncopt.studies.sweeps._space import ContactSpace
+
+    scene = _cancelling_slider()
+    P = np.array([[eps if n == "eps" else scene.parameters[n]]
+                  for n in scene.parameter_set.names])
+    space = ContactSpace(scene, ("eps",)).evaluate(P, reduce=False)
+    prob = scene.problem(eps=eps)
+    assert space.sticking.tolist() == [at_rest]
+    assert (ncopt.as_problem(prob).cone is not None) is at_rest
+    (s,) = ncopt.solve(prob)
+    assert s.modes == {"floor": "stick" if at_rest else "sliding"}
+    assert s.reactions.tolist() == [1.0]
+    assert s.accelerations.tolist() == [0.0, 0.0 if at_rest else -0.5, 0.0, 0.0]
+    assert ncopt.sweep(scene, grid={"eps": [eps]}, what="solve")["count"].values.tolist() \
+        == [1.0]

@@ -13,7 +13,8 @@ from .friction import checked_laws
 from .reduction import reduce_mechanics
 
 __all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "check_mass_range", "exact_space",
-           "gap_terms", "instant_fields", "negligible", "rate_terms"]
+           "gap_terms", "instant_fields", "negligible", "rate_terms", "slip_terms",
+           "vector_terms"]
 
 KINDS = ("bilateral", "unilateral")
 #: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
@@ -79,6 +80,35 @@ def rate_terms(rows, qdot, value):
     products = rows * qdot[..., None, :]
     rest = value - products.sum(axis=-1)
     return np.concatenate([products, rest[..., None]], axis=-1)
+
+
+def vector_terms(rows, qdot):
+    """The lengths ``|B^T Jv_i qdot_i|`` of the vector terms of 3D slips, for
+    :func:`negligible`: ``rows`` (..., k, 2, n) or (..., 2, n) are the tangent-plane rows
+    ``B^T Jv`` of each contact, ``qdot`` (..., n); returns (..., k, n) or (..., n).  Each
+    length is a ``hypot`` (no underflowing squares)."""
+    rows = np.asarray(rows, dtype=float)
+    qdot = np.asarray(qdot, dtype=float)
+    q = qdot.reshape(qdot.shape[:-1] + (1,) * (rows.ndim - qdot.ndim - 1) + qdot.shape[-1:])
+    products = rows * q[..., None, :]
+    return np.hypot(products[..., 0, :], products[..., 1, :])
+
+
+def slip_terms(T, qdot, slip, three=(), planes=None):
+    """The terms of each contact's slip for :func:`negligible` -- the one zero rule of
+    slips, which Scene.problem and the sweeps apply alike: the friction row's parts
+    ``T_ji qdot_i`` and the remainder (:func:`rate_terms`), and for the 3D contacts
+    ``three`` the lengths of the slip's vector terms (:func:`vector_terms` of their
+    tangent-plane rows ``planes``, (..., 2 k, n); a remainder of 0), which weigh a slip
+    that is a rounding across every term's direction as zero.  Returns (..., k, n + 1)."""
+    terms = rate_terms(T, qdot, slip)
+    three = list(three)
+    if three and planes is not None:
+        planes = np.asarray(planes, dtype=float)
+        rows = planes.reshape(planes.shape[:-2] + (-1, 2) + planes.shape[-1:])
+        terms[..., three, :-1] = vector_terms(rows, qdot)[..., three, :]
+        terms[..., three, -1] = 0.0
+    return terms
 
 
 def checked_fields(problem) -> dict:

@@ -35,7 +35,7 @@ from ..lcp.balls import exact_of_ball, is_exact, working_precision
 from .reduction import MECHANICS_OUTPUTS
 
 __all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "inexact_entry",
-           "with_exact_signs", "magnitude"]
+           "with_exact_signs", "magnitude", "mu_sign_function"]
 
 #: The mechanics entries the reduction uses (the others are the state and the checks).
 EXACT_KEYS = ("C", "h", "Q", "J", "Jdot_qdot", "T", "mu", "Tdot_qdot")
@@ -185,6 +185,18 @@ def inexact_entry(function, inputs, floats) -> int | None:
         if not is_exact(x) or Fr(int(x.p), int(x.q)) != Fr(float(f)):
             return i
     return None
+
+
+def mu_sign_function(name: str, parameters, mu):
+    """p -> the friction coefficients (a CasADi Function of the parameter vector) when one
+    is an expression whose float may round or underflow across zero, for
+    :func:`with_exact_signs`; None when each is a parameter or a constant (exact floats)."""
+    import casadi as ca
+
+    mu = ca.SX(mu)
+    if all(mu[i].is_symbolic() or mu[i].is_constant() for i in range(mu.numel())):
+        return None
+    return ca.Function(f"{name}_mu", [parameters.vector()], [mu])
 
 
 def with_exact_signs(function, inputs, floats, names) -> np.ndarray:

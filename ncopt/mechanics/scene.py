@@ -48,7 +48,7 @@ from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
 from .reduction import MECHANICS_OUTPUTS
-from .rigorous_scene import ExactMechanics, with_exact_signs
+from .rigorous_scene import ExactMechanics, mu_sign_function, with_exact_signs
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
@@ -236,7 +236,7 @@ class Scene:
                    _plane_function=None if plane is None else ca.Function(
                        f"{name}_planes", [parameters.vector()], list(plane)),
                    _laws=_law_function(name, parameters, contact_names, laws),
-                   _mu_function=_mu_function(name, parameters, outs[9]))
+                   _mu_function=mu_sign_function(name, parameters, outs[9]))
 
     @classmethod
     def from_urdf(cls, path, *, contacts, q, v, floating_base: bool = True, torques=None,
@@ -463,6 +463,14 @@ class Scene:
             at += n
         return tuple(out)
 
+    def tangent_planes(self) -> tuple:
+        """``(dimensions, function)``: per contact 2, 3 (point forms) or None (a gap), and
+        the CasADi Function ``p -> (B^T Jv (2 k x n), its drift, B)`` of the 3D contacts'
+        tangent planes (:mod:`ncopt.mechanics.cone_contacts`), None without one: the
+        rows of a 3D slip's vector terms (:func:`ncopt.mechanics.instant.slip_terms`)."""
+        dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
+        return dims, self._plane_function
+
     def mechanics_function(self):
         """The CasADi Function ``p -> (C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate, mu, q,
         qdot[, Tdot_qdot])`` of the mechanics at the instant (:data:`MECHANICS_OUTPUTS`;
@@ -561,17 +569,6 @@ def _planes(planes, k, q, qd, q_at, qd_at):
     drift = ca.mtimes(ca.jacobian(ca.mtimes(P, qd), q), qd)
     outs = [P, drift, ca.horzcat(*bases)]
     return ca.substitute(outs, [q, qd], [q_at, qd_at])
-
-
-def _mu_function(name: str, parameters: Parameters, mu):
-    """p -> the friction coefficients, when one is an expression whose float may round
-    (or underflow) across zero; None when each is a parameter or a constant."""
-    import casadi as ca
-
-    mu = ca.SX(mu)
-    if all(mu[i].is_symbolic() or mu[i].is_constant() for i in range(mu.numel())):
-        return None
-    return ca.Function(f"{name}_mu", [parameters.vector()], [mu])
 
 
 def _law_function(name: str, parameters: Parameters, contact_names, laws):

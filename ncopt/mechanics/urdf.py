@@ -48,7 +48,7 @@ from ..errors import SceneError
 from .cone_contacts import tangent_basis_values
 from .contact_problem import KINDS
 from .geometry import length
-from .instant import negligible
+from .instant import negligible, vector_terms
 from .parameters import Parameters
 
 __all__ = ["FrameContact", "RobotInstant", "robot_instant"]
@@ -265,7 +265,7 @@ def _contact_rows(pin, model, data, q, v, contacts):
                              "sustained contacts only, so the normal velocity must be 0")
         vt = vp - n * float(n @ vp)
         slip = length(vt)  # (a slip of 1e-200 m/s slides: no underflowing squares)
-        if negligible(slip, np.hypot(*((B.T @ Jm) * v[None, :]))):
+        if negligible(slip, vector_terms(B.T @ Jm, v)):
             # at rest: no direction (Scene.problem decides per mu: the circular cone)
             t_row = np.full(model.nv, np.nan)
             slip = 0.0

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...mechanics.instant import negligible, rate_terms
+from ...mechanics.instant import negligible, slip_terms
 from ...mechanics.reduction import reduce_mechanics, scaled_min_eigenvalue
 
 __all__ = ["ContactSpace", "Points", "unique_rows"]
@@ -39,9 +39,17 @@ class ContactSpace:
         names = scene.parameter_set.names
         p = ca.SX.sym("p", len(names))
         self.mechanics = scene.has_mechanics
+        self.three: list[int] = []
         if self.mechanics:
             outs = list(scene.mechanics_function()(p))
             self.labels = _MECH[:len(outs)]
+            # the 3D contacts' tangent-plane rows: their slips' vector terms (zero rule)
+            dims, planes = scene.tangent_planes()
+            self.three = [j for j, d in enumerate(dims) if d == 3] \
+                if planes is not None else []
+            if self.three:
+                outs.append(planes(p)[0])
+                self.labels += ("plane",)
             per_point = [outs[self.labels.index(n)] for n in _PER_POINT]
             fixed = [o for n, o in zip(self.labels, outs, strict=True) if n not in _PER_POINT]
         else:
@@ -126,15 +134,13 @@ class ContactSpace:
         Q, mu = per_point["Q"][:, :, 0], per_point["mu"][:, :, 0]
         qd = vals["qdot"][:, :, 0]
         slip = vals["v"][:, :, 0]
-        # the zero rule of Scene.problem (instant_fields): each slip against its terms
-        # T_ji qdot_i and the remainder; an exact 0 is zero, its row NaN or not (a 3D
-        # contact at rest, or a URDF frame, whose slip comes decided).  A 3D point
-        # contact's row is its slip speed's Jacobian u^T Jv: terms |u . Jv_i qdot_i| no
-        # larger than the lengths Scene.problem weighs (ContactGeometry.check), equal for
-        # a slip along one direction -- the two rules agree but on a rounding-level slip
-        # across every term's direction
+        # the zero rule of Scene.problem, by its function (slip_terms): each slip against
+        # its terms T_ji qdot_i and the remainder, a 3D contact's against the lengths of
+        # its vector terms |B^T Jv_i qdot_i|; an exact 0 is zero, its row NaN or not (a 3D
+        # contact at rest, or a URDF frame, whose slip comes decided)
         with np.errstate(invalid="ignore"):
-            stuck = negligible(slip, rate_terms(vals["T"], qd, slip))
+            stuck = negligible(slip, slip_terms(vals["T"], qd, slip, self.three,
+                                                vals.get("plane")))
         # a 3D contact at rest has no slip direction (its friction row is 0/0): it is
         # a circular-cone contact when it has friction, decided per point like sticking
         vals["T"][stuck] = 0.0
