@@ -262,3 +262,35 @@ def test_an_overflowing_intermediate_is_computed_exactly():
     assert b.modes == a.modes
     assert b.reactions.tolist() == a.reactions.tolist() == [0.0]
     assert b.accelerations.tolist() == a.accelerations.tolist() == [0.0, 0.0]
+
+
+# -- a slip whose terms underflow is not an exact zero ------------------------------------------
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_slip_whose_terms_underflow_is_refused_not_called_zero(dim):
+    """The floor point p = (l x, y) (planar) or (l x, l y, z) (in space) of unit masses,
+    qdot = (v, 0[, 0]), weight 1, mu = 1/2: the slip is l v, its one term.  With
+    l = v = 1e-200 it is exactly 1e-400 -- a slip of the size of its terms, which the
+    scale-free rule says slides -- but its float product is 0, which the rule takes for
+    an exact 0 (at rest: "stick").  Refused, naming the contact and the underflow.  With
+    l = 1 the same v slides: F = -mu N = -1/2, xdd = -1/2 (the point's tangential
+    acceleration l xdd has the slip's sign opposed); with v = 0 it sticks, F = 0."""
+    names = ("x", "y", "z")[:dim]
+    q = [ca.SX.sym(n) for n in names]
+    qd = [ca.SX.sym(n + "d") for n in names]
+    P = ncopt.Parameters({"l": 1e-200, "v": 1e-200, "mu": 0.5})
+    point = [P["l"] * qi for qi in q[:-1]] + [q[-1]]
+    normal = (0,) * (dim - 1) + (1,)
+    c = ncopt.Contact.at("c", point=ca.vertcat(*point), normal=normal, mu=P["mu"])
+    scene = ncopt.Scene.from_mechanics(
+        name="lever", parameters=P, coordinates=ca.vertcat(*q), velocities=ca.vertcat(*qd),
+        kinetic_energy=0.5 * sum(v**2 for v in qd), forces=ca.vertcat(*([0] * (dim - 1)), -1),
+        contacts=[c], state={"q": [0] * dim, "qdot": [P["v"]] + [0] * (dim - 1)})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c': its slip is 0 in floats, but "
+                       r"the products of its terms .* underflow"):
+        scene.problem()
+    (s,) = ncopt.solve(scene.problem(l=1.0))
+    assert s.reactions.tolist() == [1.0] and s.tangential_reactions.tolist() == [-0.5]
+    assert s.accelerations.tolist() == [-0.5] + [0.0] * (dim - 1)
+    (s,) = ncopt.solve(scene.problem(v=0.0))
+    assert s.modes == {"c": "stick"} and s.reactions.tolist() == [1.0]
+    assert s.accelerations.tolist() == [0.0] * dim

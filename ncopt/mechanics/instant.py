@@ -13,8 +13,8 @@ from .friction import checked_laws
 from .reduction import reduce_mechanics
 
 __all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "check_mass_range", "exact_space",
-           "gap_terms", "instant_fields", "negligible", "rate_terms", "slip_terms",
-           "vector_terms"]
+           "gap_terms", "instant_fields", "lost_slip", "negligible", "rate_terms",
+           "slip_terms", "vector_terms"]
 
 KINDS = ("bilateral", "unilateral")
 #: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
@@ -109,6 +109,27 @@ def slip_terms(T, qdot, slip, three=(), planes=None):
         terms[..., three, :-1] = vector_terms(rows, qdot)[..., three, :]
         terms[..., three, -1] = 0.0
     return terms
+
+
+def lost_slip(rows, qdot) -> bool:
+    """Whether one contact's slip terms underflowed: some product ``rows_ri qdot_i`` of
+    two nonzero floats is 0 (``rows`` (r, n): its friction row, or a 3D contact's two
+    tangent-plane rows; ``qdot`` (n,)).  Its float sum 0 is then not the exact 0 that
+    :func:`negligible` calls zero whatever the terms: a body 1e-200 long turning at
+    1e-200 rad/s slips at 1e-400, and by the scale-free rule it slides."""
+    rows = np.atleast_2d(np.asarray(rows, dtype=float))
+    qdot = np.asarray(qdot, dtype=float).reshape(1, -1)
+    with np.errstate(invalid="ignore"):
+        return bool(((rows != 0) & (qdot != 0) & (rows * qdot == 0)).any())
+
+
+def refuse_lost_slip(name: str, rows, qdot) -> None:
+    """The SceneError of a contact whose slip's terms underflowed (:func:`lost_slip`)."""
+    raise SceneError(f"contact {name!r}: its slip is 0 in floats, but the products of its "
+                     "terms (the friction row times qdot) underflow below the float range "
+                     f"(row {np.asarray(rows).tolist()}, qdot {np.asarray(qdot).tolist()}): "
+                     "ncopt cannot tell whether it slides or sticks; multiply the lengths "
+                     "or the velocities by one power of two into the float range")
 
 
 def checked_fields(problem) -> dict:
@@ -210,6 +231,9 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
             raise SceneError(f"contact {contact_names[j]!r}: mu must be the first slope "
                              f"of its friction law, {law.slope[0]}, got {mu[j]}")
     sticking = tuple(j for j in range(len(contact_names)) if stuck[j] and mu[j] > 0)
+    for j in sticking:
+        if slip[j] == 0 and lost_slip(T[j], qdot):
+            refuse_lost_slip(contact_names[j], T[j], qdot)
     if Tdot_qdot is None:
         if sticking and np.any(qdot != 0):
             names = ", ".join(repr(contact_names[j]) for j in sticking)
