@@ -364,7 +364,11 @@ class Scene:
             redundant contacts; for point contacts also a normal that is not a unit
             vector at these parameters, a negative radius or a rotation that is not one
             (rounded bodies), a point off its surface (explicit origin), and a planar
-            contact that sticks in a scene whose 3D contacts at rest use the cone.
+            contact that sticks in a scene whose 3D contacts at rest use the cone.  At
+            the edges of the float range, naming the cause: a friction coefficient
+            beyond it or exactly negative (its sign is the exact one), a slip whose
+            terms underflow, masses or loads whose contact space leaves it (an overflow
+            of the float reduction alone is recomputed exactly).
         """
         full = self.parameter_set.validate(params)
         pv = np.array([full[n] for n in self.parameter_set.names], dtype=float)
