@@ -240,13 +240,14 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
     at rest with friction; ``dimensions`` per contact (2, 3 or None).
     """
     from .._common import validate as iv
-    from .instant import gap_terms, negligible, rate_terms
+    from .instant import check_mass_range, gap_terms, negligible, rate_terms
 
     n = len(coordinate_names)
     C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
     try:
         np.linalg.cholesky(C)
     except np.linalg.LinAlgError:
+        check_mass_range(C, coordinate_names, parameters)  # underflowed masses, by name
         raise SceneError(f"mass matrix C is not positive definite at {dict(parameters)}") \
             from None
     arrays = {"h": h, "Q": Q, "J": J, "Jdot_qdot": Jdot_qdot, "slip": slip, "mu": mu,
