@@ -316,3 +316,22 @@ def test_a_ball_at_rest_whose_mass_underflows_is_refused_naming_the_masses():
                        r"floats: it has the entry 5e-324 at \(x\), below the normal float "
                        r"range .* at m = 5e-324"):
         scene.problem(m=5e-324)
+
+
+def test_a_load_direction_beyond_the_float_range_is_refused_naming_the_load():
+    """A point of mass m = 1e-10 at rest on the floor (mu = 1/2: a sticking contact),
+    pushed along it by 1e300 f (f a load parameter, 0 here): the free tangential
+    acceleration per unit f is 1e300 / m = 1e310, beyond the float range, while every
+    coefficient (G = W_TT = 1/m = 1e10) and c (f = 0) is a float.  Refused naming the
+    load f (formerly "tangential load direction 'f' has an infinite entry")."""
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    P = ncopt.Parameters({"m": 1e-10, "f": 0.0, "mu": 0.5}, loads=("f",))
+    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y), normal=(0, 1), mu=P["mu"])
+    scene = ncopt.Scene.from_mechanics(
+        name="lever", parameters=P, coordinates=ca.vertcat(x, y), velocities=ca.vertcat(xd, yd),
+        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2), forces=ca.vertcat(1e300 * P["f"], -P["m"]),
+        contacts=[c], state={"q": [0, 0], "qdot": [0, 0]})
+    assert scene.problem(m=1.0).sticking == (0,)
+    with pytest.raises(ncopt.SceneError, match=r"the load direction of 'f' .* is beyond the "
+                       r"float range, from the masses"):
+        scene.problem()

@@ -263,8 +263,15 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     tangential = None
     if load_forces:
         Jf = np.vstack([J, T[list(sticking)]])
-        dcf = {name: Jf @ np.linalg.solve(C, np.asarray(dQ, dtype=float))
-               for name, dQ in dict(load_forces).items()}
+        with np.errstate(over="ignore", invalid="ignore"):
+            dcf = {name: Jf @ np.linalg.solve(C, np.asarray(dQ, dtype=float))
+                   for name, dQ in dict(load_forces).items()}
+        for name, d in dcf.items():
+            if not np.isfinite(d).all():
+                raise SceneError(f"the load direction of {name!r} (its free accelerations per "
+                                 "unit load, Jf C^-1 dQ/d(load)) is beyond the float range, "
+                                 f"from the masses (at {_extreme(parameters)}); "
+                                 f"{_MASS_ADVICE}")
         loads = {name: d[:k] for name, d in dcf.items()}
     if sticking:
         tangential = {"W_TN": W[k:, :k], "W_TT": W[k:, k:], "H_T": Hx[k:], "c_T": cx[k:],
