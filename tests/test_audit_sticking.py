@@ -583,10 +583,6 @@ def test_rod_end_exactly_at_the_bound_has_a_load_with_a_continuum():
     assert ends == [(0.0, 0.0), (1.0, 1.0)]
 
 
-@pytest.mark.xfail(strict=True, reason="certify is undecided (None) exactly at the bound "
-                   "mu = a/|b|, where a force with a continuum of solutions exists (the "
-                   "test above): the modes with singular systems are not searched for a "
-                   "witness")
 def test_certify_refutes_exactly_at_the_one_contact_bound():
     """The rod end of the test above at mu = 1 = a / |b|: not every force has exactly one
     solution (Q = (-5, 1, 1/2) has a continuum), so certify should say False."""

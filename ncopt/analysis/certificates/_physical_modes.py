@@ -31,7 +31,8 @@ from ...solvers.physical import mode_patterns, physical_solutions
 from ..hyperplanes import ArrangementTooLarge, central_cells, integer_direction
 
 __all__ = ["ModeSystem", "ModeAnalysis", "CellCounts", "mode_analysis", "count_cells",
-           "face_witness", "recount", "margin", "fmpq_of", "MAX_CELLS", "SAMPLES"]
+           "face_witness", "singular_witness", "solves", "physical_key", "recount", "margin",
+           "fmpq_of", "MAX_CELLS", "SAMPLES"]
 
 #: Cells counted at most (each is one exact mode visit); above it, sampled loads.
 MAX_CELLS = 20_000
@@ -56,6 +57,9 @@ class ModeSystem:
     rows: tuple
     S: list | None  # len(variables) rows of d fmpq, or None when singular
     constrained: tuple  # per variable: must be >= 0
+    #: the system's matrix over (rows, variables), kept when it is singular (then the
+    #: variables stay unknowns of the witness LPs: :func:`singular_witness`)
+    matrix: list | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -104,13 +108,15 @@ def _system(alpha, A1, A2, roles, V, d) -> ModeSystem:
     rows = [i for i in range(P) if not any(i == p + 1 for p in open_t)]
     n = len(variables)
     M = flint.fmpq_mat(n, n, [cols[c][i] for i in rows for c in range(n)])
-    S = None
+    S = matrix = None
     if M.det() != 0:
         Minv = M.inv()
         S = [[sum((Minv[a, r] * V[rows[r]][t] for r in range(n)), flint.fmpq(0))
               for t in range(d)] for a in range(n)]
+    else:
+        matrix = [[M[i, c] for c in range(n)] for i in range(n)]
     return ModeSystem(alpha=alpha, variables=tuple(variables), rows=tuple(rows), S=S,
-                      constrained=tuple(constrained))
+                      constrained=tuple(constrained), matrix=matrix)
 
 
 def _hyperplanes(systems, d) -> tuple:
@@ -270,35 +276,149 @@ def count_cells(prob, *, deadline=None, progress: bool = False,
 
 
 def face_witness(prob, deadline=None) -> tuple | None:
-    """``(t, B, count)`` of a load where two modes hold with different solutions and
-    the count is not 1, or None (exact LPs).  Raises TimeLimitReached."""
+    """``(t, B, count, points)`` of a load where two modes with nonsingular systems hold
+    with different solutions and the count is not 1, or None (exact LPs; ``points`` as
+    in :func:`singular_witness`).  Raises TimeLimitReached."""
+    an = mode_analysis(prob, deadline)
+    systems = [s for s in an.systems if s.S is not None]
+    return _pair_witness(prob, an, itertools.combinations(systems, 2), deadline)
+
+
+def singular_witness(prob, deadline=None) -> tuple | None:
+    """``(t, B, count, points)`` of a load where a mode whose system is singular holds
+    with two different physical values, and the count is not 1; or None (exact LPs).
+
+    A singular system ``M u = V t`` (static indeterminacy, a contact exactly at the
+    bound mu = a / |b|) has no ``S``: its variables u stay unknowns.  For the mode with
+    itself (two copies u1, u2 of its variables) and with every other mode (u = S t for
+    a nonsingular one), an exact LP looks for loads where both hold, ``M u1 = M u2 = V t``
+    and the sign-constrained variables >= 0, with ``r . (K u1 - K u2) = 1`` for a row r of
+    the physical key K (N and F of every contact), either sign.  With itself that is a
+    continuum (the segment u1 u2 lies in the mode's polyhedron); with another mode two
+    physical solutions.  Every t found is a physical load (the offset coordinate > 0).
+    ``points`` are the two exact solutions ``(x, y)`` of (2.3) at B with different
+    reactions (None if they fail the exact check): evidence anyone can check.  Raises
+    TimeLimitReached.
+    """
+    an = mode_analysis(prob, deadline)
+    singular = [s for s in an.systems if s.S is None]
+    pairs = [(s, s) for s in singular] + [
+        (a, b) for a, b in itertools.combinations(an.systems, 2)
+        if a.S is None or b.S is None]
+    return _pair_witness(prob, an, pairs, deadline)
+
+
+def _pair_witness(prob, an: ModeAnalysis, pairs, deadline) -> tuple | None:
+    """The first load found where the two modes of a pair hold with different physical
+    values and the count is not 1 (see :func:`singular_witness`)."""
     from ...lcp.exact_lp import minimize
 
-    an = mode_analysis(prob, deadline)
-    d = an.dimension
-    systems = [s for s in an.systems if s.S is not None]
-    keys = {id(s): _key_rows(prob, s) for s in systems}
-    for a, b in itertools.combinations(systems, 2):
+    keys: dict = {}  # the physical key rows of each system, computed once
+    for a, b in pairs:
         if deadline is not None:
             deadline.check()
-        Ka = [[_dot(r, [s[t] for s in a.S]) for t in range(d)] for r in keys[id(a)]]
-        Kb = [[_dot(r, [s[t] for s in b.S]) for t in range(d)] for r in keys[id(b)]]
-        diff = [[x - y for x, y in zip(ra, rb, strict=True)]
-                for ra, rb in zip(Ka, Kb, strict=True)]
-        if not any(any(row) for row in diff):
-            continue
-        ineq = [row for s in (a, b) for row, c in zip(s.S, s.constrained, strict=True) if c]
-        for row in diff:
+        for s in (a, b):
+            if id(s) not in keys:
+                keys[id(s)] = _key_rows(prob, s)
+        lp = _PairLP(an, a, b, keys)
+        for row in lp.diff:
             if not any(row):
                 continue
             for sign in (1, -1):
-                t = _lp_point(minimize, ineq, [sign * v for v in row], d, an.offset)
-                if t is not None:
-                    B = prob.load_space().load(t)
-                    n = physical_solutions(prob, B).count
-                    if n != 1:
-                        return t, B, n
+                z = _lp_point(minimize, lp.ineq, [sign * v for v in row], lp.n, an.offset,
+                              eq=lp.eq)
+                if z is None:
+                    continue
+                t = tuple(z[:an.dimension])
+                B = prob.load_space().load(t)
+                n = physical_solutions(prob, B).count
+                if n != 1:
+                    return t, B, n, lp.points(prob, z, B)
     return None
+
+
+class _PairLP:
+    """The witness LP of two modes over z = (t, the unknowns of each singular side):
+    ``ineq z >= 0`` (sign-constrained variables), ``eq z = 0`` (``M u = V t`` of a
+    singular side) and ``diff``, the rows of ``K_a u_a - K_b u_b`` over z."""
+
+    def __init__(self, an: ModeAnalysis, a: ModeSystem, b: ModeSystem, keys: dict):
+        import flint
+
+        zero = flint.fmpq(0)
+        d = an.dimension
+        self.sides = []
+        n = d
+        for s in (a, b):
+            self.sides.append((s, n if s.S is None else None))
+            n += len(s.variables) if s.S is None else 0
+        self.n = n
+
+        def var_rows(s, at):  # each variable of s as a row over z
+            if at is None:
+                return [list(r) + [zero] * (n - d) for r in s.S]
+            return [[flint.fmpq(int(c == at + i)) for c in range(n)]
+                    for i in range(len(s.variables))]
+
+        self.ineq, self.eq, K = [], [], []
+        for s, at in self.sides:
+            rows = var_rows(s, at)
+            self.ineq += [r for r, c in zip(rows, s.constrained, strict=True) if c]
+            if at is not None:
+                for i, Mi in enumerate(s.matrix):
+                    Vi = an.basis[s.rows[i]]
+                    self.eq.append([-Vi[c] if c < d else Mi[c - at] if at <= c < at + len(Mi)
+                                    else zero for c in range(n)])
+            K.append([[_dot(k, [r[c] for r in rows]) for c in range(n)]
+                      for k in keys[id(s)]])
+        self.diff = [[x - y for x, y in zip(ra, rb, strict=True)]
+                     for ra, rb in zip(*K, strict=True)]
+        self._rows = var_rows
+
+    def points(self, prob, z, B) -> tuple | None:
+        """The two sides' exact solutions (x, y) of (2.3) at z, or None if one fails the
+        exact check (then the witness rests on the recount alone)."""
+        import flint
+
+        P = len(prob.pair_roles)
+        out = []
+        for s, at in self.sides:
+            x, y = [flint.fmpq(0)] * P, [flint.fmpq(0)] * P
+            for (kind, j), r in zip(s.variables, self._rows(s, at), strict=True):
+                v = _dot(r, z)
+                if kind == "x":
+                    x[j] = v
+                elif kind == "y":
+                    y[j] = v
+                else:  # aT = aT+ - aT- of an open contact: x_p = aT+, y_(p+1) = aT-
+                    x[j], y[j + 1] = max(v, flint.fmpq(0)), max(-v, flint.fmpq(0))
+            out.append((tuple(x), tuple(y)))
+        ok = all(solves(prob, B, x, y) for x, y in out)
+        return tuple(out) if ok and physical_key(prob, *out[0]) != physical_key(
+            prob, *out[1]) else None
+
+
+def solves(prob, B, x, y) -> bool:
+    """``(x, y)`` is an exact solution of the mapping (2.3) at the load B:
+    ``A1 x - A2 y = B``, ``x, y >= 0``, ``x . y = 0``."""
+    exact = prob.mapping().exact
+    A1, A2 = exact.A1.entries, exact.A2.entries
+    P = len(A1)
+    if len(x) != P or len(y) != P or len(B) != P:
+        return False
+    x, y = [fmpq_of(v) for v in x], [fmpq_of(v) for v in y]
+    if any(v < 0 for v in list(x) + list(y)) or any(a * b != 0 for a, b in zip(x, y,
+                                                                                strict=True)):
+        return False
+    return all(_dot(A1[i], x) - _dot(A2[i], y) == fmpq_of(B[i]) for i in range(P))
+
+
+def physical_key(prob, x, y) -> tuple:
+    """The exact reactions N and F of every contact at a point (x, y) of (2.3)."""
+    maps = prob.physics(EXACT)
+    values = maps.affine(maps.numbers.array([fmpq_of(v) for v in list(x) + list(y)]))
+    return tuple(v for name in ("reactions", "tangential_reactions") if name in values
+                 for v in values[name])
 
 
 def recount(prob, exact_load) -> int | float:
@@ -312,25 +432,27 @@ def _dot(row, col):
     return sum((x * y for x, y in zip(row, col, strict=True)), flint.fmpq(0))
 
 
-def _lp_point(minimize, ineq, obj, d, offset=None):
-    """A t with ``ineq t >= 0`` and ``obj . t = 1``, or None (exact LP over t = t+ - t-).
+def _lp_point(minimize, ineq, obj, d, offset=None, eq=()):  # d: the length of z
+    """A z with ``ineq z >= 0``, ``eq z = 0`` and ``obj . z = 1``, or None (exact LP over
+    z = z+ - z-; z is t, or t followed by the unknowns of singular modes).
 
-    With ``offset``, a t whose coordinate ``offset`` is positive (a physical load): the
+    With ``offset``, a z whose coordinate ``offset`` is positive (a physical load): the
     LP maximises it, capped at 1, and None when its optimum is 0."""
     import flint
 
     q = flint.fmpq
     m = len(ineq)
     cap = offset is not None
-    nv = 2 * d + m + cap  # t+, t-, slacks (and the cap's slack)
+    nv = 2 * d + m + cap  # z+, z-, slacks (and the cap's slack)
     A = []
     b = []
     for i, row in enumerate(ineq):
         A.append(list(row) + [-v for v in row] + [q(-1) if j == i else q(0) for j in range(m)]
                  + [q(0)] * cap)
         b.append(q(0))
-    A.append(list(obj) + [-v for v in obj] + [q(0)] * (m + cap))
-    b.append(q(1))
+    for row, rhs in [(obj, q(1))] + [(row, q(0)) for row in eq]:
+        A.append(list(row) + [-v for v in row] + [q(0)] * (m + cap))
+        b.append(rhs)
     cost = [q(0)] * nv
     if cap:
         e = [q(int(i == offset)) for i in range(d)]

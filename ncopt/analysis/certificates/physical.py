@@ -67,7 +67,14 @@ import time
 import numpy as np
 
 from ...lcp.view import Criterion
-from ._physical_modes import count_cells, face_witness, margin, mode_analysis, recount
+from ._physical_modes import (
+    count_cells,
+    face_witness,
+    margin,
+    mode_analysis,
+    recount,
+    singular_witness,
+)
 from .methods import Method
 from .results import Certificate, PhysicalSpectrum, Witness
 
@@ -80,11 +87,14 @@ STATEMENT = ("for every applied force (every load of the mapping (2.3) in the ph
              "hence of the accelerations")
 
 
-def load_witness(prob, t, B, count) -> Witness:
+def load_witness(prob, t, B, count, points=None) -> Witness:
     """The :class:`~ncopt.Witness` of a physical load ``B = V t`` with ``count``
-    solutions: the applied forces that make it and :func:`ncopt.solve` of them."""
+    solutions: the applied forces that make it and :func:`ncopt.solve` of them; with
+    ``points``, two exact solutions ``(x, y)`` of (2.3) at B with different reactions
+    (its ``solutions``, ``z = y`` and ``w = x``)."""
     from ...lcp.exact import to_fraction
     from ...solvers import solve
+    from .results import WitnessSolution
 
     exact = tuple(to_fraction(v) for v in B)
     Q = prob.load_space().forces(t)
@@ -92,8 +102,11 @@ def load_witness(prob, t, B, count) -> Witness:
     if Q is not None:
         forces = np.array([float(v) for v in Q])
         solved = solve(prob.with_forces(forces))
+    sols = None if points is None else tuple(
+        WitnessSolution(exact_z=tuple(to_fraction(v) for v in y),
+                        exact_w=tuple(to_fraction(v) for v in x)) for x, y in points)
     return Witness(rhs=np.array([float(v) for v in exact]), exact_rhs=exact, count=count,
-                   forces=forces, solved=solved, coordinates=tuple(t))
+                   forces=forces, solved=solved, coordinates=tuple(t), solutions=sols)
 
 
 def physical_spectrum(prob, *, deadline=None, progress: bool = False) -> PhysicalSpectrum:
@@ -142,6 +155,22 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
     witness = spec.no_solution or spec.most
     if witness is not None:
         return done(False, witness, f"the witness applied force has {_many(witness.count)}")
+    if not spec.exact and spec.counts is not None:
+        # Every cell was counted, but some modes have singular systems: their loads are
+        # searched for a witness (a continuum in one of them, or two modes' different
+        # solutions, exact LPs); finding none leaves the question open.
+        try:
+            found = face_witness(prob, deadline) or singular_witness(prob, deadline)
+        except TimeLimitReached as e:
+            notes.append(f"the time limit of {e.args[0]:g} s was reached while the modes' "
+                         "common loads were examined")
+            return done(None, None, "undecided whether every applied force gives exactly "
+                                    "one physical solution")
+        if found is not None:
+            w = load_witness(prob, *found)
+            return done(False, w, f"the witness applied force has {_many(w.count)}")
+        notes.append("no load where a singular mode holds with two physical values (a "
+                     "continuum) or beside another mode's different solution")
     if not spec.exact:
         if spec.counts is not None or not notes:
             notes.append("every examined load has one solution, but not every region of "

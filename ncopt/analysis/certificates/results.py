@@ -131,6 +131,10 @@ class Witness:
         :meth:`Certificate.witness_problem`.
     solutions : tuple of WitnessSolution or None
         (P-matrix criterion.)  At least two distinct exact solutions of that load.
+        (Physical criterion, a load found where two modes hold -- a mode's common face
+        with another, or a singular mode's continuum.)  Two exact solutions of (2.3)
+        at ``exact_rhs`` (``z = y``, ``w = x``) with different reactions, which
+        :meth:`Certificate.verify` re-checks; None for a load of a counted cell.
     degenerate : bool or None
         Some solution has a pair with ``z_i = w_i = 0`` (forced by a zero minor).
     contacts : tuple of str or None
@@ -189,6 +193,9 @@ class Witness:
         }
         if physical:  # the physical criterion's fields
             out.update({"summary": self.summary(),
+                        # two exact solutions of (2.3) with different reactions, or null
+                        "exact_solutions": None if self.solutions is None else
+                        [s.as_dict() for s in self.solutions],
                         "count": None if self.count == math.inf else int(self.count),
                         "continuum": self.count == math.inf,
                         "forces": None if self.forces is None else plain(self.forces)})

@@ -271,6 +271,8 @@ def _physical_holds(cert, view, deadline) -> bool:
                 [to_fraction(v) for v in prob.load_space().load(w.coordinates)]
                 != list(w.exact_rhs)):
             return False
+        if w.solutions is not None and not _physical_points_hold(prob, w):
+            return False
         return recount(prob, w.exact_rhs) == w.count and w.count != 1
     if cert.is_p is None:
         return w is None
@@ -280,3 +282,19 @@ def _physical_holds(cert, view, deadline) -> bool:
     if raw.stopped is not None:
         raise TimeLimitReached(deadline.time_limit)
     return raw.exact and raw.counts == {1} and face_witness(prob, deadline) is None
+
+
+def _physical_points_hold(prob, w) -> bool:
+    """A physical witness's exact solutions: each solves (2.3) at its load B (``A1 x -
+    A2 y = B``, x, y >= 0, x . y = 0; ``w = x``, ``z = y``) and two have different
+    reactions -- at least two physical solutions, whatever the mode visit says."""
+    from ._physical_modes import physical_key, solves
+
+    if len(w.solutions) < 2:
+        return False
+    keys = set()
+    for s in w.solutions:
+        if not solves(prob, w.exact_rhs, s.exact_w, s.exact_z):
+            return False
+        keys.add(physical_key(prob, s.exact_w, s.exact_z))
+    return len(keys) >= 2 and w.count >= 2
