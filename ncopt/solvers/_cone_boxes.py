@@ -438,7 +438,9 @@ def _shifts(p):
 def solve_slipping(prob, system, deadline):
     """Every solution of a combination with p >= 2 free slip directions (module notes).
 
-    Returns ``(found, undecided reasons, incomplete reason)``.
+    Returns ``(found, undecided reasons, incomplete reason)``: a box left at the smallest
+    width is an undecided reason (a singular or tangential solution), with the
+    solutions a search verified.
     """
     red = reduce_system(prob, system)
     if not red.consistent:
@@ -466,10 +468,12 @@ def solve_slipping(prob, system, deadline):
         w = int(np.argmax(widths))
         if widths[w] < MIN_WIDTH:
             centre = [round((lo + hi) / 2, 9) for lo, hi in box]
+            # a singular or tangential solution: undecided, hence degenerate (the
+            # count may change under a perturbation), not merely incomplete
             found = search_slipping(prob, system, deadline)
-            return found, [], (f"mode {system.combo}: a box of slip angles around {centre} "
-                               f"rad is neither excluded nor proven to hold one solution "
-                               f"after {boxes} boxes (a singular or tangential solution)")
+            return found, [f"mode {system.combo}: a box of slip angles around {centre} "
+                           f"rad is neither excluded nor proven to hold one solution "
+                           f"after {boxes} boxes (a singular or tangential solution)"], ""
         lo, hi = box[w]
         half = (lo + hi) / 2
         stack.append(box[:w] + ((lo, half),) + box[w + 1:])

@@ -44,7 +44,7 @@ from ..lcp.balls import as_values, is_exact, show
 from ._cone_feasible import Condition
 
 __all__ = ["ConeProblem", "contact_modes", "ModeSystem", "build_system", "public_mode",
-           "phys_layout", "normalised", "KINDS"]
+           "phys_layout", "normalised", "on_mode_boundary", "KINDS"]
 
 KINDS = ("unilateral", "bilateral")
 
@@ -400,3 +400,30 @@ def combinations(prob: ConeProblem):
     """Every mode combination, by number of slipping contacts (cheapest first)."""
     combos = list(itertools.product(*contact_modes(prob)))
     return sorted(combos, key=lambda cb: sum(m.startswith("slip") for m in cb))
+
+
+def on_mode_boundary(prob: ConeProblem, sol) -> bool:
+    """A solution on the boundary between two modes of a contact, where a perturbation
+    of the data may change the modes and the count (degenerate, like a pair with
+    ``z_i = w_i = 0`` of an LCP): a unilateral contact with N = 0 and gdd = 0 (open
+    and closed); a contact sticking exactly on its cone, ``|T| = mu |N|`` with a_t = 0
+    (stick and slip); a bilateral contact whose friction follows the sign of N, at
+    N = 0.  Decided exactly; a ball that cannot exclude the boundary counts as on it
+    (numerically undecidable)."""
+    def zero(v):  # exactly zero, or a ball that contains 0
+        return not (v > 0 or v < 0)
+
+    sticking = {j: u for u, j in enumerate(prob.sticking)}
+    for j, kind in enumerate(prob.kinds):
+        N = sol.reactions[j]
+        if kind == "unilateral" and zero(N) and zero(sol.gap_accelerations[j]):
+            return True
+        if kind == "bilateral" and zero(N) and (j in sticking or any(
+                v != 0 for v in prob.H[:, j])):
+            return True
+        if j in sticking and sol.modes[j] == "stick":
+            t1, t2 = sol.tangential[sticking[j]]
+            mu = prob.mu[sticking[j]]
+            if zero(t1 * t1 + t2 * t2 - mu * mu * N * N):
+                return True
+    return False

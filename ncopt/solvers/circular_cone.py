@@ -45,8 +45,12 @@ monotone): when it holds that solution is the only one, the visit stops and the 
 complete (``complete_by``; ``uniqueness=False`` turns it off).  A robot standing at rest
 is decided by one linear solve.
 
-Reasons for ``complete=False`` are listed in ``reasons``; ``degenerate`` is set when a
-set could not be decided (a threshold with indeterminacy, a singular solution).
+Reasons for ``complete=False`` are listed in ``reasons``.  ``degenerate`` says that a
+perturbation of the data may change the count or the modes: a set could not be decided
+(a threshold with indeterminacy, a box of slip angles neither excluded nor proven -- a
+singular or tangential solution), a continuum was found (a singular system), or a
+solution lies on the boundary between two modes of a contact (N = gdd = 0; sticking
+exactly on the cone, |T| = mu |N|: :func:`~ncopt.solvers._cone_data.on_mode_boundary`).
 
 Examples
 --------
@@ -85,7 +89,14 @@ from .._common.deadline import Deadline, TimeLimitReached
 from .._common.frozen import FrozenMapping
 from ..errors import ProblemError, UndecidedError
 from ._cone_accel import relaxation_empty, solve_by_lines
-from ._cone_data import ConeProblem, build_system, combinations, phys_layout, public_mode
+from ._cone_data import (
+    ConeProblem,
+    build_system,
+    combinations,
+    on_mode_boundary,
+    phys_layout,
+    public_mode,
+)
 from ._cone_exact import solve_fixed, solve_one
 from ._cone_field import top_exponent
 from ._cone_motion import motion_excludes
@@ -193,7 +204,10 @@ class ConeSolutions:
     complete : bool
         True only when it is proven that no solution is missed.
     degenerate : bool
-        A set of solutions could not be decided (see ``reasons``).
+        A set of solutions could not be decided (see ``reasons``), a continuum was
+        found, or a solution lies on the boundary between two modes of a contact (N =
+        gdd = 0, or sticking exactly on the cone's edge): the count or the modes may
+        change under a perturbation of the data (module notes).
     reasons : tuple of str
         Why the list is not complete or not decided.
     status : Status
@@ -413,6 +427,9 @@ def solve_cone(prob: ConeProblem, *, time_limit: float | None = None,
         reasons.append(f"the time limit ({limit} s) was reached after {visited} mode "
                        "combinations")
     complete = not reasons
+    # degenerate: also a continuum (a singular system) or a solution on the boundary
+    # between two modes of a contact (the count may change under a perturbation)
+    degenerate = degenerate or bool(conts) or any(on_mode_boundary(prob, s) for s in sols)
     status = Status.of(bool(sols or conts), stopped=stopped, continuum=bool(conts))
     return ConeSolutions(problem=prob, solutions=tuple(sols), continua=tuple(conts),
                          complete=complete, degenerate=degenerate, reasons=tuple(reasons),
