@@ -168,6 +168,7 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
                                     "one physical solution")
         if found is not None:
             w = load_witness(prob, *found)
+            _note_resolve(w, notes)
             return done(False, w, f"the witness applied force has {_many(w.count)}")
         notes.append("no load where a singular mode holds with two physical values (a "
                      "continuum) or beside another mode's different solution")
@@ -187,15 +188,27 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
                                 "physical solution")
     if found is not None:
         w = load_witness(prob, *found)
+        _note_resolve(w, notes)
         return done(False, w, f"the witness applied force has {_many(w.count)}")
     return done(True, None, "every applied force gives exactly one physical solution")
+
+
+def _note_resolve(w: Witness, notes: list) -> None:
+    """Say so when the witness forces' re-solve disagrees with the exact count: a load
+    on a common face lies on a lower-dimensional set of loads, where the float data of
+    ``with_forces`` (mass matrix, mu rounded to floats) can change the count."""
+    if w.solved is not None and w.solved.count != w.count:
+        notes.append(f"ncopt.solve(problem.with_forces(witness.forces)) finds "
+                     f"{_many(w.solved.count)}: it solves the rounded (float) data, and the "
+                     "witness load lies where rounding changes the count; the exact count "
+                     "is the witness's, re-checked by verify and its exact solutions")
 
 
 def _many(count) -> str:
     import math
 
     return ("no solution" if count == 0 else "a continuum of solutions" if count == math.inf
-            else f"{int(count)} solutions")
+            else "one solution" if count == 1 else f"{int(count)} solutions")
 
 
 def physical_count(prob, exact_load) -> int | float:
