@@ -297,7 +297,11 @@ class Solutions:
         ``z_i = w_i = 0``: the count-parity and degree facts need not hold.  Which
         singular bases are "met" depends on the method: enumeration visits every
         basis, the MILP only those its search reaches, so the flag can differ between
-        methods while counts and solutions agree.
+        methods while counts and solutions agree.  For 3D contacts at rest (the
+        circular cone, no LCP): a solution on the boundary between two modes of a
+        contact (N = gdd = 0, or sticking exactly on its cone), a root the mode visit
+        could not separate (a singular or tangential solution), or a continuum -- where
+        a perturbation may change the modes or the count.
     time : float
         Wall-clock seconds spent by the method.
     info : dict
