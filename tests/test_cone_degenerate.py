@@ -14,6 +14,7 @@ from fractions import Fraction as Fr
 import numpy as np
 import pytest
 from cone_bodies import X, Y, Z, body
+from test_analyze import _particle_on_a_floor
 
 import ncopt
 from ncopt.solvers._cone_data import on_mode_boundary
@@ -97,25 +98,11 @@ def test_a_continuum_of_reactions_is_degenerate():
     assert sols.count == math.inf and sols.continua and sols.degenerate, sols.summary()
 
 
-def _scene():
-    import casadi as ca
-
-    P = ncopt.Parameters({"m": 1.0, "g": 1.0, "mu": 0.5, "F": 0.25}, loads=("F", "g"),
-                         positive=("m",))
-    q, qd = ca.SX.sym("q", 3), ca.SX.sym("qd", 3)
-    return ncopt.Scene.from_mechanics(
-        name="particle", parameters=P, coordinates=q, velocities=qd,
-        kinetic_energy=0.5 * P["m"] * ca.dot(qd, qd),
-        forces=ca.vertcat(P["F"], 0, -P["m"] * P["g"]),
-        contacts=[ncopt.Contact.at("floor", point=q, normal=(0, 0, 1), mu=P["mu"])],
-        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
-
-
 @pytest.mark.parametrize("F, edge", [(0.5, True), (0.25, False), (0.75, False)])
 def test_solve_reports_the_cone_edge_as_degenerate(F, edge):
     """Through ``ncopt.solve`` of a scene: a particle of mass 1 on a floor, gravity 1,
     mu = 1/2, pushed by F along x: N = 1, it stays iff F <= mu N = 1/2, exactly on the
     cone at F = 1/2 (``Solutions.degenerate`` True), inside below, slipping above."""
-    sols = ncopt.solve(_scene().problem(F=F))
+    sols = ncopt.solve(_particle_on_a_floor(F=F, mu=0.5, m=1.0, g=1.0).problem())
     assert sols.count == 1 and sols.complete and sols.degenerate is edge, sols.summary()
     assert sols[0].modes == {"floor": "slip" if F > 0.5 else "stick"}

@@ -155,32 +155,18 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
     witness = spec.no_solution or spec.most
     if witness is not None:
         return done(False, witness, f"the witness applied force has {_many(witness.count)}")
-    if not spec.exact and spec.counts is not None:
-        # Every cell was counted, but some modes have singular systems: their loads are
-        # searched for a witness (a continuum in one of them, or two modes' different
-        # solutions, exact LPs); finding none leaves the question open.
-        try:
-            found = face_witness(prob, deadline) or singular_witness(prob, deadline)
-        except TimeLimitReached as e:
-            notes.append(f"the time limit of {e.args[0]:g} s was reached while the modes' "
-                         "common loads were examined")
-            return done(None, None, "undecided whether every applied force gives exactly "
-                                    "one physical solution")
-        if found is not None:
-            w = load_witness(prob, *found)
-            _note_resolve(w, notes)
-            return done(False, w, f"the witness applied force has {_many(w.count)}")
-        notes.append("no load where a singular mode holds with two physical values (a "
-                     "continuum) or beside another mode's different solution")
-    if not spec.exact:
-        if spec.counts is not None or not notes:
+    # Every cell counted (all of them with one solution): two modes may still differ on
+    # a common face, and a mode with a singular system (not seen by the cells) may hold a
+    # continuum or another solution on its loads; exact LPs look for both.
+    singular = not spec.exact and spec.counts is not None
+    if not spec.exact and not singular:
+        if not notes:
             notes.append("every examined load has one solution, but not every region of "
                          "loads was examined")
         return done(None, None, "undecided whether every applied force gives exactly one "
                                 "physical solution")
-    # Every open cell: one solution.  Two modes may still differ on a common face.
     try:
-        found = face_witness(prob, deadline)
+        found = face_witness(prob, deadline) or singular_witness(prob, deadline)
     except TimeLimitReached as e:
         notes.append(f"the time limit of {e.args[0]:g} s was reached while the modes' "
                      "common faces were examined")
@@ -190,6 +176,13 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
         w = load_witness(prob, *found)
         _note_resolve(w, notes)
         return done(False, w, f"the witness applied force has {_many(w.count)}")
+    if singular:  # the cells may not see the singular modes' regions: not a proof
+        notes += ["no load where a singular mode holds with two physical values (a "
+                  "continuum) or beside another mode's different solution",
+                  "every examined load has one solution, but not every region of loads "
+                  "was examined"]
+        return done(None, None, "undecided whether every applied force gives exactly one "
+                                "physical solution")
     return done(True, None, "every applied force gives exactly one physical solution")
 
 
