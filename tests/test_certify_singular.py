@@ -17,7 +17,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from test_audit_sticking import _rod_end
+from test_audit_sticking import _ladder, _rod_end
 
 import ncopt
 
@@ -98,6 +98,23 @@ def test_rod_end_just_below_the_bound_stays_proven_and_above_is_refuted(p, q, k2
     assert below.is_p is True and below.verify()
     above = ncopt.certify(rod.problem(p=p, q=q, k2=k2, m=m, mu=bound + Fr(1, 2**20)))
     assert above.is_p is False and above.witness.count >= 2 and above.verify()
+
+
+@pytest.mark.parametrize("q", [HALF, 1, 2, 3])
+def test_ladder_with_a_smooth_floor_is_refuted_exactly_at_its_derived_bound(q):
+    """tests/test_audit_sticking.py derives, for the ladder on a smooth floor (mu1 = 0)
+    with the wall sticking, the bound min(a / |b|, a' / |b'|) on mu2 (p = 1: q = 1/2 ->
+    3/2, 1 -> 5/4, 2 -> 11/8, 3 -> 7/4), each the one-contact bound of the wall alone
+    (floor open) or after eliminating N_A (floor closed).  Exactly at it, as for the rod
+    end above, the wall's closed slipping mode is singular and carries a continuum: a
+    load whose c_N (of the relevant effective contact) is 0.  certify must refute with
+    that continuum, re-checked by verify (it said None)."""
+    p, q = Fr(1), Fr(q)
+    a, b = 1 + 2 * q * q, 2 * p * q
+    a2, b2 = a - (2 * p * q) ** 2 / (1 + 2 * p * p), 4 * p * q / (1 + 2 * p * p)
+    cert = ncopt.certify(_ladder().problem(p=p, q=q, mu1=0, mu2=min(a / b, a2 / b2)))
+    assert cert.is_p is False and cert.witness.count == math.inf and cert.verify()
+    assert len(cert.witness.solutions) == 2
 
 
 def test_the_singular_mode_itself_carries_the_continuum():
