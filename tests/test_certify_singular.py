@@ -17,7 +17,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from test_audit_sticking import _ladder, _rod_end
+from test_audit_sticking import _ladder, _pivot, _pivot_solutions, _rod_end
 
 import ncopt
 
@@ -115,6 +115,42 @@ def test_ladder_with_a_smooth_floor_is_refuted_exactly_at_its_derived_bound(q):
     cert = ncopt.certify(_ladder().problem(p=p, q=q, mu1=0, mu2=min(a / b, a2 / b2)))
     assert cert.is_p is False and cert.witness.count == math.inf and cert.verify()
     assert len(cert.witness.solutions) == 2
+
+
+@pytest.mark.parametrize("pars", [{}, dict(muA=Fr(1, 4), muB=Fr(3, 4), w=-1),
+                                  dict(muA=1, muB=1, w=2)])
+def test_pivoting_rod_with_a_singular_mode_off_the_physical_loads_is_proven(pars):
+    """The pivoting rod of tests/test_audit_sticking.py (A sticking and turning about it at
+    w, B sliding on the wall): its combination A sticking, B closed is singular, and
+    consistent only if xdd = -w^2 p = w^2 p, i.e. where the velocity terms' coefficient
+    t_offset of the load is 0 -- never at a physical load (t_offset > 0).  So the cells of
+    the other modes decide: certify proves one solution for every applied force (it said
+    None) and verify re-decides it.  Cross-check: the exact Newton-Euler enumeration
+    (:func:`_pivot_solutions`) has one solution at 150 seeded random loads (g, P, M)."""
+    import random
+
+    from ncopt.analysis.certificates._physical_modes import mode_analysis
+
+    prob = _pivot().problem(**pars)
+    an = mode_analysis(prob)
+    assert an.singular and not an.full_singular
+    e = tuple(int(i == an.offset) for i in range(an.dimension))
+    assert e in an.hyperplanes
+    cert = ncopt.certify(prob)
+    assert cert.is_p is True and cert.verify(), cert.reason
+    base = dict(p=1, muA=HALF, muB=HALF, m=1, k2=HALF, w=1) | pars
+    rnd = random.Random(7)
+    for _ in range(150):
+        g, P, M = (Fr(rnd.randint(-20, 20), rnd.randint(1, 5)) for _ in range(3))
+        assert len(_pivot_solutions(g=g, P=P, M=M, **base)) == 1
+
+
+def test_pivoting_rod_with_three_solutions_stays_refuted():
+    """A draw of tests/test_audit_sticking.py whose exact enumeration has 3 solutions."""
+    cert = ncopt.certify(_pivot().problem(p=HALF, muA=Fr(3, 2), muB=Fr(9, 2), k2=Fr(1, 16)))
+    assert cert.is_p is False and cert.witness.count == 3 and cert.verify()
+    assert len(_pivot_solutions(p=HALF, muA=Fr(3, 2), muB=Fr(9, 2), m=1, k2=Fr(1, 16), g=1,
+                                P=Fr(5, 2), M=Fr(5, 2), w=1)) == 3
 
 
 def test_the_singular_mode_itself_carries_the_continuum():

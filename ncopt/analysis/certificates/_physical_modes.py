@@ -75,6 +75,9 @@ class ModeAnalysis:
     #: the bias, or (bias, N*) of friction laws' breakpoints, when it is a basis vector
     #: -- :mod:`ncopt.mechanics.loads`), or None when every t is physical
     offset: int | None = None
+    #: a singular mode can hold on a full-dimensional set of loads (V t is always in the
+    #: range of its matrix): the cells do not see where it holds
+    full_singular: bool = False
 
     @property
     def singular(self) -> bool:
@@ -119,16 +122,44 @@ def _system(alpha, A1, A2, roles, V, d) -> ModeSystem:
                       constrained=tuple(constrained), matrix=matrix)
 
 
-def _hyperplanes(systems, d) -> tuple:
-    hs = set()
+def _hyperplanes(systems, V, d) -> tuple[tuple, bool]:
+    """The facet hyperplanes of the nonsingular modes' cones, and one hyperplane holding
+    each singular mode's loads (``r = l V`` for a left null vector l of its matrix: the
+    mode holds only where ``r . t = 0``, so no open cell meets it); with whether some
+    singular mode holds on a full-dimensional set (no such r)."""
+    hs, full = set(), False
+
+    def add(row):
+        p = integer_direction(row)
+        hs.add(max(p, tuple(-v for v in p)))  # h and -h: one hyperplane
+
     for s in systems:
         if s.S is None:
+            r = _load_condition(s, V, d)
+            full |= r is None
+            if r is not None:
+                add(r)
             continue
         for row, c in zip(s.S, s.constrained, strict=True):
             if c and any(row):
-                p = integer_direction(row)
-                hs.add(max(p, tuple(-v for v in p)))  # h and -h: one hyperplane
-    return tuple(sorted(hs))
+                add(row)
+    return tuple(sorted(hs)), full
+
+
+def _load_condition(s: ModeSystem, V, d):
+    """A nonzero row r over t with ``r . t = 0`` wherever the singular mode s can hold,
+    ``r = l V`` (l M = 0), or None when V t is in the range of M for every t."""
+    import flint
+
+    n = len(s.matrix)
+    MT = flint.fmpq_mat(n, n, [s.matrix[j][i] for i in range(n) for j in range(n)])
+    X, nullity = MT.numer_denom()[0].nullspace()
+    for c in range(nullity):
+        r = [sum((X[i, c] * V[s.rows[i]][t] for i in range(n)), flint.fmpq(0))
+             for t in range(d)]
+        if any(r):
+            return r
+    return None
 
 
 #: per problem (they are frozen): the analysis is the expensive part of a re-check
@@ -153,14 +184,14 @@ def mode_analysis(prob, deadline=None) -> ModeAnalysis:
         if deadline is not None:
             deadline.check()
         systems.append(_system(alpha, A1, A2, prob.pair_roles, V, d))
-    hyperplanes = _hyperplanes(systems, d)
+    hyperplanes, full = _hyperplanes(systems, V, d)
     if offset is not None:
         # the loads with a negative offset coefficient are not physical (breakpoints
         # below 0): its hyperplane keeps every cell on one side of it
         e = tuple(int(i == offset) for i in range(d))
         hyperplanes = tuple(sorted(set(hyperplanes) | {e}))
     out = ModeAnalysis(basis=V, dimension=d, systems=tuple(systems),
-                       hyperplanes=hyperplanes, offset=offset)
+                       hyperplanes=hyperplanes, offset=offset, full_singular=full)
     if len(_ANALYSES) >= 32:
         _ANALYSES.pop(next(iter(_ANALYSES)))
     _ANALYSES[prob] = out
@@ -219,7 +250,9 @@ def count_cells(prob, *, deadline=None, progress: bool = False,
                       "systems were formed"
         return out
     d = out.dimension = an.dimension
-    out.singular = an.singular
+    # a singular mode on a lower-dimensional set of loads lies on a hyperplane of the
+    # arrangement (no open cell meets it); one on a full-dimensional set is not seen
+    out.singular = an.full_singular
     try:
         cells = central_cells(an.hyperplanes, d, deadline=deadline, max_cells=max_cells,
                               progress=progress,

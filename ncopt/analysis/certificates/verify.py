@@ -255,10 +255,12 @@ def _singular_witness_holds(cert, view) -> bool:
 
 def _physical_holds(cert, view, deadline) -> bool:
     """The physical criterion re-checked: a witness load is in the physical load space
-    and its count is recounted by the exact mode visit; a True verdict is decided again
-    (every cell counts one solution and no two modes differ on a common face)."""
+    and its count is recounted by the exact mode visit (its exact solutions, if any,
+    solve (2.3) with different reactions); a True verdict is decided again (every cell
+    counts one solution, no two modes differ on a common face, and no singular mode
+    holds a continuum or another mode's different solution)."""
     from ..._common.deadline import TimeLimitReached
-    from ._physical_modes import count_cells, face_witness, recount
+    from ._physical_modes import count_cells, face_witness, recount, singular_witness
 
     if cert.method is not Method.PHYSICAL_MODES or cert.pair_names != view.pair_names:
         return False
@@ -281,7 +283,8 @@ def _physical_holds(cert, view, deadline) -> bool:
     raw = count_cells(prob, deadline=deadline)
     if raw.stopped is not None:
         raise TimeLimitReached(deadline.time_limit)
-    return raw.exact and raw.counts == {1} and face_witness(prob, deadline) is None
+    return (raw.exact and raw.counts == {1} and face_witness(prob, deadline) is None
+            and singular_witness(prob, deadline) is None)
 
 
 def _physical_points_hold(prob, w) -> bool:
