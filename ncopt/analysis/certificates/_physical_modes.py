@@ -12,7 +12,11 @@ hyperplanes; the cells come from the one arrangement engine
 (:func:`ncopt.analysis.hyperplanes.central_cells`) in any dimension d, bounded by its
 cell bound and the deadline.  Two modes can still share a solution value only on a
 lower-dimensional set: for every pair of modes an exact LP decides whether their cones
-meet where their solutions differ (:func:`face_witness`).
+meet where their solutions differ (:func:`face_witness`).  A singular system keeps its
+variables as unknowns: it holds only where ``l V t = 0`` (l M = 0), a hyperplane of the
+arrangement unless ``l V = 0`` for every such l (then it may hold on a full-dimensional
+set, ``ModeAnalysis.full_singular``), and :func:`singular_witness` runs the same LPs for
+it with itself (a continuum) and with every other mode.
 
 Everything here returns plain data (rational loads and counts); :mod:`.physical` turns
 it into the :class:`~ncopt.Certificate` and its :class:`~ncopt.Witness`, and

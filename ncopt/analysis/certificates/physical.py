@@ -31,11 +31,19 @@ cell (the cells of any dimension d come from the one arrangement engine,
 limit), which gives the count spectrum, a load with no solution and a load with the
 most.  Two modes can still share a solution value only on a lower-dimensional set:
 for every pair of modes an exact LP decides whether their cones meet where their
-solutions differ (the algorithm: :mod:`._physical_modes`).  The answer is True
+solutions differ (the algorithm: :mod:`._physical_modes`).  A mode whose system is
+singular (static indeterminacy; a contact exactly at its bound mu = a / |b|) has no
+``S``: when it can hold only on a proper subspace of loads, one hyperplane of the
+arrangement holds that subspace (no open cell meets it), and exact LPs over its own
+unknowns look for a continuum in it or for another mode's different solution beside
+it; when it can hold on a full-dimensional set the cells do not see it, and only a
+witness decides.  The answer is True
 when every cell counts one solution and no pair of modes differs where both hold;
 False with a load anyone can re-check (:meth:`ncopt.Certificate.verify` solves it
 again by the exact mode visit); None when undecided (the time limit, or more cells than
-the bound and no witness among the sampled loads).  The answer is the one
+the bound and no witness among the sampled loads, or a singular mode on a
+full-dimensional set of loads).  A witness found by the LPs also carries two exact
+solutions of (2.3) with different reactions.  The answer is the one
 :class:`~ncopt.Certificate` with ``criterion`` ``Criterion.PHYSICAL``, method
 ``Method.PHYSICAL_MODES`` and a :class:`~ncopt.Witness` whose physical fields (``rhs``,
 ``count``, ``forces``, ``solved``) are set.
