@@ -31,11 +31,19 @@ cell (the cells of any dimension d come from the one arrangement engine,
 limit), which gives the count spectrum, a load with no solution and a load with the
 most.  Two modes can still share a solution value only on a lower-dimensional set:
 for every pair of modes an exact LP decides whether their cones meet where their
-solutions differ (the algorithm: :mod:`._physical_modes`).  The answer is True
+solutions differ (the algorithm: :mod:`._physical_modes`).  A mode whose system is
+singular (static indeterminacy; a contact exactly at its bound mu = a / |b|) has no
+``S``: when it can hold only on a proper subspace of loads, one hyperplane of the
+arrangement holds that subspace (no open cell meets it), and exact LPs over its own
+unknowns look for a continuum in it or for another mode's different solution beside
+it; when it can hold on a full-dimensional set the cells do not see it, and only a
+witness decides.  The answer is True
 when every cell counts one solution and no pair of modes differs where both hold;
 False with a load anyone can re-check (:meth:`ncopt.Certificate.verify` solves it
 again by the exact mode visit); None when undecided (the time limit, or more cells than
-the bound and no witness among the sampled loads).  The answer is the one
+the bound and no witness among the sampled loads, or a singular mode on a
+full-dimensional set of loads).  A witness found by the LPs also carries two exact
+solutions of (2.3) with different reactions.  The answer is the one
 :class:`~ncopt.Certificate` with ``criterion`` ``Criterion.PHYSICAL``, method
 ``Method.PHYSICAL_MODES`` and a :class:`~ncopt.Witness` whose physical fields (``rhs``,
 ``count``, ``forces``, ``solved``) are set.
@@ -67,7 +75,14 @@ import time
 import numpy as np
 
 from ...lcp.view import Criterion
-from ._physical_modes import count_cells, face_witness, margin, mode_analysis, recount
+from ._physical_modes import (
+    count_cells,
+    face_witness,
+    margin,
+    mode_analysis,
+    recount,
+    singular_witness,
+)
 from .methods import Method
 from .results import Certificate, PhysicalSpectrum, Witness
 
@@ -80,11 +95,14 @@ STATEMENT = ("for every applied force (every load of the mapping (2.3) in the ph
              "hence of the accelerations")
 
 
-def load_witness(prob, t, B, count) -> Witness:
+def load_witness(prob, t, B, count, points=None) -> Witness:
     """The :class:`~ncopt.Witness` of a physical load ``B = V t`` with ``count``
-    solutions: the applied forces that make it and :func:`ncopt.solve` of them."""
+    solutions: the applied forces that make it and :func:`ncopt.solve` of them; with
+    ``points``, two exact solutions ``(x, y)`` of (2.3) at B with different reactions
+    (its ``solutions``, ``z = y`` and ``w = x``)."""
     from ...lcp.exact import to_fraction
     from ...solvers import solve
+    from .results import WitnessSolution
 
     exact = tuple(to_fraction(v) for v in B)
     Q = prob.load_space().forces(t)
@@ -92,8 +110,11 @@ def load_witness(prob, t, B, count) -> Witness:
     if Q is not None:
         forces = np.array([float(v) for v in Q])
         solved = solve(prob.with_forces(forces))
+    sols = None if points is None else tuple(
+        WitnessSolution(exact_z=tuple(to_fraction(v) for v in y),
+                        exact_w=tuple(to_fraction(v) for v in x)) for x, y in points)
     return Witness(rhs=np.array([float(v) for v in exact]), exact_rhs=exact, count=count,
-                   forces=forces, solved=solved, coordinates=tuple(t))
+                   forces=forces, solved=solved, coordinates=tuple(t), solutions=sols)
 
 
 def physical_spectrum(prob, *, deadline=None, progress: bool = False) -> PhysicalSpectrum:
@@ -142,15 +163,18 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
     witness = spec.no_solution or spec.most
     if witness is not None:
         return done(False, witness, f"the witness applied force has {_many(witness.count)}")
-    if not spec.exact:
-        if spec.counts is not None or not notes:
+    # Every cell counted (all of them with one solution): two modes may still differ on
+    # a common face, and a mode with a singular system (not seen by the cells) may hold a
+    # continuum or another solution on its loads; exact LPs look for both.
+    singular = not spec.exact and spec.counts is not None
+    if not spec.exact and not singular:
+        if not notes:
             notes.append("every examined load has one solution, but not every region of "
                          "loads was examined")
         return done(None, None, "undecided whether every applied force gives exactly one "
                                 "physical solution")
-    # Every open cell: one solution.  Two modes may still differ on a common face.
     try:
-        found = face_witness(prob, deadline)
+        found = face_witness(prob, deadline) or singular_witness(prob, deadline)
     except TimeLimitReached as e:
         notes.append(f"the time limit of {e.args[0]:g} s was reached while the modes' "
                      "common faces were examined")
@@ -158,15 +182,34 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
                                 "physical solution")
     if found is not None:
         w = load_witness(prob, *found)
+        _note_resolve(w, notes)
         return done(False, w, f"the witness applied force has {_many(w.count)}")
+    if singular:  # the cells may not see the singular modes' regions: not a proof
+        notes += ["no load where a singular mode holds with two physical values (a "
+                  "continuum) or beside another mode's different solution",
+                  "every examined load has one solution, but not every region of loads "
+                  "was examined"]
+        return done(None, None, "undecided whether every applied force gives exactly one "
+                                "physical solution")
     return done(True, None, "every applied force gives exactly one physical solution")
+
+
+def _note_resolve(w: Witness, notes: list) -> None:
+    """Say so when the witness forces' re-solve disagrees with the exact count: a load
+    on a common face lies on a lower-dimensional set of loads, where the float data of
+    ``with_forces`` (mass matrix, mu rounded to floats) can change the count."""
+    if w.solved is not None and w.solved.count != w.count:
+        notes.append(f"ncopt.solve(problem.with_forces(witness.forces)) finds "
+                     f"{_many(w.solved.count)}: it solves the rounded (float) data, and the "
+                     "witness load lies where rounding changes the count; the exact count "
+                     "is the witness's, re-checked by verify and its exact solutions")
 
 
 def _many(count) -> str:
     import math
 
     return ("no solution" if count == 0 else "a continuum of solutions" if count == math.inf
-            else f"{int(count)} solutions")
+            else "one solution" if count == 1 else f"{int(count)} solutions")
 
 
 def physical_count(prob, exact_load) -> int | float:
