@@ -169,12 +169,14 @@ class Singularity(CountBounds):
         if self.problem is None or self.k == 0:
             return True
         cs = ConeSystem(self.problem)
+        scale = cs.load_scale()  # counts do not change with a positive factor
         for count, load in self.witnesses.items():
+            load = tuple(v * scale for v in load)
             sols, _ = cs.solve_generic(np.array([float(v) for v in load]), load)
             if sols.count != count:
                 return False
         if self.continuum_load is not None:
-            load = self.continuum_load
+            load = tuple(v * scale for v in self.continuum_load)
             if cs.solve_at(np.array([float(v) for v in load]), exact=load).count != math.inf:
                 return False
         return True
@@ -287,7 +289,9 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     (Proposition 1), else "singular" with counts from the arrangement of complementary
     cones.  A zero principal minor or a singular A1 gives "degenerate" with the reason
     and, in ``continuum_load``, a load with infinitely many solutions; the generic
-    counts are still exact (the spans of the singular cones are avoided).
+    counts are still exact (the spans of the singular cones are avoided).  When every
+    complementary basis is singular every cone is lower-dimensional: counts ``(0,)``.
+    Only A1 and A2 matter: a load ``B* = A1^-1 B`` beyond the float range is no obstacle.
 
     3D contacts at rest (the circular cone, no complementary cones): ``"regular"`` with
     counts ``(1,)`` exact when the strong-monotonicity proof of :func:`ncopt.certify`
@@ -356,6 +360,10 @@ def classify(obj, *, max_k: int = 4, time_limit: float | None = None, samples: i
     if cs.a1_singular:
         reasons.append("A1 is singular (det A1 = 0), so (3.2) has no LCP form; loads are "
                        "taken in the B-plane of (2.3)")
+    if view.all_bases_singular:
+        reasons.append("every complementary basis is singular (no LCP form in any basis): "
+                       "every complementary cone is lower-dimensional, so generic loads "
+                       "have no solution")
     zero = [a for a, v in minors.items() if v == 0 and a]  # a = (): det A1, said above
     if zero:
         what = "principal minor" if cs.space == "q" else "complementary basis determinant"

@@ -31,7 +31,7 @@ import numpy as np
 
 from .._common import validate as iv
 from ..errors import ProblemError
-from ._bases import GivenExact, PivotedExact, nonsingular, scaled_solve
+from ._bases import GivenExact, PivotedExact, nonsingular, range_error, scaled_solve
 
 __all__ = ["LCP", "DefiningMapping", "ExactMapping", "complementarity_residual",
            "equation_residual"]
@@ -43,6 +43,7 @@ class ExactMapping(NamedTuple):
     A1: object  # ExactMatrix
     A2: object  # ExactMatrix
     B: list     # fmpq
+
 
 _F64 = np.dtype(np.float64)
 _VDOT, _ISFINITE, _NDARRAY = np.vdot, math.isfinite, np.ndarray
@@ -551,24 +552,37 @@ class DefiningMapping:
             M = np.array([fractions_to_float(row) for row in em.entries])
             q = fractions_to_float(eq)
             if not (np.isfinite(M).all() and np.isfinite(q).all()):
-                raise ProblemError(f"{what}^-1 times the other coefficients has entries beyond "
-                                   "the float range (about 1.8e308): rescale the problem's "
-                                   "units (its solutions are exact, but an LCP needs float "
-                                   "data)")
+                raise range_error(M, q, em, eq, "(3.2)" if not s.any() else
+                                  f"in the basis with pairs {sorted(swapped)} swapped",
+                                  swapped)
         return LCP(M, q, _exact=exact)
 
-    def nonsingular_swap(self) -> tuple[int, ...]:
-        """A swap set whose complementary basis is nonsingular, trying () first.
+    def matrix_lcp(self, swapped=()) -> LCP:
+        """:meth:`pivoted_lcp` with the load ``B = 0``: its exact matrix alone, for what
+        depends on the matrix only (:func:`ncopt.certify`, :func:`ncopt.classify`,
+        :func:`ncopt.adversarial_loads`) when ``Bs^-1 B`` is beyond the float range
+        (:class:`~ncopt.errors.FloatRangeError` with ``part == "load"``)."""
+        return self.with_B(np.zeros(self.k)).pivoted_lcp(swapped)
 
-        Raises ProblemError when every complementary basis is singular.
-        """
+    def nonsingular_swap(self) -> tuple[int, ...]:
+        """:meth:`first_nonsingular_swap`; ProblemError when every complementary basis is
+        singular (:func:`ncopt.solve` then solves (2.3) support by support)."""
+        swap = self.first_nonsingular_swap()
+        if swap is None:
+            raise ProblemError("every complementary basis of the defining mapping (A1, A2) "
+                               "is singular (each choice of columns, A1 e_i or -A2 e_i, is "
+                               "linearly dependent): it has no LCP form in any basis")
+        return swap
+
+    def first_nonsingular_swap(self) -> tuple[int, ...] | None:
+        """A swap set whose complementary basis is nonsingular (decided exactly; () first,
+        then the smallest sets), or None when every complementary basis is singular."""
         k = self.k
         for size in range(k + 1):
             for swap in itertools.combinations(range(k), size):
                 if self.basis_nonsingular(swap):
                     return swap
-        raise ProblemError("every complementary basis of the defining mapping (A1, A2) is "
-                           "singular: the problem is degenerate for every load")
+        return None
 
     def unswap(self, swapped, z: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Map a solution (z = v, w = u) of :meth:`pivoted_lcp` back to ``(x, y)``."""

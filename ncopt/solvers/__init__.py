@@ -226,6 +226,20 @@ def solve(obj, method: str = AUTO, **options):
         ``solutions`` (each with ``z``, ``w`` and, for a ContactProblem,
         ``reactions`` and ``accelerations``), ``residual`` and ``time``.
 
+    Raises
+    ------
+    ProblemError
+        Bad data; :class:`~ncopt.errors.FloatRangeError` (a ProblemError) when the LCP
+        form of a mapping, ``A*`` or ``B* = A1^-1 B``, has entries beyond the float range
+        (the message names the entry and how to rescale).
+
+    Notes
+    -----
+    A mapping with a singular A1 is solved in another complementary basis; one whose
+    every complementary basis is singular has no LCP form at all and is solved support
+    by support with exact LPs (:mod:`ncopt.solvers.singular_bases`; ``method`` "auto"
+    or "enumerate").
+
     Examples
     --------
     >>> import ncopt
@@ -272,6 +286,10 @@ def _solve(obj, method, options):
         to_solution = None
     elif view.no_pairs:
         return _linear_problem(view.contact, "enumerate" if fn is None else method)
+    elif view.all_bases_singular:  # no LCP form in any basis: (2.3) support by support
+        from .singular_bases import solve_all_singular
+
+        return solve_all_singular(view, method, options)
     else:
         lcp = view.solving_lcp
         to_solution = _mapping_solution(view, Solution)
