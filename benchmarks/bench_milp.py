@@ -33,8 +33,14 @@ and printed apart.
 ``tests/test_stress_milp.py`` (both engines): decided exactly (complete and right) or
 honestly incomplete; any broken invariant stops the script with the failing case.
 
+``--estimate DIVES`` adds, for each ``--large`` problem, Knuth's estimate of the size of
+the search tree without the quadratic (``ncopt/solvers/_milp_estimate.py``: the mean of
+DIVES random root-to-leaf dives, unbiased) and the time its LP solves alone would take:
+how far a tree search is from a proof when the uniqueness proof does not close it.
+
 Run:  python benchmarks/bench_milp.py [--k 28] [--k40 40] [--large 60 100] [--limit 60]
                                       [--instances 3] [--seed 0] [--stress N]
+                                      [--estimate DIVES]
       (issue 20's k = 100 goal in one run with the k = 28 ratio:
        python benchmarks/bench_milp.py --k40 0 --large 100 --limit 120)
 """
@@ -113,6 +119,8 @@ def main() -> None:
     ap.add_argument("--large", type=int, nargs="*", default=[60, 100])
     ap.add_argument("--limit", type=float, default=60.0)
     ap.add_argument("--stress", type=int, default=0)
+    ap.add_argument("--estimate", type=int, default=0, metavar="DIVES",
+                    help="also estimate each --large tree's size from DIVES random dives")
     args = ap.parse_args()
     if args.stress:
         return stress(args.stress)
@@ -183,6 +191,22 @@ def main() -> None:
                     else f"NOT complete ({res.status.value})")
             print(f"  seed {seed}: {res.count} solution(s), {done}, {res.info['nodes']} nodes, "
                   f"proofs {res.info['proofs']}, {took:.2f} s")
+            if args.estimate:
+                tree_estimate(lcp, args.estimate)
+
+
+def tree_estimate(lcp, dives: int) -> None:
+    """Print Knuth's estimate of the cuts="off" tree (``_milp_estimate``) and the time
+    its LP solves would take at the dives' own rate of LP solves."""
+    from ncopt.solvers._milp_estimate import estimate_tree
+
+    t0 = time.perf_counter()
+    e = estimate_tree(lcp, dives)
+    rate = e["lp_solves"] / (time.perf_counter() - t0)
+    print(f"    tree estimate (cuts='off', {e['dives']} dives): {e['mean']:.3g} +- "
+          f"{e['stderr']:.2g} nodes (median dive {e['median']:.3g}, depth "
+          f"{e['depth_min']}-{e['depth_max']}); at {rate:.0f} LP solves/s: "
+          f"{e['mean'] / rate:.3g} s")
 
 
 def stress(n: int) -> None:

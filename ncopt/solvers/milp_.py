@@ -114,6 +114,7 @@ from ..lcp.data import LCP
 from ._backend import BackendResult, Status
 from ._exactcheck import analyse_pattern, found_solution, is_isolated, pattern_sets
 from ._milp_data import MilpData, prepare
+from ._milp_estimate import branching_pair
 from ._milp_lp import CERTIFICATES, NodeLP
 from ._milp_qnode import QuadraticTest
 from ._milp_unique import prove_unique
@@ -494,18 +495,7 @@ class _BranchAndBound(_Search):
                         continue
             allowed = free if prefer is None else prefer
             idx = np.flatnonzero(allowed)
-            zi, wi = np.maximum(z[idx], 0.0), np.maximum(w[idx], 0.0)
-            score = zi * wi
-            if quad is not None:
-                # the term G_jj z_j w_j of (Q) at this point, which both children remove
-                # (measured: 25% fewer nodes at k = 60 than the product alone)
-                weighted = score * np.maximum(self.qt.gdiag[idx], 0.0)
-                if weighted.max() > 0:
-                    score = weighted
-            if score.max() > 0:
-                j = int(idx[np.argmax(score)])
-            else:
-                j = int(idx[np.argmax(zi + wi)])
+            j = branching_pair(idx, z, w, None if quad is None else self.qt.gdiag)
             # after a minimiser of (Q) the solver's basis is some other node's
             self._push_children(b, j, 1 if z[j] >= w[j] else 0, t,
                                 lp.basis() if status == "optimal" else None)
