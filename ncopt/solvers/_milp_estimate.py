@@ -16,6 +16,10 @@ size of the whole tree with standard error ``std / sqrt(dives)``; the distributi
 heavy-tailed (rare deep dives weigh ``2^d``), so the median is far below the mean and a
 few hundred dives give the order of magnitude (measured at k = 40: 1.02e4 +- 0.28e4
 estimated against 9,615 nodes explored, 1.2e4 +- 0.38e4 against 11,203).
+At k = 100 (``bench_milp.py --large 100 --estimate 300``, seeds 0-2) it gives 8e6 to
+2e7 nodes (1.97e5 to 2.62e5 median dive, depths 9-31): some 1e4 s of LP solves, where a
+120 s search explores 2e4 to 4e4 nodes -- why those problems are closed by the
+uniqueness proof (:mod:`._milp_unique`) or not at all.
 
 Every LP is solved from its parent's final basis (the root's for a dive's first step),
 so a node's LP point -- and with it the tree -- does not depend on the dives before.
