@@ -48,7 +48,7 @@ from .contacts import Contact
 from .geometry import ContactGeometry, point_contact_terms
 from .parameters import Parameters
 from .reduction import MECHANICS_OUTPUTS
-from .rigorous_scene import ExactMechanics
+from .rigorous_scene import ExactMechanics, mu_sign_function, with_exact_signs
 from .symbolic import as_sx, check_symbols
 
 __all__ = ["Scene", "MECHANICS_OUTPUTS"]
@@ -91,6 +91,10 @@ class Scene:
     #: ``(laws, p -> entries)``: the contacts' friction laws with breakpoints (None for
     #: Coulomb's) and a function evaluating their entries; None without such a law.
     _laws: object = field(default=None, repr=False)
+    #: p -> mu (one per contact) when a coefficient is an expression of the parameters
+    #: (not a parameter or a constant, whose floats are exact): its sign is decided on
+    #: its exact value (:func:`~ncopt.mechanics.rigorous_scene.with_exact_signs`)
+    _mu_function: object = field(default=None, repr=False)
 
     @property
     def parameters(self) -> dict[str, float]:
@@ -231,7 +235,8 @@ class Scene:
                    _load_force_function=_load_forces(name, parameters, outs),
                    _plane_function=None if plane is None else ca.Function(
                        f"{name}_planes", [parameters.vector()], list(plane)),
-                   _laws=_law_function(name, parameters, contact_names, laws))
+                   _laws=_law_function(name, parameters, contact_names, laws),
+                   _mu_function=mu_sign_function(name, parameters, outs[9]))
 
     @classmethod
     def from_urdf(cls, path, *, contacts, q, v, floating_base: bool = True, torques=None,
@@ -359,7 +364,11 @@ class Scene:
             redundant contacts; for point contacts also a normal that is not a unit
             vector at these parameters, a negative radius or a rotation that is not one
             (rounded bodies), a point off its surface (explicit origin), and a planar
-            contact that sticks in a scene whose 3D contacts at rest use the cone.
+            contact that sticks in a scene whose 3D contacts at rest use the cone.  At
+            the edges of the float range, naming the cause: a friction coefficient
+            beyond it or exactly negative (its sign is the exact one), a slip whose
+            terms underflow, masses or loads whose contact space leaves it (an overflow
+            of the float reduction alone is recomputed exactly).
         """
         full = self.parameter_set.validate(params)
         pv = np.array([full[n] for n in self.parameter_set.names], dtype=float)
@@ -373,12 +382,15 @@ class Scene:
                 G, H, c.reshape(-1), self.kinds, contact_names=self.contact_names,
                 scene=self.name, parameters=full, load_directions=loads)
         out = [np.array(m, dtype=float) for m in self._function(pv)]
+        exact = ExactMechanics(self._function, self.parameter_set.exact_vector(params))
+        if self._mu_function is not None:  # whether a contact has friction: exactly
+            out[9] = with_exact_signs(self._mu_function, exact.inputs, out[9],
+                                      self.contact_names).reshape(out[9].shape)
         cone = self._plane_function is not None
         if self._geometry is not None:
             out = self._geometry.check(self.contact_names, pv, out, full, cone=cone)
         C, h, Q, J, Jd_qd, Tt, v, g, gdot, mu, q_at, qd_at = out[:12]
         Td_qd = out[12].reshape(-1) if len(out) > 12 else None
-        exact = ExactMechanics(self._function, self.parameter_set.exact_vector(params))
         dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
         forces = None
         if self._load_force_function is not None:
@@ -454,6 +466,14 @@ class Scene:
             out.append(law.evaluated(flat[at:at + n]).check(f"contact {name!r}"))
             at += n
         return tuple(out)
+
+    def tangent_planes(self) -> tuple:
+        """``(dimensions, function)``: per contact 2, 3 (point forms) or None (a gap), and
+        the CasADi Function ``p -> (B^T Jv (2 k x n), its drift, B)`` of the 3D contacts'
+        tangent planes (:mod:`ncopt.mechanics.cone_contacts`), None without one: the
+        rows of a 3D slip's vector terms (:func:`ncopt.mechanics.instant.slip_terms`)."""
+        dims = self._geometry.dimensions if self._geometry is not None else (None,) * self.k
+        return dims, self._plane_function
 
     def mechanics_function(self):
         """The CasADi Function ``p -> (C, h, Q, J, Jdot_qdot, T, slip, gap, gap_rate, mu, q,
