@@ -335,3 +335,31 @@ def test_a_load_direction_beyond_the_float_range_is_refused_naming_the_load():
     with pytest.raises(ncopt.SceneError, match=r"the load direction of 'f' .* is beyond the "
                        r"float range, from the masses"):
         scene.problem()
+
+
+def test_a_ball_at_rest_whose_coefficient_overflows_is_refused_naming_the_masses():
+    """A particle of mass m at rest on the floor in space, mu = 1/2 (a circular-cone
+    contact): C = diag(m, m, m), the normal row J = (0, 0, 1) and the tangent plane rows
+    (1, 0, 0), (0, 1, 0) give W = Jf C^-1 Jf^T = I / m.  At m = 2^-1060 (subnormal, C
+    positive definite: its Cholesky factor is 2^-530) G = 1/m = 2^1060 ~ 1.23537e319,
+    beyond the largest float, while the reaction N = m is a float.  Refused when the
+    scene makes the problem, naming the contact, G, its exact size, the masses and the
+    rescaling -- the planar path's message (formerly the cone solver's "W entry (0, 0)
+    is beyond the float range", at solve, naming no input).  m = 2^-1000 (G = 2^1000, a
+    float) is answered: N = m, sticking, by statics."""
+    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
+    P = ncopt.Parameters({"m": 1.0, "mu": 0.5}, positive=("m",))
+    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
+    scene = ncopt.Scene.from_mechanics(
+        name="ball", parameters=P, coordinates=ca.vertcat(x, y, z),
+        velocities=ca.vertcat(xd, yd, zd),
+        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2 + zd**2),
+        forces=ca.vertcat(0, 0, -P["m"]), contacts=[c],
+        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'floor': the coefficient G of its "
+                       r"normal row is exactly 1\.23537e\+319, beyond the float range .*from "
+                       r"the masses .*at m = 8\.095e-320.*multiply the masses and the forces "
+                       r"by one power of two"):
+        scene.problem(m=2.0**-1060)
+    (s,) = ncopt.solve(scene.problem(m=2.0**-1000))
+    assert s.modes == {"floor": "stick"} and s.reactions.tolist() == [2.0**-1000]

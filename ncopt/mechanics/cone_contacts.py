@@ -42,6 +42,7 @@ orthonormal basis from a 3D unit vector without normalization", J. Graphics Tool
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -306,10 +307,44 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
                             for name, v in dict(load_forces or {}).items()})
     if not S:
         raise ProblemError("cone_problem needs at least one sticking 3D contact")
-    return ConeContactProblem(kinds=tuple(kinds), contact_names=tuple(contact_names),
+    prob = ConeContactProblem(kinds=tuple(kinds), contact_names=tuple(contact_names),
                               sticking=tuple(S), mechanics=mech, scene=scene,
                               parameters=FrozenMapping(dict(parameters)),
                               coordinate_names=tuple(coordinate_names), load_forces=forces)
+    check_space_range(prob)
+    return prob
+
+
+def check_space_range(prob: ConeContactProblem) -> None:
+    """Refuse, naming the contact, the term and the masses or loads (the planar path's
+    message, :func:`ncopt.mechanics.instant.range_error`), an instant whose exact
+    contact-space entry ``W``, ``H`` or ``c`` is beyond the float range (e.g. G = 1/m at
+    a subnormal mass m): the circular-cone solver searches in floats.  The float
+    reduction decides when the exact one is needed (an overflow there may be an
+    intermediate's only; the exact space is cached for the solver)."""
+    from ..lcp.arithmetic import FLOAT
+    from ..lcp.exact import to_float
+    from .instant import range_error
+    from .rigorous_scene import magnitude
+
+    with np.errstate(all="ignore"):
+        floats = prob.space(FLOAT)
+    if all(np.isfinite(a).all() for a in floats):
+        return
+    k = prob.k
+    for label, exact in zip(("W", "H", "c"), prob.space(EXACT), strict=True):
+        for idx, v in np.ndenumerate(exact):
+            if math.isfinite(to_float(v)):
+                continue
+            row, col = idx[0], idx[-1]
+            normal = row < k
+            contact = prob.contact_names[row if normal else prob.sticking[(row - k) // 2]]
+            term = {"W": ("G" if col < k else "W_TN") if normal
+                    else ("W_TN" if col < k else "W_TT"),
+                    "H": "H" if normal else "H_T", "c": "c" if normal else "c_T"}[label]
+            raise range_error(contact, term, normal, magnitude(v), prob.mechanics["C"],
+                              prob.parameters, f"the applied forces Q = "
+                              f"{prob.mechanics['Q'].tolist()}")
 
 
 def sticking_3d(dimensions, slip, mu) -> tuple:

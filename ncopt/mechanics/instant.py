@@ -386,19 +386,30 @@ def exact_space(m, stuck, sticking, contact_names, parameters, load_forces=None)
             term = {"W": "G" if col < k else "W_TN", "H": "H", "c": "c"}[label]
         else:
             term = {"W": "W_TN" if col < k else "W_TT", "H": "H_T", "c": "c_T"}[label]
-        if label == "c":
-            what, advice = "the free acceleration", _LOAD_ADVICE
-            cause = _largest_load(m, ex, sticking, row, parameters, load_forces)
-        else:
-            what, advice = "the coefficient", _MASS_ADVICE
-            cause = f"the masses (C's smallest diagonal entry {float(np.diag(m['C']).min())!r}, " \
-                f"at {_extreme(parameters)})"
-        raise SceneError(
-            f"contact {contact!r}: {what} {term} of its "
-            f"{'normal' if row < k else 'tangent'} row is exactly {magnitude(exact[idx])}, "
-            f"beyond the float range (~1.8e308), from {cause}: a contact problem holds "
-            f"floats, so ncopt cannot represent this instant; {advice}")
+        cause = _largest_load(m, ex, sticking, row, parameters, load_forces) \
+            if label == "c" else None
+        raise range_error(contact, term, row < k, magnitude(exact[idx]), m["C"], parameters,
+                          cause)
     return tuple(rounded)
+
+
+def range_error(contact, term, normal, size, C, parameters, load=None) -> SceneError:
+    """The SceneError of a contact-space entry whose exact value ``size`` (shown) is
+    beyond the float range -- the one message of the planar and circular-cone paths: the
+    contact, the term (``G``, ``W_TN``, ``W_TT``: from the masses; ``H``: sliding
+    friction, from the masses; ``c``, ``c_T``: a free acceleration, from ``load``, the
+    largest load, or the applied forces), its normal or tangent row, and the
+    power-of-two rescaling that keeps the answer."""
+    if term in ("c", "c_T"):
+        what, advice, cause = "the free acceleration", _LOAD_ADVICE, load
+    else:
+        what, advice = "the coefficient", _MASS_ADVICE
+        cause = (f"the masses (C's smallest diagonal entry {float(np.diag(C).min())!r}, "
+                 f"at {_extreme(parameters)})")
+    return SceneError(
+        f"contact {contact!r}: {what} {term} of its {'normal' if normal else 'tangent'} "
+        f"row is exactly {size}, beyond the float range (~1.8e308), from {cause}: a "
+        f"contact problem holds floats, so ncopt cannot represent this instant; {advice}")
 
 
 def _largest_load(m, ex, sticking, row, parameters, load_forces) -> str:
