@@ -111,6 +111,11 @@ class Scene:
         return self._laws is not None
 
     @property
+    def exact_friction_signs(self) -> bool:
+        """True when a friction coefficient is an expression: problem() takes its exact sign."""
+        return self._mu_function is not None
+
+    @property
     def has_mechanics(self) -> bool:
         return self.coordinate_names is not None
 

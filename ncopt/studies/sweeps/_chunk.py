@@ -130,6 +130,8 @@ def run_chunk(spec: Spec, start: int, stop: int, scene=None,
     # Points with a sticking contact carry a larger problem, decided physically: per point;
     # so do scenes with friction laws with breakpoints (more pairs, loads with an offset).
     doubtful = space.sticking | scene.has_friction_laws
+    if space.exact is not None:  # friction expressions whose floats are 0: their exact sign
+        doubtful = doubtful | space.exact
     batch = np.flatnonzero(~doubtful & valid)
     loads = spec.what == "solve"
     if cs.single_base:  # the mapping is affine in the grid: one group, filled in

@@ -169,18 +169,25 @@ class ContactSpace:
         bad = ~finite | ~(scaled_min_eigenvalue(C) > 0)
         C[bad] = np.eye(C.shape[1])
         invalid = invalid | bad[inverse]
+        # a friction coefficient given as an expression whose float is 0 may be an exact
+        # 0 (frictionless) or an underflow (a * b = 1e-400 > 0, refused): Scene.problem
+        # decides its exact sign, so these points are decided per point, as there
+        exact = (mu == 0).any(axis=1) if self.scene.exact_friction_signs else \
+            np.zeros(N, dtype=bool)
         if not reduce:
-            return Points(W=None, H=None, c=None, sticking=sticking, invalid=invalid, mu=mu)
+            return Points(W=None, H=None, c=None, sticking=sticking, invalid=invalid, mu=mu,
+                          exact=exact)
         W, H, c = reduce_mechanics(C, vals["h"][:, :, 0], vals["J"],
                                    vals["Jdot_qdot"][:, :, 0], vals["T"], Tdqd, slip, stuck,
                                    Q, mu, at=inverse)
-        return Points(W=W, H=H, c=c, sticking=sticking, invalid=invalid, mu=mu)
+        return Points(W=W, H=H, c=c, sticking=sticking, invalid=invalid, mu=mu, exact=exact)
 
 
 @dataclass(frozen=True)
 class Points:
     """Contact space of a chunk's points (sliding formulation), and which points have a
-    sticking contact (decided per point) or are invalid."""
+    sticking contact or a friction sign the floats do not decide (``exact``; both
+    decided per point) or are invalid."""
 
     W: np.ndarray
     H: np.ndarray
@@ -188,6 +195,7 @@ class Points:
     sticking: np.ndarray
     invalid: np.ndarray
     mu: np.ndarray | None = None
+    exact: np.ndarray | None = None
 
 
 def unique_rows(A: np.ndarray):
