@@ -363,3 +363,65 @@ def test_a_ball_at_rest_whose_coefficient_overflows_is_refused_naming_the_masses
         scene.problem(m=2.0**-1060)
     (s,) = ncopt.solve(scene.problem(m=2.0**-1000))
     assert s.modes == {"floor": "stick"} and s.reactions.tolist() == [2.0**-1000]
+
+
+# -- gap rates and gaps whose terms underflow are not exact zeros -------------------------------
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_gap_rate_whose_terms_underflow_is_refused_not_called_zero(dim):
+    """A unit point mass whose floor point is p = (x, l y) (planar) or (x, y, l z) (in
+    space) -- a body l long in the normal direction -- at q = 0, moving along the normal
+    at qdot = (0[, 0], v), weight 1, mu = 1/2.  The normal row is J = (0[, 0], l), so the
+    gap is l y = 0 (exactly, q = 0) and the gap rate is l v, its one term.  With
+    l = v = 1e-200 it is exactly 1e-400 > 0: a gap rate of the size of its term, which
+    the scale-free zero rule weighs as nonzero (the point separates: not a sustained
+    contact).  But 1e-400 is below half the smallest positive float (4.94e-324 / 2), so
+    its float product is 0 -- the same float as the exact 0 of v = 0, which the rule
+    calls zero: the floats cannot tell separating from sustained.  Refused naming the
+    contact, the gap rate and the underflow (it was taken as sustained: planar sticking,
+    or a circular-cone contact at rest).  With l = 1 the same v is a gap rate of 1e-200
+    against its term 1e-200: separating, refused as such; with v = 0 (l = 1) the point
+    rests, G = J C^-1 J^T = 1, c = -1 (the weight): N = 1, sticking with F = 0."""
+    names = ("x", "y", "z")[:dim]
+    q = [ca.SX.sym(n) for n in names]
+    qd = [ca.SX.sym(n + "d") for n in names]
+    P = ncopt.Parameters({"l": 1e-200, "v": 1e-200, "mu": 0.5})
+    point = q[:-1] + [P["l"] * q[-1]]
+    normal = (0,) * (dim - 1) + (1,)
+    c = ncopt.Contact.at("c", point=ca.vertcat(*point), normal=normal, mu=P["mu"])
+    scene = ncopt.Scene.from_mechanics(
+        name="riser", parameters=P, coordinates=ca.vertcat(*q), velocities=ca.vertcat(*qd),
+        kinetic_energy=0.5 * sum(u**2 for u in qd), forces=ca.vertcat(*([0] * (dim - 1)), -1),
+        contacts=[c], state={"q": [0] * dim, "qdot": [0] * (dim - 1) + [P["v"]]})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c': its gap rate is 0 in floats, "
+                       r"but the products of its terms \(the normal row J times qdot\) "
+                       r"underflow.*cannot tell whether it separates"):
+        scene.problem()
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c' is opening or closing"):
+        scene.problem(l=1.0)
+    (s,) = ncopt.solve(scene.problem(l=1.0, v=0.0))
+    assert s.modes == {"c": "stick"} and s.reactions.tolist() == [1.0]
+    assert s.accelerations.tolist() == [0.0] * dim
+
+
+def test_a_gap_whose_terms_underflow_is_refused_not_called_zero():
+    """A contact given by its gap g = l y (no point: the gap is the data) of a unit point
+    mass at q = (0, y0), at rest, frictionless, weight 1: J = (0, l) and the gap's one
+    term is J_y y0 = l y0.  With l = y0 = 1e-200 the gap is exactly 1e-400 > 0 -- open,
+    by the scale-free rule (a gap of the size of its term) -- but its float is 0, the
+    float of a closed contact (y0 = 0): refused naming the gap and the underflow.  With
+    l = 1, y0 = 1e-200 the gap 1e-200 against its term 1e-200 is open, refused as such;
+    with y0 = 0 it is closed: G = l^2 = 1, c = -1, N = 1."""
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    P = ncopt.Parameters({"l": 1e-200, "y0": 1e-200})
+    c = ncopt.Contact("c", gap=P["l"] * y)
+    scene = ncopt.Scene.from_mechanics(
+        name="gap", parameters=P, coordinates=ca.vertcat(x, y), velocities=ca.vertcat(xd, yd),
+        kinetic_energy=0.5 * (xd**2 + yd**2), forces=ca.vertcat(0, -1), contacts=[c],
+        state={"q": [0, P["y0"]], "qdot": [0, 0]})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c': its gap is 0 in floats, but "
+                       r"the products of its terms \(the normal row J times q\) underflow"):
+        scene.problem()
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c' is not closed"):
+        scene.problem(l=1.0)
+    (s,) = ncopt.solve(scene.problem(l=1.0, y0=0.0))
+    assert s.reactions.tolist() == [1.0] and s.accelerations.tolist() == [0.0, 0.0]

@@ -241,7 +241,7 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
     at rest with friction; ``dimensions`` per contact (2, 3 or None).
     """
     from .._common import validate as iv
-    from .instant import check_mass_range, gap_terms, negligible, rate_terms
+    from .instant import check_lost_gap, check_mass_range, gap_terms, negligible, rate_terms
 
     n = len(coordinate_names)
     C = iv.square_matrix("mass matrix C", C, n, error=SceneError)
@@ -270,6 +270,8 @@ def cone_problem(*, scene, parameters, contact_names, kinds, coordinate_names, C
         resting = negligible(slip, rate_terms(T, arrays["qdot"], slip))
     resting = np.where(np.equal(dimensions, 3), slip == 0, resting)
     for j, name in enumerate(contact_names):
+        check_lost_gap(name, arrays["J"][j], arrays["gap"][j], arrays["gap_rate"][j],
+                       arrays["q"], arrays["qdot"])
         if not closed[j]:
             raise SceneError(f"contact {name!r} is not closed at the given state (gap "
                              f"{arrays['gap'][j]:.3g}); ncopt treats active contacts only")

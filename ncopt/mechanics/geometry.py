@@ -339,7 +339,7 @@ class ContactGeometry:
         ``cone``: the scene has the tangent planes of its 3D contacts, so a 3D contact at
         rest with friction is a circular-cone contact (:mod:`ncopt.mechanics.cone_contacts`),
         not refused; its friction row is then zero like a frictionless one's."""
-        from .instant import gap_terms, lost_slip, negligible, refuse_lost_slip, vector_terms
+        from .instant import gap_terms, lost_terms, negligible, refuse_lost, vector_terms
 
         _, _, _, J, _, Tt, v, g, _, mu, q_at, qd_at = out[:12]
         terms = self.check_values(names, pv, f" at {dict(parameters)}")
@@ -362,9 +362,9 @@ class ContactGeometry:
             lengths = () if rows is None else vector_terms(rows.reshape(2, -1, order="F"),
                                                            qd_at)
             if negligible(v[j, 0], lengths):
-                if mu[j, 0] != 0 and v[j, 0] == 0 and rows is not None and lost_slip(
+                if mu[j, 0] != 0 and v[j, 0] == 0 and rows is not None and lost_terms(
                         rows.reshape(2, -1, order="F"), qd_at):
-                    refuse_lost_slip(name, rows.reshape(2, -1, order="F"), qd_at)
+                    refuse_lost(name, rows.reshape(2, -1, order="F"), qd_at)
                 if mu[j, 0] != 0 and not cone:
                     raise SceneError(
                         f"contact {name!r} does not slip at the given state (slip speed "

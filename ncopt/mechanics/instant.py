@@ -12,9 +12,10 @@ from ..errors import ProblemError, SceneError
 from .friction import checked_laws
 from .reduction import reduce_mechanics
 
-__all__ = ["KINDS", "MODES", "ZERO_SLIP", "checked_fields", "check_mass_range", "exact_space",
-           "gap_terms", "instant_fields", "lost_slip", "negligible", "rate_terms",
-           "slip_terms", "vector_terms"]
+__all__ = ["KINDS", "MODES", "ZERO_SLIP", "check_lost_gap", "checked_fields",
+           "check_mass_range", "exact_space", "gap_terms", "instant_fields", "lost_terms",
+           "negligible", "range_error",
+           "rate_terms", "refuse_lost", "slip_terms", "vector_terms"]
 
 KINDS = ("bilateral", "unilateral")
 #: What a contact does in a solution (:attr:`ncopt.Solution.modes`).
@@ -111,25 +112,50 @@ def slip_terms(T, qdot, slip, three=(), planes=None):
     return terms
 
 
-def lost_slip(rows, qdot) -> bool:
-    """Whether one contact's slip terms underflowed: some product ``rows_ri qdot_i`` of
-    two nonzero floats is 0 (``rows`` (r, n): its friction row, or a 3D contact's two
-    tangent-plane rows; ``qdot`` (n,)).  Its float sum 0 is then not the exact 0 that
+def lost_terms(rows, x) -> bool:
+    """Whether one contact's terms underflowed: some product ``rows_ri x_i`` of two
+    nonzero floats is 0 (``rows`` (r, n): its friction row or a 3D contact's two
+    tangent-plane rows with ``x = qdot`` for a slip, its normal row J_j with qdot for a
+    gap rate or with q for a gap).  Its float sum 0 is then not the exact 0 that
     :func:`negligible` calls zero whatever the terms: a body 1e-200 long turning at
-    1e-200 rad/s slips at 1e-400, and by the scale-free rule it slides."""
+    1e-200 rad/s slips (or separates) at 1e-400, and by the scale-free rule it slides
+    (or opens)."""
     rows = np.atleast_2d(np.asarray(rows, dtype=float))
-    qdot = np.asarray(qdot, dtype=float).reshape(1, -1)
+    x = np.asarray(x, dtype=float).reshape(1, -1)
+    if rows.shape[-1] != x.shape[-1]:
+        return False  # q not the coordinates of the velocities (a URDF's quaternion)
     with np.errstate(invalid="ignore"):
-        return bool(((rows != 0) & (qdot != 0) & (rows * qdot == 0)).any())
+        return bool(((rows != 0) & (x != 0) & (rows * x == 0)).any())
 
 
-def refuse_lost_slip(name: str, rows, qdot) -> None:
-    """The SceneError of a contact whose slip's terms underflowed (:func:`lost_slip`)."""
-    raise SceneError(f"contact {name!r}: its slip is 0 in floats, but the products of its "
-                     "terms (the friction row times qdot) underflow below the float range "
-                     f"(row {np.asarray(rows).tolist()}, qdot {np.asarray(qdot).tolist()}): "
-                     "ncopt cannot tell whether it slides or sticks; multiply the lengths "
+#: What each quantity's terms are and what the floats cannot decide, for :func:`refuse_lost`.
+_LOST = {"slip": ("the friction row times qdot", "qdot", "it slides or sticks"),
+         "gap rate": ("the normal row J times qdot", "qdot",
+                      "it separates, penetrates or stays in contact"),
+         "gap": ("the normal row J times q", "q", "it is closed or open")}
+
+
+def refuse_lost(name: str, rows, x, quantity: str = "slip") -> None:
+    """The SceneError of a contact whose slip, gap rate or gap (``quantity``) is 0 in
+    floats while its terms underflowed (:func:`lost_terms`)."""
+    terms, xname, undecided = _LOST[quantity]
+    raise SceneError(f"contact {name!r}: its {quantity} is 0 in floats, but the products of "
+                     f"its terms ({terms}) underflow below the float range (row "
+                     f"{np.asarray(rows).tolist()}, {xname} {np.asarray(x).tolist()}): "
+                     f"ncopt cannot tell whether {undecided}; multiply the lengths "
                      "or the velocities by one power of two into the float range")
+
+
+def check_lost_gap(name: str, row, gap, gap_rate, q, qdot) -> None:
+    """Refuse (:func:`refuse_lost`) a contact whose gap rate or gap is 0 in floats while
+    the products of its terms -- its normal row J_j times qdot, or times q -- underflowed
+    (:func:`lost_terms`): the exact value may be of their size, which the zero rule
+    weighs as nonzero (separating or penetrating, open), not the exact 0 it calls
+    sustained or closed."""
+    if gap_rate == 0 and lost_terms(row, qdot):
+        refuse_lost(name, row, qdot, "gap rate")
+    if gap == 0 and lost_terms(row, q):
+        refuse_lost(name, row, q, "gap")
 
 
 def checked_fields(problem) -> dict:
@@ -216,6 +242,7 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
     closed = negligible(gap, gap_terms(J, q))
     sustained = negligible(gap_rate, rate_terms(J, qdot, gap_rate))
     for j, name in enumerate(contact_names):
+        check_lost_gap(name, J[j], gap[j], gap_rate[j], q, qdot)
         if not closed[j]:
             raise SceneError(f"contact {name!r} is not closed at the given state "
                              f"(gap {gap[j]:.3g}); ncopt treats active contacts only")
@@ -232,8 +259,8 @@ def instant_fields(*, scene, parameters, contact_names, kinds, coordinate_names,
                              f"of its friction law, {law.slope[0]}, got {mu[j]}")
     sticking = tuple(j for j in range(len(contact_names)) if stuck[j] and mu[j] > 0)
     for j in sticking:
-        if slip[j] == 0 and lost_slip(T[j], qdot):
-            refuse_lost_slip(contact_names[j], T[j], qdot)
+        if slip[j] == 0 and lost_terms(T[j], qdot):
+            refuse_lost(contact_names[j], T[j], qdot)
     if Tdot_qdot is None:
         if sticking and np.any(qdot != 0):
             names = ", ".join(repr(contact_names[j]) for j in sticking)
