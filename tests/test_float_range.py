@@ -425,3 +425,33 @@ def test_a_gap_whose_terms_underflow_is_refused_not_called_zero():
         scene.problem(l=1.0)
     (s,) = ncopt.solve(scene.problem(l=1.0, y0=0.0))
     assert s.reactions.tolist() == [1.0] and s.accelerations.tolist() == [0.0, 0.0]
+
+
+def test_a_urdf_frame_whose_gap_rate_underflows_is_refused():
+    """The URDF Painleve rod (tests/test_robots.py) at theta = 1, its tip on the floor
+    (tip height y - sin(theta) / 2 = 0 at y = sin(1) / 2), turning at thetadot = w: the
+    normal row is n^T J = (0, 1, -cos(1) / 2) ~ (0, 1, -0.270151), so the tip's normal
+    velocity is -w cos(1) / 2.  At w = 1e-300 that is -2.70151e-301: moving into the
+    floor, refused as such.  At w = 5e-324 (the smallest positive float) it is exactly
+    -1.3348e-324, below half the smallest float in size, so its float is -0: the float of
+    a tip at rest (w = 0, a circular-cone contact).  Refused naming the frame, the gap
+    rate and the underflow when the scene makes the problem (it was taken as in sustained
+    contact)."""
+    pytest.importorskip("pinocchio")
+    from pathlib import Path
+
+    urdf = Path(__file__).parent / "data" / "urdf" / "painleve_rod.urdf"
+
+    def problem(w):
+        scene = ncopt.Scene.from_urdf(urdf, contacts=[ncopt.FrameContact("tip", mu=0.5)],
+                                      q=[0.0, 0.5 * math.sin(1.0), 1.0], v=[0.0, 0.0, w],
+                                      floating_base=False)
+        return scene.problem()
+
+    with pytest.raises(ncopt.SceneError, match=r"contact 'tip': its gap rate is 0 in floats, "
+                       r"but the products of its terms .* underflow .*row \[0\.0, 1\.0, "
+                       r"-0\.27015"):
+        problem(5e-324)
+    with pytest.raises(ncopt.SceneError, match=r"moving into its surface .* -2\.70151e-301"):
+        problem(1e-300)
+    assert ncopt.as_problem(problem(0.0)).cone is not None

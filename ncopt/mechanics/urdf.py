@@ -48,7 +48,7 @@ from ..errors import SceneError
 from .cone_contacts import tangent_basis_values
 from .contact_problem import KINDS
 from .geometry import length
-from .instant import lost_terms, negligible, refuse_lost, vector_terms
+from .instant import negligible, vector_terms
 from .parameters import Parameters
 
 __all__ = ["FrameContact", "RobotInstant", "robot_instant"]
@@ -258,8 +258,6 @@ def _contact_rows(pin, model, data, q, v, contacts):
         B = tangent_basis_values(n)
         # the zero rule (negligible), each value against its terms: the normal rate's
         # (n^T J)_i v_i; the slip speed's vector terms B^T Jm_i v_i (their lengths)
-        if rate == 0 and lost_terms((n @ J)[None], v):  # not the exact 0 of the rule
-            refuse_lost(c.frame, n @ J, v, "gap rate")
         if not negligible(rate, (n @ J) * v):
             how = "separating from" if rate > 0 else "moving into"
             raise SceneError(f"contact {c.frame!r}: the frame is {how} its surface at the given "
