@@ -296,21 +296,28 @@ def test_a_slip_whose_terms_underflow_is_refused_not_called_zero(dim):
     assert s.accelerations.tolist() == [0.0] * dim
 
 
+def _resting_ball(vertical):
+    """A particle of mass m (default 1) at rest on the floor in space, mu = 1/2 (a
+    circular-cone contact), weight m, whose vertical motion carries the mass
+    ``vertical m``: T = m (xd^2 + yd^2) / 2 + vertical m zd^2 / 2."""
+    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
+    P = ncopt.Parameters({"m": 1.0, "mu": 0.5}, positive=("m",))
+    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="ball", parameters=P, coordinates=ca.vertcat(x, y, z),
+        velocities=ca.vertcat(xd, yd, zd),
+        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2) + 0.5 * float(vertical) * P["m"] * zd**2,
+        forces=ca.vertcat(0, 0, -P["m"]), contacts=[c],
+        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+
+
 def test_a_ball_at_rest_whose_mass_underflows_is_refused_naming_the_masses():
     """A particle at rest on the floor in space (mu > 0: a circular-cone contact) whose
     vertical carriage weighs half: T = m (xd^2 + yd^2) / 2 + m zd^2 / 4, so
     C = diag(m, m, m / 2).  With m = 5e-324, m / 2 rounds to 0 (half the smallest
     subnormal, a tie, to even): a float C that is not positive definite, an exact one
     that is.  Refused naming C's underflow and m, as the planar path does."""
-    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
-    P = ncopt.Parameters({"m": 1.0, "mu": 0.5}, positive=("m",))
-    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
-    scene = ncopt.Scene.from_mechanics(
-        name="carriage", parameters=P, coordinates=ca.vertcat(x, y, z),
-        velocities=ca.vertcat(xd, yd, zd),
-        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2) + 0.25 * P["m"] * zd**2,
-        forces=ca.vertcat(0, 0, -P["m"]), contacts=[c],
-        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+    scene = _resting_ball(vertical=Fr(1, 2))
     assert ncopt.as_problem(scene.problem()).cone is not None
     with pytest.raises(ncopt.SceneError, match=r"mass matrix C is not positive definite in "
                        r"floats: it has the entry 5e-324 at \(x\), below the normal float "
@@ -347,15 +354,7 @@ def test_a_ball_at_rest_whose_coefficient_overflows_is_refused_naming_the_masses
     rescaling -- the planar path's message (formerly the cone solver's "W entry (0, 0)
     is beyond the float range", at solve, naming no input).  m = 2^-1000 (G = 2^1000, a
     float) is answered: N = m, sticking, by statics."""
-    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
-    P = ncopt.Parameters({"m": 1.0, "mu": 0.5}, positive=("m",))
-    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
-    scene = ncopt.Scene.from_mechanics(
-        name="ball", parameters=P, coordinates=ca.vertcat(x, y, z),
-        velocities=ca.vertcat(xd, yd, zd),
-        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2 + zd**2),
-        forces=ca.vertcat(0, 0, -P["m"]), contacts=[c],
-        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+    scene = _resting_ball(vertical=1)
     with pytest.raises(ncopt.SceneError, match=r"contact 'floor': the coefficient G of its "
                        r"normal row is exactly 1\.23537e\+319, beyond the float range .*from "
                        r"the masses .*at m = 8\.095e-320.*multiply the masses and the forces "
