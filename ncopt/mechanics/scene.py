@@ -371,9 +371,9 @@ class Scene:
             (rounded bodies), a point off its surface (explicit origin), and a planar
             contact that sticks in a scene whose 3D contacts at rest use the cone.  At
             the edges of the float range, naming the cause: a friction coefficient
-            beyond it or exactly negative (its sign is the exact one), a slip whose
-            terms underflow, masses or loads whose contact space leaves it (an overflow
-            of the float reduction alone is recomputed exactly).
+            beyond it or exactly negative (its sign is the exact one), a slip, gap rate
+            or gap whose terms underflow, masses or loads whose contact space leaves it
+            (cone too; an overflow of the float reduction alone is recomputed exactly).
         """
         full = self.parameter_set.validate(params)
         pv = np.array([full[n] for n in self.parameter_set.names], dtype=float)
