@@ -37,8 +37,7 @@ def _delassus(p, q, k2, m):
     return a, b, c, a / abs(b)
 
 
-# dyadic data (every value a float exactly: the witness forces' re-solve, on float data,
-# sees the same threshold), and one geometry whose data are not floats
+# dyadic data (every value a float exactly), and one geometry whose data are not floats
 GEOMETRIES = [(HALF, 1, Fr(1, 4), 1), (HALF, Fr(3, 4), HALF, 1), (1, HALF, 1, 2),
               (Fr(1, 3), Fr(2, 3), Fr(1, 5), 3)]
 
@@ -77,15 +76,14 @@ def test_rod_end_is_refuted_exactly_at_the_bound_by_a_continuum(p, q, k2, m):
         assert F == bound * N and 0 <= N <= -cT / (b + c * bound)
         Ns.add(N)
     assert len(Ns) == 2
+    # the forces solved again, on the exact mechanism (with_forces keeps the exact data,
+    # also for the geometry whose data are not floats): the continuum N in [0, N*]
+    sols = w.solved
+    assert sols.count == math.inf and sols.complete
+    top = -cT / (b + c * bound)
+    ends = sorted(tuple(s.reactions) + tuple(s.tangential_reactions) for s in sols)
     if all(Fr(float(v)) == v for v in (p, q, k2, m, bound)):
-        # the forces solved again (float data, exact here): the continuum N in [0, N*]
-        sols = w.solved
-        assert sols.count == math.inf and sols.complete
-        top = -cT / (b + c * bound)
-        ends = sorted(tuple(s.reactions) + tuple(s.tangential_reactions) for s in sols)
         assert ends == [(0.0, 0.0), (float(top), float(bound * top))]
-    else:  # the re-solve rounds mu and C: the certificate says so
-        assert w.solved.count != math.inf and "rounded (float) data" in cert.reason
 
 
 @pytest.mark.parametrize("p, q, k2, m", GEOMETRIES[:3])

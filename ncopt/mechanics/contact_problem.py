@@ -241,8 +241,8 @@ class ContactProblem:
         """What the exact data (every decision's) are: ``"exact"`` (the scene's mechanics
         at the parameters' exact values, a rational graph), ``"enclosed"`` (Arb balls:
         sin, cos, sqrt; see :mod:`ncopt.mechanics.rigorous_scene`), ``"floats"`` (the
-        float mechanics given, e.g. :meth:`with_forces`, or a graph without a rigorous
-        value there: ``exact_mechanics.failure``) or ``"given"`` (contact space)."""
+        float mechanics given, or a graph without a rigorous value there:
+        ``exact_mechanics.failure``) or ``"given"`` (contact space)."""
         if self.mechanics is None:
             return "given"
         if self.exact_mechanics is None or not self.exact_from_mechanics \
@@ -471,21 +471,23 @@ class ContactProblem:
     def with_forces(self, Q) -> ContactProblem:
         """The same instant with other applied generalized forces Q (n entries).
 
-        Everything else (mass matrix, state, contacts, friction) is kept; used to report
-        a physical load (e.g. a witness of non-uniqueness) as a problem of its own.
+        Everything else (mass matrix, state, contacts, friction) is kept, exactly: the
+        exact mechanics too, with Q exact (floats are their binary values, Fractions stay
+        exact), so decisions on the new problem are about the same mechanism; used to
+        report a physical load (e.g. a witness of non-uniqueness) as a problem of its own.
         """
         if self.mechanics is None:
             raise ProblemError("with_forces needs a problem with mechanics (generalized "
                                "coordinates); this one is given in contact space")
-        m = self.mechanics
-        Q = iv.real_vector("Q", Q, m["C"].shape[0])
-        k = self.k
+        m, k, em = self.mechanics, self.k, self.exact_mechanics
+        Qf = iv.real_vector("Q", Q, m["C"].shape[0])
         return ContactProblem.from_mechanics_values(
             scene=self.scene, parameters=self.parameters, contact_names=self.contact_names,
-            kinds=self.kinds, coordinate_names=self.coordinate_names, C=m["C"], h=m["h"], Q=Q,
+            kinds=self.kinds, coordinate_names=self.coordinate_names, C=m["C"], h=m["h"], Q=Qf,
             J=m["J"], Jdot_qdot=m["Jdot_qdot"], T=m["T"], slip=m["slip"], gap=np.zeros(k),
             gap_rate=np.zeros(k), mu=m["mu"], q=m["q"], qdot=m["qdot"],
-            Tdot_qdot=m["Tdot_qdot"], laws=self.laws)
+            Tdot_qdot=m["Tdot_qdot"], laws=self.laws,
+            exact_mechanics=None if em is None else em.with_forces(np.ravel(Q)))
 
     # -- the defining mapping ---------------------------------------------------------
     @functools.cached_property

@@ -32,6 +32,7 @@ from fractions import Fraction
 import numpy as np
 
 from ..lcp.balls import exact_of_ball, is_exact, working_precision
+from ..lcp.exact import fmpq_of, to_fraction
 from .reduction import MECHANICS_OUTPUTS
 
 __all__ = ["ExactMechanics", "EXACT_KEYS", "MIDPOINT_ACCURACY", "inexact_entry",
@@ -53,21 +54,37 @@ class ExactMechanics:
         (:data:`ncopt.mechanics.reduction.MECHANICS_OUTPUTS`).
     inputs : sequence of float
         The parameter vector (each float is its exact binary value).
+    forces : sequence of Fraction, optional
+        Applied generalized forces Q that replace the Function's (exact rationals:
+        :meth:`ncopt.ContactProblem.with_forces`); None: the Function's Q.
     """
 
-    def __init__(self, function, inputs):
+    def __init__(self, function, inputs, forces=None):
         self._function = function
         self._serial = None
         # floats are their exact binary values; rationals (Fraction) stay exact
         self.inputs = tuple(v if isinstance(v, Fraction) else float(v) for v in np.ravel(inputs))
+        self.forces = None if forces is None else tuple(to_fraction(v) for v in forces)
         self._cache: dict = {}
 
     def __getstate__(self):
-        return {"serial": self._serial or self._function.serialize(), "inputs": self.inputs}
+        return {"serial": self._serial or self._function.serialize(), "inputs": self.inputs,
+                "forces": self.forces}
 
     def __setstate__(self, state):
         self._function, self._serial = None, state["serial"]
         self.inputs, self._cache = state["inputs"], {}
+        self.forces = state.get("forces")
+
+    def with_forces(self, forces) -> ExactMechanics:
+        """The same mechanics with the applied forces Q replaced by ``forces`` (floats are
+        their exact binary values, Fractions stay exact): the rest of the instant -- mass
+        matrix, Jacobians, friction -- keeps its exact values."""
+        out = ExactMechanics(self._function, self.inputs, forces)
+        out._serial = self._serial
+        if "program" in self._cache:  # the graph is the same: compile it once
+            out._cache["program"] = self._cache["program"]
+        return out
 
     @property
     def function(self):
@@ -101,6 +118,8 @@ class ExactMechanics:
                 if name in EXACT_KEYS:
                     out[name] = arr.reshape(-1) if arr.shape[1] == 1 and name not in (
                         "C", "J", "T") else arr
+            if self.forces is not None:  # (exact rationals: no ball, no accuracy)
+                out["Q"] = np.array([fmpq_of(v) for v in self.forces], dtype=object)
             out["_precision"] = ev.precision
             self._cache[key] = out
         return self._cache[key]

@@ -109,7 +109,7 @@ def load_witness(prob, t, B, count, points=None) -> Witness:
     forces = solved = None
     if Q is not None:
         forces = np.array([float(v) for v in Q])
-        solved = solve(prob.with_forces(forces))
+        solved = solve(prob.with_forces(Q))  # the exact forces: the same mechanism
     sols = None if points is None else tuple(
         WitnessSolution(exact_z=tuple(to_fraction(v) for v in y),
                         exact_w=tuple(to_fraction(v) for v in x)) for x, y in points)

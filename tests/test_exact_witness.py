@@ -1,0 +1,61 @@
+"""Decisions on derived problems are about the user's exact mechanism.
+
+``ContactProblem.with_forces`` keeps the exact mechanics (with the given forces exact),
+so that a certify witness's re-solve at a threshold whose data are not floats sees the
+exact count; the exact physics use the exact friction coefficient; the second solution
+of a witness is ordered by exact values (no float overflow).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction as Fr
+
+from test_audit_sticking import _rod_end
+from test_certify_singular import _delassus
+
+import ncopt
+
+# the rod end of tests/test_certify_singular.py whose data are not floats
+P, Q_, K2, M = Fr(1, 3), Fr(2, 3), Fr(1, 5), 3
+
+
+def _rod_at_bound():
+    """p = 1/3, q = 2/3, k2 = 1/5, m = 3: a = (1 + p^2/k2)/m = (1 + 5/9)/3 = 14/27,
+    b = -p q/(k2 m) = -(2/9)/(3/5) = -10/27, c = (1 + q^2/k2)/m = (1 + 20/9)/3 = 29/27,
+    and the bound mu* = a/|b| = 7/5 (not a float)."""
+    a, b, c, bound = _delassus(P, Q_, K2, M)
+    assert (a, b, c, bound) == (Fr(14, 27), Fr(-10, 27), Fr(29, 27), Fr(7, 5))
+    return _rod_end().problem(p=P, q=Q_, k2=K2, m=M, mu=bound)
+
+
+def test_with_forces_keeps_the_exact_mechanics_and_exact_fraction_forces():
+    """At mu = 7/5 with Q = (Fx, Fy, M) = (-5, 5/9, 1/3): c_N = J C^-1 Q = (Fy - p M/k2)/m
+    = (5/9 - 5/9)/3 = 0 and c_T = T C^-1 Q = (Fx + q M/k2)/m = (-5 + 10/9)/3 = -35/27 < 0,
+    so (tests/test_certify_singular.py) every N in [0, N*] with F = mu N is a solution,
+    N* = -c_T/(b + c mu) = (35/27)/(-10/27 + (29/27)(7/5)) = (35/27)/(17/15) = 175/153.
+    Before the fix the new problem carried the float mechanics (mu = 1.4 rounded, C^-1
+    with 1/5, 1/3 rounded): a finite count.  The floats of the forces (5/9 and 1/3
+    rounded) are another mechanism, c_N = 1 ulp-ish != 0: one solution, exactly."""
+    prob = _rod_at_bound()
+    exact = prob.with_forces([-5, Fr(5, 9), Fr(1, 3)])
+    assert exact.exactness == "exact"
+    sols = ncopt.solve(exact, method="enumerate")
+    assert sols.count == math.inf and sols.complete
+    top = Fr(175, 153)
+    ends = sorted(tuple(s.reactions) + tuple(s.tangential_reactions) for s in sols)
+    assert ends == [(0.0, 0.0), (float(top), float(Fr(7, 5) * top))]
+    rounded = ncopt.solve(prob.with_forces([-5.0, 5 / 9, 1 / 3]), method="enumerate")
+    assert rounded.count != math.inf
+
+
+def test_certify_witness_resolve_agrees_with_the_exact_continuum():
+    """certify at mu* = 7/5 refutes by a continuum (tests/test_certify_singular.py); the
+    witness's re-solve :attr:`Witness.solved` is on the exact mechanism too, so it finds
+    the continuum (count inf), not the one solution of the rounded data."""
+    cert = ncopt.certify(_rod_at_bound())
+    w = cert.witness
+    assert cert.is_p is False and w.count == math.inf
+    assert w.solved.count == math.inf and w.solved.complete
+    again = ncopt.solve(cert.witness_problem(), method="enumerate")
+    assert again.count == math.inf
