@@ -82,8 +82,7 @@ def test_rod_end_is_refuted_exactly_at_the_bound_by_a_continuum(p, q, k2, m):
     assert sols.count == math.inf and sols.complete
     top = -cT / (b + c * bound)
     ends = sorted(tuple(s.reactions) + tuple(s.tangential_reactions) for s in sols)
-    if all(Fr(float(v)) == v for v in (p, q, k2, m, bound)):
-        assert ends == [(0.0, 0.0), (float(top), float(bound * top))]
+    assert ends == [(0.0, 0.0), (float(top), float(bound * top))]
 
 
 @pytest.mark.parametrize("p, q, k2, m", GEOMETRIES[:3])

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction as Fr
 
+import pytest
 from test_audit_sticking import _rod_end
 from test_certify_singular import _delassus
 
@@ -59,3 +60,43 @@ def test_certify_witness_resolve_agrees_with_the_exact_continuum():
     assert w.solved.count == math.inf and w.solved.complete
     again = ncopt.solve(cert.witness_problem(), method="enumerate")
     assert again.count == math.inf
+
+
+def _block():
+    """A unit point mass on the floor y = 0 (unilateral, n = (0, 1), t = (1, 0)), force
+    (Fx, Fy), friction mu, velocity (v, 0)."""
+    import casadi as ca
+
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    P = ncopt.Parameters({"mu": 0.5, "Fx": 0.0, "Fy": -1.0, "v": 0.0}, nonnegative=("mu",),
+                         loads=("Fx", "Fy"))
+    floor = ncopt.Contact.at("floor", point=ca.vertcat(x, y), normal=(0, 1), mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="block", parameters=P, coordinates=ca.vertcat(x, y),
+        velocities=ca.vertcat(xd, yd), kinetic_energy=0.5 * (xd**2 + yd**2),
+        forces=ca.vertcat(P["Fx"], P["Fy"]), contacts=[floor],
+        state={"q": [0, 0], "qdot": [P["v"], 0]})
+
+
+@pytest.mark.parametrize("v", [0, 1])
+def test_exact_friction_of_a_block_at_mu_one_third_is_the_rational(v):
+    """Newton-Euler for the unit block, Fx = 1, Fy = -1, mu = 1/3: ydd = Fy + N = 0 gives
+    N = 1; at rest (v = 0, a sticking contact) |Fx| = 1 > mu N = 1/3, so it slips
+    forwards, like the sliding block (v = 1): F = -mu N = -1/3 and xdd = Fx + F = 2/3.
+    The exact physics must give exactly -1/3 and 2/3 (the sliding contact already did:
+    its mu enters through d = mu sign(v), exact); with the float mu of the sticking
+    contact (before the fix) F was -float(1/3) = -6004799503160661/2^54 and xdd = 1 -
+    float(1/3), whose float is not float(2/3)."""
+    from ncopt.lcp.arithmetic import EXACT
+
+    prob = _block().problem(mu=Fr(1, 3), Fx=1, Fy=-1, v=v)
+    assert prob.sticking == ((0,) if v == 0 else ())
+    (s,) = ncopt.solve(prob)
+    assert s.modes == {"floor": "slip" if v == 0 else "sliding"}
+    pm = prob.physics(EXACT)
+    e = pm.evaluate(pm.vector(s.exact_w, s.exact))
+    assert [Fr(str(r)) for r in e["reactions"]] == [1]
+    assert [Fr(str(f)) for f in e["tangential_reactions"]] == [Fr(-1, 3)]
+    assert [Fr(str(a)) for a in e["accelerations"]] == [Fr(2, 3), 0]
+    assert s.accelerations.tolist() == [float(Fr(2, 3)), 0.0]
+    assert s.tangential_reactions.tolist() == [float(Fr(-1, 3))]

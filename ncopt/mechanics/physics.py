@@ -165,7 +165,10 @@ def _physics_map(prob, nb: Numbers) -> PhysicsMap:
             lam[u, P + p] = one
             aT[u, p], aT[u, P + p + 1] = one, -one
     W, Hx, cx = prob.space(nb)
-    mu = nb.array(prob.tangential["mu"]) if K else nb.zeros(0)
+    # the sticking contacts' mu in this number type: the exact mechanics' (as the space's
+    # reduction uses them), never the float of a rational mu
+    mu = nb.zeros(0) if not K else nb.array(prob.tangential["mu"]) \
+        if prob.mechanics is None else prob.mechanics_in(nb)["mu"][K]
     F = lam - mu[:, None] * A[K] if K else lam
     # Phi: F_j(|N_j|) / mu0_j, what the friction columns of Hx multiply (|N| for Coulomb)
     Phi = A.copy()
