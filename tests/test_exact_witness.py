@@ -100,3 +100,20 @@ def test_exact_friction_of_a_block_at_mu_one_third_is_the_rational(v):
     assert [Fr(str(a)) for a in e["accelerations"]] == [Fr(2, 3), 0]
     assert s.accelerations.tolist() == [float(Fr(2, 3)), 0.0]
     assert s.tangential_reactions.tolist() == [float(Fr(-1, 3))]
+
+
+def test_second_solution_is_ordered_exactly_beyond_the_float_range():
+    """The LCP w = N z + q, N = [[a, 1], [1, 1]], a = 2^-2000, q = -N e (e = (1, 1)),
+    has e and two other solutions: support {1}: z1 = (a + 1)/a = 2^2000 + 1 (beyond
+    the float range), w2 = z1 - 2 > 0; support {2}: z2 = 2, w1 = 2 - (a + 1) = 1 - a > 0
+    (z = 0 is not one: q1 = -(a + 1) < 0).  Neither has a degenerate pair, so the exact
+    lexicographic order picks (0, 2); before the fix the sort key's float(2^2000 + 1)
+    raised OverflowError."""
+    from ncopt.analysis.certificates import witness
+
+    a = Fr(1, 2**2000)
+    N = [[a, Fr(1)], [Fr(1), Fr(1)]]
+    e = [Fr(1), Fr(1)]
+    q = [-(a + 1), Fr(-2)]
+    assert witness.is_solution(N, q, [(a + 1) / a, Fr(0)])  # the huge one exists
+    assert witness._second_solution(N, q, e, None) == [0, 2]

@@ -128,7 +128,8 @@ def _second_solution(N, q_a, e, deadline):
     sols = [[v * Fraction(2) ** cj for v, cj in zip(z.exact_z, c, strict=True)]
             for z in res.solutions]
     others = [z for z in sols if z != e]
-    others.sort(key=lambda z: (_degenerate_pairs(N, q_a, z), [float(v) for v in z]))
+    # exact order: entries may lie beyond the float range (A* = A1^-1 A2 huge)
+    others.sort(key=lambda z: (_degenerate_pairs(N, q_a, z), tuple(z)))
     return others[0] if others else None
 
 
