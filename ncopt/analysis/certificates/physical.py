@@ -196,8 +196,9 @@ def certify_physical(view, *, deadline=None, progress: bool = False) -> Certific
 
 def _note_resolve(w: Witness, notes: list) -> None:
     """Say so when the witness forces' re-solve disagrees with the exact count: a load
-    on a common face lies on a lower-dimensional set of loads, where the float data of
-    ``with_forces`` (mass matrix, mu rounded to floats) can change the count."""
+    on a common face lies on a lower-dimensional set of loads, where rounding can change
+    the count: ``with_forces`` keeps the exact mechanics and forces, so this happens only
+    for a problem whose data are floats (``exactness == "floats"``)."""
     if w.solved is not None and w.solved.count != w.count:
         notes.append(f"ncopt.solve(problem.with_forces(witness.forces)) finds "
                      f"{_many(w.solved.count)}: it solves the rounded (float) data, and the "
