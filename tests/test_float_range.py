@@ -296,21 +296,28 @@ def test_a_slip_whose_terms_underflow_is_refused_not_called_zero(dim):
     assert s.accelerations.tolist() == [0.0] * dim
 
 
+def _resting_ball(vertical):
+    """A particle of mass m (default 1) at rest on the floor in space, mu = 1/2 (a
+    circular-cone contact), weight m, whose vertical motion carries the mass
+    ``vertical m``: T = m (xd^2 + yd^2) / 2 + vertical m zd^2 / 2."""
+    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
+    P = ncopt.Parameters({"m": 1.0, "mu": 0.5}, positive=("m",))
+    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
+    return ncopt.Scene.from_mechanics(
+        name="ball", parameters=P, coordinates=ca.vertcat(x, y, z),
+        velocities=ca.vertcat(xd, yd, zd),
+        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2) + 0.5 * float(vertical) * P["m"] * zd**2,
+        forces=ca.vertcat(0, 0, -P["m"]), contacts=[c],
+        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+
+
 def test_a_ball_at_rest_whose_mass_underflows_is_refused_naming_the_masses():
     """A particle at rest on the floor in space (mu > 0: a circular-cone contact) whose
     vertical carriage weighs half: T = m (xd^2 + yd^2) / 2 + m zd^2 / 4, so
     C = diag(m, m, m / 2).  With m = 5e-324, m / 2 rounds to 0 (half the smallest
     subnormal, a tie, to even): a float C that is not positive definite, an exact one
     that is.  Refused naming C's underflow and m, as the planar path does."""
-    x, y, z, xd, yd, zd = (ca.SX.sym(n) for n in ("x", "y", "z", "xd", "yd", "zd"))
-    P = ncopt.Parameters({"m": 1.0, "mu": 0.5}, positive=("m",))
-    c = ncopt.Contact.at("floor", point=ca.vertcat(x, y, z), normal=(0, 0, 1), mu=P["mu"])
-    scene = ncopt.Scene.from_mechanics(
-        name="carriage", parameters=P, coordinates=ca.vertcat(x, y, z),
-        velocities=ca.vertcat(xd, yd, zd),
-        kinetic_energy=0.5 * P["m"] * (xd**2 + yd**2) + 0.25 * P["m"] * zd**2,
-        forces=ca.vertcat(0, 0, -P["m"]), contacts=[c],
-        state={"q": [0, 0, 0], "qdot": [0, 0, 0]})
+    scene = _resting_ball(vertical=Fr(1, 2))
     assert ncopt.as_problem(scene.problem()).cone is not None
     with pytest.raises(ncopt.SceneError, match=r"mass matrix C is not positive definite in "
                        r"floats: it has the entry 5e-324 at \(x\), below the normal float "
@@ -335,3 +342,115 @@ def test_a_load_direction_beyond_the_float_range_is_refused_naming_the_load():
     with pytest.raises(ncopt.SceneError, match=r"the load direction of 'f' .* is beyond the "
                        r"float range, from the masses"):
         scene.problem()
+
+
+def test_a_ball_at_rest_whose_coefficient_overflows_is_refused_naming_the_masses():
+    """A particle of mass m at rest on the floor in space, mu = 1/2 (a circular-cone
+    contact): C = diag(m, m, m), the normal row J = (0, 0, 1) and the tangent plane rows
+    (1, 0, 0), (0, 1, 0) give W = Jf C^-1 Jf^T = I / m.  At m = 2^-1060 (subnormal, C
+    positive definite: its Cholesky factor is 2^-530) G = 1/m = 2^1060 ~ 1.23537e319,
+    beyond the largest float, while the reaction N = m is a float.  Refused when the
+    scene makes the problem, naming the contact, G, its exact size, the masses and the
+    rescaling -- the planar path's message (formerly the cone solver's "W entry (0, 0)
+    is beyond the float range", at solve, naming no input).  m = 2^-1000 (G = 2^1000, a
+    float) is answered: N = m, sticking, by statics."""
+    scene = _resting_ball(vertical=1)
+    with pytest.raises(ncopt.SceneError, match=r"contact 'floor': the coefficient G of its "
+                       r"normal row is exactly 1\.23537e\+319, beyond the float range .*from "
+                       r"the masses .*at m = 8\.095e-320.*multiply the masses and the forces "
+                       r"by one power of two"):
+        scene.problem(m=2.0**-1060)
+    (s,) = ncopt.solve(scene.problem(m=2.0**-1000))
+    assert s.modes == {"floor": "stick"} and s.reactions.tolist() == [2.0**-1000]
+
+
+# -- gap rates and gaps whose terms underflow are not exact zeros -------------------------------
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_gap_rate_whose_terms_underflow_is_refused_not_called_zero(dim):
+    """A unit point mass whose floor point is p = (x, l y) (planar) or (x, y, l z) (in
+    space) -- a body l long in the normal direction -- at q = 0, moving along the normal
+    at qdot = (0[, 0], v), weight 1, mu = 1/2.  The normal row is J = (0[, 0], l), so the
+    gap is l y = 0 (exactly, q = 0) and the gap rate is l v, its one term.  With
+    l = v = 1e-200 it is exactly 1e-400 > 0: a gap rate of the size of its term, which
+    the scale-free zero rule weighs as nonzero (the point separates: not a sustained
+    contact).  But 1e-400 is below half the smallest positive float (4.94e-324 / 2), so
+    its float product is 0 -- the same float as the exact 0 of v = 0, which the rule
+    calls zero: the floats cannot tell separating from sustained.  Refused naming the
+    contact, the gap rate and the underflow (it was taken as sustained: planar sticking,
+    or a circular-cone contact at rest).  With l = 1 the same v is a gap rate of 1e-200
+    against its term 1e-200: separating, refused as such; with v = 0 (l = 1) the point
+    rests, G = J C^-1 J^T = 1, c = -1 (the weight): N = 1, sticking with F = 0."""
+    names = ("x", "y", "z")[:dim]
+    q = [ca.SX.sym(n) for n in names]
+    qd = [ca.SX.sym(n + "d") for n in names]
+    P = ncopt.Parameters({"l": 1e-200, "v": 1e-200, "mu": 0.5})
+    point = q[:-1] + [P["l"] * q[-1]]
+    normal = (0,) * (dim - 1) + (1,)
+    c = ncopt.Contact.at("c", point=ca.vertcat(*point), normal=normal, mu=P["mu"])
+    scene = ncopt.Scene.from_mechanics(
+        name="riser", parameters=P, coordinates=ca.vertcat(*q), velocities=ca.vertcat(*qd),
+        kinetic_energy=0.5 * sum(u**2 for u in qd), forces=ca.vertcat(*([0] * (dim - 1)), -1),
+        contacts=[c], state={"q": [0] * dim, "qdot": [0] * (dim - 1) + [P["v"]]})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c': its gap rate is 0 in floats, "
+                       r"but the products of its terms \(the normal row J times qdot\) "
+                       r"underflow.*cannot tell whether it separates"):
+        scene.problem()
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c' is opening or closing"):
+        scene.problem(l=1.0)
+    (s,) = ncopt.solve(scene.problem(l=1.0, v=0.0))
+    assert s.modes == {"c": "stick"} and s.reactions.tolist() == [1.0]
+    assert s.accelerations.tolist() == [0.0] * dim
+
+
+def test_a_gap_whose_terms_underflow_is_refused_not_called_zero():
+    """A contact given by its gap g = l y (no point: the gap is the data) of a unit point
+    mass at q = (0, y0), at rest, frictionless, weight 1: J = (0, l) and the gap's one
+    term is J_y y0 = l y0.  With l = y0 = 1e-200 the gap is exactly 1e-400 > 0 -- open,
+    by the scale-free rule (a gap of the size of its term) -- but its float is 0, the
+    float of a closed contact (y0 = 0): refused naming the gap and the underflow.  With
+    l = 1, y0 = 1e-200 the gap 1e-200 against its term 1e-200 is open, refused as such;
+    with y0 = 0 it is closed: G = l^2 = 1, c = -1, N = 1."""
+    x, y, xd, yd = (ca.SX.sym(n) for n in ("x", "y", "xd", "yd"))
+    P = ncopt.Parameters({"l": 1e-200, "y0": 1e-200})
+    c = ncopt.Contact("c", gap=P["l"] * y)
+    scene = ncopt.Scene.from_mechanics(
+        name="gap", parameters=P, coordinates=ca.vertcat(x, y), velocities=ca.vertcat(xd, yd),
+        kinetic_energy=0.5 * (xd**2 + yd**2), forces=ca.vertcat(0, -1), contacts=[c],
+        state={"q": [0, P["y0"]], "qdot": [0, 0]})
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c': its gap is 0 in floats, but "
+                       r"the products of its terms \(the normal row J times q\) underflow"):
+        scene.problem()
+    with pytest.raises(ncopt.SceneError, match=r"contact 'c' is not closed"):
+        scene.problem(l=1.0)
+    (s,) = ncopt.solve(scene.problem(l=1.0, y0=0.0))
+    assert s.reactions.tolist() == [1.0] and s.accelerations.tolist() == [0.0, 0.0]
+
+
+def test_a_urdf_frame_whose_gap_rate_underflows_is_refused():
+    """The URDF Painleve rod (tests/test_robots.py) at theta = 1, its tip on the floor
+    (tip height y - sin(theta) / 2 = 0 at y = sin(1) / 2), turning at thetadot = w: the
+    normal row is n^T J = (0, 1, -cos(1) / 2) ~ (0, 1, -0.270151), so the tip's normal
+    velocity is -w cos(1) / 2.  At w = 1e-300 that is -2.70151e-301: moving into the
+    floor, refused as such.  At w = 5e-324 (the smallest positive float) it is exactly
+    -1.3348e-324, below half the smallest float in size, so its float is -0: the float of
+    a tip at rest (w = 0, a circular-cone contact).  Refused naming the frame, the gap
+    rate and the underflow when the scene makes the problem (it was taken as in sustained
+    contact)."""
+    pytest.importorskip("pinocchio")
+    from pathlib import Path
+
+    urdf = Path(__file__).parent / "data" / "urdf" / "painleve_rod.urdf"
+
+    def problem(w):
+        scene = ncopt.Scene.from_urdf(urdf, contacts=[ncopt.FrameContact("tip", mu=0.5)],
+                                      q=[0.0, 0.5 * math.sin(1.0), 1.0], v=[0.0, 0.0, w],
+                                      floating_base=False)
+        return scene.problem()
+
+    with pytest.raises(ncopt.SceneError, match=r"contact 'tip': its gap rate is 0 in floats, "
+                       r"but the products of its terms .* underflow .*row \[0\.0, 1\.0, "
+                       r"-0\.27015"):
+        problem(5e-324)
+    with pytest.raises(ncopt.SceneError, match=r"moving into its surface .* -2\.70151e-301"):
+        problem(1e-300)
+    assert ncopt.as_problem(problem(0.0)).cone is not None
