@@ -117,3 +117,18 @@ def test_second_solution_is_ordered_exactly_beyond_the_float_range():
     q = [-(a + 1), Fr(-2)]
     assert witness.is_solution(N, q, [(a + 1) / a, Fr(0)])  # the huge one exists
     assert witness._second_solution(N, q, e, None) == [0, 2]
+
+
+def test_certify_witness_problem_is_the_exact_mechanism():
+    """``Certificate.witness_problem()`` is the problem of the witness's exact forces (the
+    one :attr:`Witness.solved` solved), not of their floats: at mu* = 7/5 the witness
+    forces are rationals that floats do not hold, so a problem made from
+    ``witness.forces`` (floats) is another mechanism.  Its solve finds the continuum."""
+    cert = ncopt.certify(_rod_at_bound())
+    w = cert.witness
+    exact_forces = w.solved.problem.exact_mechanics.forces
+    assert any(Fr(float(v)) != v for v in exact_forces)  # not all floats: the point of it
+    prob = cert.witness_problem()
+    assert prob.exact_mechanics.forces == exact_forces
+    sols = ncopt.solve(prob, method="enumerate")
+    assert sols.count == math.inf and sols.complete

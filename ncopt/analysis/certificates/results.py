@@ -455,6 +455,8 @@ class Certificate:
         if w is None:
             return None
         if w.physical:  # the physical criterion: the problem with the witness's forces
+            if w.solved is not None:  # made with the exact forces (w.forces are floats)
+                return w.solved.problem
             return None if w.forces is None else self.problem.with_forces(w.forces)
         view = as_problem(self.problem)
         if view.mapping is not None and w.load_is_exact:
